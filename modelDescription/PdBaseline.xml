@@ -165,67 +165,67 @@
       <Real unit="N.m"/>
     </ScalarVariable>
     <ScalarVariable name="kp[1]" valueReference="43" causality="parameter" variability="tunable" initial="exact" description="Proportional gain of joint 1 (default: libbarrett WAM default, robots.md)">
-      <Real unit="N.m/rad" start="900"/>
+      <Real min="0" unit="N.m/rad" start="900"/>
     </ScalarVariable>
     <ScalarVariable name="kp[2]" valueReference="44" causality="parameter" variability="tunable" initial="exact" description="Proportional gain of joint 2 (default: libbarrett WAM default, robots.md)">
-      <Real unit="N.m/rad" start="2500"/>
+      <Real min="0" unit="N.m/rad" start="2500"/>
     </ScalarVariable>
     <ScalarVariable name="kp[3]" valueReference="45" causality="parameter" variability="tunable" initial="exact" description="Proportional gain of joint 3 (default: libbarrett WAM default, robots.md)">
-      <Real unit="N.m/rad" start="600"/>
+      <Real min="0" unit="N.m/rad" start="600"/>
     </ScalarVariable>
     <ScalarVariable name="kp[4]" valueReference="46" causality="parameter" variability="tunable" initial="exact" description="Proportional gain of joint 4 (default: libbarrett WAM default, robots.md)">
-      <Real unit="N.m/rad" start="500"/>
+      <Real min="0" unit="N.m/rad" start="500"/>
     </ScalarVariable>
     <ScalarVariable name="kp[5]" valueReference="47" causality="parameter" variability="tunable" initial="exact" description="Proportional gain of joint 5 (default: libbarrett WAM default, robots.md)">
-      <Real unit="N.m/rad" start="50"/>
+      <Real min="0" unit="N.m/rad" start="50"/>
     </ScalarVariable>
     <ScalarVariable name="kp[6]" valueReference="48" causality="parameter" variability="tunable" initial="exact" description="Proportional gain of joint 6 (default: libbarrett WAM default, robots.md)">
-      <Real unit="N.m/rad" start="50"/>
+      <Real min="0" unit="N.m/rad" start="50"/>
     </ScalarVariable>
     <ScalarVariable name="kp[7]" valueReference="49" causality="parameter" variability="tunable" initial="exact" description="Proportional gain of joint 7 (default: libbarrett WAM default, robots.md)">
-      <Real unit="N.m/rad" start="8"/>
+      <Real min="0" unit="N.m/rad" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="kd[1]" valueReference="50" causality="parameter" variability="tunable" initial="exact" description="Derivative gain of joint 1 (default: libbarrett WAM default, robots.md)">
-      <Real unit="N.m.s/rad" start="10"/>
+      <Real min="0" unit="N.m.s/rad" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="kd[2]" valueReference="51" causality="parameter" variability="tunable" initial="exact" description="Derivative gain of joint 2 (default: libbarrett WAM default, robots.md)">
-      <Real unit="N.m.s/rad" start="20"/>
+      <Real min="0" unit="N.m.s/rad" start="20"/>
     </ScalarVariable>
     <ScalarVariable name="kd[3]" valueReference="52" causality="parameter" variability="tunable" initial="exact" description="Derivative gain of joint 3 (default: libbarrett WAM default, robots.md)">
-      <Real unit="N.m.s/rad" start="5"/>
+      <Real min="0" unit="N.m.s/rad" start="5"/>
     </ScalarVariable>
     <ScalarVariable name="kd[4]" valueReference="53" causality="parameter" variability="tunable" initial="exact" description="Derivative gain of joint 4 (default: libbarrett WAM default, robots.md)">
-      <Real unit="N.m.s/rad" start="2"/>
+      <Real min="0" unit="N.m.s/rad" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="kd[5]" valueReference="54" causality="parameter" variability="tunable" initial="exact" description="Derivative gain of joint 5 (default: libbarrett WAM default, robots.md)">
-      <Real unit="N.m.s/rad" start="0.5"/>
+      <Real min="0" unit="N.m.s/rad" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="kd[6]" valueReference="55" causality="parameter" variability="tunable" initial="exact" description="Derivative gain of joint 6 (default: libbarrett WAM default, robots.md)">
-      <Real unit="N.m.s/rad" start="0.5"/>
+      <Real min="0" unit="N.m.s/rad" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="kd[7]" valueReference="56" causality="parameter" variability="tunable" initial="exact" description="Derivative gain of joint 7 (default: libbarrett WAM default, robots.md)">
-      <Real unit="N.m.s/rad" start="0.05"/>
+      <Real min="0" unit="N.m.s/rad" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[1]" valueReference="57" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 1, > 0 (default: WAM continuous joint torque, robots.md)">
-      <Real unit="N.m" start="62.6"/>
+      <Real min="0" unit="N.m" start="62.6"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[2]" valueReference="58" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 2, > 0 (default: WAM continuous joint torque, robots.md)">
-      <Real unit="N.m" start="42.0"/>
+      <Real min="0" unit="N.m" start="42.0"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[3]" valueReference="59" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 3, > 0 (default: WAM continuous joint torque, robots.md)">
-      <Real unit="N.m" start="42.0"/>
+      <Real min="0" unit="N.m" start="42.0"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[4]" valueReference="60" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 4, > 0 (default: WAM continuous joint torque, robots.md)">
-      <Real unit="N.m" start="26.8"/>
+      <Real min="0" unit="N.m" start="26.8"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[5]" valueReference="61" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 5, > 0 (default: WAM continuous joint torque, robots.md)">
-      <Real unit="N.m" start="3.4"/>
+      <Real min="0" unit="N.m" start="3.4"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[6]" valueReference="62" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 6, > 0 (default: WAM continuous joint torque, robots.md)">
-      <Real unit="N.m" start="3.4"/>
+      <Real min="0" unit="N.m" start="3.4"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max[7]" valueReference="63" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 7, > 0 (default: WAM continuous joint torque, robots.md)">
-      <Real unit="N.m" start="1.36"/>
+      <Real min="0" unit="N.m" start="1.36"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

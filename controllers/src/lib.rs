@@ -1,1 +1,4 @@
-pub fn placeholder_build_check() {}
+//! The math of every skillfmu method: pure Rust, no FFI, no FMI, no allocation in the
+//! per-step paths. FMU adapters in `fmu-src/` map FMI variables onto these types.
+
+pub mod pd;

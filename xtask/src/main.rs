@@ -1,1 +1,76 @@
-fn main() {}
+//! `cargo xtask <command>`: the project's build, packaging, test and validation entry points.
+//!
+//! - `fmus`      build the FMU library in release mode and pack `target/fmu/<ModelIdentifier>.fmu`
+//! - `venv`      create/refresh the project-local Python environment from requirements.txt
+//! - `test`      everything: fmus, venv, Rust tests of the workspace, Python tests
+//! - `validate`  the main job: fmus, venv, the default co-simulation experiments and their report
+//! - `regress`   replay (or `--record`) the controller regression cases (tests/regression/)
+
+mod docs;
+mod pack;
+mod python;
+mod regress;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+/// The workspace root (xtask lives one level below it).
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+}
+
+/// Runs a command from the workspace root, failing with the command line on a non-zero exit.
+pub fn run(cmd: &mut Command) -> Result<(), String> {
+    let shown = format!("{cmd:?}");
+    eprintln!("xtask: {shown}");
+    let status = cmd.current_dir(root()).status().map_err(|e| format!("cannot start {shown}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("{shown} failed ({status})"))
+    }
+}
+
+fn cargo() -> Command {
+    Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+}
+
+fn usage() -> String {
+    "usage: cargo xtask <fmus | venv | test | validate | regress [--record …]>".into()
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("fmus") => pack::build_and_pack_all().map(|_| ()),
+        Some("venv") => python::ensure_venv().map(|_| ()),
+        Some("test") => test_all(),
+        Some("validate") => validate(),
+        Some("regress") => regress::main(&args[1..]),
+        _ => Err(usage()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The README's test command: every Rust and Python test, on a fresh machine.
+fn test_all() -> Result<(), String> {
+    pack::build_and_pack_all()?;
+    let py = python::ensure_venv()?;
+    run(cargo().args(["test", "--workspace", "--release"]))?;
+    run(Command::new(py).args(["-m", "pytest", "-q", "tests/python"]))
+}
+
+/// The README's main job: build the FMUs, run the default co-simulations, write the report.
+fn validate() -> Result<(), String> {
+    pack::build_and_pack_all()?;
+    let py = python::ensure_venv()?;
+    run(Command::new(py).args(["-m", "skillfmu_validation.run_all"]).env("PYTHONPATH", root().join("validation")))?;
+    eprintln!("xtask: report written to {}", root().join("target/report/index.html").display());
+    Ok(())
+}

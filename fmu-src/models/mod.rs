@@ -1,0 +1,62 @@
+//! The models of this library: one adapter per FMU, mapping value slots onto a controller of
+//! `controllers/`. Adapters know their variables only through the generated slot constants.
+
+mod pd_baseline;
+
+use crate::logger::Logger;
+use crate::model_info::{tables, ModelInfo};
+use crate::types::fmi2Status;
+use crate::values::Values;
+use std::path::PathBuf;
+
+/// What an adapter may use when it is created.
+pub struct Instantiation {
+    /// The FMU's `resources/` directory (from `fmuResourceLocation`); models with data files
+    /// (robot descriptions, learned skills) load them from here.
+    #[allow(dead_code)]
+    pub resource_dir: PathBuf,
+}
+
+/// One FMU's behaviour. The runtime owns the state machine, the values, time and FMU state; the
+/// adapter owns the math and its internal state. Nothing here may allocate, lock or do I/O in
+/// `evaluate` or `do_step`.
+pub trait Model: Send {
+    /// `fmi2ExitInitializationMode`: validate parameters (messages name variable and value) and
+    /// prepare the run. The outputs are evaluated right after.
+    fn initialize(&mut self, _values: &mut Values, _log: &Logger) -> Result<(), String> {
+        Ok(())
+    }
+    /// Computes the outputs from the inputs, parameters and internal state (called whenever an
+    /// output is read after an input or the state changed). Returns `fmi2OK` or `fmi2Warning`.
+    fn evaluate(&mut self, values: &mut Values, log: &Logger) -> fmi2Status;
+    /// Advances the internal state from `t` to `t + h` with the inputs held at their values at `t`.
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &Logger) -> Result<fmi2Status, String>;
+    /// Back to the state right after instantiation (fmi2Reset).
+    fn reset(&mut self);
+    /// Appends the internal state (everything not in `Values`) to `out`.
+    fn save(&self, out: &mut Vec<u8>);
+    /// Restores what `save` wrote; rejects malformed data without changing anything.
+    fn load(&mut self, data: &[u8]) -> Result<(), String>;
+}
+
+pub struct Factory {
+    pub info: &'static ModelInfo,
+    pub create: fn(&Instantiation) -> Result<Box<dyn Model>, String>,
+}
+
+/// Every model with an adapter. A test checks that every modelDescription has one.
+pub static FACTORIES: &[Factory] = &[Factory { info: &tables::pd_baseline::INFO, create: pd_baseline::create }];
+
+pub fn factory(info: &ModelInfo) -> Option<&'static Factory> {
+    FACTORIES.iter().find(|f| f.info.guid == info.guid)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn every_model_description_has_an_adapter() {
+        for m in super::tables::MODELS {
+            assert!(super::factory(m).is_some(), "{} has no adapter in models/mod.rs", m.identifier);
+        }
+    }
+}

@@ -1,0 +1,96 @@
+//! Packaging: `target/fmu/<ModelIdentifier>.fmu` for every `modelDescription/*.xml`.
+//!
+//! Layout (FMI 2.0 §2.4): `modelDescription.xml`, `binaries/linux64/<ModelIdentifier>.so` (the one
+//! library of all models, under each model's name), `resources/…` (from `resources/<ModelIdentifier>/`
+//! when that folder exists), `documentation/index.html` (generated from the modelDescription).
+//! Packing is reproducible: entries in a fixed order, fixed timestamps and permissions.
+
+use crate::{cargo, root, run};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, DateTime, ZipWriter};
+
+/// The model descriptions, checked (the same checks as build.rs).
+pub fn model_descriptions() -> Result<Vec<(PathBuf, model_description::ModelDescription)>, String> {
+    let dir = root().join("modelDescription");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "xml"))
+        .collect();
+    files.sort();
+    files
+        .into_iter()
+        .map(|f| model_description::load(&f).map(|md| (f, md)).map_err(|p| p.to_string()))
+        .collect()
+}
+
+/// Every file under `dir`, relative to it, sorted (so the archive order never depends on the
+/// file system).
+fn files_under(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        if let Ok(entries) = std::fs::read_dir(&d) {
+            for e in entries.flatten() {
+                let p = e.path();
+                if p.is_dir() {
+                    stack.push(p);
+                } else {
+                    out.push(p.strip_prefix(dir).unwrap().to_path_buf());
+                }
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// Writes one .fmu. `library` is the compiled cdylib.
+pub fn pack(xml: &Path, md: &model_description::ModelDescription, library: &Path, out: &Path) -> Result<(), String> {
+    let id = md.model_identifier();
+    let mut entries: Vec<(String, Vec<u8>)> = vec![
+        ("modelDescription.xml".into(), std::fs::read(xml).map_err(|e| format!("{}: {e}", xml.display()))?),
+        (
+            format!("binaries/linux64/{id}.so"),
+            std::fs::read(library).map_err(|e| format!("{}: {e}", library.display()))?,
+        ),
+        ("documentation/index.html".into(), crate::docs::index_html(md).into_bytes()),
+    ];
+    let resources = root().join("resources").join(id);
+    for rel in files_under(&resources) {
+        let data = std::fs::read(resources.join(&rel)).map_err(|e| format!("{}: {e}", rel.display()))?;
+        entries.push((format!("resources/{}", rel.to_string_lossy()), data));
+    }
+    let file = std::fs::File::create(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut zip = ZipWriter::new(file);
+    for (name, data) in entries {
+        let mode = if name.ends_with(".so") { 0o755 } else { 0o644 };
+        let options = SimpleFileOptions::default()
+            .compression_method(CompressionMethod::Deflated)
+            .last_modified_time(DateTime::default()) // 1980-01-01 00:00: reproducible archives
+            .unix_permissions(mode);
+        zip.start_file(name.as_str(), options).map_err(|e| e.to_string())?;
+        zip.write_all(&data).map_err(|e| e.to_string())?;
+    }
+    zip.finish().map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+/// `cargo xtask fmus`.
+pub fn build_and_pack_all() -> Result<Vec<PathBuf>, String> {
+    run(cargo().args(["build", "--release", "--package", "skillfmu", "--lib"]))?;
+    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
+    let library = target.join("release/libskillfmu.so");
+    let out_dir = target.join("fmu");
+    std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
+    let mut written = Vec::new();
+    for (xml, md) in model_descriptions()? {
+        let out = out_dir.join(format!("{}.fmu", md.model_identifier()));
+        pack(&xml, &md, &library, &out)?;
+        eprintln!("xtask: wrote {}", out.display());
+        written.push(out);
+    }
+    Ok(written)
+}
