@@ -112,3 +112,6 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut 
 unsafe fn non_null<'a, T>(ptr: *mut T, what: &str) -> Result<&'a mut T, String> {
     ptr.as_mut().ok_or_else(|| format!("argument {what} is NULL"))
 }
+
+#[cfg(test)]
+mod tests;
