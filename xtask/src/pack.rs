@@ -94,3 +94,36 @@ pub fn build_and_pack_all() -> Result<Vec<PathBuf>, String> {
     }
     Ok(written)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::Read;
+
+    #[test]
+    fn packing_is_reproducible_and_has_the_standard_layout() {
+        let dir = std::env::temp_dir().join(format!("pack-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let library = dir.join("lib.so");
+        std::fs::write(&library, b"\x7fELF not really a library").unwrap();
+        let (xml, md) = model_descriptions().unwrap().into_iter().find(|(_, m)| m.model_identifier() == "PdBaseline").unwrap();
+        let (a, b) = (dir.join("a.fmu"), dir.join("b.fmu"));
+        pack(&xml, &md, &library, &a).unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(1100)); // a clock tick would show in the bytes
+        pack(&xml, &md, &library, &b).unwrap();
+        assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap(), "same inputs must give the same bytes");
+
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(&a).unwrap()).unwrap();
+        let names: Vec<String> = (0..zip.len()).map(|i| zip.by_index(i).unwrap().name().to_string()).collect();
+        for wanted in ["modelDescription.xml", "binaries/linux64/PdBaseline.so", "documentation/index.html"] {
+            assert!(names.iter().any(|n| n == wanted), "{wanted} missing from {names:?}");
+        }
+        let mut text = String::new();
+        zip.by_name("modelDescription.xml").unwrap().read_to_string(&mut text).unwrap();
+        assert_eq!(text, std::fs::read_to_string(&xml).unwrap(), "the modelDescription is packed verbatim");
+        let mut doc = String::new();
+        zip.by_name("documentation/index.html").unwrap().read_to_string(&mut doc).unwrap();
+        assert!(doc.contains("<code>tau_max[7]</code>") && doc.contains(md.guid()));
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}
