@@ -2,3 +2,4 @@
 //! per-step paths. FMU adapters in `fmu-src/` map FMI variables onto these types.
 
 pub mod pd;
+pub mod robot;

@@ -1,0 +1,13 @@
+//! Robot models: description files, kinematics and dynamics of serial arms (equations.md §I).
+
+mod arm;
+pub mod description;
+mod dynamics;
+mod kinematics;
+
+pub use arm::{Arm, Frame, Link, GRAVITY};
+pub use description::ArmDescription;
+pub use kinematics::Frames;
+
+#[cfg(test)]
+mod tests;

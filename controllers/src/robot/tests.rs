@@ -1,0 +1,162 @@
+//! Internal consistency of the robot model against independent references: finite differences of
+//! the forward kinematics, the potential energy's gradient, and RNEA ≡ M q̈ + C q̇ + G.
+//! (MuJoCo and Pinocchio cross-checks live in tests/python.)
+
+use super::*;
+use nalgebra::{Matrix3, SVector, Vector3};
+
+const WAM: &str = include_str!("../../../robots/wam.json");
+
+fn wam() -> Arm<7> {
+    Arm::from_json(WAM, "robots/wam.json").unwrap()
+}
+
+/// A deterministic pseudo-random sequence in [−1, 1] (xorshift), so failures reproduce.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+    fn joints(&mut self, arm: &Arm<7>) -> [f64; 7] {
+        std::array::from_fn(|i| {
+            let l = &arm.links[i];
+            0.5 * (l.lower + l.upper) + 0.5 * (l.upper - l.lower) * self.next()
+        })
+    }
+    fn vec(&mut self, scale: f64) -> [f64; 7] {
+        std::array::from_fn(|_| scale * self.next())
+    }
+}
+
+/// Rotation vector of a small rotation from its skew part (acos-based formulas lose ~1e-5 here).
+fn rotation_vector(r: &Matrix3<f64>) -> Vector3<f64> {
+    Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]) * 0.5
+}
+
+fn add(q: &[f64; 7], dq: &[f64; 7], h: f64) -> [f64; 7] {
+    std::array::from_fn(|i| q[i] + h * dq[i])
+}
+
+#[test]
+fn jacobian_matches_finite_differences_of_the_tool_pose() {
+    let arm = wam();
+    let mut rng = Rng(7);
+    for _ in 0..50 {
+        let q = rng.joints(&arm);
+        let jac = arm.tool_jacobian(&q);
+        let h = 1e-6;
+        for j in 0..7 {
+            let mut e = [0.0; 7];
+            e[j] = 1.0;
+            let (tp, tm) = (arm.tool_pose(&add(&q, &e, h)), arm.tool_pose(&add(&q, &e, -h)));
+            let lin = (tp.p - tm.p) / (2.0 * h);
+            let ang = rotation_vector(&(tp.r * tm.r.transpose())) / (2.0 * h);
+            for k in 0..3 {
+                assert!((jac[(k, j)] - lin[k]).abs() < 1e-8, "linear J[{k},{j}]");
+                assert!((jac[(k + 3, j)] - ang[k]).abs() < 1e-8, "angular J[{k},{j}] {} vs {}", jac[(k + 3, j)], ang[k]);
+            }
+        }
+    }
+}
+
+#[test]
+fn jdot_qdot_matches_the_time_derivative_of_j_qdot() {
+    let arm = wam();
+    let mut rng = Rng(11);
+    for _ in 0..50 {
+        let (q, qd) = (rng.joints(&arm), rng.vec(2.0));
+        let h = 1e-6;
+        let v = |q: &[f64; 7]| arm.tool_jacobian(q) * SVector::<f64, 7>::from(qd);
+        let fd = (v(&add(&q, &qd, h)) - v(&add(&q, &qd, -h))) / (2.0 * h);
+        let jdqd = arm.tool_jdot_qdot(&q, &qd);
+        assert!((fd - jdqd).amax() < 1e-6, "{fd} vs {jdqd}");
+    }
+}
+
+#[test]
+fn gravity_torque_is_the_gradient_of_potential_energy() {
+    let arm = wam();
+    let potential = |q: &[f64; 7]| {
+        let f = arm.frames(q);
+        (1..=7).map(|i| -arm.links[i - 1].mass * arm.gravity.dot(&f.frame(i).apply(&arm.links[i - 1].com))).sum::<f64>()
+    };
+    let mut rng = Rng(3);
+    for _ in 0..50 {
+        let q = rng.joints(&arm);
+        let g = arm.gravity_torque(&q);
+        for j in 0..7 {
+            let mut e = [0.0; 7];
+            e[j] = 1.0;
+            let h = 1e-6;
+            let fd = (potential(&add(&q, &e, h)) - potential(&add(&q, &e, -h))) / (2.0 * h);
+            assert!((g[j] - fd).abs() < 1e-6 * (1.0 + fd.abs()), "G[{j}] = {} vs dV/dq = {fd}", g[j]);
+        }
+    }
+}
+
+#[test]
+fn rnea_equals_mass_matrix_times_acceleration_plus_bias() {
+    let arm = wam();
+    let mut rng = Rng(5);
+    for _ in 0..100 {
+        let (q, qd, qdd) = (rng.joints(&arm), rng.vec(2.0), rng.vec(5.0));
+        let m = arm.mass_matrix(&q);
+        assert!((m - m.transpose()).amax() < 1e-14, "M symmetric");
+        assert!(m.cholesky().is_some(), "M positive definite");
+        let (c, g) = (arm.coriolis_torque(&q, &qd), arm.gravity_torque(&q));
+        let tau = arm.rnea(&q, &qd, &qdd, true);
+        let mqdd = m * SVector::<f64, 7>::from(qdd);
+        for i in 0..7 {
+            let expected = mqdd[i] + c[i] + g[i];
+            assert!((tau[i] - expected).abs() < 1e-10 * (1.0 + expected.abs()), "τ[{i}] {} vs {expected}", tau[i]);
+        }
+    }
+}
+
+#[test]
+fn kinetic_energy_rate_matches_power() {
+    // d/dt(½ q̇ᵀ M q̇) = q̇ᵀ (τ − G) along free motion: checks C against M independently.
+    let arm = wam();
+    let mut rng = Rng(13);
+    for _ in 0..20 {
+        let (q, qd, qdd) = (rng.joints(&arm), rng.vec(1.0), rng.vec(1.0));
+        let ke = |q: &[f64; 7], qd: &[f64; 7]| {
+            let v = SVector::<f64, 7>::from(*qd);
+            0.5 * (v.transpose() * arm.mass_matrix(q) * v)[0]
+        };
+        let h = 1e-6;
+        let fd = (ke(&add(&q, &qd, h), &add(&qd, &qdd, h)) - ke(&add(&q, &qd, -h), &add(&qd, &qdd, -h))) / (2.0 * h);
+        let tau = arm.rnea(&q, &qd, &qdd, false);
+        let power: f64 = (0..7).map(|i| qd[i] * tau[i]).sum();
+        assert!((fd - power).abs() < 1e-6 * (1.0 + power.abs()), "{fd} vs {power}");
+    }
+}
+
+#[test]
+fn invalid_descriptions_are_rejected_naming_link_and_rule() {
+    let mut d: serde_json::Value = serde_json::from_str(WAM).unwrap();
+    d["joints"][2]["link"]["inertia"] = serde_json::json!([0.01, 0.01, 0.05, 0.0, 0.0, 0.0]);
+    let e = ArmDescription::from_json(&d.to_string(), "bad.json").unwrap_err();
+    assert!(e.contains("link 'j3'") && e.contains("triangle inequality"), "{e}");
+
+    let mut d: serde_json::Value = serde_json::from_str(WAM).unwrap();
+    d["joints"][0]["link"]["inertia"] = serde_json::json!([0.1, 0.1, 0.1, 0.2, 0.0, 0.0]);
+    let e = ArmDescription::from_json(&d.to_string(), "bad.json").unwrap_err();
+    assert!(e.contains("link 'j1'") && e.contains("positive definite"), "{e}");
+
+    let mut d: serde_json::Value = serde_json::from_str(WAM).unwrap();
+    d["joints"][3]["lower"] = serde_json::json!(3.5);
+    let e = ArmDescription::from_json(&d.to_string(), "bad.json").unwrap_err();
+    assert!(e.contains("link 'j4'") && e.contains("lower limit"), "{e}");
+
+    let mut d: serde_json::Value = serde_json::from_str(WAM).unwrap();
+    d["joints"][6]["link"]["mass"] = serde_json::json!(0.0);
+    let e = ArmDescription::from_json(&d.to_string(), "bad.json").unwrap_err();
+    assert!(e.contains("link 'j7'") && e.contains("mass"), "{e}");
+
+    let e = ArmDescription::from_json("{\"schema\": 3}", "bad.json").unwrap_err();
+    assert!(e.starts_with("bad.json:1:"), "{e}");
+}
