@@ -206,25 +206,25 @@
     <ScalarVariable name="kd[7]" valueReference="56" causality="parameter" variability="tunable" initial="exact" description="Derivative gain of joint 7 (default: libbarrett WAM default, robots.md)">
       <Real min="0" unit="N.m.s/rad" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_max[1]" valueReference="57" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 1, > 0 (default: WAM continuous joint torque, robots.md)">
+    <ScalarVariable name="tau_max[1]" valueReference="57" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 1, >= 0 (0 holds the joint torque-free) (default: WAM continuous joint torque, robots.md)">
       <Real min="0" unit="N.m" start="62.6"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_max[2]" valueReference="58" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 2, > 0 (default: WAM continuous joint torque, robots.md)">
+    <ScalarVariable name="tau_max[2]" valueReference="58" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 2, >= 0 (0 holds the joint torque-free) (default: WAM continuous joint torque, robots.md)">
       <Real min="0" unit="N.m" start="42.0"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_max[3]" valueReference="59" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 3, > 0 (default: WAM continuous joint torque, robots.md)">
+    <ScalarVariable name="tau_max[3]" valueReference="59" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 3, >= 0 (0 holds the joint torque-free) (default: WAM continuous joint torque, robots.md)">
       <Real min="0" unit="N.m" start="42.0"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_max[4]" valueReference="60" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 4, > 0 (default: WAM continuous joint torque, robots.md)">
+    <ScalarVariable name="tau_max[4]" valueReference="60" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 4, >= 0 (0 holds the joint torque-free) (default: WAM continuous joint torque, robots.md)">
       <Real min="0" unit="N.m" start="26.8"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_max[5]" valueReference="61" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 5, > 0 (default: WAM continuous joint torque, robots.md)">
+    <ScalarVariable name="tau_max[5]" valueReference="61" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 5, >= 0 (0 holds the joint torque-free) (default: WAM continuous joint torque, robots.md)">
       <Real min="0" unit="N.m" start="3.4"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_max[6]" valueReference="62" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 6, > 0 (default: WAM continuous joint torque, robots.md)">
+    <ScalarVariable name="tau_max[6]" valueReference="62" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 6, >= 0 (0 holds the joint torque-free) (default: WAM continuous joint torque, robots.md)">
       <Real min="0" unit="N.m" start="3.4"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_max[7]" valueReference="63" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 7, > 0 (default: WAM continuous joint torque, robots.md)">
+    <ScalarVariable name="tau_max[7]" valueReference="63" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 7, >= 0 (0 holds the joint torque-free) (default: WAM continuous joint torque, robots.md)">
       <Real min="0" unit="N.m" start="1.36"/>
     </ScalarVariable>
   </ModelVariables>

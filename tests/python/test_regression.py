@@ -1,0 +1,94 @@
+"""Replay tests/regression/<Model>/<case>/ through the packaged target/fmu/<Model>.fmu (fmpy).
+
+Case format (the same as importer/src/regression.rs, which the Rust tests use):
+inputs.csv (time,<inputs or tunable parameters>), parameters.csv (optional, name,value; set before
+setupExperiment), expected.csv (time,<outputs>), tolerances.csv (name,abs,rel).
+At row k: set the row's values, doStep(t_k, h_k) with h_k = t_{k+1} - t_k (the last row repeats
+the previous h), read the outputs and compare with expected row k, whose time column is t_k + h_k
+(the outputs are direct feed-through of the inputs at t_k). Pass: |got - exp| <= abs + rel |exp|.
+This replays through fmpy, independently of the Rust importer.
+"""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from skillfmu_validation import paths
+from skillfmu_validation.fmu_io import OpenFmu
+
+REGRESSION = paths.REPO / "tests" / "regression"
+MODELS = ("PdBaseline",)
+
+
+def cases():
+    found = [c for model in MODELS for c in sorted((REGRESSION / model).glob("*/")) if c.is_dir()]
+    return found or [None]
+
+
+def read_table(path: Path) -> tuple[list[str], np.ndarray]:
+    with open(path, newline="") as f:
+        rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
+    header, body = rows[0], rows[1:]
+    return [h.strip() for h in header], np.array([[float(x) for x in r] for r in body], dtype=float)
+
+
+def read_rows(path: Path) -> list[list[str]]:
+    with open(path, newline="") as f:
+        rows = [[x.strip() for x in r] for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
+    return rows[1:] if rows and rows[0][0] == "name" else rows
+
+
+def replay(fmu_path: Path, case: Path):
+    in_names, inputs = read_table(case / "inputs.csv")
+    out_names, expected = read_table(case / "expected.csv")
+    params = {r[0]: float(r[1]) for r in read_rows(case / "parameters.csv")} if (case / "parameters.csv").exists() else {}
+    tol = {r[0]: (float(r[1]), float(r[2])) for r in read_rows(case / "tolerances.csv")}
+    assert in_names[0] == "time" and out_names[0] == "time"
+    missing = [n for n in out_names[1:] if n not in tol]
+    assert not missing, f"{case}: no tolerance for {missing}"
+    assert inputs.shape[0] == expected.shape[0] >= 2, f"{case}: inputs and expected row counts differ"
+    t = inputs[:, 0]
+    h = np.diff(t)
+    assert (h > 0).all(), f"{case}: input times must increase strictly"
+    h = np.append(h, h[-1])
+    np.testing.assert_allclose(expected[:, 0], t + h, rtol=0, atol=1e-12,
+                               err_msg=f"{case}: expected.csv time must be t_k + h_k")
+
+    fmu = OpenFmu(fmu_path, instance_name=case.name)
+    got = np.empty_like(expected)
+    got[:, 0] = expected[:, 0]
+    try:
+        fmu.initialize(float(t[0]), None, params)
+        ins, outs = fmu.port(in_names[1:]), fmu.port(out_names[1:])
+        for k in range(len(t)):
+            ins.values[:] = inputs[k, 1:]
+            ins.set(fmu.fmu)
+            fmu.fmu.doStep(float(t[k]), float(h[k]))
+            got[k, 1:] = outs.get(fmu.fmu)
+    except BaseException:
+        fmu.abort()
+        raise
+    fmu.close()
+    return out_names, expected, got, tol
+
+
+@pytest.mark.parametrize("case", cases(), ids=lambda c: "none" if c is None else f"{c.parent.name}/{c.name}")
+def test_regression_case(case):
+    if case is None:
+        pytest.fail(f"no regression cases under {REGRESSION}/{{{','.join(MODELS)}}}/")
+    model = case.parent.name
+    fmu_path = paths.fmu_file(model)
+    if not fmu_path.is_file():
+        pytest.fail(f"{fmu_path} is not built; run `cargo xtask fmus`")
+    names, expected, got, tol = replay(fmu_path, case)
+    a = np.array([tol[n][0] for n in names[1:]])
+    r = np.array([tol[n][1] for n in names[1:]])
+    bad = np.abs(got[:, 1:] - expected[:, 1:]) > a + r * np.abs(expected[:, 1:])
+    if bad.any():
+        k, j = np.argwhere(bad)[0]  # row-major: earliest time first, then column order
+        pytest.fail(f"{case}: first divergence in {names[j + 1]} at t = {float(expected[k, 0])!r}: "
+                    f"expected {float(expected[k, j + 1])!r}, got {float(got[k, j + 1])!r} "
+                    f"(abs {float(a[j])!r}, rel {float(r[j])!r}); {int(bad.sum())} value(s) out of tolerance")

@@ -1,0 +1,94 @@
+"""Opening an .fmu with fmpy's low-level API and looking up value references by name.
+
+Value references always come from the .fmu's own modelDescription.xml, never from constants here,
+so a renumbered variable table cannot silently connect the wrong signal.
+"""
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2ValueReference
+
+
+class RealPort:
+    """A fixed list of Real variables with pre-allocated ctypes buffers and a numpy view on them,
+    so the per-step cost is one memcpy plus one FMI call (no list -> ctypes conversion per step)."""
+
+    def __init__(self, md, names: list[str]):
+        by_name = {v.name: v for v in md.modelVariables}
+        missing = [n for n in names if n not in by_name]
+        if missing:
+            raise KeyError(f"{md.modelName}: no variables named {missing}")
+        for n in names:
+            if by_name[n].type != "Real":
+                raise TypeError(f"{md.modelName}: {n} is {by_name[n].type}, expected Real")
+        self.names = list(names)
+        self.n = len(names)
+        self.vr = (fmi2ValueReference * self.n)(*[by_name[n].valueReference for n in names])
+        self.buf = (fmi2Real * self.n)()
+        self.values = np.frombuffer(self.buf, dtype=np.float64)
+
+    def set(self, fmu: FMU2Slave) -> None:
+        fmu.fmi2SetReal(fmu.component, self.vr, self.n, self.buf)
+
+    def get(self, fmu: FMU2Slave) -> np.ndarray:
+        """Returns a view on the buffer: copy it if it must survive the next get()."""
+        fmu.fmi2GetReal(fmu.component, self.vr, self.n, self.buf)
+        return self.values
+
+
+def indexed(base: str, n: int) -> list[str]:
+    return [f"{base}[{i}]" for i in range(1, n + 1)]
+
+
+class OpenFmu:
+    """An extracted .fmu and one instantiated FMU2Slave. The caller drives the life cycle
+    (initialize(), doStep ...) and ends it with close() on success or abort() after an exception."""
+
+    def __init__(self, path: str | Path, instance_name: str = "instance", logging: bool = False):
+        self.path = Path(path)
+        if not self.path.is_file():
+            raise FileNotFoundError(f"{self.path} does not exist (build it with `cargo xtask fmus`)")
+        self.md = read_model_description(str(self.path))
+        self.dir = extract(str(self.path))
+        self.fmu = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=self.dir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=instance_name,
+        )
+        # fmpy's default callbacks print the FMU's log messages.
+        self.fmu.instantiate(loggingOn=logging)
+        self.initialized = False
+
+    def port(self, names: list[str]) -> RealPort:
+        return RealPort(self.md, names)
+
+    def initialize(self, start_time: float, stop_time: float | None, parameters: dict[str, float]) -> None:
+        """Set parameters/start values (state Instantiated) -> setupExperiment ->
+        enter/exitInitializationMode."""
+        if parameters:
+            p = self.port(list(parameters))
+            p.values[:] = list(parameters.values())
+            p.set(self.fmu)
+        self.fmu.setupExperiment(startTime=start_time, stopTime=stop_time)
+        self.fmu.enterInitializationMode()
+        self.fmu.exitInitializationMode()
+        self.initialized = True
+
+    def close(self) -> None:
+        """Normal end: fmi2Terminate (errors propagate), then free."""
+        try:
+            if self.initialized:
+                self.fmu.terminate()
+        finally:
+            self.abort()
+
+    def abort(self) -> None:
+        """End after a failed call: the FMU is then in its Error state, where fmi2Terminate is not
+        allowed (FMI 2.0 state table), so only fmi2FreeInstance is called."""
+        self.fmu.freeInstance()
+        shutil.rmtree(self.dir, ignore_errors=True)

@@ -1,0 +1,54 @@
+"""target/report/index.html: one section per target/report/<experiment>/results.json.
+
+    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.report
+"""
+from __future__ import annotations
+
+import html
+import json
+import sys
+from pathlib import Path
+
+from . import paths
+
+# Headline numbers shown per experiment when present (others stay in results.json).
+HEADLINE = ("final_error_rad", "max_abs_error_tracking_rad", "rmse_tracking_rad", "max_tau_over_limit",
+            "badqacc_warnings", "steps_per_s")
+
+
+def _fmt(v) -> str:
+    if isinstance(v, list):
+        return " ".join(_fmt(x) for x in v)
+    if isinstance(v, float):
+        return f"{v:.3g}"
+    return html.escape(str(v))
+
+
+def write_index(root: Path = paths.REPORT_DIR) -> Path:
+    root.mkdir(parents=True, exist_ok=True)
+    parts = ["<!doctype html><html><head><meta charset='utf-8'><title>skillfmu validation</title>",
+             "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}td,th{padding:2px 8px;"
+             "text-align:left;font-family:monospace}</style></head><body><h1>skillfmu validation report</h1>"]
+    experiments = sorted(p.parent for p in root.glob("*/results.json"))
+    if not experiments:
+        parts.append("<p>No experiment has written results yet.</p>")
+    for exp in experiments:
+        res = json.loads((exp / "results.json").read_text())
+        name = html.escape(exp.name)
+        parts.append(f"<h2 id='{name}'>{name}</h2><p><a href='{name}/results.json'>results.json</a></p><table>")
+        for key in HEADLINE:
+            if key in res:
+                parts.append(f"<tr><th>{html.escape(key)}</th><td>{_fmt(res[key])}</td></tr>")
+        parts.append("</table>")
+        for fig in res.get("figures", sorted(p.name for p in exp.glob("*.png"))):
+            parts.append(f"<p><img src='{name}/{html.escape(fig)}' style='max-width:100%'></p>")
+    parts.append("</body></html>")
+    index = root / "index.html"
+    index.write_text("\n".join(parts) + "\n")
+    print(f"report: {index} ({len(experiments)} experiment(s))")
+    return index
+
+
+if __name__ == "__main__":
+    write_index()
+    sys.exit(0)
