@@ -1,7 +1,9 @@
 //! Logging through the importer's `fmi2CallbackLogger`, without allocating.
 //!
-//! Messages are formatted into a fixed stack buffer and passed as the argument of a `"%s"` format,
-//! so a `%` in a message can never be read as a printf directive. Only categories declared in the
+//! Messages are formatted into a fixed stack buffer with every `%` doubled and passed as the
+//! format string itself, with no variadic arguments: a printf-style logger prints the text
+//! exactly, and a logger that ignores the varargs (ctypes-based importers) prints it too, where a
+//! `"%s"` format would leave it printing "%s". Only categories declared in the
 //! modelDescription are used. Errors and fatal errors are always reported (an importer must learn
 //! why a call failed); warnings and events only when enabled by `loggingOn` / `fmi2SetDebugLogging`.
 
@@ -44,15 +46,20 @@ impl Category {
     }
 }
 
-/// Formats into a fixed buffer, truncating (on a char boundary) rather than allocating.
+/// Formats into a fixed buffer as a printf format that prints the text verbatim (`%` → `%%`,
+/// NUL → `?`), truncating on a character boundary rather than allocating.
 pub struct StackText {
-    buf: [u8; 1024],
+    buf: [u8; 2048],
     len: usize,
 }
 
 impl StackText {
     pub fn new() -> Self {
-        Self { buf: [0; 1024], len: 0 }
+        Self { buf: [0; 2048], len: 0 }
+    }
+    #[cfg(test)]
+    pub fn as_str(&self) -> &str {
+        std::str::from_utf8(&self.buf[..self.len]).unwrap()
     }
     fn c_str(&mut self) -> *const c_char {
         let end = self.len.min(self.buf.len() - 1);
@@ -69,16 +76,19 @@ impl Default for StackText {
 
 impl Write for StackText {
     fn write_str(&mut self, s: &str) -> fmt::Result {
-        let room = self.buf.len() - 1 - self.len;
-        let mut n = s.len().min(room);
-        while !s.is_char_boundary(n) {
-            n -= 1;
+        for ch in s.chars() {
+            let mut utf8 = [0u8; 4];
+            let bytes: &[u8] = match ch {
+                '%' => b"%%",
+                '\0' => b"?", // a NUL would cut the C string short
+                _ => ch.encode_utf8(&mut utf8).as_bytes(),
+            };
+            if self.len + bytes.len() > self.buf.len() - 1 {
+                return Ok(()); // truncated; the message so far is still logged
+            }
+            self.buf[self.len..self.len + bytes.len()].copy_from_slice(bytes);
+            self.len += bytes.len();
         }
-        // NUL bytes would cut the C string short; show them as '?'.
-        for (dst, src) in self.buf[self.len..self.len + n].iter_mut().zip(s.as_bytes()) {
-            *dst = if *src == 0 { b'?' } else { *src };
-        }
-        self.len += n;
         Ok(())
     }
 }
@@ -155,14 +165,13 @@ impl Logger {
         let _ = text.write_fmt(args);
         let message = text.c_str();
         // SAFETY: all pointers are valid NUL-terminated strings for the duration of the call; the
-        // format "%s" consumes exactly the one vararg passed.
+        // message contains no conversion specification (every % is doubled), so no vararg is read.
         unsafe {
             callback(
                 self.environment,
                 self.instance_name.as_ptr(),
                 category.status(),
                 category.name().as_ptr() as *const c_char,
-                b"%s\0".as_ptr() as *const c_char,
                 message,
             )
         }
@@ -175,4 +184,26 @@ macro_rules! log {
     ($logger:expr, $cat:expr, $($arg:tt)*) => {
         $logger.log($cat, format_args!($($arg)*))
     };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percent_signs_are_escaped_and_nul_replaced() {
+        let mut t = StackText::new();
+        write!(t, "100% of %s and %n{}", '\0').unwrap();
+        assert_eq!(t.as_str(), "100%% of %%s and %%n?");
+    }
+
+    #[test]
+    fn long_messages_are_truncated_on_a_character_boundary() {
+        let mut t = StackText::new();
+        for _ in 0..2000 {
+            t.write_str("é").unwrap();
+        }
+        assert!(t.as_str().chars().all(|c| c == 'é'));
+        assert!(t.as_str().len() <= 2047);
+    }
 }

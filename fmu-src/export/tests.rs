@@ -12,9 +12,9 @@ use std::sync::Mutex;
 
 static LOG: Mutex<Vec<(fmi2Status, String)>> = Mutex::new(Vec::new());
 
-// The logger is declared variadic; this non-variadic receiver reads the one `%s` argument, which
-// the x86-64 and AArch64 C calling conventions pass exactly like a fixed pointer argument.
-extern "C" fn record(_: fmi2ComponentEnvironment, _: fmi2String, status: fmi2Status, _: fmi2String, _fmt: fmi2String, message: *const c_char) {
+// The logger is declared variadic; the runtime passes no varargs (the message is the format, with
+// every % doubled), so a non-variadic receiver of the fixed arguments is called correctly.
+extern "C" fn record(_: fmi2ComponentEnvironment, _: fmi2String, status: fmi2Status, _: fmi2String, message: *const c_char) {
     let text = unsafe { CStr::from_ptr(message) }.to_string_lossy().into_owned();
     LOG.lock().unwrap().push((status, text));
 }
