@@ -36,7 +36,7 @@ class Joint:
     upper: float
     torque_limit: float
     armature: float
-    gear_ratio: float
+    gear_ratio: float | None  # None: not published
     link: Link
 
 
@@ -110,10 +110,12 @@ def parse(doc: dict) -> Robot:
         joints.append(
             Joint(j["name"], float(j["a"]), float(j["alpha"]), float(j["d"]), float(j["theta_offset"]),
                   float(j["lower"]), float(j["upper"]), float(j["torque_limit"]), float(j["armature"]),
-                  float(j["gear_ratio"]), link)
+                  None if j["gear_ratio"] is None else float(j["gear_ratio"]), link)
         )
     n = len(joints)
     gains = doc["gains"]
+    if gains is None:
+        raise RobotError("gains: rule 'default joint PD gains are given' violated (gains is null)")
     kp, kd = np.array(gains["kp"], float), np.array(gains["kd"], float)
     if kp.shape != (n,) or kd.shape != (n,):
         raise RobotError(f"gains: rule 'one kp and kd per joint' violated ({kp.shape}, {kd.shape}, n={n})")

@@ -160,3 +160,15 @@ fn invalid_descriptions_are_rejected_naming_link_and_rule() {
     let e = ArmDescription::from_json("{\"schema\": 3}", "bad.json").unwrap_err();
     assert!(e.starts_with("bad.json:1:"), "{e}");
 }
+
+#[test]
+fn the_lwr4_description_loads_and_is_consistent() {
+    let arm: Arm<7> = Arm::from_json(include_str!("../../../robots/lwr4.json"), "robots/lwr4.json").unwrap();
+    let mut rng = Rng(17);
+    let q = rng.joints(&arm);
+    let m = arm.mass_matrix(&q);
+    assert!(m.cholesky().is_some());
+    // Straight up at q = 0: the flange is at d1 + d3 + d5 + d7 above the base.
+    let p = arm.tool_pose(&[0.0; 7]).p;
+    assert!((p - Vector3::new(0.0, 0.0, 0.3105 + 0.40 + 0.39 + 0.078)).norm() < 1e-12, "{p}");
+}
