@@ -65,13 +65,17 @@ pub struct VarInfo {
     pub slot: usize,
 }
 
+/// Marks value references without a variable in [`ModelInfo::by_vr`].
+pub const NONE: u32 = u32::MAX;
+
 #[derive(Debug)]
 pub struct ModelInfo {
     pub identifier: &'static str,
     pub guid: &'static str,
     pub variables: &'static [VarInfo],
-    /// Per type (Real, Integer, Boolean, String): `(valueReference, index into variables)`, sorted.
-    pub by_vr: [&'static [(u32, usize)]; 4],
+    /// Per type (Real, Integer, Boolean, String): `by_vr[t][vr]` is the index into `variables`
+    /// of the variable with that value reference, or [`NONE`].
+    pub by_vr: [&'static [u32]; 4],
     /// Number of variables of each type.
     pub counts: [usize; 4],
     pub log_categories: &'static [&'static str],
@@ -80,10 +84,13 @@ pub struct ModelInfo {
 
 impl ModelInfo {
     /// The variable of type `ty` with value reference `vr`.
+    #[inline]
     pub fn lookup(&self, ty: VarType, vr: u32) -> Option<&'static VarInfo> {
-        let table = self.by_vr[ty.index()];
         let variables: &'static [VarInfo] = self.variables;
-        table.binary_search_by_key(&vr, |&(v, _)| v).ok().map(|k| &variables[table[k].1])
+        match self.by_vr[ty.index()].get(vr as usize) {
+            Some(&k) if k != NONE => Some(&variables[k as usize]),
+            _ => None,
+        }
     }
 
     /// The variable of any type with value reference `vr` (for messages about type mismatches).

@@ -29,8 +29,8 @@
     <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
   </UnitDefinitions>
   <LogCategories>
-    <Category name="logEvents" description="Informational messages: life-cycle calls, saturation episodes"/>
-    <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
+    <Category name="logEvents" description="Life-cycle calls (instantiate, set-up, initialization, terminate, reset)"/>
+    <Category name="logStatusWarning" description="Warnings, e.g. the start of a torque-saturation episode"/>
     <Category name="logStatusDiscard" description="Calls that returned fmi2Discard"/>
     <Category name="logStatusError" description="Calls that returned fmi2Error"/>
     <Category name="logStatusFatal" description="Calls that returned fmi2Fatal"/>

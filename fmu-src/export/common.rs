@@ -75,6 +75,9 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let Some(functions) = functions.as_ref() else {
             return std::ptr::null_mut(); // no logger to report to
         };
+        if functions.logger.is_none() {
+            return std::ptr::null_mut(); // FMI 2.0 §2.1.5: the logger is mandatory, and without it no error could be reported
+        }
         let name = text(instanceName).unwrap_or("");
         // A logger for messages about a failed instantiation (all categories of any model).
         let report = Logger::new(
@@ -183,7 +186,9 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
         if toleranceDefined != fmi2False && !(tolerance.is_finite() && tolerance > 0.0) {
             return Err(format!("tolerance = {tolerance} must be finite and > 0"));
         }
-        inst.setup_experiment(startTime, (stopTimeDefined != fmi2False).then_some(stopTime))
+        inst.setup_experiment(startTime, (stopTimeDefined != fmi2False).then_some(stopTime))?;
+        log!(inst.logger, Category::Events, "fmi2SetupExperiment: start {startTime}, stop {:?}", inst.stop_time);
+        Ok(fmi2OK)
     })
 }
 
@@ -192,19 +197,25 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
     call(c, "fmi2EnterInitializationMode", state::ENTER_INITIALIZATION_MODE, |inst| {
         inst.state = State::InitializationMode;
         inst.dirty = true;
+        log!(inst.logger, Category::Events, "fmi2EnterInitializationMode: t = {}", inst.time);
         Ok(fmi2OK)
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2ExitInitializationMode", state::EXIT_INITIALIZATION_MODE, |inst| inst.exit_initialization())
+    call(c, "fmi2ExitInitializationMode", state::EXIT_INITIALIZATION_MODE, |inst| {
+        let status = inst.exit_initialization()?;
+        log!(inst.logger, Category::Events, "fmi2ExitInitializationMode: stepping from t = {}", inst.time);
+        Ok(status)
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
     call(c, "fmi2Terminate", state::TERMINATE, |inst| {
         inst.state = State::Terminated;
+        log!(inst.logger, Category::Events, "fmi2Terminate: at t = {}", inst.time);
         Ok(fmi2OK)
     })
 }
@@ -213,6 +224,7 @@ pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     call(c, "fmi2Reset", state::RESET, |inst| {
         inst.reset();
+        log!(inst.logger, Category::Events, "fmi2Reset: every variable back at its start value, t = 0");
         Ok(fmi2OK)
     })
 }

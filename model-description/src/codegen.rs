@@ -63,7 +63,7 @@ pub fn generate_tables(models: &[ModelDescription]) -> Result<String, String> {
         let module = snake(md.model_identifier());
         let mut slots = [0usize; 4];
         let mut var_lines = String::new();
-        let mut by_vr: [Vec<(u32, usize)>; 4] = Default::default();
+        let mut by_vr: [Vec<(u32, usize)>; 4] = Default::default(); // (vr, variable index) per type
         // constant name -> (type index, [(array index, slot)])
         let mut groups: BTreeMap<String, (usize, Vec<(Option<usize>, usize)>)> = BTreeMap::new();
         for (k, v) in md.variables.iter().enumerate() {
@@ -123,12 +123,17 @@ pub fn generate_tables(models: &[ModelDescription]) -> Result<String, String> {
         writeln!(out, "    use crate::model_info::*;").unwrap();
         writeln!(out, "    pub const GUID: &str = {:?};", md.guid()).unwrap();
         writeln!(out, "    pub static VARIABLES: &[VarInfo] = &[\n{var_lines}    ];").unwrap();
+        // Dense value-reference → variable-index tables (u32::MAX: no such variable), so that a
+        // lookup in fmi2Set*/fmi2Get* is one bounds-checked load.
         let mut lookup = String::new();
-        for (t, list) in by_vr.iter_mut().enumerate() {
-            list.sort();
-            let items: Vec<String> = list.iter().map(|(vr, k)| format!("({vr}, {k})")).collect();
+        for list in by_vr.iter() {
+            let len = list.iter().map(|(vr, _)| *vr as usize + 1).max().unwrap_or(0);
+            let mut dense = vec![u32::MAX; len];
+            for &(vr, k) in list {
+                dense[vr as usize] = k as u32;
+            }
+            let items: Vec<String> = dense.iter().map(|k| if *k == u32::MAX { "NONE".into() } else { k.to_string() }).collect();
             writeln!(lookup, "        &[{}],", items.join(", ")).unwrap();
-            let _ = t;
         }
         let cats: Vec<String> = md.log_categories.iter().map(|(n, _)| format!("{n:?}")).collect();
         let step = md.default_experiment.as_ref().and_then(|d| d.step_size).unwrap_or(1e-3);

@@ -10,6 +10,9 @@ use std::collections::{BTreeMap, BTreeSet};
 pub const REQUIRED_LOG_CATEGORIES: [&str; 6] =
     ["logEvents", "logStatusWarning", "logStatusDiscard", "logStatusError", "logStatusFatal", "logAll"];
 
+/// Value references index dense lookup tables in the runtime; keep them small.
+pub const MAX_VALUE_REFERENCE: u32 = 1 << 16;
+
 /// The `initial` a variable has when the attribute is absent (FMI 2.0 §2.2.7, table of initial).
 pub fn default_initial(c: Causality, v: Variability) -> Option<Initial> {
     use Causality::*;
@@ -150,6 +153,10 @@ pub fn check(md: &ModelDescription) -> Vec<String> {
         };
         rule(names.insert(v.name.as_str()), "names must be unique".into());
         rule(is_structured_name(&v.name), "name must follow the structured naming convention (a.b[i])".into());
+        rule(
+            v.value_reference < MAX_VALUE_REFERENCE,
+            format!("valueReference must be below {MAX_VALUE_REFERENCE} (the runtime indexes dense tables by it)"),
+        );
         if let Some(other) = vrs.insert((v.ty as u8, v.value_reference), &v.name) {
             rule(false, format!("value references must be unique per type; '{other}' has the same one"));
         }

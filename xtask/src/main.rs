@@ -62,7 +62,7 @@ fn main() -> ExitCode {
 fn test_all() -> Result<(), String> {
     pack::build_and_pack_all()?;
     let py = python::ensure_venv()?;
-    run(cargo().args(["test", "--workspace", "--release"]))?;
+    run(cargo().args(["test", "--workspace", "--release", "--no-fail-fast"]))?;
     run(Command::new(py).args(["-m", "pytest", "-q", "tests/python"]))
 }
 

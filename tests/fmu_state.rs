@@ -1,0 +1,294 @@
+//! FMU state: get/set/free, serialize/deserialize, bit-identical continuation, corrupt data.
+//!
+//! Needs `target/fmu/PdBaseline.fmu` (`cargo xtask fmus`).
+
+mod common;
+use common::*;
+use importer::ffi::*;
+use importer::Instance;
+use std::ptr::null_mut;
+
+const STEPS: usize = 200;
+const H: f64 = 1e-3;
+
+/// Run `n` steps from step index `k0` (time k0*H) and return the bits of every output and of time.
+fn run(inst: &Instance, pd: &Pd, k0: usize, n: usize) -> Vec<u64> {
+    let mut out = Vec::with_capacity(n * (N + 1));
+    for k in k0..k0 + n {
+        // Inputs large enough to saturate some joints now and then (saturation episodes are state).
+        let u = PdInputs::sample(k, 0.05);
+        assert_ok_or_warning(set_inputs(inst, pd, &u), inst, "setReal");
+        assert_ok_or_warning(
+            inst.do_step(k as f64 * H, H),
+            inst,
+            &format!("doStep at step {k}"),
+        );
+        out.extend(read_tau(inst, pd).map(f64::to_bits));
+        let mut t = 0.0;
+        assert_ok(
+            inst.get_real_status(fmi2LastSuccessfulTime, &mut t),
+            inst,
+            "time",
+        );
+        out.push(t.to_bits());
+    }
+    out
+}
+
+fn warm(fmu: &importer::Fmu, name: &str) -> (Instance, Pd) {
+    let pd = Pd::new(fmu);
+    let inst = instantiate(fmu, name);
+    assert_ok(inst.set_real(&pd.kp[..2], &[123.0, 456.0]), &inst, "kp");
+    assert_ok(inst.set_real(&pd.tau_max, &[3.0; N]), &inst, "tau_max");
+    assert_ok(inst.initialize(0.0, None), &inst, "init");
+    run(&inst, &pd, 0, 50);
+    (inst, pd)
+}
+
+#[test]
+fn get_set_state_gives_bit_identical_continuation() {
+    let fmu = pd();
+    let (inst, pd) = warm(&fmu, "s");
+    let mut st: fmi2FMUstate = null_mut();
+    assert_ok(inst.get_fmu_state(&mut st), &inst, "fmi2GetFMUstate");
+    assert!(!st.is_null());
+    let first = run(&inst, &pd, 50, STEPS);
+    assert_ok(inst.set_fmu_state(st), &inst, "fmi2SetFMUstate");
+    let second = run(&inst, &pd, 50, STEPS);
+    assert_eq!(first, second, "continuation after fmi2SetFMUstate differs");
+    // Parameters are part of the state: change kp, restore, same continuation.
+    assert_ok(inst.set_fmu_state(st), &inst, "fmi2SetFMUstate");
+    assert_ok(inst.set_real(&pd.kp[..1], &[1.0]), &inst, "kp");
+    assert_ok(inst.set_fmu_state(st), &inst, "fmi2SetFMUstate");
+    assert_eq!(
+        first,
+        run(&inst, &pd, 50, STEPS),
+        "kp not restored by fmi2SetFMUstate"
+    );
+    assert_ok(inst.free_fmu_state(&mut st), &inst, "fmi2FreeFMUstate");
+    assert!(
+        st.is_null(),
+        "fmi2FreeFMUstate must set the pointer to NULL"
+    );
+    // Freeing a NULL state is a no-op.
+    assert_ok(
+        inst.free_fmu_state(&mut st),
+        &inst,
+        "fmi2FreeFMUstate(NULL)",
+    );
+}
+
+#[test]
+fn get_fmu_state_reuses_the_given_object() {
+    let fmu = pd();
+    let (inst, pd) = warm(&fmu, "reuse");
+    let mut st: fmi2FMUstate = null_mut();
+    assert_ok(inst.get_fmu_state(&mut st), &inst, "first fmi2GetFMUstate");
+    let first_ptr = st;
+    run(&inst, &pd, 50, 30);
+    assert_ok(
+        inst.get_fmu_state(&mut st),
+        &inst,
+        "fmi2GetFMUstate with an existing state",
+    );
+    assert_eq!(
+        st, first_ptr,
+        "fmi2GetFMUstate must overwrite the state object it is given"
+    );
+    // It now holds the later state.
+    let a = run(&inst, &pd, 80, 40);
+    assert_ok(inst.set_fmu_state(st), &inst, "set");
+    assert_eq!(a, run(&inst, &pd, 80, 40));
+    assert_ok(inst.free_fmu_state(&mut st), &inst, "free");
+}
+
+#[test]
+fn serialize_round_trip_gives_bit_identical_continuation() {
+    let fmu = pd();
+    let (inst0, pd) = warm(&fmu, "ser");
+    let mut st: fmi2FMUstate = null_mut();
+    assert_ok(inst0.get_fmu_state(&mut st), &inst0, "get");
+    let bytes = inst0.serialize(st).unwrap_or_else(|s| {
+        panic!(
+            "serialize: {}\n{}",
+            importer::status_name(s),
+            inst0.log().dump()
+        )
+    });
+    assert!(!bytes.is_empty());
+    // A buffer of the wrong size is refused.
+    let mut small = vec![0u8; bytes.len() - 1];
+    assert_refused(
+        inst0.serialize_fmu_state(st, &mut small),
+        &inst0,
+        "fmi2SerializeFMUstate into a short buffer",
+        &["fmi2SerializeFMUstate"],
+    );
+    assert_ok(inst0.free_fmu_state(&mut st), &inst0, "free in Error");
+    let (inst, pd2) = warm(&fmu, "ser");
+    let first = run(&inst, &pd2, 50, STEPS);
+    // Deserialize into the same instance ...
+    let mut st2: fmi2FMUstate = null_mut();
+    assert_ok(
+        inst.deserialize_fmu_state(&bytes, &mut st2),
+        &inst,
+        "fmi2DeSerializeFMUstate",
+    );
+    assert_ok(inst.set_fmu_state(st2), &inst, "set deserialized");
+    assert_eq!(
+        first,
+        run(&inst, &pd2, 50, STEPS),
+        "continuation after deserialize differs"
+    );
+    // ... and into a fresh instance that never ran.
+    let other = ready(&fmu, "other");
+    let mut st3: fmi2FMUstate = null_mut();
+    assert_ok(
+        other.deserialize_fmu_state(&bytes, &mut st3),
+        &other,
+        "deserialize in another instance",
+    );
+    assert_ok(other.set_fmu_state(st3), &other, "set in another instance");
+    assert_eq!(
+        first,
+        run(&other, &pd, 50, STEPS),
+        "continuation in another instance differs"
+    );
+    // Serializing the deserialized state gives the same bytes (no pointers, deterministic).
+    assert_eq!(other.serialize(st3).unwrap(), bytes);
+    // Deserialize reuses an existing state object too.
+    let before = st3;
+    assert_ok(
+        other.deserialize_fmu_state(&bytes, &mut st3),
+        &other,
+        "deserialize into an existing state",
+    );
+    assert_eq!(
+        st3, before,
+        "fmi2DeSerializeFMUstate should reuse the state object it is given"
+    );
+    for (i, s) in [(&inst, &mut st2), (&other, &mut st3)] {
+        assert_ok(i.free_fmu_state(s), i, "free");
+    }
+}
+
+#[test]
+fn serialized_state_from_another_library_copy_is_accepted() {
+    // Same model, separately loaded library (a second unzip): the format holds no pointers.
+    let a = pd();
+    let b = pd();
+    let (ia, pa) = warm(&a, "a");
+    let mut st: fmi2FMUstate = null_mut();
+    assert_ok(ia.get_fmu_state(&mut st), &ia, "get");
+    let bytes = ia.serialize(st).unwrap();
+    let expect = run(&ia, &pa, 50, 50);
+    let ib = ready(&b, "b");
+    let mut sb: fmi2FMUstate = null_mut();
+    assert_ok(
+        ib.deserialize_fmu_state(&bytes, &mut sb),
+        &ib,
+        "deserialize",
+    );
+    assert_ok(ib.set_fmu_state(sb), &ib, "set");
+    assert_eq!(expect, run(&ib, &Pd::new(&b), 50, 50));
+}
+
+fn refused_bytes(bytes: &[u8], what: &str) {
+    let fmu = pd();
+    let inst = ready(&fmu, "corrupt");
+    let pd = Pd::new(&fmu);
+    let before = read_tau(&inst, &pd);
+    let mut st: fmi2FMUstate = null_mut();
+    let s = inst.deserialize_fmu_state(bytes, &mut st);
+    assert_refused(s, &inst, what, &["fmi2DeSerializeFMUstate"]);
+    assert!(st.is_null(), "{what}: a state object was returned");
+    assert_eq!(before, read_tau(&inst, &pd), "{what}: outputs changed");
+}
+
+fn good_bytes() -> Vec<u8> {
+    let fmu = pd();
+    let (inst, _) = warm(&fmu, "g");
+    let mut st: fmi2FMUstate = null_mut();
+    assert_ok(inst.get_fmu_state(&mut st), &inst, "get");
+    inst.serialize(st).unwrap()
+}
+
+#[test]
+fn corrupt_serialized_state_is_refused() {
+    let good = good_bytes();
+    // Bad magic.
+    let mut b = good.clone();
+    b[0] ^= 0xff;
+    refused_bytes(&b, "bad magic");
+    // Truncated, at several lengths.
+    for n in [0, 1, 4, good.len() / 2, good.len() - 1] {
+        refused_bytes(&good[..n], &format!("truncated to {n} bytes"));
+    }
+    // Trailing garbage.
+    let mut b = good.clone();
+    b.push(0);
+    refused_bytes(&b, "one extra byte");
+    // A flipped byte in the payload (the format should carry a checksum).
+    let mut b = good.clone();
+    let k = good.len() - 9;
+    b[k] ^= 0x01;
+    refused_bytes(&b, "payload byte flipped");
+    // Garbage of the right length.
+    let b: Vec<u8> = (0..good.len()).map(|i| (i * 31 + 7) as u8).collect();
+    refused_bytes(&b, "garbage");
+}
+
+#[test]
+fn serialized_state_of_another_model_is_refused() {
+    // Only one model exists so far: forge "another model" by altering the model's GUID or
+    // identifier where the format stores it.
+    let good = good_bytes();
+    let fmu = pd();
+    let mut forged = None;
+    for needle in [fmu.md.guid.as_bytes(), fmu.md.model_identifier.as_bytes()] {
+        if let Some(p) = good.windows(needle.len()).position(|w| w == needle) {
+            let mut b = good.clone();
+            b[p + needle.len() / 2] ^= 0x01;
+            forged = Some(b);
+            break;
+        }
+    }
+    match forged {
+        Some(b) => refused_bytes(&b, "state of another model"),
+        None => {
+            // The model is identified some other way (e.g. a hash); a flipped header byte after the
+            // magic must still be refused.
+            let mut b = good.clone();
+            for i in 4..12.min(b.len()) {
+                b[i] ^= 0x55;
+            }
+            refused_bytes(&b, "state with a foreign header");
+        }
+    }
+}
+
+#[test]
+fn fmu_state_calls_are_allowed_in_the_error_state() {
+    let fmu = pd();
+    let (inst, pd) = warm(&fmu, "err");
+    let mut st: fmi2FMUstate = null_mut();
+    assert_ok(inst.get_fmu_state(&mut st), &inst, "get");
+    let expect = run(&inst, &pd, 50, 20);
+    assert_eq!(inst.do_step(99.0, H), fmi2Error);
+    // Per the standard's table fmi2SetFMUstate is allowed in Error; restoring the state must
+    // make the instance usable again or be refused cleanly. Either way, no crash.
+    let s = inst.set_fmu_state(st);
+    assert!(
+        s == fmi2OK || s == fmi2Error,
+        "fmi2SetFMUstate in Error returned {}",
+        importer::status_name(s)
+    );
+    if s == fmi2OK {
+        assert_eq!(
+            expect,
+            run(&inst, &pd, 50, 20),
+            "continuation after restoring from the Error state"
+        );
+    }
+    assert_ok(inst.free_fmu_state(&mut st), &inst, "free in Error");
+}

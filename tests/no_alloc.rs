@@ -1,0 +1,147 @@
+//! Real-time discipline: after instantiation and initialisation, `fmi2SetReal`, `fmi2DoStep` and
+//! `fmi2GetReal` of PdBaseline never touch the heap — including steps that saturate and log a
+//! warning.
+//!
+//! A counting global allocator sees only allocations of this process's Rust code, so the FMU is
+//! the in-process rlib `skillfmu`, driven through its `fmi2*` exports via the importer's function
+//! table (built with `importer::in_process_lookup!`, which also checks every export's signature
+//! against the standard header at compile time). The importer's logger is switched to
+//! count-only mode, which does not allocate.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static ARMED: Cell<bool> = const { Cell::new(false) };
+}
+
+fn armed() -> bool {
+    ARMED.try_with(|a| a.get()).unwrap_or(false)
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        if armed() {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
+        System.alloc(l)
+    }
+    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
+        if armed() {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
+        System.alloc_zeroed(l)
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        if armed() {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
+        System.realloc(p, l, n)
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        System.dealloc(p, l)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Count the allocations made by `f` on this thread.
+fn count<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    ARMED.with(|a| a.set(true));
+    let r = f();
+    ARMED.with(|a| a.set(false));
+    (ALLOCATIONS.load(Ordering::SeqCst) - before, r)
+}
+
+use importer::ffi::*;
+
+#[test]
+fn do_step_set_real_get_real_allocate_nothing() {
+    let api =
+        unsafe { importer::Fmi2Api::from_lookup(importer::in_process_lookup!(skillfmu)) }.unwrap();
+    let md = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/modelDescription/PdBaseline.xml"
+    );
+    let fmu = importer::Fmu::in_process(api, std::path::Path::new(md)).unwrap();
+    let mut cfg = fmu.config("no-alloc");
+    cfg.record_log = false;
+    let inst = fmu.instantiate_with(&cfg).unwrap_or_else(|e| panic!("{e}"));
+    let vr = |n: String| fmu.md.vr(&n).unwrap();
+    let groups = ["q", "qd", "q_ref", "qd_ref", "tau_ff"];
+    let inputs: Vec<u32> = groups
+        .iter()
+        .flat_map(|g| (1..=7).map(move |j| format!("{g}[{j}]")))
+        .map(vr)
+        .collect();
+    let outputs: Vec<u32> = (1..=7).map(|j| vr(format!("tau[{j}]"))).collect();
+    let tau_max: Vec<u32> = (1..=7).map(|j| vr(format!("tau_max[{j}]"))).collect();
+    // Small limits so that many steps saturate (and log a warning) in episodes.
+    assert_eq!(
+        inst.set_real(&tau_max, &[5.0, 5.0, 5.0, 2.0, 0.5, 0.5, 0.2]),
+        fmi2OK
+    );
+    assert_eq!(inst.initialize(0.0, None), fmi2OK);
+
+    let mut u = [0.0f64; 35];
+    let mut tau = [0.0f64; 7];
+    let mut statuses = [0usize; 6];
+    let h = 1e-3;
+    let steps = 10_000;
+    let warnings_before = inst.log().count(fmi2Warning);
+    let (n, ()) = count(|| {
+        for k in 0..steps {
+            let t = k as f64 * h;
+            for (i, x) in u.iter_mut().enumerate() {
+                // q_ref - q swings through +-0.05 rad: saturation episodes on every joint.
+                *x = match i / 7 {
+                    0 => 0.05 * (7.0 * t + i as f64).sin(),
+                    1 => 0.1 * (3.0 * t + i as f64).cos(),
+                    _ => 0.0,
+                };
+            }
+            let s1 = inst.set_real(&inputs, &u);
+            let s2 = inst.do_step(t, h);
+            let s3 = inst.get_real(&outputs, &mut tau);
+            for s in [s1, s2, s3] {
+                statuses[s as usize] += 1;
+            }
+        }
+    });
+    let warnings = inst.log().count(fmi2Warning) - warnings_before;
+    assert_eq!(
+        statuses[fmi2Error as usize] + statuses[fmi2Fatal as usize],
+        0,
+        "calls failed: {statuses:?}"
+    );
+    assert!(
+        warnings > 2,
+        "the loop should have produced saturation warnings, got {warnings}"
+    );
+    assert_eq!(n, 0, "{n} heap allocations in {steps} set/step/get cycles ({warnings} saturation warnings logged)");
+
+    // Each function separately (the loop above already proves the sum is zero; this names the culprit
+    // when it is not).
+    let t0 = steps as f64 * h;
+    let (a, _) = count(|| inst.set_real(&inputs, &u));
+    let (b, _) = count(|| inst.do_step(t0, h));
+    let (c, _) = count(|| inst.get_real(&outputs, &mut tau));
+    assert_eq!(
+        (a, b, c),
+        (0, 0, 0),
+        "allocations: fmi2SetReal {a}, fmi2DoStep {b}, fmi2GetReal {c}"
+    );
+}
+
+#[test]
+fn the_counter_works() {
+    let (n, v) = count(|| vec![1u8; 10]);
+    assert_eq!(n, 1);
+    drop(v);
+}
