@@ -1,3 +1,6 @@
+// `!(x > 0.0)` is deliberate throughout: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 //! The math of every skillfmu method: pure Rust, no FFI, no FMI, no allocation in the
 //! per-step paths. FMU adapters in `fmu-src/` map FMI variables onto these types.
 

@@ -4,6 +4,7 @@ mod arm;
 pub mod description;
 mod dynamics;
 mod kinematics;
+pub mod wam_ik;
 
 pub use arm::{Arm, Frame, Link, GRAVITY};
 pub use description::ArmDescription;

@@ -172,3 +172,75 @@ fn the_lwr4_description_loads_and_is_consistent() {
     let p = arm.tool_pose(&[0.0; 7]).p;
     assert!((p - Vector3::new(0.0, 0.0, 0.3105 + 0.40 + 0.39 + 0.078)).norm() < 1e-12, "{p}");
 }
+
+mod ik {
+    use super::*;
+    use crate::robot::wam_ik::{IkError, WamIk, BRANCH_WEIGHTS};
+
+    fn weighted(a: &[f64; 7], b: &[f64; 7]) -> f64 {
+        (0..7).map(|i| BRANCH_WEIGHTS[i] * (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
+    }
+
+    #[test]
+    fn ten_thousand_random_reachable_poses_are_solved_exactly_and_nearest() {
+        let arm = wam();
+        let ik = WamIk::new(&arm).unwrap();
+        let mut rng = Rng(23);
+        let mut worst = 0.0f64;
+        for n in 0..10_000 {
+            let q_true = rng.joints(&arm);
+            let target = arm.tool_pose(&q_true);
+            // The previous configuration: near the true one, so the true one is a good branch.
+            let noise = rng.vec(0.05);
+            let previous = add(&q_true, &noise, 1.0);
+            let q = ik.solve(&target, &previous).unwrap_or_else(|e| panic!("pose {n}: {e}"));
+            assert!(ik.verify(&q, &target), "pose {n}: FK of the solution misses the target");
+            for i in 0..7 {
+                assert!(q[i] >= arm.links[i].lower && q[i] <= arm.links[i].upper, "pose {n}: joint {i} outside its limits");
+            }
+            // The known solution q_true competes: the chosen one is at least as near (the search
+            // over q₃ is continuous; 1e-6 allows for its termination tolerance).
+            let excess = weighted(&q, &previous) - weighted(&q_true, &previous);
+            worst = worst.max(excess);
+            assert!(excess < 1e-6, "pose {n}: chose a branch {excess} farther than the true one");
+        }
+        eprintln!("worst excess weighted distance over the true solution: {worst:e}");
+    }
+
+    #[test]
+    fn the_previous_configuration_itself_is_recovered() {
+        let arm = wam();
+        let ik = WamIk::new(&arm).unwrap();
+        let mut rng = Rng(29);
+        for _ in 0..200 {
+            let q_true = rng.joints(&arm);
+            let q = ik.solve(&arm.tool_pose(&q_true), &q_true).unwrap();
+            assert!(weighted(&q, &q_true) < 1e-6, "{q:?} vs {q_true:?}");
+        }
+    }
+
+    #[test]
+    fn unreachable_and_out_of_limit_poses_are_typed_errors() {
+        let arm = wam();
+        let ik = WamIk::new(&arm).unwrap();
+        let mut far = arm.tool_pose(&[0.0; 7]);
+        far.p = Vector3::new(2.0, 0.0, 0.5);
+        assert!(matches!(ik.solve(&far, &[0.0; 7]), Err(IkError::Unreachable { .. })));
+        let mut nan = far;
+        nan.p.x = f64::NAN;
+        assert_eq!(ik.solve(&nan, &[0.0; 7]), Err(IkError::NotFinite));
+        // |P_w|² = k + ρ cos(q₄ − φ) with φ ≈ 0.23: the elbow angle 3.3 (beyond its 3.1 limit) brings
+        // the wrist closer to the shoulder than any in-limit elbow can; the mirror 2φ − 3.3 is
+        // outside the limits too.
+        let mut q = [0.0; 7];
+        q[3] = 3.3;
+        let folded = arm.tool_pose(&q);
+        assert_eq!(ik.solve(&folded, &[0.0; 7]), Err(IkError::OutsideJointLimits));
+    }
+
+    #[test]
+    fn a_non_wam_arm_is_refused() {
+        let lwr: Arm<7> = Arm::from_json(include_str!("../../../robots/lwr4.json"), "lwr4").unwrap();
+        assert!(WamIk::new(&lwr).unwrap_err().contains("WAM's kinematic structure"));
+    }
+}
