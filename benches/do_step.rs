@@ -26,6 +26,9 @@ impl Bench {
     fn new(fmu: &Fmu) -> Bench {
         let mut cfg = fmu.config("bench");
         cfg.record_log = false;
+        // The workspace root stands in for the unzipped resources/: its robots/ folder is what the
+        // FMU packs as resources/robots/, so the nominal WAM model (gravity compensation) runs too.
+        cfg.resource_location = Some(format!("file://{}", env!("CARGO_MANIFEST_DIR")));
         let inst = fmu.instantiate_with(&cfg).unwrap_or_else(|e| panic!("{e}"));
         let vr = |n: String| fmu.md.vr(&n).unwrap();
         let inputs = ["q", "qd", "q_ref", "qd_ref", "tau_ff"]

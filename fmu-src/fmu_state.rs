@@ -56,6 +56,13 @@ pub fn save(inst: &Instance, out: &mut Vec<u8>) {
 /// Checks `data` fully against this instance's model and, only if all of it is valid, applies it.
 pub fn restore(inst: &mut Instance, data: &[u8]) -> Result<(), String> {
     let decoded = decode(inst, data)?;
+    // Rebuild parameter-derived data first on a copy of the values, so a failure changes nothing.
+    let mut values = inst.values.clone();
+    values.real.copy_from_slice(&decoded.real);
+    values.integer.copy_from_slice(&decoded.integer);
+    values.boolean.copy_from_slice(&decoded.boolean);
+    values.string = decoded.string;
+    inst.model.restored(&values, &inst.logger)?;
     inst.model.load(decoded.model)?;
     inst.state = decoded.state;
     inst.time = decoded.time;
@@ -63,10 +70,7 @@ pub fn restore(inst: &mut Instance, data: &[u8]) -> Result<(), String> {
     inst.stop_time = decoded.stop_time;
     inst.last_successful_time = decoded.last_successful_time;
     inst.dirty = decoded.dirty;
-    inst.values.real.copy_from_slice(&decoded.real);
-    inst.values.integer.copy_from_slice(&decoded.integer);
-    inst.values.boolean.copy_from_slice(&decoded.boolean);
-    inst.values.string = decoded.string;
+    inst.values = values;
     Ok(())
 }
 

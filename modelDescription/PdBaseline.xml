@@ -3,7 +3,7 @@
   fmiVersion="2.0"
   modelName="PdBaseline"
   guid="{6f1f2d0e-5d3b-4c1e-9a57-0b7d4f1c2a01}"
-  description="Joint-space PD controller with feed-forward and torque saturation (seed 002 baseline): tau = sat(kp (q_ref - q) + kd (qd_ref - qd) + tau_ff, tau_max)"
+  description="Joint-space PD controller with gravity compensation from the nominal robot model, feed-forward and torque saturation (seed 002 baseline): tau = sat(kp (q_ref - q) + kd (qd_ref - qd) + G0(q) + tau_ff, tau_max)"
   author="skillfmu"
   version="0.1.0"
   generationTool="skillfmu"
@@ -227,25 +227,37 @@
     <ScalarVariable name="tau_max[7]" valueReference="63" causality="parameter" variability="tunable" initial="exact" description="Torque saturation of joint 7, >= 0 (0 holds the joint torque-free) (default: WAM continuous joint torque, robots.md)">
       <Real min="0" unit="N.m" start="1.36"/>
     </ScalarVariable>
+    <ScalarVariable name="robot" valueReference="64" causality="parameter" variability="fixed" initial="exact" description="Nominal model for gravity compensation G0(q): the name of a robot description packed in resources/robots/ (wam, lwr4), or none for a plain PD">
+      <String start="wam"/>
+    </ScalarVariable>
+    <ScalarVariable name="base_rpy[1]" valueReference="65" causality="parameter" variability="fixed" initial="exact" description="Orientation of the arm's base in the world (roll, pitch, yaw; gravity is world -z): roll">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="base_rpy[2]" valueReference="66" causality="parameter" variability="fixed" initial="exact" description="Orientation of the arm's base in the world (roll, pitch, yaw; gravity is world -z): pitch">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="base_rpy[3]" valueReference="67" causality="parameter" variability="fixed" initial="exact" description="Orientation of the arm's base in the world (roll, pitch, yaw; gravity is world -z): yaw">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="36" dependencies="1 8 15 22 29"/>
-      <Unknown index="37" dependencies="2 9 16 23 30"/>
-      <Unknown index="38" dependencies="3 10 17 24 31"/>
-      <Unknown index="39" dependencies="4 11 18 25 32"/>
-      <Unknown index="40" dependencies="5 12 19 26 33"/>
-      <Unknown index="41" dependencies="6 13 20 27 34"/>
-      <Unknown index="42" dependencies="7 14 21 28 35"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 15 22 29"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 9 16 23 30"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 10 17 24 31"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 11 18 25 32"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 12 19 26 33"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 13 20 27 34"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 14 21 28 35"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="36" dependencies="1 8 15 22 29"/>
-      <Unknown index="37" dependencies="2 9 16 23 30"/>
-      <Unknown index="38" dependencies="3 10 17 24 31"/>
-      <Unknown index="39" dependencies="4 11 18 25 32"/>
-      <Unknown index="40" dependencies="5 12 19 26 33"/>
-      <Unknown index="41" dependencies="6 13 20 27 34"/>
-      <Unknown index="42" dependencies="7 14 21 28 35"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 15 22 29 43 50 57 64 65 66 67"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 9 16 23 30 44 51 58 64 65 66 67"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 10 17 24 31 45 52 59 64 65 66 67"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 11 18 25 32 46 53 60 64 65 66 67"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 12 19 26 33 47 54 61 64 65 66 67"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 13 20 27 34 48 55 62 64 65 66 67"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 14 21 28 35 49 56 63 64 65 66 67"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

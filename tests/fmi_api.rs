@@ -324,8 +324,7 @@ fn set_real_of_an_output() {
 
 #[test]
 fn set_of_fixed_or_constant_variables_after_initialization() {
-    // Data-driven: PdBaseline declares only tunable parameters; later FMUs with fixed parameters
-    // or constants are covered by the same test.
+    // Data-driven over every fixed parameter and constant (PdBaseline: robot, base_rpy).
     let fmu = pd();
     let md = fmu.md.clone();
     for v in md
@@ -334,9 +333,11 @@ fn set_of_fixed_or_constant_variables_after_initialization() {
         .filter(|v| v.variability == "fixed" || v.variability == "constant")
     {
         let inst = ready(&fmu, "fixed");
-        let s = inst
-            .set_by_name(&v.name, v.start_f64().unwrap_or(0.0))
-            .unwrap();
+        let s = if v.ty == importer::VarType::String {
+            inst.set_string(&[v.value_reference], &["wam"])
+        } else {
+            inst.set_by_name(&v.name, v.start_f64().unwrap_or(0.0)).unwrap()
+        };
         assert_refused(
             s,
             &inst,

@@ -10,13 +10,18 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+// Both the switch and the count are per thread: the test harness runs tests in parallel, and a
+// global count would pick up another test's allocations.
 thread_local! {
     static ARMED: Cell<bool> = const { Cell::new(false) };
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn tally() {
+    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
 }
 
 fn armed() -> bool {
@@ -26,19 +31,19 @@ fn armed() -> bool {
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
         if armed() {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+            tally();
         }
         System.alloc(l)
     }
     unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
         if armed() {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+            tally();
         }
         System.alloc_zeroed(l)
     }
     unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
         if armed() {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+            tally();
         }
         System.realloc(p, l, n)
     }
@@ -52,11 +57,11 @@ static GLOBAL: Counting = Counting;
 
 /// Count the allocations made by `f` on this thread.
 fn count<R>(f: impl FnOnce() -> R) -> (usize, R) {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = ALLOCATIONS.with(Cell::get);
     ARMED.with(|a| a.set(true));
     let r = f();
     ARMED.with(|a| a.set(false));
-    (ALLOCATIONS.load(Ordering::SeqCst) - before, r)
+    (ALLOCATIONS.with(Cell::get) - before, r)
 }
 
 use importer::ffi::*;
@@ -72,6 +77,9 @@ fn do_step_set_real_get_real_allocate_nothing() {
     let fmu = importer::Fmu::in_process(api, std::path::Path::new(md)).unwrap();
     let mut cfg = fmu.config("no-alloc");
     cfg.record_log = false;
+    // The workspace root stands in for the unzipped resources/: its robots/ folder is what the
+    // FMU packs as resources/robots/, so the nominal WAM model (gravity compensation) runs too.
+    cfg.resource_location = Some(format!("file://{}", env!("CARGO_MANIFEST_DIR")));
     let inst = fmu.instantiate_with(&cfg).unwrap_or_else(|e| panic!("{e}"));
     let vr = |n: String| fmu.md.vr(&n).unwrap();
     let groups = ["q", "qd", "q_ref", "qd_ref", "tau_ff"];

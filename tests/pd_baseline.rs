@@ -418,7 +418,17 @@ fn reset_restores_start_values_and_time() {
     let mut v = [1.0; 5 * N];
     assert_ok(inst.get_real(&pd.inputs, &mut v), &inst, "inputs");
     assert_eq!(v, [0.0; 5 * N], "inputs after reset");
-    assert_eq!(read_tau(&inst, &pd), [0.0; N]);
+    // robot is back at its start value "wam" too, so at q = 0 the output is the WAM's G₀(0):
+    // its shoulder and elbow carry the links' weight, the others nothing.
+    let robot = fmu.md.variable("robot").unwrap().value_reference;
+    let (status, robot_value) = inst.get_string(&[robot]);
+    assert_ok(status, &inst, "get robot");
+    assert_eq!(robot_value, vec![Some("wam".to_string())], "robot after reset");
+    let tau = read_tau(&inst, &pd);
+    assert!(tau[1].abs() > 0.1 && tau[3].abs() > 0.1, "G₀(0) of the WAM: {tau:?}");
+    for i in [0, 2, 4, 6] {
+        assert!(tau[i].abs() < 1e-12, "joint {} carries no gravity torque at q = 0: {tau:?}", i + 1);
+    }
     let mut t = -1.0;
     assert_ok(
         inst.get_real_status(fmi2LastSuccessfulTime, &mut t),
@@ -428,8 +438,9 @@ fn reset_restores_start_values_and_time() {
     assert_eq!(t, 0.0, "time after reset");
     // Time restarts at 0: a step from 1.0 (the old time) is refused, from 0 accepted.
     assert_ok_or_warning(inst.do_step(0.0, 0.1), &inst, "step from 0 after reset");
-    // Same outputs as a fresh instance.
-    let fresh = ready(&fmu, "fresh");
+    // Same outputs as a fresh instance with every start value (robot = "wam" included).
+    let fresh = fmu.instantiate("fresh").unwrap_or_else(|e| panic!("{e}"));
+    assert_ok(fresh.initialize(0.0, None), &fresh, "fresh init");
     let u = PdInputs::sample(3, 1e-2);
     assert_ok(set_inputs(&inst, &pd, &u), &inst, "set");
     assert_ok(set_inputs(&fresh, &pd, &u), &fresh, "set");

@@ -49,10 +49,18 @@ fn pd_baseline_expectations_match_the_pd_law() {
         let mut par: HashMap<String, f64> = fmu
             .md
             .with_causality("parameter")
+            .filter(|v| v.ty != importer::VarType::String)
             .map(|v| (v.name.clone(), v.start_f64().unwrap()))
             .collect();
+        // The law below is the PD part alone: these cases run without the nominal model.
+        let robot = case.parameters.iter().find(|(n, _)| n == "robot").map(|(_, v)| v.to_string());
+        if robot.as_deref() != Some("none") {
+            continue;
+        }
         for (n, v) in &case.parameters {
-            par.insert(n.clone(), *v);
+            if let Some(x) = v.number() {
+                par.insert(n.clone(), x);
+            }
         }
         let inp = &case.inputs;
         let exp = &case.expected;

@@ -195,6 +195,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
     call(c, "fmi2EnterInitializationMode", state::ENTER_INITIALIZATION_MODE, |inst| {
+        inst.model.enter_initialization(&mut inst.values, &inst.logger)?;
         inst.state = State::InitializationMode;
         inst.dirty = true;
         log!(inst.logger, Category::Events, "fmi2EnterInitializationMode: t = {}", inst.time);

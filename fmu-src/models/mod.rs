@@ -13,7 +13,6 @@ use std::path::PathBuf;
 pub struct Instantiation {
     /// The FMU's `resources/` directory (from `fmuResourceLocation`); models with data files
     /// (robot descriptions, learned skills) load them from here.
-    #[allow(dead_code)]
     pub resource_dir: PathBuf,
 }
 
@@ -21,6 +20,11 @@ pub struct Instantiation {
 /// adapter owns the math and its internal state. Nothing here may allocate, lock or do I/O in
 /// `evaluate` or `do_step`.
 pub trait Model: Send {
+    /// `fmi2EnterInitializationMode`: the parameters set so far are final unless changed in
+    /// initialization mode; load what they name (resource files) here, outside the step loop.
+    fn enter_initialization(&mut self, _values: &mut Values, _log: &Logger) -> Result<(), String> {
+        Ok(())
+    }
     /// `fmi2ExitInitializationMode`: validate parameters (messages name variable and value) and
     /// prepare the run. The outputs are evaluated right after.
     fn initialize(&mut self, _values: &mut Values, _log: &Logger) -> Result<(), String> {
@@ -37,6 +41,11 @@ pub trait Model: Send {
     fn save(&self, out: &mut Vec<u8>);
     /// Restores what `save` wrote; rejects malformed data without changing anything.
     fn load(&mut self, data: &[u8]) -> Result<(), String>;
+    /// After fmi2SetFMUstate replaced the values: rebuild what was derived from parameters
+    /// (e.g. a nominal model named by a String parameter).
+    fn restored(&mut self, _values: &Values, _log: &Logger) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 pub struct Factory {

@@ -1,4 +1,5 @@
-//! `PdBaseline`: joint PD + feed-forward with torque saturation (`controllers::pd`).
+//! `PdBaseline`: joint PD + gravity compensation from the nominal robot model + feed-forward, with
+//! torque saturation (`controllers::pd`, `controllers::robot`).
 
 use super::{Instantiation, Model};
 use crate::logger::{Category, Logger};
@@ -6,27 +7,93 @@ use crate::model_info::tables::pd_baseline as var;
 use crate::types::*;
 use crate::values::Values;
 use controllers::pd::{pd_torque, Saturation};
+use controllers::robot::{Arm, Frame};
+use std::path::PathBuf;
 
 const N: usize = 7;
 
 pub struct PdBaseline {
     saturation: Saturation<N>,
+    robots_dir: PathBuf,
+    /// The nominal model for G₀(q) and the `robot` / `base_rpy` values it was built from;
+    /// `None` for `robot = "none"`.
+    nominal: Option<Arm<N>>,
+    loaded_for: Option<(String, [f64; 3])>,
 }
 
-pub fn create(_: &Instantiation) -> Result<Box<dyn Model>, String> {
-    Ok(Box::new(PdBaseline { saturation: Saturation::default() }))
+pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
+    Ok(Box::new(PdBaseline {
+        saturation: Saturation::default(),
+        robots_dir: inst.resource_dir.join("robots"),
+        nominal: None,
+        loaded_for: None,
+    }))
+}
+
+impl PdBaseline {
+    /// Builds the nominal model named by `robot` (resources/robots/<robot>.json), mounted at
+    /// `base_rpy`, unless it is already the one in use.
+    fn load_nominal(&mut self, v: &Values) -> Result<(), String> {
+        let name = v.string[var::ROBOT].to_str().map_err(|_| "robot is not UTF-8".to_string())?.to_string();
+        let rpy = v.reals(&var::BASE_RPY);
+        let key = (name.clone(), rpy);
+        if self.loaded_for.as_ref() == Some(&key) {
+            return Ok(());
+        }
+        self.nominal = if name == "none" {
+            None
+        } else {
+            let file = self.robots_dir.join(format!("{name}.json"));
+            let text = std::fs::read_to_string(&file).map_err(|e| {
+                let available: Vec<String> = std::fs::read_dir(&self.robots_dir)
+                    .map(|d| d.flatten().filter_map(|e| e.path().file_stem()?.to_str().map(str::to_string)).collect())
+                    .unwrap_or_default();
+                format!(
+                    "robot = \"{name}\": cannot read {} ({e}); this FMU has: {}, or \"none\"",
+                    file.display(),
+                    if available.is_empty() { "no robot descriptions".into() } else { available.join(", ") }
+                )
+            })?;
+            let mut arm: Arm<N> = Arm::from_json(&text, &file.display().to_string()).map_err(|e| format!("robot = \"{name}\": {e}"))?;
+            arm.base = Frame::from_xyz_rpy([0.0; 3], rpy); // only the orientation matters for G₀
+            Some(arm)
+        };
+        self.loaded_for = Some(key);
+        Ok(())
+    }
 }
 
 impl Model for PdBaseline {
+    fn enter_initialization(&mut self, v: &mut Values, _: &Logger) -> Result<(), String> {
+        self.load_nominal(v)
+    }
+
+    /// `robot` and `base_rpy` may still change in initialization mode.
+    fn initialize(&mut self, v: &mut Values, _: &Logger) -> Result<(), String> {
+        self.load_nominal(v)
+    }
+
+    fn restored(&mut self, v: &Values, _: &Logger) -> Result<(), String> {
+        self.load_nominal(v)
+    }
+
     fn evaluate(&mut self, v: &mut Values, log: &Logger) -> fmi2Status {
+        let q = v.reals(&var::Q);
+        let mut feed_forward = v.reals(&var::TAU_FF);
+        if let Some(arm) = &self.nominal {
+            let g = arm.gravity_torque(&q);
+            for i in 0..N {
+                feed_forward[i] += g[i];
+            }
+        }
         let mut tau = pd_torque(
             &v.reals(&var::KP),
             &v.reals(&var::KD),
-            &v.reals(&var::Q),
+            &q,
             &v.reals(&var::QD),
             &v.reals(&var::Q_REF),
             &v.reals(&var::QD_REF),
-            &v.reals(&var::TAU_FF),
+            &feed_forward,
         );
         let unsaturated = tau;
         let tau_max = v.reals(&var::TAU_MAX);

@@ -111,14 +111,41 @@ pub fn fmt_f64(v: f64) -> String {
 }
 
 /// Parameters: `name,value` rows.
-pub fn read_parameters(path: &Path) -> Result<Vec<(String, f64)>, String> {
+/// A value of parameters.csv: a number for Real/Integer/Boolean parameters, text for String ones.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamValue {
+    Number(f64),
+    Text(String),
+}
+
+impl ParamValue {
+    pub fn number(&self) -> Option<f64> {
+        match self {
+            ParamValue::Number(x) => Some(*x),
+            ParamValue::Text(_) => None,
+        }
+    }
+}
+
+impl std::fmt::Display for ParamValue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ParamValue::Number(x) => f.write_str(&fmt_f64(*x)),
+            ParamValue::Text(t) => f.write_str(t),
+        }
+    }
+}
+
+pub type Parameters = Vec<(String, ParamValue)>;
+
+pub fn read_parameters(path: &Path) -> Result<Parameters, String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let what = path.display().to_string();
     parse_parameters(&text, &what)
 }
 
-pub fn parse_parameters(text: &str, what: &str) -> Result<Vec<(String, f64)>, String> {
+pub fn parse_parameters(text: &str, what: &str) -> Result<Parameters, String> {
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let line = line.trim();
@@ -133,18 +160,19 @@ pub fn parse_parameters(text: &str, what: &str) -> Result<Vec<(String, f64)>, St
         if out.is_empty() && name == "name" && value == "value" {
             continue; // header
         }
-        let v = value
-            .parse::<f64>()
-            .map_err(|_| format!("{what}:{}: {value:?} is not a number", i + 1))?;
+        if value.is_empty() {
+            return Err(format!("{what}:{}: {name} has no value", i + 1));
+        }
+        let v = value.parse::<f64>().map_or_else(|_| ParamValue::Text(value.to_string()), ParamValue::Number);
         out.push((name.to_string(), v));
     }
     Ok(out)
 }
 
-pub fn parameters_csv(params: &[(String, f64)]) -> String {
+pub fn parameters_csv(params: &[(String, ParamValue)]) -> String {
     let mut s = String::from("name,value\n");
     for (n, v) in params {
-        s.push_str(&format!("{n},{}\n", fmt_f64(*v)));
+        s.push_str(&format!("{n},{v}\n"));
     }
     s
 }
@@ -235,7 +263,7 @@ pub struct Case {
     pub name: String,
     pub dir: PathBuf,
     pub inputs: Table,
-    pub parameters: Vec<(String, f64)>,
+    pub parameters: Parameters,
     pub expected: Table,
     pub tolerances: HashMap<String, Tolerance>,
 }
@@ -433,7 +461,7 @@ fn check_status(what: &str, s: fmi2Status, inst: &Instance) -> Result<(), String
 pub fn drive(
     fmu: &Fmu,
     inputs: &Table,
-    parameters: &[(String, f64)],
+    parameters: &[(String, ParamValue)],
     outputs: &[String],
     mut on_row: impl FnMut(usize, f64, &[f64]) -> Result<(), ReplayError>,
 ) -> Result<(), ReplayError> {
@@ -456,9 +484,9 @@ pub fn drive(
                 v.causality, v.variability
             ));
         }
-        if v.ty == VarType::String {
+        if v.ty == VarType::String && !allow_params {
             return Err(format!(
-                "{name}: String variables are not supported in regression cases"
+                "{name}: String variables can only be set in parameters.csv, not as input columns"
             ));
         }
         Ok(())
@@ -481,11 +509,19 @@ pub fn drive(
     }
     let inst = fmu.instantiate("regression").map_err(|e| e.to_string())?;
     for (n, v) in parameters {
-        check_status(
-            &format!("setting parameter {n} = {v}"),
-            inst.set_by_name(n, *v)?,
-            &inst,
-        )?;
+        let var = md.variable(n).expect("checked above");
+        let status = match (v, var.ty == VarType::String) {
+            (ParamValue::Text(t), true) => inst.set_string(&[var.value_reference], &[t.as_str()]),
+            (ParamValue::Number(x), false) => inst.set_by_name(n, *x)?,
+            _ => {
+                return Err(ReplayError::Failed(format!(
+                    "parameter {n} = {v}: a {:?} variable needs {}",
+                    var.ty,
+                    if var.ty == VarType::String { "text" } else { "a number" }
+                )))
+            }
+        };
+        check_status(&format!("setting parameter {n} = {v}"), status, &inst)?;
     }
     let t0 = inputs.rows[0][0];
     check_status(
@@ -604,7 +640,7 @@ pub fn replay(fmu: &Fmu, case: &Case) -> Result<ReplaySummary, ReplayError> {
 
 /// Run `inputs` and return the expected table: `time` (= `t_k + h_k`) and every output of the FMU,
 /// in modelDescription order.
-pub fn record(fmu: &Fmu, inputs: &Table, parameters: &[(String, f64)]) -> Result<Table, String> {
+pub fn record(fmu: &Fmu, inputs: &Table, parameters: &[(String, ParamValue)]) -> Result<Table, String> {
     let outputs: Vec<String> = fmu
         .md
         .with_causality("output")
@@ -633,7 +669,7 @@ pub fn record(fmu: &Fmu, inputs: &Table, parameters: &[(String, f64)]) -> Result
 pub fn write_case(
     dir: &Path,
     inputs: &Table,
-    parameters: &[(String, f64)],
+    parameters: &[(String, ParamValue)],
     expected: &Table,
     tol: Tolerance,
 ) -> Result<(), String> {
@@ -692,9 +728,10 @@ mod tests {
         let p = parse_parameters("name,value\nkp[1],100\n# c\nkd[1], 2.5\n", "p").unwrap();
         assert_eq!(
             p,
-            vec![("kp[1]".to_string(), 100.0), ("kd[1]".to_string(), 2.5)]
+            vec![("kp[1]".to_string(), ParamValue::Number(100.0)), ("kd[1]".to_string(), ParamValue::Number(2.5))]
         );
-        assert!(parse_parameters("kp[1],x\n", "p").is_err());
+        assert_eq!(parse_parameters("robot,none\n", "p").unwrap()[0].1, ParamValue::Text("none".into()));
+        assert!(parse_parameters("kp[1],\n", "p").is_err());
         let t = parse_tolerances("name,abs,rel\ntau[1],1e-12,1e-9\n", "t").unwrap();
         assert_eq!(
             t["tau[1]"],

@@ -20,7 +20,8 @@ fn parses_the_pd_baseline_model_description() {
     assert!(md.guid.starts_with('{'));
     assert_eq!(md.with_causality("input").count(), 35);
     assert_eq!(md.with_causality("output").count(), 7);
-    assert_eq!(md.with_causality("parameter").count(), 21);
+    assert_eq!(md.with_causality("parameter").count(), 25); // kp, kd, tau_max, robot, base_rpy
+    assert_eq!(md.variable("robot").unwrap().ty, VarType::String);
     let kp1 = md.variable("kp[1]").unwrap();
     assert_eq!(
         (kp1.value_reference, kp1.ty, kp1.start_f64()),

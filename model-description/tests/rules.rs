@@ -95,13 +95,13 @@ fn start_outside_range() {
 
 #[test]
 fn output_missing_from_model_structure() {
-    let p = mutated(r#"<Unknown index="36" dependencies="1 8 15 22 29"/>"#, "");
+    let p = mutated(r#"<Unknown index="36" dependencies="1 2 3 4 5 6 7 8 15 22 29"/>"#, "");
     assert_reports(&p, &["ModelStructure/Outputs", "missing: [tau[1]]"]);
 }
 
 #[test]
 fn dependency_on_an_output() {
-    let p = mutated(r#"<Unknown index="36" dependencies="1 8 15 22 29"/>"#, r#"<Unknown index="36" dependencies="1 37"/>"#);
+    let p = mutated(r#"<Unknown index="36" dependencies="1 2 3 4 5 6 7 8 15 22 29"/>"#, r#"<Unknown index="36" dependencies="1 37"/>"#);
     assert_reports(&p, &["Unknown index 36", "dependency 37 must be an input"]);
 }
 

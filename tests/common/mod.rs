@@ -147,9 +147,15 @@ pub fn assert_close(got: &[f64], want: &[f64], what: &str) {
     }
 }
 
-/// Instantiate with the default configuration (logging on) or panic with the log.
+/// Instantiate with the default configuration (logging on) or panic with the log. These tests pin
+/// the PD law itself, so the nominal model's gravity compensation is switched off
+/// (`robot = "none"`); tests/gravity_compensation.rs covers it.
 pub fn instantiate(fmu: &Fmu, name: &str) -> Instance {
-    fmu.instantiate(name).unwrap_or_else(|e| panic!("{e}"))
+    let inst = fmu.instantiate(name).unwrap_or_else(|e| panic!("{e}"));
+    if let Some(robot) = fmu.md.variable("robot") {
+        assert_ok(inst.set_string(&[robot.value_reference], &["none"]), &inst, "robot = none");
+    }
+    inst
 }
 
 /// Instantiated and initialised (setupExperiment(0, no stop time) + enter/exit init): step mode at t = 0.

@@ -1,6 +1,7 @@
-"""PdBaseline standalone (fmpy.simulate_fmu): tau equals the analytic law
-tau = clip(kp (q_ref - q) + kd (qd_ref - qd) + tau_ff, -tau_max, tau_max), and its defaults are the
-WAM data of robots/wam.json."""
+"""PdBaseline standalone (fmpy.simulate_fmu): with robot = "none", tau equals the analytic law
+tau = clip(kp (q_ref - q) + kd (qd_ref - qd) + tau_ff, -tau_max, tau_max); with a robot, the
+gravity term G0(q) added to it equals MuJoCo's gravity torque of the plant generated from the same
+description; its defaults are the WAM data of robots/wam.json."""
 from __future__ import annotations
 
 import numpy as np
@@ -25,9 +26,10 @@ def test_defaults_are_the_wam_data(pd_fmu, wam):
     np.testing.assert_array_equal(start_values(md, "tau_max"), wam.array("torque_limit"))
 
 
-def _run(pd_fmu, inputs: dict, params: dict):
+def _run(pd_fmu, inputs: dict, params: dict, robot: str = "none"):
     res = simulate_fmu(str(pd_fmu), fmi_type="CoSimulation", stop_time=0.1, step_size=0.001,
-                       output_interval=0.001, start_values={**inputs, **params}, output=names("tau"))
+                       output_interval=0.001, start_values={**inputs, **params, "robot": robot},
+                       output=names("tau"))
     return np.stack([res[n] for n in names("tau")], axis=1)
 
 
@@ -66,3 +68,27 @@ def test_parameters_take_effect(pd_fmu):
     tau = _run(pd_fmu, inputs, params)
     expected = _law(q, qd, qr, qdr, ff, kp, kd, tmax)
     np.testing.assert_allclose(tau, np.broadcast_to(expected, tau.shape), rtol=1e-12, atol=1e-12)
+
+
+def test_gravity_compensation_equals_the_plants_gravity(pd_fmu):
+    import mujoco
+    from skillfmu_validation import mjcf, paths, robot
+
+    rng = np.random.default_rng(3)
+    for name, rpy in [("wam", (0.0, 0.0, 0.0)), ("lwr4", (0.0, 0.0, 0.0)), ("lwr4", (0.4, -0.3, 1.0))]:
+        rob = robot.load(paths.robot_file(name))
+        doc = dict(rob.raw, base={"xyz": [0.0, 0.0, 0.0], "rpy": list(rpy)})
+        m = mujoco.MjModel.from_xml_string(mjcf.generate(robot.parse(doc)))
+        d = mujoco.MjData(m)
+        lo, hi = rob.array("lower"), rob.array("upper")
+        for _ in range(3):
+            q = lo + (hi - lo) * rng.random(N)
+            d.qpos[:], d.qvel[:] = q, 0.0
+            mujoco.mj_forward(m, d)
+            gravity = d.qfrc_bias.copy()
+            params = {**dict(zip(names("kp"), np.zeros(N))), **dict(zip(names("kd"), np.zeros(N))),
+                      **dict(zip(names("tau_max"), np.full(N, 1e6))),
+                      **dict(zip([f"base_rpy[{i}]" for i in (1, 2, 3)], rpy))}
+            tau = _run(pd_fmu, dict(zip(names("q"), q)), params, robot=name)[0]
+            print(name, rpy, "tau", tau, "mujoco G", gravity)
+            np.testing.assert_allclose(tau, gravity, rtol=1e-9, atol=1e-9 * np.abs(gravity).max())

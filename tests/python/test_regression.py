@@ -35,6 +35,14 @@ def read_table(path: Path) -> tuple[list[str], np.ndarray]:
     return [h.strip() for h in header], np.array([[float(x) for x in r] for r in body], dtype=float)
 
 
+def number_or_text(value: str) -> float | str:
+    """parameters.csv values: a number for Real parameters, text for String ones (robot = none)."""
+    try:
+        return float(value)
+    except ValueError:
+        return value.strip()
+
+
 def read_rows(path: Path) -> list[list[str]]:
     with open(path, newline="") as f:
         rows = [[x.strip() for x in r] for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
@@ -44,7 +52,7 @@ def read_rows(path: Path) -> list[list[str]]:
 def replay(fmu_path: Path, case: Path):
     in_names, inputs = read_table(case / "inputs.csv")
     out_names, expected = read_table(case / "expected.csv")
-    params = {r[0]: float(r[1]) for r in read_rows(case / "parameters.csv")} if (case / "parameters.csv").exists() else {}
+    params = {r[0]: number_or_text(r[1]) for r in read_rows(case / "parameters.csv")} if (case / "parameters.csv").exists() else {}
     tol = {r[0]: (float(r[1]), float(r[2])) for r in read_rows(case / "tolerances.csv")}
     assert in_names[0] == "time" and out_names[0] == "time"
     missing = [n for n in out_names[1:] if n not in tol]

@@ -67,13 +67,18 @@ class OpenFmu:
     def port(self, names: list[str]) -> RealPort:
         return RealPort(self.md, names)
 
-    def initialize(self, start_time: float, stop_time: float | None, parameters: dict[str, float]) -> None:
+    def initialize(self, start_time: float, stop_time: float | None, parameters: dict[str, float | str]) -> None:
         """Set parameters/start values (state Instantiated) -> setupExperiment ->
-        enter/exitInitializationMode."""
-        if parameters:
-            p = self.port(list(parameters))
-            p.values[:] = list(parameters.values())
+        enter/exitInitializationMode. String values go to String variables (e.g. `robot`)."""
+        reals = {k: v for k, v in parameters.items() if not isinstance(v, str)}
+        texts = {k: v for k, v in parameters.items() if isinstance(v, str)}
+        if reals:
+            p = self.port(list(reals))
+            p.values[:] = list(reals.values())
             p.set(self.fmu)
+        if texts:
+            by_name = {v.name: v for v in self.md.modelVariables}
+            self.fmu.setString([by_name[k].valueReference for k in texts], list(texts.values()))
         self.fmu.setupExperiment(startTime=start_time, stopTime=stop_time)
         self.fmu.enterInitializationMode()
         self.fmu.exitInitializationMode()

@@ -47,6 +47,23 @@ fn files_under(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
+/// The files a model carries in `resources/`: `(source, path under resources/)`. A model with a
+/// String parameter `robot` selects its nominal robot model by name at run time, so every
+/// description of `robots/` ships with it (robots/ stays the one source of truth).
+pub fn resources_of(md: &model_description::ModelDescription) -> Vec<(PathBuf, String)> {
+    let mut out = Vec::new();
+    let takes_robot = md.variables.iter().any(|v| v.name == "robot" && v.ty == model_description::VarType::String);
+    if takes_robot {
+        let dir = root().join("robots");
+        for rel in files_under(&dir) {
+            if rel.extension().is_some_and(|x| x == "json") && rel.parent() == Some(Path::new("")) {
+                out.push((dir.join(&rel), format!("robots/{}", rel.to_string_lossy())));
+            }
+        }
+    }
+    out
+}
+
 /// Writes one .fmu. `library` is the compiled cdylib.
 pub fn pack(xml: &Path, md: &model_description::ModelDescription, library: &Path, out: &Path) -> Result<(), String> {
     let id = md.model_identifier();
@@ -58,10 +75,9 @@ pub fn pack(xml: &Path, md: &model_description::ModelDescription, library: &Path
         ),
         ("documentation/index.html".into(), crate::docs::index_html(md).into_bytes()),
     ];
-    let resources = root().join("resources").join(id);
-    for rel in files_under(&resources) {
-        let data = std::fs::read(resources.join(&rel)).map_err(|e| format!("{}: {e}", rel.display()))?;
-        entries.push((format!("resources/{}", rel.to_string_lossy()), data));
+    for (source, dest) in resources_of(md) {
+        let data = std::fs::read(&source).map_err(|e| format!("{}: {e}", source.display()))?;
+        entries.push((format!("resources/{dest}"), data));
     }
     let file = std::fs::File::create(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut zip = ZipWriter::new(file);

@@ -1,9 +1,11 @@
 """WAM + PdBaseline FMU: hold a pose, track a quintic to a second pose, hold again.
 
 Gains are libbarrett's defaults (robots/wam.json), set explicitly even though they are also the
-FMU's start values, so a changed FMU default cannot change this experiment. tau_ff is the plant's
-own gravity torque G(q_k) at the measured q (plant.GravityProbe), i.e. perfect gravity compensation;
-the PD loop then only has to supply inertial and Coriolis torques.
+FMU's start values, so a changed FMU default cannot change this experiment. The FMU's own nominal
+model is switched off (robot = "none") and tau_ff is the plant's own gravity torque G(q_k) at the
+measured q (plant.GravityProbe), i.e. perfect gravity compensation; the PD loop then only has to
+supply inertial and Coriolis torques. (Model-based compensation inside the FMU, robot = "wam", is
+the subject of the gravity-compensation experiments.)
 
     PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.wam_pd
 """
@@ -47,6 +49,7 @@ def simulate(fmu_path: Path | None = None, progress: bool = False, gravity_ff: b
         params = dict(zip(indexed("kp", rob.n), rob.kp))
         params.update(zip(indexed("kd", rob.n), rob.kd))
         params.update(zip(indexed("tau_max", rob.n), rob.array("torque_limit")))
+        params["robot"] = "none"
         fmu.initialize(0.0, T_HOLD + T_MOVE + T_FINAL, params)
         res = cosim.run(m, fmu, Q_A, q_ref, qd_ref, gravity_ff=gravity_ff, progress_every=0.5 if progress else None)
     except BaseException:

@@ -1,0 +1,79 @@
+//! `skillfmu robot eval`: the Rust robot model on a batch of states (JSON in, JSON out).
+//!
+//! Input: `[{"q": [..], "qd": [..], "qdd": [..]}, …]` (qd and qdd default to zeros).
+//! Output, per state: `tool` (4×4 row-major world pose of the flange), `frames` (4×4 world poses
+//! of DH frames 1..N), `jacobian` (6×N row-major, world frame, linear rows first), `jdot_qdot` (6),
+//! `mass` (N×N row-major, armature included), `coriolis` (C q̇), `gravity` (G), `rnea`
+//! (M q̈ + C q̇ + G).
+
+use controllers::robot::{Arm, Frame};
+use serde::{Deserialize, Serialize};
+use std::io::Read;
+
+#[derive(Deserialize)]
+struct State {
+    q: Vec<f64>,
+    #[serde(default)]
+    qd: Option<Vec<f64>>,
+    #[serde(default)]
+    qdd: Option<Vec<f64>>,
+}
+
+#[derive(Serialize)]
+struct Values {
+    tool: Vec<f64>,
+    frames: Vec<Vec<f64>>,
+    jacobian: Vec<f64>,
+    jdot_qdot: Vec<f64>,
+    mass: Vec<f64>,
+    coriolis: Vec<f64>,
+    gravity: Vec<f64>,
+    rnea: Vec<f64>,
+}
+
+fn homogeneous(f: &Frame) -> Vec<f64> {
+    let mut out = Vec::with_capacity(16);
+    for r in 0..3 {
+        out.extend([f.r[(r, 0)], f.r[(r, 1)], f.r[(r, 2)], f.p[r]]);
+    }
+    out.extend([0.0, 0.0, 0.0, 1.0]);
+    out
+}
+
+fn array7(v: &[f64], what: &str, k: usize) -> Result<[f64; 7], String> {
+    v.try_into().map_err(|_| format!("state {k}: {what} has {} values, the robot has 7 joints", v.len()))
+}
+
+fn evaluate(arm: &Arm<7>, s: &State, k: usize) -> Result<Values, String> {
+    let q = array7(&s.q, "q", k)?;
+    let qd = array7(s.qd.as_deref().unwrap_or(&[0.0; 7]), "qd", k)?;
+    let qdd = array7(s.qdd.as_deref().unwrap_or(&[0.0; 7]), "qdd", k)?;
+    let frames = arm.frames(&q);
+    let jac = arm.tool_jacobian(&q);
+    let m = arm.mass_matrix(&q);
+    Ok(Values {
+        tool: homogeneous(&arm.tool_pose(&q)),
+        frames: frames.links.iter().map(homogeneous).collect(),
+        jacobian: (0..6).flat_map(|r| (0..7).map(move |c| jac[(r, c)])).collect(),
+        jdot_qdot: arm.tool_jdot_qdot(&q, &qd).iter().copied().collect(),
+        mass: (0..7).flat_map(|r| (0..7).map(move |c| m[(r, c)])).collect(),
+        coriolis: arm.coriolis_torque(&q, &qd).to_vec(),
+        gravity: arm.gravity_torque(&q).to_vec(),
+        rnea: arm.rnea(&q, &qd, &qdd, true).to_vec(),
+    })
+}
+
+pub fn run(args: &[&str]) -> Result<(), String> {
+    let path = match args {
+        ["--robot", path] => *path,
+        _ => return Err("robot eval needs --robot <description.json>".into()),
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+    let arm: Arm<7> = Arm::from_json(&text, path)?;
+    let mut input = String::new();
+    std::io::stdin().read_to_string(&mut input).map_err(|e| format!("stdin: {e}"))?;
+    let states: Vec<State> =
+        serde_json::from_str(&input).map_err(|e| format!("stdin:{}:{}: {e}", e.line(), e.column()))?;
+    let values = states.iter().enumerate().map(|(k, s)| evaluate(&arm, s, k)).collect::<Result<Vec<_>, _>>()?;
+    serde_json::to_writer(std::io::stdout().lock(), &values).map_err(|e| e.to_string())
+}
