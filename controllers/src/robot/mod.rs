@@ -4,11 +4,13 @@ mod arm;
 pub mod description;
 mod dynamics;
 mod kinematics;
+pub mod rig;
 pub mod wam_ik;
 
 pub use arm::{Arm, Frame, Link, GRAVITY};
 pub use description::ArmDescription;
 pub use kinematics::Frames;
+pub use rig::Rig;
 
 #[cfg(test)]
 mod tests;

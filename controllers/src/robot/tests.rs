@@ -244,3 +244,60 @@ mod ik {
         assert!(WamIk::new(&lwr).unwrap_err().contains("WAM's kinematic structure"));
     }
 }
+
+mod rigs {
+    use super::*;
+
+    fn robot(name: &str) -> Result<String, String> {
+        match name {
+            "wam" => Ok(WAM.to_string()),
+            "lwr4" => Ok(include_str!("../../../robots/lwr4.json").to_string()),
+            _ => Err(format!("no robot {name}")),
+        }
+    }
+
+    #[test]
+    fn rigs_are_two_independent_arms_at_their_mounts() {
+        for (text, name) in [
+            (include_str!("../../../robots/rig_wam2.json"), "rig_wam2"),
+            (include_str!("../../../robots/rig_lwr2.json"), "rig_lwr2"),
+        ] {
+            let rig = Rig::from_json(text, name, robot).unwrap();
+            let mut rng = Rng(31);
+            let q: [f64; 14] = std::array::from_fn(|i| {
+                let l = &rig.arms[i / 7].links[i % 7];
+                0.5 * (l.lower + l.upper) + 0.5 * (l.upper - l.lower) * rng.next()
+            });
+            let qd: [f64; 14] = std::array::from_fn(|_| rng.next());
+            let qdd: [f64; 14] = std::array::from_fn(|_| rng.next());
+            let m = rig.mass_matrix(&q);
+            assert!(m.fixed_view::<7, 7>(0, 7).amax() == 0.0 && m.fixed_view::<7, 7>(7, 0).amax() == 0.0, "{name}: block-diagonal");
+            let (tau, blocks) = (rig.rnea(&q, &qd, &qdd), rig.torque_from_blocks(&q, &qd, &qdd));
+            for i in 0..14 {
+                assert!((tau[i] - blocks[i]).abs() < 1e-10 * (1.0 + tau[i].abs()), "{name}: τ[{i}]");
+            }
+            // Each arm's tool pose is its own FK moved by its mount.
+            let poses = rig.tool_poses(&q);
+            let mut alone: Arm<7> = Arm::from_json(&robot(if name == "rig_wam2" { "wam" } else { "lwr4" }).unwrap(), "arm").unwrap();
+            for k in 0..2 {
+                alone.base = rig.arms[k].base;
+                let qk: [f64; 7] = std::array::from_fn(|i| q[7 * k + i]);
+                assert!((alone.tool_pose(&qk).p - poses[k].p).norm() < 1e-14);
+            }
+            assert_ne!(rig.arms[0].base, rig.arms[1].base, "{name}: distinct mounts");
+        }
+    }
+
+    #[test]
+    fn a_torso_mount_changes_gravity_in_the_arm() {
+        // rig_lwr2 mounts the arms sideways: at q = 0 (arm straight along its base z, horizontal)
+        // the shoulder carries the whole arm's weight, unlike the upright single arm.
+        let rig = Rig::from_json(include_str!("../../../robots/rig_lwr2.json"), "rig_lwr2", robot).unwrap();
+        let g = rig.gravity_torque(&[0.0; 14]);
+        let upright: Arm<7> = Arm::from_json(&robot("lwr4").unwrap(), "lwr4").unwrap();
+        let g_up = upright.gravity_torque(&[0.0; 7]);
+        // Upright, only the COMs' small offsets from the axis load the joints.
+        assert!(g_up.iter().all(|x| x.abs() < 0.1), "upright: {g_up:?}");
+        assert!(g[1].abs() > 10.0 && g[8].abs() > 10.0, "sideways shoulders carry the arms: {g:?}");
+    }
+}

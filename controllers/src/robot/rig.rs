@@ -1,0 +1,109 @@
+//! Two-arm rigs (robots/rig_*.json, schema `skillfmu-rig/1`): two 7-DOF arms on a fixed mount.
+//! The arms are separate bodies, so the rig's dynamics are block-diagonal (equations.md §I.4) and
+//! its Jacobian stacks the two tool Jacobians: joint vector `(arm1 q₁..q₇, arm2 q₁..q₇)`.
+
+use super::arm::{Arm, Frame};
+use super::description::Pose;
+use nalgebra::{SMatrix, SVector};
+use serde::Deserialize;
+
+pub const RIG_SCHEMA: &str = "skillfmu-rig/1";
+
+#[derive(Deserialize)]
+struct RigArm {
+    prefix: String,
+    robot: String,
+    base: Pose,
+}
+
+#[derive(Deserialize)]
+struct RigDescription {
+    schema: String,
+    name: String,
+    arms: Vec<RigArm>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Rig {
+    pub name: String,
+    /// Variable-name prefixes of the arms (`arm1.`, `arm2.`).
+    pub prefixes: [String; 2],
+    pub arms: [Arm<7>; 2],
+}
+
+fn split(x: &[f64; 14]) -> [[f64; 7]; 2] {
+    [std::array::from_fn(|i| x[i]), std::array::from_fn(|i| x[7 + i])]
+}
+
+fn join(a: [f64; 7], b: [f64; 7]) -> [f64; 14] {
+    std::array::from_fn(|i| if i < 7 { a[i] } else { b[i - 7] })
+}
+
+impl Rig {
+    /// Parses a rig; `robot(name)` returns the text of the named arm description.
+    pub fn from_json(text: &str, origin: &str, robot: impl Fn(&str) -> Result<String, String>) -> Result<Rig, String> {
+        let d: RigDescription = serde_json::from_str(text).map_err(|e| format!("{origin}:{}:{}: {e}", e.line(), e.column()))?;
+        if d.schema != RIG_SCHEMA {
+            return Err(format!("{origin}: schema \"{}\" is not {RIG_SCHEMA}", d.schema));
+        }
+        if d.arms.len() != 2 {
+            return Err(format!("{origin}: a rig has two arms, found {}", d.arms.len()));
+        }
+        let load = |a: &RigArm| -> Result<Arm<7>, String> {
+            let mut arm = Arm::from_json(&robot(&a.robot)?, &a.robot).map_err(|e| format!("{origin}: arm {}: {e}", a.prefix))?;
+            arm.base = Frame::from_xyz_rpy(a.base.xyz, a.base.rpy);
+            Ok(arm)
+        };
+        Ok(Rig {
+            name: d.name,
+            prefixes: [d.arms[0].prefix.clone(), d.arms[1].prefix.clone()],
+            arms: [load(&d.arms[0])?, load(&d.arms[1])?],
+        })
+    }
+
+    /// World poses of both tools.
+    pub fn tool_poses(&self, q: &[f64; 14]) -> [Frame; 2] {
+        let [a, b] = split(q);
+        [self.arms[0].tool_pose(&a), self.arms[1].tool_pose(&b)]
+    }
+
+    /// 12×14: arm 1's tool Jacobian in rows 0–5 / columns 0–6, arm 2's in rows 6–11 / columns 7–13.
+    pub fn jacobian(&self, q: &[f64; 14]) -> SMatrix<f64, 12, 14> {
+        let [a, b] = split(q);
+        let mut j = SMatrix::<f64, 12, 14>::zeros();
+        j.fixed_view_mut::<6, 7>(0, 0).copy_from(&self.arms[0].tool_jacobian(&a));
+        j.fixed_view_mut::<6, 7>(6, 7).copy_from(&self.arms[1].tool_jacobian(&b));
+        j
+    }
+
+    /// Block-diagonal joint-space inertia.
+    pub fn mass_matrix(&self, q: &[f64; 14]) -> SMatrix<f64, 14, 14> {
+        let [a, b] = split(q);
+        let mut m = SMatrix::<f64, 14, 14>::zeros();
+        m.fixed_view_mut::<7, 7>(0, 0).copy_from(&self.arms[0].mass_matrix(&a));
+        m.fixed_view_mut::<7, 7>(7, 7).copy_from(&self.arms[1].mass_matrix(&b));
+        m
+    }
+
+    pub fn gravity_torque(&self, q: &[f64; 14]) -> [f64; 14] {
+        let [a, b] = split(q);
+        join(self.arms[0].gravity_torque(&a), self.arms[1].gravity_torque(&b))
+    }
+
+    pub fn coriolis_torque(&self, q: &[f64; 14], qd: &[f64; 14]) -> [f64; 14] {
+        let ([a, b], [va, vb]) = (split(q), split(qd));
+        join(self.arms[0].coriolis_torque(&a, &va), self.arms[1].coriolis_torque(&b, &vb))
+    }
+
+    pub fn rnea(&self, q: &[f64; 14], qd: &[f64; 14], qdd: &[f64; 14]) -> [f64; 14] {
+        let ([a, b], [va, vb], [aa, ab]) = (split(q), split(qd), split(qdd));
+        join(self.arms[0].rnea(&a, &va, &aa, true), self.arms[1].rnea(&b, &vb, &ab, true))
+    }
+
+    /// `M q̈ + C q̇ + G` from the blocks (for tests of the block structure).
+    pub fn torque_from_blocks(&self, q: &[f64; 14], qd: &[f64; 14], qdd: &[f64; 14]) -> [f64; 14] {
+        let m = self.mass_matrix(q) * SVector::<f64, 14>::from(*qdd);
+        let (c, g) = (self.coriolis_torque(q, qd), self.gravity_torque(q));
+        std::array::from_fn(|i| m[i] + c[i] + g[i])
+    }
+}
