@@ -2,6 +2,7 @@
 
 mod arm;
 pub mod description;
+pub mod diff_ik;
 mod dynamics;
 mod kinematics;
 pub mod rig;
