@@ -221,7 +221,7 @@ impl Instance {
         // Adopt the importer's clock so that accumulated rounding never builds up on our side.
         self.time = t + h;
         self.last_successful_time = self.time;
-        self.dirty = true;
+        self.dirty |= self.model.outputs_depend_on_state();
         Ok(status)
     }
 

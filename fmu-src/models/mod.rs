@@ -35,6 +35,12 @@ pub trait Model: Send {
     fn evaluate(&mut self, values: &mut Values, log: &Logger) -> fmi2Status;
     /// Advances the internal state from `t` to `t + h` with the inputs held at their values at `t`.
     fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &Logger) -> Result<fmi2Status, String>;
+    /// Whether the outputs depend on internal state that `do_step` advances. A model whose outputs
+    /// are a function of inputs and parameters alone (a static law) returns false, and its outputs
+    /// are then not re-evaluated after a step whose inputs did not change.
+    fn outputs_depend_on_state(&self) -> bool {
+        true
+    }
     /// Back to the state right after instantiation (fmi2Reset).
     fn reset(&mut self);
     /// Appends the internal state (everything not in `Values`) to `out`.

@@ -121,6 +121,10 @@ impl Model for PdBaseline {
         Ok(fmi2OK) // no internal dynamics: the law is evaluated from the inputs at each read
     }
 
+    fn outputs_depend_on_state(&self) -> bool {
+        false // τ is a static function of the inputs at the communication point
+    }
+
     fn reset(&mut self) {
         self.saturation = Saturation::default();
     }

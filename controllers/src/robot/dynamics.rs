@@ -54,9 +54,21 @@ impl<const N: usize> Arm<N> {
         tau
     }
 
-    /// `G(q)`: the torque that holds the arm still.
+    /// `G(q)`: the torque that holds the arm still. At rest only gravity acts, so joint i carries
+    /// the weight of links i..N: `Gᵢ = −z_{i−1} · ((Σ_{k≥i} m_k c_k − m_{i..N} o_{i−1}) × g)` —
+    /// one pass over the frames instead of a full RNEA (equal to `rnea(q, 0, 0)`, tested).
     pub fn gravity_torque(&self, q: &[f64; N]) -> [f64; N] {
-        self.rnea(q, &[0.0; N], &[0.0; N], true)
+        let f = self.frames(q);
+        let mut tau = [0.0; N];
+        let (mut mass, mut first) = (0.0, Vector3::zeros());
+        for i in (1..=N).rev() {
+            let l = &self.links[i - 1];
+            mass += l.mass;
+            first += f.frame(i).apply(&l.com) * l.mass;
+            let (z, o) = f.axis(i);
+            tau[i - 1] = -z.dot(&(first - o * mass).cross(&self.gravity));
+        }
+        tau
     }
 
     /// `C(q, q̇) q̇`: Coriolis and centrifugal torques.

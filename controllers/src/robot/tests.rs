@@ -107,6 +107,10 @@ fn rnea_equals_mass_matrix_times_acceleration_plus_bias() {
         assert!((m - m.transpose()).amax() < 1e-14, "M symmetric");
         assert!(m.cholesky().is_some(), "M positive definite");
         let (c, g) = (arm.coriolis_torque(&q, &qd), arm.gravity_torque(&q));
+        let g_rnea = arm.rnea(&q, &[0.0; 7], &[0.0; 7], true);
+        for i in 0..7 {
+            assert!((g[i] - g_rnea[i]).abs() < 1e-12 * (1.0 + g[i].abs()), "G[{i}] {} vs RNEA {}", g[i], g_rnea[i]);
+        }
         let tau = arm.rnea(&q, &qd, &qdd, true);
         let mqdd = m * SVector::<f64, 7>::from(qdd);
         for i in 0..7 {

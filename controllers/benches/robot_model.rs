@@ -1,0 +1,33 @@
+//! The robot model on the 7-DOF arms (equations.md §I): FK, Jacobian, RNEA, CRBA, gravity, and the
+//! WAM's analytic IK. States are fixed, representative configurations; Pinocchio's numbers for the
+//! same arms come from validation/skillfmu_validation/bench_pinocchio.py.
+
+use controllers::robot::wam_ik::WamIk;
+use controllers::robot::Arm;
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+
+fn bench(c: &mut Criterion) {
+    let robots = [
+        ("wam", include_str!("../../robots/wam.json"), [0.2, 0.6, -0.1, 1.6, -0.3, 0.6, 0.2]),
+        ("lwr4", include_str!("../../robots/lwr4.json"), [0.2, 0.6, -0.1, -1.4, 0.2, 0.8, 0.1]),
+    ];
+    let (qd, qdd) = ([0.3, -0.2, 0.1, 0.4, -0.5, 0.2, 0.1], [1.0, -0.5, 0.3, 0.2, -1.0, 0.5, 0.7]);
+    for (name, json, q) in robots {
+        let arm: Arm<7> = Arm::from_json(json, name).unwrap();
+        c.bench_function(&format!("robot/{name}/fk_tool"), |b| b.iter(|| arm.tool_pose(black_box(&q))));
+        c.bench_function(&format!("robot/{name}/jacobian"), |b| b.iter(|| arm.tool_jacobian(black_box(&q))));
+        c.bench_function(&format!("robot/{name}/jdot_qdot"), |b| b.iter(|| arm.tool_jdot_qdot(black_box(&q), black_box(&qd))));
+        c.bench_function(&format!("robot/{name}/rnea"), |b| b.iter(|| arm.rnea(black_box(&q), black_box(&qd), black_box(&qdd), true)));
+        c.bench_function(&format!("robot/{name}/crba"), |b| b.iter(|| arm.mass_matrix(black_box(&q))));
+        c.bench_function(&format!("robot/{name}/gravity"), |b| b.iter(|| arm.gravity_torque(black_box(&q))));
+        if name == "wam" {
+            let ik = WamIk::new(&arm).unwrap();
+            let target = arm.tool_pose(&q);
+            let previous = q.map(|x| x + 0.02);
+            c.bench_function("robot/wam/analytic_ik", |b| b.iter(|| ik.solve(black_box(&target), black_box(&previous)).unwrap()));
+        }
+    }
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
