@@ -4,5 +4,6 @@
 //! The math of every skillfmu method: pure Rust, no FFI, no FMI, no allocation in the
 //! per-step paths. FMU adapters in `fmu-src/` map FMI variables onto these types.
 
+pub mod dmp;
 pub mod pd;
 pub mod robot;
