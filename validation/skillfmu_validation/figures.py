@@ -48,3 +48,45 @@ def error_and_torque(res, limits: np.ndarray, path: Path, title: str) -> Path:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def arms_joints(t, q, q_ref, arms: dict[str, np.ndarray], path: Path, title: str) -> Path:
+    """One column per arm (arms: label -> dof indices), one row per joint: reference vs measured."""
+    n = max(len(ix) for ix in arms.values())
+    fig, axes = plt.subplots(n, len(arms), figsize=(5 * len(arms), 1.5 * n), sharex=True, squeeze=False)
+    for c, (label, ix) in enumerate(arms.items()):
+        for r, j in enumerate(ix):
+            ax = axes[r, c]
+            ax.plot(t, q_ref[:, j], "k--", lw=1, label="reference")
+            ax.plot(t, q[:, j], f"C{c}", lw=1, label="measured")
+            ax.set_ylabel(f"q[{r + 1}] [rad]", fontsize=8)
+            ax.grid(alpha=0.3)
+        axes[0, c].set_title(f"{label}")
+        axes[-1, c].set_xlabel("t [s]")
+    axes[0, 0].legend(loc="upper right", fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def series(t, curves: dict[str, np.ndarray], ylabel: str, path: Path, title: str, log: bool = False,
+           bound: float | None = None) -> Path:
+    """Several scalar time series on one axis (e.g. flange drift of each arm); optional bound line."""
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for i, (label, y) in enumerate(curves.items()):
+        ax.plot(t, y, f"C{i}", lw=1, label=label)
+    if bound is not None:
+        ax.axhline(bound, color="r", lw=0.8, ls="--", label=f"bound {bound:g}")
+    if log:
+        ax.set_yscale("log")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

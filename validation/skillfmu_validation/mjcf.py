@@ -50,34 +50,26 @@ def body_inertial(j) -> tuple[np.ndarray, np.ndarray]:
     return pos, I
 
 
-def generate(robot: Robot, frictionloss=None, timestep: float = 0.001) -> str:
+def arm_lines(robot: Robot, prefix: str = "", frictionloss=None, indent: str = "    ") -> list[str]:
+    """The nested <body> chain of one arm, its base at robot.raw["base"]; names carry `prefix`
+    (bodies {prefix}link<i>, joints {prefix}<joint name>, site {prefix}flange) so several arms can share
+    one <worldbody> (see rig.py)."""
     n = robot.n
     if any(j.theta_offset != 0.0 for j in robot.joints):
         # Would need Rz(theta_offset) folded into each child placement; no robot needs it yet.
         raise NotImplementedError(f"{robot.name}: theta_offset != 0 is not supported by the MJCF generator")
     fl = np.zeros(n) if frictionloss is None else np.broadcast_to(np.asarray(frictionloss, float), (n,))
     base = robot.raw["base"]
-    lines = [
-        f'<mujoco model="{robot.name}">',
-        '  <compiler angle="radian" inertiafromgeom="false" autolimits="false"/>',
-        f'  <option timestep="{timestep!r}" gravity="0 0 -9.81" integrator="implicitfast">',
-        '    <flag contact="disable"/>',
-        '  </option>',
-        '  <default>',
-        '    <geom contype="0" conaffinity="0" group="1" rgba="0.7 0.7 0.75 1"/>',
-        '  </default>',
-        '  <worldbody>',
-    ]
-    indent = "    "
+    lines = []
     # Body 1 sits at frame 0 (the base pose); body i+1 at Tz(d_i)Tx(a_i)Rx(alpha_i) inside body i.
     pos, quat = np.array(base["xyz"], float), _quat_from_matrix(rpy_matrix(base["rpy"]))
     for i, j in enumerate(robot.joints):
-        lines.append(f'{indent}<body name="link{i + 1}" pos="{_f(pos)}" quat="{_f(quat)}">')
+        lines.append(f'{indent}<body name="{prefix}link{i + 1}" pos="{_f(pos)}" quat="{_f(quat)}">')
         ipos, I = body_inertial(j)
         full = [I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]]
         lines.append(f'{indent}  <inertial pos="{_f(ipos)}" mass="{j.link.mass!r}" fullinertia="{_f(full)}"/>')
         lines.append(
-            f'{indent}  <joint name="{j.name}" type="hinge" axis="0 0 1" pos="0 0 0" '
+            f'{indent}  <joint name="{prefix}{j.name}" type="hinge" axis="0 0 1" pos="0 0 0" '
             f'range="{_f([j.lower, j.upper])}" limited="true" armature="{j.armature!r}" '
             f'damping="0" frictionloss="{float(fl[i])!r}"/>'
         )
@@ -90,20 +82,41 @@ def generate(robot: Robot, frictionloss=None, timestep: float = 0.001) -> str:
         indent += "  "
     R_fl = rot_x(robot.joints[-1].alpha) @ rpy_matrix(robot.flange_rpy)
     p_fl = pos + rot_x(robot.joints[-1].alpha) @ robot.flange_xyz
-    lines.append(f'{indent}<site name="flange" pos="{_f(p_fl)}" quat="{_f(_quat_from_matrix(R_fl))}" size="0.01"/>')
+    lines.append(f'{indent}<site name="{prefix}flange" pos="{_f(p_fl)}" quat="{_f(_quat_from_matrix(R_fl))}" size="0.01"/>')
     for i in range(n):
         indent = indent[:-2]
         lines.append(f"{indent}</body>")
-    lines.append("  </worldbody>")
-    lines.append("  <actuator>")
+    return lines
+
+
+def actuator_lines(robot: Robot, prefix: str = "") -> list[str]:
+    lines = []
     for j in robot.joints:
         lim = j.torque_limit
         lines.append(
-            f'    <motor name="m_{j.name}" joint="{j.name}" gear="1" ctrllimited="true" ctrlrange="{_f([-lim, lim])}" '
-            f'forcelimited="true" forcerange="{_f([-lim, lim])}"/>'
+            f'    <motor name="{prefix}m_{j.name}" joint="{prefix}{j.name}" gear="1" ctrllimited="true" '
+            f'ctrlrange="{_f([-lim, lim])}" forcelimited="true" forcerange="{_f([-lim, lim])}"/>'
         )
-    lines.append("  </actuator>")
-    lines.append("</mujoco>")
+    return lines
+
+
+def header(name: str, timestep: float) -> list[str]:
+    return [
+        f'<mujoco model="{name}">',
+        '  <compiler angle="radian" inertiafromgeom="false" autolimits="false"/>',
+        f'  <option timestep="{timestep!r}" gravity="0 0 -9.81" integrator="implicitfast">',
+        '    <flag contact="disable"/>',
+        '  </option>',
+        '  <default>',
+        '    <geom contype="0" conaffinity="0" group="1" rgba="0.7 0.7 0.75 1"/>',
+        '  </default>',
+    ]
+
+
+def generate(robot: Robot, frictionloss=None, timestep: float = 0.001) -> str:
+    lines = header(robot.name, timestep) + ["  <worldbody>"]
+    lines += arm_lines(robot, "", frictionloss)
+    lines += ["  </worldbody>", "  <actuator>"] + actuator_lines(robot) + ["  </actuator>", "</mujoco>"]
     return "\n".join(lines) + "\n"
 
 

@@ -13,7 +13,8 @@ from . import paths
 
 # Headline numbers shown per experiment when present (others stay in results.json).
 HEADLINE = ("final_error_rad", "max_abs_error_tracking_rad", "rmse_tracking_rad", "max_tau_over_limit",
-            "badqacc_warnings", "steps_per_s")
+            "badqacc_warnings", "steps_per_s", "max_flange_drift_mm", "max_flange_error_tracking_mm",
+            "max_abs_q_diff_1ms_rad", "max_abs_q_diff_fine_rad", "convergence_ratio")
 
 
 def _fmt(v) -> str:
@@ -42,6 +43,11 @@ def write_index(root: Path = paths.REPORT_DIR) -> Path:
         parts.append("</table>")
         for fig in res.get("figures", sorted(p.name for p in exp.glob("*.png"))):
             parts.append(f"<p><img src='{name}/{html.escape(fig)}' style='max-width:100%'></p>")
+    bench = sorted((root / "benchmarks").glob("*.json"))
+    if bench:
+        parts.append("<h2 id='benchmarks'>benchmarks</h2><ul>")
+        parts += [f"<li><a href='benchmarks/{html.escape(b.name)}'>{html.escape(b.name)}</a></li>" for b in bench]
+        parts.append("</ul>")
     parts.append("</body></html>")
     index = root / "index.html"
     index.write_text("\n".join(parts) + "\n")

@@ -7,10 +7,12 @@ from __future__ import annotations
 import sys
 import traceback
 
-from . import report
-from .experiments import wam_pd
+from . import bench_pinocchio, report
+from .experiments import exudyn_vs_mujoco, gravity_hold, rig_hold_track, wam_pd
 
-EXPERIMENTS = {"wam_pd": wam_pd.main}
+# Each writes target/report/<name>/; total a few seconds each (benchmarks: target/report/benchmarks/).
+EXPERIMENTS = {"wam_pd": wam_pd.main, "gravity_hold": gravity_hold.main, "rig_hold_track": rig_hold_track.main,
+               "exudyn_vs_mujoco": exudyn_vs_mujoco.main, "bench_pinocchio": bench_pinocchio.main}
 
 
 def main() -> int:

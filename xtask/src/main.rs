@@ -61,14 +61,21 @@ fn main() -> ExitCode {
 /// The README's test command: every Rust and Python test, on a fresh machine.
 fn test_all() -> Result<(), String> {
     pack::build_and_pack_all()?;
+    build_cli()?;
     let py = python::ensure_venv()?;
     run(cargo().args(["test", "--workspace", "--release", "--no-fail-fast"]))?;
     run(Command::new(py).args(["-m", "pytest", "-q", "tests/python"]))
 }
 
+/// The `skillfmu` CLI (the Python cross-checks evaluate the Rust robot model through it).
+fn build_cli() -> Result<(), String> {
+    run(cargo().args(["build", "--release", "--package", "skillfmu-cli"]))
+}
+
 /// The README's main job: build the FMUs, run the default co-simulations, write the report.
 fn validate() -> Result<(), String> {
     pack::build_and_pack_all()?;
+    build_cli()?;
     let py = python::ensure_venv()?;
     run(Command::new(py).args(["-m", "skillfmu_validation.run_all"]).env("PYTHONPATH", root().join("validation")))?;
     eprintln!("xtask: report written to {}", root().join("target/report/index.html").display());
