@@ -5,6 +5,7 @@
 //!   Python cross-checks against MuJoCo and Pinocchio call it, so they test this code and not a
 //!   copy of its formulas.
 
+mod demo;
 mod robot_eval;
 
 use std::process::ExitCode;
