@@ -5,5 +5,6 @@
 //! per-step paths. FMU adapters in `fmu-src/` map FMI variables onto these types.
 
 pub mod dmp;
+pub mod math;
 pub mod pd;
 pub mod robot;

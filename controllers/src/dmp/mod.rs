@@ -2,3 +2,10 @@
 //! their forcing terms (RBF/LWR and GPR), demonstration alignment and sEMG stiffness.
 
 pub mod forcing;
+pub mod basis;
+pub mod canonical;
+pub mod discrete;
+pub mod quaternion_dmp;
+pub mod rm_dmp;
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,113 @@
+//! No allocation in the per-step path of the DMPs (equations.md §A, §C.1, §C.2): one canonical
+//! system stepping a position DMP and both orientation DMPs, with goal changes and varying ν, under a
+//! counting global allocator (this integration-test binary has its own; thread-local arming).
+
+use controllers::dmp::basis::RbfFit;
+use controllers::dmp::canonical::{DmpParams, Speed};
+use controllers::dmp::discrete::{self, Demonstration, Scaling};
+use controllers::dmp::quaternion_dmp::{self as qd, OrientationDemonstration, OrientationSystem};
+use controllers::dmp::rm_dmp::{self as rm, RmScaling};
+use controllers::math::Quat;
+use nalgebra::Vector3;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+thread_local! {
+    static ARMED: Cell<bool> = const { Cell::new(false) };
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+fn note() {
+    if ARMED.try_with(|a| a.get()).unwrap_or(false) {
+        let _ = COUNT.try_with(|c| c.set(c.get() + 1));
+    }
+}
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        note();
+        System.alloc(l)
+    }
+    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
+        note();
+        System.alloc_zeroed(l)
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        note();
+        System.realloc(p, l, n)
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        System.dealloc(p, l)
+    }
+}
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn count_allocs<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    let before = COUNT.with(|c| c.get());
+    ARMED.with(|a| a.set(true));
+    let r = f();
+    ARMED.with(|a| a.set(false));
+    (COUNT.with(|c| c.get()) - before, r)
+}
+
+#[test]
+fn stepping_position_and_orientation_dmps_does_not_allocate() {
+    let t: Vec<f64> = (0..=2000).map(|k| k as f64 * 1e-3).collect();
+    let mj = |s: f64| s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+    let y: Vec<Vec<f64>> = (0..3).map(|d| t.iter().map(|t| 0.1 * (d + 1) as f64 * mj(t / 2.0) + 0.02 * (3.0 * t).sin()).collect()).collect();
+    let q: Vec<Quat> = t.iter().map(|t| Quat::from_rotation_vector(&(Vector3::new(0.2, 0.5, 2.0) * mj(t / 2.0)))).collect();
+    let od = OrientationDemonstration { t: &t, q: &q };
+    let n = 50;
+    let mut p = discrete::learn_rbf(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::Amplitude, n, 1.0, RbfFit::Lwr).unwrap().into_dyn();
+    let mut a = qd::learn_rbf(&od, DmpParams::default(), n, 1.0, RbfFit::Lwr).unwrap().into_dyn();
+    let mut b = rm::learn_rbf(&od, DmpParams::default(), RmScaling::Elementwise, n, 1.0, RbfFit::Lwr).unwrap().0.into_dyn();
+    let mut canon = p.canonical();
+    let goal = [0.3, 0.1, -0.2];
+    let qg = Quat::from_rotation_vector(&Vector3::new(0.1, 0.2, 1.5));
+    let (allocs, ()) = count_allocs(|| {
+        for k in 0..3000 {
+            if k == 500 {
+                p.set_goal(&goal).unwrap();
+                a.set_goal(qg).unwrap();
+                b.set_goal(qg).unwrap();
+            }
+            let tk = k as f64 * 1e-3;
+            let speed = Speed { nu: 1.0 - 0.3 * (tk).sin().powi(2), nu_dot: -0.3 * (2.0 * tk).sin() };
+            canon.step(1e-3, speed, &mut [&mut p, &mut a, &mut b]);
+            canon.step(1e-2, speed, &mut [&mut p, &mut a, &mut b]); // 10 internal steps
+        }
+        let _ = (p.state(), a.q(), b.omega_dot());
+    });
+    assert_eq!(allocs, 0, "allocations in step");
+    assert!(p.y().iter().all(|v| v.is_finite()) && (a.q().norm() - 1.0).abs() < 1e-12);
+
+    // Rough cost of one 1 ms step (informative only; the criterion bench of the CartesianDmp FMU is
+    // the measurement of record). Measured over the motion (t ∈ [0, τ], reset every τ) and after it
+    // (x < c_N, where every Gaussian is within reach and all 50 are evaluated).
+    let time = |p: &mut dyn controllers::dmp::canonical::TransformationSystem, a: &mut dyn controllers::dmp::canonical::TransformationSystem, b: Option<&mut dyn controllers::dmp::canonical::TransformationSystem>, after: bool| {
+        let mut canon = DmpParams { tau: 2.0, ..DmpParams::default() }.canonical();
+        if after {
+            canon.set_state(1e-3, 3.0);
+        }
+        let mut b = b;
+        let t0 = std::time::Instant::now();
+        for k in 0..20000 {
+            if !after && k % 2000 == 0 {
+                canon.reset();
+            }
+            match b.as_deref_mut() {
+                Some(b) => canon.step(1e-3, Speed::NOMINAL, &mut [&mut *p, &mut *a, b]),
+                None => canon.step(1e-3, Speed::NOMINAL, &mut [&mut *p, &mut *a]),
+            }
+        }
+        t0.elapsed().as_secs_f64() / 20000.0 * 1e6
+    };
+    for after in [false, true] {
+        let two = time(&mut p, &mut a, None, after);
+        let three = time(&mut p, &mut a, Some(&mut b), after);
+        eprintln!(
+            "one 1 ms step, 50 RBFs each, {}: position + quaternion DMP {two:.2} µs, + RM-DMP {three:.2} µs",
+            if after { "after the motion" } else { "during the motion" }
+        );
+    }
+}
