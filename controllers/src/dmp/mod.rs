@@ -2,6 +2,10 @@
 //! their forcing terms (RBF/LWR and GPR), demonstration alignment and sEMG stiffness.
 
 pub mod forcing;
+pub mod align;
+pub mod gpr;
+pub mod semg;
+pub mod stiffness;
 pub mod basis;
 pub mod canonical;
 pub mod discrete;
