@@ -4,6 +4,7 @@
 //! The math of every skillfmu method: pure Rust, no FFI, no FMI, no allocation in the
 //! per-step paths. FMU adapters in `fmu-src/` map FMI variables onto these types.
 
+pub mod admittance;
 pub mod dmp;
 pub mod math;
 pub mod pd;

@@ -260,18 +260,16 @@ fn support_set(data: &ForcingData, order: &[usize], scale: &[f64], max: Option<u
     reduce(data, order, scale, bin_key(spacing, u_min, width(lo), lo))
 }
 
+/// Relative floor of the per-dimension scales: a dimension whose targets are ~0 (a constant
+/// stiffness axis, a rotation axis component that stays zero) would otherwise be normalised into
+/// pure round-off noise, and that noise would dominate the shared hyper-parameters (the fit then
+/// chose a smooth, noisy model that under-fitted every other dimension by ~3 %).
+pub const SCALE_FLOOR: f64 = 1e-3;
+
 fn rms_scales(data: &ForcingData) -> Vec<f64> {
-    data.target
-        .iter()
-        .map(|t| {
-            let s = (t.iter().map(|v| v * v).sum::<f64>() / t.len() as f64).sqrt();
-            if s > 0.0 {
-                s
-            } else {
-                1.0
-            }
-        })
-        .collect()
+    let rms: Vec<f64> = data.target.iter().map(|t| (t.iter().map(|v| v * v).sum::<f64>() / t.len() as f64).sqrt()).collect();
+    let largest = rms.iter().copied().fold(0.0, f64::max);
+    rms.iter().map(|&s| if largest > 0.0 { s.max(SCALE_FLOOR * largest) } else { 1.0 }).collect()
 }
 
 // ---- factorisation and likelihood (§B.2, §B.3) -----------------------------------------------------

@@ -11,5 +11,6 @@ pub mod canonical;
 pub mod discrete;
 pub mod quaternion_dmp;
 pub mod rm_dmp;
+pub mod skill;
 #[cfg(test)]
 mod tests;

@@ -1,0 +1,499 @@
+//! Adaptive RBF-NN finite-time backstepping controller (equations.md §F.3–F.9, seed 002 §4) for a
+//! 7-DOF arm with nominal model M₀, C₀, G₀ from an [`Arm<7>`]. Per joint i, every step:
+//! ```text
+//! e₁ = q − q_r,  ė₁ = q̇ − q̇_r,  ρ = b k_a(t)                                    (§F.4, funnel.rs)
+//! α  = q̇_r − K₁ e₁ − H₁ K_v1 + (k̇_a/k_a) e₁                                     (§F.5, eq. 35)
+//! α̇  = first-order-filtered backward difference of α (τ_α = 5 ms)                (§F.5 [choice, verified])
+//! e₂ = q̇ − α,  s = c e₁ + e₂,  K_v2 = e₁/(ρ² − e₁²),  K_s = pow(s, 2γ−1)        (§F.6, eq. 37)
+//! u  = M₀ [α̇ − K_v2 − c ė₁ − H₂ K_s − K₂ s − β sat(s/φ) + Ŵᵀθ(Z)] + C₀ q̇ + G₀ − J₀ᵀ[F_e; τ_e]   (§F.7)
+//! dŴᵢ/dt = −Γᵢ (θ(Z) sᵢ + σ Ŵᵢ)                                                   (§F.8, eq. 47; rbf.rs)
+//! τ  = clamp(u, ±τ_max)                                                           (torque limits, §F.10)
+//! ```
+//! `Ŵᵀθ` is inside `M₀[…]` and the wrench term is `−J₀ᵀ[F_e; τ_e]` (both §F.7 [choice]); with the
+//! plant `M q̈ + C q̇ + G = u + Jᵀ[F_e; τ_e]` (§F.3) the closed loop is `ṡ = −K_v2 − H₂K_s − K₂s
+//! − β sat(s/φ) + W̃ᵀθ − ε`, and eq. 47 cancels `W̃ᵀθ sᵢ` in V̇ (the sign of §F.8's [correction]).
+//!
+//! # Choices for the parameters §F.9 leaves open (all exposed, defaults below)
+//! * **β = 0.5 rad/s², φ = 0.05 rad/s**: sat(s/φ) replaces sign(s) (§F.7); β/φ = 10 /s is the
+//!   same order as K₂, so the boundary layer adds robustness against the network residual ε
+//!   without becoming the dominant (chattering-prone at 1 kHz) gain.
+//! * **Γ = 100, σ = 1e-4, L = 64, widths 0.05 rad / 0.25 rad/s, spacing 1 width** (rbf.rs). Γ:
+//!   linearising the loop per joint, `ṡ ≈ −e/ρ² − k₂ s + Ŵᵀθ − f` with `Ŵᵀθ ≈ −Γ‖θ‖²∫s` gives
+//!   `p³ + (k₂+c+k₁)p² + (k₂(c+k₁) + 1/ρ² + Γ')p + (c+k₁)Γ'`, Hurwitz for every Γ' ≥ 0, slowest
+//!   root ≈ (c+k₁)Γ'/(k₂(c+k₁) + 1/ρ² + Γ') ≈ 3 /s for Γ' = 100, ρ = 0.05. The sampled loop (1 ms,
+//!   5 ms α̇ filter, nodes 0.05 rad wide crossed by errors of the same size) is less tolerant:
+//!   a sweep on the perturbed WAM circle (tests.rs, k∞ = 0.05) gave 2nd-half joint RMSE 18.6, 13.8,
+//!   7.9, 10.4, 11.8 mrad for Γ = 20, 50, 100, 200, 400 (Γ = 0: 21.4 mrad), and from Γ = 200 on
+//!   torque saturation and brief funnel violations on the wrist. Γ = 100 is the default.
+//!   σ small keeps the cap |θsᵢ|/σ on the weights far away (§F.8: σ ≈ 1e-4).
+//! * **τ_α = 5 ms** (§F.5), **ε = 0.01** of the barrier clamp (funnel.rs).
+//!
+//! # Barrier safety, torque limits, bad inputs
+//! * Barrier approach / violation: funnel.rs (clamped evaluation at (1 − ε)ρ, flags, counters).
+//! * Torques are clamped to the arm's `torque_limit` (or `FtcParams::torque_limit`); the raw law is
+//!   reported as `tau_unsaturated`, saturation per joint in `saturated`, new episodes in
+//!   `saturation_started` and counted (crate::pd::Saturation).
+//! * Inputs: NaN/±Inf anywhere → `StepError::NonFinite`; finite but implausible values (|q| >
+//!   `max_abs_q`, |q̇| > `max_abs_qd`, ‖wrench‖∞ > `max_wrench`, |q̈_r| > 1e6) →
+//!   `StepError::OutOfRange`. **Typed error, no state change** (filters, weights, counters except
+//!   `rejected_inputs` untouched), and the caller decides the torque — [`Ftc::hold_torque`] gives
+//!   the nominal gravity torque, clamped, as the safe fallback. A non-finite result of the law
+//!   itself (not reachable with validated inputs) gives `StepError::Numerical`, also without state
+//!   change. The step never returns NaN.
+
+// Index loops over the joints keep the per-joint formulas readable next to equations.md.
+#![allow(clippy::needless_range_loop)]
+
+use super::funnel::{barrier, spow, FunnelParams};
+use super::joint_command::JointRef;
+use super::rbf::{RbfNet, RbfParams};
+use super::state::{Reader, StateError, Writer};
+use super::{StepError, DOF};
+use crate::pd::Saturation;
+use crate::robot::Arm;
+use nalgebra::{SVector, Vector6};
+use serde::{Deserialize, Serialize};
+
+/// How α̇ is obtained (§F.5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum AlphaDot {
+    /// First-order-filtered backward difference of α, time constant `alpha_dot_tau` (default).
+    Filtered,
+    /// The seed's analytic derivative (contains |e₁|^(2γ−2) ė₁, unbounded as e₁ → 0; |e₁| is
+    /// floored at 1e-12 so it stays finite). For comparison only — §F.5 rejects it.
+    Analytic,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FtcParams {
+    pub funnel: FunnelParams,
+    /// k₁ᵢ = 20, k₂ᵢ = 10, h₁ᵢ = h₂ᵢ = 0.01, γ = 0.6, c = 2 (§F.9).
+    pub k1: [f64; DOF],
+    pub k2: [f64; DOF],
+    pub h1: [f64; DOF],
+    pub h2: [f64; DOF],
+    pub gamma: f64,
+    pub c: f64,
+    /// β [rad/s²] per joint. Default 0.5 (module notes).
+    pub beta: [f64; DOF],
+    /// φ [rad/s] of sat(s/φ). Default 0.05.
+    pub phi: f64,
+    pub alpha_dot: AlphaDot,
+    /// τ_α [s]. Default 0.005.
+    pub alpha_dot_tau: f64,
+    pub rbf: RbfParams,
+    /// Torque limits [N m]; `None` (default) takes the arm's `torque_limit`s.
+    pub torque_limit: Option<[f64; DOF]>,
+    /// Input plausibility bounds (module notes). Defaults 4π rad, 50 rad/s, 1e4 N / N m.
+    pub max_abs_q: f64,
+    pub max_abs_qd: f64,
+    pub max_wrench: f64,
+}
+
+impl Default for FtcParams {
+    fn default() -> Self {
+        FtcParams {
+            funnel: FunnelParams::default(),
+            k1: [20.0; DOF],
+            k2: [10.0; DOF],
+            h1: [0.01; DOF],
+            h2: [0.01; DOF],
+            gamma: 0.6,
+            c: 2.0,
+            beta: [0.5; DOF],
+            phi: 0.05,
+            alpha_dot: AlphaDot::Filtered,
+            alpha_dot_tau: 0.005,
+            rbf: RbfParams::default(),
+            torque_limit: None,
+            max_abs_q: 4.0 * std::f64::consts::PI,
+            max_abs_qd: 50.0,
+            max_wrench: 1e4,
+        }
+    }
+}
+
+impl FtcParams {
+    pub fn check(&self) -> Result<(), String> {
+        self.funnel.check()?;
+        self.rbf.check()?;
+        let nonneg = |x: &f64| x.is_finite() && *x >= 0.0;
+        if ![&self.k1, &self.k2, &self.h1, &self.h2, &self.beta].iter().all(|a| a.iter().all(nonneg)) {
+            return Err("ftc: k1, k2, h1, h2, beta must be >= 0 and finite".into());
+        }
+        if !(self.gamma > 0.5 && self.gamma < 1.0) {
+            return Err("ftc: gamma must be in (0.5, 1) (§F.4)".into());
+        }
+        if !(self.c.is_finite() && self.c > 0.0 && self.phi.is_finite() && self.phi > 0.0) {
+            return Err("ftc: c and phi must be > 0 and finite".into());
+        }
+        if !(self.alpha_dot_tau.is_finite() && self.alpha_dot_tau >= 0.0) {
+            return Err("ftc: alpha_dot_tau must be >= 0 and finite".into());
+        }
+        if let Some(t) = &self.torque_limit {
+            if !t.iter().all(|&x| x.is_finite() && x > 0.0) {
+                return Err("ftc: torque limits must be > 0 and finite".into());
+            }
+        }
+        if ![self.max_abs_q, self.max_abs_qd, self.max_wrench].iter().all(|&x| x.is_finite() && x > 0.0) {
+            return Err("ftc: input bounds must be > 0 and finite".into());
+        }
+        Ok(())
+    }
+}
+
+/// Everything one step computes (per joint), for the FMU's outputs and for logging.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct FtcOutput {
+    /// Commanded torque (saturated).
+    pub tau: [f64; DOF],
+    /// The law before saturation.
+    pub tau_unsaturated: [f64; DOF],
+    pub e1: [f64; DOF],
+    pub e1_dot: [f64; DOF],
+    pub s: [f64; DOF],
+    pub rho: [f64; DOF],
+    pub alpha: [f64; DOF],
+    pub alpha_dot: [f64; DOF],
+    /// Ŵᵢᵀθ(Z).
+    pub network: [f64; DOF],
+    /// ‖Ŵᵢ‖ (after this step's adaptation).
+    pub weight_norm: [f64; DOF],
+    /// Barrier value ½ ln(ρ²/(ρ² − e_c²)) per joint.
+    pub barrier: [f64; DOF],
+    pub saturated: [bool; DOF],
+    pub saturation_started: [bool; DOF],
+    /// |e₁| in the band [(1 − ε)ρ, ρ): barrier evaluated at its clamp.
+    pub near_barrier: [bool; DOF],
+    /// |e₁| ≥ ρ: funnel violated, fallback law active (funnel.rs).
+    pub violation: [bool; DOF],
+    pub violation_started: [bool; DOF],
+}
+
+/// Event counters for the FMU's log (saved with the state).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct FtcCounters {
+    pub steps: u64,
+    /// Steps with at least one joint saturated / near the barrier / violating the funnel.
+    pub saturated_steps: u64,
+    pub near_steps: u64,
+    pub violation_steps: u64,
+    /// Joint-episodes started (a joint entering saturation / violation).
+    pub saturation_episodes: u64,
+    pub violation_episodes: u64,
+    /// Steps refused with a typed error.
+    pub rejected_inputs: u64,
+}
+
+/// Per-step state besides the network (Copy: committed at the end of a successful step).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+struct Dyn {
+    started: bool,
+    t0: f64,
+    have_prev: bool,
+    alpha_prev: [f64; DOF],
+    alpha_dot: [f64; DOF],
+    saturation: Saturation<DOF>,
+    violation_active: [bool; DOF],
+    counters: FtcCounters,
+}
+
+pub struct Ftc {
+    arm: Arm<DOF>,
+    params: FtcParams,
+    dt: f64,
+    tau_max: [f64; DOF],
+    net: RbfNet,
+    st: Dyn,
+    out: FtcOutput,
+}
+
+pub(crate) fn check_finite(x: &[f64], what: &'static str) -> Result<(), StepError> {
+    if x.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(StepError::NonFinite { what })
+    }
+}
+
+pub(crate) fn check_bound(x: &[f64], bound: f64, what: &'static str) -> Result<(), StepError> {
+    if x.iter().all(|v| v.abs() <= bound) {
+        Ok(())
+    } else {
+        Err(StepError::OutOfRange { what })
+    }
+}
+
+impl Ftc {
+    /// `arm` is the controller's nominal model (M₀, C₀, G₀, J₀); `dt` the control period [s].
+    pub fn new(arm: &Arm<DOF>, params: FtcParams, dt: f64) -> Result<Self, String> {
+        params.check()?;
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err("ftc: dt must be > 0 and finite".into());
+        }
+        let tau_max = params.torque_limit.unwrap_or(std::array::from_fn(|i| arm.links[i].torque_limit));
+        Ok(Ftc { arm: arm.clone(), params, dt, tau_max, net: RbfNet::new(params.rbf)?, st: Dyn::default(), out: FtcOutput::default() })
+    }
+
+    pub fn params(&self) -> &FtcParams {
+        &self.params
+    }
+    pub fn arm(&self) -> &Arm<DOF> {
+        &self.arm
+    }
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+    pub fn torque_limits(&self) -> &[f64; DOF] {
+        &self.tau_max
+    }
+    pub fn network(&self) -> &RbfNet {
+        &self.net
+    }
+    #[cfg(test)]
+    pub(crate) fn network_mut(&mut self) -> &mut RbfNet {
+        &mut self.net
+    }
+    pub fn counters(&self) -> &FtcCounters {
+        &self.st.counters
+    }
+    pub fn output(&self) -> &FtcOutput {
+        &self.out
+    }
+    /// Funnel start time (None before the first step).
+    pub fn funnel_start(&self) -> Option<f64> {
+        self.st.started.then_some(self.st.t0)
+    }
+    /// Starts the funnel at t0 (otherwise it starts at the first step's t).
+    pub fn start_funnel(&mut self, t0: f64) {
+        self.st.started = true;
+        self.st.t0 = t0;
+    }
+    /// Back to the state after construction (weights and nodes cleared).
+    pub fn reset(&mut self) {
+        self.st = Dyn::default();
+        self.out = FtcOutput::default();
+        self.net.reset();
+    }
+    pub(crate) fn note_rejected(&mut self) {
+        self.st.counters.rejected_inputs += 1;
+    }
+
+    /// Safe fallback torque: the nominal gravity torque G₀(q), clamped to the limits (for a caller
+    /// that received an error; `q` must be finite).
+    pub fn hold_torque(&self, q: &[f64; DOF]) -> [f64; DOF] {
+        let g = self.arm.gravity_torque(q);
+        std::array::from_fn(|i| if g[i].is_finite() { g[i].clamp(-self.tau_max[i], self.tau_max[i]) } else { 0.0 })
+    }
+
+    pub(crate) fn validate(&self, t: f64, q: &[f64; DOF], qd: &[f64; DOF], r: &JointRef, wrench: &[f64; 6]) -> Result<(), StepError> {
+        let p = &self.params;
+        check_finite(&[t], "t")?;
+        check_finite(q, "q")?;
+        check_finite(qd, "qd")?;
+        check_finite(&r.q, "q_r")?;
+        check_finite(&r.qd, "qd_r")?;
+        check_finite(&r.qdd, "qdd_r")?;
+        check_finite(wrench, "wrench")?;
+        check_bound(q, p.max_abs_q, "q")?;
+        check_bound(qd, p.max_abs_qd, "qd")?;
+        check_bound(&r.q, p.max_abs_q, "q_r")?;
+        check_bound(&r.qd, p.max_abs_qd, "qd_r")?;
+        check_bound(&r.qdd, 1e6, "qdd_r")?;
+        check_bound(wrench, p.max_wrench, "wrench")
+    }
+
+    /// One control step at time t (module notes). On error nothing but `rejected_inputs` changes.
+    /// Allocation-free.
+    pub fn step(&mut self, t: f64, q: &[f64; DOF], qd: &[f64; DOF], r: &JointRef, wrench: &[f64; 6]) -> Result<&FtcOutput, StepError> {
+        if let Err(e) = self.validate(t, q, qd, r, wrench) {
+            self.note_rejected();
+            return Err(e);
+        }
+        let p = self.params;
+        let dt = self.dt;
+        let mut st = self.st;
+        if !st.started {
+            st.started = true;
+            st.t0 = t;
+        }
+        let tf = t - st.t0;
+        let (ka, ka_dot) = p.funnel.k_a(tf);
+        let ka_ddot = -p.funnel.a * ka_dot;
+        let (g, pw) = (p.gamma, 2.0 * p.gamma - 1.0);
+        let mut o = FtcOutput::default();
+        let mut kv2 = [0.0; DOF];
+        let mut alpha_analytic = [0.0; DOF];
+        for i in 0..DOF {
+            let e = q[i] - r.q[i];
+            let ed = qd[i] - r.qd[i];
+            let b = barrier(&p.funnel, i, e, ka, ka_dot, g);
+            o.e1[i] = e;
+            o.e1_dot[i] = ed;
+            o.rho[i] = b.rho;
+            o.barrier[i] = b.v1;
+            o.near_barrier[i] = b.near;
+            o.violation[i] = b.violation;
+            kv2[i] = b.k_v2;
+            let kr = ka_dot / ka; // = ρ̇/ρ (b is constant per sign)
+            o.alpha[i] = r.qd[i] - p.k1[i] * e - p.h1[i] * b.k_v1 + kr * e;
+            if p.alpha_dot == AlphaDot::Analytic {
+                // d/dt of eq. 35 with e_c's derivative (ė inside the clamp, (1−ε)ρ̇ on it).
+                let clamped = b.e_c != e;
+                let ecd = if clamped { (1.0 - p.funnel.barrier_eps) * b.rho_dot * e.signum() } else { ed };
+                let gap_dot = 2.0 * b.rho * b.rho_dot - 2.0 * b.e_c * ecd;
+                let kv1_dot = pw * b.e_c.abs().max(1e-12).powf(pw - 1.0) * ecd * b.gap.powf(1.0 - g)
+                    + spow(b.e_c, pw) * (1.0 - g) * b.gap.powf(-g) * gap_dot;
+                let kr_dot = ka_ddot / ka - kr * kr;
+                alpha_analytic[i] = r.qdd[i] - p.k1[i] * ed - p.h1[i] * kv1_dot + kr_dot * e + kr * ed;
+            }
+        }
+        // α̇ (§F.5): filtered backward difference, 0 on the first step.
+        let a = if p.alpha_dot_tau > 0.0 { (-dt / p.alpha_dot_tau).exp() } else { 0.0 };
+        for i in 0..DOF {
+            o.alpha_dot[i] = match p.alpha_dot {
+                AlphaDot::Analytic => alpha_analytic[i],
+                AlphaDot::Filtered if st.have_prev => a * st.alpha_dot[i] + (1.0 - a) * (o.alpha[i] - st.alpha_prev[i]) / dt,
+                AlphaDot::Filtered => 0.0,
+            };
+        }
+        // Network at Z = [q; q̇] (rbf.rs).
+        o.network = self.net.eval(q, qd);
+        let mut v = SVector::<f64, DOF>::zeros();
+        for i in 0..DOF {
+            let e2 = qd[i] - o.alpha[i];
+            let s = p.c * o.e1[i] + e2;
+            o.s[i] = s;
+            let sat = (s / p.phi).clamp(-1.0, 1.0);
+            v[i] = o.alpha_dot[i] - kv2[i] - p.c * o.e1_dot[i] - p.h2[i] * spow(s, pw) - p.k2[i] * s - p.beta[i] * sat + o.network[i];
+        }
+        // u = M₀ v + C₀ q̇ + G₀ − J₀ᵀ w  (§F.7)
+        let m0 = self.arm.mass_matrix(q);
+        let cg = self.arm.rnea(q, qd, &[0.0; DOF], true);
+        let jt_w = self.arm.tool_jacobian(q).transpose() * Vector6::from(*wrench);
+        let mv = m0 * v;
+        for i in 0..DOF {
+            o.tau_unsaturated[i] = mv[i] + cg[i] - jt_w[i];
+        }
+        if !o.tau_unsaturated.iter().chain(&o.alpha_dot).chain(&o.s).all(|x| x.is_finite()) {
+            self.note_rejected();
+            return Err(StepError::Numerical);
+        }
+        o.tau = o.tau_unsaturated;
+        o.saturation_started = st.saturation.apply(&mut o.tau, &self.tau_max);
+        o.saturated = st.saturation.active;
+        // Commit: filters, events, counters, then the network (adaptation + node placement).
+        let c = &mut st.counters;
+        c.steps += 1;
+        c.saturated_steps += o.saturated.iter().any(|&x| x) as u64;
+        c.near_steps += o.near_barrier.iter().any(|&x| x) as u64;
+        c.violation_steps += o.violation.iter().any(|&x| x) as u64;
+        for i in 0..DOF {
+            o.violation_started[i] = o.violation[i] && !st.violation_active[i];
+            c.saturation_episodes += o.saturation_started[i] as u64;
+            c.violation_episodes += o.violation_started[i] as u64;
+        }
+        st.violation_active = o.violation;
+        st.alpha_prev = o.alpha;
+        st.alpha_dot = o.alpha_dot;
+        st.have_prev = true;
+        self.net.adapt(&o.s, dt);
+        self.net.place(&r.q, &r.qd);
+        o.weight_norm = self.net.weight_norms();
+        self.st = st;
+        self.out = o;
+        Ok(&self.out)
+    }
+
+    pub fn state_len(&self) -> usize {
+        // started, t0, have_prev, α_prev, α̇, saturation, violation, 7 counters, output, network
+        3 + 4 * DOF + 7 + OUTPUT_LEN + self.net.state_len()
+    }
+
+    pub fn save(&self, w: &mut Writer) -> Result<(), StateError> {
+        let s = &self.st;
+        w.put_bools(&[s.started])?;
+        w.put1(s.t0)?;
+        w.put_bools(&[s.have_prev])?;
+        w.put(&s.alpha_prev)?;
+        w.put(&s.alpha_dot)?;
+        w.put_bools(&s.saturation.active)?;
+        w.put_bools(&s.violation_active)?;
+        let c = &s.counters;
+        for n in [c.steps, c.saturated_steps, c.near_steps, c.violation_steps, c.saturation_episodes, c.violation_episodes, c.rejected_inputs] {
+            w.put1(n as f64)?;
+        }
+        save_output(&self.out, w)?;
+        self.net.save(w)
+    }
+
+    /// Reads the whole state; commits only if all of it is valid (the network is loaded into a
+    /// copy first — loading is not a per-step path, so that allocation is allowed).
+    pub fn load(&mut self, r: &mut Reader) -> Result<(), StateError> {
+        let mut s = Dyn::default();
+        let mut b = [false];
+        r.get_bools(&mut b)?;
+        s.started = b[0];
+        s.t0 = r.get1()?;
+        r.get_bools(&mut b)?;
+        s.have_prev = b[0];
+        r.get(&mut s.alpha_prev)?;
+        r.get(&mut s.alpha_dot)?;
+        r.get_bools(&mut s.saturation.active)?;
+        r.get_bools(&mut s.violation_active)?;
+        let c = &mut s.counters;
+        for n in [
+            &mut c.steps,
+            &mut c.saturated_steps,
+            &mut c.near_steps,
+            &mut c.violation_steps,
+            &mut c.saturation_episodes,
+            &mut c.violation_episodes,
+            &mut c.rejected_inputs,
+        ] {
+            *n = r.get_count()?;
+        }
+        let out = load_output(r)?;
+        let mut net = self.net.clone();
+        net.load(r)?;
+        self.net = net;
+        self.st = s;
+        self.out = out;
+        Ok(())
+    }
+}
+
+const OUTPUT_LEN: usize = 16 * DOF;
+
+fn save_output(o: &FtcOutput, w: &mut Writer) -> Result<(), StateError> {
+    for a in [&o.tau, &o.tau_unsaturated, &o.e1, &o.e1_dot, &o.s, &o.rho, &o.alpha, &o.alpha_dot, &o.network, &o.weight_norm, &o.barrier] {
+        w.put(a)?;
+    }
+    for b in [&o.saturated, &o.saturation_started, &o.near_barrier, &o.violation, &o.violation_started] {
+        w.put_bools(b)?;
+    }
+    Ok(())
+}
+
+fn load_output(r: &mut Reader) -> Result<FtcOutput, StateError> {
+    let mut o = FtcOutput::default();
+    for a in [
+        &mut o.tau,
+        &mut o.tau_unsaturated,
+        &mut o.e1,
+        &mut o.e1_dot,
+        &mut o.s,
+        &mut o.rho,
+        &mut o.alpha,
+        &mut o.alpha_dot,
+        &mut o.network,
+        &mut o.weight_norm,
+        &mut o.barrier,
+    ] {
+        r.get(a)?;
+    }
+    for b in [&mut o.saturated, &mut o.saturation_started, &mut o.near_barrier, &mut o.violation, &mut o.violation_started] {
+        r.get_bools(b)?;
+    }
+    Ok(o)
+}

@@ -1,0 +1,212 @@
+//! RBF network approximating `f = M₀⁻¹Δ` (equations.md §F.7–F.8), one weight vector per joint,
+//! σ-modified adaptation exactly as seed 002 eq. 47: `dŴᵢ/dt = −Γᵢ (θ(Z) sᵢ + σ Ŵᵢ)`.
+//!
+//! # Input and nodes [choice]
+//! * Z = [q; q̇] (§F.8 allows it; α and α̇ add nothing the controller does not already see in q̇
+//!   and would inject the α̇ filter's noise into θ). Components are scaled by the node widths:
+//!   `Z_n = [q / w_q; q̇ / w_v]`, `θ_j = exp(−½ ‖Z_n − c_j‖²)` (unnormalised Gaussians).
+//!   Defaults w_q = 0.05 rad, w_v = 0.25 rad/s: on the §F.10 circle (joint excursions ≈ 0.1 rad,
+//!   speeds ≈ 0.06 rad/s) the nodes then resolve the path in q, and the velocity dimension only
+//!   separates genuinely different motions.
+//! * Centres are placed **online along the reference** (not a grid: a grid over the joint range is
+//!   flat along a 5 cm circle, §F.8): at every step the reference point `Z_r = [q_r; q̇_r]` becomes a
+//!   new node when it is farther than `spacing` (default 1.0, in width units) from every existing
+//!   node and fewer than `capacity` (L, default 64) nodes exist. The first pass of a periodic
+//!   reference thus lays a chain of nodes ~1 width apart (≈ 15–20 on the circle), later passes reuse
+//!   them. Storage for all L nodes is allocated at construction; placement only fills it.
+//! * New nodes start with zero weights; Γ = 0 disables adaptation (Ŵ stays 0, the network output
+//!   is 0 — controller (b) of the issue).
+//! * Integration of eq. 47: explicit Euler with the controller step (Γσ dt ≪ 1 and Γ‖θ‖² dt ≪ 1 for
+//!   the defaults).
+
+// Index loops over the joints keep the per-joint formulas readable next to equations.md.
+#![allow(clippy::needless_range_loop)]
+
+use super::state::{Reader, StateError, Writer};
+use super::DOF;
+use serde::{Deserialize, Serialize};
+
+/// Input dimension of the network: [q; q̇].
+pub const INPUT: usize = 2 * DOF;
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RbfParams {
+    /// L: maximal number of nodes. Default 64.
+    pub capacity: usize,
+    /// w_q [rad]. Default 0.05.
+    pub width_q: f64,
+    /// w_v [rad/s]. Default 0.25.
+    pub width_qd: f64,
+    /// Distance (in widths) from every node beyond which a reference point becomes a node. Default 1.0.
+    pub spacing: f64,
+    /// Γᵢ per joint (eq. 47). Default 100 (see ftc.rs for the choice). 0 disables adaptation.
+    pub gain: [f64; DOF],
+    /// σ of the σ-modification. Default 1e-4 (§F.8: keep the leakage Γσ small).
+    pub sigma: f64,
+}
+
+impl Default for RbfParams {
+    fn default() -> Self {
+        RbfParams { capacity: 64, width_q: 0.05, width_qd: 0.25, spacing: 1.0, gain: [100.0; DOF], sigma: 1e-4 }
+    }
+}
+
+impl RbfParams {
+    pub fn check(&self) -> Result<(), String> {
+        let pos = |x: f64| x.is_finite() && x > 0.0;
+        if self.capacity == 0 || self.capacity > 4096 {
+            return Err("rbf: capacity must be in 1..=4096".into());
+        }
+        if !(pos(self.width_q) && pos(self.width_qd) && pos(self.spacing)) {
+            return Err("rbf: widths and spacing must be > 0 and finite".into());
+        }
+        if !(self.gain.iter().all(|&g| g.is_finite() && g >= 0.0) && self.sigma.is_finite() && self.sigma >= 0.0) {
+            return Err("rbf: gain (Γ) and sigma must be >= 0 and finite".into());
+        }
+        Ok(())
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct RbfNet {
+    params: RbfParams,
+    count: usize,
+    centres: Vec<[f64; INPUT]>,
+    weights: Vec<[f64; DOF]>,
+    theta: Vec<f64>,
+    /// Test-only: flips the sign of the θ sᵢ term of eq. 47 (the sign error of an earlier
+    /// equations.md), to show that the closed-loop tests detect it.
+    flip_sign: bool,
+}
+
+impl RbfNet {
+    pub fn new(params: RbfParams) -> Result<Self, String> {
+        params.check()?;
+        let l = params.capacity;
+        Ok(RbfNet {
+            params,
+            count: 0,
+            centres: vec![[0.0; INPUT]; l],
+            weights: vec![[0.0; DOF]; l],
+            theta: vec![0.0; l],
+            flip_sign: false,
+        })
+    }
+
+    pub fn params(&self) -> &RbfParams {
+        &self.params
+    }
+    /// Nodes placed so far.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+    pub fn centres(&self) -> &[[f64; INPUT]] {
+        &self.centres[..self.count]
+    }
+    pub fn weights(&self) -> &[[f64; DOF]] {
+        &self.weights[..self.count]
+    }
+    pub fn reset(&mut self) {
+        self.count = 0;
+    }
+    #[cfg(test)]
+    pub(crate) fn set_flip_sign(&mut self, f: bool) {
+        self.flip_sign = f;
+    }
+
+    fn scaled(&self, q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; INPUT] {
+        let mut z = [0.0; INPUT];
+        for i in 0..DOF {
+            z[i] = q[i] / self.params.width_q;
+            z[DOF + i] = qd[i] / self.params.width_qd;
+        }
+        z
+    }
+
+    /// Network output `Ŵᵢᵀθ(Z)` per joint at Z = [q; q̇]; leaves θ in the internal buffer for `adapt`.
+    pub fn eval(&mut self, q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
+        let z = self.scaled(q, qd);
+        let mut out = [0.0; DOF];
+        for j in 0..self.count {
+            let c = &self.centres[j];
+            let d2: f64 = (0..INPUT).map(|k| (z[k] - c[k]) * (z[k] - c[k])).sum();
+            let th = (-0.5 * d2).exp();
+            self.theta[j] = th;
+            for i in 0..DOF {
+                out[i] += self.weights[j][i] * th;
+            }
+        }
+        out
+    }
+
+    /// One Euler step of eq. 47 with the θ of the last `eval`.
+    pub fn adapt(&mut self, s: &[f64; DOF], dt: f64) {
+        let sign = if self.flip_sign { -1.0 } else { 1.0 };
+        for j in 0..self.count {
+            let th = self.theta[j];
+            for i in 0..DOF {
+                let w = &mut self.weights[j][i];
+                *w -= dt * self.params.gain[i] * (sign * th * s[i] + self.params.sigma * *w);
+            }
+        }
+    }
+
+    /// Online node placement at the reference point (module notes). Returns true if a node was added.
+    pub fn place(&mut self, q_r: &[f64; DOF], qd_r: &[f64; DOF]) -> bool {
+        if self.count >= self.params.capacity {
+            return false;
+        }
+        let z = self.scaled(q_r, qd_r);
+        let s2 = self.params.spacing * self.params.spacing;
+        let far = (0..self.count).all(|j| {
+            let c = &self.centres[j];
+            (0..INPUT).map(|k| (z[k] - c[k]) * (z[k] - c[k])).sum::<f64>() > s2
+        });
+        if far {
+            self.centres[self.count] = z;
+            self.weights[self.count] = [0.0; DOF];
+            self.count += 1;
+        }
+        far
+    }
+
+    /// ‖Ŵᵢ‖ per joint.
+    pub fn weight_norms(&self) -> [f64; DOF] {
+        let mut n = [0.0; DOF];
+        for w in &self.weights[..self.count] {
+            for i in 0..DOF {
+                n[i] += w[i] * w[i];
+            }
+        }
+        n.map(f64::sqrt)
+    }
+
+    /// count, then all L centres and weights (unused slots included: fixed length).
+    pub fn state_len(&self) -> usize {
+        1 + self.params.capacity * (INPUT + DOF)
+    }
+
+    pub fn save(&self, w: &mut Writer) -> Result<(), StateError> {
+        w.put1(self.count as f64)?;
+        for j in 0..self.params.capacity {
+            w.put(&self.centres[j])?;
+            w.put(&self.weights[j])?;
+        }
+        Ok(())
+    }
+
+    /// Loads into place; on error the network may be partly overwritten (the caller validates the
+    /// whole state first, see `AdmittanceFtc::load`).
+    pub fn load(&mut self, r: &mut Reader) -> Result<(), StateError> {
+        let count = r.get_count()? as usize;
+        if count > self.params.capacity {
+            return Err(StateError::Invalid("RBF node count exceeds capacity"));
+        }
+        for j in 0..self.params.capacity {
+            r.get(&mut self.centres[j])?;
+            r.get(&mut self.weights[j])?;
+        }
+        self.count = count;
+        Ok(())
+    }
+}
