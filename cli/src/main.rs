@@ -1,23 +1,35 @@
 //! `skillfmu`: the project's command-line tool.
 //!
+//! - `skillfmu learn dmp --demo A.csv … --out model.json`: learn a skill (DMP with LWR or GPR
+//!   forcing, quaternion or Riemannian orientation, stiffness from k_* or sEMG columns).
+//! - `skillfmu rollout --model model.json --out rollout.csv`: reproduce / generalise it.
 //! - `skillfmu robot eval --robot robots/wam.json < states.json > values.json`
 //!   evaluates the Rust robot model (FK, Jacobian, J̇q̇, M, C q̇, G) on a batch of states; the
 //!   Python cross-checks against MuJoCo and Pinocchio call it, so they test this code and not a
 //!   copy of its formulas.
 
+mod args;
 mod demo;
+mod learn;
 mod robot_eval;
+mod rollout;
 
 use std::process::ExitCode;
 
-fn usage() -> &'static str {
-    "usage: skillfmu robot eval --robot <description.json>   (states as JSON on stdin, values as JSON on stdout)"
+fn usage() -> String {
+    format!(
+        "usage:\n  {}\n  {}\n  skillfmu robot eval --robot <description.json>   (states as JSON on stdin, values as JSON on stdout)",
+        learn::USAGE,
+        rollout::USAGE
+    )
 }
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
         ["robot", "eval", rest @ ..] => robot_eval::run(rest),
+        ["learn", "dmp", rest @ ..] => learn::run(rest),
+        ["rollout", rest @ ..] => rollout::run(rest),
         ["--help"] | ["-h"] | [] => {
             println!("{}", usage());
             Ok(())

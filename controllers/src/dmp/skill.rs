@@ -283,7 +283,7 @@ fn aligned(demos: &[SkillDemo]) -> Result<(Vec<SkillDemo>, usize), String> {
                 let c = columns(k);
                 warp.iter().map(|&tq| std::array::from_fn(|j| lerp(&c[j], tq))).collect()
             }),
-            joints: d.joints.as_ref().map(|j| warp.iter().map(|&tq| j.iter().map(|c| lerp(c, tq)).collect()).collect()),
+            joints: d.joints.as_ref().map(|j| j.iter().map(|c| warp.iter().map(|&tq| lerp(c, tq)).collect()).collect()),
         });
     }
     Ok((out, a.medoid))

@@ -1,0 +1,108 @@
+//! `skillfmu rollout`: a skill model → a sampled trajectory (CSV: the demonstration columns plus
+//! velocities and accelerations).
+
+use crate::args::Args;
+use controllers::dmp::canonical::Speed;
+use controllers::dmp::skill::{Skill, SkillModel};
+use controllers::math::quaternion::Quat;
+use std::fmt::Write;
+
+const FLAGS: &[&str] = &["model", "dt", "goal", "tau", "duration", "out"];
+
+pub const USAGE: &str = "skillfmu rollout --model model.json [--dt 0.001] [--goal x,y,z[,qw,qx,qy,qz] | j1,…,jn] [--tau T] \
+[--duration D] --out rollout.csv";
+
+pub fn run(args: &[&str]) -> Result<(), String> {
+    let a = Args::parse("rollout", args, FLAGS)?;
+    let path = a.required("model")?;
+    let out = a.required("out")?;
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+    let mut skill = Skill::new(SkillModel::from_json(&text, path)?)?;
+    let dt = a.number("dt")?.unwrap_or(1e-3);
+    if !(dt > 0.0 && dt.is_finite()) {
+        return Err(format!("rollout: --dt {dt} must be > 0"));
+    }
+    if let Some(tau) = a.number("tau")? {
+        if !(tau > 0.0 && tau.is_finite()) {
+            return Err(format!("rollout: --tau {tau} must be > 0"));
+        }
+        skill.canonical_mut().tau = tau; // temporal scaling (equations.md §A.6)
+    }
+    if let Some(goal) = a.numbers("goal")? {
+        set_goal(&mut skill, &goal)?;
+    }
+    skill.refresh(Speed::NOMINAL);
+    // Long enough for the phase to decay and the motion to settle unless told otherwise.
+    let duration = a.number("duration")?.unwrap_or(1.2 * skill.canonical().tau);
+    let steps = (duration / dt).round() as usize;
+    let mut csv = header(&skill);
+    for k in 0..=steps {
+        if k > 0 {
+            skill.step(dt, Speed::NOMINAL);
+        }
+        row(&mut csv, k as f64 * dt, &skill);
+    }
+    std::fs::write(out, csv).map_err(|e| format!("{out}: {e}"))?;
+    eprintln!("rollout: wrote {out} ({} samples, dt = {dt} s)", steps + 1);
+    Ok(())
+}
+
+fn set_goal(skill: &mut Skill, goal: &[f64]) -> Result<(), String> {
+    if let Some(j) = skill.joints.as_mut() {
+        return j.set_goal(goal);
+    }
+    match goal.len() {
+        3 | 7 => {
+            if let Some(p) = skill.position.as_mut() {
+                p.set_goal(&goal[..3])?;
+            }
+            if goal.len() == 7 {
+                let o = skill.orientation.as_mut().ok_or("rollout: --goal has an orientation but the model has none")?;
+                o.set_goal(Quat::from_array([goal[3], goal[4], goal[5], goal[6]]))?;
+            }
+            Ok(())
+        }
+        n => Err(format!("rollout: --goal has {n} values; expected x,y,z or x,y,z,qw,qx,qy,qz")),
+    }
+}
+
+fn header(s: &Skill) -> String {
+    let mut h = vec!["t".to_string()];
+    if s.position.is_some() {
+        h.extend(["x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"].map(String::from));
+    }
+    if s.orientation.is_some() {
+        h.extend(["qw", "qx", "qy", "qz", "wx", "wy", "wz", "dwx", "dwy", "dwz"].map(String::from));
+    }
+    if s.stiffness.is_some() {
+        h.extend(["k_x", "k_y", "k_z", "k_rx", "k_ry", "k_rz"].map(String::from));
+    }
+    if let Some(j) = &s.joints {
+        for prefix in ["j", "jd", "jdd"] {
+            h.extend((1..=j.dims()).map(|i| format!("{prefix}{i}")));
+        }
+    }
+    h.push("phase".into());
+    h.join(",") + "\n"
+}
+
+fn row(csv: &mut String, t: f64, s: &Skill) {
+    let mut v: Vec<f64> = vec![t];
+    if let Some(p) = &s.position {
+        v.extend(p.y().iter().chain(p.yd()).chain(p.ydd()));
+    }
+    if let Some(o) = &s.orientation {
+        let q = o.q();
+        v.extend([q.w, q.x, q.y, q.z]);
+        v.extend(o.omega().iter().chain(o.omega_dot().iter()));
+    }
+    if let Some((k, _, _)) = s.stiffness() {
+        v.extend(k);
+    }
+    if let Some(j) = &s.joints {
+        v.extend(j.y().iter().chain(j.yd()).chain(j.ydd()));
+    }
+    v.push(s.phase());
+    let fields: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+    let _ = writeln!(csv, "{}", fields.join(","));
+}
