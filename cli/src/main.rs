@@ -3,6 +3,7 @@
 //! - `skillfmu learn dmp --demo A.csv … --out model.json`: learn a skill (DMP with LWR or GPR
 //!   forcing, quaternion or Riemannian orientation, stiffness from k_* or sEMG columns).
 //! - `skillfmu rollout --model model.json --out rollout.csv`: reproduce / generalise it.
+//! - `skillfmu pack CartesianDmp --model model.json --out my.fmu`: ship it as an FMU.
 //! - `skillfmu robot eval --robot robots/wam.json < states.json > values.json`
 //!   evaluates the Rust robot model (FK, Jacobian, J̇q̇, M, C q̇, G) on a batch of states; the
 //!   Python cross-checks against MuJoCo and Pinocchio call it, so they test this code and not a
@@ -11,6 +12,7 @@
 mod args;
 mod demo;
 mod learn;
+mod pack;
 mod robot_eval;
 mod rollout;
 
@@ -18,9 +20,10 @@ use std::process::ExitCode;
 
 fn usage() -> String {
     format!(
-        "usage:\n  {}\n  {}\n  skillfmu robot eval --robot <description.json>   (states as JSON on stdin, values as JSON on stdout)",
+        "usage:\n  {}\n  {}\n  {}\n  skillfmu robot eval --robot <description.json>   (states as JSON on stdin, values as JSON on stdout)",
         learn::USAGE,
-        rollout::USAGE
+        rollout::USAGE,
+        pack::USAGE
     )
 }
 
@@ -30,6 +33,7 @@ fn main() -> ExitCode {
         ["robot", "eval", rest @ ..] => robot_eval::run(rest),
         ["learn", "dmp", rest @ ..] => learn::run(rest),
         ["rollout", rest @ ..] => rollout::run(rest),
+        ["pack", rest @ ..] => pack::run(rest),
         ["--help"] | ["-h"] | [] => {
             println!("{}", usage());
             Ok(())

@@ -1,6 +1,7 @@
 //! The models of this library: one adapter per FMU, mapping value slots onto a controller of
 //! `controllers/`. Adapters know their variables only through the generated slot constants.
 
+mod cartesian_dmp;
 mod pd_baseline;
 
 use crate::logger::Logger;
@@ -60,7 +61,10 @@ pub struct Factory {
 }
 
 /// Every model with an adapter. A test checks that every modelDescription has one.
-pub static FACTORIES: &[Factory] = &[Factory { info: &tables::pd_baseline::INFO, create: pd_baseline::create }];
+pub static FACTORIES: &[Factory] = &[
+    Factory { info: &tables::pd_baseline::INFO, create: pd_baseline::create },
+    Factory { info: &tables::cartesian_dmp::INFO, create: cartesian_dmp::create },
+];
 
 pub fn factory(info: &ModelInfo) -> Option<&'static Factory> {
     FACTORIES.iter().find(|f| f.info.guid == info.guid)

@@ -47,6 +47,20 @@ fn files_under(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
+/// Models that stream a learned skill carry a default one (`resources/model.json`), learned at pack
+/// time by the `skillfmu` CLI from an example demonstration, so the packaged FMU runs out of the box;
+/// `skillfmu pack` replaces it with the user's model.
+const DEFAULT_SKILLS: &[(&str, &str)] = &[("CartesianDmp", "examples/demos/reach_and_tilt.csv")];
+
+fn default_skill(id: &str, target: &Path) -> Result<Option<PathBuf>, String> {
+    let Some((_, demo)) = DEFAULT_SKILLS.iter().find(|(m, _)| *m == id) else { return Ok(None) };
+    let out = target.join("skills").join(format!("{id}.json"));
+    std::fs::create_dir_all(out.parent().unwrap()).map_err(|e| e.to_string())?;
+    let cli = target.join("release/skillfmu");
+    run(std::process::Command::new(cli).args(["learn", "dmp", "--demo", demo, "--out"]).arg(&out))?;
+    Ok(Some(out))
+}
+
 /// The files a model carries in `resources/`: `(source, path under resources/)`. A model with a
 /// String parameter `robot` selects its nominal robot model by name at run time, so every
 /// description of `robots/` ships with it (robots/ stays the one source of truth).
@@ -64,8 +78,14 @@ pub fn resources_of(md: &model_description::ModelDescription) -> Vec<(PathBuf, S
     out
 }
 
-/// Writes one .fmu. `library` is the compiled cdylib.
-pub fn pack(xml: &Path, md: &model_description::ModelDescription, library: &Path, out: &Path) -> Result<(), String> {
+/// Writes one .fmu; `extra` are further `(source, path under resources/)` files.
+pub fn pack(
+    xml: &Path,
+    md: &model_description::ModelDescription,
+    library: &Path,
+    out: &Path,
+    extra: &[(PathBuf, String)],
+) -> Result<(), String> {
     let id = md.model_identifier();
     let mut entries: Vec<(String, Vec<u8>)> = vec![
         ("modelDescription.xml".into(), std::fs::read(xml).map_err(|e| format!("{}: {e}", xml.display()))?),
@@ -75,7 +95,9 @@ pub fn pack(xml: &Path, md: &model_description::ModelDescription, library: &Path
         ),
         ("documentation/index.html".into(), crate::docs::index_html(md).into_bytes()),
     ];
-    for (source, dest) in resources_of(md) {
+    let mut resources = resources_of(md);
+    resources.extend_from_slice(extra);
+    for (source, dest) in resources {
         let data = std::fs::read(&source).map_err(|e| format!("{}: {e}", source.display()))?;
         entries.push((format!("resources/{dest}"), data));
     }
@@ -96,7 +118,7 @@ pub fn pack(xml: &Path, md: &model_description::ModelDescription, library: &Path
 
 /// `cargo xtask fmus`.
 pub fn build_and_pack_all() -> Result<Vec<PathBuf>, String> {
-    run(cargo().args(["build", "--release", "--package", "skillfmu", "--lib"]))?;
+    run(cargo().args(["build", "--release", "--package", "skillfmu", "--lib", "--package", "skillfmu-cli"]))?;
     let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
     let library = target.join("release/libskillfmu.so");
     let out_dir = target.join("fmu");
@@ -104,7 +126,9 @@ pub fn build_and_pack_all() -> Result<Vec<PathBuf>, String> {
     let mut written = Vec::new();
     for (xml, md) in model_descriptions()? {
         let out = out_dir.join(format!("{}.fmu", md.model_identifier()));
-        pack(&xml, &md, &library, &out)?;
+        let extra: Vec<(PathBuf, String)> =
+            default_skill(md.model_identifier(), &target)?.map(|s| (s, "model.json".to_string())).into_iter().collect();
+        pack(&xml, &md, &library, &out, &extra)?;
         eprintln!("xtask: wrote {}", out.display());
         written.push(out);
     }
@@ -124,9 +148,9 @@ mod tests {
         std::fs::write(&library, b"\x7fELF not really a library").unwrap();
         let (xml, md) = model_descriptions().unwrap().into_iter().find(|(_, m)| m.model_identifier() == "PdBaseline").unwrap();
         let (a, b) = (dir.join("a.fmu"), dir.join("b.fmu"));
-        pack(&xml, &md, &library, &a).unwrap();
+        pack(&xml, &md, &library, &a, &[]).unwrap();
         std::thread::sleep(std::time::Duration::from_millis(1100)); // a clock tick would show in the bytes
-        pack(&xml, &md, &library, &b).unwrap();
+        pack(&xml, &md, &library, &b, &[]).unwrap();
         assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap(), "same inputs must give the same bytes");
 
         let mut zip = zip::ZipArchive::new(std::fs::File::open(&a).unwrap()).unwrap();

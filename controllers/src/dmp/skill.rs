@@ -5,10 +5,10 @@
 use super::align::{align_to_medoid, AlignOptions, Demo};
 use super::basis::{RbfBasis, RbfFit, RbfForcing};
 use super::canonical::{CanonicalSystem, DmpParams, Speed, TransformationSystem};
-use super::discrete::{forcing_targets, Demonstration, DiscreteDmp, DiscreteSpec, Scaling};
+use super::discrete::{forcing_targets, Demonstration, DiscreteDmp, DiscreteSpec, DiscreteState, Scaling};
 use super::forcing::{Forcing, ForcingData};
 use super::gpr::{GprForcing, GprOptions};
-use super::quaternion_dmp::{self as qd, OrientationDemonstration, OrientationSystem, QuaternionDmp, QuaternionSpec};
+use super::quaternion_dmp::{self as qd, OrientationDemonstration, OrientationState, OrientationSystem, QuaternionDmp, QuaternionSpec};
 use super::rm_dmp::{self as rm, RmDmp, RmScaling, RmSpec};
 use super::stiffness::StiffnessEncoding;
 use crate::math::quaternion::Quat;
@@ -385,6 +385,18 @@ pub fn learn(demos: &[SkillDemo], opts: &LearnOptions, provenance: Vec<String>) 
 // ------------------------------------------------------------------------------------------------
 // Run time
 
+/// The run-time state of a [`Skill`] (serde; FMU-state round trips).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SkillState {
+    pub x: f64,
+    pub t: f64,
+    pub tau: f64,
+    pub position: Option<DiscreteState>,
+    pub orientation: Option<OrientationState>,
+    pub stiffness: Option<DiscreteState>,
+    pub joints: Option<DiscreteState>,
+}
+
 /// A skill ready to run: every part driven by one canonical system. `step` does not allocate.
 pub struct Skill {
     canon: CanonicalSystem,
@@ -491,6 +503,57 @@ impl Skill {
             (k[i], kd[i], kdd[i]) = enc.decode_rates(dmp.y()[i], dmp.yd()[i], dmp.ydd()[i]);
         }
         Some((k, kd, kdd))
+    }
+
+    /// Everything that evolves at run time (for FMU-state round trips).
+    pub fn state(&self) -> SkillState {
+        SkillState {
+            x: self.canon.x(),
+            t: self.canon.t(),
+            tau: self.canon.tau,
+            position: self.position.as_ref().map(|p| p.state().clone()),
+            orientation: self.orientation.as_ref().map(|o| *o.orientation_state()),
+            stiffness: self.stiffness.as_ref().map(|(s, _)| s.state().clone()),
+            joints: self.joints.as_ref().map(|j| j.state().clone()),
+        }
+    }
+
+    /// Restores a [`SkillState`] of the same model; checks everything before changing anything.
+    pub fn set_state(&mut self, s: &SkillState) -> Result<(), String> {
+        let parts = (self.position.is_some(), self.orientation.is_some(), self.stiffness.is_some(), self.joints.is_some());
+        if parts != (s.position.is_some(), s.orientation.is_some(), s.stiffness.is_some(), s.joints.is_some()) {
+            return Err("skill state: its parts do not match the model's".into());
+        }
+        if !(s.x.is_finite() && s.x > 0.0 && s.tau.is_finite() && s.tau > 0.0 && s.t.is_finite()) {
+            return Err("skill state: phase, time or τ out of range".into());
+        }
+        // Each part's set_state checks its own sizes; check them all first so a bad state changes nothing.
+        let fits = |d: Option<&DiscreteDmp>, st: &Option<DiscreteState>| match (d, st) {
+            (Some(d), Some(st)) => [st.y.len(), st.z.len(), st.yd.len(), st.ydd.len(), st.start.len(), st.goal.len()].iter().all(|&n| n == d.dims()),
+            _ => true,
+        };
+        if !fits(self.position.as_ref(), &s.position)
+            || !fits(self.joints.as_ref(), &s.joints)
+            || !fits(self.stiffness.as_ref().map(|(d, _)| d), &s.stiffness)
+        {
+            return Err("skill state: dimensions do not match the model's".into());
+        }
+        if let (Some(p), Some(st)) = (self.position.as_mut(), &s.position) {
+            p.set_state(st)?;
+        }
+        if let (Some((p, _)), Some(st)) = (self.stiffness.as_mut(), &s.stiffness) {
+            p.set_state(st)?;
+        }
+        if let (Some(p), Some(st)) = (self.joints.as_mut(), &s.joints) {
+            p.set_state(st)?;
+        }
+        if let (Some(o), Some(st)) = (self.orientation.as_mut(), &s.orientation) {
+            *o.orientation_state_mut() = *st;
+            o.changed();
+        }
+        self.canon.tau = s.tau;
+        self.canon.set_state(s.x, s.t);
+        Ok(())
     }
 
     /// Back to the start (phase 1, every part at its start, goals kept).

@@ -1,0 +1,68 @@
+//! `skillfmu pack <ModelIdentifier> --model model.json --out my.fmu`: a packaged FMU with the
+//! user's learned skill in `resources/model.json` (replacing the example skill it ships with).
+
+use crate::args::Args;
+use controllers::dmp::skill::SkillModel;
+use std::io::{Read, Write};
+use std::path::PathBuf;
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
+
+const FLAGS: &[&str] = &["model", "out", "base"];
+const SKILL_FMUS: &[&str] = &["CartesianDmp"];
+
+pub const USAGE: &str =
+    "skillfmu pack CartesianDmp --model model.json --out my.fmu [--base target/fmu/CartesianDmp.fmu]";
+
+/// The packaged FMU to start from: `--base`, else `../fmu/<Id>.fmu` beside this binary
+/// (`target/release/skillfmu` → `target/fmu/`).
+fn base(id: &str, given: Option<&str>) -> Result<PathBuf, String> {
+    if let Some(b) = given {
+        return Ok(PathBuf::from(b));
+    }
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let guess = exe.parent().and_then(|d| d.parent()).map(|d| d.join("fmu").join(format!("{id}.fmu")));
+    guess.filter(|p| p.is_file()).ok_or_else(|| format!("pack: no packaged {id}.fmu found beside this binary; give --base (build it with `cargo xtask fmus`)"))
+}
+
+pub fn run(args: &[&str]) -> Result<(), String> {
+    let (id, rest) = args.split_first().ok_or_else(|| format!("pack: which FMU?\nusage: {USAGE}"))?;
+    if !SKILL_FMUS.contains(id) {
+        return Err(format!("pack: {id} does not take a skill model; expected one of {}", SKILL_FMUS.join(", ")));
+    }
+    let a = Args::parse("pack", rest, FLAGS)?;
+    let model_path = a.required("model")?;
+    let out = a.required("out")?;
+    let text = std::fs::read_to_string(model_path).map_err(|e| format!("{model_path}: {e}"))?;
+    let model = SkillModel::from_json(&text, model_path)?;
+    if model.position.is_none() || model.orientation.is_none() {
+        return Err(format!("{model_path}: {id} needs a skill with position and orientation (learn it from x,y,z and qw,qx,qy,qz columns)"));
+    }
+    let base = base(id, a.get("base")?)?;
+    let file = std::fs::File::open(&base).map_err(|e| format!("{}: {e}", base.display()))?;
+    let mut archive = ZipArchive::new(file).map_err(|e| format!("{}: not an FMU archive: {e}", base.display()))?;
+    let mut entries: Vec<(String, Vec<u8>, u32)> = Vec::new();
+    for i in 0..archive.len() {
+        let mut f = archive.by_index(i).map_err(|e| e.to_string())?;
+        if f.name() == "resources/model.json" || f.is_dir() {
+            continue;
+        }
+        let mut data = Vec::new();
+        f.read_to_end(&mut data).map_err(|e| e.to_string())?;
+        entries.push((f.name().to_string(), data, f.unix_mode().unwrap_or(0o644)));
+    }
+    entries.push(("resources/model.json".into(), text.into_bytes(), 0o644));
+    let out_file = std::fs::File::create(out).map_err(|e| format!("{out}: {e}"))?;
+    let mut zip = ZipWriter::new(out_file);
+    for (name, data, mode) in entries {
+        let options = SimpleFileOptions::default()
+            .compression_method(CompressionMethod::Deflated)
+            .last_modified_time(DateTime::default())
+            .unix_permissions(mode & 0o777);
+        zip.start_file(name.as_str(), options).map_err(|e| e.to_string())?;
+        zip.write_all(&data).map_err(|e| e.to_string())?;
+    }
+    zip.finish().map_err(|e| e.to_string())?;
+    eprintln!("pack: wrote {out} ({id} with {model_path})");
+    Ok(())
+}

@@ -1,0 +1,173 @@
+//! `CartesianDmp`: a learned skill (controllers::dmp::skill) streamed from an FMU — position,
+//! orientation and stiffness on one canonical system (equations.md §A–§C, §G), integrated
+//! internally with RK4 steps of at most `dt_internal`, so the trajectory does not depend on the
+//! host's communication step.
+
+use super::{Instantiation, Model};
+use crate::log;
+use crate::logger::{Category, Logger};
+use crate::model_info::tables::cartesian_dmp as var;
+use crate::types::*;
+use crate::values::Values;
+use controllers::dmp::canonical::Speed;
+use controllers::dmp::skill::{Skill, SkillModel, SkillState};
+use controllers::math::quaternion::Quat;
+use std::path::PathBuf;
+
+pub struct CartesianDmp {
+    resource_dir: PathBuf,
+    skill: Option<Skill>,
+    /// The run-time state right after loading (fmi2Reset and re-initialisation go back to it).
+    initial: Option<SkillState>,
+    loaded_from: Option<PathBuf>,
+}
+
+pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
+    Ok(Box::new(CartesianDmp { resource_dir: inst.resource_dir.clone(), skill: None, initial: None, loaded_from: None }))
+}
+
+/// Phase below which the motion counts as finished once it has settled (x(τ) = 0.01, §A.2).
+const DONE_PHASE: f64 = 0.01;
+/// Speeds below which the motion counts as settled [m/s, rad/s].
+const SETTLED: f64 = 1e-3;
+
+impl CartesianDmp {
+    fn model_path(&self, v: &Values) -> Result<PathBuf, String> {
+        let name = v.string[var::MODEL].to_str().map_err(|_| "model is not UTF-8".to_string())?;
+        Ok(if name.is_empty() { self.resource_dir.join("model.json") } else { PathBuf::from(name) })
+    }
+
+    fn load(&mut self, v: &Values, log: &Logger) -> Result<(), String> {
+        let path = self.model_path(v)?;
+        if self.loaded_from.as_ref() == Some(&path) && self.skill.is_some() {
+            return Ok(());
+        }
+        let text = std::fs::read_to_string(&path).map_err(|e| format!("model = \"{}\": cannot read it ({e})", path.display()))?;
+        let model = SkillModel::from_json(&text, &path.display().to_string())?;
+        if model.position.is_none() || model.orientation.is_none() {
+            return Err(format!("{}: a CartesianDmp needs a skill with position and orientation", path.display()));
+        }
+        let skill = Skill::new(model)?;
+        log!(log, Category::Events, "loaded skill {} (tau = {} s)", path.display(), skill.learned_tau());
+        self.initial = Some(skill.state());
+        self.skill = Some(skill);
+        self.loaded_from = Some(path);
+        Ok(())
+    }
+
+    fn skill(&mut self) -> Result<&mut Skill, String> {
+        self.skill.as_mut().ok_or_else(|| "no skill loaded".to_string())
+    }
+
+    /// Goal and start overrides, τ scaling and the internal step, from the current inputs.
+    fn apply_inputs(&mut self, v: &Values) -> Result<(), String> {
+        let dt_internal = v.real[var::DT_INTERNAL];
+        let tau_scale = v.real[var::TAU_SCALE];
+        let skill = self.skill()?;
+        skill.canonical_mut().max_step = dt_internal;
+        skill.canonical_mut().tau = skill.learned_tau() * tau_scale; // §A.6 temporal scaling
+        if v.boolean[var::START_OVERRIDE] && !skill.position.as_ref().is_some_and(|p| p.started()) {
+            let p = v.reals(&var::START_P);
+            skill.position.as_mut().unwrap().set_start(&p).map_err(|e| format!("start.p: {e}"))?;
+            skill.orientation.as_mut().unwrap().set_start(quat(v, &var::START_QUAT, "start.quat")?)?;
+        }
+        if v.boolean[var::GOAL_OVERRIDE] {
+            skill.position.as_mut().unwrap().set_goal(&v.reals(&var::GOAL_P)).map_err(|e| format!("goal.p: {e}"))?;
+            skill.orientation.as_mut().unwrap().set_goal(quat(v, &var::GOAL_QUAT, "goal.quat")?)?;
+            if let Some((dmp, enc)) = skill.stiffness.as_mut() {
+                let k = v.reals(&var::GOAL_K);
+                let mut y = [0.0; 6];
+                for i in 0..6 {
+                    y[i] = enc.encode(k[i]).map_err(|e| format!("goal.K[{}] = {}: {e}", i + 1, k[i]))?;
+                }
+                dmp.set_goal(&y)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+fn quat(v: &Values, slots: &[usize; 4], name: &str) -> Result<Quat, String> {
+    let a = v.reals(slots);
+    let q = Quat::from_array(a);
+    let n = q.norm();
+    if !(n > 0.5 && n < 1.5) {
+        return Err(format!("{name} = {a:?} is not a unit quaternion (norm {n})"));
+    }
+    Ok(q.normalized())
+}
+
+impl Model for CartesianDmp {
+    fn enter_initialization(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {
+        self.load(v, log)
+    }
+
+    fn initialize(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {
+        self.load(v, log)?;
+        self.apply_inputs(v)?;
+        self.skill()?.refresh(Speed::constant(v.real[var::NU]));
+        Ok(())
+    }
+
+    fn evaluate(&mut self, v: &mut Values, _: &Logger) -> fmi2Status {
+        let Some(skill) = self.skill.as_ref() else {
+            return fmi2OK; // before initialization: outputs keep their start values
+        };
+        let (p, o) = (skill.position.as_ref().unwrap(), skill.orientation.as_ref().unwrap());
+        let y: [f64; 3] = std::array::from_fn(|i| p.y()[i]);
+        let yd: [f64; 3] = std::array::from_fn(|i| p.yd()[i]);
+        let ydd: [f64; 3] = std::array::from_fn(|i| p.ydd()[i]);
+        v.set_reals(&var::P, &y);
+        v.set_reals(&var::V, &yd);
+        v.set_reals(&var::A, &ydd);
+        let q = o.q();
+        v.set_reals(&var::QUAT, &[q.w, q.x, q.y, q.z]);
+        let (w, wd) = (o.omega(), o.omega_dot());
+        v.set_reals(&var::OMEGA, &[w.x, w.y, w.z]);
+        v.set_reals(&var::OMEGADOT, &[wd.x, wd.y, wd.z]);
+        // Without a stiffness part the stiffness is constant: the goal stiffness input.
+        let k = skill.stiffness().map_or_else(|| v.reals(&var::GOAL_K), |(k, _, _)| k);
+        v.set_reals(&var::K, &k);
+        v.real[var::PHASE] = skill.phase();
+        let speed = yd.iter().map(|x| x * x).sum::<f64>().sqrt().max(w.norm());
+        v.boolean[var::DONE] = skill.phase() <= DONE_PHASE && speed < SETTLED;
+        fmi2OK
+    }
+
+    fn do_step(&mut self, v: &mut Values, _t: f64, h: f64, _: &Logger) -> Result<fmi2Status, String> {
+        self.apply_inputs(v)?;
+        // ν is held over the communication step (zero-order hold, ν̇ = 0; equations.md §D.1).
+        self.skill()?.step(h, Speed::constant(v.real[var::NU]));
+        Ok(fmi2OK)
+    }
+
+    fn reset(&mut self) {
+        if let (Some(skill), Some(initial)) = (self.skill.as_mut(), self.initial.as_ref()) {
+            let _ = skill.set_state(initial);
+        }
+    }
+
+    fn save(&self, out: &mut Vec<u8>) {
+        if let Some(s) = &self.skill {
+            out.extend(serde_json::to_vec(&s.state()).expect("a skill state serialises"));
+        }
+    }
+
+    fn load(&mut self, data: &[u8]) -> Result<(), String> {
+        match self.skill.as_mut() {
+            None if data.is_empty() => Ok(()),
+            None => Err("the FMU state holds a skill state but no skill is loaded in this instance".into()),
+            Some(skill) => {
+                let s: SkillState = serde_json::from_slice(data).map_err(|e| format!("skill state: {e}"))?;
+                skill.set_state(&s)
+            }
+        }
+    }
+
+    fn restored(&mut self, v: &Values, log: &Logger) -> Result<(), String> {
+        if self.skill.is_some() || !v.string[var::MODEL].as_bytes().is_empty() {
+            self.load(v, log)?;
+        }
+        Ok(())
+    }
+}
