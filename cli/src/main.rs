@@ -29,12 +29,16 @@ fn usage() -> String {
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        println!("{}", usage());
+        return ExitCode::SUCCESS;
+    }
     let result = match args.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
         ["robot", "eval", rest @ ..] => robot_eval::run(rest),
         ["learn", "dmp", rest @ ..] => learn::run(rest),
         ["rollout", rest @ ..] => rollout::run(rest),
         ["pack", rest @ ..] => pack::run(rest),
-        ["--help"] | ["-h"] | [] => {
+        [] => {
             println!("{}", usage());
             Ok(())
         }

@@ -14,7 +14,11 @@ from . import paths
 # Headline numbers shown per experiment when present (others stay in results.json).
 HEADLINE = ("final_error_rad", "max_abs_error_tracking_rad", "rmse_tracking_rad", "max_tau_over_limit",
             "badqacc_warnings", "steps_per_s", "max_flange_drift_mm", "max_flange_error_tracking_mm",
-            "max_abs_q_diff_1ms_rad", "max_abs_q_diff_fine_rad", "convergence_ratio")
+            "max_abs_q_diff_1ms_rad", "max_abs_q_diff_fine_rad", "convergence_ratio",
+            "lwr_rms_median_mm", "lwr_rms_max_mm", "gpr_rms_vs_mean_median_mm", "gpr_rms_vs_mean_max_mm",
+            "gpr_final_error_3tau_max_mm", "reproduction_position_error_at_tau_mm",
+            "generalisation_position_error_at_tau_mm", "generalisation_orientation_error_at_tau_deg",
+            "generalisation_position_error_at_3tau_mm")
 
 
 def _fmt(v) -> str:

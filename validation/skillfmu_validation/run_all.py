@@ -8,11 +8,13 @@ import sys
 import traceback
 
 from . import bench_pinocchio, report
-from .experiments import exudyn_vs_mujoco, gravity_hold, rig_hold_track, wam_pd
+from .experiments import exudyn_vs_mujoco, gravity_hold, lasa_reproduction, pouring_skill, rig_hold_track, wam_pd
 
 # Each writes target/report/<name>/; total a few seconds each (benchmarks: target/report/benchmarks/).
 EXPERIMENTS = {"wam_pd": wam_pd.main, "gravity_hold": gravity_hold.main, "rig_hold_track": rig_hold_track.main,
-               "exudyn_vs_mujoco": exudyn_vs_mujoco.main, "bench_pinocchio": bench_pinocchio.main}
+               "exudyn_vs_mujoco": exudyn_vs_mujoco.main, "bench_pinocchio": bench_pinocchio.main,
+               # skill CLI (target/release/skillfmu): LASA 30 shapes ~35 s, pouring ~3 s
+               "lasa_reproduction": lasa_reproduction.main, "pouring_skill": pouring_skill.main}
 
 
 def main() -> int:

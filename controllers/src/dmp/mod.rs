@@ -11,6 +11,8 @@ pub mod canonical;
 pub mod discrete;
 pub mod quaternion_dmp;
 pub mod rm_dmp;
+pub mod speed_scaled;
+pub mod bimanual;
 pub mod skill;
 #[cfg(test)]
 mod tests;

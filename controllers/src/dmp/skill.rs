@@ -32,10 +32,38 @@ impl ForcingModel {
             ForcingModel::Gpr(f) => f.dims(),
         }
     }
-    fn boxed(self) -> Box<dyn Forcing> {
+    /// The forcing term as the DMP uses it. `alpha_x` is the canonical system's: the GPR is gated
+    /// beyond the demonstration's end phase x_T = e^(−α_x) (see [`GatedGpr`]).
+    fn boxed(self, alpha_x: f64) -> Box<dyn Forcing> {
         match self {
             ForcingModel::Rbf(f) => Box::new(f),
-            ForcingModel::Gpr(f) => Box::new(f),
+            ForcingModel::Gpr(f) => Box::new(GatedGpr { gpr: f, x_end: (-alpha_x).exp() }),
+        }
+    }
+}
+
+/// The GPR posterior mean μ*(x) (equations.md §B.2) multiplied by `min(1, x/x_T)`.
+///
+/// **[choice]** μ* models f_target itself, not f/x as the RBF form does (§A.3), so nothing makes it
+/// vanish as the phase decays: with a length scale of 0.01–0.02 in phase, μ*(x → 0) stays near its
+/// value at the demonstration's end x_T, and the DMP settled at g + f(0)/(α_z β_z) — 2 to 181 mm
+/// off the goal on the LASA shapes (§A.6 requires convergence to g). The gate is exactly 1 for
+/// x ≥ x_T, i.e. over the whole demonstration, and then decays like the RBF form's factor x.
+#[derive(Debug)]
+struct GatedGpr {
+    gpr: GprForcing,
+    x_end: f64,
+}
+
+impl Forcing for GatedGpr {
+    fn dims(&self) -> usize {
+        self.gpr.dims()
+    }
+    fn eval(&self, x: f64, out: &mut [f64]) {
+        self.gpr.eval(x, out);
+        if x < self.x_end {
+            let gate = (x / self.x_end).max(0.0);
+            out.iter_mut().for_each(|f| *f *= gate);
         }
     }
 }
@@ -417,12 +445,13 @@ impl Skill {
     pub fn new(model: SkillModel) -> Result<Skill, String> {
         model.check()?;
         let canon = model.params.canonical();
+        let ax = model.params.alpha_x;
         let orientation: Option<Box<dyn OrientationSystem + Send>> = match model.orientation {
-            Some(OrientationModel::Quaternion { spec, forcing }) => Some(Box::new(QuaternionDmp::new(spec, forcing.boxed())?)),
-            Some(OrientationModel::Riemannian { spec, forcing }) => Some(Box::new(RmDmp::new(spec, forcing.boxed())?)),
+            Some(OrientationModel::Quaternion { spec, forcing }) => Some(Box::new(QuaternionDmp::new(spec, forcing.boxed(ax))?)),
+            Some(OrientationModel::Riemannian { spec, forcing }) => Some(Box::new(RmDmp::new(spec, forcing.boxed(ax))?)),
             None => None,
         };
-        let discrete = |m: DiscreteModel| DiscreteDmp::new(m.spec, m.forcing.boxed());
+        let discrete = |m: DiscreteModel| DiscreteDmp::new(m.spec, m.forcing.boxed(ax));
         Ok(Skill {
             tau_learned: canon.tau,
             canon,

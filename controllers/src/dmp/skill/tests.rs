@@ -102,3 +102,20 @@ fn amplitude_scaling_is_refused_for_a_closed_curve() {
     assert!(e.contains("position") && e.contains("amplitude scaling"), "{e}");
 }
 
+
+#[test]
+fn a_gpr_skill_converges_to_its_goal_after_the_demonstration() {
+    let d = demo(0.0, 1.0);
+    let gpr = GprOptions { spacing: crate::dmp::gpr::SupportSpacing::LogPhase, ..GprOptions::default() };
+    let model = learn(&[d.clone()], &LearnOptions { forcing: ForcingKind::Gpr(gpr), ..Default::default() }, vec![]).unwrap();
+    let mut skill = Skill::new(model).unwrap();
+    for _ in 0..8000 {
+        skill.step(1e-3, Speed::NOMINAL); // 8 s = 4 τ
+    }
+    let p = skill.position.as_ref().unwrap().y();
+    let goal = d.position.as_ref().unwrap().last().unwrap();
+    let err = (0..3).map(|i| (p[i] - goal[i]).powi(2)).sum::<f64>().sqrt();
+    let q_err = crate::math::quaternion::rotation_vector_between(&skill.orientation.as_ref().unwrap().q(), d.orientation.as_ref().unwrap().last().unwrap()).norm();
+    eprintln!("GPR skill at 4 τ: {err:.2e} m, {q_err:.2e} rad from the goal");
+    assert!(err < 1e-5 && q_err < 1e-4, "{err} {q_err}");
+}
