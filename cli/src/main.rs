@@ -12,6 +12,7 @@
 mod args;
 mod demo;
 mod learn;
+mod learn_bimanual;
 mod pack;
 mod robot_eval;
 mod rollout;
@@ -20,8 +21,9 @@ use std::process::ExitCode;
 
 fn usage() -> String {
     format!(
-        "usage:\n  {}\n  {}\n  {}\n  skillfmu robot eval --robot <description.json>   (states as JSON on stdin, values as JSON on stdout)",
+        "usage:\n  {}\n  {}\n  {}\n  {}\n  skillfmu robot eval --robot <description.json>   (states as JSON on stdin, values as JSON on stdout)",
         learn::USAGE,
+        learn_bimanual::USAGE,
         rollout::USAGE,
         pack::USAGE
     )
@@ -36,6 +38,7 @@ fn main() -> ExitCode {
     let result = match args.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
         ["robot", "eval", rest @ ..] => robot_eval::run(rest),
         ["learn", "dmp", rest @ ..] => learn::run(rest),
+        ["learn", "bimanual", rest @ ..] => learn_bimanual::run(rest),
         ["rollout", rest @ ..] => rollout::run(rest),
         ["pack", rest @ ..] => pack::run(rest),
         [] => {

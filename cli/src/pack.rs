@@ -2,6 +2,7 @@
 //! user's learned skill in `resources/model.json` (replacing the example skill it ships with).
 
 use crate::args::Args;
+use controllers::dmp::bimanual_file::BimanualFile;
 use controllers::dmp::skill::SkillModel;
 use std::io::{Read, Write};
 use std::path::PathBuf;
@@ -9,10 +10,10 @@ use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
 
 const FLAGS: &[&str] = &["model", "out", "base"];
-const SKILL_FMUS: &[&str] = &["CartesianDmp"];
+const SKILL_FMUS: &[&str] = &["CartesianDmp", "BimanualDmp"];
 
 pub const USAGE: &str =
-    "skillfmu pack CartesianDmp --model model.json --out my.fmu [--base target/fmu/CartesianDmp.fmu]";
+    "skillfmu pack CartesianDmp|BimanualDmp --model model.json --out my.fmu [--base target/fmu/<Id>.fmu]";
 
 /// The packaged FMU to start from: `--base`, else `../fmu/<Id>.fmu` beside this binary
 /// (`target/release/skillfmu` → `target/fmu/`).
@@ -34,9 +35,13 @@ pub fn run(args: &[&str]) -> Result<(), String> {
     let model_path = a.required("model")?;
     let out = a.required("out")?;
     let text = std::fs::read_to_string(model_path).map_err(|e| format!("{model_path}: {e}"))?;
-    let model = SkillModel::from_json(&text, model_path)?;
-    if model.position.is_none() || model.orientation.is_none() {
-        return Err(format!("{model_path}: {id} needs a skill with position and orientation (learn it from x,y,z and qw,qx,qy,qz columns)"));
+    if *id == "BimanualDmp" {
+        BimanualFile::from_json(&text, model_path)?; // learned by `skillfmu learn bimanual`
+    } else {
+        let model = SkillModel::from_json(&text, model_path)?;
+        if model.position.is_none() || model.orientation.is_none() {
+            return Err(format!("{model_path}: {id} needs a skill with position and orientation (learn it from x,y,z and qw,qx,qy,qz columns)"));
+        }
     }
     let base = base(id, a.get("base")?)?;
     let file = std::fs::File::open(&base).map_err(|e| format!("{}: {e}", base.display()))?;

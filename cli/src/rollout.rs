@@ -17,11 +17,14 @@ pub fn run(args: &[&str]) -> Result<(), String> {
     let path = a.required("model")?;
     let out = a.required("out")?;
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-    let mut skill = Skill::new(SkillModel::from_json(&text, path)?)?;
     let dt = a.number("dt")?.unwrap_or(1e-3);
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(format!("rollout: --dt {dt} must be > 0"));
     }
+    if text.contains(controllers::dmp::bimanual_file::BIMANUAL_FORMAT) {
+        return bimanual(&text, path, &a, dt, out);
+    }
+    let mut skill = Skill::new(SkillModel::from_json(&text, path)?)?;
     if let Some(tau) = a.number("tau")? {
         if !(tau > 0.0 && tau.is_finite()) {
             return Err(format!("rollout: --tau {tau} must be > 0"));
@@ -105,4 +108,48 @@ fn row(csv: &mut String, t: f64, s: &Skill) {
     v.push(s.phase());
     let fields: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
     let _ = writeln!(csv, "{}", fields.join(","));
+}
+
+/// A bimanual model: both arms and the absolute/relative coordinates (pose, velocity, acceleration).
+fn bimanual(text: &str, path: &str, a: &Args, dt: f64, out: &str) -> Result<(), String> {
+    let (_, mut dmp) = controllers::dmp::bimanual_file::BimanualFile::from_json(text, path)?;
+    if let Some(tau) = a.number("tau")? {
+        dmp.phase_mut().set_tau(tau)?;
+    }
+    if a.get("goal")?.is_some() {
+        return Err("rollout: --goal is not supported for bimanual models yet (use the FMU's goal inputs)".into());
+    }
+    let duration = a.number("duration")?.unwrap_or(1.2 * dmp.phase().tau());
+    let mut header = vec!["t".to_string()];
+    for c in ["arm1", "arm2", "abs", "rel"] {
+        for k in ["x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz", "ax", "ay", "az", "dwx", "dwy", "dwz"] {
+            header.push(format!("{c}.{k}"));
+        }
+    }
+    header.push("phase".into());
+    let mut csv = header.join(",") + "\n";
+    let steps = (duration / dt).round() as usize;
+    for k in 0..=steps {
+        if k > 0 {
+            dmp.step(dt, Speed::NOMINAL);
+        }
+        let mut v = vec![k as f64 * dt];
+        let push = |v: &mut Vec<f64>, p: &nalgebra::Vector3<f64>, q: &Quat, vel: &controllers::dmp::bimanual::Twist, acc: &controllers::dmp::bimanual::Twist| {
+            v.extend(p.iter());
+            v.extend([q.w, q.x, q.y, q.z]);
+            v.extend(vel.linear.iter().chain(vel.angular.iter()).chain(acc.linear.iter()).chain(acc.angular.iter()));
+        };
+        for arm in dmp.arms() {
+            push(&mut v, &arm.pose.p, &arm.pose.q, &arm.velocity, &arm.acceleration);
+        }
+        let (c, r, acc) = dmp.coordinates();
+        push(&mut v, &c.p_a, &c.q_a, &r.abs, &acc.abs);
+        push(&mut v, &c.p_r, &c.q_r, &r.rel, &acc.rel);
+        v.push(dmp.phase().forward_phase());
+        let fields: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+        let _ = writeln!(csv, "{}", fields.join(","));
+    }
+    std::fs::write(out, csv).map_err(|e| format!("{out}: {e}"))?;
+    eprintln!("rollout: wrote {out} ({} samples, dt = {dt} s, bimanual)", steps + 1);
+    Ok(())
 }

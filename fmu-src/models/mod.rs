@@ -1,6 +1,7 @@
 //! The models of this library: one adapter per FMU, mapping value slots onto a controller of
 //! `controllers/`. Adapters know their variables only through the generated slot constants.
 
+mod bimanual_dmp;
 mod cartesian_dmp;
 mod pd_baseline;
 
@@ -64,6 +65,7 @@ pub struct Factory {
 pub static FACTORIES: &[Factory] = &[
     Factory { info: &tables::pd_baseline::INFO, create: pd_baseline::create },
     Factory { info: &tables::cartesian_dmp::INFO, create: cartesian_dmp::create },
+    Factory { info: &tables::bimanual_dmp::INFO, create: bimanual_dmp::create },
 ];
 
 pub fn factory(info: &ModelInfo) -> Option<&'static Factory> {

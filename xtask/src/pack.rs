@@ -50,14 +50,17 @@ fn files_under(dir: &Path) -> Vec<PathBuf> {
 /// Models that stream a learned skill carry a default one (`resources/model.json`), learned at pack
 /// time by the `skillfmu` CLI from an example demonstration, so the packaged FMU runs out of the box;
 /// `skillfmu pack` replaces it with the user's model.
-const DEFAULT_SKILLS: &[(&str, &str)] = &[("CartesianDmp", "examples/demos/reach_and_tilt.csv")];
+const DEFAULT_SKILLS: &[(&str, &[&str])] = &[
+    ("CartesianDmp", &["learn", "dmp", "--demo", "examples/demos/reach_and_tilt.csv"]),
+    ("BimanualDmp", &["learn", "bimanual", "--left", "examples/demos/bimanual_left.csv", "--right", "examples/demos/bimanual_right.csv"]),
+];
 
 fn default_skill(id: &str, target: &Path) -> Result<Option<PathBuf>, String> {
-    let Some((_, demo)) = DEFAULT_SKILLS.iter().find(|(m, _)| *m == id) else { return Ok(None) };
+    let Some((_, learn)) = DEFAULT_SKILLS.iter().find(|(m, _)| *m == id) else { return Ok(None) };
     let out = target.join("skills").join(format!("{id}.json"));
     std::fs::create_dir_all(out.parent().unwrap()).map_err(|e| e.to_string())?;
     let cli = target.join("release/skillfmu");
-    run(std::process::Command::new(cli).args(["learn", "dmp", "--demo", demo, "--out"]).arg(&out))?;
+    run(std::process::Command::new(cli).args(*learn).arg("--out").arg(&out))?;
     Ok(Some(out))
 }
 
@@ -118,7 +121,10 @@ pub fn pack(
 
 /// `cargo xtask fmus`.
 pub fn build_and_pack_all() -> Result<Vec<PathBuf>, String> {
-    run(cargo().args(["build", "--release", "--package", "skillfmu", "--lib", "--package", "skillfmu-cli"]))?;
+    run(cargo().args(["build", "--release", "--package", "skillfmu", "--lib"]))?;
+    // The CLI learns the example skills packed into the skill FMUs (a separate invocation: `--lib`
+    // would apply to it too and build nothing).
+    run(cargo().args(["build", "--release", "--package", "skillfmu-cli"]))?;
     let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
     let library = target.join("release/libskillfmu.so");
     let out_dir = target.join("fmu");

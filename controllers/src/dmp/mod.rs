@@ -13,6 +13,7 @@ pub mod quaternion_dmp;
 pub mod rm_dmp;
 pub mod speed_scaled;
 pub mod bimanual;
+pub mod bimanual_file;
 pub mod skill;
 #[cfg(test)]
 mod tests;

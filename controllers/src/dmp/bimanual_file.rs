@@ -1,0 +1,44 @@
+//! The bimanual skill model file (versioned JSON): what `skillfmu learn bimanual` writes and the
+//! BimanualDmp FMU reads (equations.md §D.1, §E.1).
+
+use super::bimanual::{BimanualDmp, BimanualModel};
+use serde::{Deserialize, Serialize};
+
+pub const BIMANUAL_FORMAT: &str = "skillfmu-bimanual-skill";
+pub const BIMANUAL_VERSION: u32 = 1;
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BimanualFile {
+    pub format: String,
+    pub version: u32,
+    pub model: BimanualModel,
+    #[serde(default)]
+    pub provenance: Vec<String>,
+}
+
+impl BimanualFile {
+    pub fn new(model: BimanualModel, provenance: Vec<String>) -> Self {
+        BimanualFile { format: BIMANUAL_FORMAT.into(), version: BIMANUAL_VERSION, model, provenance }
+    }
+
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a bimanual model serialises")
+    }
+
+    /// Parses a model file and builds the DMP from it (which checks the model).
+    pub fn from_json(text: &str, origin: &str) -> Result<(BimanualFile, BimanualDmp), String> {
+        let head: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| format!("{origin}:{}:{}: not JSON: {e}", e.line(), e.column()))?;
+        let format = head.get("format").and_then(|v| v.as_str()).unwrap_or("");
+        if format != BIMANUAL_FORMAT {
+            return Err(format!("{origin}: not a bimanual skill model (format \"{format}\", expected \"{BIMANUAL_FORMAT}\")"));
+        }
+        let version = head.get("version").and_then(|v| v.as_u64()).unwrap_or(0);
+        if version != BIMANUAL_VERSION as u64 {
+            return Err(format!("{origin}: bimanual model version {version} is not supported (this build reads version {BIMANUAL_VERSION})"));
+        }
+        let file: BimanualFile = serde_json::from_value(head).map_err(|e| format!("{origin}: malformed bimanual model: {e}"))?;
+        let dmp = BimanualDmp::from_model(&file.model).map_err(|e| format!("{origin}: {e}"))?;
+        Ok((file, dmp))
+    }
+}

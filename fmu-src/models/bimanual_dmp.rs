@@ -1,0 +1,200 @@
+//! `BimanualDmp`: absolute and relative speed-scaled DMPs on one phase and one ν
+//! (controllers::dmp::bimanual, equations.md §D.1, §E.1–E.2), streaming both arms and the abs/rel
+//! coordinates; ν < 0 retraces the path with the reversed DMPs (§D.1).
+
+use super::{Instantiation, Model};
+use crate::log;
+use crate::logger::{Category, Logger};
+use crate::model_info::tables::bimanual_dmp as var;
+use crate::types::*;
+use crate::values::Values;
+use controllers::dmp::bimanual::{ArmReference, BimanualDmp as Dmp, BimanualState, Twist};
+use controllers::dmp::bimanual_file::BimanualFile;
+use controllers::dmp::canonical::Speed;
+use controllers::math::quaternion::Quat;
+use nalgebra::Vector3;
+use std::path::PathBuf;
+
+pub struct BimanualDmp {
+    resource_dir: PathBuf,
+    dmp: Option<Dmp>,
+    learned_tau: f64,
+    initial: Option<BimanualState>,
+    loaded_from: Option<PathBuf>,
+    /// Whether the near-180° warning of the relative rotation is active (logged once per episode).
+    near_pi: bool,
+    /// `done` latches once reached (the least-squares forcing term drifts by ~0.5 mm after τ,
+    /// which would otherwise make it flicker); running backwards clears it.
+    done: bool,
+}
+
+pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
+    Ok(Box::new(BimanualDmp { resource_dir: inst.resource_dir.clone(), dmp: None, learned_tau: 0.0, initial: None, loaded_from: None, near_pi: false, done: false }))
+}
+
+const SETTLED: f64 = 1e-3;
+
+fn set3(v: &mut Values, slots: &[usize; 3], x: &Vector3<f64>) {
+    v.set_reals(slots, &[x.x, x.y, x.z]);
+}
+
+fn set_quat(v: &mut Values, slots: &[usize; 4], q: &Quat) {
+    v.set_reals(slots, &[q.w, q.x, q.y, q.z]);
+}
+
+fn quat(v: &Values, slots: &[usize; 4], name: &str) -> Result<Quat, String> {
+    let a = v.reals(slots);
+    let q = Quat::from_array(a);
+    let n = q.norm();
+    if !(n > 0.5 && n < 1.5) {
+        return Err(format!("{name} = {a:?} is not a unit quaternion (norm {n})"));
+    }
+    Ok(q.normalized())
+}
+
+/// The output slots of one pose stream (arm1, arm2, abs, rel).
+struct Stream {
+    p: [usize; 3],
+    quat: [usize; 4],
+    v: [usize; 3],
+    omega: [usize; 3],
+    a: [usize; 3],
+    omegadot: [usize; 3],
+}
+
+const STREAMS: [Stream; 4] = [
+    Stream { p: var::ARM1_P, quat: var::ARM1_QUAT, v: var::ARM1_V, omega: var::ARM1_OMEGA, a: var::ARM1_A, omegadot: var::ARM1_OMEGADOT },
+    Stream { p: var::ARM2_P, quat: var::ARM2_QUAT, v: var::ARM2_V, omega: var::ARM2_OMEGA, a: var::ARM2_A, omegadot: var::ARM2_OMEGADOT },
+    Stream { p: var::ABS_P, quat: var::ABS_QUAT, v: var::ABS_V, omega: var::ABS_OMEGA, a: var::ABS_A, omegadot: var::ABS_OMEGADOT },
+    Stream { p: var::REL_P, quat: var::REL_QUAT, v: var::REL_V, omega: var::REL_OMEGA, a: var::REL_A, omegadot: var::REL_OMEGADOT },
+];
+
+fn write(v: &mut Values, s: &Stream, p: &Vector3<f64>, q: &Quat, vel: &Twist, acc: &Twist) {
+    set3(v, &s.p, p);
+    set_quat(v, &s.quat, q);
+    set3(v, &s.v, &vel.linear);
+    set3(v, &s.omega, &vel.angular);
+    set3(v, &s.a, &acc.linear);
+    set3(v, &s.omegadot, &acc.angular);
+}
+
+impl BimanualDmp {
+    fn load(&mut self, v: &Values, log: &Logger) -> Result<(), String> {
+        let name = v.string[var::MODEL].to_str().map_err(|_| "model is not UTF-8".to_string())?;
+        let path = if name.is_empty() { self.resource_dir.join("model.json") } else { PathBuf::from(name) };
+        if self.loaded_from.as_ref() == Some(&path) && self.dmp.is_some() {
+            return Ok(());
+        }
+        let text = std::fs::read_to_string(&path).map_err(|e| format!("model = \"{}\": cannot read it ({e})", path.display()))?;
+        let (_, dmp) = BimanualFile::from_json(&text, &path.display().to_string())?;
+        self.learned_tau = dmp.phase().tau();
+        log!(log, Category::Events, "loaded bimanual skill {} (tau = {} s)", path.display(), self.learned_tau);
+        self.initial = Some(dmp.state());
+        self.dmp = Some(dmp);
+        self.loaded_from = Some(path);
+        Ok(())
+    }
+
+    fn dmp(&mut self) -> Result<&mut Dmp, String> {
+        self.dmp.as_mut().ok_or_else(|| "no bimanual skill loaded".to_string())
+    }
+
+    fn apply_inputs(&mut self, v: &Values) -> Result<(), String> {
+        let (dt, scale) = (v.real[var::DT_INTERNAL], v.real[var::TAU_SCALE]);
+        let tau = self.learned_tau * scale;
+        let dmp = self.dmp()?;
+        dmp.phase_mut().max_step = dt;
+        dmp.phase_mut().set_tau(tau)?;
+        if v.boolean[var::GOAL_OVERRIDE] {
+            let pa = Vector3::from(v.reals(&var::GOAL_ABS_P));
+            let pr = Vector3::from(v.reals(&var::GOAL_REL_P));
+            let qa = quat(v, &var::GOAL_ABS_QUAT, "goal.abs.quat")?;
+            let qr = quat(v, &var::GOAL_REL_QUAT, "goal.rel.quat")?;
+            dmp.absolute_mut().set_goal(&pa, qa).map_err(|e| format!("goal.abs: {e}"))?;
+            dmp.relative_mut().set_goal(&pr, qr).map_err(|e| format!("goal.rel: {e}"))?;
+        }
+        Ok(())
+    }
+}
+
+impl Model for BimanualDmp {
+    fn enter_initialization(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {
+        self.load(v, log)
+    }
+
+    fn initialize(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {
+        self.load(v, log)?;
+        self.apply_inputs(v)
+    }
+
+    fn evaluate(&mut self, v: &mut Values, log: &Logger) -> fmi2Status {
+        let Some(dmp) = self.dmp.as_ref() else { return fmi2OK };
+        let arms: &[ArmReference; 2] = dmp.arms();
+        for (k, arm) in arms.iter().enumerate() {
+            write(v, &STREAMS[k], &arm.pose.p, &arm.pose.q, &arm.velocity, &arm.acceleration);
+        }
+        let (c, rates, accel) = dmp.coordinates();
+        write(v, &STREAMS[2], &c.p_a, &c.q_a, &rates.abs, &accel.abs);
+        write(v, &STREAMS[3], &c.p_r, &c.q_r, &rates.rel, &accel.rel);
+        let phase = dmp.phase();
+        v.real[var::PHASE] = phase.forward_phase();
+        let speed = arms.iter().map(|a| a.velocity.linear.norm().max(a.velocity.angular.norm())).fold(0.0, f64::max);
+        self.done = !phase.reversed() && (self.done || (phase.done() && speed < SETTLED));
+        v.boolean[var::DONE] = self.done;
+        let near = dmp.near_pi();
+        let mut status = fmi2OK;
+        if near && !self.near_pi {
+            status = fmi2Warning;
+            let theta = 2.0 * c.q_r.w.abs().min(1.0).acos().to_degrees();
+            log!(
+                log,
+                Category::Warning,
+                "the relative rotation is {theta:.1} deg, near 180 deg where the absolute orientation is ill-defined (equations.md E.1)"
+            );
+        }
+        self.near_pi = near;
+        status
+    }
+
+    fn do_step(&mut self, v: &mut Values, _t: f64, h: f64, _: &Logger) -> Result<fmi2Status, String> {
+        self.apply_inputs(v)?;
+        self.dmp()?.step(h, Speed::constant(v.real[var::NU]));
+        Ok(fmi2OK)
+    }
+
+    fn reset(&mut self) {
+        if let (Some(dmp), Some(initial)) = (self.dmp.as_mut(), self.initial.as_ref()) {
+            dmp.set_state(initial);
+        }
+        self.near_pi = false;
+        self.done = false;
+    }
+
+    fn save(&self, out: &mut Vec<u8>) {
+        if let Some(d) = &self.dmp {
+            out.extend(serde_json::to_vec(&(d.state(), self.near_pi, self.done)).expect("a bimanual state serialises"));
+        }
+    }
+
+    fn load(&mut self, data: &[u8]) -> Result<(), String> {
+        match self.dmp.as_mut() {
+            None if data.is_empty() => Ok(()),
+            None => Err("the FMU state holds a bimanual state but no skill is loaded in this instance".into()),
+            Some(dmp) => {
+                let (s, near, done): (BimanualState, bool, bool) =
+                    serde_json::from_slice(data).map_err(|e| format!("bimanual state: {e}"))?;
+                dmp.set_state(&s);
+                self.near_pi = near;
+                self.done = done;
+                Ok(())
+            }
+        }
+    }
+
+    fn restored(&mut self, v: &Values, log: &Logger) -> Result<(), String> {
+        if self.dmp.is_some() || !v.string[var::MODEL].as_bytes().is_empty() {
+            self.load(v, log)?;
+        }
+        Ok(())
+    }
+}
