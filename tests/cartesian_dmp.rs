@@ -1,6 +1,7 @@
 //! CartesianDmp through the packaged FMU: its outputs equal the library's rollout of the same model,
 //! the trajectory does not depend on the communication step (internal RK4), FMU-state round trips
-//! continue bit-identically, reset restarts the motion, a bad model file is refused.
+//! continue bit-identically, reset restarts the motion, a bad model file is refused, nu < 0
+//! retraces the path continuously (equations.md §D.1).
 
 mod common;
 
@@ -23,7 +24,7 @@ fn outputs(fmu: &Fmu, inst: &Instance) -> Vec<f64> {
 }
 
 fn library_outputs(skill: &Skill) -> Vec<f64> {
-    let (p, o) = (skill.position.as_ref().unwrap(), skill.orientation.as_ref().unwrap());
+    let (p, o) = (skill.active_position().unwrap(), skill.active_orientation().unwrap());
     let q = o.q();
     let (k, _, _) = skill.stiffness().unwrap();
     let mut v: Vec<f64> = p.y().iter().chain(p.yd()).chain(p.ydd()).copied().collect();
@@ -152,4 +153,73 @@ fn a_bad_model_file_is_refused_naming_it() {
     let s = inst.enter_initialization_mode();
     assert_refused(s, &inst, "enter init with a bad model", &["bad.json", "version 99"]);
     std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// nu = −1 mid-run (the example skill learned by `cargo xtask fmus` from reach_and_tilt.csv has
+/// reversed DMPs): the FMU retraces its forward path continuously back to the start, `phase` is the
+/// forward phase and `done` stays false; the outputs equal the library's skill driven the same way.
+#[test]
+fn nu_below_zero_retraces_the_path_towards_the_start() {
+    let fmu = load("CartesianDmp");
+    let model = packed_model(&fmu);
+    assert!(model.reverse.is_some(), "the packed example skill has no reversed DMPs");
+    let mut skill = Skill::new(model).unwrap();
+    assert!(skill.reversible());
+    skill.refresh(Speed::NOMINAL);
+    let inst = started(&fmu, "reverse");
+    let nu = fmu.md.vr("nu").unwrap();
+    let done = fmu.md.vr("done").unwrap();
+    let h = 1e-3;
+    let n = (skill.learned_tau() / h).round() as usize;
+    let ks = 2 * n / 5; // switch after 40 % of the motion
+    let mut fwd = vec![outputs(&fmu, &inst)];
+    let mut worst_lib = 0.0f64;
+    let mut rev = Vec::new();
+    for k in 0..3 * ks {
+        let v = if k < ks { 1.0 } else { -1.0 };
+        assert_ok(inst.set_real(&[nu], &[v]), &inst, "nu");
+        assert_ok(inst.do_step(k as f64 * h, h), &inst, "step");
+        skill.step(h, Speed::constant(v));
+        let o = outputs(&fmu, &inst);
+        for (x, y) in o.iter().zip(library_outputs(&skill)) {
+            worst_lib = worst_lib.max((x - y).abs() / (1.0 + y.abs()));
+        }
+        if k + 1 <= ks {
+            fwd.push(o);
+        } else {
+            let mut d = [false];
+            assert_ok(inst.get_boolean(&[done], &mut d), &inst, "done");
+            assert!(!d[0], "done while running backwards");
+            rev.push(o);
+        }
+    }
+    // Reversed sample m (after m + 1 steps back) has the forward phase of forward sample ks − m − 1.
+    let (mut ep, mut eq, mut ex, mut jump) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for m in 0..ks {
+        let (a, b) = (&rev[m], &fwd[ks - m - 1]);
+        ep = ep.max((0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt());
+        let dot: f64 = (9..13).map(|i| a[i] * b[i]).sum();
+        eq = eq.max(2.0 * dot.abs().min(1.0).acos());
+        ex = ex.max((a[19] - b[19]).abs() / b[19]);
+    }
+    // Continuity at the switch: the position moves by one step's worth, the velocity reverses.
+    let (before, after) = (&fwd[ks], &rev[0]);
+    let step_dp = (0..3).map(|i| (fwd[ks][i] - fwd[ks - 1][i]).powi(2)).sum::<f64>().sqrt();
+    let dp = (0..3).map(|i| (after[i] - before[i]).powi(2)).sum::<f64>().sqrt();
+    let dv_rev = (3..6).map(|i| (after[i] + before[i]).powi(2)).sum::<f64>().sqrt();
+    let step_dv = (3..6).map(|i| (fwd[ks][i] - fwd[ks - 1][i]).powi(2)).sum::<f64>().sqrt();
+    jump = jump.max(dp / step_dp);
+    let start = &fwd[0];
+    let end = rev.last().unwrap();
+    let e_start = (0..3).map(|i| (end[i] - start[i]).powi(2)).sum::<f64>().sqrt();
+    eprintln!(
+        "FMU nu = −1 after 40 %: retrace error position {ep:.2e} m, orientation {eq:.2e} rad, phase {ex:.1e}; \
+         switch |Δp| {dp:.2e} (one step {step_dp:.2e}), |v' + v| {dv_rev:.2e} (one step's Δv {step_dv:.2e}); \
+         {e_start:.2e} m from the start; FMU vs library {worst_lib:.1e}"
+    );
+    assert!(worst_lib < 1e-9, "{worst_lib}");
+    assert!(ep < 2e-3 && eq < 1e-2 && ex < 1e-12, "{ep} {eq} {ex}");
+    assert!(jump < 1.5 && dv_rev < 2.0 * step_dv + 1e-9, "{dp} {step_dp} {dv_rev} {step_dv}");
+    assert!(e_start < 2e-3, "{e_start}");
+    assert!((end[19] - 1.0).abs() < 1e-12, "phase {}", end[19]);
 }

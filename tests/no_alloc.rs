@@ -191,3 +191,49 @@ fn cartesian_dmp_do_step_allocates_nothing() {
     });
     assert_eq!(n, 0, "{n} heap allocations in 3000 CartesianDmp set/step/get cycles");
 }
+
+/// CartesianDmp with nu < 0: the direction switches (phase mirror, state hand-over to the reversed
+/// DMPs and back, equations.md §D.1) and the reversed run allocate nothing.
+#[test]
+fn cartesian_dmp_reversing_allocates_nothing() {
+    let api = unsafe { importer::Fmi2Api::from_lookup(importer::in_process_lookup!(skillfmu)) }.unwrap();
+    let md = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/CartesianDmp.xml");
+    let fmu = importer::Fmu::in_process(api, std::path::Path::new(md)).unwrap();
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
+    let skill = target.join("skills/CartesianDmp.json");
+    assert!(skill.is_file(), "{} missing: run `cargo xtask fmus`", skill.display());
+    let mut cfg = fmu.config("no-alloc-dmp-reverse");
+    cfg.record_log = false;
+    let inst = fmu.instantiate_with(&cfg).unwrap_or_else(|e| panic!("{e}"));
+    let vr = |n: &str| fmu.md.vr(n).unwrap();
+    assert_eq!(inst.set_string(&[vr("model")], &[skill.to_str().unwrap()]), fmi2OK);
+    assert_eq!(inst.set_boolean(&[vr("goal_override")], &[true]), fmi2OK);
+    let goal = ["goal.p[1]", "goal.p[2]", "goal.p[3]", "goal.quat[1]", "goal.quat[2]", "goal.quat[3]", "goal.quat[4]"];
+    let goal_vr: Vec<u32> = goal.iter().map(|n| vr(n)).collect();
+    let k_vr: Vec<u32> = (1..=6).map(|i| vr(&format!("goal.K[{i}]"))).collect();
+    assert_eq!(inst.set_real(&k_vr, &[300.0, 300.0, 400.0, 20.0, 20.0, 20.0]), fmi2OK);
+    assert_eq!(inst.initialize(0.0, None), fmi2OK);
+    let outputs: Vec<u32> = ["p[1]", "p[2]", "p[3]", "quat[1]", "quat[2]", "quat[3]", "quat[4]", "K[1]", "phase"].iter().map(|n| vr(n)).collect();
+    let nu = [vr("nu")];
+    let mut out = [0.0; 9];
+    let (n, ()) = count(|| {
+        for k in 0..4000 {
+            // forward, back (a jump), still, forward again, then a slow ramp through 0 and back;
+            // the goal moves while reversed (the reversed DMPs' start follows it).
+            let v = match k {
+                0..=799 => 1.0,
+                800..=1299 => -1.0,
+                1300..=1399 => 0.0,
+                1400..=2499 => 1.0,
+                _ => 1.0 - 2.0 * ((k - 2500) as f64 / 1500.0),
+            };
+            let _ = inst.set_real(&nu, &[v]);
+            let _ = inst.set_real(&goal_vr, &[0.6 + 1e-5 * (k % 7) as f64, 0.1, 0.3, 0.9238795, 0.0, 0.3826834, 0.0]);
+            assert_eq!(inst.do_step(k as f64 * 1e-3, 1e-3), fmi2OK);
+            assert_eq!(inst.get_real(&outputs, &mut out), fmi2OK);
+        }
+    });
+    assert_eq!(n, 0, "{n} heap allocations in 4000 CartesianDmp set/step/get cycles with nu < 0");
+}

@@ -2,6 +2,11 @@
 //! orientation and stiffness on one canonical system (equations.md §A–§C, §G), integrated
 //! internally with RK4 steps of at most `dt_internal`, so the trajectory does not depend on the
 //! host's communication step.
+//!
+//! `nu` < 0 runs the skill's reversed DMPs (equations.md §D.1): the motion retraces its path
+//! continuously towards the start; `phase` stays the forward phase and `done` is false while
+//! running backwards. A version-1 skill (no reversed DMPs) runs the forward dynamics backward in
+//! time instead (a warning is logged when it is loaded).
 
 use super::{Instantiation, Model};
 use crate::log;
@@ -49,6 +54,15 @@ impl CartesianDmp {
         }
         let skill = Skill::new(model)?;
         log!(log, Category::Events, "loaded skill {} (tau = {} s)", path.display(), skill.learned_tau());
+        if !skill.reversible() {
+            log!(
+                log,
+                Category::Warning,
+                "{}: the skill has no reversed DMPs (a version-1 model file): nu < 0 runs the forward dynamics backward in time, \
+                 which is unstable for long; re-learn it with this version of skillfmu to retrace the path (equations.md §D.1)",
+                path.display()
+            );
+        }
         self.initial = Some(skill.state());
         self.skill = Some(skill);
         self.loaded_from = Some(path);
@@ -113,7 +127,8 @@ impl Model for CartesianDmp {
         let Some(skill) = self.skill.as_ref() else {
             return fmi2OK; // before initialization: outputs keep their start values
         };
-        let (p, o) = (skill.position.as_ref().unwrap(), skill.orientation.as_ref().unwrap());
+        // The running DMPs (the reversed ones while nu < 0).
+        let (p, o) = (skill.active_position().unwrap(), skill.active_orientation().unwrap());
         let y: [f64; 3] = std::array::from_fn(|i| p.y()[i]);
         let yd: [f64; 3] = std::array::from_fn(|i| p.yd()[i]);
         let ydd: [f64; 3] = std::array::from_fn(|i| p.ydd()[i]);
@@ -130,7 +145,7 @@ impl Model for CartesianDmp {
         v.set_reals(&var::K, &k);
         v.real[var::PHASE] = skill.phase();
         let speed = yd.iter().map(|x| x * x).sum::<f64>().sqrt().max(w.norm());
-        v.boolean[var::DONE] = skill.phase() <= DONE_PHASE && speed < SETTLED;
+        v.boolean[var::DONE] = !skill.reversed() && skill.phase() <= DONE_PHASE && speed < SETTLED;
         fmi2OK
     }
 

@@ -131,7 +131,7 @@ pub fn forcing_targets(demo: &Demonstration, params: DmpParams, scaling: Scaling
 
 /// The run-time state of a discrete DMP (FMU-state round trips: [`DiscreteDmp::state`] /
 /// [`DiscreteDmp::set_state`]). `z = τ ẏ / ν` is the integrated state; yd, ydd are outputs.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct DiscreteState {
     pub y: Vec<f64>,
     pub z: Vec<f64>,
@@ -141,6 +141,32 @@ pub struct DiscreteState {
     pub goal: Vec<f64>,
     /// Set by the first non-empty step; a start override is refused afterwards.
     pub started: bool,
+}
+
+/// `clone_from` field by field (the derived one would be `*self = source.clone()`, which
+/// allocates): [`DiscreteDmp::set_state`] with a state of the same dimensions allocates nothing, as
+/// the reversal of equations.md §D.1 in a run-time skill needs.
+impl Clone for DiscreteState {
+    fn clone(&self) -> Self {
+        Self {
+            y: self.y.clone(),
+            z: self.z.clone(),
+            yd: self.yd.clone(),
+            ydd: self.ydd.clone(),
+            start: self.start.clone(),
+            goal: self.goal.clone(),
+            started: self.started,
+        }
+    }
+    fn clone_from(&mut self, s: &Self) {
+        self.y.clone_from(&s.y);
+        self.z.clone_from(&s.z);
+        self.yd.clone_from(&s.yd);
+        self.ydd.clone_from(&s.ydd);
+        self.start.clone_from(&s.start);
+        self.goal.clone_from(&s.goal);
+        self.started = s.started;
+    }
 }
 
 /// A sampled rollout, dimension-major like [`Demonstration`].

@@ -605,6 +605,15 @@ impl SpeedScaledPhase {
     pub fn tau(&self) -> f64 {
         self.canon.tau
     }
+    /// The canonical system (its phase is that of the running DMP; its `max_step` is not used —
+    /// [`Self::max_step`] is).
+    pub fn canonical(&self) -> &CanonicalSystem {
+        &self.canon
+    }
+    /// Mutable access, e.g. for temporal scaling (`tau`, §A.6) by a user of the plain canonical API.
+    pub fn canonical_mut(&mut self) -> &mut CanonicalSystem {
+        &mut self.canon
+    }
     /// Temporal scaling at run time (§A.6; both directions share it).
     pub fn set_tau(&mut self, tau: f64) -> Result<(), String> {
         if !(tau > 0.0) || !tau.is_finite() {
@@ -694,6 +703,8 @@ impl SpeedScaledPhase {
     /// ext.nu + ext.nu_dot s over the step), switching direction where the total ν changes sign.
     /// Allocation-free.
     pub fn step(&mut self, dt: f64, ext: Speed, systems: &mut [&mut dyn ReversibleSystem]) {
+        // The running (ν, ν̇) the systems' outputs were last computed with, at the current phase.
+        let mut last = None;
         if dt > 0.0 {
             // (1 − 1e-12): a step that is an integer multiple of max_step is not cut once more by rounding.
             let n = (dt / self.max_step * (1.0 - 1e-12)).ceil().max(1.0) as usize;
@@ -721,9 +732,20 @@ impl SpeedScaledPhase {
                     s.advance(&step);
                 }
                 self.canon.set_state(step.x[2], self.canon.t() + h);
+                last = Some((step.nu[2], nd));
             }
         }
-        self.refresh(Speed { nu: ext.nu + ext.nu_dot * dt.max(0.0), nu_dot: ext.nu_dot }, systems);
+        let end = Speed { nu: ext.nu + ext.nu_dot * dt.max(0.0), nu_dot: ext.nu_dot };
+        // The outputs of the last internal step already hold when the exact ν, ν̇ at the end equal
+        // the held ones (e.g. constant ν with a flat profile): skip re-evaluating every forcing term.
+        let (nu, nu_dot) = self.total_speed(end.nu, end.nu_dot);
+        let sg = if self.reversed { -1.0 } else { 1.0 };
+        if last == Some((sg * nu, sg * nu_dot)) {
+            self.nu = nu;
+            self.nu_dot = nu_dot;
+        } else {
+            self.refresh(end, systems);
+        }
     }
 
     /// Recomputes the systems' outputs at the current phase with the exact total ν, ν̇ (no switch).
