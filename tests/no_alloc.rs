@@ -237,3 +237,69 @@ fn cartesian_dmp_reversing_allocates_nothing() {
     });
     assert_eq!(n, 0, "{n} heap allocations in 4000 CartesianDmp set/step/get cycles with nu < 0");
 }
+
+/// AdmittanceFtc: a moving reference with a varying stiffness, a push on the tool and torque limits
+/// small enough that joints saturate and warnings are logged; the measured q follows the joint
+/// command with an error that leaves the funnel from time to time (violation warnings). Neither
+/// fmi2SetReal, fmi2DoStep (admittance, QP differential IK, finite-time law, RBF adaptation and node
+/// placement) nor fmi2GetReal allocates. (A tunable-parameter change rebuilds the controller and
+/// does allocate; it is not part of this loop.)
+#[test]
+fn admittance_ftc_do_step_allocates_nothing() {
+    let api = unsafe { importer::Fmi2Api::from_lookup(importer::in_process_lookup!(skillfmu)) }.unwrap();
+    let md = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/AdmittanceFtc.xml");
+    let fmu = importer::Fmu::in_process(api, std::path::Path::new(md)).unwrap();
+    let mut cfg = fmu.config("no-alloc-ftc");
+    cfg.record_log = false;
+    // The workspace root stands in for the unzipped resources/ (robots/wam.json).
+    cfg.resource_location = Some(format!("file://{}", env!("CARGO_MANIFEST_DIR")));
+    let inst = fmu.instantiate_with(&cfg).unwrap_or_else(|e| panic!("{e}"));
+    let vr = |n: String| fmu.md.vr(&n).unwrap();
+    let group = |g: &str, n: usize| -> Vec<u32> { (1..=n).map(|j| vr(format!("{g}[{j}]"))).collect() };
+    let tau_max = group("tau_max", 7);
+    assert_eq!(inst.set_real(&tau_max, &[20.0, 20.0, 10.0, 5.0, 1.0, 1.0, 0.5]), fmi2OK);
+    assert_eq!(inst.initialize(0.0, None), fmi2OK);
+    let start = |n: String| fmu.md.variable(&n).unwrap().start_f64().unwrap();
+    let p0: Vec<f64> = (1..=3).map(|i| start(format!("p_ref[{i}]"))).collect();
+    let q0: Vec<f64> = (1..=7).map(|i| start(format!("q[{i}]"))).collect();
+    let inputs: Vec<u32> = [group("p_ref", 3), group("v_ref", 3), group("K_ref", 6), group("f_ext", 3), group("q", 7), group("qd", 7)].concat();
+    let outputs: Vec<u32> = [group("tau", 7), group("q_cmd", 7), group("rho", 7), group("e1", 7), group("W_norm", 7)].concat();
+    let mut u = [0.0f64; 29];
+    let mut out = [0.0f64; 35];
+    out[7..14].copy_from_slice(&q0);
+    let mut statuses = [0usize; 6];
+    let h = 1e-3;
+    let steps = 5000;
+    let warnings_before = inst.log().count(fmi2Warning);
+    let cycle = |k: usize, u: &mut [f64; 29], out: &mut [f64; 35]| -> [fmi2Status; 3] {
+        let t = k as f64 * h;
+        let w = std::f64::consts::PI;
+        let (s, c) = (w * t).sin_cos();
+        u[..3].copy_from_slice(&[p0[0] + 0.05 * s, p0[1] + 0.05 * (c - 1.0), p0[2] + 0.05 * s]);
+        u[3..6].copy_from_slice(&[0.05 * w * c, -0.05 * w * s, 0.05 * w * c]);
+        u[6..12].copy_from_slice(&[400.0 + 100.0 * s, 500.0, 600.0, 40.0, 50.0, 60.0]);
+        u[12] = if (t % 1.0) < 0.2 { 10.0 } else { 0.0 };
+        for i in 0..7 {
+            // q follows the command with an error that grows beyond the funnel every 2 s.
+            let burst = if (t % 2.0) > 1.8 { 0.25 } else { 0.0 };
+            u[15 + i] = out[7 + i] + (2e-3 + burst) * (7.0 * t + i as f64).sin();
+            u[22 + i] = 1.4e-2 * (7.0 * t + i as f64).cos();
+        }
+        let s1 = inst.set_real(&inputs, &u[..]);
+        let s2 = inst.do_step(t, h);
+        let s3 = inst.get_real(&outputs, &mut out[..]);
+        [s1, s2, s3]
+    };
+    let (n, ()) = count(|| {
+        for k in 0..steps {
+            for s in cycle(k, &mut u, &mut out) {
+                statuses[s as usize] += 1;
+            }
+        }
+    });
+    let warnings = inst.log().count(fmi2Warning) - warnings_before;
+    assert_eq!(statuses[fmi2Error as usize] + statuses[fmi2Fatal as usize], 0, "calls failed: {statuses:?}");
+    assert!(warnings > 2, "the loop should have logged saturation / funnel warnings, got {warnings}");
+    assert!(out.iter().all(|x| x.is_finite()));
+    assert_eq!(n, 0, "{n} heap allocations in {steps} AdmittanceFtc set/step/get cycles ({warnings} warnings logged)");
+}

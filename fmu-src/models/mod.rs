@@ -2,6 +2,7 @@
 //! `controllers/`. Adapters know their variables only through the generated slot constants.
 
 mod bimanual_dmp;
+mod admittance_ftc;
 mod cartesian_dmp;
 mod pd_baseline;
 
@@ -65,6 +66,7 @@ pub struct Factory {
 pub static FACTORIES: &[Factory] = &[
     Factory { info: &tables::pd_baseline::INFO, create: pd_baseline::create },
     Factory { info: &tables::cartesian_dmp::INFO, create: cartesian_dmp::create },
+    Factory { info: &tables::admittance_ftc::INFO, create: admittance_ftc::create },
     Factory { info: &tables::bimanual_dmp::INFO, create: bimanual_dmp::create },
 ];
 
