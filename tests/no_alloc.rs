@@ -8,61 +8,11 @@
 //! against the standard header at compile time). The importer's logger is switched to
 //! count-only mode, which does not allocate.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
-struct Counting;
-
-// Both the switch and the count are per thread: the test harness runs tests in parallel, and a
-// global count would pick up another test's allocations.
-thread_local! {
-    static ARMED: Cell<bool> = const { Cell::new(false) };
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn tally() {
-    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-}
-
-fn armed() -> bool {
-    ARMED.try_with(|a| a.get()).unwrap_or(false)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        if armed() {
-            tally();
-        }
-        System.alloc(l)
-    }
-    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
-        if armed() {
-            tally();
-        }
-        System.alloc_zeroed(l)
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        if armed() {
-            tally();
-        }
-        System.realloc(p, l, n)
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        System.dealloc(p, l)
-    }
-}
-
+// The counting allocator shared by every no-allocation test (alloc-counter/).
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// Count the allocations made by `f` on this thread.
-fn count<R>(f: impl FnOnce() -> R) -> (usize, R) {
-    let before = ALLOCATIONS.with(Cell::get);
-    ARMED.with(|a| a.set(true));
-    let r = f();
-    ARMED.with(|a| a.set(false));
-    (ALLOCATIONS.with(Cell::get) - before, r)
-}
+static GLOBAL: alloc_counter::Counting = alloc_counter::Counting;
+use alloc_counter::count;
 
 use importer::ffi::*;
 

@@ -4,46 +4,11 @@
 
 use controllers::dmp::forcing::{Forcing, ForcingData};
 use controllers::dmp::gpr::{GprForcing, GprOptions};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
-struct Counting;
-thread_local! {
-    static ARMED: Cell<bool> = const { Cell::new(false) };
-    static COUNT: Cell<usize> = const { Cell::new(0) };
-}
-fn note() {
-    if ARMED.try_with(|a| a.get()).unwrap_or(false) {
-        let _ = COUNT.try_with(|c| c.set(c.get() + 1));
-    }
-}
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        note();
-        System.alloc(l)
-    }
-    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
-        note();
-        System.alloc_zeroed(l)
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        note();
-        System.realloc(p, l, n)
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        System.dealloc(p, l)
-    }
-}
+// The counting allocator shared by every no-allocation test (alloc-counter/).
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn count_allocs<R>(f: impl FnOnce() -> R) -> (usize, R) {
-    let before = COUNT.with(|c| c.get());
-    ARMED.with(|a| a.set(true));
-    let r = f();
-    ARMED.with(|a| a.set(false));
-    (COUNT.with(|c| c.get()) - before, r)
-}
+static GLOBAL: alloc_counter::Counting = alloc_counter::Counting;
+use alloc_counter::count as count_allocs;
 
 #[test]
 fn eval_and_variance_do_not_allocate() {

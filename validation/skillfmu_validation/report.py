@@ -45,6 +45,12 @@ def write_index(root: Path = paths.REPORT_DIR) -> Path:
             if key in res:
                 parts.append(f"<tr><th>{html.escape(key)}</th><td>{_fmt(res[key])}</td></tr>")
         parts.append("</table>")
+        if isinstance(res.get("table"), list) and res["table"]:  # optional [header, rows...] table
+            head, *rows = res["table"]
+            parts.append("<table border='1' style='border-collapse:collapse'><tr>"
+                         + "".join(f"<th>{html.escape(str(h))}</th>" for h in head) + "</tr>")
+            parts += ["<tr>" + "".join(f"<td>{_fmt(v)}</td>" for v in row) + "</tr>" for row in rows]
+            parts.append("</table>")
         for fig in res.get("figures", sorted(p.name for p in exp.glob("*.png"))):
             parts.append(f"<p><img src='{name}/{html.escape(fig)}' style='max-width:100%'></p>")
     bench = sorted((root / "benchmarks").glob("*.json"))

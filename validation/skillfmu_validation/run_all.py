@@ -8,13 +8,15 @@ import sys
 import traceback
 
 from . import bench_pinocchio, report
-from .experiments import exudyn_vs_mujoco, gravity_hold, lasa_reproduction, pouring_skill, rig_hold_track, wam_pd
+from .experiments import admittance_ftc_circle, exudyn_vs_mujoco, gravity_hold, lasa_reproduction, pouring_skill, rig_hold_track, wam_pd
 
 # Each writes target/report/<name>/; total a few seconds each (benchmarks: target/report/benchmarks/).
 EXPERIMENTS = {"wam_pd": wam_pd.main, "gravity_hold": gravity_hold.main, "rig_hold_track": rig_hold_track.main,
                "exudyn_vs_mujoco": exudyn_vs_mujoco.main, "bench_pinocchio": bench_pinocchio.main,
                # skill CLI (target/release/skillfmu): LASA 30 shapes ~35 s, pouring ~3 s
-               "lasa_reproduction": lasa_reproduction.main, "pouring_skill": pouring_skill.main}
+               "lasa_reproduction": lasa_reproduction.main, "pouring_skill": pouring_skill.main,
+               # AdmittanceFtc vs PdBaseline on the seed 002 circle, WAM + LWR-4, perturbed plants: ~15 s
+               "admittance_ftc_circle": lambda: admittance_ftc_circle.main([])}
 
 
 def main() -> int:
