@@ -95,10 +95,15 @@ class FtcResult:
     badqacc: int
     wall_s: float
     dostep_warnings: int  # fmi2Warning returns (the FMU logs saturation / funnel events as warnings)
+    saturated: np.ndarray | None = None  # per step saturated[i] outputs (only with run_ftc(log_warnings=True))
 
 
 def run_ftc(m: mujoco.MjModel, robot: str, q0: np.ndarray, p_ref: np.ndarray, v_ref: np.ndarray,
-            quat0: np.ndarray, k_inf: float, adapt: bool, fmu_path: Path | None = None) -> FtcResult:
+            quat0: np.ndarray, k_inf: float, adapt: bool, fmu_path: Path | None = None,
+            noise: np.ndarray | None = None, log_warnings: bool = False) -> FtcResult:
+    """noise (optional, shape (steps, 2n + 6)): added at step k to the measured q, qd, f_ext, m_ext fed
+    to the FMU (the plant itself is unaffected). log_warnings: switch on the FMU's logStatusWarning
+    category (messages go to fmpy's default logger, i.e. stdout) and record saturated[i] every step."""
     n, h = m.nu, m.opt.timestep
     steps = len(p_ref) - 1
     fmu = OpenFmu(fmu_path or paths.fmu_file("AdmittanceFtc"), instance_name=f"ftc_{robot}")
@@ -112,6 +117,11 @@ def run_ftc(m: mujoco.MjModel, robot: str, q0: np.ndarray, p_ref: np.ndarray, v_
         pp.set(f)
         by_name = {v.name: v for v in fmu.md.modelVariables}
         f.setString([by_name["robot"].valueReference], [robot])
+        if log_warnings:
+            f.setDebugLogging(False, [])
+            f.setDebugLogging(True, ["logStatusWarning"])
+            sat_vr = [by_name[nm].valueReference for nm in indexed("saturated", n)]
+            sat_log = np.zeros((steps + 1, n), dtype=bool)
         inputs = fmu.port(indexed("q", n) + indexed("qd", n) + indexed("p_ref", 3) + indexed("v_ref", 3)
                           + indexed("quat_ref", 4) + indexed("omega_ref", 3) + indexed("K_ref", 6)
                           + indexed("f_ext", 3) + indexed("m_ext", 3))
@@ -140,6 +150,9 @@ def run_ftc(m: mujoco.MjModel, robot: str, q0: np.ndarray, p_ref: np.ndarray, v_
             mujoco.mj_step1(m, d)
             u[:n], u[n:2 * n] = d.qpos, d.qvel
             u[p0:p0 + 3], u[v0:v0 + 3] = p_ref[k], v_ref[k]
+            if noise is not None:
+                u[:2 * n] += noise[k, :2 * n]
+                u[2 * n + 19:2 * n + 25] = noise[k, 2 * n:]
             inputs.set(f)
             status = raw(comp, k * h, h, fmi2True)
             if status == 1:
@@ -149,6 +162,8 @@ def run_ftc(m: mujoco.MjModel, robot: str, q0: np.ndarray, p_ref: np.ndarray, v_
             y = outputs.get(f)
             d.ctrl[:] = y[:n]
             logs[k] = y
+            if log_warnings:
+                sat_log[k] = f.getBoolean(sat_vr)
             q_log[k], qd_log[k] = d.qpos, d.qvel
             mujoco.mj_step2(m, d)
         wall = time.perf_counter() - wall0
@@ -166,7 +181,8 @@ def run_ftc(m: mujoco.MjModel, robot: str, q0: np.ndarray, p_ref: np.ndarray, v_
     e1 = cols[3].copy()
     e1[steps] = q_log[steps] - cols[1][steps]
     return FtcResult(np.arange(steps + 1) * h, q_log, qd_log, cols[0], cols[1], cols[2], e1, cols[4], cols[5],
-                     logs[:, 6 * n:6 * n + 3], int(viol), int(sat), badqacc(d), wall, warnings)
+                     logs[:, 6 * n:6 * n + 3], int(viol), int(sat), badqacc(d), wall, warnings,
+                     sat_log if log_warnings else None)
 
 
 def run_pd(m, rob, robot: str, q0, q_ref, qd_ref, fmu_path: Path | None = None):

@@ -1,0 +1,344 @@
+"""Issue 5 item 3 "Contact": a pouring-like motion streamed from `CartesianDmp` into `AdmittanceFtc`
+(two FMUs in one co-simulation, connected by name), a bottle-like mass held at the flange of the MuJoCo
+WAM and an external push for one second; the end-effector yields by F/K of the learned stiffness and
+returns afterwards.
+
+Skill: a demonstration CSV generated here (t, x, y, z, qw..qz, k_x..k_rz), learned with
+`skillfmu learn dmp` and packed with `skillfmu pack CartesianDmp` into a temporary .fmu: the flange
+pose of the WAM at q0 = [0.2, 0.6, -0.1, 1.6, -0.3, 0.6, 0.2] (MuJoCo kinematics), tilted by TILT_DEG
+about the base y axis through the flange and lifted by LIFT_M, minimum-jerk over DEMO_T s;
+stiffness 500 N/m (x3), 20 N m/rad (x3).
+
+Connection: every Real output `<base>[i]` of CartesianDmp whose `<base>_ref[i]` is a Real input of
+AdmittanceFtc is connected (p, v, a, quat, omega, omegadot, K -> *_ref), derived from the two
+modelDescription.xml files; value references come from them (fmu_io.RealPort).
+
+Plant: the nominal WAM (robots/wam.json, perturbed_plant with mass_scale = 1) plus a bottle: a 0.75 kg
+rigid body at the flange site frame, COM at the flange origin, solid-sphere inertia (r = 0.05 m). The
+controller is not told about the bottle (its RBF network / robust terms absorb it).
+
+Push: F(t) = F_PUSH * w(t) along base x applied in MuJoCo with xfrc_applied on the bottle body (the
+moment is corrected so the line of action goes through the flange origin: zero moment about it),
+w = raised-cosine ramps of RAMP_S up and down, total 1 s starting at PUSH_T0. The measured wrench
+fed to AdmittanceFtc's f_ext/m_ext is the wrench applied TO the tool in the base frame, read back from
+d.xfrc_applied each step (an ideal gravity-compensated F/T sensor at the flange): f_ext = F, m_ext = 0.
+
+Measured: deflection d(t) = flange(push run) - flange(no-push run) (MuJoCo site positions, the same
+DMP reference in both) against F(t)/K(t) with K(t) the DMP's streamed stiffness output, per axis;
+in the plateau (F constant, from 0.15 s > 3 admittance time constants 1/sqrt(K) after the ramp) the mean
+deflection along x must be within DEFLECTION_REL_TOL of F/K and the y, z components below
+CROSS_TOL_M; after the push (PUSH_T0 + 1 s + RETURN_WAIT_S <= t <= RETURN_END_S) |d| < RETURN_TOL_M
+(see RETURN_END_S for why the window ends there).
+
+    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.admittance_contact
+"""
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import mujoco
+import numpy as np
+from fmpy.fmi2 import fmi2True
+
+from .. import figures, paths, perturbed_plant, report, skills
+from .. import pouring_demos as pdm
+from .. import robot as robot_mod
+from ..fmu_io import OpenFmu, indexed
+from ..plant import badqacc
+
+NAME = "admittance_contact"
+Q0 = np.array([0.2, 0.6, -0.1, 1.6, -0.3, 0.6, 0.2])
+BOTTLE_MASS = 0.75
+DEMO_T = 4.0
+TILT_DEG = 30.0
+LIFT_M = 0.03
+K_TRANS, K_ROT = 500.0, 20.0
+T_END = 5.0
+F_PUSH = np.array([10.0, 0.0, 0.0])
+PUSH_T0, PUSH_LEN, RAMP_S = 1.5, 1.0, 0.2
+RETURN_WAIT_S = 0.5
+# End of the asserted return window: from t ~ 3.9 s (the DMP has nearly stopped) the WAM with the
+# bottle and AdmittanceFtc's default adaptation enters a ~2 Hz limit cycle of ~5 mm at the flange in
+# BOTH runs (also without any push; with Gamma_adapt = 0 there is none, but a 6 mm static sag). The
+# push shifts its phase, so the push-minus-no-push difference after 3.9 s measures that limit cycle,
+# not the return; it is reported (return_error_max_mm_after_full, free_run_limit_cycle_mm), not asserted.
+RETURN_END_S = 3.8
+# Tolerances: justification in the module docstring of tests/python/test_admittance_contact.py.
+DEFLECTION_REL_TOL = 0.10
+CROSS_TOL_M = 2e-3
+RETURN_TOL_M = 1e-3
+
+
+def min_jerk(s: np.ndarray) -> np.ndarray:
+    s = np.clip(s, 0.0, 1.0)
+    return s ** 3 * (10 - 15 * s + 6 * s ** 2)
+
+
+def push_profile(t: np.ndarray) -> np.ndarray:
+    """w(t) in [0, 1]: raised-cosine ramps of RAMP_S at both ends of [PUSH_T0, PUSH_T0 + PUSH_LEN]."""
+    t = np.asarray(t, float)
+    up = np.clip((t - PUSH_T0) / RAMP_S, 0.0, 1.0)
+    down = np.clip((PUSH_T0 + PUSH_LEN - t) / RAMP_S, 0.0, 1.0)
+    return 0.5 * (1 - np.cos(np.pi * np.minimum(up, down)))
+
+
+def flange_pose(m: mujoco.MjModel, q: np.ndarray):
+    d = mujoco.MjData(m)
+    d.qpos[:] = q
+    mujoco.mj_kinematics(m, d)
+    sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "flange")
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, d.site_xmat[sid])
+    return d.site_xpos[sid].copy(), quat
+
+
+def demo(p0: np.ndarray, quat0: np.ndarray, dt: float = 0.01) -> tuple[np.ndarray, dict]:
+    t = np.arange(int(round(DEMO_T / dt)) + 1) * dt
+    s = min_jerk(t / DEMO_T)
+    p = p0 + np.outer(s, [0.0, 0.0, LIFT_M])
+    q = pdm.qmul(pdm.axis_angle_quat(np.array([0.0, 1.0, 0.0]), np.radians(TILT_DEG) * s), quat0)
+    cols = {"x": p[:, 0], "y": p[:, 1], "z": p[:, 2], "qw": q[:, 0], "qx": q[:, 1], "qy": q[:, 2], "qz": q[:, 3]}
+    for a in ("x", "y", "z"):
+        cols[f"k_{a}"] = np.full_like(t, K_TRANS)
+    for a in ("rx", "ry", "rz"):
+        cols[f"k_{a}"] = np.full_like(t, K_ROT)
+    return t, cols
+
+
+def build_dmp_fmu(work: Path, p0, quat0) -> Path:
+    t, cols = demo(p0, quat0)
+    csv = skills.write_demo(work / "pour_demo.csv", t, cols)
+    model = work / "m.json"
+    skills.run(["learn", "dmp", "--demo", csv, "--scaling", "none", "--out", model])
+    fmu = work / "CartesianDmp_pour.fmu"
+    skills.run(["pack", "CartesianDmp", "--model", model, "--out", fmu])
+    return fmu
+
+
+_IDX = re.compile(r"^(.*)\[(\d+)\]$")
+
+
+def connections(src_md, dst_md) -> list[tuple[str, str]]:
+    """(output of src, input of dst) pairs: Real output `b[i]` -> Real input `b_ref[i]` (scalars:
+    `b` -> `b_ref`), from the two modelDescriptions only."""
+    inputs = {v.name for v in dst_md.modelVariables if v.causality == "input" and v.type == "Real"}
+    pairs = []
+    for v in src_md.modelVariables:
+        if v.causality != "output" or v.type != "Real":
+            continue
+        mt = _IDX.match(v.name)
+        target = f"{mt.group(1)}_ref[{mt.group(2)}]" if mt else f"{v.name}_ref"
+        if target in inputs:
+            pairs.append((v.name, target))
+    return pairs
+
+
+def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | None = None) -> dict:
+    n, h = m.nu, m.opt.timestep
+    steps = int(round(T_END / h))
+    t = np.arange(steps + 1) * h
+    w = push_profile(t) if push else np.zeros_like(t)
+    force = np.outer(w, F_PUSH)
+    dmp = OpenFmu(dmp_fmu, instance_name="dmp")
+    ftc = None
+    try:
+        ftc = OpenFmu(paths.fmu_file("AdmittanceFtc"), instance_name="ftc")
+        pairs = connections(dmp.md, ftc.md)
+        src, dst = dmp.port([a for a, _ in pairs]), ftc.port([b for _, b in pairs])
+        k_out = dmp.port(indexed("K", 6))
+        dmp.initialize(0.0, None, {"dt_internal": h})
+        f = ftc.fmu
+        params = {"dt": h, **(ftc_params or {})}
+        pp = ftc.port(list(params))
+        pp.values[:] = list(params.values())
+        pp.set(f)
+        by_name = {v.name: v for v in ftc.md.modelVariables}
+        f.setString([by_name["robot"].valueReference], ["wam"])
+        meas = ftc.port(indexed("q", n) + indexed("qd", n) + indexed("f_ext", 3) + indexed("m_ext", 3))
+        u = meas.values
+        u[:] = 0.0
+        u[:n] = Q0
+        f.setupExperiment(startTime=0.0, stopTime=None)
+        f.enterInitializationMode()
+        dst.values[:] = src.get(dmp.fmu)
+        dst.set(f)
+        meas.set(f)
+        f.exitInitializationMode()
+        ftc.initialized = True
+        outs = ftc.port(indexed("tau", n) + indexed("p_cmd", 3) + indexed("e1", n) + indexed("rho", n))
+        d = mujoco.MjData(m)
+        d.qpos[:] = Q0
+        mujoco.mj_forward(m, d)
+        sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "flange")
+        bid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "payload")
+        flange = np.empty((steps + 1, 3))
+        p_ref = np.empty((steps + 1, 3))
+        K = np.empty((steps + 1, 6))
+        p_cmd = np.empty((steps + 1, 3))
+        f_meas = np.zeros((steps + 1, 3))
+        tau = np.empty((steps + 1, n))
+        e1_rho = np.empty((steps + 1, n))
+        i_p = [a for a, _ in pairs].index("p[1]")
+        warnings = 0
+        wall0 = time.perf_counter()
+        for k in range(steps):
+            mujoco.mj_step1(m, d)  # positions/velocities at t_k, site poses updated
+            flange[k] = d.site_xpos[sid]
+            # external push at the flange origin: force F, moment (p_flange - p_com) x F about the COM
+            d.xfrc_applied[bid, :3] = force[k]
+            d.xfrc_applied[bid, 3:] = np.cross(d.site_xpos[sid] - d.xipos[bid], force[k])
+            # "measured" wrench on the tool, referred to the flange origin, base frame
+            fe = d.xfrc_applied[bid, :3].copy()
+            me = d.xfrc_applied[bid, 3:] - np.cross(d.site_xpos[sid] - d.xipos[bid], fe)
+            f_meas[k] = fe
+            y_dmp = src.get(dmp.fmu)
+            p_ref[k] = y_dmp[i_p:i_p + 3]
+            K[k] = k_out.get(dmp.fmu)
+            dst.values[:] = y_dmp
+            dst.set(f)
+            u[:n], u[n:2 * n] = d.qpos, d.qvel
+            u[2 * n:2 * n + 3], u[2 * n + 3:2 * n + 6] = fe, me
+            meas.set(f)
+            status = f.fmi2DoStep(f.component, k * h, h, fmi2True)
+            if status == 1:
+                warnings += 1
+            elif status != 0:
+                raise RuntimeError(f"AdmittanceFtc doStep returned {status} at t = {k * h}")
+            y = outs.get(f)
+            d.ctrl[:] = y[:n]
+            tau[k], p_cmd[k] = y[:n], y[n:n + 3]
+            e1_rho[k] = np.abs(y[n + 3:2 * n + 3]) / y[2 * n + 3:3 * n + 3]
+            dmp.fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+            mujoco.mj_step2(m, d)
+        wall = time.perf_counter() - wall0
+        mujoco.mj_kinematics(m, d)
+        flange[steps] = d.site_xpos[sid]
+        p_ref[steps], K[steps] = src.get(dmp.fmu)[i_p:i_p + 3], k_out.get(dmp.fmu)
+        p_cmd[steps], tau[steps], e1_rho[steps] = p_cmd[steps - 1], tau[steps - 1], e1_rho[steps - 1]
+        f_meas[steps] = force[steps]
+        viol, sat = f.getInteger([by_name["funnel_violations"].valueReference,
+                                  by_name["saturation_episodes"].valueReference])
+    except BaseException:
+        dmp.abort()
+        if ftc is not None:
+            ftc.abort()
+        raise
+    dmp.close()
+    ftc.close()
+    return {"t": t, "flange": flange, "p_ref": p_ref, "K": K, "p_cmd": p_cmd, "f": f_meas, "tau": tau,
+            "max_e1_over_rho": float(e1_rho.max()), "funnel_violations": int(viol),
+            "saturation_episodes": int(sat), "badqacc": badqacc(d), "warnings": warnings, "wall_s": wall,
+            "connections": pairs}
+
+
+def run(work: Path | None = None) -> tuple[dict, dict]:
+    rob = robot_mod.load(paths.robot_file("wam"))
+    m = perturbed_plant.load_model(rob, mass_scale=1.0, payload_mass=BOTTLE_MASS)
+    p0, quat0 = flange_pose(m, Q0)
+    own = work is None
+    work = Path(tempfile.mkdtemp(prefix="admittance_contact_")) if own else work
+    try:
+        dmp_fmu = build_dmp_fmu(work, p0, quat0)
+        free = simulate(m, dmp_fmu, push=False)
+        pushed = simulate(m, dmp_fmu, push=True)
+    finally:
+        if own:
+            shutil.rmtree(work, ignore_errors=True)
+    t = free["t"]
+    defl = pushed["flange"] - free["flange"]
+    defl_cmd = pushed["p_cmd"] - free["p_cmd"]
+    f_over_k = pushed["f"] / pushed["K"][:, :3]
+    plateau = (t >= PUSH_T0 + RAMP_S + 0.15) & (t <= PUSH_T0 + PUSH_LEN - RAMP_S)
+    after = (t >= PUSH_T0 + PUSH_LEN + RETURN_WAIT_S) & (t <= RETURN_END_S)
+    after_full = t >= PUSH_T0 + PUSH_LEN + RETURN_WAIT_S
+    free_err = np.linalg.norm(free["flange"] - free["p_cmd"], axis=1)
+    mean_d, mean_fk = defl[plateau].mean(axis=0), f_over_k[plateau].mean(axis=0)
+    ax = int(np.argmax(np.abs(F_PUSH)))
+    res = {
+        "plant": {**perturbed_plant.description(mass_scale=1.0, payload_mass=BOTTLE_MASS),
+                  "note": "nominal WAM links (mass_scale 1); a 0.75 kg bottle at the flange site frame (solid "
+                          "sphere r = 0.05 m, COM at the flange origin) unknown to AdmittanceFtc"},
+        "q0": Q0.tolist(), "flange_start_m": p0.tolist(), "flange_start_quat_wxyz": quat0.tolist(),
+        "skill": {"demo_duration_s": DEMO_T, "tilt_deg_about_base_y": TILT_DEG, "lift_m": LIFT_M,
+                  "stiffness_demo": [K_TRANS] * 3 + [K_ROT] * 3,
+                  "learned_K_range": [pushed["K"].min(axis=0).tolist(), pushed["K"].max(axis=0).tolist()]},
+        "connections": [f"{a} -> {b}" for a, b in pushed["connections"]],
+        "push": {"force_N": F_PUSH.tolist(), "t0_s": PUSH_T0, "duration_s": PUSH_LEN, "ramp_s": RAMP_S,
+                 "applied": "xfrc_applied on the bottle body, line of action through the flange origin"},
+        "plateau_window_s": [PUSH_T0 + RAMP_S + 0.15, PUSH_T0 + PUSH_LEN - RAMP_S],
+        "plateau_mean_deflection_mm": (1e3 * mean_d).tolist(),
+        "plateau_mean_F_over_K_mm": (1e3 * mean_fk).tolist(),
+        "plateau_mean_command_deflection_mm": (1e3 * defl_cmd[plateau].mean(axis=0)).tolist(),
+        "plateau_deflection_over_F_over_K_push_axis": float(mean_d[ax] / mean_fk[ax]),
+        "plateau_max_abs_deflection_minus_F_over_K_mm": (1e3 * np.abs(defl - f_over_k)[plateau].max(axis=0)).tolist(),
+        "max_deflection_mm": (1e3 * np.abs(defl).max(axis=0)).tolist(),
+        "return_error_max_mm_after": 1e3 * float(np.linalg.norm(defl[after], axis=1).max()),
+        "return_error_final_mm": 1e3 * float(np.linalg.norm(defl[-1])),
+        "return_window_s": [PUSH_T0 + PUSH_LEN + RETURN_WAIT_S, RETURN_END_S],
+        "return_error_max_mm_after_full": 1e3 * float(np.linalg.norm(defl[after_full], axis=1).max()),
+        "free_run_limit_cycle_mm": 1e3 * float(free_err[t >= 4.0].max()),
+        "free_run_flange_minus_p_cmd_mm_at_3_5s": 1e3 * float(free_err[np.argmin(np.abs(t - 3.5))]),
+        "free_run_tracking_max_mm": 1e3 * float(np.linalg.norm(free["flange"] - free["p_ref"], axis=1).max()),
+        "tolerances": {"deflection_rel": DEFLECTION_REL_TOL, "cross_axis_m": CROSS_TOL_M, "return_m": RETURN_TOL_M},
+    }
+    for key, r in (("no_push", free), ("push", pushed)):
+        res[key] = {"funnel_violations_fmu": r["funnel_violations"], "max_abs_e1_over_rho": r["max_e1_over_rho"],
+                    "saturation_episodes_fmu": r["saturation_episodes"], "badqacc_warnings": r["badqacc"],
+                    "dostep_warning_returns": r["warnings"], "wall_s": r["wall_s"],
+                    "max_tau_over_limit": float((np.abs(r["tau"]) / rob.array("torque_limit")).max())}
+    res["badqacc_warnings"] = free["badqacc"] + pushed["badqacc"]
+    cross = [i for i in range(3) if i != ax]
+    res["plateau_max_abs_cross_axis_deflection_mm"] = 1e3 * float(np.abs(defl[plateau][:, cross]).max())
+    res["passed"] = bool(
+        abs(mean_d[ax] / mean_fk[ax] - 1.0) <= DEFLECTION_REL_TOL
+        and np.abs(defl[plateau][:, cross]).max() <= CROSS_TOL_M
+        and res["return_error_max_mm_after"] <= 1e3 * RETURN_TOL_M
+        and free["funnel_violations"] == 0 and pushed["funnel_violations"] == 0
+        and res["badqacc_warnings"] == 0)
+    return res, {"t": t, "defl": defl, "defl_cmd": defl_cmd, "f_over_k": f_over_k}
+
+
+def figure(tr: dict, path: Path) -> Path:
+    plt = figures.plt
+    t = tr["t"]
+    fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
+    for i, (a, lab) in enumerate(zip(axes, "xyz")):
+        a.plot(t, 1e3 * tr["f_over_k"][:, i], "k--", lw=1.2, label="F/K (learned K)")
+        a.plot(t, 1e3 * tr["defl_cmd"][:, i], "C1", lw=0.8, label="command p_cmd deflection")
+        a.plot(t, 1e3 * tr["defl"][:, i], "C0", lw=1.0, label="measured flange deflection")
+        a.axvspan(PUSH_T0, PUSH_T0 + PUSH_LEN, color="0.92")
+        a.set_ylabel(f"{lab} [mm]")
+        a.grid(alpha=0.3)
+    axes[0].legend(fontsize=7, loc="upper right")
+    axes[0].set_title("WAM + 0.75 kg bottle, CartesianDmp -> AdmittanceFtc: push vs no-push flange deflection")
+    axes[-1].set_xlabel("t [s]")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def main(argv: list[str] | None = None) -> int:
+    out_dir = paths.REPORT_DIR / NAME
+    out_dir.mkdir(parents=True, exist_ok=True)
+    wall0 = time.perf_counter()
+    res, tr = run()
+    figure(tr, out_dir / "deflection.png")
+    res["figures"] = ["deflection.png"]
+    res["wall_total_s"] = time.perf_counter() - wall0
+    (out_dir / "results.json").write_text(json.dumps(res, indent=2) + "\n")
+    print(json.dumps({k: res[k] for k in ("plateau_mean_deflection_mm", "plateau_mean_F_over_K_mm",
+                                          "plateau_deflection_over_F_over_K_push_axis", "return_error_max_mm_after",
+                                          "badqacc_warnings", "passed", "wall_total_s")}, indent=1))
+    report.write_index()
+    return 0 if res["passed"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,237 @@
+"""Issue 5 item 3, robustness: the seed 002 circle of admittance_ftc_circle.py (perturbed MuJoCo WAM:
+links +20 % mass/inertia, unknown 1.5 kg payload; AdmittanceFtc with its default adaptation, run (c))
+with zero-mean Gaussian noise added to the MEASURED signals fed to the FMU every 1 ms step:
+  q      sigma = 1e-4 rad          (each joint)
+  qd     sigma = 1e-3 rad/s        (each joint)
+  f_ext  sigma = 0.5 N             (each force component; the true wrench is zero)
+  m_ext  sigma = 0.05 N m          (each torque component; our choice: 0.5 N at a 0.1 m lever)
+white, independent per channel and step, fixed seeds (SEEDS). The plant is driven by the FMU's torque;
+the noise never enters MuJoCo. Compared with the noise-free run at the same k_inf (0.05 and 0.01).
+
+Tracking is measured on the TRUE state: joint error q_true - q_cmd, Cartesian error
+|flange(q_true) - p_circle(t)| (so the admittance's reaction to the wrench noise counts as error).
+Asserted (BOUND): for every seed and k_inf, the noisy Cartesian RMSE (whole run and second half) is at
+most CART_REL x the noise-free value + CART_ABS_MM, the noisy joint RMSE (second half) at most
+JOINT_REL x noise-free + JOINT_ABS_RAD; all outputs finite, |tau| <= torque limit, no funnel violation
+(FMU counter, on the measured q, and |q_true - q_cmd| < rho), no MuJoCo instability; torque saturation
+accounted for: the FMU's saturation_episodes counter = the rising edges of its saturated[i] outputs =
+the number of "saturated" warnings in its log (logStatusWarning on, captured from fmpy's logger).
+
+    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.admittance_robustness
+"""
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .. import figures, paths, perturbed_plant, report
+from .. import robot as robot_mod
+from . import admittance_ftc_circle as circ
+
+NAME = "admittance_robustness"
+ROBOT = "wam"
+SIGMA_Q, SIGMA_QD, SIGMA_F, SIGMA_M = 1e-4, 1e-3, 0.5, 0.05
+SEEDS = (1, 2, 3)
+K_INFS = (0.05, 0.01)
+# The bound (stated before the runs; checked per seed and k_inf).
+CART_REL, CART_ABS_MM = 1.2, 1.0
+JOINT_REL, JOINT_ABS_RAD = 1.2, 2e-3
+
+
+# "all": the issue's noise on q, qd and the wrench; "joint_sensors": q and qd only (same draws, wrench
+# noise zeroed) -- run to separate the effect of the wrench noise, which the admittance model turns
+# into a commanded motion (white 0.5 N at 1 kHz through K = 500 N/m).
+CHANNELS = ("all", "joint_sensors")
+
+
+def make_noise(seed: int, steps: int, n: int, channels: str = "all") -> np.ndarray:
+    """(steps, 2n + 6): q, qd, f_ext, m_ext noise."""
+    rng = np.random.default_rng(seed)
+    sig = np.concatenate([np.full(n, SIGMA_Q), np.full(n, SIGMA_QD), np.full(3, SIGMA_F), np.full(3, SIGMA_M)])
+    out = rng.standard_normal((steps, 2 * n + 6)) * sig
+    if channels == "joint_sensors":
+        out[:, 2 * n:] = 0.0
+    return out
+
+
+def _run(m, q0, p_ref, v_ref, quat0, k_inf, noise, fmu_path):
+    buf = io.StringIO()
+    err = None
+    with contextlib.redirect_stdout(buf):  # fmpy's default logger prints "[WARNING] ..." lines
+        try:
+            r = circ.run_ftc(m, ROBOT, q0, p_ref, v_ref, quat0, k_inf, adapt=True, fmu_path=fmu_path,
+                             noise=noise, log_warnings=True)
+        except Exception as e:  # e.g. the plant diverged and the FMU refused the measured qd
+            r, err = None, f"{type(e).__name__}: {e}"
+    lines = buf.getvalue().splitlines()
+    if err is not None:
+        errors = [ln for ln in lines if ln.startswith("[ERROR]")]
+        warn = [ln for ln in lines if ln.startswith("[WARNING]")]
+        return None, {"aborted": err, "fmu_error_log": errors[-3:], "warnings_logged": len(warn),
+                      "last_warnings": warn[-3:]}
+    return r, [ln for ln in lines if ln.startswith("[WARNING]")]
+
+
+def _metrics(t, r: circ.FtcResult, cart, p_ref, tau_lim, log_lines) -> dict:
+    met = circ._errors(t, r.q, r.q_cmd, cart, p_ref)
+    e_true = r.q - r.q_cmd
+    ratio_true = np.abs(e_true) / r.rho
+    ratio_fmu = np.abs(r.e1) / r.rho
+    sat = r.saturated[:-1]
+    edges = int((sat[0].sum() + (sat[1:] & ~sat[:-1]).sum()))
+    finite = all(np.isfinite(x).all() for x in (r.tau, r.q_cmd, r.qd_cmd, r.e1, r.rho, r.w_norm, r.p_cmd, r.q, r.qd))
+    met.update({
+        "all_outputs_finite": bool(finite),
+        "max_tau_over_limit": (np.abs(r.tau).max(axis=0) / tau_lim).tolist(),
+        "max_abs_e1_true_over_rho": float(ratio_true.max()),
+        "max_abs_e1_measured_over_rho": float(ratio_fmu.max()),
+        "funnel_violations_fmu": r.funnel_violations,
+        "saturation_episodes_fmu": r.saturation_episodes,
+        "saturated_rising_edges": edges,
+        "saturated_steps_per_joint": sat.sum(axis=0).tolist(),
+        "saturation_warnings_logged": sum("saturated" in ln for ln in log_lines),
+        "funnel_warnings_logged": sum("funnel" in ln for ln in log_lines),
+        "dostep_warning_returns": r.dostep_warnings,
+        "first_log_lines": log_lines[:5],
+        "p_cmd_minus_circle_rms_mm": 1e3 * float(np.sqrt(((r.p_cmd[:-1] - p_ref[:-1]) ** 2).sum(axis=1).mean())),
+        "tau_rms_per_joint": np.sqrt((r.tau[:-1] ** 2).mean(axis=0)).tolist(),
+        "final_W_norm": r.w_norm[-1].tolist(),
+        "badqacc_warnings": r.badqacc,
+        "wall_s": r.wall_s,
+    })
+    return met
+
+
+def check(clean: dict, noisy: dict) -> list[str]:
+    """The asserted conditions; returns the failures (empty = pass)."""
+    bad = []
+    if not noisy["all_outputs_finite"]:
+        bad.append("non-finite output")
+    if max(noisy["max_tau_over_limit"]) > 1.0 + 1e-12:
+        bad.append(f"|tau| above limit: {max(noisy['max_tau_over_limit'])}")
+    if noisy["funnel_violations_fmu"] != 0 or noisy["max_abs_e1_true_over_rho"] >= 1.0:
+        bad.append("funnel violated")
+    if noisy["badqacc_warnings"] != 0:
+        bad.append("MuJoCo badqacc")
+    for key in ("cartesian_rmse_mm_full", "cartesian_rmse_mm_second_half"):
+        lim = CART_REL * clean[key] + CART_ABS_MM
+        if not noisy[key] <= lim:
+            bad.append(f"{key} {noisy[key]:.4g} > {lim:.4g}")
+    lim = JOINT_REL * clean["joint_rmse_norm_rad_second_half"] + JOINT_ABS_RAD
+    if not noisy["joint_rmse_norm_rad_second_half"] <= lim:
+        bad.append(f"joint second-half RMSE {noisy['joint_rmse_norm_rad_second_half']:.4g} > {lim:.4g}")
+    if not (noisy["saturation_episodes_fmu"] == noisy["saturated_rising_edges"] == noisy["saturation_warnings_logged"]):
+        bad.append("saturation counter / saturated[i] edges / log disagree")
+    return bad
+
+
+def simulate(seeds=SEEDS, k_infs=K_INFS, channels=CHANNELS, fmu_dir: Path | None = None, progress: bool = False):
+    rob = robot_mod.load(paths.robot_file(ROBOT))
+    tau_lim = rob.array("torque_limit")
+    m = perturbed_plant.load_model(rob)
+    q0 = circ.Q0[ROBOT]
+    c, quat0 = circ.flange_pose(m, q0)
+    steps = int(round(circ.T_END / m.opt.timestep))
+    t = np.arange(steps + 1) * m.opt.timestep
+    p_ref, v_ref = circ.circle(c, t)
+    fmu_path = fmu_dir / "AdmittanceFtc.fmu" if fmu_dir else None
+    out = {"plant": perturbed_plant.description(), "robot": ROBOT, "run": "c (AdmittanceFtc, default adaptation)",
+           "noise": {"q_rad": SIGMA_Q, "qd_rad_s": SIGMA_QD, "f_ext_N": SIGMA_F, "m_ext_Nm": SIGMA_M,
+                     "kind": "white Gaussian, independent per channel and 1 ms step, added to the FMU inputs only",
+                     "seeds": list(seeds), "generator": "numpy.random.default_rng(seed)"},
+           "bound": {"cartesian_rmse_full_and_second_half_mm": f"<= {CART_REL} x noise-free + {CART_ABS_MM} mm",
+                     "joint_rmse_second_half_rad": f"<= {JOINT_REL} x noise-free + {JOINT_ABS_RAD} rad",
+                     "also": "finite outputs, |tau| <= limit, no funnel violation, saturation counter = "
+                             "saturated[i] rising edges = logged saturation warnings"},
+           "torque_limit_Nm": tau_lim.tolist(), "runs": {}, "failures": {}}
+    traces = {}
+    for k_inf in k_infs:
+        for seed, ch in [(None, None)] + [(s_, c_) for c_ in channels for s_ in seeds]:
+            key = f"kinf{k_inf:g}_" + ("clean" if seed is None else f"{ch}_seed{seed}")
+            if progress:
+                print(f"[{NAME}] {key} ...", flush=True)
+            noise = None if seed is None else make_noise(seed, steps, m.nu, ch)
+            r, lines = _run(m, q0, p_ref, v_ref, quat0, k_inf, noise, fmu_path)
+            if r is None:
+                out["runs"][key] = {"k_inf": k_inf, "seed": seed, "channels": ch, **lines}
+                out["failures"][key] = [lines["aborted"]]
+                continue
+            cart = circ.flange_path(m, r.q)
+            met = _metrics(t, r, cart, p_ref, tau_lim, lines)
+            met.update({"k_inf": k_inf, "seed": seed, "channels": ch})
+            out["runs"][key] = met
+            traces[key] = (r, cart)
+            if seed is not None:
+                bad = check(out["runs"][f"kinf{k_inf:g}_clean"], met)
+                if bad:
+                    out["failures"][key] = bad
+    return out, (t, p_ref, traces)
+
+
+def error_figure(t, p_ref, traces, k_inf, seed, path: Path) -> Path:
+    plt = figures.plt
+    rc, cc = traces[f"kinf{k_inf:g}_clean"]
+    noisy = [k for k in traces if k.startswith(f"kinf{k_inf:g}_") and not k.endswith("clean")]
+    rn, cn = traces[noisy[0]]
+    seed = noisy[0].split("_", 1)[1]
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for label, cart, col in (("noise-free", cc, "k"), (f"noisy ({seed})", cn, "C3")):
+        ax1.semilogy(t, 1e3 * np.maximum(np.linalg.norm(cart - p_ref, axis=1), 1e-6), col, lw=0.7, label=label)
+    ax1.set_ylabel("|flange(q) - p_circle| [mm]")
+    ax1.grid(alpha=0.3, which="both")
+    ax1.legend(fontsize=8)
+    for label, r, col in (("noise-free", rc, "k"), (f"noisy ({seed})", rn, "C3")):
+        ax2.semilogy(t, np.maximum(np.linalg.norm(r.q - r.q_cmd, axis=1), 1e-9), col, lw=0.7, label=label)
+    ax2.semilogy(t, rc.rho.min(axis=1), "C0--", lw=0.8, label="min_i rho_i (funnel)")
+    ax2.set_ylabel("||q_true - q_cmd|| [rad]")
+    ax2.set_xlabel("t [s]")
+    ax2.grid(alpha=0.3, which="both")
+    ax2.legend(fontsize=8)
+    fig.suptitle(f"WAM perturbed, AdmittanceFtc (c), k_inf = {k_inf:g}: noise q 1e-4 rad, qd 1e-3 rad/s, "
+                 f"f 0.5 N, m 0.05 N m", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def main(argv: list[str] | None = None) -> int:
+    out_dir = paths.REPORT_DIR / NAME
+    out_dir.mkdir(parents=True, exist_ok=True)
+    wall0 = time.perf_counter()
+    result, (t, p_ref, traces) = simulate(progress=True)
+    result["wall_total_s"] = time.perf_counter() - wall0
+    result["figures"] = []
+    for k_inf in K_INFS:
+        fn = f"wam_error_noisy_vs_clean_kinf{k_inf:g}.png"
+        error_figure(t, p_ref, traces, k_inf, SEEDS[0], out_dir / fn)
+        result["figures"].append(fn)
+    rows = [["run", "Cart RMSE all [mm]", "Cart RMSE 2nd [mm]", "joint RMSE 2nd [rad]", "max|tau|/lim",
+             "max|e1|/rho (true)", "violations", "sat. episodes", "sat. warnings logged"]]
+    for key, r in result["runs"].items():
+        if "aborted" in r:
+            rows.append([key, "ABORTED: " + r["aborted"]] + ["-"] * 7)
+            continue
+        rows.append([key, r["cartesian_rmse_mm_full"], r["cartesian_rmse_mm_second_half"],
+                     r["joint_rmse_norm_rad_second_half"], max(r["max_tau_over_limit"]), r["max_abs_e1_true_over_rho"],
+                     r["funnel_violations_fmu"], r["saturation_episodes_fmu"], r["saturation_warnings_logged"]])
+    result["table"] = rows
+    for row in rows:
+        print("  " + " | ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in row))
+    (out_dir / "results.json").write_text(json.dumps(result, indent=2) + "\n")
+    report.write_index()
+    ok = not result["failures"]
+    if not ok:
+        print(f"[{NAME}] FAILED: {result['failures']}", file=sys.stderr)
+    print(f"[{NAME}] done in {result['wall_total_s']:.1f} s", flush=True)
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
