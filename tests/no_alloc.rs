@@ -16,6 +16,23 @@ use alloc_counter::count;
 
 use importer::ffi::*;
 
+/// The in-process rlib `skillfmu` as the model `id` (the counting allocator sees its allocations).
+fn in_process(id: &str) -> importer::Fmu {
+    let api = unsafe { importer::Fmi2Api::from_lookup(importer::in_process_lookup!(skillfmu)) }.unwrap();
+    let md = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("modelDescription/{id}.xml"));
+    importer::Fmu::in_process(api, &md).unwrap()
+}
+
+/// The example skill that `cargo xtask fmus` learns and packs into CartesianDmp.
+fn example_skill() -> std::path::PathBuf {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
+    let skill = target.join("skills/CartesianDmp.json");
+    assert!(skill.is_file(), "{} missing: run `cargo xtask fmus`", skill.display());
+    skill
+}
+
 #[test]
 fn do_step_set_real_get_real_allocate_nothing() {
     let api =
@@ -108,15 +125,8 @@ fn the_counter_works() {
 /// goals are re-applied every step) allocates nothing.
 #[test]
 fn cartesian_dmp_do_step_allocates_nothing() {
-    let api = unsafe { importer::Fmi2Api::from_lookup(importer::in_process_lookup!(skillfmu)) }.unwrap();
-    let md = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/CartesianDmp.xml");
-    let fmu = importer::Fmu::in_process(api, std::path::Path::new(md)).unwrap();
-    // The example skill that `cargo xtask fmus` learns and packs (target/skills/CartesianDmp.json).
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
-    let skill = target.join("skills/CartesianDmp.json");
-    assert!(skill.is_file(), "{} missing: run `cargo xtask fmus`", skill.display());
+    let fmu = in_process("CartesianDmp");
+    let skill = example_skill();
     let mut cfg = fmu.config("no-alloc-dmp");
     cfg.record_log = false;
     let inst = fmu.instantiate_with(&cfg).unwrap_or_else(|e| panic!("{e}"));
@@ -146,14 +156,8 @@ fn cartesian_dmp_do_step_allocates_nothing() {
 /// DMPs and back, equations.md §D.1) and the reversed run allocate nothing.
 #[test]
 fn cartesian_dmp_reversing_allocates_nothing() {
-    let api = unsafe { importer::Fmi2Api::from_lookup(importer::in_process_lookup!(skillfmu)) }.unwrap();
-    let md = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/CartesianDmp.xml");
-    let fmu = importer::Fmu::in_process(api, std::path::Path::new(md)).unwrap();
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
-    let skill = target.join("skills/CartesianDmp.json");
-    assert!(skill.is_file(), "{} missing: run `cargo xtask fmus`", skill.display());
+    let fmu = in_process("CartesianDmp");
+    let skill = example_skill();
     let mut cfg = fmu.config("no-alloc-dmp-reverse");
     cfg.record_log = false;
     let inst = fmu.instantiate_with(&cfg).unwrap_or_else(|e| panic!("{e}"));
@@ -196,9 +200,7 @@ fn cartesian_dmp_reversing_allocates_nothing() {
 /// does allocate; it is not part of this loop.)
 #[test]
 fn admittance_ftc_do_step_allocates_nothing() {
-    let api = unsafe { importer::Fmi2Api::from_lookup(importer::in_process_lookup!(skillfmu)) }.unwrap();
-    let md = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/AdmittanceFtc.xml");
-    let fmu = importer::Fmu::in_process(api, std::path::Path::new(md)).unwrap();
+    let fmu = in_process("AdmittanceFtc");
     let mut cfg = fmu.config("no-alloc-ftc");
     cfg.record_log = false;
     // The workspace root stands in for the unzipped resources/ (robots/wam.json).

@@ -46,33 +46,4 @@ fn stepping_position_and_orientation_dmps_does_not_allocate() {
     assert_eq!(allocs, 0, "allocations in step");
     assert!(p.y().iter().all(|v| v.is_finite()) && (a.q().norm() - 1.0).abs() < 1e-12);
 
-    // Rough cost of one 1 ms step (informative only; the criterion bench of the CartesianDmp FMU is
-    // the measurement of record). Measured over the motion (t ∈ [0, τ], reset every τ) and after it
-    // (x < c_N, where every Gaussian is within reach and all 50 are evaluated).
-    let time = |p: &mut dyn controllers::dmp::canonical::TransformationSystem, a: &mut dyn controllers::dmp::canonical::TransformationSystem, b: Option<&mut dyn controllers::dmp::canonical::TransformationSystem>, after: bool| {
-        let mut canon = DmpParams { tau: 2.0, ..DmpParams::default() }.canonical();
-        if after {
-            canon.set_state(1e-3, 3.0);
-        }
-        let mut b = b;
-        let t0 = std::time::Instant::now();
-        for k in 0..20000 {
-            if !after && k % 2000 == 0 {
-                canon.reset();
-            }
-            match b.as_deref_mut() {
-                Some(b) => canon.step(1e-3, Speed::NOMINAL, &mut [&mut *p, &mut *a, b]),
-                None => canon.step(1e-3, Speed::NOMINAL, &mut [&mut *p, &mut *a]),
-            }
-        }
-        t0.elapsed().as_secs_f64() / 20000.0 * 1e6
-    };
-    for after in [false, true] {
-        let two = time(&mut p, &mut a, None, after);
-        let three = time(&mut p, &mut a, Some(&mut b), after);
-        eprintln!(
-            "one 1 ms step, 50 RBFs each, {}: position + quaternion DMP {two:.2} µs, + RM-DMP {three:.2} µs",
-            if after { "after the motion" } else { "during the motion" }
-        );
-    }
 }

@@ -194,13 +194,10 @@ fn support_set_model_agrees_with_full_model() {
             data.target[1].push(30.0 * (3.0 * x).cos() + 1.0 * rng.normal());
         }
     }
-    let t = std::time::Instant::now();
     let small = GprForcing::fit(&data, &GprOptions::default()).unwrap();
-    let t_fit = t.elapsed();
     assert!(small.support_len() <= 500 && small.support_len() > 400, "support {}", small.support_len());
-    let t = std::time::Instant::now();
     let full = GprForcing::fit_full(&data, &GprOptions { hyper: Some(small.hyper()), ..Default::default() }).unwrap();
-    eprintln!("fit {t_fit:?} (support {}), full fit {:?} (support {})", small.support_len(), t.elapsed(), full.support_len());
+    eprintln!("support set {} points, full model {} points", small.support_len(), full.support_len());
     // Every phase but the (shared) first and last is distinct: 2 + 4 × 998 support points.
     assert_eq!(full.support_len(), 3994);
     let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
