@@ -757,6 +757,9 @@
     <ScalarVariable name="base_rpy[3]" valueReference="237" causality="parameter" variability="fixed" initial="exact" description="Orientation of the arm's base in the world (roll, pitch, yaw; gravity is world -z): yaw. Cartesian inputs and outputs stay in the base frame">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
+    <ScalarVariable name="wrench_filter_tau" valueReference="238" causality="parameter" variability="tunable" initial="exact" description="Time constant of the first-order low-pass applied to the measured wrench f_ext, m_ext before the admittance (equations.md §F.1) and the wrench compensation (§F.7), like an F/T sensor's filter (§E.5 note); 0 = unfiltered. Without it, sensor noise passes straight into the commanded velocity">
+      <Real unit="s" min="0.0" max="1.0" start="0.01"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

@@ -147,6 +147,7 @@ fn params_from(v: &Values, arm: &Arm<N>, rest: [f64; N]) -> Result<AdmittanceFtc
     let r = |slot: usize| v.real[slot];
     let mut p = AdmittanceFtcParams::new(r(var::DT), rest);
     p.admittance.zeta = r(var::ZETA);
+    p.wrench_filter_tau = r(var::WRENCH_FILTER_TAU);
     p.joint_command.clik_gain = v.reals(&var::CLIK_GAIN);
     p.joint_command.accel_filter_tau = r(var::QDD_FILTER_TAU);
     let f = &mut p.ftc;

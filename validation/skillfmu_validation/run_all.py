@@ -8,7 +8,7 @@ import sys
 import traceback
 
 from . import bench_pinocchio, report
-from .experiments import admittance_contact, admittance_ftc_circle, exudyn_vs_mujoco, gravity_hold, lasa_reproduction, pouring_skill, rig_hold_track, wam_pd
+from .experiments import admittance_contact, admittance_ftc_circle, admittance_robustness, exudyn_vs_mujoco, gravity_hold, lasa_reproduction, pouring_skill, rig_hold_track, wam_pd
 
 # Each writes target/report/<name>/; total a few seconds each (benchmarks: target/report/benchmarks/).
 EXPERIMENTS = {"wam_pd": wam_pd.main, "gravity_hold": gravity_hold.main, "rig_hold_track": rig_hold_track.main,
@@ -17,9 +17,8 @@ EXPERIMENTS = {"wam_pd": wam_pd.main, "gravity_hold": gravity_hold.main, "rig_ho
                "lasa_reproduction": lasa_reproduction.main, "pouring_skill": pouring_skill.main,
                # AdmittanceFtc vs PdBaseline on the seed 002 circle, WAM + LWR-4, perturbed plants: ~15 s
                "admittance_ftc_circle": lambda: admittance_ftc_circle.main([]),
-               # admittance_robustness is run on its own (python -m ...experiments.admittance_robustness): with
-               # the issue's 0.5 N wrench noise it FAILS its bound today (strict xfail in its test), and the
-               # main job must stay green while that controller issue is open.
+               # the same circle with sensor noise on q, qd and the wrench, 3 seeds x 2 k_inf: ~15 s
+               "admittance_robustness": admittance_robustness.main,
                "admittance_contact": admittance_contact.main}  # CartesianDmp -> AdmittanceFtc, 10 N push: ~2 s
 
 

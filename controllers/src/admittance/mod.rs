@@ -9,6 +9,8 @@
 //! * [`funnel`]: prescribed-performance funnel and log-barrier terms, with the clamp at (1 − ε)ρ.
 //! * [`rbf`]: RBF network, online node placement along the reference, eq. 47 adaptation.
 //! * [`ftc`]: the finite-time control law with torque saturation and typed input errors.
+//! * [`wrench_filter`]: first-order low-pass of the measured wrench (sensor noise would otherwise
+//!   pass straight into the admittance's velocity command).
 //! * [`AdmittanceFtc`] (this file): the three stages in one allocation-free `step`, and the flat
 //!   f64 state export (`state_len`/`save`/`load`) for FMU-state round trips.
 //!
@@ -23,6 +25,7 @@ pub mod joint_command;
 mod quat;
 pub mod rbf;
 pub mod state;
+pub mod wrench_filter;
 
 pub use admittance::{Admittance, AdmittanceParams, CartesianTarget, CommandPose};
 pub use ftc::{AlphaDot, Ftc, FtcCounters, FtcOutput, FtcParams};
@@ -30,6 +33,7 @@ pub use funnel::FunnelParams;
 pub use joint_command::{IkMode, JointCommand, JointCommandParams, JointRef};
 pub use rbf::{RbfNet, RbfParams};
 pub use state::StateError;
+pub use wrench_filter::WrenchFilter;
 
 use crate::robot::diff_ik::{DiffIkError, DiffIkSettings};
 use crate::robot::Arm;
@@ -83,6 +87,13 @@ pub struct AdmittanceFtcParams {
     pub ftc: FtcParams,
     /// Upper bound of the stiffness inputs [N/m, N m/rad]. Default 1e5.
     pub max_stiffness: f64,
+    /// Time constant of the wrench low-pass [s] (wrench_filter.rs); 0 = none. Default 0.01.
+    #[serde(default = "default_wrench_filter_tau")]
+    pub wrench_filter_tau: f64,
+}
+
+fn default_wrench_filter_tau() -> f64 {
+    0.01
 }
 
 impl AdmittanceFtcParams {
@@ -94,6 +105,7 @@ impl AdmittanceFtcParams {
             joint_command: JointCommandParams::default(),
             ftc: FtcParams::default(),
             max_stiffness: 1e5,
+            wrench_filter_tau: default_wrench_filter_tau(),
         }
     }
 }
@@ -140,6 +152,7 @@ impl Default for AdmittanceFtcOutput {
 
 pub struct AdmittanceFtc {
     params: AdmittanceFtcParams,
+    wrench_filter: WrenchFilter,
     adm: Admittance,
     jc: JointCommand,
     ftc: Ftc,
@@ -149,7 +162,7 @@ pub struct AdmittanceFtc {
 /// Header of the flat state: format tag, version, RBF capacity (a state only loads into a
 /// controller of the same layout).
 const STATE_TAG: f64 = 5_002_001.0;
-const STATE_VERSION: f64 = 1.0;
+const STATE_VERSION: f64 = 2.0;
 const POSE_LEN: usize = 13;
 const JOINT_LEN: usize = 3 * DOF;
 
@@ -169,6 +182,7 @@ impl AdmittanceFtc {
         }
         Ok(AdmittanceFtc {
             params,
+            wrench_filter: WrenchFilter::new(params.wrench_filter_tau, params.dt)?,
             adm: Admittance::new(params.admittance)?,
             jc: JointCommand::new(arm, ik, params.joint_command)?,
             ftc: Ftc::new(arm, params.ftc, params.dt)?,
@@ -178,6 +192,10 @@ impl AdmittanceFtc {
 
     pub fn params(&self) -> &AdmittanceFtcParams {
         &self.params
+    }
+    /// The wrench the last step used (filtered, wrench_filter.rs).
+    pub fn filtered_wrench(&self) -> &[f64; 6] {
+        self.wrench_filter.value()
     }
     pub fn admittance(&self) -> &Admittance {
         &self.adm
@@ -199,6 +217,7 @@ impl AdmittanceFtc {
         self.ftc.hold_torque(q)
     }
     pub fn reset(&mut self) {
+        self.wrench_filter.reset();
         self.adm.reset();
         self.jc.reset();
         self.ftc.reset();
@@ -241,12 +260,14 @@ impl AdmittanceFtc {
         let n = quat::norm(&x.quat_ref);
         let quat = if (n - 1.0).abs() > 1e-12 { quat::normalize(&x.quat_ref) } else { x.quat_ref };
         let target = CartesianTarget { p: x.p_ref, v: x.v_ref, quat, omega: x.omega_ref };
-        let wrench = [x.f_ext[0], x.f_ext[1], x.f_ext[2], x.m_ext[0], x.m_ext[1], x.m_ext[2]];
-        let (adm0, jc0) = (self.adm, *self.jc.state());
+        let measured = [x.f_ext[0], x.f_ext[1], x.f_ext[2], x.m_ext[0], x.m_ext[1], x.m_ext[2]];
+        let (filter0, adm0, jc0) = (self.wrench_filter, self.adm, *self.jc.state());
+        let wrench = self.wrench_filter.step(&measured);
         let pose = self.adm.step(&target, &x.k_ref, &wrench, self.params.dt);
         let joint = match self.jc.step(&x.q, &pose) {
             Ok(j) => j,
             Err(e) => {
+                self.wrench_filter = filter0;
                 self.adm = adm0;
                 self.ftc.note_rejected();
                 return Err(StepError::Ik(e));
@@ -258,6 +279,7 @@ impl AdmittanceFtc {
                 Ok(&self.out)
             }
             Err(e) => {
+                self.wrench_filter = filter0;
                 self.adm = adm0;
                 self.jc.set_state(jc0);
                 Err(e)
@@ -265,10 +287,10 @@ impl AdmittanceFtc {
         }
     }
 
-    /// Length of the flat state (header, admittance, joint command, controller incl. network,
+    /// Length of the flat state (header, wrench filter, admittance, joint command, controller incl. network,
     /// last pose and joint outputs).
     pub fn state_len(&self) -> usize {
-        3 + Admittance::STATE_LEN + JointCommand::STATE_LEN + self.ftc.state_len() + POSE_LEN + JOINT_LEN
+        3 + WrenchFilter::STATE_LEN + Admittance::STATE_LEN + JointCommand::STATE_LEN + self.ftc.state_len() + POSE_LEN + JOINT_LEN
     }
 
     /// Writes the state into `buf` (length `state_len()`). No allocation.
@@ -278,6 +300,7 @@ impl AdmittanceFtc {
         }
         let mut w = Writer::new(buf);
         w.put(&[STATE_TAG, STATE_VERSION, self.params.ftc.rbf.capacity as f64])?;
+        self.wrench_filter.save(&mut w)?;
         self.adm.save(&mut w)?;
         self.jc.save(&mut w)?;
         self.ftc.save(&mut w)?;
@@ -305,6 +328,8 @@ impl AdmittanceFtc {
             return Err(StateError::Header);
         }
         let mut r = Reader::new(&buf[3..]);
+        let mut filter = self.wrench_filter;
+        filter.load(&mut r)?;
         let mut adm = self.adm;
         adm.load(&mut r)?;
         let jc0 = *self.jc.state();
@@ -312,7 +337,7 @@ impl AdmittanceFtc {
         let mut out = AdmittanceFtcOutput::default();
         let res = (|| {
             // The controller's own load is all-or-nothing; the outputs are read first.
-            let mut tail = Reader::new(&buf[3 + Admittance::STATE_LEN + JointCommand::STATE_LEN + self.ftc.state_len()..]);
+            let mut tail = Reader::new(&buf[3 + WrenchFilter::STATE_LEN + Admittance::STATE_LEN + JointCommand::STATE_LEN + self.ftc.state_len()..]);
             tail.get(&mut out.pose.p)?;
             tail.get(&mut out.pose.v)?;
             tail.get(&mut out.pose.quat)?;
@@ -327,6 +352,7 @@ impl AdmittanceFtc {
             return Err(e);
         }
         out.ftc = *self.ftc.output();
+        self.wrench_filter = filter;
         self.adm = adm;
         self.out = out;
         Ok(())

@@ -428,6 +428,64 @@ fn push_moves_the_command_and_the_arm_returns() {
     assert!(after.iter().all(|x| x.abs() < 0.002), "{after:?}");
 }
 
+/// Sensor noise on the wrench (white, 0.5 N per force axis, 0.05 N m per moment axis, 1 kHz; the
+/// issue's robustness level) must not become a white velocity command (wrench_filter.rs): the
+/// default filter (two 10 ms stages) lowers the command's velocity noise by at most the predicted
+/// factor √(g⁴(1 + a²)/(1 − a²)³) ≈ 0.16 (g = 1 − e^{−Δt/τ}, a = 1 − g; the admittance's own K δ
+/// term lowers it a bit more: 0.135 measured),
+/// and leaves the static deflection F/K of a steady push unchanged.
+#[test]
+fn wrench_noise_is_filtered_before_the_admittance() {
+    let name = "wam";
+    let nom = nominal(name);
+    let q0 = home(name);
+    let pose = nom.tool_pose(&q0);
+    let quat = quat::from_matrix(&pose.r);
+    let p0 = [pose.p.x, pose.p.y, pose.p.z];
+    let velocity_noise = |tau: f64, bias: [f64; 3]| -> (f64, [f64; 3]) {
+        let mut p = params(name, 0.0, 0.05);
+        p.wrench_filter_tau = tau;
+        let mut ctl = AdmittanceFtc::new(&nom, p).unwrap();
+        let mut s: u64 = 0x2545F4914F6CDD1D;
+        let mut gauss = || {
+            // Box–Muller on xorshift64 uniforms
+            let mut u = || {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                ((s >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+            };
+            let (a, b) = (u(), u());
+            (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
+        };
+        let (mut acc, mut n, mut dev) = (0.0, 0, [0.0; 3]);
+        for k in 0..4000 {
+            let f = [bias[0] + 0.5 * gauss(), bias[1] + 0.5 * gauss(), bias[2] + 0.5 * gauss()];
+            let mut x = input(p0, [0.0; 3], quat, q0, [0.0; 7], f);
+            x.m_ext = [0.05 * gauss(), 0.05 * gauss(), 0.05 * gauss()];
+            let o = *ctl.step(k as f64 * DT, &x).unwrap();
+            if k >= 1000 {
+                acc += o.pose.v.iter().map(|v| v * v).sum::<f64>() / 3.0;
+                n += 1;
+                for j in 0..3 {
+                    dev[j] += (o.pose.p[j] - p0[j]) / 3000.0;
+                }
+            }
+        }
+        ((acc / n as f64).sqrt(), dev)
+    };
+    let (raw, _) = velocity_noise(0.0, [0.0; 3]);
+    let (filtered, _) = velocity_noise(0.01, [0.0; 3]);
+    let (_, dev) = velocity_noise(0.01, [10.0, -5.0, 2.5]);
+    eprintln!("command velocity noise: unfiltered {:.2} mm/s, 10 ms filter {:.2} mm/s; mean deflection under a 10 N push {dev:?}", 1e3 * raw, 1e3 * filtered);
+    // unfiltered: ≈ σ/B = 0.5/√500 = 22 mm/s
+    assert!((raw - 0.5 / 500f64.sqrt()).abs() < 0.1 * raw, "{raw}");
+    assert!(filtered < 0.17 * raw, "{filtered} vs {raw}");
+    for (d, f) in dev.iter().zip([10.0, -5.0, 2.5]) {
+        assert!((d - f / 500.0).abs() < 2e-4, "{dev:?}");
+    }
+}
+
 // ---- safety: violation, bad inputs --------------------------------------------------------------
 
 /// The arm starts outside the funnel (e₁ = 0.3 rad on joint 4 > ρ(0) = 0.2): the fallback law
@@ -594,7 +652,10 @@ fn state_round_trip_continues_bit_identically() {
     bad[last] = f64::NAN;
     assert!(matches!(c.load(&bad), Err(StateError::Invalid(_))));
     let mut bad = buf.clone();
-    bad[3 + Admittance::STATE_LEN + JointCommand::STATE_LEN] = 0.5; // `started` flag of the controller
+    bad[3 + WrenchFilter::STATE_LEN + Admittance::STATE_LEN + JointCommand::STATE_LEN] = 0.5; // `started` flag of the controller
+    assert!(matches!(c.load(&bad), Err(StateError::Invalid(_))));
+    let mut bad = buf.clone();
+    bad[3 + 12] = 2.0; // `started` flag of the wrench filter
     assert!(matches!(c.load(&bad), Err(StateError::Invalid(_))));
     let mut after = vec![0.0; c.state_len()];
     c.save(&mut after).unwrap();

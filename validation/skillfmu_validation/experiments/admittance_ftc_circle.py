@@ -100,10 +100,12 @@ class FtcResult:
 
 def run_ftc(m: mujoco.MjModel, robot: str, q0: np.ndarray, p_ref: np.ndarray, v_ref: np.ndarray,
             quat0: np.ndarray, k_inf: float, adapt: bool, fmu_path: Path | None = None,
-            noise: np.ndarray | None = None, log_warnings: bool = False) -> FtcResult:
+            noise: np.ndarray | None = None, log_warnings: bool = False,
+            extra_params: dict | None = None) -> FtcResult:
     """noise (optional, shape (steps, 2n + 6)): added at step k to the measured q, qd, f_ext, m_ext fed
     to the FMU (the plant itself is unaffected). log_warnings: switch on the FMU's logStatusWarning
-    category (messages go to fmpy's default logger, i.e. stdout) and record saturated[i] every step."""
+    category (messages go to fmpy's default logger, i.e. stdout) and record saturated[i] every step.
+    extra_params: further FMU parameters by name (e.g. {"wrench_filter_tau": 0.0})."""
     n, h = m.nu, m.opt.timestep
     steps = len(p_ref) - 1
     fmu = OpenFmu(fmu_path or paths.fmu_file("AdmittanceFtc"), instance_name=f"ftc_{robot}")
@@ -112,6 +114,7 @@ def run_ftc(m: mujoco.MjModel, robot: str, q0: np.ndarray, p_ref: np.ndarray, v_
         params = {"dt": h, "k_inf": k_inf}
         if not adapt:
             params.update(dict.fromkeys(indexed("Gamma_adapt", n), 0.0))
+        params.update(extra_params or {})
         pp = fmu.port(list(params))
         pp.values[:] = list(params.values())
         pp.set(f)
