@@ -8,4 +8,5 @@ pub mod admittance;
 pub mod dmp;
 pub mod math;
 pub mod pd;
+pub mod promp;
 pub mod robot;
