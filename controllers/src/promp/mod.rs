@@ -4,19 +4,31 @@
 //! Dense weight-space algebra (3M × 3M) by faer, per-position 3×3 algebra by nalgebra.
 
 pub mod basis;
+mod brent;
 pub mod condition;
 pub mod gaussian;
+pub mod learning;
 mod linalg;
+pub mod nelder_mead;
 pub mod promp;
 pub mod promp_symmetry;
+pub mod refine;
+pub mod reps;
 pub mod rng;
+pub mod surface_estimation;
 pub mod symmetry;
 
 pub use basis::{normalised_times, Basis};
+pub use learning::{split_robust_sample, Reps, RepsStep};
 pub use gaussian::{check_spd, kl_divergence, EigenSampler};
 pub use promp::{LearnOptions, LearnReport, ProMp, ProMpData};
 pub use promp_symmetry::{symmetrise_promp, RigidTransform, SymmetrisationMethod, SymmetriseOptions, SymmetriseReport, Symmetriser};
+pub use refine::{kl_to_symmetric, refine_surface, RefineOptions, RefineReport};
+pub use reps::{reps_weights, weighted_update, RepsWeights};
 pub use rng::Rng;
+pub use surface_estimation::{
+    estimate_cylinder, estimate_from_promps, estimate_plane, estimate_sphere, estimate_surface, surface_statistics, SurfaceStatistics,
+};
 pub use symmetry::{Surface, SurfaceKind};
 
 #[cfg(test)]

@@ -19,6 +19,13 @@ pub enum SurfaceKind {
     Cylinder,
 }
 
+impl SurfaceKind {
+    /// Length of [`Surface::params`]: 4 for plane and sphere, 3 for the cylinder.
+    pub fn n_params(self) -> usize {
+        if self == Self::Cylinder { 3 } else { 4 }
+    }
+}
+
 /// A symmetry surface. Build with [`Surface::plane`], [`Surface::sphere`], [`Surface::cylinder`]
 /// (validated; the plane normal is normalised); a deserialised value is validated on use.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -106,7 +113,7 @@ impl Surface {
     /// Inverse of [`Surface::params`]; a plane's (n, d) are normalised by ‖n‖ (so a sampled ρ of
     /// Robust Symmetric Learning, §H.6, is always a valid plane).
     pub fn from_params(kind: SurfaceKind, p: &[f64]) -> Result<Self, String> {
-        let want = if kind == SurfaceKind::Cylinder { 3 } else { 4 };
+        let want = kind.n_params();
         if p.len() != want {
             return Err(format!("symmetry surface: {kind:?} needs {want} parameters, got {}", p.len()));
         }
