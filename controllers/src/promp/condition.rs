@@ -6,7 +6,7 @@
 //! so it stays symmetric positive (semi-)definite under round-off, where `Σ − KΦᵀΣ` can lose
 //! definiteness when Σ_y ≪ ΦᵀΣΦ. The result is symmetrised and checked SPD (Cholesky).
 
-use super::promp::ProMp;
+use super::model::ProMp;
 use faer::Mat;
 use nalgebra::{Matrix3, Vector3};
 

@@ -9,7 +9,7 @@
 //!   [`split_robust_sample`]); without λ_ρ the ρ block collapses and RSL stalls with the wrong surface.
 
 use super::gaussian::EigenSampler;
-use super::promp::ProMp;
+use super::model::ProMp;
 use super::promp_symmetry::Symmetriser;
 use super::reps::{reps_weights, weighted_update, RepsWeights};
 use super::rng::Rng;

@@ -5,14 +5,15 @@
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NmOptions {
     pub max_evaluations: usize,
-    /// Stop when max |f_i − f_best| ≤ f_tolerance and every vertex is within x_tolerance of the best.
+    /// Stop when max |f_i − f_best| ≤ f_tolerance · (1 + |f_best|) (relative for large values, absolute
+    /// near 0) and every vertex is within x_tolerance of the best in every coordinate.
     pub f_tolerance: f64,
     pub x_tolerance: f64,
 }
 
 impl Default for NmOptions {
     fn default() -> Self {
-        Self { max_evaluations: 2000, f_tolerance: 1e-12, x_tolerance: 1e-9 }
+        Self { max_evaluations: 3000, f_tolerance: 1e-10, x_tolerance: 1e-8 }
     }
 }
 
@@ -47,7 +48,7 @@ pub fn nelder_mead<F: FnMut(&[f64]) -> f64>(mut f: F, x0: &[f64], steps: &[f64],
         fs = order.iter().map(|&i| fs[i]).collect();
         let f_spread = fs.iter().map(|v| (v - fs[0]).abs()).fold(0.0, f64::max);
         let x_spread = simplex.iter().flat_map(|v| v.iter().zip(&simplex[0]).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max);
-        if f_spread <= opts.f_tolerance && x_spread <= opts.x_tolerance {
+        if f_spread <= opts.f_tolerance * (1.0 + fs[0].abs()) && x_spread <= opts.x_tolerance {
             converged = true;
             break;
         }

@@ -13,7 +13,7 @@
 
 use super::basis::{normalised_times, Basis};
 use super::linalg::{from_eigen, sym_eigen, symmetrised};
-use super::promp::ProMp;
+use super::model::ProMp;
 use super::symmetry::Surface;
 use faer::Mat;
 use nalgebra::{Matrix3, Vector3};

@@ -9,10 +9,13 @@
 
 use super::gaussian::kl_divergence;
 use super::nelder_mead::{nelder_mead, NmOptions};
-use super::promp::ProMp;
+use super::model::ProMp;
 use super::promp_symmetry::{SymmetriseOptions, Symmetriser};
 use super::symmetry::Surface;
 use nalgebra::Vector3;
+
+/// Optimiser coordinates → surface.
+type Chart = Box<dyn Fn(&[f64]) -> Result<Surface, String>>;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RefineOptions {
@@ -55,7 +58,7 @@ pub fn refine_surface(p1: &ProMp, p2: &ProMp, initial: &Surface, opts: &RefineOp
     }
     let sym = Symmetriser::new(p1.basis(), opts.symmetrise)?;
     let kl_initial = kl_to_symmetric(p1, p2, initial, &sym).map_err(|e| format!("surface refinement, initial surface: {e}"))?;
-    let (x0, steps, to_surface): (Vec<f64>, Vec<f64>, Box<dyn Fn(&[f64]) -> Result<Surface, String>>) = match *initial {
+    let (x0, steps, to_surface): (Vec<f64>, Vec<f64>, Chart) = match *initial {
         Surface::Plane { n, d } => {
             let n0 = Vector3::from(n);
             let (m1, m2) = (p1.mean_trajectory(opts.symmetrise.n_times)?, p2.mean_trajectory(opts.symmetrise.n_times)?);
@@ -78,10 +81,8 @@ pub fn refine_surface(p1: &ProMp, p2: &ProMp, initial: &Surface, opts: &RefineOp
             (x0, steps, Box::new(move |q: &[f64]| Surface::from_params(kind, q)))
         }
     };
-    let objective = |q: &[f64]| match to_surface(q).and_then(|s| kl_to_symmetric(p1, p2, &s, &sym)) {
-        Ok(v) => v,
-        Err(_) => f64::INFINITY,
-    };
+    // Parameters outside the valid region (r ≥ 2R, R ≤ 0) are rejected as +∞.
+    let objective = |q: &[f64]| to_surface(q).and_then(|s| kl_to_symmetric(p1, p2, &s, &sym)).unwrap_or(f64::INFINITY);
     let res = nelder_mead(objective, &x0, &steps, opts.nelder_mead);
     let surface = to_surface(&res.x)?;
     Ok(RefineReport { surface, kl_initial, kl_final: res.f, evaluations: res.evaluations, converged: res.converged })

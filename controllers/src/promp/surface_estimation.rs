@@ -10,7 +10,7 @@
 //! (the plane-symmetric case). Cylinder: the same in XY. **[correction §H.4]** Radius = mean of
 //! ‖m_t − C‖ (horizontal for the cylinder).
 
-use super::promp::ProMp;
+use super::model::ProMp;
 use super::symmetry::{Surface, SurfaceKind};
 use nalgebra::{Matrix2, Matrix3, SymmetricEigen, Vector2, Vector3};
 
@@ -20,7 +20,10 @@ pub const COLLINEAR_TOLERANCE: f64 = 1e-6;
 /// λ_min ≈ T (spread/R)², so this refuses R larger than ~1e5 × the spread of the mid-points.
 pub const PARALLEL_TOLERANCE: f64 = 1e-10;
 
-fn pairs(t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Vec<(Vector3<f64>, Vector3<f64>)>, String> {
+/// Simultaneous positions of arm 1 and arm 2.
+type Pair = (Vector3<f64>, Vector3<f64>);
+
+fn pairs(t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Vec<Pair>, String> {
     if t1.len() != t2.len() || t1.is_empty() {
         return Err(format!("surface estimation: trajectories have {} and {} samples, equal and > 0 needed", t1.len(), t2.len()));
     }
@@ -91,12 +94,12 @@ macro_rules! line_centre {
     }};
 }
 
-fn lines<'a>(p: &'a [(Vector3<f64>, Vector3<f64>)], scale: f64) -> impl Iterator<Item = (Vector3<f64>, Vector3<f64>)> + 'a {
+fn lines<'a>(p: &'a [Pair], scale: f64) -> impl Iterator<Item = (Vector3<f64>, Vector3<f64>)> + 'a {
     // Pairs closer than 1e-9 × the workspace scale have no usable direction.
     p.iter().filter(move |(a, b)| (a - b).norm() > 1e-9 * scale).map(|(a, b)| (*a, (a - b).normalize()))
 }
 
-fn scale(p: &[(Vector3<f64>, Vector3<f64>)]) -> f64 {
+fn scale(p: &[Pair]) -> f64 {
     p.iter().map(|(a, b)| a.norm().max(b.norm())).fold(1e-300, f64::max)
 }
 

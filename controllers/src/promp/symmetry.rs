@@ -44,6 +44,9 @@ fn finite(what: &str, v: &[f64]) -> Result<(), String> {
     }
 }
 
+/// (centre at the point's height, R, r, unit radial direction u).
+type Radial = (Vector3<f64>, f64, f64, Vector3<f64>);
+
 /// Relative tolerance on ‖n‖ = 1 for a stored plane.
 const UNIT_TOLERANCE: f64 = 1e-9;
 
@@ -125,7 +128,7 @@ impl Surface {
     }
 
     /// Radial geometry of a curved surface at x: (centre projected to x's height, R, r, u).
-    fn radial(&self, x: &Vector3<f64>) -> Option<Result<(Vector3<f64>, f64, f64, Vector3<f64>), String>> {
+    fn radial(&self, x: &Vector3<f64>) -> Option<Result<Radial, String>> {
         let (c, rad) = match *self {
             Self::Plane { .. } => return None,
             Self::Sphere { c, r } => (Vector3::from(c), r),
