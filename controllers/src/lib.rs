@@ -5,6 +5,7 @@
 //! per-step paths. FMU adapters in `fmu-src/` map FMI variables onto these types.
 
 pub mod admittance;
+pub mod bimanual_impedance;
 pub mod dmp;
 pub mod math;
 pub mod pd;
