@@ -6,20 +6,22 @@
 //! forces are those the robot exerts (§E.3 **[correction]** note), so this module regresses
 //! `y = −F_i` on `x = p_i − p₀,i`: a spring gives Σ > 0, and §E.5's `κ − Σ` then softens the robot.
 //!
-//! Estimation: weighted least squares with weights `α_s^k` (k samples ago), computed recursively as
-//! the discounted sums `S_xy ← α S_xy + x y`, `S_xx ← α S_xx + x²`, `Σ = max(0, S_xy / (S_xx + ε))`.
-//! For a scalar regressor this is exactly recursive least squares with forgetting factor α_s; the
-//! constant ridge ε (instead of RLS's decaying `α^k/P₀`) keeps the estimate at 0 rather than winding up
-//! when the axis is not excited. The effective window is `1/(1 − α_s)` samples (seed: "the last L").
+//! Estimation: per axis, weighted least squares with weights `α_s^k` (k samples ago) of the model
+//! `y = Σ x + c`, `x = p − p_latch`, `y = −F`, computed recursively from the discounted sums
+//! `S ← α S + (1, x, y, x², xy)`. The offset c = Σ(p_latch − p₀) is the force already present at the
+//! latch (p₀ the contact position, eq. 25; p_latch is where ‖F‖ first exceeded the threshold): without
+//! it Σ would be biased by F_threshold/|x|. Ridges: ε_Σ on Σ (towards 0: no wind-up when the axis is
+//! not excited) and ε_c on c towards the latched `c₀ = −F_latch` (weight in samples: a single static
+//! push still gives `Σ = (y − c₀)/x`, eq. 25 with the latched contact). The normal equations
+//! `[S_xx+ε_Σ, S_x; S_x, S₁+ε_c][Σ; c] = [S_xy; S_y + ε_c c₀]` are solved in closed form; Σ is
+//! clipped ≥ 0 (§E.4). This is recursive least squares with forgetting factor α_s, with constant
+//! instead of decaying priors. The effective window is `1/(1 − α_s)` samples (seed: "the last L").
 //!
 //! Contact events **[choice]**, separately for the absolute and the relative coordinates: contact
 //! starts when the force norm (`‖F_a‖` resp. `‖F_r‖`, N) first exceeds `contact_force` and ends when it
 //! drops below `release_force` < `contact_force` (hysteresis, so sensor noise near the threshold
-//! does not chatter). At the start the pose `p_latch` and the wrench `F₀` are latched and the sums
-//! cleared; the regression uses the increments `x = p − p_latch`, `y = −(F − F₀)`. For a linear
-//! spring `F − F₀ = −Σ(p − p_latch)` exactly, i.e. this is eq. 25 with the contact position p₀
-//! eliminated; regressing F itself on `p − p_latch` would bias Σ by `F_threshold/|p − p_latch|`.
-//! Out of contact Σ = 0 (free space has no environment stiffness) and the sums are cleared.
+//! does not chatter). At the start the pose and the wrench are latched and the sums cleared. Out of
+//! contact Σ = 0 (free space has no environment stiffness) and the sums are cleared.
 //! Rotational axes use the displacement `2 log(q_a q̄_a,latch)` and `R_hᵀ 2 log(q_r q̄_r,latch)`
 //! (the negative §E.6 errors: the frames of ω_a, ω_r and of the §E.3 moments M_a, M_r).
 
@@ -42,13 +44,15 @@ pub struct EstimatorParams {
     pub ridge_translation: f64,
     /// Ridge ε of the rotational axes [rad² per unit weight].
     pub ridge_rotation: f64,
+    /// Weight ε_c of the prior c = c₀ (latched force) [samples].
+    pub offset_prior: f64,
 }
 
 impl Default for EstimatorParams {
-    /// α_s = 0.995 (200-sample window, 0.2 s at 1 kHz), contact at 5 N, release at 2.5 N, ε = 1e-8 m²
-    /// (0.1 mm displacement over one sample's weight) and 1e-6 rad² (1 mrad).
+    /// α_s = 0.995 (200-sample window, 0.2 s at 1 kHz), contact at 5 N, release at 2.5 N, ε_Σ = 1e-8 m²
+    /// (0.1 mm over one sample's weight) and 1e-6 rad² (1 mrad), ε_c = 1 sample.
     fn default() -> Self {
-        Self { forgetting: 0.995, contact_force: 5.0, release_force: 2.5, ridge_translation: 1e-8, ridge_rotation: 1e-6 }
+        Self { forgetting: 0.995, contact_force: 5.0, release_force: 2.5, ridge_translation: 1e-8, ridge_rotation: 1e-6, offset_prior: 1.0 }
     }
 }
 
@@ -63,7 +67,7 @@ impl EstimatorParams {
         if !(self.release_force >= 0.0 && self.release_force < self.contact_force) {
             return Err(format!("stiffness estimation: release force = {} N must be ≥ 0 and below the contact threshold {} N", self.release_force, self.contact_force));
         }
-        for (name, v) in [("ridge_translation", self.ridge_translation), ("ridge_rotation", self.ridge_rotation)] {
+        for (name, v) in [("ridge_translation", self.ridge_translation), ("ridge_rotation", self.ridge_rotation), ("offset_prior", self.offset_prior)] {
             if !(v > 0.0) || !v.is_finite() {
                 return Err(format!("stiffness estimation: {name} = {v} must be finite and > 0"));
             }
@@ -72,22 +76,32 @@ impl EstimatorParams {
     }
 }
 
-/// One axis: exponentially weighted least squares of `y = Σ x` (the recursive form).
+/// One axis: the discounted sums of exponentially weighted least squares of `y = Σ x + c`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct AxisLs {
-    pub sxy: f64,
+    pub s1: f64,
+    pub sx: f64,
+    pub sy: f64,
     pub sxx: f64,
+    pub sxy: f64,
 }
 
 impl AxisLs {
     /// §E.4 recursion: older samples are discounted by α_s per step.
     pub fn update(&mut self, alpha: f64, x: f64, y: f64) {
-        self.sxy = alpha * self.sxy + x * y;
+        self.s1 = alpha * self.s1 + 1.0;
+        self.sx = alpha * self.sx + x;
+        self.sy = alpha * self.sy + y;
         self.sxx = alpha * self.sxx + x * x;
+        self.sxy = alpha * self.sxy + x * y;
     }
-    /// `S_xy/(S_xx + ε)`, unclipped.
-    pub fn estimate(&self, ridge: f64) -> f64 {
-        self.sxy / (self.sxx + ridge)
+    /// `(Σ, c)` of the regularised normal equations (module doc), unclipped. The matrix is positive
+    /// definite for ε_Σ, ε_c > 0 (a weighted Gram matrix plus a positive diagonal).
+    pub fn estimate(&self, ridge: f64, prior: f64, c0: f64) -> (f64, f64) {
+        let (a, b, d) = (self.sxx + ridge, self.sx, self.s1 + prior);
+        let (r1, r2) = (self.sxy, self.sy + prior * c0);
+        let det = a * d - b * b;
+        ((d * r1 - b * r2) / det, (a * r2 - b * r1) / det)
     }
 }
 
@@ -100,7 +114,7 @@ pub struct StiffnessEstimator {
     /// Latched `[p_a, p_r]` and `[q_a, q_r]` (each from its own contact event).
     latch_p: [[f64; 3]; 2],
     latch_q: [Quat; 2],
-    /// Latched wrench F₀.
+    /// Latched wrench F_latch (c₀ = −F_latch).
     f0: [f64; 12],
     axes: [AxisLs; 12],
     sigma: [f64; 12],
@@ -162,8 +176,9 @@ impl StiffnessEstimator {
                 continue;
             }
             let ridge = if (i / 3) % 2 == 0 { p.ridge_translation } else { p.ridge_rotation };
-            self.axes[i].update(p.forgetting, delta[i], -(f[i] - self.f0[i])); // §E.4 sign: y = −ΔF
-            self.sigma[i] = self.axes[i].estimate(ridge).max(0.0); // §E.4: clip Σ ≥ 0
+            self.axes[i].update(p.forgetting, delta[i], -f[i]); // §E.4 sign: y = −F
+            let (sigma, _) = self.axes[i].estimate(ridge, p.offset_prior, -self.f0[i]);
+            self.sigma[i] = sigma.max(0.0); // §E.4: clip Σ ≥ 0
         }
         &self.sigma
     }

@@ -1,7 +1,7 @@
 //! Tests of the bimanual impedance library (equations.md §E.2–§E.6) on the rig_lwr2 model.
 
 // mod adaptation;
-// mod estimation;
+mod estimation;
 mod kinematics;
 // mod law;
 // mod profile;

@@ -1,0 +1,151 @@
+//! [`BimanualImpedance`]: the §E.4 estimator, the §E.4 phase profile, the §E.5 adaptation and the
+//! §E.6 law in one allocation-free `step`, with the inputs and outputs an FMU adapter maps onto
+//! variables.
+
+use super::adaptation::AdaptationParams;
+use super::impedance_law::{ImpedanceLaw, LawInput, LawOutput, LawParams, Nominal};
+use super::profile::StiffnessProfile;
+use super::stiffness_estimation::{EstimatorParams, StiffnessEstimator};
+use crate::math::quaternion::Quat;
+use crate::robot::Rig;
+use serde::{Deserialize, Serialize};
+
+/// Every parameter of the controller.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BimanualImpedanceParams {
+    /// §E.5: κ, K_min, apparent mass, ξ.
+    pub adaptation: AdaptationParams,
+    /// §E.6: λ, K_n, g_f (K_f = g_f M_d⁻¹), k₀ (the apparent mass is taken from `adaptation`).
+    pub lambda: f64,
+    pub k_n: f64,
+    pub force_gain: f64,
+    pub joint_limit_gain: f64,
+    /// §E.4: forgetting factor, contact/release thresholds, ridges.
+    pub estimator: EstimatorParams,
+    /// Arm 2's constant tool offset in §E.1 (identity by default).
+    pub tool_offset: Quat,
+}
+
+impl Default for BimanualImpedanceParams {
+    /// Seed 004's κ = 1000 N/m and K_min = 100 N/m; the rotational and the other choices are stated at
+    /// [`AdaptationParams::default`], [`LawParams::default`] and [`EstimatorParams::default`].
+    fn default() -> Self {
+        let l = LawParams::default();
+        Self {
+            adaptation: AdaptationParams::default(),
+            lambda: l.lambda,
+            k_n: l.k_n,
+            force_gain: l.force_gain,
+            joint_limit_gain: l.joint_limit_gain,
+            estimator: EstimatorParams::default(),
+            tool_offset: Quat::IDENTITY,
+        }
+    }
+}
+
+impl BimanualImpedanceParams {
+    pub fn law(&self) -> LawParams {
+        LawParams { lambda: self.lambda, k_n: self.k_n, force_gain: self.force_gain, joint_limit_gain: self.joint_limit_gain, mass: self.adaptation.mass }
+    }
+    pub fn check(&self) -> Result<(), String> {
+        self.adaptation.check()?;
+        self.law().check()?;
+        self.estimator.check()
+    }
+}
+
+/// Per-step inputs (base frame; wrenches `[f; m]` applied to the tools by the environment).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepInput {
+    pub q: [f64; 14],
+    pub qd: [f64; 14],
+    pub wrench: [[f64; 6]; 2],
+    pub nominal: Nominal,
+    /// F_{e,d} = [F_a; M_a; F_r; M_r], applied to the robot (the reading wanted at equilibrium).
+    pub desired_wrench: [f64; 12],
+    pub w_a: [f64; 6],
+    /// Phase x ∈ (0, 1] of the nominal motion (used only with `adapt`).
+    pub phase: f64,
+    /// §E.5 stiffness adaptation from the loaded profile; otherwise K = κ.
+    pub adapt: bool,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct StepOutput {
+    pub law: LawOutput,
+    /// K and D in use.
+    pub k: [f64; 12],
+    pub d: [f64; 12],
+    /// The online §E.4 estimates (to record during refinement) and the contact flags [abs, rel].
+    pub sigma: [f64; 12],
+    pub contact: [bool; 2],
+}
+
+#[derive(Clone, Debug)]
+pub struct BimanualImpedance {
+    law: ImpedanceLaw,
+    params: BimanualImpedanceParams,
+    estimator: StiffnessEstimator,
+    profile: Option<StiffnessProfile>,
+}
+
+impl BimanualImpedance {
+    pub fn new(rig: Rig, params: BimanualImpedanceParams) -> Result<Self, String> {
+        params.check()?;
+        Ok(Self { law: ImpedanceLaw::new(rig, params.law(), params.tool_offset)?, params, estimator: StiffnessEstimator::new(params.estimator)?, profile: None })
+    }
+    pub fn params(&self) -> &BimanualImpedanceParams {
+        &self.params
+    }
+    pub fn law(&self) -> &ImpedanceLaw {
+        &self.law
+    }
+    /// Loads (validated) or removes the §E.4 profile used by `adapt`.
+    pub fn set_profile(&mut self, profile: Option<StiffnessProfile>) -> Result<(), String> {
+        if let Some(p) = &profile {
+            p.check()?;
+        }
+        self.profile = profile;
+        Ok(())
+    }
+    pub fn profile(&self) -> Option<&StiffnessProfile> {
+        self.profile.as_ref()
+    }
+    /// The estimator (Copy + serde: FMU state) and its restore.
+    pub fn estimator(&self) -> &StiffnessEstimator {
+        &self.estimator
+    }
+    pub fn set_estimator(&mut self, e: StiffnessEstimator) -> Result<(), String> {
+        e.params().check()?;
+        self.estimator = e;
+        Ok(())
+    }
+    pub fn reset(&mut self) {
+        self.estimator.reset();
+    }
+
+    /// The K, D of this step: §E.5 from Σ(x) of the profile, or K = κ.
+    pub fn gains(&self, adapt: bool, phase: f64) -> Result<([f64; 12], [f64; 12]), String> {
+        let a = &self.params.adaptation;
+        if !adapt {
+            return Ok(a.nominal());
+        }
+        let Some(p) = &self.profile else {
+            return Err("bimanual impedance: stiffness adaptation is enabled but no stiffness profile is loaded".into());
+        };
+        if !(phase > 0.0 && phase <= 1.0) {
+            return Err(format!("bimanual impedance: phase = {phase} is not in (0, 1]"));
+        }
+        let k = a.stiffness(&p.sigma_at(phase))?;
+        Ok((k, a.damping(&k)))
+    }
+
+    /// One control step (allocation-free). The estimator is updated only when the law succeeded.
+    pub fn step(&mut self, u: &StepInput) -> Result<StepOutput, String> {
+        let (k, d) = self.gains(u.adapt, u.phase)?;
+        let law = self.law.compute(&LawInput { q: u.q, qd: u.qd, wrench: u.wrench, nominal: u.nominal, desired_wrench: u.desired_wrench, w_a: u.w_a, k, d })?;
+        let sigma = *self.estimator.update(&law.geometry, &law.wrench);
+        Ok(StepOutput { law, k, d, sigma, contact: self.estimator.contact() })
+    }
+}
+
