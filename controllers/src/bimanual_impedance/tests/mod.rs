@@ -1,10 +1,10 @@
 //! Tests of the bimanual impedance library (equations.md §E.2–§E.6) on the rig_lwr2 model.
 
-// mod adaptation;
+mod adaptation;
 mod estimation;
 mod kinematics;
 // mod law;
-// mod profile;
+mod profile;
 // mod simulation;
 
 use crate::robot::Rig;

@@ -1,0 +1,39 @@
+//! §E.5 stiffness adaptation and parameter validation.
+
+use crate::bimanual_impedance::adaptation::{AdaptationParams, AxisPair};
+
+#[test]
+fn stiffness_is_kappa_minus_sigma_clipped_and_damping_is_critical() {
+    let a = AdaptationParams::default();
+    let mut sigma = [0.0; 12];
+    sigma[0] = 250.0; // K = 750
+    sigma[1] = 5000.0; // K = K_min = 100
+    sigma[2] = -300.0; // K = κ = 1000 (upper clip)
+    sigma[3] = 100.0; // rotational: 300 − 100 = 200
+    sigma[9] = 1e6; // rotational: K_min = 30
+    let k = a.stiffness(&sigma).unwrap();
+    assert_eq!(&k[..4], &[750.0, 100.0, 1000.0, 200.0]);
+    assert_eq!(k[9], 30.0);
+    assert_eq!(k[6], 1000.0);
+    let d = a.damping(&k);
+    // D = 2ξ√(Km): m = 10 kg → D(750) = 2√7500, rotational m = 1 kg·m² → D(200) = 2√200.
+    assert!((d[0] - 2.0 * 7500f64.sqrt()).abs() < 1e-12 && (d[3] - 2.0 * 200f64.sqrt()).abs() < 1e-12);
+    assert!(a.stiffness(&[f64::NAN; 12]).unwrap_err().contains("Σ[0]"));
+}
+
+#[test]
+fn invalid_adaptation_parameters_are_rejected() {
+    let d = AdaptationParams::default();
+    let cases = [
+        (AdaptationParams { kappa: AxisPair { translation: 50.0, rotation: 300.0 }, ..d }, "κ = 50"),
+        (AdaptationParams { k_min: AxisPair { translation: -1.0, rotation: 30.0 }, ..d }, "K_min = -1"),
+        (AdaptationParams { kappa: AxisPair { translation: 1000.0, rotation: f64::NAN }, ..d }, "rotational target stiffness κ = NaN"),
+        (AdaptationParams { mass: AxisPair { translation: 0.0, rotation: 1.0 }, ..d }, "apparent mass = 0"),
+        (AdaptationParams { xi: 0.0, ..d }, "ξ = 0"),
+    ];
+    for (p, what) in cases {
+        let e = p.check().unwrap_err();
+        assert!(e.contains(what), "{e} (expected {what})");
+    }
+    d.check().unwrap();
+}
