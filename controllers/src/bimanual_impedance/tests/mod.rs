@@ -3,9 +3,9 @@
 mod adaptation;
 mod estimation;
 mod kinematics;
-// mod law;
+mod law;
 mod profile;
-// mod simulation;
+mod simulation;
 
 use crate::robot::Rig;
 
@@ -46,4 +46,30 @@ pub(super) fn random_q(rig: &Rig, rng: &mut Rng) -> [f64; 14] {
         let l = &rig.arms[i / 7].links[i % 7];
         0.5 * (l.lower + l.upper) + 0.3 * (l.upper - l.lower) * rng.next()
     })
+}
+
+use crate::bimanual_impedance::jacobians::{arm_pose, PairKinematics, Vec12};
+use crate::bimanual_impedance::Nominal;
+use crate::dmp::bimanual::{AbsRelRates, Twist};
+use crate::math::quaternion::Quat;
+use nalgebra::Vector3;
+
+/// Arm 2's tool offset that puts the relative rotation at Q_WORK at 0.4 rad (the mirrored arms hold
+/// their tools at θ ≈ π there, the §E.1 hazard).
+pub(super) fn work_offset(rig: &Rig) -> Quat {
+    let f = rig.tool_poses(&Q_WORK);
+    let (q1, q2) = (arm_pose(&f[0]).q, arm_pose(&f[1]).q);
+    (q2.conj() * q1) * Quat::from_axis_angle(&Vector3::new(0.3, -0.5, 0.8), 0.4)
+}
+
+pub(super) fn rates(v: &Vec12) -> AbsRelRates {
+    let t = |k: usize| Twist { linear: Vector3::new(v[k], v[k + 1], v[k + 2]), angular: Vector3::new(v[k + 3], v[k + 4], v[k + 5]) };
+    AbsRelRates { abs: t(0), rel: t(6) }
+}
+
+/// The nominal abs/rel motion of a joint trajectory sample (q, q̇, q̈): pose, J q̇, J q̈ + J̇ q̇.
+pub(super) fn nominal_of(rig: &Rig, offset: &Quat, q: &[f64; 14], qd: &[f64; 14], qdd: &[f64; 14]) -> Nominal {
+    let k = PairKinematics::new(rig, q, qd, offset);
+    let acc = k.jacobian * nalgebra::SVector::<f64, 14>::from(*qdd) + k.bias;
+    Nominal { pose: k.geometry.coords, velocity: rates(&k.velocity), acceleration: rates(&acc) }
 }
