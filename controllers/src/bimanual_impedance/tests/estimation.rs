@@ -68,9 +68,9 @@ fn recovers_a_spring_environment_from_noisy_data() {
         let g = hands(z, w);
         let (w1, w2) = wrenches(z, w, table, spring, 0.5, &mut rng);
         est.update(&g, &abs_rel_wrench(&g, &w1, &w2));
-        for s in 0..2 {
-            if est.contact()[s] && contact_at[s].is_none() {
-                contact_at[s] = Some(t);
+        for (at, now) in contact_at.iter_mut().zip(est.contact()) {
+            if now && at.is_none() {
+                *at = Some(t);
             }
         }
     }

@@ -159,6 +159,8 @@ fn the_controller_step_adapts_and_does_not_allocate() {
     let u = random_case(c.law(), &mut rng);
     let mut s = StepInput { q: u.q, qd: u.qd, wrench: u.wrench, nominal: u.nominal, desired_wrench: u.desired_wrench, w_a: u.w_a, phase: 0.5, adapt: true };
     s.wrench[0][0] = 20.0; // in contact (‖F_a‖ > 5 N)
+    // The crate's test binary installs the counting allocator (robot/diff_ik/tests.rs): it counts.
+    assert!(alloc_counter::count(|| std::hint::black_box(vec![1u8; 8])).0 >= 1);
     let (n, out) = alloc_counter::count(|| c.step(&s));
     let out = out.unwrap();
     assert_eq!(n, 0, "BimanualImpedance::step allocated {n} times");
