@@ -13,6 +13,7 @@ mod args;
 mod demo;
 mod learn;
 mod learn_bimanual;
+mod learn_profile;
 mod pack;
 mod robot_eval;
 mod rollout;
@@ -21,9 +22,10 @@ use std::process::ExitCode;
 
 fn usage() -> String {
     format!(
-        "usage:\n  {}\n  {}\n  {}\n  {}\n  skillfmu robot eval --robot <description.json>   (states as JSON on stdin, values as JSON on stdout)",
+        "usage:\n  {}\n  {}\n  {}\n  {}\n  {}\n  skillfmu robot eval --robot <description.json>   (states as JSON on stdin, values as JSON on stdout)",
         learn::USAGE,
         learn_bimanual::USAGE,
+        learn_profile::USAGE,
         rollout::USAGE,
         pack::USAGE
     )
@@ -39,6 +41,7 @@ fn main() -> ExitCode {
         ["robot", "eval", rest @ ..] => robot_eval::run(rest),
         ["learn", "dmp", rest @ ..] => learn::run(rest),
         ["learn", "bimanual", rest @ ..] => learn_bimanual::run(rest),
+        ["learn", "sigma-profile", rest @ ..] => learn_profile::run(rest),
         ["rollout", rest @ ..] => rollout::run(rest),
         ["pack", rest @ ..] => pack::run(rest),
         [] => {

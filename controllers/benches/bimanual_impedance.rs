@@ -21,7 +21,7 @@ fn bench(c: &mut Criterion) {
     ctl.set_profile(Some(StiffnessProfile { sigma: PhaseProfile { basis, weights }, wrench: None })).unwrap();
     let mut nominal = Nominal::hold(pose);
     nominal.pose.p_a.x += 0.01;
-    let u = StepInput { q, qd: [0.1; 14], wrench: [[8.0, 0.0, 1.0, 0.0, 0.2, 0.0], [6.0, 0.5, 0.0, 0.1, 0.0, 0.0]], nominal, desired_wrench: [0.0; 12], w_a: [1.0; 6], phase: 0.5, adapt: true };
+    let u = StepInput { q, qd: [0.1; 14], wrench: [[8.0, 0.0, 1.0, 0.0, 0.2, 0.0], [6.0, 0.5, 0.0, 0.1, 0.0, 0.0]], nominal, desired_wrench: [0.0; 12], w_a: [1.0; 6], phase: 0.5, adapt: true, estimate: true };
     c.bench_function("bimanual_impedance/rig_lwr2/step", |b| b.iter(|| ctl.step(black_box(&u)).map(|o| o.law.tau[0]).unwrap()));
 }
 

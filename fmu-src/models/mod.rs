@@ -2,6 +2,7 @@
 //! `controllers/`. Adapters know their variables only through the generated slot constants.
 
 mod bimanual_dmp;
+mod bimanual_impedance;
 mod admittance_ftc;
 mod cartesian_dmp;
 mod pd_baseline;
@@ -68,6 +69,7 @@ pub static FACTORIES: &[Factory] = &[
     Factory { info: &tables::cartesian_dmp::INFO, create: cartesian_dmp::create },
     Factory { info: &tables::admittance_ftc::INFO, create: admittance_ftc::create },
     Factory { info: &tables::bimanual_dmp::INFO, create: bimanual_dmp::create },
+    Factory { info: &tables::bimanual_impedance::INFO, create: bimanual_impedance::create },
 ];
 
 pub fn factory(info: &ModelInfo) -> Option<&'static Factory> {

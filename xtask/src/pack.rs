@@ -65,11 +65,11 @@ fn default_skill(id: &str, target: &Path) -> Result<Option<PathBuf>, String> {
 }
 
 /// The files a model carries in `resources/`: `(source, path under resources/)`. A model with a
-/// String parameter `robot` selects its nominal robot model by name at run time, so every
+/// String parameter `robot` (or `rig`) selects its nominal robot model by name at run time, so every
 /// description of `robots/` ships with it (robots/ stays the one source of truth).
 pub fn resources_of(md: &model_description::ModelDescription) -> Vec<(PathBuf, String)> {
     let mut out = Vec::new();
-    let takes_robot = md.variables.iter().any(|v| v.name == "robot" && v.ty == model_description::VarType::String);
+    let takes_robot = md.variables.iter().any(|v| (v.name == "robot" || v.name == "rig") && v.ty == model_description::VarType::String);
     if takes_robot {
         let dir = root().join("robots");
         for rel in files_under(&dir) {

@@ -68,6 +68,8 @@ pub struct StepInput {
     pub phase: f64,
     /// §E.5 stiffness adaptation from the loaded profile; otherwise K = κ.
     pub adapt: bool,
+    /// §E.4: update the online estimator this step (false: it holds, e.g. outside the refinement pass).
+    pub estimate: bool,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -144,7 +146,7 @@ impl BimanualImpedance {
     pub fn step(&mut self, u: &StepInput) -> Result<StepOutput, String> {
         let (k, d) = self.gains(u.adapt, u.phase)?;
         let law = self.law.compute(&LawInput { q: u.q, qd: u.qd, wrench: u.wrench, nominal: u.nominal, desired_wrench: u.desired_wrench, w_a: u.w_a, k, d })?;
-        let sigma = *self.estimator.update(&law.geometry, &law.wrench);
+        let sigma = if u.estimate { *self.estimator.update(&law.geometry, &law.wrench) } else { *self.estimator.sigma() };
         Ok(StepOutput { law, k, d, sigma, contact: self.estimator.contact() })
     }
 }

@@ -128,6 +128,12 @@ impl StiffnessEstimator {
     pub fn params(&self) -> &EstimatorParams {
         &self.params
     }
+    /// The same estimate and contact state under new parameters (a tunable-parameter change): the
+    /// discounted sums stay valid, the new forgetting factor and thresholds apply from the next sample.
+    pub fn with_params(&self, params: EstimatorParams) -> Result<Self, String> {
+        params.check()?;
+        Ok(Self { params, ..*self })
+    }
     /// Σ estimates `[abs x y z, abs rx ry rz, rel x y z, rel rx ry rz]` (N/m, N·m/rad), ≥ 0.
     pub fn sigma(&self) -> &[f64; 12] {
         &self.sigma

@@ -157,7 +157,7 @@ fn the_controller_step_adapts_and_does_not_allocate() {
     c.set_profile(Some(flat_profile(sigma))).unwrap();
     let mut rng = Rng(41);
     let u = random_case(c.law(), &mut rng);
-    let mut s = StepInput { q: u.q, qd: u.qd, wrench: u.wrench, nominal: u.nominal, desired_wrench: u.desired_wrench, w_a: u.w_a, phase: 0.5, adapt: true };
+    let mut s = StepInput { q: u.q, qd: u.qd, wrench: u.wrench, nominal: u.nominal, desired_wrench: u.desired_wrench, w_a: u.w_a, phase: 0.5, adapt: true, estimate: true };
     s.wrench[0][0] = 20.0; // in contact (‖F_a‖ > 5 N)
     // The crate's test binary installs the counting allocator (robot/diff_ik/tests.rs): it counts.
     assert!(alloc_counter::count(|| std::hint::black_box(vec![1u8; 8])).0 >= 1);

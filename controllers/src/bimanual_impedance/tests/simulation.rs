@@ -28,7 +28,7 @@ fn run(secs: f64, dt: f64, q0: [f64; 14], moving: bool, lambda: f64, wrench: imp
         let (qr, qdr, qddr) = if moving { reference(t) } else { (Q_WORK, [0.0; 14], [0.0; 14]) };
         let nominal = nominal_of(&rig, &params.tool_offset, &qr, &qdr, &qddr);
         let w = wrench(t);
-        let u = StepInput { q, qd, wrench: w, nominal, desired_wrench: [0.0; 12], w_a: [1.0; 6], phase: 1.0, adapt: false };
+        let u = StepInput { q, qd, wrench: w, nominal, desired_wrench: [0.0; 12], w_a: [1.0; 6], phase: 1.0, adapt: false, estimate: true };
         let out = c.step(&u).unwrap();
         errors.push(out.law.error);
         // Plant: H θ̈ = ρ − h + [J₁ᵀw₁; J₂ᵀw₂] (the rig's dynamics), semi-implicit Euler.

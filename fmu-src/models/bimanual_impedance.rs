@@ -1,0 +1,434 @@
+//! `BimanualImpedance`: seed 004's bimanual task-space impedance law in absolute/relative coordinates
+//! with compliance estimation and stiffness adaptation (equations.md §E.2–E.6;
+//! `controllers::bimanual_impedance::BimanualImpedance`) for the two 7-DOF arms of a rig, as a
+//! **sampled** controller.
+//!
+//! # Timing
+//! Each `fmi2DoStep(t, h)` evaluates the law once with the inputs at t and writes the outputs, which
+//! are held until the next step (ModelStructure `dependencies=""`): the torques read after
+//! `fmi2DoStep(t, h)` are the ones to apply over [t, t + h]. The law itself is static; the only
+//! dynamic state is the §E.4 estimator (one update per step — its forgetting factor is per sample, so
+//! step with a constant h) and the saturation episode flags. Before the first step the outputs show the
+//! hold torque h_e(q) (gravity of the nominal rig, clamped), K = κ, Σ = 0 and the task error at the
+//! inputs.
+//!
+//! # Parameters
+//! Tunable parameters (κ, K_min, M_d, ξ, λ, K_n, K_f, k_jl, α_s, thresholds) may change between steps:
+//! the next step rebuilds the controller (allocates once, logged under logEvents) and carries the
+//! estimator over. `rig`, `sigma_profile` and `tool_offset` are fixed; the profile is loaded at
+//! `fmi2EnterInitializationMode` from a path, or from a file name in `resources/`.
+//!
+//! # Frames and signs
+//! Everything is in the rig's common base frame. The wrench inputs are the ones the environment applies
+//! **to** each tool (a sensor reading, §E.3 note); the desired wrenches `abs.f_ref` … are in the same
+//! sense (the reading wanted at equilibrium). Arm 2's orientation enters the coordinates as `q₂ * o`
+//! with o = `tool_offset` (§E.1; set it equal to the BimanualDmp model's offset).
+//!
+//! # Errors and warnings
+//! Out-of-range or non-finite values are refused by fmi2SetReal. Inputs the library rejects (a
+//! reference quaternion that is not unit, adaptation enabled without a profile, phase outside (0, 1])
+//! make `fmi2DoStep` return fmi2Error naming the value; state and outputs keep their last valid values.
+//! Torques beyond a joint's limit are clamped; each saturation episode is logged once (logStatusWarning)
+//! and counted (`saturation_episodes`).
+
+use super::{Instantiation, Model};
+use crate::log;
+use crate::logger::{Category, Logger};
+use crate::model_info::tables::bimanual_impedance as var;
+use crate::types::*;
+use crate::values::Values;
+use controllers::bimanual_impedance::adaptation::AxisPair;
+use controllers::bimanual_impedance::controller::{BimanualImpedance, BimanualImpedanceParams, StepInput, StepOutput};
+use controllers::bimanual_impedance::impedance_law::Nominal;
+use controllers::bimanual_impedance::jacobians::PairKinematics;
+use controllers::bimanual_impedance::orientation_error::task_error;
+use controllers::bimanual_impedance::profile::StiffnessProfile;
+use controllers::bimanual_impedance::stiffness_estimation::StiffnessEstimator;
+use controllers::dmp::bimanual::{AbsRel, AbsRelRates, Twist};
+use controllers::math::quaternion::Quat;
+use controllers::robot::Rig;
+use nalgebra::Vector3;
+use std::path::{Path, PathBuf};
+
+const N: usize = 14;
+const STATE_MAGIC: &[u8; 4] = b"BIMP";
+const STATE_VERSION: u32 = 1;
+
+/// What was loaded for the fixed parameters `rig`, `sigma_profile`, `tool_offset`.
+#[derive(Clone)]
+struct Loaded {
+    key: (String, String),
+    rig: Rig,
+    profile: Option<StiffnessProfile>,
+}
+
+pub struct BimanualImpedanceModel {
+    resource_dir: PathBuf,
+    loaded: Option<Loaded>,
+    ctl: Option<BimanualImpedance>,
+    limits: [f64; N],
+    saturated: [bool; N],
+    episodes: i32,
+    /// `adapt_stiffness` without a profile was already reported.
+    warned_no_profile: bool,
+    pending: Option<Result<(Loaded, BimanualImpedanceParams), String>>,
+}
+
+pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
+    Ok(Box::new(BimanualImpedanceModel {
+        resource_dir: inst.resource_dir.clone(),
+        loaded: None,
+        ctl: None,
+        limits: [f64::INFINITY; N],
+        saturated: [false; N],
+        episodes: 0,
+        warned_no_profile: false,
+        pending: None,
+    }))
+}
+
+fn string(v: &Values, slot: usize, name: &str) -> Result<String, String> {
+    v.string[slot].to_str().map(str::to_string).map_err(|_| format!("{name} is not UTF-8"))
+}
+
+/// The rig named by `rig` (resources/robots/<rig>.json, its arms from the same folder) and the profile
+/// named by `sigma_profile` (a path, or a file in resources/; empty = none).
+fn load(resource_dir: &Path, v: &Values) -> Result<Loaded, String> {
+    let name = string(v, var::RIG, "rig")?;
+    let profile_name = string(v, var::SIGMA_PROFILE, "sigma_profile")?;
+    if name.is_empty() || name.contains(['/', '\\']) || name.starts_with('.') {
+        return Err(format!("rig = \"{name}\" refused: not a rig name (e.g. rig_lwr2)"));
+    }
+    let robots = resource_dir.join("robots");
+    let file = robots.join(format!("{name}.json"));
+    let text = std::fs::read_to_string(&file).map_err(|e| format!("rig = \"{name}\": cannot read {} ({e})", file.display()))?;
+    let read_arm = |arm: &str| {
+        let f = robots.join(format!("{arm}.json"));
+        std::fs::read_to_string(&f).map_err(|e| format!("cannot read {} ({e})", f.display()))
+    };
+    let rig = Rig::from_json(&text, &file.display().to_string(), read_arm).map_err(|e| format!("rig = \"{name}\": {e}"))?;
+    let profile = if profile_name.is_empty() {
+        None
+    } else {
+        let direct = PathBuf::from(&profile_name);
+        let path = if direct.is_absolute() { direct } else { resource_dir.join(&profile_name) };
+        let text = std::fs::read_to_string(&path).map_err(|e| format!("sigma_profile = \"{profile_name}\": cannot read {} ({e})", path.display()))?;
+        Some(StiffnessProfile::from_json(&text, &path.display().to_string()).map_err(|e| format!("sigma_profile = \"{profile_name}\" refused: {e}"))?)
+    };
+    Ok(Loaded { key: (name, profile_name), rig, profile })
+}
+
+fn key_of(v: &Values) -> (String, String) {
+    (v.string[var::RIG].to_string_lossy().into_owned(), v.string[var::SIGMA_PROFILE].to_string_lossy().into_owned())
+}
+
+fn check(ok: bool, name: &str, x: f64, rule: &str) -> Result<(), String> {
+    if ok {
+        Ok(())
+    } else {
+        Err(format!("{name} = {x} refused: {rule}"))
+    }
+}
+
+/// The library parameters from the FMU's parameters, checked with messages naming variable and value.
+fn params_from(v: &Values) -> Result<BimanualImpedanceParams, String> {
+    let r = |slot: usize| v.real[slot];
+    let pair = |s: &[usize; 2]| AxisPair { translation: r(s[0]), rotation: r(s[1]) };
+    let mut p = BimanualImpedanceParams::default();
+    p.adaptation.kappa = pair(&var::KAPPA);
+    p.adaptation.k_min = pair(&var::K_MIN);
+    p.adaptation.mass = pair(&var::MASS);
+    p.adaptation.xi = r(var::XI);
+    p.lambda = r(var::LAMBDA);
+    p.k_n = r(var::K_N);
+    p.force_gain = r(var::K_F);
+    p.joint_limit_gain = r(var::K_JL);
+    p.estimator.forgetting = r(var::ALPHA_S);
+    p.estimator.contact_force = r(var::CONTACT_THRESHOLD);
+    p.estimator.release_force = r(var::RELEASE_THRESHOLD);
+    let o = v.reals(&var::TOOL_OFFSET);
+    let n = o.iter().map(|c| c * c).sum::<f64>().sqrt();
+    check((n - 1.0).abs() < 1e-6, "tool_offset norm", n, "tool_offset[1..4] must be a unit quaternion (w, x, y, z)")?;
+    p.tool_offset = Quat::from_array(o);
+    for i in 0..2 {
+        let what = ["translational", "rotational"][i];
+        let (k, kmin) = (r(var::KAPPA[i]), r(var::K_MIN[i]));
+        check(k > kmin, &format!("kappa[{}]", i + 1), k, &format!("must exceed K_min[{}] = {kmin} ({what}, equations.md §E.5)", i + 1))?;
+        check(r(var::MASS[i]) > 0.0, &format!("mass[{}]", i + 1), r(var::MASS[i]), "must be > 0")?;
+    }
+    check(p.adaptation.xi > 0.0, "xi", p.adaptation.xi, "must be > 0")?;
+    check(p.lambda > 0.0, "lambda", p.lambda, "must be > 0 (equations.md §E.6)")?;
+    check(p.estimator.forgetting > 0.0, "alpha_s", p.estimator.forgetting, "must be in (0, 1] (equations.md §E.4)")?;
+    check(p.estimator.contact_force > 0.0, "contact_threshold", p.estimator.contact_force, "must be > 0")?;
+    check(p.estimator.release_force < p.estimator.contact_force, "release_threshold", p.estimator.release_force, "must be below contact_threshold")?;
+    p.check()?;
+    Ok(p)
+}
+
+fn vec3(v: &Values, s: &[usize; 3]) -> Vector3<f64> {
+    Vector3::from(v.reals(s))
+}
+
+fn twist(v: &Values, lin: &[usize; 3], ang: &[usize; 3]) -> Twist {
+    Twist { linear: vec3(v, lin), angular: vec3(v, ang) }
+}
+
+fn nominal(v: &Values) -> Nominal {
+    Nominal {
+        pose: AbsRel {
+            p_a: vec3(v, &var::ABS_P_REF),
+            q_a: Quat::from_array(v.reals(&var::ABS_QUAT_REF)),
+            p_r: vec3(v, &var::REL_P_REF),
+            q_r: Quat::from_array(v.reals(&var::REL_QUAT_REF)),
+        },
+        velocity: AbsRelRates { abs: twist(v, &var::ABS_V_REF, &var::ABS_OMEGA_REF), rel: twist(v, &var::REL_V_REF, &var::REL_OMEGA_REF) },
+        acceleration: AbsRelRates { abs: twist(v, &var::ABS_A_REF, &var::ABS_OMEGADOT_REF), rel: twist(v, &var::REL_A_REF, &var::REL_OMEGADOT_REF) },
+    }
+}
+
+fn joined(a: [f64; 7], b: [f64; 7]) -> [f64; N] {
+    std::array::from_fn(|i| if i < 7 { a[i] } else { b[i - 7] })
+}
+
+fn six(f: [f64; 3], m: [f64; 3]) -> [f64; 6] {
+    [f[0], f[1], f[2], m[0], m[1], m[2]]
+}
+
+fn input(v: &Values) -> StepInput {
+    let wrench = [six(v.reals(&var::ARM1_F_EXT), v.reals(&var::ARM1_M_EXT)), six(v.reals(&var::ARM2_F_EXT), v.reals(&var::ARM2_M_EXT))];
+    let (af, am, rf, rm) = (v.reals(&var::ABS_F_REF), v.reals(&var::ABS_M_REF), v.reals(&var::REL_F_REF), v.reals(&var::REL_M_REF));
+    StepInput {
+        q: joined(v.reals(&var::ARM1_Q), v.reals(&var::ARM2_Q)),
+        qd: joined(v.reals(&var::ARM1_QD), v.reals(&var::ARM2_QD)),
+        wrench,
+        nominal: nominal(v),
+        desired_wrench: std::array::from_fn(|i| [af, am, rf, rm][i / 3][i % 3]),
+        w_a: v.reals(&var::W_A),
+        phase: v.real[var::PHASE],
+        adapt: v.boolean[var::ADAPT_STIFFNESS],
+        estimate: v.boolean[var::ESTIMATE_STIFFNESS],
+    }
+}
+
+fn split_set(v: &mut Values, abs: &[usize; 6], rel: &[usize; 6], x: &[f64; 12]) {
+    v.set_reals(abs, &std::array::from_fn(|i| x[i]));
+    v.set_reals(rel, &std::array::from_fn(|i| x[6 + i]));
+}
+
+fn write_torques(v: &mut Values, tau: &[f64; N]) {
+    v.set_reals(&var::ARM1_TAU, &std::array::from_fn(|i| tau[i]));
+    v.set_reals(&var::ARM2_TAU, &std::array::from_fn(|i| tau[7 + i]));
+}
+
+impl BimanualImpedanceModel {
+    fn ensure_loaded(&mut self, v: &Values, log: &Logger) -> Result<(), String> {
+        if self.loaded.as_ref().is_some_and(|l| l.key == key_of(v)) {
+            return Ok(());
+        }
+        let l = load(&self.resource_dir, v)?;
+        log!(log, Category::Events, "rig \"{}\" loaded; stiffness profile: {}", l.key.0, if l.profile.is_some() { l.key.1.as_str() } else { "none" });
+        self.limits = std::array::from_fn(|i| l.rig.arms[i / 7].links[i % 7].torque_limit);
+        self.loaded = Some(l);
+        Ok(())
+    }
+
+    fn build(&self, p: BimanualImpedanceParams) -> Result<BimanualImpedance, String> {
+        let l = self.loaded.as_ref().ok_or("the rig is not loaded")?;
+        let mut c = BimanualImpedance::new(l.rig.clone(), p).map_err(|e| format!("BimanualImpedance parameters refused: {e}"))?;
+        c.set_profile(l.profile.clone())?;
+        Ok(c)
+    }
+
+    /// The outputs before the first step: hold torque (nominal gravity, clamped), K = κ, Σ = 0 and the
+    /// task error of the inputs (when they are valid).
+    fn write_pre_step(&self, v: &mut Values) {
+        let q = joined(v.reals(&var::ARM1_Q), v.reals(&var::ARM2_Q));
+        let mut tau = [0.0; N];
+        let mut err = [0.0; 12];
+        if let Some(l) = &self.loaded {
+            let g = l.rig.gravity_torque(&q);
+            tau = std::array::from_fn(|i| if g[i].is_finite() { g[i].clamp(-self.limits[i], self.limits[i]) } else { 0.0 });
+            if let Ok(p) = params_from(v) {
+                let k = PairKinematics::new(&l.rig, &q, &[0.0; N], &p.tool_offset);
+                let e = task_error(&nominal(v).pose, &k.geometry);
+                if e.iter().all(|x| x.is_finite()) {
+                    err = std::array::from_fn(|i| e[i]);
+                }
+            }
+        }
+        write_torques(v, &tau);
+        let kappa: [f64; 12] = std::array::from_fn(|i| v.real[if (i / 3) % 2 == 0 { var::KAPPA[0] } else { var::KAPPA[1] }]);
+        split_set(v, &var::ABS_K, &var::REL_K, &kappa);
+        split_set(v, &var::ABS_SIGMA, &var::REL_SIGMA, &[0.0; 12]);
+        split_set(v, &var::ABS_E, &var::REL_E, &err);
+        v.integer[var::SATURATION_EPISODES] = self.episodes;
+    }
+
+    /// Clamps, writes the outputs and logs the saturation episodes that start now.
+    fn write_step(&mut self, v: &mut Values, o: &StepOutput, t: f64, log: &Logger) -> bool {
+        let mut tau = o.law.tau;
+        let mut warned = false;
+        for i in 0..N {
+            let lim = self.limits[i];
+            let sat = tau[i].abs() > lim;
+            if sat && !self.saturated[i] {
+                warned = true;
+                self.episodes = self.episodes.saturating_add(1);
+                log!(
+                    log,
+                    Category::Warning,
+                    "t = {t}: arm{}.tau[{}] saturated: the law commands {} N.m, the limit is +-{lim} N.m; output clamped (logged once per episode)",
+                    i / 7 + 1,
+                    i % 7 + 1,
+                    tau[i]
+                );
+            }
+            self.saturated[i] = sat;
+            tau[i] = tau[i].clamp(-lim, lim);
+        }
+        write_torques(v, &tau);
+        split_set(v, &var::ABS_K, &var::REL_K, &o.k);
+        split_set(v, &var::ABS_SIGMA, &var::REL_SIGMA, &o.sigma);
+        split_set(v, &var::ABS_E, &var::REL_E, &o.law.error);
+        v.integer[var::SATURATION_EPISODES] = self.episodes;
+        warned
+    }
+
+    /// Rebuilds when a tunable parameter changed, carrying the estimator over.
+    fn sync_parameters(&mut self, v: &Values, log: &Logger) -> Result<(), String> {
+        let want = params_from(v)?;
+        let ctl = self.ctl.as_ref().ok_or("the controller is not initialized")?;
+        if *ctl.params() == want {
+            return Ok(());
+        }
+        let carried = ctl.estimator().with_params(want.estimator)?;
+        let mut next = self.build(want)?;
+        next.set_estimator(carried)?;
+        self.ctl = Some(next);
+        log!(log, Category::Events, "tunable parameters changed: controller rebuilt, the stiffness estimator carried over");
+        Ok(())
+    }
+}
+
+impl Model for BimanualImpedanceModel {
+    fn enter_initialization(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {
+        self.ensure_loaded(v, log)
+    }
+
+    fn initialize(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {
+        self.ensure_loaded(v, log)?;
+        let ctl = self.build(params_from(v)?)?;
+        self.saturated = [false; N];
+        self.episodes = 0;
+        self.warned_no_profile = false;
+        self.ctl = Some(ctl);
+        self.write_pre_step(v);
+        log!(log, Category::Events, "BimanualImpedance ready: rig \"{}\"", self.loaded.as_ref().unwrap().key.0);
+        Ok(())
+    }
+
+    fn evaluate(&mut self, v: &mut Values, _: &Logger) -> fmi2Status {
+        if self.ctl.is_none() {
+            self.write_pre_step(v);
+        }
+        fmi2OK
+    }
+
+    fn do_step(&mut self, v: &mut Values, t: f64, _h: f64, log: &Logger) -> Result<fmi2Status, String> {
+        self.sync_parameters(v, log)?;
+        let mut u = input(v);
+        let mut warned = false;
+        let ctl = self.ctl.as_mut().unwrap();
+        if u.adapt && ctl.profile().is_none() {
+            // Documented fallback: K = κ, once-per-run warning (not an error: refinement runs may switch
+            // the flag on before a profile exists).
+            u.adapt = false;
+            if !self.warned_no_profile {
+                self.warned_no_profile = true;
+                warned = true;
+                log!(log, Category::Warning, "t = {t}: adapt_stiffness = true but sigma_profile is empty: stiffness stays at kappa (logged once)");
+            }
+        }
+        let o = ctl.step(&u).map_err(|e| format!("t = {t}: input rejected — {e}; the estimator and the outputs keep their last valid values"))?;
+        warned |= self.write_step(v, &o, t, log);
+        Ok(if warned { fmi2Warning } else { fmi2OK })
+    }
+
+    fn reset(&mut self) {
+        self.ctl = None;
+        self.saturated = [false; N];
+        self.episodes = 0;
+        self.warned_no_profile = false;
+        self.pending = None;
+    }
+
+    /// `"BIMP"` · version u32 · episodes i32 · flags 14·u8 + 1·u8 · estimator JSON (serde). Empty
+    /// before initialization.
+    fn save(&self, out: &mut Vec<u8>) {
+        let Some(ctl) = &self.ctl else { return };
+        out.extend_from_slice(STATE_MAGIC);
+        out.extend_from_slice(&STATE_VERSION.to_le_bytes());
+        out.extend_from_slice(&self.episodes.to_le_bytes());
+        out.extend(self.saturated.iter().map(|&b| b as u8));
+        out.push(self.warned_no_profile as u8);
+        out.extend_from_slice(serde_json::to_string(ctl.estimator()).expect("the estimator serialises").as_bytes());
+    }
+
+    fn load(&mut self, data: &[u8]) -> Result<(), String> {
+        let pending = self.pending.take().ok_or("BimanualImpedance state: restore without the restored parameters")?;
+        let bad = |what: &str| format!("BimanualImpedance state: {what}");
+        if data.is_empty() {
+            if let Ok((l, _)) = pending {
+                self.limits = std::array::from_fn(|i| l.rig.arms[i / 7].links[i % 7].torque_limit);
+                self.loaded = Some(l);
+            }
+            self.reset();
+            return Ok(());
+        }
+        let head = 4 + 4 + 4 + N + 1;
+        if data.len() < head || &data[..4] != STATE_MAGIC {
+            return Err(bad("not a BimanualImpedance controller state"));
+        }
+        if u32::from_le_bytes(data[4..8].try_into().unwrap()) != STATE_VERSION {
+            return Err(bad("unsupported version"));
+        }
+        let episodes = i32::from_le_bytes(data[8..12].try_into().unwrap());
+        let flags = &data[12..head];
+        if episodes < 0 || flags.iter().any(|&b| b > 1) {
+            return Err(bad("episode counter or flags out of range"));
+        }
+        let text = std::str::from_utf8(&data[head..]).map_err(|_| bad("estimator is not UTF-8"))?;
+        let est: StiffnessEstimator = serde_json::from_str(text).map_err(|e| bad(&format!("estimator: {e}")))?;
+        let (l, params) = pending?;
+        let old = self.loaded.replace(l);
+        let ctl = self.build(params).and_then(|mut c| {
+            c.set_estimator(est)?;
+            Ok(c)
+        });
+        let ctl = match ctl {
+            Ok(c) => c,
+            Err(e) => {
+                self.loaded = old;
+                return Err(bad(&e));
+            }
+        };
+        let l = self.loaded.as_ref().unwrap();
+        self.limits = std::array::from_fn(|i| l.rig.arms[i / 7].links[i % 7].torque_limit);
+        self.ctl = Some(ctl);
+        self.episodes = episodes;
+        for (s, &f) in self.saturated.iter_mut().zip(&flags[..N]) {
+            *s = f == 1;
+        }
+        self.warned_no_profile = flags[N] == 1;
+        Ok(())
+    }
+
+    fn restored(&mut self, v: &Values, _: &Logger) -> Result<(), String> {
+        let loaded = match &self.loaded {
+            Some(l) if l.key == key_of(v) => Ok(l.clone()),
+            _ => load(&self.resource_dir, v),
+        };
+        self.pending = Some(loaded.and_then(|l| Ok((l, params_from(v)?))));
+        Ok(())
+    }
+}
