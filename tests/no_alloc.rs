@@ -255,3 +255,53 @@ fn admittance_ftc_do_step_allocates_nothing() {
     assert!(out.iter().all(|x| x.is_finite()));
     assert_eq!(n, 0, "{n} heap allocations in {steps} AdmittanceFtc set/step/get cycles ({warnings} warnings logged)");
 }
+
+#[test]
+fn bimanual_impedance_do_step_allocates_nothing() {
+    let fmu = in_process("BimanualImpedance");
+    let mut cfg = fmu.config("no-alloc-bimp");
+    cfg.record_log = false;
+    // The workspace root stands in for the unzipped resources/ (robots/rig_lwr2.json, lwr4.json).
+    cfg.resource_location = Some(format!("file://{}", env!("CARGO_MANIFEST_DIR")));
+    let inst = fmu.instantiate_with(&cfg).unwrap_or_else(|e| panic!("{e}"));
+    let vr = |n: String| fmu.md.vr(&n).unwrap();
+    let group = |g: &str, n: usize| -> Vec<u32> { (1..=n).map(|j| vr(format!("{g}[{j}]"))).collect() };
+    // A stiff target so that some steps saturate (and log a warning).
+    assert_eq!(inst.set_real(&[vr("kappa[1]".into())], &[2e4]), fmi2OK);
+    assert_eq!(inst.initialize(0.0, None), fmi2OK);
+    assert_eq!(inst.set_boolean(&[vr("estimate_stiffness".into())], &[true]), fmi2OK);
+    let start = |n: String| fmu.md.variable(&n).unwrap().start_f64().unwrap();
+    let q0: Vec<f64> = [group("arm1.q", 7), group("arm2.q", 7)].concat().iter().map(|&v| start(fmu.md.variable_by_vr(importer::md::VarType::Real, v).unwrap().name.clone())).collect();
+    let z0 = start("rel.p_ref[3]".into());
+    let inputs: Vec<u32> = [group("arm1.q", 7), group("arm2.q", 7), group("arm1.f_ext", 3), vec![vr("rel.p_ref[3]".into())]].concat();
+    let outputs: Vec<u32> = [group("arm1.tau", 7), group("arm2.tau", 7), group("rel.K", 6), group("rel.Sigma", 6), group("rel.e", 6)].concat();
+    let mut u = [0.0f64; 18];
+    let mut out = [0.0f64; 32];
+    let mut statuses = [0usize; 6];
+    let h = 1e-3;
+    let steps = 3000;
+    let warnings_before = inst.log().count(fmi2Warning);
+    let mut sigma_max = 0.0f64;
+    let (n, ()) = count(|| {
+        for k in 0..steps {
+            let t = k as f64 * h;
+            for i in 0..14 {
+                u[i] = q0[i] + 0.01 * (3.0 * t + i as f64).sin();
+            }
+            // a 15 N push for 0.4 s of every second (contact episodes), a relative target jump
+            // every 1.5 s (saturation episodes)
+            u[15] = if (t % 1.0) < 0.4 { 15.0 } else { 0.0 };
+            u[17] = if (t % 1.5) > 1.3 { z0 - 0.2 } else { z0 };
+            for s in [inst.set_real(&inputs, &u[..]), inst.do_step(t, h), inst.get_real(&outputs, &mut out[..])] {
+                statuses[s as usize] += 1;
+            }
+            sigma_max = out[20..26].iter().fold(sigma_max, |m, &s| m.max(s));
+        }
+    });
+    let warnings = inst.log().count(fmi2Warning) - warnings_before;
+    assert_eq!(statuses[fmi2Error as usize] + statuses[fmi2Fatal as usize], 0, "calls failed: {statuses:?}");
+    assert!(warnings > 0, "the loop should have logged saturation warnings");
+    assert!(out.iter().all(|x| x.is_finite()));
+    assert!(sigma_max > 0.0, "the estimator should have run (relative Σ stayed 0)");
+    assert_eq!(n, 0, "{n} heap allocations in {steps} BimanualImpedance set/step/get cycles ({warnings} warnings logged)");
+}

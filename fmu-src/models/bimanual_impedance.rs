@@ -150,11 +150,16 @@ fn params_from(v: &Values) -> Result<BimanualImpedanceParams, String> {
     let n = o.iter().map(|c| c * c).sum::<f64>().sqrt();
     check((n - 1.0).abs() < 1e-6, "tool_offset norm", n, "tool_offset[1..4] must be a unit quaternion (w, x, y, z)")?;
     p.tool_offset = Quat::from_array(o);
+    // (messages are formatted only on failure: this runs every step and must not allocate)
     for i in 0..2 {
         let what = ["translational", "rotational"][i];
-        let (k, kmin) = (r(var::KAPPA[i]), r(var::K_MIN[i]));
-        check(k > kmin, &format!("kappa[{}]", i + 1), k, &format!("must exceed K_min[{}] = {kmin} ({what}, equations.md §E.5)", i + 1))?;
-        check(r(var::MASS[i]) > 0.0, &format!("mass[{}]", i + 1), r(var::MASS[i]), "must be > 0")?;
+        let (k, kmin, m) = (r(var::KAPPA[i]), r(var::K_MIN[i]), r(var::MASS[i]));
+        if k.is_nan() || kmin.is_nan() || k <= kmin {
+            return Err(format!("kappa[{}] = {k} refused: must exceed K_min[{}] = {kmin} ({what}, equations.md §E.5)", i + 1, i + 1));
+        }
+        if m.is_nan() || m <= 0.0 {
+            return Err(format!("mass[{}] = {m} refused: must be > 0", i + 1));
+        }
     }
     check(p.adaptation.xi > 0.0, "xi", p.adaptation.xi, "must be > 0")?;
     check(p.lambda > 0.0, "lambda", p.lambda, "must be > 0 (equations.md §E.6)")?;
@@ -268,10 +273,10 @@ impl BimanualImpedanceModel {
     fn write_step(&mut self, v: &mut Values, o: &StepOutput, t: f64, log: &Logger) -> bool {
         let mut tau = o.law.tau;
         let mut warned = false;
-        for i in 0..N {
+        for (i, (x, was)) in tau.iter_mut().zip(self.saturated.iter_mut()).enumerate() {
             let lim = self.limits[i];
-            let sat = tau[i].abs() > lim;
-            if sat && !self.saturated[i] {
+            let sat = x.abs() > lim;
+            if sat && !*was {
                 warned = true;
                 self.episodes = self.episodes.saturating_add(1);
                 log!(
@@ -280,11 +285,11 @@ impl BimanualImpedanceModel {
                     "t = {t}: arm{}.tau[{}] saturated: the law commands {} N.m, the limit is +-{lim} N.m; output clamped (logged once per episode)",
                     i / 7 + 1,
                     i % 7 + 1,
-                    tau[i]
+                    *x
                 );
             }
-            self.saturated[i] = sat;
-            tau[i] = tau[i].clamp(-lim, lim);
+            *was = sat;
+            *x = x.clamp(-lim, lim);
         }
         write_torques(v, &tau);
         split_set(v, &var::ABS_K, &var::REL_K, &o.k);
