@@ -35,13 +35,16 @@ pub struct AdaptationParams {
 impl Default for AdaptationParams {
     /// Seed 004 §V: κ = 1000 N/m, K_min = 100 N/m. Rotations **[choice]**: κ = 300 N·m/rad (the
     /// rotational stiffness seed 004 used during refinement) and K_min = 30 N·m/rad (the seed's 10:1
-    /// ratio). Apparent masses **[choice]** 10 kg and 1 kg·m² (closed-loop ω_n = √(κ/m) = 10 and 17 rad/s,
-    /// well below a 1 kHz control rate). ξ = 1 (§E.5).
+    /// ratio). Apparent masses **[choice]** 2 kg and 0.05 kg·m², near the LWR-4 pair's task-space inertia
+    /// (the law works at acceleration level, so a force the sensors do not see — an unmodelled tool
+    /// weight — meets the stiffness K·Λ/M_d: the peg-in-hole validation drifted 100 mm with 10 kg and
+    /// 1 kg·m²; much smaller masses made the fixture contact chatter). Closed-loop ω_n = √(κ/m) = 22 and
+    /// 77 rad/s, well below a 1 kHz control rate. ξ = 1 (§E.5).
     fn default() -> Self {
         Self {
             kappa: AxisPair { translation: 1000.0, rotation: 300.0 },
             k_min: AxisPair { translation: 100.0, rotation: 30.0 },
-            mass: AxisPair { translation: 10.0, rotation: 1.0 },
+            mass: AxisPair { translation: 2.0, rotation: 0.05 },
             xi: 1.0,
         }
     }

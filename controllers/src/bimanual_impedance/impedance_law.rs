@@ -70,7 +70,7 @@ impl Default for LawParams {
     /// λ = 1e-3 (≪ the smallest non-singular eigenvalue of J H⁻¹ Jᵀ of rig_lwr2 in its workspace, so
     /// the task is met to < 1 % there), K_n = 5/s, g_f = 1, k₀ = 0.5 rad²/s, masses of §E.5's default.
     fn default() -> Self {
-        Self { lambda: 1e-3, k_n: 5.0, force_gain: 1.0, joint_limit_gain: 0.5, mass: AxisPair { translation: 10.0, rotation: 1.0 } }
+        Self { lambda: 1e-3, k_n: 5.0, force_gain: 1.0, joint_limit_gain: 0.5, mass: AxisPair { translation: 2.0, rotation: 0.05 } }
     }
 }
 

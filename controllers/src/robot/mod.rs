@@ -5,12 +5,14 @@ pub mod description;
 pub mod diff_ik;
 mod dynamics;
 mod kinematics;
+mod payload;
 pub mod rig;
 pub mod wam_ik;
 
 pub use arm::{Arm, Frame, Link, GRAVITY};
 pub use description::ArmDescription;
 pub use kinematics::Frames;
+pub use payload::Payload;
 pub use rig::Rig;
 
 #[cfg(test)]

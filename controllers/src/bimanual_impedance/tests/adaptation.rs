@@ -16,8 +16,8 @@ fn stiffness_is_kappa_minus_sigma_clipped_and_damping_is_critical() {
     assert_eq!(k[9], 30.0);
     assert_eq!(k[6], 1000.0);
     let d = a.damping(&k);
-    // D = 2ξ√(Km): m = 10 kg → D(750) = 2√7500, rotational m = 1 kg·m² → D(200) = 2√200.
-    assert!((d[0] - 2.0 * 7500f64.sqrt()).abs() < 1e-12 && (d[3] - 2.0 * 200f64.sqrt()).abs() < 1e-12);
+    // D = 2ξ√(Km): m = 2 kg → D(750) = 2√1500, rotational m = 0.05 kg·m² → D(200) = 2√10.
+    assert!((d[0] - 2.0 * 1500f64.sqrt()).abs() < 1e-12 && (d[3] - 2.0 * 10f64.sqrt()).abs() < 1e-12);
     assert!(a.stiffness(&[f64::NAN; 12]).unwrap_err().contains("Σ[0]"));
 }
 

@@ -120,7 +120,8 @@ fn singular_poses_give_bounded_torques_and_bad_inputs_errors() {
         worst = worst.max(out.tau.iter().fold(0.0, |m, t| m.max(t.abs())));
     }
     println!("§E.6 stretched (singular) arms, 5 cm + 0.1 rad error: max |ρ| = {worst:.1} N·m (λ = 1e-3)");
-    assert!(worst < 500.0, "{worst}");
+    // (|ρ| scales with K/M_d: 1173 N·m measured with the default M_d = 2 kg, 0.05 kg·m²)
+    assert!(worst < 2500.0, "{worst}");
     let nominal = Nominal::hold(PairKinematics::new(l.rig(), &Q_WORK, &[0.0; 14], &l.offset()).geometry.coords);
     let good = input(nominal, Q_WORK, [0.0; 14]);
     let mut bad = good;
@@ -167,7 +168,7 @@ fn the_controller_step_adapts_and_does_not_allocate() {
     let (n, _) = alloc_counter::count(|| c.step(&s).unwrap());
     assert_eq!(n, 0);
     assert!((out.k[2] - 400.0).abs() < 1e-9 && out.k[7] == 100.0 && out.k[0] == 1000.0, "{:?}", out.k);
-    assert!((out.d[2] - 2.0 * (400.0f64 * 10.0).sqrt()).abs() < 1e-9);
+    assert!((out.d[2] - 2.0 * (400.0f64 * 2.0).sqrt()).abs() < 1e-9);
     assert!(out.contact[0]);
     s.adapt = false;
     assert_eq!(c.step(&s).unwrap().k[2], 1000.0);
