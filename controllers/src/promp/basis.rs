@@ -64,6 +64,35 @@ impl Basis {
         }
     }
 
+    /// `b(s)`, `b'(s)` and `b''(s)` into slices of length M (for velocities and accelerations of
+    /// `Φ_tᵀ w`, §H.1, in normalised time). With `gᵢ' = −(s − cᵢ)/h² gᵢ`,
+    /// `gᵢ'' = ((s − cᵢ)²/h⁴ − 1/h²) gᵢ`, `G = Σ gⱼ`: `b = g/G`, `b' = (g' − b G')/G`,
+    /// `b'' = (g'' − 2 b' G' − b G'')/G`. Every term is a ratio to G, so the same exponent shift as
+    /// [`Basis::values_into`] keeps it finite. Allocation-free (the FMU calls it in fmi2DoStep).
+    pub fn derivatives_into(&self, s: f64, b: &mut [f64], db: &mut [f64], ddb: &mut [f64]) {
+        let m = self.n_basis;
+        let h2 = self.width * self.width;
+        let inv = 1.0 / (2.0 * h2);
+        let c = |i: usize| i as f64 / (m - 1) as f64;
+        let max = (0..m).map(|i| -(s - c(i)).powi(2) * inv).fold(f64::NEG_INFINITY, f64::max);
+        let (mut g0, mut g1, mut g2) = (0.0, 0.0, 0.0);
+        for i in 0..m {
+            let e = s - c(i);
+            let g = (-e * e * inv - max).exp();
+            b[i] = g;
+            db[i] = -e / h2 * g;
+            ddb[i] = (e * e / (h2 * h2) - 1.0 / h2) * g;
+            g0 += g;
+            g1 += db[i];
+            g2 += ddb[i];
+        }
+        for i in 0..m {
+            b[i] /= g0;
+            db[i] = (db[i] - b[i] * g1) / g0;
+            ddb[i] = (ddb[i] - 2.0 * db[i] * g1 - b[i] * g2) / g0;
+        }
+    }
+
     pub fn values(&self, s: f64) -> Result<Vec<f64>, String> {
         if !s.is_finite() {
             return Err(format!("ProMP basis: normalised time s = {s} is not finite"));

@@ -6,9 +6,11 @@
 pub mod basis;
 mod brent;
 pub mod condition;
+pub mod files;
 pub mod gaussian;
 pub mod learning;
 mod linalg;
+pub mod motion;
 pub mod nelder_mead;
 pub mod model;
 pub mod promp_symmetry;
@@ -20,6 +22,8 @@ pub mod symmetry;
 
 pub use basis::{normalised_times, Basis};
 pub use learning::{split_robust_sample, Reps, RepsStep};
+pub use files::{ProMpFile, SurfaceFile, SymmetricProMpFile};
+pub use motion::{Motion, WeightMotion};
 pub use gaussian::{check_spd, kl_divergence, EigenSampler};
 pub use model::{LearnOptions, LearnReport, ProMp, ProMpData};
 pub use promp_symmetry::{symmetrise_promp, RigidTransform, SymmetrisationMethod, SymmetriseOptions, SymmetriseReport, Symmetriser};

@@ -28,8 +28,9 @@ impl Default for LearnOptions {
     }
 }
 
-/// What [`ProMp::learn`] did: KL values depend strongly on δ (§H.1), so it is reported.
-#[derive(Clone, Debug, PartialEq)]
+/// What [`ProMp::learn`] did: KL values depend strongly on δ (§H.1), so it is reported
+/// (and stored in the `skillfmu learn promp` file).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LearnReport {
     pub n_demos: usize,
     /// δ added to the diagonal of the unbiased ML covariance.

@@ -2,6 +2,7 @@
 //! check compares against an independent reference: closed forms, finite differences, Monte Carlo.
 
 mod gaussian;
+mod motion;
 mod promp;
 mod promp_symmetry;
 mod reps;
