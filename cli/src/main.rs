@@ -3,7 +3,10 @@
 //! - `skillfmu learn dmp --demo A.csv … --out model.json`: learn a skill (DMP with LWR or GPR
 //!   forcing, quaternion or Riemannian orientation, stiffness from k_* or sEMG columns).
 //! - `skillfmu rollout --model model.json --out rollout.csv`: reproduce / generalise it.
-//! - `skillfmu pack CartesianDmp --model model.json --out my.fmu`: ship it as an FMU.
+//! - `skillfmu learn promp --demo A.csv …` / `skillfmu learn symmetry --arm1 … --arm2 …`: one
+//!   arm's ProMP and the symmetry surface of two arms (equations.md §H.1, §H.4).
+//! - `skillfmu pack CartesianDmp --model model.json --out my.fmu`: ship it as an FMU
+//!   (`pack SymmetricProMp --promp … --surface …` for the symmetric bimanual skill).
 //! - `skillfmu robot eval --robot robots/wam.json < states.json > values.json`
 //!   evaluates the Rust robot model (FK, Jacobian, J̇q̇, M, C q̇, G) on a batch of states; the
 //!   Python cross-checks against MuJoCo and Pinocchio call it, so they test this code and not a
@@ -13,7 +16,11 @@ mod args;
 mod demo;
 mod learn;
 mod learn_bimanual;
+mod learn_promp;
+mod learn_symmetry;
 mod pack;
+mod pack_symmetric;
+mod promp_demos;
 mod robot_eval;
 mod rollout;
 
@@ -21,9 +28,11 @@ use std::process::ExitCode;
 
 fn usage() -> String {
     format!(
-        "usage:\n  {}\n  {}\n  {}\n  {}\n  skillfmu robot eval --robot <description.json>   (states as JSON on stdin, values as JSON on stdout)",
+        "usage:\n  {}\n  {}\n  {}\n  {}\n  {}\n  {}\n  skillfmu robot eval --robot <description.json>   (states as JSON on stdin, values as JSON on stdout)",
         learn::USAGE,
         learn_bimanual::USAGE,
+        learn_promp::USAGE,
+        learn_symmetry::USAGE,
         rollout::USAGE,
         pack::USAGE
     )
@@ -39,6 +48,8 @@ fn main() -> ExitCode {
         ["robot", "eval", rest @ ..] => robot_eval::run(rest),
         ["learn", "dmp", rest @ ..] => learn::run(rest),
         ["learn", "bimanual", rest @ ..] => learn_bimanual::run(rest),
+        ["learn", "promp", rest @ ..] => learn_promp::run(rest),
+        ["learn", "symmetry", rest @ ..] => learn_symmetry::run(rest),
         ["rollout", rest @ ..] => rollout::run(rest),
         ["pack", rest @ ..] => pack::run(rest),
         [] => {

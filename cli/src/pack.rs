@@ -1,5 +1,7 @@
 //! `skillfmu pack <ModelIdentifier> --model model.json --out my.fmu`: a packaged FMU with the
 //! user's learned skill in `resources/model.json` (replacing the example skill it ships with).
+//! `SymmetricProMp` is packed from a ProMP file and a surface file instead (`--promp`, `--surface`,
+//! see [`crate::pack_symmetric`]).
 
 use crate::args::Args;
 use controllers::dmp::bimanual_file::BimanualFile;
@@ -10,14 +12,15 @@ use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
 
 const FLAGS: &[&str] = &["model", "out", "base"];
-const SKILL_FMUS: &[&str] = &["CartesianDmp", "BimanualDmp"];
+const SKILL_FMUS: &[&str] = &["CartesianDmp", "BimanualDmp", "SymmetricProMp"];
 
-pub const USAGE: &str =
-    "skillfmu pack CartesianDmp|BimanualDmp --model model.json --out my.fmu [--base target/fmu/<Id>.fmu]";
+pub const USAGE: &str = "skillfmu pack CartesianDmp|BimanualDmp --model model.json --out my.fmu [--base target/fmu/<Id>.fmu]\n  \
+skillfmu pack SymmetricProMp --promp promp.json --surface surface.json [--arm2-base r11,..,r33,tx,ty,tz] \
+[--out my.fmu] [--model-out model.json] [--base target/fmu/SymmetricProMp.fmu]";
 
 /// The packaged FMU to start from: `--base`, else `../fmu/<Id>.fmu` beside this binary
 /// (`target/release/skillfmu` → `target/fmu/`).
-fn base(id: &str, given: Option<&str>) -> Result<PathBuf, String> {
+pub fn base(id: &str, given: Option<&str>) -> Result<PathBuf, String> {
     if let Some(b) = given {
         return Ok(PathBuf::from(b));
     }
@@ -30,6 +33,9 @@ pub fn run(args: &[&str]) -> Result<(), String> {
     let (id, rest) = args.split_first().ok_or_else(|| format!("pack: which FMU?\nusage: {USAGE}"))?;
     if !SKILL_FMUS.contains(id) {
         return Err(format!("pack: {id} does not take a skill model; expected one of {}", SKILL_FMUS.join(", ")));
+    }
+    if *id == "SymmetricProMp" {
+        return crate::pack_symmetric::run(rest);
     }
     let a = Args::parse("pack", rest, FLAGS)?;
     let model_path = a.required("model")?;
@@ -44,7 +50,15 @@ pub fn run(args: &[&str]) -> Result<(), String> {
         }
     }
     let base = base(id, a.get("base")?)?;
-    let file = std::fs::File::open(&base).map_err(|e| format!("{}: {e}", base.display()))?;
+    write_fmu(&base, out, text.into_bytes())?;
+    eprintln!("pack: wrote {out} ({id} with {model_path})");
+    Ok(())
+}
+
+/// Copies the FMU `base` to `out` with `model` as `resources/model.json` (reproducible: fixed
+/// entry order, timestamps and permissions). `out` may be `base` itself: it is read first.
+pub fn write_fmu(base: &std::path::Path, out: &str, model: Vec<u8>) -> Result<(), String> {
+    let file = std::fs::File::open(base).map_err(|e| format!("{}: {e}", base.display()))?;
     let mut archive = ZipArchive::new(file).map_err(|e| format!("{}: not an FMU archive: {e}", base.display()))?;
     let mut entries: Vec<(String, Vec<u8>, u32)> = Vec::new();
     for i in 0..archive.len() {
@@ -56,7 +70,8 @@ pub fn run(args: &[&str]) -> Result<(), String> {
         f.read_to_end(&mut data).map_err(|e| e.to_string())?;
         entries.push((f.name().to_string(), data, f.unix_mode().unwrap_or(0o644)));
     }
-    entries.push(("resources/model.json".into(), text.into_bytes(), 0o644));
+    drop(archive);
+    entries.push(("resources/model.json".into(), model, 0o644));
     let out_file = std::fs::File::create(out).map_err(|e| format!("{out}: {e}"))?;
     let mut zip = ZipWriter::new(out_file);
     for (name, data, mode) in entries {
@@ -68,6 +83,5 @@ pub fn run(args: &[&str]) -> Result<(), String> {
         zip.write_all(&data).map_err(|e| e.to_string())?;
     }
     zip.finish().map_err(|e| e.to_string())?;
-    eprintln!("pack: wrote {out} ({id} with {model_path})");
     Ok(())
 }
