@@ -5,6 +5,7 @@ mod bimanual_dmp;
 mod admittance_ftc;
 mod cartesian_dmp;
 mod pd_baseline;
+mod symmetric_promp;
 
 use crate::logger::Logger;
 use crate::model_info::{tables, ModelInfo};
@@ -68,6 +69,7 @@ pub static FACTORIES: &[Factory] = &[
     Factory { info: &tables::cartesian_dmp::INFO, create: cartesian_dmp::create },
     Factory { info: &tables::admittance_ftc::INFO, create: admittance_ftc::create },
     Factory { info: &tables::bimanual_dmp::INFO, create: bimanual_dmp::create },
+    Factory { info: &tables::symmetric_pro_mp::INFO, create: symmetric_promp::create },
 ];
 
 pub fn factory(info: &ModelInfo) -> Option<&'static Factory> {

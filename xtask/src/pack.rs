@@ -48,19 +48,62 @@ fn files_under(dir: &Path) -> Vec<PathBuf> {
 }
 
 /// Models that stream a learned skill carry a default one (`resources/model.json`), learned at pack
-/// time by the `skillfmu` CLI from an example demonstration, so the packaged FMU runs out of the box;
-/// `skillfmu pack` replaces it with the user's model.
-const DEFAULT_SKILLS: &[(&str, &[&str])] = &[
-    ("CartesianDmp", &["learn", "dmp", "--demo", "examples/demos/reach_and_tilt.csv"]),
-    ("BimanualDmp", &["learn", "bimanual", "--left", "examples/demos/bimanual_left.csv", "--right", "examples/demos/bimanual_right.csv"]),
+/// time by the `skillfmu` CLI from example demonstrations, so the packaged FMU runs out of the box;
+/// `skillfmu pack` replaces it with the user's model. Each model's commands run in order; `{dir}`
+/// stands for `target/skills/<Id>/` (intermediate files), `{out}` for `target/skills/<Id>.json`,
+/// the model that is packed. Globs are not expanded (no shell): demo lists are spelled out.
+const DEFAULT_SKILLS: &[(&str, &[&[&str]])] = &[
+    ("CartesianDmp", &[&["learn", "dmp", "--demo", "examples/demos/reach_and_tilt.csv", "--out", "{out}"]]),
+    (
+        "BimanualDmp",
+        &[&["learn", "bimanual", "--left", "examples/demos/bimanual_left.csv", "--right", "examples/demos/bimanual_right.csv", "--out", "{out}"]],
+    ),
+    (
+        "SymmetricProMp",
+        &[
+            &["learn", "promp", "--demo", "{arm1}", "--out", "{dir}/arm1.json"],
+            &["learn", "promp", "--demo", "{arm2}", "--out", "{dir}/arm2.json"],
+            &[
+                "learn", "symmetry", "--arm1", "{dir}/arm1.json", "--arm2", "{dir}/arm2.json", "--surface", "plane", "--refine",
+                "--demos1", "{arm1}", "--demos2", "{arm2}", "--out", "{dir}/surface.json",
+            ],
+            &["pack", "SymmetricProMp", "--promp", "{dir}/arm1.json", "--surface", "{dir}/surface.json", "--model-out", "{out}"],
+        ],
+    ),
 ];
 
+/// `{arm1}` / `{arm2}`: the plane-symmetric example demonstrations of SymmetricProMp.
+fn symmetric_demos(arm: usize) -> Vec<String> {
+    (1..=8).map(|k| format!("examples/demos/symmetric_reach/arm{arm}_{k:02}.csv")).collect()
+}
+
 fn default_skill(id: &str, target: &Path) -> Result<Option<PathBuf>, String> {
-    let Some((_, learn)) = DEFAULT_SKILLS.iter().find(|(m, _)| *m == id) else { return Ok(None) };
+    let Some((_, steps)) = DEFAULT_SKILLS.iter().find(|(m, _)| *m == id) else { return Ok(None) };
     let out = target.join("skills").join(format!("{id}.json"));
-    std::fs::create_dir_all(out.parent().unwrap()).map_err(|e| e.to_string())?;
+    let dir = target.join("skills").join(id);
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
     let cli = target.join("release/skillfmu");
-    run(std::process::Command::new(cli).args(*learn).arg("--out").arg(&out))?;
+    for step in *steps {
+        let mut cmd = std::process::Command::new(&cli);
+        cmd.current_dir(root());
+        for arg in *step {
+            match *arg {
+                "{out}" => {
+                    cmd.arg(&out);
+                }
+                "{arm1}" => {
+                    cmd.args(symmetric_demos(1));
+                }
+                "{arm2}" => {
+                    cmd.args(symmetric_demos(2));
+                }
+                a => {
+                    cmd.arg(a.replace("{dir}", &dir.to_string_lossy()));
+                }
+            }
+        }
+        run(&mut cmd)?;
+    }
     Ok(Some(out))
 }
 
