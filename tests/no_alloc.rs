@@ -255,3 +255,39 @@ fn admittance_ftc_do_step_allocates_nothing() {
     assert!(out.iter().all(|x| x.is_finite()));
     assert_eq!(n, 0, "{n} heap allocations in {steps} AdmittanceFtc set/step/get cycles ({warnings} warnings logged)");
 }
+
+/// SymmetricProMp: a seeded sample, the surface inputs switching between plane (non-unit normal,
+/// normalised every step), sphere and cylinder, `duration` changing, and steps past the end of the
+/// movement: neither fmi2SetReal / fmi2SetInteger, fmi2DoStep (ProMP motion, reflection of
+/// position, velocity and acceleration) nor fmi2GetReal allocates.
+#[test]
+fn symmetric_promp_do_step_allocates_nothing() {
+    let fmu = in_process("SymmetricProMp");
+    let model = example_skill().with_file_name("SymmetricProMp.json");
+    let mut cfg = fmu.config("no-alloc-symmetric");
+    cfg.record_log = false;
+    let inst = fmu.instantiate_with(&cfg).unwrap_or_else(|e| panic!("{e}"));
+    let vr = |n: &str| fmu.md.vr(n).unwrap();
+    assert_eq!(inst.set_string(&[vr("model")], &[model.to_str().unwrap()]), fmi2OK);
+    assert_eq!(inst.set_boolean(&[vr("sample"), vr("surface_override")], &[true, true]), fmi2OK);
+    assert_eq!(inst.set_integer(&[vr("seed")], &[11]), fmi2OK);
+    assert_eq!(inst.initialize(0.0, None), fmi2OK);
+    let surface: Vec<u32> = ["surface.n[1]", "surface.n[2]", "surface.n[3]", "surface.d", "surface.c[1]", "surface.c[2]", "surface.c[3]", "surface.r"]
+        .iter()
+        .map(|n| vr(n))
+        .collect();
+    let (kind, duration) = ([vr("surface_kind")], [vr("duration")]);
+    let outputs: Vec<u32> = ["arm1.p[1]", "arm1.v[2]", "arm1.a[3]", "arm2.p[1]", "arm2.v[2]", "arm2.a[3]", "phase"].iter().map(|n| vr(n)).collect();
+    let mut out = [0.0; 7];
+    let (n, ()) = count(|| {
+        for k in 0..6000 {
+            let _ = inst.set_integer(&kind, &[1 + (k / 500 % 3) as i32]);
+            let _ = inst.set_real(&surface, &[0.01 * (k % 5) as f64, 2.0, 0.0, 0.01, 0.5, 0.0, 0.4, 0.3]);
+            let _ = inst.set_real(&duration, &[if k < 3000 { 0.0 } else { 2.0 }]);
+            assert_eq!(inst.do_step(k as f64 * 1e-3, 1e-3), fmi2OK);
+            assert_eq!(inst.get_real(&outputs, &mut out), fmi2OK);
+        }
+    });
+    assert!(out.iter().all(|x| x.is_finite()) && out[6] == 1.0, "{out:?}");
+    assert_eq!(n, 0, "{n} heap allocations in 6000 SymmetricProMp set/step/get cycles");
+}

@@ -126,8 +126,13 @@ impl SymmetricProMp {
             arm1.a = Vector3::zeros();
         }
         let mut arm2 = surface.reflect_motion(&arm1).map_err(|e| {
-            let origin = if v.boolean[var::SURFACE_OVERRIDE] { "the surface inputs" } else { "the model file's surface" };
-            format!("arm 2 at phase {s}: reflecting arm 1 through {origin} {surface:?}: {e}")
+            let origin = match (v.boolean[var::SURFACE_OVERRIDE], surface) {
+                (false, _) => format!("the model file's surface {surface:?}"),
+                (true, Surface::Plane { n, d }) => format!("the surface inputs (surface_kind = 1, normalised surface.n = {n:?}, surface.d = {d})"),
+                (true, Surface::Sphere { c, r }) => format!("the surface inputs (surface_kind = 2, surface.c = {c:?}, surface.r = {r})"),
+                (true, Surface::Cylinder { c_xy, r }) => format!("the surface inputs (surface_kind = 3, surface.c[1..2] = {c_xy:?}, surface.r = {r})"),
+            };
+            format!("arm 2 at phase {s}: reflecting arm 1 through {origin}: {e}")
         })?;
         if let Some(t) = base {
             let r = t.rotation();
