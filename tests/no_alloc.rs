@@ -281,7 +281,7 @@ fn symmetric_promp_do_step_allocates_nothing() {
     let mut out = [0.0; 7];
     let (n, ()) = count(|| {
         for k in 0..6000 {
-            let _ = inst.set_integer(&kind, &[1 + (k / 500 % 3) as i32]);
+            let _ = inst.set_integer(&kind, &[1 + k / 500 % 3]);
             let _ = inst.set_real(&surface, &[0.01 * (k % 5) as f64, 2.0, 0.0, 0.01, 0.5, 0.0, 0.4, 0.3]);
             let _ = inst.set_real(&duration, &[if k < 3000 { 0.0 } else { 2.0 }]);
             assert_eq!(inst.do_step(k as f64 * 1e-3, 1e-3), fmi2OK);

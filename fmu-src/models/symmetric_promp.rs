@@ -74,7 +74,8 @@ impl SymmetricProMp {
         self.file.as_ref().ok_or_else(|| "no symmetric ProMP model loaded".to_string())
     }
 
-    /// The surface in use for the step starting now (allocation-free unless it is refused).
+    /// The surface in use for the step starting now (allocation-free unless it is refused). Inputs
+    /// are finite here: the runtime refuses NaN / Inf in fmi2SetReal.
     fn surface(&self, v: &Values) -> Result<Surface, String> {
         let file = self.file()?;
         if !v.boolean[var::SURFACE_OVERRIDE] {
@@ -85,7 +86,7 @@ impl SymmetricProMp {
         match v.integer[var::SURFACE_KIND] {
             1 => {
                 let n = Vector3::from(v.reals(&var::SURFACE_N));
-                if !(n.norm() >= MIN_NORMAL) {
+                if n.norm() < MIN_NORMAL {
                     return Err(format!(
                         "surface.n = [{}, {}, {}] has length {:e}: a plane normal must be non-zero (it is normalised, together with surface.d)",
                         n.x,
@@ -97,7 +98,7 @@ impl SymmetricProMp {
                 Surface::plane(n, v.real[var::SURFACE_D]).map_err(|e| format!("surface.n / surface.d: {e}"))
             }
             k @ (2 | 3) => {
-                if !(r > 0.0) {
+                if r <= 0.0 {
                     return Err(format!("surface.r = {r} refused: the {} radius must be > 0", if k == 2 { "sphere" } else { "cylinder" }));
                 }
                 if k == 2 { Surface::sphere(Vector3::from(c), r) } else { Surface::cylinder([c[0], c[1]], r) }
