@@ -6,6 +6,7 @@ mod bimanual_impedance;
 mod admittance_ftc;
 mod cartesian_dmp;
 mod pd_baseline;
+mod symmetric_promp;
 
 use crate::logger::Logger;
 use crate::model_info::{tables, ModelInfo};
@@ -70,6 +71,7 @@ pub static FACTORIES: &[Factory] = &[
     Factory { info: &tables::admittance_ftc::INFO, create: admittance_ftc::create },
     Factory { info: &tables::bimanual_dmp::INFO, create: bimanual_dmp::create },
     Factory { info: &tables::bimanual_impedance::INFO, create: bimanual_impedance::create },
+    Factory { info: &tables::symmetric_pro_mp::INFO, create: symmetric_promp::create },
 ];
 
 pub fn factory(info: &ModelInfo) -> Option<&'static Factory> {
