@@ -509,11 +509,11 @@
     <ScalarVariable name="K_min[2]" valueReference="154" causality="parameter" variability="tunable" initial="exact" description="Lower stiffness bound K_min, rotational axes of both coordinate sets (equations.md E.5; seed 004 §V: 100 N/m; rotational: our choice, the seed's 10:1 ratio)">
       <Real unit="N.m/rad" min="0.0" max="1000000.0" start="30.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mass[1]" valueReference="155" causality="parameter" variability="tunable" initial="exact" description="Apparent mass M_d of the target impedance, translational axes: D = 2 xi sqrt(K M_d) and v_dot* = v_dot_n + M_d^-1 (D e_dot + K e) + ... (equations.md E.5-E.6; our choice: 10 kg, 1 kg m2)">
-      <Real unit="kg" min="0.0" max="10000.0" start="10.0"/>
+    <ScalarVariable name="mass[1]" valueReference="155" causality="parameter" variability="tunable" initial="exact" description="Apparent mass M_d of the target impedance, translational axes: D = 2 xi sqrt(K M_d) and v_dot* = v_dot_n + M_d^-1 (D e_dot + K e) + ... (equations.md E.5-E.6; our choice: 2 kg, 0.05 kg m2, near the pair's task-space inertia)">
+      <Real unit="kg" min="0.0" max="10000.0" start="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mass[2]" valueReference="156" causality="parameter" variability="tunable" initial="exact" description="Apparent mass M_d of the target impedance, rotational axes: D = 2 xi sqrt(K M_d) and v_dot* = v_dot_n + M_d^-1 (D e_dot + K e) + ... (equations.md E.5-E.6; our choice: 10 kg, 1 kg m2)">
-      <Real unit="kg.m2" min="0.0" max="10000.0" start="1.0"/>
+    <ScalarVariable name="mass[2]" valueReference="156" causality="parameter" variability="tunable" initial="exact" description="Apparent mass M_d of the target impedance, rotational axes: D = 2 xi sqrt(K M_d) and v_dot* = v_dot_n + M_d^-1 (D e_dot + K e) + ... (equations.md E.5-E.6; our choice: 2 kg, 0.05 kg m2, near the pair's task-space inertia)">
+      <Real unit="kg.m2" min="0.0" max="10000.0" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="xi" valueReference="157" causality="parameter" variability="tunable" initial="exact" description="Damping ratio xi of D = 2 xi sqrt(K M_d), &gt; 0 (equations.md E.5; 1 = critical)">
       <Real unit="1" min="0.0" max="100.0" start="1.0"/>
@@ -556,6 +556,48 @@
     </ScalarVariable>
     <ScalarVariable name="sigma_profile" valueReference="170" causality="parameter" variability="fixed" initial="exact" description="Encoded stiffness profile Sigma(x) (JSON written by `skillfmu learn sigma-profile`, equations.md E.4-E.5): a path, or a file name in resources/; empty = none (adapt_stiffness then keeps K = kappa and warns)">
       <String start=""/>
+    </ScalarVariable>
+    <ScalarVariable name="arm1.payload_mass" valueReference="171" causality="parameter" variability="fixed" initial="exact" description="Mass of the tool / part held by arm1 beyond its F/T sensor, added to the nominal model's last link (its weight and inertia are then compensated; the sensor does not see them)">
+      <Real unit="kg" min="0.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="arm1.payload_com[1]" valueReference="172" causality="parameter" variability="fixed" initial="exact" description="Centre of mass of arm1's payload in its flange frame, x">
+      <Real unit="m" min="-10.0" max="10.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="arm1.payload_com[2]" valueReference="173" causality="parameter" variability="fixed" initial="exact" description="Centre of mass of arm1's payload in its flange frame, y">
+      <Real unit="m" min="-10.0" max="10.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="arm1.payload_com[3]" valueReference="174" causality="parameter" variability="fixed" initial="exact" description="Centre of mass of arm1's payload in its flange frame, z">
+      <Real unit="m" min="-10.0" max="10.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="arm1.payload_inertia[1]" valueReference="175" causality="parameter" variability="fixed" initial="exact" description="Principal moment of inertia of arm1's payload about its centre of mass, flange-frame axis x (0 = point mass)">
+      <Real unit="kg.m2" min="0.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="arm1.payload_inertia[2]" valueReference="176" causality="parameter" variability="fixed" initial="exact" description="Principal moment of inertia of arm1's payload about its centre of mass, flange-frame axis y (0 = point mass)">
+      <Real unit="kg.m2" min="0.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="arm1.payload_inertia[3]" valueReference="177" causality="parameter" variability="fixed" initial="exact" description="Principal moment of inertia of arm1's payload about its centre of mass, flange-frame axis z (0 = point mass)">
+      <Real unit="kg.m2" min="0.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="arm2.payload_mass" valueReference="178" causality="parameter" variability="fixed" initial="exact" description="Mass of the tool / part held by arm2 beyond its F/T sensor, added to the nominal model's last link (its weight and inertia are then compensated; the sensor does not see them)">
+      <Real unit="kg" min="0.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="arm2.payload_com[1]" valueReference="179" causality="parameter" variability="fixed" initial="exact" description="Centre of mass of arm2's payload in its flange frame, x">
+      <Real unit="m" min="-10.0" max="10.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="arm2.payload_com[2]" valueReference="180" causality="parameter" variability="fixed" initial="exact" description="Centre of mass of arm2's payload in its flange frame, y">
+      <Real unit="m" min="-10.0" max="10.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="arm2.payload_com[3]" valueReference="181" causality="parameter" variability="fixed" initial="exact" description="Centre of mass of arm2's payload in its flange frame, z">
+      <Real unit="m" min="-10.0" max="10.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="arm2.payload_inertia[1]" valueReference="182" causality="parameter" variability="fixed" initial="exact" description="Principal moment of inertia of arm2's payload about its centre of mass, flange-frame axis x (0 = point mass)">
+      <Real unit="kg.m2" min="0.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="arm2.payload_inertia[2]" valueReference="183" causality="parameter" variability="fixed" initial="exact" description="Principal moment of inertia of arm2's payload about its centre of mass, flange-frame axis y (0 = point mass)">
+      <Real unit="kg.m2" min="0.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="arm2.payload_inertia[3]" valueReference="184" causality="parameter" variability="fixed" initial="exact" description="Principal moment of inertia of arm2's payload about its centre of mass, flange-frame axis z (0 = point mass)">
+      <Real unit="kg.m2" min="0.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -334,3 +334,30 @@ fn fmu_state_round_trip_continues_bit_identically() {
     assert_ok(inst.free_fmu_state(&mut s), &inst, "free");
     assert_ok(other.free_fmu_state(&mut s2), &other, "free");
 }
+
+#[test]
+fn a_declared_payload_is_held_with_its_weight_compensated() {
+    let fmu = fmu();
+    let inst = fmu.instantiate("payload").unwrap();
+    assert_ok(inst.set_real(&[fmu.md.vr("k_jl").unwrap()], &[0.0]), &inst, "k_jl");
+    let p = controllers::robot::Payload { mass: 0.3, com: [0.0, 0.01, 0.05], inertia: [2.6e-4, 2.6e-4, 3.4e-5] };
+    let vals = [p.mass, p.com[0], p.com[1], p.com[2], p.inertia[0], p.inertia[1], p.inertia[2]];
+    let names = ["arm1.payload_mass", "arm1.payload_com[1]", "arm1.payload_com[2]", "arm1.payload_com[3]", "arm1.payload_inertia[1]", "arm1.payload_inertia[2]", "arm1.payload_inertia[3]"];
+    let v: Vec<u32> = names.iter().map(|n| fmu.md.vr(n).unwrap()).collect();
+    assert_ok(inst.set_real(&v, &vals), &inst, "payload");
+    assert_ok(inst.initialize(0.0, None), &inst, "initialize");
+    assert_ok(inst.do_step(0.0, H), &inst, "step");
+    let mut loaded = rig();
+    loaded.arms[0] = loaded.arms[0].with_payload(&p).unwrap();
+    let (g0, g1) = (rig().gravity_torque(&q0(&fmu)), loaded.gravity_torque(&q0(&fmu)));
+    let o = outputs(&fmu, &inst);
+    let moved = (0..7).map(|i| (g1[i] - g0[i]).abs()).fold(0.0, f64::max);
+    assert!(moved > 0.1, "the payload should change arm 1's gravity torque ({moved})");
+    for i in 0..14 {
+        assert!((o[i] - g1[i]).abs() < 1e-3, "tau[{i}] = {} vs loaded gravity {}", o[i], g1[i]);
+    }
+    // A payload that is not a rigid body is refused, naming the arm.
+    let inst = fmu.instantiate("bad-payload").unwrap();
+    assert_ok(inst.set_real(&v, &[1.0, 0.0, 0.0, 0.0, 1.0, 0.1, 0.1]), &inst, "payload");
+    assert_refused(inst.initialize(0.0, None), &inst, "triangle inequality", &["arm1.payload", "triangle"]);
+}

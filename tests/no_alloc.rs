@@ -304,6 +304,8 @@ fn bimanual_impedance_do_step_allocates_nothing() {
     assert!(out.iter().all(|x| x.is_finite()));
     assert!(sigma_max > 0.0, "the estimator should have run (relative Σ stayed 0)");
     assert_eq!(n, 0, "{n} heap allocations in {steps} BimanualImpedance set/step/get cycles ({warnings} warnings logged)");
+}
+
 /// SymmetricProMp: a seeded sample, the surface inputs switching between plane (non-unit normal,
 /// normalised every step), sphere and cylinder, `duration` changing, and steps past the end of the
 /// movement: neither fmi2SetReal / fmi2SetInteger, fmi2DoStep (ProMP motion, reflection of

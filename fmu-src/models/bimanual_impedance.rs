@@ -46,7 +46,7 @@ use controllers::bimanual_impedance::profile::StiffnessProfile;
 use controllers::bimanual_impedance::stiffness_estimation::StiffnessEstimator;
 use controllers::dmp::bimanual::{AbsRel, AbsRelRates, Twist};
 use controllers::math::quaternion::Quat;
-use controllers::robot::Rig;
+use controllers::robot::{Payload, Rig};
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 
@@ -54,10 +54,13 @@ const N: usize = 14;
 const STATE_MAGIC: &[u8; 4] = b"BIMP";
 const STATE_VERSION: u32 = 1;
 
-/// What was loaded for the fixed parameters `rig`, `sigma_profile`, `tool_offset`.
+/// The fixed parameters a loaded rig depends on: `rig`, `sigma_profile` and both payloads (bits).
+type LoadKey = (String, String, [u64; 14]);
+
+/// What was loaded for the fixed parameters `rig`, `sigma_profile` and the payloads.
 #[derive(Clone)]
 struct Loaded {
-    key: (String, String),
+    key: LoadKey,
     rig: Rig,
     profile: Option<StiffnessProfile>,
 }
@@ -106,7 +109,12 @@ fn load(resource_dir: &Path, v: &Values) -> Result<Loaded, String> {
         let f = robots.join(format!("{arm}.json"));
         std::fs::read_to_string(&f).map_err(|e| format!("cannot read {} ({e})", f.display()))
     };
-    let rig = Rig::from_json(&text, &file.display().to_string(), read_arm).map_err(|e| format!("rig = \"{name}\": {e}"))?;
+    let mut rig = Rig::from_json(&text, &file.display().to_string(), read_arm).map_err(|e| format!("rig = \"{name}\": {e}"))?;
+    // The tools held beyond the F/T sensors: merged into each arm's last link (robot/payload.rs).
+    for (k, arm) in rig.arms.iter_mut().enumerate() {
+        let p = payload(v, k);
+        *arm = arm.with_payload(&p).map_err(|e| format!("arm{}.payload refused: {e}", k + 1))?;
+    }
     let profile = if profile_name.is_empty() {
         None
     } else {
@@ -115,11 +123,25 @@ fn load(resource_dir: &Path, v: &Values) -> Result<Loaded, String> {
         let text = std::fs::read_to_string(&path).map_err(|e| format!("sigma_profile = \"{profile_name}\": cannot read {} ({e})", path.display()))?;
         Some(StiffnessProfile::from_json(&text, &path.display().to_string()).map_err(|e| format!("sigma_profile = \"{profile_name}\" refused: {e}"))?)
     };
-    Ok(Loaded { key: (name, profile_name), rig, profile })
+    Ok(Loaded { key: key_of(v), rig, profile })
 }
 
-fn key_of(v: &Values) -> (String, String) {
-    (v.string[var::RIG].to_string_lossy().into_owned(), v.string[var::SIGMA_PROFILE].to_string_lossy().into_owned())
+fn payload(v: &Values, arm: usize) -> Payload {
+    let (m, c, i) = if arm == 0 {
+        (var::ARM1_PAYLOAD_MASS, var::ARM1_PAYLOAD_COM, var::ARM1_PAYLOAD_INERTIA)
+    } else {
+        (var::ARM2_PAYLOAD_MASS, var::ARM2_PAYLOAD_COM, var::ARM2_PAYLOAD_INERTIA)
+    };
+    Payload { mass: v.real[m], com: v.reals(&c), inertia: v.reals(&i) }
+}
+
+fn key_of(v: &Values) -> LoadKey {
+    let p = [payload(v, 0), payload(v, 1)];
+    let bits: [u64; 14] = std::array::from_fn(|k| {
+        let q = &p[k / 7];
+        [q.mass, q.com[0], q.com[1], q.com[2], q.inertia[0], q.inertia[1], q.inertia[2]][k % 7].to_bits()
+    });
+    (v.string[var::RIG].to_string_lossy().into_owned(), v.string[var::SIGMA_PROFILE].to_string_lossy().into_owned(), bits)
 }
 
 fn check(ok: bool, name: &str, x: f64, rule: &str) -> Result<(), String> {
