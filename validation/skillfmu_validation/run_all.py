@@ -8,7 +8,7 @@ import sys
 import traceback
 
 from . import bench_pinocchio, report
-from .experiments import admittance_contact, admittance_ftc_circle, admittance_robustness, exudyn_vs_mujoco, gravity_hold, lasa_reproduction, pouring_skill, rig_hold_track, wam_pd
+from .experiments import admittance_contact, admittance_ftc_circle, admittance_robustness, exudyn_vs_mujoco, gravity_hold, kinesthetic_refinement, lasa_reproduction, peg_in_hole_assembly, pouring_skill, rig_hold_track, wam_pd
 
 # Each writes target/report/<name>/; total a few seconds each (benchmarks: target/report/benchmarks/).
 EXPERIMENTS = {"wam_pd": wam_pd.main, "gravity_hold": gravity_hold.main, "rig_hold_track": rig_hold_track.main,
@@ -19,7 +19,10 @@ EXPERIMENTS = {"wam_pd": wam_pd.main, "gravity_hold": gravity_hold.main, "rig_ho
                "admittance_ftc_circle": lambda: admittance_ftc_circle.main([]),
                # the same circle with sensor noise on q, qd and the wrench, 3 seeds x 2 k_inf: ~15 s
                "admittance_robustness": admittance_robustness.main,
-               "admittance_contact": admittance_contact.main}  # CartesianDmp -> AdmittanceFtc, 10 N push: ~2 s
+               "admittance_contact": admittance_contact.main,  # CartesianDmp -> AdmittanceFtc, 10 N push: ~2 s
+               # BimanualDmp driven by an operator's speed factor, 3 refinement cycles (§D.2-D.3): ~35 s
+               "kinesthetic_refinement": kinesthetic_refinement.main,
+               "peg_in_hole_assembly": lambda: peg_in_hole_assembly.main([])}  # BimanualImpedance, 4 misalignments: ~30 s
 
 
 def main() -> int:

@@ -11,28 +11,28 @@ cosim_arms: mj_step1 -> set inputs -> fmi2DoStep(t, h) -> get torques -> ctrl ->
      `fixture_seat` (PRESS = 2 mm below the seat: the tube's flat then presses on the slot floor with
      ~ K_a PRESS), then a hold. W_a is 0 during phase 1 (seed 004 §V: "only the relative part of the
      task") and is switched to 1 before the lowering starts, i.e. before any absolute contact (issue 6
-     item 4c); the switch is a raised-cosine ramp of T_SWITCH (or, for comparison, a step).
-     [choice] W_a = 0 during the insertion, as in the seed; see `absolute drift` in results.json for
-     what the absolute pose does meanwhile (the controller's nominal model lacks the peg and tube
-     masses, 0.3 + 0.4 kg, which the plant has: with W_a = 0 nothing holds their weight in absolute
-     coordinates except the null-space damping, so the pair sinks; measured and reported).
+     item 4c); the switch is a raised-cosine ramp of T_SWITCH = 0.2 s (or, for comparison, a step).
+     The peg and tube are given to the FMU as payloads (payload_params, from the MuJoCo inertials), so
+     their weights are compensated and the free absolute pose does not sink (FINDINGS).
 
 Phase [choice, the same mapping in refinement and execution]: x(t) = exp(-4 t / T_TASK) (the decay
 of the DMP phase, for which `skillfmu learn sigma-profile`'s basis is evenly spaced in time: centres
 exp(-4 i/(N-1))), T_TASK = the whole task duration, so x runs from 1 to e^-4 = 0.018.
 
 Refinement pass (simplified, stated): the same nominal motion with fixed stiffness kappa and
-`estimate_stiffness = true` (the FMU's online §E.4 estimator), W_a as in execution. Seed 004 has a
+`estimate_stiffness = true` (the FMU's online §E.4 estimator), W_a = 1 throughout (FINDINGS[2]: the
+one-sided probe would carry a free pair away). Seed 004 has a
 person push the robot along the nominal path during refinement; here the nominal motion drives the
 insertion and an OPERATOR model probes the constraint: once the peg is inside the straight bore (depth
 > chamfer depth + 2 mm, detected by the master from the MuJoCo state, like the person seeing it), a
 lateral push of constant magnitude OP_FORCE whose direction rotates in the plane across the insertion
 axis (OP_FREQ revolutions per second) is applied with xfrc_applied to arm 1's link 7 (the body above
 the F/T sensor, so the sensor measures the walls' reaction, not the push; an operator pushing on the
-arm). It ramps in/out over 0.1 s and stops before the absolute phase. Without the probe, an estimate from
+arm). It ramps in/out over 0.1 s and stops 0.15 s before the absolute phase. Without the probe, an estimate from
 the insertion alone is dominated by the chamfer (Σ negative laterally, large axially; equations.md
 §E.4 note), so the probe is part of the method here, not decoration. The recorded Σ(x) (FMU outputs
-abs.Sigma, rel.Sigma) is encoded with `skillfmu learn sigma-profile` (30 basis functions, ridge 1e-6),
+abs.Sigma, rel.Sigma; rows where an engaged coordinate set is not contact-latched are left out as missing,
+sample_mask) is encoded with `skillfmu learn sigma-profile` (30 basis functions, ridge 1e-6),
 then the autonomous runs use `adapt_stiffness = true` and `sigma_profile` = that file.
 
 Measurements (per run): the 10 ms low-pass (peg_in_hole.lowpass, §E.5 note) of the wrench the tube
@@ -70,20 +70,23 @@ NAME = "peg_in_hole_assembly"
 STANDOFF = 0.020          # m, peg tip before the tube mouth at the start
 T_INS = 3.0               # s, relative insertion (minimum jerk)
 T_HOLD1 = 0.7             # s, hold after the insertion
-T_SWITCH = 0.5            # s, W_a 0 -> 1 ramp, inside the hold, ends before the lowering
+T_SWITCH = 0.2            # s, W_a 0 -> 1 ramp, inside the hold, ends before the lowering
 T_LOW = 2.0               # s, absolute lowering (minimum jerk)
 T_HOLD2 = 0.8             # s
 T_TASK = T_INS + T_HOLD1 + T_LOW + T_HOLD2
 ALPHA_X = 4.0             # phase x = exp(-ALPHA_X t / T_TASK)
 PRESS = 0.002             # m, nominal p_a goes this far below the fixture seat
 TAU_F = 0.010             # s, report filter of the contact forces (equations.md §E.5)
-OP_FORCE = 8.0            # N, operator probe magnitude (refinement pass only)
+OP_FORCE = 20.0           # N, operator probe magnitude (refinement pass only)
 OP_FREQ = 2.0             # rev/s of the probe direction
+OP_ANGLE = 0.0            # rad, direction of the push in the cross plane at its start
 OP_RAMP = 0.1             # s
 OP_DEPTH_MARGIN = 0.002   # m past the chamfer before the probe starts
 MISALIGNMENTS_MM = (0.5, 1.0, 2.0, 3.0)
 COMPLETION = 0.95         # of the target depth
-FORCE_FACTOR_MIN = 2.0    # asserted lateral-force reduction factor (adapted vs fixed), misalignment >= 1 mm
+FORCE_FACTOR_MIN = 5.0    # asserted: adapted steady lateral force below fixed by this factor at >= 1 mm (measured 9.98-10.0
+#                           = kappa / K_min, results.json; the peak, at the chamfer before the segment, drops 1.0-1.4x)
+SWITCH_QDD_MAX = 150.0    # rad/s2, asserted bound on the 10 ms-filtered max |qdd| around the smooth W_a switch (measured 85; step 113)
 PROFILE_BASIS = 30
 
 
@@ -101,11 +104,11 @@ def phase(t):
 @dataclass(frozen=True)
 class Plan:
     """Timing and switches of one run (defaults: the task above)."""
-    w_a_insertion: float = 0.0      # W_a during the relative phase
+    w_a_insertion: float = 0.0      # W_a during the relative phase (0 = seed; see module docstring)
     switch: str = "smooth"          # "smooth" (raised cosine over T_SWITCH) or "step"
     t_switch0: float = T_INS + T_HOLD1 - T_SWITCH - 0.1
     absolute_phase: bool = True     # lower onto the fixture after the insertion
-    operator: bool = False          # refinement probe (module docstring)
+    operator: bool | str = False    # refinement probe (module docstring): True = one-sided, "balanced"
     t_end: float = T_TASK
 
     @property
@@ -147,8 +150,32 @@ class Nominal:
         return p_a, v_a, a_a, p_r, v_r, a_r
 
 
-def fmu_params(profile: Path | None = None, **extra) -> dict:
-    p = {"rig": ph.RIG}
+def payload_params(m: mujoco.MjModel) -> dict:
+    """`armN.payload_*` of BimanualImpedance from the MuJoCo model's inertials of the tool bodies
+    (`arm1.peg`, `arm2.tube`: the parts beyond the F/T sensors): mass, COM and principal moments, in the
+    tool body frame. The tool body is welded at the flange pose (peg_in_hole._tool_body), so its frame IS
+    the flange frame; checked here, like the FMU's principal-axes assumption (body_iquat = identity: the
+    principal axes are the flange axes), so that the values are exact and not a diagonal approximation."""
+    out = {}
+    for arm, tool in (("arm1", "peg"), ("arm2", "tube")):
+        b = m.body(f"{arm}.{tool}").id
+        flange = m.site(f"{arm}.flange").id
+        if m.body_parentid[b] != m.site_bodyid[flange] or not (
+                np.allclose(m.body_pos[b], m.site_pos[flange], atol=1e-12)
+                and np.allclose(m.body_quat[b], m.site_quat[flange], atol=1e-12)):
+            raise ValueError(f"{arm}.{tool}: the tool body is not at the flange pose (payload frame mismatch)")
+        if not np.allclose(m.body_iquat[b], [1.0, 0.0, 0.0, 0.0], atol=1e-12):
+            raise ValueError(f"{arm}.{tool}: body_iquat = {m.body_iquat[b]} is not the identity; the FMU's "
+                             "payload_inertia are principal moments about the flange axes")
+        out[f"{arm}.payload_mass"] = float(m.body_mass[b])
+        for i in range(3):
+            out[f"{arm}.payload_com[{i + 1}]"] = float(m.body_ipos[b][i])
+            out[f"{arm}.payload_inertia[{i + 1}]"] = float(m.body_inertia[b][i])
+    return out
+
+
+def fmu_params(profile: Path | None = None, payload: dict | None = None, **extra) -> dict:
+    p = {"rig": ph.RIG, **(payload or {})}
     for i, v in enumerate(ph.HOLE_OFFSET, 1):
         p[f"tool_offset[{i}]"] = float(v)
     if profile is not None:
@@ -195,13 +222,14 @@ class Run:
     coords_pa: np.ndarray  # actual p_a
     nominal_pa: np.ndarray
     fixture_f: np.ndarray  # (N, 3) contact force of the fixture on the tube
-    op_force: np.ndarray   # (N, 3)
+    op_force: np.ndarray   # (N, 3) operator force on arm 1 (arm 2 gets its opposite)
     tau_limit: np.ndarray
     saturation_episodes: int
     warnings: int
     badqacc: int
     dostep_warnings: int
     wall_s: float
+    w2: np.ndarray | None = None  # (N, 6) wrench on the tube, world, about arm 2's flange
     extra: dict = field(default_factory=dict)
 
     @property
@@ -232,14 +260,18 @@ def _fixture_force(m, d, tube_body: int, fixture_body: int) -> np.ndarray:
 
 def simulate(scene: ph.Scene, plan: Plan, adapt: bool, estimate: bool, profile: Path | None = None,
              label: str = "", params: dict | None = None, init: ph.InitialConfiguration | None = None,
-             progress: bool = True) -> Run:
+             progress: bool = True, params_phase2: dict | None = None, hold: bool = False,
+             payload: bool = True) -> Run:
+    """One co-simulation. hold=True: the nominal stays at the start pose (no motion). payload=False: the
+    tools are not given to the FMU (its nominal model lacks them; reproduction of the old drift)."""
     init = init or ph.initial_configuration(scene, STANDOFF)
     m, d = ph.load_model(scene, init.q1, init.q2)
     r = rig_mod.load(ph.RIG)
     dof = np.concatenate([rig_mod.dof_index(m, a) for a in r.arms])
     act = np.concatenate([rig_mod.actuator_index(m, a) for a in r.arms])
     tau_limit = np.concatenate([a.robot.array("torque_limit") for a in r.arms])
-    link7 = m.body("arm1.link7").id
+    link7 = (m.body("arm1.link7").id, m.body("arm2.link7").id)
+    tip = m.site("arm1.peg_tip").id
     tube_b, fix_b = m.body("arm2.tube").id, m.body("fixture").id
     mouth = m.site("arm2.tube_mouth").id
     nom = Nominal(scene, init, plan)
@@ -247,7 +279,8 @@ def simulate(scene: ph.Scene, plan: Plan, adapt: bool, estimate: bool, profile: 
     steps = int(round(plan.t_end / h))
     fmu = OpenFmu(paths.fmu_file("BimanualImpedance"), instance_name=label or "bimanual")
     try:
-        fmu.initialize(0.0, None, fmu_params(profile if adapt else None, **(params or {})))
+        fmu.initialize(0.0, None, fmu_params(profile if adapt else None, payload_params(m) if payload else None,
+                                             **(params or {})))
         f = fmu.fmu
         by_name = {v.name: v for v in fmu.md.modelVariables}
         f.setBoolean([by_name["adapt_stiffness"].valueReference, by_name["estimate_stiffness"].valueReference],
@@ -258,36 +291,46 @@ def simulate(scene: ph.Scene, plan: Plan, adapt: bool, estimate: bool, profile: 
         u[SL["w_a"]] = u[SL["al_a"]] = u[SL["w_r"]] = u[SL["al_r"]] = 0.0
         logs = {k: np.zeros((steps, n)) for k, n in (("q", 14), ("qd", 14), ("tau", 14), ("K", 12), ("sigma", 12),
                                                      ("e", 12), ("w1", 6), ("axis", 3), ("pa", 3), ("pa_n", 3),
-                                                     ("ffix", 3), ("op", 3))}
+                                                     ("ffix", 3), ("op", 3), ("w2", 6))}
         t_log = np.arange(steps) * h
         w_a_log, depth, lat = np.zeros(steps), np.zeros(steps), np.zeros(steps)
         w1 = w2 = np.zeros(6)
+        p2_port = fmu.port(list(params_phase2)) if params_phase2 else None
         op_on = None
         dostep_warn = 0
         wall0 = time.perf_counter()
         for k in range(steps):
             t = t_log[k]
             mujoco.mj_step1(m, d)
+            if p2_port is not None and abs(t - plan.t_low0) < 0.5 * h:
+                p2_port.values[:] = list(params_phase2.values())
+                p2_port.set(f)
             # operator probe (refinement only), on link 7: not seen by the F/T sensor
             fop = np.zeros(3)
             if plan.operator:
                 dep = ph.insertion_depth(m, d)
                 if op_on is None and dep > scene.chamfer_depth + OP_DEPTH_MARGIN:
                     op_on = t
-                t_off = T_INS + 0.2
+                t_off = plan.t_switch0  # probe (ramped out) until the W_a switch starts
                 if op_on is not None and t < t_off:
                     ramp = min(1.0, (t - op_on) / OP_RAMP, max(0.0, (t_off - t) / OP_RAMP))
                     ax = -d.site_xmat[mouth].reshape(3, 3)[:, 2]
                     e1 = np.cross(ax, [1.0, 0, 0])
                     e1 /= np.linalg.norm(e1)
                     e2 = np.cross(ax, e1)
-                    ang = 2 * math.pi * OP_FREQ * (t - op_on)
+                    ang = 2 * math.pi * OP_FREQ * (t - op_on) + OP_ANGLE
                     fop = OP_FORCE * ramp * (math.cos(ang) * e1 + math.sin(ang) * e2)
-                # force at the flange origin (no moment about it)
-                fl = d.site_xpos[m.site("arm1.flange").id]
-                d.xfrc_applied[link7, :3] = fop
-                d.xfrc_applied[link7, 3:] = np.cross(fl - d.xipos[link7], fop)
-            p_a, v_a, a_a, p_r, v_r, a_r = nom.at(t)
+                # balanced push: +fop on arm 1's link 7, -fop on arm 2's, both with the line of action
+                # through the peg tip (zero net force and moment on the pair: loads only the relative
+                # coordinates; with W_a = 0 a one-sided push carries the free pair away)
+                pt = d.site_xpos[tip]
+                pairs = zip(link7, (1.0, -1.0)) if plan.operator == "balanced" else ((link7[0], 1.0),)
+                if plan.operator != "balanced":  # one-sided push at arm 1's flange origin
+                    pt = d.site_xpos[m.site("arm1.flange").id]
+                for body, sign in pairs:
+                    d.xfrc_applied[body, :3] = sign * fop
+                    d.xfrc_applied[body, 3:] = np.cross(pt - d.xipos[body], sign * fop)
+            p_a, v_a, a_a, p_r, v_r, a_r = nom.at(0.0 if hold else t)
             u[SL["q1"]], u[SL["qd1"]] = d.qpos[dof[:7]], d.qvel[dof[:7]]
             u[SL["q2"]], u[SL["qd2"]] = d.qpos[dof[7:]], d.qvel[dof[7:]]
             u[SL["w1"]], u[SL["w2"]] = w1, w2
@@ -314,7 +357,7 @@ def simulate(scene: ph.Scene, plan: Plan, adapt: bool, estimate: bool, profile: 
             w_a_log[k] = wa
             mujoco.mj_step2(m, d)
             w1, w2 = ph.ft_wrenches(m, d)  # fed at the next step (one-sample sensor delay)
-            logs["w1"][k] = w1
+            logs["w1"][k], logs["w2"][k] = w1, w2
             logs["ffix"][k] = _fixture_force(m, d, tube_b, fix_b)
             if progress and (k + 1) % 1000 == 0:
                 print(f"    {label}: t = {t + h:4.1f} s  depth {depth[k] * 1e3:6.2f} mm  W_a {wa:.2f}", flush=True)
@@ -326,4 +369,507 @@ def simulate(scene: ph.Scene, plan: Plan, adapt: bool, estimate: bool, profile: 
     fmu.close()
     return Run(label, scene, t_log, phase(t_log), logs["q"], logs["qd"], logs["tau"], logs["K"], logs["sigma"],
                logs["e"], w_a_log, logs["w1"], logs["axis"], depth, lat, logs["pa"], logs["pa_n"], logs["ffix"],
-               logs["op"], tau_limit, int(sat), sum(int(w.number) for w in d.warning), badqacc(d), dostep_warn, wall)
+               logs["op"], tau_limit, int(sat), sum(int(w.number) for w in d.warning), badqacc(d), dostep_warn, wall,
+               w2=logs["w2"])
+
+
+# ---------------------------------------------------------------- controller configuration
+# The FMU's defaults (kappa 1000 / 300, K_min 100 / 30, apparent masses 2 kg / 0.05 kg m2, K_n 5, ...) and the
+# tools given to it as payloads (payload_params: peg and tube inertials read from the MuJoCo model), except:
+#   contact_threshold / release_threshold 2 / 1 N (the estimator latches the light wall contacts);
+#   k_jl = 0 [choice, forced by a finding: FINDINGS[1]]: with W_a = 0 the joint-limit velocity
+#   theta_dot_0 = -k_jl grad c is the only thing that moves the free absolute coordinates (116 mm in 2 s
+#   measured at the default 0.5); the task is short and starts mid-range (IK limit margin in results.json).
+PARAMS_INSERTION = {"contact_threshold": 2.0, "release_threshold": 1.0, "k_jl": 0.0}
+PARAMS_ABSOLUTE: dict = {}
+FINDINGS = [
+    "Tool payloads (the FMU's armN.payload_* from the MuJoCo inertials) remove the hold drift: holding the start "
+    "pose with W_a = 1, K = kappa and the default apparent masses 2 kg / 0.05 kg m2 the largest task error is "
+    "microns (hold_drift in results.json; without the payloads: 21 mm relative, and 101 mm with the old 10 kg / "
+    "1 kg m2 defaults). The colleague's workaround (0.2 kg / 0.004 kg m2 during the insertion) is dropped.",
+    "W_a = 0 with payloads compensated: the absolute pose stays put when nothing drives the null space "
+    "(k_jl = 0: zero drift to 1e-10 m), but the FMU's joint-limit velocity theta_dot_0 (k_jl = 0.5 default) "
+    "acts on the free absolute coordinates and carries the pair ~116 mm in 2 s (w_a_zero in results.json). "
+    "Hence k_jl = 0 in this task.",
+    "The refinement pass runs with W_a = 1 (execution: W_a = 0 during the insertion, the seed's scheme). The "
+    "operator probe pushes arm 1 only; with W_a = 0 that push carries the free pair away (56 mm of absolute "
+    "error, the W_a switch then pulls it back at up to 45 rad/s). A balanced push (+f on arm 1, -f on arm 2, "
+    "line of action through the peg tip; Plan(operator='balanced')) keeps W_a = 0 but wedges the peg "
+    "(lateral force 60-150 N filtered from a 10-20 N push, joint speeds up to 27 rad/s at 2 rev/s).",
+    "Sigma along the bore is high (7000-9000 N/m in the insertion segment), not low: the FMU estimator "
+    "(raw F/T input, 0.2 s window) regresses the sliding friction (0.3 x the probe's normal force, ~6 N, "
+    "flickering raw) on an insertion displacement of a few mm per window; a steady (non-rotating) push gives "
+    "the same along and only ~2-3e3 across (then across < along). So K along also drops to ~K_min and "
+    "the adapted insertion is slower at 2-3 mm (t95 3.5 s vs 2.6 s); Sigma across > Sigma along still holds "
+    "(~2x) with the rotating probe. The estimator's ridges are not FMU parameters.",
+    "W_a switch (item 4c, 1 mm): the raised-cosine ramp over 0.2 s lowers the 10 ms-filtered max |qdd| only from "
+    "113 to 85 rad/s2 (raw 419 -> 139, jerk 3.8e4 -> 8.1e3); wrist joints 5 and 7 still reach 1.8 rad/s (step "
+    "1.9) within 30 ms of the ramp's start. Cause: J_e = [W_a J_a; J_r] and the absolute error is weighted by "
+    "W_a too, so the absolute task's authority is scale-invariant in W_a once W_a^2 J_a H^-1 J_a^T exceeds "
+    "lambda = 1e-3: the ramp acts like a step at W_a of a few percent, removing at once the 7.3 mm / 0.012 rad "
+    "the free absolute pose drifted during the W_a = 0 insertion (dynamic coupling of the relative motion). "
+    "Not done: re-anchoring abs.p_ref to the actual pose at the switch and blending it back (would remove the "
+    "error step), or a W_a-dependent lambda in the FMU.",
+    "The previous 0.5 mm adapted result (20x the lateral force, 340 saturation episodes) was a peg knocked out of "
+    "the bore: with unmodelled tool weights, 0.2 kg / 0.004 kg m2 apparent masses (force-feedback gain "
+    "1/M_d) and that profile's K dropping to ~150-400 N/m already in the chamfer, a jolt at t = 1.6 s saturated "
+    "shoulder/elbow joints 1-4 of both arms (119 steps, 20 rad/s) and the tip ended 37 mm off the tube axis, "
+    "outside the tube, at 'full depth' (depth is axial). Completion now also requires the tip to stay in the "
+    "bore (in_bore). With payloads, default masses and latched-only samples: 0 saturation episodes.",
+]
+
+
+def reproduce_hold_drift(cases=((2.0, 0.05, True), (10.0, 1.0, True), (2.0, 0.05, False), (10.0, 1.0, False)),
+                         t_end: float = 1.0) -> list[dict]:
+    """Hold drift (FINDINGS[0]): both arms hold the scene's start pose (nominal = actual at t = 0, zero
+    velocity), no contact, W_a = 1, K = kappa; with and without the tool payloads given to the FMU. Returns
+    the max |task error| per case."""
+    scene = ph.Scene(misalignment=0.001)
+    init = ph.initial_configuration(scene, STANDOFF)
+    out = []
+    for m_t, m_r, payload in cases:
+        plan = Plan(w_a_insertion=1.0, absolute_phase=False, t_end=t_end)
+        r = simulate(scene, plan, adapt=False, estimate=False, init=init, label=f"hold_{m_t}", progress=False,
+                     params={"mass[1]": m_t, "mass[2]": m_r}, hold=True, payload=payload)
+        out.append({"mass": [m_t, m_r], "payload": payload, "max_rel_pos_err_mm": 1e3 * float(np.abs(r.e[:, 6:9]).max()),
+                    "max_rel_rot_err_rad": float(np.abs(r.e[:, 9:12]).max()),
+                    "max_abs_pos_err_mm": 1e3 * float(np.abs(r.e[:, 0:3]).max()),
+                    "max_abs_rot_err_rad": float(np.abs(r.e[:, 3:6]).max())})
+    return out
+
+
+# ---------------------------------------------------------------- refinement, profile, metrics
+
+def contact_latched(run: Run, on: float | None = None, off: float | None = None) -> np.ndarray:
+    """(N, 2) [absolute, relative] contact flags of the FMU's §E.4 estimator, reconstructed from the wrenches
+    the FMU was given (one-sample delay: row k used the wrenches logged at k-1) with its hysteresis
+    (contact when ‖F‖ > on, release when ‖F‖ < off). ‖F_a‖ = ‖f1 + f2‖, ‖F_r‖ = ½‖f2 − f1‖ (§E.3: the
+    rotation R_aᵀ does not change the norm). The FMU does not output its flags."""
+    on = PARAMS_INSERTION["contact_threshold"] if on is None else on
+    off = PARAMS_INSERTION["release_threshold"] if off is None else off
+    f1 = np.vstack([np.zeros(3), run.w1[:-1, :3]])
+    f2 = np.vstack([np.zeros(3), run.w2[:-1, :3]])
+    norms = np.column_stack([np.linalg.norm(f1 + f2, axis=1), 0.5 * np.linalg.norm(f2 - f1, axis=1)])
+    out = np.zeros(norms.shape, bool)
+    state = [False, False]
+    for k, nk in enumerate(norms):
+        for j in range(2):
+            state[j] = nk[j] >= off if state[j] else nk[j] > on
+        out[k] = state
+    return out
+
+
+def sample_mask(run: Run) -> np.ndarray:
+    """Rows of the refinement pass that enter the Σ(x) fit [choice]: a coordinate set that is engaged
+    (relative: the operator probe is pushing; absolute: the tube touches the fixture) but whose estimator
+    contact is not latched has no estimate (the FMU outputs Σ = 0 there and clears its sums), so the row
+    is treated as missing instead of as 'Σ = 0' (the profile fit's ridge pulls basis functions without
+    samples to 0, i.e. K = kappa there). Rows of free motion keep their Σ = 0 (no environment)."""
+    lat = contact_latched(run)
+    engaged_rel = np.linalg.norm(run.op_force, axis=1) > 0
+    engaged_abs = np.linalg.norm(run.fixture_f, axis=1) > 0
+    return ~((engaged_rel & ~lat[:, 1]) | (engaged_abs & ~lat[:, 0]))
+
+
+def write_samples(run: Run, path: Path, mask: np.ndarray | None = None) -> Path:
+    mask = np.ones(len(run.x), bool) if mask is None else mask
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["phase"] + indexed("abs.Sigma", 6) + indexed("rel.Sigma", 6))
+        for x, sg in zip(run.x[mask], run.sigma[mask]):
+            w.writerow([repr(float(x))] + [repr(float(v)) for v in sg])
+    return path
+
+
+def encode_profile(run: Run, work: Path) -> Path:
+    samples = write_samples(run, work / "sigma_samples.csv", sample_mask(run))
+    out = work / "sigma_profile.json"
+    skills.run(["learn", "sigma-profile", "--samples", samples, "--basis", str(PROFILE_BASIS), "--out", out])
+    return out
+
+
+def profile_eval(profile: Path, x) -> np.ndarray:
+    """Σ(x) of a profile JSON (the normalised Gaussian RBF form of controllers::bimanual_impedance::profile)."""
+    doc = json.loads(Path(profile).read_text())["sigma"]
+    c, hw = np.array(doc["basis"]["centres"]), np.array(doc["basis"]["widths"])
+    W = np.array(doc["weights"])  # (12, n)
+    x = np.atleast_1d(np.asarray(x, float))
+    e = hw[None, :] * (x[:, None] - c[None, :]) ** 2
+    psi = np.exp(-(e - e.min(axis=1, keepdims=True)))
+    return (psi @ W.T) / psi.sum(axis=1, keepdims=True)
+
+
+def metrics(run: Run) -> dict:
+    s, h = run.scene, run.h
+    along, lat = run.forces()
+    t = run.t
+    ins = t < T_INS + T_HOLD1                       # the relative phase (insertion + hold)
+    hold = (t >= T_INS + 0.2) & (t < Plan().t_switch0 - SWITCH_WINDOW[0])  # steady window: after the
+    #                                                 insertion motion, before the W_a switch
+    inside = ins & (run.depth > s.chamfer_depth)    # peg in the straight bore
+    target = s.insertion_depth
+    reached = np.where(run.depth >= COMPLETION * target)[0]
+    tau_ratio = np.abs(run.tau) / run.tau_limit
+    k_rel = run.K[:, 6:9]
+    res = {
+        "misalignment_mm": 1e3 * s.misalignment,
+        "depth_end_insertion_mm": 1e3 * float(run.depth[ins][-1]),
+        "depth_final_mm": 1e3 * float(run.depth[-1]),
+        "completed": bool(run.depth[ins][-1] >= COMPLETION * target and in_bore(run)),
+        "lateral_offset_max_inside_mm": 1e3 * float(run.lateral[inside].max()) if inside.any() else None,
+        "K_across_hold_mean": float(k_rel[hold][:, :2].mean()),
+        "K_along_hold_mean": float(k_rel[hold][:, 2].mean()),
+        "insertion_time_s": float(t[reached[0]]) if len(reached) else None,
+        "lateral_force_peak_N": float(lat[ins].max()),
+        "lateral_force_steady_N": float(lat[hold].mean()),
+        "axial_force_peak_N": float(along[ins].max()),
+        "lateral_force_peak_placement_N": float(lat[~ins].max()) if (~ins).any() else None,
+        "K_across_inside_mean": float(k_rel[inside][:, :2].mean()) if inside.any() else None,
+        "K_across_inside_min": float(k_rel[inside][:, :2].min()) if inside.any() else None,
+        "K_along_inside_mean": float(k_rel[inside][:, 2].mean()) if inside.any() else None,
+        "max_tau_over_limit": float(tau_ratio.max()),
+        "saturation_episodes": run.saturation_episodes,
+        "badqacc": run.badqacc, "mujoco_warnings": run.warnings,
+        "finite": bool(np.all(np.isfinite(run.tau)) and np.all(np.isfinite(run.q))),
+        "fixture_force_final_N": float(np.linalg.norm(run.fixture_f[-300:].mean(axis=0))),
+        "abs_pos_error_final_mm": (1e3 * (run.coords_pa[-1] - run.nominal_pa[-1])).tolist(),
+        "wall_s": run.wall_s,
+    }
+    if (~ins).any():
+        qd = run.qd[~ins]
+        qdd = np.diff(qd, axis=0) / h
+        res["placement_max_abs_qd"] = float(np.abs(qd).max())
+        res["placement_max_abs_qdd_filtered"] = float(np.abs(ph.lowpass(qdd, TAU_F, h)).max())
+    return res
+
+
+REFINE_W_A = 1.0
+
+
+def in_bore(run: Run) -> bool:
+    """The peg tip stays inside the bore once past the chamfer: lateral offset below the 12-gon's corner
+    clearance plus 0.2 mm of contact penetration. Depth alone is axial and cannot tell a peg that was
+    knocked out over the tube wall (the previous 0.5 mm adapted run: 37 mm off axis at 'full depth')."""
+    s = run.scene
+    inside = run.depth > s.chamfer_depth
+    limit = s.bore_radius / math.cos(math.pi / s.n_sides) - s.peg_radius + 2e-4
+    return bool(not inside.any() or run.lateral[inside].max() < limit)
+
+
+def refinement(scene: ph.Scene, init, work: Path, operator: bool | str = True) -> tuple[Run, Path]:
+    run = simulate(scene, Plan(operator=operator, w_a_insertion=REFINE_W_A), adapt=False, estimate=True, init=init,
+                   label=f"refine_{1e3 * scene.misalignment:g}mm", params=PARAMS_INSERTION,
+                   params_phase2=PARAMS_ABSOLUTE)
+    return run, encode_profile(run, work)
+
+
+def execute(scene: ph.Scene, init, adapt: bool, profile: Path | None, plan: Plan | None = None) -> Run:
+    return simulate(scene, plan or Plan(), adapt=adapt, estimate=False, profile=profile, init=init,
+                    label=f"{'adapted' if adapt else 'fixed'}_{1e3 * scene.misalignment:g}mm",
+                    params=PARAMS_INSERTION, params_phase2=PARAMS_ABSOLUTE)
+
+
+def sigma_summary(profile: Path, refine: Run) -> dict:
+    """Encoded Σ across (rel x, y) and along (rel z) the insertion axis in the insertion segment (peg in
+    the straight bore during the refinement pass, operator probing)."""
+    s = refine.scene
+    seg = (refine.depth > s.chamfer_depth + OP_DEPTH_MARGIN) & (refine.t <= T_INS)
+    xs = refine.x[seg]
+    sg = profile_eval(profile, xs)
+    return {"phase_range": [float(xs.min()), float(xs.max())] if len(xs) else None,
+            "sigma_across_mean": float(sg[:, 6:8].mean()), "sigma_across_min": float(sg[:, 6:8].min()),
+            "sigma_along_mean": float(sg[:, 8].mean()), "sigma_along_max": float(sg[:, 8].max()),
+            "recorded_across_mean": float(refine.sigma[seg][:, 6:8].mean()),
+            "recorded_along_mean": float(refine.sigma[seg][:, 8].mean())}
+
+
+# ---------------------------------------------------------------- figures and main
+
+def fig_lateral(cases: dict, path: Path) -> Path:
+    plt = figures.plt
+    n = len(cases)
+    fig, axes = plt.subplots(n, 1, figsize=(9, 2.2 * n), sharex=True, squeeze=False)
+    for a, (mis, c) in zip(axes[:, 0], cases.items()):
+        for key, col in (("fixed", "C3"), ("adapted", "C0")):
+            _, lat = c[key].forces()
+            a.plot(c[key].t, lat, col, lw=1, label=f"{key} ({'K = kappa' if key == 'fixed' else 'K(x) from Σ(x)'})")
+        a.axvline(T_INS + T_HOLD1, color="0.5", lw=0.8, ls="--")
+        a.set_ylabel(f"{mis:g} mm\n|F_lat| [N]")
+        a.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=7, loc="upper left")
+    axes[0, 0].set_title("Lateral force of the tube on the peg (10 ms low-pass); dashed: start of the absolute phase")
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def fig_sigma(profile: Path, refine: Run, path: Path) -> Path:
+    plt = figures.plt
+    xs = np.linspace(phase(T_TASK), 1.0, 400)
+    sg = profile_eval(profile, xs)
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for i, lab in enumerate(("rel x (across)", "rel y (across)", "rel z (along)")):
+        axes[0].plot(refine.x, refine.sigma[:, 6 + i], f"C{i}", lw=0.4, alpha=0.4)
+        axes[0].plot(xs, sg[:, 6 + i], f"C{i}", lw=1.6, label=f"Σ {lab}")
+    for i, lab in enumerate(("abs x", "abs y", "abs z")):
+        axes[1].plot(refine.x, refine.sigma[:, i], f"C{i}", lw=0.4, alpha=0.4)
+        axes[1].plot(xs, sg[:, i], f"C{i}", lw=1.6, label=f"Σ {lab}")
+    for a in axes:
+        a.set_ylabel("Σ [N/m]")
+        a.set_yscale("symlog", linthresh=100)
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7)
+        for tt in (T_INS, T_INS + T_HOLD1):
+            a.axvline(phase(tt), color="0.5", lw=0.8, ls="--")
+    axes[0].set_title(f"Encoded Σ(x) (thick) and the refinement-pass estimate (thin), misalignment "
+                      f"{1e3 * refine.scene.misalignment:g} mm; time runs right to left")
+    axes[1].set_xlabel("phase x")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def fig_k(run: Run, path: Path) -> Path:
+    plt = figures.plt
+    fig, ax = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
+    for i, lab in enumerate(("rel x", "rel y", "rel z (insertion axis)")):
+        ax[0].plot(run.t, run.K[:, 6 + i], f"C{i}", lw=1, label=lab)
+    for i, lab in enumerate(("abs x", "abs y", "abs z")):
+        ax[1].plot(run.t, run.K[:, i], f"C{i}", lw=1, label=lab)
+    for a in ax:
+        a.set_ylabel("K in use [N/m]")
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7)
+    ax[0].set_title(f"Stiffness in use, adapted run, misalignment {1e3 * run.scene.misalignment:g} mm")
+    ax[1].set_xlabel("t [s]")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def fig_qd(run: Run, path: Path) -> Path:
+    plt = figures.plt
+    fig, ax = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
+    for j in range(7):
+        ax[0].plot(run.t, run.qd[:, j], lw=0.8, label=f"j{j + 1}")
+        ax[1].plot(run.t, run.qd[:, 7 + j], lw=0.8)
+    for a, lab in zip(ax, ("arm 1", "arm 2")):
+        a.axvline(T_INS + T_HOLD1, color="0.5", lw=0.8, ls="--")
+        a.set_ylabel(f"{lab} qd [rad/s]")
+        a.grid(alpha=0.3)
+    ax[0].legend(ncol=7, fontsize=7)
+    ax[0].set_title("Joint velocities (adapted run); dashed: start of the absolute phase (W_a 0 -> 1 just before it)")
+    ax[1].set_xlabel("t [s]")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def fig_depth(cases: dict, path: Path) -> Path:
+    plt = figures.plt
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for i, (mis, c) in enumerate(cases.items()):
+        ax.plot(c["fixed"].t, 1e3 * c["fixed"].depth, f"C{i}", lw=1, ls="--")
+        ax.plot(c["adapted"].t, 1e3 * c["adapted"].depth, f"C{i}", lw=1, label=f"{mis:g} mm (solid adapted, dashed fixed)")
+    s = next(iter(cases.values()))["fixed"].scene
+    ax.axhline(1e3 * COMPLETION * s.insertion_depth, color="k", lw=0.6)
+    ax.set_ylabel("insertion depth [mm]")
+    ax.set_xlabel("t [s]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+SWITCH_WINDOW = (0.1, 0.1)  # s before the switch starts / after it ends: the window of item 4c
+
+
+def switch_window(plan: Plan, t: np.ndarray) -> np.ndarray:
+    t_end = plan.t_switch0 + T_SWITCH
+    return (t >= plan.t_switch0 - SWITCH_WINDOW[0]) & (t < min(t_end + SWITCH_WINDOW[1], plan.t_low0))
+
+
+def switch_metrics(run: Run, plan: Plan) -> dict:
+    """Item 4c: joint motion in the window around the W_a switch (before the lowering starts): max |qd|,
+    max |qdd| (finite differences of MuJoCo's qvel: raw, and after the 10 ms low-pass), max |jerk|
+    (difference of the filtered qdd), and the absolute-pose error the switch has to remove."""
+    h = run.h
+    w = switch_window(plan, run.t)
+    qdd = np.vstack([np.zeros((1, 14)), np.diff(run.qd, axis=0) / h])
+    qdd_f = ph.lowpass(qdd, TAU_F, h)
+    jerk = np.vstack([np.zeros((1, 14)), np.diff(qdd_f, axis=0) / h])
+    k0 = int(np.argmax(run.t >= plan.t_switch0))
+    return {"switch": plan.switch, "T_switch_s": T_SWITCH if plan.switch == "smooth" else 0.0,
+            "window_s": [float(run.t[w][0]), float(run.t[w][-1])],
+            "max_abs_qd": float(np.abs(run.qd[w]).max()), "max_abs_qdd_raw": float(np.abs(qdd[w]).max()),
+            "max_abs_qdd_filtered": float(np.abs(qdd_f[w]).max()), "max_abs_jerk_filtered": float(np.abs(jerk[w]).max()),
+            "abs_pos_error_at_switch_mm": 1e3 * float(np.linalg.norm(run.e[k0, 0:3])),
+            "abs_rot_error_at_switch_rad": float(np.linalg.norm(run.e[k0, 3:6])),
+            "max_tau_over_limit": float((np.abs(run.tau[w]) / run.tau_limit).max())}
+
+
+def switch_comparison(scene: ph.Scene, init, profile: Path | None, adapt: bool = True) -> dict:
+    """The same execution with the raised-cosine W_a ramp (T_SWITCH) and with an abrupt 0 -> 1 step (at the
+    ramp's midpoint); returns both runs and their switch_metrics."""
+    out = {}
+    for mode in ("smooth", "step"):
+        plan = Plan(switch=mode)
+        run = execute(scene, init, adapt, profile, plan)
+        out[mode] = {"run": run, "plan": plan, "metrics": switch_metrics(run, plan)}
+    return out
+
+
+def fig_switch(cmp: dict, path: Path) -> Path:
+    plt = figures.plt
+    fig, ax = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
+    for mode, ls in (("smooth", "-"), ("step", "--")):
+        r, plan = cmp[mode]["run"], cmp[mode]["plan"]
+        w = (r.t >= plan.t_switch0 - 0.3) & (r.t < plan.t_low0 + 0.3)
+        ax[0].plot(r.t[w], r.w_a[w], "k", ls=ls, lw=1, label=f"W_a, {mode}")
+        for j in range(7):
+            ax[1].plot(r.t[w], r.qd[w, j], f"C{j}", ls=ls, lw=0.9, label=f"j{j + 1}" if mode == "smooth" else None)
+            ax[2].plot(r.t[w], r.qd[w, 7 + j], f"C{j}", ls=ls, lw=0.9)
+    m_s, m_a = cmp["smooth"]["metrics"], cmp["step"]["metrics"]
+    ax[0].set_ylabel("W_a")
+    ax[0].legend(fontsize=7)
+    ax[0].set_title(f"W_a 0 -> 1 before the absolute phase: raised cosine over {T_SWITCH:g} s (solid) vs step (dashed); "
+                    f"max |qdd| (10 ms filtered) {m_s['max_abs_qdd_filtered']:.2g} vs {m_a['max_abs_qdd_filtered']:.2g} rad/s2",
+                    fontsize=8)
+    ax[1].set_ylabel("arm 1 qd [rad/s]")
+    ax[2].set_ylabel("arm 2 qd [rad/s]")
+    ax[1].legend(ncol=7, fontsize=7)
+    for a in ax:
+        a.axvline(cmp["smooth"]["plan"].t_low0, color="0.5", lw=0.8, ls=":")
+        a.grid(alpha=0.3)
+    ax[2].set_xlabel("t [s] (dotted: start of the lowering)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def w_a_zero_diagnostic(scene: ph.Scene, t_end: float = 2.0) -> list[dict]:
+    """FINDINGS[1]: W_a = 0, the nominal held at the start pose, payloads given: how far the free absolute
+    pose moves with the FMU's default joint-limit gain and with k_jl = 0."""
+    out = []
+    for k_jl in (0.5, 0.0):
+        wz = simulate(scene, Plan(w_a_insertion=0.0, t_switch0=1e9, absolute_phase=False, t_end=t_end), adapt=False,
+                      estimate=False, label="w_a_zero", progress=False, params={**PARAMS_INSERTION, "k_jl": k_jl}, hold=True)
+        out.append({"k_jl": k_jl, "t_end_s": t_end,
+                    "max_abs_position_drift_mm": (1e3 * np.abs(wz.coords_pa - wz.nominal_pa).max(axis=0)).tolist(),
+                    "max_rel_pos_err_mm": 1e3 * float(np.abs(wz.e[:, 6:9]).max()),
+                    "max_abs_qd": float(np.abs(wz.qd).max()), "saturation_episodes": wz.saturation_episodes,
+                    "badqacc": wz.badqacc})
+    return out
+
+
+def run_case(mis_mm: float, work: Path) -> dict:
+    scene = ph.Scene(misalignment=mis_mm * 1e-3)
+    init = ph.initial_configuration(scene, STANDOFF)
+    wd = work / f"{mis_mm:g}mm"
+    wd.mkdir(parents=True, exist_ok=True)
+    refine, profile = refinement(scene, init, wd)
+    fixed = execute(scene, init, False, None)
+    adapted = execute(scene, init, True, profile)
+    return {"scene": scene, "refine": refine, "profile": profile, "fixed": fixed, "adapted": adapted,
+            "sigma": sigma_summary(profile, refine)}
+
+
+def summarize(cases: dict) -> dict:
+    rows, per = [["misalignment mm", "mode", "lat peak N", "lat steady N", "t95 s", "depth mm", "K across", "K along",
+                  "Σ across", "Σ along", "max tau/lim", "K across hold", "sat episodes"]], {}
+    for mis, c in cases.items():
+        mf, ma = metrics(c["fixed"]), metrics(c["adapted"])
+        per[f"{mis:g}mm"] = {"fixed": mf, "adapted": ma, "refinement": metrics(c["refine"]), "sigma_profile": c["sigma"],
+                             "lateral_steady_reduction_factor": mf["lateral_force_steady_N"] / max(ma["lateral_force_steady_N"], 1e-9),
+                             "lateral_peak_reduction_factor": mf["lateral_force_peak_N"] / max(ma["lateral_force_peak_N"], 1e-9)}
+        for mode, mm in (("fixed", mf), ("adapted", ma)):
+            rows.append([mis, mode, mm["lateral_force_peak_N"], mm["lateral_force_steady_N"], mm["insertion_time_s"],
+                         mm["depth_end_insertion_mm"], mm["K_across_inside_mean"], mm["K_along_inside_mean"],
+                         c["sigma"]["sigma_across_mean"], c["sigma"]["sigma_along_mean"], mm["max_tau_over_limit"],
+                         mm["K_across_hold_mean"], mm["saturation_episodes"]])
+    return {"cases": per, "table": rows}
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    quick = "--quick" in argv
+    out_dir = paths.REPORT_DIR / NAME
+    out_dir.mkdir(parents=True, exist_ok=True)
+    wall0 = time.perf_counter()
+    mis_list = (1.0, 3.0) if quick else MISALIGNMENTS_MM
+    cases = {}
+    with tempfile.TemporaryDirectory(prefix="pih_") as tmp:
+        for mis in mis_list:
+            print(f"[{NAME}] misalignment {mis:g} mm: refinement, fixed, adapted", flush=True)
+            cases[mis] = run_case(mis, Path(tmp))
+            for p in ("profile",):
+                (out_dir / f"sigma_profile_{mis:g}mm.json").write_text(Path(cases[mis][p]).read_text())
+        res = summarize(cases)
+        first = next(iter(cases.values()))
+        figs = [fig_lateral(cases, out_dir / "lateral_force.png").name,
+                fig_sigma(first["profile"], first["refine"], out_dir / "sigma_profile.png").name,
+                fig_k(first["adapted"], out_dir / "stiffness_in_use.png").name,
+                fig_qd(first["adapted"], out_dir / "joint_velocities.png").name,
+                fig_depth(cases, out_dir / "insertion_depth.png").name]
+        print(f"[{NAME}] W_a switch: raised cosine over {T_SWITCH:g} s vs step (adapted, 1 mm)", flush=True)
+        c1 = cases.get(1.0) or first
+        cmp = switch_comparison(c1["scene"], ph.initial_configuration(c1["scene"], STANDOFF), c1["profile"])
+        res["w_a_switch"] = {k: v["metrics"] for k, v in cmp.items()}
+        res["w_a_switch"]["misalignment_mm"] = 1e3 * c1["scene"].misalignment
+        figs.append(fig_switch(cmp, out_dir / "w_a_switch.png").name)
+    print(f"[{NAME}] W_a = 0 drift (diagnostic) and the hold drift", flush=True)
+    s1 = ph.Scene(misalignment=0.001)
+    res["w_a_zero"] = w_a_zero_diagnostic(s1)
+    res["hold_drift"] = reproduce_hold_drift()
+    m1, _ = ph.load_model(s1)
+    res["payloads"] = payload_params(m1)
+    res["payloads_principal_axes_identity"] = True  # payload_params raises otherwise
+    init1 = ph.initial_configuration(s1, STANDOFF)
+    res["ik_joint_limit_margin_rad"] = [init1.ik[0].limit_margin, init1.ik[1].limit_margin]
+    res["findings"] = FINDINGS
+    res["settings"] = {"standoff_m": STANDOFF, "T_ins_s": T_INS, "T_hold1_s": T_HOLD1, "T_low_s": T_LOW,
+                       "T_hold2_s": T_HOLD2, "phase": f"x = exp(-{ALPHA_X} t / {T_TASK})", "press_m": PRESS,
+                       "force_filter_s": TAU_F, "operator": {"force_N": OP_FORCE, "rev_per_s": OP_FREQ,
+                                                             "start": "depth > chamfer_depth + 2 mm",
+                                                             "applied_to": "arm1.link7 (not seen by the F/T sensor)"},
+                       "params_insertion": PARAMS_INSERTION, "params_absolute": PARAMS_ABSOLUTE,
+                       "kappa": [1000, 300], "K_min": [100, 30], "mass": [2.0, 0.05], "profile_basis": PROFILE_BASIS,
+                       "W_a": {"insertion": Plan().w_a_insertion, "refinement_pass": REFINE_W_A, "switch": "raised cosine",
+                               "T_switch_s": T_SWITCH, "t_switch0_s": Plan().t_switch0, "lowering_starts_s": Plan().t_low0},
+                       "sigma_samples": "rows where an engaged coordinate set's estimator contact is not latched are "
+                                        "missing (sample_mask)",
+                       "controller_model": "rig_lwr2 + payloads (peg 0.3 kg on arm 1, tube 0.4 kg on arm 2) from the MuJoCo inertials"}
+    big = [k for k, v in res["cases"].items() if v["fixed"]["misalignment_mm"] >= 1.0]
+    res["lateral_steady_reduction_factor_min_ge_1mm"] = min(res["cases"][k]["lateral_steady_reduction_factor"] for k in big) if big else None
+    allc = [v[m] for v in res["cases"].values() for m in ("fixed", "adapted")]
+    res["all_completed"] = all(c["completed"] for c in allc)
+    res["badqacc_warnings"] = sum(c["badqacc"] for c in allc)
+    res["max_tau_over_limit"] = max(c["max_tau_over_limit"] for c in allc)
+    res["sigma_across_gt_along"] = all(v["sigma_profile"]["sigma_across_mean"] > v["sigma_profile"]["sigma_along_mean"]
+                                       for v in res["cases"].values())
+    res["figures"] = figs
+    res["wall_total_s"] = time.perf_counter() - wall0
+    sw = res.get("w_a_switch")
+    res["switch_smoother"] = bool(sw and sw["smooth"]["max_abs_qdd_filtered"] < sw["step"]["max_abs_qdd_filtered"])
+    res["passed"] = bool(res["all_completed"] and res["badqacc_warnings"] == 0 and res["sigma_across_gt_along"]
+                         and all(np.isfinite(c["max_tau_over_limit"]) for c in allc) and res["switch_smoother"])
+    (out_dir / "results.json").write_text(json.dumps(res, indent=2, default=float) + "\n")
+    for row in res["table"]:
+        print("  " + " | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in row))
+    print(json.dumps({k: res.get(k) for k in ("lateral_steady_reduction_factor_min_ge_1mm", "all_completed",
+                                              "badqacc_warnings", "sigma_across_gt_along", "w_a_switch", "w_a_zero",
+                                              "hold_drift", "passed", "wall_total_s")}, indent=1, default=float))
+    report.write_index()
+    return 0 if res["passed"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

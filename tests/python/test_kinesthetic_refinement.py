@@ -1,0 +1,94 @@
+"""Issue 6 item 3: simulated kinesthetic refinement (validation/skillfmu_validation/experiments/
+kinesthetic_refinement.py; equations.md §D.2, §D.3, §E.3, §E.4).
+
+A nominal relative path with an 8 mm lateral detour before the tube is refined by an operator model in
+MuJoCo (two-LWR-4 peg-in-hole rig, BimanualDmp driven by nu from the measured wrenches, BimanualImpedance
+tracking it): three cycles of forward / backward / forward passes, §D.3 (zeta = 0.8) and re-encoding
+with the CLI at every direction change, then a final pass with the §E.4 estimator and the Σ(x) encoding.
+
+Bounds (the measured values of the run that set them, MuJoCo 4.0.1, 1 ms, in results.json):
+  * pushed segment: max |p_r,lat| of the nominal < 0.5 mm (the bore's radial clearance) after 3 cycles
+    (measured 8 -> ~1.9 -> ~0.45 -> ~0.11 mm; the operator spring K_H = kappa gives a per-pass factor
+    1 - zeta K_H / (K_H + kappa) = 0.6, three passes over the segment per cycle);
+  * it decreases every cycle;
+  * outside the pushed segment the nominal changes by < 0.3 mm laterally (measured ~0.1 mm) and < 0.5 mm
+    in total;
+  * the nominal jumps by < 0.2 mm at each model swap (direction change);
+  * the final pass inserts (depth > 20 mm of 25), Σ is recorded and encoded (RMS encoding error < 25 %
+    of the largest recorded value), finite torques below the limits, no MuJoCo warning. The DIRECTION
+    of Σ (seed 004 Fig. 7) is not asserted: the estimate is bursty and above kappa on all axes (open).
+Runtime ~35 s.
+"""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from skillfmu_validation import paths
+from skillfmu_validation.experiments import kinesthetic_refinement as kr
+
+pytestmark = pytest.mark.skipif(not (paths.fmu_file("BimanualDmp").is_file() and paths.fmu_file("BimanualImpedance").is_file()),
+                                reason="FMUs not built (cargo xtask fmus)")
+
+
+@pytest.fixture(scope="module")
+def result(tmp_path_factory):
+    out = tmp_path_factory.mktemp("kinesthetic_refinement")
+    res = kr.run(out_dir=out, progress=False)
+    res["_dir"] = out
+    return res
+
+
+def test_pushed_segment_reaches_the_hole_axis(result):
+    seg = [result["initial_segment_max_lateral_mm"]] + [c["segment_max_lateral_mm"] for c in result["cycles"]]
+    assert len(result["cycles"]) == 3
+    assert seg[0] == pytest.approx(kr.OFFSET * 1e3, rel=1e-3)
+    assert all(b < a for a, b in zip(seg, seg[1:])), seg
+    assert seg[-1] < kr.TOL_SEGMENT * 1e3, seg
+
+
+def test_only_the_pushed_segment_changes(result):
+    for c in result["cycles"]:
+        assert c["outside_max_lateral_change_mm"] < kr.TOL_OUTSIDE_LAT * 1e3, c
+        assert c["outside_max_total_change_mm"] < 0.5, c
+
+
+def test_direction_changes_and_reversal_continuity(result):
+    for c in result["cycles"]:
+        assert c["passes"] == 3
+        assert c["nu_min"] < -0.5 and c["nu_max"] > 0.8
+        assert len(c["reversals"]) == 2
+        for r in c["reversals"]:
+            assert r["nominal_rel_jump_mm"] < 0.2, r
+            assert abs(r["nu"]) < 0.1, r
+
+
+def test_no_instability_and_finite_torques(result):
+    assert result["badqacc_warnings"] == 0
+    for c in result["cycles"]:
+        assert c["mujoco_warnings"] == 0
+        assert np.isfinite(c["max_tau_over_limit"]) and c["max_tau_over_limit"] < 1.0
+    fp = result["final_pass"]
+    assert fp["mujoco_warnings"] == 0 and fp["badqacc"] == 0
+    assert np.isfinite(fp["max_tau_over_limit"]) and fp["max_tau_over_limit"] < 1.0
+
+
+def test_final_pass_sigma_recorded_and_encoded(result):
+    fp = result["final_pass"]
+    assert fp["max_depth_mm"] > 20.0
+    d = result["_dir"]
+    profile = json.loads((d / "sigma_profile.json").read_text())
+    assert profile
+    samples = np.loadtxt(d / "sigma_samples.csv", delimiter=",", skiprows=1)
+    assert samples.shape[1] == 13 and np.all(np.isfinite(samples))
+    assert np.all(np.diff(samples[:, 0]) < 0)
+    sig_in = fp["recorded_rel_Sigma_in_bore_median_N_per_m"]
+    assert sig_in is not None and np.all(np.isfinite(sig_in)) and min(sig_in) >= 0.0
+    # the encoding reproduces what was recorded (30 RBFs over the phase)
+    assert fp["encoding_rms_error_N_per_m"] < 0.25 * max(1.0, float(np.abs(samples[:, 1:]).max()))
+    # NOT asserted (open, see results.json): a clean seed-004-Fig.-7 shape. The estimate is bursty (non-zero
+    # in 38-58 % of the in-bore samples); means in the bore rel x / y / z = 12.5 / 5.8 / 2.9 kN/m (lateral
+    # 2-4x the axial, but all far above kappa), medians 0 / 0 / 570 N/m.
+    assert result["failures"] == []

@@ -1,0 +1,133 @@
+"""Issue 6 item 4: BimanualImpedance on the MuJoCo peg-in-hole scene (experiments/peg_in_hole_assembly.py).
+
+Subset of the experiment's sweep (misalignment 1 and 3 mm; the full 0.5-3 mm sweep runs in the
+experiment's main): per misalignment one refinement pass (kappa fixed, estimator on, operator probe,
+W_a = 1), the Σ(x) profile encoded with `skillfmu learn sigma-profile` from the contact-latched samples,
+then the autonomous run (W_a = 0 during the insertion, raised-cosine switch to 1 before the absolute
+phase; tools given to the FMU as payloads) with fixed stiffness and with adaptation; plus, at 1 mm, the
+same adapted run with an abrupt W_a step. ~35-45 s.
+
+Asserted, with the bounds and why:
+  * completion: depth at the end of the relative phase >= 95 % of the 40 mm target and the peg tip inside
+    the bore (lateral offset < corner clearance + 0.2 mm: depth alone is axial), every run;
+  * the torques the FMU returns are finite and within the joint limits (it clamps; tolerance 1e-9
+    relative), MuJoCo reports no BADQACC and no other warning;
+  * the encoded Σ, averaged over the insertion segment (peg in the straight bore during the refinement
+    pass), is larger across the insertion axis (rel x, y) than along it (rel z);
+  * with adaptation, the stiffness across the insertion axis reaches K_min = 100 N/m somewhere in the
+    insertion segment and its mean there is below kappa;
+  * the 10 ms-filtered steady lateral force (mean over the hold after the insertion, before the W_a switch)
+    with adaptation is below the fixed-stiffness one by at least FORCE_FACTOR_MIN = 5 (measured 9.98-10.0 =
+    kappa / K_min at 1-3 mm; margin 2x) for misalignments >= 1 mm;
+  * W_a switch (item 4c): the 10 ms-filtered max |qdd| in the window around the raised-cosine switch is below
+    SWITCH_QDD_MAX = 150 rad/s2 (measured 85) and below the abrupt step's (113); raw |qdd| and jerk reported;
+  * the payload parameters come from the MuJoCo inertials with principal axes = flange axes;
+  * holding still with payloads and the default apparent masses drifts < 0.1 mm (measured 6.5 um).
+  * the fixed-stiffness runs also complete (no jam is claimed: the chamfer guides the peg in).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from skillfmu_validation import peg_in_hole as ph
+from skillfmu_validation.experiments import peg_in_hole_assembly as pia
+
+MIS_MM = (1.0, 3.0)
+
+
+@pytest.fixture(scope="module", params=MIS_MM, ids=[f"{m:g}mm" for m in MIS_MM])
+def case(request, tmp_path_factory):
+    c = pia.run_case(request.param, tmp_path_factory.mktemp(f"pih_{request.param:g}mm"))
+    c["metrics"] = {k: pia.metrics(c[k]) for k in ("refine", "fixed", "adapted")}
+    for k, m in c["metrics"].items():
+        print(f"{request.param:g} mm {k}: depth {m['depth_end_insertion_mm']:.2f} mm, t95 {m['insertion_time_s']}, lateral "
+              f"peak {m['lateral_force_peak_N']:.2f} N / steady {m['lateral_force_steady_N']:.2f} N, K across "
+              f"{m['K_across_inside_mean']:.0f} (min {m['K_across_inside_min']:.0f}), along {m['K_along_inside_mean']:.0f}, "
+              f"max tau/limit {m['max_tau_over_limit']:.3f}, saturation episodes {m['saturation_episodes']}")
+    print(f"{request.param:g} mm Σ profile: {c['sigma']}")
+    return c
+
+
+def test_every_run_completes_the_insertion(case):
+    target = case["scene"].insertion_depth
+    for k, m in case["metrics"].items():
+        assert m["completed"], (f"{k}: depth {m['depth_end_insertion_mm']:.2f} mm (95 % of {1e3 * target} mm), "
+                                f"max lateral offset inside {m['lateral_offset_max_inside_mm']:.3f} mm")
+        assert m["insertion_time_s"] is not None and m["insertion_time_s"] < pia.T_INS + pia.T_HOLD1
+
+
+def test_torques_finite_within_limits_and_mujoco_stable(case):
+    for k in ("refine", "fixed", "adapted"):
+        r = case[k]
+        assert np.all(np.isfinite(r.tau)) and np.all(np.isfinite(r.q)) and np.all(np.isfinite(r.qd))
+        assert np.all(np.abs(r.tau) <= r.tau_limit * (1 + 1e-9))
+        assert r.badqacc == 0 and r.warnings == 0 and r.dostep_warnings == 0
+        assert r.saturation_episodes == 0
+        assert np.abs(r.qd).max() < 5.0  # rad/s: no violent episode (LWR-4 joint speed limits ~2-3 rad/s)
+
+
+def test_sigma_profile_high_across_low_along(case):
+    s = case["sigma"]
+    assert s["sigma_across_mean"] > s["sigma_along_mean"], s
+
+
+def test_adapted_stiffness_softens_across_the_insertion_axis(case):
+    m = case["metrics"]["adapted"]
+    assert m["K_across_inside_min"] == pytest.approx(100.0, abs=1e-6)  # K_min reached
+    assert m["K_across_inside_mean"] < 0.8 * 1000.0
+    assert case["metrics"]["fixed"]["K_across_inside_mean"] == pytest.approx(1000.0)
+
+
+def test_adaptation_lowers_the_steady_lateral_force(case):
+    mf, ma = case["metrics"]["fixed"], case["metrics"]["adapted"]
+    factor = mf["lateral_force_steady_N"] / ma["lateral_force_steady_N"]
+    print(f"steady lateral force fixed {mf['lateral_force_steady_N']:.3f} N / adapted {ma['lateral_force_steady_N']:.3f} N"
+          f" = factor {factor:.2f} (asserted >= {pia.FORCE_FACTOR_MIN})")
+    assert factor > pia.FORCE_FACTOR_MIN
+
+
+def test_profile_eval_matches_the_fmu(case):
+    """The Python evaluation of the profile JSON (used for the report) equals the K the FMU used:
+    K = clip(kappa - Σ(x), K_min, kappa) at the logged phases of the adapted run."""
+    r = case["adapted"]
+    sg = pia.profile_eval(case["profile"], r.x[::50])
+    kappa = np.array([1000.0] * 3 + [300.0] * 3)
+    kmin = np.array([100.0] * 3 + [30.0] * 3)
+    k = np.clip(np.tile(kappa, 2) - sg, np.tile(kmin, 2), np.tile(kappa, 2))
+    np.testing.assert_allclose(k, r.K[::50], rtol=1e-9, atol=1e-6)
+
+
+def test_adapted_stiffness_reaches_k_min_in_the_hold(case):
+    """The lateral K in the insertion segment approaches K_min (issue 6 item 4a): in the hold after the
+    insertion (probed during refinement) it is K_min."""
+    m = case["metrics"]["adapted"]
+    assert m["K_across_hold_mean"] == pytest.approx(100.0, rel=0.05), m["K_across_hold_mean"]
+
+
+def test_payload_params_from_the_model():
+    s = ph.Scene(misalignment=0.002)
+    m, _ = ph.load_model(s)
+    p = pia.payload_params(m)
+    assert p["arm1.payload_mass"] == pytest.approx(0.3) and p["arm2.payload_mass"] == pytest.approx(0.4)
+    assert [p[f"arm1.payload_com[{i}]"] for i in (1, 2, 3)] == pytest.approx([0.0, 0.0, 0.05])
+    assert [p[f"arm2.payload_com[{i}]"] for i in (1, 2, 3)] == pytest.approx([0.002, 0.0, s.tube_length / 2])
+    ixx = 0.3 / 12 * (3 * 0.015 ** 2 + 0.1 ** 2)
+    assert [p[f"arm1.payload_inertia[{i}]"] for i in (1, 2, 3)] == pytest.approx([ixx, ixx, 0.5 * 0.3 * 0.015 ** 2])
+
+
+def test_hold_drift_vanishes_with_payloads():
+    (r,) = pia.reproduce_hold_drift(cases=((2.0, 0.05, True),), t_end=0.5)
+    print(f"hold drift with payloads, 2 kg / 0.05 kg m2: {r}")
+    assert r["max_rel_pos_err_mm"] < 0.1 and r["max_abs_pos_err_mm"] < 0.1 and r["max_rel_rot_err_rad"] < 1e-4
+
+
+def test_w_a_switch_is_smooth():
+    scene = ph.Scene(misalignment=0.001)
+    init = ph.initial_configuration(scene, pia.STANDOFF)
+    sm, st = (pia.switch_metrics(pia.execute(scene, init, False, None, pia.Plan(switch=mode)), pia.Plan(switch=mode))
+              for mode in ("smooth", "step"))
+    print(f"W_a switch smooth: {sm}\nW_a switch step: {st}")
+    assert sm["max_abs_qdd_filtered"] < pia.SWITCH_QDD_MAX
+    assert sm["max_abs_qdd_filtered"] < st["max_abs_qdd_filtered"]
+    assert sm["max_abs_qdd_raw"] < st["max_abs_qdd_raw"] and sm["max_abs_jerk_filtered"] < st["max_abs_jerk_filtered"]
