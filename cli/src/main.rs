@@ -8,6 +8,8 @@
 //!   evaluates the Rust robot model (FK, Jacobian, J̇q̇, M, C q̇, G) on a batch of states; the
 //!   Python cross-checks against MuJoCo and Pinocchio call it, so they test this code and not a
 //!   copy of its formulas.
+//! - `skillfmu rl init|sample|evaluate|update`: the steps of symmetric bimanual REPS on the two-WAM
+//!   rig (equations.md §H.5–H.6), orchestrated from Python (validation/…/symmetric_rl.py).
 
 mod args;
 mod demo;
@@ -15,6 +17,7 @@ mod learn;
 mod learn_bimanual;
 mod learn_profile;
 mod pack;
+mod rl;
 mod robot_eval;
 mod rollout;
 
@@ -22,12 +25,13 @@ use std::process::ExitCode;
 
 fn usage() -> String {
     format!(
-        "usage:\n  {}\n  {}\n  {}\n  {}\n  {}\n  skillfmu robot eval --robot <description.json>   (states as JSON on stdin, values as JSON on stdout)",
+        "usage:\n  {}\n  {}\n  {}\n  {}\n  {}\n  {}\n  skillfmu robot eval --robot <description.json>   (states as JSON on stdin, values as JSON on stdout)",
         learn::USAGE,
         learn_bimanual::USAGE,
         learn_profile::USAGE,
         rollout::USAGE,
-        pack::USAGE
+        pack::USAGE,
+        rl::USAGE
     )
 }
 
@@ -44,6 +48,7 @@ fn main() -> ExitCode {
         ["learn", "sigma-profile", rest @ ..] => learn_profile::run(rest),
         ["rollout", rest @ ..] => rollout::run(rest),
         ["pack", rest @ ..] => pack::run(rest),
+        ["rl", rest @ ..] => rl::run(rest),
         [] => {
             println!("{}", usage());
             Ok(())

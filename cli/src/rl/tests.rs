@@ -1,0 +1,177 @@
+//! Tests of the RL steps: the returns against hand-computed values, the pipeline through IK, the
+//! determinism of sample/evaluate, symmetric rollouts, and the REPS update.
+
+use super::evaluate::{evaluate, parse_range};
+use super::learning::{self, InitOptions};
+use super::reward::{self, Executed, FAILURE_PENALTY, SMOOTHNESS_WEIGHT};
+use super::rollout::{Executor, Variant};
+use super::task::{self, TaskKind, N_STEPS, VIA_STEPS};
+use controllers::promp::Basis;
+use nalgebra::Vector3;
+
+fn opts(task: TaskKind, variant: Variant, k: usize) -> InitOptions {
+    InitOptions {
+        task,
+        variant,
+        seed: 7,
+        wrong_surface: false,
+        k,
+        n_basis: learning::DEFAULT_N_BASIS,
+        epsilon: 0.5,
+        lambda: learning::DEFAULT_LAMBDA,
+        lambda_rho: learning::DEFAULT_LAMBDA_RHO,
+    }
+}
+
+/// Positions: arm a at step t is the via-point plus `offset[a]` at the via steps, something else
+/// elsewhere; joints: a ramp plus a single 0.1 rad kink at step 5 of joint 3.
+fn known_execution(offset: [Vector3<f64>; 2], failures: [usize; 2]) -> Executed {
+    let via = task::via_points();
+    let reached = std::array::from_fn(|a| {
+        (0..N_STEPS)
+            .map(|t| match VIA_STEPS.iter().position(|&v| v == t) {
+                Some(k) => via[a][k] + offset[a],
+                None => Vector3::new(9.0, 9.0, 9.0),
+            })
+            .collect()
+    });
+    let joints = std::array::from_fn(|_| {
+        (0..N_STEPS)
+            .map(|t| {
+                let mut q = [0.1 * t as f64; 7];
+                if t == 5 {
+                    q[3] += 0.1;
+                }
+                q
+            })
+            .collect()
+    });
+    Executed { reached, joints, failures }
+}
+
+#[test]
+fn test1_return_of_a_known_execution_is_the_analytic_value() {
+    let (o1, o2) = (Vector3::new(0.01, 0.0, 0.0), Vector3::new(0.0, -0.02, 0.02));
+    let ex = known_execution([o1, o2], [1, 2]);
+    let parts = reward::evaluate(TaskKind::Test1, &ex).unwrap();
+    // E = 2 via-points × (0.01² + 0.02² + 0.02²) = 2 × 9e-4; a ramp has zero second differences, the
+    // 0.1 kink contributes (−0.2)² at t = 5 and 0.1² at t = 4 and 6: 0.06 per arm.
+    let e = 2.0 * (1e-4 + 8e-4);
+    assert!((parts.task_error - e).abs() < 1e-15, "{}", parts.task_error);
+    assert!((parts.smoothness - 0.12).abs() < 1e-13, "{}", parts.smoothness);
+    assert_eq!(parts.failures, 3);
+    let want = -e - SMOOTHNESS_WEIGHT * 0.12 - 3.0 * FAILURE_PENALTY;
+    assert!((parts.total - want).abs() < 1e-15, "{} vs {want}", parts.total);
+}
+
+#[test]
+fn test2_return_of_a_known_execution_is_the_analytic_value() {
+    // Both arms displaced symmetrically about the path by ±(0, 0.1, 0) plus a common (0, 0, 0.01):
+    // the mid-point is the path + 1 cm in z at each of the 21 steps.
+    let reached: [Vec<Vector3<f64>>; 2] = std::array::from_fn(|a| {
+        let sign = if a == 0 { 1.0 } else { -1.0 };
+        (0..N_STEPS).map(|t| task::mid_path(t as f64 / (N_STEPS - 1) as f64) + Vector3::new(0.0, 0.1 * sign, 0.01)).collect()
+    });
+    let ex = Executed { reached, joints: [vec![[0.0; 7]; N_STEPS], vec![[0.0; 7]; N_STEPS]], failures: [0, 0] };
+    let parts = reward::evaluate(TaskKind::Test2, &ex).unwrap();
+    assert!((parts.total + N_STEPS as f64 * 1e-4).abs() < 1e-15, "{}", parts.total);
+}
+
+#[test]
+fn a_commanded_trajectory_through_the_via_points_reaches_them_through_ik_and_fk() {
+    let exec = Executor::new(Basis::with_default_width(8).unwrap()).unwrap();
+    let via = task::via_points();
+    let commanded: [Vec<Vector3<f64>>; 2] = std::array::from_fn(|a| {
+        (0..N_STEPS)
+            .map(|t| match VIA_STEPS.iter().position(|&v| v == t) {
+                Some(k) => via[a][k],
+                None => if a == 0 { task::nominal(t as f64 / 20.0) } else { task::mirror(&task::nominal(t as f64 / 20.0)) },
+            })
+            .collect()
+    });
+    let ex = exec.execute(&commanded);
+    assert_eq!(ex.failures, [0, 0], "the nominal motion and the via-points must be reachable");
+    let e = reward::task_error(TaskKind::Test1, &ex.reached).unwrap();
+    assert!(e < 1e-17, "via-point error {e} m² (IK + FK are exact to 1e-9 m)");
+    // The start configurations keep the nominal motion smooth and away from the joint limits.
+    let nominal: [Vec<Vector3<f64>>; 2] = std::array::from_fn(|a| {
+        (0..N_STEPS).map(|t| task::nominal(t as f64 / 20.0)).map(|p| if a == 0 { p } else { task::mirror(&p) }).collect()
+    });
+    let ex = exec.execute(&nominal);
+    assert_eq!(ex.failures, [0, 0]);
+    for a in 0..2 {
+        let s = reward::smoothness(&ex.joints[a]);
+        assert!(s < 0.01, "arm {a}: smoothness {s} rad² of the nominal motion");
+        let links = &exec.rig.arms[a].links;
+        let margin = ex.joints[a].iter().flat_map(|q| (0..7).map(move |j| (q[j] - links[j].lower).min(links[j].upper - q[j]))).fold(9.0, f64::min);
+        assert!(margin > 0.1, "arm {a}: {margin} rad from a joint limit");
+    }
+}
+
+#[test]
+fn the_initial_policy_is_reachable_and_sampling_and_evaluation_are_deterministic() {
+    for variant in [Variant::Dl, Variant::Sl, Variant::Rsl] {
+        let state = learning::init(&opts(TaskKind::Test1, variant, 4)).unwrap();
+        let s1 = learning::sample(&state).unwrap();
+        let s2 = learning::sample(&state).unwrap();
+        assert_eq!(s1.rollouts, s2.rollouts);
+        assert_eq!(s1.rollouts.len(), 5);
+        assert_eq!(s1.rollouts[4], state.mean, "the last rollout is the search mean");
+        let all = evaluate(TaskKind::Test1, &s1, [0, 5], false).unwrap();
+        let again = evaluate(TaskKind::Test1, &s2, [0, 5], false).unwrap();
+        assert_eq!(all.returns, again.returns);
+        let (a, b) = (evaluate(TaskKind::Test1, &s1, [0, 2], false).unwrap(), evaluate(TaskKind::Test1, &s1, [2, 5], false).unwrap());
+        assert_eq!([a.returns, b.returns].concat(), all.returns, "{variant:?}: chunks differ from the whole");
+        assert_eq!(all.details[4].ik_failures, 0, "{variant:?}: the initial mean policy must be reachable");
+        assert!(all.returns.iter().all(|r| r.is_finite() && *r < 0.0));
+    }
+}
+
+#[test]
+fn symmetric_learning_rollouts_are_reflections_of_arm_one_before_ik() {
+    let state = learning::init(&opts(TaskKind::Test2, Variant::Sl, 3)).unwrap();
+    let s = learning::sample(&state).unwrap();
+    let r = evaluate(TaskKind::Test2, &s, [0, 4], true).unwrap();
+    let plane = s.surface;
+    for d in &r.details {
+        let t = d.trajectories.as_ref().unwrap();
+        for (p1, p2) in t.commanded[0].iter().zip(&t.commanded[1]) {
+            let m = plane.reflect_point(&Vector3::from(*p1)).unwrap();
+            assert!((m - Vector3::from(*p2)).norm() < 1e-12, "{p1:?} reflects to {m:?}, arm 2 got {p2:?}");
+        }
+    }
+}
+
+#[test]
+fn wrong_surface_is_ten_degrees_and_five_centimetres_off_and_the_estimate_is_close() {
+    let (angle, offset) = task::plane_error(&task::wrong_plane()).unwrap();
+    assert!((angle - 10.0).abs() < 1e-12 && (offset - (0.05 - 0.1 * 10f64.to_radians().sin())).abs() < 1e-12, "{angle} {offset}");
+    let state = learning::init(&opts(TaskKind::Test1, Variant::Sl, 3)).unwrap();
+    let (a, o) = task::plane_error(&state.surface).unwrap();
+    assert!(a < 0.5 && o < 2e-3, "estimated plane {:?}: {a}°, {o} m", state.surface);
+}
+
+#[test]
+fn update_moves_the_mean_toward_the_better_samples_and_counts_iterations() {
+    let state = learning::init(&opts(TaskKind::Test1, Variant::Sl, 6)).unwrap();
+    let s = learning::sample(&state).unwrap();
+    // Return = −distance² of weight 0 to sample 2's: the update must move toward sample 2.
+    let target = s.rollouts[2][0];
+    let returns: Vec<f64> = s.rollouts.iter().map(|w| -(w[0] - target).powi(2)).collect();
+    let next = learning::update(&state, &s, &returns).unwrap();
+    assert_eq!(next.iteration, 1);
+    assert!((next.mean[0] - target).abs() < (state.mean[0] - target).abs());
+    let info = next.last_update.as_ref().unwrap();
+    assert!((info.sample_kl - 0.5).abs() < 1e-6 && info.reg_factor == 1.0, "{info:?}");
+    // Stale samples (of another iteration) are refused, naming both.
+    let err = learning::update(&next, &s, &returns).unwrap_err();
+    assert!(err.contains("iteration 0") && err.contains("iteration 1"), "{err}");
+}
+
+#[test]
+fn ranges_are_checked() {
+    assert_eq!(parse_range("0:31", 31).unwrap(), [0, 31]);
+    for bad in ["3:3", "0:32", "a:2", "5"] {
+        assert!(parse_range(bad, 31).unwrap_err().contains(bad));
+    }
+}
