@@ -25,11 +25,11 @@ pub struct InitOptions {
     pub lambda_rho: f64,
 }
 
-/// Defaults. M = 8 (24 weights per arm: enough for the 21-step motion with two via-points, small
-/// enough for K = 30). ε = 0.5 (§H.5). λ = 1e-4 m² (1 cm exploration per weight, half the
+/// Defaults. M = 8 (24 weights per arm: enough for the 15-step motion with two via-points, small
+/// enough for K = 25). ε = 0.5 (§H.5). λ = 1e-4 m² (1 cm exploration per weight, half the
 /// demonstrations' spread). λ_ρ = 1e-3 (≈ 1.8° on the normal and 3 cm on the offset: the H.6
 /// regulariser without which RSL stalls).
-pub const DEFAULT_K: usize = 30;
+pub const DEFAULT_K: usize = 25;
 pub const DEFAULT_N_BASIS: usize = 8;
 pub const DEFAULT_LAMBDA: f64 = 1e-4;
 pub const DEFAULT_LAMBDA_RHO: f64 = 1e-3;

@@ -21,9 +21,10 @@ use controllers::promp::{Rng, Surface};
 use controllers::robot::{Frame, Rig};
 use nalgebra::{Matrix3, Vector3};
 
-/// Rollout time grid: T evenly spaced normalised times s = k/(T − 1) (§H.1). 21 steps keep one
-/// rollout (2 × 21 analytic IK solves, §I.2) near 30 ms.
-pub const N_STEPS: usize = 21;
+/// Rollout time grid: T evenly spaced normalised times s = k/(T − 1) (§H.1). 15 steps keep one
+/// rollout (2 × 15 analytic IK solves of ≈ 0.6 ms, §I.2) near 20 ms, so the campaign of
+/// 8 cases × 10 seeds × 30 iterations × 26 rollouts fits the time budget on 2 cores.
+pub const N_STEPS: usize = 15;
 /// Samples per synthetic demonstration.
 pub const DEMO_SAMPLES: usize = 100;
 pub const N_DEMOS: usize = 8;
@@ -38,10 +39,10 @@ const START: [f64; 3] = [0.45, 0.30, 0.00];
 const END: [f64; 3] = [0.55, 0.15, 0.20];
 const LIFT: f64 = 0.10;
 
-/// Test 1: via-points of arm 1 at grid steps 7 and 14 (s = 0.35, 0.70), as offsets from the nominal
+/// Test 1: via-points of arm 1 at grid steps 5 and 10 (s = 5/14 ≈ 0.36, 10/14 ≈ 0.71), as offsets from the nominal
 /// motion (4–7 cm, larger than the demonstrations' spread, so the task needs learning); arm 2's are
 /// their reflections about y = 0.
-pub const VIA_STEPS: [usize; 2] = [7, 14];
+pub const VIA_STEPS: [usize; 2] = [5, 10];
 const VIA_OFFSETS: [[f64; 3]; 2] = [[0.04, -0.05, 0.06], [-0.03, 0.04, 0.05]];
 
 /// Test 2: the mid-point path is the demonstrations' nominal mid-point path (x(s), 0, z(s)) pushed
@@ -172,7 +173,8 @@ pub fn target_frame(p: &Vector3<f64>) -> Frame {
 
 /// Start configurations that warm-start each arm's first IK solve. Each is the IK solution of the
 /// arm's nominal start pose chosen (among those reached from 128 sign patterns of a ready pose) for a
-/// smooth nominal motion (joint second differences < 0.005 rad²) with the largest distance to the
+/// smooth nominal motion (joint second differences < 0.005 rad² on a 21-step grid, 0.011 on the
+/// 15-step one) with the largest distance to the
 /// joint limits along it (arm 1: 0.26 rad, arm 2: 0.69 rad; the limits of joint 5, [−4.76, 1.24], are
 /// not symmetric, so the arms do not use mirrored configurations). A generic ready pose put joint 6
 /// at its limit and made step 1 jump 0.7 rad across the swivel.

@@ -67,7 +67,7 @@ fn test1_return_of_a_known_execution_is_the_analytic_value() {
 #[test]
 fn test2_return_of_a_known_execution_is_the_analytic_value() {
     // Both arms displaced symmetrically about the path by ±(0, 0.1, 0) plus a common (0, 0, 0.01):
-    // the mid-point is the path + 1 cm in z at each of the 21 steps.
+    // the mid-point is the path + 1 cm in z at each of the 15 steps.
     let reached: [Vec<Vector3<f64>>; 2] = std::array::from_fn(|a| {
         let sign = if a == 0 { 1.0 } else { -1.0 };
         (0..N_STEPS).map(|t| task::mid_path(t as f64 / (N_STEPS - 1) as f64) + Vector3::new(0.0, 0.1 * sign, 0.01)).collect()
@@ -85,7 +85,7 @@ fn a_commanded_trajectory_through_the_via_points_reaches_them_through_ik_and_fk(
         (0..N_STEPS)
             .map(|t| match VIA_STEPS.iter().position(|&v| v == t) {
                 Some(k) => via[a][k],
-                None => if a == 0 { task::nominal(t as f64 / 20.0) } else { task::mirror(&task::nominal(t as f64 / 20.0)) },
+                None => if a == 0 { task::nominal(t as f64 / (N_STEPS - 1) as f64) } else { task::mirror(&task::nominal(t as f64 / (N_STEPS - 1) as f64)) },
             })
             .collect()
     });
@@ -95,13 +95,13 @@ fn a_commanded_trajectory_through_the_via_points_reaches_them_through_ik_and_fk(
     assert!(e < 1e-17, "via-point error {e} m² (IK + FK are exact to 1e-9 m)");
     // The start configurations keep the nominal motion smooth and away from the joint limits.
     let nominal: [Vec<Vector3<f64>>; 2] = std::array::from_fn(|a| {
-        (0..N_STEPS).map(|t| task::nominal(t as f64 / 20.0)).map(|p| if a == 0 { p } else { task::mirror(&p) }).collect()
+        (0..N_STEPS).map(|t| task::nominal(t as f64 / (N_STEPS - 1) as f64)).map(|p| if a == 0 { p } else { task::mirror(&p) }).collect()
     });
     let ex = exec.execute(&nominal);
     assert_eq!(ex.failures, [0, 0]);
     for a in 0..2 {
         let s = reward::smoothness(&ex.joints[a]);
-        assert!(s < 0.01, "arm {a}: smoothness {s} rad² of the nominal motion");
+        assert!(s < 0.02, "arm {a}: smoothness {s} rad² of the nominal motion");
         let links = &exec.rig.arms[a].links;
         let margin = ex.joints[a].iter().flat_map(|q| (0..7).map(move |j| (q[j] - links[j].lower).min(links[j].upper - q[j]))).fold(9.0, f64::min);
         assert!(margin > 0.1, "arm {a}: {margin} rad from a joint limit");

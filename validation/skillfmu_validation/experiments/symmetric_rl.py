@@ -11,9 +11,10 @@ by default, `--scheduler ADDRESS` for an existing cluster. Each Dask task is one
 need no shared file system, only the CLI (at the client's path, or `--worker-cli PATH`).
 
 Choices (all stated in results.json too):
-- K = 30 rollouts per iteration and 30 iterations (900 rollouts per run), 10 seeds per variant and test,
-  ε = 0.5, λ = 1e-4 and λ_ρ = 1e-3 (cli/src/rl/learning.rs); with 2 × 21 IK solves per rollout
-  (≈ 30 ms) this keeps the campaign near 20 min on 2 cores.
+- K = 25 rollouts per iteration and 30 iterations (750 rollouts per run), 10 seeds per variant and test,
+  ε = 0.5, λ = 1e-4 and λ_ρ = 1e-3 (cli/src/rl/learning.rs); with 2 × 15 IK solves per rollout
+  (≈ 20 ms) the campaign is ≈ 1300 CPU-s of rollouts, ≈ 11 min on 2 free cores (K = 30 with 21 time
+  steps measured 0.9 s per iteration on the shared machine: 36 min for the campaign).
 - The learning curve is the return of the search mean (the current policy), evaluated every iteration
   as an extra rollout (not used by the update); the mean return of the K samples is kept as well.
 - "Rollouts to reach 95 % of DL's final return" (§H.6 measures it as 95 % of DL's improvement, which is
@@ -49,10 +50,10 @@ from .. import paths, report  # noqa: E402
 
 NAME = "symmetric_rl"
 CLI = Path(os.environ.get("SKILLFMU_CLI", paths.REPO / "target" / "release" / "skillfmu"))
-K = 30
+K = 25
 ITERATIONS = 30
 SEEDS = 10
-CHUNK = 8                # rollouts per Dask task: 4 tasks per iteration of K + 1 = 31
+CHUNK = 7                # rollouts per Dask task: 4 tasks per iteration of K + 1 = 26
 CONCURRENT_RUNS = 4      # seed loops in flight, so the workers never wait for a sample/update step
 VARIANTS = ("dl", "sl", "rsl")
 # (task, variant, surface case); the wrong-surface case matters only where arm 2 is a reflection.
@@ -358,7 +359,7 @@ def main(argv: list[str] | None = None) -> int:
     res = {
         "experiment": NAME,
         "settings": {"K": args.k, "iterations": args.iterations, "seeds": args.seeds, "epsilon": 0.5,
-                     "lambda": 1e-4, "lambda_rho": 1e-3, "decay": 0.99, "n_basis": 8, "time_steps": 21,
+                     "lambda": 1e-4, "lambda_rho": 1e-3, "decay": 0.99, "n_basis": 8, "time_steps": 15,
                      "chunk": args.chunk, "dask_workers": n_workers, "scheduler": args.scheduler or "LocalCluster",
                      "returns": "R = -E - 1e-3 S - 0.1 F (cli/src/rl/reward.rs): E task error [m^2], S joint second"
                                 " differences [rad^2], F IK failures",
