@@ -8,7 +8,7 @@ import sys
 import traceback
 
 from . import bench_pinocchio, report
-from .experiments import admittance_contact, admittance_ftc_circle, admittance_robustness, exudyn_vs_mujoco, gravity_hold, lasa_reproduction, pouring_skill, rig_hold_track, wam_pd
+from .experiments import admittance_contact, admittance_ftc_circle, admittance_robustness, exudyn_vs_mujoco, gravity_hold, lasa_reproduction, pouring_skill, rig_hold_track, symmetric_rl, wam_pd
 
 # Each writes target/report/<name>/; total a few seconds each (benchmarks: target/report/benchmarks/).
 EXPERIMENTS = {"wam_pd": wam_pd.main, "gravity_hold": gravity_hold.main, "rig_hold_track": rig_hold_track.main,
@@ -19,7 +19,9 @@ EXPERIMENTS = {"wam_pd": wam_pd.main, "gravity_hold": gravity_hold.main, "rig_ho
                "admittance_ftc_circle": lambda: admittance_ftc_circle.main([]),
                # the same circle with sensor noise on q, qd and the wrench, 3 seeds x 2 k_inf: ~15 s
                "admittance_robustness": admittance_robustness.main,
-               "admittance_contact": admittance_contact.main}  # CartesianDmp -> AdmittanceFtc, 10 N push: ~2 s
+               "admittance_contact": admittance_contact.main,  # CartesianDmp -> AdmittanceFtc, 10 N push: ~2 s
+               # DL/SL/RSL REPS on the two-WAM rig through Dask, 8 cases x 10 seeds x 30 iterations: ~15-25 min
+               "symmetric_rl": lambda: symmetric_rl.main([])}
 
 
 def main() -> int:
