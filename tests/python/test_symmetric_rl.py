@@ -27,7 +27,7 @@ SYMMETRY_TOL_M = 1e-9
 def client():
     if not rl.CLI.is_file():
         pytest.fail(f"{rl.CLI} is not built: cargo build --release -p skillfmu-cli (or set SKILLFMU_CLI)")
-    cluster = rl.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    cluster = rl.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0")
     with rl.Client(cluster) as c:
         yield c
     cluster.close()
@@ -45,6 +45,7 @@ def test_every_variant_improves_and_no_return_is_nan(campaign):
         for r in runs:
             assert all(math.isfinite(x) for x in r["policy_return"] + r["sample_mean_return"]), cfg
         first, last = rl.curves(runs, "policy_return")[0][[0, -1]]
+        print(f"{cfg}: policy cost {-first:.3e} -> {-last:.3e} (ratio {last / first:.2f})")
         assert last > first, f"{cfg}: mean policy return {first:.3e} -> {last:.3e}"
         assert -last < COST_RATIO * -first, f"{cfg}: cost {-first:.3e} -> {-last:.3e}, ratio {last / first:.2f}"
 
@@ -54,6 +55,7 @@ def test_rsl_turns_a_wrong_plane_toward_the_true_one(campaign):
     for r in runs:
         assert abs(r["surface_error_deg"][0] - 10.0) < 1e-9
     after = rl.curves(runs, "surface_error_deg")[0][-1]
+    print(f"RSL, wrong plane: angle error 10° -> {after:.2f}° (mean of {len(runs)} seeds)")
     assert after < WRONG_ANGLE_AFTER_DEG, f"RSL plane error {after:.2f}° after {ITERATIONS} iterations"
     assert all(r["surface_error_deg"][-1] < r["surface_error_deg"][0] for r in runs)
 

@@ -214,7 +214,7 @@ def measure_iteration_wall_time(worker_cli: str, k: int, chunk: int, work: Path,
     setups = [(None, 1), (None, 2)] if scheduler is None else [(scheduler, None)]
     for address, n in setups:
         cluster = None if address else LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                                    dashboard_address=None)
+                                                    dashboard_address=":0")
         with Client(address or cluster) as client:
             n = len(client.scheduler_info()["workers"])
             evaluate_distributed(client, worker_cli, "test1", text, 0, k + 1, chunk)  # warm-up
@@ -338,7 +338,7 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         timing = measure_iteration_wall_time(worker_cli, args.k, args.chunk, Path(tmp) / "timing", args.scheduler)
         cluster = None if args.scheduler else LocalCluster(n_workers=args.workers, threads_per_worker=1,
-                                                           processes=True, dashboard_address=None)
+                                                           processes=True, dashboard_address=":0")
         with Client(args.scheduler or cluster) as client:
             n_workers = len(client.scheduler_info()["workers"])
             print(f"campaign: {len(CONFIGS)} cases x {args.seeds} seeds x {args.iterations} iterations x K = {args.k} "
