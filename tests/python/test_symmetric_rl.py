@@ -1,10 +1,9 @@
 """Reduced symmetric-RL campaign (issue 7 items 5-6; equations.md §H.5-H.6): 3 seeds x 6 iterations of
-Test 1, K = 15, on a LocalCluster with 2 Dask workers (≈ 30 s on 2 free cores).
+Test 1, K = 15, on a LocalCluster with 2 Dask workers (32 s measured; 86 s while the full campaign ran).
 
-Margins (from the full campaign and this reduced run: after 6 iterations the policy cost has fallen to
-≈ 0.35 (DL), 0.15 (SL), 0.4 (RSL) of its initial value, RSL has turned a 10° wrong plane to ≈ 6°):
-every variant's cost must fall to below 0.8 of its initial value, and the wrong plane's angle error
-below 8.5°. Needs the CLI (target/release/skillfmu or SKILLFMU_CLI).
+Margins (measured in this reduced run: after 6 iterations the seed-mean policy cost is 0.52 (DL),
+0.32 (SL), 0.48 (RSL) of its initial value, and RSL has turned the 10° wrong plane to 5.0°): every
+variant's cost must fall below 0.8 of its initial value, and the wrong plane's angle error below 8.5°. Needs the CLI (target/release/skillfmu or SKILLFMU_CLI).
 """
 from __future__ import annotations
 
