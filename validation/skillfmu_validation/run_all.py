@@ -8,7 +8,7 @@ import sys
 import traceback
 
 from . import bench_pinocchio, report
-from .experiments import admittance_contact, admittance_ftc_circle, admittance_robustness, exudyn_vs_mujoco, gravity_hold, kinesthetic_refinement, lasa_reproduction, peg_in_hole_assembly, pouring_skill, rig_hold_track, wam_pd
+from .experiments import admittance_contact, admittance_ftc_circle, admittance_robustness, exudyn_vs_mujoco, gravity_hold, kinesthetic_refinement, lasa_reproduction, peg_in_hole_assembly, pouring_skill, rig_hold_track, symmetric_rl, wam_pd
 
 # Each writes target/report/<name>/; total a few seconds each (benchmarks: target/report/benchmarks/).
 EXPERIMENTS = {"wam_pd": wam_pd.main, "gravity_hold": gravity_hold.main, "rig_hold_track": rig_hold_track.main,
@@ -22,7 +22,9 @@ EXPERIMENTS = {"wam_pd": wam_pd.main, "gravity_hold": gravity_hold.main, "rig_ho
                "admittance_contact": admittance_contact.main,  # CartesianDmp -> AdmittanceFtc, 10 N push: ~2 s
                # BimanualDmp driven by an operator's speed factor, 3 refinement cycles (§D.2-D.3): ~35 s
                "kinesthetic_refinement": kinesthetic_refinement.main,
-               "peg_in_hole_assembly": lambda: peg_in_hole_assembly.main([])}  # BimanualImpedance, 4 misalignments: ~30 s
+               "peg_in_hole_assembly": lambda: peg_in_hole_assembly.main([]),  # BimanualImpedance, 4 misalignments: ~30 s
+               # DL/SL/RSL REPS on the two-WAM rig through Dask, 8 cases x 10 seeds x 30 iterations: ~15-25 min
+               "symmetric_rl": lambda: symmetric_rl.main([])}
 
 
 def main() -> int:
