@@ -1,11 +1,12 @@
 """Issue 6 item 4: BimanualImpedance on the MuJoCo peg-in-hole scene (experiments/peg_in_hole_assembly.py).
 
-Subset of the experiment's sweep (misalignment 1 and 3 mm; the full 0.5-3 mm sweep runs in the
-experiment's main): per misalignment one refinement pass (kappa fixed, estimator on, operator probe,
-W_a = 1), the Σ(x) profile encoded with `skillfmu learn sigma-profile` from the contact-latched samples,
-then the autonomous run (W_a = 0 during the insertion, raised-cosine switch to 1 before the absolute
-phase; tools given to the FMU as payloads) with fixed stiffness and with adaptation; plus, at 1 mm, the
-same adapted run with an abrupt W_a step. ~35-45 s.
+Subset of the experiment's sweep (misalignment 1 and 3 mm; the full 0.5-3 mm sweep and the estimator
+study run in the experiment's main): per misalignment one refinement pass (kappa fixed, estimator on with
+alpha_s = 0.999 and the wrenches low-passed at 10 ms, operator probe, W_a = 1), the Σ(x) profile encoded
+with `skillfmu learn sigma-profile` from the contact-latched samples, then the autonomous run (W_a = 0 during
+the insertion, raised-cosine switch to 1 before the absolute phase with the absolute reference re-anchored
+at its start; tools given to the FMU as payloads) with fixed stiffness and with adaptation; plus, at 1 mm
+with fixed stiffness, the W_a step, ramp and ramp + re-anchoring variants. ~35-45 s.
 
 Asserted, with the bounds and why:
   * completion: depth at the end of the relative phase >= 95 % of the 40 mm target and the peg tip inside
@@ -13,14 +14,20 @@ Asserted, with the bounds and why:
   * the torques the FMU returns are finite and within the joint limits (it clamps; tolerance 1e-9
     relative), MuJoCo reports no BADQACC and no other warning;
   * the encoded Σ, averaged over the insertion segment (peg in the straight bore during the refinement
-    pass), is larger across the insertion axis (rel x, y) than along it (rel z);
+    pass), is larger across the insertion axis (rel x, y) than along it (rel z) by SIGMA_ALONG_FACTOR_MIN = 30
+    (measured 90-100 at 0.5-3 mm with the 10 ms wrench filter; 2 with raw wrenches), and the adapted K along
+    the bore stays above K_ALONG_MIN = 600 N/m (mean in the insertion segment; measured 770-810);
   * with adaptation, the stiffness across the insertion axis reaches K_min = 100 N/m somewhere in the
     insertion segment and its mean there is below kappa;
   * the 10 ms-filtered steady lateral force (mean over the hold after the insertion, before the W_a switch)
     with adaptation is below the fixed-stiffness one by at least FORCE_FACTOR_MIN = 5 (measured 9.98-10.0 =
     kappa / K_min at 1-3 mm; margin 2x) for misalignments >= 1 mm;
-  * W_a switch (item 4c): the 10 ms-filtered max |qdd| in the window around the raised-cosine switch is below
-    SWITCH_QDD_MAX = 150 rad/s2 (measured 85) and below the abrupt step's (113); raw |qdd| and jerk reported;
+  * W_a switch (item 4c, fixed stiffness, 1 mm): the 10 ms-filtered max |qdd| in the window around the switch
+    with the ramp + re-anchoring (the default) is below REANCHOR_QDD_MAX = 10 rad/s2 (measured 1.3) and below
+    the step's (113) by REANCHOR_STEP_FACTOR = 20 (measured 89); the ramp alone stays below SWITCH_QDD_MAX =
+    150 rad/s2 (measured 85) and below the step; raw |qdd| and jerk ordered the same way; re-anchoring removes
+    the absolute error at the switch (< 1 um) and does not change the placement (seat error within 0.1 mm of
+    the ramp's, peak filtered fixture force within 10 %);
   * the payload parameters come from the MuJoCo inertials with principal axes = flange axes;
   * holding still with payloads and the default apparent masses drifts < 0.1 mm (measured 6.5 um).
   * the fixed-stiffness runs also complete (no jam is claimed: the chamfer guides the peg in).
@@ -69,7 +76,11 @@ def test_torques_finite_within_limits_and_mujoco_stable(case):
 
 def test_sigma_profile_high_across_low_along(case):
     s = case["sigma"]
-    assert s["sigma_across_mean"] > s["sigma_along_mean"], s
+    ratio = s["sigma_across_mean"] / s["sigma_along_mean"]
+    print(f"Σ across {s['sigma_across_mean']:.0f} / along {s['sigma_along_mean']:.0f} N/m = {ratio:.1f} "
+          f"(asserted > {pia.SIGMA_ALONG_FACTOR_MIN})")
+    assert s["sigma_along_mean"] >= 0 and ratio > pia.SIGMA_ALONG_FACTOR_MIN, s
+    assert case["metrics"]["adapted"]["K_along_inside_mean"] > pia.K_ALONG_MIN  # stiff along the insertion
 
 
 def test_adapted_stiffness_softens_across_the_insertion_axis(case):
@@ -125,9 +136,28 @@ def test_hold_drift_vanishes_with_payloads():
 def test_w_a_switch_is_smooth():
     scene = ph.Scene(misalignment=0.001)
     init = ph.initial_configuration(scene, pia.STANDOFF)
-    sm, st = (pia.switch_metrics(pia.execute(scene, init, False, None, pia.Plan(switch=mode)), pia.Plan(switch=mode))
-              for mode in ("smooth", "step"))
-    print(f"W_a switch smooth: {sm}\nW_a switch step: {st}")
-    assert sm["max_abs_qdd_filtered"] < pia.SWITCH_QDD_MAX
-    assert sm["max_abs_qdd_filtered"] < st["max_abs_qdd_filtered"]
-    assert sm["max_abs_qdd_raw"] < st["max_abs_qdd_raw"] and sm["max_abs_jerk_filtered"] < st["max_abs_jerk_filtered"]
+    assert pia.Plan().reanchors  # the experiment's default
+    cmp = pia.switch_comparison(scene, init, None, adapt=False)
+    st, rp, ra = (cmp[k]["metrics"] for k in ("step", "ramp", "ramp_reanchor"))
+    for k in ("step", "ramp", "ramp_reanchor"):
+        m = cmp[k]["metrics"]
+        print(f"W_a switch {k}: max |qd| {m['max_abs_qd']:.3f} rad/s, max |qdd| filtered {m['max_abs_qdd_filtered']:.2f} "
+              f"(raw {m['max_abs_qdd_raw']:.1f}) rad/s2, jerk {m['max_abs_jerk_filtered']:.0f} rad/s3, abs error at "
+              f"switch {m['abs_pos_error_at_switch_mm']:.3g} mm; placement {m['placement']}")
+    # re-anchoring (default)
+    assert ra["max_abs_qdd_filtered"] < pia.REANCHOR_QDD_MAX
+    assert ra["max_abs_qdd_filtered"] * pia.REANCHOR_STEP_FACTOR < st["max_abs_qdd_filtered"]
+    assert ra["max_abs_qdd_raw"] < rp["max_abs_qdd_raw"] and ra["max_abs_jerk_filtered"] < rp["max_abs_jerk_filtered"]
+    assert ra["max_abs_qd"] < 0.5 * rp["max_abs_qd"]
+    assert ra["abs_pos_error_at_switch_mm"] < 1e-3 and rp["abs_pos_error_at_switch_mm"] > 1.0
+    # the ramp alone (kept from before)
+    assert rp["max_abs_qdd_filtered"] < pia.SWITCH_QDD_MAX
+    assert rp["max_abs_qdd_filtered"] < st["max_abs_qdd_filtered"]
+    assert rp["max_abs_qdd_raw"] < st["max_abs_qdd_raw"] and rp["max_abs_jerk_filtered"] < st["max_abs_jerk_filtered"]
+    # placement unchanged by re-anchoring
+    pa, pr = ra["placement"], rp["placement"]
+    assert abs(pa["seat_error_norm_mm"] - pr["seat_error_norm_mm"]) < 0.1 and pa["seat_error_norm_mm"] < 1.0
+    assert pa["fixture_force_peak_filtered_N"] == pytest.approx(pr["fixture_force_peak_filtered_N"], rel=0.1)
+    for c in cmp.values():
+        r = c["run"]
+        assert r.badqacc == 0 and r.warnings == 0 and r.saturation_episodes == 0

@@ -11,7 +11,11 @@ cosim_arms: mj_step1 -> set inputs -> fmi2DoStep(t, h) -> get torques -> ctrl ->
      `fixture_seat` (PRESS = 2 mm below the seat: the tube's flat then presses on the slot floor with
      ~ K_a PRESS), then a hold. W_a is 0 during phase 1 (seed 004 §V: "only the relative part of the
      task") and is switched to 1 before the lowering starts, i.e. before any absolute contact (issue 6
-     item 4c); the switch is a raised-cosine ramp of T_SWITCH = 0.2 s (or, for comparison, a step).
+     item 4c); the switch is a raised-cosine ramp of T_SWITCH = 0.2 s (or, for comparison, a step), and at its
+     start the master re-anchors the absolute reference to the actual absolute pose (MuJoCo tool poses
+     through the §E.1 map with HOLE_OFFSET) and blends it back to the planned path by minimum jerk over
+     T_REANCHOR = 0.5 s (Reanchor; FINDINGS[4]: without it the ramp removes the absolute drift of the
+     W_a = 0 phase almost as abruptly as a step).
      The peg and tube are given to the FMU as payloads (payload_params, from the MuJoCo inertials), so
      their weights are compensated and the free absolute pose does not sink (FINDINGS).
 
@@ -20,7 +24,9 @@ of the DMP phase, for which `skillfmu learn sigma-profile`'s basis is evenly spa
 exp(-4 i/(N-1))), T_TASK = the whole task duration, so x runs from 1 to e^-4 = 0.018.
 
 Refinement pass (simplified, stated): the same nominal motion with fixed stiffness kappa and
-`estimate_stiffness = true` (the FMU's online §E.4 estimator), W_a = 1 throughout (FINDINGS[2]: the
+`estimate_stiffness = true` (the FMU's online §E.4 estimator, alpha_s = REFINE_ALPHA_S = 0.999, and the
+wrenches fed to it low-passed at REFINE_WRENCH_TAU = 10 ms in this pass only: FINDINGS[3]; the raw wrenches'
+friction flicker made Σ along the bore high), W_a = 1 throughout (FINDINGS[2]: the
 one-sided probe would carry a free pair away). Seed 004 has a
 person push the robot along the nominal path during refinement; here the nominal motion drives the
 insertion and an OPERATOR model probes the constraint: once the peg is inside the straight bore (depth
@@ -39,8 +45,10 @@ Measurements (per run): the 10 ms low-pass (peg_in_hole.lowpass, §E.5 note) of 
 applies to the peg (ft_wrenches, arm 1), split into the component along the bore axis and the
 lateral magnitude; insertion depth and time to 95 % of the target depth; the K in use (FMU outputs)
 across (rel x, y) and along (rel z) the insertion axis; joint velocities and accelerations (finite
-differences of MuJoCo's qvel) around the W_a switch; max |tau|/limit, saturation episodes, MuJoCo
-warnings.
+differences of MuJoCo's qvel) around the W_a switch for a step, the ramp and the ramp + re-anchoring, with
+the fixture placement outcome (switch_metrics, placement_metrics); max |tau|/limit, saturation episodes,
+MuJoCo warnings. sigma_study (full run, 1 and 3 mm): Σ across / along and the adapted insertion per
+refinement estimator setting (alpha_s 0.995 / 0.999 / 0.9995, raw or 10 ms-filtered wrenches).
 
     PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.peg_in_hole_assembly [--quick]
 """
@@ -73,6 +81,7 @@ T_HOLD1 = 0.7             # s, hold after the insertion
 T_SWITCH = 0.2            # s, W_a 0 -> 1 ramp, inside the hold, ends before the lowering
 T_LOW = 2.0               # s, absolute lowering (minimum jerk)
 T_HOLD2 = 0.8             # s
+T_REANCHOR = 0.5          # s, minimum-jerk blend of the re-anchored absolute reference back to the plan
 T_TASK = T_INS + T_HOLD1 + T_LOW + T_HOLD2
 ALPHA_X = 4.0             # phase x = exp(-ALPHA_X t / T_TASK)
 PRESS = 0.002             # m, nominal p_a goes this far below the fixture seat
@@ -87,6 +96,8 @@ COMPLETION = 0.95         # of the target depth
 FORCE_FACTOR_MIN = 5.0    # asserted: adapted steady lateral force below fixed by this factor at >= 1 mm (measured 9.98-10.0
 #                           = kappa / K_min, results.json; the peak, at the chamfer before the segment, drops 1.0-1.4x)
 SWITCH_QDD_MAX = 150.0    # rad/s2, asserted bound on the 10 ms-filtered max |qdd| around the smooth W_a switch (measured 85; step 113)
+REANCHOR_QDD_MAX = 10.0   # rad/s2, asserted bound with ramp + re-anchoring (measured 1.3 fixed / 1.3 adapted, 1 mm)
+REANCHOR_STEP_FACTOR = 20.0  # asserted: step's filtered max |qdd| / re-anchored one > this (measured 87-89)
 PROFILE_BASIS = 30
 
 
@@ -110,6 +121,16 @@ class Plan:
     absolute_phase: bool = True     # lower onto the fixture after the insertion
     operator: bool | str = False    # refinement probe (module docstring): True = one-sided, "balanced"
     t_end: float = T_TASK
+    reanchor_s: float = T_REANCHOR  # > 0: re-anchor the absolute reference at the switch, blend over this (s)
+
+    @property
+    def t_anchor(self) -> float:
+        """When W_a starts to rise: the ramp's start, or the step."""
+        return self.t_switch0 + (0.5 * T_SWITCH if self.switch == "step" else 0.0)
+
+    @property
+    def reanchors(self) -> bool:
+        return self.reanchor_s > 0 and self.w_a_insertion < 1.0
 
     @property
     def t_low0(self) -> float:
@@ -122,6 +143,35 @@ class Plan:
             u = min(max((t - self.t_switch0) / T_SWITCH, 0.0), 1.0)
             s = 0.5 * (1 - math.cos(math.pi * u))
         return self.w_a_insertion + (1.0 - self.w_a_insertion) * s
+
+
+class Reanchor:
+    """Master-side re-anchoring of the absolute reference at the W_a switch (item 4c). At t0 (W_a starts
+    to rise) the absolute reference jumps to the ACTUAL absolute pose (MuJoCo tool poses through the §E.1
+    map with HOLE_OFFSET, ph.scene_absolute_relative) with zero velocity and acceleration of the offset,
+    and the offset to the plan then decays with a minimum-jerk profile over T:
+        p_ref = p_n + (1 - s) dp,  v_ref = v_n - (s'/T) dp,  a_ref = a_n - (s''/T^2) dp,
+        q_ref = exp((1 - s) phi / 2) q_n,  omega_ref = omega_n - (s'/T) phi,  omegadot_ref = ... - (s''/T^2) phi
+    with dp = p_act - p_n(t0), phi = 2 log(q_act q_n(t0)^*) (world axes, the FMU's omega convention; q_n is
+    constant here, so the rotation axis of the offset is fixed and these derivatives are exact).
+    s(0) = s'(0) = s''(0) = 0: at t0 the absolute error is zero and the reference velocity is the plan's."""
+
+    def __init__(self, t0: float, T: float, p_act, q_act, p_n, q_n):
+        self.t0, self.T = t0, T
+        self.dp = np.asarray(p_act, float) - np.asarray(p_n, float)
+        q_act = np.asarray(q_act, float)
+        if np.dot(q_act, q_n) < 0:
+            q_act = -q_act
+        self.phi = 2.0 * ph.quat_log(ph.quat_mul(q_act, ph.quat_conj(q_n)))
+
+    def apply(self, t, p, v, a, q, w, al):
+        u = (t - self.t0) / self.T
+        if u >= 1.0:
+            return p, v, a, q, w, al
+        s, sd, sdd = min_jerk(u)
+        c, cd, cdd = 1.0 - s, -sd / self.T, -sdd / self.T ** 2
+        return (p + c * self.dp, v + cd * self.dp, a + cdd * self.dp,
+                ph.quat_mul(ph.quat_exp(0.5 * c * self.phi), q), w + cd * self.phi, al + cdd * self.phi)
 
 
 class Nominal:
@@ -261,9 +311,12 @@ def _fixture_force(m, d, tube_body: int, fixture_body: int) -> np.ndarray:
 def simulate(scene: ph.Scene, plan: Plan, adapt: bool, estimate: bool, profile: Path | None = None,
              label: str = "", params: dict | None = None, init: ph.InitialConfiguration | None = None,
              progress: bool = True, params_phase2: dict | None = None, hold: bool = False,
-             payload: bool = True) -> Run:
+             payload: bool = True, wrench_tau: float | None = None) -> Run:
     """One co-simulation. hold=True: the nominal stays at the start pose (no motion). payload=False: the
-    tools are not given to the FMU (its nominal model lacks them; reproduction of the old drift)."""
+    tools are not given to the FMU (its nominal model lacks them; reproduction of the old drift).
+    wrench_tau: the wrenches fed to the FMU are first-order low-passed with this time constant (ph.lowpass's
+    recursion, run online; the logged w1/w2 stay raw, the fed ones are in extra['w1_fed'], ['w2_fed']).
+    plan.reanchors: the absolute reference is re-anchored at plan.t_anchor (Reanchor)."""
     init = init or ph.initial_configuration(scene, STANDOFF)
     m, d = ph.load_model(scene, init.q1, init.q2)
     r = rig_mod.load(ph.RIG)
@@ -291,10 +344,13 @@ def simulate(scene: ph.Scene, plan: Plan, adapt: bool, estimate: bool, profile: 
         u[SL["w_a"]] = u[SL["al_a"]] = u[SL["w_r"]] = u[SL["al_r"]] = 0.0
         logs = {k: np.zeros((steps, n)) for k, n in (("q", 14), ("qd", 14), ("tau", 14), ("K", 12), ("sigma", 12),
                                                      ("e", 12), ("w1", 6), ("axis", 3), ("pa", 3), ("pa_n", 3),
-                                                     ("ffix", 3), ("op", 3), ("w2", 6))}
+                                                     ("ffix", 3), ("op", 3), ("w2", 6), ("mouth", 3),
+                                                     ("w1_fed", 6), ("w2_fed", 6))}
         t_log = np.arange(steps) * h
         w_a_log, depth, lat = np.zeros(steps), np.zeros(steps), np.zeros(steps)
         w1 = w2 = np.zeros(6)
+        w1_in = w2_in = None
+        anchor = None
         p2_port = fmu.port(list(params_phase2)) if params_phase2 else None
         op_on = None
         dostep_warn = 0
@@ -331,9 +387,24 @@ def simulate(scene: ph.Scene, plan: Plan, adapt: bool, estimate: bool, profile: 
                     d.xfrc_applied[body, :3] = sign * fop
                     d.xfrc_applied[body, 3:] = np.cross(pt - d.xipos[body], sign * fop)
             p_a, v_a, a_a, p_r, v_r, a_r = nom.at(0.0 if hold else t)
+            q_a_ref, w_a_ref, al_a_ref = nom.q_a, np.zeros(3), np.zeros(3)
+            if plan.reanchors and anchor is None and t >= plan.t_anchor - 0.5 * h:
+                act_c = ph.scene_absolute_relative(ph.tool_poses(m, d))  # after mj_step1: current poses
+                anchor = Reanchor(t, plan.reanchor_s, act_c["p_a"], act_c["q_a"], p_a, nom.q_a)
+            if anchor is not None:
+                p_a, v_a, a_a, q_a_ref, w_a_ref, al_a_ref = anchor.apply(t, p_a, v_a, a_a, q_a_ref, w_a_ref, al_a_ref)
+            u[SL["q_a"]], u[SL["w_a"]], u[SL["al_a"]] = q_a_ref, w_a_ref, al_a_ref
+            if wrench_tau:
+                kf = h / (wrench_tau + h)
+                w1_in = w1.copy() if w1_in is None else w1_in + kf * (w1 - w1_in)
+                w2_in = w2.copy() if w2_in is None else w2_in + kf * (w2 - w2_in)
+                fed1, fed2 = w1_in, w2_in
+            else:
+                fed1, fed2 = w1, w2
             u[SL["q1"]], u[SL["qd1"]] = d.qpos[dof[:7]], d.qvel[dof[:7]]
             u[SL["q2"]], u[SL["qd2"]] = d.qpos[dof[7:]], d.qvel[dof[7:]]
-            u[SL["w1"]], u[SL["w2"]] = w1, w2
+            u[SL["w1"]], u[SL["w2"]] = fed1, fed2
+            logs["w1_fed"][k], logs["w2_fed"][k] = fed1, fed2
             u[SL["p_a"]], u[SL["v_a"]], u[SL["a_a"]] = p_a, v_a, a_a
             u[SL["p_r"]], u[SL["v_r"]], u[SL["a_r"]] = p_r, v_r, a_r
             wa = plan.w_a(t)
@@ -352,6 +423,7 @@ def simulate(scene: ph.Scene, plan: Plan, adapt: bool, estimate: bool, profile: 
             logs["pa"][k] = ph.scene_absolute_relative(ph.tool_poses(m, d))["p_a"]
             logs["pa_n"][k] = p_a
             logs["axis"][k] = -d.site_xmat[mouth].reshape(3, 3)[:, 2]
+            logs["mouth"][k] = d.site_xpos[mouth]
             depth[k], lat[k] = ph.insertion_depth(m, d), ph.lateral_offset(m, d)
             logs["op"][k] = fop
             w_a_log[k] = wa
@@ -370,7 +442,11 @@ def simulate(scene: ph.Scene, plan: Plan, adapt: bool, estimate: bool, profile: 
     return Run(label, scene, t_log, phase(t_log), logs["q"], logs["qd"], logs["tau"], logs["K"], logs["sigma"],
                logs["e"], w_a_log, logs["w1"], logs["axis"], depth, lat, logs["pa"], logs["pa_n"], logs["ffix"],
                logs["op"], tau_limit, int(sat), sum(int(w.number) for w in d.warning), badqacc(d), dostep_warn, wall,
-               w2=logs["w2"])
+               w2=logs["w2"], extra={"mouth": logs["mouth"], "w1_fed": logs["w1_fed"], "w2_fed": logs["w2_fed"],
+                                     "wrench_tau": wrench_tau,
+                                     "reanchor": None if anchor is None else {
+                                         "t0_s": anchor.t0, "T_s": anchor.T, "dp_mm": (1e3 * anchor.dp).tolist(),
+                                         "phi_rad": anchor.phi.tolist()}})
 
 
 # ---------------------------------------------------------------- controller configuration
@@ -396,20 +472,30 @@ FINDINGS = [
     "error, the W_a switch then pulls it back at up to 45 rad/s). A balanced push (+f on arm 1, -f on arm 2, "
     "line of action through the peg tip; Plan(operator='balanced')) keeps W_a = 0 but wedges the peg "
     "(lateral force 60-150 N filtered from a 10-20 N push, joint speeds up to 27 rad/s at 2 rev/s).",
-    "Sigma along the bore is high (7000-9000 N/m in the insertion segment), not low: the FMU estimator "
-    "(raw F/T input, 0.2 s window) regresses the sliding friction (0.3 x the probe's normal force, ~6 N, "
-    "flickering raw) on an insertion displacement of a few mm per window; a steady (non-rotating) push gives "
-    "the same along and only ~2-3e3 across (then across < along). So K along also drops to ~K_min and "
-    "the adapted insertion is slower at 2-3 mm (t95 3.5 s vs 2.6 s); Sigma across > Sigma along still holds "
-    "(~2x) with the rotating probe. The estimator's ridges are not FMU parameters.",
-    "W_a switch (item 4c, 1 mm): the raised-cosine ramp over 0.2 s lowers the 10 ms-filtered max |qdd| only from "
-    "113 to 85 rad/s2 (raw 419 -> 139, jerk 3.8e4 -> 8.1e3); wrist joints 5 and 7 still reach 1.8 rad/s (step "
-    "1.9) within 30 ms of the ramp's start. Cause: J_e = [W_a J_a; J_r] and the absolute error is weighted by "
-    "W_a too, so the absolute task's authority is scale-invariant in W_a once W_a^2 J_a H^-1 J_a^T exceeds "
-    "lambda = 1e-3: the ramp acts like a step at W_a of a few percent, removing at once the 7.3 mm / 0.012 rad "
-    "the free absolute pose drifted during the W_a = 0 insertion (dynamic coupling of the relative motion). "
-    "Not done: re-anchoring abs.p_ref to the actual pose at the switch and blending it back (would remove the "
-    "error step), or a W_a-dependent lambda in the FMU.",
+    "Sigma along the bore (item 4b): with the raw F/T wrenches fed to the FMU, Sigma along was 7000-9000 N/m in "
+    "the insertion segment (across ~15 000, ratio ~2) and K along dropped to ~K_min. Hypothesis tested: the "
+    "estimator's short window (alpha_s = 0.995, 0.2 s). Rejected: alpha_s 0.999 and 0.9995 leave Sigma along "
+    "unchanged (8250 / 8250 / 8250 N/m at 1 mm, 7310-7320 at 3 mm; sigma_study in results.json). What changes it "
+    "is the flicker of the raw friction contact forces: the same pass with both wrenches low-passed at 10 ms "
+    "before the FMU (refinement pass only) gives Sigma along 520-640 and across 56 000-59 000 N/m (ratio 88-102 at "
+    "every alpha_s and misalignment), so K along stays ~770-810 N/m (stiff along, compliant across, seed 004 "
+    "Fig. 7) while the steady lateral force reduction stays 10x. Refinement setting now: filter 10 ms, alpha_s "
+    "0.999. 0.999 rather than 0.995 because of the adapted run at 1 mm (t95 2.53 s vs 3.37 s); the slow runs in "
+    "the study (t95 3.4-4.3 s, some past the 3.7 s completion bound) are not K-along-limited: the peg stops at "
+    "~37.5 mm depth against a contact of the peg's side with the tube's wall/chamfer seam (tube_wall6 + "
+    "tube_chamfer6, ~1 N each, along force = K along x the tracking error, with K along 100 or 1000 alike) - a "
+    "sensitivity of the scene's contact geometry to small differences of the lateral path, reported, not fixed "
+    "here.",
+    "W_a switch (item 4c, 1 mm, adapted): a raised-cosine ramp over 0.2 s alone lowers the 10 ms-filtered max "
+    "|qdd| only from 113 to 85 rad/s2 (max |qd| 1.95 -> 1.85 rad/s): J_e = [W_a J_a; J_r] and the absolute error "
+    "is weighted by W_a too, so the absolute task's authority is scale-invariant in W_a once W_a^2 J_a H^-1 J_a^T "
+    "exceeds lambda = 1e-3, and the ramp acts like a step at W_a of a few percent, removing at once the 7.3 mm / "
+    "0.012 rad the free absolute pose drifted during the W_a = 0 insertion. Re-anchoring on the master side "
+    "(Reanchor: at the ramp's start the absolute reference is set to the actual absolute pose, the offset then "
+    "decays to the plan by minimum jerk over 0.5 s with consistent v/omega/a references) removes the error step "
+    "(abs error at the switch 1e-13 m): filtered max |qdd| 1.3 rad/s2 (88x below the step, 66x below the ramp), "
+    "max |qd| 0.20 rad/s, jerk 66 vs 3.8e4 / 8.1e3 rad/s3; the placement is unchanged (seat error 0.07 mm, "
+    "filtered peak fixture force 2.1 N in all three). Default now: ramp + re-anchoring.",
     "The previous 0.5 mm adapted result (20x the lateral force, 340 saturation episodes) was a peg knocked out of "
     "the bore: with unmodelled tool weights, 0.2 kg / 0.004 kg m2 apparent masses (force-feedback gain "
     "1/M_d) and that profile's K dropping to ~150-400 N/m already in the chamfer, a jolt at t = 1.6 s saturated "
@@ -447,8 +533,11 @@ def contact_latched(run: Run, on: float | None = None, off: float | None = None)
     rotation R_aᵀ does not change the norm). The FMU does not output its flags."""
     on = PARAMS_INSERTION["contact_threshold"] if on is None else on
     off = PARAMS_INSERTION["release_threshold"] if off is None else off
-    f1 = np.vstack([np.zeros(3), run.w1[:-1, :3]])
-    f2 = np.vstack([np.zeros(3), run.w2[:-1, :3]])
+    if run.extra.get("w1_fed") is not None:  # what the FMU was given at row k (filtered if wrench_tau)
+        f1, f2 = run.extra["w1_fed"][:, :3], run.extra["w2_fed"][:, :3]
+    else:
+        f1 = np.vstack([np.zeros(3), run.w1[:-1, :3]])
+        f2 = np.vstack([np.zeros(3), run.w2[:-1, :3]])
     norms = np.column_stack([np.linalg.norm(f1 + f2, axis=1), 0.5 * np.linalg.norm(f2 - f1, axis=1)])
     out = np.zeros(norms.shape, bool)
     state = [False, False]
@@ -544,6 +633,17 @@ def metrics(run: Run) -> dict:
 
 
 REFINE_W_A = 1.0
+# Refinement-pass estimator settings [choice, from sigma_study; FINDINGS[3]]: the wrenches fed to the FMU are
+# low-passed at 10 ms (the report filter, §E.5 note; an F/T sensor's own filter) and alpha_s = 0.999 (a 1 s
+# window instead of the FMU default 0.995 = 0.2 s). The filter is what matters: with raw wrenches Σ along is
+# 7-9e3 N/m at every alpha_s tried (0.995-0.9995); filtered it is ~600. alpha_s 0.999 rather than 0.995 because
+# of the adapted insertion at 1 mm (t95 2.53 s vs 3.37 s: a snag at the tube's wall/chamfer seam).
+REFINE_ALPHA_S = 0.999
+REFINE_WRENCH_TAU = 0.010    # s, low-pass of the wrenches fed to the FMU in the refinement pass (None: raw)
+SIGMA_STUDY_SETTINGS = ((0.995, None), (0.999, None), (0.9995, None), (0.995, 0.010), (0.999, 0.010),
+                        (0.9995, 0.010))  # (alpha_s, wrench_tau); the first = the previous setting
+SIGMA_ALONG_FACTOR_MIN = 30.0   # asserted: Σ across > this x Σ along (measured 90-100 at 0.5-3 mm)
+K_ALONG_MIN = 600.0             # N/m, asserted: adapted K along the bore, mean in the insertion segment (770-810)
 
 
 def in_bore(run: Run) -> bool:
@@ -556,10 +656,17 @@ def in_bore(run: Run) -> bool:
     return bool(not inside.any() or run.lateral[inside].max() < limit)
 
 
-def refinement(scene: ph.Scene, init, work: Path, operator: bool | str = True) -> tuple[Run, Path]:
+def refinement(scene: ph.Scene, init, work: Path, operator: bool | str = True, alpha_s: float | None = None,
+               wrench_tau: float | None | str = "default") -> tuple[Run, Path]:
+    """The refinement pass (module docstring) with the estimator's forgetting factor alpha_s (default
+    REFINE_ALPHA_S) and the wrenches fed to the FMU low-passed with wrench_tau (default REFINE_WRENCH_TAU;
+    None = raw); then the profile encoding."""
+    alpha_s = REFINE_ALPHA_S if alpha_s is None else alpha_s
+    wrench_tau = REFINE_WRENCH_TAU if wrench_tau == "default" else wrench_tau
     run = simulate(scene, Plan(operator=operator, w_a_insertion=REFINE_W_A), adapt=False, estimate=True, init=init,
-                   label=f"refine_{1e3 * scene.misalignment:g}mm", params=PARAMS_INSERTION,
-                   params_phase2=PARAMS_ABSOLUTE)
+                   label=f"refine_{1e3 * scene.misalignment:g}mm", params={**PARAMS_INSERTION, "alpha_s": alpha_s},
+                   params_phase2=PARAMS_ABSOLUTE, wrench_tau=wrench_tau)
+    run.extra["alpha_s"] = alpha_s
     return run, encode_profile(run, work)
 
 
@@ -567,6 +674,35 @@ def execute(scene: ph.Scene, init, adapt: bool, profile: Path | None, plan: Plan
     return simulate(scene, plan or Plan(), adapt=adapt, estimate=False, profile=profile, init=init,
                     label=f"{'adapted' if adapt else 'fixed'}_{1e3 * scene.misalignment:g}mm",
                     params=PARAMS_INSERTION, params_phase2=PARAMS_ABSOLUTE)
+
+
+def sigma_study(case: dict, work: Path, settings=SIGMA_STUDY_SETTINGS) -> list[dict]:
+    """Item 4b: the refinement pass and the adapted run per estimator setting (alpha_s, wrench_tau) at one
+    misalignment; the experiment's own setting is taken from the case (not rerun). Σ across / along (encoded,
+    insertion segment), t95, steady and peak lateral force, K across / along in the insertion segment."""
+    scene = case["scene"]
+    init = ph.initial_configuration(scene, STANDOFF)
+    mf = metrics(case["fixed"])
+    out = []
+    for alpha_s, tau in settings:
+        if (alpha_s, tau) == (REFINE_ALPHA_S, REFINE_WRENCH_TAU):
+            sg, ma, mr = case["sigma"], metrics(case["adapted"]), metrics(case["refine"])
+        else:
+            wd = work / f"sigma_{alpha_s:g}_{tau}"
+            wd.mkdir(parents=True, exist_ok=True)
+            ref, prof = refinement(scene, init, wd, alpha_s=alpha_s, wrench_tau=tau)
+            sg, mr = sigma_summary(prof, ref), metrics(ref)
+            ma = metrics(execute(scene, init, True, prof))
+        out.append({"misalignment_mm": 1e3 * scene.misalignment, "alpha_s": alpha_s, "wrench_tau_s": tau,
+                    "default": (alpha_s, tau) == (REFINE_ALPHA_S, REFINE_WRENCH_TAU),
+                    "sigma_across_mean": sg["sigma_across_mean"], "sigma_along_mean": sg["sigma_along_mean"],
+                    "across_over_along": sg["sigma_across_mean"] / max(sg["sigma_along_mean"], 1e-9),
+                    "t95_s": ma["insertion_time_s"], "t95_fixed_s": mf["insertion_time_s"], "completed": ma["completed"],
+                    "lateral_steady_N": ma["lateral_force_steady_N"], "lateral_steady_fixed_N": mf["lateral_force_steady_N"],
+                    "lateral_peak_N": ma["lateral_force_peak_N"], "K_across_inside_mean": ma["K_across_inside_mean"],
+                    "K_along_inside_mean": ma["K_along_inside_mean"], "saturation_episodes": ma["saturation_episodes"],
+                    "refinement_completed": mr["completed"]})
+    return out
 
 
 def sigma_summary(profile: Path, refine: Run) -> dict:
@@ -696,59 +832,105 @@ def switch_window(plan: Plan, t: np.ndarray) -> np.ndarray:
     return (t >= plan.t_switch0 - SWITCH_WINDOW[0]) & (t < min(t_end + SWITCH_WINDOW[1], plan.t_low0))
 
 
-def switch_metrics(run: Run, plan: Plan) -> dict:
-    """Item 4c: joint motion in the window around the W_a switch (before the lowering starts): max |qd|,
-    max |qdd| (finite differences of MuJoCo's qvel: raw, and after the 10 ms low-pass), max |jerk|
-    (difference of the filtered qdd), and the absolute-pose error the switch has to remove."""
+def placement_metrics(run: Run) -> dict:
+    """Fixture placement outcome: the tube's mid-axis point (mouth site + tube_length/2 into the bore; the
+    seat is defined for it, ph.fixture_seat) minus the seat, mean over the last 0.3 s, world axes (x across
+    the slot, y along it, z vertical: ~0 when the tube rests on the floor); the peak of the 10 ms-filtered
+    fixture contact force norm and its final mean."""
+    s, h = run.scene, run.h
+    mid = run.extra["mouth"] + 0.5 * s.tube_length * run.axis
+    err = mid[-300:].mean(axis=0) - ph.fixture_seat(s)
+    ff = np.linalg.norm(ph.lowpass(run.fixture_f, TAU_F, h), axis=1)
+    return {"seat_error_mm": (1e3 * err).tolist(), "seat_error_norm_mm": 1e3 * float(np.linalg.norm(err)),
+            "seat_error_cross_mm": 1e3 * float(np.hypot(err[0], err[2])),
+            "fixture_force_peak_filtered_N": float(ff.max()), "fixture_force_final_N": float(ff[-300:].mean()),
+            "placement_max_abs_qd": float(np.abs(run.qd[run.t >= Plan().t_low0]).max())}
+
+
+def _joint_motion(run: Run, w: np.ndarray) -> dict:
     h = run.h
-    w = switch_window(plan, run.t)
     qdd = np.vstack([np.zeros((1, 14)), np.diff(run.qd, axis=0) / h])
     qdd_f = ph.lowpass(qdd, TAU_F, h)
     jerk = np.vstack([np.zeros((1, 14)), np.diff(qdd_f, axis=0) / h])
-    k0 = int(np.argmax(run.t >= plan.t_switch0))
-    return {"switch": plan.switch, "T_switch_s": T_SWITCH if plan.switch == "smooth" else 0.0,
-            "window_s": [float(run.t[w][0]), float(run.t[w][-1])],
+    return {"window_s": [float(run.t[w][0]), float(run.t[w][-1])],
             "max_abs_qd": float(np.abs(run.qd[w]).max()), "max_abs_qdd_raw": float(np.abs(qdd[w]).max()),
             "max_abs_qdd_filtered": float(np.abs(qdd_f[w]).max()), "max_abs_jerk_filtered": float(np.abs(jerk[w]).max()),
-            "abs_pos_error_at_switch_mm": 1e3 * float(np.linalg.norm(run.e[k0, 0:3])),
-            "abs_rot_error_at_switch_rad": float(np.linalg.norm(run.e[k0, 3:6])),
             "max_tau_over_limit": float((np.abs(run.tau[w]) / run.tau_limit).max())}
 
 
-def switch_comparison(scene: ph.Scene, init, profile: Path | None, adapt: bool = True) -> dict:
-    """The same execution with the raised-cosine W_a ramp (T_SWITCH) and with an abrupt 0 -> 1 step (at the
-    ramp's midpoint); returns both runs and their switch_metrics."""
+def switch_metrics(run: Run, plan: Plan) -> dict:
+    """Item 4c: joint motion in the window around the W_a switch (before the lowering starts): max |qd|,
+    max |qdd| (finite differences of MuJoCo's qvel: raw, and after the 10 ms low-pass), max |jerk|
+    (difference of the filtered qdd), and the absolute-pose error the switch has to remove (FMU output
+    abs.e at the switch's start; ~0 with re-anchoring). 'blend_window': the same over the switch window
+    extended to 0.1 s past the end of the latest re-anchoring blend (the step's: t_switch0 + T_SWITCH/2 +
+    T_REANCHOR), the same window for every variant (the blend reaches into the lowering); plus the fixture placement outcome (placement_metrics)."""
+    w = switch_window(plan, run.t)
+    k0 = int(np.argmax(run.t >= plan.t_anchor - 0.5 * run.h))
+    wb = ((run.t >= plan.t_switch0 - SWITCH_WINDOW[0])
+          & (run.t < plan.t_switch0 + 0.5 * T_SWITCH + T_REANCHOR + SWITCH_WINDOW[1]))  # same for every variant
+    return {"switch": plan.switch, "T_switch_s": T_SWITCH if plan.switch == "smooth" else 0.0,
+            "reanchor_s": plan.reanchor_s if plan.reanchors else 0.0, "reanchor": run.extra.get("reanchor"),
+            **_joint_motion(run, w),
+            "abs_pos_error_at_switch_mm": 1e3 * float(np.linalg.norm(run.e[k0, 0:3])),
+            "abs_rot_error_at_switch_rad": float(np.linalg.norm(run.e[k0, 3:6])),
+            "abs_pos_error_max_after_switch_mm": 1e3 * float(np.linalg.norm(run.e[w & (run.t >= run.t[k0]), 0:3],
+                                                                             axis=1).max()),
+            "blend_window": _joint_motion(run, wb), "placement": placement_metrics(run)}
+
+
+SWITCH_VARIANTS = {"step": Plan(switch="step", reanchor_s=0.0), "ramp": Plan(switch="smooth", reanchor_s=0.0),
+                   "ramp_reanchor": Plan(switch="smooth", reanchor_s=T_REANCHOR)}
+
+
+def switch_comparison(scene: ph.Scene, init, profile: Path | None, adapt: bool = True,
+                      variants=tuple(SWITCH_VARIANTS)) -> dict:
+    """The same execution with an abrupt 0 -> 1 W_a step (at the ramp's midpoint), the raised-cosine ramp
+    (T_SWITCH), and the ramp with the absolute reference re-anchored at its start and blended back over
+    T_REANCHOR (Reanchor); returns the runs and their switch_metrics."""
     out = {}
-    for mode in ("smooth", "step"):
-        plan = Plan(switch=mode)
+    for name in variants:
+        plan = SWITCH_VARIANTS[name]
         run = execute(scene, init, adapt, profile, plan)
-        out[mode] = {"run": run, "plan": plan, "metrics": switch_metrics(run, plan)}
+        out[name] = {"run": run, "plan": plan, "metrics": switch_metrics(run, plan)}
     return out
 
 
+SWITCH_STYLE = {"step": ("--", "step"), "ramp": (":", f"raised cosine {T_SWITCH:g} s"),
+                "ramp_reanchor": ("-", f"raised cosine + re-anchoring ({T_REANCHOR:g} s blend)")}
+
+
 def fig_switch(cmp: dict, path: Path) -> Path:
+    """W_a, arm 1 and arm 2 joint velocities and the 10 ms-filtered joint accelerations (max over the 14
+    joints) around the switch, for every variant of switch_comparison."""
     plt = figures.plt
-    fig, ax = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
-    for mode, ls in (("smooth", "-"), ("step", "--")):
-        r, plan = cmp[mode]["run"], cmp[mode]["plan"]
-        w = (r.t >= plan.t_switch0 - 0.3) & (r.t < plan.t_low0 + 0.3)
-        ax[0].plot(r.t[w], r.w_a[w], "k", ls=ls, lw=1, label=f"W_a, {mode}")
+    fig, ax = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
+    for name, c in cmp.items():
+        ls, lab = SWITCH_STYLE[name]
+        r, plan = c["run"], c["plan"]
+        w = (r.t >= plan.t_switch0 - 0.3) & (r.t < plan.t_low0 + 0.6)
+        ax[0].plot(r.t[w], r.w_a[w], "k", ls=ls, lw=1, label=f"W_a, {lab}")
         for j in range(7):
-            ax[1].plot(r.t[w], r.qd[w, j], f"C{j}", ls=ls, lw=0.9, label=f"j{j + 1}" if mode == "smooth" else None)
+            ax[1].plot(r.t[w], r.qd[w, j], f"C{j}", ls=ls, lw=0.9, label=f"j{j + 1}" if name == "ramp_reanchor" else None)
             ax[2].plot(r.t[w], r.qd[w, 7 + j], f"C{j}", ls=ls, lw=0.9)
-    m_s, m_a = cmp["smooth"]["metrics"], cmp["step"]["metrics"]
+        qdd_f = ph.lowpass(np.vstack([np.zeros((1, 14)), np.diff(r.qd, axis=0) / r.h]), TAU_F, r.h)
+        m = c["metrics"]
+        ax[3].plot(r.t[w], np.abs(qdd_f[w]).max(axis=1), "k", ls=ls, lw=1,
+                   label=f"{lab}: max {m['max_abs_qdd_filtered']:.3g} rad/s2, |qd| {m['max_abs_qd']:.2g} rad/s")
     ax[0].set_ylabel("W_a")
     ax[0].legend(fontsize=7)
-    ax[0].set_title(f"W_a 0 -> 1 before the absolute phase: raised cosine over {T_SWITCH:g} s (solid) vs step (dashed); "
-                    f"max |qdd| (10 ms filtered) {m_s['max_abs_qdd_filtered']:.2g} vs {m_a['max_abs_qdd_filtered']:.2g} rad/s2",
-                    fontsize=8)
+    ax[0].set_title("W_a 0 -> 1 before the absolute phase (adapted, 1 mm): step (dashed), raised cosine (dotted),\n"
+                    "raised cosine + absolute reference re-anchored to the actual pose (solid)", fontsize=8)
     ax[1].set_ylabel("arm 1 qd [rad/s]")
     ax[2].set_ylabel("arm 2 qd [rad/s]")
     ax[1].legend(ncol=7, fontsize=7)
+    ax[3].set_ylabel("max_j |qdd_j| [rad/s2]\n(10 ms low-pass)")
+    ax[3].set_yscale("log")
+    ax[3].legend(fontsize=7)
     for a in ax:
-        a.axvline(cmp["smooth"]["plan"].t_low0, color="0.5", lw=0.8, ls=":")
+        a.axvline(next(iter(cmp.values()))["plan"].t_low0, color="0.5", lw=0.8, ls=":")
         a.grid(alpha=0.3)
-    ax[2].set_xlabel("t [s] (dotted: start of the lowering)")
+    ax[3].set_xlabel("t [s] (vertical dotted: start of the lowering)")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -819,12 +1001,19 @@ def main(argv: list[str] | None = None) -> int:
                 fig_k(first["adapted"], out_dir / "stiffness_in_use.png").name,
                 fig_qd(first["adapted"], out_dir / "joint_velocities.png").name,
                 fig_depth(cases, out_dir / "insertion_depth.png").name]
-        print(f"[{NAME}] W_a switch: raised cosine over {T_SWITCH:g} s vs step (adapted, 1 mm)", flush=True)
+        print(f"[{NAME}] W_a switch: step, raised cosine over {T_SWITCH:g} s, + re-anchoring over {T_REANCHOR:g} s "
+              "(adapted, 1 mm)", flush=True)
         c1 = cases.get(1.0) or first
         cmp = switch_comparison(c1["scene"], ph.initial_configuration(c1["scene"], STANDOFF), c1["profile"])
         res["w_a_switch"] = {k: v["metrics"] for k, v in cmp.items()}
         res["w_a_switch"]["misalignment_mm"] = 1e3 * c1["scene"].misalignment
+        res["w_a_switch"]["default"] = "ramp_reanchor" if Plan().reanchors else "ramp"
         figs.append(fig_switch(cmp, out_dir / "w_a_switch.png").name)
+        if not quick:
+            print(f"[{NAME}] Σ along the bore: refinement estimator settings (alpha_s, wrench filter) at 1 and 3 mm",
+                  flush=True)
+            res["sigma_study"] = [row for mis in (1.0, 3.0) if mis in cases
+                                  for row in sigma_study(cases[mis], Path(tmp) / f"study_{mis:g}mm")]
     print(f"[{NAME}] W_a = 0 drift (diagnostic) and the hold drift", flush=True)
     s1 = ph.Scene(misalignment=0.001)
     res["w_a_zero"] = w_a_zero_diagnostic(s1)
@@ -843,7 +1032,13 @@ def main(argv: list[str] | None = None) -> int:
                        "params_insertion": PARAMS_INSERTION, "params_absolute": PARAMS_ABSOLUTE,
                        "kappa": [1000, 300], "K_min": [100, 30], "mass": [2.0, 0.05], "profile_basis": PROFILE_BASIS,
                        "W_a": {"insertion": Plan().w_a_insertion, "refinement_pass": REFINE_W_A, "switch": "raised cosine",
-                               "T_switch_s": T_SWITCH, "t_switch0_s": Plan().t_switch0, "lowering_starts_s": Plan().t_low0},
+                               "T_switch_s": T_SWITCH, "t_switch0_s": Plan().t_switch0, "lowering_starts_s": Plan().t_low0,
+                               "reanchor_s": Plan().reanchor_s,
+                               "reanchor": "absolute reference set to the actual absolute pose at t_switch0, "
+                                           "offset decays by minimum jerk over reanchor_s (Reanchor)"},
+                       "refinement_estimator": {"alpha_s": REFINE_ALPHA_S, "wrench_filter_s": REFINE_WRENCH_TAU,
+                                                "wrench_filter": "first-order low-pass (ph.lowpass recursion) of "
+                                                                 "both wrenches fed to the FMU, refinement pass only"},
                        "sigma_samples": "rows where an engaged coordinate set's estimator contact is not latched are "
                                         "missing (sample_mask)",
                        "controller_model": "rig_lwr2 + payloads (peg 0.3 kg on arm 1, tube 0.4 kg on arm 2) from the MuJoCo inertials"}
@@ -853,19 +1048,26 @@ def main(argv: list[str] | None = None) -> int:
     res["all_completed"] = all(c["completed"] for c in allc)
     res["badqacc_warnings"] = sum(c["badqacc"] for c in allc)
     res["max_tau_over_limit"] = max(c["max_tau_over_limit"] for c in allc)
-    res["sigma_across_gt_along"] = all(v["sigma_profile"]["sigma_across_mean"] > v["sigma_profile"]["sigma_along_mean"]
+    res["sigma_across_gt_along"] = all(v["sigma_profile"]["sigma_across_mean"]
+                                       > SIGMA_ALONG_FACTOR_MIN * v["sigma_profile"]["sigma_along_mean"]
                                        for v in res["cases"].values())
+    res["sigma_across_over_along_min"] = min(v["sigma_profile"]["sigma_across_mean"] / v["sigma_profile"]["sigma_along_mean"]
+                                             for v in res["cases"].values())
     res["figures"] = figs
     res["wall_total_s"] = time.perf_counter() - wall0
     sw = res.get("w_a_switch")
-    res["switch_smoother"] = bool(sw and sw["smooth"]["max_abs_qdd_filtered"] < sw["step"]["max_abs_qdd_filtered"])
+    res["switch_smoother"] = bool(sw and sw["ramp_reanchor"]["max_abs_qdd_filtered"] < sw["ramp"]["max_abs_qdd_filtered"]
+                                  < sw["step"]["max_abs_qdd_filtered"])
     res["passed"] = bool(res["all_completed"] and res["badqacc_warnings"] == 0 and res["sigma_across_gt_along"]
                          and all(np.isfinite(c["max_tau_over_limit"]) for c in allc) and res["switch_smoother"])
     (out_dir / "results.json").write_text(json.dumps(res, indent=2, default=float) + "\n")
     for row in res["table"]:
         print("  " + " | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in row))
+    for row in res.get("sigma_study", []):
+        print("  Σ study " + " | ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in row.items()))
     print(json.dumps({k: res.get(k) for k in ("lateral_steady_reduction_factor_min_ge_1mm", "all_completed",
-                                              "badqacc_warnings", "sigma_across_gt_along", "w_a_switch", "w_a_zero",
+                                              "badqacc_warnings", "sigma_across_gt_along", "sigma_across_over_along_min",
+                                              "w_a_switch", "w_a_zero",
                                               "hold_drift", "passed", "wall_total_s")}, indent=1, default=float))
     report.write_index()
     return 0 if res["passed"] else 1
