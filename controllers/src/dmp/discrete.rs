@@ -4,6 +4,7 @@
 
 use super::basis::{RbfBasis, RbfFit, RbfForcing};
 use super::canonical::{CanonicalSystem, DmpParams, PhaseStep, Speed, TransformationSystem};
+use super::step_forcing::StepForcing;
 use super::forcing::{Forcing, ForcingData};
 use serde::{Deserialize, Serialize};
 
@@ -189,11 +190,8 @@ pub struct DiscreteDmp<F: ?Sized + Forcing = dyn Forcing> {
     state: DiscreteState,
     /// Current amplitude factors s (g − y₀ or 1).
     s: Vec<f64>,
-    f0: Vec<f64>,
-    fm: Vec<f64>,
-    f1: Vec<f64>,
-    /// Phase at which `f1` was last evaluated (the next step starts there).
-    f1_x: f64,
+    /// The forcing term at the phases of the current step (step_forcing.rs).
+    fs: StepForcing<Vec<f64>>,
     forcing: Box<F>,
 }
 
@@ -228,7 +226,7 @@ impl<F: ?Sized + Forcing> DiscreteDmp<F> {
             goal: spec.goal.clone(),
             started: false,
         };
-        let mut dmp = Self { spec, state, s: vec![1.0; d], f0: vec![0.0; d], fm: vec![0.0; d], f1: vec![0.0; d], f1_x: f64::NAN, forcing };
+        let mut dmp = Self { spec, state, s: vec![1.0; d], fs: StepForcing::new(vec![0.0; d]), forcing };
         dmp.update_scaling();
         dmp.outputs(1.0, 1.0, 0.0, dmp.spec.params.tau);
         Ok(dmp)
@@ -275,7 +273,7 @@ impl<F: ?Sized + Forcing> DiscreteDmp<F> {
         }
         self.state.clone_from(s);
         self.update_scaling();
-        self.f1_x = f64::NAN;
+        self.fs.invalidate();
         Ok(())
     }
 
@@ -308,7 +306,7 @@ impl<F: ?Sized + Forcing> DiscreteDmp<F> {
         self.state.y.clone_from(&self.state.start);
         self.state.z.iter_mut().for_each(|z| *z = 0.0);
         self.state.started = false;
-        self.f1_x = f64::NAN;
+        self.fs.invalidate();
     }
 
     fn update_scaling(&mut self) {
@@ -326,7 +324,7 @@ impl<F: ?Sized + Forcing> DiscreteDmp<F> {
         let p = self.spec.params;
         let st = &mut self.state;
         for d in 0..st.y.len() {
-            let acc = p.alpha_z * (p.beta_z * (st.goal[d] - st.y[d]) - st.z[d]) + self.s[d] * self.f1[d];
+            let acc = p.alpha_z * (p.beta_z * (st.goal[d] - st.y[d]) - st.z[d]) + self.s[d] * self.fs.f1[d];
             st.yd[d] = nu * st.z[d] / tau;
             st.ydd[d] = nu * nu * acc / (tau * tau) + nu_dot * st.z[d] / tau;
         }
@@ -373,21 +371,12 @@ impl<F: ?Sized + Forcing> TransformationSystem for DiscreteDmp<F> {
     fn advance(&mut self, step: &PhaseStep) {
         let tau = step.tau;
         if step.h == 0.0 {
-            self.forcing.eval(step.x[2], &mut self.f1);
-            self.f1_x = step.x[2];
+            self.fs.at(&*self.forcing, step.x[2]);
             self.outputs(step.x[2], step.nu[2], step.nu_dot, tau);
             return;
         }
         self.state.started = true;
-        // f at the start of this step is f at the end of the previous one (saves one evaluation).
-        if self.f1_x == step.x[0] {
-            std::mem::swap(&mut self.f0, &mut self.f1);
-        } else {
-            self.forcing.eval(step.x[0], &mut self.f0);
-        }
-        self.forcing.eval(step.x[1], &mut self.fm);
-        self.forcing.eval(step.x[2], &mut self.f1);
-        self.f1_x = step.x[2];
+        self.fs.step(&*self.forcing, &step.x);
         let p = self.spec.params;
         let h = step.h;
         let [n0, nm, n1] = step.nu;
@@ -397,10 +386,10 @@ impl<F: ?Sized + Forcing> TransformationSystem for DiscreteDmp<F> {
             // equations.md §A.2 with ν (§D.1): (ẏ, ż) = (ν z/τ, ν [α_z(β_z(g − y) − z) + s f]/τ).
             let rhs = |y: f64, z: f64, nu: f64, f: f64| (nu * z / tau, nu * (p.alpha_z * (p.beta_z * (g - y) - z) + s * f) / tau);
             let (y, z) = (st.y[d], st.z[d]);
-            let k1 = rhs(y, z, n0, self.f0[d]);
-            let k2 = rhs(y + 0.5 * h * k1.0, z + 0.5 * h * k1.1, nm, self.fm[d]);
-            let k3 = rhs(y + 0.5 * h * k2.0, z + 0.5 * h * k2.1, nm, self.fm[d]);
-            let k4 = rhs(y + h * k3.0, z + h * k3.1, n1, self.f1[d]);
+            let k1 = rhs(y, z, n0, self.fs.f0[d]);
+            let k2 = rhs(y + 0.5 * h * k1.0, z + 0.5 * h * k1.1, nm, self.fs.fm[d]);
+            let k3 = rhs(y + 0.5 * h * k2.0, z + 0.5 * h * k2.1, nm, self.fs.fm[d]);
+            let k4 = rhs(y + h * k3.0, z + h * k3.1, n1, self.fs.f1[d]);
             st.y[d] = y + h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
             st.z[d] = z + h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
         }
@@ -411,7 +400,7 @@ impl<F: ?Sized + Forcing> TransformationSystem for DiscreteDmp<F> {
 impl DiscreteDmp<RbfForcing> {
     /// The same DMP with its forcing term behind `dyn Forcing`.
     pub fn into_dyn(self) -> DiscreteDmp {
-        let Self { spec, state, s, f0, fm, f1, f1_x, forcing } = self;
-        DiscreteDmp { spec, state, s, f0, fm, f1, f1_x, forcing }
+        let Self { spec, state, s, fs, forcing } = self;
+        DiscreteDmp { spec, state, s, fs, forcing }
     }
 }

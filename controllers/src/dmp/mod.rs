@@ -12,6 +12,7 @@ pub mod discrete;
 pub mod quaternion_dmp;
 pub mod rm_dmp;
 pub mod speed_scaled;
+mod step_forcing;
 pub mod bimanual;
 pub mod bimanual_file;
 pub mod skill;

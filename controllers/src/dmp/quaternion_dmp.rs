@@ -6,6 +6,7 @@
 
 use super::basis::{RbfBasis, RbfFit, RbfForcing};
 use super::canonical::{CanonicalSystem, DmpParams, PhaseStep, Speed, TransformationSystem};
+use super::step_forcing::StepForcing;
 use super::forcing::{Forcing, ForcingData};
 use crate::math::quaternion::{angular_velocities, dexp_inv, make_sign_continuous, rotation_vector_between, Quat};
 use nalgebra::Vector3;
@@ -196,10 +197,8 @@ pub fn learn_rbf(demo: &OrientationDemonstration, params: DmpParams, n_basis: us
 pub struct QuaternionDmp<F: ?Sized + Forcing = dyn Forcing> {
     spec: QuaternionSpec,
     state: OrientationState,
-    f0: [f64; 3],
-    fm: [f64; 3],
-    f1: [f64; 3],
-    f1_x: f64,
+    /// The forcing term at the phases of the current step (step_forcing.rs).
+    fs: StepForcing<[f64; 3]>,
     forcing: Box<F>,
 }
 
@@ -213,7 +212,7 @@ impl<F: ?Sized + Forcing> QuaternionDmp<F> {
         if !s.is_finite() || !g.is_finite() {
             return Err("quaternion DMP: start and goal must be finite non-zero quaternions".into());
         }
-        let mut dmp = Self { spec, state: OrientationState::at_rest(s, g), f0: [0.0; 3], fm: [0.0; 3], f1: [0.0; 3], f1_x: f64::NAN, forcing };
+        let mut dmp = Self { spec, state: OrientationState::at_rest(s, g), fs: StepForcing::new([0.0; 3]), forcing };
         dmp.advance(&PhaseStep { h: 0.0, tau: spec.params.tau, x: [1.0; 3], nu: [1.0; 3], nu_dot: 0.0 });
         Ok(dmp)
     }
@@ -231,7 +230,7 @@ impl<F: ?Sized + Forcing> QuaternionDmp<F> {
     }
     pub fn set_state(&mut self, s: &OrientationState) {
         self.state = *s;
-        self.f1_x = f64::NAN;
+        self.fs.invalidate();
     }
 
     /// (φ̇, η̇) of §C.1 at `q = Exp(φ) * q_n`.
@@ -249,43 +248,50 @@ impl<F: ?Sized + Forcing> QuaternionDmp<F> {
         let p = &self.spec.params;
         let eta = Vector3::from(self.state.eta);
         let e = rotation_vector_between(&self.state.goal, &self.state.q);
-        let acc = (e * p.beta_z - eta) * p.alpha_z + Vector3::from(self.f1);
+        let acc = (e * p.beta_z - eta) * p.alpha_z + Vector3::from(self.fs.f1);
         self.state.omega = (eta * (nu / tau)).into();
         self.state.omega_dot = (acc * (nu * nu / (tau * tau)) + eta * (nu_dot / tau)).into();
     }
+}
+
+/// One RKMK4 step on S³ (equations.md §C): classic RK4 on (φ, η) with φ(0) = 0 in the tangent space at
+/// q, then `q⁺ = exp(φ) q`. `samples` are (ν, f) at the step's start, midpoint and end; `rhs(φ, η, ν, f)`
+/// returns (φ̇, η̇). Shared by the quaternion and the Riemannian DMP, which differ only in `rhs`.
+pub(crate) fn rkmk4(
+    q: &Quat,
+    eta: &Vector3<f64>,
+    h: f64,
+    samples: [(f64, &[f64; 3]); 3],
+    rhs: impl Fn(&Vector3<f64>, &Vector3<f64>, f64, &[f64; 3]) -> (Vector3<f64>, Vector3<f64>),
+) -> (Quat, Vector3<f64>) {
+    let [(n0, f0), (nm, fm), (n1, f1)] = samples;
+    let k1 = rhs(&Vector3::zeros(), eta, n0, f0);
+    let k2 = rhs(&(k1.0 * (0.5 * h)), &(eta + k1.1 * (0.5 * h)), nm, fm);
+    let k3 = rhs(&(k2.0 * (0.5 * h)), &(eta + k2.1 * (0.5 * h)), nm, fm);
+    let k4 = rhs(&(k3.0 * h), &(eta + k3.1 * h), n1, f1);
+    let phi = (k1.0 + (k2.0 + k3.0) * 2.0 + k4.0) * (h / 6.0);
+    let eta = eta + (k1.1 + (k2.1 + k3.1) * 2.0 + k4.1) * (h / 6.0);
+    ((Quat::from_rotation_vector(&phi) * *q).normalized(), eta)
 }
 
 impl<F: ?Sized + Forcing> TransformationSystem for QuaternionDmp<F> {
     fn advance(&mut self, step: &PhaseStep) {
         let tau = step.tau;
         if step.h == 0.0 {
-            self.forcing.eval(step.x[2], &mut self.f1);
-            self.f1_x = step.x[2];
+            self.fs.at(&*self.forcing, step.x[2]);
             self.outputs(step.nu[2], step.nu_dot, tau);
             return;
         }
         self.state.started = true;
-        if self.f1_x == step.x[0] {
-            self.f0 = self.f1;
-        } else {
-            self.forcing.eval(step.x[0], &mut self.f0);
-        }
-        self.forcing.eval(step.x[1], &mut self.fm);
-        self.forcing.eval(step.x[2], &mut self.f1);
-        self.f1_x = step.x[2];
+        self.fs.step(&*self.forcing, &step.x);
         let h = step.h;
         let [n0, nm, n1] = step.nu;
         let qn = self.state.q;
-        let eta = Vector3::from(self.state.eta);
-        let z = Vector3::zeros();
-        // RKMK4: classic RK4 on (φ, η) with φ(0) = 0.
-        let k1 = self.rhs(&qn, &z, &eta, n0, tau, &self.f0);
-        let k2 = self.rhs(&qn, &(k1.0 * (0.5 * h)), &(eta + k1.1 * (0.5 * h)), nm, tau, &self.fm);
-        let k3 = self.rhs(&qn, &(k2.0 * (0.5 * h)), &(eta + k2.1 * (0.5 * h)), nm, tau, &self.fm);
-        let k4 = self.rhs(&qn, &(k3.0 * h), &(eta + k3.1 * h), n1, tau, &self.f1);
-        let phi = (k1.0 + (k2.0 + k3.0) * 2.0 + k4.0) * (h / 6.0);
-        let eta = eta + (k1.1 + (k2.1 + k3.1) * 2.0 + k4.1) * (h / 6.0);
-        self.state.q = (Quat::from_rotation_vector(&phi) * qn).normalized();
+        let fs = &self.fs;
+        let (q, eta) = rkmk4(&qn, &Vector3::from(self.state.eta), h, [(n0, &fs.f0), (nm, &fs.fm), (n1, &fs.f1)], |phi, eta, nu, f| {
+            self.rhs(&qn, phi, eta, nu, tau, f)
+        });
+        self.state.q = q;
         self.state.eta = eta.into();
         self.outputs(n1, step.nu_dot, tau);
     }
@@ -299,7 +305,7 @@ impl<F: ?Sized + Forcing> OrientationSystem for QuaternionDmp<F> {
         &mut self.state
     }
     fn changed(&mut self) {
-        self.f1_x = f64::NAN;
+        self.fs.invalidate();
     }
     fn learned(&self) -> &DmpParams {
         &self.spec.params
@@ -308,7 +314,7 @@ impl<F: ?Sized + Forcing> OrientationSystem for QuaternionDmp<F> {
 
 impl QuaternionDmp<RbfForcing> {
     pub fn into_dyn(self) -> QuaternionDmp {
-        let Self { spec, state, f0, fm, f1, f1_x, forcing } = self;
-        QuaternionDmp { spec, state, f0, fm, f1, f1_x, forcing }
+        let Self { spec, state, fs, forcing } = self;
+        QuaternionDmp { spec, state, fs, forcing }
     }
 }

@@ -10,6 +10,8 @@
 
 use super::basis::{RbfBasis, RbfFit, RbfForcing};
 use super::canonical::{CanonicalSystem, DmpParams, PhaseStep, TransformationSystem};
+use super::quaternion_dmp::rkmk4;
+use super::step_forcing::StepForcing;
 use super::forcing::{Forcing, ForcingData};
 use super::quaternion_dmp::{gradient3, phases, prepare, OrientationDemonstration, OrientationState, OrientationSystem};
 use crate::math::quaternion::{dexp, dexp_inv, Quat};
@@ -135,10 +137,8 @@ pub struct RmDmp<F: ?Sized + Forcing = dyn Forcing> {
     state: OrientationState,
     /// Current S (from the current start and goal).
     s: Vector3<f64>,
-    f0: [f64; 3],
-    fm: [f64; 3],
-    f1: [f64; 3],
-    f1_x: f64,
+    /// The forcing term at the phases of the current step (step_forcing.rs).
+    fs: StepForcing<[f64; 3]>,
     forcing: Box<F>,
 }
 
@@ -156,10 +156,7 @@ impl<F: ?Sized + Forcing> RmDmp<F> {
             spec,
             state: OrientationState::at_rest(s, g),
             s: scaling_vector(&spec, &s, &g),
-            f0: [0.0; 3],
-            fm: [0.0; 3],
-            f1: [0.0; 3],
-            f1_x: f64::NAN,
+            fs: StepForcing::new([0.0; 3]),
             forcing,
         };
         dmp.advance(&PhaseStep { h: 0.0, tau: spec.params.tau, x: [1.0; 3], nu: [1.0; 3], nu_dot: 0.0 });
@@ -204,7 +201,7 @@ impl<F: ?Sized + Forcing> RmDmp<F> {
         // ω = 2ν R(m) η/τ; ω̇ = (2/τ)[ν̇ R(m)η + ν ω_m × R(m)η + ν R(m) η̇], with ω_m the base-frame
         // angular velocity of m = exp(½ r), r = Log_{z₀}(z): ω_m = dexp(r, ½ dexp⁻¹(2r, ω)).
         let eta = Vector3::from(self.state.eta);
-        let (acc, m, r) = self.accel(&self.state.q, &eta, &self.f1);
+        let (acc, m, r) = self.accel(&self.state.q, &eta, &self.fs.f1);
         let v = m.rotate(&eta);
         let omega = v * (2.0 * nu / tau);
         let omega_m = dexp(&r, &(dexp_inv(&(r * 2.0), &omega) * 0.5));
@@ -219,32 +216,20 @@ impl<F: ?Sized + Forcing> TransformationSystem for RmDmp<F> {
     fn advance(&mut self, step: &PhaseStep) {
         let tau = step.tau;
         if step.h == 0.0 {
-            self.forcing.eval(step.x[2], &mut self.f1);
-            self.f1_x = step.x[2];
+            self.fs.at(&*self.forcing, step.x[2]);
             self.outputs(step.nu[2], step.nu_dot, tau);
             return;
         }
         self.state.started = true;
-        if self.f1_x == step.x[0] {
-            self.f0 = self.f1;
-        } else {
-            self.forcing.eval(step.x[0], &mut self.f0);
-        }
-        self.forcing.eval(step.x[1], &mut self.fm);
-        self.forcing.eval(step.x[2], &mut self.f1);
-        self.f1_x = step.x[2];
+        self.fs.step(&*self.forcing, &step.x);
         let h = step.h;
         let [n0, nm, n1] = step.nu;
         let zn = self.state.q;
-        let eta = Vector3::from(self.state.eta);
-        let z = Vector3::zeros();
-        let k1 = self.rhs(&zn, &z, &eta, n0, tau, &self.f0);
-        let k2 = self.rhs(&zn, &(k1.0 * (0.5 * h)), &(eta + k1.1 * (0.5 * h)), nm, tau, &self.fm);
-        let k3 = self.rhs(&zn, &(k2.0 * (0.5 * h)), &(eta + k2.1 * (0.5 * h)), nm, tau, &self.fm);
-        let k4 = self.rhs(&zn, &(k3.0 * h), &(eta + k3.1 * h), n1, tau, &self.f1);
-        let phi = (k1.0 + (k2.0 + k3.0) * 2.0 + k4.0) * (h / 6.0);
-        let eta = eta + (k1.1 + (k2.1 + k3.1) * 2.0 + k4.1) * (h / 6.0);
-        self.state.q = (Quat::from_rotation_vector(&phi) * zn).normalized();
+        let fs = &self.fs;
+        let (q, eta) = rkmk4(&zn, &Vector3::from(self.state.eta), h, [(n0, &fs.f0), (nm, &fs.fm), (n1, &fs.f1)], |phi, eta, nu, f| {
+            self.rhs(&zn, phi, eta, nu, tau, f)
+        });
+        self.state.q = q;
         self.state.eta = eta.into();
         self.outputs(n1, step.nu_dot, tau);
     }
@@ -259,7 +244,7 @@ impl<F: ?Sized + Forcing> OrientationSystem for RmDmp<F> {
     }
     fn changed(&mut self) {
         self.s = scaling_vector(&self.spec, &self.state.start, &self.state.goal);
-        self.f1_x = f64::NAN;
+        self.fs.invalidate();
     }
     fn learned(&self) -> &DmpParams {
         &self.spec.params
@@ -268,7 +253,7 @@ impl<F: ?Sized + Forcing> OrientationSystem for RmDmp<F> {
 
 impl RmDmp<RbfForcing> {
     pub fn into_dyn(self) -> RmDmp {
-        let Self { spec, state, s, f0, fm, f1, f1_x, forcing } = self;
-        RmDmp { spec, state, s, f0, fm, f1, f1_x, forcing }
+        let Self { spec, state, s, fs, forcing } = self;
+        RmDmp { spec, state, s, fs, forcing }
     }
 }

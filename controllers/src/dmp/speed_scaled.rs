@@ -29,6 +29,7 @@
 use super::basis::{RbfBasis, RbfFit, RbfForcing};
 use super::canonical::{CanonicalSystem, DmpParams, PhaseStep, Speed, TransformationSystem, DEFAULT_MAX_STEP};
 use super::discrete::{self, Demonstration, DiscreteSpec, Scaling};
+use super::step_forcing::StepForcing;
 use super::forcing::Forcing;
 use super::quaternion_dmp::{self as qd, OrientationDemonstration, OrientationState, OrientationSystem, QuaternionDmp, QuaternionSpec};
 use crate::math::quaternion::{make_sign_continuous, Quat};
@@ -143,10 +144,8 @@ pub struct PositionDmp<F: ?Sized + Forcing = dyn Forcing> {
     spec: DiscreteSpec,
     state: PositionState,
     s: [f64; 3],
-    f0: [f64; 3],
-    fm: [f64; 3],
-    f1: [f64; 3],
-    f1_x: f64,
+    /// The forcing term at the phases of the current step (step_forcing.rs).
+    fs: StepForcing<[f64; 3]>,
     forcing: Box<F>,
 }
 
@@ -162,7 +161,7 @@ impl<F: ?Sized + Forcing> PositionDmp<F> {
         }
         let (start, goal) = (arr3(&spec.start), arr3(&spec.goal));
         let state = PositionState { y: start, z: [0.0; 3], yd: [0.0; 3], ydd: [0.0; 3], start, goal, started: false };
-        let mut d = Self { spec, state, s: [1.0; 3], f0: [0.0; 3], fm: [0.0; 3], f1: [0.0; 3], f1_x: f64::NAN, forcing };
+        let mut d = Self { spec, state, s: [1.0; 3], fs: StepForcing::new([0.0; 3]), forcing };
         d.update_scaling();
         let tau = d.spec.params.tau;
         d.advance(&PhaseStep { h: 0.0, tau, x: [1.0; 3], nu: [1.0; 3], nu_dot: 0.0 });
@@ -181,7 +180,7 @@ impl<F: ?Sized + Forcing> PositionDmp<F> {
     pub fn set_state(&mut self, s: &PositionState) {
         self.state = *s;
         self.update_scaling();
-        self.f1_x = f64::NAN;
+        self.fs.invalidate();
     }
     pub fn y(&self) -> Vector3<f64> {
         Vector3::from(self.state.y)
@@ -225,7 +224,7 @@ impl<F: ?Sized + Forcing> PositionDmp<F> {
         self.state.y = self.state.start;
         self.state.z = [0.0; 3];
         self.state.started = false;
-        self.f1_x = f64::NAN;
+        self.fs.invalidate();
     }
     fn update_scaling(&mut self) {
         for d in 0..3 {
@@ -240,7 +239,7 @@ impl<F: ?Sized + Forcing> PositionDmp<F> {
         let p = self.spec.params;
         let st = &mut self.state;
         for d in 0..3 {
-            let acc = p.alpha_z * (p.beta_z * (st.goal[d] - st.y[d]) - st.z[d]) + self.s[d] * self.f1[d];
+            let acc = p.alpha_z * (p.beta_z * (st.goal[d] - st.y[d]) - st.z[d]) + self.s[d] * self.fs.f1[d];
             st.yd[d] = nu * st.z[d] / tau;
             st.ydd[d] = nu * nu * acc / (tau * tau) + nu_dot * st.z[d] / tau;
         }
@@ -251,22 +250,12 @@ impl<F: ?Sized + Forcing> TransformationSystem for PositionDmp<F> {
     fn advance(&mut self, step: &PhaseStep) {
         let tau = step.tau;
         if step.h == 0.0 {
-            if self.f1_x != step.x[2] {
-                self.forcing.eval(step.x[2], &mut self.f1);
-                self.f1_x = step.x[2];
-            }
+            self.fs.at(&*self.forcing, step.x[2]);
             self.outputs(step.nu[2], step.nu_dot, tau);
             return;
         }
         self.state.started = true;
-        if self.f1_x == step.x[0] {
-            self.f0 = self.f1;
-        } else {
-            self.forcing.eval(step.x[0], &mut self.f0);
-        }
-        self.forcing.eval(step.x[1], &mut self.fm);
-        self.forcing.eval(step.x[2], &mut self.f1);
-        self.f1_x = step.x[2];
+        self.fs.step(&*self.forcing, &step.x);
         let p = self.spec.params;
         let h = step.h;
         let [n0, nm, n1] = step.nu;
@@ -276,10 +265,10 @@ impl<F: ?Sized + Forcing> TransformationSystem for PositionDmp<F> {
             // equations.md §A.2 with ν (§D.1): (ẏ, ż) = (ν z/τ, ν [α_z(β_z(g − y) − z) + s f]/τ).
             let rhs = |y: f64, z: f64, nu: f64, f: f64| (nu * z / tau, nu * (p.alpha_z * (p.beta_z * (g - y) - z) + s * f) / tau);
             let (y, z) = (st.y[d], st.z[d]);
-            let k1 = rhs(y, z, n0, self.f0[d]);
-            let k2 = rhs(y + 0.5 * h * k1.0, z + 0.5 * h * k1.1, nm, self.fm[d]);
-            let k3 = rhs(y + 0.5 * h * k2.0, z + 0.5 * h * k2.1, nm, self.fm[d]);
-            let k4 = rhs(y + h * k3.0, z + h * k3.1, n1, self.f1[d]);
+            let k1 = rhs(y, z, n0, self.fs.f0[d]);
+            let k2 = rhs(y + 0.5 * h * k1.0, z + 0.5 * h * k1.1, nm, self.fs.fm[d]);
+            let k3 = rhs(y + 0.5 * h * k2.0, z + 0.5 * h * k2.1, nm, self.fs.fm[d]);
+            let k4 = rhs(y + h * k3.0, z + h * k3.1, n1, self.fs.f1[d]);
             st.y[d] = y + h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
             st.z[d] = z + h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
         }
@@ -556,7 +545,7 @@ impl<F: ?Sized + Forcing> ReversibleSystem for PosePair<F> {
         d.yd = sp.yd;
         d.ydd = sp.ydd;
         d.started = true;
-        dst_p.f1_x = f64::NAN;
+        dst_p.fs.invalidate();
         let sq = *src_q.orientation_state();
         let d = dst_q.orientation_state_mut();
         d.q = sq.q;
