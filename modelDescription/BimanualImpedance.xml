@@ -497,16 +497,16 @@
     <ScalarVariable name="saturation_episodes" valueReference="150" causality="output" variability="discrete" initial="calculated" description="Number of torque-saturation episodes so far (rising edges over all joints; each one logged under logStatusWarning)">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="kappa[1]" valueReference="151" causality="parameter" variability="tunable" initial="exact" description="Target stiffness kappa, translational axes of both coordinate sets (equations.md E.5; seed 004 §V: 1000 N/m; rotational: our choice, the seed's refinement stiffness)">
+    <ScalarVariable name="kappa[1]" valueReference="151" causality="parameter" variability="tunable" initial="exact" description="Target stiffness kappa, translational axes of both coordinate sets (equations.md E.5; seed 004 §V: 1000 N/m)">
       <Real unit="N/m" min="0.0" max="1000000.0" start="1000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="kappa[2]" valueReference="152" causality="parameter" variability="tunable" initial="exact" description="Target stiffness kappa, rotational axes of both coordinate sets (equations.md E.5; seed 004 §V: 1000 N/m; rotational: our choice, the seed's refinement stiffness)">
+    <ScalarVariable name="kappa[2]" valueReference="152" causality="parameter" variability="tunable" initial="exact" description="Target stiffness kappa, rotational axes of both coordinate sets (equations.md E.5; our choice: 300 N m/rad, the seed's rotational refinement stiffness)">
       <Real unit="N.m/rad" min="0.0" max="1000000.0" start="300.0"/>
     </ScalarVariable>
-    <ScalarVariable name="K_min[1]" valueReference="153" causality="parameter" variability="tunable" initial="exact" description="Lower stiffness bound K_min, translational axes of both coordinate sets (equations.md E.5; seed 004 §V: 100 N/m; rotational: our choice, the seed's 10:1 ratio)">
+    <ScalarVariable name="K_min[1]" valueReference="153" causality="parameter" variability="tunable" initial="exact" description="Lower stiffness bound K_min, translational axes of both coordinate sets (equations.md E.5; seed 004 §V: 100 N/m)">
       <Real unit="N/m" min="0.0" max="1000000.0" start="100.0"/>
     </ScalarVariable>
-    <ScalarVariable name="K_min[2]" valueReference="154" causality="parameter" variability="tunable" initial="exact" description="Lower stiffness bound K_min, rotational axes of both coordinate sets (equations.md E.5; seed 004 §V: 100 N/m; rotational: our choice, the seed's 10:1 ratio)">
+    <ScalarVariable name="K_min[2]" valueReference="154" causality="parameter" variability="tunable" initial="exact" description="Lower stiffness bound K_min, rotational axes of both coordinate sets (equations.md E.5; our choice: 30 N m/rad, the seed's 10:1 ratio)">
       <Real unit="N.m/rad" min="0.0" max="1000000.0" start="30.0"/>
     </ScalarVariable>
     <ScalarVariable name="mass[1]" valueReference="155" causality="parameter" variability="tunable" initial="exact" description="Apparent mass M_d of the target impedance, translational axes: D = 2 xi sqrt(K M_d) and v_dot* = v_dot_n + M_d^-1 (D e_dot + K e) + ... (equations.md E.5-E.6; our choice: 2 kg, 0.05 kg m2, near the pair's task-space inertia)">
@@ -524,7 +524,7 @@
     <ScalarVariable name="K_n" valueReference="159" causality="parameter" variability="tunable" initial="exact" description="Null-space gain K_n of H_e N_e K_n (theta_dot_0 - theta_dot) (equations.md E.6)">
       <Real unit="1/s" min="0.0" max="10000.0" start="5.0"/>
     </ScalarVariable>
-    <ScalarVariable name="K_f" valueReference="160" causality="parameter" variability="tunable" initial="exact" description="Force feedback gain g_f, K_f = g_f M_d^-1 in K_f (F_e,d - F_e) (equations.md E.6); 1 gives the static stiffness K, 0 = no force term">
+    <ScalarVariable name="K_f" valueReference="160" causality="parameter" variability="tunable" initial="exact" description="Force feedback gain g_f (dimensionless; the term is g_f M_d^-1 (F_e - F_e,d) with both wrenches applied to the robot, i.e. the seed's K_f (F_e,d - F_e) in its force-by-the-robot sign, equations.md E.6); 1 gives the static stiffness K, 0 = no force term">
       <Real unit="1" min="0.0" max="1000.0" start="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="k_jl" valueReference="161" causality="parameter" variability="tunable" initial="exact" description="Gain k0 of the joint-limit velocity theta_dot_0 = -k0 grad c(q), c = 1/2 sum((q_i - mid_i)/half_range_i)^2 (equations.md E.6)">

@@ -147,7 +147,9 @@ fn run(fmu: &Fmu, inst: &Instance, from: usize, to: usize) -> Vec<Vec<u64>> {
 }
 
 fn library() -> BimanualImpedance {
-    let p = BimanualImpedanceParams { tool_offset: Quat::new(0.0, 1.0, 0.0, 0.0), ..Default::default() };
+    let fmu = fmu();
+    let o: [f64; 4] = std::array::from_fn(|i| start(&fmu, &format!("tool_offset[{}]", i + 1)));
+    let p = BimanualImpedanceParams { tool_offset: Quat::from_array(o), ..Default::default() };
     BimanualImpedance::new(rig(), p).unwrap()
 }
 
@@ -172,12 +174,15 @@ fn defaults_are_the_library_defaults_and_the_default_pose_is_held_with_gravity()
         assert_ok(inst.do_step(k as f64 * H, H), &inst, "step");
     }
     let after = outputs(&fmu, &inst);
+    let mut worst = 0.0f64;
     for i in 0..14 {
         assert!((before[i] - g[i]).abs() < 1e-12, "pre-step tau[{i}] {} vs gravity {}", before[i], g[i]);
-        // The default references are the rig's pose at the default q (written to 15 digits): the
-        // impedance terms K e are ~1e-5 N·m there.
-        assert!((after[i] - g[i]).abs() < 1e-3, "tau[{i}] = {} vs gravity {}", after[i], g[i]);
+        worst = worst.max((after[i] - g[i]).abs());
     }
+    // The default references are the rig's pose at the default q written to 15 digits: the impedance
+    // terms K e that are left measured 3.3e-13 N·m.
+    eprintln!("hold at the default pose: max |tau - gravity| = {worst:e} N·m");
+    assert!(worst < 1e-9, "tau differs from the gravity torque by {worst} N·m");
     let e = &after[14 + 24..14 + 36];
     assert!(e.iter().all(|x| x.abs() < 1e-6), "task error at the default pose {e:?}");
 }
@@ -296,7 +301,9 @@ fn saturation_is_clamped_counted_and_logged_once_per_episode() {
     let rel_z = fmu.md.vr("rel.p_ref[3]").unwrap();
     let z0 = start(&fmu, "rel.p_ref[3]");
     let limits: [f64; 14] = std::array::from_fn(|i| rig().arms[i / 7].links[i % 7].torque_limit);
-    // κ = 1e5 N/m and a 0.3 m relative error: 3000 m/s² of commanded task acceleration, then back.
+    // κ = 1e5 N/m and a 0.3 m relative error: 3000 m/s² of commanded task acceleration (steps 0-1),
+    // back to the reference (steps 2-3: no joint saturated), the error again (step 4: new episodes).
+    let mut saturated = Vec::new();
     for (k, dz) in [(0, 0.3), (1, 0.3), (2, 0.0), (3, 0.0), (4, 0.3)] {
         assert_ok(inst.set_real(&[rel_z], &[z0 - dz]), &inst, "rel.p_ref[3]");
         assert_ok_or_warning(inst.do_step(k as f64 * H, H), &inst, "step");
@@ -304,12 +311,16 @@ fn saturation_is_clamped_counted_and_logged_once_per_episode() {
         for i in 0..14 {
             assert!(o[i].is_finite() && o[i].abs() <= limits[i], "tau {i} = {}", o[i]);
         }
+        saturated.push((0..14).filter(|&i| o[i].abs() == limits[i]).count() as i32);
     }
+    assert!(saturated[0] > 0 && saturated[3] == 0, "saturated joints per step {saturated:?}");
     let mut n = [0i32];
     assert_ok(inst.get_integer(&[fmu.md.vr("saturation_episodes").unwrap()], &mut n), &inst, "episodes");
     let logged = inst.log().find(Some(fmi2Warning), &["saturated"]).len() as i32;
-    assert!(n[0] > 0 && n[0] == logged, "episodes {} vs logged {logged}; {}", n[0], inst.log().dump());
-    assert_eq!(n[0] % 2, 0, "each saturating joint saturates in two episodes (steps 0-1 and 4): {}", n[0]);
+    assert!(n[0] == logged, "episodes {} vs logged {logged}; {}", n[0], inst.log().dump());
+    // An episode starts when a joint enters saturation: at step 0 and again at step 4 (steps 1-3 add
+    // none if the same joints stay saturated at step 1).
+    assert_eq!(n[0], saturated[0] + saturated[4], "episodes vs saturated joints per step {saturated:?}");
 }
 
 #[test]

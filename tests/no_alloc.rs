@@ -144,7 +144,7 @@ fn cartesian_dmp_do_step_allocates_nothing() {
     let mut out = [0.0; 9];
     let (n, ()) = count(|| {
         for k in 0..3000 {
-            let _ = inst.set_real(&nu, &[if k % 1000 < 500 { 1.0 } else { 0.5 }]);
+            assert_eq!(inst.set_real(&nu, &[if k % 1000 < 500 { 1.0 } else { 0.5 }]), fmi2OK);
             assert_eq!(inst.do_step(k as f64 * 1e-3, 1e-3), fmi2OK);
             assert_eq!(inst.get_real(&outputs, &mut out), fmi2OK);
         }
@@ -183,8 +183,8 @@ fn cartesian_dmp_reversing_allocates_nothing() {
                 1400..=2499 => 1.0,
                 _ => 1.0 - 2.0 * ((k - 2500) as f64 / 1500.0),
             };
-            let _ = inst.set_real(&nu, &[v]);
-            let _ = inst.set_real(&goal_vr, &[0.6 + 1e-5 * (k % 7) as f64, 0.1, 0.3, 0.9238795, 0.0, 0.3826834, 0.0]);
+            assert_eq!(inst.set_real(&nu, &[v]), fmi2OK);
+            assert_eq!(inst.set_real(&goal_vr, &[0.6 + 1e-5 * (k % 7) as f64, 0.1, 0.3, 0.9238795, 0.0, 0.3826834, 0.0]), fmi2OK);
             assert_eq!(inst.do_step(k as f64 * 1e-3, 1e-3), fmi2OK);
             assert_eq!(inst.get_real(&outputs, &mut out), fmi2OK);
         }
@@ -331,9 +331,9 @@ fn symmetric_promp_do_step_allocates_nothing() {
     let mut out = [0.0; 7];
     let (n, ()) = count(|| {
         for k in 0..6000 {
-            let _ = inst.set_integer(&kind, &[1 + k / 500 % 3]);
-            let _ = inst.set_real(&surface, &[0.01 * (k % 5) as f64, 2.0, 0.0, 0.01, 0.5, 0.0, 0.4, 0.3]);
-            let _ = inst.set_real(&duration, &[if k < 3000 { 0.0 } else { 2.0 }]);
+            assert_eq!(inst.set_integer(&kind, &[1 + k / 500 % 3]), fmi2OK);
+            assert_eq!(inst.set_real(&surface, &[0.01 * (k % 5) as f64, 2.0, 0.0, 0.01, 0.5, 0.0, 0.4, 0.3]), fmi2OK);
+            assert_eq!(inst.set_real(&duration, &[if k < 3000 { 0.0 } else { 2.0 }]), fmi2OK);
             assert_eq!(inst.do_step(k as f64 * 1e-3, 1e-3), fmi2OK);
             assert_eq!(inst.get_real(&outputs, &mut out), fmi2OK);
         }

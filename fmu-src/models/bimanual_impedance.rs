@@ -135,6 +135,11 @@ fn payload(v: &Values, arm: usize) -> Payload {
     Payload { mass: v.real[m], com: v.reals(&c), inertia: v.reals(&i) }
 }
 
+/// Both arms' joint torque limits, arm 1 joints 1–7 then arm 2 (robots/*.json).
+fn torque_limits(rig: &Rig) -> [f64; N] {
+    std::array::from_fn(|i| rig.arms[i / 7].links[i % 7].torque_limit)
+}
+
 fn key_of(v: &Values) -> LoadKey {
     let p = [payload(v, 0), payload(v, 1)];
     let bits: [u64; 14] = std::array::from_fn(|k| {
@@ -254,7 +259,7 @@ impl BimanualImpedanceModel {
         }
         let l = load(&self.resource_dir, v)?;
         log!(log, Category::Events, "rig \"{}\" loaded; stiffness profile: {}", l.key.0, if l.profile.is_some() { l.key.1.as_str() } else { "none" });
-        self.limits = std::array::from_fn(|i| l.rig.arms[i / 7].links[i % 7].torque_limit);
+        self.limits = torque_limits(&l.rig);
         self.loaded = Some(l);
         Ok(())
     }
@@ -284,7 +289,7 @@ impl BimanualImpedanceModel {
             }
         }
         write_torques(v, &tau);
-        let kappa: [f64; 12] = std::array::from_fn(|i| v.real[if (i / 3) % 2 == 0 { var::KAPPA[0] } else { var::KAPPA[1] }]);
+        let kappa = AxisPair { translation: v.real[var::KAPPA[0]], rotation: v.real[var::KAPPA[1]] }.expand();
         split_set(v, &var::ABS_K, &var::REL_K, &kappa);
         split_set(v, &var::ABS_SIGMA, &var::REL_SIGMA, &[0.0; 12]);
         split_set(v, &var::ABS_E, &var::REL_E, &err);
@@ -406,7 +411,7 @@ impl Model for BimanualImpedanceModel {
         let bad = |what: &str| format!("BimanualImpedance state: {what}");
         if data.is_empty() {
             if let Ok((l, _)) = pending {
-                self.limits = std::array::from_fn(|i| l.rig.arms[i / 7].links[i % 7].torque_limit);
+                self.limits = torque_limits(&l.rig);
                 self.loaded = Some(l);
             }
             self.reset();
@@ -440,7 +445,7 @@ impl Model for BimanualImpedanceModel {
             }
         };
         let l = self.loaded.as_ref().unwrap();
-        self.limits = std::array::from_fn(|i| l.rig.arms[i / 7].links[i % 7].torque_limit);
+        self.limits = torque_limits(&l.rig);
         self.ctl = Some(ctl);
         self.episodes = episodes;
         for (s, &f) in self.saturated.iter_mut().zip(&flags[..N]) {

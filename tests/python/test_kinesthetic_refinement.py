@@ -80,7 +80,8 @@ def test_final_pass_sigma_recorded_and_encoded(result):
     assert fp["max_depth_mm"] > 20.0
     d = result["_dir"]
     profile = json.loads((d / "sigma_profile.json").read_text())
-    assert profile
+    w = profile["sigma"]["weights"]  # the 12 task axes, one weight per basis function
+    assert len(w) == 12 and all(len(row) == len(profile["sigma"]["basis"]["centres"]) for row in w)
     samples = np.loadtxt(d / "sigma_samples.csv", delimiter=",", skiprows=1)
     assert samples.shape[1] == 13 and np.all(np.isfinite(samples))
     assert np.all(np.diff(samples[:, 0]) < 0)

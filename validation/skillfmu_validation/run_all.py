@@ -10,7 +10,8 @@ import traceback
 from . import bench_pinocchio, report
 from .experiments import admittance_contact, admittance_ftc_circle, admittance_robustness, exudyn_vs_mujoco, gravity_hold, kinesthetic_refinement, lasa_reproduction, peg_in_hole_assembly, pouring_skill, rig_hold_track, symmetric_rl, wam_pd
 
-# Each writes target/report/<name>/; total a few seconds each (benchmarks: target/report/benchmarks/).
+# Each writes target/report/<name>/ (benchmarks: target/report/benchmarks/); seconds to a minute each,
+# except symmetric_rl (the full REPS campaign, ~17 min on this 2-core machine).
 EXPERIMENTS = {"wam_pd": wam_pd.main, "gravity_hold": gravity_hold.main, "rig_hold_track": rig_hold_track.main,
                "exudyn_vs_mujoco": exudyn_vs_mujoco.main, "bench_pinocchio": bench_pinocchio.main,
                # skill CLI (target/release/skillfmu): LASA 30 shapes ~35 s, pouring ~3 s

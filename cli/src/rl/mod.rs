@@ -3,7 +3,7 @@
 //! distributes the rollouts of one iteration (issue 7 items 5–6):
 //!
 //! ```text
-//! skillfmu rl init --task test1|test2 --variant dl|sl|rsl --seed S [--surface estimated|wrong] [--k 30] --out state.json
+//! skillfmu rl init --task test1|test2 --variant dl|sl|rsl --seed S [--surface estimated|wrong] [--k 25] --out state.json
 //! skillfmu rl sample --state state.json --out samples.json          (K samples + the search mean)
 //! skillfmu rl evaluate --task test1 --samples samples.json [--range a:b] [--trajectories true] --out returns.json
 //! skillfmu rl update --state state.json --samples samples.json --returns returns.json --out state.json
@@ -23,7 +23,7 @@ mod tests;
 use crate::args::Args;
 use files::{Returns, Samples, State, RETURNS_SCHEMA, SAMPLES_SCHEMA, STATE_SCHEMA};
 
-pub const USAGE: &str = "skillfmu rl init --task test1|test2 --variant dl|sl|rsl --seed S [--surface estimated|wrong] [--k 30] [--basis 8] [--epsilon 0.5] [--lambda 1e-4] [--lambda-rho 1e-3] --out state.json\n  \
+pub const USAGE: &str = "skillfmu rl init --task test1|test2 --variant dl|sl|rsl --seed S [--surface estimated|wrong] [--k 25] [--basis 8] [--epsilon 0.5] [--lambda 1e-4] [--lambda-rho 1e-3] --out state.json\n  \
      skillfmu rl sample --state state.json --out samples.json\n  \
      skillfmu rl evaluate --task test1|test2 --samples samples.json [--range a:b] [--trajectories true|false] --out returns.json\n  \
      skillfmu rl update --state state.json --samples samples.json --returns returns.json --out state.json";

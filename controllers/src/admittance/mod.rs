@@ -9,7 +9,7 @@
 //! * [`funnel`]: prescribed-performance funnel and log-barrier terms, with the clamp at (1 − ε)ρ.
 //! * [`rbf`]: RBF network, online node placement along the reference, eq. 47 adaptation.
 //! * [`ftc`]: the finite-time control law with torque saturation and typed input errors.
-//! * [`wrench_filter`]: first-order low-pass of the measured wrench (sensor noise would otherwise
+//! * [`wrench_filter`]: critically damped second-order low-pass of the measured wrench (sensor noise would otherwise
 //!   pass straight into the admittance's velocity command).
 //! * [`AdmittanceFtc`] (this file): the three stages in one allocation-free `step`, and the flat
 //!   f64 state export (`state_len`/`save`/`load`) for FMU-state round trips.

@@ -57,29 +57,9 @@ pub fn rotate(q: &Q, v: &[f64; 3]) -> [f64; 3] {
     [p[1], p[2], p[3]]
 }
 
-/// Unit quaternion of a rotation matrix (Shepperd's method: the largest of w², x², y², z² is
-/// computed from the trace, so no branch divides by a small number), sign chosen with w ≥ 0.
+/// Unit quaternion of a rotation matrix, w ≥ 0 (`Quat::from_rotation_matrix`).
 pub fn from_matrix(m: &nalgebra::Matrix3<f64>) -> Q {
-    let tr = m[(0, 0)] + m[(1, 1)] + m[(2, 2)];
-    let q = if tr >= m[(0, 0)].max(m[(1, 1)]).max(m[(2, 2)]) {
-        let s = 2.0 * (1.0 + tr).sqrt();
-        [0.25 * s, (m[(2, 1)] - m[(1, 2)]) / s, (m[(0, 2)] - m[(2, 0)]) / s, (m[(1, 0)] - m[(0, 1)]) / s]
-    } else if m[(0, 0)] >= m[(1, 1)] && m[(0, 0)] >= m[(2, 2)] {
-        let s = 2.0 * (1.0 + m[(0, 0)] - m[(1, 1)] - m[(2, 2)]).sqrt();
-        [(m[(2, 1)] - m[(1, 2)]) / s, 0.25 * s, (m[(0, 1)] + m[(1, 0)]) / s, (m[(0, 2)] + m[(2, 0)]) / s]
-    } else if m[(1, 1)] >= m[(2, 2)] {
-        let s = 2.0 * (1.0 - m[(0, 0)] + m[(1, 1)] - m[(2, 2)]).sqrt();
-        [(m[(0, 2)] - m[(2, 0)]) / s, (m[(0, 1)] + m[(1, 0)]) / s, 0.25 * s, (m[(1, 2)] + m[(2, 1)]) / s]
-    } else {
-        let s = 2.0 * (1.0 - m[(0, 0)] - m[(1, 1)] + m[(2, 2)]).sqrt();
-        [(m[(1, 0)] - m[(0, 1)]) / s, (m[(0, 2)] + m[(2, 0)]) / s, (m[(1, 2)] + m[(2, 1)]) / s, 0.25 * s]
-    };
-    let q = normalize(&q);
-    if q[0] < 0.0 {
-        [-q[0], -q[1], -q[2], -q[3]]
-    } else {
-        q
-    }
+    crate::math::quaternion::Quat::from_rotation_matrix(m).to_array()
 }
 
 #[cfg(test)]

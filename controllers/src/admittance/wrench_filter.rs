@@ -8,9 +8,10 @@
 //! torque sensor's own filter (≈ 10 ms, equations.md §E.5's simulation note) removes it, while a push
 //! that lasts longer than a few τ is passed unchanged (the static deflection F/K is exact).
 //! Why second order: the law differentiates the commanded velocity once more (the filtered α̇ of
-//! §F.5, multiplied by M₀), so a first-order filter still leaves a white-like α̇ (measured on the
-//! perturbed WAM circle: first order at τ = 10–100 ms left the second-half Cartesian RMSE at 7.5–9.7 mm
-//! against 3.4 mm noise-free); two stages make the force's derivative smooth as well.
+//! §F.5, multiplied by M₀), so a first-order filter still leaves a white-like α̇ (measured once on the
+//! perturbed WAM circle of experiments/admittance_robustness.py while choosing this filter, not kept as a
+//! test: first order at τ = 10–100 ms left the second-half Cartesian RMSE at 7.5–9.7 mm against 3.4 mm
+//! noise-free); two stages make the force's derivative smooth as well.
 //!
 //! Discretisation: each stage exact for a signal held over the step, `y⁺ = y + (1 − e^{−Δt/τ})(x − y)`,
 //! τ the time constant of each stage (the pair's −3 dB point is at 0.64/(2π τ)); τ = 0 passes the

@@ -13,7 +13,7 @@
 use crate::dmp::bimanual::{abs_rel_acceleration, to_abs_rel, AbsRel, ArmPose, Twist};
 use crate::math::quaternion::Quat;
 use crate::robot::{Frame, Rig};
-use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 pub type Vec12 = SVector<f64, 12>;
 pub type Vec14 = SVector<f64, 14>;
@@ -21,15 +21,9 @@ pub type Mat6x7 = SMatrix<f64, 6, 7>;
 pub type Mat6x14 = SMatrix<f64, 6, 14>;
 pub type Mat12x14 = SMatrix<f64, 12, 14>;
 
-/// Unit quaternion of a rotation matrix (allocation-free; nalgebra's Shepperd-type conversion).
-pub fn quat_from_matrix(r: &Matrix3<f64>) -> Quat {
-    let u = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*r));
-    Quat::new(u.w, u.i, u.j, u.k)
-}
-
 /// A tool frame as the [`ArmPose`] of §E.1.
 pub fn arm_pose(f: &Frame) -> ArmPose {
-    ArmPose { p: f.p, q: quat_from_matrix(&f.r) }
+    ArmPose { p: f.p, q: Quat::from_rotation_matrix(&f.r) }
 }
 
 /// `tan(θ/4)/θ` (series below 1e-3 rad: the closed form is 0/0 at θ = 0).
@@ -69,18 +63,13 @@ impl PairGeometry {
     }
 }
 
-/// `[v]×`, the cross-product matrix.
-pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
-}
-
 /// §E.2 exact `[J_a; J_r]` (12×14: rows ṗ_a, ω_a, ṗ_r, ω_r; columns arm 1 q₁..q₇, arm 2 q₁..q₇) from
 /// the arms' 6×7 geometric Jacobians (linear rows first, base frame).
 pub fn abs_rel_jacobian(g: &PairGeometry, j1: &Mat6x7, j2: &Mat6x7) -> Mat12x14 {
-    let ux = skew(&g.u);
+    let ux = g.u.cross_matrix();
     let i3 = Matrix3::identity();
     let a = [(i3 + ux) * 0.5, (i3 - ux) * 0.5]; // §E.2 A₁, A₂
-    let dx = skew(&g.d);
+    let dx = g.d.cross_matrix();
     let rat = g.r_a.transpose();
     let mut out = Mat12x14::zeros();
     for (k, j) in [j1, j2].into_iter().enumerate() {

@@ -27,6 +27,30 @@ impl Default for Quat {
 }
 
 impl Quat {
+    /// Unit quaternion of a rotation matrix (Shepperd's method: the largest of w², x², y², z² is
+    /// computed from the trace, so no branch divides by a small number), sign chosen with w ≥ 0.
+    pub fn from_rotation_matrix(m: &Matrix3<f64>) -> Self {
+        let tr = m[(0, 0)] + m[(1, 1)] + m[(2, 2)];
+        let q = if tr >= m[(0, 0)].max(m[(1, 1)]).max(m[(2, 2)]) {
+            let s = 2.0 * (1.0 + tr).sqrt();
+            Quat::new(0.25 * s, (m[(2, 1)] - m[(1, 2)]) / s, (m[(0, 2)] - m[(2, 0)]) / s, (m[(1, 0)] - m[(0, 1)]) / s)
+        } else if m[(0, 0)] >= m[(1, 1)] && m[(0, 0)] >= m[(2, 2)] {
+            let s = 2.0 * (1.0 + m[(0, 0)] - m[(1, 1)] - m[(2, 2)]).sqrt();
+            Quat::new((m[(2, 1)] - m[(1, 2)]) / s, 0.25 * s, (m[(0, 1)] + m[(1, 0)]) / s, (m[(0, 2)] + m[(2, 0)]) / s)
+        } else if m[(1, 1)] >= m[(2, 2)] {
+            let s = 2.0 * (1.0 - m[(0, 0)] + m[(1, 1)] - m[(2, 2)]).sqrt();
+            Quat::new((m[(0, 2)] - m[(2, 0)]) / s, (m[(0, 1)] + m[(1, 0)]) / s, 0.25 * s, (m[(1, 2)] + m[(2, 1)]) / s)
+        } else {
+            let s = 2.0 * (1.0 - m[(0, 0)] - m[(1, 1)] + m[(2, 2)]).sqrt();
+            Quat::new((m[(1, 0)] - m[(0, 1)]) / s, (m[(0, 2)] + m[(2, 0)]) / s, (m[(1, 2)] + m[(2, 1)]) / s, 0.25 * s)
+        }
+        .normalized();
+        if q.w < 0.0 {
+            -q
+        } else {
+            q
+        }
+    }
     pub const IDENTITY: Quat = Quat { w: 1.0, x: 0.0, y: 0.0, z: 0.0 };
 
     pub const fn new(w: f64, x: f64, y: f64, z: f64) -> Self {

@@ -790,7 +790,7 @@ def run(quick: bool = False, out_dir: Path | None = None, progress: bool = True)
                        "mujoco_warnings": final.warnings, "badqacc": final.badqacc, **sig},
         "tolerances": {"segment_mm": TOL_SEGMENT * 1e3, "outside_lateral_mm": TOL_OUTSIDE_LAT * 1e3},
         "parameters": {"zeta": ZETA, "k1_per_N": K1, "k2": 0.0, "nu_max": NU_MAX, "operator_K_H_N_per_m": K_H,
-                       "kappa_N_per_m": 1000.0, "kappa_rot_Nm_per_rad": 300.0, "M_d_kg": 10.0, "W_a": 1.0,
+                       **impedance_defaults(), "W_a": 1.0,
                        "offset_mm": OFFSET * 1e3, "pushed_segment_demo_time_s": [T_SEG0, T_SEG1],
                        "demo_T_s": T_DEMO, "orthogonal_update": True, "probe_N": PROBE_F},
         "max_tau_over_limit": float(max(c["max_tau_over_limit"] for c in cycles)),
@@ -880,6 +880,15 @@ def _figures(out_dir: Path, tables, logs, final, enc, xs, scene) -> list[str]:
     plt.close(fig)
     names.append("sigma.png")
     return names
+
+
+def impedance_defaults() -> dict:
+    """κ, K_min and the apparent mass the run used: BimanualImpedance's start values (this experiment keeps
+    the FMU's defaults), read from its modelDescription so that results.json cannot drift from the FMU."""
+    md = read_model_description(str(paths.fmu_file("BimanualImpedance")))
+    start = {v.name: float(v.start) for v in md.modelVariables if v.name.split("[")[0] in ("kappa", "K_min", "mass")}
+    return {"kappa": [start["kappa[1]"], start["kappa[2]"]], "K_min": [start["K_min[1]"], start["K_min[2]"]],
+            "apparent_mass": [start["mass[1]"], start["mass[2]"]]}
 
 
 def main(argv=None) -> int:

@@ -1051,15 +1051,21 @@ def main(argv: list[str] | None = None) -> int:
     res["sigma_across_gt_along"] = all(v["sigma_profile"]["sigma_across_mean"]
                                        > SIGMA_ALONG_FACTOR_MIN * v["sigma_profile"]["sigma_along_mean"]
                                        for v in res["cases"].values())
-    res["sigma_across_over_along_min"] = min(v["sigma_profile"]["sigma_across_mean"] / v["sigma_profile"]["sigma_along_mean"]
-                                             for v in res["cases"].values())
     res["figures"] = figs
     res["wall_total_s"] = time.perf_counter() - wall0
     sw = res.get("w_a_switch")
     res["switch_smoother"] = bool(sw and sw["ramp_reanchor"]["max_abs_qdd_filtered"] < sw["ramp"]["max_abs_qdd_filtered"]
                                   < sw["step"]["max_abs_qdd_filtered"])
+    res["sigma_across_over_along_min"] = min(v["sigma_profile"]["sigma_across_mean"] / max(v["sigma_profile"]["sigma_along_mean"], 1e-9)
+                                             for v in res["cases"].values())
+    # Every bound the constants above call "asserted" (the pytest asserts them too).
+    k_along_ok = all(v["adapted"]["K_along_inside_mean"] > K_ALONG_MIN for v in res["cases"].values())
+    force_ok = big == [] or res["lateral_steady_reduction_factor_min_ge_1mm"] > FORCE_FACTOR_MIN
+    reanchor_ok = bool(sw) and (sw["ramp_reanchor"]["max_abs_qdd_filtered"] < REANCHOR_QDD_MAX
+                                and sw["step"]["max_abs_qdd_filtered"] > REANCHOR_STEP_FACTOR * sw["ramp_reanchor"]["max_abs_qdd_filtered"])
     res["passed"] = bool(res["all_completed"] and res["badqacc_warnings"] == 0 and res["sigma_across_gt_along"]
-                         and all(np.isfinite(c["max_tau_over_limit"]) for c in allc) and res["switch_smoother"])
+                         and all(np.isfinite(c["max_tau_over_limit"]) and c["max_tau_over_limit"] <= 1.0 + 1e-12 for c in allc)
+                         and res["switch_smoother"] and k_along_ok and force_ok and reanchor_ok)
     (out_dir / "results.json").write_text(json.dumps(res, indent=2, default=float) + "\n")
     for row in res["table"]:
         print("  " + " | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in row))
