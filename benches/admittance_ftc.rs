@@ -35,10 +35,8 @@ fn bench(c: &mut Criterion) {
             u[..3].copy_from_slice(&[p0[0] + 0.05 * s, p0[1] + 0.05 * (co - 1.0), p0[2] + 0.05 * s]);
             u[3..6].copy_from_slice(&[0.05 * w * co, -0.05 * w * s, 0.05 * w * co]);
             // The arm follows the joint command (a perfect plant): the controller sees small errors.
-            for i in 0..7 {
-                u[6 + i] = out[7 + i];
-                u[13 + i] = out[14 + i];
-            }
+            u[6..13].copy_from_slice(&out[7..14]);
+            u[13..20].copy_from_slice(&out[14..21]);
             assert_eq!(inst.set_real(&inputs, &u), fmi2OK);
             let status = inst.do_step(t, 1e-3);
             assert!(status <= fmi2Warning);

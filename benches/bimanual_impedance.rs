@@ -19,9 +19,12 @@ fn bench(c: &mut Criterion) {
     assert_eq!(inst.set_boolean(&[fmu.md.vr("estimate_stiffness").unwrap()], &[true]), fmi2OK);
     let vr = |n: String| fmu.md.vr(&n).unwrap();
     let group = |g: &str, n: usize| -> Vec<u32> { (1..=n).map(|j| vr(format!("{g}[{j}]"))).collect() };
-    let names: Vec<String> = ["arm1.q", "arm2.q"].iter().flat_map(|g| (1..=7).map(move |j| format!("{g}[{j}]"))).collect();
+    let names: Vec<String> =
+        ["arm1.q", "arm2.q"].iter().flat_map(|g| (1..=7).map(move |j| format!("{g}[{j}]"))).collect();
     let q0: Vec<f64> = names.iter().map(|n| fmu.md.variable(n).unwrap().start_f64().unwrap()).collect();
-    let inputs: Vec<u32> = [group("arm1.q", 7), group("arm2.q", 7), group("arm1.qd", 7), group("arm2.qd", 7), group("arm1.f_ext", 3)].concat();
+    let inputs: Vec<u32> =
+        [group("arm1.q", 7), group("arm2.q", 7), group("arm1.qd", 7), group("arm2.qd", 7), group("arm1.f_ext", 3)]
+            .concat();
     let outputs: Vec<u32> = [group("arm1.tau", 7), group("arm2.tau", 7), group("rel.Sigma", 6)].concat();
     let mut u = [0.0f64; 31];
     let mut out = [0.0f64; 20];

@@ -10,14 +10,22 @@ use importer::ffi::*;
 use std::path::PathBuf;
 
 fn target() -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"))
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"))
 }
 
 /// A GPR skill learned from a 1000-sample rollout of the example skill.
 fn gpr_skill(lwr: &SkillModel) -> PathBuf {
     let mut skill = Skill::new(lwr.clone()).unwrap();
     let (n, dt) = (1000, 2.0 / 999.0);
-    let mut demo = SkillDemo { t: vec![], position: Some(vec![]), orientation: Some(vec![]), stiffness: Some(vec![]), joints: None };
+    let mut demo = SkillDemo {
+        t: vec![],
+        position: Some(vec![]),
+        orientation: Some(vec![]),
+        stiffness: Some(vec![]),
+        joints: None,
+    };
     for k in 0..n {
         if k > 0 {
             skill.step(dt, Speed::NOMINAL);
@@ -38,7 +46,8 @@ fn gpr_skill(lwr: &SkillModel) -> PathBuf {
 
 fn bench(c: &mut Criterion) {
     let lwr_path = target().join("skills/CartesianDmp.json");
-    let lwr = SkillModel::from_json(&std::fs::read_to_string(&lwr_path).expect("run `cargo xtask fmus` first"), "lwr").unwrap();
+    let lwr = SkillModel::from_json(&std::fs::read_to_string(&lwr_path).expect("run `cargo xtask fmus` first"), "lwr")
+        .unwrap();
     let gpr_path = gpr_skill(&lwr);
     let api = unsafe { importer::Fmi2Api::from_lookup(importer::in_process_lookup!(skillfmu)) }.unwrap();
     let md = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/CartesianDmp.xml");

@@ -38,12 +38,7 @@ impl Bench {
             .collect();
         let outputs = (1..=7).map(|j| vr(format!("tau[{j}]"))).collect();
         assert!(inst.initialize(0.0, None) < fmi2Error);
-        Bench {
-            inst,
-            inputs,
-            outputs,
-            t: 0.0,
-        }
+        Bench { inst, inputs, outputs, t: 0.0 }
     }
 
     #[inline]
@@ -78,19 +73,15 @@ fn run(c: &mut Criterion, label: &str, fmu: &Fmu) {
     // The two halves of the cycle, to see where its time goes.
     let b = Bench::new(fmu);
     let u = [1e-3; 35];
-    group.bench_function("setReal(35)", |bch| {
-        bch.iter(|| black_box(b.inst.set_real(&b.inputs, black_box(&u[..]))))
-    });
+    group.bench_function("setReal(35)", |bch| bch.iter(|| black_box(b.inst.set_real(&b.inputs, black_box(&u[..])))));
     let mut y = [0.0; 7];
-    group.bench_function("getReal(7)", |bch| {
-        bch.iter(|| black_box(b.inst.get_real(&b.outputs, black_box(&mut y[..]))))
-    });
+    group
+        .bench_function("getReal(7)", |bch| bch.iter(|| black_box(b.inst.get_real(&b.outputs, black_box(&mut y[..])))));
     group.finish();
 }
 
 fn in_process(c: &mut Criterion) {
-    let api =
-        unsafe { importer::Fmi2Api::from_lookup(importer::in_process_lookup!(skillfmu)) }.unwrap();
+    let api = unsafe { importer::Fmi2Api::from_lookup(importer::in_process_lookup!(skillfmu)) }.unwrap();
     let md = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription/PdBaseline.xml");
     let fmu = Fmu::in_process(api, &md).unwrap();
     run(c, "rlib", &fmu);
@@ -102,10 +93,7 @@ fn packaged(c: &mut Criterion) {
         .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
     let p = target.join("fmu/PdBaseline.fmu");
     if !p.is_file() {
-        eprintln!(
-            "skipping the packaged-FMU benchmarks: {} is missing (run `cargo xtask fmus`)",
-            p.display()
-        );
+        eprintln!("skipping the packaged-FMU benchmarks: {} is missing (run `cargo xtask fmus`)", p.display());
         return;
     }
     let fmu = Fmu::load(&p).unwrap();

@@ -44,7 +44,11 @@ impl<'a> Reader<'a> {
     }
     fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
         if self.data.len() - self.pos < n {
-            return Err(format!("truncated: needs {n} more bytes at offset {}, has {}", self.pos, self.data.len() - self.pos));
+            return Err(format!(
+                "truncated: needs {n} more bytes at offset {}, has {}",
+                self.pos,
+                self.data.len() - self.pos
+            ));
         }
         let s = &self.data[self.pos..self.pos + n];
         self.pos += n;

@@ -116,7 +116,8 @@ fn decode<'a>(inst: &Instance, data: &'a [u8]) -> Result<Decoded<'a>, String> {
         ));
     }
     let state_bits = r.u32()?;
-    let state = State::from_u32(state_bits).ok_or_else(|| format!("invalid instance state {state_bits} in FMU state"))?;
+    let state =
+        State::from_u32(state_bits).ok_or_else(|| format!("invalid instance state {state_bits} in FMU state"))?;
     let time = r.f64()?;
     let start_time = r.f64()?;
     let has_stop = r.bool()?;

@@ -68,7 +68,8 @@ impl Instance {
         let reason = match self.state {
             _ if var.variability == Variability::Constant => Some("it is a constant"),
             State::Instantiated => {
-                let ok = var.causality == Causality::Input || matches!(var.initial, Some(Initial::Exact | Initial::Approx));
+                let ok =
+                    var.causality == Causality::Input || matches!(var.initial, Some(Initial::Exact | Initial::Approx));
                 (!ok).then_some("only variables with initial exact/approx and inputs can be set before initialization")
             }
             State::InitializationMode => {
@@ -96,7 +97,10 @@ impl Instance {
 
     fn check_range(var: &VarInfo, x: f64) -> Result<(), String> {
         if !x.is_finite() {
-            return Err(format!("'{}' = {x} refused: the value must be finite; the variable keeps its last valid value", var.name));
+            return Err(format!(
+                "'{}' = {x} refused: the value must be finite; the variable keeps its last valid value",
+                var.name
+            ));
         }
         if x < var.min || x > var.max {
             return Err(format!(
@@ -213,7 +217,10 @@ impl Instance {
         }
         if let Some(stop) = self.stop_time {
             if t + h > stop && !same_time(t + h, stop) {
-                return Err(format!("fmi2DoStep: step to {} would pass the stopTime {stop} set by fmi2SetupExperiment", t + h));
+                return Err(format!(
+                    "fmi2DoStep: step to {} would pass the stopTime {stop} set by fmi2SetupExperiment",
+                    t + h
+                ));
             }
         }
         let mut status = self.refresh_outputs();

@@ -193,7 +193,7 @@ mod tests {
     #[test]
     fn percent_signs_are_escaped_and_nul_replaced() {
         let mut t = StackText::new();
-        write!(t, "100% of %s and %n{}", '\0').unwrap();
+        write!(t, "100% of %s and %n\0").unwrap();
         assert_eq!(t.as_str(), "100%% of %%s and %%n?");
     }
 

@@ -33,9 +33,19 @@ impl State {
 
     pub fn from_u32(v: u32) -> Option<State> {
         use State::*;
-        [Instantiated, InitializationMode, StepComplete, StepInProgress, StepFailed, StepCanceled, Terminated, Error, Fatal]
-            .into_iter()
-            .find(|s| *s as u32 == v)
+        [
+            Instantiated,
+            InitializationMode,
+            StepComplete,
+            StepInProgress,
+            StepFailed,
+            StepCanceled,
+            Terminated,
+            Error,
+            Fatal,
+        ]
+        .into_iter()
+        .find(|s| *s as u32 == v)
     }
 }
 

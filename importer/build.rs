@@ -3,8 +3,5 @@
 // `importer_log_record` (Rust, src/log.rs).
 fn main() {
     println!("cargo:rerun-if-changed=csrc/logger.c");
-    cc::Build::new()
-        .file("csrc/logger.c")
-        .warnings(true)
-        .compile("importer_logger");
+    cc::Build::new().file("csrc/logger.c").warnings(true).compile("importer_logger");
 }

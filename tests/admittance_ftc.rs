@@ -90,7 +90,20 @@ fn input_vrs(fmu: &Fmu) -> Vec<u32> {
 }
 
 fn flat(x: &CartesianInput) -> Vec<f64> {
-    [&x.p_ref[..], &x.v_ref, &x.a_ref, &x.quat_ref, &x.omega_ref, &x.omegadot_ref, &x.k_ref, &x.f_ext, &x.m_ext, &x.q, &x.qd].concat()
+    [
+        &x.p_ref[..],
+        &x.v_ref,
+        &x.a_ref,
+        &x.quat_ref,
+        &x.omega_ref,
+        &x.omegadot_ref,
+        &x.k_ref,
+        &x.f_ext,
+        &x.m_ext,
+        &x.q,
+        &x.qd,
+    ]
+    .concat()
 }
 
 /// Everything the FMU outputs: Reals, then Booleans and Integers as 0/1 and counts.
@@ -252,7 +265,10 @@ fn the_defaults_are_the_seed_and_library_defaults_and_a_consistent_pose() {
     assert_eq!([start("clik_gain[1]"), start("clik_gain[2]")], lib.joint_command.clik_gain);
     // The seed's values are also the library's defaults.
     assert_eq!((f.k1, f.k2, f.h1, f.h2, f.gamma, f.c), ([20.0; N], [10.0; N], [0.01; N], [0.01; N], 0.6, 2.0));
-    assert_eq!((f.funnel.k0, f.funnel.k_inf, f.funnel.a, f.funnel.mu1, f.funnel.mu2), (0.2, 0.05, 1.0, [1.0; N], [1.0; N]));
+    assert_eq!(
+        (f.funnel.k0, f.funnel.k_inf, f.funnel.a, f.funnel.mu1, f.funnel.mu2),
+        (0.2, 0.05, 1.0, [1.0; N], [1.0; N])
+    );
     assert_eq!(fmu.md.variable("L").unwrap().start(), Some(f.rbf.capacity.to_string().as_str()));
     // The default reference is the WAM's tool pose at the default q: the standalone run is a hold.
     let sc = Scenario::new("wam", Q0);
@@ -348,7 +364,13 @@ fn a_static_hold_with_no_wrench_commands_exactly_the_reference() {
     for k in 0..2000 {
         assert_ok(inst.do_step(k as f64 * H, H), &inst, "step");
         let (s, v) = inst.get_real_by_name(&[
-            "p_cmd[1]", "p_cmd[2]", "p_cmd[3]", "quat_cmd[1]", "quat_cmd[2]", "quat_cmd[3]", "quat_cmd[4]",
+            "p_cmd[1]",
+            "p_cmd[2]",
+            "p_cmd[3]",
+            "quat_cmd[1]",
+            "quat_cmd[2]",
+            "quat_cmd[3]",
+            "quat_cmd[4]",
         ]);
         assert_ok(s, &inst, "command pose");
         assert_eq!(&v[..3], &sc.p0[..], "step {k}: command position deviates");
@@ -424,7 +446,8 @@ fn reset_and_reinitialization_reproduce_a_fresh_run() {
     assert_ok(inst.set_real(&vrs(&fmu, "q", N), &Q0), &inst, "q0");
     assert_ok(inst.initialize(0.0, None), &inst, "re-initialize");
     let a: Vec<Vec<u64>> = run(&fmu, &inst, &sc, 0, 700).iter().map(|o| bits(o)).collect();
-    let b: Vec<Vec<u64>> = run(&fmu, &started(&fmu, "fresh", "wam", &Q0), &sc, 0, 700).iter().map(|o| bits(o)).collect();
+    let b: Vec<Vec<u64>> =
+        run(&fmu, &started(&fmu, "fresh", "wam", &Q0), &sc, 0, 700).iter().map(|o| bits(o)).collect();
     assert_eq!(a, b, "reset + re-initialization must reproduce a fresh run");
 }
 
@@ -509,7 +532,12 @@ fn bad_parameters_step_sizes_and_inputs_are_refused_with_reasons() {
     }
     let before = outputs(&fmu, &inst);
     assert_ok(inst.set_real(&vrs(&fmu, "quat_ref", 4), &[0.9, 0.0, 0.0, 0.0]), &inst, "quat_ref");
-    assert_refused(inst.do_step(10.0 * H, H), &inst, "quat_ref not unit", &["quaternion", "quat_ref[1] = 0.9", "norm 0.9"]);
+    assert_refused(
+        inst.do_step(10.0 * H, H),
+        &inst,
+        "quat_ref not unit",
+        &["quaternion", "quat_ref[1] = 0.9", "norm 0.9"],
+    );
     assert_eq!(bits(&outputs(&fmu, &inst)), bits(&before), "outputs keep their last valid values");
 
     // Out-of-range stiffness is refused by fmi2SetReal, naming the variable.

@@ -118,7 +118,18 @@ fn the_goal_override_is_reached_and_state_round_trips_continue_bit_identically()
     let inst = fmu.instantiate("goal").unwrap_or_else(|e| panic!("{e}"));
     let vr = |n: &str| fmu.md.vr(n).unwrap();
     assert_ok(inst.set_boolean(&[vr("goal_override")], &[true]), &inst, "goal_override");
-    let goal = ["goal.abs.p[1]", "goal.abs.p[2]", "goal.abs.p[3]", "goal.abs.quat[1]", "goal.abs.quat[4]", "goal.rel.p[1]", "goal.rel.p[2]", "goal.rel.p[3]", "goal.rel.quat[1]", "goal.rel.quat[2]"];
+    let goal = [
+        "goal.abs.p[1]",
+        "goal.abs.p[2]",
+        "goal.abs.p[3]",
+        "goal.abs.quat[1]",
+        "goal.abs.quat[4]",
+        "goal.rel.p[1]",
+        "goal.rel.p[2]",
+        "goal.rel.p[3]",
+        "goal.rel.quat[1]",
+        "goal.rel.quat[2]",
+    ];
     let half = (75f64.to_radians()).cos(); // keep the demonstrated 150° relative rotation about x
     let values = [0.6, 0.1, 0.35, 1.0, 0.0, 0.0, 0.3, 0.0, half, -(1.0 - half * half).sqrt()];
     assert_ok(inst.set_real(&goal.iter().map(|n| vr(n)).collect::<Vec<_>>(), &values), &inst, "goals");

@@ -27,7 +27,10 @@ fn fmu() -> Fmu {
 fn rig() -> Rig {
     let dir = workspace_root().join("robots");
     let text = std::fs::read_to_string(dir.join("rig_lwr2.json")).unwrap();
-    Rig::from_json(&text, "rig_lwr2", |n| std::fs::read_to_string(dir.join(format!("{n}.json"))).map_err(|e| e.to_string())).unwrap()
+    Rig::from_json(&text, "rig_lwr2", |n| {
+        std::fs::read_to_string(dir.join(format!("{n}.json"))).map_err(|e| e.to_string())
+    })
+    .unwrap()
 }
 
 fn names(groups: &[(&str, usize)]) -> Vec<String> {
@@ -62,7 +65,16 @@ const INPUTS: &[(&str, usize)] = &[
     ("W_a", 6),
 ];
 
-const OUTPUTS: &[(&str, usize)] = &[("arm1.tau", 7), ("arm2.tau", 7), ("abs.K", 6), ("rel.K", 6), ("abs.Sigma", 6), ("rel.Sigma", 6), ("abs.e", 6), ("rel.e", 6)];
+const OUTPUTS: &[(&str, usize)] = &[
+    ("arm1.tau", 7),
+    ("arm2.tau", 7),
+    ("abs.K", 6),
+    ("rel.K", 6),
+    ("abs.Sigma", 6),
+    ("rel.Sigma", 6),
+    ("abs.e", 6),
+    ("rel.e", 6),
+];
 
 fn vrs(fmu: &Fmu, groups: &[(&str, usize)]) -> Vec<u32> {
     names(groups).iter().map(|n| fmu.md.vr(n).unwrap_or_else(|e| panic!("{e}"))).collect()
@@ -90,14 +102,32 @@ fn inputs(fmu: &Fmu, k: usize) -> (Vec<f64>, StepInput) {
     let w2 = [0.0, -0.5 * push, 0.0, 0.0, 0.05, 0.0];
     let s = |n: &str| start(fmu, n);
     let pa = Vector3::new(s("abs.p_ref[1]"), s("abs.p_ref[2]"), s("abs.p_ref[3]"));
-    let qa = Quat::new(s("abs.quat_ref[1]"), s("abs.quat_ref[2]"), s("abs.quat_ref[3]"), s("abs.quat_ref[4]")).normalized();
+    let qa =
+        Quat::new(s("abs.quat_ref[1]"), s("abs.quat_ref[2]"), s("abs.quat_ref[3]"), s("abs.quat_ref[4]")).normalized();
     let (x, xd, xdd) = ((1.0 - (-t).exp()) * 0.02, (-t).exp() * 0.02, -(-t).exp() * 0.02);
     let pr = Vector3::new(s("rel.p_ref[1]"), s("rel.p_ref[2]"), s("rel.p_ref[3]") - x);
-    let qr = Quat::new(s("rel.quat_ref[1]"), s("rel.quat_ref[2]"), s("rel.quat_ref[3]"), s("rel.quat_ref[4]")).normalized();
-    let vel = AbsRelRates { abs: Twist::default(), rel: Twist { linear: Vector3::new(0.0, 0.0, -xd), angular: Vector3::zeros() } };
-    let acc = AbsRelRates { abs: Twist::default(), rel: Twist { linear: Vector3::new(0.0, 0.0, -xdd), angular: Vector3::zeros() } };
+    let qr =
+        Quat::new(s("rel.quat_ref[1]"), s("rel.quat_ref[2]"), s("rel.quat_ref[3]"), s("rel.quat_ref[4]")).normalized();
+    let vel = AbsRelRates {
+        abs: Twist::default(),
+        rel: Twist { linear: Vector3::new(0.0, 0.0, -xd), angular: Vector3::zeros() },
+    };
+    let acc = AbsRelRates {
+        abs: Twist::default(),
+        rel: Twist { linear: Vector3::new(0.0, 0.0, -xdd), angular: Vector3::zeros() },
+    };
     let nominal = Nominal { pose: AbsRel { p_a: pa, q_a: qa, p_r: pr, q_r: qr }, velocity: vel, acceleration: acc };
-    let u = StepInput { q, qd, wrench: [w1, w2], nominal, desired_wrench: [0.0; 12], w_a: [1.0; 6], phase: (-t).exp().max(1e-3), adapt: false, estimate: true };
+    let u = StepInput {
+        q,
+        qd,
+        wrench: [w1, w2],
+        nominal,
+        desired_wrench: [0.0; 12],
+        w_a: [1.0; 6],
+        phase: (-t).exp().max(1e-3),
+        adapt: false,
+        estimate: true,
+    };
     let mut flat: Vec<f64> = Vec::new();
     flat.extend(&q[..7]);
     flat.extend(&qd[..7]);
@@ -160,9 +190,15 @@ fn defaults_are_the_library_defaults_and_the_default_pose_is_held_with_gravity()
     let s = |n: &str| start(&fmu, n);
     assert_eq!([s("kappa[1]"), s("kappa[2]")], [p.adaptation.kappa.translation, p.adaptation.kappa.rotation]);
     assert_eq!([s("K_min[1]"), s("K_min[2]")], [p.adaptation.k_min.translation, p.adaptation.k_min.rotation]);
-    assert_eq!([s("mass[1]"), s("mass[2]"), s("xi")], [p.adaptation.mass.translation, p.adaptation.mass.rotation, p.adaptation.xi]);
+    assert_eq!(
+        [s("mass[1]"), s("mass[2]"), s("xi")],
+        [p.adaptation.mass.translation, p.adaptation.mass.rotation, p.adaptation.xi]
+    );
     assert_eq!([s("lambda"), s("K_n"), s("K_f"), s("k_jl")], [p.lambda, p.k_n, p.force_gain, p.joint_limit_gain]);
-    assert_eq!([s("alpha_s"), s("contact_threshold"), s("release_threshold")], [p.estimator.forgetting, p.estimator.contact_force, p.estimator.release_force]);
+    assert_eq!(
+        [s("alpha_s"), s("contact_threshold"), s("release_threshold")],
+        [p.estimator.forgetting, p.estimator.contact_force, p.estimator.release_force]
+    );
     // With the joint-limit velocity switched off (k_jl = 0) the null-space term vanishes at rest and
     // the law reduces to h_e = gravity; with it on, the difference is the §E.6 null-space torque.
     let inst = fmu.instantiate("hold").unwrap();
@@ -288,7 +324,12 @@ fn bad_parameters_and_inputs_are_refused_with_reasons() {
     let inst = started(&fmu, "wa");
     assert_refused(inst.set_real(&[fmu.md.vr("W_a[3]").unwrap()], &[2.0]), &inst, "W_a > 1", &["W_a[3]", "2"]);
     let inst = started(&fmu, "nan"); // (an fmi2Error puts an instance in the Error state)
-    assert_refused(inst.set_real(&[fmu.md.vr("arm1.qd[2]").unwrap()], &[f64::NAN]), &inst, "NaN", &["arm1.qd[2]", "NaN"]);
+    assert_refused(
+        inst.set_real(&[fmu.md.vr("arm1.qd[2]").unwrap()], &[f64::NAN]),
+        &inst,
+        "NaN",
+        &["arm1.qd[2]", "NaN"],
+    );
 }
 
 #[test]
@@ -353,7 +394,15 @@ fn a_declared_payload_is_held_with_its_weight_compensated() {
     assert_ok(inst.set_real(&[fmu.md.vr("k_jl").unwrap()], &[0.0]), &inst, "k_jl");
     let p = controllers::robot::Payload { mass: 0.3, com: [0.0, 0.01, 0.05], inertia: [2.6e-4, 2.6e-4, 3.4e-5] };
     let vals = [p.mass, p.com[0], p.com[1], p.com[2], p.inertia[0], p.inertia[1], p.inertia[2]];
-    let names = ["arm1.payload_mass", "arm1.payload_com[1]", "arm1.payload_com[2]", "arm1.payload_com[3]", "arm1.payload_inertia[1]", "arm1.payload_inertia[2]", "arm1.payload_inertia[3]"];
+    let names = [
+        "arm1.payload_mass",
+        "arm1.payload_com[1]",
+        "arm1.payload_com[2]",
+        "arm1.payload_com[3]",
+        "arm1.payload_inertia[1]",
+        "arm1.payload_inertia[2]",
+        "arm1.payload_inertia[3]",
+    ];
     let v: Vec<u32> = names.iter().map(|n| fmu.md.vr(n).unwrap()).collect();
     assert_ok(inst.set_real(&v, &vals), &inst, "payload");
     assert_ok(inst.initialize(0.0, None), &inst, "initialize");

@@ -116,7 +116,10 @@ fn fmu_state_round_trip_continues_bit_identically_and_reset_restarts() {
     let fresh = outputs(&fmu, &started(&fmu, "fresh"));
     assert_ok(inst.reset(), &inst, "reset");
     assert_ok(inst.initialize(0.0, None), &inst, "re-initialize");
-    assert_eq!(outputs(&fmu, &inst).iter().map(|x| x.to_bits()).collect::<Vec<_>>(), fresh.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+    assert_eq!(
+        outputs(&fmu, &inst).iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+        fresh.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+    );
 }
 
 #[test]
@@ -184,7 +187,7 @@ fn nu_below_zero_retraces_the_path_towards_the_start() {
         for (x, y) in o.iter().zip(library_outputs(&skill)) {
             worst_lib = worst_lib.max((x - y).abs() / (1.0 + y.abs()));
         }
-        if k + 1 <= ks {
+        if k < ks {
             fwd.push(o);
         } else {
             let mut d = [false];

@@ -18,18 +18,10 @@ fn run(inst: &Instance, pd: &Pd, k0: usize, n: usize) -> Vec<u64> {
         // Inputs large enough to saturate some joints now and then (saturation episodes are state).
         let u = PdInputs::sample(k, 0.05);
         assert_ok_or_warning(set_inputs(inst, pd, &u), inst, "setReal");
-        assert_ok_or_warning(
-            inst.do_step(k as f64 * H, H),
-            inst,
-            &format!("doStep at step {k}"),
-        );
+        assert_ok_or_warning(inst.do_step(k as f64 * H, H), inst, &format!("doStep at step {k}"));
         out.extend(read_tau(inst, pd).map(f64::to_bits));
         let mut t = 0.0;
-        assert_ok(
-            inst.get_real_status(fmi2LastSuccessfulTime, &mut t),
-            inst,
-            "time",
-        );
+        assert_ok(inst.get_real_status(fmi2LastSuccessfulTime, &mut t), inst, "time");
         out.push(t.to_bits());
     }
     out
@@ -60,22 +52,11 @@ fn get_set_state_gives_bit_identical_continuation() {
     assert_ok(inst.set_fmu_state(st), &inst, "fmi2SetFMUstate");
     assert_ok(inst.set_real(&pd.kp[..1], &[1.0]), &inst, "kp");
     assert_ok(inst.set_fmu_state(st), &inst, "fmi2SetFMUstate");
-    assert_eq!(
-        first,
-        run(&inst, &pd, 50, STEPS),
-        "kp not restored by fmi2SetFMUstate"
-    );
+    assert_eq!(first, run(&inst, &pd, 50, STEPS), "kp not restored by fmi2SetFMUstate");
     assert_ok(inst.free_fmu_state(&mut st), &inst, "fmi2FreeFMUstate");
-    assert!(
-        st.is_null(),
-        "fmi2FreeFMUstate must set the pointer to NULL"
-    );
+    assert!(st.is_null(), "fmi2FreeFMUstate must set the pointer to NULL");
     // Freeing a NULL state is a no-op.
-    assert_ok(
-        inst.free_fmu_state(&mut st),
-        &inst,
-        "fmi2FreeFMUstate(NULL)",
-    );
+    assert_ok(inst.free_fmu_state(&mut st), &inst, "fmi2FreeFMUstate(NULL)");
 }
 
 #[test]
@@ -86,15 +67,8 @@ fn get_fmu_state_reuses_the_given_object() {
     assert_ok(inst.get_fmu_state(&mut st), &inst, "first fmi2GetFMUstate");
     let first_ptr = st;
     run(&inst, &pd, 50, 30);
-    assert_ok(
-        inst.get_fmu_state(&mut st),
-        &inst,
-        "fmi2GetFMUstate with an existing state",
-    );
-    assert_eq!(
-        st, first_ptr,
-        "fmi2GetFMUstate must overwrite the state object it is given"
-    );
+    assert_ok(inst.get_fmu_state(&mut st), &inst, "fmi2GetFMUstate with an existing state");
+    assert_eq!(st, first_ptr, "fmi2GetFMUstate must overwrite the state object it is given");
     // It now holds the later state.
     let a = run(&inst, &pd, 80, 40);
     assert_ok(inst.set_fmu_state(st), &inst, "set");
@@ -108,13 +82,9 @@ fn serialize_round_trip_gives_bit_identical_continuation() {
     let (inst0, pd) = warm(&fmu, "ser");
     let mut st: fmi2FMUstate = null_mut();
     assert_ok(inst0.get_fmu_state(&mut st), &inst0, "get");
-    let bytes = inst0.serialize(st).unwrap_or_else(|s| {
-        panic!(
-            "serialize: {}\n{}",
-            importer::status_name(s),
-            inst0.log().dump()
-        )
-    });
+    let bytes = inst0
+        .serialize(st)
+        .unwrap_or_else(|s| panic!("serialize: {}\n{}", importer::status_name(s), inst0.log().dump()));
     assert!(!bytes.is_empty());
     // A buffer of the wrong size is refused.
     let mut small = vec![0u8; bytes.len() - 1];
@@ -129,44 +99,21 @@ fn serialize_round_trip_gives_bit_identical_continuation() {
     let first = run(&inst, &pd2, 50, STEPS);
     // Deserialize into the same instance ...
     let mut st2: fmi2FMUstate = null_mut();
-    assert_ok(
-        inst.deserialize_fmu_state(&bytes, &mut st2),
-        &inst,
-        "fmi2DeSerializeFMUstate",
-    );
+    assert_ok(inst.deserialize_fmu_state(&bytes, &mut st2), &inst, "fmi2DeSerializeFMUstate");
     assert_ok(inst.set_fmu_state(st2), &inst, "set deserialized");
-    assert_eq!(
-        first,
-        run(&inst, &pd2, 50, STEPS),
-        "continuation after deserialize differs"
-    );
+    assert_eq!(first, run(&inst, &pd2, 50, STEPS), "continuation after deserialize differs");
     // ... and into a fresh instance that never ran.
     let other = ready(&fmu, "other");
     let mut st3: fmi2FMUstate = null_mut();
-    assert_ok(
-        other.deserialize_fmu_state(&bytes, &mut st3),
-        &other,
-        "deserialize in another instance",
-    );
+    assert_ok(other.deserialize_fmu_state(&bytes, &mut st3), &other, "deserialize in another instance");
     assert_ok(other.set_fmu_state(st3), &other, "set in another instance");
-    assert_eq!(
-        first,
-        run(&other, &pd, 50, STEPS),
-        "continuation in another instance differs"
-    );
+    assert_eq!(first, run(&other, &pd, 50, STEPS), "continuation in another instance differs");
     // Serializing the deserialized state gives the same bytes (no pointers, deterministic).
     assert_eq!(other.serialize(st3).unwrap(), bytes);
     // Deserialize reuses an existing state object too.
     let before = st3;
-    assert_ok(
-        other.deserialize_fmu_state(&bytes, &mut st3),
-        &other,
-        "deserialize into an existing state",
-    );
-    assert_eq!(
-        st3, before,
-        "fmi2DeSerializeFMUstate should reuse the state object it is given"
-    );
+    assert_ok(other.deserialize_fmu_state(&bytes, &mut st3), &other, "deserialize into an existing state");
+    assert_eq!(st3, before, "fmi2DeSerializeFMUstate should reuse the state object it is given");
     for (i, s) in [(&inst, &mut st2), (&other, &mut st3)] {
         assert_ok(i.free_fmu_state(s), i, "free");
     }
@@ -184,11 +131,7 @@ fn serialized_state_from_another_library_copy_is_accepted() {
     let expect = run(&ia, &pa, 50, 50);
     let ib = ready(&b, "b");
     let mut sb: fmi2FMUstate = null_mut();
-    assert_ok(
-        ib.deserialize_fmu_state(&bytes, &mut sb),
-        &ib,
-        "deserialize",
-    );
+    assert_ok(ib.deserialize_fmu_state(&bytes, &mut sb), &ib, "deserialize");
     assert_ok(ib.set_fmu_state(sb), &ib, "set");
     assert_eq!(expect, run(&ib, &Pd::new(&b), 50, 50));
 }
@@ -278,17 +221,9 @@ fn fmu_state_calls_are_allowed_in_the_error_state() {
     // Per the standard's table fmi2SetFMUstate is allowed in Error; restoring the state must
     // make the instance usable again or be refused cleanly. Either way, no crash.
     let s = inst.set_fmu_state(st);
-    assert!(
-        s == fmi2OK || s == fmi2Error,
-        "fmi2SetFMUstate in Error returned {}",
-        importer::status_name(s)
-    );
+    assert!(s == fmi2OK || s == fmi2Error, "fmi2SetFMUstate in Error returned {}", importer::status_name(s));
     if s == fmi2OK {
-        assert_eq!(
-            expect,
-            run(&inst, &pd, 50, 20),
-            "continuation after restoring from the Error state"
-        );
+        assert_eq!(expect, run(&inst, &pd, 50, 20), "continuation after restoring from the Error state");
     }
     assert_ok(inst.free_fmu_state(&mut st), &inst, "free in Error");
 }

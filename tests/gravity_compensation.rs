@@ -111,5 +111,9 @@ fn restoring_a_state_of_another_robot_switches_the_nominal_model() {
     assert_ok(wam.deserialize_fmu_state(&bytes, &mut s), &wam, "deserialize");
     assert_ok(wam.set_fmu_state(s), &wam, "set the LWR's state on the WAM instance");
     assert_ok(wam.free_fmu_state(&mut s), &wam, "free");
-    assert_eq!(read_tau(&wam, &pd).map(f64::to_bits), lwr_tau.map(f64::to_bits), "the restored instance computes the LWR's G₀");
+    assert_eq!(
+        read_tau(&wam, &pd).map(f64::to_bits),
+        lwr_tau.map(f64::to_bits),
+        "the restored instance computes the LWR's G₀"
+    );
 }

@@ -8,7 +8,6 @@
 //! against the standard header at compile time). The importer's logger is switched to
 //! count-only mode, which does not allocate.
 
-
 // The counting allocator shared by every no-allocation test (alloc-counter/).
 #[global_allocator]
 static GLOBAL: alloc_counter::Counting = alloc_counter::Counting;
@@ -35,12 +34,8 @@ fn example_skill() -> std::path::PathBuf {
 
 #[test]
 fn do_step_set_real_get_real_allocate_nothing() {
-    let api =
-        unsafe { importer::Fmi2Api::from_lookup(importer::in_process_lookup!(skillfmu)) }.unwrap();
-    let md = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/modelDescription/PdBaseline.xml"
-    );
+    let api = unsafe { importer::Fmi2Api::from_lookup(importer::in_process_lookup!(skillfmu)) }.unwrap();
+    let md = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/PdBaseline.xml");
     let fmu = importer::Fmu::in_process(api, std::path::Path::new(md)).unwrap();
     let mut cfg = fmu.config("no-alloc");
     cfg.record_log = false;
@@ -50,18 +45,11 @@ fn do_step_set_real_get_real_allocate_nothing() {
     let inst = fmu.instantiate_with(&cfg).unwrap_or_else(|e| panic!("{e}"));
     let vr = |n: String| fmu.md.vr(&n).unwrap();
     let groups = ["q", "qd", "q_ref", "qd_ref", "tau_ff"];
-    let inputs: Vec<u32> = groups
-        .iter()
-        .flat_map(|g| (1..=7).map(move |j| format!("{g}[{j}]")))
-        .map(vr)
-        .collect();
+    let inputs: Vec<u32> = groups.iter().flat_map(|g| (1..=7).map(move |j| format!("{g}[{j}]"))).map(vr).collect();
     let outputs: Vec<u32> = (1..=7).map(|j| vr(format!("tau[{j}]"))).collect();
     let tau_max: Vec<u32> = (1..=7).map(|j| vr(format!("tau_max[{j}]"))).collect();
     // Small limits so that many steps saturate (and log a warning) in episodes.
-    assert_eq!(
-        inst.set_real(&tau_max, &[5.0, 5.0, 5.0, 2.0, 0.5, 0.5, 0.2]),
-        fmi2OK
-    );
+    assert_eq!(inst.set_real(&tau_max, &[5.0, 5.0, 5.0, 2.0, 0.5, 0.5, 0.2]), fmi2OK);
     assert_eq!(inst.initialize(0.0, None), fmi2OK);
 
     let mut u = [0.0f64; 35];
@@ -90,15 +78,8 @@ fn do_step_set_real_get_real_allocate_nothing() {
         }
     });
     let warnings = inst.log().count(fmi2Warning) - warnings_before;
-    assert_eq!(
-        statuses[fmi2Error as usize] + statuses[fmi2Fatal as usize],
-        0,
-        "calls failed: {statuses:?}"
-    );
-    assert!(
-        warnings > 2,
-        "the loop should have produced saturation warnings, got {warnings}"
-    );
+    assert_eq!(statuses[fmi2Error as usize] + statuses[fmi2Fatal as usize], 0, "calls failed: {statuses:?}");
+    assert!(warnings > 2, "the loop should have produced saturation warnings, got {warnings}");
     assert_eq!(n, 0, "{n} heap allocations in {steps} set/step/get cycles ({warnings} saturation warnings logged)");
 
     // Each function separately (the loop above already proves the sum is zero; this names the culprit
@@ -107,11 +88,7 @@ fn do_step_set_real_get_real_allocate_nothing() {
     let (a, _) = count(|| inst.set_real(&inputs, &u));
     let (b, _) = count(|| inst.do_step(t0, h));
     let (c, _) = count(|| inst.get_real(&outputs, &mut tau));
-    assert_eq!(
-        (a, b, c),
-        (0, 0, 0),
-        "allocations: fmi2SetReal {a}, fmi2DoStep {b}, fmi2GetReal {c}"
-    );
+    assert_eq!((a, b, c), (0, 0, 0), "allocations: fmi2SetReal {a}, fmi2DoStep {b}, fmi2GetReal {c}");
 }
 
 #[test]
@@ -139,7 +116,10 @@ fn cartesian_dmp_do_step_allocates_nothing() {
     assert_eq!(inst.set_real(&goal_vr, &[0.6, 0.1, 0.3, 0.9238795, 0.0, 0.3826834, 0.0]), fmi2OK);
     assert_eq!(inst.set_real(&k_vr, &[300.0, 300.0, 400.0, 20.0, 20.0, 20.0]), fmi2OK);
     assert_eq!(inst.initialize(0.0, None), fmi2OK);
-    let outputs: Vec<u32> = ["p[1]", "p[2]", "p[3]", "quat[1]", "quat[2]", "quat[3]", "quat[4]", "K[1]", "phase"].iter().map(|n| vr(n)).collect();
+    let outputs: Vec<u32> = ["p[1]", "p[2]", "p[3]", "quat[1]", "quat[2]", "quat[3]", "quat[4]", "K[1]", "phase"]
+        .iter()
+        .map(|n| vr(n))
+        .collect();
     let nu = [vr("nu")];
     let mut out = [0.0; 9];
     let (n, ()) = count(|| {
@@ -169,7 +149,10 @@ fn cartesian_dmp_reversing_allocates_nothing() {
     let k_vr: Vec<u32> = (1..=6).map(|i| vr(&format!("goal.K[{i}]"))).collect();
     assert_eq!(inst.set_real(&k_vr, &[300.0, 300.0, 400.0, 20.0, 20.0, 20.0]), fmi2OK);
     assert_eq!(inst.initialize(0.0, None), fmi2OK);
-    let outputs: Vec<u32> = ["p[1]", "p[2]", "p[3]", "quat[1]", "quat[2]", "quat[3]", "quat[4]", "K[1]", "phase"].iter().map(|n| vr(n)).collect();
+    let outputs: Vec<u32> = ["p[1]", "p[2]", "p[3]", "quat[1]", "quat[2]", "quat[3]", "quat[4]", "K[1]", "phase"]
+        .iter()
+        .map(|n| vr(n))
+        .collect();
     let nu = [vr("nu")];
     let mut out = [0.0; 9];
     let (n, ()) = count(|| {
@@ -184,7 +167,10 @@ fn cartesian_dmp_reversing_allocates_nothing() {
                 _ => 1.0 - 2.0 * ((k - 2500) as f64 / 1500.0),
             };
             assert_eq!(inst.set_real(&nu, &[v]), fmi2OK);
-            assert_eq!(inst.set_real(&goal_vr, &[0.6 + 1e-5 * (k % 7) as f64, 0.1, 0.3, 0.9238795, 0.0, 0.3826834, 0.0]), fmi2OK);
+            assert_eq!(
+                inst.set_real(&goal_vr, &[0.6 + 1e-5 * (k % 7) as f64, 0.1, 0.3, 0.9238795, 0.0, 0.3826834, 0.0]),
+                fmi2OK
+            );
             assert_eq!(inst.do_step(k as f64 * 1e-3, 1e-3), fmi2OK);
             assert_eq!(inst.get_real(&outputs, &mut out), fmi2OK);
         }
@@ -214,8 +200,11 @@ fn admittance_ftc_do_step_allocates_nothing() {
     let start = |n: String| fmu.md.variable(&n).unwrap().start_f64().unwrap();
     let p0: Vec<f64> = (1..=3).map(|i| start(format!("p_ref[{i}]"))).collect();
     let q0: Vec<f64> = (1..=7).map(|i| start(format!("q[{i}]"))).collect();
-    let inputs: Vec<u32> = [group("p_ref", 3), group("v_ref", 3), group("K_ref", 6), group("f_ext", 3), group("q", 7), group("qd", 7)].concat();
-    let outputs: Vec<u32> = [group("tau", 7), group("q_cmd", 7), group("rho", 7), group("e1", 7), group("W_norm", 7)].concat();
+    let inputs: Vec<u32> =
+        [group("p_ref", 3), group("v_ref", 3), group("K_ref", 6), group("f_ext", 3), group("q", 7), group("qd", 7)]
+            .concat();
+    let outputs: Vec<u32> =
+        [group("tau", 7), group("q_cmd", 7), group("rho", 7), group("e1", 7), group("W_norm", 7)].concat();
     let mut u = [0.0f64; 29];
     let mut out = [0.0f64; 35];
     out[7..14].copy_from_slice(&q0);
@@ -271,10 +260,17 @@ fn bimanual_impedance_do_step_allocates_nothing() {
     assert_eq!(inst.initialize(0.0, None), fmi2OK);
     assert_eq!(inst.set_boolean(&[vr("estimate_stiffness".into())], &[true]), fmi2OK);
     let start = |n: String| fmu.md.variable(&n).unwrap().start_f64().unwrap();
-    let q0: Vec<f64> = [group("arm1.q", 7), group("arm2.q", 7)].concat().iter().map(|&v| start(fmu.md.variable_by_vr(importer::md::VarType::Real, v).unwrap().name.clone())).collect();
+    let q0: Vec<f64> = [group("arm1.q", 7), group("arm2.q", 7)]
+        .concat()
+        .iter()
+        .map(|&v| start(fmu.md.variable_by_vr(importer::md::VarType::Real, v).unwrap().name.clone()))
+        .collect();
     let z0 = start("rel.p_ref[3]".into());
-    let inputs: Vec<u32> = [group("arm1.q", 7), group("arm2.q", 7), group("arm1.f_ext", 3), vec![vr("rel.p_ref[3]".into())]].concat();
-    let outputs: Vec<u32> = [group("arm1.tau", 7), group("arm2.tau", 7), group("rel.K", 6), group("rel.Sigma", 6), group("rel.e", 6)].concat();
+    let inputs: Vec<u32> =
+        [group("arm1.q", 7), group("arm2.q", 7), group("arm1.f_ext", 3), vec![vr("rel.p_ref[3]".into())]].concat();
+    let outputs: Vec<u32> =
+        [group("arm1.tau", 7), group("arm2.tau", 7), group("rel.K", 6), group("rel.Sigma", 6), group("rel.e", 6)]
+            .concat();
     let mut u = [0.0f64; 18];
     let mut out = [0.0f64; 32];
     let mut statuses = [0usize; 6];
@@ -303,7 +299,10 @@ fn bimanual_impedance_do_step_allocates_nothing() {
     assert!(warnings > 0, "the loop should have logged saturation warnings");
     assert!(out.iter().all(|x| x.is_finite()));
     assert!(sigma_max > 0.0, "the estimator should have run (relative Σ stayed 0)");
-    assert_eq!(n, 0, "{n} heap allocations in {steps} BimanualImpedance set/step/get cycles ({warnings} warnings logged)");
+    assert_eq!(
+        n, 0,
+        "{n} heap allocations in {steps} BimanualImpedance set/step/get cycles ({warnings} warnings logged)"
+    );
 }
 
 /// SymmetricProMp: a seeded sample, the surface inputs switching between plane (non-unit normal,
@@ -322,12 +321,24 @@ fn symmetric_promp_do_step_allocates_nothing() {
     assert_eq!(inst.set_boolean(&[vr("sample"), vr("surface_override")], &[true, true]), fmi2OK);
     assert_eq!(inst.set_integer(&[vr("seed")], &[11]), fmi2OK);
     assert_eq!(inst.initialize(0.0, None), fmi2OK);
-    let surface: Vec<u32> = ["surface.n[1]", "surface.n[2]", "surface.n[3]", "surface.d", "surface.c[1]", "surface.c[2]", "surface.c[3]", "surface.r"]
+    let surface: Vec<u32> = [
+        "surface.n[1]",
+        "surface.n[2]",
+        "surface.n[3]",
+        "surface.d",
+        "surface.c[1]",
+        "surface.c[2]",
+        "surface.c[3]",
+        "surface.r",
+    ]
+    .iter()
+    .map(|n| vr(n))
+    .collect();
+    let (kind, duration) = ([vr("surface_kind")], [vr("duration")]);
+    let outputs: Vec<u32> = ["arm1.p[1]", "arm1.v[2]", "arm1.a[3]", "arm2.p[1]", "arm2.v[2]", "arm2.a[3]", "phase"]
         .iter()
         .map(|n| vr(n))
         .collect();
-    let (kind, duration) = ([vr("surface_kind")], [vr("duration")]);
-    let outputs: Vec<u32> = ["arm1.p[1]", "arm1.v[2]", "arm1.a[3]", "arm2.p[1]", "arm2.v[2]", "arm2.a[3]", "phase"].iter().map(|n| vr(n)).collect();
     let mut out = [0.0; 7];
     let (n, ()) = count(|| {
         for k in 0..6000 {

@@ -11,19 +11,11 @@ fn archive_layout() {
     let fmu = pd();
     let dir = fmu.dir.as_ref().unwrap().path();
     assert!(dir.join("modelDescription.xml").is_file());
-    assert!(dir
-        .join("binaries")
-        .join(importer::platform_dir())
-        .join("PdBaseline.so")
-        .is_file());
+    assert!(dir.join("binaries").join(importer::platform_dir()).join("PdBaseline.so").is_file());
     let doc = fmu_file(&fmu, "documentation/index.html").expect("documentation/index.html");
     let doc = String::from_utf8_lossy(&doc);
     for v in &fmu.md.variables {
-        assert!(
-            doc.contains(&v.name),
-            "documentation/index.html does not list {}",
-            v.name
-        );
+        assert!(doc.contains(&v.name), "documentation/index.html does not list {}", v.name);
     }
     // The packaged description is the source of truth in modelDescription/.
     let src = std::fs::read(workspace_root().join("modelDescription/PdBaseline.xml")).unwrap();
@@ -40,15 +32,8 @@ fn model_description_declarations() {
     let md = &fmu.md;
     let xml = String::from_utf8(fmu_file(&fmu, "modelDescription.xml").unwrap()).unwrap();
     assert_eq!(md.fmi_version, "2.0");
-    assert_eq!(
-        md.attrs.get("variableNamingConvention").map(String::as_str),
-        Some("structured")
-    );
-    for flag in [
-        "canNotUseMemoryManagementFunctions",
-        "canGetAndSetFMUstate",
-        "canSerializeFMUstate",
-    ] {
+    assert_eq!(md.attrs.get("variableNamingConvention").map(String::as_str), Some("structured"));
+    for flag in ["canNotUseMemoryManagementFunctions", "canGetAndSetFMUstate", "canSerializeFMUstate"] {
         assert!(md.flag(flag), "{flag}=\"true\" missing");
     }
     assert!(!md.flag("providesDirectionalDerivative"));
@@ -56,40 +41,22 @@ fn model_description_declarations() {
     // Every unit used is defined.
     for v in &md.variables {
         if let Some(u) = v.type_attrs.get("unit") {
-            assert!(
-                xml.contains(&format!("<Unit name=\"{u}\"")),
-                "unit {u} of {} not defined",
-                v.name
-            );
+            assert!(xml.contains(&format!("<Unit name=\"{u}\"")), "unit {u} of {} not defined", v.name);
         }
     }
     // ModelStructure: every output listed, 1-based indices pointing at outputs.
-    let outputs: Vec<usize> = md
-        .variables
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == "output")
-        .map(|(i, _)| i + 1)
-        .collect();
-    assert_eq!(
-        md.outputs_structure, outputs,
-        "<Outputs> must list every output by its 1-based index"
-    );
+    let outputs: Vec<usize> =
+        md.variables.iter().enumerate().filter(|(_, v)| v.causality == "output").map(|(i, _)| i + 1).collect();
+    assert_eq!(md.outputs_structure, outputs, "<Outputs> must list every output by its 1-based index");
     for idx in &md.initial_unknowns_structure {
         assert!(*idx >= 1 && *idx <= md.variables.len());
     }
     for o in &outputs {
-        assert!(
-            md.initial_unknowns_structure.contains(o),
-            "InitialUnknowns misses output index {o}"
-        );
+        assert!(md.initial_unknowns_structure.contains(o), "InitialUnknowns misses output index {o}");
     }
     // Standard log categories, kp/kd/tau_max bounded below by 0.
     for c in ["logStatusWarning", "logStatusError", "logAll"] {
-        assert!(
-            md.log_categories.iter().any(|x| x == c),
-            "log category {c} not declared"
-        );
+        assert!(md.log_categories.iter().any(|x| x == c), "log category {c} not declared");
     }
     for base in ["kp", "kd", "tau_max"] {
         for j in 1..=N {

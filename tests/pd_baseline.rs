@@ -11,45 +11,25 @@ use importer::ffi::*;
 fn outputs_are_direct_feed_through_in_initialization_and_step_mode() {
     let fmu = pd();
     let pd = Pd::new(&fmu);
-    let (kp, kd, tmax) = (
-        starts(&fmu, "kp"),
-        starts(&fmu, "kd"),
-        starts(&fmu, "tau_max"),
-    );
+    let (kp, kd, tmax) = (starts(&fmu, "kp"), starts(&fmu, "kd"), starts(&fmu, "tau_max"));
     let inst = instantiate(&fmu, "ft");
-    assert_ok(
-        inst.setup_experiment(None, 0.0, None),
-        &inst,
-        "setupExperiment",
-    );
+    assert_ok(inst.setup_experiment(None, 0.0, None), &inst, "setupExperiment");
     assert_ok(inst.enter_initialization_mode(), &inst, "enterInit");
     // Start values: all inputs 0 -> tau 0.
     assert_close(&read_tau(&inst, &pd), &[0.0; N], "tau from start values");
     for k in [3, 50] {
         let u = PdInputs::sample(k, 2e-3);
         assert_ok(set_inputs(&inst, &pd, &u), &inst, "setReal in init");
-        assert_close(
-            &read_tau(&inst, &pd),
-            &pd_law(&kp, &kd, &tmax, &u),
-            "tau after setReal in initialization mode",
-        );
+        assert_close(&read_tau(&inst, &pd), &pd_law(&kp, &kd, &tmax, &u), "tau after setReal in initialization mode");
     }
     assert_ok(inst.exit_initialization_mode(), &inst, "exitInit");
     for k in 0..20 {
         let u = PdInputs::sample(100 + k, 2e-3);
         assert_ok(set_inputs(&inst, &pd, &u), &inst, "setReal in step mode");
         // Before the step: the new inputs are already seen by the outputs.
-        assert_close(
-            &read_tau(&inst, &pd),
-            &pd_law(&kp, &kd, &tmax, &u),
-            "tau after setReal, before doStep",
-        );
+        assert_close(&read_tau(&inst, &pd), &pd_law(&kp, &kd, &tmax, &u), "tau after setReal, before doStep");
         assert_ok_or_warning(inst.do_step(k as f64 * 0.01, 0.01), &inst, "doStep");
-        assert_close(
-            &read_tau(&inst, &pd),
-            &pd_law(&kp, &kd, &tmax, &u),
-            "tau after doStep",
-        );
+        assert_close(&read_tau(&inst, &pd), &pd_law(&kp, &kd, &tmax, &u), "tau after doStep");
     }
 }
 
@@ -61,21 +41,9 @@ fn parameters_take_effect() {
     let kd: [f64; N] = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
     let tmax: [f64; N] = [100.0; N];
     let inst = instantiate(&fmu, "params");
-    assert_ok(
-        inst.set_real(&pd.kp, &kp),
-        &inst,
-        "setReal(kp) instantiated",
-    );
-    assert_ok(
-        inst.set_real(&pd.kd, &kd),
-        &inst,
-        "setReal(kd) instantiated",
-    );
-    assert_ok(
-        inst.set_real(&pd.tau_max, &tmax),
-        &inst,
-        "setReal(tau_max) instantiated",
-    );
+    assert_ok(inst.set_real(&pd.kp, &kp), &inst, "setReal(kp) instantiated");
+    assert_ok(inst.set_real(&pd.kd, &kd), &inst, "setReal(kd) instantiated");
+    assert_ok(inst.set_real(&pd.tau_max, &tmax), &inst, "setReal(tau_max) instantiated");
     assert_ok(inst.initialize(0.0, None), &inst, "initialize");
     let mut got = [0.0; N];
     assert_ok(inst.get_real(&pd.kp, &mut got), &inst, "getReal(kp)");
@@ -83,23 +51,11 @@ fn parameters_take_effect() {
     let u = PdInputs::sample(7, 0.01);
     assert_ok(set_inputs(&inst, &pd, &u), &inst, "setReal");
     assert_ok_or_warning(inst.do_step(0.0, 1e-3), &inst, "doStep");
-    assert_close(
-        &read_tau(&inst, &pd),
-        &pd_law(&kp, &kd, &tmax, &u),
-        "tau with custom gains",
-    );
+    assert_close(&read_tau(&inst, &pd), &pd_law(&kp, &kd, &tmax, &u), "tau with custom gains");
     // Tunable: change kp in step mode.
     let kp2 = [5.0; N];
-    assert_ok(
-        inst.set_real(&pd.kp, &kp2),
-        &inst,
-        "setReal(kp) in step mode",
-    );
-    assert_close(
-        &read_tau(&inst, &pd),
-        &pd_law(&kp2, &kd, &tmax, &u),
-        "tau after changing kp in step mode",
-    );
+    assert_ok(inst.set_real(&pd.kp, &kp2), &inst, "setReal(kp) in step mode");
+    assert_close(&read_tau(&inst, &pd), &pd_law(&kp2, &kd, &tmax, &u), "tau after changing kp in step mode");
 }
 
 #[test]
@@ -109,22 +65,10 @@ fn inputs_set_while_instantiated_are_accepted() {
     let pd = Pd::new(&fmu);
     let inst = instantiate(&fmu, "fmpy-style");
     let u = PdInputs::sample(1, 1e-3);
-    assert_ok(
-        set_inputs(&inst, &pd, &u),
-        &inst,
-        "setReal(inputs) in Instantiated",
-    );
+    assert_ok(set_inputs(&inst, &pd, &u), &inst, "setReal(inputs) in Instantiated");
     assert_ok(inst.initialize(0.0, None), &inst, "initialize");
-    let (kp, kd, tmax) = (
-        starts(&fmu, "kp"),
-        starts(&fmu, "kd"),
-        starts(&fmu, "tau_max"),
-    );
-    assert_close(
-        &read_tau(&inst, &pd),
-        &pd_law(&kp, &kd, &tmax, &u),
-        "tau from inputs set while instantiated",
-    );
+    let (kp, kd, tmax) = (starts(&fmu, "kp"), starts(&fmu, "kd"), starts(&fmu, "tau_max"));
+    assert_close(&read_tau(&inst, &pd), &pd_law(&kp, &kd, &tmax, &u), "tau from inputs set while instantiated");
 }
 
 #[test]
@@ -155,11 +99,7 @@ fn two_instances_side_by_side() {
     }
     // Messages go to the right instance's logger.
     assert_eq!(a.do_step(1.0, 1e-3), fmi2Error);
-    assert!(
-        b.log().find(Some(fmi2Error), &[]).is_empty(),
-        "B got A's error:\n{}",
-        b.log().dump()
-    );
+    assert!(b.log().find(Some(fmi2Error), &[]).is_empty(), "B got A's error:\n{}", b.log().dump());
     assert!(a.log().records().iter().all(|r| r.instance == "A"));
     // B keeps working after A failed and is freed.
     a.free();
@@ -208,13 +148,7 @@ fn saturation_warns_once_per_episode_per_joint() {
     // Joint 1: error 0.1 rad (900 * 0.1 = 90 N.m > 5) during rows 10..20 and 40..55 (positive and
     // negative); joint 3: during 30..35 once. All other joints in range.
     for k in 0..80usize {
-        let mut u = PdInputs {
-            q: [0.0; N],
-            qd: [0.0; N],
-            q_ref: [0.0; N],
-            qd_ref: [0.0; N],
-            tau_ff: [0.0; N],
-        };
+        let mut u = PdInputs { q: [0.0; N], qd: [0.0; N], q_ref: [0.0; N], qd_ref: [0.0; N], tau_ff: [0.0; N] };
         if (10..20).contains(&k) {
             u.q_ref[0] = 0.1;
         }
@@ -229,43 +163,21 @@ fn saturation_warns_once_per_episode_per_joint() {
         assert_ok_or_warning(s, &inst, "setReal");
         assert_ok_or_warning(inst.do_step(k as f64 * 1e-3, 1e-3), &inst, "doStep");
         let tau = read_tau(&inst, &pd);
-        assert_close(
-            &tau,
-            &pd_law(&kp, &kd, &tmax, &u),
-            &format!("tau at row {k}"),
-        );
+        assert_close(&tau, &pd_law(&kp, &kd, &tmax, &u), &format!("tau at row {k}"));
     }
-    let warnings: Vec<_> = inst
-        .log()
-        .records()
-        .into_iter()
-        .filter(|r| r.status == fmi2Warning)
-        .collect();
+    let warnings: Vec<_> = inst.log().records().into_iter().filter(|r| r.status == fmi2Warning).collect();
     let dump = inst.log().dump();
     let mentions = |w: &importer::LogRecord, j: usize| {
         let m = w.message.to_lowercase();
-        m.contains(&format!("tau[{j}]"))
-            || m.contains(&format!("joint {j}"))
-            || m.contains(&format!("tau_max[{j}]"))
+        m.contains(&format!("tau[{j}]")) || m.contains(&format!("joint {j}")) || m.contains(&format!("tau_max[{j}]"))
     };
     let j1 = warnings.iter().filter(|w| mentions(w, 1)).count();
     let j3 = warnings.iter().filter(|w| mentions(w, 3)).count();
-    assert_eq!(
-        j1, 2,
-        "joint 1 saturated in two episodes; warnings:\n{dump}"
-    );
+    assert_eq!(j1, 2, "joint 1 saturated in two episodes; warnings:\n{dump}");
     assert_eq!(j3, 1, "joint 3 saturated in one episode; warnings:\n{dump}");
-    assert_eq!(
-        warnings.len(),
-        3,
-        "exactly three saturation warnings expected:\n{dump}"
-    );
+    assert_eq!(warnings.len(), 3, "exactly three saturation warnings expected:\n{dump}");
     for w in &warnings {
-        assert!(
-            fmu.md.log_categories.contains(&w.category),
-            "undeclared category {}",
-            w.category
-        );
+        assert!(fmu.md.log_categories.contains(&w.category), "undeclared category {}", w.category);
     }
 }
 
@@ -277,20 +189,9 @@ fn nan_inf_case(value: f64, var: usize) {
     assert_ok(set_inputs(&inst, &pd, &u), &inst, "valid inputs");
     assert_ok_or_warning(inst.do_step(0.0, 1e-3), &inst, "doStep");
     let before = read_tau(&inst, &pd);
-    let name = fmu
-        .md
-        .variables
-        .iter()
-        .find(|v| v.value_reference == pd.inputs[var])
-        .unwrap()
-        .name
-        .clone();
+    let name = fmu.md.variables.iter().find(|v| v.value_reference == pd.inputs[var]).unwrap().name.clone();
     let s = inst.set_real(&pd.inputs[var..var + 1], &[value]);
-    let text = if value.is_nan() {
-        "nan".to_string()
-    } else {
-        format!("{value}").to_lowercase()
-    };
+    let text = if value.is_nan() { "nan".to_string() } else { format!("{value}").to_lowercase() };
     let rec = assert_refused(s, &inst, &format!("setReal({name} = {value})"), &[&name]);
     let m = rec.message.to_lowercase();
     assert!(
@@ -300,11 +201,7 @@ fn nan_inf_case(value: f64, var: usize) {
     );
     // The output keeps its last valid value.
     let after = read_tau(&inst, &pd);
-    assert_eq!(
-        before.map(f64::to_bits),
-        after.map(f64::to_bits),
-        "tau changed after a refused {value}"
-    );
+    assert_eq!(before.map(f64::to_bits), after.map(f64::to_bits), "tau changed after a refused {value}");
     assert!(after.iter().all(|t| t.is_finite()));
 }
 
@@ -327,16 +224,8 @@ fn nan_in_a_batch_changes_nothing() {
     let before = read_tau(&inst, &pd);
     let mut v = PdInputs::sample(9, 0.01).flat();
     v[20] = f64::NAN; // q_ref[7]
-    assert_refused(
-        inst.set_real(&pd.inputs, &v),
-        &inst,
-        "setReal batch with NaN",
-        &["q_ref[7]"],
-    );
-    assert_eq!(
-        before.map(f64::to_bits),
-        read_tau(&inst, &pd).map(f64::to_bits)
-    );
+    assert_refused(inst.set_real(&pd.inputs, &v), &inst, "setReal batch with NaN", &["q_ref[7]"]);
+    assert_eq!(before.map(f64::to_bits), read_tau(&inst, &pd).map(f64::to_bits));
 }
 
 #[test]
@@ -344,42 +233,21 @@ fn nan_parameter_refused() {
     let fmu = pd();
     let pd = Pd::new(&fmu);
     let inst = instantiate(&fmu, "p");
-    assert_refused(
-        inst.set_real(&pd.kd[..1], &[f64::NAN]),
-        &inst,
-        "setReal(kd[1] = NaN)",
-        &["kd[1]"],
-    );
+    assert_refused(inst.set_real(&pd.kd[..1], &[f64::NAN]), &inst, "setReal(kd[1] = NaN)", &["kd[1]"]);
 }
 
 #[test]
 fn out_of_range_parameters_refused() {
     let fmu = pd();
     let pd = Pd::new(&fmu);
-    for (vr, name, value) in [
-        (pd.kp[0], "kp[1]", -1.0),
-        (pd.kd[3], "kd[4]", -0.5),
-        (pd.tau_max[6], "tau_max[7]", -2.0),
-    ] {
+    for (vr, name, value) in [(pd.kp[0], "kp[1]", -1.0), (pd.kd[3], "kd[4]", -0.5), (pd.tau_max[6], "tau_max[7]", -2.0)]
+    {
         let v = fmu.md.variable(name).unwrap();
-        assert_eq!(
-            v.min_f64(),
-            Some(0.0),
-            "{name} should declare min=\"0\" in the modelDescription"
-        );
+        assert_eq!(v.min_f64(), Some(0.0), "{name} should declare min=\"0\" in the modelDescription");
         // Instantiated ...
         let inst = instantiate(&fmu, "range");
-        let rec = assert_refused(
-            inst.set_real(&[vr], &[value]),
-            &inst,
-            &format!("setReal({name} = {value})"),
-            &[name],
-        );
-        assert!(
-            rec.message.contains(&format!("{value}")),
-            "the message does not show the value: {}",
-            rec.message
-        );
+        let rec = assert_refused(inst.set_real(&[vr], &[value]), &inst, &format!("setReal({name} = {value})"), &[name]);
+        assert!(rec.message.contains(&format!("{value}")), "the message does not show the value: {}", rec.message);
         // ... and in step mode.
         let inst = ready(&fmu, "range");
         assert_refused(
@@ -399,11 +267,7 @@ fn reset_restores_start_values_and_time() {
     assert_ok(inst.set_real(&pd.kp, &[1.0; N]), &inst, "kp");
     assert_ok(inst.initialize(0.0, None), &inst, "init");
     for k in 0..10 {
-        assert_ok(
-            set_inputs(&inst, &pd, &PdInputs::sample(k, 1e-2)),
-            &inst,
-            "set",
-        );
+        assert_ok(set_inputs(&inst, &pd, &PdInputs::sample(k, 1e-2)), &inst, "set");
         assert_ok_or_warning(inst.do_step(k as f64 * 0.1, 0.1), &inst, "step");
     }
     assert_ok(inst.reset(), &inst, "fmi2Reset");
@@ -430,11 +294,7 @@ fn reset_restores_start_values_and_time() {
         assert!(tau[i].abs() < 1e-12, "joint {} carries no gravity torque at q = 0: {tau:?}", i + 1);
     }
     let mut t = -1.0;
-    assert_ok(
-        inst.get_real_status(fmi2LastSuccessfulTime, &mut t),
-        &inst,
-        "time",
-    );
+    assert_ok(inst.get_real_status(fmi2LastSuccessfulTime, &mut t), &inst, "time");
     assert_eq!(t, 0.0, "time after reset");
     // Time restarts at 0: a step from 1.0 (the old time) is refused, from 0 accepted.
     assert_ok_or_warning(inst.do_step(0.0, 0.1), &inst, "step from 0 after reset");
@@ -444,10 +304,7 @@ fn reset_restores_start_values_and_time() {
     let u = PdInputs::sample(3, 1e-2);
     assert_ok(set_inputs(&inst, &pd, &u), &inst, "set");
     assert_ok(set_inputs(&fresh, &pd, &u), &fresh, "set");
-    assert_eq!(
-        read_tau(&inst, &pd).map(f64::to_bits),
-        read_tau(&fresh, &pd).map(f64::to_bits)
-    );
+    assert_eq!(read_tau(&inst, &pd).map(f64::to_bits), read_tau(&fresh, &pd).map(f64::to_bits));
 }
 
 #[test]
@@ -460,10 +317,6 @@ fn reset_from_initialization_mode_and_a_new_start_time() {
     assert_ok(inst.initialize(2.5, None), &inst, "initialize at 2.5");
     assert_ok_or_warning(inst.do_step(2.5, 0.5), &inst, "step from 2.5");
     let mut t = 0.0;
-    assert_ok(
-        inst.get_real_status(fmi2LastSuccessfulTime, &mut t),
-        &inst,
-        "time",
-    );
+    assert_ok(inst.get_real_status(fmi2LastSuccessfulTime, &mut t), &inst, "time");
     assert!((t - 3.0).abs() < 1e-12, "{t}");
 }

@@ -96,7 +96,9 @@ fn the_surface_inputs_move_arm_2() {
     let m = model(&fmu);
     let inst = fmu.instantiate("surface").unwrap_or_else(|e| panic!("{e}"));
     let vr = |n: &str| fmu.md.vr(n).unwrap();
-    let set = |names: &[&str], x: &[f64]| assert_ok(inst.set_real(&names.iter().map(|n| vr(n)).collect::<Vec<_>>(), x), &inst, "surface");
+    let set = |names: &[&str], x: &[f64]| {
+        assert_ok(inst.set_real(&names.iter().map(|n| vr(n)).collect::<Vec<_>>(), x), &inst, "surface")
+    };
     assert_ok(inst.set_boolean(&[vr("surface_override")], &[true]), &inst, "override");
     set(&["surface.n[1]", "surface.n[2]", "surface.n[3]", "surface.d"], &[0.0, 1.0, 0.0, -0.05]);
     assert_ok(inst.initialize(0.0, None), &inst, "initialize");
@@ -104,7 +106,8 @@ fn the_surface_inputs_move_arm_2() {
         let o = outputs(&fmu, &inst);
         let mean = m.promp.mean_at(o[18]).unwrap();
         let want = surface.reflect_motion(&Motion { p: mean, v: v3(&o, 1), a: v3(&o, 2) }).unwrap();
-        let err = [(v3(&o, 3) - want.p).abs().max(), (v3(&o, 4) - want.v).abs().max(), (v3(&o, 5) - want.a).abs().max()];
+        let err =
+            [(v3(&o, 3) - want.p).abs().max(), (v3(&o, 4) - want.v).abs().max(), (v3(&o, 5) - want.a).abs().max()];
         eprintln!("{what}: arm 2 vs the library's reflection: p {:.1e}, v {:.1e}, a {:.1e}", err[0], err[1], err[2]);
         assert!(err[0] < 1e-12 && err[1] < 1e-10 && err[2] < 1e-8, "{what}: {err:?}");
         v3(&o, 3)
@@ -120,7 +123,8 @@ fn the_surface_inputs_move_arm_2() {
     // A non-unit normal is normalised together with d: (0.2, 2, 0)·x + 0.1 = 0.
     set(&["surface.n[1]", "surface.n[2]", "surface.n[3]", "surface.d"], &[0.2, 2.0, 0.0, 0.1]);
     step(1);
-    let tilted = check(&Surface::plane(Vector3::new(0.2, 2.0, 0.0), 0.1).unwrap(), "non-unit normal (0.2, 2, 0), d = 0.1");
+    let tilted =
+        check(&Surface::plane(Vector3::new(0.2, 2.0, 0.0), 0.1).unwrap(), "non-unit normal (0.2, 2, 0), d = 0.1");
     assert!((tilted - p_y005).norm() > 0.05, "arm 2 must move with the plane");
     step(500);
     assert_ok(inst.set_integer(&[vr("surface_kind")], &[2]), &inst, "sphere");
@@ -147,7 +151,9 @@ fn a_seeded_sample_is_reproducible_and_equals_the_library_sample() {
         assert_ok(inst.set_boolean(&[fmu.md.vr("sample").unwrap()], &[true]), &inst, "sample");
         assert_ok(inst.set_integer(&[fmu.md.vr("seed").unwrap()], &[seed]), &inst, "seed");
         assert_ok(inst.initialize(0.0, None), &inst, "initialize");
-        let w = EigenSampler::new(m.promp.mean_weights(), m.promp.cov_weights()).unwrap().sample(&mut Rng::new(seed as u64));
+        let w = EigenSampler::new(m.promp.mean_weights(), m.promp.cov_weights())
+            .unwrap()
+            .sample(&mut Rng::new(seed as u64));
         let mut bits = Vec::new();
         let mut worst = 0.0f64;
         for k in 0..2000 {
@@ -213,9 +219,21 @@ fn bad_model_files_and_bad_surfaces_are_refused_naming_variable_and_value() {
     let m = model(&fmu);
     let vr = |n: &str| fmu.md.vr(n).unwrap();
     let none = |_: &Instance| {};
-    refused_at_init(&fmu, "missing", Some("/nonexistent/model.json"), &none, &["model = \"/nonexistent/model.json\"", "cannot read"]);
+    refused_at_init(
+        &fmu,
+        "missing",
+        Some("/nonexistent/model.json"),
+        &none,
+        &["model = \"/nonexistent/model.json\"", "cannot read"],
+    );
     let wrong = temp_model("wrong", "{\"format\": \"skillfmu-promp\", \"version\": 1}");
-    refused_at_init(&fmu, "wrong-format", Some(&wrong), &none, &["not a symmetric ProMP model", "skillfmu-promp", SYMMETRIC_FORMAT]);
+    refused_at_init(
+        &fmu,
+        "wrong-format",
+        Some(&wrong),
+        &none,
+        &["not a symmetric ProMP model", "skillfmu-promp", SYMMETRIC_FORMAT],
+    );
     let broken = temp_model("broken", "{ \"format\": ");
     refused_at_init(&fmu, "not-json", Some(&broken), &none, &["not JSON"]);
     // A sphere the mean trajectory does not fit in (r ≥ 2R somewhere).
@@ -239,7 +257,11 @@ fn bad_model_files_and_bad_surfaces_are_refused_naming_variable_and_value() {
     refused_at_init(&fmu, "r=0", None, &sphere_r(0.0), &["surface.r = 0", "must be > 0"]);
     let zero_normal = |i: &Instance| {
         assert_ok(i.set_boolean(&[vr("surface_override")], &[true]), i, "override");
-        assert_ok(i.set_real(&[vr("surface.n[1]"), vr("surface.n[2]"), vr("surface.n[3]")], &[0.0, 0.0, 0.0]), i, "n = 0");
+        assert_ok(
+            i.set_real(&[vr("surface.n[1]"), vr("surface.n[2]"), vr("surface.n[3]")], &[0.0, 0.0, 0.0]),
+            i,
+            "n = 0",
+        );
     };
     refused_at_init(&fmu, "n=0", None, &zero_normal, &["surface.n = [0, 0, 0]", "non-zero"]);
 
@@ -253,20 +275,37 @@ fn bad_model_files_and_bad_surfaces_are_refused_naming_variable_and_value() {
     assert_ok(inst.reset(), &inst, "reset");
     assert_ok(inst.set_boolean(&[vr("surface_override")], &[true]), &inst, "override");
     assert_ok(inst.set_integer(&[vr("surface_kind")], &[3]), &inst, "cylinder");
-    assert_ok(inst.set_real(&[vr("surface.c[1]"), vr("surface.c[2]"), vr("surface.r")], &[0.5, -0.1, 0.3]), &inst, "cylinder");
+    assert_ok(
+        inst.set_real(&[vr("surface.c[1]"), vr("surface.c[2]"), vr("surface.r")], &[0.5, -0.1, 0.3]),
+        &inst,
+        "cylinder",
+    );
     assert_ok(inst.initialize(0.0, None), &inst, "initialize");
     assert_ok(inst.do_step(0.0, H), &inst, "step");
     let before = outputs(&fmu, &inst);
     assert_ok(inst.set_real(&[vr("surface.r")], &[0.0]), &inst, "r = 0 is accepted as a value");
-    let rec = assert_refused(inst.do_step(H, H), &inst, "step with r = 0", &["surface.r = 0", "cylinder radius must be > 0"]);
+    let rec =
+        assert_refused(inst.do_step(H, H), &inst, "step with r = 0", &["surface.r = 0", "cylinder radius must be > 0"]);
     eprintln!("step with r = 0: {}", rec.message);
     let inst2 = fmu.instantiate("leaves").unwrap_or_else(|e| panic!("{e}"));
     assert_ok(inst2.set_boolean(&[vr("surface_override")], &[true]), &inst2, "override");
     assert_ok(inst2.set_integer(&[vr("surface_kind")], &[2]), &inst2, "sphere");
-    assert_ok(inst2.set_real(&[vr("surface.c[1]"), vr("surface.c[2]"), vr("surface.c[3]"), vr("surface.r")], &[0.5, 0.0, 0.4, 0.3]), &inst2, "sphere");
+    assert_ok(
+        inst2.set_real(
+            &[vr("surface.c[1]"), vr("surface.c[2]"), vr("surface.c[3]"), vr("surface.r")],
+            &[0.5, 0.0, 0.4, 0.3],
+        ),
+        &inst2,
+        "sphere",
+    );
     assert_ok(inst2.initialize(0.0, None), &inst2, "initialize");
     assert_ok(inst2.set_real(&[vr("surface.r")], &[0.05]), &inst2, "R = 0.05");
-    let rec = assert_refused(inst2.do_step(0.0, H), &inst2, "arm 1 beyond 2R", &["surface inputs", "surface.r = 0.05", "radial distance"]);
+    let rec = assert_refused(
+        inst2.do_step(0.0, H),
+        &inst2,
+        "arm 1 beyond 2R",
+        &["surface inputs", "surface.r = 0.05", "radial distance"],
+    );
     eprintln!("arm 1 beyond 2R: {}", rec.message);
     assert!(before.iter().all(|x| x.is_finite()));
 }

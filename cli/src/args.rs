@@ -21,14 +21,22 @@ impl Args {
     }
 
     /// [`Args::parse`] with value-less switches and multi-valued flags (both also listed in `known`).
-    pub fn parse_extra(command: &str, args: &[&str], known: &'static [&'static str], extra: &Extra) -> Result<Args, String> {
+    pub fn parse_extra(
+        command: &str,
+        args: &[&str],
+        known: &'static [&'static str],
+        extra: &Extra,
+    ) -> Result<Args, String> {
         let mut values = Vec::new();
         let mut switches = Vec::new();
         let mut it = args.iter().peekable();
         while let Some(a) = it.next() {
             let flag = a.strip_prefix("--").ok_or_else(|| format!("{command}: expected a --flag, found '{a}'"))?;
             if !known.contains(&flag) {
-                return Err(format!("{command}: unknown flag --{flag}; accepted: {}", known.iter().map(|k| format!("--{k}")).collect::<Vec<_>>().join(" ")));
+                return Err(format!(
+                    "{command}: unknown flag --{flag}; accepted: {}",
+                    known.iter().map(|k| format!("--{k}")).collect::<Vec<_>>().join(" ")
+                ));
             }
             if extra.switches.contains(&flag) {
                 switches.push(flag.to_string());
@@ -79,7 +87,11 @@ impl Args {
         self.get(flag)?
             .map(|v| {
                 v.split(',')
-                    .map(|x| x.trim().parse::<f64>().map_err(|_| format!("{}: --{flag} {v}: '{x}' is not a number", self.command)))
+                    .map(|x| {
+                        x.trim()
+                            .parse::<f64>()
+                            .map_err(|_| format!("{}: --{flag} {v}: '{x}' is not a number", self.command))
+                    })
                     .collect()
             })
             .transpose()

@@ -32,7 +32,11 @@ fn numbered(prefix: &str, name: &str) -> Option<usize> {
 fn contiguous(path: &str, prefix: &str, found: &BTreeMap<usize, usize>) -> Result<(), String> {
     for (i, k) in found.keys().enumerate() {
         if *k != i + 1 {
-            return Err(format!("{path}:1: columns {prefix}1..{prefix}{} must be numbered without gaps; {prefix}{} is missing", found.len(), i + 1));
+            return Err(format!(
+                "{path}:1: columns {prefix}1..{prefix}{} must be numbered without gaps; {prefix}{} is missing",
+                found.len(),
+                i + 1
+            ));
         }
     }
     Ok(())
@@ -40,7 +44,8 @@ fn contiguous(path: &str, prefix: &str, found: &BTreeMap<usize, usize>) -> Resul
 
 pub fn parse(text: &str, path: &str) -> Result<Demonstration, String> {
     let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (header_line, header) = lines.next().ok_or_else(|| format!("{path}: empty file; expected a header row ({EXPECTED})"))?;
+    let (header_line, header) =
+        lines.next().ok_or_else(|| format!("{path}: empty file; expected a header row ({EXPECTED})"))?;
     let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
     let mut column = BTreeMap::new();
     let (mut emg, mut joints) = (BTreeMap::new(), BTreeMap::new());
@@ -69,7 +74,11 @@ pub fn parse(text: &str, path: &str) -> Result<Demonstration, String> {
     for group in [&["x", "y", "z"][..], &["qw", "qx", "qy", "qz"][..]] {
         let present = group.iter().filter(|n| column.contains_key(**n)).count();
         if present != 0 && present != group.len() {
-            return Err(format!("{path}:{}: columns {} come together; some are missing", header_line + 1, group.join(",")));
+            return Err(format!(
+                "{path}:{}: columns {} come together; some are missing",
+                header_line + 1,
+                group.join(",")
+            ));
         }
     }
     contiguous(path, "emg", &emg)?;
@@ -99,10 +108,22 @@ pub fn parse(text: &str, path: &str) -> Result<Demonstration, String> {
     let col = |c: usize| -> Vec<f64> { rows.iter().map(|r| r[c]).collect() };
     let t = col(column["t"]);
     if let Some(k) = (1..t.len()).find(|&k| t[k] <= t[k - 1]) {
-        let line = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#')).nth(k + 1).map_or(0, |(i, _)| i + 1);
-        return Err(format!("{path}:{line}:{}: time must increase strictly ({} after {})", column["t"] + 1, t[k], t[k - 1]));
+        let line = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+            .nth(k + 1)
+            .map_or(0, |(i, _)| i + 1);
+        return Err(format!(
+            "{path}:{line}:{}: time must increase strictly ({} after {})",
+            column["t"] + 1,
+            t[k],
+            t[k - 1]
+        ));
     }
-    let position = column.contains_key("x").then(|| rows.iter().map(|r| [r[column["x"]], r[column["y"]], r[column["z"]]]).collect());
+    let position = column
+        .contains_key("x")
+        .then(|| rows.iter().map(|r| [r[column["x"]], r[column["y"]], r[column["z"]]]).collect());
     let orientation = column
         .contains_key("qw")
         .then(|| rows.iter().map(|r| [r[column["qw"]], r[column["qx"]], r[column["qy"]], r[column["qz"]]]).collect());

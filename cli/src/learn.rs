@@ -9,7 +9,17 @@ use controllers::dmp::skill::{learn, ForcingKind, LearnOptions, OrientationKind,
 use controllers::math::quaternion::Quat;
 
 const FLAGS: &[&str] = &[
-    "demo", "basis", "forcing", "scaling", "orientation", "out", "emg-window", "emg-eta", "emg-kmin", "emg-kmax", "gpr-support",
+    "demo",
+    "basis",
+    "forcing",
+    "scaling",
+    "orientation",
+    "out",
+    "emg-window",
+    "emg-eta",
+    "emg-kmin",
+    "emg-kmax",
+    "gpr-support",
 ];
 
 pub const USAGE: &str = "skillfmu learn dmp --demo A.csv [--demo B.csv …] [--basis 50] [--forcing lwr|gpr] [--scaling amplitude|none] \
@@ -19,7 +29,9 @@ pub const USAGE: &str = "skillfmu learn dmp --demo A.csv [--demo B.csv …] [--b
 fn six(v: Option<Vec<f64>>, default: [f64; 6], flag: &str) -> Result<[f64; 6], String> {
     match v {
         None => Ok(default),
-        Some(v) => v.try_into().map_err(|v: Vec<f64>| format!("learn dmp: --{flag} needs 6 values (x,y,z,rx,ry,rz), got {}", v.len())),
+        Some(v) => v
+            .try_into()
+            .map_err(|v: Vec<f64>| format!("learn dmp: --{flag} needs 6 values (x,y,z,rx,ry,rz), got {}", v.len())),
     }
 }
 
@@ -65,7 +77,11 @@ pub fn run(args: &[&str]) -> Result<(), String> {
         "lwr" => ForcingKind::Lwr { basis: basis as usize },
         // Support points evenly in time rather than in phase: measured 5× more accurate at the
         // end of the motion, where the phase bins are coarse (equations.md §B.4 says phase).
-        "gpr" => ForcingKind::Gpr(GprOptions { max_support: support as usize, spacing: SupportSpacing::LogPhase, ..GprOptions::default() }),
+        "gpr" => ForcingKind::Gpr(GprOptions {
+            max_support: support as usize,
+            spacing: SupportSpacing::LogPhase,
+            ..GprOptions::default()
+        }),
         f => return Err(format!("learn dmp: --forcing {f}: expected lwr or gpr")),
     };
     let scaling = match a.get("scaling")?.unwrap_or("amplitude") {
@@ -87,10 +103,8 @@ pub fn run(args: &[&str]) -> Result<(), String> {
         ..defaults
     };
     eprintln!("learn dmp: reading {} demonstration(s)", files.len());
-    let demos = files
-        .iter()
-        .map(|f| demo::read(f).and_then(|d| skill_demo(&d, &emg)))
-        .collect::<Result<Vec<_>, _>>()?;
+    let demos =
+        files.iter().map(|f| demo::read(f).and_then(|d| skill_demo(&d, &emg))).collect::<Result<Vec<_>, _>>()?;
     if demos.len() > 1 {
         eprintln!("learn dmp: aligning by DTW to the medoid demonstration (equations.md §B.1)");
     }

@@ -25,8 +25,12 @@ pub fn run(args: &[&str]) -> Result<(), String> {
     let a = Args::parse("learn bimanual", args, FLAGS)?;
     let (left, right) = (demo::read(a.required("left")?)?, demo::read(a.required("right")?)?);
     let out = a.required("out")?;
-    if left.t.len() != right.t.len() || left.t.iter().zip(&right.t).any(|(x, y)| (x - y).abs() > 1e-9 * (1.0 + x.abs())) {
-        return Err(format!("learn bimanual: {} and {} must be sampled at the same times (arm demonstrations are recorded together)", left.path, right.path));
+    if left.t.len() != right.t.len() || left.t.iter().zip(&right.t).any(|(x, y)| (x - y).abs() > 1e-9 * (1.0 + x.abs()))
+    {
+        return Err(format!(
+            "learn bimanual: {} and {} must be sampled at the same times (arm demonstrations are recorded together)",
+            left.path, right.path
+        ));
     }
     let basis = a.number("basis")?.unwrap_or(50.0);
     if !(basis >= 2.0 && basis.fract() == 0.0) {

@@ -33,14 +33,22 @@ fn parse(text: &str, path: &str) -> Result<Samples, String> {
     let header: Vec<&str> = head.split(',').collect();
     let need = |name: String| column(&header, &name).ok_or_else(|| format!("{path}:1: column `{name}` missing"));
     let phase_col = need("phase".into())?;
-    let sigma_cols: Vec<usize> = ["abs", "rel"].iter().flat_map(|c| (1..=6).map(move |i| format!("{c}.Sigma[{i}]"))).map(need).collect::<Result<_, _>>()?;
+    let sigma_cols: Vec<usize> = ["abs", "rel"]
+        .iter()
+        .flat_map(|c| (1..=6).map(move |i| format!("{c}.Sigma[{i}]")))
+        .map(need)
+        .collect::<Result<_, _>>()?;
     let wrench_cols: Option<Vec<usize>> = (1..=12).map(|i| column(&header, &format!("F_e[{i}]"))).collect();
     let mut s = Samples { phase: Vec::new(), sigma: Vec::new(), wrench: wrench_cols.as_ref().map(|_| Vec::new()) };
     for (n, line) in lines {
         let cells: Vec<&str> = line.split(',').collect();
         let num = |c: usize| -> Result<f64, String> {
-            let cell = cells.get(c).ok_or_else(|| format!("{path}:{}: {} columns, column {} (`{}`) missing", n + 1, cells.len(), c + 1, header[c]))?;
-            let v: f64 = cell.trim().parse().map_err(|_| format!("{path}:{}:{}: `{}` is not a number (column `{}`)", n + 1, c + 1, cell.trim(), header[c]))?;
+            let cell = cells.get(c).ok_or_else(|| {
+                format!("{path}:{}: {} columns, column {} (`{}`) missing", n + 1, cells.len(), c + 1, header[c])
+            })?;
+            let v: f64 = cell.trim().parse().map_err(|_| {
+                format!("{path}:{}:{}: `{}` is not a number (column `{}`)", n + 1, c + 1, cell.trim(), header[c])
+            })?;
             if v.is_finite() {
                 Ok(v)
             } else {

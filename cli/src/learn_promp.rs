@@ -7,7 +7,8 @@ use controllers::promp::{Basis, LearnOptions, ProMp, ProMpFile};
 
 const FLAGS: &[&str] = &["demo", "basis", "out"];
 
-pub const USAGE: &str = "skillfmu learn promp --demo A.csv [--demo B.csv …] [--basis 15] [--out promp.json]   (CSV: t,x,y,z; ≥ 2 demos)";
+pub const USAGE: &str =
+    "skillfmu learn promp --demo A.csv [--demo B.csv …] [--basis 15] [--out promp.json]   (CSV: t,x,y,z; ≥ 2 demos)";
 
 /// Default number of basis functions: enough for a reach with one via-point at the 0.1 mm level
 /// on the example demos, few enough that 6–10 demos give a usable covariance.
@@ -30,7 +31,8 @@ pub fn run(args: &[&str]) -> Result<(), String> {
     }
     let basis = Basis::with_default_width(m as usize)?;
     let positions: Vec<Vec<[f64; 3]>> = demos.iter().map(|d| d.positions.clone()).collect();
-    let (promp, report) = ProMp::learn(basis, &positions, &LearnOptions::default()).map_err(|e| format!("learn promp: {e}"))?;
+    let (promp, report) =
+        ProMp::learn(basis, &positions, &LearnOptions::default()).map_err(|e| format!("learn promp: {e}"))?;
     let duration = demos.iter().map(|d| d.duration).sum::<f64>() / demos.len() as f64;
     eprintln!(
         "learn promp: {} demos, {} basis functions (width {:.4}), mean duration {duration:.3} s",

@@ -7,13 +7,14 @@ use crate::args::{Args, Extra};
 use crate::promp_demos;
 use controllers::promp::files::{parse_kind, SURFACE_FORMAT, VERSION};
 use controllers::promp::{
-    estimate_from_promps, kl_to_symmetric, refine_surface, surface_statistics, ProMpFile, RefineOptions, Surface, SurfaceFile,
-    SymmetriseOptions, Symmetriser,
+    estimate_from_promps, kl_to_symmetric, refine_surface, surface_statistics, ProMpFile, RefineOptions, Surface,
+    SurfaceFile, SymmetriseOptions, Symmetriser,
 };
 
 const FLAGS: &[&str] = &["arm1", "arm2", "surface", "refine", "demos1", "demos2", "times", "out"];
 
-pub const USAGE: &str = "skillfmu learn symmetry --arm1 P1.json --arm2 P2.json --surface plane|sphere|cylinder [--refine] \
+pub const USAGE: &str =
+    "skillfmu learn symmetry --arm1 P1.json --arm2 P2.json --surface plane|sphere|cylinder [--refine] \
 [--demos1 A1.csv … --demos2 A2.csv …] [--times 100] [--out surface.json]   (demo pair k = k-th of each list)";
 
 fn load(path: &str) -> Result<ProMpFile, String> {
@@ -25,7 +26,9 @@ fn describe(s: &Surface) -> String {
     match s {
         Surface::Plane { n, d } => format!("plane n = [{:.6}, {:.6}, {:.6}], d = {:.6} m", n[0], n[1], n[2], d),
         Surface::Sphere { c, r } => format!("sphere c = [{:.6}, {:.6}, {:.6}] m, r = {:.6} m", c[0], c[1], c[2], r),
-        Surface::Cylinder { c_xy, r } => format!("cylinder (vertical axis) c = [{:.6}, {:.6}] m, r = {:.6} m", c_xy[0], c_xy[1], r),
+        Surface::Cylinder { c_xy, r } => {
+            format!("cylinder (vertical axis) c = [{:.6}, {:.6}] m, r = {:.6} m", c_xy[0], c_xy[1], r)
+        }
     }
 }
 
@@ -38,14 +41,22 @@ fn param_names(s: &Surface) -> &'static [&'static str] {
 }
 
 pub fn run(args: &[&str]) -> Result<(), String> {
-    let a = Args::parse_extra("learn symmetry", args, FLAGS, &Extra { switches: &["refine"], multi: &["demos1", "demos2"] })?;
+    let a = Args::parse_extra(
+        "learn symmetry",
+        args,
+        FLAGS,
+        &Extra { switches: &["refine"], multi: &["demos1", "demos2"] },
+    )?;
     let (path1, path2) = (a.required("arm1")?, a.required("arm2")?);
     let kind = parse_kind(a.required("surface")?).map_err(|e| format!("learn symmetry: --surface {e}"))?;
     let out = a.get("out")?.unwrap_or("surface.json");
     let times = a.number("times")?.unwrap_or(100.0);
     let (f1, f2) = (load(path1)?, load(path2)?);
     if !(times >= 2.0 && times.fract() == 0.0 && times as usize >= f1.promp.basis().n_basis) {
-        return Err(format!("learn symmetry: --times {times}: expected a whole number ≥ n_basis = {}", f1.promp.basis().n_basis));
+        return Err(format!(
+            "learn symmetry: --times {times}: expected a whole number ≥ n_basis = {}",
+            f1.promp.basis().n_basis
+        ));
     }
     let n_times = times as usize;
     if f1.promp.basis() != f2.promp.basis() {
@@ -63,24 +74,44 @@ pub fn run(args: &[&str]) -> Result<(), String> {
     let stats = match (d1.is_empty(), d2.is_empty()) {
         (true, true) => None,
         (false, false) if d1.len() == d2.len() => {
-            let read = |fs: &[&str]| fs.iter().map(|f| promp_demos::read(f, Some(n_times)).map(|d| d.positions)).collect::<Result<Vec<_>, _>>();
+            let read = |fs: &[&str]| {
+                fs.iter()
+                    .map(|f| promp_demos::read(f, Some(n_times)).map(|d| d.positions))
+                    .collect::<Result<Vec<_>, _>>()
+            };
             Some(surface_statistics(kind, &read(&d1)?, &read(&d2)?).map_err(|e| format!("learn symmetry: {e}"))?)
         }
-        _ => return Err(format!("learn symmetry: {} --demos1 and {} --demos2 files; give equally many (pair k = k-th of each)", d1.len(), d2.len())),
+        _ => {
+            return Err(format!(
+                "learn symmetry: {} --demos1 and {} --demos2 files; give equally many (pair k = k-th of each)",
+                d1.len(),
+                d2.len()
+            ))
+        }
     };
     if let Some(s) = &stats {
         let names = param_names(&estimated);
         eprintln!("learn symmetry: per-demonstration parameter mean and covariance ({} pairs):", s.estimates.len());
         for (i, row) in s.cov.iter().enumerate() {
             let cells: Vec<String> = row.iter().map(|v| format!("{v:11.3e}")).collect();
-            eprintln!("  {:>4} = {:10.6} ± {:9.3e}   cov [{}]", names[i], s.mean[i], s.cov[i][i].sqrt(), cells.join(" "));
+            eprintln!(
+                "  {:>4} = {:10.6} ± {:9.3e}   cov [{}]",
+                names[i],
+                s.mean[i],
+                s.cov[i][i].sqrt(),
+                cells.join(" ")
+            );
         }
     }
 
     let sym = Symmetriser::new(p1.basis(), SymmetriseOptions { n_times, ..SymmetriseOptions::default() })?;
-    let kl_estimated = kl_to_symmetric(p1, p2, &estimated, &sym).map_err(|e| format!("learn symmetry: KL of the estimate: {e}"))?;
+    let kl_estimated =
+        kl_to_symmetric(p1, p2, &estimated, &sym).map_err(|e| format!("learn symmetry: KL of the estimate: {e}"))?;
     let (surface, kl_final) = if a.switch("refine") {
-        let opts = RefineOptions { symmetrise: SymmetriseOptions { n_times, ..SymmetriseOptions::default() }, ..RefineOptions::default() };
+        let opts = RefineOptions {
+            symmetrise: SymmetriseOptions { n_times, ..SymmetriseOptions::default() },
+            ..RefineOptions::default()
+        };
         let r = refine_surface(p1, p2, &estimated, &opts).map_err(|e| format!("learn symmetry: refinement: {e}"))?;
         eprintln!(
             "learn symmetry: refined by Nelder-Mead on KL (equations.md §H.4): {} ({} evaluations{})",

@@ -14,7 +14,8 @@ use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
 const FLAGS: &[&str] = &["model", "out", "base"];
 const SKILL_FMUS: &[&str] = &["CartesianDmp", "BimanualDmp", "SymmetricProMp"];
 
-pub const USAGE: &str = "skillfmu pack CartesianDmp|BimanualDmp --model model.json --out my.fmu [--base target/fmu/<Id>.fmu]\n  \
+pub const USAGE: &str =
+    "skillfmu pack CartesianDmp|BimanualDmp --model model.json --out my.fmu [--base target/fmu/<Id>.fmu]\n  \
 skillfmu pack SymmetricProMp --promp promp.json --surface surface.json [--arm2-base r11,..,r33,tx,ty,tz] \
 [--out my.fmu] [--model-out model.json] [--base target/fmu/SymmetricProMp.fmu]";
 
@@ -26,7 +27,9 @@ pub fn base(id: &str, given: Option<&str>) -> Result<PathBuf, String> {
     }
     let exe = std::env::current_exe().map_err(|e| e.to_string())?;
     let guess = exe.parent().and_then(|d| d.parent()).map(|d| d.join("fmu").join(format!("{id}.fmu")));
-    guess.filter(|p| p.is_file()).ok_or_else(|| format!("pack: no packaged {id}.fmu found beside this binary; give --base (build it with `cargo xtask fmus`)"))
+    guess.filter(|p| p.is_file()).ok_or_else(|| {
+        format!("pack: no packaged {id}.fmu found beside this binary; give --base (build it with `cargo xtask fmus`)")
+    })
 }
 
 pub fn run(args: &[&str]) -> Result<(), String> {

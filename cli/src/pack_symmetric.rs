@@ -20,19 +20,31 @@ pub fn run(args: &[&str]) -> Result<(), String> {
     let (promp_path, surface_path) = (a.required("promp")?, a.required("surface")?);
     let (out, model_out) = (a.get("out")?, a.get("model-out")?);
     if out.is_none() && model_out.is_none() {
-        return Err(format!("pack SymmetricProMp: give --out (an FMU) and/or --model-out (its model file)\nusage: {}", crate::pack::USAGE));
+        return Err(format!(
+            "pack SymmetricProMp: give --out (an FMU) and/or --model-out (its model file)\nusage: {}",
+            crate::pack::USAGE
+        ));
     }
     let promp = ProMpFile::from_json(&read(promp_path)?, promp_path)?;
     let surface = SurfaceFile::from_json(&read(surface_path)?, surface_path)?;
-    let provenance = [promp.provenance.clone(), surface.provenance.clone(), vec![format!("skillfmu pack SymmetricProMp {}", args.join(" "))]].concat();
+    let provenance = [
+        promp.provenance.clone(),
+        surface.provenance.clone(),
+        vec![format!("skillfmu pack SymmetricProMp {}", args.join(" "))],
+    ]
+    .concat();
     let mut model = SymmetricProMpFile::new(promp.promp, surface.surface, promp.duration, provenance)
         .map_err(|e| format!("pack SymmetricProMp: {promp_path} with {surface_path}: {e}"))?;
     if let Some(v) = a.numbers("arm2-base")? {
         if v.len() != 12 {
-            return Err(format!("pack SymmetricProMp: --arm2-base needs 12 values (rotation row-major r11..r33, then tx,ty,tz), got {}", v.len()));
+            return Err(format!(
+                "pack SymmetricProMp: --arm2-base needs 12 values (rotation row-major r11..r33, then tx,ty,tz), got {}",
+                v.len()
+            ));
         }
         let r = Matrix3::from_row_slice(&v[..9]);
-        let t = RigidTransform::new(r, Vector3::new(v[9], v[10], v[11])).map_err(|e| format!("pack SymmetricProMp: --arm2-base: {e}"))?;
+        let t = RigidTransform::new(r, Vector3::new(v[9], v[10], v[11]))
+            .map_err(|e| format!("pack SymmetricProMp: --arm2-base: {e}"))?;
         model.base_change = Some(t);
     }
     let text = model.to_json();

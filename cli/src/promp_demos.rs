@@ -33,7 +33,10 @@ pub fn resample(t: &[f64], p: &[[f64; 3]], n: usize) -> Vec<[f64; 3]> {
 /// Reads a `t,x,y,z` demonstration; `samples` = None keeps its sample count.
 pub fn read(path: &str, samples: Option<usize>) -> Result<ArmDemo, String> {
     let d = demo::read(path)?;
-    let p = d.position.as_ref().ok_or_else(|| format!("{path}:1: a ProMP demonstration needs the columns t,x,y,z; x,y,z are missing"))?;
+    let p = d
+        .position
+        .as_ref()
+        .ok_or_else(|| format!("{path}:1: a ProMP demonstration needs the columns t,x,y,z; x,y,z are missing"))?;
     let n = samples.unwrap_or(d.t.len());
     Ok(ArmDemo { path: path.to_string(), positions: resample(&d.t, p, n), duration: d.t[d.t.len() - 1] - d.t[0] })
 }

@@ -9,7 +9,8 @@ use std::fmt::Write;
 
 const FLAGS: &[&str] = &["model", "dt", "goal", "tau", "duration", "out"];
 
-pub const USAGE: &str = "skillfmu rollout --model model.json [--dt 0.001] [--goal x,y,z[,qw,qx,qy,qz] | j1,…,jn] [--tau T] \
+pub const USAGE: &str =
+    "skillfmu rollout --model model.json [--dt 0.001] [--goal x,y,z[,qw,qx,qy,qz] | j1,…,jn] [--tau T] \
 [--duration D] --out rollout.csv";
 
 pub fn run(args: &[&str]) -> Result<(), String> {
@@ -60,7 +61,8 @@ fn set_goal(skill: &mut Skill, goal: &[f64]) -> Result<(), String> {
                 p.set_goal(&goal[..3])?;
             }
             if goal.len() == 7 {
-                let o = skill.orientation.as_mut().ok_or("rollout: --goal has an orientation but the model has none")?;
+                let o =
+                    skill.orientation.as_mut().ok_or("rollout: --goal has an orientation but the model has none")?;
                 o.set_goal(Quat::from_array([goal[3], goal[4], goal[5], goal[6]]))?;
             }
             Ok(())
@@ -122,7 +124,10 @@ fn bimanual(text: &str, path: &str, a: &Args, dt: f64, out: &str) -> Result<(), 
     let duration = a.number("duration")?.unwrap_or(1.2 * dmp.phase().tau());
     let mut header = vec!["t".to_string()];
     for c in ["arm1", "arm2", "abs", "rel"] {
-        for k in ["x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz", "ax", "ay", "az", "dwx", "dwy", "dwz"] {
+        for k in [
+            "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz", "ax", "ay", "az", "dwx", "dwy",
+            "dwz",
+        ] {
             header.push(format!("{c}.{k}"));
         }
     }
@@ -134,7 +139,11 @@ fn bimanual(text: &str, path: &str, a: &Args, dt: f64, out: &str) -> Result<(), 
             dmp.step(dt, Speed::NOMINAL);
         }
         let mut v = vec![k as f64 * dt];
-        let push = |v: &mut Vec<f64>, p: &nalgebra::Vector3<f64>, q: &Quat, vel: &controllers::dmp::bimanual::Twist, acc: &controllers::dmp::bimanual::Twist| {
+        let push = |v: &mut Vec<f64>,
+                    p: &nalgebra::Vector3<f64>,
+                    q: &Quat,
+                    vel: &controllers::dmp::bimanual::Twist,
+                    acc: &controllers::dmp::bimanual::Twist| {
             v.extend(p.iter());
             v.extend([q.w, q.x, q.y, q.z]);
             v.extend(vel.linear.iter().chain(vel.angular.iter()).chain(acc.linear.iter()).chain(acc.angular.iter()));

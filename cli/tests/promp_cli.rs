@@ -51,8 +51,10 @@ fn write_demos(dir: &Path, k: usize) -> (Vec<String>, Vec<String>) {
                 + dev * (std::f64::consts::PI * s).sin();
             let q = plane.reflect_point(&p).unwrap();
             let noise = |rng: &mut Rng| 2e-4 * rng.normal();
-            c1 += &format!("{},{},{},{}\n", 3.0 * s, p.x + noise(&mut rng), p.y + noise(&mut rng), p.z + noise(&mut rng));
-            c2 += &format!("{},{},{},{}\n", 3.0 * s, q.x + noise(&mut rng), q.y + noise(&mut rng), q.z + noise(&mut rng));
+            c1 +=
+                &format!("{},{},{},{}\n", 3.0 * s, p.x + noise(&mut rng), p.y + noise(&mut rng), p.z + noise(&mut rng));
+            c2 +=
+                &format!("{},{},{},{}\n", 3.0 * s, q.x + noise(&mut rng), q.y + noise(&mut rng), q.z + noise(&mut rng));
         }
         let (f1, f2) = (dir.join(format!("arm1_{d}.csv")), dir.join(format!("arm2_{d}.csv")));
         std::fs::write(&f1, c1).unwrap();
@@ -64,7 +66,9 @@ fn write_demos(dir: &Path, k: usize) -> (Vec<String>, Vec<String>) {
 }
 
 fn plane_errors(s: &Surface) -> (f64, f64) {
-    let (Surface::Plane { n, d }, Surface::Plane { n: n0, d: d0 }) = (s, truth()) else { panic!("{s:?} is not a plane") };
+    let (Surface::Plane { n, d }, Surface::Plane { n: n0, d: d0 }) = (s, truth()) else {
+        panic!("{s:?} is not a plane")
+    };
     (Vector3::from(*n).angle(&Vector3::from(n0)).to_degrees(), (d - d0).abs())
 }
 
@@ -85,7 +89,20 @@ fn learn_promp_then_symmetry_recovers_the_plane_and_packs() {
 
     let text = ok(&["learn", "symmetry", "--arm1", &p1, "--arm2", &p2, "--surface", "plane", "--out", &s_est]);
     assert!(text.contains("KL(N2 || N_s1)"), "{text}");
-    let mut with_demos = vec!["learn", "symmetry", "--arm1", &p1, "--arm2", &p2, "--surface", "plane", "--refine", "--out", &s_ref, "--demos1"];
+    let mut with_demos = vec![
+        "learn",
+        "symmetry",
+        "--arm1",
+        &p1,
+        "--arm2",
+        &p2,
+        "--surface",
+        "plane",
+        "--refine",
+        "--out",
+        &s_ref,
+        "--demos1",
+    ];
     with_demos.extend(d1.iter().map(String::as_str));
     with_demos.push("--demos2");
     with_demos.extend(d2.iter().map(String::as_str));
@@ -129,7 +146,10 @@ fn learn_promp_then_symmetry_recovers_the_plane_and_packs() {
     archive.by_name("resources/model.json").unwrap().read_to_string(&mut packed).unwrap();
     // Same content as --model-out (the provenance records the other command line).
     let inside = SymmetricProMpFile::from_json(&packed, "resources/model.json").unwrap();
-    assert!(inside.surface == m.surface && inside.promp == m.promp && inside.duration == m.duration, "packed model differs");
+    assert!(
+        inside.surface == m.surface && inside.promp == m.promp && inside.duration == m.duration,
+        "packed model differs"
+    );
     assert!(archive.by_name("modelDescription.xml").is_ok());
     std::fs::remove_dir_all(dir).unwrap();
 }
@@ -145,7 +165,10 @@ fn bad_inputs_give_errors_naming_file_line_and_column() {
     let no_xyz = dir.join("noxyz.csv").to_string_lossy().into_owned();
     std::fs::write(&no_xyz, "t,j1\n0,1\n0.1,2\n0.2,3\n").unwrap();
     let (success, text) = run(&["learn", "promp", "--demo", &d1[0], &no_xyz]);
-    assert!(!success && text.contains(&format!("{no_xyz}:1: a ProMP demonstration needs the columns t,x,y,z")), "{text}");
+    assert!(
+        !success && text.contains(&format!("{no_xyz}:1: a ProMP demonstration needs the columns t,x,y,z")),
+        "{text}"
+    );
     let (success, text) = run(&["learn", "promp", "--demo", &d1[0]]);
     assert!(!success && text.contains("at least 2 demonstrations"), "{text}");
     let (success, text) = run(&["learn", "promp", "--demo", &d1[0], &d1[1], "--basis", "1.5"]);
@@ -154,15 +177,37 @@ fn bad_inputs_give_errors_naming_file_line_and_column() {
     let p = |name: &str| dir.join(name).to_string_lossy().into_owned();
     ok(&["learn", "promp", "--demo", &d1[0], &d1[1], &d1[2], "--basis", "8", "--out", &p("a.json")]);
     ok(&["learn", "promp", "--demo", &d2[0], &d2[1], &d2[2], "--basis", "10", "--out", &p("b.json")]);
-    let (success, text) = run(&["learn", "symmetry", "--arm1", &p("a.json"), "--arm2", &p("b.json"), "--surface", "plane"]);
+    let (success, text) =
+        run(&["learn", "symmetry", "--arm1", &p("a.json"), "--arm2", &p("b.json"), "--surface", "plane"]);
     assert!(!success && text.contains("same --basis"), "{text}");
-    let (success, text) = run(&["learn", "symmetry", "--arm1", &p("a.json"), "--arm2", &p("a.json"), "--surface", "torus"]);
+    let (success, text) =
+        run(&["learn", "symmetry", "--arm1", &p("a.json"), "--arm2", &p("a.json"), "--surface", "torus"]);
     assert!(!success && text.contains("surface kind 'torus'"), "{text}");
     let (success, text) = run(&["learn", "symmetry", "--arm1", &bad, "--arm2", &p("a.json"), "--surface", "plane"]);
     assert!(!success && text.contains(&format!("{bad}:1:2: not JSON")), "{text}");
-    let (success, text) = run(&["learn", "symmetry", "--arm1", &p("a.json"), "--arm2", &p("a.json"), "--surface", "plane", "--demos1", &d1[0]]);
+    let (success, text) = run(&[
+        "learn",
+        "symmetry",
+        "--arm1",
+        &p("a.json"),
+        "--arm2",
+        &p("a.json"),
+        "--surface",
+        "plane",
+        "--demos1",
+        &d1[0],
+    ]);
     assert!(!success && text.contains("1 --demos1 and 0 --demos2"), "{text}");
-    let (success, text) = run(&["pack", "SymmetricProMp", "--promp", &p("a.json"), "--surface", &p("a.json"), "--model-out", &p("m.json")]);
+    let (success, text) = run(&[
+        "pack",
+        "SymmetricProMp",
+        "--promp",
+        &p("a.json"),
+        "--surface",
+        &p("a.json"),
+        "--model-out",
+        &p("m.json"),
+    ]);
     assert!(!success && text.contains("not a symmetry-surface file"), "{text}");
     std::fs::remove_dir_all(dir).unwrap();
 }

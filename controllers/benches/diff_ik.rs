@@ -19,10 +19,18 @@ fn bench(c: &mut Criterion) {
         let small = Vector6::new(0.05, -0.02, 0.03, 0.1, 0.0, -0.1);
         // large enough that several velocity bounds become active
         let large = Vector6::new(1.5, 1.0, -1.0, 3.0, 0.0, 0.0);
-        c.bench_function(&format!("diff_ik/{name}/step_qp_free"), |b| b.iter(|| ik.step(black_box(&q), black_box(&small), all).unwrap()));
-        c.bench_function(&format!("diff_ik/{name}/step_qp_active"), |b| b.iter(|| ik.step(black_box(&q), black_box(&large), all).unwrap()));
-        c.bench_function(&format!("diff_ik/{name}/step_dls"), |b| b.iter(|| ik.step_dls(black_box(&q), black_box(&small), all, true).unwrap()));
-        c.bench_function(&format!("diff_ik/{name}/clarabel_fresh"), |b| b.iter(|| ik.step_clarabel(black_box(&q), black_box(&large), all).unwrap()));
+        c.bench_function(&format!("diff_ik/{name}/step_qp_free"), |b| {
+            b.iter(|| ik.step(black_box(&q), black_box(&small), all).unwrap())
+        });
+        c.bench_function(&format!("diff_ik/{name}/step_qp_active"), |b| {
+            b.iter(|| ik.step(black_box(&q), black_box(&large), all).unwrap())
+        });
+        c.bench_function(&format!("diff_ik/{name}/step_dls"), |b| {
+            b.iter(|| ik.step_dls(black_box(&q), black_box(&small), all, true).unwrap())
+        });
+        c.bench_function(&format!("diff_ik/{name}/clarabel_fresh"), |b| {
+            b.iter(|| ik.step_clarabel(black_box(&q), black_box(&large), all).unwrap())
+        });
         let qp = ik.qp(&q, &large, all).unwrap();
         let mut cl = ClarabelBoxQp::new(&qp).unwrap();
         c.bench_function(&format!("diff_ik/{name}/clarabel_update_resolve"), |b| {

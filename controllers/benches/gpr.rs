@@ -36,7 +36,9 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10).measurement_time(Duration::from_secs(8));
     for dims in [1usize, 7] {
         let d = data(dims);
-        g.bench_function(format!("fit_4x1000_{dims}d"), |b| b.iter(|| GprForcing::fit(black_box(&d), &GprOptions::default()).unwrap()));
+        g.bench_function(format!("fit_4x1000_{dims}d"), |b| {
+            b.iter(|| GprForcing::fit(black_box(&d), &GprOptions::default()).unwrap())
+        });
     }
     g.finish();
 

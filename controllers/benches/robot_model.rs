@@ -16,15 +16,21 @@ fn bench(c: &mut Criterion) {
         let arm: Arm<7> = Arm::from_json(json, name).unwrap();
         c.bench_function(&format!("robot/{name}/fk_tool"), |b| b.iter(|| arm.tool_pose(black_box(&q))));
         c.bench_function(&format!("robot/{name}/jacobian"), |b| b.iter(|| arm.tool_jacobian(black_box(&q))));
-        c.bench_function(&format!("robot/{name}/jdot_qdot"), |b| b.iter(|| arm.tool_jdot_qdot(black_box(&q), black_box(&qd))));
-        c.bench_function(&format!("robot/{name}/rnea"), |b| b.iter(|| arm.rnea(black_box(&q), black_box(&qd), black_box(&qdd), true)));
+        c.bench_function(&format!("robot/{name}/jdot_qdot"), |b| {
+            b.iter(|| arm.tool_jdot_qdot(black_box(&q), black_box(&qd)))
+        });
+        c.bench_function(&format!("robot/{name}/rnea"), |b| {
+            b.iter(|| arm.rnea(black_box(&q), black_box(&qd), black_box(&qdd), true))
+        });
         c.bench_function(&format!("robot/{name}/crba"), |b| b.iter(|| arm.mass_matrix(black_box(&q))));
         c.bench_function(&format!("robot/{name}/gravity"), |b| b.iter(|| arm.gravity_torque(black_box(&q))));
         if name == "wam" {
             let ik = WamIk::new(&arm).unwrap();
             let target = arm.tool_pose(&q);
             let previous = q.map(|x| x + 0.02);
-            c.bench_function("robot/wam/analytic_ik", |b| b.iter(|| ik.solve(black_box(&target), black_box(&previous)).unwrap()));
+            c.bench_function("robot/wam/analytic_ik", |b| {
+                b.iter(|| ik.solve(black_box(&target), black_box(&previous)).unwrap())
+            });
         }
     }
 }

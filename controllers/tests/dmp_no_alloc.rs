@@ -19,13 +19,20 @@ use alloc_counter::count as count_allocs;
 fn stepping_position_and_orientation_dmps_does_not_allocate() {
     let t: Vec<f64> = (0..=2000).map(|k| k as f64 * 1e-3).collect();
     let mj = |s: f64| s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
-    let y: Vec<Vec<f64>> = (0..3).map(|d| t.iter().map(|t| 0.1 * (d + 1) as f64 * mj(t / 2.0) + 0.02 * (3.0 * t).sin()).collect()).collect();
-    let q: Vec<Quat> = t.iter().map(|t| Quat::from_rotation_vector(&(Vector3::new(0.2, 0.5, 2.0) * mj(t / 2.0)))).collect();
+    let y: Vec<Vec<f64>> = (0..3)
+        .map(|d| t.iter().map(|t| 0.1 * (d + 1) as f64 * mj(t / 2.0) + 0.02 * (3.0 * t).sin()).collect())
+        .collect();
+    let q: Vec<Quat> =
+        t.iter().map(|t| Quat::from_rotation_vector(&(Vector3::new(0.2, 0.5, 2.0) * mj(t / 2.0)))).collect();
     let od = OrientationDemonstration { t: &t, q: &q };
     let n = 50;
-    let mut p = discrete::learn_rbf(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::Amplitude, n, 1.0, RbfFit::Lwr).unwrap().into_dyn();
+    let mut p =
+        discrete::learn_rbf(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::Amplitude, n, 1.0, RbfFit::Lwr)
+            .unwrap()
+            .into_dyn();
     let mut a = qd::learn_rbf(&od, DmpParams::default(), n, 1.0, RbfFit::Lwr).unwrap().into_dyn();
-    let mut b = rm::learn_rbf(&od, DmpParams::default(), RmScaling::Elementwise, n, 1.0, RbfFit::Lwr).unwrap().0.into_dyn();
+    let mut b =
+        rm::learn_rbf(&od, DmpParams::default(), RmScaling::Elementwise, n, 1.0, RbfFit::Lwr).unwrap().0.into_dyn();
     let mut canon = p.canonical();
     let goal = [0.3, 0.1, -0.2];
     let qg = Quat::from_rotation_vector(&Vector3::new(0.1, 0.2, 1.5));
@@ -45,5 +52,4 @@ fn stepping_position_and_orientation_dmps_does_not_allocate() {
     });
     assert_eq!(allocs, 0, "allocations in step");
     assert!(p.y().iter().all(|v| v.is_finite()) && (a.q().norm() - 1.0).abs() < 1e-12);
-
 }

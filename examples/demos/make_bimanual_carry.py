@@ -6,6 +6,7 @@ stays 150 deg, below the 180 deg singularity of equations.md E.1), then carry it
 0.10 m up while turning the absolute orientation by 30 deg about z. 3 s, minimum-jerk, 1 kHz.
 Deterministic; `python3 examples/demos/make_bimanual_carry.py` (standard library only).
 """
+
 import math
 from pathlib import Path
 
@@ -14,14 +15,18 @@ N, T = 3001, 3.0
 
 def mj(u):
     u = min(max(u, 0.0), 1.0)
-    return u ** 3 * (10 - 15 * u + 6 * u * u)
+    return u**3 * (10 - 15 * u + 6 * u * u)
 
 
 def qmul(a, b):
     aw, ax, ay, az = a
     bw, bx, by, bz = b
-    return (aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw)
+    return (
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    )
 
 
 def qaxis(axis, angle):

@@ -5,6 +5,7 @@ A synthetic demonstration (not recorded): a 2 s minimum-jerk reach of 25 cm forw
 (400 -> 250 -> 400 N/m) with constant rotational stiffness. Deterministic; run with
 `python3 examples/demos/make_reach_and_tilt.py` (standard library only).
 """
+
 import math
 from pathlib import Path
 
@@ -13,7 +14,7 @@ rows = ["t,x,y,z,qw,qx,qy,qz,k_x,k_y,k_z,k_rx,k_ry,k_rz"]
 for k in range(N):
     t = T * k / (N - 1)
     u = t / T
-    s = u ** 3 * (10 - 15 * u + 6 * u * u)  # minimum-jerk progress 0 -> 1
+    s = u**3 * (10 - 15 * u + 6 * u * u)  # minimum-jerk progress 0 -> 1
     x, y, z = 0.45 + 0.25 * s, 0.05 * math.sin(math.pi * s) + 0.05 * s, 0.40 - 0.10 * s
     half = 0.5 * (math.pi / 2) * s  # rotation about y by 90 deg * s
     qw, qx, qy, qz = math.cos(half), 0.0, math.sin(half), 0.0

@@ -9,6 +9,7 @@ plus 0.3 mm white noise on both arms, so the pair is symmetric up to sensor nois
 Deterministic (random.Random(2026)); `python3 examples/demos/make_symmetric_reach.py`
 (standard library only).
 """
+
 import math
 import random
 from pathlib import Path
@@ -21,7 +22,7 @@ out.mkdir(exist_ok=True)
 
 
 def mj(u):
-    return u ** 3 * (10 - 15 * u + 6 * u * u)
+    return u**3 * (10 - 15 * u + 6 * u * u)
 
 
 def base(s):

@@ -15,12 +15,12 @@ use std::path::PathBuf;
 
 #[no_mangle]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
-    b"default\0".as_ptr() as *const c_char
+    c"default".as_ptr()
 }
 
 #[no_mangle]
 pub extern "C" fn fmi2GetVersion() -> *const c_char {
-    b"2.0\0".as_ptr() as *const c_char
+    c"2.0".as_ptr()
 }
 
 /// `file:///a/b%20c` → `/a/b c` (RFC 8089; also the `file:/a` form some tools write).
@@ -49,7 +49,8 @@ pub fn resource_dir_from_uri(uri: &str) -> Result<PathBuf, String> {
             i += 1;
         }
     }
-    let path = String::from_utf8(out).map_err(|_| format!("fmuResourceLocation \"{uri}\" is not UTF-8 after decoding"))?;
+    let path =
+        String::from_utf8(out).map_err(|_| format!("fmuResourceLocation \"{uri}\" is not UTF-8 after decoding"))?;
     Ok(PathBuf::from(path))
 }
 
@@ -109,7 +110,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
         };
         let resource_dir = match text(fmuResourceLocation) {
             None | Some("") => {
-                return fail(format!("fmuResourceLocation is missing; {} needs the URI of its resources/ folder", info.identifier))
+                return fail(format!(
+                    "fmuResourceLocation is missing; {} needs the URI of its resources/ folder",
+                    info.identifier
+                ))
             }
             Some(uri) => match resource_dir_from_uri(uri) {
                 Ok(dir) => dir,

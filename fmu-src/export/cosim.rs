@@ -76,7 +76,11 @@ macro_rules! discard {
 pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
     call(c, "fmi2GetStatus", state::GET_STATUS, |inst| {
         non_null(value, "value")?;
-        discard!(inst, "fmi2GetStatus", format_args!("status kind {s} is not available: fmi2DoStep is synchronous and never pending"))
+        discard!(
+            inst,
+            "fmi2GetStatus",
+            format_args!("status kind {s} is not available: fmi2DoStep is synchronous and never pending")
+        )
     })
 }
 
@@ -88,13 +92,23 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, 
             *value = inst.last_successful_time;
             Ok(fmi2OK)
         } else {
-            discard!(inst, "fmi2GetRealStatus", format_args!("status kind {s} is not a Real status; use fmi2LastSuccessfulTime ({fmi2LastSuccessfulTime})"))
+            discard!(
+                inst,
+                "fmi2GetRealStatus",
+                format_args!(
+                    "status kind {s} is not a Real status; use fmi2LastSuccessfulTime ({fmi2LastSuccessfulTime})"
+                )
+            )
         }
     })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     call(c, "fmi2GetIntegerStatus", state::GET_STATUS, |inst| {
         non_null(value, "value")?;
         discard!(inst, "fmi2GetIntegerStatus", format_args!("status kind {s}: FMI 2.0 defines no Integer status"))
@@ -103,22 +117,38 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKin
 
 /// fmi2Terminated: this FMU never asks the master to end the simulation.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     call(c, "fmi2GetBooleanStatus", state::GET_STATUS, |inst| {
         let value = non_null(value, "value")?;
         if s == fmi2Terminated {
             *value = fmi2False;
             Ok(fmi2OK)
         } else {
-            discard!(inst, "fmi2GetBooleanStatus", format_args!("status kind {s} is not a Boolean status; use fmi2Terminated ({fmi2Terminated})"))
+            discard!(
+                inst,
+                "fmi2GetBooleanStatus",
+                format_args!("status kind {s} is not a Boolean status; use fmi2Terminated ({fmi2Terminated})")
+            )
         }
     })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
     call(c, "fmi2GetStringStatus", state::GET_STATUS, |inst| {
         non_null(value, "value")?;
-        discard!(inst, "fmi2GetStringStatus", format_args!("status kind {s} is not available: no asynchronous step is ever pending"))
+        discard!(
+            inst,
+            "fmi2GetStringStatus",
+            format_args!("status kind {s} is not available: no asynchronous step is ever pending")
+        )
     })
 }

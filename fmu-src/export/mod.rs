@@ -29,7 +29,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// The instance behind `c`, if `c` points to a live one.
 unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
-    if c.is_null() || (c as usize) % std::mem::align_of::<Instance>() != 0 {
+    if c.is_null() || !(c as usize).is_multiple_of(std::mem::align_of::<Instance>()) {
         return None;
     }
     let inst = &mut *(c as *mut Instance);
@@ -81,7 +81,11 @@ pub(crate) unsafe fn call(
             if let Some(inst) = instance(c) {
                 inst.state = State::Fatal;
                 let text = panic_text(&*payload);
-                log!(inst.logger, Category::Fatal, "{function}: internal error, the instance is unusable (panic: {text})");
+                log!(
+                    inst.logger,
+                    Category::Fatal,
+                    "{function}: internal error, the instance is unusable (panic: {text})"
+                );
             }
             fmi2Fatal
         }

@@ -14,7 +14,13 @@ static LOG: Mutex<Vec<(fmi2Status, String)>> = Mutex::new(Vec::new());
 
 // The logger is declared variadic; the runtime passes no varargs (the message is the format, with
 // every % doubled), so a non-variadic receiver of the fixed arguments is called correctly.
-extern "C" fn record(_: fmi2ComponentEnvironment, _: fmi2String, status: fmi2Status, _: fmi2String, message: *const c_char) {
+extern "C" fn record(
+    _: fmi2ComponentEnvironment,
+    _: fmi2String,
+    status: fmi2Status,
+    _: fmi2String,
+    message: *const c_char,
+) {
     let text = unsafe { CStr::from_ptr(message) }.to_string_lossy().into_owned();
     LOG.lock().unwrap().push((status, text));
 }
@@ -37,7 +43,8 @@ impl Model for Panics {
 #[test]
 fn a_panic_becomes_fmi2fatal_and_the_instance_refuses_everything_after() {
     let callback: fmi2CallbackLogger = unsafe { std::mem::transmute(record as *const ()) };
-    let logger = Logger::new(callback, std::ptr::null_mut(), CString::new("p").unwrap(), true, pd_baseline::INFO.log_categories);
+    let logger =
+        Logger::new(callback, std::ptr::null_mut(), CString::new("p").unwrap(), true, pd_baseline::INFO.log_categories);
     let inst = Box::new(crate::instance::Instance::new(&pd_baseline::INFO, logger, Box::new(Panics)));
     let c = Box::into_raw(inst) as fmi2Component;
     unsafe {
@@ -60,7 +67,11 @@ fn a_panic_becomes_fmi2fatal_and_the_instance_refuses_everything_after() {
         assert_eq!(fmi2DoStep(c, 0.0, 0.001, 1), fmi2Error);
         assert_eq!(fmi2Reset(c), fmi2Error);
         assert_eq!(fmi2Terminate(c), fmi2Error);
-        assert!(LOG.lock().unwrap().iter().any(|(_, m)| m.contains("not allowed after the instance returned fmi2Fatal")));
+        assert!(LOG
+            .lock()
+            .unwrap()
+            .iter()
+            .any(|(_, m)| m.contains("not allowed after the instance returned fmi2Fatal")));
         fmi2FreeInstance(c);
     }
 }
@@ -79,8 +90,26 @@ fn null_and_foreign_pointers_are_refused_without_crashing() {
             stepFinished: None,
             componentEnvironment: std::ptr::null_mut(),
         };
-        assert!(fmi2Instantiate(std::ptr::null(), fmi2CoSimulation, std::ptr::null(), std::ptr::null(), &functions, 0, 0).is_null());
-        assert!(fmi2Instantiate(c"x".as_ptr(), fmi2CoSimulation, c"x".as_ptr(), c"file:///tmp".as_ptr(), std::ptr::null(), 0, 0).is_null());
+        assert!(fmi2Instantiate(
+            std::ptr::null(),
+            fmi2CoSimulation,
+            std::ptr::null(),
+            std::ptr::null(),
+            &functions,
+            0,
+            0
+        )
+        .is_null());
+        assert!(fmi2Instantiate(
+            c"x".as_ptr(),
+            fmi2CoSimulation,
+            c"x".as_ptr(),
+            c"file:///tmp".as_ptr(),
+            std::ptr::null(),
+            0,
+            0
+        )
+        .is_null());
     }
 }
 

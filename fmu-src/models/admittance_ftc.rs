@@ -174,7 +174,8 @@ fn params_from(v: &Values, arm: &Arm<N>, rest: [f64; N]) -> Result<AdmittanceFtc
     f.rbf.sigma = r(var::SIGMA);
     let tau_max = v.reals(&var::TAU_MAX);
     if tau_max.iter().any(|&x| x != 0.0) {
-        f.torque_limit = Some(std::array::from_fn(|i| if tau_max[i] > 0.0 { tau_max[i] } else { arm.links[i].torque_limit }));
+        f.torque_limit =
+            Some(std::array::from_fn(|i| if tau_max[i] > 0.0 { tau_max[i] } else { arm.links[i].torque_limit }));
     }
     // The strict bounds that a modelDescription min/max cannot express.
     let pos = "must be > 0";
@@ -186,7 +187,12 @@ fn params_from(v: &Values, arm: &Arm<N>, rest: [f64; N]) -> Result<AdmittanceFtc
             return Err(format!("{name}[{}] = {} refused: {pos}", i + 1, mu[i]));
         }
     }
-    check(f.gamma > 0.5 && f.gamma < 1.0, "gamma", f.gamma, "must be in the open interval (0.5, 1) (equations.md §F.4)")?;
+    check(
+        f.gamma > 0.5 && f.gamma < 1.0,
+        "gamma",
+        f.gamma,
+        "must be in the open interval (0.5, 1) (equations.md §F.4)",
+    )?;
     check(f.c > 0.0, "c", f.c, pos)?;
     check(f.phi > 0.0, "phi", f.phi, pos)?;
     let eps = f.funnel.barrier_eps;

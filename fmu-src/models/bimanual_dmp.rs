@@ -29,7 +29,15 @@ pub struct BimanualDmp {
 }
 
 pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
-    Ok(Box::new(BimanualDmp { resource_dir: inst.resource_dir.clone(), dmp: None, learned_tau: 0.0, initial: None, loaded_from: None, near_pi: false, done: false }))
+    Ok(Box::new(BimanualDmp {
+        resource_dir: inst.resource_dir.clone(),
+        dmp: None,
+        learned_tau: 0.0,
+        initial: None,
+        loaded_from: None,
+        near_pi: false,
+        done: false,
+    }))
 }
 
 const SETTLED: f64 = 1e-3;
@@ -63,10 +71,38 @@ struct Stream {
 }
 
 const STREAMS: [Stream; 4] = [
-    Stream { p: var::ARM1_P, quat: var::ARM1_QUAT, v: var::ARM1_V, omega: var::ARM1_OMEGA, a: var::ARM1_A, omegadot: var::ARM1_OMEGADOT },
-    Stream { p: var::ARM2_P, quat: var::ARM2_QUAT, v: var::ARM2_V, omega: var::ARM2_OMEGA, a: var::ARM2_A, omegadot: var::ARM2_OMEGADOT },
-    Stream { p: var::ABS_P, quat: var::ABS_QUAT, v: var::ABS_V, omega: var::ABS_OMEGA, a: var::ABS_A, omegadot: var::ABS_OMEGADOT },
-    Stream { p: var::REL_P, quat: var::REL_QUAT, v: var::REL_V, omega: var::REL_OMEGA, a: var::REL_A, omegadot: var::REL_OMEGADOT },
+    Stream {
+        p: var::ARM1_P,
+        quat: var::ARM1_QUAT,
+        v: var::ARM1_V,
+        omega: var::ARM1_OMEGA,
+        a: var::ARM1_A,
+        omegadot: var::ARM1_OMEGADOT,
+    },
+    Stream {
+        p: var::ARM2_P,
+        quat: var::ARM2_QUAT,
+        v: var::ARM2_V,
+        omega: var::ARM2_OMEGA,
+        a: var::ARM2_A,
+        omegadot: var::ARM2_OMEGADOT,
+    },
+    Stream {
+        p: var::ABS_P,
+        quat: var::ABS_QUAT,
+        v: var::ABS_V,
+        omega: var::ABS_OMEGA,
+        a: var::ABS_A,
+        omegadot: var::ABS_OMEGADOT,
+    },
+    Stream {
+        p: var::REL_P,
+        quat: var::REL_QUAT,
+        v: var::REL_V,
+        omega: var::REL_OMEGA,
+        a: var::REL_A,
+        omegadot: var::REL_OMEGADOT,
+    },
 ];
 
 fn write(v: &mut Values, s: &Stream, p: &Vector3<f64>, q: &Quat, vel: &Twist, acc: &Twist) {
@@ -85,7 +121,8 @@ impl BimanualDmp {
         if self.loaded_from.as_ref() == Some(&path) && self.dmp.is_some() {
             return Ok(());
         }
-        let text = std::fs::read_to_string(&path).map_err(|e| format!("model = \"{}\": cannot read it ({e})", path.display()))?;
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| format!("model = \"{}\": cannot read it ({e})", path.display()))?;
         let (_, dmp) = BimanualFile::from_json(&text, &path.display().to_string())?;
         self.learned_tau = dmp.phase().tau();
         log!(log, Category::Events, "loaded bimanual skill {} (tau = {} s)", path.display(), self.learned_tau);

@@ -104,12 +104,14 @@ fn load(resource_dir: &Path, v: &Values) -> Result<Loaded, String> {
     }
     let robots = resource_dir.join("robots");
     let file = robots.join(format!("{name}.json"));
-    let text = std::fs::read_to_string(&file).map_err(|e| format!("rig = \"{name}\": cannot read {} ({e})", file.display()))?;
+    let text = std::fs::read_to_string(&file)
+        .map_err(|e| format!("rig = \"{name}\": cannot read {} ({e})", file.display()))?;
     let read_arm = |arm: &str| {
         let f = robots.join(format!("{arm}.json"));
         std::fs::read_to_string(&f).map_err(|e| format!("cannot read {} ({e})", f.display()))
     };
-    let mut rig = Rig::from_json(&text, &file.display().to_string(), read_arm).map_err(|e| format!("rig = \"{name}\": {e}"))?;
+    let mut rig =
+        Rig::from_json(&text, &file.display().to_string(), read_arm).map_err(|e| format!("rig = \"{name}\": {e}"))?;
     // The tools held beyond the F/T sensors: merged into each arm's last link (robot/payload.rs).
     for (k, arm) in rig.arms.iter_mut().enumerate() {
         let p = payload(v, k);
@@ -120,8 +122,12 @@ fn load(resource_dir: &Path, v: &Values) -> Result<Loaded, String> {
     } else {
         let direct = PathBuf::from(&profile_name);
         let path = if direct.is_absolute() { direct } else { resource_dir.join(&profile_name) };
-        let text = std::fs::read_to_string(&path).map_err(|e| format!("sigma_profile = \"{profile_name}\": cannot read {} ({e})", path.display()))?;
-        Some(StiffnessProfile::from_json(&text, &path.display().to_string()).map_err(|e| format!("sigma_profile = \"{profile_name}\" refused: {e}"))?)
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| format!("sigma_profile = \"{profile_name}\": cannot read {} ({e})", path.display()))?;
+        Some(
+            StiffnessProfile::from_json(&text, &path.display().to_string())
+                .map_err(|e| format!("sigma_profile = \"{profile_name}\" refused: {e}"))?,
+        )
     };
     Ok(Loaded { key: key_of(v), rig, profile })
 }
@@ -146,7 +152,11 @@ fn key_of(v: &Values) -> LoadKey {
         let q = &p[k / 7];
         [q.mass, q.com[0], q.com[1], q.com[2], q.inertia[0], q.inertia[1], q.inertia[2]][k % 7].to_bits()
     });
-    (v.string[var::RIG].to_string_lossy().into_owned(), v.string[var::SIGMA_PROFILE].to_string_lossy().into_owned(), bits)
+    (
+        v.string[var::RIG].to_string_lossy().into_owned(),
+        v.string[var::SIGMA_PROFILE].to_string_lossy().into_owned(),
+        bits,
+    )
 }
 
 fn check(ok: bool, name: &str, x: f64, rule: &str) -> Result<(), String> {
@@ -182,7 +192,11 @@ fn params_from(v: &Values) -> Result<BimanualImpedanceParams, String> {
         let what = ["translational", "rotational"][i];
         let (k, kmin, m) = (r(var::KAPPA[i]), r(var::K_MIN[i]), r(var::MASS[i]));
         if k.is_nan() || kmin.is_nan() || k <= kmin {
-            return Err(format!("kappa[{}] = {k} refused: must exceed K_min[{}] = {kmin} ({what}, equations.md §E.5)", i + 1, i + 1));
+            return Err(format!(
+                "kappa[{}] = {k} refused: must exceed K_min[{}] = {kmin} ({what}, equations.md §E.5)",
+                i + 1,
+                i + 1
+            ));
         }
         if m.is_nan() || m <= 0.0 {
             return Err(format!("mass[{}] = {m} refused: must be > 0", i + 1));
@@ -192,7 +206,12 @@ fn params_from(v: &Values) -> Result<BimanualImpedanceParams, String> {
     check(p.lambda > 0.0, "lambda", p.lambda, "must be > 0 (equations.md §E.6)")?;
     check(p.estimator.forgetting > 0.0, "alpha_s", p.estimator.forgetting, "must be in (0, 1] (equations.md §E.4)")?;
     check(p.estimator.contact_force > 0.0, "contact_threshold", p.estimator.contact_force, "must be > 0")?;
-    check(p.estimator.release_force < p.estimator.contact_force, "release_threshold", p.estimator.release_force, "must be below contact_threshold")?;
+    check(
+        p.estimator.release_force < p.estimator.contact_force,
+        "release_threshold",
+        p.estimator.release_force,
+        "must be below contact_threshold",
+    )?;
     p.check()?;
     Ok(p)
 }
@@ -213,8 +232,14 @@ fn nominal(v: &Values) -> Nominal {
             p_r: vec3(v, &var::REL_P_REF),
             q_r: Quat::from_array(v.reals(&var::REL_QUAT_REF)),
         },
-        velocity: AbsRelRates { abs: twist(v, &var::ABS_V_REF, &var::ABS_OMEGA_REF), rel: twist(v, &var::REL_V_REF, &var::REL_OMEGA_REF) },
-        acceleration: AbsRelRates { abs: twist(v, &var::ABS_A_REF, &var::ABS_OMEGADOT_REF), rel: twist(v, &var::REL_A_REF, &var::REL_OMEGADOT_REF) },
+        velocity: AbsRelRates {
+            abs: twist(v, &var::ABS_V_REF, &var::ABS_OMEGA_REF),
+            rel: twist(v, &var::REL_V_REF, &var::REL_OMEGA_REF),
+        },
+        acceleration: AbsRelRates {
+            abs: twist(v, &var::ABS_A_REF, &var::ABS_OMEGADOT_REF),
+            rel: twist(v, &var::REL_A_REF, &var::REL_OMEGADOT_REF),
+        },
     }
 }
 
@@ -227,8 +252,12 @@ fn six(f: [f64; 3], m: [f64; 3]) -> [f64; 6] {
 }
 
 fn input(v: &Values) -> StepInput {
-    let wrench = [six(v.reals(&var::ARM1_F_EXT), v.reals(&var::ARM1_M_EXT)), six(v.reals(&var::ARM2_F_EXT), v.reals(&var::ARM2_M_EXT))];
-    let (af, am, rf, rm) = (v.reals(&var::ABS_F_REF), v.reals(&var::ABS_M_REF), v.reals(&var::REL_F_REF), v.reals(&var::REL_M_REF));
+    let wrench = [
+        six(v.reals(&var::ARM1_F_EXT), v.reals(&var::ARM1_M_EXT)),
+        six(v.reals(&var::ARM2_F_EXT), v.reals(&var::ARM2_M_EXT)),
+    ];
+    let (af, am, rf, rm) =
+        (v.reals(&var::ABS_F_REF), v.reals(&var::ABS_M_REF), v.reals(&var::REL_F_REF), v.reals(&var::REL_M_REF));
     StepInput {
         q: joined(v.reals(&var::ARM1_Q), v.reals(&var::ARM2_Q)),
         qd: joined(v.reals(&var::ARM1_QD), v.reals(&var::ARM2_QD)),
@@ -258,7 +287,13 @@ impl BimanualImpedanceModel {
             return Ok(());
         }
         let l = load(&self.resource_dir, v)?;
-        log!(log, Category::Events, "rig \"{}\" loaded; stiffness profile: {}", l.key.0, if l.profile.is_some() { l.key.1.as_str() } else { "none" });
+        log!(
+            log,
+            Category::Events,
+            "rig \"{}\" loaded; stiffness profile: {}",
+            l.key.0,
+            if l.profile.is_some() { l.key.1.as_str() } else { "none" }
+        );
         self.limits = torque_limits(&l.rig);
         self.loaded = Some(l);
         Ok(())
@@ -266,7 +301,8 @@ impl BimanualImpedanceModel {
 
     fn build(&self, p: BimanualImpedanceParams) -> Result<BimanualImpedance, String> {
         let l = self.loaded.as_ref().ok_or("the rig is not loaded")?;
-        let mut c = BimanualImpedance::new(l.rig.clone(), p).map_err(|e| format!("BimanualImpedance parameters refused: {e}"))?;
+        let mut c = BimanualImpedance::new(l.rig.clone(), p)
+            .map_err(|e| format!("BimanualImpedance parameters refused: {e}"))?;
         c.set_profile(l.profile.clone())?;
         Ok(c)
     }
@@ -279,7 +315,9 @@ impl BimanualImpedanceModel {
         let mut err = [0.0; 12];
         if let Some(l) = &self.loaded {
             let g = l.rig.gravity_torque(&q);
-            tau = std::array::from_fn(|i| if g[i].is_finite() { g[i].clamp(-self.limits[i], self.limits[i]) } else { 0.0 });
+            tau = std::array::from_fn(
+                |i| if g[i].is_finite() { g[i].clamp(-self.limits[i], self.limits[i]) } else { 0.0 },
+            );
             if let Ok(p) = params_from(v) {
                 let k = PairKinematics::new(&l.rig, &q, &[0.0; N], &p.tool_offset);
                 let e = task_error(&nominal(v).pose, &k.geometry);
@@ -337,7 +375,11 @@ impl BimanualImpedanceModel {
         let mut next = self.build(want)?;
         next.set_estimator(carried)?;
         self.ctl = Some(next);
-        log!(log, Category::Events, "tunable parameters changed: controller rebuilt, the stiffness estimator carried over");
+        log!(
+            log,
+            Category::Events,
+            "tunable parameters changed: controller rebuilt, the stiffness estimator carried over"
+        );
         Ok(())
     }
 }
@@ -381,7 +423,9 @@ impl Model for BimanualImpedanceModel {
                 log!(log, Category::Warning, "t = {t}: adapt_stiffness = true but sigma_profile is empty: stiffness stays at kappa (logged once)");
             }
         }
-        let o = ctl.step(&u).map_err(|e| format!("t = {t}: input rejected — {e}; the estimator and the outputs keep their last valid values"))?;
+        let o = ctl.step(&u).map_err(|e| {
+            format!("t = {t}: input rejected — {e}; the estimator and the outputs keep their last valid values")
+        })?;
         warned |= self.write_step(v, &o, t, log);
         Ok(if warned { fmi2Warning } else { fmi2OK })
     }

@@ -28,7 +28,12 @@ pub struct CartesianDmp {
 }
 
 pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
-    Ok(Box::new(CartesianDmp { resource_dir: inst.resource_dir.clone(), skill: None, initial: None, loaded_from: None }))
+    Ok(Box::new(CartesianDmp {
+        resource_dir: inst.resource_dir.clone(),
+        skill: None,
+        initial: None,
+        loaded_from: None,
+    }))
 }
 
 /// Phase below which the motion counts as finished once it has settled (x(τ) = 0.01, §A.2).
@@ -47,7 +52,8 @@ impl CartesianDmp {
         if self.loaded_from.as_ref() == Some(&path) && self.skill.is_some() {
             return Ok(());
         }
-        let text = std::fs::read_to_string(&path).map_err(|e| format!("model = \"{}\": cannot read it ({e})", path.display()))?;
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| format!("model = \"{}\": cannot read it ({e})", path.display()))?;
         let model = SkillModel::from_json(&text, &path.display().to_string())?;
         if model.position.is_none() || model.orientation.is_none() {
             return Err(format!("{}: a CartesianDmp needs a skill with position and orientation", path.display()));

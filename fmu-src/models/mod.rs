@@ -1,9 +1,9 @@
 //! The models of this library: one adapter per FMU, mapping value slots onto a controller of
 //! `controllers/`. Adapters know their variables only through the generated slot constants.
 
+mod admittance_ftc;
 mod bimanual_dmp;
 mod bimanual_impedance;
-mod admittance_ftc;
 mod cartesian_dmp;
 mod pd_baseline;
 mod symmetric_promp;

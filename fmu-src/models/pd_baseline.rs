@@ -54,7 +54,8 @@ impl PdBaseline {
                     if available.is_empty() { "no robot descriptions".into() } else { available.join(", ") }
                 )
             })?;
-            let mut arm: Arm<N> = Arm::from_json(&text, &file.display().to_string()).map_err(|e| format!("robot = \"{name}\": {e}"))?;
+            let mut arm: Arm<N> =
+                Arm::from_json(&text, &file.display().to_string()).map_err(|e| format!("robot = \"{name}\": {e}"))?;
             arm.base = Frame::from_xyz_rpy([0.0; 3], rpy); // only the orientation matters for G₀
             Some(arm)
         };

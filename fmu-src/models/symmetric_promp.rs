@@ -41,7 +41,14 @@ pub struct SymmetricProMp {
 }
 
 pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
-    Ok(Box::new(SymmetricProMp { resource_dir: inst.resource_dir.clone(), file: None, loaded_from: None, motion: None, s: 0.0, cache: [0.0; 18] }))
+    Ok(Box::new(SymmetricProMp {
+        resource_dir: inst.resource_dir.clone(),
+        file: None,
+        loaded_from: None,
+        motion: None,
+        s: 0.0,
+        cache: [0.0; 18],
+    }))
 }
 
 /// What the FMU state holds besides the values: (phase, arm 1's weights, the outputs).
@@ -54,7 +61,8 @@ impl SymmetricProMp {
         if self.loaded_from.as_ref() == Some(&path) && self.file.is_some() {
             return Ok(());
         }
-        let text = std::fs::read_to_string(&path).map_err(|e| format!("model = \"{}\": cannot read it ({e})", path.display()))?;
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| format!("model = \"{}\": cannot read it ({e})", path.display()))?;
         let file = SymmetricProMpFile::from_json(&text, &format!("model = \"{}\"", path.display()))?;
         log!(
             log,
@@ -99,7 +107,10 @@ impl SymmetricProMp {
             }
             k @ (2 | 3) => {
                 if r <= 0.0 {
-                    return Err(format!("surface.r = {r} refused: the {} radius must be > 0", if k == 2 { "sphere" } else { "cylinder" }));
+                    return Err(format!(
+                        "surface.r = {r} refused: the {} radius must be > 0",
+                        if k == 2 { "sphere" } else { "cylinder" }
+                    ));
                 }
                 if k == 2 { Surface::sphere(Vector3::from(c), r) } else { Surface::cylinder([c[0], c[1]], r) }
                     .map_err(|e| format!("surface.c / surface.r: {e}"))
@@ -129,9 +140,15 @@ impl SymmetricProMp {
         let mut arm2 = surface.reflect_motion(&arm1).map_err(|e| {
             let origin = match (v.boolean[var::SURFACE_OVERRIDE], surface) {
                 (false, _) => format!("the model file's surface {surface:?}"),
-                (true, Surface::Plane { n, d }) => format!("the surface inputs (surface_kind = 1, normalised surface.n = {n:?}, surface.d = {d})"),
-                (true, Surface::Sphere { c, r }) => format!("the surface inputs (surface_kind = 2, surface.c = {c:?}, surface.r = {r})"),
-                (true, Surface::Cylinder { c_xy, r }) => format!("the surface inputs (surface_kind = 3, surface.c[1..2] = {c_xy:?}, surface.r = {r})"),
+                (true, Surface::Plane { n, d }) => {
+                    format!("the surface inputs (surface_kind = 1, normalised surface.n = {n:?}, surface.d = {d})")
+                }
+                (true, Surface::Sphere { c, r }) => {
+                    format!("the surface inputs (surface_kind = 2, surface.c = {c:?}, surface.r = {r})")
+                }
+                (true, Surface::Cylinder { c_xy, r }) => {
+                    format!("the surface inputs (surface_kind = 3, surface.c[1..2] = {c_xy:?}, surface.r = {r})")
+                }
             };
             format!("arm 2 at phase {s}: reflecting arm 1 through {origin}: {e}")
         })?;
@@ -176,7 +193,9 @@ impl Model for SymmetricProMp {
         for i in 0..CHECK_POINTS {
             let s = i as f64 / (CHECK_POINTS - 1) as f64;
             let p = motion.at(s, duration).p;
-            surface.reflect_point(&p).map_err(|e| format!("arm 1 at phase {s:.3} cannot be reflected through {surface:?}: {e}"))?;
+            surface
+                .reflect_point(&p)
+                .map_err(|e| format!("arm 1 at phase {s:.3} cannot be reflected through {surface:?}: {e}"))?;
         }
         self.s = 0.0;
         self.compute(v)
@@ -223,12 +242,17 @@ impl Model for SymmetricProMp {
             self.reset();
             return Ok(());
         }
-        let file = self.file.as_ref().ok_or("the FMU state holds a SymmetricProMp run but no model is loaded in this instance")?;
-        let (s, weights, cache): Saved = serde_json::from_slice(data).map_err(|e| format!("SymmetricProMp state: {e}"))?;
+        let file = self
+            .file
+            .as_ref()
+            .ok_or("the FMU state holds a SymmetricProMp run but no model is loaded in this instance")?;
+        let (s, weights, cache): Saved =
+            serde_json::from_slice(data).map_err(|e| format!("SymmetricProMp state: {e}"))?;
         if !(0.0..=1.0).contains(&s) || cache.len() != 18 || cache.iter().any(|x| !x.is_finite()) {
             return Err(format!("SymmetricProMp state: phase {s} or outputs ({} values) invalid", cache.len()));
         }
-        let motion = WeightMotion::new(file.promp.basis(), weights).map_err(|e| format!("SymmetricProMp state: {e}"))?;
+        let motion =
+            WeightMotion::new(file.promp.basis(), weights).map_err(|e| format!("SymmetricProMp state: {e}"))?;
         self.motion = Some(motion);
         self.s = s;
         self.cache.copy_from_slice(&cache);

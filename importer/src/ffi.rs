@@ -50,12 +50,10 @@ pub type fmi2CallbackLogger = Option<
         ...
     ),
 >;
-pub type fmi2CallbackAllocateMemory =
-    Option<unsafe extern "C" fn(nobj: usize, size: usize) -> *mut c_void>;
+pub type fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(nobj: usize, size: usize) -> *mut c_void>;
 pub type fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(obj: *mut c_void)>;
-pub type fmi2StepFinished = Option<
-    unsafe extern "C" fn(componentEnvironment: fmi2ComponentEnvironment, status: fmi2Status),
->;
+pub type fmi2StepFinished =
+    Option<unsafe extern "C" fn(componentEnvironment: fmi2ComponentEnvironment, status: fmi2Status)>;
 
 #[repr(C)]
 #[derive(Clone, Copy)]
@@ -84,12 +82,8 @@ type VR = *const fmi2ValueReference;
 // Common functions.
 pub type fmi2GetTypesPlatformTYPE = unsafe extern "C" fn() -> *const c_char;
 pub type fmi2GetVersionTYPE = unsafe extern "C" fn() -> *const c_char;
-pub type fmi2SetDebugLoggingTYPE = unsafe extern "C" fn(
-    c: C,
-    loggingOn: fmi2Boolean,
-    nCategories: usize,
-    categories: *const fmi2String,
-) -> fmi2Status;
+pub type fmi2SetDebugLoggingTYPE =
+    unsafe extern "C" fn(c: C, loggingOn: fmi2Boolean, nCategories: usize, categories: *const fmi2String) -> fmi2Status;
 pub type fmi2InstantiateTYPE = unsafe extern "C" fn(
     instanceName: fmi2String,
     fmuType: fmi2Type,
@@ -112,35 +106,21 @@ pub type fmi2EnterInitializationModeTYPE = unsafe extern "C" fn(c: C) -> fmi2Sta
 pub type fmi2ExitInitializationModeTYPE = unsafe extern "C" fn(c: C) -> fmi2Status;
 pub type fmi2TerminateTYPE = unsafe extern "C" fn(c: C) -> fmi2Status;
 pub type fmi2ResetTYPE = unsafe extern "C" fn(c: C) -> fmi2Status;
-pub type fmi2GetRealTYPE =
-    unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *mut fmi2Real) -> fmi2Status;
-pub type fmi2GetIntegerTYPE =
-    unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *mut fmi2Integer) -> fmi2Status;
-pub type fmi2GetBooleanTYPE =
-    unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status;
-pub type fmi2GetStringTYPE =
-    unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *mut fmi2String) -> fmi2Status;
-pub type fmi2SetRealTYPE =
-    unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *const fmi2Real) -> fmi2Status;
-pub type fmi2SetIntegerTYPE =
-    unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *const fmi2Integer) -> fmi2Status;
-pub type fmi2SetBooleanTYPE =
-    unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *const fmi2Boolean) -> fmi2Status;
-pub type fmi2SetStringTYPE =
-    unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *const fmi2String) -> fmi2Status;
-pub type fmi2GetFMUstateTYPE =
-    unsafe extern "C" fn(c: C, FMUstate: *mut fmi2FMUstate) -> fmi2Status;
+pub type fmi2GetRealTYPE = unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *mut fmi2Real) -> fmi2Status;
+pub type fmi2GetIntegerTYPE = unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *mut fmi2Integer) -> fmi2Status;
+pub type fmi2GetBooleanTYPE = unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status;
+pub type fmi2GetStringTYPE = unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *mut fmi2String) -> fmi2Status;
+pub type fmi2SetRealTYPE = unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *const fmi2Real) -> fmi2Status;
+pub type fmi2SetIntegerTYPE = unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *const fmi2Integer) -> fmi2Status;
+pub type fmi2SetBooleanTYPE = unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *const fmi2Boolean) -> fmi2Status;
+pub type fmi2SetStringTYPE = unsafe extern "C" fn(c: C, vr: VR, nvr: usize, value: *const fmi2String) -> fmi2Status;
+pub type fmi2GetFMUstateTYPE = unsafe extern "C" fn(c: C, FMUstate: *mut fmi2FMUstate) -> fmi2Status;
 pub type fmi2SetFMUstateTYPE = unsafe extern "C" fn(c: C, FMUstate: fmi2FMUstate) -> fmi2Status;
-pub type fmi2FreeFMUstateTYPE =
-    unsafe extern "C" fn(c: C, FMUstate: *mut fmi2FMUstate) -> fmi2Status;
+pub type fmi2FreeFMUstateTYPE = unsafe extern "C" fn(c: C, FMUstate: *mut fmi2FMUstate) -> fmi2Status;
 pub type fmi2SerializedFMUstateSizeTYPE =
     unsafe extern "C" fn(c: C, FMUstate: fmi2FMUstate, size: *mut usize) -> fmi2Status;
-pub type fmi2SerializeFMUstateTYPE = unsafe extern "C" fn(
-    c: C,
-    FMUstate: fmi2FMUstate,
-    serializedState: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status;
+pub type fmi2SerializeFMUstateTYPE =
+    unsafe extern "C" fn(c: C, FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) -> fmi2Status;
 pub type fmi2DeSerializeFMUstateTYPE = unsafe extern "C" fn(
     c: C,
     serializedState: *const fmi2Byte,
@@ -159,8 +139,7 @@ pub type fmi2GetDirectionalDerivativeTYPE = unsafe extern "C" fn(
 
 // Model Exchange functions.
 pub type fmi2EnterEventModeTYPE = unsafe extern "C" fn(c: C) -> fmi2Status;
-pub type fmi2NewDiscreteStatesTYPE =
-    unsafe extern "C" fn(c: C, fmi2eventInfo: *mut fmi2EventInfo) -> fmi2Status;
+pub type fmi2NewDiscreteStatesTYPE = unsafe extern "C" fn(c: C, fmi2eventInfo: *mut fmi2EventInfo) -> fmi2Status;
 pub type fmi2EnterContinuousTimeModeTYPE = unsafe extern "C" fn(c: C) -> fmi2Status;
 pub type fmi2CompletedIntegratorStepTYPE = unsafe extern "C" fn(
     c: C,
@@ -169,32 +148,19 @@ pub type fmi2CompletedIntegratorStepTYPE = unsafe extern "C" fn(
     terminateSimulation: *mut fmi2Boolean,
 ) -> fmi2Status;
 pub type fmi2SetTimeTYPE = unsafe extern "C" fn(c: C, time: fmi2Real) -> fmi2Status;
-pub type fmi2SetContinuousStatesTYPE =
-    unsafe extern "C" fn(c: C, x: *const fmi2Real, nx: usize) -> fmi2Status;
-pub type fmi2GetDerivativesTYPE =
-    unsafe extern "C" fn(c: C, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status;
+pub type fmi2SetContinuousStatesTYPE = unsafe extern "C" fn(c: C, x: *const fmi2Real, nx: usize) -> fmi2Status;
+pub type fmi2GetDerivativesTYPE = unsafe extern "C" fn(c: C, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status;
 pub type fmi2GetEventIndicatorsTYPE =
     unsafe extern "C" fn(c: C, eventIndicators: *mut fmi2Real, ni: usize) -> fmi2Status;
-pub type fmi2GetContinuousStatesTYPE =
-    unsafe extern "C" fn(c: C, x: *mut fmi2Real, nx: usize) -> fmi2Status;
+pub type fmi2GetContinuousStatesTYPE = unsafe extern "C" fn(c: C, x: *mut fmi2Real, nx: usize) -> fmi2Status;
 pub type fmi2GetNominalsOfContinuousStatesTYPE =
     unsafe extern "C" fn(c: C, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status;
 
 // Co-Simulation functions.
-pub type fmi2SetRealInputDerivativesTYPE = unsafe extern "C" fn(
-    c: C,
-    vr: VR,
-    nvr: usize,
-    order: *const fmi2Integer,
-    value: *const fmi2Real,
-) -> fmi2Status;
-pub type fmi2GetRealOutputDerivativesTYPE = unsafe extern "C" fn(
-    c: C,
-    vr: VR,
-    nvr: usize,
-    order: *const fmi2Integer,
-    value: *mut fmi2Real,
-) -> fmi2Status;
+pub type fmi2SetRealInputDerivativesTYPE =
+    unsafe extern "C" fn(c: C, vr: VR, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status;
+pub type fmi2GetRealOutputDerivativesTYPE =
+    unsafe extern "C" fn(c: C, vr: VR, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real) -> fmi2Status;
 pub type fmi2DoStepTYPE = unsafe extern "C" fn(
     c: C,
     currentCommunicationPoint: fmi2Real,
@@ -202,16 +168,13 @@ pub type fmi2DoStepTYPE = unsafe extern "C" fn(
     noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status;
 pub type fmi2CancelStepTYPE = unsafe extern "C" fn(c: C) -> fmi2Status;
-pub type fmi2GetStatusTYPE =
-    unsafe extern "C" fn(c: C, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status;
-pub type fmi2GetRealStatusTYPE =
-    unsafe extern "C" fn(c: C, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status;
+pub type fmi2GetStatusTYPE = unsafe extern "C" fn(c: C, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status;
+pub type fmi2GetRealStatusTYPE = unsafe extern "C" fn(c: C, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status;
 pub type fmi2GetIntegerStatusTYPE =
     unsafe extern "C" fn(c: C, s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status;
 pub type fmi2GetBooleanStatusTYPE =
     unsafe extern "C" fn(c: C, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status;
-pub type fmi2GetStringStatusTYPE =
-    unsafe extern "C" fn(c: C, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status;
+pub type fmi2GetStringStatusTYPE = unsafe extern "C" fn(c: C, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status;
 
 /// Every function of the common and the Co-Simulation part of `fmi2Functions.h`.
 pub const COMMON_AND_CS_FUNCTIONS: [&str; 34] = [

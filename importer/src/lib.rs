@@ -134,8 +134,8 @@ impl Fmi2Api {
         .map_err(|e| format!("cannot load {}: {e}", path.display()))?
         .into();
         #[cfg(not(unix))]
-        let lib = unsafe { libloading::Library::new(path) }
-            .map_err(|e| format!("cannot load {}: {e}", path.display()))?;
+        let lib =
+            unsafe { libloading::Library::new(path) }.map_err(|e| format!("cannot load {}: {e}", path.display()))?;
         let mut api = unsafe {
             Fmi2Api::from_lookup(|name| {
                 let mut sym = name.as_bytes().to_vec();
@@ -156,9 +156,7 @@ impl Fmi2Api {
         let lib = self._lib.as_ref()?;
         let mut sym = name.as_bytes().to_vec();
         sym.push(0);
-        unsafe { lib.get::<unsafe extern "C" fn()>(&sym) }
-            .ok()
-            .map(|s| *s as *const c_void)
+        unsafe { lib.get::<unsafe extern "C" fn()>(&sym) }.ok().map(|s| *s as *const c_void)
     }
 
     pub fn types_platform(&self) -> String {
@@ -214,9 +212,13 @@ macro_rules! in_process_lookup {
                 "fmi2SerializedFMUstateSize" => entry!(fmi2SerializedFMUstateSize, fmi2SerializedFMUstateSizeTYPE),
                 "fmi2SerializeFMUstate" => entry!(fmi2SerializeFMUstate, fmi2SerializeFMUstateTYPE),
                 "fmi2DeSerializeFMUstate" => entry!(fmi2DeSerializeFMUstate, fmi2DeSerializeFMUstateTYPE),
-                "fmi2GetDirectionalDerivative" => entry!(fmi2GetDirectionalDerivative, fmi2GetDirectionalDerivativeTYPE),
+                "fmi2GetDirectionalDerivative" => {
+                    entry!(fmi2GetDirectionalDerivative, fmi2GetDirectionalDerivativeTYPE)
+                }
                 "fmi2SetRealInputDerivatives" => entry!(fmi2SetRealInputDerivatives, fmi2SetRealInputDerivativesTYPE),
-                "fmi2GetRealOutputDerivatives" => entry!(fmi2GetRealOutputDerivatives, fmi2GetRealOutputDerivativesTYPE),
+                "fmi2GetRealOutputDerivatives" => {
+                    entry!(fmi2GetRealOutputDerivatives, fmi2GetRealOutputDerivativesTYPE)
+                }
                 "fmi2DoStep" => entry!(fmi2DoStep, fmi2DoStepTYPE),
                 "fmi2CancelStep" => entry!(fmi2CancelStep, fmi2CancelStepTYPE),
                 "fmi2GetStatus" => entry!(fmi2GetStatus, fmi2GetStatusTYPE),
@@ -252,20 +254,11 @@ impl TempDir {
                 .duration_since(std::time::UNIX_EPOCH)
                 .map(|d| d.subsec_nanos())
                 .unwrap_or(0);
-            let p = base.join(format!(
-                "{prefix}-{}-{}-{nanos}",
-                std::process::id(),
-                N.fetch_add(1, Ordering::SeqCst)
-            ));
+            let p = base.join(format!("{prefix}-{}-{}-{nanos}", std::process::id(), N.fetch_add(1, Ordering::SeqCst)));
             match std::fs::create_dir(&p) {
                 Ok(()) => return Ok(TempDir(p)),
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-                Err(e) => {
-                    return Err(format!(
-                        "cannot create a temporary directory {}: {e}",
-                        p.display()
-                    ))
-                }
+                Err(e) => return Err(format!("cannot create a temporary directory {}: {e}", p.display())),
             }
         }
         Err("cannot create a temporary directory".into())
@@ -309,33 +302,23 @@ impl Fmu {
     /// Unzip `fmu_path`, parse its modelDescription.xml and load
     /// `binaries/linux64/<modelIdentifier>.so`.
     pub fn load(fmu_path: &Path) -> Result<Fmu, String> {
-        let file = std::fs::File::open(fmu_path)
-            .map_err(|e| format!("cannot open {}: {e}", fmu_path.display()))?;
-        let mut zip = zip::ZipArchive::new(file)
-            .map_err(|e| format!("{} is not a zip archive: {e}", fmu_path.display()))?;
+        let file = std::fs::File::open(fmu_path).map_err(|e| format!("cannot open {}: {e}", fmu_path.display()))?;
+        let mut zip =
+            zip::ZipArchive::new(file).map_err(|e| format!("{} is not a zip archive: {e}", fmu_path.display()))?;
         let dir = TempDir::new("importer-fmu")?;
-        zip.extract(dir.path())
-            .map_err(|e| format!("cannot unzip {}: {e}", fmu_path.display()))?;
+        zip.extract(dir.path()).map_err(|e| format!("cannot unzip {}: {e}", fmu_path.display()))?;
         let md_path = dir.path().join("modelDescription.xml");
         let xml = std::fs::read_to_string(&md_path)
             .map_err(|e| format!("{}: no modelDescription.xml: {e}", fmu_path.display()))?;
-        let md =
-            ModelDescription::parse(&xml).map_err(|e| format!("{}: {e}", fmu_path.display()))?;
+        let md = ModelDescription::parse(&xml).map_err(|e| format!("{}: {e}", fmu_path.display()))?;
         if md.model_identifier.is_empty() {
-            return Err(format!(
-                "{}: no <CoSimulation> interface",
-                fmu_path.display()
-            ));
+            return Err(format!("{}: no <CoSimulation> interface", fmu_path.display()));
         }
-        let lib = dir
-            .path()
-            .join("binaries")
-            .join(platform_dir())
-            .join(format!(
-                "{}{}",
-                md.model_identifier,
-                std::env::consts::DLL_SUFFIX
-            ));
+        let lib = dir.path().join("binaries").join(platform_dir()).join(format!(
+            "{}{}",
+            md.model_identifier,
+            std::env::consts::DLL_SUFFIX
+        ));
         if !lib.is_file() {
             return Err(format!(
                 "{}: no {}",
@@ -344,12 +327,7 @@ impl Fmu {
             ));
         }
         let api = Fmi2Api::load(&lib)?;
-        Ok(Fmu {
-            md: Arc::new(md),
-            api: Arc::new(api),
-            dir: Some(dir),
-            path: fmu_path.to_path_buf(),
-        })
+        Ok(Fmu { md: Arc::new(md), api: Arc::new(api), dir: Some(dir), path: fmu_path.to_path_buf() })
     }
 
     /// An FMU whose library is already in the process (see [`in_process_lookup!`]), described by a
@@ -357,14 +335,8 @@ impl Fmu {
     pub fn in_process(api: Fmi2Api, model_description: &Path) -> Result<Fmu, String> {
         let xml = std::fs::read_to_string(model_description)
             .map_err(|e| format!("cannot read {}: {e}", model_description.display()))?;
-        let md = ModelDescription::parse(&xml)
-            .map_err(|e| format!("{}: {e}", model_description.display()))?;
-        Ok(Fmu {
-            md: Arc::new(md),
-            api: Arc::new(api),
-            dir: None,
-            path: model_description.to_path_buf(),
-        })
+        let md = ModelDescription::parse(&xml).map_err(|e| format!("{}: {e}", model_description.display()))?;
+        Ok(Fmu { md: Arc::new(md), api: Arc::new(api), dir: None, path: model_description.to_path_buf() })
     }
 
     /// The `file://` URI of the unzipped `resources/` folder (for an in-process FMU: of a
@@ -372,11 +344,7 @@ impl Fmu {
     pub fn resource_uri(&self) -> String {
         let base = match &self.dir {
             Some(d) => d.path().to_path_buf(),
-            None => self
-                .path
-                .parent()
-                .map(Path::to_path_buf)
-                .unwrap_or_default(),
+            None => self.path.parent().map(Path::to_path_buf).unwrap_or_default(),
         };
         let mut u = file_uri(&base);
         u.push_str("/resources");
@@ -433,11 +401,7 @@ pub struct InstantiateFailure {
 
 impl std::fmt::Debug for InstantiateFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "fmi2Instantiate returned NULL; log:\n{}",
-            self.log.dump()
-        )
+        write!(f, "fmi2Instantiate returned NULL; log:\n{}", self.log.dump())
     }
 }
 
@@ -462,8 +426,7 @@ pub struct Instance {
 unsafe impl Send for Instance {}
 
 fn cstring_opt(s: &Option<String>) -> Option<CString> {
-    s.as_ref()
-        .map(|s| CString::new(s.as_str()).expect("string with an interior NUL"))
+    s.as_ref().map(|s| CString::new(s.as_str()).expect("string with an interior NUL"))
 }
 
 impl Instance {
@@ -475,11 +438,7 @@ impl Instance {
         let log = Arc::new(LogBuffer::new());
         log.set_recording(cfg.record_log);
         let callbacks = Box::new(fmi2CallbackFunctions {
-            logger: if cfg.null_logger {
-                None
-            } else {
-                Some(log::importer_logger)
-            },
+            logger: if cfg.null_logger { None } else { Some(log::importer_logger) },
             allocateMemory: None,
             freeMemory: None,
             stepFinished: Some(log::importer_step_finished),
@@ -495,11 +454,7 @@ impl Instance {
                 cfg.fmu_type,
                 p(&guid),
                 p(&res),
-                if cfg.null_callbacks {
-                    std::ptr::null()
-                } else {
-                    &*callbacks
-                },
+                if cfg.null_callbacks { std::ptr::null() } else { &*callbacks },
                 cfg.visible as fmi2Boolean,
                 cfg.logging_on as fmi2Boolean,
             )
@@ -507,14 +462,7 @@ impl Instance {
         if comp.is_null() {
             return Err(InstantiateFailure { log });
         }
-        Ok(Instance {
-            api,
-            md,
-            comp,
-            log,
-            _callbacks: callbacks,
-            name,
-        })
+        Ok(Instance { api, md, comp, log, _callbacks: callbacks, name })
     }
 
     pub fn raw(&self) -> fmi2Component {
@@ -535,10 +483,7 @@ impl Instance {
     /// The value reference of a named variable (panics if the name is unknown or no
     /// modelDescription is attached — a test bug).
     pub fn vr(&self, name: &str) -> u32 {
-        let md = self
-            .md
-            .as_ref()
-            .expect("no modelDescription attached to this instance");
+        let md = self.md.as_ref().expect("no modelDescription attached to this instance");
         md.vr(name).unwrap_or_else(|e| panic!("{e}"))
     }
     pub fn vrs(&self, names: &[&str]) -> Vec<u32> {
@@ -546,24 +491,12 @@ impl Instance {
     }
 
     pub fn set_debug_logging(&self, on: bool, categories: &[&str]) -> fmi2Status {
-        let cs: Vec<CString> = categories
-            .iter()
-            .map(|c| CString::new(*c).unwrap())
-            .collect();
+        let cs: Vec<CString> = categories.iter().map(|c| CString::new(*c).unwrap()).collect();
         let ps: Vec<fmi2String> = cs.iter().map(|c| c.as_ptr()).collect();
-        let ptr = if ps.is_empty() {
-            std::ptr::null()
-        } else {
-            ps.as_ptr()
-        };
+        let ptr = if ps.is_empty() { std::ptr::null() } else { ps.as_ptr() };
         unsafe { (self.api.fmi2SetDebugLogging)(self.comp, on as fmi2Boolean, ps.len(), ptr) }
     }
-    pub fn setup_experiment(
-        &self,
-        tolerance: Option<f64>,
-        start: f64,
-        stop: Option<f64>,
-    ) -> fmi2Status {
+    pub fn setup_experiment(&self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> fmi2Status {
         unsafe {
             (self.api.fmi2SetupExperiment)(
                 self.comp,
@@ -637,8 +570,7 @@ impl Instance {
     pub fn get_boolean(&self, vr: &[u32], values: &mut [bool]) -> fmi2Status {
         assert_eq!(vr.len(), values.len());
         let mut v = vec![0 as fmi2Boolean; vr.len()];
-        let s =
-            unsafe { (self.api.fmi2GetBoolean)(self.comp, vr.as_ptr(), vr.len(), v.as_mut_ptr()) };
+        let s = unsafe { (self.api.fmi2GetBoolean)(self.comp, vr.as_ptr(), vr.len(), v.as_mut_ptr()) };
         for (o, i) in values.iter_mut().zip(v) {
             *o = i != 0;
         }
@@ -652,33 +584,19 @@ impl Instance {
     }
     pub fn get_string(&self, vr: &[u32]) -> (fmi2Status, Vec<Option<String>>) {
         let mut ps: Vec<fmi2String> = vec![std::ptr::null(); vr.len()];
-        let s =
-            unsafe { (self.api.fmi2GetString)(self.comp, vr.as_ptr(), vr.len(), ps.as_mut_ptr()) };
-        let out = ps
-            .iter()
-            .map(|p| {
-                if p.is_null() {
-                    None
-                } else {
-                    Some(unsafe { cstr_to_string(*p) })
-                }
-            })
-            .collect();
+        let s = unsafe { (self.api.fmi2GetString)(self.comp, vr.as_ptr(), vr.len(), ps.as_mut_ptr()) };
+        let out = ps.iter().map(|p| if p.is_null() { None } else { Some(unsafe { cstr_to_string(*p) }) }).collect();
         (s, out)
     }
 
     /// Set one variable of any numeric type by name (Integer/Enumeration rounded, Boolean != 0).
     pub fn set_by_name(&self, name: &str, value: f64) -> Result<fmi2Status, String> {
         let md = self.md.as_ref().ok_or("no modelDescription attached")?;
-        let v = md
-            .variable(name)
-            .ok_or_else(|| format!("no variable named {name:?}"))?;
+        let v = md.variable(name).ok_or_else(|| format!("no variable named {name:?}"))?;
         let vr = [v.value_reference];
         Ok(match v.ty {
             VarType::Real => self.set_real(&vr, &[value]),
-            VarType::Integer | VarType::Enumeration => {
-                self.set_integer(&vr, &[value.round() as i32])
-            }
+            VarType::Integer | VarType::Enumeration => self.set_integer(&vr, &[value.round() as i32]),
             VarType::Boolean => self.set_boolean(&vr, &[value != 0.0]),
             VarType::String => return Err(format!("{name} is a String variable")),
         })
@@ -686,9 +604,7 @@ impl Instance {
     /// Get one variable of any numeric type by name, as f64.
     pub fn get_by_name(&self, name: &str) -> Result<(fmi2Status, f64), String> {
         let md = self.md.as_ref().ok_or("no modelDescription attached")?;
-        let v = md
-            .variable(name)
-            .ok_or_else(|| format!("no variable named {name:?}"))?;
+        let v = md.variable(name).ok_or_else(|| format!("no variable named {name:?}"))?;
         let vr = [v.value_reference];
         Ok(match v.ty {
             VarType::Real => {
@@ -730,14 +646,7 @@ impl Instance {
         unsafe { (self.api.fmi2SerializedFMUstateSize)(self.comp, state, size) }
     }
     pub fn serialize_fmu_state(&self, state: fmi2FMUstate, bytes: &mut [u8]) -> fmi2Status {
-        unsafe {
-            (self.api.fmi2SerializeFMUstate)(
-                self.comp,
-                state,
-                bytes.as_mut_ptr() as *mut fmi2Byte,
-                bytes.len(),
-            )
-        }
+        unsafe { (self.api.fmi2SerializeFMUstate)(self.comp, state, bytes.as_mut_ptr() as *mut fmi2Byte, bytes.len()) }
     }
     /// Size + serialize in one go.
     pub fn serialize(&self, state: fmi2FMUstate) -> Result<Vec<u8>, fmi2Status> {
@@ -754,14 +663,7 @@ impl Instance {
         Ok(bytes)
     }
     pub fn deserialize_fmu_state(&self, bytes: &[u8], state: &mut fmi2FMUstate) -> fmi2Status {
-        unsafe {
-            (self.api.fmi2DeSerializeFMUstate)(
-                self.comp,
-                bytes.as_ptr() as *const fmi2Byte,
-                bytes.len(),
-                state,
-            )
-        }
+        unsafe { (self.api.fmi2DeSerializeFMUstate)(self.comp, bytes.as_ptr() as *const fmi2Byte, bytes.len(), state) }
     }
 
     pub fn get_status(&self, kind: fmi2StatusKind, value: &mut fmi2Status) -> fmi2Status {
@@ -800,28 +702,12 @@ impl Instance {
             )
         }
     }
-    pub fn set_real_input_derivatives(
-        &self,
-        vr: &[u32],
-        order: &[i32],
-        values: &[f64],
-    ) -> fmi2Status {
+    pub fn set_real_input_derivatives(&self, vr: &[u32], order: &[i32], values: &[f64]) -> fmi2Status {
         unsafe {
-            (self.api.fmi2SetRealInputDerivatives)(
-                self.comp,
-                vr.as_ptr(),
-                vr.len(),
-                order.as_ptr(),
-                values.as_ptr(),
-            )
+            (self.api.fmi2SetRealInputDerivatives)(self.comp, vr.as_ptr(), vr.len(), order.as_ptr(), values.as_ptr())
         }
     }
-    pub fn get_real_output_derivatives(
-        &self,
-        vr: &[u32],
-        order: &[i32],
-        values: &mut [f64],
-    ) -> fmi2Status {
+    pub fn get_real_output_derivatives(&self, vr: &[u32], order: &[i32], values: &mut [f64]) -> fmi2Status {
         unsafe {
             (self.api.fmi2GetRealOutputDerivatives)(
                 self.comp,

@@ -18,14 +18,7 @@ pub struct LogRecord {
 
 impl std::fmt::Display for LogRecord {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "[{}] {} ({}): {}",
-            self.instance,
-            crate::status_name(self.status),
-            self.category,
-            self.message
-        )
+        write!(f, "[{}] {} ({}): {}", self.instance, crate::status_name(self.status), self.category, self.message)
     }
 }
 
@@ -69,10 +62,7 @@ impl LogBuffer {
     }
     /// A copy of every recorded message so far.
     pub fn records(&self) -> Vec<LogRecord> {
-        self.records
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .clone()
+        self.records.lock().unwrap_or_else(|e| e.into_inner()).clone()
     }
     /// Remove and return every recorded message.
     pub fn take(&self) -> Vec<LogRecord> {
@@ -90,11 +80,7 @@ impl LogBuffer {
     }
     /// Number of messages received in total (counted also when not recording).
     pub fn total(&self) -> usize {
-        self.counts
-            .iter()
-            .map(|c| c.load(Ordering::SeqCst))
-            .sum::<usize>()
-            + self.other_count.load(Ordering::SeqCst)
+        self.counts.iter().map(|c| c.load(Ordering::SeqCst)).sum::<usize>() + self.other_count.load(Ordering::SeqCst)
     }
     pub fn step_finished_calls(&self) -> usize {
         self.step_finished.load(Ordering::SeqCst)
@@ -105,10 +91,7 @@ impl LogBuffer {
         if recs.is_empty() {
             return "(no log messages)".to_string();
         }
-        recs.iter()
-            .map(|r| r.to_string())
-            .collect::<Vec<_>>()
-            .join("\n")
+        recs.iter().map(|r| r.to_string()).collect::<Vec<_>>().join("\n")
     }
     /// Recorded messages with `status` whose text contains every needle (case-insensitive).
     pub fn find(&self, status: Option<fmi2Status>, needles: &[&str]) -> Vec<LogRecord> {
@@ -149,10 +132,7 @@ impl LogBuffer {
             eprintln!("fmu log: {rec}");
         }
         if self.record.load(Ordering::Relaxed) {
-            self.records
-                .lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .push(rec);
+            self.records.lock().unwrap_or_else(|e| e.into_inner()).push(rec);
         }
     }
 }
@@ -190,11 +170,8 @@ pub unsafe extern "C" fn importer_log_record(
             return;
         }
         let buf = &*(env as *const LogBuffer);
-        let bytes: &[u8] = if text.is_null() {
-            b"(null message)"
-        } else {
-            std::slice::from_raw_parts(text as *const u8, len)
-        };
+        let bytes: &[u8] =
+            if text.is_null() { b"(null message)" } else { std::slice::from_raw_parts(text as *const u8, len) };
         buf.push(instance_name, status, category, bytes);
     });
 }
@@ -204,8 +181,6 @@ pub unsafe extern "C" fn importer_log_record(
 #[no_mangle]
 pub unsafe extern "C" fn importer_step_finished_record(env: *mut c_void, _status: c_int) {
     if !env.is_null() {
-        (*(env as *const LogBuffer))
-            .step_finished
-            .fetch_add(1, Ordering::SeqCst);
+        (*(env as *const LogBuffer)).step_finished.fetch_add(1, Ordering::SeqCst);
     }
 }

@@ -34,14 +34,10 @@ impl ScalarVariable {
         self.start().and_then(|s| parse_value(self.ty, s))
     }
     pub fn min_f64(&self) -> Option<f64> {
-        self.type_attrs
-            .get("min")
-            .and_then(|s| s.trim().parse().ok())
+        self.type_attrs.get("min").and_then(|s| s.trim().parse().ok())
     }
     pub fn max_f64(&self) -> Option<f64> {
-        self.type_attrs
-            .get("max")
-            .and_then(|s| s.trim().parse().ok())
+        self.type_attrs.get("max").and_then(|s| s.trim().parse().ok())
     }
 }
 
@@ -88,12 +84,9 @@ impl ModelDescription {
         let mut in_var = false;
         let mut section: Vec<String> = Vec::new();
         loop {
-            let ev = reader.read_event().map_err(|e| {
-                format!(
-                    "modelDescription.xml: XML error at {}: {e}",
-                    reader.buffer_position()
-                )
-            })?;
+            let ev = reader
+                .read_event()
+                .map_err(|e| format!("modelDescription.xml: XML error at {}: {e}", reader.buffer_position()))?;
             let (e, empty) = match &ev {
                 Event::Start(e) => (e, false),
                 Event::Empty(e) => (e, true),
@@ -114,10 +107,7 @@ impl ModelDescription {
                 "fmiModelDescription" => {
                     md.fmi_version = attrs.get("fmiVersion").cloned().unwrap_or_default();
                     md.model_name = attrs.get("modelName").cloned().unwrap_or_default();
-                    md.guid = attrs
-                        .get("guid")
-                        .cloned()
-                        .ok_or("modelDescription.xml: no guid attribute")?;
+                    md.guid = attrs.get("guid").cloned().ok_or("modelDescription.xml: no guid attribute")?;
                     md.attrs = attrs;
                 }
                 "CoSimulation" => {
@@ -136,19 +126,12 @@ impl ModelDescription {
                 "DefaultExperiment" => md.default_experiment = attrs,
                 "ScalarVariable" => {
                     let get = |k: &str| attrs.get(k).cloned();
-                    let vname =
-                        get("name").ok_or("modelDescription.xml: ScalarVariable without name")?;
+                    let vname = get("name").ok_or("modelDescription.xml: ScalarVariable without name")?;
                     let vr = get("valueReference")
-                        .ok_or_else(|| {
-                            format!("modelDescription.xml: variable {vname} has no valueReference")
-                        })?
+                        .ok_or_else(|| format!("modelDescription.xml: variable {vname} has no valueReference"))?
                         .trim()
                         .parse::<u32>()
-                        .map_err(|e| {
-                            format!(
-                                "modelDescription.xml: variable {vname}: bad valueReference: {e}"
-                            )
-                        })?;
+                        .map_err(|e| format!("modelDescription.xml: variable {vname}: bad valueReference: {e}"))?;
                     md.variables.push(ScalarVariable {
                         name: vname,
                         value_reference: vr,
@@ -160,11 +143,7 @@ impl ModelDescription {
                         type_attrs: HashMap::new(),
                     });
                     // Mark "type not seen yet" with an impossible key, checked below.
-                    md.variables
-                        .last_mut()
-                        .unwrap()
-                        .type_attrs
-                        .insert("\u{0}untyped".into(), String::new());
+                    md.variables.last_mut().unwrap().type_attrs.insert("\u{0}untyped".into(), String::new());
                     in_var = !empty;
                 }
                 "Real" | "Integer" | "Boolean" | "String" | "Enumeration" if in_var => {
@@ -197,10 +176,7 @@ impl ModelDescription {
         }
         for v in &md.variables {
             if v.type_attrs.contains_key("\u{0}untyped") {
-                return Err(format!(
-                    "modelDescription.xml: variable {} has no type element",
-                    v.name
-                ));
+                return Err(format!("modelDescription.xml: variable {} has no type element", v.name));
             }
         }
         if md.guid.is_empty() {
@@ -214,28 +190,18 @@ impl ModelDescription {
     }
     /// The variable with this value reference and type.
     pub fn variable_by_vr(&self, ty: VarType, vr: u32) -> Option<&ScalarVariable> {
-        self.variables
-            .iter()
-            .find(|v| v.ty == ty && v.value_reference == vr)
+        self.variables.iter().find(|v| v.ty == ty && v.value_reference == vr)
     }
     pub fn vr(&self, name: &str) -> Result<u32, String> {
         self.variable(name)
             .map(|v| v.value_reference)
             .ok_or_else(|| format!("no variable named {name:?} in {}", self.model_name))
     }
-    pub fn with_causality<'a>(
-        &'a self,
-        causality: &'a str,
-    ) -> impl Iterator<Item = &'a ScalarVariable> + 'a {
-        self.variables
-            .iter()
-            .filter(move |v| v.causality == causality)
+    pub fn with_causality<'a>(&'a self, causality: &'a str) -> impl Iterator<Item = &'a ScalarVariable> + 'a {
+        self.variables.iter().filter(move |v| v.causality == causality)
     }
     pub fn flag(&self, attr: &str) -> bool {
-        self.co_simulation
-            .get(attr)
-            .map(|s| s == "true")
-            .unwrap_or(false)
+        self.co_simulation.get(attr).map(|s| s == "true").unwrap_or(false)
     }
 }
 
@@ -244,10 +210,8 @@ fn attributes(e: &BytesStart) -> Result<HashMap<String, String>, String> {
     for a in e.attributes() {
         let a = a.map_err(|err| format!("modelDescription.xml: bad attribute: {err}"))?;
         let k = String::from_utf8_lossy(a.key.as_ref()).into_owned();
-        let v = a
-            .unescape_value()
-            .map_err(|err| format!("modelDescription.xml: bad attribute {k}: {err}"))?
-            .into_owned();
+        let v =
+            a.unescape_value().map_err(|err| format!("modelDescription.xml: bad attribute {k}: {err}"))?.into_owned();
         out.insert(k, v);
     }
     Ok(out)

@@ -54,20 +54,14 @@ impl Table {
         for (lineno, line) in lines {
             let cells: Vec<&str> = line.split(',').map(str::trim).collect();
             if cells.len() != columns.len() {
-                return Err(format!(
-                    "{what}:{lineno}: {} fields, the header has {}",
-                    cells.len(),
-                    columns.len()
-                ));
+                return Err(format!("{what}:{lineno}: {} fields, the header has {}", cells.len(), columns.len()));
             }
             let mut row = Vec::with_capacity(cells.len());
             for (c, cell) in cells.iter().enumerate() {
-                row.push(cell.parse::<f64>().map_err(|_| {
-                    format!(
-                        "{what}:{lineno}: column {}: {cell:?} is not a number",
-                        columns[c]
-                    )
-                })?);
+                row.push(
+                    cell.parse::<f64>()
+                        .map_err(|_| format!("{what}:{lineno}: column {}: {cell:?} is not a number", columns[c]))?,
+                );
             }
             rows.push(row);
         }
@@ -75,8 +69,7 @@ impl Table {
     }
 
     pub fn read(path: &Path) -> Result<Table, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
         Table::parse(&text, &path.display().to_string())
     }
 
@@ -92,8 +85,7 @@ impl Table {
     }
 
     pub fn write(&self, path: &Path) -> Result<(), String> {
-        std::fs::write(path, self.to_csv())
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))
+        std::fs::write(path, self.to_csv()).map_err(|e| format!("cannot write {}: {e}", path.display()))
     }
 }
 
@@ -139,8 +131,7 @@ impl std::fmt::Display for ParamValue {
 pub type Parameters = Vec<(String, ParamValue)>;
 
 pub fn read_parameters(path: &Path) -> Result<Parameters, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let what = path.display().to_string();
     parse_parameters(&text, &what)
 }
@@ -203,8 +194,7 @@ pub fn read_tolerances(path: &Path) -> Result<HashMap<String, Tolerance>, String
 impl Table {
     // tolerances.csv has a text column: parsed separately.
     fn read_named(path: &Path) -> Result<HashMap<String, Tolerance>, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
         parse_tolerances(&text, &path.display().to_string())
     }
 }
@@ -221,10 +211,7 @@ pub fn parse_tolerances(text: &str, what: &str) -> Result<HashMap<String, Tolera
         if !header_seen {
             header_seen = true;
             if cells != ["name", "abs", "rel"] {
-                return Err(format!(
-                    "{what}:{}: the header must be `name,abs,rel`",
-                    i + 1
-                ));
+                return Err(format!("{what}:{}: the header must be `name,abs,rel`", i + 1));
             }
             continue;
         }
@@ -233,15 +220,9 @@ pub fn parse_tolerances(text: &str, what: &str) -> Result<HashMap<String, Tolera
         }
         let num = |s: &str| s.parse::<f64>().ok().filter(|v| *v >= 0.0 && v.is_finite());
         let (Some(abs), Some(rel)) = (num(cells[1]), num(cells[2])) else {
-            return Err(format!(
-                "{what}:{}: abs and rel must be finite numbers >= 0",
-                i + 1
-            ));
+            return Err(format!("{what}:{}: abs and rel must be finite numbers >= 0", i + 1));
         };
-        if out
-            .insert(cells[0].to_string(), Tolerance { abs, rel })
-            .is_some()
-        {
+        if out.insert(cells[0].to_string(), Tolerance { abs, rel }).is_some() {
             return Err(format!("{what}:{}: {} listed twice", i + 1, cells[0]));
         }
     }
@@ -272,33 +253,15 @@ impl Case {
     /// Load `<root>/<ModelIdentifier>/<case>/`; the model identifier and case name are the
     /// directory names.
     pub fn load(dir: &Path) -> Result<Case, String> {
-        let name = dir
-            .file_name()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let model_identifier = dir
-            .parent()
-            .and_then(Path::file_name)
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
+        let name = dir.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let model_identifier =
+            dir.parent().and_then(Path::file_name).map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         let inputs = Table::read(&dir.join("inputs.csv"))?;
         let pfile = dir.join("parameters.csv");
-        let parameters = if pfile.exists() {
-            read_parameters(&pfile)?
-        } else {
-            Vec::new()
-        };
+        let parameters = if pfile.exists() { read_parameters(&pfile)? } else { Vec::new() };
         let expected = Table::read(&dir.join("expected.csv"))?;
         let tolerances = read_tolerances(&dir.join("tolerances.csv"))?;
-        let case = Case {
-            model_identifier,
-            name,
-            dir: dir.to_path_buf(),
-            inputs,
-            parameters,
-            expected,
-            tolerances,
-        };
+        let case = Case { model_identifier, name, dir: dir.to_path_buf(), inputs, parameters, expected, tolerances };
         case.check()?;
         Ok(case)
     }
@@ -339,8 +302,7 @@ impl Case {
 /// sorted.
 pub fn discover(root: &Path) -> Result<Vec<PathBuf>, String> {
     let mut out = Vec::new();
-    let rd =
-        |p: &Path| std::fs::read_dir(p).map_err(|e| format!("cannot list {}: {e}", p.display()));
+    let rd = |p: &Path| std::fs::read_dir(p).map_err(|e| format!("cannot list {}: {e}", p.display()));
     for m in rd(root)? {
         let m = m.map_err(|e| e.to_string())?.path();
         if !m.is_dir() {
@@ -368,11 +330,7 @@ pub fn step_sizes(inputs: &Table) -> Result<Vec<f64>, String> {
         if k + 1 < t.len() {
             let d = t[k + 1] - t[k];
             if d.is_nan() || d <= 0.0 {
-                return Err(format!(
-                    "time must increase strictly: {} then {}",
-                    t[k],
-                    t[k + 1]
-                ));
+                return Err(format!("time must increase strictly: {} then {}", t[k], t[k + 1]));
             }
             h.push(d);
         } else {
@@ -446,11 +404,7 @@ pub struct ReplaySummary {
 
 fn check_status(what: &str, s: fmi2Status, inst: &Instance) -> Result<(), String> {
     if s > fmi2Warning {
-        Err(format!(
-            "{what} returned {}; FMU log:\n{}",
-            status_name(s),
-            inst.log().dump()
-        ))
+        Err(format!("{what} returned {}; FMU log:\n{}", status_name(s), inst.log().dump()))
     } else {
         Ok(())
     }
@@ -467,27 +421,17 @@ pub fn drive(
 ) -> Result<(), ReplayError> {
     let md = &fmu.md;
     if inputs.columns.first().map(String::as_str) != Some("time") {
-        return Err(ReplayError::Failed(
-            "inputs: the first column must be `time`".into(),
-        ));
+        return Err(ReplayError::Failed("inputs: the first column must be `time`".into()));
     }
     let h = step_sizes(inputs)?;
     let settable = |name: &str, allow_params: bool| -> Result<(), String> {
-        let v = md
-            .variable(name)
-            .ok_or_else(|| format!("{name}: no such variable in {}", md.model_name))?;
-        let ok = v.causality == "input"
-            || (v.causality == "parameter" && (allow_params || v.variability == "tunable"));
+        let v = md.variable(name).ok_or_else(|| format!("{name}: no such variable in {}", md.model_name))?;
+        let ok = v.causality == "input" || (v.causality == "parameter" && (allow_params || v.variability == "tunable"));
         if !ok {
-            return Err(format!(
-                "{name}: causality {} variability {} cannot be set here",
-                v.causality, v.variability
-            ));
+            return Err(format!("{name}: causality {} variability {} cannot be set here", v.causality, v.variability));
         }
         if v.ty == VarType::String && !allow_params {
-            return Err(format!(
-                "{name}: String variables can only be set in parameters.csv, not as input columns"
-            ));
+            return Err(format!("{name}: String variables can only be set in parameters.csv, not as input columns"));
         }
         Ok(())
     };
@@ -498,13 +442,9 @@ pub fn drive(
         settable(n, false).map_err(|e| format!("inputs column {e}"))?;
     }
     for n in outputs {
-        let v = md
-            .variable(n)
-            .ok_or_else(|| format!("output {n}: no such variable in {}", md.model_name))?;
+        let v = md.variable(n).ok_or_else(|| format!("output {n}: no such variable in {}", md.model_name))?;
         if v.ty == VarType::String {
-            return Err(ReplayError::Failed(format!(
-                "output {n}: String variables are not supported"
-            )));
+            return Err(ReplayError::Failed(format!("output {n}: String variables are not supported")));
         }
     }
     let inst = fmu.instantiate("regression").map_err(|e| e.to_string())?;
@@ -524,49 +464,24 @@ pub fn drive(
         check_status(&format!("setting parameter {n} = {v}"), status, &inst)?;
     }
     let t0 = inputs.rows[0][0];
-    check_status(
-        "fmi2SetupExperiment",
-        inst.setup_experiment(None, t0, None),
-        &inst,
-    )?;
-    check_status(
-        "fmi2EnterInitializationMode",
-        inst.enter_initialization_mode(),
-        &inst,
-    )?;
-    check_status(
-        "fmi2ExitInitializationMode",
-        inst.exit_initialization_mode(),
-        &inst,
-    )?;
+    check_status("fmi2SetupExperiment", inst.setup_experiment(None, t0, None), &inst)?;
+    check_status("fmi2EnterInitializationMode", inst.enter_initialization_mode(), &inst)?;
+    check_status("fmi2ExitInitializationMode", inst.exit_initialization_mode(), &inst)?;
     // Typed value-reference lists (fast path for Real).
-    let out_vars: Vec<_> = outputs
-        .iter()
-        .map(|n| md.variable(n).unwrap().clone())
-        .collect();
+    let out_vars: Vec<_> = outputs.iter().map(|n| md.variable(n).unwrap().clone()).collect();
     let mut values = vec![0.0; outputs.len()];
     for (k, row) in inputs.rows.iter().enumerate() {
         let t = row[0];
         for (c, name) in inputs.columns.iter().enumerate().skip(1) {
             let s = inst.set_by_name(name, row[c])?;
             check_status(
-                &format!(
-                    "row {} (time {}): setting {name} = {}",
-                    k + 1,
-                    fmt_f64(t),
-                    fmt_f64(row[c])
-                ),
+                &format!("row {} (time {}): setting {name} = {}", k + 1, fmt_f64(t), fmt_f64(row[c])),
                 s,
                 &inst,
             )?;
         }
         check_status(
-            &format!(
-                "row {}: fmi2DoStep({}, {})",
-                k + 1,
-                fmt_f64(t),
-                fmt_f64(h[k])
-            ),
+            &format!("row {}: fmi2DoStep({}, {})", k + 1, fmt_f64(t), fmt_f64(h[k])),
             inst.do_step(t, h[k]),
             &inst,
         )?;
@@ -594,16 +509,11 @@ pub fn replay(fmu: &Fmu, case: &Case) -> Result<ReplaySummary, ReplayError> {
     let outputs: Vec<String> = case.expected.columns[1..].to_vec();
     let tols: Vec<Tolerance> = outputs.iter().map(|n| case.tolerances[n]).collect();
     let mut max_abs = vec![0.0f64; outputs.len()];
-    drive(
-        fmu,
-        &case.inputs,
-        &case.parameters,
-        &outputs,
-        |k, t_out, got| {
-            let exp_row = &case.expected.rows[k];
-            let t_exp = exp_row[0];
-            if (t_exp - t_out).abs() > 1e-9 * t_out.abs().max(1.0) {
-                return Err(ReplayError::Failed(format!(
+    drive(fmu, &case.inputs, &case.parameters, &outputs, |k, t_out, got| {
+        let exp_row = &case.expected.rows[k];
+        let t_exp = exp_row[0];
+        if (t_exp - t_out).abs() > 1e-9 * t_out.abs().max(1.0) {
+            return Err(ReplayError::Failed(format!(
                 "{}: expected.csv row {} has time {}, but the outputs read after the step of inputs row {} are at time {} (t_k + h_k)",
                 case.id(),
                 k + 1,
@@ -611,26 +521,25 @@ pub fn replay(fmu: &Fmu, case: &Case) -> Result<ReplaySummary, ReplayError> {
                 k + 1,
                 fmt_f64(t_out)
             )));
+        }
+        for (i, g) in got.iter().enumerate() {
+            let e = exp_row[i + 1];
+            if !tols[i].accepts(e, *g) {
+                return Err(ReplayError::Diverged(Divergence {
+                    variable: outputs[i].clone(),
+                    time: t_exp,
+                    row: k + 1,
+                    expected: e,
+                    got: *g,
+                    tolerance: tols[i],
+                }));
             }
-            for (i, g) in got.iter().enumerate() {
-                let e = exp_row[i + 1];
-                if !tols[i].accepts(e, *g) {
-                    return Err(ReplayError::Diverged(Divergence {
-                        variable: outputs[i].clone(),
-                        time: t_exp,
-                        row: k + 1,
-                        expected: e,
-                        got: *g,
-                        tolerance: tols[i],
-                    }));
-                }
-                if (g - e).is_finite() {
-                    max_abs[i] = max_abs[i].max((g - e).abs());
-                }
+            if (g - e).is_finite() {
+                max_abs[i] = max_abs[i].max((g - e).abs());
             }
-            Ok(())
-        },
-    )?;
+        }
+        Ok(())
+    })?;
     Ok(ReplaySummary {
         rows: case.inputs.rows.len(),
         outputs: outputs.len(),
@@ -641,12 +550,8 @@ pub fn replay(fmu: &Fmu, case: &Case) -> Result<ReplaySummary, ReplayError> {
 /// Run `inputs` and return the expected table: `time` (= `t_k + h_k`) and every output of the FMU,
 /// in modelDescription order.
 pub fn record(fmu: &Fmu, inputs: &Table, parameters: &[(String, ParamValue)]) -> Result<Table, String> {
-    let outputs: Vec<String> = fmu
-        .md
-        .with_causality("output")
-        .filter(|v| v.ty != VarType::String)
-        .map(|v| v.name.clone())
-        .collect();
+    let outputs: Vec<String> =
+        fmu.md.with_causality("output").filter(|v| v.ty != VarType::String).map(|v| v.name.clone()).collect();
     if outputs.is_empty() {
         return Err(format!("{} has no numeric outputs", fmu.md.model_name));
     }
@@ -681,8 +586,7 @@ pub fn write_case(
             std::fs::remove_file(&p).map_err(|e| format!("cannot remove {}: {e}", p.display()))?;
         }
     } else {
-        std::fs::write(&p, parameters_csv(parameters))
-            .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+        std::fs::write(&p, parameters_csv(parameters)).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
     }
     expected.write(&dir.join("expected.csv"))?;
     let t = dir.join("tolerances.csv");
@@ -699,11 +603,7 @@ mod tests {
     fn csv_round_trip_is_bit_exact() {
         let t = Table {
             columns: vec!["time".into(), "x".into()],
-            rows: vec![
-                vec![0.0, 0.1 + 0.2],
-                vec![0.1, -1e-300],
-                vec![0.2, 12345.678901234567],
-            ],
+            rows: vec![vec![0.0, 0.1 + 0.2], vec![0.1, -1e-300], vec![0.2, 12345.678901234567]],
         };
         let back = Table::parse(&t.to_csv(), "t").unwrap();
         for (a, b) in t.rows.iter().flatten().zip(back.rows.iter().flatten()) {
@@ -733,41 +633,16 @@ mod tests {
         assert_eq!(parse_parameters("robot,none\n", "p").unwrap()[0].1, ParamValue::Text("none".into()));
         assert!(parse_parameters("kp[1],\n", "p").is_err());
         let t = parse_tolerances("name,abs,rel\ntau[1],1e-12,1e-9\n", "t").unwrap();
-        assert_eq!(
-            t["tau[1]"],
-            Tolerance {
-                abs: 1e-12,
-                rel: 1e-9
-            }
-        );
+        assert_eq!(t["tau[1]"], Tolerance { abs: 1e-12, rel: 1e-9 });
         assert!(parse_tolerances("name,abs\n", "t").is_err());
         assert!(parse_tolerances("name,abs,rel\nx,-1,0\n", "t").is_err());
-        let back = parse_tolerances(
-            &tolerances_csv(
-                &["a".into()],
-                Tolerance {
-                    abs: 1e-12,
-                    rel: 0.0,
-                },
-            ),
-            "t",
-        )
-        .unwrap();
-        assert_eq!(
-            back["a"],
-            Tolerance {
-                abs: 1e-12,
-                rel: 0.0
-            }
-        );
+        let back = parse_tolerances(&tolerances_csv(&["a".into()], Tolerance { abs: 1e-12, rel: 0.0 }), "t").unwrap();
+        assert_eq!(back["a"], Tolerance { abs: 1e-12, rel: 0.0 });
     }
 
     #[test]
     fn tolerance_rule() {
-        let t = Tolerance {
-            abs: 1e-3,
-            rel: 1e-2,
-        };
+        let t = Tolerance { abs: 1e-3, rel: 1e-2 };
         assert!(t.accepts(100.0, 101.0));
         assert!(!t.accepts(100.0, 101.1));
         assert!(t.accepts(0.0, 1e-3));

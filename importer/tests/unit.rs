@@ -5,10 +5,7 @@ use importer::{LogBuffer, ModelDescription, VarType};
 use std::os::raw::c_void;
 
 fn pd_md() -> ModelDescription {
-    let p = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../modelDescription/PdBaseline.xml"
-    );
+    let p = concat!(env!("CARGO_MANIFEST_DIR"), "/../modelDescription/PdBaseline.xml");
     ModelDescription::parse(&std::fs::read_to_string(p).unwrap()).unwrap()
 }
 
@@ -23,35 +20,24 @@ fn parses_the_pd_baseline_model_description() {
     assert_eq!(md.with_causality("parameter").count(), 25); // kp, kd, tau_max, robot, base_rpy
     assert_eq!(md.variable("robot").unwrap().ty, VarType::String);
     let kp1 = md.variable("kp[1]").unwrap();
-    assert_eq!(
-        (kp1.value_reference, kp1.ty, kp1.start_f64()),
-        (43, VarType::Real, Some(900.0))
-    );
+    assert_eq!((kp1.value_reference, kp1.ty, kp1.start_f64()), (43, VarType::Real, Some(900.0)));
     assert_eq!(kp1.variability, "tunable");
     assert_eq!(md.vr("tau[7]").unwrap(), 42);
     assert_eq!(md.outputs_structure.len(), 7);
     assert_eq!(md.initial_unknowns_structure.len(), 7);
     assert!(md.log_categories.iter().any(|c| c == "logAll"));
     assert!(
-        md.flag("canGetAndSetFMUstate")
-            && md.flag("canSerializeFMUstate")
-            && !md.flag("providesDirectionalDerivative")
+        md.flag("canGetAndSetFMUstate") && md.flag("canSerializeFMUstate") && !md.flag("providesDirectionalDerivative")
     );
 }
 
 #[test]
 fn rejects_broken_model_descriptions() {
-    assert!(
-        ModelDescription::parse("<fmiModelDescription fmiVersion=\"2.0\"/>")
-            .unwrap_err()
-            .contains("guid")
-    );
+    assert!(ModelDescription::parse("<fmiModelDescription fmiVersion=\"2.0\"/>").unwrap_err().contains("guid"));
     let untyped = r#"<fmiModelDescription guid="g"><ModelVariables><ScalarVariable name="x" valueReference="1"/></ModelVariables></fmiModelDescription>"#;
     assert!(ModelDescription::parse(untyped).unwrap_err().contains("x"));
     let bad_vr = r#"<fmiModelDescription guid="g"><ModelVariables><ScalarVariable name="x" valueReference="-1"><Real/></ScalarVariable></ModelVariables></fmiModelDescription>"#;
-    assert!(ModelDescription::parse(bad_vr)
-        .unwrap_err()
-        .contains("valueReference"));
+    assert!(ModelDescription::parse(bad_vr).unwrap_err().contains("valueReference"));
 }
 
 #[test]
@@ -109,12 +95,8 @@ fn c_logger_formats_printf_style_into_the_instance_buffer() {
 
 #[test]
 fn a_missing_library_or_archive_is_a_clear_error() {
-    let e = importer::Fmu::load(std::path::Path::new("/nonexistent/X.fmu"))
-        .err()
-        .unwrap();
+    let e = importer::Fmu::load(std::path::Path::new("/nonexistent/X.fmu")).err().unwrap();
     assert!(e.contains("/nonexistent/X.fmu"), "{e}");
-    let e = unsafe { importer::Fmi2Api::from_lookup(|_| std::ptr::null()) }
-        .err()
-        .unwrap();
+    let e = unsafe { importer::Fmi2Api::from_lookup(|_| std::ptr::null()) }.err().unwrap();
     assert!(e.contains("34") && e.contains("fmi2DoStep"), "{e}");
 }

@@ -64,7 +64,7 @@ pub fn generate_tables(models: &[ModelDescription]) -> Result<String, String> {
         let mut slots = [0usize; 4];
         let mut var_lines = String::new();
         let mut by_vr: [Vec<(u32, usize)>; 4] = Default::default(); // (vr, variable index) per type
-        // constant name -> (type index, [(array index, slot)])
+                                                                    // constant name -> (type index, [(array index, slot)])
         let mut groups: BTreeMap<String, (usize, Vec<(Option<usize>, usize)>)> = BTreeMap::new();
         for (k, v) in md.variables.iter().enumerate() {
             let t = type_index(v.ty);
@@ -98,7 +98,8 @@ pub fn generate_tables(models: &[ModelDescription]) -> Result<String, String> {
             }
             entry.1.push((index, slot));
         }
-        writeln!(out, "\n/// Slots of `{}`'s variables in the instance's value storage.", md.model_identifier()).unwrap();
+        writeln!(out, "\n/// Slots of `{}`'s variables in the instance's value storage.", md.model_identifier())
+            .unwrap();
         writeln!(out, "#[allow(dead_code)]\npub mod {module} {{").unwrap();
         for (cname, (_, members)) in &groups {
             if members.len() == 1 && members[0].0.is_none() {
@@ -132,7 +133,8 @@ pub fn generate_tables(models: &[ModelDescription]) -> Result<String, String> {
             for &(vr, k) in list {
                 dense[vr as usize] = k as u32;
             }
-            let items: Vec<String> = dense.iter().map(|k| if *k == u32::MAX { "NONE".into() } else { k.to_string() }).collect();
+            let items: Vec<String> =
+                dense.iter().map(|k| if *k == u32::MAX { "NONE".into() } else { k.to_string() }).collect();
             writeln!(lookup, "        &[{}],", items.join(", ")).unwrap();
         }
         let cats: Vec<String> = md.log_categories.iter().map(|(n, _)| format!("{n:?}")).collect();

@@ -9,10 +9,7 @@ fn attrs(e: &BytesStart, file: &str, line: usize) -> Result<Vec<(String, String)
     for a in e.attributes() {
         let a = a.map_err(|err| format!("{file}:{line}: malformed attribute: {err}"))?;
         let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
-        let value = a
-            .unescape_value()
-            .map_err(|err| format!("{file}:{line}: attribute '{key}': {err}"))?
-            .into_owned();
+        let value = a.unescape_value().map_err(|err| format!("{file}:{line}: attribute '{key}': {err}"))?.into_owned();
         out.push((key, value));
     }
     Ok(out)
@@ -145,10 +142,10 @@ pub fn parse_str(text: &str, file: &str) -> Result<ModelDescription, String> {
                 pending = Some((a, line))
             }
             ("ScalarVariable", t @ ("Real" | "Integer" | "Boolean" | "String" | "Enumeration")) => {
-                let (sv, l) = pending
-                    .take()
-                    .ok_or_else(|| format!("{file}:{line}: a ScalarVariable has two type elements"))?;
-                let name = get(&sv, "name").ok_or_else(|| format!("{file}:{l}: ScalarVariable without name"))?.to_string();
+                let (sv, l) =
+                    pending.take().ok_or_else(|| format!("{file}:{line}: a ScalarVariable has two type elements"))?;
+                let name =
+                    get(&sv, "name").ok_or_else(|| format!("{file}:{l}: ScalarVariable without name"))?.to_string();
                 let who = format!("{file}:{l}: variable '{name}'");
                 let ty = match t {
                     "Real" => VarType::Real,

@@ -74,7 +74,9 @@ pub fn is_structured_name(name: &str) -> bool {
                 Some(ix) => {
                     ix.len() > 2
                         && ix.ends_with(']')
-                        && ix[1..ix.len() - 1].split(',').all(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+                        && ix[1..ix.len() - 1]
+                            .split(',')
+                            .all(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
                 }
             };
             ident_ok && index_ok
@@ -114,7 +116,10 @@ pub fn check(md: &ModelDescription) -> Vec<String> {
         md.root_attr("variableNamingConvention") == Some("structured"),
         "variableNamingConvention must be \"structured\" (array elements are named q[1] … q[n])",
     );
-    root_rule(md.co_simulation.is_some(), "a <CoSimulation> element is required (this runtime exports Co-Simulation FMUs)");
+    root_rule(
+        md.co_simulation.is_some(),
+        "a <CoSimulation> element is required (this runtime exports Co-Simulation FMUs)",
+    );
     root_rule(!md.has_model_exchange, "<ModelExchange> is not supported by this runtime");
     if md.co_simulation.is_some() {
         let flag = |name: &str| md.cs_attr(name).map(|v| v == "true");
@@ -161,21 +166,30 @@ pub fn check(md: &ModelDescription) -> Vec<String> {
             rule(false, format!("value references must be unique per type; '{other}' has the same one"));
         }
         let legal = combination_is_legal(v.causality, v.variability);
-        rule(legal, format!("causality={:?} with variability={:?} is not allowed (FMI 2.0 §2.2.7)", v.causality, v.variability));
+        rule(
+            legal,
+            format!("causality={:?} with variability={:?} is not allowed (FMI 2.0 §2.2.7)", v.causality, v.variability),
+        );
         if v.variability == Variability::Continuous || v.causality == Causality::Independent {
             rule(v.ty == VarType::Real, "only Real variables can be continuous or independent".into());
         }
         if let Some(i) = v.initial {
             rule(
                 allowed_initials(v.causality, v.variability).contains(&i),
-                format!("initial={i:?} is not allowed with causality={:?}, variability={:?}", v.causality, v.variability),
+                format!(
+                    "initial={i:?} is not allowed with causality={:?}, variability={:?}",
+                    v.causality, v.variability
+                ),
             );
         }
         let init = effective_initial(v);
         let needs_start = v.causality == Causality::Input || matches!(init, Some(Initial::Exact | Initial::Approx));
         let forbids_start = v.causality == Causality::Independent || init == Some(Initial::Calculated);
         rule(!needs_start || v.start.is_some(), "a start value is required (input, or initial exact/approx)".into());
-        rule(!forbids_start || v.start.is_none(), "a start value is not allowed (initial calculated, or independent)".into());
+        rule(
+            !forbids_start || v.start.is_none(),
+            "a start value is not allowed (initial calculated, or independent)".into(),
+        );
         let start = match v.start.as_deref().map(|s| parse_start(v, s)) {
             Some(Err(e)) => {
                 rule(false, e);
@@ -195,8 +209,8 @@ pub fn check(md: &ModelDescription) -> Vec<String> {
         }
         if let Some(s) = start {
             rule(s.is_finite() || v.ty != VarType::Real, format!("start ({s}) must be finite"));
-            rule(v.min.map_or(true, |lo| s >= lo), format!("start ({s}) is below min ({})", v.min.unwrap_or(0.0)));
-            rule(v.max.map_or(true, |hi| s <= hi), format!("start ({s}) is above max ({})", v.max.unwrap_or(0.0)));
+            rule(v.min.is_none_or(|lo| s >= lo), format!("start ({s}) is below min ({})", v.min.unwrap_or(0.0)));
+            rule(v.max.is_none_or(|hi| s <= hi), format!("start ({s}) is above max ({})", v.max.unwrap_or(0.0)));
         }
     }
 
@@ -208,14 +222,14 @@ pub fn check(md: &ModelDescription) -> Vec<String> {
     let expected_initial: Vec<usize> = (1..=n)
         .filter(|&i| {
             let v = &md.variables[i - 1];
-            (v.causality == Causality::Output && matches!(effective_initial(v), Some(Initial::Approx | Initial::Calculated)))
+            (v.causality == Causality::Output
+                && matches!(effective_initial(v), Some(Initial::Approx | Initial::Calculated)))
                 || v.causality == Causality::CalculatedParameter
         })
         .collect();
-    for (list, expected, what) in [
-        (&md.outputs, &expected_outputs, "Outputs"),
-        (&md.initial_unknowns, &expected_initial, "InitialUnknowns"),
-    ] {
+    for (list, expected, what) in
+        [(&md.outputs, &expected_outputs, "Outputs"), (&md.initial_unknowns, &expected_initial, "InitialUnknowns")]
+    {
         let got: Vec<usize> = list.iter().map(|u| u.index).collect();
         if &got != expected {
             let name = |i: &usize| var(*i).map_or(format!("#{i} (no such variable)"), |v| v.name.clone());
@@ -246,7 +260,9 @@ pub fn check(md: &ModelDescription) -> Vec<String> {
         }
     }
     if !md.derivatives.is_empty() {
-        p.push(format!("{f}: rule: ModelStructure/Derivatives must be empty (Co-Simulation FMUs here expose no states)"));
+        p.push(format!(
+            "{f}: rule: ModelStructure/Derivatives must be empty (Co-Simulation FMUs here expose no states)"
+        ));
     }
     p
 }

@@ -101,7 +101,10 @@ fn output_missing_from_model_structure() {
 
 #[test]
 fn dependency_on_an_output() {
-    let p = mutated(r#"<Unknown index="36" dependencies="1 2 3 4 5 6 7 8 15 22 29"/>"#, r#"<Unknown index="36" dependencies="1 37"/>"#);
+    let p = mutated(
+        r#"<Unknown index="36" dependencies="1 2 3 4 5 6 7 8 15 22 29"/>"#,
+        r#"<Unknown index="36" dependencies="1 37"/>"#,
+    );
     assert_reports(&p, &["Unknown index 36", "dependency 37 must be an input"]);
 }
 

@@ -9,6 +9,7 @@ tuned tighter or looser than the other's.
 Run from the repo root:  PYTHONPATH=validation .venv/bin/python robots/derivations/lwr4_gains.py
 (prints the gains block; robots/derivations/lwr4_inertials.py takes it as its argument).
 """
+
 import json
 import sys
 from pathlib import Path
@@ -46,15 +47,21 @@ def main():
     m_lwr = joint_inertia(robot.parse(doc), LWR_REFERENCE)
     kp = m_lwr * w**2
     kd = 2 * z * np.sqrt(kp * m_lwr)
-    print(json.dumps({
-        "kp": [float(f"{x:.4g}") for x in kp],
-        "kd": [float(f"{x:.4g}") for x in kd],
-        "source": "matched_bandwidth",
-        "note": "N.m/rad and N.m.s/rad; natural frequency [rad/s] "
-                + ", ".join(f"{x:.1f}" for x in w) + " and damping ratio "
+    print(
+        json.dumps(
+            {
+                "kp": [float(f"{x:.4g}") for x in kp],
+                "kd": [float(f"{x:.4g}") for x in kd],
+                "source": "matched_bandwidth",
+                "note": "N.m/rad and N.m.s/rad; natural frequency [rad/s] "
+                + ", ".join(f"{x:.1f}" for x in w)
+                + " and damping ratio "
                 + ", ".join(f"{x:.2f}" for x in z)
                 + f" of libbarrett's WAM gains at q = {WAM_REFERENCE}, applied at LWR q = {LWR_REFERENCE}",
-    }, indent=2))
+            },
+            indent=2,
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -15,6 +15,7 @@ The URDF's inertia tensors are not physically valid (negative eigenvalues, trian
 broken), so, as robots/README.md records, each link gets the inertia of a uniform solid cylinder
 of its mass along the arm axis (ESTIMATE): length = distance to the next joint, radius stated below.
 """
+
 import json
 import math
 
@@ -67,37 +68,64 @@ def link_inertials():
         axis_dh = r.T @ np.array([0.0, 0.0, 1.0])  # the arm axis (world z at q = 0) in frame i
         inertia = transverse * np.eye(3) + (axial - transverse) * np.outer(axis_dh, axis_dh)
         inertia[np.abs(inertia) < 1e-15] = 0.0
-        out.append({
-            "mass": mass,
-            "com": [float(x) + 0.0 for x in com_dh],
-            "inertia": [float(inertia[0, 0]), float(inertia[1, 1]), float(inertia[2, 2]),
-                        float(inertia[0, 1]), float(inertia[0, 2]), float(inertia[1, 2])],
-            "source": "gaz2016",
-            "inertia_source": "cylinder_estimate",
-            "estimate": True,
-        })
+        out.append(
+            {
+                "mass": mass,
+                "com": [float(x) + 0.0 for x in com_dh],
+                "inertia": [
+                    float(inertia[0, 0]),
+                    float(inertia[1, 1]),
+                    float(inertia[2, 2]),
+                    float(inertia[0, 1]),
+                    float(inertia[0, 2]),
+                    float(inertia[1, 2]),
+                ],
+                "source": "gaz2016",
+                "inertia_source": "cylinder_estimate",
+                "estimate": True,
+            }
+        )
     return out
 
 
 def document():
     joints = []
     for i, link in enumerate(link_inertials()):
-        joints.append({
-            "name": f"j{i + 1}", "label": f"A{i + 1}",
-            "a": 0.0, "alpha": ALPHA[i], "alpha_over_pi": ALPHA[i] / math.pi, "d": D[i], "theta_offset": 0.0,
-            "dh_source": "kuka_lwr4_spec",
-            "lower": -LIMITS_DEG[i] * DEG, "upper": LIMITS_DEG[i] * DEG, "limits_source": "kuka_lwr4_spec",
-            "velocity_limit": SPEED_DEG[i] * DEG,
-            "torque_limit": TORQUE[i], "torque_limit_source": "kuka_lwr4_spec",
-            "armature": 0.0, "gear_ratio": None, "drive_source": "no_drive_data",
-            "link": link,
-        })
+        joints.append(
+            {
+                "name": f"j{i + 1}",
+                "label": f"A{i + 1}",
+                "a": 0.0,
+                "alpha": ALPHA[i],
+                "alpha_over_pi": ALPHA[i] / math.pi,
+                "d": D[i],
+                "theta_offset": 0.0,
+                "dh_source": "kuka_lwr4_spec",
+                "lower": -LIMITS_DEG[i] * DEG,
+                "upper": LIMITS_DEG[i] * DEG,
+                "limits_source": "kuka_lwr4_spec",
+                "velocity_limit": SPEED_DEG[i] * DEG,
+                "torque_limit": TORQUE[i],
+                "torque_limit_source": "kuka_lwr4_spec",
+                "armature": 0.0,
+                "gear_ratio": None,
+                "drive_source": "no_drive_data",
+                "link": link,
+            }
+        )
     return {
         "schema": "skillfmu-robot/1",
         "name": "lwr4",
         "description": "KUKA LWR 4 / 4+ 7-DOF arm, no tool, no payload",
         "dh_convention": "standard",
-        "units": {"length": "m", "angle": "rad", "mass": "kg", "inertia": "kg.m^2", "torque": "N.m", "velocity": "rad/s"},
+        "units": {
+            "length": "m",
+            "angle": "rad",
+            "mass": "kg",
+            "inertia": "kg.m^2",
+            "torque": "N.m",
+            "velocity": "rad/s",
+        },
         "sources": {
             "kuka_lwr4_spec": "KUKA LWR 4+ specification as reproduced in CentroEPiaggio/kuka-lwr lwr_description/model/kuka_lwr.urdf.xacro: standard DH (all a = 0, alpha, d), ranges +-170/120 deg, max torques, max speeds; restated in /work/shared/design/robots.md",
             "gaz2016": "Gaz, Flacco, De Luca 2016, 'Extracting feasible robot parameters from dynamic coefficients using nonlinear optimization methods': link masses and centres of mass (standard-DH frames, d7 = 0), as stored in kjyv/FloBaRoID model/kuka_lwr4_gaz.urdf; link 7's COM shifted by -0.078 m along z7 for our d7 (robots/derivations/lwr4_inertials.py)",
@@ -112,11 +140,26 @@ def document():
             "Link inertia tensors are ESTIMATES (estimate: true): see sources.cylinder_estimate. Masses and COMs are Gaz 2016's.",
             "Traps: robotics-toolbox-python's LWR4.py carries the Panda's joint limits; the Gaz inertia tensors in FloBaRoID are not physically valid.",
         ],
-        "base": {"xyz": [0.0, 0.0, 0.0], "rpy": [0.0, 0.0, 0.0], "note": "frame 0 = world for a single arm; rigs override this pose"},
+        "base": {
+            "xyz": [0.0, 0.0, 0.0],
+            "rpy": [0.0, 0.0, 0.0],
+            "note": "frame 0 = world for a single arm; rigs override this pose",
+        },
         "joints": joints,
-        "flange": {"frame": 7, "xyz": [0.0, 0.0, 0.0], "rpy": [0.0, 0.0, 0.0], "note": "tool flange = DH frame 7 (d7 = 0.078 m)", "source": "kuka_lwr4_spec"},
-        "friction": {"coulomb": COULOMB, "viscous": VISCOUS, "side": "motor", "source": "jubien2014",
-                     "note": "identified on the motor side; the simulation plant is frictionless unless a caller passes frictionloss/damping explicitly"},
+        "flange": {
+            "frame": 7,
+            "xyz": [0.0, 0.0, 0.0],
+            "rpy": [0.0, 0.0, 0.0],
+            "note": "tool flange = DH frame 7 (d7 = 0.078 m)",
+            "source": "kuka_lwr4_spec",
+        },
+        "friction": {
+            "coulomb": COULOMB,
+            "viscous": VISCOUS,
+            "side": "motor",
+            "source": "jubien2014",
+            "note": "identified on the motor side; the simulation plant is frictionless unless a caller passes frictionloss/damping explicitly",
+        },
         "max_payload": {"mass": None, "source": "kuka_lwr4_spec", "note": "not given by the sources used"},
         "gains": None,
     }
@@ -124,6 +167,7 @@ def document():
 
 if __name__ == "__main__":
     import sys
+
     doc = document()
     gains_file = sys.argv[1] if len(sys.argv) > 1 else None
     if gains_file:

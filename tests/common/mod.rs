@@ -13,14 +13,9 @@ pub fn workspace_root() -> PathBuf {
 }
 
 pub fn fmu_path(model: &str) -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| workspace_root().join("target"));
-    let target = if target.is_absolute() {
-        target
-    } else {
-        workspace_root().join(target)
-    };
+    let target =
+        std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| workspace_root().join("target"));
+    let target = if target.is_absolute() { target } else { workspace_root().join(target) };
     target.join("fmu").join(format!("{model}.fmu"))
 }
 
@@ -28,10 +23,7 @@ pub fn fmu_path(model: &str) -> PathBuf {
 pub fn load(model: &str) -> Fmu {
     let p = fmu_path(model);
     if !p.is_file() {
-        panic!(
-            "{} does not exist: build and package the FMUs first with `cargo xtask fmus`",
-            p.display()
-        );
+        panic!("{} does not exist: build and package the FMUs first with `cargo xtask fmus`", p.display());
     }
     Fmu::load(&p).unwrap_or_else(|e| panic!("cannot load {}: {e}", p.display()))
 }
@@ -58,39 +50,17 @@ pub struct Pd {
 impl Pd {
     pub fn new(fmu: &Fmu) -> Pd {
         let g = |base: &str| -> [u32; N] {
-            std::array::from_fn(|i| {
-                fmu.md
-                    .vr(&format!("{base}[{}]", i + 1))
-                    .unwrap_or_else(|e| panic!("{e}"))
-            })
+            std::array::from_fn(|i| fmu.md.vr(&format!("{base}[{}]", i + 1)).unwrap_or_else(|e| panic!("{e}")))
         };
-        let (q, qd, q_ref, qd_ref, tau_ff) =
-            (g("q"), g("qd"), g("q_ref"), g("qd_ref"), g("tau_ff"));
+        let (q, qd, q_ref, qd_ref, tau_ff) = (g("q"), g("qd"), g("q_ref"), g("qd_ref"), g("tau_ff"));
         let inputs = [q, qd, q_ref, qd_ref, tau_ff].concat();
-        Pd {
-            q,
-            qd,
-            q_ref,
-            qd_ref,
-            tau_ff,
-            tau: g("tau"),
-            kp: g("kp"),
-            kd: g("kd"),
-            tau_max: g("tau_max"),
-            inputs,
-        }
+        Pd { q, qd, q_ref, qd_ref, tau_ff, tau: g("tau"), kp: g("kp"), kd: g("kd"), tau_max: g("tau_max"), inputs }
     }
 }
 
 /// Start values of a group of Real parameters (`kp`, `kd`, `tau_max`).
 pub fn starts(fmu: &Fmu, base: &str) -> [f64; N] {
-    std::array::from_fn(|i| {
-        fmu.md
-            .variable(&format!("{base}[{}]", i + 1))
-            .unwrap()
-            .start_f64()
-            .unwrap()
-    })
+    std::array::from_fn(|i| fmu.md.variable(&format!("{base}[{}]", i + 1)).unwrap().start_f64().unwrap())
 }
 
 /// One set of PdBaseline inputs.
@@ -166,13 +136,7 @@ pub fn ready(fmu: &Fmu, name: &str) -> Instance {
 }
 
 pub fn assert_ok(s: fmi2Status, inst: &Instance, what: &str) {
-    assert_eq!(
-        s,
-        fmi2OK,
-        "{what} returned {}; log:\n{}",
-        importer::status_name(s),
-        inst.log().dump()
-    );
+    assert_eq!(s, fmi2OK, "{what} returned {}; log:\n{}", importer::status_name(s), inst.log().dump());
 }
 
 pub fn assert_ok_or_warning(s: fmi2Status, inst: &Instance, what: &str) {

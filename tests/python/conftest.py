@@ -5,6 +5,7 @@ tests and experiments use the same plant, co-simulation and robot loader.
 Tests that need a packaged .fmu FAIL (not skip) when target/fmu/ holds none: a missing build must
 not look like a green run.
 """
+
 from __future__ import annotations
 
 import sys
@@ -27,8 +28,7 @@ def built_fmus() -> list[Path]:
 def pytest_generate_tests(metafunc):
     if "fmu_path" in metafunc.fixturenames:
         fmus = built_fmus()
-        metafunc.parametrize("fmu_path", fmus or [NO_FMU], ids=[p.stem for p in fmus] or [NO_FMU],
-                             indirect=True)
+        metafunc.parametrize("fmu_path", fmus or [NO_FMU], ids=[p.stem for p in fmus] or [NO_FMU], indirect=True)
 
 
 @pytest.fixture

@@ -12,10 +12,10 @@ Tolerances:
   after that both runs share a ~5 mm limit cycle of the default adaptive controller with the bottle
   (reported in results.json, not asserted; see RETURN_END_S in the experiment).
 """
+
 from __future__ import annotations
 
 import pytest
-
 from skillfmu_validation import paths
 from skillfmu_validation.experiments import admittance_contact as exp
 

@@ -4,11 +4,11 @@ flange; perturbed_plant.py), seed gains (k_inf = 0.05) and the tightened funnel 
 whole run (also the FMU's own violation counter is 0), the plant never diverges, and adaptation lowers
 the second-half error of (c) below (b). (a) PdBaseline (libbarrett gains + nominal G0) tracking the
 same joint command is run and only checked for sanity; the comparison is in the report."""
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from skillfmu_validation import paths
 from skillfmu_validation.experiments import admittance_ftc_circle as exp
 

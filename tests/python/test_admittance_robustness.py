@@ -6,10 +6,10 @@ Asserted: the bound stated in the experiment (per k_inf) for every seed, with th
 alone and with the full noise (the FMU's default wrench filter on); finite outputs, |tau| <= limit, no
 funnel violation, saturation accounted for. And that the filter is what makes it hold: with
 wrench_filter_tau = 0 the same noise leaves the funnel at k_inf = 0.05 (or the run aborts)."""
+
 from __future__ import annotations
 
 import pytest
-
 from skillfmu_validation import paths
 from skillfmu_validation.experiments import admittance_robustness as exp
 

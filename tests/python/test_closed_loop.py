@@ -1,10 +1,10 @@
 """PdBaseline FMU in lock-step with the MuJoCo WAM plant (the wam_pd experiment): hold, quintic,
 hold. Bounds are measured values with margin (see the constants)."""
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from skillfmu_validation import figures
 from skillfmu_validation.experiments import wam_pd
 

@@ -1,11 +1,11 @@
 """Issue 3 item 6, last part: the WAM closed loop (PdBaseline, robot = wam, tau_ff = 0) on the exudyn
 plant built with exudyn.robotics from robots/wam.json agrees with the MuJoCo plant
 (experiments/exudyn_vs_mujoco.py states the bounds and what limits agreement)."""
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from skillfmu_validation import exudyn_plant, paths, robot
 from skillfmu_validation.experiments import exudyn_vs_mujoco as evm
 

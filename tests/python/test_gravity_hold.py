@@ -1,10 +1,10 @@
 """Issue 3 item 6: PdBaseline with robot = the arm (model-based gravity compensation, tau_ff = 0) holds
 a pose for 10 s on the MuJoCo plant of the same arm (experiments/gravity_hold.py)."""
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from skillfmu_validation.experiments import gravity_hold
 
 # The issue's bound is 1 mm. Measured drift: ~1e-17 mm (WAM) and ~1e-29 mm (LWR-4), i.e. the FMU's

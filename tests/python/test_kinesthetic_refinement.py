@@ -19,18 +19,20 @@ Bounds (the measured values of the run that set them, MuJoCo 4.0.1, 1 ms, in res
     of Σ (seed 004 Fig. 7) is not asserted: the estimate is bursty and above kappa on all axes (open).
 Runtime ~35 s.
 """
+
 from __future__ import annotations
 
 import json
 
 import numpy as np
 import pytest
-
 from skillfmu_validation import paths
 from skillfmu_validation.experiments import kinesthetic_refinement as kr
 
-pytestmark = pytest.mark.skipif(not (paths.fmu_file("BimanualDmp").is_file() and paths.fmu_file("BimanualImpedance").is_file()),
-                                reason="FMUs not built (cargo xtask fmus)")
+pytestmark = pytest.mark.skipif(
+    not (paths.fmu_file("BimanualDmp").is_file() and paths.fmu_file("BimanualImpedance").is_file()),
+    reason="FMUs not built (cargo xtask fmus)",
+)
 
 
 @pytest.fixture(scope="module")

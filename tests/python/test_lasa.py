@@ -21,10 +21,10 @@ Measured on all 30 shapes (positions in m, RMS over the demonstration's duration
 - GPR after τ: converges to the goal (error at 3 τ ≤ CONVERGED_M). Before the GPR forcing term was
   gated beyond the demonstration (controllers::dmp::skill::GatedGpr) it did not: 2.3 … 181 mm at 3 τ.
 """
+
 from __future__ import annotations
 
 import pytest
-
 from skillfmu_validation import lasa
 from skillfmu_validation.experiments import lasa_reproduction as exp
 
@@ -46,9 +46,11 @@ def test_dataset_is_the_pinned_one():
 @pytest.mark.parametrize("name", SUBSET)
 def test_lwr_single_demo(results, name):
     r = results[name]["lwr"]
-    print(f"{name}: LWR rms {r['rms_m'] * 1e3:.3f} mm = {r['rms_over_extent'] * 100:.2f} % of "
-          f"{r['extent_m'] * 1e3:.1f} mm; end {r['endpoint_error_m'] * 1e3:.3f} mm; overshoot "
-          f"{r['overshoot_m'] * 1e3:.3f} mm; at 3τ {r['final_error_m'] * 1e6:.2f} µm")
+    print(
+        f"{name}: LWR rms {r['rms_m'] * 1e3:.3f} mm = {r['rms_over_extent'] * 100:.2f} % of "
+        f"{r['extent_m'] * 1e3:.1f} mm; end {r['endpoint_error_m'] * 1e3:.3f} mm; overshoot "
+        f"{r['overshoot_m'] * 1e3:.3f} mm; at 3τ {r['final_error_m'] * 1e6:.2f} µm"
+    )
     assert r["rms_over_extent"] <= exp.LWR_RMS_OVER_EXTENT
     assert r["endpoint_error_m"] <= exp.LWR_ENDPOINT_M
     assert r["final_error_m"] <= exp.LWR_FINAL_M
@@ -57,9 +59,11 @@ def test_lwr_single_demo(results, name):
 @pytest.mark.parametrize("name", SUBSET)
 def test_gpr_all_demos(results, name):
     r = results[name]["gpr"]
-    print(f"{name}: GPR rms vs mean {r['rms_vs_mean_m'] * 1e3:.3f} mm, vs medoid {r['rms_vs_medoid_m'] * 1e3:.3f} mm; "
-          f"demo spread {r['inter_demo_spread_m'] * 1e3:.3f} mm, farthest demo {r['max_demo_rms_to_mean_m'] * 1e3:.3f} mm; "
-          f"end {r['endpoint_error_m'] * 1e3:.3f} mm")
+    print(
+        f"{name}: GPR rms vs mean {r['rms_vs_mean_m'] * 1e3:.3f} mm, vs medoid {r['rms_vs_medoid_m'] * 1e3:.3f} mm; "
+        f"demo spread {r['inter_demo_spread_m'] * 1e3:.3f} mm, farthest demo {r['max_demo_rms_to_mean_m'] * 1e3:.3f} mm; "
+        f"end {r['endpoint_error_m'] * 1e3:.3f} mm"
+    )
     assert r["rms_vs_mean_over_max_demo"] <= exp.GPR_RMS_OVER_MAX_DEMO
     assert r["endpoint_error_m"] <= exp.GPR_ENDPOINT_M
 
@@ -79,14 +83,17 @@ def test_bound_fails_with_too_few_basis_functions(tmp_path):
 
 def test_bound_fails_with_a_starved_gpr(tmp_path):
     r = lasa.gpr_all("Sine", tmp_path, gpr_support=10)
-    print(f"Sine, 10 GPR support points: rms vs mean {r['rms_vs_mean_m'] * 1e3:.3f} mm = "
-          f"{r['rms_vs_mean_over_max_demo']:.2f} × the farthest demo")
+    print(
+        f"Sine, 10 GPR support points: rms vs mean {r['rms_vs_mean_m'] * 1e3:.3f} mm = "
+        f"{r['rms_vs_mean_over_max_demo']:.2f} × the farthest demo"
+    )
     assert r["rms_vs_mean_over_max_demo"] > exp.GPR_RMS_OVER_MAX_DEMO
 
 
 def test_bound_fails_against_another_shape(results):
     """The comparison is not vacuous: Angle's GPR reproduction against Sine's demonstrations' mean."""
     import numpy as np
+
     a, s = results["Angle"]["gpr"], results["Sine"]["gpr"]
     rms = float(np.sqrt(np.mean(np.sum((a["_mean"] - s["_mean"]) ** 2, axis=1))))
     assert rms > 3 * s["max_demo_rms_to_mean_m"]

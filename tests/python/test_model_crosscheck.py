@@ -5,6 +5,7 @@ Relative error per state and quantity: ||Rust - ref||_F / max(||ref||_F, floor),
 median ||ref||_F of that quantity over the states (crosscheck.relative_errors says why). Bound 1e-9
 (the issue's); the measured worst cases are ~1e-14, printed by each test.
 """
+
 from __future__ import annotations
 
 import copy
@@ -12,7 +13,6 @@ import copy
 import mujoco
 import numpy as np
 import pytest
-
 from skillfmu_validation import crosscheck, mjcf, paths, rig, robot, rust_model
 from skillfmu_validation.plant import full_mass_matrix
 
@@ -27,8 +27,10 @@ def case(request):
     rob = robot.load(paths.robot_file(name))
     q, qd, qdd = crosscheck.random_states(rob, STATES, SEEDS[name])
     rust = crosscheck.with_bias(rust_model.eval_file(paths.robot_file(name), q, qd, qdd))
-    refs = {"mujoco": crosscheck.mujoco_reference(mjcf.load_model(rob), rob, q, qd, qdd),
-            "pinocchio": crosscheck.pinocchio_reference(rob, q, qd, qdd)}
+    refs = {
+        "mujoco": crosscheck.mujoco_reference(mjcf.load_model(rob), rob, q, qd, qdd),
+        "pinocchio": crosscheck.pinocchio_reference(rob, q, qd, qdd),
+    }
     return name, rob, (q, qd, qdd), rust, refs
 
 
@@ -108,13 +110,18 @@ def test_rig_plant_is_block_diagonal_and_matches_rust_per_arm(rig_name):
         got = {"mass": Ms[:, dof][:, :, dof], "bias": biases[:, dof]}
         e = crosscheck.relative_errors(rust, got, ("mass", "bias"))
         # The flange pose of each arm at its mount, from the rig model.
-        bodies = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{arm.prefix}link{j}") for j in range(1, arm.robot.n + 1)]
+        bodies = [
+            mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{arm.prefix}link{j}") for j in range(1, arm.robot.n + 1)
+        ]
         single = crosscheck.mujoco_reference(m, arm.robot, q[:50], qd[:50], qdd[:50], dof, bodies, rig.site_id(m, arm))
-        e.update(crosscheck.relative_errors({kk: rust[kk][:50] for kk in ("tool", "frames", "jacobian")}, single,
-                                            ("tool", "frames", "jacobian")))
+        e.update(
+            crosscheck.relative_errors(
+                {kk: rust[kk][:50] for kk in ("tool", "frames", "jacobian")}, single, ("tool", "frames", "jacobian")
+            )
+        )
         for key, v in e.items():
             worst[f"{arm.prefix}{key}"] = float(v.max())
-        for other in dofs[i + 1:]:
+        for other in dofs[i + 1 :]:
             assert np.abs(Ms[:, dof][:, :, other]).max() == 0.0, "arms coupled in the rig mass matrix"
     print(f"{rig_name}: worst rel errors {worst}")
     assert max(worst.values()) <= BOUND

@@ -2,6 +2,7 @@
 tau = clip(kp (q_ref - q) + kd (qd_ref - qd) + tau_ff, -tau_max, tau_max); with a robot, the
 gravity term G0(q) added to it equals MuJoCo's gravity torque of the plant generated from the same
 description; its defaults are the WAM data of robots/wam.json."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -27,9 +28,15 @@ def test_defaults_are_the_wam_data(pd_fmu, wam):
 
 
 def _run(pd_fmu, inputs: dict, params: dict, robot: str = "none"):
-    res = simulate_fmu(str(pd_fmu), fmi_type="CoSimulation", stop_time=0.1, step_size=0.001,
-                       output_interval=0.001, start_values={**inputs, **params, "robot": robot},
-                       output=names("tau"))
+    res = simulate_fmu(
+        str(pd_fmu),
+        fmi_type="CoSimulation",
+        stop_time=0.1,
+        step_size=0.001,
+        output_interval=0.001,
+        start_values={**inputs, **params, "robot": robot},
+        output=names("tau"),
+    )
     return np.stack([res[n] for n in names("tau")], axis=1)
 
 
@@ -49,8 +56,13 @@ def test_tau_is_the_pd_law_with_saturation_at_defaults(pd_fmu):
     expected = _law(q, qd, qr, qdr, ff, kp, kd, tmax)
     sat = np.abs(kp * (qr - q) + kd * (qdr - qd) + ff) > tmax
     assert sat.tolist() == [False, False, False, False, True, False, True]
-    inputs = {**dict(zip(names("q"), q)), **dict(zip(names("qd"), qd)), **dict(zip(names("q_ref"), qr)),
-              **dict(zip(names("qd_ref"), qdr)), **dict(zip(names("tau_ff"), ff))}
+    inputs = {
+        **dict(zip(names("q"), q)),
+        **dict(zip(names("qd"), qd)),
+        **dict(zip(names("q_ref"), qr)),
+        **dict(zip(names("qd_ref"), qdr)),
+        **dict(zip(names("tau_ff"), ff)),
+    }
     tau = _run(pd_fmu, inputs, {})
     print("tau", tau[0], "expected", expected)
     np.testing.assert_allclose(tau, np.broadcast_to(expected, tau.shape), rtol=1e-12, atol=1e-12)
@@ -86,9 +98,12 @@ def test_gravity_compensation_equals_the_plants_gravity(pd_fmu):
             d.qpos[:], d.qvel[:] = q, 0.0
             mujoco.mj_forward(m, d)
             gravity = d.qfrc_bias.copy()
-            params = {**dict(zip(names("kp"), np.zeros(N))), **dict(zip(names("kd"), np.zeros(N))),
-                      **dict(zip(names("tau_max"), np.full(N, 1e6))),
-                      **dict(zip([f"base_rpy[{i}]" for i in (1, 2, 3)], rpy))}
+            params = {
+                **dict(zip(names("kp"), np.zeros(N))),
+                **dict(zip(names("kd"), np.zeros(N))),
+                **dict(zip(names("tau_max"), np.full(N, 1e6))),
+                **dict(zip([f"base_rpy[{i}]" for i in (1, 2, 3)], rpy)),
+            }
             tau = _run(pd_fmu, dict(zip(names("q"), q)), params, robot=name)[0]
             print(name, rpy, "tau", tau, "mujoco G", gravity)
             np.testing.assert_allclose(tau, gravity, rtol=1e-9, atol=1e-9 * np.abs(gravity).max())

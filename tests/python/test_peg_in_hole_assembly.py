@@ -32,11 +32,11 @@ Asserted, with the bounds and why:
   * holding still with payloads and the default apparent masses drifts < 0.1 mm (measured 6.5 um).
   * the fixed-stiffness runs also complete (no jam is claimed: the chamfer guides the peg in).
 """
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from skillfmu_validation import peg_in_hole as ph
 from skillfmu_validation.experiments import peg_in_hole_assembly as pia
 
@@ -48,10 +48,12 @@ def case(request, tmp_path_factory):
     c = pia.run_case(request.param, tmp_path_factory.mktemp(f"pih_{request.param:g}mm"))
     c["metrics"] = {k: pia.metrics(c[k]) for k in ("refine", "fixed", "adapted")}
     for k, m in c["metrics"].items():
-        print(f"{request.param:g} mm {k}: depth {m['depth_end_insertion_mm']:.2f} mm, t95 {m['insertion_time_s']}, lateral "
-              f"peak {m['lateral_force_peak_N']:.2f} N / steady {m['lateral_force_steady_N']:.2f} N, K across "
-              f"{m['K_across_inside_mean']:.0f} (min {m['K_across_inside_min']:.0f}), along {m['K_along_inside_mean']:.0f}, "
-              f"max tau/limit {m['max_tau_over_limit']:.3f}, saturation episodes {m['saturation_episodes']}")
+        print(
+            f"{request.param:g} mm {k}: depth {m['depth_end_insertion_mm']:.2f} mm, t95 {m['insertion_time_s']}, lateral "
+            f"peak {m['lateral_force_peak_N']:.2f} N / steady {m['lateral_force_steady_N']:.2f} N, K across "
+            f"{m['K_across_inside_mean']:.0f} (min {m['K_across_inside_min']:.0f}), along {m['K_along_inside_mean']:.0f}, "
+            f"max tau/limit {m['max_tau_over_limit']:.3f}, saturation episodes {m['saturation_episodes']}"
+        )
     print(f"{request.param:g} mm Σ profile: {c['sigma']}")
     return c
 
@@ -59,8 +61,10 @@ def case(request, tmp_path_factory):
 def test_every_run_completes_the_insertion(case):
     target = case["scene"].insertion_depth
     for k, m in case["metrics"].items():
-        assert m["completed"], (f"{k}: depth {m['depth_end_insertion_mm']:.2f} mm (95 % of {1e3 * target} mm), "
-                                f"max lateral offset inside {m['lateral_offset_max_inside_mm']:.3f} mm")
+        assert m["completed"], (
+            f"{k}: depth {m['depth_end_insertion_mm']:.2f} mm (95 % of {1e3 * target} mm), "
+            f"max lateral offset inside {m['lateral_offset_max_inside_mm']:.3f} mm"
+        )
         assert m["insertion_time_s"] is not None and m["insertion_time_s"] < pia.T_INS + pia.T_HOLD1
 
 
@@ -77,8 +81,10 @@ def test_torques_finite_within_limits_and_mujoco_stable(case):
 def test_sigma_profile_high_across_low_along(case):
     s = case["sigma"]
     ratio = s["sigma_across_mean"] / s["sigma_along_mean"]
-    print(f"Σ across {s['sigma_across_mean']:.0f} / along {s['sigma_along_mean']:.0f} N/m = {ratio:.1f} "
-          f"(asserted > {pia.SIGMA_ALONG_FACTOR_MIN})")
+    print(
+        f"Σ across {s['sigma_across_mean']:.0f} / along {s['sigma_along_mean']:.0f} N/m = {ratio:.1f} "
+        f"(asserted > {pia.SIGMA_ALONG_FACTOR_MIN})"
+    )
     assert s["sigma_along_mean"] >= 0 and ratio > pia.SIGMA_ALONG_FACTOR_MIN, s
     assert case["metrics"]["adapted"]["K_along_inside_mean"] > pia.K_ALONG_MIN  # stiff along the insertion
 
@@ -93,8 +99,10 @@ def test_adapted_stiffness_softens_across_the_insertion_axis(case):
 def test_adaptation_lowers_the_steady_lateral_force(case):
     mf, ma = case["metrics"]["fixed"], case["metrics"]["adapted"]
     factor = mf["lateral_force_steady_N"] / ma["lateral_force_steady_N"]
-    print(f"steady lateral force fixed {mf['lateral_force_steady_N']:.3f} N / adapted {ma['lateral_force_steady_N']:.3f} N"
-          f" = factor {factor:.2f} (asserted >= {pia.FORCE_FACTOR_MIN})")
+    print(
+        f"steady lateral force fixed {mf['lateral_force_steady_N']:.3f} N / adapted {ma['lateral_force_steady_N']:.3f} N"
+        f" = factor {factor:.2f} (asserted >= {pia.FORCE_FACTOR_MIN})"
+    )
     assert factor > pia.FORCE_FACTOR_MIN
 
 
@@ -123,8 +131,8 @@ def test_payload_params_from_the_model():
     assert p["arm1.payload_mass"] == pytest.approx(0.3) and p["arm2.payload_mass"] == pytest.approx(0.4)
     assert [p[f"arm1.payload_com[{i}]"] for i in (1, 2, 3)] == pytest.approx([0.0, 0.0, 0.05])
     assert [p[f"arm2.payload_com[{i}]"] for i in (1, 2, 3)] == pytest.approx([0.002, 0.0, s.tube_length / 2])
-    ixx = 0.3 / 12 * (3 * 0.015 ** 2 + 0.1 ** 2)
-    assert [p[f"arm1.payload_inertia[{i}]"] for i in (1, 2, 3)] == pytest.approx([ixx, ixx, 0.5 * 0.3 * 0.015 ** 2])
+    ixx = 0.3 / 12 * (3 * 0.015**2 + 0.1**2)
+    assert [p[f"arm1.payload_inertia[{i}]"] for i in (1, 2, 3)] == pytest.approx([ixx, ixx, 0.5 * 0.3 * 0.015**2])
 
 
 def test_hold_drift_vanishes_with_payloads():
@@ -141,9 +149,11 @@ def test_w_a_switch_is_smooth():
     st, rp, ra = (cmp[k]["metrics"] for k in ("step", "ramp", "ramp_reanchor"))
     for k in ("step", "ramp", "ramp_reanchor"):
         m = cmp[k]["metrics"]
-        print(f"W_a switch {k}: max |qd| {m['max_abs_qd']:.3f} rad/s, max |qdd| filtered {m['max_abs_qdd_filtered']:.2f} "
-              f"(raw {m['max_abs_qdd_raw']:.1f}) rad/s2, jerk {m['max_abs_jerk_filtered']:.0f} rad/s3, abs error at "
-              f"switch {m['abs_pos_error_at_switch_mm']:.3g} mm; placement {m['placement']}")
+        print(
+            f"W_a switch {k}: max |qd| {m['max_abs_qd']:.3f} rad/s, max |qdd| filtered {m['max_abs_qdd_filtered']:.2f} "
+            f"(raw {m['max_abs_qdd_raw']:.1f}) rad/s2, jerk {m['max_abs_jerk_filtered']:.0f} rad/s3, abs error at "
+            f"switch {m['abs_pos_error_at_switch_mm']:.3g} mm; placement {m['placement']}"
+        )
     # re-anchoring (default)
     assert ra["max_abs_qdd_filtered"] < pia.REANCHOR_QDD_MAX
     assert ra["max_abs_qdd_filtered"] * pia.REANCHOR_STEP_FACTOR < st["max_abs_qdd_filtered"]

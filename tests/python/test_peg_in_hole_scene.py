@@ -17,6 +17,7 @@ What is checked and why the bounds:
   * the chamfer is what lets the peg in: the same guarded move (stop when the filtered axial force
     exceeds 30 N, as a real insertion would) without the chamfer stops on the tube's end face.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -26,14 +27,13 @@ import time
 import mujoco
 import numpy as np
 import pytest
-
 from skillfmu_validation import peg_in_hole as ph
 from skillfmu_validation import rig as rig_mod
 from skillfmu_validation.plant import badqacc
 
 STANDOFF = 0.020
-TAU_F = 0.010          # F/T report filter (equations.md §E.5)
-GUARD_AXIAL_N = 30.0   # guarded-move stop on the filtered axial force
+TAU_F = 0.010  # F/T report filter (equations.md §E.5)
+GUARD_AXIAL_N = 30.0  # guarded-move stop on the filtered axial force
 
 
 @pytest.fixture(scope="module")
@@ -83,8 +83,9 @@ def test_bore_is_a_real_hole_with_the_stated_clearance(scene, init, rig):
     walls = [g for g in range(m.ngeom) if m.geom(g).name.startswith("tube_wall")]
 
     def place(depth, lateral):
-        res = ph.solve_ik(m, arm, rig_mod.site_id(m, arm), p1 + (STANDOFF + depth) * R1[:, 2] + lateral, R1,
-                          ic0.q1, q_init=ic0.q1)
+        res = ph.solve_ik(
+            m, arm, rig_mod.site_id(m, arm), p1 + (STANDOFF + depth) * R1[:, 2] + lateral, R1, ic0.q1, q_init=ic0.q1
+        )
         d.qpos[rig_mod.qpos_index(m, arm)] = res.q
         mujoco.mj_forward(m, d)
         return min(mujoco.mj_geomDistance(m, d, peg, g, 0.01, None) for g in walls)
@@ -137,8 +138,10 @@ def test_no_contact_at_the_initial_configuration(scene, init):
 
 def test_ik_residuals_limits_and_coordinates(scene, init, rig):
     for res, arm in zip(init.ik, rig.arms):
-        print(f"{arm.prefix} q = {np.round(res.q, 3)}  residual {res.pos_residual:.1e} m / "
-              f"{res.rot_residual:.1e} rad  ({res.iterations} it), limit margin {res.limit_margin:.3f} rad")
+        print(
+            f"{arm.prefix} q = {np.round(res.q, 3)}  residual {res.pos_residual:.1e} m / "
+            f"{res.rot_residual:.1e} rad  ({res.iterations} it), limit margin {res.limit_margin:.3f} rad"
+        )
         assert res.pos_residual < 1e-6 and res.rot_residual < 1e-6
         lo = np.array([j.lower for j in arm.robot.joints])
         hi = np.array([j.upper for j in arm.robot.joints])
@@ -230,7 +233,7 @@ def _run_insertion(scene, guard=False, T_move=1.5, T_hold=0.5):
     h = m.opt.timestep
     ts = np.arange(0.0, T_move + 1e-9, 0.005)
     u = ts / T_move
-    qs = ph.approach_path(scene, init, (10 * u ** 3 - 15 * u ** 4 + 6 * u ** 5) * (STANDOFF + scene.insertion_depth))
+    qs = ph.approach_path(scene, init, (10 * u**3 - 15 * u**4 + 6 * u**5) * (STANDOFF + scene.insertion_depth))
     n = int(round((T_move + T_hold) / h))
     t = np.arange(n + 1) * h
     q_ref = np.column_stack([np.interp(np.minimum(t, T_move), ts, qs[:, j]) for j in range(7)])
@@ -254,7 +257,7 @@ def _run_insertion(scene, guard=False, T_move=1.5, T_hold=0.5):
         log["w1"].append(w1)
         log["w2"].append(w2)
         log["wc"].append(ph.contact_wrench(m, d, "arm1.peg"))
-        active = [c.dist for c in d.contact[:d.ncon] if c.efc_address >= 0]
+        active = [c.dist for c in d.contact[: d.ncon] if c.efc_address >= 0]
         log["pen"].append(-min(active + [0.0]))
     out = {k: np.array(v) for k, v in log.items()}
     f = out["w1"][:, :3]
@@ -274,10 +277,12 @@ def test_kinematic_insertion_enters_through_the_chamfer(scene, mis_mm):
     s = dataclasses.replace(scene, misalignment=mis_mm * 1e-3)
     o = _run_insertion(s)
     depth = o["depth"][-1]
-    print(f"misalignment {mis_mm} mm: depth {depth * 1e3:.3f} mm (max {o['depth'].max() * 1e3:.3f}), final lateral "
-          f"offset {o['lat'][-1] * 1e3:.3f} mm, filtered lateral force peak {o['lat_filt'].max():.2f} N / final "
-          f"{o['lat_filt'][-1]:.2f} N, raw peak {o['lat_raw'].max():.2f} N, max penetration "
-          f"{o['pen'].max() * 1e6:.1f} um, sim {o['wall_s']:.2f} s")
+    print(
+        f"misalignment {mis_mm} mm: depth {depth * 1e3:.3f} mm (max {o['depth'].max() * 1e3:.3f}), final lateral "
+        f"offset {o['lat'][-1] * 1e3:.3f} mm, filtered lateral force peak {o['lat_filt'].max():.2f} N / final "
+        f"{o['lat_filt'][-1]:.2f} N, raw peak {o['lat_raw'].max():.2f} N, max penetration "
+        f"{o['pen'].max() * 1e6:.1f} um, sim {o['wall_s']:.2f} s"
+    )
     assert o["badqacc"] == 0 and o["warnings"] == 0
     assert np.all(np.isfinite(o["w1"])) and np.all(np.isfinite(o["w2"]))
     assert depth >= s.insertion_depth - 0.5e-3
@@ -298,8 +303,10 @@ def test_kinematic_insertion_enters_through_the_chamfer(scene, mis_mm):
 def test_without_chamfer_the_guarded_move_stops_on_the_end_face(scene):
     s = dataclasses.replace(scene, chamfer=0.0, misalignment=0.001)
     o = _run_insertion(s, guard=True)
-    print(f"no chamfer: stopped at step {o['stopped']}, depth {o['depth'][-1] * 1e3:.3f} mm, "
-          f"axial filtered {o['axial_filt'].max():.1f} N")
+    print(
+        f"no chamfer: stopped at step {o['stopped']}, depth {o['depth'][-1] * 1e3:.3f} mm, "
+        f"axial filtered {o['axial_filt'].max():.1f} N"
+    )
     assert o["stopped"] is not None
     assert o["depth"].max() < 0.2e-3  # the peg's rim sits on the end face, at most penetrating it
     assert o["badqacc"] == 0
@@ -322,18 +329,21 @@ def test_lowpass_first_order():
         ph.lowpass(np.ones(3), 0.0, dt)
 
 
-@pytest.mark.parametrize("field, value, match", [
-    ("clearance", 0.0, "Scene.clearance = 0.0"),
-    ("clearance", -1e-4, "Scene.clearance"),
-    ("chamfer", 0.006, "Scene.chamfer = 0.006 m: must be smaller than Scene.wall"),
-    ("chamfer", -0.001, "Scene.chamfer"),
-    ("peg_radius", float("nan"), "Scene.peg_radius"),
-    ("chamfer_angle", math.radians(85), "Scene.chamfer_angle"),
-    ("n_sides", 10, "Scene.n_sides = 10"),
-    ("misalignment", 0.007, "Scene.misalignment = 0.007"),
-    ("peg_mass", 0.0, "Scene.peg_mass"),
-    ("fixture_chamfer", 0.05, "Scene.fixture_chamfer"),
-])
+@pytest.mark.parametrize(
+    "field, value, match",
+    [
+        ("clearance", 0.0, "Scene.clearance = 0.0"),
+        ("clearance", -1e-4, "Scene.clearance"),
+        ("chamfer", 0.006, "Scene.chamfer = 0.006 m: must be smaller than Scene.wall"),
+        ("chamfer", -0.001, "Scene.chamfer"),
+        ("peg_radius", float("nan"), "Scene.peg_radius"),
+        ("chamfer_angle", math.radians(85), "Scene.chamfer_angle"),
+        ("n_sides", 10, "Scene.n_sides = 10"),
+        ("misalignment", 0.007, "Scene.misalignment = 0.007"),
+        ("peg_mass", 0.0, "Scene.peg_mass"),
+        ("fixture_chamfer", 0.05, "Scene.fixture_chamfer"),
+    ],
+)
 def test_bad_scene_parameters_are_refused(field, value, match):
     with pytest.raises(ValueError, match=match.replace(".", r"\.").replace("(", r"\(")):
         ph.Scene(**{field: value})

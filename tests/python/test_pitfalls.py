@@ -1,4 +1,5 @@
 """The exporter pitfalls of the foundation issue, checked on every packaged .fmu as an importer sees it."""
+
 from __future__ import annotations
 
 import ctypes
@@ -7,8 +8,14 @@ import zipfile
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, \
-    fmi2CallbackFreeMemoryTYPE, fmi2StepFinishedTYPE
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+    fmi2StepFinishedTYPE,
+)
 
 
 def test_capability_flags_and_naming(fmu_path):
@@ -61,8 +68,9 @@ def recorded_slave(fmu_path):
     callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(lambda n, s: None)
     callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(lambda p: None)
     callbacks.stepFinished = fmi2StepFinishedTYPE(0)
-    slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier,
-                      instanceName="pitfalls")
+    slave = FMU2Slave(
+        guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="pitfalls"
+    )
     slave.instantiate(callbacks=callbacks, loggingOn=True)
     yield slave, md, messages
     slave.freeInstance()
@@ -86,5 +94,9 @@ def test_inputs_set_while_instantiated_are_accepted(recorded_slave):
     slave, md, _ = recorded_slave
     inputs = [v for v in md.modelVariables if v.causality == "input" and v.type == "Real"]
     assert inputs
-    assert slave.fmi2SetReal(slave.component, (ctypes.c_uint * 1)(inputs[0].valueReference), 1,
-                             (ctypes.c_double * 1)(0.25)) == 0
+    assert (
+        slave.fmi2SetReal(
+            slave.component, (ctypes.c_uint * 1)(inputs[0].valueReference), 1, (ctypes.c_double * 1)(0.25)
+        )
+        == 0
+    )

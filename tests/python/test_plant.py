@@ -1,6 +1,7 @@
 """The MuJoCo plant generated from robots/wam.json against independent references:
 numpy DH kinematics (dh.py, written from the definition) and Pinocchio models built (a) from the
 same MJCF and (b) directly from the JSON with Pinocchio's own SE3/inertia algebra."""
+
 from __future__ import annotations
 
 import tempfile
@@ -9,7 +10,6 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from skillfmu_validation import dh
 from skillfmu_validation.plant import GravityProbe, full_mass_matrix
 
@@ -80,8 +80,9 @@ def pinocchio_from_json(wam):
     for j in wam.joints:
         jid = model.addJoint(parent, pin.JointModelRZ(), placement, j.name)
         joint_M_frame_i = pin.SE3(pin.utils.rotate("x", j.alpha), np.array([j.a, 0.0, j.d]))
-        model.appendBodyToJoint(jid, joint_M_frame_i.act(pin.Inertia(j.link.mass, j.link.com, j.link.inertia)),
-                                pin.SE3.Identity())
+        model.appendBodyToJoint(
+            jid, joint_M_frame_i.act(pin.Inertia(j.link.mass, j.link.com, j.link.inertia)), pin.SE3.Identity()
+        )
         parent, placement = jid, joint_M_frame_i
     model.armature = wam.array("armature")
     return model

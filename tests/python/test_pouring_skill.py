@@ -18,11 +18,11 @@ Known defect (strict xfail, reported): the stiffness reproduction is smoothed by
 of 14 N/m — LWR on the same demos reproduces the plateau). After τ the GPR DMP converges to the goal
 (it did not before the GPR forcing term was gated beyond the demonstration).
 """
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from skillfmu_validation import pouring_demos as pd
 from skillfmu_validation.experiments import pouring_skill as exp
 
@@ -51,7 +51,9 @@ def test_demonstrations_are_as_specified():
 @pytest.mark.parametrize("case", ["reproduction", "generalisation"])
 def test_goal_reached_at_tau(res, case):
     g = res["metrics"][case]
-    print(f"{case}: |Δp(τ)| {g['position_error_at_tau_m'] * 1e3:.3f} mm, angle {np.degrees(g['orientation_error_at_tau_rad']):.3f}°")
+    print(
+        f"{case}: |Δp(τ)| {g['position_error_at_tau_m'] * 1e3:.3f} mm, angle {np.degrees(g['orientation_error_at_tau_rad']):.3f}°"
+    )
     assert g["position_error_at_tau_m"] <= exp.GOAL_POS_TOL_M
     assert g["orientation_error_at_tau_rad"] <= exp.GOAL_ANG_TOL_RAD
 
@@ -69,7 +71,9 @@ def test_unit_quaternion_large_tilt_and_stiffness_range(res, case):
 @pytest.mark.parametrize("part", exp.SHAPE_PARTS)
 def test_reproduction_close_to_demos_mean(res, part):
     v = res["metrics"]["shape"][part]
-    print(f"{part}: rms vs mean {v['rms_vs_mean']:.4g}, farthest demo {v['max_demo_rms_to_mean']:.4g}, spread {v['inter_demo_spread']:.4g}")
+    print(
+        f"{part}: rms vs mean {v['rms_vs_mean']:.4g}, farthest demo {v['max_demo_rms_to_mean']:.4g}, spread {v['inter_demo_spread']:.4g}"
+    )
     assert v["rms_vs_mean"] <= v["max_demo_rms_to_mean"]
 
 
@@ -89,13 +93,18 @@ def test_shape_bound_fails_with_a_reversed_demo(tmp_path):
     r = exp.evaluate(tmp_path, ds, reference=pd.generate())
     v = r["metrics"]["shape"]["position"]
     ok = exp.checks(r["metrics"])
-    print(f"reversed demo 4: position rms vs mean {v['rms_vs_mean']:.4g} m, farthest demo {v['max_demo_rms_to_mean']:.4g} m; "
-          f"failed checks: {[k for k, c in ok.items() if not c]}")
+    print(
+        f"reversed demo 4: position rms vs mean {v['rms_vs_mean']:.4g} m, farthest demo {v['max_demo_rms_to_mean']:.4g} m; "
+        f"failed checks: {[k for k, c in ok.items() if not c]}"
+    )
     assert not all(ok.values())
 
 
-@pytest.mark.xfail(strict=True, reason="known defect: GPR (ML hyper-parameters) smooths the sEMG stiffness "
-                   "profile away (RMS vs demos' mean ~8x their spread)")
+@pytest.mark.xfail(
+    strict=True,
+    reason="known defect: GPR (ML hyper-parameters) smooths the sEMG stiffness "
+    "profile away (RMS vs demos' mean ~8x their spread)",
+)
 def test_stiffness_reproduction_close_to_demos_mean(res):
     for part in ("stiffness_translational", "stiffness_rotational"):
         v = res["metrics"]["shape"][part]

@@ -8,6 +8,7 @@ the previous h), read the outputs and compare with expected row k, whose time co
 (the outputs are direct feed-through of the inputs at t_k). Pass: |got - exp| <= abs + rel |exp|.
 This replays through fmpy, independently of the Rust importer.
 """
+
 from __future__ import annotations
 
 import csv
@@ -15,7 +16,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from skillfmu_validation import paths
 from skillfmu_validation.fmu_io import OpenFmu
 
@@ -52,7 +52,11 @@ def read_rows(path: Path) -> list[list[str]]:
 def replay(fmu_path: Path, case: Path):
     in_names, inputs = read_table(case / "inputs.csv")
     out_names, expected = read_table(case / "expected.csv")
-    params = {r[0]: number_or_text(r[1]) for r in read_rows(case / "parameters.csv")} if (case / "parameters.csv").exists() else {}
+    params = (
+        {r[0]: number_or_text(r[1]) for r in read_rows(case / "parameters.csv")}
+        if (case / "parameters.csv").exists()
+        else {}
+    )
     tol = {r[0]: (float(r[1]), float(r[2])) for r in read_rows(case / "tolerances.csv")}
     assert in_names[0] == "time" and out_names[0] == "time"
     missing = [n for n in out_names[1:] if n not in tol]
@@ -62,8 +66,9 @@ def replay(fmu_path: Path, case: Path):
     h = np.diff(t)
     assert (h > 0).all(), f"{case}: input times must increase strictly"
     h = np.append(h, h[-1])
-    np.testing.assert_allclose(expected[:, 0], t + h, rtol=0, atol=1e-12,
-                               err_msg=f"{case}: expected.csv time must be t_k + h_k")
+    np.testing.assert_allclose(
+        expected[:, 0], t + h, rtol=0, atol=1e-12, err_msg=f"{case}: expected.csv time must be t_k + h_k"
+    )
 
     fmu = OpenFmu(fmu_path, instance_name=case.name)
     got = np.empty_like(expected)
@@ -97,6 +102,8 @@ def test_regression_case(case):
     bad = np.abs(got[:, 1:] - expected[:, 1:]) > a + r * np.abs(expected[:, 1:])
     if bad.any():
         k, j = np.argwhere(bad)[0]  # row-major: earliest time first, then column order
-        pytest.fail(f"{case}: first divergence in {names[j + 1]} at t = {float(expected[k, 0])!r}: "
-                    f"expected {float(expected[k, j + 1])!r}, got {float(got[k, j + 1])!r} "
-                    f"(abs {float(a[j])!r}, rel {float(r[j])!r}); {int(bad.sum())} value(s) out of tolerance")
+        pytest.fail(
+            f"{case}: first divergence in {names[j + 1]} at t = {float(expected[k, 0])!r}: "
+            f"expected {float(expected[k, j + 1])!r}, got {float(got[k, j + 1])!r} "
+            f"(abs {float(a[j])!r}, rel {float(r[j])!r}); {int(bad.sum())} value(s) out of tolerance"
+        )

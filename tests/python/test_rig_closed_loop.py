@@ -1,10 +1,10 @@
 """Issue 3 item 6: the two-arm rigs run with two PdBaseline instances (one per arm, robot = arm,
 base_rpy = its mount) on one MuJoCo plant: hold, then a quintic per arm (experiments/rig_hold_track.py)."""
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from skillfmu_validation.experiments import rig_hold_track as rht
 
 # Measured (MuJoCo 4.0.1, 1 ms, tau_ff = 0): worst joint tracking error 4.31e-4 rad (rig_wam2) and
@@ -13,8 +13,10 @@ from skillfmu_validation.experiments import rig_hold_track as rht
 # plant's own gravity as feed-forward tracks to 4.3e-4 rad: the rig with model-based compensation
 # must be no worse. Bounds leave ~2x margin on the tracking figures (PD without inertial
 # feed-forward: error ~ M q̈_ref / kp) and ~20x on the final error (residual ringing of j1).
-BOUNDS = {"rig_wam2": {"track_rad": 1e-3, "flange_mm": 1.2, "final_rad": 1e-5},
-          "rig_lwr2": {"track_rad": 7e-4, "flange_mm": 0.7, "final_rad": 1e-5}}
+BOUNDS = {
+    "rig_wam2": {"track_rad": 1e-3, "flange_mm": 1.2, "final_rad": 1e-5},
+    "rig_lwr2": {"track_rad": 7e-4, "flange_mm": 0.7, "final_rad": 1e-5},
+}
 HOLD_DRIFT_BOUND_MM = 1e-9  # both arms start at rest at the reference with G0 = plant gravity
 
 
@@ -31,9 +33,11 @@ def test_two_instances_track_within_bounds(run):
     name, r, m, ios, res, met = run
     b = BOUNDS[name]
     for prefix, a in met["arms"].items():
-        print(f"{name} {prefix}: track {max(a['max_abs_error_tracking_rad']):.2e} rad, flange "
-              f"{a['max_flange_error_tracking_mm']:.3f} mm, final {max(a['final_error_rad']):.2e} rad, "
-              f"hold drift {a['max_flange_drift_initial_hold_mm']:.1e} mm")
+        print(
+            f"{name} {prefix}: track {max(a['max_abs_error_tracking_rad']):.2e} rad, flange "
+            f"{a['max_flange_error_tracking_mm']:.3f} mm, final {max(a['final_error_rad']):.2e} rad, "
+            f"hold drift {a['max_flange_drift_initial_hold_mm']:.1e} mm"
+        )
         assert max(a["max_abs_error_tracking_rad"]) <= b["track_rad"]
         assert a["max_flange_error_tracking_mm"] <= b["flange_mm"]
         assert max(a["final_error_rad"]) <= b["final_rad"]
@@ -71,8 +75,14 @@ def test_wrong_mount_orientation_is_detected(pd_fmu):
             dof = rht.rig_mod.dof_index(m, a)
             q0[dof] = q_ref[:, dof] = rht.poses("rig_lwr2", i)[0]
             rpy = r.arms[0].doc["base"]["rpy"]  # arm 2 deliberately gets arm 1's rpy
-            ios.append(rht.cosim_arms.ArmIo(rht.cosim_arms.open_pd(pd_fmu, a.prefix, a.robot, a.robot.name, rpy),
-                                            dof, rht.rig_mod.actuator_index(m, a), rht.rig_mod.site_id(m, a)))
+            ios.append(
+                rht.cosim_arms.ArmIo(
+                    rht.cosim_arms.open_pd(pd_fmu, a.prefix, a.robot, a.robot.name, rpy),
+                    dof,
+                    rht.rig_mod.actuator_index(m, a),
+                    rht.rig_mod.site_id(m, a),
+                )
+            )
         res = rht.cosim_arms.run(m, ios, q0, q_ref, np.zeros_like(q_ref))
     finally:
         for io in ios:

@@ -1,4 +1,5 @@
 """robots/*.json are loaded by the validator, and broken data is rejected naming the link and rule."""
+
 from __future__ import annotations
 
 import copy
@@ -6,7 +7,6 @@ import json
 
 import numpy as np
 import pytest
-
 from skillfmu_validation import paths, robot
 
 

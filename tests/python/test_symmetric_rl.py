@@ -5,6 +5,7 @@ Margins (measured in this reduced run: after 6 iterations the seed-mean policy c
 0.32 (SL), 0.48 (RSL) of its initial value, and RSL has turned the 10° wrong plane to 5.0°): every
 variant's cost must fall below 0.8 of its initial value, and the wrong plane's angle error below 8.5°. Needs the CLI (target/release/skillfmu or SKILLFMU_CLI).
 """
+
 from __future__ import annotations
 
 import json
@@ -13,7 +14,6 @@ import subprocess
 from pathlib import Path
 
 import pytest
-
 from skillfmu_validation.experiments import symmetric_rl as rl
 
 SEEDS, ITERATIONS, K, CHUNK = 3, 6, 15, 4
@@ -61,8 +61,21 @@ def test_rsl_turns_a_wrong_plane_toward_the_true_one(campaign):
 
 def _samples(tmp_path: Path, variant: str, surface: str = "estimated") -> str:
     state, samples = tmp_path / f"{variant}.state.json", tmp_path / f"{variant}.samples.json"
-    rl.cli("init", "--task", "test1", "--variant", variant, "--seed", "3", "--surface", surface, "--k", str(K),
-           "--out", str(state))
+    rl.cli(
+        "init",
+        "--task",
+        "test1",
+        "--variant",
+        variant,
+        "--seed",
+        "3",
+        "--surface",
+        surface,
+        "--k",
+        str(K),
+        "--out",
+        str(state),
+    )
     rl.cli("sample", "--state", str(state), "--out", str(samples))
     return str(samples)
 
@@ -71,8 +84,23 @@ def test_sl_arm_two_executes_the_reflection_of_arm_one_before_ik(tmp_path):
     for surface in ("estimated", "wrong"):
         path = _samples(tmp_path, "sl", surface)
         out = tmp_path / "traj.json"
-        subprocess.run([str(rl.CLI), "rl", "evaluate", "--task", "test1", "--samples", path, "--trajectories", "true",
-                        "--out", str(out)], check=True, capture_output=True)
+        subprocess.run(
+            [
+                str(rl.CLI),
+                "rl",
+                "evaluate",
+                "--task",
+                "test1",
+                "--samples",
+                path,
+                "--trajectories",
+                "true",
+                "--out",
+                str(out),
+            ],
+            check=True,
+            capture_output=True,
+        )
         plane = json.loads(Path(path).read_text())["surface"]["Plane"]
         n, d = plane["n"], plane["d"]
         worst = 0.0

@@ -1,6 +1,6 @@
 """The quintic reference: boundary conditions and analytic derivatives vs finite differences."""
-import numpy as np
 
+import numpy as np
 from skillfmu_validation.trajectories import quintic
 
 Q0 = np.array([0.1, -0.5, 1.0])

@@ -11,6 +11,7 @@ for reference. States: crosscheck.random_states (q uniform within the limits, v 
 
     PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.bench_pinocchio
 """
+
 from __future__ import annotations
 
 import json
@@ -47,8 +48,10 @@ def bench(name: str) -> dict:
     q, v, a = crosscheck.random_states(rob, STATES, 7000 + len(name))
     # Contiguous float64 copies so no state pays a conversion the others do not.
     q, v, a = ([np.ascontiguousarray(x[i]) for i in range(STATES)] for x in (q, v, a))
-    cases = {"rnea": (pin.rnea, [(model, data, q[i], v[i], a[i]) for i in range(STATES)]),
-             "crba": (pin.crba, [(model, data, q[i]) for i in range(STATES)])}
+    cases = {
+        "rnea": (pin.rnea, [(model, data, q[i], v[i], a[i]) for i in range(STATES)]),
+        "crba": (pin.crba, [(model, data, q[i]) for i in range(STATES)]),
+    }
     out = {}
     for label, (fn, args) in cases.items():
         _time(fn, args)  # warm-up
@@ -58,19 +61,29 @@ def bench(name: str) -> dict:
             t_empty = _time(_noop, args)
             per_call.append((t_fn - t_empty) / STATES)
             raw.append(t_fn / STATES)
-        out[label] = {"median_us_per_call": float(np.median(per_call) * 1e6),
-                      "min_us_per_call": float(np.min(per_call) * 1e6),
-                      "median_us_per_call_incl_loop": float(np.median(raw) * 1e6)}
-        print(f"pinocchio {name:5s} {label}: {out[label]['median_us_per_call']:.3f} us/call "
-              f"(loop overhead subtracted; {out[label]['median_us_per_call_incl_loop']:.3f} with it)", flush=True)
+        out[label] = {
+            "median_us_per_call": float(np.median(per_call) * 1e6),
+            "min_us_per_call": float(np.min(per_call) * 1e6),
+            "median_us_per_call_incl_loop": float(np.median(raw) * 1e6),
+        }
+        print(
+            f"pinocchio {name:5s} {label}: {out[label]['median_us_per_call']:.3f} us/call "
+            f"(loop overhead subtracted; {out[label]['median_us_per_call_incl_loop']:.3f} with it)",
+            flush=True,
+        )
     return out
 
 
 def main() -> int:
-    result = {"method": __doc__.split("Method: ")[1].split("\n\n")[0].replace("\n", " "),
-              "states": STATES, "repeats": REPEATS, "pinocchio": pin.__version__,
-              "python": platform.python_version(), "machine": platform.machine(),
-              "robots": {name: bench(name) for name in ("wam", "lwr4")}}
+    result = {
+        "method": __doc__.split("Method: ")[1].split("\n\n")[0].replace("\n", " "),
+        "states": STATES,
+        "repeats": REPEATS,
+        "pinocchio": pin.__version__,
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "robots": {name: bench(name) for name in ("wam", "lwr4")},
+    }
     OUT.parent.mkdir(parents=True, exist_ok=True)
     OUT.write_text(json.dumps(result, indent=2) + "\n")
     print(f"wrote {OUT}")

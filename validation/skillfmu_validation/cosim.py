@@ -8,6 +8,7 @@ Per communication step k (t_k = t_0 + k h, h = MuJoCo timestep):
     d.ctrl[:] = tau
     mj_step2                      integrates to t_{k+1} with that torque (zero-order hold)
 """
+
 from __future__ import annotations
 
 import time
@@ -38,8 +39,15 @@ class CosimResult:
         return (len(self.t) - 1) / self.wall_s
 
 
-def run(m: mujoco.MjModel, fmu: OpenFmu, q0: np.ndarray, q_ref: np.ndarray, qd_ref: np.ndarray,
-        gravity_ff: bool = True, progress_every: float | None = None) -> CosimResult:
+def run(
+    m: mujoco.MjModel,
+    fmu: OpenFmu,
+    q0: np.ndarray,
+    q_ref: np.ndarray,
+    qd_ref: np.ndarray,
+    gravity_ff: bool = True,
+    progress_every: float | None = None,
+) -> CosimResult:
     """q_ref, qd_ref: (N+1, n) sampled at t_k = k h. The FMU must already be initialized."""
     n, h = m.nu, m.opt.timestep
     steps = q_ref.shape[0] - 1
@@ -47,8 +55,9 @@ def run(m: mujoco.MjModel, fmu: OpenFmu, q0: np.ndarray, q_ref: np.ndarray, qd_r
     d.qpos[:] = q0
     gravity = GravityProbe(m)
 
-    inputs = fmu.port(indexed("q", n) + indexed("qd", n) + indexed("q_ref", n)
-                      + indexed("qd_ref", n) + indexed("tau_ff", n))
+    inputs = fmu.port(
+        indexed("q", n) + indexed("qd", n) + indexed("q_ref", n) + indexed("qd_ref", n) + indexed("tau_ff", n)
+    )
     outputs = fmu.port(indexed("tau", n))
     u = inputs.values
     sl_q, sl_qd, sl_r, sl_rd, sl_ff = (slice(i * n, (i + 1) * n) for i in range(5))

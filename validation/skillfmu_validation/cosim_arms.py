@@ -6,6 +6,7 @@ tau_ff = 0: gravity compensation is the FMU's own nominal model (parameter `robo
 given in plant dof order, shape (N+1, nv). The flange position of every arm is logged per step
 (from mj_step1's kinematics, i.e. at t_k) for the drift measurements.
 """
+
 from __future__ import annotations
 
 import time
@@ -44,8 +45,16 @@ class ArmsResult:
         return (len(self.t) - 1) / self.wall_s
 
 
-def run(m: mujoco.MjModel, arms: list[ArmIo], q0: np.ndarray, q_ref: np.ndarray, qd_ref: np.ndarray,
-        progress_every: float | None = None, label: str = "", substeps: int = 1) -> ArmsResult:
+def run(
+    m: mujoco.MjModel,
+    arms: list[ArmIo],
+    q0: np.ndarray,
+    q_ref: np.ndarray,
+    qd_ref: np.ndarray,
+    progress_every: float | None = None,
+    label: str = "",
+    substeps: int = 1,
+) -> ArmsResult:
     """substeps > 1: the plant integrates `substeps` MuJoCo steps of m.opt.timestep per controller
     step h = substeps * m.opt.timestep with the torque held (to measure the integrator's share of a
     plant-to-plant difference)."""
@@ -55,8 +64,9 @@ def run(m: mujoco.MjModel, arms: list[ArmIo], q0: np.ndarray, q_ref: np.ndarray,
     io = []
     for a in arms:
         n = len(a.dof)
-        inp = a.fmu.port(indexed("q", n) + indexed("qd", n) + indexed("q_ref", n) + indexed("qd_ref", n)
-                         + indexed("tau_ff", n))
+        inp = a.fmu.port(
+            indexed("q", n) + indexed("qd", n) + indexed("q_ref", n) + indexed("qd_ref", n) + indexed("tau_ff", n)
+        )
         inp.values[:] = 0.0  # tau_ff stays 0 for the whole run
         io.append((a, n, inp, a.fmu.port(indexed("tau", n))))
 
@@ -71,8 +81,8 @@ def run(m: mujoco.MjModel, arms: list[ArmIo], q0: np.ndarray, q_ref: np.ndarray,
         t = t_log[k]
         for a, n, inp, out in io:
             u = inp.values
-            u[:n], u[n:2 * n] = d.qpos[a.dof], d.qvel[a.dof]
-            u[2 * n:3 * n], u[3 * n:4 * n] = q_ref[k, a.dof], qd_ref[k, a.dof]
+            u[:n], u[n : 2 * n] = d.qpos[a.dof], d.qvel[a.dof]
+            u[2 * n : 3 * n], u[3 * n : 4 * n] = q_ref[k, a.dof], qd_ref[k, a.dof]
             inp.set(a.fmu.fmu)
             a.fmu.fmu.fmi2DoStep(a.fmu.fmu.component, t, h, fmi2True)
             d.ctrl[a.actuators] = out.get(a.fmu.fmu)
@@ -82,8 +92,10 @@ def run(m: mujoco.MjModel, arms: list[ArmIo], q0: np.ndarray, q_ref: np.ndarray,
         for _ in range(substeps - 1):
             mujoco.mj_step(m, d)
         if next_report is not None and t + h >= next_report - 1e-12:
-            print(f"  {label}t = {t + h:5.2f} s   max|q_ref - q| = {np.abs(q_ref[k + 1] - d.qpos).max():.3e} rad",
-                  flush=True)
+            print(
+                f"  {label}t = {t + h:5.2f} s   max|q_ref - q| = {np.abs(q_ref[k + 1] - d.qpos).max():.3e} rad",
+                flush=True,
+            )
             next_report += progress_every
     wall = time.perf_counter() - wall0
     q_log[steps], qd_log[steps], tau_log[steps] = d.qpos, d.qvel, tau_log[steps - 1]

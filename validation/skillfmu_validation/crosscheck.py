@@ -9,6 +9,7 @@ Frame i (i < n) of the DH chain is the origin of body i+1 before its joint rotat
 times Rz(-q_{i+1}) (mjcf.py / urdf.py body layout); frame n is body n times its constant child
 placement Tz(d_n) Tx(a_n) Rx(alpha_n).
 """
+
 from __future__ import annotations
 
 import mujoco

@@ -2,6 +2,7 @@
 
 T_i = Rz(q_i + theta_offset_i) Tz(d_i) Tx(a_i) Rx(alpha_i)
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -34,10 +35,12 @@ def homogeneous(R: np.ndarray, p) -> np.ndarray:
 
 def link_transform(theta: float, d: float, a: float, alpha: float) -> np.ndarray:
     """Rz(theta) Tz(d) Tx(a) Rx(alpha), multiplied out from the definition."""
-    return (homogeneous(rot_z(theta), np.zeros(3))
-            @ homogeneous(np.eye(3), [0.0, 0.0, d])
-            @ homogeneous(np.eye(3), [a, 0.0, 0.0])
-            @ homogeneous(rot_x(alpha), np.zeros(3)))
+    return (
+        homogeneous(rot_z(theta), np.zeros(3))
+        @ homogeneous(np.eye(3), [0.0, 0.0, d])
+        @ homogeneous(np.eye(3), [a, 0.0, 0.0])
+        @ homogeneous(rot_x(alpha), np.zeros(3))
+    )
 
 
 def forward(robot, q) -> list[np.ndarray]:

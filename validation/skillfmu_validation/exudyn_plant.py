@@ -16,6 +16,7 @@ Model (exudyn's own conversions, none of ours):
   * integrator: exudyn's implicit generalized-alpha (spectral radius 0.9, full Newton per step to
     1e-12), fixed step h, initial acceleration 0 (run() says why); gravity -9.81 z.
 """
+
 from __future__ import annotations
 
 import time
@@ -50,17 +51,29 @@ def build(robot, q0):
 
     base = robot.raw["base"]
     if any(abs(float(x)) > 0.0 for x in base["rpy"]):
-        raise NotImplementedError(f"{robot.name}: exudyn KinematicTree supports a translated base only, "
-                                  f"not rpy = {base['rpy']}")
+        raise NotImplementedError(
+            f"{robot.name}: exudyn KinematicTree supports a translated base only, not rpy = {base['rpy']}"
+        )
     if any(j.theta_offset != 0.0 for j in robot.joints):
         raise NotImplementedError(f"{robot.name}: theta_offset != 0 is not handled")
     base_ht = np.eye(4)
     base_ht[:3, 3] = base["xyz"]
-    ex_robot = Robot(gravity=[0.0, 0.0, -9.81], base=RobotBase(HT=base_ht), tool=RobotTool(HT=np.eye(4)),
-                     referenceConfiguration=[0.0] * robot.n)
+    ex_robot = Robot(
+        gravity=[0.0, 0.0, -9.81],
+        base=RobotBase(HT=base_ht),
+        tool=RobotTool(HT=np.eye(4)),
+        referenceConfiguration=[0.0] * robot.n,
+    )
     for j in robot.joints:
-        ex_robot.AddLink(RobotLink(mass=j.link.mass, COM=j.link.com, inertia=j.link.inertia,
-                                   localHT=StdDH2HT([0.0, j.d, j.a, j.alpha]), jointType="Rz"))
+        ex_robot.AddLink(
+            RobotLink(
+                mass=j.link.mass,
+                COM=j.link.com,
+                inertia=j.link.inertia,
+                localHT=StdDH2HT([0.0, j.d, j.a, j.alpha]),
+                jointType="Rz",
+            )
+        )
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     tree = ex_robot.CreateKinematicTree(mbs)
@@ -69,23 +82,31 @@ def build(robot, q0):
     mbs.SetObjectParameter(obj, "jointForceVector", [0.0] * robot.n)
     arm = robot.array("armature")
     if arm.any():
-        mbs.AddObject(ObjectGenericODE2(nodeNumbers=[node], massMatrix=np.diag(arm),
-                                        stiffnessMatrix=np.zeros((robot.n, robot.n)),
-                                        dampingMatrix=np.zeros((robot.n, robot.n)), forceVector=[0.0] * robot.n))
+        mbs.AddObject(
+            ObjectGenericODE2(
+                nodeNumbers=[node],
+                massMatrix=np.diag(arm),
+                stiffnessMatrix=np.zeros((robot.n, robot.n)),
+                dampingMatrix=np.zeros((robot.n, robot.n)),
+                forceVector=[0.0] * robot.n,
+            )
+        )
     mbs.Assemble()
     return SC, mbs, node, obj
 
 
-def run(robot, fmu: OpenFmu, q0, q_ref: np.ndarray, qd_ref: np.ndarray, h: float = 1e-3,
-        substeps: int = 1) -> ExudynResult:
+def run(
+    robot, fmu: OpenFmu, q0, q_ref: np.ndarray, qd_ref: np.ndarray, h: float = 1e-3, substeps: int = 1
+) -> ExudynResult:
     """Lock-step with an initialized FMU whose tau_ff input stays 0. q_ref, qd_ref: (N+1, n) at t_k = k h.
     substeps > 1: exudyn integrates with h / substeps, the FMU torque held over each h."""
     import exudyn as exu
 
     n, steps = robot.n, q_ref.shape[0] - 1
     SC, mbs, node, obj = build(robot, q0)
-    inputs = fmu.port(indexed("q", n) + indexed("qd", n) + indexed("q_ref", n) + indexed("qd_ref", n)
-                      + indexed("tau_ff", n))
+    inputs = fmu.port(
+        indexed("q", n) + indexed("qd", n) + indexed("q_ref", n) + indexed("qd_ref", n) + indexed("tau_ff", n)
+    )
     inputs.values[:] = 0.0
     outputs = fmu.port(indexed("tau", n))
     u = inputs.values
@@ -105,7 +126,7 @@ def run(robot, fmu: OpenFmu, q0, q_ref: np.ndarray, qd_ref: np.ndarray, h: float
             return True
         q = mbs_.GetNodeOutput(node, coord)
         qd = mbs_.GetNodeOutput(node, coord_t)
-        u[:n], u[n:2 * n], u[2 * n:3 * n], u[3 * n:4 * n] = q, qd, q_ref[k], qd_ref[k]
+        u[:n], u[n : 2 * n], u[2 * n : 3 * n], u[3 * n : 4 * n] = q, qd, q_ref[k], qd_ref[k]
         inputs.set(fmu.fmu)
         fmu.fmu.fmi2DoStep(fmu.fmu.component, t_log[k], h, fmi2True)
         tau = outputs.get(fmu.fmu).copy()

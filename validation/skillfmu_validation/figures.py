@@ -1,4 +1,5 @@
 """Matplotlib figures of co-simulation results (Agg backend: no display needed)."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -71,8 +72,9 @@ def arms_joints(t, q, q_ref, arms: dict[str, np.ndarray], path: Path, title: str
     return path
 
 
-def series(t, curves: dict[str, np.ndarray], ylabel: str, path: Path, title: str, log: bool = False,
-           bound: float | None = None) -> Path:
+def series(
+    t, curves: dict[str, np.ndarray], ylabel: str, path: Path, title: str, log: bool = False, bound: float | None = None
+) -> Path:
     """Several scalar time series on one axis (e.g. flange drift of each arm); optional bound line."""
     fig, ax = plt.subplots(figsize=(9, 4))
     for i, (label, y) in enumerate(curves.items()):

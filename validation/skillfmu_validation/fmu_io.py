@@ -3,6 +3,7 @@
 Value references always come from the .fmu's own modelDescription.xml, never from constants here,
 so a renumbered variable table cannot silently connect the wrong signal.
 """
+
 from __future__ import annotations
 
 import shutil

@@ -23,6 +23,7 @@ gradually, so the DMP can run past the goal before the critically damped spring 
 Errors are therefore computed over the demonstration's duration only; the end-point error at t = τ,
 the overshoot past the goal after τ and the error at the end of a 3 τ rollout are reported separately.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -41,9 +42,9 @@ with contextlib.redirect_stdout(io.StringIO()):  # the package prints its data p
 
 NAMES = sorted(_lasa_dataset.NAMES_)
 N_DEMOS = 7
-DT = 1e-3              # rollout step [s]
-SETTLE = 3.0           # rollouts run for SETTLE · τ to measure overshoot and convergence
-N_NORM = 500           # samples of the normalised-time grid s ∈ [0, 1]
+DT = 1e-3  # rollout step [s]
+SETTLE = 3.0  # rollouts run for SETTLE · τ to measure overshoot and convergence
+N_NORM = 500  # samples of the normalised-time grid s ∈ [0, 1]
 APPROACH_FRACTION = 0.05  # the approach direction: the demonstration's last 5 % of samples
 
 
@@ -55,8 +56,7 @@ class Demo:
 
 def demos(name: str) -> list[Demo]:
     data = getattr(_lasa.DataSet, name)
-    return [Demo(np.asarray(d.t[0], float) - float(d.t[0, 0]), np.asarray(d.pos, float).T / 1000.0)
-            for d in data.demos]
+    return [Demo(np.asarray(d.t[0], float) - float(d.t[0, 0]), np.asarray(d.pos, float).T / 1000.0) for d in data.demos]
 
 
 def extent_m(ds: list[Demo]) -> float:
@@ -80,10 +80,12 @@ def goal_behaviour(t: np.ndarray, p: np.ndarray, tau: float, goal: np.ndarray, a
     d = p[after] - goal
     along = d @ approach
     p_tau = skills.interp_rows(np.array([tau]), t, p)[0]
-    return {"endpoint_error_m": float(np.linalg.norm(p_tau - goal)),
-            "overshoot_m": float(max(0.0, along.max())),
-            "max_distance_after_tau_m": float(np.linalg.norm(d, axis=1).max()),
-            "final_error_m": float(np.linalg.norm(p[-1] - goal))}
+    return {
+        "endpoint_error_m": float(np.linalg.norm(p_tau - goal)),
+        "overshoot_m": float(max(0.0, along.max())),
+        "max_distance_after_tau_m": float(np.linalg.norm(d, axis=1).max()),
+        "final_error_m": float(np.linalg.norm(p[-1] - goal)),
+    }
 
 
 def approach_direction(d: Demo) -> np.ndarray:
@@ -105,8 +107,13 @@ def lwr_single(name: str, work: Path, demo: int = 0, basis: int = 50) -> dict:
     p = _positions(r)
     rep = skills.interp_rows(d.t, r["t"], p)
     err = np.linalg.norm(rep - d.p, axis=1)
-    out = {"tau_s": tau, "rms_m": float(np.sqrt(np.mean(err ** 2))), "max_m": float(err.max()),
-           "extent_m": extent_m([d]), **goal_behaviour(r["t"], p, tau, d.p[-1], approach_direction(d))}
+    out = {
+        "tau_s": tau,
+        "rms_m": float(np.sqrt(np.mean(err**2))),
+        "max_m": float(err.max()),
+        "extent_m": extent_m([d]),
+        **goal_behaviour(r["t"], p, tau, d.p[-1], approach_direction(d)),
+    }
     out["rms_over_extent"] = out["rms_m"] / out["extent_m"]
     out["_trajectory"] = (r["t"], p)
     return out
@@ -128,21 +135,28 @@ def gpr_all(name: str, work: Path, gpr_support: int | None = None) -> dict:
     r = skills.rollout(work / f"{name}_gpr.json", work / f"{name}_gpr_rollout.csv", dt=DT, duration=SETTLE * tau)
     p = _positions(r)
     s = np.linspace(0.0, 1.0, N_NORM)
-    demo_s = np.stack([normalised(d, s) for d in ds])           # (7, N, 2)
+    demo_s = np.stack([normalised(d, s) for d in ds])  # (7, N, 2)
     mean = demo_s.mean(axis=0)
     rep = skills.interp_rows(s * tau, r["t"], p)
     rms = lambda a, b: float(np.sqrt(np.mean(np.sum((a - b) ** 2, axis=-1))))  # noqa: E731
     per_demo = [rms(rep, demo_s[i]) for i in range(len(ds))]
     each = np.sqrt(np.mean(np.sum((demo_s - mean) ** 2, axis=-1), axis=1))  # every demo's RMS to the mean
-    spread = float(np.sqrt(np.mean(each ** 2)))
+    spread = float(np.sqrt(np.mean(each**2)))
     goal = np.array(model["joints"]["spec"]["goal"])
-    out = {"tau_s": tau, "medoid": medoid, "extent_m": extent_m(ds),
-           "rms_vs_mean_m": rms(rep, mean), "rms_vs_medoid_m": per_demo[medoid],
-           "rms_vs_demos_mean_m": float(np.mean(per_demo)), "rms_vs_demos_m": per_demo,
-           "inter_demo_spread_m": spread, "max_demo_rms_to_mean_m": float(each.max()),
-           "support": len(model["joints"]["forcing"]["support"]["phase"]),
-           "hyper": model["joints"]["forcing"]["hyper"],
-           **goal_behaviour(r["t"], p, tau, goal, approach_direction(ds[medoid]))}
+    out = {
+        "tau_s": tau,
+        "medoid": medoid,
+        "extent_m": extent_m(ds),
+        "rms_vs_mean_m": rms(rep, mean),
+        "rms_vs_medoid_m": per_demo[medoid],
+        "rms_vs_demos_mean_m": float(np.mean(per_demo)),
+        "rms_vs_demos_m": per_demo,
+        "inter_demo_spread_m": spread,
+        "max_demo_rms_to_mean_m": float(each.max()),
+        "support": len(model["joints"]["forcing"]["support"]["phase"]),
+        "hyper": model["joints"]["forcing"]["hyper"],
+        **goal_behaviour(r["t"], p, tau, goal, approach_direction(ds[medoid])),
+    }
     out["rms_vs_mean_over_spread"] = out["rms_vs_mean_m"] / spread
     out["rms_vs_mean_over_max_demo"] = out["rms_vs_mean_m"] / out["max_demo_rms_to_mean_m"]
     out["_mean"] = mean
@@ -151,20 +165,26 @@ def gpr_all(name: str, work: Path, gpr_support: int | None = None) -> dict:
     return out
 
 
-def evaluate(names: list[str], work: Path, workers: int = 4, progress=print, lwr_basis: int = 50,
-             gpr_support: int | None = None) -> dict[str, dict]:
+def evaluate(
+    names: list[str], work: Path, workers: int = 4, progress=print, lwr_basis: int = 50, gpr_support: int | None = None
+) -> dict[str, dict]:
     """Both models for every shape in `names` (one CLI process each, `workers` at a time)."""
+
     def one(name):
-        return name, {"lwr": lwr_single(name, work / name, basis=lwr_basis),
-                      "gpr": gpr_all(name, work / name, gpr_support=gpr_support)}
+        return name, {
+            "lwr": lwr_single(name, work / name, basis=lwr_basis),
+            "gpr": gpr_all(name, work / name, gpr_support=gpr_support),
+        }
 
     results = {}
     with ThreadPoolExecutor(max_workers=workers) as pool:
         for k, (name, res) in enumerate(pool.map(one, names), 1):
             results[name] = res
             if progress:
-                progress(f"[lasa] {k:2d}/{len(names)} {name:18s} LWR rms {res['lwr']['rms_m'] * 1e3:6.3f} mm "
-                         f"({res['lwr']['rms_over_extent'] * 100:5.2f} % of extent) | GPR rms vs mean "
-                         f"{res['gpr']['rms_vs_mean_m'] * 1e3:6.3f} mm, demo spread "
-                         f"{res['gpr']['inter_demo_spread_m'] * 1e3:6.3f} mm")
+                progress(
+                    f"[lasa] {k:2d}/{len(names)} {name:18s} LWR rms {res['lwr']['rms_m'] * 1e3:6.3f} mm "
+                    f"({res['lwr']['rms_over_extent'] * 100:5.2f} % of extent) | GPR rms vs mean "
+                    f"{res['gpr']['rms_vs_mean_m'] * 1e3:6.3f} mm, demo spread "
+                    f"{res['gpr']['inter_demo_spread_m'] * 1e3:6.3f} mm"
+                )
     return results

@@ -18,6 +18,7 @@ Physics choices:
     (the WAM manual states only an arm-level 'total joint friction 3 Nm', no per-joint split).
   * <motor> actuators with gear 1, ctrlrange = forcerange = +-continuous torque limit.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -82,8 +83,10 @@ def arm_lines(robot: Robot, prefix: str = "", frictionloss=None, indent: str = "
         indent += "  "
     R_fl = rot_x(robot.joints[-1].alpha) @ rpy_matrix(robot.flange_rpy)
     p_fl = pos + rot_x(robot.joints[-1].alpha) @ robot.flange_xyz
-    lines.append(f'{indent}<site name="{prefix}flange" pos="{_f(p_fl)}" quat="{_f(_quat_from_matrix(R_fl))}" size="0.01"/>')
-    for i in range(n):
+    lines.append(
+        f'{indent}<site name="{prefix}flange" pos="{_f(p_fl)}" quat="{_f(_quat_from_matrix(R_fl))}" size="0.01"/>'
+    )
+    for _ in range(n):
         indent = indent[:-2]
         lines.append(f"{indent}</body>")
     return lines
@@ -106,10 +109,10 @@ def header(name: str, timestep: float) -> list[str]:
         '  <compiler angle="radian" inertiafromgeom="false" autolimits="false"/>',
         f'  <option timestep="{timestep!r}" gravity="0 0 -9.81" integrator="implicitfast">',
         '    <flag contact="disable"/>',
-        '  </option>',
-        '  <default>',
+        "  </option>",
+        "  <default>",
         '    <geom contype="0" conaffinity="0" group="1" rgba="0.7 0.7 0.75 1"/>',
-        '  </default>',
+        "  </default>",
     ]
 
 

@@ -1,4 +1,5 @@
 """Repository locations, resolved from this file so the package works from any working directory."""
+
 import os
 from pathlib import Path
 

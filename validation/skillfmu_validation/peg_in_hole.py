@@ -35,6 +35,7 @@ inertial wrench compensated; a real F/T sensor compensates at least the weight t
 in world axes about the flange origin: the `f_ext`/`m_ext` convention of ARCHITECTURE.md ("wrench
 applied to the robot's tool, base frame"), the F of equations.md §E.4.
 """
+
 from __future__ import annotations
 
 import math
@@ -73,36 +74,52 @@ MIRROR = -np.ones(N_ARM)
 @dataclass(frozen=True)
 class Scene:
     """Scene parameters (m, kg, rad). Validation in __post_init__ names the field and value."""
-    peg_radius: float = 0.015            # 15 mm solid cylinder
-    peg_length: float = 0.100            # flange face to flat tip
-    clearance: float = 0.0005            # radial, bore inradius minus peg radius
-    chamfer: float = 0.003               # radial width of the tube's entry chamfer
-    chamfer_angle: float = math.pi / 4   # chamfer face angle from the bore axis (45 deg: 3 mm x 45 deg)
-    insertion_depth: float = 0.040       # target depth of the peg tip below the tube mouth
-    bottom_gap: float = 0.005            # free bore below the target depth before the bottom plate
-    wall: float = 0.006                  # radial tube wall thickness
-    bottom: float = 0.005                # bottom plate thickness (on arm 2's flange)
-    n_sides: int = 12                    # polygon of the bore (multiple of 4: flats face the slot)
-    misalignment: float = 0.001          # tube axis offset from arm 2's flange z axis (0 ... 3 mm)
-    misalignment_dir: float = 0.0        # direction of the offset: angle about flange z from flange x
+
+    peg_radius: float = 0.015  # 15 mm solid cylinder
+    peg_length: float = 0.100  # flange face to flat tip
+    clearance: float = 0.0005  # radial, bore inradius minus peg radius
+    chamfer: float = 0.003  # radial width of the tube's entry chamfer
+    chamfer_angle: float = math.pi / 4  # chamfer face angle from the bore axis (45 deg: 3 mm x 45 deg)
+    insertion_depth: float = 0.040  # target depth of the peg tip below the tube mouth
+    bottom_gap: float = 0.005  # free bore below the target depth before the bottom plate
+    wall: float = 0.006  # radial tube wall thickness
+    bottom: float = 0.005  # bottom plate thickness (on arm 2's flange)
+    n_sides: int = 12  # polygon of the bore (multiple of 4: flats face the slot)
+    misalignment: float = 0.001  # tube axis offset from arm 2's flange z axis (0 ... 3 mm)
+    misalignment_dir: float = 0.0  # direction of the offset: angle about flange z from flange x
     peg_mass: float = 0.3
     tube_mass: float = 0.4
-    friction: float = 0.3                # Coulomb, all part pairs (dry steel on aluminium is 0.3-0.6)
+    friction: float = 0.3  # Coulomb, all part pairs (dry steel on aluminium is 0.3-0.6)
     centre: tuple[float, float, float] = (0.45, 0.0, 0.90)  # world point on the axis, midway between
     #                                     the flanges at the start configuration
-    fixture_drop: float = 0.060          # slot seat axis below the insertion axis
-    fixture_clearance: float = 0.001     # per side between the tube's flats and the slot walls
-    fixture_chamfer: float = 0.004       # 45 deg chamfer at both top edges of the slot
-    fixture_slot_depth: float = 0.020    # slot wall height above its floor
-    fixture_length: float = 0.040        # along the axis (the slot is open at both ends)
-    fixture_side: float = 0.030          # material beside the slot, each side
-    fixture_base: float = 0.020          # material below the slot floor
+    fixture_drop: float = 0.060  # slot seat axis below the insertion axis
+    fixture_clearance: float = 0.001  # per side between the tube's flats and the slot walls
+    fixture_chamfer: float = 0.004  # 45 deg chamfer at both top edges of the slot
+    fixture_slot_depth: float = 0.020  # slot wall height above its floor
+    fixture_length: float = 0.040  # along the axis (the slot is open at both ends)
+    fixture_side: float = 0.030  # material beside the slot, each side
+    fixture_base: float = 0.020  # material below the slot floor
     timestep: float = 0.001
 
     def __post_init__(self):
-        positive = ("peg_radius", "peg_length", "clearance", "insertion_depth", "bottom_gap", "wall",
-                    "bottom", "peg_mass", "tube_mass", "fixture_drop", "fixture_clearance",
-                    "fixture_slot_depth", "fixture_length", "fixture_side", "fixture_base", "timestep")
+        positive = (
+            "peg_radius",
+            "peg_length",
+            "clearance",
+            "insertion_depth",
+            "bottom_gap",
+            "wall",
+            "bottom",
+            "peg_mass",
+            "tube_mass",
+            "fixture_drop",
+            "fixture_clearance",
+            "fixture_slot_depth",
+            "fixture_length",
+            "fixture_side",
+            "fixture_base",
+            "timestep",
+        )
         for name in positive:
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0):
@@ -112,26 +129,39 @@ class Scene:
             if not (np.isfinite(v) and v >= 0):
                 raise ValueError(f"Scene.{name} = {v!r}: must be finite and >= 0")
         if not (0 < self.chamfer_angle < math.radians(80)):
-            raise ValueError(f"Scene.chamfer_angle = {self.chamfer_angle!r} rad: must be in (0, 80 deg); "
-                             "a flatter chamfer is no guide")
+            raise ValueError(
+                f"Scene.chamfer_angle = {self.chamfer_angle!r} rad: must be in (0, 80 deg); "
+                "a flatter chamfer is no guide"
+            )
         if self.chamfer >= self.wall:
-            raise ValueError(f"Scene.chamfer = {self.chamfer!r} m: must be smaller than Scene.wall = "
-                             f"{self.wall!r} m (the chamfer would cut through the tube wall)")
+            raise ValueError(
+                f"Scene.chamfer = {self.chamfer!r} m: must be smaller than Scene.wall = "
+                f"{self.wall!r} m (the chamfer would cut through the tube wall)"
+            )
         if self.chamfer_depth >= self.insertion_depth:
-            raise ValueError(f"Scene.chamfer = {self.chamfer!r} m at {self.chamfer_angle!r} rad: axial "
-                             f"length {self.chamfer_depth!r} m must be < insertion_depth = {self.insertion_depth!r} m")
+            raise ValueError(
+                f"Scene.chamfer = {self.chamfer!r} m at {self.chamfer_angle!r} rad: axial "
+                f"length {self.chamfer_depth!r} m must be < insertion_depth = {self.insertion_depth!r} m"
+            )
         if self.n_sides < 8 or self.n_sides % 4:
-            raise ValueError(f"Scene.n_sides = {self.n_sides!r}: must be a multiple of 4 and >= 8 (flats "
-                             "must face the fixture's floor and walls; fewer sides is no round bore)")
+            raise ValueError(
+                f"Scene.n_sides = {self.n_sides!r}: must be a multiple of 4 and >= 8 (flats "
+                "must face the fixture's floor and walls; fewer sides is no round bore)"
+            )
         if self.misalignment >= self.wall:
-            raise ValueError(f"Scene.misalignment = {self.misalignment!r} m: must be < Scene.wall = "
-                             f"{self.wall!r} m (the tube would leave its own flange)")
+            raise ValueError(
+                f"Scene.misalignment = {self.misalignment!r} m: must be < Scene.wall = "
+                f"{self.wall!r} m (the tube would leave its own flange)"
+            )
         if self.fixture_chamfer >= self.fixture_side:
-            raise ValueError(f"Scene.fixture_chamfer = {self.fixture_chamfer!r} m: must be < fixture_side = "
-                             f"{self.fixture_side!r} m")
+            raise ValueError(
+                f"Scene.fixture_chamfer = {self.fixture_chamfer!r} m: must be < fixture_side = {self.fixture_side!r} m"
+            )
         if self.fixture_chamfer >= self.fixture_slot_depth:
-            raise ValueError(f"Scene.fixture_chamfer = {self.fixture_chamfer!r} m: must be < "
-                             f"fixture_slot_depth = {self.fixture_slot_depth!r} m")
+            raise ValueError(
+                f"Scene.fixture_chamfer = {self.fixture_chamfer!r} m: must be < "
+                f"fixture_slot_depth = {self.fixture_slot_depth!r} m"
+            )
         if len(self.centre) != 3 or not np.all(np.isfinite(self.centre)):
             raise ValueError(f"Scene.centre = {self.centre!r}: must be 3 finite coordinates")
 
@@ -170,11 +200,18 @@ class Scene:
 
 # ---------------------------------------------------------------- quaternions (w, x, y, z), numpy
 
+
 def quat_mul(a, b) -> np.ndarray:
     aw, ax, ay, az = a
     bw, bx, by, bz = b
-    return np.array([aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw])
+    return np.array(
+        [
+            aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+        ]
+    )
 
 
 def quat_conj(q) -> np.ndarray:
@@ -246,6 +283,7 @@ def scene_absolute_relative(poses) -> dict:
 
 # ---------------------------------------------------------------- model generation
 
+
 def _f(x) -> str:
     return " ".join(repr(float(v)) for v in np.atleast_1d(x))
 
@@ -263,15 +301,14 @@ def _zrot_quat(phi: float) -> np.ndarray:
 
 def _cylinder_inertia(m: float, r_in: float, r_out: float, length: float) -> list[float]:
     """Diagonal inertia about the COM of a uniform (hollow) cylinder along z."""
-    ixx = m / 12.0 * (3 * (r_in ** 2 + r_out ** 2) + length ** 2)
-    return [ixx, ixx, 0.5 * m * (r_in ** 2 + r_out ** 2)]
+    ixx = m / 12.0 * (3 * (r_in**2 + r_out**2) + length**2)
+    return [ixx, ixx, 0.5 * m * (r_in**2 + r_out**2)]
 
 
 def _tool_body(link7: ET.Element, flange: ET.Element, prefix: str, name: str) -> ET.Element:
     """A body at the flange pose inside link 7 (a weld: no joint) with the F/T site at its origin.
     A separate body is what lets MuJoCo's force/torque sensor measure link 7 -> tool."""
-    body = ET.SubElement(link7, "body", {"name": prefix + name, "pos": flange.get("pos"),
-                                         "quat": flange.get("quat")})
+    body = ET.SubElement(link7, "body", {"name": prefix + name, "pos": flange.get("pos"), "quat": flange.get("quat")})
     ET.SubElement(body, "site", {"name": prefix + "ft", "pos": "0 0 0", "size": "0.005"})
     return body
 
@@ -279,8 +316,15 @@ def _tool_body(link7: ET.Element, flange: ET.Element, prefix: str, name: str) ->
 def _add_peg(body: ET.Element, s: Scene):
     """Solid cylinder from the flange face (z = 0) to the tip (z = peg_length); site arm1.peg_tip."""
     L = s.peg_length
-    ET.SubElement(body, "inertial", {"pos": _f([0, 0, L / 2]), "mass": repr(s.peg_mass),
-                                     "diaginertia": _f(_cylinder_inertia(s.peg_mass, 0.0, s.peg_radius, L))})
+    ET.SubElement(
+        body,
+        "inertial",
+        {
+            "pos": _f([0, 0, L / 2]),
+            "mass": repr(s.peg_mass),
+            "diaginertia": _f(_cylinder_inertia(s.peg_mass, 0.0, s.peg_radius, L)),
+        },
+    )
     _geom(body, "peg", "cylinder", [s.peg_radius, L / 2], [0, 0, L / 2], rgba="0.85 0.55 0.2 1")
     ET.SubElement(body, "site", {"name": "arm1.peg_tip", "pos": _f([0, 0, L]), "size": "0.003"})
 
@@ -297,9 +341,15 @@ def _add_tube(body: ET.Element, s: Scene):
     n, R, t, w, a = s.n_sides, s.bore_radius, s.wall, s.chamfer, s.chamfer_angle
     h, zm, o = s.chamfer_depth, s.tube_length, s.tube_offset
     half_side = (R + t) * math.tan(math.pi / n)
-    ET.SubElement(body, "inertial", {
-        "pos": _f(o + [0, 0, zm / 2]), "mass": repr(s.tube_mass),
-        "diaginertia": _f(_cylinder_inertia(s.tube_mass, R, R + t, zm))})  # thick-walled tube approximation
+    ET.SubElement(
+        body,
+        "inertial",
+        {
+            "pos": _f(o + [0, 0, zm / 2]),
+            "mass": repr(s.tube_mass),
+            "diaginertia": _f(_cylinder_inertia(s.tube_mass, R, R + t, zm)),
+        },
+    )  # thick-walled tube approximation
     # Bottom plate as a 12-gon prism would need n boxes; a cylinder inscribed in the outer polygon does
     # (only the peg's flat tip can touch it, after over-inserting by bottom_gap).
     _geom(body, "tube_bottom", "cylinder", [R + t, s.bottom / 2], o + [0, 0, s.bottom / 2])
@@ -307,19 +357,37 @@ def _add_tube(body: ET.Element, s: Scene):
     for k in range(n):
         phi = 2 * math.pi * k / n
         e = np.array([math.cos(phi), math.sin(phi), 0.0])
-        _geom(body, f"tube_wall{k}", "box", [t / 2, half_side, straight / 2],
-              o + (R + t / 2) * e + [0, 0, s.bottom + straight / 2], _zrot_quat(phi))
+        _geom(
+            body,
+            f"tube_wall{k}",
+            "box",
+            [t / 2, half_side, straight / 2],
+            o + (R + t / 2) * e + [0, 0, s.bottom + straight / 2],
+            _zrot_quat(phi),
+        )
         if w > 0:
-            _geom(body, f"tube_upper{k}", "box", [(t - w) / 2, half_side, h / 2],
-                  o + (R + w + (t - w) / 2) * e + [0, 0, zm - h / 2], _zrot_quat(phi))
+            _geom(
+                body,
+                f"tube_upper{k}",
+                "box",
+                [(t - w) / 2, half_side, h / 2],
+                o + (R + w + (t - w) / 2) * e + [0, 0, zm - h / 2],
+                _zrot_quat(phi),
+            )
             tau = (t - w) / math.cos(a)
             slant = w / math.sin(a)
             tang = np.array([-math.sin(phi), math.cos(phi), 0.0])
-            up = math.sin(a) * e + math.cos(a) * np.array([0, 0, 1.0])   # along the face, to the mouth
+            up = math.sin(a) * e + math.cos(a) * np.array([0, 0, 1.0])  # along the face, to the mouth
             out = math.cos(a) * e - math.sin(a) * np.array([0, 0, 1.0])  # into the material
             face_mid = o + (R + w / 2) * e + [0, 0, zm - h / 2]
-            _geom(body, f"tube_chamfer{k}", "box", [half_side, slant / 2, tau / 2], face_mid + tau / 2 * out,
-                  mat_to_quat(np.column_stack([tang, up, out])))
+            _geom(
+                body,
+                f"tube_chamfer{k}",
+                "box",
+                [half_side, slant / 2, tau / 2],
+                face_mid + tau / 2 * out,
+                mat_to_quat(np.column_stack([tang, up, out])),
+            )
     ET.SubElement(body, "site", {"name": "arm2.tube_mouth", "pos": _f(o + [0, 0, zm]), "size": "0.003"})
 
 
@@ -344,22 +412,50 @@ def _add_fixture(world: ET.Element, s: Scene):
     wb = half_gap + side  # outer half width
     _geom(body, "fixture_base", "box", [wb, hl, s.fixture_base / 2], [0, 0, z0 - s.fixture_base / 2], cls="fixture")
     for sign, nm in ((1, "pos"), (-1, "neg")):
-        _geom(body, f"fixture_wall_{nm}", "box", [side / 2, hl, (hd - ch) / 2],
-              [sign * (half_gap + side / 2), 0, z0 + (hd - ch) / 2], cls="fixture")
+        _geom(
+            body,
+            f"fixture_wall_{nm}",
+            "box",
+            [side / 2, hl, (hd - ch) / 2],
+            [sign * (half_gap + side / 2), 0, z0 + (hd - ch) / 2],
+            cls="fixture",
+        )
         # Upper wall part beside the chamfer plus the 45 deg chamfer box (same construction as the tube's):
-        _geom(body, f"fixture_upper_{nm}", "box", [(side - ch) / 2, hl, ch / 2],
-              [sign * (half_gap + ch + (side - ch) / 2), 0, z0 + hd - ch / 2], cls="fixture")
+        _geom(
+            body,
+            f"fixture_upper_{nm}",
+            "box",
+            [(side - ch) / 2, hl, ch / 2],
+            [sign * (half_gap + ch + (side - ch) / 2), 0, z0 + hd - ch / 2],
+            cls="fixture",
+        )
         if ch > 0:
             up = np.array([sign * math.sqrt(0.5), 0, math.sqrt(0.5)])
             out = np.array([sign * math.sqrt(0.5), 0, -math.sqrt(0.5)])
             ax = np.cross(up, out)
             tau = side - ch
             mid = np.array([sign * (half_gap + ch / 2), 0, z0 + hd - ch / 2])
-            _geom(body, f"fixture_chamfer_{nm}", "box", [hl, ch * math.sqrt(0.5), tau / 2],
-                  mid + tau / 2 * out, mat_to_quat(np.column_stack([ax, up, out])), cls="fixture")
+            _geom(
+                body,
+                f"fixture_chamfer_{nm}",
+                "box",
+                [hl, ch * math.sqrt(0.5), tau / 2],
+                mid + tau / 2 * out,
+                mat_to_quat(np.column_stack([ax, up, out])),
+                cls="fixture",
+            )
     base_bottom = c[2] + z0 - s.fixture_base
-    ET.SubElement(body, "geom", {"name": "fixture_column", "type": "cylinder", "size": _f([0.03, base_bottom / 2]),
-                                 "pos": _f([0, 0, -c[2] + base_bottom / 2]), "rgba": "0.4 0.4 0.45 1"})
+    ET.SubElement(
+        body,
+        "geom",
+        {
+            "name": "fixture_column",
+            "type": "cylinder",
+            "size": _f([0.03, base_bottom / 2]),
+            "pos": _f([0, 0, -c[2] + base_bottom / 2]),
+            "rgba": "0.4 0.4 0.45 1",
+        },
+    )
     ET.SubElement(body, "site", {"name": "fixture_seat", "pos": "0 0 0", "size": "0.003"})
 
 
@@ -373,12 +469,32 @@ def generate(scene: Scene, q1=None, q2=None) -> str:
     for flag in option.findall("flag"):
         option.remove(flag)  # the rig disables contact globally; the parts need it
     default = root.find("default")
-    ET.SubElement(default, "default", {"class": "part"}).append(ET.Element("geom", {
-        "contype": "1", "conaffinity": "1", "friction": f"{scene.friction!r} 0.005 0.0001", "group": "0",
-        "rgba": "0.6 0.65 0.75 1", **CONTACT}))
-    ET.SubElement(default, "default", {"class": "fixture"}).append(ET.Element("geom", {
-        "contype": "1", "conaffinity": "1", "friction": f"{scene.friction!r} 0.005 0.0001", "group": "0",
-        "rgba": "0.35 0.5 0.35 1", **CONTACT}))
+    ET.SubElement(default, "default", {"class": "part"}).append(
+        ET.Element(
+            "geom",
+            {
+                "contype": "1",
+                "conaffinity": "1",
+                "friction": f"{scene.friction!r} 0.005 0.0001",
+                "group": "0",
+                "rgba": "0.6 0.65 0.75 1",
+                **CONTACT,
+            },
+        )
+    )
+    ET.SubElement(default, "default", {"class": "fixture"}).append(
+        ET.Element(
+            "geom",
+            {
+                "contype": "1",
+                "conaffinity": "1",
+                "friction": f"{scene.friction!r} 0.005 0.0001",
+                "group": "0",
+                "rgba": "0.35 0.5 0.35 1",
+                **CONTACT,
+            },
+        )
+    )
     world = root.find("worldbody")
     bodies = {b.get("name"): b for b in world.iter("body")}
     for prefix, name, add in (("arm1.", "peg", _add_peg), ("arm2.", "tube", _add_tube)):
@@ -418,6 +534,7 @@ def load_model(scene: Scene, q1=None, q2=None) -> tuple[mujoco.MjModel, mujoco.M
 
 
 # ---------------------------------------------------------------- measurements for the master
+
 
 def _id(m, obj, name: str) -> int:
     i = mujoco.mj_name2id(m, obj, name)
@@ -526,6 +643,7 @@ def lowpass(x, tau: float, dt: float) -> np.ndarray:
 
 # ---------------------------------------------------------------- start configuration (IK)
 
+
 def flange_targets(scene: Scene, standoff: float):
     """Flange poses ((p1, R1), (p2, R2)) of the start: coaxial along world y through scene.centre, the peg
     tip `standoff` before the tube mouth, the span centred on scene.centre, both flange x = +z_world."""
@@ -533,21 +651,22 @@ def flange_targets(scene: Scene, standoff: float):
     c = np.asarray(scene.centre, float)
     ex, ey, ez = np.eye(3)
     R1 = np.column_stack([ez, -ex, -ey])  # z towards arm 2 (-y), x up
-    R2 = np.column_stack([ez, ex, ey])    # z towards arm 1 (+y), x up
+    R2 = np.column_stack([ez, ex, ey])  # z towards arm 1 (+y), x up
     return (c + [0, span / 2, 0], R1), (c - [0, span / 2, 0], R2)
 
 
 @dataclass
 class IkResult:
     q: np.ndarray
-    pos_residual: float   # m
-    rot_residual: float   # rad
+    pos_residual: float  # m
+    rot_residual: float  # rad
     iterations: int
-    limit_margin: float   # rad, smallest distance of any joint to its limit
+    limit_margin: float  # rad, smallest distance of any joint to its limit
 
 
-def solve_ik(m, arm, site: int, p_t, R_t, q_posture, iters: int = 500, limit_margin: float = 0.05,
-             q_init=None) -> IkResult:
+def solve_ik(
+    m, arm, site: int, p_t, R_t, q_posture, iters: int = 500, limit_margin: float = 0.05, q_init=None
+) -> IkResult:
     """Damped least squares on the site's 6D pose error (world axes, mj_jacSite), with the posture
     q_posture pulled in through the null space (7 joints, 6 tasks) and joints clamped `limit_margin`
     inside their limits every iteration. The damping shrinks with the error, so the last iterations are
@@ -559,7 +678,7 @@ def solve_ik(m, arm, site: int, p_t, R_t, q_posture, iters: int = 500, limit_mar
     q = np.clip(np.asarray(q_posture if q_init is None else q_init, float).copy(), lo, hi)
     jp, jr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
     err = np.inf
-    for it in range(iters):
+    for it in range(iters):  # noqa: B007 (it + 1 is the iteration count after the loop)
         d.qpos[qadr] = q
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
@@ -569,7 +688,7 @@ def solve_ik(m, arm, site: int, p_t, R_t, q_posture, iters: int = 500, limit_mar
             break
         mujoco.mj_jacSite(m, d, jp, jr, site)
         J = np.vstack([jp[:, dof], jr[:, dof]])
-        lam2 = min(1e-2, err ** 2)
+        lam2 = min(1e-2, err**2)
         Jpinv = J.T @ np.linalg.inv(J @ J.T + lam2 * np.eye(6))
         step = Jpinv @ e
         # Null-space posture pull: moves only the redundant DOF (exactly so once the damping is tiny).
@@ -591,8 +710,8 @@ class InitialConfiguration:
     q1: np.ndarray
     q2: np.ndarray
     ik: tuple[IkResult, IkResult]
-    poses: tuple            # ((p1, quat1), (p2, quat2)) flange poses, world, w x y z
-    coords: dict            # scene_absolute_relative(poses): p_a, q_a, p_r, q_r
+    poses: tuple  # ((p1, quat1), (p2, quat2)) flange poses, world, w x y z
+    coords: dict  # scene_absolute_relative(poses): p_a, q_a, p_r, q_r
     standoff: float
 
 
@@ -611,8 +730,9 @@ def initial_configuration(scene: Scene, standoff: float = 0.020) -> InitialConfi
         results.append(res)
     m, d = load_model(scene, results[0].q, results[1].q)
     poses = tool_poses(m, d)
-    return InitialConfiguration(results[0].q, results[1].q, tuple(results), poses,
-                                scene_absolute_relative(poses), standoff)
+    return InitialConfiguration(
+        results[0].q, results[1].q, tuple(results), poses, scene_absolute_relative(poses), standoff
+    )
 
 
 def approach_path(scene: Scene, init: InitialConfiguration, distances) -> np.ndarray:
@@ -628,8 +748,9 @@ def approach_path(scene: Scene, init: InitialConfiguration, distances) -> np.nda
     for s in distances:
         res = solve_ik(m, arm, rig_mod.site_id(m, arm), p1 + s * R1[:, 2], R1, init.q1, q_init=q)
         if res.pos_residual > 1e-9 or res.rot_residual > 1e-9:
-            raise RuntimeError(f"approach_path: IK at {s!r} m did not converge ({res.pos_residual:.1e} m, "
-                               f"{res.rot_residual:.1e} rad)")
+            raise RuntimeError(
+                f"approach_path: IK at {s!r} m did not converge ({res.pos_residual:.1e} m, {res.rot_residual:.1e} rad)"
+            )
         q = res.q
         out.append(q)
     return np.array(out)

@@ -12,12 +12,12 @@ Perturbation (seed 002 §5.1, equations.md §F.10 prototype):
 The controllers (AdmittanceFtc, PdBaseline with robot = wam|lwr4) keep the nominal model packed in
 their resources; nothing of this perturbation is passed to them.
 """
+
 from __future__ import annotations
 
 import dataclasses
 
 import mujoco
-import numpy as np
 
 from . import mjcf
 from .robot import Robot
@@ -30,14 +30,22 @@ PAYLOAD_RADIUS = 0.05
 
 def scaled_robot(rob: Robot, mass_scale: float = MASS_SCALE) -> Robot:
     joints = tuple(
-        dataclasses.replace(j, link=dataclasses.replace(j.link, mass=j.link.mass * mass_scale,
-                                                        inertia=j.link.inertia * mass_scale))
-        for j in rob.joints)
+        dataclasses.replace(
+            j, link=dataclasses.replace(j.link, mass=j.link.mass * mass_scale, inertia=j.link.inertia * mass_scale)
+        )
+        for j in rob.joints
+    )
     return dataclasses.replace(rob, joints=joints)
 
 
-def generate(rob: Robot, mass_scale: float = MASS_SCALE, payload_mass: float = PAYLOAD_MASS,
-             payload_com=PAYLOAD_COM, payload_radius: float = PAYLOAD_RADIUS, timestep: float = 0.001) -> str:
+def generate(
+    rob: Robot,
+    mass_scale: float = MASS_SCALE,
+    payload_mass: float = PAYLOAD_MASS,
+    payload_com=PAYLOAD_COM,
+    payload_radius: float = PAYLOAD_RADIUS,
+    timestep: float = 0.001,
+) -> str:
     xml = mjcf.generate(scaled_robot(rob, mass_scale), timestep=timestep)
     if payload_mass <= 0.0:
         return xml
@@ -47,15 +55,15 @@ def generate(rob: Robot, mass_scale: float = MASS_SCALE, payload_mass: float = P
     indent = site[: len(site) - len(site.lstrip())]
     pos = site.split('pos="')[1].split('"')[0]
     quat = site.split('quat="')[1].split('"')[0]
-    inertia = 0.4 * payload_mass * payload_radius ** 2
+    inertia = 0.4 * payload_mass * payload_radius**2
     payload = [
         f'{indent}<body name="payload" pos="{pos}" quat="{quat}">',
         f'{indent}  <inertial pos="{mjcf._f(payload_com)}" mass="{payload_mass!r}" '
         f'diaginertia="{mjcf._f([inertia] * 3)}"/>',
         f'{indent}  <geom type="sphere" pos="{mjcf._f(payload_com)}" size="{payload_radius!r}" rgba="0.8 0.3 0.2 1"/>',
-        f'{indent}</body>',
+        f"{indent}</body>",
     ]
-    lines[k + 1:k + 1] = payload
+    lines[k + 1 : k + 1] = payload
     return "\n".join(lines)
 
 
@@ -69,7 +77,7 @@ def description(mass_scale: float = MASS_SCALE, payload_mass: float = PAYLOAD_MA
         "link_inertia_scale": mass_scale,
         "payload_mass_kg": payload_mass,
         "payload_com_in_flange_frame_m": list(payload_com),
-        "payload_inertia_kgm2": [0.4 * payload_mass * PAYLOAD_RADIUS ** 2] * 3,
+        "payload_inertia_kgm2": [0.4 * payload_mass * PAYLOAD_RADIUS**2] * 3,
         "note": "links: mass and inertia about the COM x1.2, COM positions unchanged; payload a rigid body "
-                "at the flange site frame (solid sphere r = 0.05 m); controllers keep the nominal model",
+        "at the flange site frame (solid sphere r = 0.05 m); controllers keep the nominal model",
     }

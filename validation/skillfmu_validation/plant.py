@@ -1,4 +1,5 @@
 """MuJoCo plant helpers shared by the co-simulation and the tests."""
+
 from __future__ import annotations
 
 import mujoco

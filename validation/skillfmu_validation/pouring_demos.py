@@ -18,6 +18,7 @@ with |a_i| ≤ 0.15, duration T_i = 4 s · (1 ± 8 %)):
 `stiffness_g` is an independent numpy implementation of equations.md §G (rectified moving average,
 κ̄ = κ/max κ, c_κ, k) used only to draw the demonstrations' stiffness; the CLI does its own.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -27,39 +28,46 @@ import numpy as np
 
 from . import skills
 
-FS = 200.0            # Hz (MYO armband, seed 002 §5)
-T_NOMINAL = 4.0       # s
+FS = 200.0  # Hz (MYO armband, seed 002 §5)
+T_NOMINAL = 4.0  # s
 N_DEMOS = 4
 N_EMG = 8
-SEED = 20020502       # fixed: seed 002, §5.2
-K_MIN = np.array([200.0, 200.0, 200.0, 10.0, 10.0, 10.0])   # seed 002 §5.2
+SEED = 20020502  # fixed: seed 002, §5.2
+K_MIN = np.array([200.0, 200.0, 200.0, 10.0, 10.0, 10.0])  # seed 002 §5.2
 K_MAX = np.array([500.0, 500.0, 500.0, 20.0, 20.0, 20.0])
 ETA = 15.0
-WINDOW = 40           # samples (0.2 s at 200 Hz), the CLI's default
+WINDOW = 40  # samples (0.2 s at 200 Hz), the CLI's default
 EMG_OPTIONS = {"window": WINDOW, "eta": ETA, "kmin": K_MIN, "kmax": K_MAX}
 Q0 = np.array([np.cos(np.radians(10.0)), 0.0, 0.0, np.sin(np.radians(10.0))])  # 20° yaw
 
 
 @dataclass
 class PourDemo:
-    t: np.ndarray      # (n,)
-    p: np.ndarray      # (n, 3) m
-    q: np.ndarray      # (n, 4) w, x, y, z
-    emg: np.ndarray    # (n, 8)
-    tilt: np.ndarray   # (n,) rad, the generating tilt angle θ
-    axis: np.ndarray   # (3,) the tilt axis
+    t: np.ndarray  # (n,)
+    p: np.ndarray  # (n, 3) m
+    q: np.ndarray  # (n, 4) w, x, y, z
+    emg: np.ndarray  # (n, 8)
+    tilt: np.ndarray  # (n,) rad, the generating tilt angle θ
+    axis: np.ndarray  # (3,) the tilt axis
 
 
 def min_jerk(u: np.ndarray) -> np.ndarray:
     u = np.clip(u, 0.0, 1.0)
-    return u ** 3 * (10 - 15 * u + 6 * u ** 2)
+    return u**3 * (10 - 15 * u + 6 * u**2)
 
 
 def qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     aw, ax, ay, az = np.moveaxis(a, -1, 0)
     bw, bx, by, bz = np.moveaxis(b, -1, 0)
-    return np.stack([aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw], axis=-1)
+    return np.stack(
+        [
+            aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+        ],
+        axis=-1,
+    )
 
 
 def qconj(q: np.ndarray) -> np.ndarray:
@@ -115,8 +123,15 @@ def generate(seed: int = SEED, n_demos: int = N_DEMOS) -> list[PourDemo]:
 def write(demos: list[PourDemo], directory: Path) -> list[Path]:
     paths = []
     for i, d in enumerate(demos):
-        cols = {"x": d.p[:, 0], "y": d.p[:, 1], "z": d.p[:, 2],
-                "qw": d.q[:, 0], "qx": d.q[:, 1], "qy": d.q[:, 2], "qz": d.q[:, 3]}
+        cols = {
+            "x": d.p[:, 0],
+            "y": d.p[:, 1],
+            "z": d.p[:, 2],
+            "qw": d.q[:, 0],
+            "qx": d.q[:, 1],
+            "qy": d.q[:, 2],
+            "qz": d.q[:, 3],
+        }
         cols.update({f"emg{c + 1}": d.emg[:, c] for c in range(N_EMG)})
         paths.append(skills.write_demo(Path(directory) / f"pour_demo{i + 1}.csv", d.t, cols))
     return paths

@@ -1,7 +1,8 @@
 """target/report/index.html: one section per target/report/<experiment>/results.json.
 
-    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.report
+PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.report
 """
+
 from __future__ import annotations
 
 import html
@@ -12,13 +13,28 @@ from pathlib import Path
 from . import paths
 
 # Headline numbers shown per experiment when present (others stay in results.json).
-HEADLINE = ("final_error_rad", "max_abs_error_tracking_rad", "rmse_tracking_rad", "max_tau_over_limit",
-            "badqacc_warnings", "steps_per_s", "max_flange_drift_mm", "max_flange_error_tracking_mm",
-            "max_abs_q_diff_1ms_rad", "max_abs_q_diff_fine_rad", "convergence_ratio",
-            "lwr_rms_median_mm", "lwr_rms_max_mm", "gpr_rms_vs_mean_median_mm", "gpr_rms_vs_mean_max_mm",
-            "gpr_final_error_3tau_max_mm", "reproduction_position_error_at_tau_mm",
-            "generalisation_position_error_at_tau_mm", "generalisation_orientation_error_at_tau_deg",
-            "generalisation_position_error_at_3tau_mm")
+HEADLINE = (
+    "final_error_rad",
+    "max_abs_error_tracking_rad",
+    "rmse_tracking_rad",
+    "max_tau_over_limit",
+    "badqacc_warnings",
+    "steps_per_s",
+    "max_flange_drift_mm",
+    "max_flange_error_tracking_mm",
+    "max_abs_q_diff_1ms_rad",
+    "max_abs_q_diff_fine_rad",
+    "convergence_ratio",
+    "lwr_rms_median_mm",
+    "lwr_rms_max_mm",
+    "gpr_rms_vs_mean_median_mm",
+    "gpr_rms_vs_mean_max_mm",
+    "gpr_final_error_3tau_max_mm",
+    "reproduction_position_error_at_tau_mm",
+    "generalisation_position_error_at_tau_mm",
+    "generalisation_orientation_error_at_tau_deg",
+    "generalisation_position_error_at_3tau_mm",
+)
 
 
 def _fmt(v) -> str:
@@ -31,9 +47,11 @@ def _fmt(v) -> str:
 
 def write_index(root: Path = paths.REPORT_DIR) -> Path:
     root.mkdir(parents=True, exist_ok=True)
-    parts = ["<!doctype html><html><head><meta charset='utf-8'><title>skillfmu validation</title>",
-             "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}td,th{padding:2px 8px;"
-             "text-align:left;font-family:monospace}</style></head><body><h1>skillfmu validation report</h1>"]
+    parts = [
+        "<!doctype html><html><head><meta charset='utf-8'><title>skillfmu validation</title>",
+        "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}td,th{padding:2px 8px;"
+        "text-align:left;font-family:monospace}</style></head><body><h1>skillfmu validation report</h1>",
+    ]
     experiments = sorted(p.parent for p in root.glob("*/results.json"))
     if not experiments:
         parts.append("<p>No experiment has written results yet.</p>")
@@ -47,8 +65,11 @@ def write_index(root: Path = paths.REPORT_DIR) -> Path:
         parts.append("</table>")
         if isinstance(res.get("table"), list) and res["table"]:  # optional [header, rows...] table
             head, *rows = res["table"]
-            parts.append("<table border='1' style='border-collapse:collapse'><tr>"
-                         + "".join(f"<th>{html.escape(str(h))}</th>" for h in head) + "</tr>")
+            parts.append(
+                "<table border='1' style='border-collapse:collapse'><tr>"
+                + "".join(f"<th>{html.escape(str(h))}</th>" for h in head)
+                + "</tr>"
+            )
             parts += ["<tr>" + "".join(f"<td>{_fmt(v)}</td>" for v in row) + "</tr>" for row in rows]
             parts.append("</table>")
         for fig in res.get("figures", sorted(p.name for p in exp.glob("*.png"))):

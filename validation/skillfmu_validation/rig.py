@@ -6,6 +6,7 @@ mount (robots/README.md). Bodies, joints, actuators and the flange site carry th
 body, so MuJoCo's mass matrix is block-diagonal by construction; the cross-check test verifies the
 blocks against the Rust model evaluated at each mount.
 """
+
 from __future__ import annotations
 
 import copy
@@ -43,8 +44,11 @@ class Rig:
 def mounted(doc: dict, base: dict) -> dict:
     """A copy of an arm description with its base replaced by a rig mount."""
     out = copy.deepcopy(doc)
-    out["base"] = {"xyz": list(map(float, base["xyz"])), "rpy": list(map(float, base["rpy"])),
-                   "note": "rig mount (replaces the description's base)"}
+    out["base"] = {
+        "xyz": list(map(float, base["xyz"])),
+        "rpy": list(map(float, base["rpy"])),
+        "note": "rig mount (replaces the description's base)",
+    }
     return out
 
 

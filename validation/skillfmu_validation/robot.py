@@ -3,6 +3,7 @@
 Every failure names the joint/link and the rule, so a bad data file is fixed at its source rather
 than discovered as a MuJoCo compile error or a diverging simulation.
 """
+
 from __future__ import annotations
 
 import json
@@ -108,9 +109,19 @@ def parse(doc: dict) -> Robot:
         check_inertia(where, float(j["link"]["mass"]), inertia)
         link = Link(float(j["link"]["mass"]), np.array(j["link"]["com"], float), inertia)
         joints.append(
-            Joint(j["name"], float(j["a"]), float(j["alpha"]), float(j["d"]), float(j["theta_offset"]),
-                  float(j["lower"]), float(j["upper"]), float(j["torque_limit"]), float(j["armature"]),
-                  None if j["gear_ratio"] is None else float(j["gear_ratio"]), link)
+            Joint(
+                j["name"],
+                float(j["a"]),
+                float(j["alpha"]),
+                float(j["d"]),
+                float(j["theta_offset"]),
+                float(j["lower"]),
+                float(j["upper"]),
+                float(j["torque_limit"]),
+                float(j["armature"]),
+                None if j["gear_ratio"] is None else float(j["gear_ratio"]),
+                link,
+            )
         )
     n = len(joints)
     gains = doc["gains"]
@@ -122,8 +133,9 @@ def parse(doc: dict) -> Robot:
     flange = doc["flange"]
     if flange["frame"] != n:
         raise RobotError(f"flange: rule 'flange attached to the last DH frame' violated (frame {flange['frame']})")
-    return Robot(doc["name"], tuple(joints), np.array(flange["xyz"], float), np.array(flange["rpy"], float),
-                 kp, kd, doc)
+    return Robot(
+        doc["name"], tuple(joints), np.array(flange["xyz"], float), np.array(flange["rpy"], float), kp, kd, doc
+    )
 
 
 def load(path: str | Path) -> Robot:

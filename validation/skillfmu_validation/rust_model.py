@@ -9,6 +9,7 @@ no precision is lost on the way.
     -> dict of numpy arrays: tool (K,4,4), frames (K,n,4,4), jacobian (K,6,n), jdot_qdot (K,6),
        mass (K,n,n), coriolis (K,n), gravity (K,n), rnea (K,n)
 """
+
 from __future__ import annotations
 
 import json
@@ -34,15 +35,28 @@ def eval_file(description: str | Path, q, qd, qdd) -> dict[str, np.ndarray]:
     q, qd, qdd = (np.atleast_2d(np.asarray(x, float)) for x in (q, qd, qdd))
     k, n = q.shape
     states = [{"q": q[i].tolist(), "qd": qd[i].tolist(), "qdd": qdd[i].tolist()} for i in range(k)]
-    proc = subprocess.run([str(cli_path()), "robot", "eval", "--robot", str(description)],
-                          input=json.dumps(states), capture_output=True, text=True, check=False)
+    proc = subprocess.run(
+        [str(cli_path()), "robot", "eval", "--robot", str(description)],
+        input=json.dumps(states),
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     if proc.returncode != 0:
         raise RuntimeError(f"skillfmu robot eval --robot {description} failed ({proc.returncode}): {proc.stderr}")
     out = json.loads(proc.stdout)
     if len(out) != k:
         raise RuntimeError(f"skillfmu robot eval returned {len(out)} results for {k} states")
-    shapes = {"tool": (4, 4), "frames": (n, 4, 4), "jacobian": (6, n), "jdot_qdot": (6,), "mass": (n, n),
-              "coriolis": (n,), "gravity": (n,), "rnea": (n,)}
+    shapes = {
+        "tool": (4, 4),
+        "frames": (n, 4, 4),
+        "jacobian": (6, n),
+        "jdot_qdot": (6,),
+        "mass": (n, n),
+        "coriolis": (n,),
+        "gravity": (n,),
+        "rnea": (n,),
+    }
     return {key: np.array([r[key] for r in out], float).reshape((k,) + shape) for key, shape in shapes.items()}
 
 

@@ -9,12 +9,13 @@ shortest round-trip floats, so no precision is lost either way.
     model = learn([a.csv, b.csv], out, forcing="gpr", scaling="none")   -> the model file as a dict
     r = rollout(model_path, out, goal=[...], duration=...)              -> {column: np.ndarray}
 """
+
 from __future__ import annotations
 
 import json
 import subprocess
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Mapping, Sequence
 
 import numpy as np
 
@@ -34,8 +35,7 @@ def write_demo(path: Path, t: np.ndarray, columns: Mapping[str, np.ndarray]) -> 
             raise ValueError(f"column {name}: shape {v.shape}, t has {t.shape}")
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    np.savetxt(path, np.column_stack(cols), delimiter=",", header=",".join(["t", *columns]), comments="",
-               fmt="%.17g")
+    np.savetxt(path, np.column_stack(cols), delimiter=",", header=",".join(["t", *columns]), comments="", fmt="%.17g")
     return path
 
 
@@ -47,9 +47,17 @@ def run(args: Sequence[str]) -> subprocess.CompletedProcess:
     return proc
 
 
-def learn(demos: Sequence[Path], out: Path, *, forcing: str = "lwr", basis: int | None = None,
-          scaling: str | None = None, orientation: str | None = None, gpr_support: int | None = None,
-          emg: Mapping[str, object] | None = None) -> dict:
+def learn(
+    demos: Sequence[Path],
+    out: Path,
+    *,
+    forcing: str = "lwr",
+    basis: int | None = None,
+    scaling: str | None = None,
+    orientation: str | None = None,
+    gpr_support: int | None = None,
+    emg: Mapping[str, object] | None = None,
+) -> dict:
     """`skillfmu learn dmp`; returns the written model file as a dict. `emg`: window, eta, kmin, kmax."""
     args = ["learn", "dmp"]
     for d in demos:
@@ -77,8 +85,15 @@ def read_csv(path: Path) -> dict[str, np.ndarray]:
     return {n: data[:, i] for i, n in enumerate(names)}
 
 
-def rollout(model: Path, out: Path, *, dt: float | None = None, goal: Sequence[float] | None = None,
-            tau: float | None = None, duration: float | None = None) -> dict[str, np.ndarray]:
+def rollout(
+    model: Path,
+    out: Path,
+    *,
+    dt: float | None = None,
+    goal: Sequence[float] | None = None,
+    tau: float | None = None,
+    duration: float | None = None,
+) -> dict[str, np.ndarray]:
     """`skillfmu rollout`; returns the CSV columns (t, x.., q.., k_.., j.., phase) as arrays."""
     args = ["rollout", "--model", model]
     if dt is not None:

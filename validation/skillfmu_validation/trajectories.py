@@ -1,4 +1,5 @@
 """Reference trajectories with analytic derivatives."""
+
 from __future__ import annotations
 
 import numpy as np

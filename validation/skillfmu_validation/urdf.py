@@ -10,6 +10,7 @@ a massless `flange` link at DH frame n times the flange offset.
 URDF has no armature (reflected rotor inertia); `load_pinocchio` sets `model.armature` from the
 description, which Pinocchio's crba and rnea (3.x and later) add to the joint-space inertia.
 """
+
 from __future__ import annotations
 
 import tempfile
@@ -51,19 +52,19 @@ def generate(robot: Robot) -> str:
         ipos, I = body_inertial(j)
         out += [
             f'  <link name="link{i}">',
-            '    <inertial>',
+            "    <inertial>",
             f'      <origin xyz="{_f(ipos)}" rpy="0 0 0"/>',
             f'      <mass value="{j.link.mass!r}"/>',
-            '      <inertia ' + " ".join(f'{k}="{float(I[a, b])!r}"' for k, a, b in _TENSOR) + "/>",
-            '    </inertial>',
-            '  </link>',
+            "      <inertia " + " ".join(f'{k}="{float(I[a, b])!r}"' for k, a, b in _TENSOR) + "/>",
+            "    </inertial>",
+            "  </link>",
             f'  <joint name="{j.name}" type="revolute">',
             f'    <parent link="{parent}"/>',
             f'    <child link="link{i}"/>',
             f'    <origin xyz="{_f(xyz)}" rpy="{_f(rpy)}"/>',
             '    <axis xyz="0 0 1"/>',
             f'    <limit lower="{j.lower!r}" upper="{j.upper!r}" effort="{j.torque_limit!r}" velocity="0"/>',
-            '  </joint>',
+            "  </joint>",
         ]
         parent, xyz, rpy = f"link{i}", np.array([j.a, 0.0, j.d]), np.array([j.alpha, 0.0, 0.0])
     last = robot.joints[-1]
@@ -75,8 +76,8 @@ def generate(robot: Robot) -> str:
         f'    <parent link="{parent}"/>',
         '    <child link="flange"/>',
         f'    <origin xyz="{_f(p_fl)}" rpy="{_f(_rpy(R_fl))}"/>',
-        '  </joint>',
-        '</robot>',
+        "  </joint>",
+        "</robot>",
     ]
     return "\n".join(out) + "\n"
 

@@ -58,13 +58,28 @@ fn main() -> ExitCode {
     }
 }
 
-/// The README's test command: every Rust and Python test, on a fresh machine.
+/// The README's test command: format and lint checks, then every Rust and Python test, on a fresh machine.
 fn test_all() -> Result<(), String> {
+    lint_rust()?;
     pack::build_and_pack_all()?;
     build_cli()?;
     let py = python::ensure_venv()?;
+    lint_python(&py)?;
     run(cargo().args(["test", "--workspace", "--release", "--no-fail-fast"]))?;
     run(Command::new(py).args(["-m", "pytest", "-q", "tests/python"]))
+}
+
+/// rustfmt (settings in rustfmt.toml) and clippy with warnings as errors (allow-list in Cargo.toml's
+/// `[workspace.lints]`).
+fn lint_rust() -> Result<(), String> {
+    run(cargo().args(["fmt", "--all", "--check"]))?;
+    run(cargo().args(["clippy", "--workspace", "--all-targets", "--quiet", "--", "-D", "warnings"]))
+}
+
+/// ruff (settings in ruff.toml), the version pinned in requirements.txt.
+fn lint_python(py: &Path) -> Result<(), String> {
+    run(Command::new(py).args(["-m", "ruff", "check", "--quiet", "."]))?;
+    run(Command::new(py).args(["-m", "ruff", "format", "--check", "--quiet", "."]))
 }
 
 /// The `skillfmu` CLI (the Python cross-checks evaluate the Rust robot model through it).

@@ -20,10 +20,7 @@ pub fn model_descriptions() -> Result<Vec<(PathBuf, model_description::ModelDesc
         .filter(|p| p.extension().is_some_and(|x| x == "xml"))
         .collect();
     files.sort();
-    files
-        .into_iter()
-        .map(|f| model_description::load(&f).map(|md| (f, md)).map_err(|p| p.to_string()))
-        .collect()
+    files.into_iter().map(|f| model_description::load(&f).map(|md| (f, md)).map_err(|p| p.to_string())).collect()
 }
 
 /// Every file under `dir`, relative to it, sorted (so the archive order never depends on the
@@ -56,7 +53,16 @@ const DEFAULT_SKILLS: &[(&str, &[&[&str]])] = &[
     ("CartesianDmp", &[&["learn", "dmp", "--demo", "examples/demos/reach_and_tilt.csv", "--out", "{out}"]]),
     (
         "BimanualDmp",
-        &[&["learn", "bimanual", "--left", "examples/demos/bimanual_left.csv", "--right", "examples/demos/bimanual_right.csv", "--out", "{out}"]],
+        &[&[
+            "learn",
+            "bimanual",
+            "--left",
+            "examples/demos/bimanual_left.csv",
+            "--right",
+            "examples/demos/bimanual_right.csv",
+            "--out",
+            "{out}",
+        ]],
     ),
     (
         "SymmetricProMp",
@@ -64,10 +70,32 @@ const DEFAULT_SKILLS: &[(&str, &[&[&str]])] = &[
             &["learn", "promp", "--demo", "{arm1}", "--out", "{dir}/arm1.json"],
             &["learn", "promp", "--demo", "{arm2}", "--out", "{dir}/arm2.json"],
             &[
-                "learn", "symmetry", "--arm1", "{dir}/arm1.json", "--arm2", "{dir}/arm2.json", "--surface", "plane", "--refine",
-                "--demos1", "{arm1}", "--demos2", "{arm2}", "--out", "{dir}/surface.json",
+                "learn",
+                "symmetry",
+                "--arm1",
+                "{dir}/arm1.json",
+                "--arm2",
+                "{dir}/arm2.json",
+                "--surface",
+                "plane",
+                "--refine",
+                "--demos1",
+                "{arm1}",
+                "--demos2",
+                "{arm2}",
+                "--out",
+                "{dir}/surface.json",
             ],
-            &["pack", "SymmetricProMp", "--promp", "{dir}/arm1.json", "--surface", "{dir}/surface.json", "--model-out", "{out}"],
+            &[
+                "pack",
+                "SymmetricProMp",
+                "--promp",
+                "{dir}/arm1.json",
+                "--surface",
+                "{dir}/surface.json",
+                "--model-out",
+                "{out}",
+            ],
         ],
     ),
 ];
@@ -112,7 +140,10 @@ fn default_skill(id: &str, target: &Path) -> Result<Option<PathBuf>, String> {
 /// description of `robots/` ships with it (robots/ stays the one source of truth).
 pub fn resources_of(md: &model_description::ModelDescription) -> Vec<(PathBuf, String)> {
     let mut out = Vec::new();
-    let takes_robot = md.variables.iter().any(|v| (v.name == "robot" || v.name == "rig") && v.ty == model_description::VarType::String);
+    let takes_robot = md
+        .variables
+        .iter()
+        .any(|v| (v.name == "robot" || v.name == "rig") && v.ty == model_description::VarType::String);
     if takes_robot {
         let dir = root().join("robots");
         for rel in files_under(&dir) {
@@ -195,7 +226,8 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let library = dir.join("lib.so");
         std::fs::write(&library, b"\x7fELF not really a library").unwrap();
-        let (xml, md) = model_descriptions().unwrap().into_iter().find(|(_, m)| m.model_identifier() == "PdBaseline").unwrap();
+        let (xml, md) =
+            model_descriptions().unwrap().into_iter().find(|(_, m)| m.model_identifier() == "PdBaseline").unwrap();
         let (a, b) = (dir.join("a.fmu"), dir.join("b.fmu"));
         pack(&xml, &md, &library, &a, &[]).unwrap();
         std::thread::sleep(std::time::Duration::from_millis(1100)); // a clock tick would show in the bytes

@@ -20,7 +20,9 @@ pub fn ensure_venv() -> Result<PathBuf, String> {
         let host = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
         run(Command::new(host).args(["-m", "venv"]).arg(&venv))?;
     }
-    run(Command::new(&python).args(["-m", "pip", "install", "--disable-pip-version-check", "-q", "-r"]).arg(&requirements))?;
+    run(Command::new(&python)
+        .args(["-m", "pip", "install", "--disable-pip-version-check", "-q", "-r"])
+        .arg(&requirements))?;
     std::fs::write(&stamp, wanted).map_err(|e| e.to_string())?;
     Ok(python)
 }

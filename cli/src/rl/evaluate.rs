@@ -40,7 +40,9 @@ pub fn evaluate(task: TaskKind, samples: &Samples, range: [usize; 2], trajectori
         elapsed_s: 0.0,
     };
     for k in range[0]..range[1] {
-        let aw = exec.arm_weights(variant, &samples.rollouts[k], Some(&samples.surface)).map_err(|e| format!("rollout {k}: {e}"))?;
+        let aw = exec
+            .arm_weights(variant, &samples.rollouts[k], Some(&samples.surface))
+            .map_err(|e| format!("rollout {k}: {e}"))?;
         let commanded = [exec.trajectory(&aw.w[0]), exec.trajectory(&aw.w[1])];
         let ex = exec.execute(&commanded);
         let parts = reward::evaluate(task, &ex).map_err(|e| format!("rollout {k}: {e}"))?;

@@ -5,7 +5,8 @@ use super::files::{InitInfo, Samples, State, UpdateInfo, SAMPLES_SCHEMA, STATE_S
 use super::rollout::Variant;
 use super::task::{self, TaskKind};
 use controllers::promp::{
-    estimate_from_promps, reps_weights, surface_statistics, weighted_update, Basis, LearnOptions, ProMp, Reps, Rng, Surface, SurfaceKind,
+    estimate_from_promps, reps_weights, surface_statistics, weighted_update, Basis, LearnOptions, ProMp, Reps, Rng,
+    Surface, SurfaceKind,
 };
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
@@ -47,7 +48,13 @@ const NEGATIVE_EIGEN_TOLERANCE: f64 = controllers::promp::gaussian::NEGATIVE_EIG
 /// `μ + U Λ^{1/2} z` through the eigen-decomposition Σ = U Λ Uᵀ (§H.5: works for singular Σ, where
 /// Cholesky fails). The same construction as the library's `EigenSampler`, on nalgebra because the
 /// library's takes a faer matrix and this crate does not depend on faer.
-fn sample_gaussian(mean: &[f64], cov: &[Vec<f64>], rng: &mut Rng, count: usize, what: &str) -> Result<Vec<Vec<f64>>, String> {
+fn sample_gaussian(
+    mean: &[f64],
+    cov: &[Vec<f64>],
+    rng: &mut Rng,
+    count: usize,
+    what: &str,
+) -> Result<Vec<Vec<f64>>, String> {
     let n = mean.len();
     if cov.len() != n || cov.iter().any(|r| r.len() != n) {
         return Err(format!("{what}: covariance must be {n}x{n} for a mean of {n} entries"));
@@ -93,7 +100,9 @@ pub fn init(o: &InitOptions) -> Result<State, String> {
         Variant::Rsl => Reps::robust_symmetric(&p1, &surface.params(), &stats.cov, o.lambda, o.lambda_rho)?,
     };
     let n = basis.dim();
-    let reg: Vec<f64> = (0..reps.mean().len()).map(|i| if o.variant == Variant::Rsl && i >= n { o.lambda_rho } else { o.lambda }).collect();
+    let reg: Vec<f64> = (0..reps.mean().len())
+        .map(|i| if o.variant == Variant::Rsl && i >= n { o.lambda_rho } else { o.lambda })
+        .collect();
     let c = reps.cov();
     let cov = row_major(reg.len(), |i, j| c[(i, j)] + if i == j { reg[i] } else { 0.0 });
     Ok(State {
@@ -157,22 +166,40 @@ pub fn sample(state: &State) -> Result<Samples, String> {
 
 /// REPS weights (§H.5 dual, ε) and the normalised weighted ML update with `reg · decayⁱ`.
 pub fn update(state: &State, samples: &Samples, returns: &[f64]) -> Result<State, String> {
-    if samples.iteration != state.iteration || samples.seed != state.seed || samples.variant != state.variant || samples.task != state.task {
+    if samples.iteration != state.iteration
+        || samples.seed != state.seed
+        || samples.variant != state.variant
+        || samples.task != state.task
+    {
         return Err(format!(
             "rl update: samples are of {} {} seed {} iteration {}, the state is {} {} seed {} iteration {}",
-            samples.task, samples.variant, samples.seed, samples.iteration, state.task, state.variant, state.seed, state.iteration
+            samples.task,
+            samples.variant,
+            samples.seed,
+            samples.iteration,
+            state.task,
+            state.variant,
+            state.seed,
+            state.iteration
         ));
     }
     if returns.len() < samples.k || samples.rollouts.len() < samples.k {
-        return Err(format!("rl update: {} returns for {} samples (K = {})", returns.len(), samples.rollouts.len(), samples.k));
+        return Err(format!(
+            "rl update: {} returns for {} samples (K = {})",
+            returns.len(),
+            samples.rollouts.len(),
+            samples.k
+        ));
     }
     let (s, r) = (&samples.rollouts[..samples.k], &returns[..samples.k]);
     let weights = reps_weights(r, state.epsilon)?;
     let factor = state.decay.powi(state.iteration as i32);
     let reg: Vec<f64> = state.reg.iter().map(|l| l * factor).collect();
     let (mean, cov) = weighted_update(s, &weights.weights, &reg)?;
-    let mut next = State { mean, cov: row_major(reg.len(), |i, j| cov[(i, j)]), iteration: state.iteration + 1, ..state.clone() };
-    next.last_update = Some(UpdateInfo { eta: weights.eta, sample_kl: weights.sample_kl, solved: weights.solved, reg_factor: factor });
+    let mut next =
+        State { mean, cov: row_major(reg.len(), |i, j| cov[(i, j)]), iteration: state.iteration + 1, ..state.clone() };
+    next.last_update =
+        Some(UpdateInfo { eta: weights.eta, sample_kl: weights.sample_kl, solved: weights.solved, reg_factor: factor });
     with_policy_surface(next)
 }
 

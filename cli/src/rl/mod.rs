@@ -44,10 +44,13 @@ fn positive_integer(a: &Args, flag: &str, default: usize) -> Result<usize, Strin
 }
 
 fn init(args: &[&str]) -> Result<(), String> {
-    const FLAGS: &[&str] = &["task", "variant", "seed", "surface", "k", "basis", "epsilon", "lambda", "lambda-rho", "out"];
+    const FLAGS: &[&str] =
+        &["task", "variant", "seed", "surface", "k", "basis", "epsilon", "lambda", "lambda-rho", "out"];
     let a = Args::parse("rl init", args, FLAGS)?;
     let seed_text = a.required("seed")?;
-    let seed = seed_text.parse::<u64>().map_err(|_| format!("rl init: --seed {seed_text}: expected a non-negative integer"))?;
+    let seed = seed_text
+        .parse::<u64>()
+        .map_err(|_| format!("rl init: --seed {seed_text}: expected a non-negative integer"))?;
     let wrong_surface = match a.get("surface")?.unwrap_or("estimated") {
         "estimated" => false,
         "wrong" => true,
@@ -86,7 +89,10 @@ fn update(args: &[&str]) -> Result<(), String> {
     let state = read_state(a.required("state")?)?;
     let samples = read_samples(sp)?;
     let returns: Returns = files::read(rp, |r: &Returns| r.schema.as_str(), RETURNS_SCHEMA)?;
-    if returns.range != [0, samples.rollouts.len()] || returns.iteration != samples.iteration || returns.variant != samples.variant {
+    if returns.range != [0, samples.rollouts.len()]
+        || returns.iteration != samples.iteration
+        || returns.variant != samples.variant
+    {
         return Err(format!(
             "rl update: {rp} holds rollouts {:?} of {} iteration {}, {sp} has {} rollouts of {} iteration {} (merge every range first)",
             returns.range,

@@ -41,12 +41,18 @@ pub fn smoothness(joints: &[[f64; 7]]) -> f64 {
 
 pub fn task_error(task: TaskKind, reached: &[Vec<Vector3<f64>>; 2]) -> Result<f64, String> {
     if reached.iter().any(|r| r.len() != N_STEPS) {
-        return Err(format!("reward: trajectories of {} and {} steps, {N_STEPS} expected", reached[0].len(), reached[1].len()));
+        return Err(format!(
+            "reward: trajectories of {} and {} steps, {N_STEPS} expected",
+            reached[0].len(),
+            reached[1].len()
+        ));
     }
     Ok(match task {
         TaskKind::Test1 => {
             let via = via_points();
-            (0..2).map(|a| VIA_STEPS.iter().zip(&via[a]).map(|(&t, v)| (reached[a][t] - v).norm_squared()).sum::<f64>()).sum()
+            (0..2)
+                .map(|a| VIA_STEPS.iter().zip(&via[a]).map(|(&t, v)| (reached[a][t] - v).norm_squared()).sum::<f64>())
+                .sum()
         }
         TaskKind::Test2 => (0..N_STEPS)
             .map(|t| {

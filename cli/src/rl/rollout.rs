@@ -3,7 +3,9 @@
 
 use super::reward::Executed;
 use super::task::{self, N_STEPS};
-use controllers::promp::{split_robust_sample, Basis, Surface, SurfaceKind, SymmetrisationMethod, SymmetriseOptions, Symmetriser};
+use controllers::promp::{
+    split_robust_sample, Basis, Surface, SurfaceKind, SymmetrisationMethod, SymmetriseOptions, Symmetriser,
+};
 use controllers::robot::wam_ik::WamIk;
 use controllers::robot::Rig;
 use nalgebra::Vector3;
@@ -42,7 +44,10 @@ impl Variant {
 /// representable by the normalised basis, §H.1) is reproduced to round-off (1e-15 m, not the 1e-10 m
 /// a 1e-12 ridge would leave).
 pub fn symmetriser(basis: Basis) -> Result<Symmetriser, String> {
-    Symmetriser::new(basis, SymmetriseOptions { n_times: 100, ridge: 0.0, method: SymmetrisationMethod::Propagate, base_change: None })
+    Symmetriser::new(
+        basis,
+        SymmetriseOptions { n_times: 100, ridge: 0.0, method: SymmetrisationMethod::Propagate, base_change: None },
+    )
 }
 
 /// Everything a batch of rollouts shares: rig IK solvers, basis, reflection grid.
@@ -64,13 +69,19 @@ impl Executor {
     pub fn new(basis: Basis) -> Result<Self, String> {
         let rig = task::rig()?;
         let ik = [WamIk::new(&rig.arms[0])?, WamIk::new(&rig.arms[1])?];
-        let basis_rows = controllers::promp::normalised_times(N_STEPS).iter().map(|&s| basis.values(s)).collect::<Result<_, _>>()?;
+        let basis_rows =
+            controllers::promp::normalised_times(N_STEPS).iter().map(|&s| basis.values(s)).collect::<Result<_, _>>()?;
         Ok(Self { rig, ik, basis, sym: symmetriser(basis)?, basis_rows })
     }
 
     /// §H.6: DL splits [w₁; w₂]; SL reflects w₁ about the fixed surface; RSL reflects w₁ about the
     /// sampled ρ ([`split_robust_sample`], the plane's (n, d) normalised by ‖n‖).
-    pub fn arm_weights(&self, variant: Variant, sample: &[f64], surface: Option<&Surface>) -> Result<ArmWeights, String> {
+    pub fn arm_weights(
+        &self,
+        variant: Variant,
+        sample: &[f64],
+        surface: Option<&Surface>,
+    ) -> Result<ArmWeights, String> {
         let n = self.basis.dim();
         let want = match variant {
             Variant::Dl => 2 * n,

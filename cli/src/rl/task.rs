@@ -178,7 +178,8 @@ pub fn target_frame(p: &Vector3<f64>) -> Frame {
 /// joint limits along it (arm 1: 0.26 rad, arm 2: 0.69 rad; the limits of joint 5, [−4.76, 1.24], are
 /// not symmetric, so the arms do not use mirrored configurations). A generic ready pose put joint 6
 /// at its limit and made step 1 jump 0.7 rad across the swivel.
-pub const HOME: [[f64; 7]; 2] = [[-0.99, 1.74, 1.79, 2.33, -0.79, 0.36, -2.3], [-0.42, 1.12, 0.9, 2.41, -1.28, -0.83, -1.9]];
+pub const HOME: [[f64; 7]; 2] =
+    [[-0.99, 1.74, 1.79, 2.33, -0.79, 0.36, -2.3], [-0.42, 1.12, 0.9, 2.41, -1.28, -0.83, -1.9]];
 
 /// The rig, from the repository's description (compiled in, so the CLI works from any directory).
 pub fn rig() -> Result<Rig, String> {

@@ -70,7 +70,9 @@ fn test2_return_of_a_known_execution_is_the_analytic_value() {
     // the mid-point is the path + 1 cm in z at each of the 15 steps.
     let reached: [Vec<Vector3<f64>>; 2] = std::array::from_fn(|a| {
         let sign = if a == 0 { 1.0 } else { -1.0 };
-        (0..N_STEPS).map(|t| task::mid_path(t as f64 / (N_STEPS - 1) as f64) + Vector3::new(0.0, 0.1 * sign, 0.01)).collect()
+        (0..N_STEPS)
+            .map(|t| task::mid_path(t as f64 / (N_STEPS - 1) as f64) + Vector3::new(0.0, 0.1 * sign, 0.01))
+            .collect()
     });
     let ex = Executed { reached, joints: [vec![[0.0; 7]; N_STEPS], vec![[0.0; 7]; N_STEPS]], failures: [0, 0] };
     let parts = reward::evaluate(TaskKind::Test2, &ex).unwrap();
@@ -85,7 +87,13 @@ fn a_commanded_trajectory_through_the_via_points_reaches_them_through_ik_and_fk(
         (0..N_STEPS)
             .map(|t| match VIA_STEPS.iter().position(|&v| v == t) {
                 Some(k) => via[a][k],
-                None => if a == 0 { task::nominal(t as f64 / (N_STEPS - 1) as f64) } else { task::mirror(&task::nominal(t as f64 / (N_STEPS - 1) as f64)) },
+                None => {
+                    if a == 0 {
+                        task::nominal(t as f64 / (N_STEPS - 1) as f64)
+                    } else {
+                        task::mirror(&task::nominal(t as f64 / (N_STEPS - 1) as f64))
+                    }
+                }
             })
             .collect()
     });
@@ -95,7 +103,10 @@ fn a_commanded_trajectory_through_the_via_points_reaches_them_through_ik_and_fk(
     assert!(e < 1e-17, "via-point error {e} m² (IK + FK are exact to 1e-9 m)");
     // The start configurations keep the nominal motion smooth and away from the joint limits.
     let nominal: [Vec<Vector3<f64>>; 2] = std::array::from_fn(|a| {
-        (0..N_STEPS).map(|t| task::nominal(t as f64 / (N_STEPS - 1) as f64)).map(|p| if a == 0 { p } else { task::mirror(&p) }).collect()
+        (0..N_STEPS)
+            .map(|t| task::nominal(t as f64 / (N_STEPS - 1) as f64))
+            .map(|p| if a == 0 { p } else { task::mirror(&p) })
+            .collect()
     });
     let ex = exec.execute(&nominal);
     assert_eq!(ex.failures, [0, 0]);
@@ -103,7 +114,10 @@ fn a_commanded_trajectory_through_the_via_points_reaches_them_through_ik_and_fk(
         let s = reward::smoothness(&ex.joints[a]);
         assert!(s < 0.02, "arm {a}: smoothness {s} rad² of the nominal motion");
         let links = &exec.rig.arms[a].links;
-        let margin = ex.joints[a].iter().flat_map(|q| (0..7).map(move |j| (q[j] - links[j].lower).min(links[j].upper - q[j]))).fold(9.0, f64::min);
+        let margin = ex.joints[a]
+            .iter()
+            .flat_map(|q| (0..7).map(move |j| (q[j] - links[j].lower).min(links[j].upper - q[j])))
+            .fold(9.0, f64::min);
         assert!(margin > 0.1, "arm {a}: {margin} rad from a joint limit");
     }
 }
@@ -120,7 +134,10 @@ fn the_initial_policy_is_reachable_and_sampling_and_evaluation_are_deterministic
         let all = evaluate(TaskKind::Test1, &s1, [0, 5], false).unwrap();
         let again = evaluate(TaskKind::Test1, &s2, [0, 5], false).unwrap();
         assert_eq!(all.returns, again.returns);
-        let (a, b) = (evaluate(TaskKind::Test1, &s1, [0, 2], false).unwrap(), evaluate(TaskKind::Test1, &s1, [2, 5], false).unwrap());
+        let (a, b) = (
+            evaluate(TaskKind::Test1, &s1, [0, 2], false).unwrap(),
+            evaluate(TaskKind::Test1, &s1, [2, 5], false).unwrap(),
+        );
         assert_eq!([a.returns, b.returns].concat(), all.returns, "{variant:?}: chunks differ from the whole");
         assert_eq!(all.details[4].ik_failures, 0, "{variant:?}: the initial mean policy must be reachable");
         assert!(all.returns.iter().all(|r| r.is_finite() && *r < 0.0));
@@ -145,7 +162,10 @@ fn symmetric_learning_rollouts_are_reflections_of_arm_one_before_ik() {
 #[test]
 fn wrong_surface_is_ten_degrees_and_five_centimetres_off_and_the_estimate_is_close() {
     let (angle, offset) = task::plane_error(&task::wrong_plane()).unwrap();
-    assert!((angle - 10.0).abs() < 1e-12 && (offset - (0.05 - 0.1 * 10f64.to_radians().sin())).abs() < 1e-12, "{angle} {offset}");
+    assert!(
+        (angle - 10.0).abs() < 1e-12 && (offset - (0.05 - 0.1 * 10f64.to_radians().sin())).abs() < 1e-12,
+        "{angle} {offset}"
+    );
     let state = learning::init(&opts(TaskKind::Test1, Variant::Sl, 3)).unwrap();
     let (a, o) = task::plane_error(&state.surface).unwrap();
     assert!(a < 0.5 && o < 2e-3, "estimated plane {:?}: {a}°, {o} m", state.surface);

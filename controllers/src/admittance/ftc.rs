@@ -232,7 +232,15 @@ impl Ftc {
             return Err("ftc: dt must be > 0 and finite".into());
         }
         let tau_max = params.torque_limit.unwrap_or(std::array::from_fn(|i| arm.links[i].torque_limit));
-        Ok(Ftc { arm: arm.clone(), params, dt, tau_max, net: RbfNet::new(params.rbf)?, st: Dyn::default(), out: FtcOutput::default() })
+        Ok(Ftc {
+            arm: arm.clone(),
+            params,
+            dt,
+            tau_max,
+            net: RbfNet::new(params.rbf)?,
+            st: Dyn::default(),
+            out: FtcOutput::default(),
+        })
     }
 
     pub fn params(&self) -> &FtcParams {
@@ -286,7 +294,14 @@ impl Ftc {
         std::array::from_fn(|i| if g[i].is_finite() { g[i].clamp(-self.tau_max[i], self.tau_max[i]) } else { 0.0 })
     }
 
-    pub(crate) fn validate(&self, t: f64, q: &[f64; DOF], qd: &[f64; DOF], r: &JointRef, wrench: &[f64; 6]) -> Result<(), StepError> {
+    pub(crate) fn validate(
+        &self,
+        t: f64,
+        q: &[f64; DOF],
+        qd: &[f64; DOF],
+        r: &JointRef,
+        wrench: &[f64; 6],
+    ) -> Result<(), StepError> {
         let p = &self.params;
         check_finite(&[t], "t")?;
         check_finite(q, "q")?;
@@ -305,7 +320,14 @@ impl Ftc {
 
     /// One control step at time t (module notes). On error nothing but `rejected_inputs` changes.
     /// Allocation-free.
-    pub fn step(&mut self, t: f64, q: &[f64; DOF], qd: &[f64; DOF], r: &JointRef, wrench: &[f64; 6]) -> Result<&FtcOutput, StepError> {
+    pub fn step(
+        &mut self,
+        t: f64,
+        q: &[f64; DOF],
+        qd: &[f64; DOF],
+        r: &JointRef,
+        wrench: &[f64; 6],
+    ) -> Result<&FtcOutput, StepError> {
         if let Err(e) = self.validate(t, q, qd, r, wrench) {
             self.note_rejected();
             return Err(e);
@@ -353,7 +375,9 @@ impl Ftc {
         for i in 0..DOF {
             o.alpha_dot[i] = match p.alpha_dot {
                 AlphaDot::Analytic => alpha_analytic[i],
-                AlphaDot::Filtered if st.have_prev => a * st.alpha_dot[i] + (1.0 - a) * (o.alpha[i] - st.alpha_prev[i]) / dt,
+                AlphaDot::Filtered if st.have_prev => {
+                    a * st.alpha_dot[i] + (1.0 - a) * (o.alpha[i] - st.alpha_prev[i]) / dt
+                }
                 AlphaDot::Filtered => 0.0,
             };
         }
@@ -365,7 +389,8 @@ impl Ftc {
             let s = p.c * o.e1[i] + e2;
             o.s[i] = s;
             let sat = (s / p.phi).clamp(-1.0, 1.0);
-            v[i] = o.alpha_dot[i] - kv2[i] - p.c * o.e1_dot[i] - p.h2[i] * spow(s, pw) - p.k2[i] * s - p.beta[i] * sat + o.network[i];
+            v[i] = o.alpha_dot[i] - kv2[i] - p.c * o.e1_dot[i] - p.h2[i] * spow(s, pw) - p.k2[i] * s - p.beta[i] * sat
+                + o.network[i];
         }
         // u = M₀ v + C₀ q̇ + G₀ − J₀ᵀ w  (§F.7)
         let m0 = self.arm.mass_matrix(q);
@@ -420,7 +445,15 @@ impl Ftc {
         w.put_bools(&s.saturation.active)?;
         w.put_bools(&s.violation_active)?;
         let c = &s.counters;
-        for n in [c.steps, c.saturated_steps, c.near_steps, c.violation_steps, c.saturation_episodes, c.violation_episodes, c.rejected_inputs] {
+        for n in [
+            c.steps,
+            c.saturated_steps,
+            c.near_steps,
+            c.violation_steps,
+            c.saturation_episodes,
+            c.violation_episodes,
+            c.rejected_inputs,
+        ] {
             w.put1(n as f64)?;
         }
         save_output(&self.out, w)?;
@@ -466,7 +499,19 @@ impl Ftc {
 const OUTPUT_LEN: usize = 16 * DOF;
 
 fn save_output(o: &FtcOutput, w: &mut Writer) -> Result<(), StateError> {
-    for a in [&o.tau, &o.tau_unsaturated, &o.e1, &o.e1_dot, &o.s, &o.rho, &o.alpha, &o.alpha_dot, &o.network, &o.weight_norm, &o.barrier] {
+    for a in [
+        &o.tau,
+        &o.tau_unsaturated,
+        &o.e1,
+        &o.e1_dot,
+        &o.s,
+        &o.rho,
+        &o.alpha,
+        &o.alpha_dot,
+        &o.network,
+        &o.weight_norm,
+        &o.barrier,
+    ] {
         w.put(a)?;
     }
     for b in [&o.saturated, &o.saturation_started, &o.near_barrier, &o.violation, &o.violation_started] {
@@ -492,7 +537,9 @@ fn load_output(r: &mut Reader) -> Result<FtcOutput, StateError> {
     ] {
         r.get(a)?;
     }
-    for b in [&mut o.saturated, &mut o.saturation_started, &mut o.near_barrier, &mut o.violation, &mut o.violation_started] {
+    for b in
+        [&mut o.saturated, &mut o.saturation_started, &mut o.near_barrier, &mut o.violation, &mut o.violation_started]
+    {
         r.get_bools(b)?;
     }
     Ok(o)

@@ -173,7 +173,11 @@ impl AdmittanceFtc {
         Self::with_ik_settings(arm, params, DiffIkSettings::new(params.dt, params.rest))
     }
 
-    pub fn with_ik_settings(arm: &Arm<DOF>, params: AdmittanceFtcParams, ik: DiffIkSettings<DOF>) -> Result<Self, String> {
+    pub fn with_ik_settings(
+        arm: &Arm<DOF>,
+        params: AdmittanceFtcParams,
+        ik: DiffIkSettings<DOF>,
+    ) -> Result<Self, String> {
         if ik.dt != params.dt {
             return Err("admittance/FTC: the IK's dt must equal the controller's dt".into());
         }
@@ -226,7 +230,15 @@ impl AdmittanceFtc {
 
     fn validate(&self, t: f64, x: &CartesianInput) -> Result<(), StepError> {
         check_finite(&[t], "t")?;
-        for (v, what) in [(&x.p_ref, "p_ref"), (&x.v_ref, "v_ref"), (&x.a_ref, "a_ref"), (&x.omega_ref, "omega_ref"), (&x.omegadot_ref, "omegadot_ref"), (&x.f_ext, "f_ext"), (&x.m_ext, "m_ext")] {
+        for (v, what) in [
+            (&x.p_ref, "p_ref"),
+            (&x.v_ref, "v_ref"),
+            (&x.a_ref, "a_ref"),
+            (&x.omega_ref, "omega_ref"),
+            (&x.omegadot_ref, "omegadot_ref"),
+            (&x.f_ext, "f_ext"),
+            (&x.m_ext, "m_ext"),
+        ] {
             check_finite(v, what)?;
         }
         check_finite(&x.quat_ref, "quat_ref")?;
@@ -290,7 +302,12 @@ impl AdmittanceFtc {
     /// Length of the flat state (header, wrench filter, admittance, joint command, controller incl. network,
     /// last pose and joint outputs).
     pub fn state_len(&self) -> usize {
-        3 + WrenchFilter::STATE_LEN + Admittance::STATE_LEN + JointCommand::STATE_LEN + self.ftc.state_len() + POSE_LEN + JOINT_LEN
+        3 + WrenchFilter::STATE_LEN
+            + Admittance::STATE_LEN
+            + JointCommand::STATE_LEN
+            + self.ftc.state_len()
+            + POSE_LEN
+            + JOINT_LEN
     }
 
     /// Writes the state into `buf` (length `state_len()`). No allocation.
@@ -337,7 +354,13 @@ impl AdmittanceFtc {
         let mut out = AdmittanceFtcOutput::default();
         let res = (|| {
             // The controller's own load is all-or-nothing; the outputs are read first.
-            let mut tail = Reader::new(&buf[3 + WrenchFilter::STATE_LEN + Admittance::STATE_LEN + JointCommand::STATE_LEN + self.ftc.state_len()..]);
+            let mut tail = Reader::new(
+                &buf[3
+                    + WrenchFilter::STATE_LEN
+                    + Admittance::STATE_LEN
+                    + JointCommand::STATE_LEN
+                    + self.ftc.state_len()..],
+            );
             tail.get(&mut out.pose.p)?;
             tail.get(&mut out.pose.v)?;
             tail.get(&mut out.pose.quat)?;

@@ -69,7 +69,9 @@ mod tests {
 
     #[test]
     fn matches_nalgebra_rotation_and_log_exp_roundtrip() {
-        for (axis, angle) in [([1.0, 2.0, -0.5], 0.3), ([0.0, 0.0, 1.0], 3.0), ([1.0, -1.0, 0.2], 1e-9), ([0.3, 0.1, 1.0], 2.9)] {
+        for (axis, angle) in
+            [([1.0, 2.0, -0.5], 0.3), ([0.0, 0.0, 1.0], 3.0), ([1.0, -1.0, 0.2], 1e-9), ([0.3, 0.1, 1.0], 2.9)]
+        {
             let ax = Vector3::from(axis).normalize();
             let rot = Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(ax), angle);
             let q = from_matrix(rot.matrix());

@@ -16,8 +16,12 @@ pub enum StateError {
 impl std::fmt::Display for StateError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            StateError::Length { expected, got } => write!(f, "controller state: expected {expected} values, got {got}"),
-            StateError::Header => write!(f, "controller state: header does not match this controller (version or RBF capacity)"),
+            StateError::Length { expected, got } => {
+                write!(f, "controller state: expected {expected} values, got {got}")
+            }
+            StateError::Header => {
+                write!(f, "controller state: header does not match this controller (version or RBF capacity)")
+            }
             StateError::Invalid(w) => write!(f, "controller state: {w}"),
         }
     }

@@ -49,7 +49,14 @@ fn perturbed(name: &str) -> Arm<7> {
     let shift = |d: [f64; 3], mass: f64| {
         let n2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         // [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] of mass·(|d|² 1 − d dᵀ)
-        [mass * (n2 - d[0] * d[0]), mass * (n2 - d[1] * d[1]), mass * (n2 - d[2] * d[2]), -mass * d[0] * d[1], -mass * d[0] * d[2], -mass * d[1] * d[2]]
+        [
+            mass * (n2 - d[0] * d[0]),
+            mass * (n2 - d[1] * d[1]),
+            mass * (n2 - d[2] * d[2]),
+            -mass * d[0] * d[1],
+            -mass * d[0] * d[2],
+            -mass * d[1] * d[2],
+        ]
     };
     let s7 = shift([c7[0] - c[0], c7[1] - c[1], c7[2] - c[2]], m7);
     let sp = shift([cp[0] - c[0], cp[1] - c[1], cp[2] - c[2]], mp);
@@ -204,7 +211,11 @@ fn report(label: &str, m: &Metrics) {
         m.nodes,
         m.counters
     );
-    eprintln!("    per joint: max|e|/ρ {:?}, 2nd-half RMS {:?}", m.joint_ratio.map(|x| (x * 1000.0).round() / 1000.0), m.joint_rms2.map(|x| (x.sqrt() * 1e5).round() / 1e5));
+    eprintln!(
+        "    per joint: max|e|/ρ {:?}, 2nd-half RMS {:?}",
+        m.joint_ratio.map(|x| (x * 1000.0).round() / 1000.0),
+        m.joint_rms2.map(|x| (x.sqrt() * 1e5).round() / 1e5)
+    );
 }
 
 fn params(name: &str, gamma_nn: f64, k_inf: f64) -> AdmittanceFtcParams {
@@ -249,7 +260,10 @@ fn admittance_with_zero_wrench_equals_desired_exactly() {
 #[test]
 fn admittance_push_deflects_by_f_over_k_and_returns() {
     for mass in [0.0, 0.5] {
-        let p = AdmittanceParams { virtual_mass: [mass, mass, mass, mass * 0.01, mass * 0.01, mass * 0.01], ..AdmittanceParams::default() };
+        let p = AdmittanceParams {
+            virtual_mass: [mass, mass, mass, mass * 0.01, mass * 0.01, mass * 0.01],
+            ..AdmittanceParams::default()
+        };
         let mut a = Admittance::new(p).unwrap();
         let kk = [400.0, 1000.0, 250.0, 30.0, 60.0, 15.0];
         let w = [8.0, -5.0, 3.0, 0.6, -0.9, 0.3];
@@ -261,10 +275,20 @@ fn admittance_push_deflects_by_f_over_k_and_returns() {
         let d = moving_target(2999.0 * DT);
         let (dp, dr) = a.deviation();
         for j in 0..3 {
-            assert!((c.p[j] - d.p[j] - w[j] / kk[j]).abs() < 1e-9, "mass {mass} axis {j}: {} vs {}", c.p[j] - d.p[j], w[j] / kk[j]);
+            assert!(
+                (c.p[j] - d.p[j] - w[j] / kk[j]).abs() < 1e-9,
+                "mass {mass} axis {j}: {} vs {}",
+                c.p[j] - d.p[j],
+                w[j] / kk[j]
+            );
             assert!((dp[j] - w[j] / kk[j]).abs() < 1e-9);
             // rotation: small-angle steady state ≈ τ/K (the coupling with ω_d makes it inexact)
-            assert!((dr[j] - w[3 + j] / kk[3 + j]).abs() < 0.02 * (w[3 + j] / kk[3 + j]).abs() + 2e-3, "mass {mass} rot {j}: {} vs {}", dr[j], w[3 + j] / kk[3 + j]);
+            assert!(
+                (dr[j] - w[3 + j] / kk[3 + j]).abs() < 0.02 * (w[3 + j] / kk[3 + j]).abs() + 2e-3,
+                "mass {mass} rot {j}: {} vs {}",
+                dr[j],
+                w[3 + j] / kk[3 + j]
+            );
         }
         // the orientation law: B(ω_r − ω_d) + K·2 log(z_r z̄_d) = τ (first order)
         if mass == 0.0 {
@@ -331,11 +355,27 @@ fn circle_on_perturbed_wam_holds_funnel_and_adaptation_helps() {
         assert!(m.max_ratio < 1.0 && m.counters.violation_steps == 0, "({l}) left the funnel: {}", m.max_ratio);
     }
     assert_eq!(b.max_weight, 0.0, "Γ = 0 must not adapt");
-    assert!(c.rmse_joint[1] < 0.5 * b.rmse_joint[1], "adaptation must lower the 2nd-half error: {} vs {}", c.rmse_joint[1], b.rmse_joint[1]);
+    assert!(
+        c.rmse_joint[1] < 0.5 * b.rmse_joint[1],
+        "adaptation must lower the 2nd-half error: {} vs {}",
+        c.rmse_joint[1],
+        b.rmse_joint[1]
+    );
     assert!(c.rmse_cart[1] < b.rmse_cart[1]);
     // bounded: finite and far below the σ-cap; still growing slowly on the 2nd lap (not converged)
-    assert!(c.max_weight.is_finite() && c.max_weight < 1e3 && c.max_weight < 3.0 * c.max_weight_first_half, "weights: {} (1st half {})", c.max_weight, c.max_weight_first_half);
-    assert!(w.rmse_joint[1] > 1.5 * c.rmse_joint[1] && w.rmse_joint[1] > b.rmse_joint[1], "wrong sign must be worse: {} vs {} / {}", w.rmse_joint[1], c.rmse_joint[1], b.rmse_joint[1]);
+    assert!(
+        c.max_weight.is_finite() && c.max_weight < 1e3 && c.max_weight < 3.0 * c.max_weight_first_half,
+        "weights: {} (1st half {})",
+        c.max_weight,
+        c.max_weight_first_half
+    );
+    assert!(
+        w.rmse_joint[1] > 1.5 * c.rmse_joint[1] && w.rmse_joint[1] > b.rmse_joint[1],
+        "wrong sign must be worse: {} vs {} / {}",
+        w.rmse_joint[1],
+        c.rmse_joint[1],
+        b.rmse_joint[1]
+    );
 }
 
 /// The tightened funnel of the issue (k∞ = 0.01): (b) and (c) hold it; (c) better in the 2nd half.
@@ -424,7 +464,10 @@ fn push_moves_the_command_and_the_arm_returns() {
     // the deflection relative to that.
     eprintln!("push: command deflection {cmd_during:?} m, tool deflection {during:?} m (F/K = [0.02, 0, 0.016]), at t = 10 s {after:?} m, max |e|/ρ {max_ratio:.3}");
     assert!((cmd_during[0] - 0.02).abs() < 1e-6 && (cmd_during[2] - 0.016).abs() < 1e-6 && cmd_during[1].abs() < 1e-9);
-    assert!((during[0] - 0.02).abs() < 0.002 && (during[2] - 0.016).abs() < 0.002 && during[1].abs() < 0.002, "{during:?}");
+    assert!(
+        (during[0] - 0.02).abs() < 0.002 && (during[2] - 0.016).abs() < 0.002 && during[1].abs() < 0.002,
+        "{during:?}"
+    );
     assert!(after.iter().all(|x| x.abs() < 0.002), "{after:?}");
 }
 
@@ -606,18 +649,19 @@ fn state_round_trip_continues_bit_identically() {
     let quat = quat::from_matrix(&pose.r);
     let pc = [pose.p.x, pose.p.y, pose.p.z];
     let mut plant = Plant { arm: perturbed(name), q: q0, qd: [0.0; 7] };
-    let run = |c: &mut AdmittanceFtc, plant: &mut Plant, from: usize, to: usize, push: bool| -> Vec<AdmittanceFtcOutput> {
-        let mut v = Vec::new();
-        for k in from..to {
-            let t = k as f64 * DT;
-            let (p, vv) = circle(&pc, t);
-            let f = if push && k % 700 < 300 { [5.0, -3.0, 2.0] } else { [0.0; 3] };
-            let o = *c.step(t, &input(p, vv, quat, plant.q, plant.qd, f)).unwrap();
-            v.push(o);
-            plant.step(&o.ftc.tau, &[f[0], f[1], f[2], 0.0, 0.0, 0.0], DT);
-        }
-        v
-    };
+    let run =
+        |c: &mut AdmittanceFtc, plant: &mut Plant, from: usize, to: usize, push: bool| -> Vec<AdmittanceFtcOutput> {
+            let mut v = Vec::new();
+            for k in from..to {
+                let t = k as f64 * DT;
+                let (p, vv) = circle(&pc, t);
+                let f = if push && k % 700 < 300 { [5.0, -3.0, 2.0] } else { [0.0; 3] };
+                let o = *c.step(t, &input(p, vv, quat, plant.q, plant.qd, f)).unwrap();
+                v.push(o);
+                plant.step(&o.ftc.tau, &[f[0], f[1], f[2], 0.0, 0.0, 0.0], DT);
+            }
+            v
+        };
     run(&mut a, &mut plant, 0, 3000, true);
     let mut buf = vec![0.0; a.state_len()];
     a.save(&mut buf).unwrap();
@@ -638,7 +682,12 @@ fn state_round_trip_continues_bit_identically() {
     let cont_b = run(&mut b, &mut plant_b, 3000, 4000, true);
     assert_eq!(cont_a, cont_b, "restored controller must continue bit-identically");
     assert!(b.ftc().network().count() > 0 && b.ftc().network().weight_norms().iter().any(|&w| w > 0.0));
-    eprintln!("state: {} f64 values ({} RBF nodes of capacity {})", a.state_len(), b.ftc().network().count(), b.params().ftc.rbf.capacity);
+    eprintln!(
+        "state: {} f64 values ({} RBF nodes of capacity {})",
+        a.state_len(),
+        b.ftc().network().count(),
+        b.params().ftc.rbf.capacity
+    );
     // rejections: length, header, NaN, bad flag — all leave the controller unchanged
     let mut c = mk();
     let mut before = vec![0.0; c.state_len()];

@@ -52,12 +52,17 @@ impl Default for AdaptationParams {
 
 impl AdaptationParams {
     pub fn check(&self) -> Result<(), String> {
-        for (kind, k, kmin, m) in [("translational", self.kappa.translation, self.k_min.translation, self.mass.translation), ("rotational", self.kappa.rotation, self.k_min.rotation, self.mass.rotation)] {
+        for (kind, k, kmin, m) in [
+            ("translational", self.kappa.translation, self.k_min.translation, self.mass.translation),
+            ("rotational", self.kappa.rotation, self.k_min.rotation, self.mass.rotation),
+        ] {
             if !(kmin >= 0.0) || !kmin.is_finite() {
                 return Err(format!("stiffness adaptation: {kind} K_min = {kmin} must be finite and ≥ 0"));
             }
             if !(k > kmin) || !k.is_finite() {
-                return Err(format!("stiffness adaptation: {kind} target stiffness κ = {k} must be finite and > K_min = {kmin}"));
+                return Err(format!(
+                    "stiffness adaptation: {kind} target stiffness κ = {k} must be finite and > K_min = {kmin}"
+                ));
             }
             if !(m > 0.0) || !m.is_finite() {
                 return Err(format!("stiffness adaptation: {kind} apparent mass = {m} must be finite and > 0"));

@@ -45,7 +45,13 @@ impl Default for BimanualImpedanceParams {
 
 impl BimanualImpedanceParams {
     pub fn law(&self) -> LawParams {
-        LawParams { lambda: self.lambda, k_n: self.k_n, force_gain: self.force_gain, joint_limit_gain: self.joint_limit_gain, mass: self.adaptation.mass }
+        LawParams {
+            lambda: self.lambda,
+            k_n: self.k_n,
+            force_gain: self.force_gain,
+            joint_limit_gain: self.joint_limit_gain,
+            mass: self.adaptation.mass,
+        }
     }
     pub fn check(&self) -> Result<(), String> {
         self.adaptation.check()?;
@@ -94,7 +100,12 @@ pub struct BimanualImpedance {
 impl BimanualImpedance {
     pub fn new(rig: Rig, params: BimanualImpedanceParams) -> Result<Self, String> {
         params.check()?;
-        Ok(Self { law: ImpedanceLaw::new(rig, params.law(), params.tool_offset)?, params, estimator: StiffnessEstimator::new(params.estimator)?, profile: None })
+        Ok(Self {
+            law: ImpedanceLaw::new(rig, params.law(), params.tool_offset)?,
+            params,
+            estimator: StiffnessEstimator::new(params.estimator)?,
+            profile: None,
+        })
     }
     pub fn params(&self) -> &BimanualImpedanceParams {
         &self.params
@@ -145,9 +156,18 @@ impl BimanualImpedance {
     /// One control step (allocation-free). The estimator is updated only when the law succeeded.
     pub fn step(&mut self, u: &StepInput) -> Result<StepOutput, String> {
         let (k, d) = self.gains(u.adapt, u.phase)?;
-        let law = self.law.compute(&LawInput { q: u.q, qd: u.qd, wrench: u.wrench, nominal: u.nominal, desired_wrench: u.desired_wrench, w_a: u.w_a, k, d })?;
-        let sigma = if u.estimate { *self.estimator.update(&law.geometry, &law.wrench) } else { *self.estimator.sigma() };
+        let law = self.law.compute(&LawInput {
+            q: u.q,
+            qd: u.qd,
+            wrench: u.wrench,
+            nominal: u.nominal,
+            desired_wrench: u.desired_wrench,
+            w_a: u.w_a,
+            k,
+            d,
+        })?;
+        let sigma =
+            if u.estimate { *self.estimator.update(&law.geometry, &law.wrench) } else { *self.estimator.sigma() };
         Ok(StepOutput { law, k, d, sigma, contact: self.estimator.contact() })
     }
 }
-

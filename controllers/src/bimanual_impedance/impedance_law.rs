@@ -70,7 +70,13 @@ impl Default for LawParams {
     /// λ = 1e-3 (≪ the smallest non-singular eigenvalue of J H⁻¹ Jᵀ of rig_lwr2 in its workspace, so
     /// the task is met to < 1 % there), K_n = 5/s, g_f = 1, k₀ = 0.5 rad²/s, masses of §E.5's default.
     fn default() -> Self {
-        Self { lambda: 1e-3, k_n: 5.0, force_gain: 1.0, joint_limit_gain: 0.5, mass: AxisPair { translation: 2.0, rotation: 0.05 } }
+        Self {
+            lambda: 1e-3,
+            k_n: 5.0,
+            force_gain: 1.0,
+            joint_limit_gain: 0.5,
+            mass: AxisPair { translation: 2.0, rotation: 0.05 },
+        }
     }
 }
 
@@ -78,7 +84,10 @@ impl LawParams {
     pub fn check(&self) -> Result<(), String> {
         let pos = |name: &str, v: f64, strict: bool| -> Result<(), String> {
             if !v.is_finite() || !(v > 0.0 || (!strict && v == 0.0)) {
-                return Err(format!("bimanual impedance: {name} = {v} must be finite and {}", if strict { "> 0" } else { "≥ 0" }));
+                return Err(format!(
+                    "bimanual impedance: {name} = {v} must be finite and {}",
+                    if strict { "> 0" } else { "≥ 0" }
+                ));
             }
             Ok(())
         };
@@ -144,7 +153,12 @@ fn check_input(u: &LawInput) -> Result<(), String> {
             return Err(format!("bimanual impedance: {name} = {:?} is not a unit quaternion", q.to_array()));
         }
     }
-    for (name, t) in [("nominal abs velocity", v.abs), ("nominal rel velocity", v.rel), ("nominal abs acceleration", a.abs), ("nominal rel acceleration", a.rel)] {
+    for (name, t) in [
+        ("nominal abs velocity", v.abs),
+        ("nominal rel velocity", v.rel),
+        ("nominal abs acceleration", a.abs),
+        ("nominal rel acceleration", a.rel),
+    ] {
         finite(name, t.linear.as_slice())?;
         finite(name, t.angular.as_slice())?;
     }
@@ -162,7 +176,11 @@ fn rates(r: &AbsRelRates) -> Vec12 {
     let p: [&Twist; 2] = [&r.abs, &r.rel];
     Vec12::from_fn(|i, _| {
         let t = p[i / 6];
-        if i % 6 < 3 { t.linear[i % 3] } else { t.angular[i % 3] }
+        if i % 6 < 3 {
+            t.linear[i % 3]
+        } else {
+            t.angular[i % 3]
+        }
     })
 }
 
@@ -187,7 +205,10 @@ impl ImpedanceLaw {
         let mid = std::array::from_fn(|i| 0.5 * (link(i).lower + link(i).upper));
         let half: [f64; 14] = std::array::from_fn(|i| 0.5 * (link(i).upper - link(i).lower));
         if let Some(i) = half.iter().position(|h| !(*h > 0.0) || !h.is_finite()) {
-            return Err(format!("bimanual impedance: joint {i} has the range half-width {} (need finite > 0)", half[i]));
+            return Err(format!(
+                "bimanual impedance: joint {i} has the range half-width {} (need finite > 0)",
+                half[i]
+            ));
         }
         Ok(Self { rig, params, offset: offset.normalized(), mid, half })
     }
@@ -220,7 +241,9 @@ impl ImpedanceLaw {
         let acc_n = rates(&u.nominal.acceleration);
         let m = p.mass.expand();
         // §E.6 v̇* (units choice in the module doc).
-        let acc = Vec12::from_fn(|i, _| acc_n[i] + (u.d[i] * e_dot[i] + u.k[i] * e[i]) / m[i] + p.force_gain * (f_e[i] - u.desired_wrench[i]) / m[i]);
+        let acc = Vec12::from_fn(|i, _| {
+            acc_n[i] + (u.d[i] * e_dot[i] + u.k[i] * e[i]) / m[i] + p.force_gain * (f_e[i] - u.desired_wrench[i]) / m[i]
+        });
         let wrow = Vec12::from_fn(|i, _| if i < 6 { u.w_a[i] } else { 1.0 });
         let mut j_e = kin.jacobian; // §E.6 J_e = [W_a J_a; J_r]
         for i in 0..6 {
@@ -229,10 +252,14 @@ impl ImpedanceLaw {
         let b = wrow.component_mul(&(acc - kin.bias));
         let h_mat = self.rig.mass_matrix(&u.q);
         let h = Vec14::from(self.rig.rnea(&u.q, &u.qd, &[0.0; 14])); // C θ̇ + G
-        let chol_h = Cholesky::new(h_mat).ok_or_else(|| format!("bimanual impedance: the joint inertia at q = {:?} is not positive definite", u.q))?;
+        let chol_h = Cholesky::new(h_mat).ok_or_else(|| {
+            format!("bimanual impedance: the joint inertia at q = {:?} is not positive definite", u.q)
+        })?;
         let x: SMatrix<f64, 14, 12> = chol_h.solve(&j_e.transpose()); // H⁻¹ J_eᵀ
         let a = j_e * x + SMatrix::<f64, 12, 12>::identity() * p.lambda; // §E.6 (seed eq. 32)
-        let chol_a = Cholesky::new(a).ok_or_else(|| format!("bimanual impedance: J_e H⁻¹ J_eᵀ + λI is not positive definite (λ = {})", p.lambda))?;
+        let chol_a = Cholesky::new(a).ok_or_else(|| {
+            format!("bimanual impedance: J_e H⁻¹ J_eᵀ + λI is not positive definite (λ = {})", p.lambda)
+        })?;
         let qd = Vec14::from(u.qd);
         let xi = (self.joint_limit_velocity(&u.q) - qd) * p.k_n; // seed eq. 30
         let tau_task = j_e.transpose() * chol_a.solve(&(b - j_e * xi));

@@ -56,7 +56,7 @@ impl PairGeometry {
         let coords = to_abs_rel(a1, a2);
         let log_r = coords.q_r.log(); // ½ θ n̂ in arm-1 coordinates (half-angle log)
         let q_h = Quat::exp(&(log_r * 0.5)); // half of the relative rotation
-        // §E.2: θ n̂ = 2 log(q₂ q̄₁) = R_a · 2 log(q_r) (q₂q̄₁ = q₁ q_r q̄₁ and R₁ = R_a R_hᵀ, R_h φ_r = φ_r).
+                                             // §E.2: θ n̂ = 2 log(q₂ q̄₁) = R_a · 2 log(q_r) (q₂q̄₁ = q₁ q_r q̄₁ and R₁ = R_a R_hᵀ, R_h φ_r = φ_r).
         let phi = coords.q_a.rotate(&(log_r * 2.0));
         let u = phi * tan_quarter_over(phi.norm());
         Self { coords, r_a: coords.q_a.rotation_matrix(), r_h: q_h.rotation_matrix(), u, d: a2.p - a1.p }
@@ -91,7 +91,13 @@ fn twist(v: &SVector<f64, 6>) -> Twist {
 
 /// `J̇_e θ̇` for the unweighted `[J_a; J_r]` (§E.2 acceleration map with q̈ = 0): `v1`, `v2` the arm
 /// twists `Jᵢq̇ᵢ`, `b1`, `b2` the arm biases `J̇ᵢq̇ᵢ`.
-pub fn abs_rel_bias(c: &AbsRel, v1: &SVector<f64, 6>, v2: &SVector<f64, 6>, b1: &SVector<f64, 6>, b2: &SVector<f64, 6>) -> Vec12 {
+pub fn abs_rel_bias(
+    c: &AbsRel,
+    v1: &SVector<f64, 6>,
+    v2: &SVector<f64, 6>,
+    b1: &SVector<f64, 6>,
+    b2: &SVector<f64, 6>,
+) -> Vec12 {
     let r = abs_rel_acceleration(c, &twist(v1), &twist(v2), &twist(b1), &twist(b2));
     let mut out = Vec12::zeros();
     for (k, v) in [r.abs.linear, r.abs.angular, r.rel.linear, r.rel.angular].iter().enumerate() {

@@ -29,7 +29,11 @@ impl PhaseProfile {
         }
         for (d, w) in self.weights.iter().enumerate() {
             if w.len() != self.basis.len() {
-                return Err(format!("phase profile: dimension {d} has {} weights for {} basis functions", w.len(), self.basis.len()));
+                return Err(format!(
+                    "phase profile: dimension {d} has {} weights for {} basis functions",
+                    w.len(),
+                    self.basis.len()
+                ));
             }
             if let Some(j) = w.iter().position(|v| !v.is_finite()) {
                 return Err(format!("phase profile: weight [{d}][{j}] = {} is not finite", w[j]));
@@ -40,10 +44,19 @@ impl PhaseProfile {
 
     /// Regularised least-squares fit of `values[k]` (one row of `dims` numbers per sample) recorded at
     /// phases `phase[k]` ∈ (0, 1] (offline: allocates).
-    pub fn fit<const D: usize>(basis: RbfBasis, phase: &[f64], values: &[[f64; D]], ridge: f64) -> Result<Self, String> {
+    pub fn fit<const D: usize>(
+        basis: RbfBasis,
+        phase: &[f64],
+        values: &[[f64; D]],
+        ridge: f64,
+    ) -> Result<Self, String> {
         basis.check()?;
         if phase.len() != values.len() || phase.is_empty() {
-            return Err(format!("phase profile: {} phases and {} samples (need equal, ≥ 1)", phase.len(), values.len()));
+            return Err(format!(
+                "phase profile: {} phases and {} samples (need equal, ≥ 1)",
+                phase.len(),
+                values.len()
+            ));
         }
         if let Some(k) = phase.iter().position(|x| !(*x > 0.0 && *x <= 1.0)) {
             return Err(format!("phase profile: phase[{k}] = {} is not in (0, 1]", phase[k]));
@@ -72,7 +85,9 @@ impl PhaseProfile {
         for i in 0..n {
             ata[(i, i)] += lambda;
         }
-        let chol = ata.cholesky().ok_or_else(|| format!("phase profile: the regularised normal equations are not positive definite (ridge = {ridge})"))?;
+        let chol = ata.cholesky().ok_or_else(|| {
+            format!("phase profile: the regularised normal equations are not positive definite (ridge = {ridge})")
+        })?;
         let w = chol.solve(&atb);
         let weights = (0..D).map(|d| DVector::from(w.column(d)).iter().copied().collect()).collect();
         let p = Self { basis, weights };

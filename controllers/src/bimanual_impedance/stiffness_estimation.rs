@@ -52,7 +52,14 @@ impl Default for EstimatorParams {
     /// α_s = 0.995 (200-sample window, 0.2 s at 1 kHz), contact at 5 N, release at 2.5 N, ε_Σ = 1e-8 m²
     /// (0.1 mm over one sample's weight) and 1e-6 rad² (1 mrad), ε_c = 1 sample.
     fn default() -> Self {
-        Self { forgetting: 0.995, contact_force: 5.0, release_force: 2.5, ridge_translation: 1e-8, ridge_rotation: 1e-6, offset_prior: 1.0 }
+        Self {
+            forgetting: 0.995,
+            contact_force: 5.0,
+            release_force: 2.5,
+            ridge_translation: 1e-8,
+            ridge_rotation: 1e-6,
+            offset_prior: 1.0,
+        }
     }
 }
 
@@ -62,12 +69,22 @@ impl EstimatorParams {
             return Err(format!("stiffness estimation: forgetting factor α_s = {} must be in (0, 1]", self.forgetting));
         }
         if !(self.contact_force > 0.0) || !self.contact_force.is_finite() {
-            return Err(format!("stiffness estimation: contact force threshold = {} N must be finite and > 0", self.contact_force));
+            return Err(format!(
+                "stiffness estimation: contact force threshold = {} N must be finite and > 0",
+                self.contact_force
+            ));
         }
         if !(self.release_force >= 0.0 && self.release_force < self.contact_force) {
-            return Err(format!("stiffness estimation: release force = {} N must be ≥ 0 and below the contact threshold {} N", self.release_force, self.contact_force));
+            return Err(format!(
+                "stiffness estimation: release force = {} N must be ≥ 0 and below the contact threshold {} N",
+                self.release_force, self.contact_force
+            ));
         }
-        for (name, v) in [("ridge_translation", self.ridge_translation), ("ridge_rotation", self.ridge_rotation), ("offset_prior", self.offset_prior)] {
+        for (name, v) in [
+            ("ridge_translation", self.ridge_translation),
+            ("ridge_rotation", self.ridge_rotation),
+            ("offset_prior", self.offset_prior),
+        ] {
             if !(v > 0.0) || !v.is_finite() {
                 return Err(format!("stiffness estimation: {name} = {v} must be finite and > 0"));
             }
@@ -123,7 +140,15 @@ pub struct StiffnessEstimator {
 impl StiffnessEstimator {
     pub fn new(params: EstimatorParams) -> Result<Self, String> {
         params.check()?;
-        Ok(Self { params, contact: [false; 2], latch_p: [[0.0; 3]; 2], latch_q: [Quat::IDENTITY; 2], f0: [0.0; 12], axes: [AxisLs::default(); 12], sigma: [0.0; 12] })
+        Ok(Self {
+            params,
+            contact: [false; 2],
+            latch_p: [[0.0; 3]; 2],
+            latch_q: [Quat::IDENTITY; 2],
+            f0: [0.0; 12],
+            axes: [AxisLs::default(); 12],
+            sigma: [0.0; 12],
+        })
     }
     pub fn params(&self) -> &EstimatorParams {
         &self.params
@@ -158,7 +183,8 @@ impl StiffnessEstimator {
             let now = if was { force >= p.release_force } else { force > p.contact_force };
             if now && !was {
                 let c = &g.coords;
-                (self.latch_p[set], self.latch_q[set]) = if set == 0 { (c.p_a.into(), c.q_a) } else { (c.p_r.into(), c.q_r) };
+                (self.latch_p[set], self.latch_q[set]) =
+                    if set == 0 { (c.p_a.into(), c.q_a) } else { (c.p_r.into(), c.q_r) };
                 for i in r..r + 6 {
                     self.f0[i] = f[i];
                 }
@@ -175,7 +201,12 @@ impl StiffnessEstimator {
             return &self.sigma;
         }
         // Displacement from the latched pose = −(error of the current pose w.r.t. the latch), §E.6 frames.
-        let latch = AbsRel { p_a: self.latch_p[0].into(), q_a: self.latch_q[0], p_r: self.latch_p[1].into(), q_r: self.latch_q[1] };
+        let latch = AbsRel {
+            p_a: self.latch_p[0].into(),
+            q_a: self.latch_q[0],
+            p_r: self.latch_p[1].into(),
+            q_r: self.latch_q[1],
+        };
         let delta = -task_error(&latch, g);
         for i in 0..12 {
             if !self.contact[i / 6] {

@@ -100,11 +100,20 @@ fn check_demos(demos: &[Demo]) -> Result<usize, String> {
             return Err(format!("align: demonstration {i}: t[{k}] = {} is not finite", d.t[k]));
         }
         if let Some(k) = d.t.windows(2).position(|w| !(w[1] > w[0])) {
-            return Err(format!("align: demonstration {i}: time stamps not strictly increasing at sample {} (t = {} then {})", k + 1, d.t[k], d.t[k + 1]));
+            return Err(format!(
+                "align: demonstration {i}: time stamps not strictly increasing at sample {} (t = {} then {})",
+                k + 1,
+                d.t[k],
+                d.t[k + 1]
+            ));
         }
         for (dim, y) in d.y.iter().enumerate() {
             if y.len() != d.t.len() {
-                return Err(format!("align: demonstration {i}: dimension {dim} has {} values for {} time stamps", y.len(), d.t.len()));
+                return Err(format!(
+                    "align: demonstration {i}: dimension {dim} has {} values for {} time stamps",
+                    y.len(),
+                    d.t.len()
+                ));
             }
             if let Some(k) = y.iter().position(|v| !v.is_finite()) {
                 return Err(format!("align: demonstration {i}: y[{dim}][{k}] = {} is not finite", y[k]));

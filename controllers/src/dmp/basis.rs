@@ -40,7 +40,11 @@ impl RbfBasis {
     }
     pub fn check(&self) -> Result<(), String> {
         if self.centres.len() < 2 || self.widths.len() != self.centres.len() {
-            return Err(format!("RBF basis: {} centres and {} widths (need equal, ≥ 2)", self.centres.len(), self.widths.len()));
+            return Err(format!(
+                "RBF basis: {} centres and {} widths (need equal, ≥ 2)",
+                self.centres.len(),
+                self.widths.len()
+            ));
         }
         if self.centres.iter().chain(&self.widths).any(|v| !v.is_finite()) || self.widths.iter().any(|h| !(*h > 0.0)) {
             return Err("RBF basis: centres must be finite and widths finite and > 0".into());
@@ -114,7 +118,11 @@ impl RbfForcing {
         self.basis.check()?;
         for (d, w) in self.weights.iter().enumerate() {
             if w.len() != self.basis.len() {
-                return Err(format!("RBF forcing: dimension {d} has {} weights for {} basis functions", w.len(), self.basis.len()));
+                return Err(format!(
+                    "RBF forcing: dimension {d} has {} weights for {} basis functions",
+                    w.len(),
+                    self.basis.len()
+                ));
             }
             if let Some(i) = w.iter().position(|v| !v.is_finite()) {
                 return Err(format!("RBF forcing: weight[{d}][{i}] = {} is not finite", w[i]));
@@ -232,7 +240,10 @@ mod tests {
         let phase: Vec<f64> = (0..=1000).map(|k| (-ax * k as f64 / 1000.0).exp()).collect();
         // Smooth in time s = −ln(x)/α_x ∈ [0, 1] (where the basis is evenly spaced). Measured RMS/amplitude
         // with 30 Gaussians: LWR 2.4e-2 (its smoothing bias), least squares 1.2e-3.
-        let target = vec![phase.iter().map(|x| 50.0 * (2.0 * std::f64::consts::PI * x.ln() / -ax).sin()).collect::<Vec<_>>(), phase.iter().map(|x| -20.0 * x * x).collect()];
+        let target = vec![
+            phase.iter().map(|x| 50.0 * (2.0 * std::f64::consts::PI * x.ln() / -ax).sin()).collect::<Vec<_>>(),
+            phase.iter().map(|x| -20.0 * x * x).collect(),
+        ];
         let data = ForcingData { phase: phase.clone(), target };
         for (method, tol) in [(RbfFit::Lwr, 0.06), (RbfFit::LeastSquares { ridge: 1e-12 }, 4e-3)] {
             let f = RbfForcing::fit(RbfBasis::new(30, ax, 1.0).unwrap(), &data, method).unwrap();

@@ -24,7 +24,9 @@
 use super::basis::{RbfBasis, RbfForcing};
 use super::canonical::Speed;
 use super::forcing::Forcing;
-use super::speed_scaled::{PhaseState, PosePair, PosePairModel, PosePairState, SpeedProfile, SpeedScaledPhase, SsConfig};
+use super::speed_scaled::{
+    PhaseState, PosePair, PosePairModel, PosePairState, SpeedProfile, SpeedScaledPhase, SsConfig,
+};
 use crate::math::quaternion::{dexp_inv, make_sign_continuous, Quat};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -195,7 +197,8 @@ fn arm_accelerations_g(g: &Geometry, r: &AbsRelRates, acc: &AbsRelRates) -> (Twi
     let ud = g.u_dot(&v1.angular, &v2.angular);
     let swd = acc.abs.angular * 2.0 + ud.cross(&dw) + g.u.cross(&dwd);
     let dd = v2.linear - v1.linear;
-    let ddd = g.q_a.rotate(&acc.rel.linear) + acc.abs.angular.cross(&g.d) + w_a.cross(&dd) * 2.0 - w_a.cross(&w_a.cross(&g.d));
+    let ddd = g.q_a.rotate(&acc.rel.linear) + acc.abs.angular.cross(&g.d) + w_a.cross(&dd) * 2.0
+        - w_a.cross(&w_a.cross(&g.d));
     (
         Twist { linear: acc.abs.linear - ddd * 0.5, angular: (swd - dwd) * 0.5 },
         Twist { linear: acc.abs.linear + ddd * 0.5, angular: (swd + dwd) * 0.5 },
@@ -204,7 +207,11 @@ fn arm_accelerations_g(g: &Geometry, r: &AbsRelRates, acc: &AbsRelRates) -> (Twi
 
 /// The relative quaternion DMP's own rates (base-frame ω of q_r, `q̇_r = ½ ω_qr * q_r`, and its
 /// derivative) → the §E.2 `(ω_r, ω̇_r)`: `ω_r = R_hᵀ ω_qr`, `ω̇_r = R_aᵀ(R₁ ω̇_qr + ½(u × Δω) × Δω)`.
-pub fn omega_r_from_qr_rates(c: &AbsRel, omega_qr: &Vector3<f64>, omega_qr_dot: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+pub fn omega_r_from_qr_rates(
+    c: &AbsRel,
+    omega_qr: &Vector3<f64>,
+    omega_qr_dot: &Vector3<f64>,
+) -> (Vector3<f64>, Vector3<f64>) {
     let g = Geometry::new(c);
     omega_r_g(&g, omega_qr, omega_qr_dot)
 }
@@ -274,9 +281,20 @@ pub struct BimanualDmp<F: ?Sized + Forcing = RbfForcing> {
 impl BimanualDmp<RbfForcing> {
     /// Learns from two time-synchronous arm demonstrations (same `t`). Refuses a demonstration whose
     /// relative rotation passes through θ = π (q_a would jump by π there; use a tool `offset`).
-    pub fn learn(t: &[f64], arm1: &[ArmPose], arm2: &[ArmPose], config: SsConfig, offset: Quat) -> Result<(Self, BimanualLearnReport), String> {
+    pub fn learn(
+        t: &[f64],
+        arm1: &[ArmPose],
+        arm2: &[ArmPose],
+        config: SsConfig,
+        offset: Quat,
+    ) -> Result<(Self, BimanualLearnReport), String> {
         if arm1.len() != t.len() || arm2.len() != t.len() {
-            return Err(format!("bimanual demonstration: {} times, {} arm-1 and {} arm-2 poses", t.len(), arm1.len(), arm2.len()));
+            return Err(format!(
+                "bimanual demonstration: {} times, {} arm-1 and {} arm-2 poses",
+                t.len(),
+                arm1.len(),
+                arm2.len()
+            ));
         }
         if !offset.is_finite() || !((offset.norm() - 1.0).abs() < 1e-6) {
             return Err(format!("bimanual demonstration: the tool offset {offset:?} is not a unit quaternion"));
@@ -285,7 +303,9 @@ impl BimanualDmp<RbfForcing> {
         let mut q2: Vec<Quat> = arm2.iter().map(|a| a.q.normalized() * offset).collect();
         make_sign_continuous(&mut q1);
         make_sign_continuous(&mut q2);
-        let c: Vec<AbsRel> = (0..t.len()).map(|k| to_abs_rel(&ArmPose { p: arm1[k].p, q: q1[k] }, &ArmPose { p: arm2[k].p, q: q2[k] })).collect();
+        let c: Vec<AbsRel> = (0..t.len())
+            .map(|k| to_abs_rel(&ArmPose { p: arm1[k].p, q: q1[k] }, &ArmPose { p: arm2[k].p, q: q2[k] }))
+            .collect();
         let mut max_theta = 0.0f64;
         let mut near = false;
         for k in 0..c.len() {
@@ -313,7 +333,13 @@ impl BimanualDmp<RbfForcing> {
         Ok((dmp, BimanualLearnReport { max_relative_angle: max_theta, near_pi: near }))
     }
     pub fn model(&self) -> BimanualModel {
-        BimanualModel { config: self.config, absolute: self.abs.model(), relative: self.rel.model(), speed: self.phase.profile.clone(), offset: self.offset }
+        BimanualModel {
+            config: self.config,
+            absolute: self.abs.model(),
+            relative: self.rel.model(),
+            speed: self.phase.profile.clone(),
+            offset: self.offset,
+        }
     }
     pub fn from_model(m: &BimanualModel) -> Result<Self, String> {
         let abs = PosePair::from_model(&m.absolute).map_err(|e| format!("absolute coordinates: {e}"))?;
@@ -329,12 +355,25 @@ impl BimanualDmp<RbfForcing> {
 }
 
 impl<F: ?Sized + Forcing> BimanualDmp<F> {
-    pub fn from_parts(config: SsConfig, abs: PosePair<F>, rel: PosePair<F>, profile: SpeedProfile, offset: Quat) -> Result<Self, String> {
+    pub fn from_parts(
+        config: SsConfig,
+        abs: PosePair<F>,
+        rel: PosePair<F>,
+        profile: SpeedProfile,
+        offset: Quat,
+    ) -> Result<Self, String> {
         let (pa, pr) = (abs.params(), rel.params());
         if (pa.alpha_x - pr.alpha_x).abs() > 1e-12 * pa.alpha_x || (pa.tau - pr.tau).abs() > 1e-9 * pa.tau {
-            return Err(format!("bimanual DMP: absolute (α_x = {}, τ = {}) and relative (α_x = {}, τ = {}) DMPs must share one phase", pa.alpha_x, pa.tau, pr.alpha_x, pr.tau));
+            return Err(format!(
+                "bimanual DMP: absolute (α_x = {}, τ = {}) and relative (α_x = {}, τ = {}) DMPs must share one phase",
+                pa.alpha_x, pa.tau, pr.alpha_x, pr.tau
+            ));
         }
-        let zero = ArmReference { pose: ArmPose { p: Vector3::zeros(), q: Quat::IDENTITY }, velocity: Twist::default(), acceleration: Twist::default() };
+        let zero = ArmReference {
+            pose: ArmPose { p: Vector3::zeros(), q: Quat::IDENTITY },
+            velocity: Twist::default(),
+            acceleration: Twist::default(),
+        };
         let mut d = Self {
             config,
             phase: SpeedScaledPhase::new(pa, profile)?,
@@ -408,14 +447,25 @@ impl<F: ?Sized + Forcing> BimanualDmp<F> {
         self.coords = AbsRel { p_a: self.abs.p(), q_a: self.abs.q(), p_r: self.rel.p(), q_r: self.rel.q() };
         let g = Geometry::new(&self.coords);
         let (wr, wrd) = omega_r_g(&g, &self.rel.omega(), &self.rel.omega_dot());
-        self.rates = AbsRelRates { abs: Twist { linear: self.abs.v(), angular: self.abs.omega() }, rel: Twist { linear: self.rel.v(), angular: wr } };
-        self.accel = AbsRelRates { abs: Twist { linear: self.abs.a(), angular: self.abs.omega_dot() }, rel: Twist { linear: self.rel.a(), angular: wrd } };
+        self.rates = AbsRelRates {
+            abs: Twist { linear: self.abs.v(), angular: self.abs.omega() },
+            rel: Twist { linear: self.rel.v(), angular: wr },
+        };
+        self.accel = AbsRelRates {
+            abs: Twist { linear: self.abs.a(), angular: self.abs.omega_dot() },
+            rel: Twist { linear: self.rel.a(), angular: wrd },
+        };
         let q_2 = g.q_1 * self.coords.q_r;
         let (v1, v2) = arm_velocities_g(&g, &self.rates);
         let (a1, a2) = arm_accelerations_g(&g, &self.rates, &self.accel);
         // The offset is constant: base-frame ω of q₂ * o equals that of q₂.
-        self.arms[0] = ArmReference { pose: ArmPose { p: self.coords.p_a - g.d * 0.5, q: g.q_1 }, velocity: v1, acceleration: a1 };
-        self.arms[1] = ArmReference { pose: ArmPose { p: self.coords.p_a + g.d * 0.5, q: q_2 * self.offset.conj() }, velocity: v2, acceleration: a2 };
+        self.arms[0] =
+            ArmReference { pose: ArmPose { p: self.coords.p_a - g.d * 0.5, q: g.q_1 }, velocity: v1, acceleration: a1 };
+        self.arms[1] = ArmReference {
+            pose: ArmPose { p: self.coords.p_a + g.d * 0.5, q: q_2 * self.offset.conj() },
+            velocity: v2,
+            acceleration: a2,
+        };
     }
 }
 

@@ -31,13 +31,16 @@ impl BimanualFile {
             serde_json::from_str(text).map_err(|e| format!("{origin}:{}:{}: not JSON: {e}", e.line(), e.column()))?;
         let format = head.get("format").and_then(|v| v.as_str()).unwrap_or("");
         if format != BIMANUAL_FORMAT {
-            return Err(format!("{origin}: not a bimanual skill model (format \"{format}\", expected \"{BIMANUAL_FORMAT}\")"));
+            return Err(format!(
+                "{origin}: not a bimanual skill model (format \"{format}\", expected \"{BIMANUAL_FORMAT}\")"
+            ));
         }
         let version = head.get("version").and_then(|v| v.as_u64()).unwrap_or(0);
         if version != BIMANUAL_VERSION as u64 {
             return Err(format!("{origin}: bimanual model version {version} is not supported (this build reads version {BIMANUAL_VERSION})"));
         }
-        let file: BimanualFile = serde_json::from_value(head).map_err(|e| format!("{origin}: malformed bimanual model: {e}"))?;
+        let file: BimanualFile =
+            serde_json::from_value(head).map_err(|e| format!("{origin}: malformed bimanual model: {e}"))?;
         let dmp = BimanualDmp::from_model(&file.model).map_err(|e| format!("{origin}: {e}"))?;
         Ok((file, dmp))
     }

@@ -33,7 +33,9 @@ impl Default for DmpParams {
 
 impl DmpParams {
     pub fn check(&self) -> Result<(), String> {
-        for (name, v) in [("alpha_z", self.alpha_z), ("beta_z", self.beta_z), ("alpha_x", self.alpha_x), ("tau", self.tau)] {
+        for (name, v) in
+            [("alpha_z", self.alpha_z), ("beta_z", self.beta_z), ("alpha_x", self.alpha_x), ("tau", self.tau)]
+        {
             if !(v > 0.0) || !v.is_finite() {
                 return Err(format!("DMP parameter {name} = {v} must be finite and > 0"));
             }

@@ -4,8 +4,8 @@
 
 use super::basis::{RbfBasis, RbfFit, RbfForcing};
 use super::canonical::{CanonicalSystem, DmpParams, PhaseStep, Speed, TransformationSystem};
-use super::step_forcing::StepForcing;
 use super::forcing::{Forcing, ForcingData};
+use super::step_forcing::StepForcing;
 use serde::{Deserialize, Serialize};
 
 /// Amplitude scaling is refused when `|g − y₀|` is below this fraction of the demonstration's range
@@ -48,7 +48,11 @@ impl<'a> Demonstration<'a> {
             }
             for (d, c) in v.iter().enumerate() {
                 if c.len() != self.t.len() {
-                    return Err(format!("demonstration: {name} dimension {d} has {} samples for {} times", c.len(), self.t.len()));
+                    return Err(format!(
+                        "demonstration: {name} dimension {d} has {} samples for {} times",
+                        c.len(),
+                        self.t.len()
+                    ));
                 }
                 if let Some(k) = c.iter().position(|v| !v.is_finite()) {
                     return Err(format!("demonstration: {name}[{d}][{k}] = {} is not finite", c[k]));
@@ -76,7 +80,11 @@ impl DiscreteSpec {
     pub fn check(&self) -> Result<(), String> {
         self.params.check()?;
         if self.start.is_empty() || self.start.len() != self.goal.len() {
-            return Err(format!("discrete DMP: start has {} and goal {} dimensions", self.start.len(), self.goal.len()));
+            return Err(format!(
+                "discrete DMP: start has {} and goal {} dimensions",
+                self.start.len(),
+                self.goal.len()
+            ));
         }
         if self.start.iter().chain(&self.goal).any(|v| !v.is_finite()) {
             return Err("discrete DMP: start and goal must be finite".into());
@@ -89,7 +97,11 @@ impl DiscreteSpec {
 /// τ = T = duration, g = last sample, y₀ = first sample, phase `x = exp(−α_x t/τ)`:
 /// `f_target = (τ² ÿ − α_z(β_z(g − y) − τ ẏ)) / s`. `params.tau` is replaced by T.
 /// With [`Scaling::Amplitude`] a dimension whose `|g − y₀|` is tiny is refused (message names it).
-pub fn forcing_targets(demo: &Demonstration, params: DmpParams, scaling: Scaling) -> Result<(DiscreteSpec, ForcingData), String> {
+pub fn forcing_targets(
+    demo: &Demonstration,
+    params: DmpParams,
+    scaling: Scaling,
+) -> Result<(DiscreteSpec, ForcingData), String> {
     demo.check()?;
     let t = demo.t;
     let n = t.len();
@@ -384,7 +396,9 @@ impl<F: ?Sized + Forcing> TransformationSystem for DiscreteDmp<F> {
         for d in 0..st.y.len() {
             let (g, s) = (st.goal[d], self.s[d]);
             // equations.md §A.2 with ν (§D.1): (ẏ, ż) = (ν z/τ, ν [α_z(β_z(g − y) − z) + s f]/τ).
-            let rhs = |y: f64, z: f64, nu: f64, f: f64| (nu * z / tau, nu * (p.alpha_z * (p.beta_z * (g - y) - z) + s * f) / tau);
+            let rhs = |y: f64, z: f64, nu: f64, f: f64| {
+                (nu * z / tau, nu * (p.alpha_z * (p.beta_z * (g - y) - z) + s * f) / tau)
+            };
             let (y, z) = (st.y[d], st.z[d]);
             let k1 = rhs(y, z, n0, self.fs.f0[d]);
             let k2 = rhs(y + 0.5 * h * k1.0, z + 0.5 * h * k1.1, nm, self.fs.fm[d]);

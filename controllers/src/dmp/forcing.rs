@@ -33,7 +33,11 @@ impl ForcingData {
         }
         for (d, t) in self.target.iter().enumerate() {
             if t.len() != self.phase.len() {
-                return Err(format!("forcing data: dimension {d} has {} targets for {} phases", t.len(), self.phase.len()));
+                return Err(format!(
+                    "forcing data: dimension {d} has {} targets for {} phases",
+                    t.len(),
+                    self.phase.len()
+                ));
             }
             if let Some(k) = t.iter().position(|x| !x.is_finite()) {
                 return Err(format!("forcing data: target[{d}][{k}] = {} is not finite", t[k]));

@@ -228,7 +228,13 @@ fn count_runs(data: &ForcingData, order: &[usize], key: &impl Fn(f64) -> u64) ->
 
 /// The support set of at most `max` points: exact duplicates merged, then, if still more than `max`,
 /// the finest even grid (in x or ln x) with at most `max` non-empty bins (§B.4).
-fn support_set(data: &ForcingData, order: &[usize], scale: &[f64], max: Option<usize>, spacing: SupportSpacing) -> Reduced {
+fn support_set(
+    data: &ForcingData,
+    order: &[usize],
+    scale: &[f64],
+    max: Option<usize>,
+    spacing: SupportSpacing,
+) -> Reduced {
     let exact = |x: f64| x.to_bits();
     let distinct = count_runs(data, order, &exact);
     let max = match max {
@@ -267,7 +273,8 @@ fn support_set(data: &ForcingData, order: &[usize], scale: &[f64], max: Option<u
 pub const SCALE_FLOOR: f64 = 1e-3;
 
 fn rms_scales(data: &ForcingData) -> Vec<f64> {
-    let rms: Vec<f64> = data.target.iter().map(|t| (t.iter().map(|v| v * v).sum::<f64>() / t.len() as f64).sqrt()).collect();
+    let rms: Vec<f64> =
+        data.target.iter().map(|t| (t.iter().map(|v| v * v).sum::<f64>() / t.len() as f64).sqrt()).collect();
     let largest = rms.iter().copied().fold(0.0, f64::max);
     rms.iter().map(|&s| if largest > 0.0 { s.max(SCALE_FLOOR * largest) } else { 1.0 }).collect()
 }
@@ -326,9 +333,21 @@ impl Factor {
             dst[j + 1..].copy_from_slice(&src[j + 1..]);
             dst[j] = 1.0 + (r * self.inv_count[j]).max(floor);
         }
-        llt::cholesky_in_place(self.l.as_mut(), Default::default(), Par::Seq, MemStack::new(&mut self.mem), Default::default()).ok()?;
+        llt::cholesky_in_place(
+            self.l.as_mut(),
+            Default::default(),
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+            Default::default(),
+        )
+        .ok()?;
         self.rhs.copy_from(&self.y);
-        faer::linalg::cholesky::llt::solve::solve_in_place(self.l.as_ref(), self.rhs.as_mut(), Par::Seq, MemStack::new(&mut []));
+        faer::linalg::cholesky::llt::solve::solve_in_place(
+            self.l.as_ref(),
+            self.rhs.as_mut(),
+            Par::Seq,
+            MemStack::new(&mut []),
+        );
         let mut log_det_half = 0.0;
         for i in 0..m {
             let lii = self.l[(i, i)];
@@ -360,7 +379,9 @@ fn lml(red: &Reduced, dims: usize, sigma_f2: f64, r: f64, half_log_det: f64, qua
     let n = red.n_total as f64;
     let b = red.phase.len() as f64;
     let log_counts: f64 = red.count.iter().map(|c| c.ln()).sum();
-    -(quad + red.ss_norm / r) / (2.0 * sigma_f2) - 0.5 * d * n * (2.0 * std::f64::consts::PI * sigma_f2).ln() - d * half_log_det
+    -(quad + red.ss_norm / r) / (2.0 * sigma_f2)
+        - 0.5 * d * n * (2.0 * std::f64::consts::PI * sigma_f2).ln()
+        - d * half_log_det
         - 0.5 * d * (n - b) * r.ln()
         - 0.5 * d * log_counts
 }
@@ -394,7 +415,10 @@ fn check_data(data: &ForcingData, opts: &GprOptions) -> Result<(), String> {
     if opts.max_support < 2 {
         return Err(format!("GPR options: max_support = {} must be at least 2", opts.max_support));
     }
-    if !(opts.min_noise_ratio >= NOISE_RATIO_FLOOR) || !(opts.max_noise_ratio > opts.min_noise_ratio) || !opts.max_noise_ratio.is_finite() {
+    if !(opts.min_noise_ratio >= NOISE_RATIO_FLOOR)
+        || !(opts.max_noise_ratio > opts.min_noise_ratio)
+        || !opts.max_noise_ratio.is_finite()
+    {
         return Err(format!(
             "GPR options: noise-ratio bounds [{}, {}] must satisfy {NOISE_RATIO_FLOOR:e} <= min < max < inf",
             opts.min_noise_ratio, opts.max_noise_ratio
@@ -410,7 +434,10 @@ fn check_data(data: &ForcingData, opts: &GprOptions) -> Result<(), String> {
     }
     if opts.spacing == SupportSpacing::LogPhase {
         if let Some(k) = data.phase.iter().position(|&x| !(x > 0.0)) {
-            return Err(format!("forcing data: phase[{k}] = {} is not positive (support spacing LogPhase needs x > 0)", data.phase[k]));
+            return Err(format!(
+                "forcing data: phase[{k}] = {} is not positive (support spacing LogPhase needs x > 0)",
+                data.phase[k]
+            ));
         }
     }
     Ok(())
@@ -449,8 +476,10 @@ fn search_hyper(red: &Reduced, scale: &[f64], opts: &GprOptions) -> Result<GprHy
             }
         }
     }
-    let (mut p, mut v, mut s2) = best.ok_or("GPR: no hyper-parameters in the search bounds gave a factorisable kernel matrix")?;
-    let mut step = [(bounds[0].1 - bounds[0].0) / (G - 1) as f64 / 2.0, (bounds[1].1 - bounds[1].0) / (G - 1) as f64 / 2.0];
+    let (mut p, mut v, mut s2) =
+        best.ok_or("GPR: no hyper-parameters in the search bounds gave a factorisable kernel matrix")?;
+    let mut step =
+        [(bounds[0].1 - bounds[0].0) / (G - 1) as f64 / 2.0, (bounds[1].1 - bounds[1].0) / (G - 1) as f64 / 2.0];
     while step[0] > 0.02 || step[1] > 0.02 {
         let mut moved = false;
         for (k, sign) in [(0, 1.0), (0, -1.0), (1, 1.0), (1, -1.0)] {
@@ -471,7 +500,11 @@ fn search_hyper(red: &Reduced, scale: &[f64], opts: &GprOptions) -> Result<GprHy
         }
     }
     let sigma_f = s2.sqrt();
-    Ok(GprHyper { sigma_f, length_scale: p[0].exp(), sigma_n: (sigma_f * p[1].exp().sqrt()).max(sigma_f * NOISE_RATIO_FLOOR) })
+    Ok(GprHyper {
+        sigma_f,
+        length_scale: p[0].exp(),
+        sigma_n: (sigma_f * p[1].exp().sqrt()).max(sigma_f * NOISE_RATIO_FLOOR),
+    })
 }
 
 // ---- the model -----------------------------------------------------------------------------------
@@ -495,7 +528,13 @@ struct GprFile {
 
 impl Serialize for GprForcing {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        GprFileRef { hyper: &self.hyper, scale: &self.scale, log_likelihood: self.log_likelihood, support: &self.support }.serialize(s)
+        GprFileRef {
+            hyper: &self.hyper,
+            scale: &self.scale,
+            log_likelihood: self.log_likelihood,
+            support: &self.support,
+        }
+        .serialize(s)
     }
 }
 
@@ -526,7 +565,11 @@ impl GprForcing {
         let scale = rms_scales(data);
         let red = support_set(data, &order, &scale, Some(opts.max_support), opts.spacing);
         if red.phase.len() < 2 {
-            return Err(format!("forcing data: all {} samples have the same phase {}; a GPR needs at least 2 distinct phases", data.phase.len(), data.phase[0]));
+            return Err(format!(
+                "forcing data: all {} samples have the same phase {}; a GPR needs at least 2 distinct phases",
+                data.phase.len(),
+                data.phase[0]
+            ));
         }
         let hyper = match opts.hyper {
             Some(h) => h,
@@ -547,13 +590,19 @@ impl GprForcing {
             }
             q
         };
-        model.log_likelihood = lml(&red, model.dims, hyper.sigma_f.powi(2), r, hld, quad) + jacobian(&model.scale, red.n_total);
+        model.log_likelihood =
+            lml(&red, model.dims, hyper.sigma_f.powi(2), r, hld, quad) + jacobian(&model.scale, red.n_total);
         Ok(model)
     }
 
     /// Builds a model from its parts (also what reading a model file does): validates them, factorises
     /// `R + rW` and computes α. Errors name the offending field.
-    pub fn from_parts(hyper: GprHyper, scale: Vec<f64>, support: GprSupport, log_likelihood: f64) -> Result<Self, String> {
+    pub fn from_parts(
+        hyper: GprHyper,
+        scale: Vec<f64>,
+        support: GprSupport,
+        log_likelihood: f64,
+    ) -> Result<Self, String> {
         hyper.check()?;
         let m = support.phase.len();
         let dims = support.target.len();
@@ -601,7 +650,17 @@ impl GprForcing {
                 beta[i * dims + d] = scale[d] * a;
             }
         }
-        Ok(Self { inv_two_l2: 0.5 / (hyper.length_scale * hyper.length_scale), hyper, scale, support, log_likelihood, jitter, dims, beta, chol: f.l })
+        Ok(Self {
+            inv_two_l2: 0.5 / (hyper.length_scale * hyper.length_scale),
+            hyper,
+            scale,
+            support,
+            log_likelihood,
+            jitter,
+            dims,
+            beta,
+            chol: f.l,
+        })
     }
 
     pub fn hyper(&self) -> GprHyper {
@@ -643,7 +702,11 @@ impl GprForcing {
             let dx = x - xm;
             *v = (-self.inv_two_l2 * dx * dx).exp();
         }
-        faer::linalg::triangular_solve::solve_lower_triangular_in_place(self.chol.as_ref(), scratch.v.as_mat_mut(), Par::Seq);
+        faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+            self.chol.as_ref(),
+            scratch.v.as_mat_mut(),
+            Par::Seq,
+        );
         let explained: f64 = scratch.v.iter().map(|v| v * v).sum();
         let base = self.hyper.sigma_f * self.hyper.sigma_f * (1.0 - explained).max(0.0);
         for (o, s) in out.iter_mut().zip(&self.scale) {
@@ -719,7 +782,9 @@ pub fn log_marginal_likelihood(data: &ForcingData, hyper: &GprHyper) -> Result<f
     let red = support_set(data, &order, &scale, None, SupportSpacing::Phase);
     let r = (hyper.sigma_n / hyper.sigma_f).powi(2);
     let mut f = Factor::new(&red.phase, &red.count, &red.mean, &scale);
-    let hld = f.factor(hyper.length_scale, r, floor_diag()).ok_or("GPR: kernel matrix not positive definite at these hyper-parameters")?;
+    let hld = f
+        .factor(hyper.length_scale, r, floor_diag())
+        .ok_or("GPR: kernel matrix not positive definite at these hyper-parameters")?;
     Ok(lml(&red, scale.len(), hyper.sigma_f.powi(2), r, hld, f.quad()) + jacobian(&scale, red.n_total))
 }
 

@@ -6,8 +6,8 @@
 
 use super::basis::{RbfBasis, RbfFit, RbfForcing};
 use super::canonical::{CanonicalSystem, DmpParams, PhaseStep, Speed, TransformationSystem};
-use super::step_forcing::StepForcing;
 use super::forcing::{Forcing, ForcingData};
+use super::step_forcing::StepForcing;
 use crate::math::quaternion::{angular_velocities, dexp_inv, make_sign_continuous, rotation_vector_between, Quat};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -32,7 +32,10 @@ pub(crate) fn prepare(demo: &OrientationDemonstration) -> Result<Prepared, Strin
         return Err(format!("orientation demonstration: {} quaternions for {} times", demo.q.len(), demo.t.len()));
     }
     if let Some(k) = demo.q.iter().position(|q| !q.is_finite() || !(q.norm() > 0.5) || !(q.norm() < 1.5)) {
-        return Err(format!("orientation demonstration: quaternion {k} = {:?} is not finite or far from unit norm", demo.q[k]));
+        return Err(format!(
+            "orientation demonstration: quaternion {k} = {:?} is not finite or far from unit norm",
+            demo.q[k]
+        ));
     }
     let mut q: Vec<Quat> = demo.q.iter().map(|q| q.normalized()).collect();
     make_sign_continuous(&mut q);
@@ -41,7 +44,8 @@ pub(crate) fn prepare(demo: &OrientationDemonstration) -> Result<Prepared, Strin
 }
 
 pub(crate) fn gradient3(t: &[f64], v: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
-    let c: Vec<Vec<f64>> = (0..3).map(|i| crate::math::gradient(t, &v.iter().map(|v| v[i]).collect::<Vec<_>>())).collect();
+    let c: Vec<Vec<f64>> =
+        (0..3).map(|i| crate::math::gradient(t, &v.iter().map(|v| v[i]).collect::<Vec<_>>())).collect();
     (0..t.len()).map(|k| Vector3::new(c[0][k], c[1][k], c[2][k])).collect()
 }
 
@@ -107,7 +111,9 @@ pub trait OrientationSystem: TransformationSystem {
     /// Start override, only before the first step.
     fn set_start(&mut self, start: Quat) -> Result<(), String> {
         if self.orientation_state().started {
-            return Err("orientation DMP: the start can only be overridden before the motion starts (reset first)".into());
+            return Err(
+                "orientation DMP: the start can only be overridden before the motion starts (reset first)".into()
+            );
         }
         if !start.is_finite() || !(start.norm() > 0.5) {
             return Err(format!("orientation DMP: start {start:?} is not a unit quaternion"));
@@ -169,7 +175,10 @@ pub struct QuaternionSpec {
 
 /// Forcing targets of a quaternion DMP from one demonstration (equations.md §C.1):
 /// `η = τ ω_demo`, `f_target = τ η̇ − α_z(β_z 2 log(g * q̄) − η)` (s_o = 1), τ = duration, g = last sample.
-pub fn forcing_targets(demo: &OrientationDemonstration, params: DmpParams) -> Result<(QuaternionSpec, ForcingData), String> {
+pub fn forcing_targets(
+    demo: &OrientationDemonstration,
+    params: DmpParams,
+) -> Result<(QuaternionSpec, ForcingData), String> {
     let p = prepare(demo)?;
     let params = DmpParams { tau: p.tau, ..params };
     params.check()?;
@@ -180,13 +189,22 @@ pub fn forcing_targets(demo: &OrientationDemonstration, params: DmpParams) -> Re
     let f: Vec<Vector3<f64>> = (0..eta.len())
         .map(|k| eta_dot[k] * tau - (rotation_vector_between(&goal, &p.q[k]) * params.beta_z - eta[k]) * params.alpha_z)
         .collect();
-    let data = ForcingData { phase: phases(demo.t, params.alpha_x, tau), target: (0..3).map(|i| f.iter().map(|v| v[i]).collect()).collect() };
+    let data = ForcingData {
+        phase: phases(demo.t, params.alpha_x, tau),
+        target: (0..3).map(|i| f.iter().map(|v| v[i]).collect()).collect(),
+    };
     data.check()?;
     Ok((QuaternionSpec { params, start, goal }, data))
 }
 
 /// Learns a quaternion DMP with an RBF forcing term (equations.md §C.1, §A.3–A.4).
-pub fn learn_rbf(demo: &OrientationDemonstration, params: DmpParams, n_basis: usize, overlap: f64, fit: RbfFit) -> Result<QuaternionDmp<RbfForcing>, String> {
+pub fn learn_rbf(
+    demo: &OrientationDemonstration,
+    params: DmpParams,
+    n_basis: usize,
+    overlap: f64,
+    fit: RbfFit,
+) -> Result<QuaternionDmp<RbfForcing>, String> {
     let (spec, data) = forcing_targets(demo, params)?;
     let forcing = RbfForcing::fit(RbfBasis::new(n_basis, spec.params.alpha_x, overlap)?, &data, fit)?;
     QuaternionDmp::new(spec, Box::new(forcing))
@@ -235,7 +253,15 @@ impl<F: ?Sized + Forcing> QuaternionDmp<F> {
 
     /// (φ̇, η̇) of §C.1 at `q = Exp(φ) * q_n`.
     #[inline]
-    fn rhs(&self, qn: &Quat, phi: &Vector3<f64>, eta: &Vector3<f64>, nu: f64, tau: f64, f: &[f64; 3]) -> (Vector3<f64>, Vector3<f64>) {
+    fn rhs(
+        &self,
+        qn: &Quat,
+        phi: &Vector3<f64>,
+        eta: &Vector3<f64>,
+        nu: f64,
+        tau: f64,
+        f: &[f64; 3],
+    ) -> (Vector3<f64>, Vector3<f64>) {
         let p = &self.spec.params;
         let q = Quat::from_rotation_vector(phi) * *qn;
         let e = rotation_vector_between(&self.state.goal, &q);
@@ -288,9 +314,13 @@ impl<F: ?Sized + Forcing> TransformationSystem for QuaternionDmp<F> {
         let [n0, nm, n1] = step.nu;
         let qn = self.state.q;
         let fs = &self.fs;
-        let (q, eta) = rkmk4(&qn, &Vector3::from(self.state.eta), h, [(n0, &fs.f0), (nm, &fs.fm), (n1, &fs.f1)], |phi, eta, nu, f| {
-            self.rhs(&qn, phi, eta, nu, tau, f)
-        });
+        let (q, eta) = rkmk4(
+            &qn,
+            &Vector3::from(self.state.eta),
+            h,
+            [(n0, &fs.f0), (nm, &fs.fm), (n1, &fs.f1)],
+            |phi, eta, nu, f| self.rhs(&qn, phi, eta, nu, tau, f),
+        );
         self.state.q = q;
         self.state.eta = eta.into();
         self.outputs(n1, step.nu_dot, tau);

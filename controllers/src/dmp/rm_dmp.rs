@@ -10,10 +10,12 @@
 
 use super::basis::{RbfBasis, RbfFit, RbfForcing};
 use super::canonical::{CanonicalSystem, DmpParams, PhaseStep, TransformationSystem};
-use super::quaternion_dmp::rkmk4;
-use super::step_forcing::StepForcing;
 use super::forcing::{Forcing, ForcingData};
-use super::quaternion_dmp::{gradient3, phases, prepare, OrientationDemonstration, OrientationState, OrientationSystem};
+use super::quaternion_dmp::rkmk4;
+use super::quaternion_dmp::{
+    gradient3, phases, prepare, OrientationDemonstration, OrientationState, OrientationSystem,
+};
+use super::step_forcing::StepForcing;
 use crate::math::quaternion::{dexp, dexp_inv, Quat};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -75,7 +77,11 @@ pub struct RmLearned {
 /// velocity at z_k, `ω_k/2` in half-angle coordinates (ω_k base frame, central differences), is
 /// transported to z₀: `η_k = τ Γ_{z_k→z₀}(ω_k/2)`; η̇ by central differences in T_{z₀}; then
 /// `f_target = (τ η̇ − α_z(β_z Γ_{z→z₀}(Log_z(g)) − η)) ⊘ S`.
-pub fn forcing_targets(demo: &OrientationDemonstration, params: DmpParams, scaling: RmScaling) -> Result<RmLearned, String> {
+pub fn forcing_targets(
+    demo: &OrientationDemonstration,
+    params: DmpParams,
+    scaling: RmScaling,
+) -> Result<RmLearned, String> {
     let p = prepare(demo)?;
     let params = DmpParams { tau: p.tau, ..params };
     params.check()?;
@@ -109,9 +115,13 @@ pub fn forcing_targets(demo: &OrientationDemonstration, params: DmpParams, scali
         attr.push(mt.rotate(&log_at(&p.q[k], &goal)));
     }
     let eta_dot = gradient3(demo.t, &eta);
-    let f: Vec<Vector3<f64>> =
-        (0..n).map(|k| (eta_dot[k] * tau - (attr[k] * params.beta_z - eta[k]) * params.alpha_z).component_div(&sv)).collect();
-    let data = ForcingData { phase: phases(demo.t, params.alpha_x, tau), target: (0..3).map(|i| f.iter().map(|v| v[i]).collect()).collect() };
+    let f: Vec<Vector3<f64>> = (0..n)
+        .map(|k| (eta_dot[k] * tau - (attr[k] * params.beta_z - eta[k]) * params.alpha_z).component_div(&sv))
+        .collect();
+    let data = ForcingData {
+        phase: phases(demo.t, params.alpha_x, tau),
+        target: (0..3).map(|i| f.iter().map(|v| v[i]).collect()).collect(),
+    };
     data.check()?;
     Ok(RmLearned { spec, data, notes })
 }
@@ -190,7 +200,15 @@ impl<F: ?Sized + Forcing> RmDmp<F> {
 
     /// (φ̇, η̇) at `z = Exp(φ) * z_n` (φ a full-angle rotation vector; ω = 2 ż_z).
     #[inline]
-    fn rhs(&self, zn: &Quat, phi: &Vector3<f64>, eta: &Vector3<f64>, nu: f64, tau: f64, f: &[f64; 3]) -> (Vector3<f64>, Vector3<f64>) {
+    fn rhs(
+        &self,
+        zn: &Quat,
+        phi: &Vector3<f64>,
+        eta: &Vector3<f64>,
+        nu: f64,
+        tau: f64,
+        f: &[f64; 3],
+    ) -> (Vector3<f64>, Vector3<f64>) {
         let z = Quat::from_rotation_vector(phi) * *zn;
         let (acc, m, _) = self.accel(&z, eta, f);
         let omega = m.rotate(eta) * (2.0 * nu / tau);
@@ -226,9 +244,13 @@ impl<F: ?Sized + Forcing> TransformationSystem for RmDmp<F> {
         let [n0, nm, n1] = step.nu;
         let zn = self.state.q;
         let fs = &self.fs;
-        let (q, eta) = rkmk4(&zn, &Vector3::from(self.state.eta), h, [(n0, &fs.f0), (nm, &fs.fm), (n1, &fs.f1)], |phi, eta, nu, f| {
-            self.rhs(&zn, phi, eta, nu, tau, f)
-        });
+        let (q, eta) = rkmk4(
+            &zn,
+            &Vector3::from(self.state.eta),
+            h,
+            [(n0, &fs.f0), (nm, &fs.fm), (n1, &fs.f1)],
+            |phi, eta, nu, f| self.rhs(&zn, phi, eta, nu, tau, f),
+        );
         self.state.q = q;
         self.state.eta = eta.into();
         self.outputs(n1, step.nu_dot, tau);

@@ -73,7 +73,9 @@ impl SemgParams {
         for i in 0..6 {
             let (lo, hi) = (self.k_min[i], self.k_max[i]);
             if !(lo >= 0.0) || !lo.is_finite() || !(hi >= lo) || !hi.is_finite() {
-                return Err(format!("sEMG: axis {i}: need 0 <= k_min <= k_max (finite), got k_min = {lo}, k_max = {hi}"));
+                return Err(format!(
+                    "sEMG: axis {i}: need 0 <= k_min <= k_max (finite), got k_min = {lo}, k_max = {hi}"
+                ));
             }
             if !(self.selection[i] >= 0.0) || !self.selection[i].is_finite() {
                 return Err(format!("sEMG: selection[{i}] = {} must be finite and non-negative", self.selection[i]));
@@ -163,7 +165,10 @@ pub fn stiffness<C: AsRef<[f64]>>(channels: &[C], p: &SemgParams) -> Result<Semg
     };
     let kappa_bar: Vec<f64> = kappa.iter().map(|k| (k / kappa_max).clamp(0.0, 1.0)).collect();
     let c: Vec<f64> = kappa_bar.iter().map(|&kb| stiffness_index(kb, p.eta)).collect();
-    let k = c.iter().map(|&ci| std::array::from_fn(|i| p.selection[i] * (ci * (p.k_max[i] - p.k_min[i]) + p.k_min[i]))).collect();
+    let k = c
+        .iter()
+        .map(|&ci| std::array::from_fn(|i| p.selection[i] * (ci * (p.k_max[i] - p.k_min[i]) + p.k_min[i])))
+        .collect();
     Ok(SemgStiffness { kappa, kappa_max, kappa_bar, c, k })
 }
 
@@ -195,7 +200,14 @@ mod tests {
     #[test]
     fn stiffness_matches_hand_computation() {
         let ch = [vec![2.0, -2.0, 0.0], vec![0.0, 2.0, 4.0]];
-        let p = SemgParams { window: 2, eta: 2.0, kappa_max: Some(2.0), k_min: [100.0; 6], k_max: [300.0; 6], selection: [1.0, 0.0, 1.0, 1.0, 1.0, 0.5] };
+        let p = SemgParams {
+            window: 2,
+            eta: 2.0,
+            kappa_max: Some(2.0),
+            k_min: [100.0; 6],
+            k_max: [300.0; 6],
+            selection: [1.0, 0.0, 1.0, 1.0, 1.0, 0.5],
+        };
         let s = stiffness(&ch, &p).unwrap();
         // l(ch0) = [2, 2, 1], l(ch1) = [0, 1, 3] → κ = [1, 1.5, 2] → κ̄ = [0.5, 0.75, 1].
         assert_eq!(s.kappa, vec![1.0, 1.5, 2.0]);

@@ -22,12 +22,14 @@
 use super::align::{align_to_medoid, AlignOptions, Demo};
 use super::basis::{RbfBasis, RbfFit, RbfForcing};
 use super::canonical::{CanonicalSystem, DmpParams, PhaseStep, Speed, TransformationSystem};
-use super::speed_scaled::{PhaseState, ReversibleSystem, SpeedProfile, SpeedScaledPhase};
 use super::discrete::{forcing_targets, Demonstration, DiscreteDmp, DiscreteSpec, DiscreteState, Scaling};
 use super::forcing::{Forcing, ForcingData};
 use super::gpr::{GprForcing, GprOptions};
-use super::quaternion_dmp::{self as qd, OrientationDemonstration, OrientationState, OrientationSystem, QuaternionDmp, QuaternionSpec};
+use super::quaternion_dmp::{
+    self as qd, OrientationDemonstration, OrientationState, OrientationSystem, QuaternionDmp, QuaternionSpec,
+};
 use super::rm_dmp::{self as rm, RmDmp, RmScaling, RmSpec};
+use super::speed_scaled::{PhaseState, ReversibleSystem, SpeedProfile, SpeedScaledPhase};
 use super::stiffness::StiffnessEncoding;
 use crate::math::quaternion::Quat;
 use serde::{Deserialize, Serialize};
@@ -163,7 +165,8 @@ impl SkillModel {
                 "{origin}: skill model version {version} is not supported (this build reads versions {SKILL_VERSION_MIN} to {SKILL_VERSION})"
             ));
         }
-        let m: SkillModel = serde_json::from_value(head).map_err(|e| format!("{origin}: malformed skill model: {e}"))?;
+        let m: SkillModel =
+            serde_json::from_value(head).map_err(|e| format!("{origin}: malformed skill model: {e}"))?;
         m.check().map_err(|e| format!("{origin}: {e}"))?;
         Ok(m)
     }
@@ -171,7 +174,9 @@ impl SkillModel {
     pub fn check(&self) -> Result<(), String> {
         self.params.check()?;
         let tau_ok = |p: &DmpParams, what: &str| {
-            if (p.tau - self.params.tau).abs() > 1e-12 * self.params.tau || (p.alpha_x - self.params.alpha_x).abs() > 1e-12 {
+            if (p.tau - self.params.tau).abs() > 1e-12 * self.params.tau
+                || (p.alpha_x - self.params.alpha_x).abs() > 1e-12
+            {
                 Err(format!("{what}: τ/α_x differ from the skill's canonical system"))
             } else {
                 Ok(())
@@ -216,7 +221,8 @@ impl SkillModel {
             return Err("the model has no position, orientation or joint part".into());
         }
         if let Some(r) = &self.reverse {
-            let kind = |o: &Option<OrientationModel>| o.as_ref().map(|o| matches!(o, OrientationModel::Quaternion { .. }));
+            let kind =
+                |o: &Option<OrientationModel>| o.as_ref().map(|o| matches!(o, OrientationModel::Quaternion { .. }));
             if (r.position.is_some(), kind(&r.orientation), r.stiffness.is_some(), r.joints.is_some())
                 != (self.position.is_some(), kind(&self.orientation), self.stiffness.is_some(), self.joints.is_some())
             {
@@ -293,7 +299,9 @@ impl Default for LearnOptions {
 
 fn fit(data: &ForcingData, kind: &ForcingKind, alpha_x: f64) -> Result<ForcingModel, String> {
     match kind {
-        ForcingKind::Lwr { basis } => Ok(ForcingModel::Rbf(RbfForcing::fit(RbfBasis::new(*basis, alpha_x, 1.0)?, data, RbfFit::Lwr)?)),
+        ForcingKind::Lwr { basis } => {
+            Ok(ForcingModel::Rbf(RbfForcing::fit(RbfBasis::new(*basis, alpha_x, 1.0)?, data, RbfFit::Lwr)?))
+        }
         ForcingKind::Gpr(opts) => Ok(ForcingModel::Gpr(GprForcing::fit(data, opts)?)),
     }
 }
@@ -327,7 +335,8 @@ fn aligned(demos: &[SkillDemo]) -> Result<(Vec<SkillDemo>, usize), String> {
         }
         if let Some(q) = &d.orientation {
             let q0 = q[0];
-            let rv: Vec<[f64; 3]> = q.iter().map(|q| crate::math::quaternion::rotation_vector_between(q, &q0).into()).collect();
+            let rv: Vec<[f64; 3]> =
+                q.iter().map(|q| crate::math::quaternion::rotation_vector_between(q, &q0).into()).collect();
             c.extend(columns(&rv));
         }
         if let Some(k) = &d.stiffness {
@@ -338,7 +347,8 @@ fn aligned(demos: &[SkillDemo]) -> Result<(Vec<SkillDemo>, usize), String> {
         }
         c
     };
-    let input: Vec<Demo> = demos.iter().map(|d| Demo { t: d.t.iter().map(|t| t - d.t[0]).collect(), y: channels(d) }).collect();
+    let input: Vec<Demo> =
+        demos.iter().map(|d| Demo { t: d.t.iter().map(|t| t - d.t[0]).collect(), y: channels(d) }).collect();
     let a = align_to_medoid(&input, &AlignOptions::default())?;
     let mut out = Vec::with_capacity(demos.len());
     for (i, d) in demos.iter().enumerate() {
@@ -406,9 +416,21 @@ struct Parts {
 
 /// Learns every part present in `demos` (aligned, same time axis). `encoding`: the stiffness
 /// encoding to use (the reversed parts reuse the forward one), else it is chosen from the profiles.
-fn learn_parts(demos: &[SkillDemo], medoid: usize, opts: &LearnOptions, encoding: Option<&StiffnessEncoding>) -> Result<Parts, String> {
+fn learn_parts(
+    demos: &[SkillDemo],
+    medoid: usize,
+    opts: &LearnOptions,
+    encoding: Option<&StiffnessEncoding>,
+) -> Result<Parts, String> {
     let ax = opts.params.alpha_x;
-    let mut out = Parts { params: opts.params, position: None, orientation: None, stiffness: None, joints: None, notes: Vec::new() };
+    let mut out = Parts {
+        params: opts.params,
+        position: None,
+        orientation: None,
+        stiffness: None,
+        joints: None,
+        notes: Vec::new(),
+    };
     // Each part: per-demonstration targets (own start and goal), stacked; the medoid's spec.
     let discrete = |ys: Vec<Vec<Vec<f64>>>, scaling: Scaling, what: &str| -> Result<DiscreteModel, String> {
         let mut specs = Vec::new();
@@ -435,16 +457,22 @@ fn learn_parts(demos: &[SkillDemo], medoid: usize, opts: &LearnOptions, encoding
     }
     if demos[0].stiffness.is_some() {
         let encoding = match encoding {
-            Some(e) => e.clone(),
+            Some(e) => *e,
             None => {
-                let profiles: Vec<Vec<f64>> = demos.iter().flat_map(|d| columns(d.stiffness.as_ref().unwrap())).collect();
+                let profiles: Vec<Vec<f64>> =
+                    demos.iter().flat_map(|d| columns(d.stiffness.as_ref().unwrap())).collect();
                 let refs: Vec<&[f64]> = profiles.iter().map(Vec::as_slice).collect();
                 StiffnessEncoding::for_profiles(&refs, opts.stiffness_floor)?
             }
         };
         let ys = demos
             .iter()
-            .map(|d| columns(d.stiffness.as_ref().unwrap()).iter().map(|c| encoding.encode_profile(c)).collect::<Result<Vec<_>, _>>())
+            .map(|d| {
+                columns(d.stiffness.as_ref().unwrap())
+                    .iter()
+                    .map(|c| encoding.encode_profile(c))
+                    .collect::<Result<Vec<_>, _>>()
+            })
             .collect::<Result<Vec<_>, _>>()?;
         // Stiffness profiles often return to their start: no amplitude scaling (§A.2).
         let m = discrete(ys, Scaling::None, "stiffness")?;
@@ -458,13 +486,15 @@ fn learn_parts(demos: &[SkillDemo], medoid: usize, opts: &LearnOptions, encoding
                 let mut specs = Vec::new();
                 for (k, d) in demos.iter().enumerate() {
                     let demo = OrientationDemonstration { t: &d.t, q: d.orientation.as_ref().unwrap() };
-                    let (spec, f) = qd::forcing_targets(&demo, opts.params).map_err(|e| format!("orientation, demonstration {}: {e}", k + 1))?;
+                    let (spec, f) = qd::forcing_targets(&demo, opts.params)
+                        .map_err(|e| format!("orientation, demonstration {}: {e}", k + 1))?;
                     specs.push(spec);
                     data.push(f);
                 }
                 let spec = specs.swap_remove(medoid);
                 out.params = spec.params;
-                out.orientation = Some(OrientationModel::Quaternion { spec, forcing: fit(&stack(data), &opts.forcing, ax)? });
+                out.orientation =
+                    Some(OrientationModel::Quaternion { spec, forcing: fit(&stack(data), &opts.forcing, ax)? });
             }
             OrientationKind::Riemannian => {
                 let mut specs = Vec::new();
@@ -478,7 +508,8 @@ fn learn_parts(demos: &[SkillDemo], medoid: usize, opts: &LearnOptions, encoding
                 }
                 let spec = specs.swap_remove(medoid);
                 out.params = spec.params;
-                out.orientation = Some(OrientationModel::Riemannian { spec, forcing: fit(&stack(data), &opts.forcing, ax)? });
+                out.orientation =
+                    Some(OrientationModel::Riemannian { spec, forcing: fit(&stack(data), &opts.forcing, ax)? });
             }
         }
     }
@@ -492,7 +523,8 @@ pub fn learn(demos: &[SkillDemo], opts: &LearnOptions, provenance: Vec<String>) 
     if demos.is_empty() {
         return Err("no demonstrations".into());
     }
-    let parts = |d: &SkillDemo| (d.position.is_some(), d.orientation.is_some(), d.stiffness.is_some(), d.joints.is_some());
+    let parts =
+        |d: &SkillDemo| (d.position.is_some(), d.orientation.is_some(), d.stiffness.is_some(), d.joints.is_some());
     if demos.iter().any(|d| parts(d) != parts(&demos[0])) {
         return Err("every demonstration must have the same parts (position, orientation, stiffness, joints)".into());
     }
@@ -510,11 +542,12 @@ pub fn learn(demos: &[SkillDemo], opts: &LearnOptions, provenance: Vec<String>) 
         provenance,
     };
     model.provenance.extend(fwd.notes);
-    let encoding = fwd.stiffness.as_ref().map(|(e, _)| e.clone());
+    let encoding = fwd.stiffness.as_ref().map(|(e, _)| *e);
     model.stiffness = fwd.stiffness.map(|(encoding, dmp)| StiffnessModel { encoding, dmp });
     if opts.reverse {
         let reversed: Vec<SkillDemo> = demos.iter().map(time_reversed).collect();
-        let rev = learn_parts(&reversed, medoid, opts, encoding.as_ref()).map_err(|e| format!("time-reversed demonstration: {e}"))?;
+        let rev = learn_parts(&reversed, medoid, opts, encoding.as_ref())
+            .map_err(|e| format!("time-reversed demonstration: {e}"))?;
         model.provenance.extend(rev.notes.into_iter().map(|n| format!("time-reversed: {n}")));
         model.reverse = Some(ReverseModel {
             position: rev.position,
@@ -723,7 +756,10 @@ pub struct Skill {
 
 impl std::fmt::Debug for Skill {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Skill").field("phase", &self.phase).field("reversible", &self.rev.is_some()).finish_non_exhaustive()
+        f.debug_struct("Skill")
+            .field("phase", &self.phase)
+            .field("reversible", &self.rev.is_some())
+            .finish_non_exhaustive()
     }
 }
 
@@ -892,23 +928,32 @@ impl Skill {
     fn with_pairs(&mut self, f: impl FnOnce(&mut SpeedScaledPhase, &mut [&mut dyn ReversibleSystem])) {
         let reversed = self.phase.reversed();
         let r = self.rev.as_mut().expect("with_pairs needs the reversed DMPs");
-        let mut p = self.position.as_mut().zip(r.position.as_mut()).map(|(fwd, rev)| DiscreteSwitch { fwd, rev, reversed });
+        let mut p =
+            self.position.as_mut().zip(r.position.as_mut()).map(|(fwd, rev)| DiscreteSwitch { fwd, rev, reversed });
         let mut o = self.orientation.as_mut().zip(r.orientation.as_mut()).map(|(fwd, rev)| OrientationSwitch {
             fwd: fwd.as_mut(),
             rev: rev.as_mut(),
             riemannian: self.riemannian,
             reversed,
         });
-        let mut s = self.stiffness.as_mut().zip(r.stiffness.as_mut()).map(|((fwd, _), rev)| DiscreteSwitch { fwd, rev, reversed });
+        let mut s = self.stiffness.as_mut().zip(r.stiffness.as_mut()).map(|((fwd, _), rev)| DiscreteSwitch {
+            fwd,
+            rev,
+            reversed,
+        });
         let mut j = self.joints.as_mut().zip(r.joints.as_mut()).map(|(fwd, rev)| DiscreteSwitch { fwd, rev, reversed });
         let mut refs: [Option<&mut dyn ReversibleSystem>; 4] = [None, None, None, None];
-        let mut n = 0;
-        for sys in [p.as_mut().map(|x| x as &mut dyn ReversibleSystem), o.as_mut().map(|x| x as _), s.as_mut().map(|x| x as _), j.as_mut().map(|x| x as _)]
-            .into_iter()
-            .flatten()
+        for (n, sys) in [
+            p.as_mut().map(|x| x as &mut dyn ReversibleSystem),
+            o.as_mut().map(|x| x as _),
+            s.as_mut().map(|x| x as _),
+            j.as_mut().map(|x| x as _),
+        ]
+        .into_iter()
+        .flatten()
+        .enumerate()
         {
             refs[n] = Some(sys);
-            n += 1;
         }
         let phase = &mut self.phase;
         match refs {
@@ -980,7 +1025,8 @@ impl Skill {
 
     /// Restores a [`SkillState`] of the same model; checks everything before changing anything.
     pub fn set_state(&mut self, s: &SkillState) -> Result<(), String> {
-        let parts = (self.position.is_some(), self.orientation.is_some(), self.stiffness.is_some(), self.joints.is_some());
+        let parts =
+            (self.position.is_some(), self.orientation.is_some(), self.stiffness.is_some(), self.joints.is_some());
         if parts != (s.position.is_some(), s.orientation.is_some(), s.stiffness.is_some(), s.joints.is_some()) {
             return Err("skill state: its parts do not match the model's".into());
         }
@@ -992,12 +1038,21 @@ impl Skill {
                 return Err("skill state: the reversed parts do not match the model's".into());
             }
         }
-        if !(s.x.is_finite() && s.x > 0.0 && s.tau.is_finite() && s.tau > 0.0 && s.t.is_finite() && s.nu.is_finite() && s.nu_dot.is_finite()) {
+        if !(s.x.is_finite()
+            && s.x > 0.0
+            && s.tau.is_finite()
+            && s.tau > 0.0
+            && s.t.is_finite()
+            && s.nu.is_finite()
+            && s.nu_dot.is_finite())
+        {
             return Err("skill state: phase, time, τ or ν out of range".into());
         }
         // Each part's set_state checks its own sizes; check them all first so a bad state changes nothing.
         let fits = |d: Option<&DiscreteDmp>, st: &Option<DiscreteState>| match (d, st) {
-            (Some(d), Some(st)) => [st.y.len(), st.z.len(), st.yd.len(), st.ydd.len(), st.start.len(), st.goal.len()].iter().all(|&n| n == d.dims()),
+            (Some(d), Some(st)) => [st.y.len(), st.z.len(), st.yd.len(), st.ydd.len(), st.start.len(), st.goal.len()]
+                .iter()
+                .all(|&n| n == d.dims()),
             _ => true,
         };
         let rs = s.reverse.as_ref();
@@ -1005,7 +1060,9 @@ impl Skill {
             || !fits(self.joints.as_ref(), &s.joints)
             || !fits(self.stiffness.as_ref().map(|(d, _)| d), &s.stiffness)
             || rs.is_some_and(|r| {
-                !fits(self.position.as_ref(), &r.position) || !fits(self.joints.as_ref(), &r.joints) || !fits(self.stiffness.as_ref().map(|(d, _)| d), &r.stiffness)
+                !fits(self.position.as_ref(), &r.position)
+                    || !fits(self.joints.as_ref(), &r.joints)
+                    || !fits(self.stiffness.as_ref().map(|(d, _)| d), &r.stiffness)
             })
         {
             return Err("skill state: dimensions do not match the model's".into());

@@ -29,9 +29,11 @@
 use super::basis::{RbfBasis, RbfFit, RbfForcing};
 use super::canonical::{CanonicalSystem, DmpParams, PhaseStep, Speed, TransformationSystem, DEFAULT_MAX_STEP};
 use super::discrete::{self, Demonstration, DiscreteSpec, Scaling};
-use super::step_forcing::StepForcing;
 use super::forcing::Forcing;
-use super::quaternion_dmp::{self as qd, OrientationDemonstration, OrientationState, OrientationSystem, QuaternionDmp, QuaternionSpec};
+use super::quaternion_dmp::{
+    self as qd, OrientationDemonstration, OrientationState, OrientationSystem, QuaternionDmp, QuaternionSpec,
+};
+use super::step_forcing::StepForcing;
 use crate::math::quaternion::{make_sign_continuous, Quat};
 use nalgebra::{DMatrix, DVector, Vector3};
 use serde::{Deserialize, Serialize};
@@ -157,7 +159,11 @@ impl<F: ?Sized + Forcing> PositionDmp<F> {
     pub fn new(spec: DiscreteSpec, forcing: Box<F>) -> Result<Self, String> {
         spec.check()?;
         if spec.dims() != 3 || forcing.dims() != 3 {
-            return Err(format!("position DMP: {} dimensions and a forcing term of {}, 3 are needed", spec.dims(), forcing.dims()));
+            return Err(format!(
+                "position DMP: {} dimensions and a forcing term of {}, 3 are needed",
+                spec.dims(),
+                forcing.dims()
+            ));
         }
         let (start, goal) = (arr3(&spec.start), arr3(&spec.goal));
         let state = PositionState { y: start, z: [0.0; 3], yd: [0.0; 3], ydd: [0.0; 3], start, goal, started: false };
@@ -263,7 +269,9 @@ impl<F: ?Sized + Forcing> TransformationSystem for PositionDmp<F> {
         for d in 0..3 {
             let (g, s) = (st.goal[d], self.s[d]);
             // equations.md §A.2 with ν (§D.1): (ẏ, ż) = (ν z/τ, ν [α_z(β_z(g − y) − z) + s f]/τ).
-            let rhs = |y: f64, z: f64, nu: f64, f: f64| (nu * z / tau, nu * (p.alpha_z * (p.beta_z * (g - y) - z) + s * f) / tau);
+            let rhs = |y: f64, z: f64, nu: f64, f: f64| {
+                (nu * z / tau, nu * (p.alpha_z * (p.beta_z * (g - y) - z) + s * f) / tau)
+            };
             let (y, z) = (st.y[d], st.z[d]);
             let k1 = rhs(y, z, n0, self.fs.f0[d]);
             let k2 = rhs(y + 0.5 * h * k1.0, z + 0.5 * h * k1.1, nm, self.fs.fm[d]);
@@ -360,9 +368,19 @@ fn reversed_times(t: &[f64]) -> Vec<f64> {
     (0..n).map(|k| t[0] + (t[n - 1] - t[n - 1 - k])).collect()
 }
 
-fn learn_pose(t: &[f64], p: &[Vector3<f64>], q: &[Quat], cfg: &SsConfig) -> Result<(PositionDmp<RbfForcing>, QuaternionDmp<RbfForcing>), String> {
+fn learn_pose(
+    t: &[f64],
+    p: &[Vector3<f64>],
+    q: &[Quat],
+    cfg: &SsConfig,
+) -> Result<(PositionDmp<RbfForcing>, QuaternionDmp<RbfForcing>), String> {
     if p.len() != t.len() || q.len() != t.len() {
-        return Err(format!("Cartesian demonstration: {} times, {} positions, {} orientations", t.len(), p.len(), q.len()));
+        return Err(format!(
+            "Cartesian demonstration: {} times, {} positions, {} orientations",
+            t.len(),
+            p.len(),
+            q.len()
+        ));
     }
     let y: Vec<Vec<f64>> = (0..3).map(|i| p.iter().map(|v| v[i]).collect()).collect();
     let (spec, data) = discrete::forcing_targets(&Demonstration::new(t, &y), cfg.params, cfg.scaling)?;
@@ -396,7 +414,10 @@ impl PosePair<RbfForcing> {
         let build = |m: &PoseModel| -> Result<(PositionDmp<RbfForcing>, QuaternionDmp<RbfForcing>), String> {
             m.position_forcing.check()?;
             m.orientation_forcing.check()?;
-            Ok((PositionDmp::new(m.position.clone(), Box::new(m.position_forcing.clone()))?, QuaternionDmp::new(m.orientation, Box::new(m.orientation_forcing.clone()))?))
+            Ok((
+                PositionDmp::new(m.position.clone(), Box::new(m.position_forcing.clone()))?,
+                QuaternionDmp::new(m.orientation, Box::new(m.orientation_forcing.clone()))?,
+            ))
         };
         let (fp, fq) = build(&m.forward).map_err(|e| format!("forward pose DMP: {e}"))?;
         let (rp, rq) = build(&m.reverse).map_err(|e| format!("reverse pose DMP: {e}"))?;
@@ -406,11 +427,23 @@ impl PosePair<RbfForcing> {
 
 impl<F: ?Sized + Forcing> PosePair<F> {
     /// Checks that all four systems share α_x and τ (one canonical system drives them, §D.1).
-    pub fn from_parts(fwd_p: PositionDmp<F>, fwd_q: QuaternionDmp<F>, rev_p: PositionDmp<F>, rev_q: QuaternionDmp<F>) -> Result<Self, String> {
+    pub fn from_parts(
+        fwd_p: PositionDmp<F>,
+        fwd_q: QuaternionDmp<F>,
+        rev_p: PositionDmp<F>,
+        rev_q: QuaternionDmp<F>,
+    ) -> Result<Self, String> {
         let p = fwd_p.spec().params;
-        for (name, o) in [("forward orientation", fwd_q.spec().params), ("reverse position", rev_p.spec().params), ("reverse orientation", rev_q.spec().params)] {
+        for (name, o) in [
+            ("forward orientation", fwd_q.spec().params),
+            ("reverse position", rev_p.spec().params),
+            ("reverse orientation", rev_q.spec().params),
+        ] {
             if (o.alpha_x - p.alpha_x).abs() > 1e-12 * p.alpha_x || (o.tau - p.tau).abs() > 1e-9 * p.tau {
-                return Err(format!("pose DMP pair: the {name} DMP has α_x = {}, τ = {} but the forward position DMP α_x = {}, τ = {}", o.alpha_x, o.tau, p.alpha_x, p.tau));
+                return Err(format!(
+                    "pose DMP pair: the {name} DMP has α_x = {}, τ = {} but the forward position DMP α_x = {}, τ = {}",
+                    o.alpha_x, o.tau, p.alpha_x, p.tau
+                ));
             }
         }
         let mut pair = Self { fwd_p, fwd_q, rev_p, rev_q, reversed: false };
@@ -537,7 +570,8 @@ impl<F: ?Sized + Forcing> ReversibleSystem for PosePair<F> {
             return;
         }
         let Self { fwd_p, fwd_q, rev_p, rev_q, .. } = self;
-        let (src_p, dst_p, src_q, dst_q) = if reversed { (&*fwd_p, rev_p, &*fwd_q, rev_q) } else { (&*rev_p, fwd_p, &*rev_q, fwd_q) };
+        let (src_p, dst_p, src_q, dst_q) =
+            if reversed { (&*fwd_p, rev_p, &*fwd_q, rev_q) } else { (&*rev_p, fwd_p, &*rev_q, fwd_q) };
         let sp = src_p.state;
         let d = &mut dst_p.state;
         d.y = sp.y;
@@ -589,7 +623,14 @@ impl SpeedScaledPhase {
     pub fn new(params: DmpParams, profile: SpeedProfile) -> Result<Self, String> {
         params.check()?;
         profile.check()?;
-        Ok(Self { canon: params.canonical(), profile, max_step: DEFAULT_MAX_STEP, reversed: false, nu: 1.0, nu_dot: 0.0 })
+        Ok(Self {
+            canon: params.canonical(),
+            profile,
+            max_step: DEFAULT_MAX_STEP,
+            reversed: false,
+            nu: 1.0,
+            nu_dot: 0.0,
+        })
     }
     pub fn tau(&self) -> f64 {
         self.canon.tau
@@ -716,7 +757,13 @@ impl SpeedScaledPhase {
                 let x0 = self.canon.x();
                 // Exact phase for the first-order hold ν_run(s) = n0 + nd s (as CanonicalSystem::phase_after).
                 let xa = |s: f64| x0 * (-ax * (n0 * s + 0.5 * nd * s * s) / tau).exp();
-                let step = PhaseStep { h, tau, x: [x0, xa(0.5 * h), xa(h)], nu: [n0, n0 + 0.5 * nd * h, n0 + nd * h], nu_dot: nd };
+                let step = PhaseStep {
+                    h,
+                    tau,
+                    x: [x0, xa(0.5 * h), xa(h)],
+                    nu: [n0, n0 + 0.5 * nd * h, n0 + nd * h],
+                    nu_dot: nd,
+                };
                 for s in systems.iter_mut() {
                     s.advance(&step);
                 }
@@ -834,7 +881,13 @@ impl SsCartesianDmp<RbfForcing> {
     /// (a [`Self::nominal`] rollout) is moved towards `measured` (same phases) by ζ and re-encoded as
     /// an SS-DMP with this model's configuration and speed profile.
     /// Returns the new SS-DMP and the updated trajectory it encodes.
-    pub fn refined(&self, nominal: &CartesianRollout, measured_p: &[Vector3<f64>], measured_q: &[Quat], zeta: f64) -> Result<(Self, PoseSamples), String> {
+    pub fn refined(
+        &self,
+        nominal: &CartesianRollout,
+        measured_p: &[Vector3<f64>],
+        measured_q: &[Quat],
+        zeta: f64,
+    ) -> Result<(Self, PoseSamples), String> {
         let (p, q) = refine(&nominal.p, &nominal.q, measured_p, measured_q, zeta)?;
         let mut out = Self::learn(&nominal.t, &p, &q, self.config)?;
         out.phase.profile = self.phase.profile.clone();
@@ -918,13 +971,24 @@ pub type PoseSamples = (Vec<Vector3<f64>>, Vec<Quat>);
 /// `p_new = p_n + ζ (p − p_n)`, `q_new = exp(ζ log(q * q̄_n)) * q_n` with the w < 0 flip of
 /// `q * q̄_n` (shortest rotation; then this is slerp(q_n, q, ζ)), 0 ≤ ζ ≤ 1. The result is made
 /// sign-continuous (with ζ = 1 a sample may come out as −q; compare modulo sign).
-pub fn refine(p_n: &[Vector3<f64>], q_n: &[Quat], p: &[Vector3<f64>], q: &[Quat], zeta: f64) -> Result<PoseSamples, String> {
+pub fn refine(
+    p_n: &[Vector3<f64>],
+    q_n: &[Quat],
+    p: &[Vector3<f64>],
+    q: &[Quat],
+    zeta: f64,
+) -> Result<PoseSamples, String> {
     if !(0.0..=1.0).contains(&zeta) {
         return Err(format!("refinement: ζ = {zeta} must be in [0, 1]"));
     }
     let n = p_n.len();
     if q_n.len() != n || p.len() != n || q.len() != n {
-        return Err(format!("refinement: nominal has {n} positions and {} orientations, measurement {} and {} (need the same phases)", q_n.len(), p.len(), q.len()));
+        return Err(format!(
+            "refinement: nominal has {n} positions and {} orientations, measurement {} and {} (need the same phases)",
+            q_n.len(),
+            p.len(),
+            q.len()
+        ));
     }
     let pn: Vec<Vector3<f64>> = p_n.iter().zip(p).map(|(a, b)| a + (b - a) * zeta).collect();
     let mut qn: Vec<Quat> = q_n
@@ -935,7 +999,8 @@ pub fn refine(p_n: &[Vector3<f64>], q_n: &[Quat], p: &[Vector3<f64>], q: &[Quat]
             (Quat::exp(&((b * a.conj()).shortest().log() * zeta)) * a).normalized()
         })
         .collect();
-    if let Some(k) = pn.iter().position(|v| !v.iter().all(|c| c.is_finite())).or(qn.iter().position(|q| !q.is_finite())) {
+    if let Some(k) = pn.iter().position(|v| !v.iter().all(|c| c.is_finite())).or(qn.iter().position(|q| !q.is_finite()))
+    {
         return Err(format!("refinement: sample {k} is not finite"));
     }
     make_sign_continuous(&mut qn);
@@ -949,7 +1014,11 @@ pub fn refine(p_n: &[Vector3<f64>], q_n: &[Quat], p: &[Vector3<f64>], q: &[Quat]
 pub fn resample_at_phases(phase: &[f64], p: &[Vector3<f64>], q: &[Quat], at: &[f64]) -> Result<PoseSamples, String> {
     let n = phase.len();
     if n < 2 || p.len() != n || q.len() != n {
-        return Err(format!("resampling: {n} phases, {} positions, {} orientations (need equal, ≥ 2)", p.len(), q.len()));
+        return Err(format!(
+            "resampling: {n} phases, {} positions, {} orientations (need equal, ≥ 2)",
+            p.len(),
+            q.len()
+        ));
     }
     if let Some(k) = phase.windows(2).position(|w| !(w[1] < w[0]) || !(w[1] > 0.0)) {
         return Err(format!("resampling: the recorded phase must decrease strictly and stay > 0 (sample {})", k + 1));

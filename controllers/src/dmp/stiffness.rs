@@ -48,7 +48,9 @@ impl StiffnessEncoding {
             }
             for (k, &v) in prof.iter().enumerate() {
                 if !(v > 0.0) || !v.is_finite() {
-                    return Err(format!("stiffness encoding: profile {p}, sample {k}: K = {v} must be positive and finite"));
+                    return Err(format!(
+                        "stiffness encoding: profile {p}, sample {k}: K = {v} must be positive and finite"
+                    ));
                 }
                 min = min.min(v);
             }
@@ -62,7 +64,10 @@ impl StiffnessEncoding {
     /// y = ln(K − K_min); K must be finite and > K_min.
     pub fn encode(&self, k: f64) -> Result<f64, String> {
         if !(k > self.k_min) || !k.is_finite() {
-            return Err(format!("stiffness encoding: K = {k} is not above the floor K_min = {} (choose a lower K_min)", self.k_min));
+            return Err(format!(
+                "stiffness encoding: K = {k} is not above the floor K_min = {} (choose a lower K_min)",
+                self.k_min
+            ));
         }
         Ok((k - self.k_min).ln())
     }
@@ -113,7 +118,13 @@ mod tests {
                 let k = enc.decode(s);
                 assert!(k >= enc.k_min && k > 0.0 && k.is_finite(), "y = {s}: K = {k}");
             }
-            y = if y.abs() < 1e-3 { 1e-3 } else if y < 0.0 { y / 7.0 } else { y * 7.0 };
+            y = if y.abs() < 1e-3 {
+                1e-3
+            } else if y < 0.0 {
+                y / 7.0
+            } else {
+                y * 7.0
+            };
         }
         for s in [f64::NEG_INFINITY, f64::INFINITY, f64::NAN, f64::MIN, f64::MAX, 0.0, -0.0, Y_MAX, Y_MAX + 1.0] {
             let k = enc.decode(s);

@@ -273,7 +273,11 @@ mod tests {
         let mut worst_q = 0.0f64;
         for k in 0..2000 {
             // Rotation angles 1e-10 … π − 1e-6, log-spaced, random axes.
-            let angle = if k == 1999 { std::f64::consts::PI - 1e-6 } else { 1e-10 * (std::f64::consts::PI * 1e10).powf(k as f64 / 1999.0) };
+            let angle = if k == 1999 {
+                std::f64::consts::PI - 1e-6
+            } else {
+                1e-10 * (std::f64::consts::PI * 1e10).powf(k as f64 / 1999.0)
+            };
             let r = unit(&mut s) * (0.5 * angle);
             let q = Quat::exp(&r);
             assert!((q.norm() - 1.0).abs() < 1e-15, "norm {}", q.norm());
@@ -282,7 +286,8 @@ mod tests {
             // exp(log(q)) = q, also for w < 0 (log/exp are inverse on all of S³ but −1).
             for qq in [q, -q] {
                 let e = Quat::exp(&qq.log());
-                worst_q = worst_q.max((e.to_array().iter().zip(qq.to_array()).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max));
+                worst_q = worst_q
+                    .max((e.to_array().iter().zip(qq.to_array()).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max));
             }
         }
         assert!(worst < 1e-12, "relative log(exp(r)) error {worst:e}");

@@ -2,7 +2,13 @@
 //! the REPS dual on log η (equations.md §H.5).
 
 /// Minimises a unimodal `f` on [a, b] to an absolute x tolerance `xtol`; returns (x, f(x), iterations).
-pub fn minimise_bounded<F: FnMut(f64) -> f64>(mut f: F, mut a: f64, mut b: f64, xtol: f64, max_iter: usize) -> (f64, f64, usize) {
+pub fn minimise_bounded<F: FnMut(f64) -> f64>(
+    mut f: F,
+    mut a: f64,
+    mut b: f64,
+    xtol: f64,
+    max_iter: usize,
+) -> (f64, f64, usize) {
     const GOLDEN: f64 = 0.381_966_011_250_105_1; // (3 − √5)/2
     let mut x = a + GOLDEN * (b - a);
     let (mut w, mut v) = (x, x);
@@ -44,10 +50,18 @@ pub fn minimise_bounded<F: FnMut(f64) -> f64>(mut f: F, mut a: f64, mut b: f64, 
         let u = if d.abs() >= tol1 { x + d } else { x + tol1.copysign(d) };
         let fu = f(u);
         if fu <= fx {
-            if u >= x { a = x } else { b = x }
+            if u >= x {
+                a = x
+            } else {
+                b = x
+            }
             (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
         } else {
-            if u < x { a = u } else { b = u }
+            if u < x {
+                a = u
+            } else {
+                b = u
+            }
             if fu <= fw || w == x {
                 (v, fv, w, fw) = (w, fw, u, fu);
             } else if fu <= fv || v == x || v == w {

@@ -16,7 +16,9 @@ impl ProMp {
         if y.iter().any(|v| !v.is_finite()) {
             return Err(format!("ProMP conditioning: via-point {y:?} is not finite"));
         }
-        if sigma_y.iter().any(|v| !v.is_finite()) || (sigma_y - sigma_y.transpose()).abs().max() > 1e-12 * sigma_y.abs().max() {
+        if sigma_y.iter().any(|v| !v.is_finite())
+            || (sigma_y - sigma_y.transpose()).abs().max() > 1e-12 * sigma_y.abs().max()
+        {
             return Err(format!("ProMP conditioning: via-point noise {sigma_y:?} must be finite and symmetric"));
         }
         if sigma_y.cholesky().is_none() {
@@ -42,9 +44,8 @@ impl ProMp {
             }
         }
         let innovation = y - self.mean_at(s)?;
-        let mean: Vec<f64> = (0..n)
-            .map(|r| self.mean_weights()[r] + (0..3).map(|d| k[(r, d)] * innovation[d]).sum::<f64>())
-            .collect();
+        let mean: Vec<f64> =
+            (0..n).map(|r| self.mean_weights()[r] + (0..3).map(|d| k[(r, d)] * innovation[d]).sum::<f64>()).collect();
         let mut ikp = Mat::from_fn(n, n, |i, j| if i == j { 1.0 } else { 0.0 });
         ikp -= &k * phi.transpose();
         let sy = Mat::from_fn(3, 3, |i, j| sigma_y[(i, j)]);

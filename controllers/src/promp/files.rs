@@ -30,7 +30,9 @@ fn read<T: DeserializeOwned>(text: &str, origin: &str, format: &str, what: &str)
     }
     let version = head.get("version").and_then(|v| v.as_u64()).unwrap_or(0);
     if version != VERSION as u64 {
-        return Err(format!("{origin}: {what} version {version} is not supported (this build reads version {VERSION})"));
+        return Err(format!(
+            "{origin}: {what} version {version} is not supported (this build reads version {VERSION})"
+        ));
     }
     serde_json::from_value(head).map_err(|e| format!("{origin}: malformed {what}: {e}"))
 }
@@ -102,7 +104,10 @@ impl SurfaceFile {
         if let (Some(m), Some(c)) = (&f.params_mean, &f.params_cov) {
             let n = f.surface.kind().n_params();
             if m.len() != n || c.len() != n || c.iter().any(|r| r.len() != n) {
-                return Err(format!("{origin}: params_mean / params_cov must have {n} / {n}x{n} entries for a {:?}", f.surface.kind()));
+                return Err(format!(
+                    "{origin}: params_mean / params_cov must have {n} / {n}x{n} entries for a {:?}",
+                    f.surface.kind()
+                ));
             }
         }
         Ok(f)
@@ -131,7 +136,15 @@ pub const CHECK_POINTS: usize = 201;
 
 impl SymmetricProMpFile {
     pub fn new(promp: ProMp, surface: Surface, duration: f64, provenance: Vec<String>) -> Result<Self, String> {
-        let f = Self { format: SYMMETRIC_FORMAT.into(), version: VERSION, promp, surface, base_change: None, duration, provenance };
+        let f = Self {
+            format: SYMMETRIC_FORMAT.into(),
+            version: VERSION,
+            promp,
+            surface,
+            base_change: None,
+            duration,
+            provenance,
+        };
         f.validate("symmetric ProMP")?;
         Ok(f)
     }
@@ -159,9 +172,9 @@ impl SymmetricProMpFile {
 /// Fails, naming the normalised time, if the surface cannot reflect the mean trajectory.
 pub fn check_reflectable(promp: &ProMp, surface: &Surface) -> Result<(), String> {
     for (i, p) in promp.mean_trajectory(CHECK_POINTS)?.iter().enumerate() {
-        surface
-            .reflect_point(&Vector3::from(*p))
-            .map_err(|e| format!("the mean trajectory at s = {:.3} cannot be reflected: {e}", i as f64 / (CHECK_POINTS - 1) as f64))?;
+        surface.reflect_point(&Vector3::from(*p)).map_err(|e| {
+            format!("the mean trajectory at s = {:.3} cannot be reflected: {e}", i as f64 / (CHECK_POINTS - 1) as f64)
+        })?;
     }
     Ok(())
 }

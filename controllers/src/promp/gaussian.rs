@@ -59,7 +59,11 @@ impl EigenSampler {
     pub fn new(mean: &[f64], cov: MatRef<'_, f64>) -> Result<Self, String> {
         let n = mean.len();
         if cov.nrows() != n {
-            return Err(format!("Gaussian sampler: mean has {n} entries, covariance is {}x{}", cov.nrows(), cov.ncols()));
+            return Err(format!(
+                "Gaussian sampler: mean has {n} entries, covariance is {}x{}",
+                cov.nrows(),
+                cov.ncols()
+            ));
         }
         if let Some((i, v)) = mean.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(format!("Gaussian sampler: mean entry {i} = {v} is not finite"));

@@ -48,7 +48,11 @@ impl Reps {
         let n = mean.len();
         let covered: usize = blocks.iter().map(|b| b.0).sum();
         if covered != n || cov.nrows() != n || cov.ncols() != n {
-            return Err(format!("REPS: mean {n}, covariance {}x{}, regulariser blocks cover {covered}", cov.nrows(), cov.ncols()));
+            return Err(format!(
+                "REPS: mean {n}, covariance {}x{}, regulariser blocks cover {covered}",
+                cov.nrows(),
+                cov.ncols()
+            ));
         }
         if let Some(&(_, l)) = blocks.iter().find(|b| !(b.1 >= 0.0) || !b.1.is_finite()) {
             return Err(format!("REPS: regulariser lambda = {l} must be finite and >= 0"));
@@ -77,7 +81,13 @@ impl Reps {
 
     /// Robust Symmetric Learning: `[w₁; ρ]`, ρ ~ N(ρ₀, Σ_ρ) (e.g. §H.4 surface statistics), λ on w₁,
     /// λ_ρ on ρ.
-    pub fn robust_symmetric(p1: &ProMp, rho: &[f64], cov_rho: &[Vec<f64>], lambda: f64, lambda_rho: f64) -> Result<Self, String> {
+    pub fn robust_symmetric(
+        p1: &ProMp,
+        rho: &[f64],
+        cov_rho: &[Vec<f64>],
+        lambda: f64,
+        lambda_rho: f64,
+    ) -> Result<Self, String> {
         let (n1, nr) = (p1.dim(), rho.len());
         if cov_rho.len() != nr || cov_rho.iter().any(|r| r.len() != nr) {
             return Err(format!("REPS (RSL): surface covariance must be {nr}x{nr}"));
@@ -127,7 +137,11 @@ impl Reps {
 
 /// Splits an RSL sample `[w₁; ρ]` into arm 1's weights, the surface, and arm 2's weights (the
 /// reflection of w₁ about that surface, §H.6).
-pub fn split_robust_sample(sample: &[f64], kind: SurfaceKind, sym: &Symmetriser) -> Result<(Vec<f64>, Surface, Vec<f64>), String> {
+pub fn split_robust_sample(
+    sample: &[f64],
+    kind: SurfaceKind,
+    sym: &Symmetriser,
+) -> Result<(Vec<f64>, Surface, Vec<f64>), String> {
     let nr = kind.n_params();
     if sample.len() < nr {
         return Err(format!("RSL sample has {} entries, fewer than the {nr} surface parameters", sample.len()));

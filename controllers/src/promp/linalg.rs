@@ -49,9 +49,7 @@ pub fn symmetrised(m: MatRef<'_, f64>) -> Mat<f64> {
 /// symmetric positive definite. The upper triangle of the result is zero.
 pub fn cholesky(m: MatRef<'_, f64>, what: &str) -> Result<Mat<f64>, String> {
     check_symmetric(m, what)?;
-    let llt = m
-        .llt(Side::Lower)
-        .map_err(|e| format!("{what}: not positive definite (Cholesky failed: {e:?})"))?;
+    let llt = m.llt(Side::Lower).map_err(|e| format!("{what}: not positive definite (Cholesky failed: {e:?})"))?;
     let l = llt.L();
     Ok(Mat::from_fn(m.nrows(), m.ncols(), |i, j| if i >= j { l[(i, j)] } else { 0.0 }))
 }
@@ -65,9 +63,7 @@ pub fn solve_lower(l: MatRef<'_, f64>, rhs: &mut Mat<f64>) {
 /// eigenvectors as the columns of U.
 pub fn sym_eigen(m: MatRef<'_, f64>, what: &str) -> Result<(Vec<f64>, Mat<f64>), String> {
     check_symmetric(m, what)?;
-    let evd = m
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|e| format!("{what}: eigen-decomposition failed ({e:?})"))?;
+    let evd = m.self_adjoint_eigen(Side::Lower).map_err(|e| format!("{what}: eigen-decomposition failed ({e:?})"))?;
     let s = evd.S().column_vector();
     let values: Vec<f64> = (0..m.nrows()).map(|i| s[i]).collect();
     Ok((values, evd.U().to_owned()))

@@ -10,9 +10,9 @@ pub mod files;
 pub mod gaussian;
 pub mod learning;
 mod linalg;
+pub mod model;
 pub mod motion;
 pub mod nelder_mead;
-pub mod model;
 pub mod promp_symmetry;
 pub mod refine;
 pub mod reps;
@@ -21,17 +21,20 @@ pub mod surface_estimation;
 pub mod symmetry;
 
 pub use basis::{normalised_times, Basis};
-pub use learning::{split_robust_sample, Reps, RepsStep};
 pub use files::{ProMpFile, SurfaceFile, SymmetricProMpFile};
-pub use motion::{Motion, WeightMotion};
 pub use gaussian::{check_spd, kl_divergence, EigenSampler};
+pub use learning::{split_robust_sample, Reps, RepsStep};
 pub use model::{LearnOptions, LearnReport, ProMp, ProMpData};
-pub use promp_symmetry::{symmetrise_promp, RigidTransform, SymmetrisationMethod, SymmetriseOptions, SymmetriseReport, Symmetriser};
+pub use motion::{Motion, WeightMotion};
+pub use promp_symmetry::{
+    symmetrise_promp, RigidTransform, SymmetrisationMethod, SymmetriseOptions, SymmetriseReport, Symmetriser,
+};
 pub use refine::{kl_to_symmetric, refine_surface, RefineOptions, RefineReport};
 pub use reps::{reps_weights, weighted_update, RepsWeights};
 pub use rng::Rng;
 pub use surface_estimation::{
-    estimate_cylinder, estimate_from_promps, estimate_plane, estimate_sphere, estimate_surface, surface_statistics, SurfaceStatistics,
+    estimate_cylinder, estimate_from_promps, estimate_plane, estimate_sphere, estimate_surface, surface_statistics,
+    SurfaceStatistics,
 };
 pub use symmetry::{Surface, SurfaceKind};
 

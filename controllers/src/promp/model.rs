@@ -117,7 +117,10 @@ impl ProMp {
         let (mut sq, mut count) = (0.0, 0usize);
         for (kd, demo) in demos.iter().enumerate() {
             if demo.len() < m {
-                return Err(format!("ProMP learning: demo {kd} has {} samples, at least n_basis = {m} needed", demo.len()));
+                return Err(format!(
+                    "ProMP learning: demo {kd} has {} samples, at least n_basis = {m} needed",
+                    demo.len()
+                ));
             }
             if let Some((t, p)) = demo.iter().enumerate().find(|(_, p)| p.iter().any(|v| !v.is_finite())) {
                 return Err(format!("ProMP learning: demo {kd} sample {t} = {p:?} is not finite"));
@@ -150,7 +153,9 @@ impl ProMp {
         let smallest = above.first().copied().unwrap_or(0.0);
         let delta = if above.is_empty() { opts.delta_floor } else { opts.delta_fraction * smallest };
         if !(delta > 0.0) || !delta.is_finite() {
-            return Err(format!("ProMP learning: regulariser delta = {delta} must be positive (check delta_fraction, delta_floor)"));
+            return Err(format!(
+                "ProMP learning: regulariser delta = {delta} must be positive (check delta_fraction, delta_floor)"
+            ));
         }
         let mut cov = ml;
         for i in 0..n {

@@ -31,7 +31,11 @@ pub fn nelder_mead<F: FnMut(&[f64]) -> f64>(mut f: F, x0: &[f64], steps: &[f64],
     let mut eval = |x: &[f64], evals: &mut usize| {
         *evals += 1;
         let v = f(x);
-        if v.is_finite() { v } else { f64::INFINITY }
+        if v.is_finite() {
+            v
+        } else {
+            f64::INFINITY
+        }
     };
     let mut simplex: Vec<Vec<f64>> = vec![x0.to_vec()];
     for i in 0..n {
@@ -47,7 +51,8 @@ pub fn nelder_mead<F: FnMut(&[f64]) -> f64>(mut f: F, x0: &[f64], steps: &[f64],
         simplex = order.iter().map(|&i| simplex[i].clone()).collect();
         fs = order.iter().map(|&i| fs[i]).collect();
         let f_spread = fs.iter().map(|v| (v - fs[0]).abs()).fold(0.0, f64::max);
-        let x_spread = simplex.iter().flat_map(|v| v.iter().zip(&simplex[0]).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max);
+        let x_spread =
+            simplex.iter().flat_map(|v| v.iter().zip(&simplex[0]).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max);
         if f_spread <= opts.f_tolerance * (1.0 + fs[0].abs()) && x_spread <= opts.x_tolerance {
             converged = true;
             break;

@@ -111,7 +111,9 @@ impl Symmetriser {
         }
         if let SymmetrisationMethod::PerTime { floor_fraction } = opts.method {
             if !(floor_fraction > 0.0 && floor_fraction < 1.0) {
-                return Err(format!("ProMP symmetrisation: method-2 floor_fraction = {floor_fraction} must be in (0, 1)"));
+                return Err(format!(
+                    "ProMP symmetrisation: method-2 floor_fraction = {floor_fraction} must be in (0, 1)"
+                ));
             }
         }
         let times = normalised_times(opts.n_times);
@@ -139,10 +141,15 @@ impl Symmetriser {
     /// `A⁺ (point-wise symmetric trajectory of A w)` (§H.3 mean; §H.6 arm 2 of each SL rollout).
     pub fn weights(&self, w: &[f64], surface: &Surface) -> Result<Vec<f64>, String> {
         if w.len() != self.basis.dim() {
-            return Err(format!("ProMP symmetrisation: weight vector has {} entries, {} expected", w.len(), self.basis.dim()));
+            return Err(format!(
+                "ProMP symmetrisation: weight vector has {} entries, {} expected",
+                w.len(),
+                self.basis.dim()
+            ));
         }
         let traj = self.trajectory(w);
-        let sym: Vec<Vector3<f64>> = traj.iter().map(|p| self.map(surface, p).map(|x| x.0)).collect::<Result<_, _>>()?;
+        let sym: Vec<Vector3<f64>> =
+            traj.iter().map(|p| self.map(surface, p).map(|x| x.0)).collect::<Result<_, _>>()?;
         Ok(self.project(&sym))
     }
 
@@ -160,10 +167,15 @@ impl Symmetriser {
     /// The symmetric ProMP of `p` about `surface` (§H.3).
     pub fn promp(&self, p: &ProMp, surface: &Surface) -> Result<(ProMp, SymmetriseReport), String> {
         if p.basis() != self.basis {
-            return Err(format!("ProMP symmetrisation: model basis {:?} differs from the symmetriser's {:?}", p.basis(), self.basis));
+            return Err(format!(
+                "ProMP symmetrisation: model basis {:?} differs from the symmetriser's {:?}",
+                p.basis(),
+                self.basis
+            ));
         }
         let traj = self.trajectory(p.mean_weights());
-        let maps: Vec<(Vector3<f64>, Matrix3<f64>)> = traj.iter().map(|x| self.map(surface, x)).collect::<Result<_, _>>()?;
+        let maps: Vec<(Vector3<f64>, Matrix3<f64>)> =
+            traj.iter().map(|x| self.map(surface, x)).collect::<Result<_, _>>()?;
         let mean = self.project(&maps.iter().map(|x| x.0).collect::<Vec<_>>());
         let (m, nt) = (self.basis.n_basis, self.times.len());
         let (cov, report) = match self.opts.method {
@@ -233,6 +245,10 @@ impl Symmetriser {
 }
 
 /// One-shot [`Symmetriser::promp`].
-pub fn symmetrise_promp(p: &ProMp, surface: &Surface, opts: SymmetriseOptions) -> Result<(ProMp, SymmetriseReport), String> {
+pub fn symmetrise_promp(
+    p: &ProMp,
+    surface: &Surface,
+    opts: SymmetriseOptions,
+) -> Result<(ProMp, SymmetriseReport), String> {
     Symmetriser::new(p.basis(), opts)?.promp(p, surface)
 }

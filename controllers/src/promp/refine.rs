@@ -8,8 +8,8 @@
 //! spherical angles at a pole. Sphere: (C, R) directly; cylinder: (c_x, c_y, R).
 
 use super::gaussian::kl_divergence;
-use super::nelder_mead::{nelder_mead, NmOptions};
 use super::model::ProMp;
+use super::nelder_mead::{nelder_mead, NmOptions};
 use super::promp_symmetry::{SymmetriseOptions, Symmetriser};
 use super::symmetry::Surface;
 use nalgebra::Vector3;
@@ -29,7 +29,12 @@ pub struct RefineOptions {
 
 impl Default for RefineOptions {
     fn default() -> Self {
-        Self { symmetrise: SymmetriseOptions::default(), angle_step: 0.02, length_step: 0.01, nelder_mead: NmOptions::default() }
+        Self {
+            symmetrise: SymmetriseOptions::default(),
+            angle_step: 0.02,
+            length_step: 0.01,
+            nelder_mead: NmOptions::default(),
+        }
     }
 }
 
@@ -57,13 +62,15 @@ pub fn refine_surface(p1: &ProMp, p2: &ProMp, initial: &Surface, opts: &RefineOp
         }
     }
     let sym = Symmetriser::new(p1.basis(), opts.symmetrise)?;
-    let kl_initial = kl_to_symmetric(p1, p2, initial, &sym).map_err(|e| format!("surface refinement, initial surface: {e}"))?;
+    let kl_initial =
+        kl_to_symmetric(p1, p2, initial, &sym).map_err(|e| format!("surface refinement, initial surface: {e}"))?;
     let (x0, steps, to_surface): (Vec<f64>, Vec<f64>, Chart) = match *initial {
         Surface::Plane { n, d } => {
             let n0 = Vector3::from(n);
             let (m1, m2) = (p1.mean_trajectory(opts.symmetrise.n_times)?, p2.mean_trajectory(opts.symmetrise.n_times)?);
-            let centroid = m1.iter().zip(&m2).map(|(a, b)| 0.5 * (Vector3::from(*a) + Vector3::from(*b))).sum::<Vector3<f64>>()
-                / m1.len() as f64;
+            let centroid =
+                m1.iter().zip(&m2).map(|(a, b)| 0.5 * (Vector3::from(*a) + Vector3::from(*b))).sum::<Vector3<f64>>()
+                    / m1.len() as f64;
             let anchor = centroid - (n0.dot(&centroid) + d) * n0;
             let helper = if n0.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
             let e1 = n0.cross(&helper).normalize();

@@ -71,11 +71,8 @@ pub fn reps_weights(returns: &[f64], epsilon: f64) -> Result<RepsWeights, String
     };
     let (lo, hi) = (ETA_RELATIVE_BOUNDS.0.ln(), ETA_RELATIVE_BOUNDS.1.ln());
     let (kl_lo, _) = kl_and_weights(&r, ETA_RELATIVE_BOUNDS.0);
-    let (log_eta, solved) = if kl_lo <= epsilon {
-        (lo, false)
-    } else {
-        (minimise_bounded(dual, lo, hi, 1e-12, 500).0, true)
-    };
+    let (log_eta, solved) =
+        if kl_lo <= epsilon { (lo, false) } else { (minimise_bounded(dual, lo, hi, 1e-12, 500).0, true) };
     let eta = log_eta.exp();
     let (sample_kl, weights) = kl_and_weights(&r, eta);
     Ok(RepsWeights { weights, eta: 2.0 * eta * half_spread, sample_kl, solved })
@@ -99,7 +96,8 @@ pub fn weighted_update(samples: &[Vec<f64>], weights: &[f64], reg: &[f64]) -> Re
     if !(total > 0.0) {
         return Err(format!("REPS update: weights sum to {total}"));
     }
-    let mean: Vec<f64> = (0..n).map(|i| samples.iter().zip(weights).map(|(s, d)| d * s[i]).sum::<f64>() / total).collect();
+    let mean: Vec<f64> =
+        (0..n).map(|i| samples.iter().zip(weights).map(|(s, d)| d * s[i]).sum::<f64>() / total).collect();
     let dev = Mat::from_fn(n, samples.len(), |i, k| (weights[k] / total).sqrt() * (samples[k][i] - mean[i]));
     let mut cov = super::linalg::symmetrised((&dev * dev.transpose()).as_ref());
     for (i, l) in reg.iter().enumerate() {

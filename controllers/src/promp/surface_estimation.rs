@@ -25,7 +25,11 @@ type Pair = (Vector3<f64>, Vector3<f64>);
 
 fn pairs(t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Vec<Pair>, String> {
     if t1.len() != t2.len() || t1.is_empty() {
-        return Err(format!("surface estimation: trajectories have {} and {} samples, equal and > 0 needed", t1.len(), t2.len()));
+        return Err(format!(
+            "surface estimation: trajectories have {} and {} samples, equal and > 0 needed",
+            t1.len(),
+            t2.len()
+        ));
     }
     let out: Vec<_> = t1.iter().zip(t2).map(|(a, b)| (Vector3::from(*a), Vector3::from(*b))).collect();
     if let Some((t, _)) = out.iter().enumerate().find(|(_, (a, b))| a.iter().chain(b.iter()).any(|v| !v.is_finite())) {
@@ -121,7 +125,8 @@ pub fn estimate_cylinder(t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Surface, St
         (d.norm() > 1e-9 * s).then(|| (Vector2::new(a.x, a.y), d.normalize()))
     });
     let c: Vector2<f64> = line_centre!(flat, Matrix2<f64>, Vector2<f64>, "cylinder");
-    let r = p.iter().map(|(a, b)| (Vector2::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y)) - c).norm()).sum::<f64>() / p.len() as f64;
+    let r = p.iter().map(|(a, b)| (Vector2::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y)) - c).norm()).sum::<f64>()
+        / p.len() as f64;
     Surface::cylinder([c.x, c.y], r)
 }
 
@@ -147,9 +152,17 @@ pub struct SurfaceStatistics {
 }
 
 /// Estimates the surface from each demo pair (demo k of arm 1 with demo k of arm 2, equal lengths).
-pub fn surface_statistics(kind: SurfaceKind, demos1: &[Vec<[f64; 3]>], demos2: &[Vec<[f64; 3]>]) -> Result<SurfaceStatistics, String> {
+pub fn surface_statistics(
+    kind: SurfaceKind,
+    demos1: &[Vec<[f64; 3]>],
+    demos2: &[Vec<[f64; 3]>],
+) -> Result<SurfaceStatistics, String> {
     if demos1.len() != demos2.len() || demos1.len() < 2 {
-        return Err(format!("surface statistics: {} and {} demos, equal numbers >= 2 needed", demos1.len(), demos2.len()));
+        return Err(format!(
+            "surface statistics: {} and {} demos, equal numbers >= 2 needed",
+            demos1.len(),
+            demos2.len()
+        ));
     }
     let estimates: Vec<Surface> = demos1
         .iter()
@@ -161,7 +174,11 @@ pub fn surface_statistics(kind: SurfaceKind, demos1: &[Vec<[f64; 3]>], demos2: &
     let (k, n) = (params.len() as f64, params[0].len());
     let mean: Vec<f64> = (0..n).map(|i| params.iter().map(|p| p[i]).sum::<f64>() / k).collect();
     let cov = (0..n)
-        .map(|i| (0..n).map(|j| params.iter().map(|p| (p[i] - mean[i]) * (p[j] - mean[j])).sum::<f64>() / (k - 1.0)).collect())
+        .map(|i| {
+            (0..n)
+                .map(|j| params.iter().map(|p| (p[i] - mean[i]) * (p[j] - mean[j])).sum::<f64>() / (k - 1.0))
+                .collect()
+        })
         .collect();
     Ok(SurfaceStatistics { estimates, mean, cov })
 }

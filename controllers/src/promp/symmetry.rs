@@ -22,7 +22,11 @@ pub enum SurfaceKind {
 impl SurfaceKind {
     /// Length of [`Surface::params`]: 4 for plane and sphere, 3 for the cylinder.
     pub fn n_params(self) -> usize {
-        if self == Self::Cylinder { 3 } else { 4 }
+        if self == Self::Cylinder {
+            3
+        } else {
+            4
+        }
     }
 }
 
@@ -31,10 +35,19 @@ impl SurfaceKind {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Surface {
     /// `nᵀx + d = 0`, n unit.
-    Plane { n: [f64; 3], d: f64 },
-    Sphere { c: [f64; 3], r: f64 },
+    Plane {
+        n: [f64; 3],
+        d: f64,
+    },
+    Sphere {
+        c: [f64; 3],
+        r: f64,
+    },
     /// Vertical axis (along z) through `c_xy`.
-    Cylinder { c_xy: [f64; 2], r: f64 },
+    Cylinder {
+        c_xy: [f64; 2],
+        r: f64,
+    },
 }
 
 fn finite(what: &str, v: &[f64]) -> Result<(), String> {
@@ -186,7 +199,11 @@ impl Surface {
 
     /// `(μ_s, Σ_s) = (x_s(μ), J(μ) Σ J(μ)ᵀ)` (§H.2; for the plane J = H, so `Σ_s = HΣHᵀ`). Σ must be
     /// finite and symmetric; the result is symmetrised.
-    pub fn reflect_gaussian(&self, mu: &Vector3<f64>, sigma: &Matrix3<f64>) -> Result<(Vector3<f64>, Matrix3<f64>), String> {
+    pub fn reflect_gaussian(
+        &self,
+        mu: &Vector3<f64>,
+        sigma: &Matrix3<f64>,
+    ) -> Result<(Vector3<f64>, Matrix3<f64>), String> {
         if sigma.iter().any(|v| !v.is_finite()) || (sigma - sigma.transpose()).abs().max() > 1e-9 * sigma.abs().max() {
             return Err(format!("Gaussian symmetrisation: covariance {sigma:?} must be finite and symmetric"));
         }

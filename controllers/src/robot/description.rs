@@ -57,8 +57,8 @@ pub const SCHEMA: &str = "skillfmu-robot/1";
 impl ArmDescription {
     /// Parses and checks a description; `origin` names the file in messages.
     pub fn from_json(text: &str, origin: &str) -> Result<Self, String> {
-        let d: ArmDescription = serde_json::from_str(text)
-            .map_err(|e| format!("{origin}:{}:{}: {e}", e.line(), e.column()))?;
+        let d: ArmDescription =
+            serde_json::from_str(text).map_err(|e| format!("{origin}:{}:{}: {e}", e.line(), e.column()))?;
         d.check().map_err(|e| format!("{origin}: {e}"))?;
         Ok(d)
     }
@@ -73,7 +73,11 @@ impl ArmDescription {
             return Err(format!("dh_convention \"{}\" is not supported (only \"standard\")", self.dh_convention));
         }
         if self.flange.frame != self.joints.len() {
-            return Err(format!("flange.frame = {} must be the last DH frame ({})", self.flange.frame, self.joints.len()));
+            return Err(format!(
+                "flange.frame = {} must be the last DH frame ({})",
+                self.flange.frame,
+                self.joints.len()
+            ));
         }
         for j in &self.joints {
             let who = format!("link '{}'", j.name);
@@ -107,7 +111,9 @@ impl ArmDescription {
             let e = i.symmetric_eigenvalues();
             let (e0, e1, e2) = (e[0], e[1], e[2]);
             if e.min() <= 0.0 {
-                return Err(format!("{who}: rule: inertia must be positive definite (principal moments {e0}, {e1}, {e2})"));
+                return Err(format!(
+                    "{who}: rule: inertia must be positive definite (principal moments {e0}, {e1}, {e2})"
+                ));
             }
             let tol = 1e-12 * e.max();
             if e0 + e1 < e2 - tol || e1 + e2 < e0 - tol || e0 + e2 < e1 - tol {

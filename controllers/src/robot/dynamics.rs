@@ -107,4 +107,3 @@ impl<const N: usize> Arm<N> {
         m
     }
 }
-

@@ -97,6 +97,9 @@ mod tests {
             assert!(err < 1e-10, "M: {err}");
         }
         assert!(arm.with_payload(&Payload { mass: -1.0, ..Payload::NONE }).unwrap_err().contains("mass = -1"));
-        assert!(arm.with_payload(&Payload { mass: 1.0, com: [0.0; 3], inertia: [1.0, 0.1, 0.1] }).unwrap_err().contains("triangle"));
+        assert!(arm
+            .with_payload(&Payload { mass: 1.0, com: [0.0; 3], inertia: [1.0, 0.1, 0.1] })
+            .unwrap_err()
+            .contains("triangle"));
     }
 }

@@ -42,7 +42,8 @@ fn join(a: [f64; 7], b: [f64; 7]) -> [f64; 14] {
 impl Rig {
     /// Parses a rig; `robot(name)` returns the text of the named arm description.
     pub fn from_json(text: &str, origin: &str, robot: impl Fn(&str) -> Result<String, String>) -> Result<Rig, String> {
-        let d: RigDescription = serde_json::from_str(text).map_err(|e| format!("{origin}:{}:{}: {e}", e.line(), e.column()))?;
+        let d: RigDescription =
+            serde_json::from_str(text).map_err(|e| format!("{origin}:{}:{}: {e}", e.line(), e.column()))?;
         if d.schema != RIG_SCHEMA {
             return Err(format!("{origin}: schema \"{}\" is not {RIG_SCHEMA}", d.schema));
         }
@@ -50,7 +51,8 @@ impl Rig {
             return Err(format!("{origin}: a rig has two arms, found {}", d.arms.len()));
         }
         let load = |a: &RigArm| -> Result<Arm<7>, String> {
-            let mut arm = Arm::from_json(&robot(&a.robot)?, &a.robot).map_err(|e| format!("{origin}: arm {}: {e}", a.prefix))?;
+            let mut arm =
+                Arm::from_json(&robot(&a.robot)?, &a.robot).map_err(|e| format!("{origin}: arm {}: {e}", a.prefix))?;
             arm.base = Frame::from_xyz_rpy(a.base.xyz, a.base.rpy);
             Ok(arm)
         };

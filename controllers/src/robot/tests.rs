@@ -56,7 +56,12 @@ fn jacobian_matches_finite_differences_of_the_tool_pose() {
             let ang = rotation_vector(&(tp.r * tm.r.transpose())) / (2.0 * h);
             for k in 0..3 {
                 assert!((jac[(k, j)] - lin[k]).abs() < 1e-8, "linear J[{k},{j}]");
-                assert!((jac[(k + 3, j)] - ang[k]).abs() < 1e-8, "angular J[{k},{j}] {} vs {}", jac[(k + 3, j)], ang[k]);
+                assert!(
+                    (jac[(k + 3, j)] - ang[k]).abs() < 1e-8,
+                    "angular J[{k},{j}] {} vs {}",
+                    jac[(k + 3, j)],
+                    ang[k]
+                );
             }
         }
     }
@@ -200,7 +205,10 @@ mod ik {
             let q = ik.solve(&target, &previous).unwrap_or_else(|e| panic!("pose {n}: {e}"));
             assert!(ik.verify(&q, &target), "pose {n}: FK of the solution misses the target");
             for i in 0..7 {
-                assert!(q[i] >= arm.links[i].lower && q[i] <= arm.links[i].upper, "pose {n}: joint {i} outside its limits");
+                assert!(
+                    q[i] >= arm.links[i].lower && q[i] <= arm.links[i].upper,
+                    "pose {n}: joint {i} outside its limits"
+                );
             }
             // The known solution q_true competes: the chosen one is at least as near (the search
             // over q₃ is continuous; 1e-6 allows for its termination tolerance).
@@ -275,14 +283,18 @@ mod rigs {
             let qd: [f64; 14] = std::array::from_fn(|_| rng.next());
             let qdd: [f64; 14] = std::array::from_fn(|_| rng.next());
             let m = rig.mass_matrix(&q);
-            assert!(m.fixed_view::<7, 7>(0, 7).amax() == 0.0 && m.fixed_view::<7, 7>(7, 0).amax() == 0.0, "{name}: block-diagonal");
+            assert!(
+                m.fixed_view::<7, 7>(0, 7).amax() == 0.0 && m.fixed_view::<7, 7>(7, 0).amax() == 0.0,
+                "{name}: block-diagonal"
+            );
             let (tau, blocks) = (rig.rnea(&q, &qd, &qdd), rig.torque_from_blocks(&q, &qd, &qdd));
             for i in 0..14 {
                 assert!((tau[i] - blocks[i]).abs() < 1e-10 * (1.0 + tau[i].abs()), "{name}: τ[{i}]");
             }
             // Each arm's tool pose is its own FK moved by its mount.
             let poses = rig.tool_poses(&q);
-            let mut alone: Arm<7> = Arm::from_json(&robot(if name == "rig_wam2" { "wam" } else { "lwr4" }).unwrap(), "arm").unwrap();
+            let mut alone: Arm<7> =
+                Arm::from_json(&robot(if name == "rig_wam2" { "wam" } else { "lwr4" }).unwrap(), "arm").unwrap();
             for k in 0..2 {
                 alone.base = rig.arms[k].base;
                 let qk: [f64; 7] = std::array::from_fn(|i| q[7 * k + i]);

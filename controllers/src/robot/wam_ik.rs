@@ -92,9 +92,15 @@ impl WamIk {
     pub fn new(arm: &Arm<7>) -> Result<Self, String> {
         let l = &arm.links;
         let checks = [
-            (close(l[0].a, 0.0) && close(l[0].d, 0.0) && close(l[1].a, 0.0) && close(l[1].d, 0.0), "a₁ = d₁ = a₂ = d₂ = 0"),
+            (
+                close(l[0].a, 0.0) && close(l[0].d, 0.0) && close(l[1].a, 0.0) && close(l[1].d, 0.0),
+                "a₁ = d₁ = a₂ = d₂ = 0",
+            ),
             (close(l[0].alpha, -FRAC_PI_2) && close(l[1].alpha, FRAC_PI_2), "α₁ = −π/2, α₂ = π/2"),
-            (close(l[4].a, 0.0) && close(l[5].a, 0.0) && close(l[6].a, 0.0) && close(l[5].d, 0.0), "a₅ = a₆ = a₇ = d₆ = 0"),
+            (
+                close(l[4].a, 0.0) && close(l[5].a, 0.0) && close(l[6].a, 0.0) && close(l[5].d, 0.0),
+                "a₅ = a₆ = a₇ = d₆ = 0",
+            ),
             (close(l[4].alpha, -FRAC_PI_2) && close(l[5].alpha, FRAC_PI_2), "α₅ = −π/2, α₆ = π/2"),
             (l.iter().all(|x| close(x.theta_offset, 0.0)), "θ offsets 0"),
         ];
@@ -122,7 +128,12 @@ impl WamIk {
 
     /// For one swivel angle φ: per branch (elbow × shoulder × wrist = 8), the in-limit joint
     /// vector (over 2π shifts) nearest `previous` under the weights, with its cost, or `None`.
-    fn branches_for_swivel(&self, pose: &WristPose, phi: f64, previous: &[f64; 7]) -> [Option<(f64, [f64; 7])>; BRANCHES] {
+    fn branches_for_swivel(
+        &self,
+        pose: &WristPose,
+        phi: f64,
+        previous: &[f64; 7],
+    ) -> [Option<(f64, [f64; 7])>; BRANCHES] {
         let l = &self.arm.links;
         let mut out = [None; BRANCHES];
         for (e, &(q4, ref shoulder0)) in pose.elbows.iter().enumerate() {
@@ -171,7 +182,11 @@ impl WamIk {
             // Any shoulder rotation that carries the wrist vector v(q₄) onto P_w; the swivel φ
             // then spans all of them.
             let v = self.v(q4);
-            (q4, nalgebra::Rotation3::rotation_between(&v, &pw).map_or_else(|| half_turn_about_normal(&v), |r| r.into_inner()))
+            (
+                q4,
+                nalgebra::Rotation3::rotation_between(&v, &pw)
+                    .map_or_else(|| half_turn_about_normal(&v), |r| r.into_inner()),
+            )
         });
         let pose = WristPose { r07, axis, elbows };
         // The swivel of the previous configuration (nearest rotation about ŵ to its shoulder).

@@ -32,6 +32,7 @@ CROSS_TOL_M; after the push (PUSH_T0 + 1 s + RETURN_WAIT_S <= t <= RETURN_END_S)
 
     PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.admittance_contact
 """
+
 from __future__ import annotations
 
 import json
@@ -77,7 +78,7 @@ RETURN_TOL_M = 1e-3
 
 def min_jerk(s: np.ndarray) -> np.ndarray:
     s = np.clip(s, 0.0, 1.0)
-    return s ** 3 * (10 - 15 * s + 6 * s ** 2)
+    return s**3 * (10 - 15 * s + 6 * s**2)
 
 
 def push_profile(t: np.ndarray) -> np.ndarray:
@@ -198,12 +199,12 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
             me = d.xfrc_applied[bid, 3:] - np.cross(d.site_xpos[sid] - d.xipos[bid], fe)
             f_meas[k] = fe
             y_dmp = src.get(dmp.fmu)
-            p_ref[k] = y_dmp[i_p:i_p + 3]
+            p_ref[k] = y_dmp[i_p : i_p + 3]
             K[k] = k_out.get(dmp.fmu)
             dst.values[:] = y_dmp
             dst.set(f)
-            u[:n], u[n:2 * n] = d.qpos, d.qvel
-            u[2 * n:2 * n + 3], u[2 * n + 3:2 * n + 6] = fe, me
+            u[:n], u[n : 2 * n] = d.qpos, d.qvel
+            u[2 * n : 2 * n + 3], u[2 * n + 3 : 2 * n + 6] = fe, me
             meas.set(f)
             status = f.fmi2DoStep(f.component, k * h, h, fmi2True)
             if status == 1:
@@ -212,18 +213,19 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
                 raise RuntimeError(f"AdmittanceFtc doStep returned {status} at t = {k * h}")
             y = outs.get(f)
             d.ctrl[:] = y[:n]
-            tau[k], p_cmd[k] = y[:n], y[n:n + 3]
-            e1_rho[k] = np.abs(y[n + 3:2 * n + 3]) / y[2 * n + 3:3 * n + 3]
+            tau[k], p_cmd[k] = y[:n], y[n : n + 3]
+            e1_rho[k] = np.abs(y[n + 3 : 2 * n + 3]) / y[2 * n + 3 : 3 * n + 3]
             dmp.fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
             mujoco.mj_step2(m, d)
         wall = time.perf_counter() - wall0
         mujoco.mj_kinematics(m, d)
         flange[steps] = d.site_xpos[sid]
-        p_ref[steps], K[steps] = src.get(dmp.fmu)[i_p:i_p + 3], k_out.get(dmp.fmu)
+        p_ref[steps], K[steps] = src.get(dmp.fmu)[i_p : i_p + 3], k_out.get(dmp.fmu)
         p_cmd[steps], tau[steps], e1_rho[steps] = p_cmd[steps - 1], tau[steps - 1], e1_rho[steps - 1]
         f_meas[steps] = force[steps]
-        viol, sat = f.getInteger([by_name["funnel_violations"].valueReference,
-                                  by_name["saturation_episodes"].valueReference])
+        viol, sat = f.getInteger(
+            [by_name["funnel_violations"].valueReference, by_name["saturation_episodes"].valueReference]
+        )
     except BaseException:
         dmp.abort()
         if ftc is not None:
@@ -231,10 +233,22 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
         raise
     dmp.close()
     ftc.close()
-    return {"t": t, "flange": flange, "p_ref": p_ref, "K": K, "p_cmd": p_cmd, "f": f_meas, "tau": tau,
-            "max_e1_over_rho": float(e1_rho.max()), "funnel_violations": int(viol),
-            "saturation_episodes": int(sat), "badqacc": badqacc(d), "warnings": warnings, "wall_s": wall,
-            "connections": pairs}
+    return {
+        "t": t,
+        "flange": flange,
+        "p_ref": p_ref,
+        "K": K,
+        "p_cmd": p_cmd,
+        "f": f_meas,
+        "tau": tau,
+        "max_e1_over_rho": float(e1_rho.max()),
+        "funnel_violations": int(viol),
+        "saturation_episodes": int(sat),
+        "badqacc": badqacc(d),
+        "warnings": warnings,
+        "wall_s": wall,
+        "connections": pairs,
+    }
 
 
 def run(work: Path | None = None) -> tuple[dict, dict]:
@@ -261,16 +275,29 @@ def run(work: Path | None = None) -> tuple[dict, dict]:
     mean_d, mean_fk = defl[plateau].mean(axis=0), f_over_k[plateau].mean(axis=0)
     ax = int(np.argmax(np.abs(F_PUSH)))
     res = {
-        "plant": {**perturbed_plant.description(mass_scale=1.0, payload_mass=BOTTLE_MASS),
-                  "note": "nominal WAM links (mass_scale 1); a 0.75 kg bottle at the flange site frame (solid "
-                          "sphere r = 0.05 m, COM at the flange origin) unknown to AdmittanceFtc"},
-        "q0": Q0.tolist(), "flange_start_m": p0.tolist(), "flange_start_quat_wxyz": quat0.tolist(),
-        "skill": {"demo_duration_s": DEMO_T, "tilt_deg_about_base_y": TILT_DEG, "lift_m": LIFT_M,
-                  "stiffness_demo": [K_TRANS] * 3 + [K_ROT] * 3,
-                  "learned_K_range": [pushed["K"].min(axis=0).tolist(), pushed["K"].max(axis=0).tolist()]},
+        "plant": {
+            **perturbed_plant.description(mass_scale=1.0, payload_mass=BOTTLE_MASS),
+            "note": "nominal WAM links (mass_scale 1); a 0.75 kg bottle at the flange site frame (solid "
+            "sphere r = 0.05 m, COM at the flange origin) unknown to AdmittanceFtc",
+        },
+        "q0": Q0.tolist(),
+        "flange_start_m": p0.tolist(),
+        "flange_start_quat_wxyz": quat0.tolist(),
+        "skill": {
+            "demo_duration_s": DEMO_T,
+            "tilt_deg_about_base_y": TILT_DEG,
+            "lift_m": LIFT_M,
+            "stiffness_demo": [K_TRANS] * 3 + [K_ROT] * 3,
+            "learned_K_range": [pushed["K"].min(axis=0).tolist(), pushed["K"].max(axis=0).tolist()],
+        },
         "connections": [f"{a} -> {b}" for a, b in pushed["connections"]],
-        "push": {"force_N": F_PUSH.tolist(), "t0_s": PUSH_T0, "duration_s": PUSH_LEN, "ramp_s": RAMP_S,
-                 "applied": "xfrc_applied on the bottle body, line of action through the flange origin"},
+        "push": {
+            "force_N": F_PUSH.tolist(),
+            "t0_s": PUSH_T0,
+            "duration_s": PUSH_LEN,
+            "ramp_s": RAMP_S,
+            "applied": "xfrc_applied on the bottle body, line of action through the flange origin",
+        },
         "plateau_window_s": [PUSH_T0 + RAMP_S + 0.15, PUSH_T0 + PUSH_LEN - RAMP_S],
         "plateau_mean_deflection_mm": (1e3 * mean_d).tolist(),
         "plateau_mean_F_over_K_mm": (1e3 * mean_fk).tolist(),
@@ -288,10 +315,15 @@ def run(work: Path | None = None) -> tuple[dict, dict]:
         "tolerances": {"deflection_rel": DEFLECTION_REL_TOL, "cross_axis_m": CROSS_TOL_M, "return_m": RETURN_TOL_M},
     }
     for key, r in (("no_push", free), ("push", pushed)):
-        res[key] = {"funnel_violations_fmu": r["funnel_violations"], "max_abs_e1_over_rho": r["max_e1_over_rho"],
-                    "saturation_episodes_fmu": r["saturation_episodes"], "badqacc_warnings": r["badqacc"],
-                    "dostep_warning_returns": r["warnings"], "wall_s": r["wall_s"],
-                    "max_tau_over_limit": float((np.abs(r["tau"]) / rob.array("torque_limit")).max())}
+        res[key] = {
+            "funnel_violations_fmu": r["funnel_violations"],
+            "max_abs_e1_over_rho": r["max_e1_over_rho"],
+            "saturation_episodes_fmu": r["saturation_episodes"],
+            "badqacc_warnings": r["badqacc"],
+            "dostep_warning_returns": r["warnings"],
+            "wall_s": r["wall_s"],
+            "max_tau_over_limit": float((np.abs(r["tau"]) / rob.array("torque_limit")).max()),
+        }
     res["badqacc_warnings"] = free["badqacc"] + pushed["badqacc"]
     cross = [i for i in range(3) if i != ax]
     res["plateau_max_abs_cross_axis_deflection_mm"] = 1e3 * float(np.abs(defl[plateau][:, cross]).max())
@@ -299,8 +331,10 @@ def run(work: Path | None = None) -> tuple[dict, dict]:
         abs(mean_d[ax] / mean_fk[ax] - 1.0) <= DEFLECTION_REL_TOL
         and np.abs(defl[plateau][:, cross]).max() <= CROSS_TOL_M
         and res["return_error_max_mm_after"] <= 1e3 * RETURN_TOL_M
-        and free["funnel_violations"] == 0 and pushed["funnel_violations"] == 0
-        and res["badqacc_warnings"] == 0)
+        and free["funnel_violations"] == 0
+        and pushed["funnel_violations"] == 0
+        and res["badqacc_warnings"] == 0
+    )
     return res, {"t": t, "defl": defl, "defl_cmd": defl_cmd, "f_over_k": f_over_k}
 
 
@@ -333,9 +367,23 @@ def main(argv: list[str] | None = None) -> int:
     res["figures"] = ["deflection.png"]
     res["wall_total_s"] = time.perf_counter() - wall0
     (out_dir / "results.json").write_text(json.dumps(res, indent=2) + "\n")
-    print(json.dumps({k: res[k] for k in ("plateau_mean_deflection_mm", "plateau_mean_F_over_K_mm",
-                                          "plateau_deflection_over_F_over_K_push_axis", "return_error_max_mm_after",
-                                          "badqacc_warnings", "passed", "wall_total_s")}, indent=1))
+    print(
+        json.dumps(
+            {
+                k: res[k]
+                for k in (
+                    "plateau_mean_deflection_mm",
+                    "plateau_mean_F_over_K_mm",
+                    "plateau_deflection_over_F_over_K_push_axis",
+                    "return_error_max_mm_after",
+                    "badqacc_warnings",
+                    "passed",
+                    "wall_total_s",
+                )
+            },
+            indent=1,
+        )
+    )
     report.write_index()
     return 0 if res["passed"] else 1
 

@@ -22,6 +22,7 @@ perturbed plant's kinematics equal the nominal ones). RMSE over t < 10 s and t >
 
     PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.admittance_ftc_circle [--quick]
 """
+
 from __future__ import annotations
 
 import json
@@ -45,8 +46,7 @@ RADIUS, PERIOD = 0.05, 10.0
 K_REF = np.array([500.0, 500.0, 500.0, 20.0, 20.0, 20.0])
 # Comfortable start postures (the AdmittanceFtc default q for the WAM; the posture at which the LWR-4
 # gains of robots/lwr4.json were matched).
-Q0 = {"wam": np.array([0.2, 0.6, -0.1, 1.6, -0.3, 0.6, 0.2]),
-      "lwr4": np.array([0.0, 0.6, 0.0, -1.5, 0.0, 0.9, 0.0])}
+Q0 = {"wam": np.array([0.2, 0.6, -0.1, 1.6, -0.3, 0.6, 0.2]), "lwr4": np.array([0.0, 0.6, 0.0, -1.5, 0.0, 0.9, 0.0])}
 
 
 def circle(c: np.ndarray, t: np.ndarray):
@@ -98,10 +98,20 @@ class FtcResult:
     saturated: np.ndarray | None = None  # per step saturated[i] outputs (only with run_ftc(log_warnings=True))
 
 
-def run_ftc(m: mujoco.MjModel, robot: str, q0: np.ndarray, p_ref: np.ndarray, v_ref: np.ndarray,
-            quat0: np.ndarray, k_inf: float, adapt: bool, fmu_path: Path | None = None,
-            noise: np.ndarray | None = None, log_warnings: bool = False,
-            extra_params: dict | None = None) -> FtcResult:
+def run_ftc(
+    m: mujoco.MjModel,
+    robot: str,
+    q0: np.ndarray,
+    p_ref: np.ndarray,
+    v_ref: np.ndarray,
+    quat0: np.ndarray,
+    k_inf: float,
+    adapt: bool,
+    fmu_path: Path | None = None,
+    noise: np.ndarray | None = None,
+    log_warnings: bool = False,
+    extra_params: dict | None = None,
+) -> FtcResult:
     """noise (optional, shape (steps, 2n + 6)): added at step k to the measured q, qd, f_ext, m_ext fed
     to the FMU (the plant itself is unaffected). log_warnings: switch on the FMU's logStatusWarning
     category (messages go to fmpy's default logger, i.e. stdout) and record saturated[i] every step.
@@ -125,22 +135,37 @@ def run_ftc(m: mujoco.MjModel, robot: str, q0: np.ndarray, p_ref: np.ndarray, v_
             f.setDebugLogging(True, ["logStatusWarning"])
             sat_vr = [by_name[nm].valueReference for nm in indexed("saturated", n)]
             sat_log = np.zeros((steps + 1, n), dtype=bool)
-        inputs = fmu.port(indexed("q", n) + indexed("qd", n) + indexed("p_ref", 3) + indexed("v_ref", 3)
-                          + indexed("quat_ref", 4) + indexed("omega_ref", 3) + indexed("K_ref", 6)
-                          + indexed("f_ext", 3) + indexed("m_ext", 3))
+        inputs = fmu.port(
+            indexed("q", n)
+            + indexed("qd", n)
+            + indexed("p_ref", 3)
+            + indexed("v_ref", 3)
+            + indexed("quat_ref", 4)
+            + indexed("omega_ref", 3)
+            + indexed("K_ref", 6)
+            + indexed("f_ext", 3)
+            + indexed("m_ext", 3)
+        )
         u = inputs.values
         u[:] = 0.0
         u[:n] = q0
-        u[2 * n:2 * n + 3] = p_ref[0]
-        u[2 * n + 6:2 * n + 10] = quat0
-        u[2 * n + 13:2 * n + 19] = K_REF
+        u[2 * n : 2 * n + 3] = p_ref[0]
+        u[2 * n + 6 : 2 * n + 10] = quat0
+        u[2 * n + 13 : 2 * n + 19] = K_REF
         f.setupExperiment(startTime=0.0, stopTime=None)
         f.enterInitializationMode()
         inputs.set(f)  # q in initialization mode: the IK rest posture and q_cmd(0) = q0
         f.exitInitializationMode()
         fmu.initialized = True
-        outputs = fmu.port(indexed("tau", n) + indexed("q_cmd", n) + indexed("qd_cmd", n) + indexed("e1", n)
-                           + indexed("rho", n) + indexed("W_norm", n) + indexed("p_cmd", 3))
+        outputs = fmu.port(
+            indexed("tau", n)
+            + indexed("q_cmd", n)
+            + indexed("qd_cmd", n)
+            + indexed("e1", n)
+            + indexed("rho", n)
+            + indexed("W_norm", n)
+            + indexed("p_cmd", 3)
+        )
         logs = np.empty((steps + 1, outputs.n))
         d = mujoco.MjData(m)
         d.qpos[:] = q0
@@ -151,11 +176,11 @@ def run_ftc(m: mujoco.MjModel, robot: str, q0: np.ndarray, p_ref: np.ndarray, v_
         wall0 = time.perf_counter()
         for k in range(steps):
             mujoco.mj_step1(m, d)
-            u[:n], u[n:2 * n] = d.qpos, d.qvel
-            u[p0:p0 + 3], u[v0:v0 + 3] = p_ref[k], v_ref[k]
+            u[:n], u[n : 2 * n] = d.qpos, d.qvel
+            u[p0 : p0 + 3], u[v0 : v0 + 3] = p_ref[k], v_ref[k]
             if noise is not None:
-                u[:2 * n] += noise[k, :2 * n]
-                u[2 * n + 19:2 * n + 25] = noise[k, 2 * n:]
+                u[: 2 * n] += noise[k, : 2 * n]
+                u[2 * n + 19 : 2 * n + 25] = noise[k, 2 * n :]
             inputs.set(f)
             status = raw(comp, k * h, h, fmi2True)
             if status == 1:
@@ -180,12 +205,27 @@ def run_ftc(m: mujoco.MjModel, robot: str, q0: np.ndarray, p_ref: np.ndarray, v_
         fmu.abort()
         raise
     fmu.close()
-    cols = [logs[:, i * n:(i + 1) * n] for i in range(6)]
+    cols = [logs[:, i * n : (i + 1) * n] for i in range(6)]
     e1 = cols[3].copy()
     e1[steps] = q_log[steps] - cols[1][steps]
-    return FtcResult(np.arange(steps + 1) * h, q_log, qd_log, cols[0], cols[1], cols[2], e1, cols[4], cols[5],
-                     logs[:, 6 * n:6 * n + 3], int(viol), int(sat), badqacc(d), wall, warnings,
-                     sat_log if log_warnings else None)
+    return FtcResult(
+        np.arange(steps + 1) * h,
+        q_log,
+        qd_log,
+        cols[0],
+        cols[1],
+        cols[2],
+        e1,
+        cols[4],
+        cols[5],
+        logs[:, 6 * n : 6 * n + 3],
+        int(viol),
+        int(sat),
+        badqacc(d),
+        wall,
+        warnings,
+        sat_log if log_warnings else None,
+    )
 
 
 def run_pd(m, rob, robot: str, q0, q_ref, qd_ref, fmu_path: Path | None = None):
@@ -220,8 +260,14 @@ def _errors(t, q, q_ref, cart, p_ref) -> dict:
     }
 
 
-def simulate_arm(robot: str, k_infs=(0.05, 0.01), runs=("a", "b", "c"), fmu_dir: Path | None = None,
-                 progress: bool = False, plant_kw: dict | None = None):
+def simulate_arm(
+    robot: str,
+    k_infs=(0.05, 0.01),
+    runs=("a", "b", "c"),
+    fmu_dir: Path | None = None,
+    progress: bool = False,
+    plant_kw: dict | None = None,
+):
     """Returns (metrics dict, traces for the figures). plant_kw: perturbed_plant.generate options."""
     rob = robot_mod.load(paths.robot_file(robot))
     m = perturbed_plant.load_model(rob, **(plant_kw or {}))
@@ -232,9 +278,15 @@ def simulate_arm(robot: str, k_infs=(0.05, 0.01), runs=("a", "b", "c"), fmu_dir:
     p_ref, v_ref = circle(c, t)
     ftc_path = fmu_dir / "AdmittanceFtc.fmu" if fmu_dir else None
     pd_path = fmu_dir / "PdBaseline.fmu" if fmu_dir else None
-    out = {"plant": perturbed_plant.description(**{k: v for k, v in (plant_kw or {}).items()
-                                                   if k in ("mass_scale", "payload_mass", "payload_com")}),
-           "q0": q0.tolist(), "circle_centre_m": c.tolist(), "orientation_quat_wxyz": quat0.tolist(), "runs": {}}
+    out = {
+        "plant": perturbed_plant.description(
+            **{k: v for k, v in (plant_kw or {}).items() if k in ("mass_scale", "payload_mass", "payload_com")}
+        ),
+        "q0": q0.tolist(),
+        "circle_centre_m": c.tolist(),
+        "orientation_quat_wxyz": quat0.tolist(),
+        "runs": {},
+    }
     traces = {}
     q_cmd_ref = None
     for k_inf in k_infs:
@@ -246,20 +298,22 @@ def simulate_arm(robot: str, k_infs=(0.05, 0.01), runs=("a", "b", "c"), fmu_dir:
             cart = flange_path(m, r.q)
             ratio = np.abs(r.e1) / r.rho
             met = _errors(t, r.q, r.q_cmd, cart, p_ref)
-            met.update({
-                "max_abs_e1_over_rho": float(ratio.max()),
-                "max_abs_e1_over_rho_per_joint": ratio.max(axis=0).tolist(),
-                "steps_outside_funnel": int((ratio >= 1.0).sum()),
-                "funnel_violations_fmu": r.funnel_violations,
-                "saturation_episodes_fmu": r.saturation_episodes,
-                "dostep_warning_returns": r.dostep_warnings,
-                "max_tau_over_limit": (np.abs(r.tau).max(axis=0) / rob.array("torque_limit")).tolist(),
-                "final_W_norm": r.w_norm[-1].tolist(),
-                "badqacc_warnings": r.badqacc,
-                "wall_s": r.wall_s,
-                "k_inf": k_inf,
-                "gamma_adapt": "0" if run == "b" else "FMU default",
-            })
+            met.update(
+                {
+                    "max_abs_e1_over_rho": float(ratio.max()),
+                    "max_abs_e1_over_rho_per_joint": ratio.max(axis=0).tolist(),
+                    "steps_outside_funnel": int((ratio >= 1.0).sum()),
+                    "funnel_violations_fmu": r.funnel_violations,
+                    "saturation_episodes_fmu": r.saturation_episodes,
+                    "dostep_warning_returns": r.dostep_warnings,
+                    "max_tau_over_limit": (np.abs(r.tau).max(axis=0) / rob.array("torque_limit")).tolist(),
+                    "final_W_norm": r.w_norm[-1].tolist(),
+                    "badqacc_warnings": r.badqacc,
+                    "wall_s": r.wall_s,
+                    "k_inf": k_inf,
+                    "gamma_adapt": "0" if run == "b" else "FMU default",
+                }
+            )
             out["runs"][key] = met
             traces[key] = (r, cart)
             if run == "c" and q_cmd_ref is None:
@@ -275,10 +329,15 @@ def simulate_arm(robot: str, k_infs=(0.05, 0.01), runs=("a", "b", "c"), fmu_dir:
         ra = run_pd(m, rob, robot, q0, *q_cmd_ref, fmu_path=pd_path)
         cart = flange_path(m, ra.q)
         met = _errors(t, ra.q, ra.q_ref, cart, p_ref)
-        met.update({"max_tau_over_limit": (np.abs(ra.tau).max(axis=0) / rob.array("torque_limit")).tolist(),
-                    "badqacc_warnings": ra.badqacc, "wall_s": ra.wall_s,
-                    "gains": {"kp": rob.kp.tolist(), "kd": rob.kd.tolist(), "source": rob.raw["gains"]["source"]},
-                    "reference": f"q_cmd, qd_cmd recorded from run c_kinf{k_infs[0]:g}"})
+        met.update(
+            {
+                "max_tau_over_limit": (np.abs(ra.tau).max(axis=0) / rob.array("torque_limit")).tolist(),
+                "badqacc_warnings": ra.badqacc,
+                "wall_s": ra.wall_s,
+                "gains": {"kp": rob.kp.tolist(), "kd": rob.kd.tolist(), "source": rob.raw["gains"]["source"]},
+                "reference": f"q_cmd, qd_cmd recorded from run c_kinf{k_infs[0]:g}",
+            }
+        )
         out["runs"]["a_pd"] = met
         traces["a_pd"] = (ra, cart)
     return out, (t, p_ref, traces)
@@ -311,13 +370,16 @@ def path_figure(p_ref, paths_: dict, path: Path, title: str) -> Path:
     ax3.plot(*p_ref.T, "k--", lw=1, label="circle")
     for i, (label, cart) in enumerate(paths_.items()):
         ax3.plot(*cart.T, f"C{i}", lw=0.8, label=label)
-    ax3.set_xlabel("x [m]"); ax3.set_ylabel("y [m]"); ax3.set_zlabel("z [m]")
+    ax3.set_xlabel("x [m]")
+    ax3.set_ylabel("y [m]")
+    ax3.set_zlabel("z [m]")
     ax3.legend(fontsize=7)
     ax = fig.add_subplot(1, 2, 2)
     t = np.arange(len(p_ref)) * 1e-3
     for i, (label, cart) in enumerate(paths_.items()):
         ax.semilogy(t, 1e3 * np.maximum(np.linalg.norm(cart - p_ref, axis=1), 1e-6), f"C{i}", lw=0.8, label=label)
-    ax.set_xlabel("t [s]"); ax.set_ylabel("|p - p_circle| [mm]")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("|p - p_circle| [mm]")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
     fig.suptitle(title)
@@ -328,13 +390,34 @@ def path_figure(p_ref, paths_: dict, path: Path, title: str) -> Path:
 
 
 def table(result: dict) -> list[list]:
-    rows = [["arm", "run", "joint RMSE 1st [rad]", "joint RMSE 2nd [rad]", "Cart RMSE 1st [mm]",
-             "Cart RMSE 2nd [mm]", "Cart RMSE all [mm]", "max |e1|/rho", "violations"]]
+    rows = [
+        [
+            "arm",
+            "run",
+            "joint RMSE 1st [rad]",
+            "joint RMSE 2nd [rad]",
+            "Cart RMSE 1st [mm]",
+            "Cart RMSE 2nd [mm]",
+            "Cart RMSE all [mm]",
+            "max |e1|/rho",
+            "violations",
+        ]
+    ]
     for arm, res in result["arms"].items():
         for key, r in res["runs"].items():
-            rows.append([arm, key, r["joint_rmse_norm_rad_first_half"], r["joint_rmse_norm_rad_second_half"],
-                         r["cartesian_rmse_mm_first_half"], r["cartesian_rmse_mm_second_half"], r["cartesian_rmse_mm_full"],
-                         r.get("max_abs_e1_over_rho", "-"), r.get("funnel_violations_fmu", "-")])
+            rows.append(
+                [
+                    arm,
+                    key,
+                    r["joint_rmse_norm_rad_first_half"],
+                    r["joint_rmse_norm_rad_second_half"],
+                    r["cartesian_rmse_mm_first_half"],
+                    r["cartesian_rmse_mm_second_half"],
+                    r["cartesian_rmse_mm_full"],
+                    r.get("max_abs_e1_over_rho", "-"),
+                    r.get("funnel_violations_fmu", "-"),
+                ]
+            )
     return rows
 
 
@@ -343,9 +426,15 @@ def main(argv: list[str] | None = None) -> int:
     arms = ["wam"] if "--quick" in argv else ["wam", "lwr4"]
     out_dir = paths.REPORT_DIR / NAME
     out_dir.mkdir(parents=True, exist_ok=True)
-    result = {"perturbation": perturbed_plant.description(), "duration_s": T_END, "step_s": 0.001,
-              "K_ref": K_REF.tolist(), "circle": "c + 0.05 [sin(2 pi t/10), cos(2 pi t/10) - 1, sin(2 pi t/10)] m",
-              "arms": {}, "figures": []}
+    result = {
+        "perturbation": perturbed_plant.description(),
+        "duration_s": T_END,
+        "step_s": 0.001,
+        "K_ref": K_REF.tolist(),
+        "circle": "c + 0.05 [sin(2 pi t/10), cos(2 pi t/10) - 1, sin(2 pi t/10)] m",
+        "arms": {},
+        "figures": [],
+    }
     ok = True
     for arm in arms:
         wall0 = time.perf_counter()

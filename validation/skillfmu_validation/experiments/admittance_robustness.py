@@ -28,6 +28,7 @@ second-half RMSE is the most noise-sensitive number of the whole table.
 
     PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.admittance_robustness
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -51,10 +52,16 @@ K_INFS = (0.05, 0.01)
 # The bound (stated before the runs; checked per seed): k_inf -> (REL, ABS) for the Cartesian RMSE of the
 # whole run [mm], of the second half [mm], and the joint RMSE of the second half [rad].
 BOUND = {
-    0.01: {"cartesian_rmse_mm_full": (1.2, 1.0), "cartesian_rmse_mm_second_half": (1.2, 1.0),
-           "joint_rmse_norm_rad_second_half": (1.2, 2e-3)},
-    0.05: {"cartesian_rmse_mm_full": (1.2, 1.0), "cartesian_rmse_mm_second_half": (2.0, 1.0),
-           "joint_rmse_norm_rad_second_half": (2.0, 2e-3)},
+    0.01: {
+        "cartesian_rmse_mm_full": (1.2, 1.0),
+        "cartesian_rmse_mm_second_half": (1.2, 1.0),
+        "joint_rmse_norm_rad_second_half": (1.2, 2e-3),
+    },
+    0.05: {
+        "cartesian_rmse_mm_full": (1.2, 1.0),
+        "cartesian_rmse_mm_second_half": (2.0, 1.0),
+        "joint_rmse_norm_rad_second_half": (2.0, 2e-3),
+    },
 }
 # Reported, not asserted: the moment noise at 0.05 N m, and the wrench filter switched off.
 MOMENT_SENSITIVITY = 0.05
@@ -75,7 +82,7 @@ def make_noise(seed: int, steps: int, n: int, channels: str = "all") -> np.ndarr
     sig = np.concatenate([np.full(n, SIGMA_Q), np.full(n, SIGMA_QD), np.full(3, SIGMA_F), np.full(3, sig_m)])
     out = rng.standard_normal((steps, 2 * n + 6)) * sig
     if channels == "joint_sensors":
-        out[:, 2 * n:] = 0.0
+        out[:, 2 * n :] = 0.0
     return out
 
 
@@ -84,16 +91,32 @@ def _run(m, q0, p_ref, v_ref, quat0, k_inf, noise, fmu_path, extra_params=None):
     err = None
     with contextlib.redirect_stdout(buf):  # fmpy's default logger prints "[WARNING] ..." lines
         try:
-            r = circ.run_ftc(m, ROBOT, q0, p_ref, v_ref, quat0, k_inf, adapt=True, fmu_path=fmu_path,
-                             noise=noise, log_warnings=True, extra_params=extra_params)
+            r = circ.run_ftc(
+                m,
+                ROBOT,
+                q0,
+                p_ref,
+                v_ref,
+                quat0,
+                k_inf,
+                adapt=True,
+                fmu_path=fmu_path,
+                noise=noise,
+                log_warnings=True,
+                extra_params=extra_params,
+            )
         except Exception as e:  # e.g. the plant diverged and the FMU refused the measured qd
             r, err = None, f"{type(e).__name__}: {e}"
     lines = buf.getvalue().splitlines()
     if err is not None:
         errors = [ln for ln in lines if ln.startswith("[ERROR]")]
         warn = [ln for ln in lines if ln.startswith("[WARNING]")]
-        return None, {"aborted": err, "fmu_error_log": errors[-3:], "warnings_logged": len(warn),
-                      "last_warnings": warn[-3:]}
+        return None, {
+            "aborted": err,
+            "fmu_error_log": errors[-3:],
+            "warnings_logged": len(warn),
+            "last_warnings": warn[-3:],
+        }
     return r, [ln for ln in lines if ln.startswith("[WARNING]")]
 
 
@@ -103,27 +126,29 @@ def _metrics(t, r: circ.FtcResult, cart, p_ref, tau_lim, log_lines) -> dict:
     ratio_true = np.abs(e_true) / r.rho
     ratio_fmu = np.abs(r.e1) / r.rho
     sat = r.saturated[:-1]
-    edges = int((sat[0].sum() + (sat[1:] & ~sat[:-1]).sum()))
+    edges = int(sat[0].sum() + (sat[1:] & ~sat[:-1]).sum())
     finite = all(np.isfinite(x).all() for x in (r.tau, r.q_cmd, r.qd_cmd, r.e1, r.rho, r.w_norm, r.p_cmd, r.q, r.qd))
-    met.update({
-        "all_outputs_finite": bool(finite),
-        "max_tau_over_limit": (np.abs(r.tau).max(axis=0) / tau_lim).tolist(),
-        "max_abs_e1_true_over_rho": float(ratio_true.max()),
-        "max_abs_e1_measured_over_rho": float(ratio_fmu.max()),
-        "funnel_violations_fmu": r.funnel_violations,
-        "saturation_episodes_fmu": r.saturation_episodes,
-        "saturated_rising_edges": edges,
-        "saturated_steps_per_joint": sat.sum(axis=0).tolist(),
-        "saturation_warnings_logged": sum("saturated" in ln for ln in log_lines),
-        "funnel_warnings_logged": sum("funnel" in ln for ln in log_lines),
-        "dostep_warning_returns": r.dostep_warnings,
-        "first_log_lines": log_lines[:5],
-        "p_cmd_minus_circle_rms_mm": 1e3 * float(np.sqrt(((r.p_cmd[:-1] - p_ref[:-1]) ** 2).sum(axis=1).mean())),
-        "tau_rms_per_joint": np.sqrt((r.tau[:-1] ** 2).mean(axis=0)).tolist(),
-        "final_W_norm": r.w_norm[-1].tolist(),
-        "badqacc_warnings": r.badqacc,
-        "wall_s": r.wall_s,
-    })
+    met.update(
+        {
+            "all_outputs_finite": bool(finite),
+            "max_tau_over_limit": (np.abs(r.tau).max(axis=0) / tau_lim).tolist(),
+            "max_abs_e1_true_over_rho": float(ratio_true.max()),
+            "max_abs_e1_measured_over_rho": float(ratio_fmu.max()),
+            "funnel_violations_fmu": r.funnel_violations,
+            "saturation_episodes_fmu": r.saturation_episodes,
+            "saturated_rising_edges": edges,
+            "saturated_steps_per_joint": sat.sum(axis=0).tolist(),
+            "saturation_warnings_logged": sum("saturated" in ln for ln in log_lines),
+            "funnel_warnings_logged": sum("funnel" in ln for ln in log_lines),
+            "dostep_warning_returns": r.dostep_warnings,
+            "first_log_lines": log_lines[:5],
+            "p_cmd_minus_circle_rms_mm": 1e3 * float(np.sqrt(((r.p_cmd[:-1] - p_ref[:-1]) ** 2).sum(axis=1).mean())),
+            "tau_rms_per_joint": np.sqrt((r.tau[:-1] ** 2).mean(axis=0)).tolist(),
+            "final_W_norm": r.w_norm[-1].tolist(),
+            "badqacc_warnings": r.badqacc,
+            "wall_s": r.wall_s,
+        }
+    )
     return met
 
 
@@ -157,17 +182,35 @@ def simulate(seeds=SEEDS, k_infs=K_INFS, channels=CHANNELS, fmu_dir: Path | None
     t = np.arange(steps + 1) * m.opt.timestep
     p_ref, v_ref = circ.circle(c, t)
     fmu_path = fmu_dir / "AdmittanceFtc.fmu" if fmu_dir else None
-    out = {"plant": perturbed_plant.description(), "robot": ROBOT, "run": "c (AdmittanceFtc, default adaptation)",
-           "noise": {"q_rad": SIGMA_Q, "qd_rad_s": SIGMA_QD, "f_ext_N": SIGMA_F, "m_ext_Nm": SIGMA_M,
-                     "kind": "white Gaussian, independent per channel and 1 ms step, added to the FMU inputs only",
-                     "seeds": list(seeds), "generator": "numpy.random.default_rng(seed)"},
-           "bound": {**{f"k_inf {k:g}": {key: f"<= {rel} x noise-free + {ab}" for key, (rel, ab) in b.items()}
-                        for k, b in BOUND.items()},
-                     "also": "finite outputs, |tau| <= limit, no funnel violation, saturation counter = "
-                             "saturated[i] rising edges = logged saturation warnings",
-                     "reported_only": {"moment_0.05": f"m_ext sigma {MOMENT_SENSITIVITY} N m",
-                                       "all_unfiltered": "wrench_filter_tau = 0"}},
-           "torque_limit_Nm": tau_lim.tolist(), "runs": {}, "failures": {}}
+    out = {
+        "plant": perturbed_plant.description(),
+        "robot": ROBOT,
+        "run": "c (AdmittanceFtc, default adaptation)",
+        "noise": {
+            "q_rad": SIGMA_Q,
+            "qd_rad_s": SIGMA_QD,
+            "f_ext_N": SIGMA_F,
+            "m_ext_Nm": SIGMA_M,
+            "kind": "white Gaussian, independent per channel and 1 ms step, added to the FMU inputs only",
+            "seeds": list(seeds),
+            "generator": "numpy.random.default_rng(seed)",
+        },
+        "bound": {
+            **{
+                f"k_inf {k:g}": {key: f"<= {rel} x noise-free + {ab}" for key, (rel, ab) in b.items()}
+                for k, b in BOUND.items()
+            },
+            "also": "finite outputs, |tau| <= limit, no funnel violation, saturation counter = "
+            "saturated[i] rising edges = logged saturation warnings",
+            "reported_only": {
+                "moment_0.05": f"m_ext sigma {MOMENT_SENSITIVITY} N m",
+                "all_unfiltered": "wrench_filter_tau = 0",
+            },
+        },
+        "torque_limit_Nm": tau_lim.tolist(),
+        "runs": {},
+        "failures": {},
+    }
     traces = {}
     for k_inf in k_infs:
         for seed, ch in [(None, None)] + [(s_, c_) for c_ in channels for s_ in seeds]:
@@ -213,8 +256,11 @@ def error_figure(t, p_ref, traces, k_inf, seed, path: Path) -> Path:
     ax2.set_xlabel("t [s]")
     ax2.grid(alpha=0.3, which="both")
     ax2.legend(fontsize=8)
-    fig.suptitle(f"WAM perturbed, AdmittanceFtc (c), k_inf = {k_inf:g}: noise q {SIGMA_Q:g} rad, qd {SIGMA_QD:g} rad/s, "
-                 f"f {SIGMA_F:g} N, m {SIGMA_M:g} N m (wrench filter on)", fontsize=9)
+    fig.suptitle(
+        f"WAM perturbed, AdmittanceFtc (c), k_inf = {k_inf:g}: noise q {SIGMA_Q:g} rad, qd {SIGMA_QD:g} rad/s, "
+        f"f {SIGMA_F:g} N, m {SIGMA_M:g} N m (wrench filter on)",
+        fontsize=9,
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -232,15 +278,36 @@ def main(argv: list[str] | None = None) -> int:
         fn = f"wam_error_noisy_vs_clean_kinf{k_inf:g}.png"
         error_figure(t, p_ref, traces, k_inf, SEEDS[0], out_dir / fn)
         result["figures"].append(fn)
-    rows = [["run", "Cart RMSE all [mm]", "Cart RMSE 2nd [mm]", "joint RMSE 2nd [rad]", "max|tau|/lim",
-             "max|e1|/rho (true)", "violations", "sat. episodes", "sat. warnings logged"]]
+    rows = [
+        [
+            "run",
+            "Cart RMSE all [mm]",
+            "Cart RMSE 2nd [mm]",
+            "joint RMSE 2nd [rad]",
+            "max|tau|/lim",
+            "max|e1|/rho (true)",
+            "violations",
+            "sat. episodes",
+            "sat. warnings logged",
+        ]
+    ]
     for key, r in result["runs"].items():
         if "aborted" in r:
             rows.append([key, "ABORTED: " + r["aborted"]] + ["-"] * 7)
             continue
-        rows.append([key, r["cartesian_rmse_mm_full"], r["cartesian_rmse_mm_second_half"],
-                     r["joint_rmse_norm_rad_second_half"], max(r["max_tau_over_limit"]), r["max_abs_e1_true_over_rho"],
-                     r["funnel_violations_fmu"], r["saturation_episodes_fmu"], r["saturation_warnings_logged"]])
+        rows.append(
+            [
+                key,
+                r["cartesian_rmse_mm_full"],
+                r["cartesian_rmse_mm_second_half"],
+                r["joint_rmse_norm_rad_second_half"],
+                max(r["max_tau_over_limit"]),
+                r["max_abs_e1_true_over_rho"],
+                r["funnel_violations_fmu"],
+                r["saturation_episodes_fmu"],
+                r["saturation_warnings_logged"],
+            ]
+        )
     result["table"] = rows
     for row in rows:
         print("  " + " | ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in row))

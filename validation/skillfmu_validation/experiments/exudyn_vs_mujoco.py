@@ -13,6 +13,7 @@ about as far from fine-step MuJoCo as it is from exudyn. A modelling error share
 
     PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.exudyn_vs_mujoco
 """
+
 from __future__ import annotations
 
 import json
@@ -85,31 +86,52 @@ def main() -> int:
         "max_abs_q_diff_fine_rad": df.tolist(),
         "mujoco_1ms_vs_fine_rad": d_mj_step.tolist(),
         "exudyn_1ms_vs_fine_rad": d_ex_step.tolist(),
-        "bound_1ms_rad": BOUND_1MS, "bound_fine_rad": BOUND_FINE,
-        "convergence_ratio": float(df.max() / d1.max()), "convergence_ratio_bound": CONVERGENCE_RATIO_BOUND,
-        "max_abs_error_tracking_rad": {"mujoco": np.abs(mj.q - mj.q_ref).max(axis=0).tolist(),
-                                       "exudyn": np.abs(ex.q - ex.q_ref).max(axis=0).tolist()},
+        "bound_1ms_rad": BOUND_1MS,
+        "bound_fine_rad": BOUND_FINE,
+        "convergence_ratio": float(df.max() / d1.max()),
+        "convergence_ratio_bound": CONVERGENCE_RATIO_BOUND,
+        "max_abs_error_tracking_rad": {
+            "mujoco": np.abs(mj.q - mj.q_ref).max(axis=0).tolist(),
+            "exudyn": np.abs(ex.q - ex.q_ref).max(axis=0).tolist(),
+        },
         "badqacc_warnings": mj.badqacc + mj_f.badqacc,
         "steps_per_s": {"mujoco": mj.steps_per_s, "exudyn": ex.steps_per_s},
-        "controller_period_s": H, "fine_substeps": FINE_SUBSTEPS,
-        "plants": {"mujoco": "MJCF (mjcf.py), implicitfast, armature = joint armature",
-                   "exudyn": "exudyn.robotics KinematicTree, generalized-alpha rho=0.9, armature as ObjectGenericODE2 "
-                             "diag mass on the tree's node"},
+        "controller_period_s": H,
+        "fine_substeps": FINE_SUBSTEPS,
+        "plants": {
+            "mujoco": "MJCF (mjcf.py), implicitfast, armature = joint armature",
+            "exudyn": "exudyn.robotics KinematicTree, generalized-alpha rho=0.9, armature as ObjectGenericODE2 "
+            "diag mass on the tree's node",
+        },
         "figures": ["overlay.png", "difference.png"],
     }
     labels = {"MuJoCo 1 ms": mj, "exudyn 1 ms": ex}
     _overlay(labels, out / "overlay.png")
-    figures.series(mj.t, {"|q_mujoco - q_exudyn|, 1 ms (max over joints)": np.abs(mj.q - ex.q).max(axis=1),
-                          f"same, {FINE_SUBSTEPS} substeps": np.abs(mj_f.q - ex_f.q).max(axis=1),
-                          "|q_mujoco(1 ms) - q_mujoco(fine)|": np.abs(mj.q - mj_f.q).max(axis=1)},
-                   "joint difference [rad]", out / "difference.png", "plant-to-plant difference over time",
-                   log=True)
+    figures.series(
+        mj.t,
+        {
+            "|q_mujoco - q_exudyn|, 1 ms (max over joints)": np.abs(mj.q - ex.q).max(axis=1),
+            f"same, {FINE_SUBSTEPS} substeps": np.abs(mj_f.q - ex_f.q).max(axis=1),
+            "|q_mujoco(1 ms) - q_mujoco(fine)|": np.abs(mj.q - mj_f.q).max(axis=1),
+        },
+        "joint difference [rad]",
+        out / "difference.png",
+        "plant-to-plant difference over time",
+        log=True,
+    )
     (out / "results.json").write_text(json.dumps(result, indent=2) + "\n")
-    print(f"[{NAME}] max |q_mj - q_ex| 1 ms: {d1.max():.2e} rad, fine: {df.max():.2e} rad; "
-          f"MuJoCo 1 ms vs fine {d_mj_step.max():.2e}, exudyn 1 ms vs fine {d_ex_step.max():.2e}", flush=True)
+    print(
+        f"[{NAME}] max |q_mj - q_ex| 1 ms: {d1.max():.2e} rad, fine: {df.max():.2e} rad; "
+        f"MuJoCo 1 ms vs fine {d_mj_step.max():.2e}, exudyn 1 ms vs fine {d_ex_step.max():.2e}",
+        flush=True,
+    )
     report.write_index()
-    ok = d1.max() <= BOUND_1MS and df.max() <= BOUND_FINE and result["badqacc_warnings"] == 0 \
+    ok = (
+        d1.max() <= BOUND_1MS
+        and df.max() <= BOUND_FINE
+        and result["badqacc_warnings"] == 0
         and result["convergence_ratio"] <= CONVERGENCE_RATIO_BOUND
+    )
     return 0 if ok else 1
 
 

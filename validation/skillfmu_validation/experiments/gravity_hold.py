@@ -11,6 +11,7 @@ robots/lwr4.json's gains were bandwidth-matched to the WAM's (gains.note).
 
     PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.gravity_hold
 """
+
 from __future__ import annotations
 
 import json
@@ -37,8 +38,13 @@ def simulate(arm: str, compensation: bool = True, fmu_path: Path | None = None, 
     steps = int(round(t_hold / m.opt.timestep))
     q0 = POSES[arm]
     q_ref, qd_ref = np.tile(q0, (steps + 1, 1)), np.zeros((steps + 1, rob.n))
-    fmu = cosim_arms.open_pd(fmu_path or paths.fmu_file(FMU_MODEL), f"{NAME}_{arm}", rob,
-                             arm if compensation else "none", rob.raw["base"]["rpy"])
+    fmu = cosim_arms.open_pd(
+        fmu_path or paths.fmu_file(FMU_MODEL),
+        f"{NAME}_{arm}",
+        rob,
+        arm if compensation else "none",
+        rob.raw["base"]["rpy"],
+    )
     site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "flange")
     io = cosim_arms.ArmIo(fmu, np.arange(rob.n), np.arange(rob.n), site)
     try:
@@ -71,16 +77,22 @@ def metrics(rob, res) -> dict:
 def main() -> int:
     out = paths.REPORT_DIR / NAME
     out.mkdir(parents=True, exist_ok=True)
-    result = {"t_hold_s": T_HOLD, "step_size_s": 0.001, "drift_bound_mm": DRIFT_BOUND_M * 1e3,
-              "poses": {k: v.tolist() for k, v in POSES.items()},
-              "tau_ff": "0 (gravity compensation is the FMU's nominal model G0(q), parameter robot = the arm)",
-              "control_case": "robot = 'none': no gravity compensation, same gains",
-              "arms": {}, "figures": []}
+    result = {
+        "t_hold_s": T_HOLD,
+        "step_size_s": 0.001,
+        "drift_bound_mm": DRIFT_BOUND_M * 1e3,
+        "poses": {k: v.tolist() for k, v in POSES.items()},
+        "tau_ff": "0 (gravity compensation is the FMU's nominal model G0(q), parameter robot = the arm)",
+        "control_case": "robot = 'none': no gravity compensation, same gains",
+        "arms": {},
+        "figures": [],
+    }
     ok = True
     curves, t = {}, None
     for arm in POSES:
-        print(f"[{NAME}] {arm}: hold {T_HOLD:g} s with robot = {arm!r} (and the control case robot = 'none')",
-              flush=True)
+        print(
+            f"[{NAME}] {arm}: hold {T_HOLD:g} s with robot = {arm!r} (and the control case robot = 'none')", flush=True
+        )
         rob, res = simulate(arm)
         _, res_none = simulate(arm, compensation=False)
         r = metrics(rob, res)
@@ -89,17 +101,35 @@ def main() -> int:
         t = res.t
         curves[f"{arm}, robot = {arm}"] = drift_m(res) * 1e3
         curves[f"{arm}, robot = none (control)"] = drift_m(res_none) * 1e3
-        figures.arms_joints(res.t, res.q, res.q_ref, {arm: np.arange(rob.n)}, out / f"joints_{arm}.png",
-                            f"{arm}: hold with model-based gravity compensation")
+        figures.arms_joints(
+            res.t,
+            res.q,
+            res.q_ref,
+            {arm: np.arange(rob.n)},
+            out / f"joints_{arm}.png",
+            f"{arm}: hold with model-based gravity compensation",
+        )
         result["figures"].append(f"joints_{arm}.png")
-        print(f"[{NAME}] {arm}: max flange drift {r['max_flange_drift_mm']:.3e} mm "
-              f"(without compensation {r['without_compensation']['max_flange_drift_mm']:.3f} mm), "
-              f"max |tau|/limit {max(r['max_tau_over_limit']):.3f}, BADQACC {r['badqacc_warnings']}", flush=True)
-        ok &= r["max_flange_drift_mm"] <= DRIFT_BOUND_M * 1e3 and r["badqacc_warnings"] == 0 \
+        print(
+            f"[{NAME}] {arm}: max flange drift {r['max_flange_drift_mm']:.3e} mm "
+            f"(without compensation {r['without_compensation']['max_flange_drift_mm']:.3f} mm), "
+            f"max |tau|/limit {max(r['max_tau_over_limit']):.3f}, BADQACC {r['badqacc_warnings']}",
+            flush=True,
+        )
+        ok &= (
+            r["max_flange_drift_mm"] <= DRIFT_BOUND_M * 1e3
+            and r["badqacc_warnings"] == 0
             and max(r["max_tau_over_limit"]) < 1.0
-    figures.series(t, {k: np.maximum(v, 1e-12) for k, v in curves.items()}, "flange drift [mm] (floored at 1e-12)",
-                   out / "flange_drift.png", "flange drift |p(t) - p(0)| over a 10 s hold", log=True,
-                   bound=DRIFT_BOUND_M * 1e3)
+        )
+    figures.series(
+        t,
+        {k: np.maximum(v, 1e-12) for k, v in curves.items()},
+        "flange drift [mm] (floored at 1e-12)",
+        out / "flange_drift.png",
+        "flange drift |p(t) - p(0)| over a 10 s hold",
+        log=True,
+        bound=DRIFT_BOUND_M * 1e3,
+    )
     result["figures"].insert(0, "flange_drift.png")
     result["max_flange_drift_mm"] = max(a["max_flange_drift_mm"] for a in result["arms"].values())
     result["badqacc_warnings"] = sum(a["badqacc_warnings"] for a in result["arms"].values())

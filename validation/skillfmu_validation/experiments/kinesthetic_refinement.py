@@ -63,6 +63,7 @@ executed velocity jump; nu(t); Sigma(x) recorded and encoded; |tau|/limit, MuJoC
 
     PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.kinesthetic_refinement
 """
+
 from __future__ import annotations
 
 import json
@@ -85,45 +86,46 @@ from ..fmu_io import OpenFmu, indexed
 from ..plant import badqacc
 
 NAME = "kinesthetic_refinement"
-STANDOFF = 0.100        # m, peg tip before the tube mouth at the start
-DEPTH = 0.025           # m, final depth of the peg tip in the bore
-T_DEMO = 5.0            # s, duration of the demonstration (tau)
-DT_DEMO = 0.01          # s, demonstration sample period (the D.3 table)
-OFFSET = 0.008          # m, lateral detour of the nominal (p_r,y)
-BUMP_CENTRE = 0.050     # m, tip distance before the mouth of the detour's centre
-BUMP_HALF = 0.040       # m, half width (support 10 ... 90 mm)
-SEG_MARGIN = 0.005      # m, the pushed segment extends this far beyond the detour's support
-SEG_RAMP = 0.15         # s (demo time), operator lateral gain ramp at the segment ends, inside it
-ZETA = 0.8              # §D.3 update rate (seed 004 §V)
-K1 = 4.0                # 1/N, §D.2: nu = 1 at 0.25 N along the path
+STANDOFF = 0.100  # m, peg tip before the tube mouth at the start
+DEPTH = 0.025  # m, final depth of the peg tip in the bore
+T_DEMO = 5.0  # s, duration of the demonstration (tau)
+DT_DEMO = 0.01  # s, demonstration sample period (the D.3 table)
+OFFSET = 0.008  # m, lateral detour of the nominal (p_r,y)
+BUMP_CENTRE = 0.050  # m, tip distance before the mouth of the detour's centre
+BUMP_HALF = 0.040  # m, half width (support 10 ... 90 mm)
+SEG_MARGIN = 0.005  # m, the pushed segment extends this far beyond the detour's support
+SEG_RAMP = 0.15  # s (demo time), operator lateral gain ramp at the segment ends, inside it
+ZETA = 0.8  # §D.3 update rate (seed 004 §V)
+K1 = 4.0  # 1/N, §D.2: nu = 1 at 0.25 N along the path
 NU_MAX = 1.5
-NU_UPDATE_MIN = 0.2     # §D.3 uses only samples where |nu| is at least this
+NU_UPDATE_MIN = 0.2  # §D.3 uses only samples where |nu| is at least this
 DEBUG = False
 NUDOT_FEEDFORWARD = True  # master-side workaround, see simulate()
-T_SWAP_SETTLE = 0.3     # s after a model swap not used by §D.3 (the robot settles onto the new nominal)
-NU_SWITCH = 0.02        # |nu| beyond which a sign change counts as a direction change
+T_SWAP_SETTLE = 0.3  # s after a model swap not used by §D.3 (the robot settles onto the new nominal)
+NU_SWITCH = 0.02  # |nu| beyond which a sign change counts as a direction change
 NU_FWD, NU_BWD = 1.0, -0.8
-NU_END = 0.3            # operator slows down towards the end of the path
-T_RAMP = 0.6            # s, operator's nu_des changes: first-order lag of T_RAMP / 4
-TAU_F = 0.010           # s, F/T low-pass (equations.md §E.5 note)
-K_H = 1000.0            # N/m, operator's lateral spring towards the hole axis
-F_LAT_MAX = 15.0        # N
+NU_END = 0.3  # operator slows down towards the end of the path
+T_RAMP = 0.6  # s, operator's nu_des changes: first-order lag of T_RAMP / 4
+TAU_F = 0.010  # s, F/T low-pass (equations.md §E.5 note)
+K_H = 1000.0  # N/m, operator's lateral spring towards the hole axis
+F_LAT_MAX = 15.0  # N
 N_CYCLES = 3
-PROBE_F = 8.0           # N, final pass: lateral probe at arm 1's wrist in the bore
-PROBE_FREQ = 2.0        # rev/s
-PROBE_RAMP = 0.1        # s
-NU_PROBE = 0.5          # operator's speed in the bore during the final pass
-T_SETTLE = 0.3          # s after the end of the path before a run stops
-TOL_SEGMENT = 0.0005    # m, asserted: pushed segment within this of the hole axis after 3 cycles
+PROBE_F = 8.0  # N, final pass: lateral probe at arm 1's wrist in the bore
+PROBE_FREQ = 2.0  # rev/s
+PROBE_RAMP = 0.1  # s
+NU_PROBE = 0.5  # operator's speed in the bore during the final pass
+T_SETTLE = 0.3  # s after the end of the path before a run stops
+TOL_SEGMENT = 0.0005  # m, asserted: pushed segment within this of the hole axis after 3 cycles
 TOL_OUTSIDE_LAT = 0.0003  # m, asserted: lateral change outside the pushed segment
 SIGMA_BASIS = 30
 
 
 # ---------------------------------------------------------------- geometry of the nominal
 
+
 def min_jerk(u):
     u = np.clip(u, 0.0, 1.0)
-    return 10 * u ** 3 - 15 * u ** 4 + 6 * u ** 5
+    return 10 * u**3 - 15 * u**4 + 6 * u**5
 
 
 def tip_distance(t):
@@ -136,7 +138,7 @@ def time_at_distance(dist: float) -> float:
     return float(tt[np.argmin(np.abs(tip_distance(tt) - dist))])
 
 
-T_SEG0 = time_at_distance(BUMP_CENTRE + BUMP_HALF + SEG_MARGIN)   # pushed segment, demo time
+T_SEG0 = time_at_distance(BUMP_CENTRE + BUMP_HALF + SEG_MARGIN)  # pushed segment, demo time
 T_SEG1 = time_at_distance(BUMP_CENTRE - BUMP_HALF - SEG_MARGIN)
 
 
@@ -153,19 +155,24 @@ def segment_mask(t):
 @dataclass
 class Table:
     """The nominal trajectory as demonstration samples (flange poses per arm, world frame)."""
+
     t: np.ndarray
     p1: np.ndarray
     q1: np.ndarray
     p2: np.ndarray
     q2: np.ndarray
 
-    def copy(self) -> "Table":
+    def copy(self) -> Table:
         return Table(*(np.array(a) for a in (self.t, self.p1, self.q1, self.p2, self.q2)))
 
     def rel(self) -> np.ndarray:
         """p_r (§E.1, arm 2's hole frame) per sample."""
-        return np.array([ph.absolute_relative(a, b, c, ph.hole_frame(d))["p_r"]
-                         for a, b, c, d in zip(self.p1, self.q1, self.p2, self.q2)])
+        return np.array(
+            [
+                ph.absolute_relative(a, b, c, ph.hole_frame(d))["p_r"]
+                for a, b, c, d in zip(self.p1, self.q1, self.p2, self.q2)
+            ]
+        )
 
     def rel_tangent(self) -> np.ndarray:
         """Forward unit tangent of p_r (nu = 1 velocity direction); where the speed is ~0 (the ends)
@@ -211,16 +218,43 @@ def encode(table: Table, out_dir: Path, tag: str) -> Path:
         cols = {"x": p[:, 0], "y": p[:, 1], "z": p[:, 2], "qw": q[:, 0], "qx": q[:, 1], "qy": q[:, 2], "qz": q[:, 3]}
         files.append(skills.write_demo(out_dir / f"{tag}_{side}.csv", table.t, cols))
     model = out_dir / f"{tag}_model.json"
-    skills.run(["learn", "bimanual", "--left", files[0], "--right", files[1],
-                "--offset", ",".join(f"{v:g}" for v in ph.HOLE_OFFSET), "--out", model])
+    skills.run(
+        [
+            "learn",
+            "bimanual",
+            "--left",
+            files[0],
+            "--right",
+            files[1],
+            "--offset",
+            ",".join(f"{v:g}" for v in ph.HOLE_OFFSET),
+            "--out",
+            model,
+        ]
+    )
     return model
 
 
 # ---------------------------------------------------------------- §D.3
 
-def d3_update(table: Table, te: np.ndarray, exec_p1, exec_q1, exec_p2, exec_q2, dmp_p1, dmp_q1, dmp_p2, dmp_q2,
-              zeta: float = ZETA, orthogonal: bool = True, nu=None, tangent=None, valid=None
-              ) -> tuple[Table, np.ndarray]:
+
+def d3_update(
+    table: Table,
+    te: np.ndarray,
+    exec_p1,
+    exec_q1,
+    exec_p2,
+    exec_q2,
+    dmp_p1,
+    dmp_q1,
+    dmp_p2,
+    dmp_q2,
+    zeta: float = ZETA,
+    orthogonal: bool = True,
+    nu=None,
+    tangent=None,
+    valid=None,
+) -> tuple[Table, np.ndarray]:
     """Apply §D.3 (module docstring) with one pass's samples (demo-time te per sample, monotone
     direction) to the table samples inside [min te, max te] of the samples with |nu| >= NU_UPDATE_MIN
     (nu given; the turning points, where the DMP stands nearly still while the robot's transient
@@ -235,7 +269,8 @@ def d3_update(table: Table, te: np.ndarray, exec_p1, exec_q1, exec_p2, exec_q2, 
         if not keep.any():
             return new, np.zeros(len(table.t), bool)
         te, exec_p1, exec_q1, exec_p2, exec_q2, dmp_p1, dmp_q1, dmp_p2, dmp_q2 = (
-            np.asarray(a)[keep] for a in (te, exec_p1, exec_q1, exec_p2, exec_q2, dmp_p1, dmp_q1, dmp_p2, dmp_q2))
+            np.asarray(a)[keep] for a in (te, exec_p1, exec_q1, exec_p2, exec_q2, dmp_p1, dmp_q1, dmp_p2, dmp_q2)
+        )
         if tangent is not None:
             tangent = np.asarray(tangent)[keep]
     order = np.argsort(te, kind="stable")
@@ -277,13 +312,38 @@ def d3_update(table: Table, te: np.ndarray, exec_p1, exec_q1, exec_p2, exec_q2, 
 
 # ---------------------------------------------------------------- co-simulation
 
-IMP_MEAS = (indexed("arm1.q", 7) + indexed("arm1.qd", 7) + indexed("arm2.q", 7) + indexed("arm2.qd", 7)
-            + indexed("arm1.f_ext", 3) + indexed("arm1.m_ext", 3) + indexed("arm2.f_ext", 3) + indexed("arm2.m_ext", 3)
-            + indexed("W_a", 6) + ["phase"])
-IMP_OUT = (indexed("arm1.tau", 7) + indexed("arm2.tau", 7) + indexed("abs.K", 6) + indexed("rel.K", 6)
-           + indexed("abs.Sigma", 6) + indexed("rel.Sigma", 6) + indexed("abs.e", 6) + indexed("rel.e", 6))
-DMP_POSE = (indexed("arm1.p", 3) + indexed("arm1.quat", 4) + indexed("arm2.p", 3) + indexed("arm2.quat", 4)
-            + indexed("rel.p", 3) + indexed("rel.v", 3) + indexed("abs.quat", 4) + ["phase"])
+IMP_MEAS = (
+    indexed("arm1.q", 7)
+    + indexed("arm1.qd", 7)
+    + indexed("arm2.q", 7)
+    + indexed("arm2.qd", 7)
+    + indexed("arm1.f_ext", 3)
+    + indexed("arm1.m_ext", 3)
+    + indexed("arm2.f_ext", 3)
+    + indexed("arm2.m_ext", 3)
+    + indexed("W_a", 6)
+    + ["phase"]
+)
+IMP_OUT = (
+    indexed("arm1.tau", 7)
+    + indexed("arm2.tau", 7)
+    + indexed("abs.K", 6)
+    + indexed("rel.K", 6)
+    + indexed("abs.Sigma", 6)
+    + indexed("rel.Sigma", 6)
+    + indexed("abs.e", 6)
+    + indexed("rel.e", 6)
+)
+DMP_POSE = (
+    indexed("arm1.p", 3)
+    + indexed("arm1.quat", 4)
+    + indexed("arm2.p", 3)
+    + indexed("arm2.quat", 4)
+    + indexed("rel.p", 3)
+    + indexed("rel.v", 3)
+    + indexed("abs.quat", 4)
+    + ["phase"]
+)
 
 
 def _connections(dmp_md, imp_md) -> tuple[list[str], list[str]]:
@@ -306,9 +366,10 @@ def snapshot_fmus(dest: Path, names=("BimanualDmp", "BimanualImpedance"), tries:
     did, mid-run, BadZipFile); retried while a file is not a complete zip."""
     import shutil
     import zipfile
+
     dest.mkdir(parents=True, exist_ok=True)
     for n in names:
-        for i in range(tries):
+        for _ in range(tries):
             shutil.copyfile(paths.fmu_file(n), dest / f"{n}.fmu")
             try:
                 with zipfile.ZipFile(dest / f"{n}.fmu") as z:
@@ -360,10 +421,11 @@ class Dmp:
 @dataclass
 class Operator:
     """Script of one run: the sequence of pass directions and where each pass turns."""
-    passes: tuple            # e.g. ((+1, T_SEG1), (-1, T_SEG0), (+1, None)): direction, demo time to turn at
-    lateral: bool = True     # correction spring in the pushed segment
-    probe: bool = False      # final pass: wall probe at the wrist in the bore
-    at_wrist: bool = False   # tangential push at both wrists (link 7, above the F/T sensors) and nu from the
+
+    passes: tuple  # e.g. ((+1, T_SEG1), (-1, T_SEG0), (+1, None)): direction, demo time to turn at
+    lateral: bool = True  # correction spring in the pushed segment
+    probe: bool = False  # final pass: wall probe at the wrist in the bore
+    at_wrist: bool = False  # tangential push at both wrists (link 7, above the F/T sensors) and nu from the
     #                          operator's hand force (a handle sensor) instead of the tool F/T sensors
 
 
@@ -371,7 +433,7 @@ class Operator:
 class RunLog:
     label: str
     t: np.ndarray
-    te: np.ndarray           # demo time of the DMP phase
+    te: np.ndarray  # demo time of the DMP phase
     nu: np.ndarray
     nu_des: np.ndarray
     pass_id: np.ndarray
@@ -418,8 +480,18 @@ def _apply_point_force(d, body: int, point, f):
     d.xfrc_applied[body, 3:] += np.cross(np.asarray(point) - d.xipos[body], f)
 
 
-def simulate(scene: ph.Scene, init: ph.InitialConfiguration, table: Table, op: Operator, work: Path, label: str,
-             estimate: bool = False, progress: bool = True, t_max: float = 40.0, orthogonal: bool = True) -> RunLog:
+def simulate(
+    scene: ph.Scene,
+    init: ph.InitialConfiguration,
+    table: Table,
+    op: Operator,
+    work: Path,
+    label: str,
+    estimate: bool = False,
+    progress: bool = True,
+    t_max: float = 40.0,
+    orthogonal: bool = True,
+) -> RunLog:
     """One run (module docstring). Returns the logs; for refinement runs also the tables after each
     pass (log.tables[i] = table after pass i) and the updated masks."""
     m, d = ph.load_model(scene, init.q1, init.q2)
@@ -445,8 +517,9 @@ def simulate(scene: ph.Scene, init: ph.InitialConfiguration, table: Table, op: O
         imp.initialize(0.0, None, params)
         f = imp.fmu
         by = {v.name: v for v in imp.md.modelVariables}
-        f.setBoolean([by["adapt_stiffness"].valueReference, by["estimate_stiffness"].valueReference],
-                     [False, bool(estimate)])
+        f.setBoolean(
+            [by["adapt_stiffness"].valueReference, by["estimate_stiffness"].valueReference], [False, bool(estimate)]
+        )
         model = encode(table, work, f"{label}_p0")
         alpha_x = json.loads(model.read_text())["model"]["config"]["params"]["alpha_x"]
         src, dst = _connections(read_model_description(str(fmu_dir / "BimanualDmp.fmu")), imp.md)
@@ -457,25 +530,48 @@ def simulate(scene: ph.Scene, init: ph.InitialConfiguration, table: Table, op: O
         # term of equations.md §D.1 when the INPUT nu changes; measured 8 vs 255 mm/s^2 during a
         # 0.3 s reversal ramp): the master adds nu-dot * (v / nu) to each streamed acceleration
         pairs = []
-        for vel, acc in (("abs.v", "abs.a"), ("abs.omega", "abs.omegadot"), ("rel.v", "rel.a"), ("rel.omega", "rel.omegadot")):
+        for vel, acc in (
+            ("abs.v", "abs.a"),
+            ("abs.omega", "abs.omegadot"),
+            ("rel.v", "rel.a"),
+            ("rel.omega", "rel.omegadot"),
+        ):
             for i in range(1, 4):
                 pairs.append((src.index(f"{vel}[{i}]"), src.index(f"{acc}[{i}]")))
         iv, ia = np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs])
         v_per_nu = np.zeros(len(iv))
         nu_prev = 0.0
         u = meas.values
-        u[28 + 12:28 + 18] = 1.0  # W_a
+        u[28 + 12 : 28 + 18] = 1.0  # W_a
         steps = int(round(t_max / h))
-        L = {k: np.zeros((steps, n)) for k, n in (("p1", 3), ("q1", 4), ("p2", 3), ("q2", 4), ("dp1", 3), ("dq1", 4),
-                                                  ("dp2", 3), ("dq2", 4), ("rel", 3), ("reld", 3), ("fop", 6), ("tw", 3),
-                                                  ("sigma", 12), ("K", 12), ("tau", 14), ("qd", 14))}
+        L = {
+            k: np.zeros((steps, n))
+            for k, n in (
+                ("p1", 3),
+                ("q1", 4),
+                ("p2", 3),
+                ("q2", 4),
+                ("dp1", 3),
+                ("dq1", 4),
+                ("dp2", 3),
+                ("dq2", 4),
+                ("rel", 3),
+                ("reld", 3),
+                ("fop", 6),
+                ("tw", 3),
+                ("sigma", 12),
+                ("K", 12),
+                ("tau", 14),
+                ("qd", 14),
+            )
+        }
         S = {k: np.zeros(steps) for k in ("t", "te", "nu", "nud", "pass", "lat", "depth")}
         w1 = w2 = np.zeros(6)
         Fr_f = np.zeros(3)
         kf = h / (TAU_F + h)
         nu = 0.0
         nu_des_f = 0.0
-        pass_i, direction = 0, op.passes[0][0]
+        pass_i = 0
         pass_start = 0
         t_end_reached = None
         probe_on = None
@@ -485,10 +581,22 @@ def simulate(scene: ph.Scene, init: ph.InitialConfiguration, table: Table, op: O
 
         def finish_pass(k_end: int, tab: Table):
             sl = slice(pass_start, k_end)
-            new, mask = d3_update(tab, S["te"][sl], L["p1"][sl], L["q1"][sl], L["p2"][sl], L["q2"][sl],
-                                  L["dp1"][sl], L["dq1"][sl], L["dp2"][sl], L["dq2"][sl], orthogonal=orthogonal,
-                                  nu=S["nu"][sl], tangent=L["tw"][sl],
-                                  valid=S["t"][sl] >= S["t"][pass_start] + (T_SWAP_SETTLE if pass_start > 0 else 0.0))
+            new, mask = d3_update(
+                tab,
+                S["te"][sl],
+                L["p1"][sl],
+                L["q1"][sl],
+                L["p2"][sl],
+                L["q2"][sl],
+                L["dp1"][sl],
+                L["dq1"][sl],
+                L["dp2"][sl],
+                L["dq2"][sl],
+                orthogonal=orthogonal,
+                nu=S["nu"][sl],
+                tangent=L["tw"][sl],
+                valid=S["t"][sl] >= S["t"][pass_start] + (T_SWAP_SETTLE if pass_start > 0 else 0.0),
+            )
             tables.append(new)
             masks.append(mask)
             return new
@@ -576,10 +684,17 @@ def simulate(scene: ph.Scene, init: ph.InitialConfiguration, table: Table, op: O
                 dmp = new
                 dmps.append(dmp)
                 dp = dmp.pose.get(dmp.fmu.fmu).copy()
-                swaps.append({"t": t, "te_old": te, "te_new": -T_DEMO / alpha_x * math.log(dp[-1]), "nu": nu_new,
-                              "nominal_jump_m": float(np.linalg.norm(dp[14:17] - old_pose[14:17])),
-                              "nominal_jump_arm1_m": float(np.linalg.norm(dp[0:3] - old_pose[0:3])),
-                              "k": k})
+                swaps.append(
+                    {
+                        "t": t,
+                        "te_old": te,
+                        "te_new": -T_DEMO / alpha_x * math.log(dp[-1]),
+                        "nu": nu_new,
+                        "nominal_jump_m": float(np.linalg.norm(dp[14:17] - old_pose[14:17])),
+                        "nominal_jump_arm1_m": float(np.linalg.norm(dp[0:3] - old_pose[0:3])),
+                        "k": k,
+                    }
+                )
                 pass_i += 1
                 pass_start = k
             nu = nu_new
@@ -619,16 +734,23 @@ def simulate(scene: ph.Scene, init: ph.InitialConfiguration, table: Table, op: O
             if not np.all(np.isfinite(d.qacc)):
                 raise RuntimeError(f"{label}: MuJoCo state not finite at t = {t}")
             if DEBUG and n % 100 == 0:
-                print(f"t {t:.2f} te {te:.3f} nu {nu:+.3f} nud {nu_des_f:+.2f} depth {depth*1e3:6.2f} lat {S['lat'][k]*1e3:5.2f} "
-                      f"Fr {np.round(Fr_f, 3)} tr {np.round(tr, 3)} fw {np.round(fw, 2)}")
+                print(
+                    f"t {t:.2f} te {te:.3f} nu {nu:+.3f} nud {nu_des_f:+.2f} depth {depth * 1e3:6.2f} lat {S['lat'][k] * 1e3:5.2f} "
+                    f"Fr {np.round(Fr_f, 3)} tr {np.round(tr, 3)} fw {np.round(fw, 2)}"
+                )
             if progress and n % 2000 == 0:
-                print(f"    {label}: t = {t + h:5.1f} s  demo time {te:5.2f} s  nu {nu:+.2f}  pass {pass_i}  "
-                      f"|p_r,lat| {np.linalg.norm(co['p_r'][:2]) * 1e3:5.2f} mm", flush=True)
+                print(
+                    f"    {label}: t = {t + h:5.1f} s  demo time {te:5.2f} s  nu {nu:+.2f}  pass {pass_i}  "
+                    f"|p_r,lat| {np.linalg.norm(co['p_r'][:2]) * 1e3:5.2f} mm",
+                    flush=True,
+                )
             if t_end_reached is not None and t - t_end_reached >= T_SETTLE:
                 break
         else:
-            raise RuntimeError(f"{label}: the operator did not reach the end of the path in {t_max} s "
-                               f"(demo time {te:.2f} s, pass {pass_i})")
+            raise RuntimeError(
+                f"{label}: the operator did not reach the end of the path in {t_max} s "
+                f"(demo time {te:.2f} s, pass {pass_i})"
+            )
         if pass_i + 1 != len(op.passes):
             raise RuntimeError(f"{label}: {pass_i + 1} passes instead of {len(op.passes)}")
         table = finish_pass(n, table)
@@ -644,10 +766,39 @@ def simulate(scene: ph.Scene, init: ph.InitialConfiguration, table: Table, op: O
         dm.close()
     cut = {k: v[:n] for k, v in L.items()}
     s = {k: v[:n] for k, v in S.items()}
-    return RunLog(label, s["t"], s["te"], s["nu"], s["nud"], s["pass"].astype(int), cut["p1"], cut["q1"], cut["p2"],
-                  cut["q2"], cut["dp1"], cut["dq1"], cut["dp2"], cut["dq2"], cut["rel"], cut["reld"], s["lat"],
-                  s["depth"], cut["fop"], cut["sigma"], cut["K"], cut["tau"], tau_limit, cut["qd"], swaps, tables,
-                  masks, sum(int(w.number) for w in d.warning), badqacc(d), int(sat), wall)
+    return RunLog(
+        label,
+        s["t"],
+        s["te"],
+        s["nu"],
+        s["nud"],
+        s["pass"].astype(int),
+        cut["p1"],
+        cut["q1"],
+        cut["p2"],
+        cut["q2"],
+        cut["dp1"],
+        cut["dq1"],
+        cut["dp2"],
+        cut["dq2"],
+        cut["rel"],
+        cut["reld"],
+        s["lat"],
+        s["depth"],
+        cut["fop"],
+        cut["sigma"],
+        cut["K"],
+        cut["tau"],
+        tau_limit,
+        cut["qd"],
+        swaps,
+        tables,
+        masks,
+        sum(int(w.number) for w in d.warning),
+        badqacc(d),
+        int(sat),
+        wall,
+    )
 
 
 REFINE = Operator(passes=((+1, T_SEG1), (-1, T_SEG0), (+1, None)))
@@ -656,6 +807,7 @@ FINAL = Operator(passes=((+1, None),), lateral=False, probe=True, at_wrist=True)
 
 # ---------------------------------------------------------------- Σ(x) encoding
 
+
 def write_sigma_samples(log: RunLog, path: Path, alpha_x: float) -> Path:
     """CSV `phase,abs.Sigma[1..6],rel.Sigma[1..6]` of the final pass (one row per 10 ms, phases strictly
     decreasing: the pass is forward-only)."""
@@ -663,8 +815,9 @@ def write_sigma_samples(log: RunLog, path: Path, alpha_x: float) -> Path:
     keep = np.arange(0, len(x), 10)
     keep = keep[np.concatenate([[True], np.diff(x[keep]) < 0])]
     header = ",".join(["phase"] + indexed("abs.Sigma", 6) + indexed("rel.Sigma", 6))
-    np.savetxt(path, np.column_stack([x[keep], log.sigma[keep]]), delimiter=",", header=header, comments="",
-               fmt="%.17g")
+    np.savetxt(
+        path, np.column_stack([x[keep], log.sigma[keep]]), delimiter=",", header=header, comments="", fmt="%.17g"
+    )
     return path
 
 
@@ -688,16 +841,19 @@ def eval_sigma_profile(profile: dict, x: np.ndarray) -> np.ndarray | None:
 
 # ---------------------------------------------------------------- experiment
 
+
 def lateral_metrics(table: Table, table0: Table) -> dict:
     pr, pr0 = table.rel(), table0.rel()
     seg = segment_mask(table.t)
     lat = np.linalg.norm(pr[:, :2], axis=1)
     d_lat = np.linalg.norm(pr[:, :2] - pr0[:, :2], axis=1)
     d_all = np.linalg.norm(pr - pr0, axis=1)
-    return {"segment_max_lateral_mm": float(lat[seg].max() * 1e3),
-            "outside_max_lateral_change_mm": float(d_lat[~seg].max() * 1e3),
-            "outside_max_total_change_mm": float(d_all[~seg].max() * 1e3),
-            "outside_max_lateral_mm": float(lat[~seg].max() * 1e3)}
+    return {
+        "segment_max_lateral_mm": float(lat[seg].max() * 1e3),
+        "outside_max_lateral_change_mm": float(d_lat[~seg].max() * 1e3),
+        "outside_max_total_change_mm": float(d_all[~seg].max() * 1e3),
+        "outside_max_lateral_mm": float(lat[~seg].max() * 1e3),
+    }
 
 
 def reversal_metrics(log: RunLog) -> list[dict]:
@@ -712,12 +868,18 @@ def reversal_metrics(log: RunLog) -> list[dict]:
         d_exec = np.linalg.norm(log.rel_exec[k + 1] - 2 * log.rel_exec[k] + log.rel_exec[k - 1])  # 2nd difference
         v_before = (log.rel_exec[k] - log.rel_exec[k - 1]) / h
         v_after = (log.rel_exec[k + 1] - log.rel_exec[k]) / h
-        out.append({"t_s": float(s["t"]), "demo_time_s": float(s["te_old"]), "nu": float(s["nu"]),
-                    "nominal_rel_jump_mm": s["nominal_jump_m"] * 1e3,
-                    "nominal_arm1_jump_mm": s["nominal_jump_arm1_m"] * 1e3,
-                    "executed_rel_second_difference_um": float(d_exec * 1e6),
-                    "executed_rel_velocity_jump_mm_s": float(np.linalg.norm(v_after - v_before) * 1e3),
-                    "joint_velocity_jump_rad_s": float(np.abs(log.qd[k + 1] - log.qd[k]).max())})
+        out.append(
+            {
+                "t_s": float(s["t"]),
+                "demo_time_s": float(s["te_old"]),
+                "nu": float(s["nu"]),
+                "nominal_rel_jump_mm": s["nominal_jump_m"] * 1e3,
+                "nominal_arm1_jump_mm": s["nominal_jump_arm1_m"] * 1e3,
+                "executed_rel_second_difference_um": float(d_exec * 1e6),
+                "executed_rel_velocity_jump_mm_s": float(np.linalg.norm(v_after - v_before) * 1e3),
+                "joint_velocity_jump_rad_s": float(np.abs(log.qd[k + 1] - log.qd[k]).max()),
+            }
+        )
     return out
 
 
@@ -740,18 +902,31 @@ def run(quick: bool = False, out_dir: Path | None = None, progress: bool = True)
             tables.append(log.tables[-1])
             per_pass = [lateral_metrics(tb, table0)["segment_max_lateral_mm"] for tb in log.tables[1:]]
             met = lateral_metrics(tables[-1], table0)
-            met.update({"cycle": c + 1, "passes": len(log.tables) - 1, "segment_max_lateral_after_each_pass_mm": per_pass,
-                        "sim_s": float(log.t[-1]), "wall_s": log.wall_s, "reversals": reversal_metrics(log),
-                        "max_tau_over_limit": float(np.abs(log.tau / log.tau_limit).max()),
-                        "mujoco_warnings": log.warnings, "badqacc": log.badqacc,
-                        "saturation_episodes": log.saturation_episodes,
-                        "nu_min": float(log.nu.min()), "nu_max": float(log.nu.max()),
-                        "max_operator_lateral_force_N": float(np.linalg.norm(
-                            log.f_op[:, :3] - 0 * log.f_op[:, :3], axis=1).max())})
+            met.update(
+                {
+                    "cycle": c + 1,
+                    "passes": len(log.tables) - 1,
+                    "segment_max_lateral_after_each_pass_mm": per_pass,
+                    "sim_s": float(log.t[-1]),
+                    "wall_s": log.wall_s,
+                    "reversals": reversal_metrics(log),
+                    "max_tau_over_limit": float(np.abs(log.tau / log.tau_limit).max()),
+                    "mujoco_warnings": log.warnings,
+                    "badqacc": log.badqacc,
+                    "saturation_episodes": log.saturation_episodes,
+                    "nu_min": float(log.nu.min()),
+                    "nu_max": float(log.nu.max()),
+                    "max_operator_lateral_force_N": float(
+                        np.linalg.norm(log.f_op[:, :3] - 0 * log.f_op[:, :3], axis=1).max()
+                    ),
+                }
+            )
             cycles.append(met)
-            print(f"    -> pushed segment max |p_r,lat| {met['segment_max_lateral_mm']:.3f} mm, outside change "
-                  f"{met['outside_max_lateral_change_mm']:.3f} mm lateral / {met['outside_max_total_change_mm']:.3f} mm total",
-                  flush=True)
+            print(
+                f"    -> pushed segment max |p_r,lat| {met['segment_max_lateral_mm']:.3f} mm, outside change "
+                f"{met['outside_max_lateral_change_mm']:.3f} mm lateral / {met['outside_max_total_change_mm']:.3f} mm total",
+                flush=True,
+            )
         print("  final pass (Σ estimation)", flush=True)
         final = simulate(scene, init, tables[-1], FINAL, work, "final", estimate=True, progress=progress)
         model = encode(tables[-1], out_dir, "refined")
@@ -764,14 +939,19 @@ def run(quick: bool = False, out_dir: Path | None = None, progress: bool = True)
     x_in = final.depth > scene.chamfer_depth + 0.004  # well inside the bore, probe running
     xs = np.exp(-alpha_x * final.te / T_DEMO)
     enc = eval_sigma_profile(profile, xs)
-    sig = {"recorded_rel_Sigma_in_bore_mean_N_per_m": final.sigma[x_in, 6:9].mean(axis=0).tolist() if x_in.any() else None,
-           "recorded_rel_Sigma_in_bore_p95_N_per_m": np.percentile(final.sigma[x_in, 6:9], 95, axis=0).tolist()
-           if x_in.any() else None,
-           "recorded_rel_Sigma_in_bore_fraction_nonzero": (final.sigma[x_in, 6:9] > 0).mean(axis=0).tolist()
-           if x_in.any() else None,
-           "recorded_rel_Sigma_in_bore_median_N_per_m": np.median(final.sigma[x_in, 6:9], axis=0).tolist()
-           if x_in.any() else None,
-           "recorded_rel_Sigma_free_median_N_per_m": np.median(final.sigma[final.depth < -0.01, 6:9], axis=0).tolist()}
+    sig = {
+        "recorded_rel_Sigma_in_bore_mean_N_per_m": final.sigma[x_in, 6:9].mean(axis=0).tolist() if x_in.any() else None,
+        "recorded_rel_Sigma_in_bore_p95_N_per_m": np.percentile(final.sigma[x_in, 6:9], 95, axis=0).tolist()
+        if x_in.any()
+        else None,
+        "recorded_rel_Sigma_in_bore_fraction_nonzero": (final.sigma[x_in, 6:9] > 0).mean(axis=0).tolist()
+        if x_in.any()
+        else None,
+        "recorded_rel_Sigma_in_bore_median_N_per_m": np.median(final.sigma[x_in, 6:9], axis=0).tolist()
+        if x_in.any()
+        else None,
+        "recorded_rel_Sigma_free_median_N_per_m": np.median(final.sigma[final.depth < -0.01, 6:9], axis=0).tolist(),
+    }
     if enc is not None:
         sig["encoded_rel_Sigma_in_bore_mean_N_per_m"] = enc[x_in, 6:9].mean(axis=0).tolist() if x_in.any() else None
         sig["encoding_rms_error_N_per_m"] = float(np.sqrt(np.mean((enc - final.sigma) ** 2)))
@@ -784,31 +964,54 @@ def run(quick: bool = False, out_dir: Path | None = None, progress: bool = True)
         "final_segment_max_lateral_mm": cycles[-1]["segment_max_lateral_mm"],
         "final_outside_max_lateral_change_mm": cycles[-1]["outside_max_lateral_change_mm"],
         "final_outside_max_total_change_mm": cycles[-1]["outside_max_total_change_mm"],
-        "final_pass": {"sim_s": float(final.t[-1]), "max_depth_mm": float(final.depth.max() * 1e3),
-                       "max_tip_lateral_in_bore_mm": float(final.tip_lateral[x_in].max() * 1e3) if x_in.any() else None,
-                       "max_tau_over_limit": float(np.abs(final.tau / final.tau_limit).max()),
-                       "mujoco_warnings": final.warnings, "badqacc": final.badqacc, **sig},
+        "final_pass": {
+            "sim_s": float(final.t[-1]),
+            "max_depth_mm": float(final.depth.max() * 1e3),
+            "max_tip_lateral_in_bore_mm": float(final.tip_lateral[x_in].max() * 1e3) if x_in.any() else None,
+            "max_tau_over_limit": float(np.abs(final.tau / final.tau_limit).max()),
+            "mujoco_warnings": final.warnings,
+            "badqacc": final.badqacc,
+            **sig,
+        },
         "tolerances": {"segment_mm": TOL_SEGMENT * 1e3, "outside_lateral_mm": TOL_OUTSIDE_LAT * 1e3},
-        "parameters": {"zeta": ZETA, "k1_per_N": K1, "k2": 0.0, "nu_max": NU_MAX, "operator_K_H_N_per_m": K_H,
-                       **impedance_defaults(), "W_a": 1.0,
-                       "offset_mm": OFFSET * 1e3, "pushed_segment_demo_time_s": [T_SEG0, T_SEG1],
-                       "demo_T_s": T_DEMO, "orthogonal_update": True, "probe_N": PROBE_F},
+        "parameters": {
+            "zeta": ZETA,
+            "k1_per_N": K1,
+            "k2": 0.0,
+            "nu_max": NU_MAX,
+            "operator_K_H_N_per_m": K_H,
+            **impedance_defaults(),
+            "W_a": 1.0,
+            "offset_mm": OFFSET * 1e3,
+            "pushed_segment_demo_time_s": [T_SEG0, T_SEG1],
+            "demo_T_s": T_DEMO,
+            "orthogonal_update": True,
+            "probe_N": PROBE_F,
+        },
         "max_tau_over_limit": float(max(c["max_tau_over_limit"] for c in cycles)),
         "badqacc_warnings": int(sum(c["badqacc"] for c in cycles) + final.badqacc),
     }
-    res["table"] = [["after", "pushed segment max |p_r,lat| [mm]", "outside: lateral change [mm]",
-                     "outside: total change [mm]"],
-                    ["demonstration", seg0["segment_max_lateral_mm"], 0.0, 0.0]] + [
-        [f"cycle {c['cycle']}", c["segment_max_lateral_mm"], c["outside_max_lateral_change_mm"],
-         c["outside_max_total_change_mm"]] for c in cycles]
+    res["table"] = [
+        ["after", "pushed segment max |p_r,lat| [mm]", "outside: lateral change [mm]", "outside: total change [mm]"],
+        ["demonstration", seg0["segment_max_lateral_mm"], 0.0, 0.0],
+    ] + [
+        [
+            f"cycle {c['cycle']}",
+            c["segment_max_lateral_mm"],
+            c["outside_max_lateral_change_mm"],
+            c["outside_max_total_change_mm"],
+        ]
+        for c in cycles
+    ]
     res["figures"] = _figures(out_dir, tables, logs, final, enc, xs, scene)
     res["runtime_s"] = time.perf_counter() - wall0
     failures = []
     if not res["final_segment_max_lateral_mm"] < TOL_SEGMENT * 1e3:
         failures.append(f"pushed segment {res['final_segment_max_lateral_mm']:.3f} mm >= {TOL_SEGMENT * 1e3} mm")
     if not res["final_outside_max_lateral_change_mm"] < TOL_OUTSIDE_LAT * 1e3:
-        failures.append(f"outside lateral change {res['final_outside_max_lateral_change_mm']:.3f} mm >= "
-                        f"{TOL_OUTSIDE_LAT * 1e3} mm")
+        failures.append(
+            f"outside lateral change {res['final_outside_max_lateral_change_mm']:.3f} mm >= {TOL_OUTSIDE_LAT * 1e3} mm"
+        )
     if res["badqacc_warnings"] or any(c["mujoco_warnings"] for c in cycles) or final.warnings:
         failures.append("MuJoCo warnings")
     res["failures"] = failures
@@ -818,8 +1021,10 @@ def run(quick: bool = False, out_dir: Path | None = None, progress: bool = True)
 
 def _figures(out_dir: Path, tables, logs, final, enc, xs, scene) -> list[str]:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     names = []
     # nominal path per cycle vs hole axis (relative coordinates: p_r,y against the tip distance)
     fig, ax = plt.subplots(figsize=(9, 4.5))
@@ -835,7 +1040,7 @@ def _figures(out_dir: Path, tables, logs, final, enc, xs, scene) -> list[str]:
     ax.invert_xaxis()
     ax.set_xlabel("peg tip distance before the tube mouth along the nominal [mm]")
     ax.set_ylabel("nominal lateral p_r,y [mm]")
-    ax.set_title("Kinesthetic refinement: nominal relative path per cycle (§D.3, zeta = %.1f)" % ZETA)
+    ax.set_title(f"Kinesthetic refinement: nominal relative path per cycle (§D.3, zeta = {ZETA:.1f})")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -887,16 +1092,31 @@ def impedance_defaults() -> dict:
     the FMU's defaults), read from its modelDescription so that results.json cannot drift from the FMU."""
     md = read_model_description(str(paths.fmu_file("BimanualImpedance")))
     start = {v.name: float(v.start) for v in md.modelVariables if v.name.split("[")[0] in ("kappa", "K_min", "mass")}
-    return {"kappa": [start["kappa[1]"], start["kappa[2]"]], "K_min": [start["K_min[1]"], start["K_min[2]"]],
-            "apparent_mass": [start["mass[1]"], start["mass[2]"]]}
+    return {
+        "kappa": [start["kappa[1]"], start["kappa[2]"]],
+        "K_min": [start["K_min[1]"], start["K_min[2]"]],
+        "apparent_mass": [start["mass[1]"], start["mass[2]"]],
+    }
 
 
 def main(argv=None) -> int:
     res = run()
     report.write_index()
-    print(json.dumps({k: res[k] for k in ("initial_segment_max_lateral_mm", "final_segment_max_lateral_mm",
-                                          "final_outside_max_lateral_change_mm", "final_outside_max_total_change_mm",
-                                          "runtime_s")}, indent=1))
+    print(
+        json.dumps(
+            {
+                k: res[k]
+                for k in (
+                    "initial_segment_max_lateral_mm",
+                    "final_segment_max_lateral_mm",
+                    "final_outside_max_lateral_change_mm",
+                    "final_outside_max_total_change_mm",
+                    "runtime_s",
+                )
+            },
+            indent=1,
+        )
+    )
     if res["failures"]:
         print("FAILED: " + "; ".join(res["failures"]))
         return 1

@@ -13,6 +13,7 @@ go to 0: see results.json "gpr_does_not_converge_after_tau").
 
     PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.lasa_reproduction
 """
+
 from __future__ import annotations
 
 import json
@@ -39,11 +40,13 @@ CONVERGED_M = 1e-3  # what "converged to the goal by 3 τ" would mean (the GPR m
 
 def check(res: dict) -> dict[str, bool]:
     l, g = res["lwr"], res["gpr"]
-    return {"lwr_rms": l["rms_over_extent"] <= LWR_RMS_OVER_EXTENT,
-            "lwr_endpoint": l["endpoint_error_m"] <= LWR_ENDPOINT_M,
-            "lwr_final": l["final_error_m"] <= LWR_FINAL_M,
-            "gpr_rms": g["rms_vs_mean_over_max_demo"] <= GPR_RMS_OVER_MAX_DEMO,
-            "gpr_endpoint": g["endpoint_error_m"] <= GPR_ENDPOINT_M}
+    return {
+        "lwr_rms": l["rms_over_extent"] <= LWR_RMS_OVER_EXTENT,
+        "lwr_endpoint": l["endpoint_error_m"] <= LWR_ENDPOINT_M,
+        "lwr_final": l["final_error_m"] <= LWR_FINAL_M,
+        "gpr_rms": g["rms_vs_mean_over_max_demo"] <= GPR_RMS_OVER_MAX_DEMO,
+        "gpr_endpoint": g["endpoint_error_m"] <= GPR_ENDPOINT_M,
+    }
 
 
 def plot_grid(results: dict, path: Path) -> None:
@@ -51,7 +54,7 @@ def plot_grid(results: dict, path: Path) -> None:
     cols = 6
     rows = int(np.ceil(len(names) / cols))
     fig, axes = plt.subplots(rows, cols, figsize=(3.0 * cols, 3.0 * rows), squeeze=False)
-    for ax in axes.ravel()[len(names):]:
+    for ax in axes.ravel()[len(names) :]:
         ax.axis("off")
     for ax, name in zip(axes.ravel(), names):
         r = results[name]
@@ -65,11 +68,13 @@ def plot_grid(results: dict, path: Path) -> None:
             t, p = r[key]["_trajectory"]
             upto = t <= r[key]["tau_s"] + 1e-12
             ax.plot(p[upto, 0] * 1e3, p[upto, 1] * 1e3, col, lw=1.2, label=label)
-            ax.plot(p[~upto, 0] * 1e3, p[~upto, 1] * 1e3, col, lw=0.8, ls="--",
-                    label=f"{label.split()[0]} after τ (to 3τ)")
+            ax.plot(
+                p[~upto, 0] * 1e3, p[~upto, 1] * 1e3, col, lw=0.8, ls="--", label=f"{label.split()[0]} after τ (to 3τ)"
+            )
         ax.plot(0, 0, "k+", ms=8)
-        ax.set_title(f"{name}\nLWR {r['lwr']['rms_m'] * 1e3:.2f} mm, GPR {r['gpr']['rms_vs_mean_m'] * 1e3:.2f} mm",
-                     fontsize=8)
+        ax.set_title(
+            f"{name}\nLWR {r['lwr']['rms_m'] * 1e3:.2f} mm, GPR {r['gpr']['rms_vs_mean_m'] * 1e3:.2f} mm", fontsize=8
+        )
         ax.set_aspect("equal", adjustable="datalim")
         ax.tick_params(labelsize=6)
     axes[0, 0].legend(fontsize=5, loc="best")
@@ -85,12 +90,27 @@ def plot_errors(results: dict, path: Path) -> None:
     fig, ax = plt.subplots(figsize=(12, 4.5))
     ax.bar(x - 0.3, [results[n]["lwr"]["rms_m"] * 1e3 for n in names], 0.2, label="LWR (demo 0) RMS")
     ax.bar(x - 0.1, [results[n]["gpr"]["rms_vs_mean_m"] * 1e3 for n in names], 0.2, label="GPR RMS vs demos' mean")
-    ax.bar(x + 0.1, [results[n]["gpr"]["inter_demo_spread_m"] * 1e3 for n in names], 0.2, color="0.6",
-           label="demos' RMS spread about their mean")
-    ax.bar(x + 0.3, [results[n]["gpr"]["max_demo_rms_to_mean_m"] * 1e3 for n in names], 0.2, color="0.8",
-           label="farthest demo's RMS to the mean (GPR bound)")
-    ax.plot(x, [results[n]["lwr"]["extent_m"] * LWR_RMS_OVER_EXTENT * 1e3 for n in names], "C0_", ms=12,
-            label=f"LWR bound ({LWR_RMS_OVER_EXTENT * 100:g} % of extent)")
+    ax.bar(
+        x + 0.1,
+        [results[n]["gpr"]["inter_demo_spread_m"] * 1e3 for n in names],
+        0.2,
+        color="0.6",
+        label="demos' RMS spread about their mean",
+    )
+    ax.bar(
+        x + 0.3,
+        [results[n]["gpr"]["max_demo_rms_to_mean_m"] * 1e3 for n in names],
+        0.2,
+        color="0.8",
+        label="farthest demo's RMS to the mean (GPR bound)",
+    )
+    ax.plot(
+        x,
+        [results[n]["lwr"]["extent_m"] * LWR_RMS_OVER_EXTENT * 1e3 for n in names],
+        "C0_",
+        ms=12,
+        label=f"LWR bound ({LWR_RMS_OVER_EXTENT * 100:g} % of extent)",
+    )
     ax.set_xticks(x, names, rotation=70, fontsize=7)
     ax.set_ylabel("mm")
     ax.set_yscale("log")
@@ -106,16 +126,23 @@ def summary(results: dict) -> dict:
     def stat(key, part):
         v = np.array([r[part][key] for r in results.values()])
         return {"median": float(np.median(v)), "max": float(v.max()), "argmax": list(results)[int(v.argmax())]}
-    return {"lwr_rms_m": stat("rms_m", "lwr"), "lwr_rms_over_extent": stat("rms_over_extent", "lwr"),
-            "lwr_endpoint_error_m": stat("endpoint_error_m", "lwr"), "lwr_overshoot_m": stat("overshoot_m", "lwr"),
-            "lwr_final_error_3tau_m": stat("final_error_m", "lwr"),
-            "gpr_rms_vs_mean_m": stat("rms_vs_mean_m", "gpr"), "gpr_rms_vs_medoid_m": stat("rms_vs_medoid_m", "gpr"),
-            "gpr_rms_vs_demos_mean_m": stat("rms_vs_demos_mean_m", "gpr"),
-            "inter_demo_spread_m": stat("inter_demo_spread_m", "gpr"),
-            "gpr_rms_over_spread": stat("rms_vs_mean_over_spread", "gpr"),
-            "gpr_rms_over_max_demo": stat("rms_vs_mean_over_max_demo", "gpr"),
-            "gpr_endpoint_error_m": stat("endpoint_error_m", "gpr"), "gpr_overshoot_m": stat("overshoot_m", "gpr"),
-            "gpr_final_error_3tau_m": stat("final_error_m", "gpr")}
+
+    return {
+        "lwr_rms_m": stat("rms_m", "lwr"),
+        "lwr_rms_over_extent": stat("rms_over_extent", "lwr"),
+        "lwr_endpoint_error_m": stat("endpoint_error_m", "lwr"),
+        "lwr_overshoot_m": stat("overshoot_m", "lwr"),
+        "lwr_final_error_3tau_m": stat("final_error_m", "lwr"),
+        "gpr_rms_vs_mean_m": stat("rms_vs_mean_m", "gpr"),
+        "gpr_rms_vs_medoid_m": stat("rms_vs_medoid_m", "gpr"),
+        "gpr_rms_vs_demos_mean_m": stat("rms_vs_demos_mean_m", "gpr"),
+        "inter_demo_spread_m": stat("inter_demo_spread_m", "gpr"),
+        "gpr_rms_over_spread": stat("rms_vs_mean_over_spread", "gpr"),
+        "gpr_rms_over_max_demo": stat("rms_vs_mean_over_max_demo", "gpr"),
+        "gpr_endpoint_error_m": stat("endpoint_error_m", "gpr"),
+        "gpr_overshoot_m": stat("overshoot_m", "gpr"),
+        "gpr_final_error_3tau_m": stat("final_error_m", "gpr"),
+    }
 
 
 def main(names: list[str] | None = None) -> int:
@@ -134,15 +161,22 @@ def main(names: list[str] | None = None) -> int:
     not_converged = sorted(n for n, r in results.items() if r["gpr"]["final_error_m"] > CONVERGED_M)
     result = {
         "shapes": {n: {"lwr": strip(r["lwr"]), "gpr": strip(r["gpr"])} for n, r in results.items()},
-        "summary": s, "checks_failed": failed,
-        "bounds": {"lwr_rms_over_extent": LWR_RMS_OVER_EXTENT, "lwr_endpoint_m": LWR_ENDPOINT_M,
-                   "lwr_final_m": LWR_FINAL_M, "gpr_rms_over_max_demo": GPR_RMS_OVER_MAX_DEMO,
-                   "gpr_endpoint_m": GPR_ENDPOINT_M},
+        "summary": s,
+        "checks_failed": failed,
+        "bounds": {
+            "lwr_rms_over_extent": LWR_RMS_OVER_EXTENT,
+            "lwr_endpoint_m": LWR_ENDPOINT_M,
+            "lwr_final_m": LWR_FINAL_M,
+            "gpr_rms_over_max_demo": GPR_RMS_OVER_MAX_DEMO,
+            "gpr_endpoint_m": GPR_ENDPOINT_M,
+        },
         "gpr_does_not_converge_after_tau": {
             "shapes_with_error_at_3tau_above_1mm": not_converged,
             "note": "the GPR forcing term is not multiplied by the phase and keeps its value near x = 0.01 "
-                    "for x -> 0 (length scale ~0.01-0.02 in phase), so the DMP settles at g + f(0)/(alpha_z beta_z)"},
-        "lwr_rms_median_mm": s["lwr_rms_m"]["median"] * 1e3, "lwr_rms_max_mm": s["lwr_rms_m"]["max"] * 1e3,
+            "for x -> 0 (length scale ~0.01-0.02 in phase), so the DMP settles at g + f(0)/(alpha_z beta_z)",
+        },
+        "lwr_rms_median_mm": s["lwr_rms_m"]["median"] * 1e3,
+        "lwr_rms_max_mm": s["lwr_rms_m"]["max"] * 1e3,
         "gpr_rms_vs_mean_median_mm": s["gpr_rms_vs_mean_m"]["median"] * 1e3,
         "gpr_rms_vs_mean_max_mm": s["gpr_rms_vs_mean_m"]["max"] * 1e3,
         "gpr_final_error_3tau_max_mm": s["gpr_final_error_3tau_m"]["max"] * 1e3,

@@ -52,10 +52,10 @@ refinement estimator setting (alpha_s 0.995 / 0.999 / 0.9995, raw or 10 ms-filte
 
     PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.peg_in_hole_assembly [--quick]
 """
+
 from __future__ import annotations
 
 import csv
-import dataclasses
 import json
 import math
 import sys
@@ -75,28 +75,32 @@ from ..fmu_io import OpenFmu, indexed
 from ..plant import badqacc
 
 NAME = "peg_in_hole_assembly"
-STANDOFF = 0.020          # m, peg tip before the tube mouth at the start
-T_INS = 3.0               # s, relative insertion (minimum jerk)
-T_HOLD1 = 0.7             # s, hold after the insertion
-T_SWITCH = 0.2            # s, W_a 0 -> 1 ramp, inside the hold, ends before the lowering
-T_LOW = 2.0               # s, absolute lowering (minimum jerk)
-T_HOLD2 = 0.8             # s
-T_REANCHOR = 0.5          # s, minimum-jerk blend of the re-anchored absolute reference back to the plan
+STANDOFF = 0.020  # m, peg tip before the tube mouth at the start
+T_INS = 3.0  # s, relative insertion (minimum jerk)
+T_HOLD1 = 0.7  # s, hold after the insertion
+T_SWITCH = 0.2  # s, W_a 0 -> 1 ramp, inside the hold, ends before the lowering
+T_LOW = 2.0  # s, absolute lowering (minimum jerk)
+T_HOLD2 = 0.8  # s
+T_REANCHOR = 0.5  # s, minimum-jerk blend of the re-anchored absolute reference back to the plan
 T_TASK = T_INS + T_HOLD1 + T_LOW + T_HOLD2
-ALPHA_X = 4.0             # phase x = exp(-ALPHA_X t / T_TASK)
-PRESS = 0.002             # m, nominal p_a goes this far below the fixture seat
-TAU_F = 0.010             # s, report filter of the contact forces (equations.md §E.5)
-OP_FORCE = 20.0           # N, operator probe magnitude (refinement pass only)
-OP_FREQ = 2.0             # rev/s of the probe direction
-OP_ANGLE = 0.0            # rad, direction of the push in the cross plane at its start
-OP_RAMP = 0.1             # s
-OP_DEPTH_MARGIN = 0.002   # m past the chamfer before the probe starts
+ALPHA_X = 4.0  # phase x = exp(-ALPHA_X t / T_TASK)
+PRESS = 0.002  # m, nominal p_a goes this far below the fixture seat
+TAU_F = 0.010  # s, report filter of the contact forces (equations.md §E.5)
+OP_FORCE = 20.0  # N, operator probe magnitude (refinement pass only)
+OP_FREQ = 2.0  # rev/s of the probe direction
+OP_ANGLE = 0.0  # rad, direction of the push in the cross plane at its start
+OP_RAMP = 0.1  # s
+OP_DEPTH_MARGIN = 0.002  # m past the chamfer before the probe starts
 MISALIGNMENTS_MM = (0.5, 1.0, 2.0, 3.0)
-COMPLETION = 0.95         # of the target depth
-FORCE_FACTOR_MIN = 5.0    # asserted: adapted steady lateral force below fixed by this factor at >= 1 mm (measured 9.98-10.0
+COMPLETION = 0.95  # of the target depth
+FORCE_FACTOR_MIN = (
+    5.0  # asserted: adapted steady lateral force below fixed by this factor at >= 1 mm (measured 9.98-10.0
+)
 #                           = kappa / K_min, results.json; the peak, at the chamfer before the segment, drops 1.0-1.4x)
-SWITCH_QDD_MAX = 150.0    # rad/s2, asserted bound on the 10 ms-filtered max |qdd| around the smooth W_a switch (measured 85; step 113)
-REANCHOR_QDD_MAX = 10.0   # rad/s2, asserted bound with ramp + re-anchoring (measured 1.3 fixed / 1.3 adapted, 1 mm)
+SWITCH_QDD_MAX = (
+    150.0  # rad/s2, asserted bound on the 10 ms-filtered max |qdd| around the smooth W_a switch (measured 85; step 113)
+)
+REANCHOR_QDD_MAX = 10.0  # rad/s2, asserted bound with ramp + re-anchoring (measured 1.3 fixed / 1.3 adapted, 1 mm)
 REANCHOR_STEP_FACTOR = 20.0  # asserted: step's filtered max |qdd| / re-anchored one > this (measured 87-89)
 PROFILE_BASIS = 30
 
@@ -104,8 +108,7 @@ PROFILE_BASIS = 30
 def min_jerk(s):
     """s(u), s'(u), s''(u) of 10u^3 - 15u^4 + 6u^5 (u clipped to [0, 1])."""
     u = np.clip(s, 0.0, 1.0)
-    return (10 * u ** 3 - 15 * u ** 4 + 6 * u ** 5, 30 * u ** 2 - 60 * u ** 3 + 30 * u ** 4,
-            60 * u - 180 * u ** 2 + 120 * u ** 3)
+    return (10 * u**3 - 15 * u**4 + 6 * u**5, 30 * u**2 - 60 * u**3 + 30 * u**4, 60 * u - 180 * u**2 + 120 * u**3)
 
 
 def phase(t):
@@ -115,11 +118,12 @@ def phase(t):
 @dataclass(frozen=True)
 class Plan:
     """Timing and switches of one run (defaults: the task above)."""
-    w_a_insertion: float = 0.0      # W_a during the relative phase (0 = seed; see module docstring)
-    switch: str = "smooth"          # "smooth" (raised cosine over T_SWITCH) or "step"
+
+    w_a_insertion: float = 0.0  # W_a during the relative phase (0 = seed; see module docstring)
+    switch: str = "smooth"  # "smooth" (raised cosine over T_SWITCH) or "step"
     t_switch0: float = T_INS + T_HOLD1 - T_SWITCH - 0.1
-    absolute_phase: bool = True     # lower onto the fixture after the insertion
-    operator: bool | str = False    # refinement probe (module docstring): True = one-sided, "balanced"
+    absolute_phase: bool = True  # lower onto the fixture after the insertion
+    operator: bool | str = False  # refinement probe (module docstring): True = one-sided, "balanced"
     t_end: float = T_TASK
     reanchor_s: float = T_REANCHOR  # > 0: re-anchor the absolute reference at the switch, blend over this (s)
 
@@ -169,9 +173,15 @@ class Reanchor:
         if u >= 1.0:
             return p, v, a, q, w, al
         s, sd, sdd = min_jerk(u)
-        c, cd, cdd = 1.0 - s, -sd / self.T, -sdd / self.T ** 2
-        return (p + c * self.dp, v + cd * self.dp, a + cdd * self.dp,
-                ph.quat_mul(ph.quat_exp(0.5 * c * self.phi), q), w + cd * self.phi, al + cdd * self.phi)
+        c, cd, cdd = 1.0 - s, -sd / self.T, -sdd / self.T**2
+        return (
+            p + c * self.dp,
+            v + cd * self.dp,
+            a + cdd * self.dp,
+            ph.quat_mul(ph.quat_exp(0.5 * c * self.phi), q),
+            w + cd * self.phi,
+            al + cdd * self.phi,
+        )
 
 
 class Nominal:
@@ -189,14 +199,14 @@ class Nominal:
         s, sd, sdd = min_jerk(t / T_INS)
         p_r = self.p_r0 - np.array([0, 0, self.d_rel * s])
         v_r = -np.array([0, 0, self.d_rel * sd / T_INS])
-        a_r = -np.array([0, 0, self.d_rel * sdd / T_INS ** 2])
+        a_r = -np.array([0, 0, self.d_rel * sdd / T_INS**2])
         u = (t - self.plan.t_low0) / T_LOW
         s, sd, sdd = min_jerk(u)
         if u <= 0 or u >= 1:
             sd = sdd = 0.0
         p_a = self.p_a0 - np.array([0, 0, self.d_abs * s])
         v_a = -np.array([0, 0, self.d_abs * sd / T_LOW])
-        a_a = -np.array([0, 0, self.d_abs * sdd / T_LOW ** 2])
+        a_a = -np.array([0, 0, self.d_abs * sdd / T_LOW**2])
         return p_a, v_a, a_a, p_r, v_r, a_r
 
 
@@ -211,12 +221,15 @@ def payload_params(m: mujoco.MjModel) -> dict:
         b = m.body(f"{arm}.{tool}").id
         flange = m.site(f"{arm}.flange").id
         if m.body_parentid[b] != m.site_bodyid[flange] or not (
-                np.allclose(m.body_pos[b], m.site_pos[flange], atol=1e-12)
-                and np.allclose(m.body_quat[b], m.site_quat[flange], atol=1e-12)):
+            np.allclose(m.body_pos[b], m.site_pos[flange], atol=1e-12)
+            and np.allclose(m.body_quat[b], m.site_quat[flange], atol=1e-12)
+        ):
             raise ValueError(f"{arm}.{tool}: the tool body is not at the flange pose (payload frame mismatch)")
         if not np.allclose(m.body_iquat[b], [1.0, 0.0, 0.0, 0.0], atol=1e-12):
-            raise ValueError(f"{arm}.{tool}: body_iquat = {m.body_iquat[b]} is not the identity; the FMU's "
-                             "payload_inertia are principal moments about the flange axes")
+            raise ValueError(
+                f"{arm}.{tool}: body_iquat = {m.body_iquat[b]} is not the identity; the FMU's "
+                "payload_inertia are principal moments about the flange axes"
+            )
         out[f"{arm}.payload_mass"] = float(m.body_mass[b])
         for i in range(3):
             out[f"{arm}.payload_com[{i + 1}]"] = float(m.body_ipos[b][i])
@@ -234,45 +247,91 @@ def fmu_params(profile: Path | None = None, payload: dict | None = None, **extra
     return p
 
 
-REAL_INPUTS = (indexed("arm1.q", 7) + indexed("arm1.qd", 7) + indexed("arm2.q", 7) + indexed("arm2.qd", 7)
-               + indexed("arm1.f_ext", 3) + indexed("arm1.m_ext", 3) + indexed("arm2.f_ext", 3) + indexed("arm2.m_ext", 3)
-               + indexed("abs.p_ref", 3) + indexed("abs.quat_ref", 4) + indexed("abs.v_ref", 3) + indexed("abs.omega_ref", 3)
-               + indexed("abs.a_ref", 3) + indexed("abs.omegadot_ref", 3)
-               + indexed("rel.p_ref", 3) + indexed("rel.quat_ref", 4) + indexed("rel.v_ref", 3) + indexed("rel.omega_ref", 3)
-               + indexed("rel.a_ref", 3) + indexed("rel.omegadot_ref", 3)
-               + indexed("W_a", 6) + ["phase"])
-OUTPUTS = (indexed("arm1.tau", 7) + indexed("arm2.tau", 7) + indexed("abs.K", 6) + indexed("rel.K", 6)
-           + indexed("abs.Sigma", 6) + indexed("rel.Sigma", 6) + indexed("abs.e", 6) + indexed("rel.e", 6))
-SL = {n: slice(a, a + k) for n, a, k in (("q1", 0, 7), ("qd1", 7, 7), ("q2", 14, 7), ("qd2", 21, 7), ("w1", 28, 6),
-                                          ("w2", 34, 6), ("p_a", 40, 3), ("q_a", 43, 4), ("v_a", 47, 3), ("w_a", 50, 3),
-                                          ("a_a", 53, 3), ("al_a", 56, 3), ("p_r", 59, 3), ("q_r", 62, 4),
-                                          ("v_r", 66, 3), ("w_r", 69, 3), ("a_r", 72, 3), ("al_r", 75, 3),
-                                          ("W_a", 78, 6), ("x", 84, 1))}
+REAL_INPUTS = (
+    indexed("arm1.q", 7)
+    + indexed("arm1.qd", 7)
+    + indexed("arm2.q", 7)
+    + indexed("arm2.qd", 7)
+    + indexed("arm1.f_ext", 3)
+    + indexed("arm1.m_ext", 3)
+    + indexed("arm2.f_ext", 3)
+    + indexed("arm2.m_ext", 3)
+    + indexed("abs.p_ref", 3)
+    + indexed("abs.quat_ref", 4)
+    + indexed("abs.v_ref", 3)
+    + indexed("abs.omega_ref", 3)
+    + indexed("abs.a_ref", 3)
+    + indexed("abs.omegadot_ref", 3)
+    + indexed("rel.p_ref", 3)
+    + indexed("rel.quat_ref", 4)
+    + indexed("rel.v_ref", 3)
+    + indexed("rel.omega_ref", 3)
+    + indexed("rel.a_ref", 3)
+    + indexed("rel.omegadot_ref", 3)
+    + indexed("W_a", 6)
+    + ["phase"]
+)
+OUTPUTS = (
+    indexed("arm1.tau", 7)
+    + indexed("arm2.tau", 7)
+    + indexed("abs.K", 6)
+    + indexed("rel.K", 6)
+    + indexed("abs.Sigma", 6)
+    + indexed("rel.Sigma", 6)
+    + indexed("abs.e", 6)
+    + indexed("rel.e", 6)
+)
+SL = {
+    n: slice(a, a + k)
+    for n, a, k in (
+        ("q1", 0, 7),
+        ("qd1", 7, 7),
+        ("q2", 14, 7),
+        ("qd2", 21, 7),
+        ("w1", 28, 6),
+        ("w2", 34, 6),
+        ("p_a", 40, 3),
+        ("q_a", 43, 4),
+        ("v_a", 47, 3),
+        ("w_a", 50, 3),
+        ("a_a", 53, 3),
+        ("al_a", 56, 3),
+        ("p_r", 59, 3),
+        ("q_r", 62, 4),
+        ("v_r", 66, 3),
+        ("w_r", 69, 3),
+        ("a_r", 72, 3),
+        ("al_r", 75, 3),
+        ("W_a", 78, 6),
+        ("x", 84, 1),
+    )
+}
 assert SL["x"].stop == len(REAL_INPUTS)
 
 
 @dataclass
 class Run:
     """Logs of one co-simulation (rows per 1 ms step, at t_k)."""
+
     label: str
     scene: ph.Scene
     t: np.ndarray
     x: np.ndarray
-    q: np.ndarray          # (N, 14) arm 1 then arm 2
+    q: np.ndarray  # (N, 14) arm 1 then arm 2
     qd: np.ndarray
-    tau: np.ndarray        # (N, 14) applied (FMU output, clamped by the FMU)
-    K: np.ndarray          # (N, 12) abs then rel
-    sigma: np.ndarray      # (N, 12) online estimate
-    e: np.ndarray          # (N, 12)
-    w_a: np.ndarray        # (N,)
-    w1: np.ndarray         # (N, 6) wrench on the peg, world, about arm 1's flange
-    axis: np.ndarray       # (N, 3) unit vector into the bore
+    tau: np.ndarray  # (N, 14) applied (FMU output, clamped by the FMU)
+    K: np.ndarray  # (N, 12) abs then rel
+    sigma: np.ndarray  # (N, 12) online estimate
+    e: np.ndarray  # (N, 12)
+    w_a: np.ndarray  # (N,)
+    w1: np.ndarray  # (N, 6) wrench on the peg, world, about arm 1's flange
+    axis: np.ndarray  # (N, 3) unit vector into the bore
     depth: np.ndarray
-    lateral: np.ndarray    # peg tip distance from the tube axis
+    lateral: np.ndarray  # peg tip distance from the tube axis
     coords_pa: np.ndarray  # actual p_a
     nominal_pa: np.ndarray
     fixture_f: np.ndarray  # (N, 3) contact force of the fixture on the tube
-    op_force: np.ndarray   # (N, 3) operator force on arm 1 (arm 2 gets its opposite)
+    op_force: np.ndarray  # (N, 3) operator force on arm 1 (arm 2 gets its opposite)
     tau_limit: np.ndarray
     saturation_episodes: int
     warnings: int
@@ -308,10 +367,21 @@ def _fixture_force(m, d, tube_body: int, fixture_body: int) -> np.ndarray:
     return f
 
 
-def simulate(scene: ph.Scene, plan: Plan, adapt: bool, estimate: bool, profile: Path | None = None,
-             label: str = "", params: dict | None = None, init: ph.InitialConfiguration | None = None,
-             progress: bool = True, params_phase2: dict | None = None, hold: bool = False,
-             payload: bool = True, wrench_tau: float | None = None) -> Run:
+def simulate(
+    scene: ph.Scene,
+    plan: Plan,
+    adapt: bool,
+    estimate: bool,
+    profile: Path | None = None,
+    label: str = "",
+    params: dict | None = None,
+    init: ph.InitialConfiguration | None = None,
+    progress: bool = True,
+    params_phase2: dict | None = None,
+    hold: bool = False,
+    payload: bool = True,
+    wrench_tau: float | None = None,
+) -> Run:
     """One co-simulation. hold=True: the nominal stays at the start pose (no motion). payload=False: the
     tools are not given to the FMU (its nominal model lacks them; reproduction of the old drift).
     wrench_tau: the wrenches fed to the FMU are first-order low-passed with this time constant (ph.lowpass's
@@ -332,20 +402,40 @@ def simulate(scene: ph.Scene, plan: Plan, adapt: bool, estimate: bool, profile: 
     steps = int(round(plan.t_end / h))
     fmu = OpenFmu(paths.fmu_file("BimanualImpedance"), instance_name=label or "bimanual")
     try:
-        fmu.initialize(0.0, None, fmu_params(profile if adapt else None, payload_params(m) if payload else None,
-                                             **(params or {})))
+        fmu.initialize(
+            0.0, None, fmu_params(profile if adapt else None, payload_params(m) if payload else None, **(params or {}))
+        )
         f = fmu.fmu
         by_name = {v.name: v for v in fmu.md.modelVariables}
-        f.setBoolean([by_name["adapt_stiffness"].valueReference, by_name["estimate_stiffness"].valueReference],
-                     [bool(adapt), bool(estimate)])
+        f.setBoolean(
+            [by_name["adapt_stiffness"].valueReference, by_name["estimate_stiffness"].valueReference],
+            [bool(adapt), bool(estimate)],
+        )
         inp, out = fmu.port(REAL_INPUTS), fmu.port(OUTPUTS)
         u = inp.values
         u[SL["q_a"]], u[SL["q_r"]] = nom.q_a, nom.q_r
         u[SL["w_a"]] = u[SL["al_a"]] = u[SL["w_r"]] = u[SL["al_r"]] = 0.0
-        logs = {k: np.zeros((steps, n)) for k, n in (("q", 14), ("qd", 14), ("tau", 14), ("K", 12), ("sigma", 12),
-                                                     ("e", 12), ("w1", 6), ("axis", 3), ("pa", 3), ("pa_n", 3),
-                                                     ("ffix", 3), ("op", 3), ("w2", 6), ("mouth", 3),
-                                                     ("w1_fed", 6), ("w2_fed", 6))}
+        logs = {
+            k: np.zeros((steps, n))
+            for k, n in (
+                ("q", 14),
+                ("qd", 14),
+                ("tau", 14),
+                ("K", 12),
+                ("sigma", 12),
+                ("e", 12),
+                ("w1", 6),
+                ("axis", 3),
+                ("pa", 3),
+                ("pa_n", 3),
+                ("ffix", 3),
+                ("op", 3),
+                ("w2", 6),
+                ("mouth", 3),
+                ("w1_fed", 6),
+                ("w2_fed", 6),
+            )
+        }
         t_log = np.arange(steps) * h
         w_a_log, depth, lat = np.zeros(steps), np.zeros(steps), np.zeros(steps)
         w1 = w2 = np.zeros(6)
@@ -439,14 +529,48 @@ def simulate(scene: ph.Scene, plan: Plan, adapt: bool, estimate: bool, profile: 
         fmu.abort()
         raise
     fmu.close()
-    return Run(label, scene, t_log, phase(t_log), logs["q"], logs["qd"], logs["tau"], logs["K"], logs["sigma"],
-               logs["e"], w_a_log, logs["w1"], logs["axis"], depth, lat, logs["pa"], logs["pa_n"], logs["ffix"],
-               logs["op"], tau_limit, int(sat), sum(int(w.number) for w in d.warning), badqacc(d), dostep_warn, wall,
-               w2=logs["w2"], extra={"mouth": logs["mouth"], "w1_fed": logs["w1_fed"], "w2_fed": logs["w2_fed"],
-                                     "wrench_tau": wrench_tau,
-                                     "reanchor": None if anchor is None else {
-                                         "t0_s": anchor.t0, "T_s": anchor.T, "dp_mm": (1e3 * anchor.dp).tolist(),
-                                         "phi_rad": anchor.phi.tolist()}})
+    return Run(
+        label,
+        scene,
+        t_log,
+        phase(t_log),
+        logs["q"],
+        logs["qd"],
+        logs["tau"],
+        logs["K"],
+        logs["sigma"],
+        logs["e"],
+        w_a_log,
+        logs["w1"],
+        logs["axis"],
+        depth,
+        lat,
+        logs["pa"],
+        logs["pa_n"],
+        logs["ffix"],
+        logs["op"],
+        tau_limit,
+        int(sat),
+        sum(int(w.number) for w in d.warning),
+        badqacc(d),
+        dostep_warn,
+        wall,
+        w2=logs["w2"],
+        extra={
+            "mouth": logs["mouth"],
+            "w1_fed": logs["w1_fed"],
+            "w2_fed": logs["w2_fed"],
+            "wrench_tau": wrench_tau,
+            "reanchor": None
+            if anchor is None
+            else {
+                "t0_s": anchor.t0,
+                "T_s": anchor.T,
+                "dp_mm": (1e3 * anchor.dp).tolist(),
+                "phi_rad": anchor.phi.tolist(),
+            },
+        },
+    )
 
 
 # ---------------------------------------------------------------- controller configuration
@@ -505,8 +629,9 @@ FINDINGS = [
 ]
 
 
-def reproduce_hold_drift(cases=((2.0, 0.05, True), (10.0, 1.0, True), (2.0, 0.05, False), (10.0, 1.0, False)),
-                         t_end: float = 1.0) -> list[dict]:
+def reproduce_hold_drift(
+    cases=((2.0, 0.05, True), (10.0, 1.0, True), (2.0, 0.05, False), (10.0, 1.0, False)), t_end: float = 1.0
+) -> list[dict]:
     """Hold drift (FINDINGS[0]): both arms hold the scene's start pose (nominal = actual at t = 0, zero
     velocity), no contact, W_a = 1, K = kappa; with and without the tool payloads given to the FMU. Returns
     the max |task error| per case."""
@@ -515,16 +640,33 @@ def reproduce_hold_drift(cases=((2.0, 0.05, True), (10.0, 1.0, True), (2.0, 0.05
     out = []
     for m_t, m_r, payload in cases:
         plan = Plan(w_a_insertion=1.0, absolute_phase=False, t_end=t_end)
-        r = simulate(scene, plan, adapt=False, estimate=False, init=init, label=f"hold_{m_t}", progress=False,
-                     params={"mass[1]": m_t, "mass[2]": m_r}, hold=True, payload=payload)
-        out.append({"mass": [m_t, m_r], "payload": payload, "max_rel_pos_err_mm": 1e3 * float(np.abs(r.e[:, 6:9]).max()),
-                    "max_rel_rot_err_rad": float(np.abs(r.e[:, 9:12]).max()),
-                    "max_abs_pos_err_mm": 1e3 * float(np.abs(r.e[:, 0:3]).max()),
-                    "max_abs_rot_err_rad": float(np.abs(r.e[:, 3:6]).max())})
+        r = simulate(
+            scene,
+            plan,
+            adapt=False,
+            estimate=False,
+            init=init,
+            label=f"hold_{m_t}",
+            progress=False,
+            params={"mass[1]": m_t, "mass[2]": m_r},
+            hold=True,
+            payload=payload,
+        )
+        out.append(
+            {
+                "mass": [m_t, m_r],
+                "payload": payload,
+                "max_rel_pos_err_mm": 1e3 * float(np.abs(r.e[:, 6:9]).max()),
+                "max_rel_rot_err_rad": float(np.abs(r.e[:, 9:12]).max()),
+                "max_abs_pos_err_mm": 1e3 * float(np.abs(r.e[:, 0:3]).max()),
+                "max_abs_rot_err_rad": float(np.abs(r.e[:, 3:6]).max()),
+            }
+        )
     return out
 
 
 # ---------------------------------------------------------------- refinement, profile, metrics
+
 
 def contact_latched(run: Run, on: float | None = None, off: float | None = None) -> np.ndarray:
     """(N, 2) [absolute, relative] contact flags of the FMU's §E.4 estimator, reconstructed from the wrenches
@@ -592,10 +734,10 @@ def metrics(run: Run) -> dict:
     s, h = run.scene, run.h
     along, lat = run.forces()
     t = run.t
-    ins = t < T_INS + T_HOLD1                       # the relative phase (insertion + hold)
+    ins = t < T_INS + T_HOLD1  # the relative phase (insertion + hold)
     hold = (t >= T_INS + 0.2) & (t < Plan().t_switch0 - SWITCH_WINDOW[0])  # steady window: after the
     #                                                 insertion motion, before the W_a switch
-    inside = ins & (run.depth > s.chamfer_depth)    # peg in the straight bore
+    inside = ins & (run.depth > s.chamfer_depth)  # peg in the straight bore
     target = s.insertion_depth
     reached = np.where(run.depth >= COMPLETION * target)[0]
     tau_ratio = np.abs(run.tau) / run.tau_limit
@@ -618,7 +760,8 @@ def metrics(run: Run) -> dict:
         "K_along_inside_mean": float(k_rel[inside][:, 2].mean()) if inside.any() else None,
         "max_tau_over_limit": float(tau_ratio.max()),
         "saturation_episodes": run.saturation_episodes,
-        "badqacc": run.badqacc, "mujoco_warnings": run.warnings,
+        "badqacc": run.badqacc,
+        "mujoco_warnings": run.warnings,
         "finite": bool(np.all(np.isfinite(run.tau)) and np.all(np.isfinite(run.q))),
         "fixture_force_final_N": float(np.linalg.norm(run.fixture_f[-300:].mean(axis=0))),
         "abs_pos_error_final_mm": (1e3 * (run.coords_pa[-1] - run.nominal_pa[-1])).tolist(),
@@ -639,11 +782,17 @@ REFINE_W_A = 1.0
 # 7-9e3 N/m at every alpha_s tried (0.995-0.9995); filtered it is ~600. alpha_s 0.999 rather than 0.995 because
 # of the adapted insertion at 1 mm (t95 2.53 s vs 3.37 s: a snag at the tube's wall/chamfer seam).
 REFINE_ALPHA_S = 0.999
-REFINE_WRENCH_TAU = 0.010    # s, low-pass of the wrenches fed to the FMU in the refinement pass (None: raw)
-SIGMA_STUDY_SETTINGS = ((0.995, None), (0.999, None), (0.9995, None), (0.995, 0.010), (0.999, 0.010),
-                        (0.9995, 0.010))  # (alpha_s, wrench_tau); the first = the previous setting
-SIGMA_ALONG_FACTOR_MIN = 30.0   # asserted: Σ across > this x Σ along (measured 90-100 at 0.5-3 mm)
-K_ALONG_MIN = 600.0             # N/m, asserted: adapted K along the bore, mean in the insertion segment (770-810)
+REFINE_WRENCH_TAU = 0.010  # s, low-pass of the wrenches fed to the FMU in the refinement pass (None: raw)
+SIGMA_STUDY_SETTINGS = (
+    (0.995, None),
+    (0.999, None),
+    (0.9995, None),
+    (0.995, 0.010),
+    (0.999, 0.010),
+    (0.9995, 0.010),
+)  # (alpha_s, wrench_tau); the first = the previous setting
+SIGMA_ALONG_FACTOR_MIN = 30.0  # asserted: Σ across > this x Σ along (measured 90-100 at 0.5-3 mm)
+K_ALONG_MIN = 600.0  # N/m, asserted: adapted K along the bore, mean in the insertion segment (770-810)
 
 
 def in_bore(run: Run) -> bool:
@@ -656,24 +805,46 @@ def in_bore(run: Run) -> bool:
     return bool(not inside.any() or run.lateral[inside].max() < limit)
 
 
-def refinement(scene: ph.Scene, init, work: Path, operator: bool | str = True, alpha_s: float | None = None,
-               wrench_tau: float | None | str = "default") -> tuple[Run, Path]:
+def refinement(
+    scene: ph.Scene,
+    init,
+    work: Path,
+    operator: bool | str = True,
+    alpha_s: float | None = None,
+    wrench_tau: float | None | str = "default",
+) -> tuple[Run, Path]:
     """The refinement pass (module docstring) with the estimator's forgetting factor alpha_s (default
     REFINE_ALPHA_S) and the wrenches fed to the FMU low-passed with wrench_tau (default REFINE_WRENCH_TAU;
     None = raw); then the profile encoding."""
     alpha_s = REFINE_ALPHA_S if alpha_s is None else alpha_s
     wrench_tau = REFINE_WRENCH_TAU if wrench_tau == "default" else wrench_tau
-    run = simulate(scene, Plan(operator=operator, w_a_insertion=REFINE_W_A), adapt=False, estimate=True, init=init,
-                   label=f"refine_{1e3 * scene.misalignment:g}mm", params={**PARAMS_INSERTION, "alpha_s": alpha_s},
-                   params_phase2=PARAMS_ABSOLUTE, wrench_tau=wrench_tau)
+    run = simulate(
+        scene,
+        Plan(operator=operator, w_a_insertion=REFINE_W_A),
+        adapt=False,
+        estimate=True,
+        init=init,
+        label=f"refine_{1e3 * scene.misalignment:g}mm",
+        params={**PARAMS_INSERTION, "alpha_s": alpha_s},
+        params_phase2=PARAMS_ABSOLUTE,
+        wrench_tau=wrench_tau,
+    )
     run.extra["alpha_s"] = alpha_s
     return run, encode_profile(run, work)
 
 
 def execute(scene: ph.Scene, init, adapt: bool, profile: Path | None, plan: Plan | None = None) -> Run:
-    return simulate(scene, plan or Plan(), adapt=adapt, estimate=False, profile=profile, init=init,
-                    label=f"{'adapted' if adapt else 'fixed'}_{1e3 * scene.misalignment:g}mm",
-                    params=PARAMS_INSERTION, params_phase2=PARAMS_ABSOLUTE)
+    return simulate(
+        scene,
+        plan or Plan(),
+        adapt=adapt,
+        estimate=False,
+        profile=profile,
+        init=init,
+        label=f"{'adapted' if adapt else 'fixed'}_{1e3 * scene.misalignment:g}mm",
+        params=PARAMS_INSERTION,
+        params_phase2=PARAMS_ABSOLUTE,
+    )
 
 
 def sigma_study(case: dict, work: Path, settings=SIGMA_STUDY_SETTINGS) -> list[dict]:
@@ -693,15 +864,27 @@ def sigma_study(case: dict, work: Path, settings=SIGMA_STUDY_SETTINGS) -> list[d
             ref, prof = refinement(scene, init, wd, alpha_s=alpha_s, wrench_tau=tau)
             sg, mr = sigma_summary(prof, ref), metrics(ref)
             ma = metrics(execute(scene, init, True, prof))
-        out.append({"misalignment_mm": 1e3 * scene.misalignment, "alpha_s": alpha_s, "wrench_tau_s": tau,
-                    "default": (alpha_s, tau) == (REFINE_ALPHA_S, REFINE_WRENCH_TAU),
-                    "sigma_across_mean": sg["sigma_across_mean"], "sigma_along_mean": sg["sigma_along_mean"],
-                    "across_over_along": sg["sigma_across_mean"] / max(sg["sigma_along_mean"], 1e-9),
-                    "t95_s": ma["insertion_time_s"], "t95_fixed_s": mf["insertion_time_s"], "completed": ma["completed"],
-                    "lateral_steady_N": ma["lateral_force_steady_N"], "lateral_steady_fixed_N": mf["lateral_force_steady_N"],
-                    "lateral_peak_N": ma["lateral_force_peak_N"], "K_across_inside_mean": ma["K_across_inside_mean"],
-                    "K_along_inside_mean": ma["K_along_inside_mean"], "saturation_episodes": ma["saturation_episodes"],
-                    "refinement_completed": mr["completed"]})
+        out.append(
+            {
+                "misalignment_mm": 1e3 * scene.misalignment,
+                "alpha_s": alpha_s,
+                "wrench_tau_s": tau,
+                "default": (alpha_s, tau) == (REFINE_ALPHA_S, REFINE_WRENCH_TAU),
+                "sigma_across_mean": sg["sigma_across_mean"],
+                "sigma_along_mean": sg["sigma_along_mean"],
+                "across_over_along": sg["sigma_across_mean"] / max(sg["sigma_along_mean"], 1e-9),
+                "t95_s": ma["insertion_time_s"],
+                "t95_fixed_s": mf["insertion_time_s"],
+                "completed": ma["completed"],
+                "lateral_steady_N": ma["lateral_force_steady_N"],
+                "lateral_steady_fixed_N": mf["lateral_force_steady_N"],
+                "lateral_peak_N": ma["lateral_force_peak_N"],
+                "K_across_inside_mean": ma["K_across_inside_mean"],
+                "K_along_inside_mean": ma["K_along_inside_mean"],
+                "saturation_episodes": ma["saturation_episodes"],
+                "refinement_completed": mr["completed"],
+            }
+        )
     return out
 
 
@@ -712,14 +895,19 @@ def sigma_summary(profile: Path, refine: Run) -> dict:
     seg = (refine.depth > s.chamfer_depth + OP_DEPTH_MARGIN) & (refine.t <= T_INS)
     xs = refine.x[seg]
     sg = profile_eval(profile, xs)
-    return {"phase_range": [float(xs.min()), float(xs.max())] if len(xs) else None,
-            "sigma_across_mean": float(sg[:, 6:8].mean()), "sigma_across_min": float(sg[:, 6:8].min()),
-            "sigma_along_mean": float(sg[:, 8].mean()), "sigma_along_max": float(sg[:, 8].max()),
-            "recorded_across_mean": float(refine.sigma[seg][:, 6:8].mean()),
-            "recorded_along_mean": float(refine.sigma[seg][:, 8].mean())}
+    return {
+        "phase_range": [float(xs.min()), float(xs.max())] if len(xs) else None,
+        "sigma_across_mean": float(sg[:, 6:8].mean()),
+        "sigma_across_min": float(sg[:, 6:8].min()),
+        "sigma_along_mean": float(sg[:, 8].mean()),
+        "sigma_along_max": float(sg[:, 8].max()),
+        "recorded_across_mean": float(refine.sigma[seg][:, 6:8].mean()),
+        "recorded_along_mean": float(refine.sigma[seg][:, 8].mean()),
+    }
 
 
 # ---------------------------------------------------------------- figures and main
+
 
 def fig_lateral(cases: dict, path: Path) -> Path:
     plt = figures.plt
@@ -759,8 +947,10 @@ def fig_sigma(profile: Path, refine: Run, path: Path) -> Path:
         a.legend(fontsize=7)
         for tt in (T_INS, T_INS + T_HOLD1):
             a.axvline(phase(tt), color="0.5", lw=0.8, ls="--")
-    axes[0].set_title(f"Encoded Σ(x) (thick) and the refinement-pass estimate (thin), misalignment "
-                      f"{1e3 * refine.scene.misalignment:g} mm; time runs right to left")
+    axes[0].set_title(
+        f"Encoded Σ(x) (thick) and the refinement-pass estimate (thin), misalignment "
+        f"{1e3 * refine.scene.misalignment:g} mm; time runs right to left"
+    )
     axes[1].set_xlabel("phase x")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
@@ -811,7 +1001,9 @@ def fig_depth(cases: dict, path: Path) -> Path:
     fig, ax = plt.subplots(figsize=(9, 4))
     for i, (mis, c) in enumerate(cases.items()):
         ax.plot(c["fixed"].t, 1e3 * c["fixed"].depth, f"C{i}", lw=1, ls="--")
-        ax.plot(c["adapted"].t, 1e3 * c["adapted"].depth, f"C{i}", lw=1, label=f"{mis:g} mm (solid adapted, dashed fixed)")
+        ax.plot(
+            c["adapted"].t, 1e3 * c["adapted"].depth, f"C{i}", lw=1, label=f"{mis:g} mm (solid adapted, dashed fixed)"
+        )
     s = next(iter(cases.values()))["fixed"].scene
     ax.axhline(1e3 * COMPLETION * s.insertion_depth, color="k", lw=0.6)
     ax.set_ylabel("insertion depth [mm]")
@@ -841,10 +1033,14 @@ def placement_metrics(run: Run) -> dict:
     mid = run.extra["mouth"] + 0.5 * s.tube_length * run.axis
     err = mid[-300:].mean(axis=0) - ph.fixture_seat(s)
     ff = np.linalg.norm(ph.lowpass(run.fixture_f, TAU_F, h), axis=1)
-    return {"seat_error_mm": (1e3 * err).tolist(), "seat_error_norm_mm": 1e3 * float(np.linalg.norm(err)),
-            "seat_error_cross_mm": 1e3 * float(np.hypot(err[0], err[2])),
-            "fixture_force_peak_filtered_N": float(ff.max()), "fixture_force_final_N": float(ff[-300:].mean()),
-            "placement_max_abs_qd": float(np.abs(run.qd[run.t >= Plan().t_low0]).max())}
+    return {
+        "seat_error_mm": (1e3 * err).tolist(),
+        "seat_error_norm_mm": 1e3 * float(np.linalg.norm(err)),
+        "seat_error_cross_mm": 1e3 * float(np.hypot(err[0], err[2])),
+        "fixture_force_peak_filtered_N": float(ff.max()),
+        "fixture_force_final_N": float(ff[-300:].mean()),
+        "placement_max_abs_qd": float(np.abs(run.qd[run.t >= Plan().t_low0]).max()),
+    }
 
 
 def _joint_motion(run: Run, w: np.ndarray) -> dict:
@@ -852,10 +1048,14 @@ def _joint_motion(run: Run, w: np.ndarray) -> dict:
     qdd = np.vstack([np.zeros((1, 14)), np.diff(run.qd, axis=0) / h])
     qdd_f = ph.lowpass(qdd, TAU_F, h)
     jerk = np.vstack([np.zeros((1, 14)), np.diff(qdd_f, axis=0) / h])
-    return {"window_s": [float(run.t[w][0]), float(run.t[w][-1])],
-            "max_abs_qd": float(np.abs(run.qd[w]).max()), "max_abs_qdd_raw": float(np.abs(qdd[w]).max()),
-            "max_abs_qdd_filtered": float(np.abs(qdd_f[w]).max()), "max_abs_jerk_filtered": float(np.abs(jerk[w]).max()),
-            "max_tau_over_limit": float((np.abs(run.tau[w]) / run.tau_limit).max())}
+    return {
+        "window_s": [float(run.t[w][0]), float(run.t[w][-1])],
+        "max_abs_qd": float(np.abs(run.qd[w]).max()),
+        "max_abs_qdd_raw": float(np.abs(qdd[w]).max()),
+        "max_abs_qdd_filtered": float(np.abs(qdd_f[w]).max()),
+        "max_abs_jerk_filtered": float(np.abs(jerk[w]).max()),
+        "max_tau_over_limit": float((np.abs(run.tau[w]) / run.tau_limit).max()),
+    }
 
 
 def switch_metrics(run: Run, plan: Plan) -> dict:
@@ -867,24 +1067,34 @@ def switch_metrics(run: Run, plan: Plan) -> dict:
     T_REANCHOR), the same window for every variant (the blend reaches into the lowering); plus the fixture placement outcome (placement_metrics)."""
     w = switch_window(plan, run.t)
     k0 = int(np.argmax(run.t >= plan.t_anchor - 0.5 * run.h))
-    wb = ((run.t >= plan.t_switch0 - SWITCH_WINDOW[0])
-          & (run.t < plan.t_switch0 + 0.5 * T_SWITCH + T_REANCHOR + SWITCH_WINDOW[1]))  # same for every variant
-    return {"switch": plan.switch, "T_switch_s": T_SWITCH if plan.switch == "smooth" else 0.0,
-            "reanchor_s": plan.reanchor_s if plan.reanchors else 0.0, "reanchor": run.extra.get("reanchor"),
-            **_joint_motion(run, w),
-            "abs_pos_error_at_switch_mm": 1e3 * float(np.linalg.norm(run.e[k0, 0:3])),
-            "abs_rot_error_at_switch_rad": float(np.linalg.norm(run.e[k0, 3:6])),
-            "abs_pos_error_max_after_switch_mm": 1e3 * float(np.linalg.norm(run.e[w & (run.t >= run.t[k0]), 0:3],
-                                                                             axis=1).max()),
-            "blend_window": _joint_motion(run, wb), "placement": placement_metrics(run)}
+    wb = (run.t >= plan.t_switch0 - SWITCH_WINDOW[0]) & (
+        run.t < plan.t_switch0 + 0.5 * T_SWITCH + T_REANCHOR + SWITCH_WINDOW[1]
+    )  # same for every variant
+    return {
+        "switch": plan.switch,
+        "T_switch_s": T_SWITCH if plan.switch == "smooth" else 0.0,
+        "reanchor_s": plan.reanchor_s if plan.reanchors else 0.0,
+        "reanchor": run.extra.get("reanchor"),
+        **_joint_motion(run, w),
+        "abs_pos_error_at_switch_mm": 1e3 * float(np.linalg.norm(run.e[k0, 0:3])),
+        "abs_rot_error_at_switch_rad": float(np.linalg.norm(run.e[k0, 3:6])),
+        "abs_pos_error_max_after_switch_mm": 1e3
+        * float(np.linalg.norm(run.e[w & (run.t >= run.t[k0]), 0:3], axis=1).max()),
+        "blend_window": _joint_motion(run, wb),
+        "placement": placement_metrics(run),
+    }
 
 
-SWITCH_VARIANTS = {"step": Plan(switch="step", reanchor_s=0.0), "ramp": Plan(switch="smooth", reanchor_s=0.0),
-                   "ramp_reanchor": Plan(switch="smooth", reanchor_s=T_REANCHOR)}
+SWITCH_VARIANTS = {
+    "step": Plan(switch="step", reanchor_s=0.0),
+    "ramp": Plan(switch="smooth", reanchor_s=0.0),
+    "ramp_reanchor": Plan(switch="smooth", reanchor_s=T_REANCHOR),
+}
 
 
-def switch_comparison(scene: ph.Scene, init, profile: Path | None, adapt: bool = True,
-                      variants=tuple(SWITCH_VARIANTS)) -> dict:
+def switch_comparison(
+    scene: ph.Scene, init, profile: Path | None, adapt: bool = True, variants=tuple(SWITCH_VARIANTS)
+) -> dict:
     """The same execution with an abrupt 0 -> 1 W_a step (at the ramp's midpoint), the raised-cosine ramp
     (T_SWITCH), and the ramp with the absolute reference re-anchored at its start and blended back over
     T_REANCHOR (Reanchor); returns the runs and their switch_metrics."""
@@ -896,8 +1106,11 @@ def switch_comparison(scene: ph.Scene, init, profile: Path | None, adapt: bool =
     return out
 
 
-SWITCH_STYLE = {"step": ("--", "step"), "ramp": (":", f"raised cosine {T_SWITCH:g} s"),
-                "ramp_reanchor": ("-", f"raised cosine + re-anchoring ({T_REANCHOR:g} s blend)")}
+SWITCH_STYLE = {
+    "step": ("--", "step"),
+    "ramp": (":", f"raised cosine {T_SWITCH:g} s"),
+    "ramp_reanchor": ("-", f"raised cosine + re-anchoring ({T_REANCHOR:g} s blend)"),
+}
 
 
 def fig_switch(cmp: dict, path: Path) -> Path:
@@ -911,16 +1124,27 @@ def fig_switch(cmp: dict, path: Path) -> Path:
         w = (r.t >= plan.t_switch0 - 0.3) & (r.t < plan.t_low0 + 0.6)
         ax[0].plot(r.t[w], r.w_a[w], "k", ls=ls, lw=1, label=f"W_a, {lab}")
         for j in range(7):
-            ax[1].plot(r.t[w], r.qd[w, j], f"C{j}", ls=ls, lw=0.9, label=f"j{j + 1}" if name == "ramp_reanchor" else None)
+            ax[1].plot(
+                r.t[w], r.qd[w, j], f"C{j}", ls=ls, lw=0.9, label=f"j{j + 1}" if name == "ramp_reanchor" else None
+            )
             ax[2].plot(r.t[w], r.qd[w, 7 + j], f"C{j}", ls=ls, lw=0.9)
         qdd_f = ph.lowpass(np.vstack([np.zeros((1, 14)), np.diff(r.qd, axis=0) / r.h]), TAU_F, r.h)
         m = c["metrics"]
-        ax[3].plot(r.t[w], np.abs(qdd_f[w]).max(axis=1), "k", ls=ls, lw=1,
-                   label=f"{lab}: max {m['max_abs_qdd_filtered']:.3g} rad/s2, |qd| {m['max_abs_qd']:.2g} rad/s")
+        ax[3].plot(
+            r.t[w],
+            np.abs(qdd_f[w]).max(axis=1),
+            "k",
+            ls=ls,
+            lw=1,
+            label=f"{lab}: max {m['max_abs_qdd_filtered']:.3g} rad/s2, |qd| {m['max_abs_qd']:.2g} rad/s",
+        )
     ax[0].set_ylabel("W_a")
     ax[0].legend(fontsize=7)
-    ax[0].set_title("W_a 0 -> 1 before the absolute phase (adapted, 1 mm): step (dashed), raised cosine (dotted),\n"
-                    "raised cosine + absolute reference re-anchored to the actual pose (solid)", fontsize=8)
+    ax[0].set_title(
+        "W_a 0 -> 1 before the absolute phase (adapted, 1 mm): step (dashed), raised cosine (dotted),\n"
+        "raised cosine + absolute reference re-anchored to the actual pose (solid)",
+        fontsize=8,
+    )
     ax[1].set_ylabel("arm 1 qd [rad/s]")
     ax[2].set_ylabel("arm 2 qd [rad/s]")
     ax[1].legend(ncol=7, fontsize=7)
@@ -942,13 +1166,27 @@ def w_a_zero_diagnostic(scene: ph.Scene, t_end: float = 2.0) -> list[dict]:
     pose moves with the FMU's default joint-limit gain and with k_jl = 0."""
     out = []
     for k_jl in (0.5, 0.0):
-        wz = simulate(scene, Plan(w_a_insertion=0.0, t_switch0=1e9, absolute_phase=False, t_end=t_end), adapt=False,
-                      estimate=False, label="w_a_zero", progress=False, params={**PARAMS_INSERTION, "k_jl": k_jl}, hold=True)
-        out.append({"k_jl": k_jl, "t_end_s": t_end,
-                    "max_abs_position_drift_mm": (1e3 * np.abs(wz.coords_pa - wz.nominal_pa).max(axis=0)).tolist(),
-                    "max_rel_pos_err_mm": 1e3 * float(np.abs(wz.e[:, 6:9]).max()),
-                    "max_abs_qd": float(np.abs(wz.qd).max()), "saturation_episodes": wz.saturation_episodes,
-                    "badqacc": wz.badqacc})
+        wz = simulate(
+            scene,
+            Plan(w_a_insertion=0.0, t_switch0=1e9, absolute_phase=False, t_end=t_end),
+            adapt=False,
+            estimate=False,
+            label="w_a_zero",
+            progress=False,
+            params={**PARAMS_INSERTION, "k_jl": k_jl},
+            hold=True,
+        )
+        out.append(
+            {
+                "k_jl": k_jl,
+                "t_end_s": t_end,
+                "max_abs_position_drift_mm": (1e3 * np.abs(wz.coords_pa - wz.nominal_pa).max(axis=0)).tolist(),
+                "max_rel_pos_err_mm": 1e3 * float(np.abs(wz.e[:, 6:9]).max()),
+                "max_abs_qd": float(np.abs(wz.qd).max()),
+                "saturation_episodes": wz.saturation_episodes,
+                "badqacc": wz.badqacc,
+            }
+        )
     return out
 
 
@@ -960,23 +1198,65 @@ def run_case(mis_mm: float, work: Path) -> dict:
     refine, profile = refinement(scene, init, wd)
     fixed = execute(scene, init, False, None)
     adapted = execute(scene, init, True, profile)
-    return {"scene": scene, "refine": refine, "profile": profile, "fixed": fixed, "adapted": adapted,
-            "sigma": sigma_summary(profile, refine)}
+    return {
+        "scene": scene,
+        "refine": refine,
+        "profile": profile,
+        "fixed": fixed,
+        "adapted": adapted,
+        "sigma": sigma_summary(profile, refine),
+    }
 
 
 def summarize(cases: dict) -> dict:
-    rows, per = [["misalignment mm", "mode", "lat peak N", "lat steady N", "t95 s", "depth mm", "K across", "K along",
-                  "Σ across", "Σ along", "max tau/lim", "K across hold", "sat episodes"]], {}
+    rows, per = (
+        [
+            [
+                "misalignment mm",
+                "mode",
+                "lat peak N",
+                "lat steady N",
+                "t95 s",
+                "depth mm",
+                "K across",
+                "K along",
+                "Σ across",
+                "Σ along",
+                "max tau/lim",
+                "K across hold",
+                "sat episodes",
+            ]
+        ],
+        {},
+    )
     for mis, c in cases.items():
         mf, ma = metrics(c["fixed"]), metrics(c["adapted"])
-        per[f"{mis:g}mm"] = {"fixed": mf, "adapted": ma, "refinement": metrics(c["refine"]), "sigma_profile": c["sigma"],
-                             "lateral_steady_reduction_factor": mf["lateral_force_steady_N"] / max(ma["lateral_force_steady_N"], 1e-9),
-                             "lateral_peak_reduction_factor": mf["lateral_force_peak_N"] / max(ma["lateral_force_peak_N"], 1e-9)}
+        per[f"{mis:g}mm"] = {
+            "fixed": mf,
+            "adapted": ma,
+            "refinement": metrics(c["refine"]),
+            "sigma_profile": c["sigma"],
+            "lateral_steady_reduction_factor": mf["lateral_force_steady_N"] / max(ma["lateral_force_steady_N"], 1e-9),
+            "lateral_peak_reduction_factor": mf["lateral_force_peak_N"] / max(ma["lateral_force_peak_N"], 1e-9),
+        }
         for mode, mm in (("fixed", mf), ("adapted", ma)):
-            rows.append([mis, mode, mm["lateral_force_peak_N"], mm["lateral_force_steady_N"], mm["insertion_time_s"],
-                         mm["depth_end_insertion_mm"], mm["K_across_inside_mean"], mm["K_along_inside_mean"],
-                         c["sigma"]["sigma_across_mean"], c["sigma"]["sigma_along_mean"], mm["max_tau_over_limit"],
-                         mm["K_across_hold_mean"], mm["saturation_episodes"]])
+            rows.append(
+                [
+                    mis,
+                    mode,
+                    mm["lateral_force_peak_N"],
+                    mm["lateral_force_steady_N"],
+                    mm["insertion_time_s"],
+                    mm["depth_end_insertion_mm"],
+                    mm["K_across_inside_mean"],
+                    mm["K_along_inside_mean"],
+                    c["sigma"]["sigma_across_mean"],
+                    c["sigma"]["sigma_along_mean"],
+                    mm["max_tau_over_limit"],
+                    mm["K_across_hold_mean"],
+                    mm["saturation_episodes"],
+                ]
+            )
     return {"cases": per, "table": rows}
 
 
@@ -996,13 +1276,18 @@ def main(argv: list[str] | None = None) -> int:
                 (out_dir / f"sigma_profile_{mis:g}mm.json").write_text(Path(cases[mis][p]).read_text())
         res = summarize(cases)
         first = next(iter(cases.values()))
-        figs = [fig_lateral(cases, out_dir / "lateral_force.png").name,
-                fig_sigma(first["profile"], first["refine"], out_dir / "sigma_profile.png").name,
-                fig_k(first["adapted"], out_dir / "stiffness_in_use.png").name,
-                fig_qd(first["adapted"], out_dir / "joint_velocities.png").name,
-                fig_depth(cases, out_dir / "insertion_depth.png").name]
-        print(f"[{NAME}] W_a switch: step, raised cosine over {T_SWITCH:g} s, + re-anchoring over {T_REANCHOR:g} s "
-              "(adapted, 1 mm)", flush=True)
+        figs = [
+            fig_lateral(cases, out_dir / "lateral_force.png").name,
+            fig_sigma(first["profile"], first["refine"], out_dir / "sigma_profile.png").name,
+            fig_k(first["adapted"], out_dir / "stiffness_in_use.png").name,
+            fig_qd(first["adapted"], out_dir / "joint_velocities.png").name,
+            fig_depth(cases, out_dir / "insertion_depth.png").name,
+        ]
+        print(
+            f"[{NAME}] W_a switch: step, raised cosine over {T_SWITCH:g} s, + re-anchoring over {T_REANCHOR:g} s "
+            "(adapted, 1 mm)",
+            flush=True,
+        )
         c1 = cases.get(1.0) or first
         cmp = switch_comparison(c1["scene"], ph.initial_configuration(c1["scene"], STANDOFF), c1["profile"])
         res["w_a_switch"] = {k: v["metrics"] for k, v in cmp.items()}
@@ -1010,10 +1295,16 @@ def main(argv: list[str] | None = None) -> int:
         res["w_a_switch"]["default"] = "ramp_reanchor" if Plan().reanchors else "ramp"
         figs.append(fig_switch(cmp, out_dir / "w_a_switch.png").name)
         if not quick:
-            print(f"[{NAME}] Σ along the bore: refinement estimator settings (alpha_s, wrench filter) at 1 and 3 mm",
-                  flush=True)
-            res["sigma_study"] = [row for mis in (1.0, 3.0) if mis in cases
-                                  for row in sigma_study(cases[mis], Path(tmp) / f"study_{mis:g}mm")]
+            print(
+                f"[{NAME}] Σ along the bore: refinement estimator settings (alpha_s, wrench filter) at 1 and 3 mm",
+                flush=True,
+            )
+            res["sigma_study"] = [
+                row
+                for mis in (1.0, 3.0)
+                if mis in cases
+                for row in sigma_study(cases[mis], Path(tmp) / f"study_{mis:g}mm")
+            ]
     print(f"[{NAME}] W_a = 0 drift (diagnostic) and the hold drift", flush=True)
     s1 = ph.Scene(misalignment=0.001)
     res["w_a_zero"] = w_a_zero_diagnostic(s1)
@@ -1024,57 +1315,116 @@ def main(argv: list[str] | None = None) -> int:
     init1 = ph.initial_configuration(s1, STANDOFF)
     res["ik_joint_limit_margin_rad"] = [init1.ik[0].limit_margin, init1.ik[1].limit_margin]
     res["findings"] = FINDINGS
-    res["settings"] = {"standoff_m": STANDOFF, "T_ins_s": T_INS, "T_hold1_s": T_HOLD1, "T_low_s": T_LOW,
-                       "T_hold2_s": T_HOLD2, "phase": f"x = exp(-{ALPHA_X} t / {T_TASK})", "press_m": PRESS,
-                       "force_filter_s": TAU_F, "operator": {"force_N": OP_FORCE, "rev_per_s": OP_FREQ,
-                                                             "start": "depth > chamfer_depth + 2 mm",
-                                                             "applied_to": "arm1.link7 (not seen by the F/T sensor)"},
-                       "params_insertion": PARAMS_INSERTION, "params_absolute": PARAMS_ABSOLUTE,
-                       "kappa": [1000, 300], "K_min": [100, 30], "mass": [2.0, 0.05], "profile_basis": PROFILE_BASIS,
-                       "W_a": {"insertion": Plan().w_a_insertion, "refinement_pass": REFINE_W_A, "switch": "raised cosine",
-                               "T_switch_s": T_SWITCH, "t_switch0_s": Plan().t_switch0, "lowering_starts_s": Plan().t_low0,
-                               "reanchor_s": Plan().reanchor_s,
-                               "reanchor": "absolute reference set to the actual absolute pose at t_switch0, "
-                                           "offset decays by minimum jerk over reanchor_s (Reanchor)"},
-                       "refinement_estimator": {"alpha_s": REFINE_ALPHA_S, "wrench_filter_s": REFINE_WRENCH_TAU,
-                                                "wrench_filter": "first-order low-pass (ph.lowpass recursion) of "
-                                                                 "both wrenches fed to the FMU, refinement pass only"},
-                       "sigma_samples": "rows where an engaged coordinate set's estimator contact is not latched are "
-                                        "missing (sample_mask)",
-                       "controller_model": "rig_lwr2 + payloads (peg 0.3 kg on arm 1, tube 0.4 kg on arm 2) from the MuJoCo inertials"}
+    res["settings"] = {
+        "standoff_m": STANDOFF,
+        "T_ins_s": T_INS,
+        "T_hold1_s": T_HOLD1,
+        "T_low_s": T_LOW,
+        "T_hold2_s": T_HOLD2,
+        "phase": f"x = exp(-{ALPHA_X} t / {T_TASK})",
+        "press_m": PRESS,
+        "force_filter_s": TAU_F,
+        "operator": {
+            "force_N": OP_FORCE,
+            "rev_per_s": OP_FREQ,
+            "start": "depth > chamfer_depth + 2 mm",
+            "applied_to": "arm1.link7 (not seen by the F/T sensor)",
+        },
+        "params_insertion": PARAMS_INSERTION,
+        "params_absolute": PARAMS_ABSOLUTE,
+        "kappa": [1000, 300],
+        "K_min": [100, 30],
+        "mass": [2.0, 0.05],
+        "profile_basis": PROFILE_BASIS,
+        "W_a": {
+            "insertion": Plan().w_a_insertion,
+            "refinement_pass": REFINE_W_A,
+            "switch": "raised cosine",
+            "T_switch_s": T_SWITCH,
+            "t_switch0_s": Plan().t_switch0,
+            "lowering_starts_s": Plan().t_low0,
+            "reanchor_s": Plan().reanchor_s,
+            "reanchor": "absolute reference set to the actual absolute pose at t_switch0, "
+            "offset decays by minimum jerk over reanchor_s (Reanchor)",
+        },
+        "refinement_estimator": {
+            "alpha_s": REFINE_ALPHA_S,
+            "wrench_filter_s": REFINE_WRENCH_TAU,
+            "wrench_filter": "first-order low-pass (ph.lowpass recursion) of "
+            "both wrenches fed to the FMU, refinement pass only",
+        },
+        "sigma_samples": "rows where an engaged coordinate set's estimator contact is not latched are "
+        "missing (sample_mask)",
+        "controller_model": "rig_lwr2 + payloads (peg 0.3 kg on arm 1, tube 0.4 kg on arm 2) from the MuJoCo inertials",
+    }
     big = [k for k, v in res["cases"].items() if v["fixed"]["misalignment_mm"] >= 1.0]
-    res["lateral_steady_reduction_factor_min_ge_1mm"] = min(res["cases"][k]["lateral_steady_reduction_factor"] for k in big) if big else None
+    res["lateral_steady_reduction_factor_min_ge_1mm"] = (
+        min(res["cases"][k]["lateral_steady_reduction_factor"] for k in big) if big else None
+    )
     allc = [v[m] for v in res["cases"].values() for m in ("fixed", "adapted")]
     res["all_completed"] = all(c["completed"] for c in allc)
     res["badqacc_warnings"] = sum(c["badqacc"] for c in allc)
     res["max_tau_over_limit"] = max(c["max_tau_over_limit"] for c in allc)
-    res["sigma_across_gt_along"] = all(v["sigma_profile"]["sigma_across_mean"]
-                                       > SIGMA_ALONG_FACTOR_MIN * v["sigma_profile"]["sigma_along_mean"]
-                                       for v in res["cases"].values())
+    res["sigma_across_gt_along"] = all(
+        v["sigma_profile"]["sigma_across_mean"] > SIGMA_ALONG_FACTOR_MIN * v["sigma_profile"]["sigma_along_mean"]
+        for v in res["cases"].values()
+    )
     res["figures"] = figs
     res["wall_total_s"] = time.perf_counter() - wall0
     sw = res.get("w_a_switch")
-    res["switch_smoother"] = bool(sw and sw["ramp_reanchor"]["max_abs_qdd_filtered"] < sw["ramp"]["max_abs_qdd_filtered"]
-                                  < sw["step"]["max_abs_qdd_filtered"])
-    res["sigma_across_over_along_min"] = min(v["sigma_profile"]["sigma_across_mean"] / max(v["sigma_profile"]["sigma_along_mean"], 1e-9)
-                                             for v in res["cases"].values())
+    res["switch_smoother"] = bool(
+        sw
+        and sw["ramp_reanchor"]["max_abs_qdd_filtered"]
+        < sw["ramp"]["max_abs_qdd_filtered"]
+        < sw["step"]["max_abs_qdd_filtered"]
+    )
+    res["sigma_across_over_along_min"] = min(
+        v["sigma_profile"]["sigma_across_mean"] / max(v["sigma_profile"]["sigma_along_mean"], 1e-9)
+        for v in res["cases"].values()
+    )
     # Every bound the constants above call "asserted" (the pytest asserts them too).
     k_along_ok = all(v["adapted"]["K_along_inside_mean"] > K_ALONG_MIN for v in res["cases"].values())
     force_ok = big == [] or res["lateral_steady_reduction_factor_min_ge_1mm"] > FORCE_FACTOR_MIN
-    reanchor_ok = bool(sw) and (sw["ramp_reanchor"]["max_abs_qdd_filtered"] < REANCHOR_QDD_MAX
-                                and sw["step"]["max_abs_qdd_filtered"] > REANCHOR_STEP_FACTOR * sw["ramp_reanchor"]["max_abs_qdd_filtered"])
-    res["passed"] = bool(res["all_completed"] and res["badqacc_warnings"] == 0 and res["sigma_across_gt_along"]
-                         and all(np.isfinite(c["max_tau_over_limit"]) and c["max_tau_over_limit"] <= 1.0 + 1e-12 for c in allc)
-                         and res["switch_smoother"] and k_along_ok and force_ok and reanchor_ok)
+    reanchor_ok = bool(sw) and (
+        sw["ramp_reanchor"]["max_abs_qdd_filtered"] < REANCHOR_QDD_MAX
+        and sw["step"]["max_abs_qdd_filtered"] > REANCHOR_STEP_FACTOR * sw["ramp_reanchor"]["max_abs_qdd_filtered"]
+    )
+    res["passed"] = bool(
+        res["all_completed"]
+        and res["badqacc_warnings"] == 0
+        and res["sigma_across_gt_along"]
+        and all(np.isfinite(c["max_tau_over_limit"]) and c["max_tau_over_limit"] <= 1.0 + 1e-12 for c in allc)
+        and res["switch_smoother"]
+        and k_along_ok
+        and force_ok
+        and reanchor_ok
+    )
     (out_dir / "results.json").write_text(json.dumps(res, indent=2, default=float) + "\n")
     for row in res["table"]:
         print("  " + " | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in row))
     for row in res.get("sigma_study", []):
         print("  Σ study " + " | ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in row.items()))
-    print(json.dumps({k: res.get(k) for k in ("lateral_steady_reduction_factor_min_ge_1mm", "all_completed",
-                                              "badqacc_warnings", "sigma_across_gt_along", "sigma_across_over_along_min",
-                                              "w_a_switch", "w_a_zero",
-                                              "hold_drift", "passed", "wall_total_s")}, indent=1, default=float))
+    print(
+        json.dumps(
+            {
+                k: res.get(k)
+                for k in (
+                    "lateral_steady_reduction_factor_min_ge_1mm",
+                    "all_completed",
+                    "badqacc_warnings",
+                    "sigma_across_gt_along",
+                    "sigma_across_over_along_min",
+                    "w_a_switch",
+                    "w_a_zero",
+                    "hold_drift",
+                    "passed",
+                    "wall_total_s",
+                )
+            },
+            indent=1,
+            default=float,
+        )
+    )
     report.write_index()
     return 0 if res["passed"] else 1
 

@@ -14,6 +14,7 @@ Measured, per rollout (reproduction: the model's own goal; generalisation: `--go
 
     PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.pouring_skill
 """
+
 from __future__ import annotations
 
 import json
@@ -40,13 +41,13 @@ GOAL_SHIFT = np.array([-0.10, 0.15, -0.05])
 GOAL_YAW_DEG = 30.0
 
 # Bounds (justification in tests/python/test_pouring_skill.py, from the measured values below).
-GOAL_POS_TOL_M = 2e-3         # at t = τ
+GOAL_POS_TOL_M = 2e-3  # at t = τ
 GOAL_ANG_TOL_RAD = np.radians(2.0)
 UNIT_NORM_TOL = 1e-12
 # Reproduction vs the demos' mean ≤ the farthest demonstration's RMS distance from it (position and
 # orientation; the stiffness is reported, not bounded: the GPR smooths it away, see the tests).
 SHAPE_PARTS = ("position", "orientation")
-K_REL_TOL = 0.02              # stiffness for t ≤ τ within [k_min, k_max] up to 2 % of the range
+K_REL_TOL = 0.02  # stiffness for t ≤ τ within [k_min, k_max] up to 2 % of the range
 
 
 def rollouts(work: Path, demos=None) -> dict:
@@ -62,15 +63,24 @@ def rollouts(work: Path, demos=None) -> dict:
     yaw = pd.axis_angle_quat(np.array([0.0, 0.0, 1.0]), np.radians(GOAL_YAW_DEG))
     new_q = pd.qmul(yaw, goal_q)
     rep = skills.rollout(model_path, work / "reproduction.csv", duration=SETTLE * tau)
-    gen = skills.rollout(model_path, work / "generalisation.csv", duration=SETTLE * tau,
-                         goal=[*new_p, *new_q])
-    return {"demos": demos, "model": model, "tau": tau, "goal": (goal_p, goal_q), "new_goal": (new_p, new_q),
-            "reproduction": rep, "generalisation": gen}
+    gen = skills.rollout(model_path, work / "generalisation.csv", duration=SETTLE * tau, goal=[*new_p, *new_q])
+    return {
+        "demos": demos,
+        "model": model,
+        "tau": tau,
+        "goal": (goal_p, goal_q),
+        "new_goal": (new_p, new_q),
+        "reproduction": rep,
+        "generalisation": gen,
+    }
 
 
 def _pq(r):
-    return (np.column_stack([r["x"], r["y"], r["z"]]), np.column_stack([r["qw"], r["qx"], r["qy"], r["qz"]]),
-            np.column_stack([r[f"k_{a}"] for a in ("x", "y", "z", "rx", "ry", "rz")]))
+    return (
+        np.column_stack([r["x"], r["y"], r["z"]]),
+        np.column_stack([r["qw"], r["qx"], r["qy"], r["qz"]]),
+        np.column_stack([r[f"k_{a}"] for a in ("x", "y", "z", "rx", "ry", "rz")]),
+    )
 
 
 def goal_metrics(r, tau: float, goal_p: np.ndarray, goal_q: np.ndarray, approach: np.ndarray) -> dict:
@@ -98,7 +108,9 @@ def goal_metrics(r, tau: float, goal_p: np.ndarray, goal_q: np.ndarray, approach
         "stiffness_max_to_tau": k[: i_tau + 1].max(axis=0).tolist(),
         "stiffness_min": k.min(axis=0).tolist(),
         "stiffness_max": k.max(axis=0).tolist(),
-        "max_tilt_from_start_deg": float(np.degrees(np.linalg.norm(pd.rotvec_between(q, q[0]), axis=1)[:i_tau + 1].max())),
+        "max_tilt_from_start_deg": float(
+            np.degrees(np.linalg.norm(pd.rotvec_between(q, q[0]), axis=1)[: i_tau + 1].max())
+        ),
     }
 
 
@@ -109,28 +121,38 @@ def shape_metrics(res: dict) -> dict:
     demos, tau, r = res.get("reference") or res["demos"], res["tau"], res["reproduction"]
     p, q, k = _pq(r)
     rvec = lambda qq: pd.rotvec_between(qq, pd.Q0)  # noqa: E731  (every demonstration starts at Q0)
+
     def norm_demo(d):
         ts = s * d.t[-1]
         qi = skills.interp_rows(ts, d.t, d.q)
         qi /= np.linalg.norm(qi, axis=1, keepdims=True)
-        return (skills.interp_rows(ts, d.t, d.p), rvec(qi),
-                skills.interp_rows(ts, d.t, pd.stiffness_g(d.emg)))
+        return (skills.interp_rows(ts, d.t, d.p), rvec(qi), skills.interp_rows(ts, d.t, pd.stiffness_g(d.emg)))
+
     D = [norm_demo(d) for d in demos]
     qr = skills.interp_rows(s * tau, r["t"], q)
     qr /= np.linalg.norm(qr, axis=1, keepdims=True)
     R = (skills.interp_rows(s * tau, r["t"], p), rvec(qr), skills.interp_rows(s * tau, r["t"], k))
     out = {}
-    for j, (label, unit) in enumerate([("position", "m"), ("orientation", "rad"), ("stiffness_translational", "N/m"),
-                                       ("stiffness_rotational", "Nm/rad")]):
+    for j, (label, unit) in enumerate(
+        [
+            ("position", "m"),
+            ("orientation", "rad"),
+            ("stiffness_translational", "N/m"),
+            ("stiffness_rotational", "Nm/rad"),
+        ]
+    ):
         jj = min(j, 2)
         sl = slice(None) if j < 2 else (slice(0, 3) if j == 2 else slice(3, 6))
         stack = np.stack([d[jj][:, sl] for d in D])
         mean = stack.mean(axis=0)
         rep = R[jj][:, sl]
         spread_each = np.sqrt(np.mean(np.sum((stack - mean) ** 2, axis=-1), axis=1))
-        out[label] = {"unit": unit, "rms_vs_mean": float(np.sqrt(np.mean(np.sum((rep - mean) ** 2, axis=-1)))),
-                      "inter_demo_spread": float(np.sqrt(np.mean(spread_each ** 2))),
-                      "max_demo_rms_to_mean": float(spread_each.max())}
+        out[label] = {
+            "unit": unit,
+            "rms_vs_mean": float(np.sqrt(np.mean(np.sum((rep - mean) ** 2, axis=-1)))),
+            "inter_demo_spread": float(np.sqrt(np.mean(spread_each**2))),
+            "max_demo_rms_to_mean": float(spread_each.max()),
+        }
         out[label]["ratio"] = out[label]["rms_vs_mean"] / out[label]["inter_demo_spread"]
     return out
 
@@ -166,13 +188,16 @@ def checks(m: dict) -> dict[str, bool]:
     c = {}
     for case in ("reproduction", "generalisation"):
         g = m[case]
-        c[f"{case}: position at tau within {GOAL_POS_TOL_M * 1e3:g} mm"] = g["position_error_at_tau_m"] <= GOAL_POS_TOL_M
+        c[f"{case}: position at tau within {GOAL_POS_TOL_M * 1e3:g} mm"] = (
+            g["position_error_at_tau_m"] <= GOAL_POS_TOL_M
+        )
         c[f"{case}: orientation at tau within 2 deg"] = g["orientation_error_at_tau_rad"] <= GOAL_ANG_TOL_RAD
         c[f"{case}: unit quaternion to 1e-12"] = g["max_unit_norm_error"] <= UNIT_NORM_TOL
         lo, hi = np.array(g["stiffness_min_to_tau"]), np.array(g["stiffness_max_to_tau"])
         slack = K_REL_TOL * (pd.K_MAX - pd.K_MIN)
-        c[f"{case}: stiffness within [k_min, k_max] for t <= tau"] = bool(np.all(lo >= pd.K_MIN - slack)
-                                                                          and np.all(hi <= pd.K_MAX + slack))
+        c[f"{case}: stiffness within [k_min, k_max] for t <= tau"] = bool(
+            np.all(lo >= pd.K_MIN - slack) and np.all(hi <= pd.K_MAX + slack)
+        )
         c[f"{case}: tilt > 100 deg reproduced"] = g["max_tilt_from_start_deg"] > 100.0
     for part in SHAPE_PARTS:
         v = m["shape"][part]
@@ -215,7 +240,7 @@ def plot(res: dict, out: Path) -> list[str]:
         axes[0].plot(r["t"], np.degrees(np.linalg.norm(pd.rotvec_between(q, q[0]), axis=1)), col, lw=1.5, label=label)
         for c in range(4):
             axes[c + 1].plot(r["t"], q[:, c], col, lw=1.5)
-    for c, (gq, col) in enumerate(((res["goal"][1], "C0"), (res["new_goal"][1], "C3"))):
+    for gq, col in ((res["goal"][1], "C0"), (res["new_goal"][1], "C3")):
         for k in range(4):
             axes[k + 1].axhline(gq[k], color=col, ls=":", lw=0.8)
     axes[0].set_ylabel("rotation from\nstart [deg]")
@@ -236,8 +261,13 @@ def plot(res: dict, out: Path) -> list[str]:
     for j, (ax, col, unit) in enumerate(((axes[0], "k_x", "N/m"), (axes[1], "k_rx", "N·m/rad"))):
         idx = 0 if j == 0 else 3
         for i, d in enumerate(demos):
-            ax.plot(d.t, pd.stiffness_g(d.emg)[:, idx], color="0.6", lw=1,
-                    label="demonstrations (§G of the sEMG)" if i == 0 else None)
+            ax.plot(
+                d.t,
+                pd.stiffness_g(d.emg)[:, idx],
+                color="0.6",
+                lw=1,
+                label="demonstrations (§G of the sEMG)" if i == 0 else None,
+            )
         ax.plot(rep["t"], rep[col], "C0", lw=1.5, label="reproduction")
         ax.plot(gen["t"], gen[col], "C3", lw=1.5, ls="--", label="generalisation")
         ax.axhline(pd.K_MIN[idx], color="r", lw=0.8, ls=":", label="k_min, k_max (§G)")
@@ -274,8 +304,9 @@ def plot(res: dict, out: Path) -> list[str]:
 def main() -> int:
     out = paths.REPORT_DIR / NAME
     out.mkdir(parents=True, exist_ok=True)
-    print(f"[{NAME}] generating {pd.N_DEMOS} demonstrations (seed {pd.SEED}), learning with GPR, rolling out",
-          flush=True)
+    print(
+        f"[{NAME}] generating {pd.N_DEMOS} demonstrations (seed {pd.SEED}), learning with GPR, rolling out", flush=True
+    )
     with tempfile.TemporaryDirectory() as work:  # the 3 τ rollouts at 1 ms are ~19 MB; keep demos + model
         res = evaluate(Path(work))
         shutil.rmtree(out / "demos", ignore_errors=True)
@@ -286,24 +317,36 @@ def main() -> int:
     figs = plot(res, out)
     for case in ("reproduction", "generalisation"):
         g = m[case]
-        print(f"[{NAME}] {case}: at τ |Δp| {g['position_error_at_tau_m'] * 1e3:.3f} mm, "
-              f"angle {np.degrees(g['orientation_error_at_tau_rad']):.3f}°; after τ overshoot "
-              f"{g['position_overshoot_after_tau_m'] * 1e3:.3f} mm, at 3τ |Δp| {g['position_error_at_end_m'] * 1e3:.3f} mm, "
-              f"angle {np.degrees(g['orientation_error_at_end_rad']):.3f}°; |‖q‖−1| ≤ {g['max_unit_norm_error']:.1e}; "
-              f"K(t≤τ) ∈ [{min(g['stiffness_min_to_tau'][:3]):.1f}, {max(g['stiffness_max_to_tau'][:3]):.1f}] N/m, "
-              f"[{min(g['stiffness_min_to_tau'][3:]):.2f}, {max(g['stiffness_max_to_tau'][3:]):.2f}] Nm/rad; "
-              f"whole rollout [{min(g['stiffness_min'][:3]):.1f}, {max(g['stiffness_max'][:3]):.1f}] N/m, "
-              f"[{min(g['stiffness_min'][3:]):.2f}, {max(g['stiffness_max'][3:]):.2f}] Nm/rad", flush=True)
+        print(
+            f"[{NAME}] {case}: at τ |Δp| {g['position_error_at_tau_m'] * 1e3:.3f} mm, "
+            f"angle {np.degrees(g['orientation_error_at_tau_rad']):.3f}°; after τ overshoot "
+            f"{g['position_overshoot_after_tau_m'] * 1e3:.3f} mm, at 3τ |Δp| {g['position_error_at_end_m'] * 1e3:.3f} mm, "
+            f"angle {np.degrees(g['orientation_error_at_end_rad']):.3f}°; |‖q‖−1| ≤ {g['max_unit_norm_error']:.1e}; "
+            f"K(t≤τ) ∈ [{min(g['stiffness_min_to_tau'][:3]):.1f}, {max(g['stiffness_max_to_tau'][:3]):.1f}] N/m, "
+            f"[{min(g['stiffness_min_to_tau'][3:]):.2f}, {max(g['stiffness_max_to_tau'][3:]):.2f}] Nm/rad; "
+            f"whole rollout [{min(g['stiffness_min'][:3]):.1f}, {max(g['stiffness_max'][:3]):.1f}] N/m, "
+            f"[{min(g['stiffness_min'][3:]):.2f}, {max(g['stiffness_max'][3:]):.2f}] Nm/rad",
+            flush=True,
+        )
     for part, v in m["shape"].items():
-        print(f"[{NAME}] shape {part}: rms vs demos' mean {v['rms_vs_mean']:.4g} {v['unit']}, "
-              f"demos' spread {v['inter_demo_spread']:.4g} (ratio {v['ratio']:.2f})", flush=True)
+        print(
+            f"[{NAME}] shape {part}: rms vs demos' mean {v['rms_vs_mean']:.4g} {v['unit']}, "
+            f"demos' spread {v['inter_demo_spread']:.4g} (ratio {v['ratio']:.2f})",
+            flush=True,
+        )
     for k, ok in c.items():
         print(f"[{NAME}] {'ok  ' if ok else 'FAIL'} {k}")
-    result = {**m, "checks": {k: bool(v) for k, v in c.items()}, "figures": figs,
-              "reproduction_position_error_at_tau_mm": m["reproduction"]["position_error_at_tau_m"] * 1e3,
-              "generalisation_position_error_at_tau_mm": m["generalisation"]["position_error_at_tau_m"] * 1e3,
-              "generalisation_orientation_error_at_tau_deg": float(np.degrees(m["generalisation"]["orientation_error_at_tau_rad"])),
-              "generalisation_position_error_at_3tau_mm": m["generalisation"]["position_error_at_end_m"] * 1e3}
+    result = {
+        **m,
+        "checks": {k: bool(v) for k, v in c.items()},
+        "figures": figs,
+        "reproduction_position_error_at_tau_mm": m["reproduction"]["position_error_at_tau_m"] * 1e3,
+        "generalisation_position_error_at_tau_mm": m["generalisation"]["position_error_at_tau_m"] * 1e3,
+        "generalisation_orientation_error_at_tau_deg": float(
+            np.degrees(m["generalisation"]["orientation_error_at_tau_rad"])
+        ),
+        "generalisation_position_error_at_3tau_mm": m["generalisation"]["position_error_at_end_m"] * 1e3,
+    }
     (out / "results.json").write_text(json.dumps(result, indent=2) + "\n")
     report.write_index()
     return 0 if all(c.values()) else 1

@@ -8,6 +8,7 @@ translation does not enter G). Arm 2's poses mirror arm 1's so both arms work in
 
     PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.rig_hold_track
 """
+
 from __future__ import annotations
 
 import json
@@ -20,7 +21,8 @@ import numpy as np
 from .. import cosim_arms, figures, paths, report
 from .. import rig as rig_mod
 from ..trajectories import quintic
-from .wam_pd import Q_A as WAM_A, Q_B as WAM_B
+from .wam_pd import Q_A as WAM_A
+from .wam_pd import Q_B as WAM_B
 
 NAME = "rig_hold_track"
 FMU_MODEL = "PdBaseline"
@@ -33,9 +35,10 @@ T_HOLD, T_MOVE, T_FINAL = 1.0, 3.0, 1.0
 # Start poses: wam_pd's Q_A / the LWR pose of robots/lwr4.json's gain matching, elbows bent; the LWR
 # target reaches forward of the torso (flange x ~ +0.3 m), gravity <= 17 % of every torque limit.
 _MIRROR = {"rig_wam2": np.array([-1, 1, -1, 1, -1, 1, -1.0]), "rig_lwr2": -np.ones(7)}
-_POSES = {"rig_wam2": (WAM_A, WAM_B),
-          "rig_lwr2": (np.array([0.0, 0.8, 0.0, -1.6, 0.0, 0.8, 0.0]),
-                       np.array([-0.8, 0.9, 0.4, -1.4, 0.3, 0.6, 0.2]))}
+_POSES = {
+    "rig_wam2": (WAM_A, WAM_B),
+    "rig_lwr2": (np.array([0.0, 0.8, 0.0, -1.6, 0.0, 0.8, 0.0]), np.array([-0.8, 0.9, 0.4, -1.4, 0.3, 0.6, 0.2])),
+}
 RIGS = tuple(_POSES)
 
 
@@ -59,11 +62,15 @@ def simulate(rig_name: str, fmu_path: Path | None = None, progress: bool = False
             a, b = poses(rig_name, i)
             q_ref[:, dof], qd_ref[:, dof], _ = quintic(a, b, T_HOLD, T_MOVE, t)
             q0[dof] = a
-            fmu = cosim_arms.open_pd(fmu_path or paths.fmu_file(FMU_MODEL), f"{rig_name}.{arm.prefix}", arm.robot,
-                                     arm.robot.name, arm.doc["base"]["rpy"])
+            fmu = cosim_arms.open_pd(
+                fmu_path or paths.fmu_file(FMU_MODEL),
+                f"{rig_name}.{arm.prefix}",
+                arm.robot,
+                arm.robot.name,
+                arm.doc["base"]["rpy"],
+            )
             ios.append(cosim_arms.ArmIo(fmu, dof, rig_mod.actuator_index(m, arm), rig_mod.site_id(m, arm)))
-        res = cosim_arms.run(m, ios, q0, q_ref, qd_ref, progress_every=1.0 if progress else None,
-                             label=f"{rig_name} ")
+        res = cosim_arms.run(m, ios, q0, q_ref, qd_ref, progress_every=1.0 if progress else None, label=f"{rig_name} ")
     except BaseException:
         for io in ios:
             io.fmu.abort()
@@ -97,38 +104,62 @@ def metrics(r, m, ios, res) -> dict:
             "max_abs_error_tracking_rad": np.abs(err[track]).max(axis=0).tolist(),
             "final_error_rad": np.abs(err[-1]).tolist(),
             "max_flange_drift_initial_hold_mm": float(
-                np.linalg.norm(res.flange[hold, i] - res.flange[0, i], axis=1).max() * 1e3),
+                np.linalg.norm(res.flange[hold, i] - res.flange[0, i], axis=1).max() * 1e3
+            ),
             "max_flange_error_tracking_mm": float(fl_err[track].max() * 1e3),
             "final_flange_error_mm": float(fl_err[-1] * 1e3),
             "max_tau_over_limit": ratio.tolist(),
             "flange_start_m": res.flange[0, i].tolist(),
             "flange_target_m": fl_ref[-1, i].tolist(),
         }
-    return {"arms": arms, "badqacc_warnings": res.badqacc, "steps": len(res.t) - 1, "steps_per_s": res.steps_per_s,
-            "max_abs_error_tracking_rad": max(max(a["max_abs_error_tracking_rad"]) for a in arms.values()),
-            "max_flange_error_tracking_mm": max(a["max_flange_error_tracking_mm"] for a in arms.values()),
-            "max_tau_over_limit": max(max(a["max_tau_over_limit"]) for a in arms.values())}
+    return {
+        "arms": arms,
+        "badqacc_warnings": res.badqacc,
+        "steps": len(res.t) - 1,
+        "steps_per_s": res.steps_per_s,
+        "max_abs_error_tracking_rad": max(max(a["max_abs_error_tracking_rad"]) for a in arms.values()),
+        "max_flange_error_tracking_mm": max(a["max_flange_error_tracking_mm"] for a in arms.values()),
+        "max_tau_over_limit": max(max(a["max_tau_over_limit"]) for a in arms.values()),
+    }
 
 
 def write(rig_name, r, m, ios, res, out: Path) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     result = metrics(r, m, ios, res)
     labels = {f"{rig_name} {a.prefix}": io.dof for a, io in zip(r.arms, ios)}
-    figures.arms_joints(res.t, res.q, res.q_ref, labels, out / f"joints_{rig_name}.png",
-                        f"{rig_name}: two PdBaseline instances, hold - quintic - hold")
+    figures.arms_joints(
+        res.t,
+        res.q,
+        res.q_ref,
+        labels,
+        out / f"joints_{rig_name}.png",
+        f"{rig_name}: two PdBaseline instances, hold - quintic - hold",
+    )
     fl_ref = reference_flange(m, ios, res.q_ref)
-    curves = {f"{a.prefix} |p - p(q_ref)|": np.linalg.norm(res.flange[:, i] - fl_ref[:, i], axis=1) * 1e3
-              for i, a in enumerate(r.arms)}
-    figures.series(res.t, curves, "flange position error [mm]", out / f"flange_error_{rig_name}.png",
-                   f"{rig_name}: flange error vs the flange at the reference angles")
+    curves = {
+        f"{a.prefix} |p - p(q_ref)|": np.linalg.norm(res.flange[:, i] - fl_ref[:, i], axis=1) * 1e3
+        for i, a in enumerate(r.arms)
+    }
+    figures.series(
+        res.t,
+        curves,
+        "flange position error [mm]",
+        out / f"flange_error_{rig_name}.png",
+        f"{rig_name}: flange error vs the flange at the reference angles",
+    )
     result["figures"] = [f"joints_{rig_name}.png", f"flange_error_{rig_name}.png"]
     return result
 
 
 def main() -> int:
     out = paths.REPORT_DIR / NAME
-    summary = {"timing_s": {"hold": T_HOLD, "move": T_MOVE, "final_hold": T_FINAL}, "step_size_s": 0.001,
-               "tau_ff": "0 (each FMU's nominal model, robot = arm, base_rpy = mount rpy)", "rigs": {}, "figures": []}
+    summary = {
+        "timing_s": {"hold": T_HOLD, "move": T_MOVE, "final_hold": T_FINAL},
+        "step_size_s": 0.001,
+        "tau_ff": "0 (each FMU's nominal model, robot = arm, base_rpy = mount rpy)",
+        "rigs": {},
+        "figures": [],
+    }
     ok = True
     for rig_name in RIGS:
         print(f"[{NAME}] {rig_name}: two PdBaseline instances on one plant", flush=True)
@@ -137,10 +168,12 @@ def main() -> int:
         summary["figures"] += res_d.pop("figures")
         summary["rigs"][rig_name] = res_d
         for prefix, a in res_d["arms"].items():
-            print(f"[{NAME}] {rig_name} {prefix} max tracking error {max(a['max_abs_error_tracking_rad']):.2e} rad, "
-                  f"flange {a['max_flange_error_tracking_mm']:.3f} mm; hold drift "
-                  f"{a['max_flange_drift_initial_hold_mm']:.1e} mm; max |tau|/limit {max(a['max_tau_over_limit']):.3f}",
-                  flush=True)
+            print(
+                f"[{NAME}] {rig_name} {prefix} max tracking error {max(a['max_abs_error_tracking_rad']):.2e} rad, "
+                f"flange {a['max_flange_error_tracking_mm']:.3f} mm; hold drift "
+                f"{a['max_flange_drift_initial_hold_mm']:.1e} mm; max |tau|/limit {max(a['max_tau_over_limit']):.3f}",
+                flush=True,
+            )
         ok &= res_d["badqacc_warnings"] == 0 and res_d["max_tau_over_limit"] < 1.0
     for key in ("max_abs_error_tracking_rad", "max_flange_error_tracking_mm", "max_tau_over_limit"):
         summary[key] = max(s[key] for s in summary["rigs"].values())

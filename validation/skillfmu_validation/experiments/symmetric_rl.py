@@ -24,6 +24,7 @@ Choices (all stated in results.json too):
 
     PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.symmetric_rl [--scheduler ADDR]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -53,12 +54,14 @@ CLI = Path(os.environ.get("SKILLFMU_CLI", paths.REPO / "target" / "release" / "s
 K = 25
 ITERATIONS = 30
 SEEDS = 10
-CHUNK = 7                # rollouts per Dask task: 4 tasks per iteration of K + 1 = 26
-CONCURRENT_RUNS = 4      # seed loops in flight, so the workers never wait for a sample/update step
+CHUNK = 7  # rollouts per Dask task: 4 tasks per iteration of K + 1 = 26
+CONCURRENT_RUNS = 4  # seed loops in flight, so the workers never wait for a sample/update step
 VARIANTS = ("dl", "sl", "rsl")
 # (task, variant, surface case); the wrong-surface case matters only where arm 2 is a reflection.
-CONFIGS = ([(t, v, "estimated") for t in ("test1", "test2") for v in VARIANTS]
-           + [("test1", "sl", "wrong"), ("test1", "rsl", "wrong")])
+CONFIGS = [(t, v, "estimated") for t in ("test1", "test2") for v in VARIANTS] + [
+    ("test1", "sl", "wrong"),
+    ("test1", "rsl", "wrong"),
+]
 TIMING_REPEATS = 3
 
 # Workers receive evaluate_chunk by value: they need neither this package nor the repository.
@@ -70,8 +73,23 @@ def evaluate_chunk(cli: str, task: str, samples_text: str, a: int, b: int) -> st
     with tempfile.TemporaryDirectory() as d:
         samples, out = Path(d) / "samples.json", Path(d) / "returns.json"
         samples.write_text(samples_text)
-        proc = subprocess.run([cli, "rl", "evaluate", "--task", task, "--samples", str(samples),
-                               "--range", f"{a}:{b}", "--out", str(out)], capture_output=True, text=True)
+        proc = subprocess.run(
+            [
+                cli,
+                "rl",
+                "evaluate",
+                "--task",
+                task,
+                "--samples",
+                str(samples),
+                "--range",
+                f"{a}:{b}",
+                "--out",
+                str(out),
+            ],
+            capture_output=True,
+            text=True,
+        )
         if proc.returncode != 0:
             raise RuntimeError(f"{cli} rl evaluate --range {a}:{b} failed: {proc.stderr.strip()}")
         return out.read_text()
@@ -97,23 +115,57 @@ def merge(parts: list[dict]) -> dict:
     return out
 
 
-def evaluate_distributed(client: Client, worker_cli: str, task: str, samples_text: str, a: int, b: int,
-                         chunk: int) -> dict:
-    futures = [client.submit(evaluate_chunk, worker_cli, task, samples_text, x + a, y + a, pure=False)
-               for x, y in chunks(b - a, chunk)]
+def evaluate_distributed(
+    client: Client, worker_cli: str, task: str, samples_text: str, a: int, b: int, chunk: int
+) -> dict:
+    futures = [
+        client.submit(evaluate_chunk, worker_cli, task, samples_text, x + a, y + a, pure=False)
+        for x, y in chunks(b - a, chunk)
+    ]
     return merge([json.loads(t) for t in client.gather(futures)])
 
 
-def run_loop(client: Client, worker_cli: str, task: str, variant: str, surface: str, seed: int,
-             iterations: int, k: int, chunk: int, work: Path) -> dict:
+def run_loop(
+    client: Client,
+    worker_cli: str,
+    task: str,
+    variant: str,
+    surface: str,
+    seed: int,
+    iterations: int,
+    k: int,
+    chunk: int,
+    work: Path,
+) -> dict:
     """One REPS run (seed 000 Algorithm 4): init, then per iteration sample → evaluate (Dask) → update.
     Iteration `iterations` evaluates only the final policy."""
     work.mkdir(parents=True, exist_ok=True)
     state, samples, returns = work / "state.json", work / "samples.json", work / "returns.json"
-    cli("init", "--task", task, "--variant", variant, "--seed", str(seed), "--surface", surface, "--k", str(k),
-        "--out", str(state))
-    hist = {"policy_return": [], "policy_task_error": [], "policy_ik_failures": [], "sample_mean_return": [],
-            "sample_ik_failures": [], "surface_error_deg": [], "surface_error_m": [], "sample_kl": []}
+    cli(
+        "init",
+        "--task",
+        task,
+        "--variant",
+        variant,
+        "--seed",
+        str(seed),
+        "--surface",
+        surface,
+        "--k",
+        str(k),
+        "--out",
+        str(state),
+    )
+    hist = {
+        "policy_return": [],
+        "policy_task_error": [],
+        "policy_ik_failures": [],
+        "sample_mean_return": [],
+        "sample_ik_failures": [],
+        "surface_error_deg": [],
+        "surface_error_m": [],
+        "sample_kl": [],
+    }
     for it in range(iterations + 1):
         cli("sample", "--state", str(state), "--out", str(samples))
         text = samples.read_text()
@@ -136,8 +188,17 @@ def run_loop(client: Client, worker_cli: str, task: str, variant: str, surface: 
     return hist
 
 
-def run_campaign(client: Client, worker_cli: str, configs, seeds: int, iterations: int, k: int, chunk: int,
-                 work: Path, concurrent: int = CONCURRENT_RUNS) -> dict:
+def run_campaign(
+    client: Client,
+    worker_cli: str,
+    configs,
+    seeds: int,
+    iterations: int,
+    k: int,
+    chunk: int,
+    work: Path,
+    concurrent: int = CONCURRENT_RUNS,
+) -> dict:
     """Every (config, seed) loop, `concurrent` at a time; {config key: [history per seed]}."""
     jobs = [(c, s) for c in configs for s in range(seeds)]
     out: dict[str, list] = {key(c): [None] * seeds for c in configs}
@@ -146,15 +207,19 @@ def run_campaign(client: Client, worker_cli: str, configs, seeds: int, iteration
     def one(job):
         (task, variant, surface), seed = job
         t = time.perf_counter()
-        h = run_loop(client, worker_cli, task, variant, surface, seed, iterations, k, chunk,
-                     work / key(job[0]) / f"seed{seed}")
+        h = run_loop(
+            client, worker_cli, task, variant, surface, seed, iterations, k, chunk, work / key(job[0]) / f"seed{seed}"
+        )
         with lock:
             out[key(job[0])][seed] = h
             done[0] += 1
-            print(f"[{done[0]}/{len(jobs)} {time.perf_counter() - t0:6.0f} s] {key(job[0])} seed {seed}: policy return "
-                  f"{h['policy_return'][0]:.3e} -> {h['policy_return'][-1]:.3e}, surface error "
-                  f"{h['surface_error_deg'][-1]:.2f} deg / {1e3 * h['surface_error_m'][-1]:.1f} mm "
-                  f"({time.perf_counter() - t:.0f} s)", flush=True)
+            print(
+                f"[{done[0]}/{len(jobs)} {time.perf_counter() - t0:6.0f} s] {key(job[0])} seed {seed}: policy return "
+                f"{h['policy_return'][0]:.3e} -> {h['policy_return'][-1]:.3e}, surface error "
+                f"{h['surface_error_deg'][-1]:.2f} deg / {1e3 * h['surface_error_m'][-1]:.1f} mm "
+                f"({time.perf_counter() - t:.0f} s)",
+                flush=True,
+            )
 
     with ThreadPoolExecutor(concurrent) as pool:
         list(pool.map(one, jobs))
@@ -191,11 +256,15 @@ def rollouts_to_95(results: dict, task: str, k: int) -> dict:
             thr = d["policy_return"][0] + 0.95 * (d["policy_return"][-1] - d["policy_return"][0])
             per_seed.append(first_reaching(r["policy_return"], thr))
         reached = [i * k for i in per_seed if i is not None]
-        out[v] = {"iterations_mean_curve": it, "rollouts_mean_curve": None if it is None else it * k,
-                  "rollouts_per_seed": [None if i is None else i * k for i in per_seed],
-                  "rollouts_per_seed_median": statistics.median(reached) if reached else None,
-                  "seeds_reaching": len(reached), "final_return_mean": float(m[-1]),
-                  "final_return_std": float(curves(runs, "policy_return")[1][-1])}
+        out[v] = {
+            "iterations_mean_curve": it,
+            "rollouts_mean_curve": None if it is None else it * k,
+            "rollouts_per_seed": [None if i is None else i * k for i in per_seed],
+            "rollouts_per_seed_median": statistics.median(reached) if reached else None,
+            "seeds_reaching": len(reached),
+            "final_return_mean": float(m[-1]),
+            "final_return_std": float(curves(runs, "policy_return")[1][-1]),
+        }
     return out
 
 
@@ -209,12 +278,18 @@ def measure_iteration_wall_time(worker_cli: str, k: int, chunk: int, work: Path,
     text = samples.read_text()
     t = time.perf_counter()
     serial = json.loads(evaluate_chunk(worker_cli, "test1", text, 0, k + 1))
-    out = {"rollouts": k + 1, "chunk": chunk, "serial_subprocess_s": time.perf_counter() - t,
-           "load_average_before": list(os.getloadavg()), "workers": {}}
+    out = {
+        "rollouts": k + 1,
+        "chunk": chunk,
+        "serial_subprocess_s": time.perf_counter() - t,
+        "load_average_before": list(os.getloadavg()),
+        "workers": {},
+    }
     setups = [(None, 1), (None, 2)] if scheduler is None else [(scheduler, None)]
     for address, n in setups:
-        cluster = None if address else LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                                    dashboard_address=":0")
+        cluster = (
+            None if address else LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0")
+        )
         with Client(address or cluster) as client:
             n = len(client.scheduler_info()["workers"])
             evaluate_distributed(client, worker_cli, "test1", text, 0, k + 1, chunk)  # warm-up
@@ -227,8 +302,11 @@ def measure_iteration_wall_time(worker_cli: str, k: int, chunk: int, work: Path,
         if cluster is not None:
             cluster.close()
         out["workers"][str(n)] = {"median_s": statistics.median(times), "min_s": min(times), "all_s": times}
-        print(f"one iteration ({k + 1} rollouts, chunks of {chunk}) with {n} Dask worker(s): "
-              f"median {statistics.median(times):.2f} s", flush=True)
+        print(
+            f"one iteration ({k + 1} rollouts, chunks of {chunk}) with {n} Dask worker(s): "
+            f"median {statistics.median(times):.2f} s",
+            flush=True,
+        )
     return out
 
 
@@ -252,8 +330,11 @@ def plot_curves(results: dict, task: str, path: Path, k: int) -> None:
 
 def plot_wrong_surface(results: dict, path: Path, k: int) -> None:
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
-    for cfg, c, lab in (("test1/dl/estimated", "C0", "DL"), ("test1/sl/wrong", "C1", "SL, wrong surface"),
-                        ("test1/rsl/wrong", "C2", "RSL, wrong surface")):
+    for cfg, c, lab in (
+        ("test1/dl/estimated", "C0", "DL"),
+        ("test1/sl/wrong", "C1", "SL, wrong surface"),
+        ("test1/rsl/wrong", "C2", "RSL, wrong surface"),
+    ):
         m, s = curves(results[cfg], "policy_return")
         x = np.arange(len(m)) * k
         a1.plot(x, -m, color=c, label=lab)
@@ -287,32 +368,53 @@ def summarise(results: dict, k: int, iterations: int, seeds: int) -> dict:
         e, es = curves(runs, "surface_error_deg")
         o, os_ = curves(runs, "surface_error_m")
         summary["final"][cfg] = {
-            "initial_return_mean": float(m[0]), "final_return_mean": float(m[-1]), "final_return_std": float(s[-1]),
+            "initial_return_mean": float(m[0]),
+            "final_return_mean": float(m[-1]),
+            "final_return_std": float(s[-1]),
             "final_task_error_mean": float(np.mean([r["policy_task_error"][-1] for r in runs])),
             "final_policy_ik_failures": int(sum(r["policy_ik_failures"][-1] for r in runs)),
             "sample_ik_failures_total": int(sum(sum(r["sample_ik_failures"]) for r in runs)),
-            "surface_error_deg_initial": float(e[0]), "surface_error_deg_final_mean": float(e[-1]),
+            "surface_error_deg_initial": float(e[0]),
+            "surface_error_deg_final_mean": float(e[-1]),
             "surface_error_deg_final_std": float(es[-1]),
-            "surface_error_mm_initial": float(1e3 * o[0]), "surface_error_mm_final_mean": float(1e3 * o[-1]),
-            "surface_error_mm_final_std": float(1e3 * os_[-1])}
+            "surface_error_mm_initial": float(1e3 * o[0]),
+            "surface_error_mm_final_mean": float(1e3 * o[-1]),
+            "surface_error_mm_final_std": float(1e3 * os_[-1]),
+        }
     return summary
 
 
 def table(summary: dict, timing: dict | None) -> list:
-    rows = [["case", "initial return", "final return (mean ± std)", "rollouts to 95 % of DL (mean curve)",
-             "per-seed median [seeds reaching]", "final surface error °/mm"]]
+    rows = [
+        [
+            "case",
+            "initial return",
+            "final return (mean ± std)",
+            "rollouts to 95 % of DL (mean curve)",
+            "per-seed median [seeds reaching]",
+            "final surface error °/mm",
+        ]
+    ]
     for cfg, f in summary["final"].items():
         task, v, surf = cfg.split("/")
         r95 = summary["rollouts_to_95"][task].get(v) if surf == "estimated" else None
-        rows.append([cfg, f"{f['initial_return_mean']:.3e}", f"{f['final_return_mean']:.3e} ± {f['final_return_std']:.1e}",
-                     "-" if r95 is None else str(r95["rollouts_mean_curve"]),
-                     "-" if r95 is None else f"{r95['rollouts_per_seed_median']} [{r95['seeds_reaching']}]",
-                     f"{f['surface_error_deg_final_mean']:.2f} / {f['surface_error_mm_final_mean']:.1f}"
-                     if v != "dl" else "-"])
+        rows.append(
+            [
+                cfg,
+                f"{f['initial_return_mean']:.3e}",
+                f"{f['final_return_mean']:.3e} ± {f['final_return_std']:.1e}",
+                "-" if r95 is None else str(r95["rollouts_mean_curve"]),
+                "-" if r95 is None else f"{r95['rollouts_per_seed_median']} [{r95['seeds_reaching']}]",
+                f"{f['surface_error_deg_final_mean']:.2f} / {f['surface_error_mm_final_mean']:.1f}"
+                if v != "dl"
+                else "-",
+            ]
+        )
     if timing:
         for n, w in timing["workers"].items():
-            rows.append([f"Dask wall time, one iteration, {n} worker(s)", "", f"{w['median_s']:.2f} s (median)",
-                         "", "", ""])
+            rows.append(
+                [f"Dask wall time, one iteration, {n} worker(s)", "", f"{w['median_s']:.2f} s (median)", "", "", ""]
+            )
     return rows
 
 
@@ -328,8 +430,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=paths.REPORT_DIR / NAME)
     args = ap.parse_args(argv)
     if not CLI.is_file():
-        print(f"{CLI} not found: build it with `cargo build --release -p skillfmu-cli` or set SKILLFMU_CLI",
-              file=sys.stderr)
+        print(
+            f"{CLI} not found: build it with `cargo build --release -p skillfmu-cli` or set SKILLFMU_CLI",
+            file=sys.stderr,
+        )
         return 1
     worker_cli = args.worker_cli or str(CLI)
     out = args.out
@@ -337,14 +441,29 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         timing = measure_iteration_wall_time(worker_cli, args.k, args.chunk, Path(tmp) / "timing", args.scheduler)
-        cluster = None if args.scheduler else LocalCluster(n_workers=args.workers, threads_per_worker=1,
-                                                           processes=True, dashboard_address=":0")
+        cluster = (
+            None
+            if args.scheduler
+            else LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=":0")
+        )
         with Client(args.scheduler or cluster) as client:
             n_workers = len(client.scheduler_info()["workers"])
-            print(f"campaign: {len(CONFIGS)} cases x {args.seeds} seeds x {args.iterations} iterations x K = {args.k} "
-                  f"on {n_workers} Dask worker(s)", flush=True)
-            results = run_campaign(client, worker_cli, CONFIGS, args.seeds, args.iterations, args.k, args.chunk,
-                                   Path(tmp) / "runs", concurrent=max(CONCURRENT_RUNS, 2 * n_workers))
+            print(
+                f"campaign: {len(CONFIGS)} cases x {args.seeds} seeds x {args.iterations} iterations x K = {args.k} "
+                f"on {n_workers} Dask worker(s)",
+                flush=True,
+            )
+            results = run_campaign(
+                client,
+                worker_cli,
+                CONFIGS,
+                args.seeds,
+                args.iterations,
+                args.k,
+                args.chunk,
+                Path(tmp) / "runs",
+                concurrent=max(CONCURRENT_RUNS, 2 * n_workers),
+            )
         if cluster is not None:
             cluster.close()
     wall = time.perf_counter() - t0
@@ -353,19 +472,34 @@ def main(argv: list[str] | None = None) -> int:
     plot_curves(results, "test1", out / figures[0], args.k)
     plot_curves(results, "test2", out / figures[1], args.k)
     plot_wrong_surface(results, out / figures[2], args.k)
-    curves_out = {cfg: {f: {"mean": curves(runs, f)[0].tolist(), "std": curves(runs, f)[1].tolist()}
-                        for f in ("policy_return", "sample_mean_return", "surface_error_deg", "surface_error_m")}
-                  for cfg, runs in results.items()}
+    curves_out = {
+        cfg: {
+            f: {"mean": curves(runs, f)[0].tolist(), "std": curves(runs, f)[1].tolist()}
+            for f in ("policy_return", "sample_mean_return", "surface_error_deg", "surface_error_m")
+        }
+        for cfg, runs in results.items()
+    }
     res = {
         "experiment": NAME,
-        "settings": {"K": args.k, "iterations": args.iterations, "seeds": args.seeds, "epsilon": 0.5,
-                     "lambda": 1e-4, "lambda_rho": 1e-3, "decay": 0.99, "n_basis": 8, "time_steps": 15,
-                     "chunk": args.chunk, "dask_workers": n_workers, "scheduler": args.scheduler or "LocalCluster",
-                     "returns": "R = -E - 1e-3 S - 0.1 F (cli/src/rl/reward.rs): E task error [m^2], S joint second"
-                                " differences [rad^2], F IK failures",
-                     "learning_curve": "return of the search mean (policy), one extra rollout per iteration",
-                     "threshold_95": "R_DL(0) + 0.95 (R_DL(N) - R_DL(0)) on the seed-mean DL policy curve",
-                     "wrong_surface": "true plane y = 0 tilted 10 deg about x and shifted 5 cm along its normal"},
+        "settings": {
+            "K": args.k,
+            "iterations": args.iterations,
+            "seeds": args.seeds,
+            "epsilon": 0.5,
+            "lambda": 1e-4,
+            "lambda_rho": 1e-3,
+            "decay": 0.99,
+            "n_basis": 8,
+            "time_steps": 15,
+            "chunk": args.chunk,
+            "dask_workers": n_workers,
+            "scheduler": args.scheduler or "LocalCluster",
+            "returns": "R = -E - 1e-3 S - 0.1 F (cli/src/rl/reward.rs): E task error [m^2], S joint second"
+            " differences [rad^2], F IK failures",
+            "learning_curve": "return of the search mean (policy), one extra rollout per iteration",
+            "threshold_95": "R_DL(0) + 0.95 (R_DL(N) - R_DL(0)) on the seed-mean DL policy curve",
+            "wrong_surface": "true plane y = 0 tilted 10 deg about x and shifted 5 cm along its normal",
+        },
         "campaign_wall_time_s": wall,
         "dask_iteration_wall_time": timing,
         "summary": summary,

@@ -9,6 +9,7 @@ the subject of the gravity-compensation experiments.)
 
     PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.wam_pd
 """
+
 from __future__ import annotations
 
 import json
@@ -86,8 +87,9 @@ def write(rob, res, out: Path) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     result = metrics(rob, res)
     figures.joints(res, out / "joints.png", "WAM + PdBaseline: reference vs measured")
-    figures.error_and_torque(res, rob.array("torque_limit"), out / "error_torque.png",
-                             "tracking error and torque / continuous limit")
+    figures.error_and_torque(
+        res, rob.array("torque_limit"), out / "error_torque.png", "tracking error and torque / continuous limit"
+    )
     result["figures"] = ["joints.png", "error_torque.png"]
     (out / "results.json").write_text(json.dumps(result, indent=2) + "\n")
     return result
@@ -98,8 +100,10 @@ def main() -> int:
     rob, res = simulate(progress=True)
     result = write(rob, res, paths.REPORT_DIR / NAME)
     print(f"[{NAME}] final |error| [rad]: " + " ".join(f"{e:.2e}" for e in result["final_error_rad"]))
-    print(f"[{NAME}] max |error| while tracking [rad]: "
-          + " ".join(f"{e:.2e}" for e in result["max_abs_error_tracking_rad"]))
+    print(
+        f"[{NAME}] max |error| while tracking [rad]: "
+        + " ".join(f"{e:.2e}" for e in result["max_abs_error_tracking_rad"])
+    )
     print(f"[{NAME}] max |tau|/limit: " + " ".join(f"{e:.3f}" for e in result["max_tau_over_limit"]))
     print(f"[{NAME}] BADQACC warnings: {result['badqacc_warnings']}   {result['steps_per_s']:.0f} steps/s")
     report.write_index()

@@ -27,7 +27,10 @@ fn invalid_adaptation_parameters_are_rejected() {
     let cases = [
         (AdaptationParams { kappa: AxisPair { translation: 50.0, rotation: 300.0 }, ..d }, "κ = 50"),
         (AdaptationParams { k_min: AxisPair { translation: -1.0, rotation: 30.0 }, ..d }, "K_min = -1"),
-        (AdaptationParams { kappa: AxisPair { translation: 1000.0, rotation: f64::NAN }, ..d }, "rotational target stiffness κ = NaN"),
+        (
+            AdaptationParams { kappa: AxisPair { translation: 1000.0, rotation: f64::NAN }, ..d },
+            "rotational target stiffness κ = NaN",
+        ),
         (AdaptationParams { mass: AxisPair { translation: 0.0, rotation: 1.0 }, ..d }, "apparent mass = 0"),
         (AdaptationParams { xi: 0.0, ..d }, "ξ = 0"),
     ];

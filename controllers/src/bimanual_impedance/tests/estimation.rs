@@ -38,7 +38,10 @@ fn the_recursion_equals_batch_weighted_least_squares() {
 
 /// Two hands (orientation identity) at height z, distance w along base y; q_a = I so p_r = (0, w, 0).
 fn hands(z: f64, w: f64) -> PairGeometry {
-    let (a1, a2) = (ArmPose { p: Vector3::new(0.5, -0.5 * w, z), q: Quat::IDENTITY }, ArmPose { p: Vector3::new(0.5, 0.5 * w, z), q: Quat::IDENTITY });
+    let (a1, a2) = (
+        ArmPose { p: Vector3::new(0.5, -0.5 * w, z), q: Quat::IDENTITY },
+        ArmPose { p: Vector3::new(0.5, 0.5 * w, z), q: Quat::IDENTITY },
+    );
     PairGeometry::new(&a1, &a2)
 }
 
@@ -109,7 +112,10 @@ fn forgetting_tracks_a_stiffness_step() {
     // The table stiffens by 3× at t = 2 s (same contact): after 5 windows (1 s, α^1000 = 0.7 %) the
     // estimate has followed.
     let after = at(3.0, 2000, 1500.0, &mut est, &mut rng);
-    println!("§E.4 forgetting α_s = {}: Σ_a,z = {before:.1} before (true 1000), {after:.1} 1 s after the step (true 3000)", params.forgetting);
+    println!(
+        "§E.4 forgetting α_s = {}: Σ_a,z = {before:.1} before (true 1000), {after:.1} 1 s after the step (true 3000)",
+        params.forgetting
+    );
     assert!((before / 1000.0 - 1.0).abs() < 0.02 && (after / 3000.0 - 1.0).abs() < 0.02);
 }
 

@@ -26,7 +26,12 @@ fn fd_velocity(rig: &Rig, q: &[f64; 14], qd: &[f64; 14], h: f64) -> Vec12 {
     let (m, p) = (geometry(rig, &along(q, qd, -h)).coords, geometry(rig, &along(q, qd, h)).coords);
     let g0 = geometry(rig, q);
     let w_qr = rotation_vector_between(&p.q_r, &m.q_r) / (2.0 * h);
-    let parts = [(p.p_a - m.p_a) / (2.0 * h), rotation_vector_between(&p.q_a, &m.q_a) / (2.0 * h), (p.p_r - m.p_r) / (2.0 * h), g0.r_h.transpose() * w_qr];
+    let parts = [
+        (p.p_a - m.p_a) / (2.0 * h),
+        rotation_vector_between(&p.q_a, &m.q_a) / (2.0 * h),
+        (p.p_r - m.p_r) / (2.0 * h),
+        g0.r_h.transpose() * w_qr,
+    ];
     Vec12::from_fn(|i, _| parts[i / 3][i % 3])
 }
 
@@ -42,7 +47,10 @@ fn jacobians_match_finite_differences_of_the_coordinates() {
         let fd = fd_velocity(&rig, &q, &qd, 1e-5);
         worst.0 = worst.0.max((k.velocity - fd).amax() / (1.0 + fd.amax()));
         // J̇θ̇ = d/ds [J(q + s q̇) q̇] at s = 0.
-        let (km, kp) = (PairKinematics::new(&rig, &along(&q, &qd, -1e-5), &qd, &I), PairKinematics::new(&rig, &along(&q, &qd, 1e-5), &qd, &I));
+        let (km, kp) = (
+            PairKinematics::new(&rig, &along(&q, &qd, -1e-5), &qd, &I),
+            PairKinematics::new(&rig, &along(&q, &qd, 1e-5), &qd, &I),
+        );
         let fd_bias = (kp.velocity - km.velocity) / 2e-5;
         worst.1 = worst.1.max((k.bias - fd_bias).amax() / (1.0 + fd_bias.amax()));
     }
@@ -65,7 +73,8 @@ fn jacobian_equals_the_velocity_map_and_rigid_motion_has_no_relative_velocity() 
         let exact = Vec12::from_fn(|i, _| parts[i / 3][i % 3]);
         assert!((k.velocity - exact).amax() < 1e-12 * (1.0 + exact.amax()));
         // §E.2 [correction]: both tools moving as one rigid body (ω₁ = ω₂ = ω, ṗ₂ − ṗ₁ = ω × d) give v_r = 0.
-        let (w, vp) = (Vector3::new(rng.next(), rng.next(), rng.next()), Vector3::new(rng.next(), rng.next(), rng.next()));
+        let (w, vp) =
+            (Vector3::new(rng.next(), rng.next(), rng.next()), Vector3::new(rng.next(), rng.next(), rng.next()));
         let g = &k.geometry;
         let rigid = [Twist { linear: vp, angular: w }, Twist { linear: vp + w.cross(&g.d), angular: w }];
         let r = abs_rel_velocity(&g.coords, &rigid[0], &rigid[1]);
@@ -74,7 +83,10 @@ fn jacobian_equals_the_velocity_map_and_rigid_motion_has_no_relative_velocity() 
 }
 
 fn random_pose(rng: &mut Rng) -> ArmPose {
-    ArmPose { p: Vector3::new(rng.next(), rng.next(), rng.next()), q: Quat::new(rng.next(), rng.next(), rng.next(), rng.next()).normalized() }
+    ArmPose {
+        p: Vector3::new(rng.next(), rng.next(), rng.next()),
+        q: Quat::new(rng.next(), rng.next(), rng.next(), rng.next()).normalized(),
+    }
 }
 
 #[test]
@@ -84,8 +96,14 @@ fn wrenches_are_dual_to_the_velocities() {
     let mut worst = (0.0f64, 0.0f64);
     for _ in 0..200 {
         let g = PairGeometry::new(&random_pose(&mut rng), &random_pose(&mut rng));
-        let (v1, v2, w1, w2) = (SVector::<f64, 6>::from(rng.vec(1.0)), SVector::<f64, 6>::from(rng.vec(1.0)), SVector::<f64, 6>::from(rng.vec(10.0)), SVector::<f64, 6>::from(rng.vec(10.0)));
-        let tw = |v: &SVector<f64, 6>| Twist { linear: v.fixed_rows::<3>(0).into(), angular: v.fixed_rows::<3>(3).into() };
+        let (v1, v2, w1, w2) = (
+            SVector::<f64, 6>::from(rng.vec(1.0)),
+            SVector::<f64, 6>::from(rng.vec(1.0)),
+            SVector::<f64, 6>::from(rng.vec(10.0)),
+            SVector::<f64, 6>::from(rng.vec(10.0)),
+        );
+        let tw =
+            |v: &SVector<f64, 6>| Twist { linear: v.fixed_rows::<3>(0).into(), angular: v.fixed_rows::<3>(3).into() };
         let r = abs_rel_velocity(&g.coords, &tw(&v1), &tw(&v2));
         let f = abs_rel_wrench(&g, &w1, &w2);
         let va = [r.abs.linear, r.abs.angular, r.rel.linear, r.rel.angular];
@@ -116,7 +134,10 @@ fn task_error_rates_are_minus_the_velocities() {
         let qd: [f64; 14] = rng.vec(1.0);
         let nominal: AbsRel = geometry(&rig, &q).coords;
         let h = 1e-5;
-        let (em, ep) = (task_error(&nominal, &geometry(&rig, &along(&q, &qd, -h))), task_error(&nominal, &geometry(&rig, &along(&q, &qd, h))));
+        let (em, ep) = (
+            task_error(&nominal, &geometry(&rig, &along(&q, &qd, -h))),
+            task_error(&nominal, &geometry(&rig, &along(&q, &qd, h))),
+        );
         let rate = (ep - em) / (2.0 * h);
         let v = PairKinematics::new(&rig, &q, &qd, &I).velocity;
         worst = worst.max((rate + v).amax() / (1.0 + v.amax()));
@@ -137,6 +158,11 @@ fn the_uncorrected_relative_orientation_error_has_the_wrong_rate() {
     let naive = |s: f64| rotation_vector_between(&g.coords.q_r, &geometry(&rig, &along(&q, &qd, s)).coords.q_r);
     let rate = (naive(h) - naive(-h)) / (2.0 * h);
     let w_r = PairKinematics::new(&rig, &q, &qd, &I).velocity.fixed_rows::<3>(9).into_owned();
-    println!("relative angle {:.3} rad: |naive rate + ω_r| = {:.3e}, |naive rate + R_h ω_r| = {:.3e}", g.coords.relative_angle(), (rate + w_r).norm(), (rate + g.r_h * w_r).norm());
+    println!(
+        "relative angle {:.3} rad: |naive rate + ω_r| = {:.3e}, |naive rate + R_h ω_r| = {:.3e}",
+        g.coords.relative_angle(),
+        (rate + w_r).norm(),
+        (rate + g.r_h * w_r).norm()
+    );
     assert!((rate + g.r_h * w_r).norm() < 1e-8 && (rate + w_r).norm() > 1e-2 * w_r.norm());
 }

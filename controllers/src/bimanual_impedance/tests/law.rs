@@ -3,7 +3,9 @@
 use super::{nominal_of, rig, work_offset, Rng, Q_WORK};
 use crate::bimanual_impedance::jacobians::PairKinematics;
 use crate::bimanual_impedance::profile::{PhaseProfile, StiffnessProfile};
-use crate::bimanual_impedance::{AdaptationParams, BimanualImpedance, BimanualImpedanceParams, ImpedanceLaw, LawInput, LawParams, Nominal, StepInput};
+use crate::bimanual_impedance::{
+    AdaptationParams, BimanualImpedance, BimanualImpedanceParams, ImpedanceLaw, LawInput, LawParams, Nominal, StepInput,
+};
 use crate::dmp::basis::RbfBasis;
 use crate::robot::Rig;
 use nalgebra::SVector;
@@ -35,7 +37,10 @@ fn holding_the_actual_pose_at_rest_gives_gravity_exactly() {
     let out = l.compute(&input(nominal, Q_WORK, [0.0; 14])).unwrap();
     let g = l.rig().gravity_torque(&Q_WORK);
     let worst = (0..14).map(|i| (out.tau[i] - g[i]).abs()).fold(0.0, f64::max);
-    println!("§E.6 free space, no error, at rest: |ρ − h|∞ = {worst:.2e} N·m (|h|∞ = {:.1})", g.iter().fold(0.0f64, |m, v| m.max(v.abs())));
+    println!(
+        "§E.6 free space, no error, at rest: |ρ − h|∞ = {worst:.2e} N·m (|h|∞ = {:.1})",
+        g.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+    );
     assert!(worst < 1e-9, "{worst}");
 }
 
@@ -114,7 +119,8 @@ fn singular_poses_give_bounded_torques_and_bad_inputs_errors() {
         let mut nominal = Nominal::hold(PairKinematics::new(l.rig(), &q, &[0.0; 14], &l.offset()).geometry.coords);
         nominal.pose.p_a.x += 0.05;
         nominal.pose.p_r.y -= 0.05;
-        nominal.pose.q_a = crate::math::quaternion::Quat::from_axis_angle(&nalgebra::Vector3::new(1.0, 1.0, 0.0), 0.1) * nominal.pose.q_a;
+        nominal.pose.q_a = crate::math::quaternion::Quat::from_axis_angle(&nalgebra::Vector3::new(1.0, 1.0, 0.0), 0.1)
+            * nominal.pose.q_a;
         let out = l.compute(&input(nominal, q, [0.1; 14])).unwrap();
         assert!(out.tau.iter().all(|t| t.is_finite()));
         worst = worst.max(out.tau.iter().fold(0.0, |m, t| m.max(t.abs())));
@@ -139,12 +145,17 @@ fn singular_poses_give_bounded_torques_and_bad_inputs_errors() {
     let mut bad = good;
     bad.nominal.acceleration.rel.angular.z = f64::NAN;
     assert!(l.compute(&bad).unwrap_err().contains("nominal rel acceleration"));
-    assert!(ImpedanceLaw::new(rig(), LawParams { lambda: 0.0, ..LawParams::default() }, l.offset()).unwrap_err().contains("λ (lambda) = 0"));
+    assert!(ImpedanceLaw::new(rig(), LawParams { lambda: 0.0, ..LawParams::default() }, l.offset())
+        .unwrap_err()
+        .contains("λ (lambda) = 0"));
 }
 
 fn flat_profile(sigma: [f64; 12]) -> StiffnessProfile {
     let basis = RbfBasis::new(8, 3.0, 1.0).unwrap();
-    StiffnessProfile { sigma: PhaseProfile { basis, weights: sigma.iter().map(|s| vec![*s; 8]).collect() }, wrench: None }
+    StiffnessProfile {
+        sigma: PhaseProfile { basis, weights: sigma.iter().map(|s| vec![*s; 8]).collect() },
+        wrench: None,
+    }
 }
 
 #[test]
@@ -158,9 +169,19 @@ fn the_controller_step_adapts_and_does_not_allocate() {
     c.set_profile(Some(flat_profile(sigma))).unwrap();
     let mut rng = Rng(41);
     let u = random_case(c.law(), &mut rng);
-    let mut s = StepInput { q: u.q, qd: u.qd, wrench: u.wrench, nominal: u.nominal, desired_wrench: u.desired_wrench, w_a: u.w_a, phase: 0.5, adapt: true, estimate: true };
+    let mut s = StepInput {
+        q: u.q,
+        qd: u.qd,
+        wrench: u.wrench,
+        nominal: u.nominal,
+        desired_wrench: u.desired_wrench,
+        w_a: u.w_a,
+        phase: 0.5,
+        adapt: true,
+        estimate: true,
+    };
     s.wrench[0][0] = 20.0; // in contact (‖F_a‖ > 5 N)
-    // The crate's test binary installs the counting allocator (robot/diff_ik/tests.rs): it counts.
+                           // The crate's test binary installs the counting allocator (robot/diff_ik/tests.rs): it counts.
     assert!(alloc_counter::count(|| std::hint::black_box(vec![1u8; 8])).0 >= 1);
     let (n, out) = alloc_counter::count(|| c.step(&s));
     let out = out.unwrap();
@@ -175,6 +196,7 @@ fn the_controller_step_adapts_and_does_not_allocate() {
     c.set_profile(None).unwrap();
     s.adapt = true;
     assert!(c.step(&s).unwrap_err().contains("no stiffness profile"));
-    let bad = BimanualImpedanceParams { adaptation: AdaptationParams { xi: -1.0, ..AdaptationParams::default() }, ..params };
+    let bad =
+        BimanualImpedanceParams { adaptation: AdaptationParams { xi: -1.0, ..AdaptationParams::default() }, ..params };
     assert!(BimanualImpedance::new(c.law().rig().clone(), bad).unwrap_err().contains("ξ = -1"));
 }

@@ -63,7 +63,10 @@ pub(super) fn work_offset(rig: &Rig) -> Quat {
 }
 
 pub(super) fn rates(v: &Vec12) -> AbsRelRates {
-    let t = |k: usize| Twist { linear: Vector3::new(v[k], v[k + 1], v[k + 2]), angular: Vector3::new(v[k + 3], v[k + 4], v[k + 5]) };
+    let t = |k: usize| Twist {
+        linear: Vector3::new(v[k], v[k + 1], v[k + 2]),
+        angular: Vector3::new(v[k + 3], v[k + 4], v[k + 5]),
+    };
     AbsRelRates { abs: t(0), rel: t(6) }
 }
 

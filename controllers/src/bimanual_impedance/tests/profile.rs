@@ -5,7 +5,13 @@ use crate::dmp::basis::RbfBasis;
 
 /// A smooth known profile of the 12 axes: a stiffness bump around x = 0.4 on some axes.
 fn known(x: f64) -> [f64; 12] {
-    std::array::from_fn(|i| if i % 3 == 1 { 0.0 } else { (200.0 + 50.0 * i as f64) * (-((x - 0.4) / 0.15).powi(2)).exp() + 10.0 * i as f64 * x })
+    std::array::from_fn(|i| {
+        if i % 3 == 1 {
+            0.0
+        } else {
+            (200.0 + 50.0 * i as f64) * (-((x - 0.4) / 0.15).powi(2)).exp() + 10.0 * i as f64 * x
+        }
+    })
 }
 
 fn phases(n: usize) -> Vec<f64> {
@@ -37,7 +43,8 @@ fn encodes_a_known_profile() {
 fn invalid_profiles_are_rejected_with_the_reason() {
     let basis = RbfBasis::new(5, 3.0, 1.0).unwrap();
     let good = PhaseProfile { basis: basis.clone(), weights: vec![vec![0.0; 5]; 12] };
-    let wrong_dims = StiffnessProfile { sigma: PhaseProfile { basis: basis.clone(), weights: vec![vec![0.0; 5]; 6] }, wrench: None };
+    let wrong_dims =
+        StiffnessProfile { sigma: PhaseProfile { basis: basis.clone(), weights: vec![vec![0.0; 5]; 6] }, wrench: None };
     assert!(wrong_dims.check().unwrap_err().contains("6 dimensions"));
     let mut nan = good.clone();
     nan.weights[3][2] = f64::NAN;

@@ -17,9 +17,17 @@ fn reference(t: f64) -> ([f64; 14], [f64; 14], [f64; 14]) {
 
 /// Runs `secs` of closed loop; `wrench(t)` is applied to both tools (perfectly measured). Returns
 /// the history of task errors.
-fn run(secs: f64, dt: f64, q0: [f64; 14], moving: bool, lambda: f64, wrench: impl Fn(f64) -> [[f64; 6]; 2]) -> Vec<[f64; 12]> {
+fn run(
+    secs: f64,
+    dt: f64,
+    q0: [f64; 14],
+    moving: bool,
+    lambda: f64,
+    wrench: impl Fn(f64) -> [[f64; 6]; 2],
+) -> Vec<[f64; 12]> {
     let rig = rig();
-    let params = BimanualImpedanceParams { tool_offset: work_offset(&rig), lambda, ..BimanualImpedanceParams::default() };
+    let params =
+        BimanualImpedanceParams { tool_offset: work_offset(&rig), lambda, ..BimanualImpedanceParams::default() };
     let mut c = BimanualImpedance::new(rig.clone(), params).unwrap();
     let (mut q, mut qd) = (q0, [0.0; 14]);
     let mut errors = Vec::new();
@@ -28,7 +36,17 @@ fn run(secs: f64, dt: f64, q0: [f64; 14], moving: bool, lambda: f64, wrench: imp
         let (qr, qdr, qddr) = if moving { reference(t) } else { (Q_WORK, [0.0; 14], [0.0; 14]) };
         let nominal = nominal_of(&rig, &params.tool_offset, &qr, &qdr, &qddr);
         let w = wrench(t);
-        let u = StepInput { q, qd, wrench: w, nominal, desired_wrench: [0.0; 12], w_a: [1.0; 6], phase: 1.0, adapt: false, estimate: true };
+        let u = StepInput {
+            q,
+            qd,
+            wrench: w,
+            nominal,
+            desired_wrench: [0.0; 12],
+            w_a: [1.0; 6],
+            phase: 1.0,
+            adapt: false,
+            estimate: true,
+        };
         let out = c.step(&u).unwrap();
         errors.push(out.law.error);
         // Plant: H θ̈ = ρ − h + [J₁ᵀw₁; J₂ᵀw₂] (the rig's dynamics), semi-implicit Euler.
@@ -45,7 +63,9 @@ fn run(secs: f64, dt: f64, q0: [f64; 14], moving: bool, lambda: f64, wrench: imp
 }
 
 fn max_norm(e: &[[f64; 12]], block: usize) -> f64 {
-    e.iter().map(|e| (e[3 * block].powi(2) + e[3 * block + 1].powi(2) + e[3 * block + 2].powi(2)).sqrt()).fold(0.0, f64::max)
+    e.iter()
+        .map(|e| (e[3 * block].powi(2) + e[3 * block + 1].powi(2) + e[3 * block + 2].powi(2)).sqrt())
+        .fold(0.0, f64::max)
 }
 
 #[test]
@@ -64,14 +84,22 @@ fn the_closed_loop_tracks_a_moving_nominal() {
         for (b, name) in names.iter().enumerate() {
             report += &format!("{name}: {:.2e} → {:.2e}; ", max_norm(first, b), max_norm(late, b));
         }
-        println!("§E.6 closed loop (dt = {dt:.1e} s, λ = {lambda:.0e}, K = κ, ξ = 1), initial → max over 2–4 s: {report}");
+        println!(
+            "§E.6 closed loop (dt = {dt:.1e} s, λ = {lambda:.0e}, K = κ, ξ = 1), initial → max over 2–4 s: {report}"
+        );
         assert!(max_norm(first, 0) > 1e-2 && max_norm(first, 2) > 1e-1, "the start is off the nominal");
         late_max.push([0, 1, 2, 3].map(|b| max_norm(late, b)));
     }
     // Defaults, dt = 1 ms: below 0.3 mm and 0.2 mrad after 2 s.
-    assert!(late_max[0][0] < 3e-4 && late_max[0][2] < 3e-4 && late_max[0][1] < 2e-4 && late_max[0][3] < 2e-4, "{late_max:?}");
+    assert!(
+        late_max[0][0] < 3e-4 && late_max[0][2] < 3e-4 && late_max[0][1] < 2e-4 && late_max[0][3] < 2e-4,
+        "{late_max:?}"
+    );
     assert!(late_max[1][0] < late_max[0][0] / 2.0, "λ → 0 reduces the absolute error: {late_max:?}");
-    assert!(late_max[2][2] < late_max[0][2] / 3.0 && late_max[2][3] < late_max[0][3] / 3.0, "dt/4 reduces the relative errors: {late_max:?}");
+    assert!(
+        late_max[2][2] < late_max[0][2] / 3.0 && late_max[2][3] < late_max[0][3] / 3.0,
+        "dt/4 reduces the relative errors: {late_max:?}"
+    );
 }
 
 #[test]

@@ -80,7 +80,11 @@ fn alignment_recovers_the_shared_shape() {
             }
             // Demonstration i's own time at which it was at shape parameter s.
             let t_true = 0.1 * i as f64 + dur_i * unwarp(a_i, s);
-            assert!((al.warp[i][j] - t_true).abs() < 0.005 * dur_i, "demo {i} sample {j}: warp {} vs {t_true}", al.warp[i][j]);
+            assert!(
+                (al.warp[i][j] - t_true).abs() < 0.005 * dur_i,
+                "demo {i} sample {j}: warp {} vs {t_true}",
+                al.warp[i][j]
+            );
         }
         eprintln!("demo {i}: max error / range = {worst:?}");
         assert!(worst.iter().all(|&e| e < 0.005), "demo {i}: {worst:?}");
@@ -109,7 +113,8 @@ fn medoid_and_single_demo_are_resampled_exactly() {
         }
     }
     assert!((al.t[299] - 2.0).abs() < 1e-12 && al.t[0] == 0.0);
-    let al = align_to_medoid(std::slice::from_ref(&d), &AlignOptions { len: Some(1000), ..Default::default() }).unwrap();
+    let al =
+        align_to_medoid(std::slice::from_ref(&d), &AlignOptions { len: Some(1000), ..Default::default() }).unwrap();
     assert_eq!(al.t.len(), 1000);
     for j in 0..1000 {
         let v = shape(warp(0.3, al.t[j] / 2.0));
@@ -157,7 +162,9 @@ fn errors_name_what_is_wrong() {
     bad.y.pop();
     let e = align_to_medoid(&[good.clone(), bad], &o).unwrap_err();
     assert!(e.contains("2 dimensions, demonstration 0 has 3"), "{e}");
-    let e = align_to_medoid(std::slice::from_ref(&good), &AlignOptions { weights: Some(vec![1.0]), ..Default::default() }).unwrap_err();
+    let e =
+        align_to_medoid(std::slice::from_ref(&good), &AlignOptions { weights: Some(vec![1.0]), ..Default::default() })
+            .unwrap_err();
     assert!(e.contains("1 DTW weights for 3 dimensions"), "{e}");
     let e = align_to_medoid(&[Demo { t: vec![0.0], y: vec![vec![1.0]] }], &o).unwrap_err();
     assert!(e.contains("1 samples"), "{e}");

@@ -57,13 +57,18 @@ fn coordinates_round_trip_and_q_a_is_the_slerp_midpoint() {
         let c = to_abs_rel(&a1, &a2);
         assert!(c.q_r.w >= 0.0);
         let (b1, b2) = from_abs_rel(&c);
-        e_fwd = e_fwd.max((b1.p - a1.p).norm()).max((b2.p - a2.p).norm()).max(qdist(&b1.q, &a1.q)).max(qdist(&b2.q, &a2.q));
+        e_fwd =
+            e_fwd.max((b1.p - a1.p).norm()).max((b2.p - a2.p).norm()).max(qdist(&b1.q, &a1.q)).max(qdist(&b2.q, &a2.q));
         e_slerp = e_slerp.max(qdist(&c.q_a, &slerp_half(&a1.q, &a2.q)));
         // And the other way: abs/rel → arms → abs/rel (q_r with w ≥ 0 comes back exactly).
         let c2 = AbsRel { p_a: r.vec(1.0), q_a: r.quat(), p_r: r.vec(0.5), q_r: r.quat().shortest() };
         let (x1, x2) = from_abs_rel(&c2);
         let c3 = to_abs_rel(&x1, &x2);
-        e_inv = e_inv.max((c3.p_a - c2.p_a).norm()).max((c3.p_r - c2.p_r).norm()).max(qdist(&c3.q_a, &c2.q_a)).max(qdist(&c3.q_r, &c2.q_r));
+        e_inv = e_inv
+            .max((c3.p_a - c2.p_a).norm())
+            .max((c3.p_r - c2.p_r).norm())
+            .max(qdist(&c3.q_a, &c2.q_a))
+            .max(qdist(&c3.q_r, &c2.q_r));
     }
     eprintln!("§E.1 round trips: arms→abs/rel→arms {e_fwd:.1e}, abs/rel→arms→abs/rel {e_inv:.1e}, q_a vs slerp(q₁, q₂, ½) {e_slerp:.1e}");
     assert!(e_fwd < 1e-12 && e_inv < 1e-12 && e_slerp < 1e-12);
@@ -83,7 +88,15 @@ struct Motion {
 }
 impl Motion {
     fn random(r: &mut Rng, rate: f64) -> Self {
-        Self { p0: r.vec(0.5), v0: r.vec(0.3), a0: r.vec(0.5), c: r.vec(0.1), a: r.vec(rate), b: r.vec(rate), q0: r.quat() }
+        Self {
+            p0: r.vec(0.5),
+            v0: r.vec(0.3),
+            a0: r.vec(0.5),
+            c: r.vec(0.1),
+            a: r.vec(rate),
+            b: r.vec(rate),
+            q0: r.quat(),
+        }
     }
     fn pose(&self, t: f64) -> ArmPose {
         ArmPose {
@@ -131,7 +144,10 @@ fn velocity_and_acceleration_maps_agree_with_finite_differences() {
         let fd_pa = (cp.p_a - cm.p_a) / (2.0 * h);
         let fd_wa = base_omega(&cp.q_a, &cm.q_a, h);
         let fd_pr = (cp.p_r - cm.p_r) / (2.0 * h);
-        ev = ev.max((rates.abs.linear - fd_pa).norm()).max((rates.abs.angular - fd_wa).norm()).max((rates.rel.linear - fd_pr).norm());
+        ev = ev
+            .max((rates.abs.linear - fd_pa).norm())
+            .max((rates.abs.angular - fd_wa).norm())
+            .max((rates.rel.linear - fd_pr).norm());
         // ω_r = R_aᵀ(ω₂ − ω₁) is R_hᵀ times the base-frame ω of q_r (checked by FD of q_r).
         let w_qr = base_omega(&cp.q_r, &cm.q_r, h);
         let qh = Quat::exp(&(c0.q_r.log() * 0.5));
@@ -261,7 +277,11 @@ fn bimanual_demo() -> (Vec<f64>, Vec<ArmPose>, Vec<ArmPose>) {
 fn bimanual_dmp_reproduces_both_arms_and_streams_consistent_rates() {
     let (t, a1, a2) = bimanual_demo();
     let (mut dmp, report) = BimanualDmp::learn(&t, &a1, &a2, SsConfig::default(), Quat::IDENTITY).unwrap();
-    eprintln!("learn report: max relative angle {:.1}°, near π: {}", report.max_relative_angle.to_degrees(), report.near_pi);
+    eprintln!(
+        "learn report: max relative angle {:.1}°, near π: {}",
+        report.max_relative_angle.to_degrees(),
+        report.near_pi
+    );
     assert!(!report.near_pi);
     dmp.reset();
     let mut rec: Vec<[ArmReference; 2]> = vec![*dmp.arms()];
@@ -330,7 +350,10 @@ fn a_demonstration_through_180_degrees_is_refused_and_an_offset_fixes_it() {
         let m = min_jerk(tk / T);
         let q1 = Quat::from_rotation_vector(&Vector3::new(0.1, 0.2 * m, 0.0));
         a1.push(ArmPose { p: Vector3::new(0.5, -0.2, 0.3 + 0.1 * m), q: q1 });
-        a2.push(ArmPose { p: Vector3::new(0.5, 0.2, 0.3 + 0.1 * m), q: q1 * Quat::from_rotation_vector(&Vector3::new(0.0, 0.0, (170.0 + 20.0 * m).to_radians())) });
+        a2.push(ArmPose {
+            p: Vector3::new(0.5, 0.2, 0.3 + 0.1 * m),
+            q: q1 * Quat::from_rotation_vector(&Vector3::new(0.0, 0.0, (170.0 + 20.0 * m).to_radians())),
+        });
     }
     let e = BimanualDmp::learn(&t, &a1, &a2, SsConfig::default(), Quat::IDENTITY).unwrap_err();
     assert!(e.contains("180°") && e.contains("offset"), "{e}");

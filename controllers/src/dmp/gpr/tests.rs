@@ -83,7 +83,9 @@ fn marginal_likelihood_recovers_the_length_scale_and_beats_bad_choices() {
     let n = 300;
     let ell = 0.08;
     let xs: Vec<f64> = (0..n).map(|k| k as f64 / (n - 1) as f64).collect();
-    let k = DMatrix::from_fn(n, n, |i, j| (-(xs[i] - xs[j]).powi(2) / (2.0 * ell * ell)).exp() + if i == j { 1e-10 } else { 0.0 });
+    let k = DMatrix::from_fn(n, n, |i, j| {
+        (-(xs[i] - xs[j]).powi(2) / (2.0 * ell * ell)).exp() + if i == j { 1e-10 } else { 0.0 }
+    });
     let l = k.cholesky().unwrap().l();
     let mut rng = Rng(99);
     let mut data = ForcingData { phase: xs.clone(), target: vec![] };
@@ -127,7 +129,9 @@ fn merged_duplicates_equal_the_naive_full_gp() {
     let chol = ky.clone().cholesky().unwrap();
     let y = DVector::from_vec(data.target[0].clone());
     let alpha = chol.solve(&y);
-    let lml = -0.5 * y.dot(&alpha) - chol.l().diagonal().iter().map(|v| v.ln()).sum::<f64>() - 0.5 * n as f64 * (2.0 * std::f64::consts::PI).ln();
+    let lml = -0.5 * y.dot(&alpha)
+        - chol.l().diagonal().iter().map(|v| v.ln()).sum::<f64>()
+        - 0.5 * n as f64 * (2.0 * std::f64::consts::PI).ln();
     let ours = log_marginal_likelihood(&data, &h).unwrap();
     assert!((ours - lml).abs() < 1e-9 * lml.abs(), "{ours} vs naive {lml}");
     assert!((g.log_likelihood() - lml).abs() < 1e-9 * lml.abs());
@@ -232,7 +236,8 @@ fn learning_4x1000_merges_phases_into_the_support_set() {
         for x in phases(1000) {
             data.phase.push(x);
             for d in 0..7 {
-                data.target[d].push((1.0 + d as f64) * truth(x + 0.1 * d as f64) + (demo as f64 - 1.5) * 2.0 + rng.normal());
+                data.target[d]
+                    .push((1.0 + d as f64) * truth(x + 0.1 * d as f64) + (demo as f64 - 1.5) * 2.0 + rng.normal());
             }
         }
     }
@@ -285,11 +290,17 @@ fn errors_name_what_is_wrong() {
     let e = err(&ForcingData { phase: vec![0.3, 0.3, 0.3], target: vec![vec![1.0, 2.0, 3.0]] }, &o);
     assert!(e.contains("same phase"), "{e}");
     let d = noisy(1, 20, 0.0, 1);
-    let e = err(&d, &GprOptions { hyper: Some(GprHyper { sigma_f: 1.0, length_scale: 0.1, sigma_n: 1e-6 }), ..Default::default() });
+    let e = err(
+        &d,
+        &GprOptions { hyper: Some(GprHyper { sigma_f: 1.0, length_scale: 0.1, sigma_n: 1e-6 }), ..Default::default() },
+    );
     assert!(e.contains("noise floor"), "{e}");
     let e = err(&d, &GprOptions { max_support: 1, ..Default::default() });
     assert!(e.contains("max_support"), "{e}");
-    let e = err(&ForcingData { phase: vec![0.0, 0.5], target: vec![vec![1.0, 2.0]] }, &GprOptions { spacing: SupportSpacing::LogPhase, ..Default::default() });
+    let e = err(
+        &ForcingData { phase: vec![0.0, 0.5], target: vec![vec![1.0, 2.0]] },
+        &GprOptions { spacing: SupportSpacing::LogPhase, ..Default::default() },
+    );
     assert!(e.contains("phase[0]") && e.contains("LogPhase"), "{e}");
 }
 
@@ -298,10 +309,13 @@ fn errors_name_what_is_wrong() {
 fn log_phase_spacing_refines_the_end_of_the_motion() {
     let data = noisy(4, 1000, 1.0, 17);
     let lin = GprForcing::fit(&data, &GprOptions { max_support: 200, ..Default::default() }).unwrap();
-    let log = GprForcing::fit(&data, &GprOptions { max_support: 200, spacing: SupportSpacing::LogPhase, ..Default::default() }).unwrap();
+    let log = GprForcing::fit(
+        &data,
+        &GprOptions { max_support: 200, spacing: SupportSpacing::LogPhase, ..Default::default() },
+    )
+    .unwrap();
     let near_end = |g: &GprForcing| g.support().phase.iter().filter(|&&x| x < 0.05).count();
     assert!(near_end(&log) > 3 * near_end(&lin), "{} vs {}", near_end(&log), near_end(&lin));
     assert!(lin.support_len() <= 200 && log.support_len() <= 200);
     assert_eq!(lin.support().count.iter().sum::<f64>(), 4000.0);
 }
-

@@ -84,8 +84,12 @@ fn corrupt_or_foreign_model_files_are_refused() {
     let model = learn(&[d], &LearnOptions::default(), vec![]).unwrap();
     let text = model.to_json();
     assert!(SkillModel::from_json("{", "m.json").unwrap_err().starts_with("m.json:1:"));
-    assert!(SkillModel::from_json(&text.replace(SKILL_FORMAT, "other"), "m").unwrap_err().contains("not a skill model"));
-    assert!(SkillModel::from_json(&text.replacen("\"version\": 2", "\"version\": 7", 1), "m").unwrap_err().contains("version 7"));
+    assert!(SkillModel::from_json(&text.replace(SKILL_FORMAT, "other"), "m")
+        .unwrap_err()
+        .contains("not a skill model"));
+    assert!(SkillModel::from_json(&text.replacen("\"version\": 2", "\"version\": 7", 1), "m")
+        .unwrap_err()
+        .contains("version 7"));
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["position"]["spec"]["goal"] = serde_json::json!([1.0, 2.0]);
     assert!(SkillModel::from_json(&v.to_string(), "m").is_err());
@@ -102,12 +106,13 @@ fn amplitude_scaling_is_refused_for_a_closed_curve() {
     assert!(e.contains("position") && e.contains("amplitude scaling"), "{e}");
 }
 
-
 #[test]
 fn a_gpr_skill_converges_to_its_goal_after_the_demonstration() {
     let d = demo(0.0, 1.0);
     let gpr = GprOptions { spacing: crate::dmp::gpr::SupportSpacing::LogPhase, ..GprOptions::default() };
-    let model = learn(&[d.clone()], &LearnOptions { forcing: ForcingKind::Gpr(gpr), ..Default::default() }, vec![]).unwrap();
+    let model =
+        learn(std::slice::from_ref(&d), &LearnOptions { forcing: ForcingKind::Gpr(gpr), ..Default::default() }, vec![])
+            .unwrap();
     let mut skill = Skill::new(model).unwrap();
     for _ in 0..8000 {
         skill.step(1e-3, Speed::NOMINAL); // 8 s = 4 τ
@@ -115,7 +120,11 @@ fn a_gpr_skill_converges_to_its_goal_after_the_demonstration() {
     let p = skill.position.as_ref().unwrap().y();
     let goal = d.position.as_ref().unwrap().last().unwrap();
     let err = (0..3).map(|i| (p[i] - goal[i]).powi(2)).sum::<f64>().sqrt();
-    let q_err = crate::math::quaternion::rotation_vector_between(&skill.orientation.as_ref().unwrap().q(), d.orientation.as_ref().unwrap().last().unwrap()).norm();
+    let q_err = crate::math::quaternion::rotation_vector_between(
+        &skill.orientation.as_ref().unwrap().q(),
+        d.orientation.as_ref().unwrap().last().unwrap(),
+    )
+    .norm();
     eprintln!("GPR skill at 4 τ: {err:.2e} m, {q_err:.2e} rad from the goal");
     assert!(err < 1e-5 && q_err < 1e-4, "{err} {q_err}");
 }
@@ -139,7 +148,15 @@ fn out(s: &Skill) -> Out {
     let p = s.active_position().unwrap();
     let o = s.active_orientation().unwrap();
     let (k, kd, _) = s.stiffness().unwrap();
-    Out { p: Vector3::from_column_slice(p.y()), v: Vector3::from_column_slice(p.yd()), q: o.q(), w: o.omega(), k, kd, x: s.phase() }
+    Out {
+        p: Vector3::from_column_slice(p.y()),
+        v: Vector3::from_column_slice(p.yd()),
+        q: o.q(),
+        w: o.omega(),
+        k,
+        kd,
+        x: s.phase(),
+    }
 }
 
 fn skill_for(opts: LearnOptions) -> (Skill, SkillDemo) {
@@ -154,7 +171,9 @@ fn skill_for(opts: LearnOptions) -> (Skill, SkillDemo) {
                 .map(|k| {
                     let u = k as f64 / (n - 1) as f64;
                     let s = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
-                    Quat::exp(&Vector3::new(0.0, 0.0, 0.6 * s)) * Quat::exp(&Vector3::new(0.4 * (std::f64::consts::PI * s).sin(), 0.0, 0.0)) * q0
+                    Quat::exp(&Vector3::new(0.0, 0.0, 0.6 * s))
+                        * Quat::exp(&Vector3::new(0.4 * (std::f64::consts::PI * s).sin(), 0.0, 0.0))
+                        * q0
                 })
                 .collect(),
         );
@@ -213,13 +232,19 @@ fn retrace(opts: LearnOptions, what: &str) -> (f64, f64, f64) {
 fn nu_below_zero_retraces_the_forward_path() {
     // Bounds: the forward and the reversed DMP each reproduce their demonstration to ~1 mm, 5 mrad,
     // 1 % (one_demonstration_is_reproduced_through_the_model_file); the retrace error is at most the sum.
-    let (ep, eo, ek) = retrace(LearnOptions { forcing: ForcingKind::Lwr { basis: 60 }, ..Default::default() }, "LWR, quaternion DMP");
+    let (ep, eo, ek) =
+        retrace(LearnOptions { forcing: ForcingKind::Lwr { basis: 60 }, ..Default::default() }, "LWR, quaternion DMP");
     assert!(ep < 2e-3 && eo < 1e-2 && ek < 2e-2, "{ep} {eo} {ek}");
-    let opts = LearnOptions { forcing: ForcingKind::Lwr { basis: 60 }, orientation: OrientationKind::Riemannian, ..Default::default() };
+    let opts = LearnOptions {
+        forcing: ForcingKind::Lwr { basis: 60 },
+        orientation: OrientationKind::Riemannian,
+        ..Default::default()
+    };
     let (ep, eo, ek) = retrace(opts, "LWR, RM-DMP");
     assert!(ep < 2e-3 && eo < 1e-2 && ek < 2e-2, "{ep} {eo} {ek}");
     let gpr = GprOptions { spacing: crate::dmp::gpr::SupportSpacing::LogPhase, ..GprOptions::default() };
-    let (ep, eo, ek) = retrace(LearnOptions { forcing: ForcingKind::Gpr(gpr), ..Default::default() }, "GPR (gated), quaternion DMP");
+    let (ep, eo, ek) =
+        retrace(LearnOptions { forcing: ForcingKind::Gpr(gpr), ..Default::default() }, "GPR (gated), quaternion DMP");
     assert!(ep < 2e-3 && eo < 1e-2 && ek < 2e-2, "{ep} {eo} {ek}");
 }
 
@@ -228,7 +253,13 @@ fn max_changes(r: &[Out], range: std::ops::Range<usize>) -> [f64; 5] {
     let mut m = [0.0f64; 5];
     for k in range {
         let (a, b) = (&r[k], &r[k + 1]);
-        let c = [(b.p - a.p).norm(), (b.v - a.v).norm(), (b.w - a.w).norm(), rel_k(&b.k, &a.k), (0..6).map(|i| (b.kd[i] - a.kd[i]).abs()).fold(0.0, f64::max)];
+        let c = [
+            (b.p - a.p).norm(),
+            (b.v - a.v).norm(),
+            (b.w - a.w).norm(),
+            rel_k(&b.k, &a.k),
+            (0..6).map(|i| (b.kd[i] - a.kd[i]).abs()).fold(0.0, f64::max),
+        ];
         for i in 0..5 {
             m[i] = m[i].max(c[i]);
         }
@@ -239,7 +270,11 @@ fn max_changes(r: &[Out], range: std::ops::Range<usize>) -> [f64; 5] {
 #[test]
 fn the_switch_is_continuous_in_position_and_velocity() {
     for kind in [OrientationKind::Quaternion, OrientationKind::Riemannian] {
-        let (mut s, _) = skill_for(LearnOptions { forcing: ForcingKind::Lwr { basis: 60 }, orientation: kind, ..Default::default() });
+        let (mut s, _) = skill_for(LearnOptions {
+            forcing: ForcingKind::Lwr { basis: 60 },
+            orientation: kind,
+            ..Default::default()
+        });
         // ν ramps from +1 to −1 over 0.2 s starting at 0.7 s (first-order hold, ν̇ = −10/s): the
         // switch happens in the step where ν crosses 0 (k = 800).
         let nu = |k: usize| {
@@ -256,7 +291,8 @@ fn the_switch_is_continuous_in_position_and_velocity() {
         assert!(s.reversed());
         // Per step k (sample k → k+1): first differences (the step-to-step change) and second
         // differences (a jump J at the switch shows as |Δ²| ≈ J; smooth motion gives O(h²)).
-        let vecs = |o: &Out| [o.p, o.v, o.w, Vector3::new(o.k[0], o.k[2], o.k[4]), Vector3::new(o.kd[0], o.kd[2], o.kd[4])];
+        let vecs =
+            |o: &Out| [o.p, o.v, o.w, Vector3::new(o.k[0], o.k[2], o.k[4]), Vector3::new(o.kd[0], o.kd[2], o.kd[4])];
         let d1 = |k: usize, i: usize| (vecs(&r[k + 1])[i] - vecs(&r[k])[i]).norm();
         let d2 = |k: usize, i: usize| (vecs(&r[k + 1])[i] - vecs(&r[k])[i] * 2.0 + vecs(&r[k - 1])[i]).norm();
         let names = ["p", "v", "ω", "K", "K̇"];
@@ -312,7 +348,10 @@ fn switching_back_forward_continues_to_the_goal_and_nu_zero_stands_still() {
     let eo = crate::math::quaternion::rotation_vector_between(&r.last().unwrap().q, &q_goal).norm();
     // The phase went 0.8 s forward, 0.3 s back, 6 s forward: like 6.5 s of a forward run.
     let x_expect = (-s.canonical().alpha_x * 6.5 / s.learned_tau()).exp();
-    eprintln!("back and forth: {e:.2e} m, {eo:.2e} rad from the goal; phase {:.3e} (expected {x_expect:.3e})", r.last().unwrap().x);
+    eprintln!(
+        "back and forth: {e:.2e} m, {eo:.2e} rad from the goal; phase {:.3e} (expected {x_expect:.3e})",
+        r.last().unwrap().x
+    );
     assert!(e < 1e-4 && eo < 1e-3, "{e} {eo}");
     assert!((r.last().unwrap().x / x_expect - 1.0).abs() < 1e-9);
 }

@@ -22,7 +22,11 @@ fn demo() -> (Vec<f64>, Vec<Vector3<f64>>, Vec<Quat>) {
         .map(|t| {
             let s = t / T;
             let m = min_jerk(s);
-            Vector3::new(0.4 + 0.3 * m + 0.05 * (2.0 * PI * m).sin(), -0.1 + 0.2 * m + 0.04 * (1.0 - (2.0 * PI * m).cos()), 0.3 + 0.1 * (PI * m).sin())
+            Vector3::new(
+                0.4 + 0.3 * m + 0.05 * (2.0 * PI * m).sin(),
+                -0.1 + 0.2 * m + 0.04 * (1.0 - (2.0 * PI * m).cos()),
+                0.3 + 0.1 * (PI * m).sin(),
+            )
         })
         .collect();
     let q0 = Quat::from_rotation_vector(&Vector3::new(0.2, -0.4, 0.1));
@@ -79,7 +83,13 @@ fn forward_and_reverse_reproduce_the_demonstration() {
     assert!(ep < TOL_P && eq < TOL_Q);
     // The reverse DMP alone (started at the end at rest, x_rev = 1) retraces the demonstration backwards.
     let (_t, p, q) = demo();
-    let mut rev = SsCartesianDmp::learn(&reversed_times(&demo().0), &p.iter().rev().copied().collect::<Vec<_>>(), &q.iter().rev().copied().collect::<Vec<_>>(), SsConfig::default()).unwrap();
+    let mut rev = SsCartesianDmp::learn(
+        &reversed_times(&demo().0),
+        &p.iter().rev().copied().collect::<Vec<_>>(),
+        &q.iter().rev().copied().collect::<Vec<_>>(),
+        SsConfig::default(),
+    )
+    .unwrap();
     let r = rev.rollout(DT, T, |_| Speed::NOMINAL);
     let n = p.len();
     let ep = (0..n).map(|k| (r.p[k] - p[n - 1 - k]).norm()).fold(0.0, f64::max);
@@ -115,7 +125,10 @@ fn nu_zero_stands_still_and_resumes_as_if_never_paused() {
     for _ in 0..600 {
         a.step(DT, Speed::NOMINAL);
         b.step(DT, Speed::NOMINAL);
-        diff = diff.max((a.pose().p() - b.pose().p()).norm()).max(angle(&a.pose().q(), &b.pose().q())).max((a.pose().v() - b.pose().v()).norm());
+        diff = diff
+            .max((a.pose().p() - b.pose().p()).norm())
+            .max(angle(&a.pose().q(), &b.pose().q()))
+            .max((a.pose().v() - b.pose().v()).norm());
     }
     eprintln!("after the pause vs uninterrupted: max difference {diff:.1e}");
     assert!(diff < 1e-12);
@@ -149,7 +162,11 @@ fn negative_nu_retraces_the_path_continuously_and_forward_again_continues() {
     let r = dmp.rollout(DT, 6.0, back_and_forth);
     let switches: Vec<usize> = (1..r.t.len()).filter(|&k| r.reversed[k] != r.reversed[k - 1]).collect();
     assert_eq!(switches.len(), 2, "switch samples {switches:?}");
-    eprintln!("switches at t = {:?}, forward phase {:?}", switches.iter().map(|&k| r.t[k]).collect::<Vec<_>>(), switches.iter().map(|&k| r.x[k]).collect::<Vec<_>>());
+    eprintln!(
+        "switches at t = {:?}, forward phase {:?}",
+        switches.iter().map(|&k| r.t[k]).collect::<Vec<_>>(),
+        switches.iter().map(|&k| r.x[k]).collect::<Vec<_>>()
+    );
     // Continuity: the residuals at the switch steps are compared with the largest residual anywhere
     // else (ordinary smooth steps of the same trajectory).
     let mut elsewhere = (0.0f64, 0.0f64, 0.0f64);
@@ -188,7 +205,10 @@ fn negative_nu_retraces_the_path_continuously_and_forward_again_continues() {
     assert!(ep_back < TOL_P && eq_back < TOL_Q && ep_all < TOL_P && eq_all < TOL_Q);
     // It really went back a long way, and then forward to the goal.
     let x_max_back = r.x.iter().zip(&r.reversed).filter(|(_, rv)| **rv).map(|(x, _)| *x).fold(0.0, f64::max);
-    eprintln!("went back to forward phase {x_max_back:.3} (demonstration time {:.3} s)", -x_max_back.ln() / dmp.phase().alpha_x() * T);
+    eprintln!(
+        "went back to forward phase {x_max_back:.3} (demonstration time {:.3} s)",
+        -x_max_back.ln() / dmp.phase().alpha_x() * T
+    );
     assert!(x_max_back > 0.5, "returned to forward phase {x_max_back}");
     let n = r.t.len() - 1;
     let (pe, qe) = ((r.p[n] - p[p.len() - 1]).norm(), angle(&r.q[n], &q[q.len() - 1]));
@@ -215,7 +235,10 @@ fn backward_all_the_way_to_the_start_and_forward_again() {
         time += DT;
     }
     let (ps, qs) = ((dmp.pose().p() - p[0]).norm(), angle(&dmp.pose().q(), &q[0]));
-    eprintln!("back at the start after {:.3} s of ν = −1: {ps:.1e} m, {qs:.1e} rad from the demonstrated start", time - 1.2);
+    eprintln!(
+        "back at the start after {:.3} s of ν = −1: {ps:.1e} m, {qs:.1e} rad from the demonstrated start",
+        time - 1.2
+    );
     assert!(ps < TOL_P && qs < TOL_Q && ((time - 1.2) - 1.2).abs() < 2.0 * DT);
     for _ in 0..300 {
         dmp.step(DT, Speed::constant(-1.0));
@@ -229,7 +252,9 @@ fn backward_all_the_way_to_the_start_and_forward_again() {
     for k in 0..2500 {
         dmp.step(DT, Speed::NOMINAL);
         if k == 0 {
-            assert!(!dmp.phase().reversed() && (dmp.phase().x() - (-dmp.phase().alpha_x() * DT / T).exp()).abs() < 1e-12);
+            assert!(
+                !dmp.phase().reversed() && (dmp.phase().x() - (-dmp.phase().alpha_x() * DT / T).exp()).abs() < 1e-12
+            );
         }
         worst_dv = worst_dv.max((dmp.pose().v() - v_prev).norm());
         v_prev = dmp.pose().v();
@@ -260,7 +285,11 @@ fn abrupt_sign_change_reverses_the_velocity() {
     let (p1, v1, w1) = (dmp.pose().p(), dmp.pose().v(), dmp.pose().omega());
     let ev = (v1 + v0).norm() / v0.norm();
     let ew = (w1 + w0).norm() / w0.norm();
-    eprintln!("abrupt ν +1 → −1: |Δp| = {:.1e} m (|v| dt = {:.1e}), |v₁ + v₀|/|v₀| = {ev:.1e}, |ω₁ + ω₀|/|ω₀| = {ew:.1e}", (p1 - p0).norm(), v0.norm() * DT);
+    eprintln!(
+        "abrupt ν +1 → −1: |Δp| = {:.1e} m (|v| dt = {:.1e}), |v₁ + v₀|/|v₀| = {ev:.1e}, |ω₁ + ω₀|/|ω₀| = {ew:.1e}",
+        (p1 - p0).norm(),
+        v0.norm() * DT
+    );
     assert!((p1 - (p0 - v0 * DT)).norm() < 0.02 * v0.norm() * DT);
     assert!(ev < 0.02 && ew < 0.02);
 }
@@ -283,7 +312,9 @@ fn streamed_acceleration_includes_the_nu_dot_term() {
         wmax = wmax.max(r.omega_dot[k].norm());
     }
     // Without the ν̇ term the acceleration would be off by ν̇ z/τ = (ν̇/ν) v:
-    let without: f64 = (1..r.t.len() - 1).map(|k| (r.v[k] * ((r.nu[k + 1] - r.nu[k - 1]) / (2.0 * DT) / r.nu[k])).norm()).fold(0.0, f64::max);
+    let without: f64 = (1..r.t.len() - 1)
+        .map(|k| (r.v[k] * ((r.nu[k + 1] - r.nu[k - 1]) / (2.0 * DT) / r.nu[k])).norm())
+        .fold(0.0, f64::max);
     eprintln!("a vs central difference of v: max {ea:.1e} m/s² (max |a| {amax:.2}), ω̇: {ew:.1e} rad/s² (max {wmax:.2}); a ν̇-less a would be off by up to {without:.2e}");
     // Central differences of a smooth signal at 1 ms: O(dt² · jerk'') — stated tolerance 1e-3 relative.
     assert!(ea < 1e-3 * amax && ew < 1e-3 * wmax);
@@ -308,11 +339,15 @@ fn speed_learning_recovers_a_recorded_profile() {
         dmp.step(DT, Speed::constant(truth(x)));
     }
     dmp.learn_speed(&xs, &nus).unwrap();
-    let grid: Vec<f64> = (0..=1000).map(|k| (-crate::dmp::canonical::default_alpha_x() * k as f64 / 1000.0).exp()).collect();
+    let grid: Vec<f64> =
+        (0..=1000).map(|k| (-crate::dmp::canonical::default_alpha_x() * k as f64 / 1000.0).exp()).collect();
     let errs: Vec<f64> = grid.iter().map(|x| (dmp.phase().profile.eval(*x).0 - truth(*x)).abs()).collect();
     let max = errs.iter().cloned().fold(0.0, f64::max);
     let rms = (errs.iter().map(|e| e * e).sum::<f64>() / errs.len() as f64).sqrt();
-    eprintln!("speed learning with {} basis functions: |ν(x) − ν_rec(x)| max {max:.2e}, RMS {rms:.2e}", dmp.phase().profile.v.len());
+    eprintln!(
+        "speed learning with {} basis functions: |ν(x) − ν_rec(x)| max {max:.2e}, RMS {rms:.2e}",
+        dmp.phase().profile.v.len()
+    );
     assert!(max < 1e-2 && rms < 3e-3);
     // Replaying with ν_ext = 1 and the learned profile follows the recorded pass.
     dmp.reset();
@@ -331,7 +366,8 @@ fn refinement_update_follows_d3() {
     let nominal = dmp.nominal(DT);
     // A person pushes the robot during 0.6 s … 1.0 s: a smooth 2 cm bump and a 10° tilt.
     let bump = |t: f64| if (0.6..=1.0).contains(&t) { (PI * (t - 0.6) / 0.4).sin().powi(4) } else { 0.0 };
-    let meas_p: Vec<Vector3<f64>> = nominal.t.iter().zip(&nominal.p).map(|(t, p)| p + Vector3::new(0.0, 0.02, -0.01) * bump(*t)).collect();
+    let meas_p: Vec<Vector3<f64>> =
+        nominal.t.iter().zip(&nominal.p).map(|(t, p)| p + Vector3::new(0.0, 0.02, -0.01) * bump(*t)).collect();
     let meas_q: Vec<Quat> = nominal
         .t
         .iter()
@@ -352,7 +388,8 @@ fn refinement_update_follows_d3() {
     let (p1, q1) = refine(&nominal.p, &nominal.q, &meas_p, &meas_q, 1.0).unwrap();
     let e1 = (0..p1.len()).map(|k| (p1[k] - meas_p[k]).norm().max(sign_free(&q1[k], &meas_q[k]))).fold(0.0, f64::max);
     let (p0, q0) = refine(&nominal.p, &nominal.q, &meas_p, &meas_q, 0.0).unwrap();
-    let e0 = (0..p0.len()).map(|k| (p0[k] - nominal.p[k]).norm().max(sign_free(&q0[k], &nominal.q[k]))).fold(0.0, f64::max);
+    let e0 =
+        (0..p0.len()).map(|k| (p0[k] - nominal.p[k]).norm().max(sign_free(&q0[k], &nominal.q[k]))).fold(0.0, f64::max);
     eprintln!("ζ = 1 vs measurement {e1:.1e}, ζ = 0 vs nominal {e0:.1e}");
     assert!(e1 < 1e-14 && e0 < 1e-14);
     assert!(q1.windows(2).all(|w| w[0].dot(&w[1]) > 0.0), "sign continuity");
@@ -361,7 +398,8 @@ fn refinement_update_follows_d3() {
     let (mut out, mut inside) = (0.0f64, 0.0f64);
     for k in 0..ph.len() {
         let t = nominal.t[k];
-        let half_q = Quat::from_rotation_vector(&(Vector3::new(1.0, 0.0, 0.0) * 5f64.to_radians() * bump(t))) * nominal.q[k];
+        let half_q =
+            Quat::from_rotation_vector(&(Vector3::new(1.0, 0.0, 0.0) * 5f64.to_radians() * bump(t))) * nominal.q[k];
         let e = (ph[k] - (nominal.p[k] + (meas_p[k] - nominal.p[k]) * 0.5)).norm().max(sign_free(&qh[k], &half_q));
         if bump(t) == 0.0 {
             out = out.max((ph[k] - nominal.p[k]).norm().max(sign_free(&qh[k], &nominal.q[k])));
@@ -450,5 +488,3 @@ fn goal_change_keeps_reverse_start_mirrored() {
     d.reset();
     d.pose_mut().set_start(&(g - Vector3::new(0.3, 0.2, 0.0)), qg).unwrap();
 }
-
-

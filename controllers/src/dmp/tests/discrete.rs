@@ -69,7 +69,10 @@ fn f_zero_matches_the_closed_form_critically_damped_solution() {
         let mut canon = dmp.canonical();
         canon.max_step = max_step;
         let r = dmp.rollout_with(&mut canon, 1e-3, 2.0, Speed::NOMINAL);
-        r.t.iter().zip(&r.y[0]).map(|(t, y)| (y - (-0.5 + 1.5 * (1.0 + lam * t) * (-lam * t).exp())).abs()).fold(0.0, f64::max)
+        r.t.iter()
+            .zip(&r.y[0])
+            .map(|(t, y)| (y - (-0.5 + 1.5 * (1.0 + lam * t) * (-lam * t).exp())).abs())
+            .fold(0.0, f64::max)
     };
     let (e1, e2) = (err(1e-3), err(5e-4));
     eprintln!("f = 0 closed form: max error {e1:.2e} (1 ms), {e2:.2e} (0.5 ms)");
@@ -95,9 +98,13 @@ fn reproduces_a_smooth_demonstration() {
             let r = dmp.rollout(1e-3, T);
             for dim in 0..2 {
                 let e = rms(&r.y[dim], &y[dim]);
-                let range = y[dim].iter().cloned().fold(f64::NEG_INFINITY, f64::max) - y[dim].iter().cloned().fold(f64::INFINITY, f64::min);
+                let range = y[dim].iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+                    - y[dim].iter().cloned().fold(f64::INFINITY, f64::min);
                 eprintln!("reproduction {fit:?} {scaling:?} dim {dim}: RMS {e:.3e} (range {range:.3})");
-                fails.push((e > bound * range).then(|| format!("{fit:?} {scaling:?} dim {dim}: RMS {e:e} > {:e}", bound * range)));
+                fails.push(
+                    (e > bound * range)
+                        .then(|| format!("{fit:?} {scaling:?} dim {dim}: RMS {e:e} > {:e}", bound * range)),
+                );
             }
         }
     }
@@ -108,7 +115,8 @@ fn reproduces_a_smooth_demonstration() {
 #[test]
 fn temporal_scaling_doubling_tau_gives_the_same_path_in_twice_the_time() {
     let (t, y) = demo();
-    let mut dmp = learn_rbf(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::Amplitude, 30, 1.0, RbfFit::Lwr).unwrap();
+    let mut dmp =
+        learn_rbf(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::Amplitude, 30, 1.0, RbfFit::Lwr).unwrap();
     let r1 = dmp.rollout(1e-3, 2.0 * T);
     let mut canon = dmp.canonical();
     canon.tau = 2.0 * T;
@@ -133,7 +141,8 @@ fn goal_and_start_changes_scale_the_shape_with_amplitude_scaling() {
     // Ijspeert et al. 2013: with s = g − y₀ the system is invariant under affine maps of (y₀, g):
     // y'(t) − y₀' = (g' − y₀')/(g − y₀) (y(t) − y₀), exactly (linear ODE), also for a mirrored goal.
     let (t, y) = demo();
-    let mut dmp = learn_rbf(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::Amplitude, 30, 1.0, RbfFit::Lwr).unwrap();
+    let mut dmp =
+        learn_rbf(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::Amplitude, 30, 1.0, RbfFit::Lwr).unwrap();
     let r = dmp.rollout(1e-3, T);
     let (y0, g) = (dmp.start().to_vec(), dmp.goal().to_vec());
     for (new_start, new_goal) in [(y0.clone(), vec![1.2, -1.0]), (vec![0.0, 0.5], vec![-0.4, 0.1])] {
@@ -143,7 +152,8 @@ fn goal_and_start_changes_scale_the_shape_with_amplitude_scaling() {
         let r2 = dmp.rollout(1e-3, T);
         for d in 0..2 {
             let k = (new_goal[d] - new_start[d]) / (g[d] - y0[d]);
-            let worst = (0..r.t.len()).map(|i| (r2.y[d][i] - new_start[d] - k * (r.y[d][i] - y0[d])).abs()).fold(0.0, f64::max);
+            let worst =
+                (0..r.t.len()).map(|i| (r2.y[d][i] - new_start[d] - k * (r.y[d][i] - y0[d])).abs()).fold(0.0, f64::max);
             assert!(worst < 1e-12, "dim {d}: {worst:e}");
         }
     }
@@ -157,7 +167,8 @@ fn goal_and_start_changes_scale_the_shape_with_amplitude_scaling() {
 fn run_time_goal_change_is_continuous_and_converges() {
     let (t, y) = demo();
     for scaling in [Scaling::Amplitude, Scaling::None] {
-        let mut dmp = learn_rbf(&Demonstration::new(&t, &y), DmpParams::default(), scaling, 30, 1.0, RbfFit::Lwr).unwrap();
+        let mut dmp =
+            learn_rbf(&Demonstration::new(&t, &y), DmpParams::default(), scaling, 30, 1.0, RbfFit::Lwr).unwrap();
         let mut canon = dmp.canonical();
         dmp.reset();
         canon.refresh(Speed::NOMINAL, &mut [&mut dmp]);
@@ -187,7 +198,10 @@ fn run_time_goal_change_is_continuous_and_converges() {
 #[test]
 fn amplitude_scaling_is_refused_when_start_equals_goal() {
     let t: Vec<f64> = (0..=1000).map(|k| k as f64 * 1e-3).collect();
-    let y = vec![t.iter().map(|t| t * t).collect::<Vec<_>>(), t.iter().map(|t| (std::f64::consts::PI * t).sin().powi(2)).collect()];
+    let y = vec![
+        t.iter().map(|t| t * t).collect::<Vec<_>>(),
+        t.iter().map(|t| (std::f64::consts::PI * t).sin().powi(2)).collect(),
+    ];
     let err = forcing_targets(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::Amplitude).unwrap_err();
     assert!(err.contains("dimension 1") && err.contains("scaling \"none\""), "{err}");
     assert!(forcing_targets(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::None).is_ok());
@@ -196,7 +210,8 @@ fn amplitude_scaling_is_refused_when_start_equals_goal() {
 #[test]
 fn nu_zero_stands_still_and_varying_nu_is_continuous_with_consistent_acceleration() {
     let (t, y) = demo();
-    let mut dmp = learn_rbf(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::Amplitude, 30, 1.0, RbfFit::Lwr).unwrap();
+    let mut dmp =
+        learn_rbf(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::Amplitude, 30, 1.0, RbfFit::Lwr).unwrap();
     let mut canon = dmp.canonical();
     dmp.reset();
     canon.step(0.4, Speed::NOMINAL, &mut [&mut dmp]);

@@ -4,7 +4,9 @@ use super::{min_jerk, Rng};
 use crate::dmp::basis::{RbfBasis, RbfFit, RbfForcing};
 use crate::dmp::canonical::{DmpParams, Speed, TransformationSystem};
 use crate::dmp::discrete::{self, Demonstration, Scaling};
-use crate::dmp::quaternion_dmp::{self as qd, OrientationDemonstration, OrientationSystem, QuaternionDmp, QuaternionSpec};
+use crate::dmp::quaternion_dmp::{
+    self as qd, OrientationDemonstration, OrientationSystem, QuaternionDmp, QuaternionSpec,
+};
 use crate::dmp::rm_dmp::{self as rm, RmDmp, RmScaling, RmSpec};
 use crate::math::quaternion::{rotation_vector_between, Quat};
 use nalgebra::Vector3;
@@ -21,7 +23,12 @@ fn demo(angle: f64) -> (Vec<f64>, Vec<Quat>) {
         .iter()
         .map(|t| {
             let s = t / T;
-            let axis = Vector3::new(0.2 * (std::f64::consts::PI * s).sin(), 0.3 * (1.0 - (2.0 * std::f64::consts::PI * s).cos()), 1.0).normalize();
+            let axis = Vector3::new(
+                0.2 * (std::f64::consts::PI * s).sin(),
+                0.3 * (1.0 - (2.0 * std::f64::consts::PI * s).cos()),
+                1.0,
+            )
+            .normalize();
             Quat::from_rotation_vector(&(axis * angle * min_jerk(s))) * q_s
         })
         .collect();
@@ -36,9 +43,18 @@ fn rms_angle(a: &[Quat], b: &[Quat]) -> f64 {
     (a.iter().zip(b).map(|(a, b)| angle_between(a, b).powi(2)).sum::<f64>() / a.len() as f64).sqrt()
 }
 
-fn learn_both(t: &[f64], q: &[Quat], n: usize, fit: RbfFit, rm_scaling: RmScaling) -> (QuaternionDmp<RbfForcing>, RmDmp<RbfForcing>) {
+fn learn_both(
+    t: &[f64],
+    q: &[Quat],
+    n: usize,
+    fit: RbfFit,
+    rm_scaling: RmScaling,
+) -> (QuaternionDmp<RbfForcing>, RmDmp<RbfForcing>) {
     let d = OrientationDemonstration { t, q };
-    (qd::learn_rbf(&d, DmpParams::default(), n, 1.0, fit).unwrap(), rm::learn_rbf(&d, DmpParams::default(), rm_scaling, n, 1.0, fit).unwrap().0)
+    (
+        qd::learn_rbf(&d, DmpParams::default(), n, 1.0, fit).unwrap(),
+        rm::learn_rbf(&d, DmpParams::default(), rm_scaling, n, 1.0, fit).unwrap().0,
+    )
 }
 
 fn zero(start: Quat, goal: Quat) -> (QuaternionDmp<RbfForcing>, RmDmp<RbfForcing>) {
@@ -46,7 +62,8 @@ fn zero(start: Quat, goal: Quat) -> (QuaternionDmp<RbfForcing>, RmDmp<RbfForcing
     let f = || Box::new(RbfForcing::zeros(RbfBasis::new(5, params.alpha_x, 1.0).unwrap(), 3));
     (
         QuaternionDmp::new(QuaternionSpec { params, start, goal }, f()).unwrap(),
-        RmDmp::new(RmSpec { params, scaling: RmScaling::Elementwise, unit_scaling: [false; 3], start, goal }, f()).unwrap(),
+        RmDmp::new(RmSpec { params, scaling: RmScaling::Elementwise, unit_scaling: [false; 3], start, goal }, f())
+            .unwrap(),
     )
 }
 
@@ -74,10 +91,17 @@ fn reproduces_a_170_degree_rotation() {
         assert!(ea < bound && eb < bound, "{fit:?}: {ea:e} {eb:e} > {bound:e}");
     }
     // The RM-DMP learner says which components of Log_z0(g) fell back to scaling 1 (none here).
-    let l = rm::forcing_targets(&OrientationDemonstration { t: &t, q: &q }, DmpParams::default(), RmScaling::Elementwise).unwrap();
+    let l =
+        rm::forcing_targets(&OrientationDemonstration { t: &t, q: &q }, DmpParams::default(), RmScaling::Elementwise)
+            .unwrap();
     eprintln!("RM scaling notes: {:?}", l.notes);
     let pure_z: Vec<Quat> = t.iter().map(|t| Quat::from_axis_angle(&Vector3::z(), 2.9 * min_jerk(t / T))).collect();
-    let l = rm::forcing_targets(&OrientationDemonstration { t: &t, q: &pure_z }, DmpParams::default(), RmScaling::Elementwise).unwrap();
+    let l = rm::forcing_targets(
+        &OrientationDemonstration { t: &t, q: &pure_z },
+        DmpParams::default(),
+        RmScaling::Elementwise,
+    )
+    .unwrap();
     assert_eq!(l.spec.unit_scaling, [true, true, false]);
     assert!(l.notes[0].contains("component x"), "{:?}", l.notes);
 }
@@ -152,7 +176,10 @@ fn rm_dmp_and_quaternion_dmp_agree_on_small_rotations() {
         b.set_goal(g).unwrap();
         let (ra, rb) = (a.rollout(1e-3, T), b.rollout(1e-3, T));
         let d = ra.q.iter().zip(&rb.q).map(|(x, y)| angle_between(x, y)).fold(0.0, f64::max);
-        eprintln!("RM vs quaternion DMP, rotation {angle} rad, new goal: max difference {d:.2e} rad ({:.1e} of the angle)", d / angle);
+        eprintln!(
+            "RM vs quaternion DMP, rotation {angle} rad, new goal: max difference {d:.2e} rad ({:.1e} of the angle)",
+            d / angle
+        );
         diffs.push(d);
     }
     // Measured: 5.6e-3 rad at 0.2 rad, 5.7e-5 rad at 0.02 rad (≈ 0.14 θ²).
@@ -234,7 +261,10 @@ fn nu_zero_stands_still_and_outputs_are_consistent_under_varying_nu() {
             ew = ew.max((w_fd - ws[k]).norm() / scale_w);
             ewd = ewd.max(((ws[k + 1] - ws[k - 1]) / (2.0 * dt) - wds[k]).norm() / scale_wd);
         }
-        eprintln!("{}: varying ν, |ω_fd − ω|/max|ω| = {ew:.1e}, |ω̇_fd − ω̇|/max|ω̇| = {ewd:.1e}", ["quaternion DMP", "RM-DMP"][i]);
+        eprintln!(
+            "{}: varying ν, |ω_fd − ω|/max|ω| = {ew:.1e}, |ω̇_fd − ω̇|/max|ω̇| = {ewd:.1e}",
+            ["quaternion DMP", "RM-DMP"][i]
+        );
         assert!(ew < 1e-4 && ewd < 3e-3, "{ew:e} {ewd:e}");
     }
 }
@@ -244,7 +274,15 @@ fn one_canonical_system_drives_position_and_both_orientations() {
     let (t, q) = demo(1.0);
     let (mut a, mut b) = learn_both(&t, &q, 30, RbfFit::Lwr, RmScaling::Elementwise);
     let y = vec![t.iter().map(|t| 0.3 * min_jerk(t / T)).collect::<Vec<_>>(); 3];
-    let mut p = discrete::learn_rbf(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::Amplitude, 30, 1.0, RbfFit::Lwr).unwrap();
+    let mut p = discrete::learn_rbf(
+        &Demonstration::new(&t, &y),
+        DmpParams::default(),
+        Scaling::Amplitude,
+        30,
+        1.0,
+        RbfFit::Lwr,
+    )
+    .unwrap();
     let (ra, rb, rp) = (a.rollout(1e-3, T), b.rollout(1e-3, T), p.rollout(1e-3, T));
     OrientationSystem::reset(&mut a);
     OrientationSystem::reset(&mut b);

@@ -42,7 +42,15 @@ fn spd_check_rejects_bad_matrices_with_named_errors() {
     assert!(check_spd(ok.as_ref(), "A").is_ok());
     let indefinite = Mat::from_fn(2, 2, |i, j| if i == j { 1.0 } else { 2.0 });
     assert!(check_spd(indefinite.as_ref(), "B").unwrap_err().contains("B: not positive definite"));
-    let asym = Mat::from_fn(2, 2, |i, j| if i == j { 2.0 } else if i < j { 1.0 } else { 0.5 });
+    let asym = Mat::from_fn(2, 2, |i, j| {
+        if i == j {
+            2.0
+        } else if i < j {
+            1.0
+        } else {
+            0.5
+        }
+    });
     assert!(check_spd(asym.as_ref(), "C").unwrap_err().contains("not symmetric"));
     let nan = Mat::from_fn(2, 2, |i, j| if i == j { f64::NAN } else { 0.0 });
     assert!(check_spd(nan.as_ref(), "D").unwrap_err().contains("not finite"));

@@ -29,7 +29,14 @@ pub fn random_unit(rng: &mut Rng) -> Vector3<f64> {
 
 /// Synthetic demonstrations of arm 1: a smooth 3-D curve `base(s)` plus, per demo, a random smooth
 /// deformation (amplitude `var` m) and white sensor noise `noise` m, `t` samples each.
-pub fn demos_arm1(rng: &mut Rng, k: usize, t: usize, base: &dyn Fn(f64) -> Vector3<f64>, var: f64, noise: f64) -> Vec<Vec<[f64; 3]>> {
+pub fn demos_arm1(
+    rng: &mut Rng,
+    k: usize,
+    t: usize,
+    base: &dyn Fn(f64) -> Vector3<f64>,
+    var: f64,
+    noise: f64,
+) -> Vec<Vec<[f64; 3]>> {
     (0..k)
         .map(|_| {
             let a = Vector3::from_fn(|_, _| var * rng.normal());

@@ -53,7 +53,8 @@ fn reflected_velocity_and_acceleration_match_finite_differences() {
         for k in 0..20 {
             let t = 0.2 * k as f64;
             let (m, mp, mm) = (curve(t, c), curve(t + h, c), curve(t - h, c));
-            let (r, rp, rm) = (s.reflect_motion(&m).unwrap(), s.reflect_motion(&mp).unwrap(), s.reflect_motion(&mm).unwrap());
+            let (r, rp, rm) =
+                (s.reflect_motion(&m).unwrap(), s.reflect_motion(&mp).unwrap(), s.reflect_motion(&mm).unwrap());
             let fd_v = (rp.p - rm.p) / (2.0 * h);
             let fd_a = (rp.p - 2.0 * r.p + rm.p) / (h * h);
             worst[0] = worst[0].max((r.v - fd_v).norm());

@@ -125,7 +125,10 @@ fn serde_round_trip_and_validation_on_load() {
     let data: ProMpData = p.clone().into();
     let mut bad = data.clone();
     bad.mean.pop();
-    assert!(serde_json::from_str::<ProMp>(&serde_json::to_string(&bad).unwrap()).unwrap_err().to_string().contains("mean has"));
+    assert!(serde_json::from_str::<ProMp>(&serde_json::to_string(&bad).unwrap())
+        .unwrap_err()
+        .to_string()
+        .contains("mean has"));
     let mut bad = data.clone();
     bad.cov[0][1] += 1.0;
     assert!(ProMp::try_from(bad).unwrap_err().contains("not symmetric"));
@@ -137,5 +140,7 @@ fn serde_round_trip_and_validation_on_load() {
     assert!(ProMp::try_from(bad).unwrap_err().contains("width"));
     assert!(ProMp::learn(Basis::with_default_width(6).unwrap(), &demos[..1], &LearnOptions::default()).is_err());
     let nan = vec![vec![[f64::NAN, 0.0, 0.0]; 80]; 2];
-    assert!(ProMp::learn(Basis::with_default_width(6).unwrap(), &nan, &LearnOptions::default()).unwrap_err().contains("not finite"));
+    assert!(ProMp::learn(Basis::with_default_width(6).unwrap(), &nan, &LearnOptions::default())
+        .unwrap_err()
+        .contains("not finite"));
 }

@@ -1,7 +1,9 @@
 use super::super::basis::Basis;
 use super::super::gaussian::kl_divergence;
 use super::super::model::{LearnOptions, ProMp};
-use super::super::promp_symmetry::{symmetrise_promp, RigidTransform, SymmetrisationMethod, SymmetriseOptions, Symmetriser};
+use super::super::promp_symmetry::{
+    symmetrise_promp, RigidTransform, SymmetrisationMethod, SymmetriseOptions, Symmetriser,
+};
 use super::super::rng::Rng;
 use super::super::symmetry::Surface;
 use super::{demos_arm1, reflect_demos};
@@ -34,7 +36,10 @@ fn plane_method3_is_the_kronecker_form() {
     let m = 10;
     let hk = Mat::from_fn(3 * m, 3 * m, |i, j| if i % m == j % m { h[(i / m, j / m)] } else { 0.0 });
     let expect = &hk * p.cov_weights() * hk.transpose();
-    let diff = (0..3 * m).flat_map(|i| (0..3 * m).map(move |j| (i, j))).map(|(i, j)| (q.cov_weights()[(i, j)] - expect[(i, j)]).abs()).fold(0.0, f64::max);
+    let diff = (0..3 * m)
+        .flat_map(|i| (0..3 * m).map(move |j| (i, j)))
+        .map(|(i, j)| (q.cov_weights()[(i, j)] - expect[(i, j)]).abs())
+        .fold(0.0, f64::max);
     let scale = (0..3 * m).map(|i| expect[(i, i)]).fold(0.0, f64::max);
     let mu_err = (0..3 * m)
         .map(|i| {
@@ -42,7 +47,11 @@ fn plane_method3_is_the_kronecker_form() {
             (q.mean_weights()[i] - hm + 2.0 * d * n[i / m]).abs()
         })
         .fold(0.0, f64::max);
-    println!("plane method 3 vs Kronecker form: covariance {:.1e} (relative), mean {mu_err:.1e} m, min eigenvalue {:.2e}", diff / scale, rep.min_eigenvalue);
+    println!(
+        "plane method 3 vs Kronecker form: covariance {:.1e} (relative), mean {mu_err:.1e} m, min eigenvalue {:.2e}",
+        diff / scale,
+        rep.min_eigenvalue
+    );
     assert!(diff < 1e-8 * scale && mu_err < 1e-8);
 }
 
@@ -71,14 +80,18 @@ fn method2_needs_its_floor_and_method3_wins() {
         let d1 = demos_arm1(&mut rng, 8, 150, &plane_base, 0.02, 2e-4);
         let d2 = reflect_demos(&mut rng, &d1, &plane(), 2e-4);
         let (p1, p2) = (learn(&d1, 10), learn(&d2, 10));
-        let opts2 = SymmetriseOptions { method: SymmetrisationMethod::PerTime { floor_fraction: 1e-6 }, ..Default::default() };
+        let opts2 =
+            SymmetriseOptions { method: SymmetrisationMethod::PerTime { floor_fraction: 1e-6 }, ..Default::default() };
         let (s2, rep2) = symmetrise_promp(&p1, &plane(), opts2).unwrap();
         let (s3, _) = symmetrise_promp(&p1, &plane(), SymmetriseOptions::default()).unwrap();
         indefinite += (rep2.min_eigenvalue < 0.0) as usize;
         let kl2 = kl_divergence(p2.mean_weights(), p2.cov_weights(), s2.mean_weights(), s2.cov_weights()).unwrap();
         let kl3 = kl_divergence(p2.mean_weights(), p2.cov_weights(), s3.mean_weights(), s3.cov_weights()).unwrap();
         if seed == 0 {
-            println!("method 2: {} eigenvalues floored (min {:.2e}); KL method 2 = {kl2:.3e}, method 3 = {kl3:.3e}", rep2.floored, rep2.min_eigenvalue);
+            println!(
+                "method 2: {} eigenvalues floored (min {:.2e}); KL method 2 = {kl2:.3e}, method 3 = {kl3:.3e}",
+                rep2.floored, rep2.min_eigenvalue
+            );
         }
         assert!(kl3 < kl2, "seed {seed}: {kl3} vs {kl2}");
     }
@@ -94,7 +107,8 @@ fn base_change_is_applied_after_the_symmetry() {
     let p = learn(&demos_arm1(&mut rng, 8, 120, &plane_base, 0.02, 2e-4), 10);
     let rot = Rotation3::from_euler_angles(0.1, -0.3, 2.0).into_inner();
     let tr = RigidTransform::new(rot, Vector3::new(0.1, -0.7, 0.05)).unwrap();
-    let (q, _) = symmetrise_promp(&p, &plane(), SymmetriseOptions { base_change: Some(tr), ..Default::default() }).unwrap();
+    let (q, _) =
+        symmetrise_promp(&p, &plane(), SymmetriseOptions { base_change: Some(tr), ..Default::default() }).unwrap();
     for s in [0.0, 0.3, 0.77, 1.0] {
         let (m, c) = plane().reflect_gaussian(&p.mean_at(s).unwrap(), &p.cov_at(s).unwrap()).unwrap();
         assert!((q.mean_at(s).unwrap() - tr.apply(&m)).norm() < 1e-8);

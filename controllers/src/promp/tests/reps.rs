@@ -56,8 +56,13 @@ fn extreme_returns_are_numerically_safe() {
     let mut r = vec![-1e300; 15];
     r[7] = -3.0;
     let w = reps_weights(&r, 0.5).unwrap();
-    println!("one finite among -1e300: sample KL {:.6}, best weight {}, others {:.3e}", w.sample_kl, w.weights[7], w.weights[0]);
-    assert!(w.weights.iter().all(|v| v.is_finite() && *v >= 0.0) && w.weights[7] == 1.0 && (w.sample_kl - 0.5).abs() < 5e-4);
+    println!(
+        "one finite among -1e300: sample KL {:.6}, best weight {}, others {:.3e}",
+        w.sample_kl, w.weights[7], w.weights[0]
+    );
+    assert!(
+        w.weights.iter().all(|v| v.is_finite() && *v >= 0.0) && w.weights[7] == 1.0 && (w.sample_kl - 0.5).abs() < 5e-4
+    );
     let wide = reps_weights(&[1e308, -1e308, 0.0], 0.3).unwrap();
     assert!(wide.weights.iter().all(|v| v.is_finite()));
     // ε not attainable: one best sample of K = 2 reaches at most ln 2 < 1.
@@ -114,7 +119,12 @@ fn learning_variant_building_blocks() {
     let sl = Reps::symmetric_learning(&p1, 1e-4).unwrap();
     assert_eq!(sl.mean().len(), 18);
     let rho = plane().params();
-    let cov_rho = vec![vec![1e-4, 0.0, 0.0, 0.0], vec![0.0, 1e-4, 0.0, 0.0], vec![0.0, 0.0, 1e-4, 0.0], vec![0.0, 0.0, 0.0, 1e-4]];
+    let cov_rho = vec![
+        vec![1e-4, 0.0, 0.0, 0.0],
+        vec![0.0, 1e-4, 0.0, 0.0],
+        vec![0.0, 0.0, 1e-4, 0.0],
+        vec![0.0, 0.0, 0.0, 1e-4],
+    ];
     let mut rsl = Reps::robust_symmetric(&p1, &rho, &cov_rho, 0.0, 1e-3).unwrap();
     let sym = Symmetriser::new(p1.basis(), SymmetriseOptions::default()).unwrap();
     let samples = rsl.sample(&mut rng, 20).unwrap();

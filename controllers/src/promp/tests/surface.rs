@@ -1,8 +1,8 @@
 use super::super::model::ProMp;
 use super::super::promp_symmetry::{SymmetriseOptions, Symmetriser};
 use super::super::refine::{kl_to_symmetric, refine_surface, RefineOptions};
-use super::super::surface_estimation::{estimate_from_promps, estimate_plane, estimate_sphere, surface_statistics};
 use super::super::rng::Rng;
+use super::super::surface_estimation::{estimate_from_promps, estimate_plane, estimate_sphere, surface_statistics};
 use super::super::symmetry::{Surface, SurfaceKind};
 use super::promp_symmetry::{learn, plane, plane_base};
 use super::{demos_arm1, reflect_demos};
@@ -60,13 +60,23 @@ fn plane_is_recovered_and_symmetrised_kl_is_small() {
     assert!(ang < 0.5 && off < 1e-3);
     assert!(kl_est < 1e-2 * kl_wrong && kl_true < 1e-2 * kl_wrong);
     let stats = surface_statistics(SurfaceKind::Plane, &d1, &d2).unwrap();
-    assert!(stats.estimates.iter().all(|s| matches!(s, Surface::Plane { n, .. } if Vector3::from(*n).dot(&Vector3::from(n0)) > 0.99)));
+    assert!(stats
+        .estimates
+        .iter()
+        .all(|s| matches!(s, Surface::Plane { n, .. } if Vector3::from(*n).dot(&Vector3::from(n0)) > 0.99)));
     let sd: Vec<f64> = (0..4).map(|i| stats.cov[i][i].sqrt()).collect();
-    println!("plane per-demo parameter std (nx, ny, nz, d): {:?}", sd.iter().map(|v| format!("{v:.2e}")).collect::<Vec<_>>());
+    println!(
+        "plane per-demo parameter std (nx, ny, nz, d): {:?}",
+        sd.iter().map(|v| format!("{v:.2e}")).collect::<Vec<_>>()
+    );
     assert!(sd.iter().all(|&v| v < 5e-3 && v > 0.0));
     // Perfect pair.
     let (e1, e2) = pair(42, &truth, &plane_base, 0.0);
-    let Surface::Plane { n, d } = estimate_from_promps(SurfaceKind::Plane, &learn(&e1, M), &learn(&e2, M), 100).unwrap() else { unreachable!() };
+    let Surface::Plane { n, d } =
+        estimate_from_promps(SurfaceKind::Plane, &learn(&e1, M), &learn(&e2, M), 100).unwrap()
+    else {
+        unreachable!()
+    };
     assert!(angle_deg(n, n0) < 1e-7 && (d - d0).abs() < 1e-9, "{} {}", angle_deg(n, n0), (d - d0).abs());
 }
 
@@ -78,11 +88,19 @@ fn plane_collinear_fallback() {
     let Surface::Plane { n: n0, d: d0 } = truth else { unreachable!() };
     let n0v = Vector3::from(n0);
     let along = n0v.cross(&Vector3::z()).normalize();
-    let t1: Vec<[f64; 3]> = (0..50).map(|i| {
-        let p = -d0 * n0v + 0.2 * n0v + 0.01 * i as f64 * along;
-        [p.x, p.y, p.z]
-    }).collect();
-    let t2: Vec<[f64; 3]> = t1.iter().map(|p| { let q = truth.reflect_point(&Vector3::from(*p)).unwrap(); [q.x, q.y, q.z] }).collect();
+    let t1: Vec<[f64; 3]> = (0..50)
+        .map(|i| {
+            let p = -d0 * n0v + 0.2 * n0v + 0.01 * i as f64 * along;
+            [p.x, p.y, p.z]
+        })
+        .collect();
+    let t2: Vec<[f64; 3]> = t1
+        .iter()
+        .map(|p| {
+            let q = truth.reflect_point(&Vector3::from(*p)).unwrap();
+            [q.x, q.y, q.z]
+        })
+        .collect();
     let Surface::Plane { n, d } = estimate_plane(&t1, &t2).unwrap() else { unreachable!() };
     assert!(angle_deg(n, n0) < 1e-6 && (d - d0).abs() < 1e-9);
     assert!(estimate_sphere(&t1, &t2).unwrap_err().contains("parallel"));
@@ -102,7 +120,9 @@ fn curved_case(name: &str, truth: Surface, base: &dyn Fn(f64) -> Vector3<f64>, k
     wrong_p[nc] += 0.01;
     let wrong = Surface::from_params(kind, &wrong_p).unwrap();
     let (kl_est, kl_true, kl_wrong) = (kl(&p1, &p2, &est), kl(&p1, &p2, &truth), kl(&p1, &p2, &wrong));
-    let kl_raw = super::super::gaussian::kl_divergence(p2.mean_weights(), p2.cov_weights(), p1.mean_weights(), p1.cov_weights()).unwrap();
+    let kl_raw =
+        super::super::gaussian::kl_divergence(p2.mean_weights(), p2.cov_weights(), p1.mean_weights(), p1.cov_weights())
+            .unwrap();
     let refined = refine_surface(&p1, &p2, &est, &RefineOptions::default()).unwrap();
     let pr = refined.surface.params();
     let centre_ref = (0..nc).map(|i| (pt[i] - pr[i]).powi(2)).sum::<f64>().sqrt();
@@ -151,6 +171,11 @@ fn plane_refinement_recovers_a_wrong_plane() {
             "plane refinement (arm-2 noise {noise:e} m): start {:.2}° / {:.1} mm (KL {:.3e}) -> {:.2e}° / {:.2e} mm (KL {:.3e}), {} evaluations",
             angle_deg(ns, n0), (start.params()[3] - d0).abs() * 1e3, rep.kl_initial, angle_deg(n, n0), (d - d0).abs() * 1e3, rep.kl_final, rep.evaluations
         );
-        assert!(angle_deg(n, n0) < tol_deg && (d - d0).abs() < tol_m && rep.kl_final < 1e-2 * rep.kl_initial && rep.converged);
+        assert!(
+            angle_deg(n, n0) < tol_deg
+                && (d - d0).abs() < tol_m
+                && rep.kl_final < 1e-2 * rep.kl_initial
+                && rep.converged
+        );
     }
 }

@@ -44,7 +44,12 @@ fn reflecting_twice_is_identity_and_always_spd() {
             worst.0 = worst.0.max((mu2 - mu).norm());
             worst.1 = worst.1.max((sig2 - sigma).abs().max() / sigma.abs().max());
         }
-        println!("{:?}: twice-reflection error mean {:.1e} m, covariance {:.1e} (relative)", s.kind(), worst.0, worst.1);
+        println!(
+            "{:?}: twice-reflection error mean {:.1e} m, covariance {:.1e} (relative)",
+            s.kind(),
+            worst.0,
+            worst.1
+        );
         assert!(worst.0 < 1e-12 && worst.1 < 1e-12, "{s:?}: {worst:?}");
     }
 }

@@ -93,11 +93,18 @@ fn limits_hold_on_paths_that_push_into_them() {
                 for i in 0..7 {
                     let l = &arm.links[i];
                     assert!(qd[i].abs() <= ik.velocity_limits()[i] * (1.0 + 1e-12), "{name} q̇{i} = {}", qd[i]);
-                    assert!(next[i] >= l.lower + m - 1e-12 && next[i] <= l.upper - m + 1e-12, "{name} q{i} = {}", next[i]);
+                    assert!(
+                        next[i] >= l.lower + m - 1e-12 && next[i] <= l.upper - m + 1e-12,
+                        "{name} q{i} = {}",
+                        next[i]
+                    );
                     worst_margin = worst_margin.min(next[i] - l.lower).min(l.upper - next[i]);
                 }
                 let (lo, hi) = ik.bounds(&q);
-                if (0..7).any(|i| lo[i] > -ik.velocity_limits()[i] && qd[i] <= lo[i] || hi[i] < ik.velocity_limits()[i] && qd[i] >= hi[i]) {
+                if (0..7).any(|i| {
+                    lo[i] > -ik.velocity_limits()[i] && qd[i] <= lo[i]
+                        || hi[i] < ik.velocity_limits()[i] && qd[i] >= hi[i]
+                }) {
                     steps_at_position_limit += 1;
                 }
                 q = next;
@@ -159,9 +166,16 @@ fn reachable_paths_are_tracked_to_1e_6_per_step() {
                 let lin = (pd - x.p) / dt;
                 let ang = rotation_vector(&(rd * x.r.transpose())) / dt;
                 let twist = Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z);
-                let qd = if path == "qp" { ik.step(&q, &twist, ALL).unwrap() } else { ik.step_dls(&q, &twist, ALL, true).unwrap() };
+                let qd = if path == "qp" {
+                    ik.step(&q, &twist, ALL).unwrap()
+                } else {
+                    ik.step_dls(&q, &twist, ALL, true).unwrap()
+                };
                 if path == "qp" {
-                    assert!(ik.last_active().iter().all(|b| *b == Bound::Free), "{name}: no limit may be active on this path");
+                    assert!(
+                        ik.last_active().iter().all(|b| *b == Bound::Free),
+                        "{name}: no limit may be active on this path"
+                    );
                 }
                 qd_max = qd_max.max(norm(&qd));
                 let err = achieved_twist(&arm, &q, &qd) - twist;
@@ -210,7 +224,11 @@ fn joint_velocity_stays_bounded_near_singular_poses() {
             for path in ["qp", "dls"] {
                 let mut q = q0;
                 for _ in 0..1000 {
-                    let qd = if path == "qp" { ik.step(&q, &twist, ALL).unwrap() } else { ik.step_dls(&q, &twist, ALL, true).unwrap() };
+                    let qd = if path == "qp" {
+                        ik.step(&q, &twist, ALL).unwrap()
+                    } else {
+                        ik.step_dls(&q, &twist, ALL, true).unwrap()
+                    };
                     let n = norm(&qd);
                     if path == "qp" {
                         qp_max = qp_max.max(n);
@@ -259,7 +277,11 @@ fn position_only_task_with_posture_converges_in_the_null_space() {
             for n in 0..5000 {
                 // hold for 2.5 s, then 5 cm/s along world x
                 let twist = if n < 2500 { Vector6::zeros() } else { Vector6::new(0.05, 0.0, 0.0, 0.0, 0.0, 0.0) };
-                let qd = if path == "qp" { ik.step(&q, &twist, POSITION).unwrap() } else { ik.step_dls(&q, &twist, POSITION, true).unwrap() };
+                let qd = if path == "qp" {
+                    ik.step(&q, &twist, POSITION).unwrap()
+                } else {
+                    ik.step_dls(&q, &twist, POSITION, true).unwrap()
+                };
                 let err = achieved_twist(&arm, &q, &qd) - twist;
                 e_lin = e_lin.max(err.fixed_rows::<3>(0).norm() * 1e-3);
                 e_ang_leak = e_ang_leak.max(err.fixed_rows::<3>(3).norm());
@@ -355,7 +377,8 @@ fn kkt(qp: &BoxQp<7>, x: &[f64; 7]) -> (f64, f64) {
 #[test]
 fn active_set_solver_agrees_with_clarabel() {
     let mut rng = Rng(2024);
-    let (mut worst, mut worst_raw, mut worst_kkt, mut active_total, mut max_iter) = (0.0f64, 0.0f64, 0.0f64, 0usize, 0usize);
+    let (mut worst, mut worst_raw, mut worst_kkt, mut active_total, mut max_iter) =
+        (0.0f64, 0.0f64, 0.0f64, 0usize, 0usize);
     let mut check = |qp: &BoxQp<7>, what: &str| {
         let ours = solve_box_qp(&qp.h, &qp.g, &qp.lo, &qp.hi).unwrap();
         let x: [f64; 7] = ours.x.into();
