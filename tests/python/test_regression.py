@@ -6,6 +6,7 @@ setupExperiment), expected.csv (time,<outputs>), tolerances.csv (name,abs,rel).
 At row k: set the row's values, doStep(t_k, h_k) with h_k = t_{k+1} - t_k (the last row repeats
 the previous h), read the outputs and compare with expected row k, whose time column is t_k + h_k
 (the outputs are direct feed-through of the inputs at t_k). Pass: |got - exp| <= abs + rel |exp|.
+Boolean and Integer inputs, parameters and outputs are numbers in the CSV files (0/1 for Booleans).
 This replays through fmpy, independently of the Rust importer.
 """
 
@@ -20,11 +21,10 @@ from skillfmu_validation import paths
 from skillfmu_validation.fmu_io import OpenFmu
 
 REGRESSION = paths.REPO / "tests" / "regression"
-MODELS = ("PdBaseline",)
 
 
 def cases():
-    found = [c for model in MODELS for c in sorted((REGRESSION / model).glob("*/")) if c.is_dir()]
+    found = sorted(p.parent for p in REGRESSION.glob("*/*/inputs.csv"))
     return found or [None]
 
 
@@ -47,6 +47,52 @@ def read_rows(path: Path) -> list[list[str]]:
     with open(path, newline="") as f:
         rows = [[x.strip() for x in r] for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
     return rows[1:] if rows and rows[0][0] == "name" else rows
+
+
+class TypedPort:
+    """A fixed list of Real, Integer and Boolean variables set and read as one row of floats: the Reals
+    through a RealPort, the Integer and Boolean ones (mode flags, counters) by value."""
+
+    def __init__(self, fmu: OpenFmu, names: list[str]):
+        by_name = {v.name: v for v in fmu.md.modelVariables}
+        types = [by_name[n].type if n in by_name else None for n in names]
+        bad = [(n, t) for n, t in zip(names, types) if t not in ("Real", "Integer", "Boolean")]
+        if bad:
+            raise TypeError(f"{fmu.md.modelName}: cannot replay {bad} (not a Real, Integer or Boolean variable)")
+        self.idx = {t: [i for i, x in enumerate(types) if x == t] for t in ("Real", "Integer", "Boolean")}
+        self.real = fmu.port([names[i] for i in self.idx["Real"]])
+        self.vr = {t: [by_name[names[i]].valueReference for i in self.idx[t]] for t in ("Integer", "Boolean")}
+
+    def set(self, f, row: np.ndarray) -> None:
+        self.real.values[:] = row[self.idx["Real"]]
+        self.real.set(f)
+        if self.vr["Integer"]:
+            f.setInteger(self.vr["Integer"], [round(float(x)) for x in row[self.idx["Integer"]]])
+        if self.vr["Boolean"]:
+            f.setBoolean(self.vr["Boolean"], [bool(x != 0) for x in row[self.idx["Boolean"]]])
+
+    def get(self, f, out: np.ndarray) -> None:
+        out[self.idx["Real"]] = self.real.get(f)
+        if self.vr["Integer"]:
+            out[self.idx["Integer"]] = f.getInteger(self.vr["Integer"])
+        if self.vr["Boolean"]:
+            out[self.idx["Boolean"]] = f.getBoolean(self.vr["Boolean"])
+
+
+def initialize(fmu: OpenFmu, start_time: float, params: dict[str, float | str]) -> None:
+    """parameters.csv (numbers by the variable's type, text for String ones) -> setupExperiment ->
+    enter/exitInitializationMode."""
+    numbers = [n for n, v in params.items() if not isinstance(v, str)]
+    if numbers:
+        TypedPort(fmu, numbers).set(fmu.fmu, np.array([params[n] for n in numbers], dtype=float))
+    texts = {n: v for n, v in params.items() if isinstance(v, str)}
+    if texts:
+        by_name = {v.name: v for v in fmu.md.modelVariables}
+        fmu.fmu.setString([by_name[n].valueReference for n in texts], list(texts.values()))
+    fmu.fmu.setupExperiment(startTime=start_time)
+    fmu.fmu.enterInitializationMode()
+    fmu.fmu.exitInitializationMode()
+    fmu.initialized = True
 
 
 def replay(fmu_path: Path, case: Path):
@@ -74,13 +120,12 @@ def replay(fmu_path: Path, case: Path):
     got = np.empty_like(expected)
     got[:, 0] = expected[:, 0]
     try:
-        fmu.initialize(float(t[0]), None, params)
-        ins, outs = fmu.port(in_names[1:]), fmu.port(out_names[1:])
+        initialize(fmu, float(t[0]), params)
+        ins, outs = TypedPort(fmu, in_names[1:]), TypedPort(fmu, out_names[1:])
         for k in range(len(t)):
-            ins.values[:] = inputs[k, 1:]
-            ins.set(fmu.fmu)
+            ins.set(fmu.fmu, inputs[k, 1:])
             fmu.fmu.doStep(float(t[k]), float(h[k]))
-            got[k, 1:] = outs.get(fmu.fmu)
+            outs.get(fmu.fmu, got[k, 1:])
     except BaseException:
         fmu.abort()
         raise
@@ -91,7 +136,7 @@ def replay(fmu_path: Path, case: Path):
 @pytest.mark.parametrize("case", cases(), ids=lambda c: "none" if c is None else f"{c.parent.name}/{c.name}")
 def test_regression_case(case):
     if case is None:
-        pytest.fail(f"no regression cases under {REGRESSION}/{{{','.join(MODELS)}}}/")
+        pytest.fail(f"no regression cases under {REGRESSION}/<Model>/<case>/")
     model = case.parent.name
     fmu_path = paths.fmu_file(model)
     if not fmu_path.is_file():
