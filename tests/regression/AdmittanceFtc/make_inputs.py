@@ -2,9 +2,7 @@
 accepts). The reference starts at the FMU's default p_ref / quat_ref (the WAM's tool pose at the default
 q); the measured joints move smoothly near the default q, so the tracking errors stay inside the funnel
 except where a case pushes them out on purpose.
-
-    .venv/bin/python tests/regression/AdmittanceFtc/make_inputs.py <case> <out_dir>
-    cargo xtask regress --record AdmittanceFtc <case> --inputs <out_dir>/in.csv --params <out_dir>/params.csv --abs 0 --rel 0
+Usage and recording: tests/regression/README.md.
 """
 
 from __future__ import annotations

@@ -1,9 +1,7 @@
 """Deterministic inputs of the BimanualDmp regression cases (the FMU's shipped skill, resources/model.json:
 bimanual carry, τ = 3 s; absolute coordinates (0.5, 0, 0.3) → (0.7, 0, 0.4) m turning 30° about z,
 relative (0, −0.4, 0) → (0, −0.3, 0) m at a constant 150° about x).
-
-    .venv/bin/python tests/regression/BimanualDmp/make_inputs.py <case> <out_dir>
-    cargo xtask regress --record BimanualDmp <case> --inputs <out_dir>/in.csv --params <out_dir>/params.csv --abs 0 --rel 0
+Usage and recording: tests/regression/README.md.
 """
 
 from __future__ import annotations

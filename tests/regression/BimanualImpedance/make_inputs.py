@@ -1,9 +1,7 @@
 """Deterministic inputs of the BimanualImpedance regression cases (rig rig_lwr2, two LWR-4 arms, h = 1 ms: the
 §E.4 estimator forgets per sample, so the step is constant). Joints move smoothly near the FMU's default
 configurations; references start at the FMU's defaults (the rig's coordinates at those q).
-
-    .venv/bin/python tests/regression/BimanualImpedance/make_inputs.py <case> <out_dir>
-    cargo xtask regress --record BimanualImpedance <case> --inputs <out_dir>/in.csv --params <out_dir>/params.csv --abs 0 --rel 0
+Usage and recording: tests/regression/README.md.
 """
 
 from __future__ import annotations

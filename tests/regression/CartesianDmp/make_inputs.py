@@ -1,8 +1,6 @@
 """Deterministic inputs of the CartesianDmp regression cases (the FMU's shipped skill, resources/model.json:
 reach_and_tilt, τ = 2 s, start (0.45, 0, 0.4) m, goal (0.7, 0.05, 0.3) m, a 90° tilt about y).
-
-    .venv/bin/python tests/regression/CartesianDmp/make_inputs.py <case> <out_dir>
-    cargo xtask regress --record CartesianDmp <case> --inputs <out_dir>/in.csv --params <out_dir>/params.csv --abs 0 --rel 0
+Usage and recording: tests/regression/README.md.
 """
 
 from __future__ import annotations

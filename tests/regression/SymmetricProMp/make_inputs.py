@@ -1,9 +1,7 @@
 """Deterministic inputs of the SymmetricProMp regression cases (the FMU's shipped model, resources/model.json:
 symmetric reach, 15 basis functions, duration 4 s, mirror plane y ≈ 0; arm 1 moves in x ∈ [0.40, 0.55],
 y ∈ [0.10, 0.35], z ∈ [0.30, 0.48] m).
-
-    .venv/bin/python tests/regression/SymmetricProMp/make_inputs.py <case> <out_dir>
-    cargo xtask regress --record SymmetricProMp <case> --inputs <out_dir>/in.csv --params <out_dir>/params.csv --abs 0 --rel 0
+Usage and recording: tests/regression/README.md.
 """
 
 from __future__ import annotations
