@@ -6,7 +6,7 @@ included) at the WAM's reference pose. The LWR-4 gets the same w_i and z_i on it
 reference pose: kp_i = M_ii w_i^2, kd_i = 2 z_i sqrt(kp_i M_ii). So neither arm's PD baseline is
 tuned tighter or looser than the other's.
 
-Run from the repo root:  PYTHONPATH=validation .venv/bin/python robots/derivations/lwr4_gains.py
+Run from the repo root:  .venv/bin/python robots/derivations/lwr4_gains.py
 (prints the gains block; robots/derivations/lwr4_inertials.py takes it as its argument).
 """
 
@@ -18,7 +18,6 @@ import mujoco
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "validation"))
 sys.path.insert(0, str(Path(__file__).parent))
 
 from skillfmu_validation import mjcf, plant, robot  # noqa: E402

@@ -1,22 +1,17 @@
 """Shared fixtures for the Python test-suite (run from the repo root: .venv/bin/python -m pytest tests/python).
 
-The validation package lives in validation/ and is not installed; it is put on sys.path here so
-tests and experiments use the same plant, co-simulation and robot loader.
-Tests that need a packaged .fmu FAIL (not skip) when target/fmu/ holds none: a missing build must
-not look like a green run.
+The validation package (validation/, installed editable into .venv by `cargo xtask venv`) gives the
+tests the same plant, co-simulation and robot loader as the experiments.
+Tests that need a packaged .fmu FAIL (not skip) when target/fmu/ does not hold it: a missing build must
+not look like a green run. `fmu_file(model)` is the one way a test gets an FMU.
 """
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import pytest
-
-REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "validation"))
-
-from skillfmu_validation import mjcf, paths, robot  # noqa: E402
+from skillfmu_validation import mjcf, paths, robot
 
 NO_FMU = "no-fmu-built"
 
@@ -33,17 +28,28 @@ def pytest_generate_tests(metafunc):
 
 @pytest.fixture
 def fmu_path(request) -> Path:
+    """Every built .fmu in turn (tests that hold for any FMU)."""
     if request.param == NO_FMU:
         pytest.fail(f"no .fmu files in {paths.FMU_DIR}; build them with `cargo xtask fmus`")
     return request.param
 
 
+@pytest.fixture(scope="session")
+def fmu_file():
+    """fmu_file("PdBaseline") -> target/fmu/PdBaseline.fmu; fails the test when it is not built."""
+
+    def get(model: str) -> Path:
+        p = paths.fmu_file(model)
+        if not p.is_file():
+            pytest.fail(f"{p} is not built; run `cargo xtask fmus`")
+        return p
+
+    return get
+
+
 @pytest.fixture
-def pd_fmu() -> Path:
-    p = paths.fmu_file("PdBaseline")
-    if not p.is_file():
-        pytest.fail(f"{p} is not built; run `cargo xtask fmus`")
-    return p
+def pd_fmu(fmu_file) -> Path:
+    return fmu_file("PdBaseline")
 
 
 @pytest.fixture(scope="session")

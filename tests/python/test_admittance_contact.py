@@ -16,15 +16,13 @@ Tolerances:
 from __future__ import annotations
 
 import pytest
-from skillfmu_validation import paths
 from skillfmu_validation.experiments import admittance_contact as exp
 
 
 @pytest.fixture(scope="module")
-def contact():
-    if not paths.fmu_file("AdmittanceFtc").is_file() or not paths.fmu_file("CartesianDmp").is_file():
-        pytest.fail("AdmittanceFtc.fmu / CartesianDmp.fmu not built; run `cargo xtask fmus`")
-    res, _ = exp.run()
+def contact(fmu_file):
+    fmu_file("AdmittanceFtc"), fmu_file("CartesianDmp")
+    res, _ = exp.evaluate()
     return res
 
 

@@ -9,15 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from skillfmu_validation import paths
 from skillfmu_validation.experiments import admittance_ftc_circle as exp
 
 
 @pytest.fixture(scope="module")
-def wam_circle():
-    for model in ("AdmittanceFtc", "PdBaseline"):
-        if not paths.fmu_file(model).is_file():
-            pytest.fail(f"{paths.fmu_file(model)} is not built; run `cargo xtask fmus`")
+def wam_circle(fmu_file):
+    fmu_file("AdmittanceFtc"), fmu_file("PdBaseline")
     met, _ = exp.simulate_arm("wam", k_infs=(0.05, 0.01), runs=("a", "b", "c"))
     return met
 

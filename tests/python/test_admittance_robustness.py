@@ -10,14 +10,12 @@ wrench_filter_tau = 0 the same noise leaves the funnel at k_inf = 0.05 (or the r
 from __future__ import annotations
 
 import pytest
-from skillfmu_validation import paths
 from skillfmu_validation.experiments import admittance_robustness as exp
 
 
 @pytest.fixture(scope="module")
-def result():
-    if not paths.fmu_file("AdmittanceFtc").is_file():
-        pytest.fail(f"{paths.fmu_file('AdmittanceFtc')} is not built; run `cargo xtask fmus`")
+def result(fmu_file):
+    fmu_file("AdmittanceFtc")
     out, _ = exp.simulate(channels=exp.CHANNELS + ("all_unfiltered",))
     return out
 

@@ -18,11 +18,8 @@ TRACKING_ERROR_BOUND = 1e-3
 
 
 @pytest.fixture(scope="module")
-def closed_loop():
-    path = wam_pd.paths.fmu_file(wam_pd.FMU_MODEL)
-    if not path.is_file():
-        pytest.fail(f"{path} is not built; run `cargo xtask fmus`")
-    return wam_pd.simulate(path)
+def closed_loop(fmu_file):
+    return wam_pd.simulate(fmu_file(wam_pd.FMU_MODEL))
 
 
 def test_no_divergence(closed_loop):

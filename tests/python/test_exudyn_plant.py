@@ -11,9 +11,8 @@ from skillfmu_validation.experiments import exudyn_vs_mujoco as evm
 
 
 @pytest.fixture(scope="module")
-def runs():
-    if not paths.fmu_file(evm.FMU_MODEL).is_file():
-        pytest.fail("PdBaseline.fmu is not built; run `cargo xtask fmus`")
+def runs(fmu_file):
+    fmu_file(evm.FMU_MODEL)
     return evm.simulate(1), evm.simulate(evm.FINE_SUBSTEPS)
 
 
@@ -50,11 +49,8 @@ def test_exudyn_detects_a_wrong_armature(pd_fmu):
     doc = dict(rob.raw, joints=[dict(j, armature=0.0) for j in rob.raw["joints"]])
     bare = robot.parse(doc)
     _, q_ref, qd_ref = evm.wam_pd.reference(evm.H)
-    fmu = evm.cosim_arms.open_pd(pd_fmu, "no_armature", rob, "wam", [0.0, 0.0, 0.0])
-    try:
+    with evm.cosim_arms.open_pd(pd_fmu, "no_armature", rob, "wam", [0.0, 0.0, 0.0]) as fmu:
         ex = exudyn_plant.run(bare, fmu, evm.wam_pd.Q_A, q_ref[:3001], qd_ref[:3001])
-    finally:
-        fmu.close()
     _, mj, _ = evm.simulate(1)
     diff = np.abs(ex.q - mj.q[:3001]).max()
     print(f"exudyn without armature vs MuJoCo with: {diff:.2e} rad")

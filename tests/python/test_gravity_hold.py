@@ -14,11 +14,8 @@ DRIFT_BOUND_M = gravity_hold.DRIFT_BOUND_M
 
 
 @pytest.fixture(scope="module", params=["wam", "lwr4"])
-def hold(request):
-    path = gravity_hold.paths.fmu_file(gravity_hold.FMU_MODEL)
-    if not path.is_file():
-        pytest.fail(f"{path} is not built; run `cargo xtask fmus`")
-    return request.param, gravity_hold.simulate(request.param, fmu_path=path)
+def hold(request, fmu_file):
+    return request.param, gravity_hold.simulate(request.param, fmu_path=fmu_file(gravity_hold.FMU_MODEL))
 
 
 def test_flange_drift_within_1mm(hold):

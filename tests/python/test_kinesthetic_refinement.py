@@ -26,19 +26,14 @@ import json
 
 import numpy as np
 import pytest
-from skillfmu_validation import paths
 from skillfmu_validation.experiments import kinesthetic_refinement as kr
-
-pytestmark = pytest.mark.skipif(
-    not (paths.fmu_file("BimanualDmp").is_file() and paths.fmu_file("BimanualImpedance").is_file()),
-    reason="FMUs not built (cargo xtask fmus)",
-)
 
 
 @pytest.fixture(scope="module")
-def result(tmp_path_factory):
+def result(tmp_path_factory, fmu_file):
+    fmu_file("BimanualDmp"), fmu_file("BimanualImpedance")
     out = tmp_path_factory.mktemp("kinesthetic_refinement")
-    res = kr.run(out_dir=out, progress=False)
+    res = kr.evaluate(out_dir=out, progress=False)
     res["_dir"] = out
     return res
 

@@ -44,7 +44,8 @@ MIS_MM = (1.0, 3.0)
 
 
 @pytest.fixture(scope="module", params=MIS_MM, ids=[f"{m:g}mm" for m in MIS_MM])
-def case(request, tmp_path_factory):
+def case(request, tmp_path_factory, fmu_file):
+    fmu_file("BimanualImpedance")
     c = pia.run_case(request.param, tmp_path_factory.mktemp(f"pih_{request.param:g}mm"))
     c["metrics"] = {k: pia.metrics(c[k]) for k in ("refine", "fixed", "adapted")}
     for k, m in c["metrics"].items():

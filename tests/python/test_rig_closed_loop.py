@@ -3,6 +3,8 @@ base_rpy = its mount) on one MuJoCo plant: hold, then a quintic per arm (experim
 
 from __future__ import annotations
 
+from contextlib import ExitStack
+
 import numpy as np
 import pytest
 from skillfmu_validation.experiments import rig_hold_track as rht
@@ -21,11 +23,8 @@ HOLD_DRIFT_BOUND_MM = 1e-9  # both arms start at rest at the reference with G0 =
 
 
 @pytest.fixture(scope="module", params=list(rht.RIGS))
-def run(request):
-    path = rht.paths.fmu_file(rht.FMU_MODEL)
-    if not path.is_file():
-        pytest.fail(f"{path} is not built; run `cargo xtask fmus`")
-    r, m, ios, res = rht.simulate(request.param, fmu_path=path)
+def run(request, fmu_file):
+    r, m, ios, res = rht.simulate(request.param, fmu_path=fmu_file(rht.FMU_MODEL))
     return request.param, r, m, ios, res, rht.metrics(r, m, ios, res)
 
 
@@ -70,23 +69,20 @@ def test_wrong_mount_orientation_is_detected(pd_fmu):
     steps = 1000
     ios, q0 = [], np.zeros(m.nv)
     q_ref = np.zeros((steps + 1, m.nv))
-    try:
+    with ExitStack() as fmus:
         for i, a in enumerate(r.arms):
             dof = rht.rig_mod.dof_index(m, a)
             q0[dof] = q_ref[:, dof] = rht.poses("rig_lwr2", i)[0]
             rpy = r.arms[0].doc["base"]["rpy"]  # arm 2 deliberately gets arm 1's rpy
             ios.append(
                 rht.cosim_arms.ArmIo(
-                    rht.cosim_arms.open_pd(pd_fmu, a.prefix, a.robot, a.robot.name, rpy),
+                    fmus.enter_context(rht.cosim_arms.open_pd(pd_fmu, a.prefix, a.robot, a.robot.name, rpy)),
                     dof,
                     rht.rig_mod.actuator_index(m, a),
                     rht.rig_mod.site_id(m, a),
                 )
             )
         res = rht.cosim_arms.run(m, ios, q0, q_ref, np.zeros_like(q_ref))
-    finally:
-        for io in ios:
-            io.fmu.close()
     drift = np.linalg.norm(res.flange[:, 1] - res.flange[0, 1], axis=1).max() * 1e3
     drift_ok = np.linalg.norm(res.flange[:, 0] - res.flange[0, 0], axis=1).max() * 1e3
     print(f"{arm.prefix} with the wrong base_rpy: drift {drift:.2f} mm (arm1, right rpy: {drift_ok:.1e} mm)")

@@ -1,5 +1,5 @@
 """fmpy-driven co-simulation of the skillfmu FMUs against MuJoCo plants generated from robots/.
 
-Run modules with `validation/` on the import path, e.g. from the repository root:
-    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.run_all
+Installed editable into .venv by `cargo xtask venv`; from the repository root:
+    .venv/bin/python -m skillfmu_validation.run_all [--full]
 """

@@ -106,16 +106,13 @@ def run(
 
 def open_pd(fmu_path, name: str, rob, robot_param: str, base_rpy) -> OpenFmu:
     """A PdBaseline instance with the description's gains and torque limits, nominal model `robot_param`
-    mounted with `base_rpy` (the FMU's gravity is -z in the world; only the base orientation matters)."""
+    mounted with `base_rpy` (the FMU's gravity is -z in the world; only the base orientation matters).
+    Initialized; use it as the context manager that ends it."""
     fmu = OpenFmu(fmu_path, instance_name=name)
-    try:
-        params = dict(zip(indexed("kp", rob.n), rob.kp))
-        params.update(zip(indexed("kd", rob.n), rob.kd))
-        params.update(zip(indexed("tau_max", rob.n), rob.array("torque_limit")))
-        params.update(zip(indexed("base_rpy", 3), map(float, base_rpy)))
-        params["robot"] = robot_param
-        fmu.initialize(0.0, None, params)
-    except BaseException:
-        fmu.abort()
-        raise
+    params = dict(zip(indexed("kp", rob.n), rob.kp))
+    params.update(zip(indexed("kd", rob.n), rob.kd))
+    params.update(zip(indexed("tau_max", rob.n), rob.array("torque_limit")))
+    params.update(zip(indexed("base_rpy", 3), map(float, base_rpy)))
+    params["robot"] = robot_param
+    fmu.initialize(0.0, None, params)
     return fmu

@@ -46,8 +46,16 @@ def indexed(base: str, n: int) -> list[str]:
 
 
 class OpenFmu:
-    """An extracted .fmu and one instantiated FMU2Slave. The caller drives the life cycle
-    (initialize(), doStep ...) and ends it with close() on success or abort() after an exception."""
+    """An extracted .fmu and one instantiated FMU2Slave, used as a context manager:
+
+        with OpenFmu(path, "name") as fmu:
+            fmu.initialize(0.0, None, params)
+            ... doStep ...
+
+    Leaving the block normally ends the instance with fmi2Terminate + fmi2FreeInstance (close());
+    leaving it by an exception only frees it (abort()): after a failed call the FMU is in its Error
+    state, where fmi2Terminate is not allowed (FMI 2.0 state table). A failed initialize() frees the
+    instance itself, so a factory may return an initialized OpenFmu for the caller's `with`."""
 
     def __init__(self, path: str | Path, instance_name: str = "instance", logging: bool = False):
         self.path = Path(path)
@@ -64,37 +72,54 @@ class OpenFmu:
         # fmpy's default callbacks print the FMU's log messages.
         self.fmu.instantiate(loggingOn=logging)
         self.initialized = False
+        self.freed = False
+
+    def __enter__(self) -> OpenFmu:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.abort()
 
     def port(self, names: list[str]) -> RealPort:
         return RealPort(self.md, names)
 
     def initialize(self, start_time: float, stop_time: float | None, parameters: dict[str, float | str]) -> None:
         """Set parameters/start values (state Instantiated) -> setupExperiment ->
-        enter/exitInitializationMode. String values go to String variables (e.g. `robot`)."""
-        reals = {k: v for k, v in parameters.items() if not isinstance(v, str)}
-        texts = {k: v for k, v in parameters.items() if isinstance(v, str)}
-        if reals:
-            p = self.port(list(reals))
-            p.values[:] = list(reals.values())
-            p.set(self.fmu)
-        if texts:
-            by_name = {v.name: v for v in self.md.modelVariables}
-            self.fmu.setString([by_name[k].valueReference for k in texts], list(texts.values()))
-        self.fmu.setupExperiment(startTime=start_time, stopTime=stop_time)
-        self.fmu.enterInitializationMode()
-        self.fmu.exitInitializationMode()
+        enter/exitInitializationMode. String values go to String variables (e.g. `robot`).
+        On failure the instance is freed and the exception propagates."""
+        try:
+            reals = {k: v for k, v in parameters.items() if not isinstance(v, str)}
+            texts = {k: v for k, v in parameters.items() if isinstance(v, str)}
+            if reals:
+                p = self.port(list(reals))
+                p.values[:] = list(reals.values())
+                p.set(self.fmu)
+            if texts:
+                by_name = {v.name: v for v in self.md.modelVariables}
+                self.fmu.setString([by_name[k].valueReference for k in texts], list(texts.values()))
+            self.fmu.setupExperiment(startTime=start_time, stopTime=stop_time)
+            self.fmu.enterInitializationMode()
+            self.fmu.exitInitializationMode()
+        except BaseException:
+            self.abort()
+            raise
         self.initialized = True
 
     def close(self) -> None:
         """Normal end: fmi2Terminate (errors propagate), then free."""
         try:
-            if self.initialized:
+            if self.initialized and not self.freed:
                 self.fmu.terminate()
         finally:
             self.abort()
 
     def abort(self) -> None:
-        """End after a failed call: the FMU is then in its Error state, where fmi2Terminate is not
-        allowed (FMI 2.0 state table), so only fmi2FreeInstance is called."""
+        """End after a failed call: only fmi2FreeInstance (see the class docstring). Idempotent."""
+        if self.freed:
+            return
+        self.freed = True
         self.fmu.freeInstance()
         shutil.rmtree(self.dir, ignore_errors=True)

@@ -1,6 +1,7 @@
-"""target/report/index.html: one section per target/report/<experiment>/results.json.
+"""target/report/index.html: one section per experiment Result (run_all passes the results it ran;
+alone, the results.json files under target/report/ are read back).
 
-PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.report
+    .venv/bin/python -m skillfmu_validation.report
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import sys
 from pathlib import Path
 
 from . import paths
+from .experiment import Result
 
 # Headline numbers shown per experiment when present (others stay in results.json).
 HEADLINE = (
@@ -45,23 +47,37 @@ def _fmt(v) -> str:
     return html.escape(str(v))
 
 
-def write_index(root: Path = paths.REPORT_DIR) -> Path:
+def load(root: Path = paths.REPORT_DIR) -> list[Result]:
+    """The Results written under root (one <experiment>/results.json each)."""
+    out = []
+    for f in sorted(root.glob("*/results.json")):
+        res = json.loads(f.read_text())
+        out.append(Result(f.parent.name, res, res.get("figures", []), res.get("checks", {})))
+    return out
+
+
+def write_index(results: list[Result] | None = None, root: Path = paths.REPORT_DIR) -> Path:
+    results = load(root) if results is None else results
     root.mkdir(parents=True, exist_ok=True)
     parts = [
         "<!doctype html><html><head><meta charset='utf-8'><title>skillfmu validation</title>",
         "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}td,th{padding:2px 8px;"
         "text-align:left;font-family:monospace}</style></head><body><h1>skillfmu validation report</h1>",
     ]
-    experiments = sorted(p.parent for p in root.glob("*/results.json"))
-    if not experiments:
+    if not results:
         parts.append("<p>No experiment has written results yet.</p>")
-    for exp in experiments:
-        res = json.loads((exp / "results.json").read_text())
-        name = html.escape(exp.name)
-        parts.append(f"<h2 id='{name}'>{name}</h2><p><a href='{name}/results.json'>results.json</a></p><table>")
+    for r in sorted(results, key=lambda r: r.name):
+        res = r.metrics
+        name = html.escape(r.name)
+        form = html.escape(str(res.get("form", "")))
+        parts.append(
+            f"<h2 id='{name}'>{name}</h2><p>{form} form, <a href='{name}/results.json'>results.json</a></p><table>"
+        )
         for key in HEADLINE:
             if key in res:
                 parts.append(f"<tr><th>{html.escape(key)}</th><td>{_fmt(res[key])}</td></tr>")
+        for key, ok in r.checks.items():
+            parts.append(f"<tr><th>check {html.escape(key)}</th><td>{'passed' if ok else 'FAILED'}</td></tr>")
         parts.append("</table>")
         if isinstance(res.get("table"), list) and res["table"]:  # optional [header, rows...] table
             head, *rows = res["table"]
@@ -72,17 +88,12 @@ def write_index(root: Path = paths.REPORT_DIR) -> Path:
             )
             parts += ["<tr>" + "".join(f"<td>{_fmt(v)}</td>" for v in row) + "</tr>" for row in rows]
             parts.append("</table>")
-        for fig in res.get("figures", sorted(p.name for p in exp.glob("*.png"))):
+        for fig in r.figures:
             parts.append(f"<p><img src='{name}/{html.escape(fig)}' style='max-width:100%'></p>")
-    bench = sorted((root / "benchmarks").glob("*.json"))
-    if bench:
-        parts.append("<h2 id='benchmarks'>benchmarks</h2><ul>")
-        parts += [f"<li><a href='benchmarks/{html.escape(b.name)}'>{html.escape(b.name)}</a></li>" for b in bench]
-        parts.append("</ul>")
     parts.append("</body></html>")
     index = root / "index.html"
     index.write_text("\n".join(parts) + "\n")
-    print(f"report: {index} ({len(experiments)} experiment(s))")
+    print(f"report: {index} ({len(results)} experiment(s))")
     return index
 
 

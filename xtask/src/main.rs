@@ -3,7 +3,8 @@
 //! - `fmus`      build the FMU library in release mode and pack `target/fmu/<ModelIdentifier>.fmu`
 //! - `venv`      create/refresh the project-local Python environment from requirements.txt
 //! - `test`      everything: fmus, venv, Rust tests of the workspace, Python tests
-//! - `validate`  the main job: fmus, venv, the default co-simulation experiments and their report
+//! - `validate`  the main job: fmus, venv, every co-simulation experiment in its quick form and the report;
+//!   `validate --full` runs the full studies (the 80-run REPS campaign, every case)
 //! - `regress`   replay (or `--record`) the controller regression cases (tests/regression/)
 
 mod docs;
@@ -36,7 +37,7 @@ fn cargo() -> Command {
 }
 
 fn usage() -> String {
-    "usage: cargo xtask <fmus | venv | test | validate | regress [--record …]>".into()
+    "usage: cargo xtask <fmus | venv | test | validate [--full] | regress [--record …]>".into()
 }
 
 fn main() -> ExitCode {
@@ -45,7 +46,7 @@ fn main() -> ExitCode {
         Some("fmus") => pack::build_and_pack_all().map(|_| ()),
         Some("venv") => python::ensure_venv().map(|_| ()),
         Some("test") => test_all(),
-        Some("validate") => validate(),
+        Some("validate") => validate(&args[1..]),
         Some("regress") => regress::main(&args[1..]),
         _ => Err(usage()),
     };
@@ -87,12 +88,22 @@ fn build_cli() -> Result<(), String> {
     run(cargo().args(["build", "--release", "--package", "skillfmu-cli"]))
 }
 
-/// The README's main job: build the FMUs, run the default co-simulations, write the report.
-fn validate() -> Result<(), String> {
+/// The README's main job: build the FMUs, run every experiment (quick form unless `--full`), write the report.
+fn validate(args: &[String]) -> Result<(), String> {
+    let full = match args {
+        [] => false,
+        [flag] if flag == "--full" => true,
+        _ => return Err(format!("validate: unexpected arguments {args:?}; {}", usage())),
+    };
     pack::build_and_pack_all()?;
     build_cli()?;
     let py = python::ensure_venv()?;
-    run(Command::new(py).args(["-m", "skillfmu_validation.run_all"]).env("PYTHONPATH", root().join("validation")))?;
+    let mut cmd = Command::new(py);
+    cmd.args(["-m", "skillfmu_validation.run_all"]);
+    if full {
+        cmd.arg("--full");
+    }
+    run(&mut cmd)?;
     eprintln!("xtask: report written to {}", root().join("target/report/index.html").display());
     Ok(())
 }

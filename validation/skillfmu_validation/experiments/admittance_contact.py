@@ -30,7 +30,9 @@ deflection along x must be within DEFLECTION_REL_TOL of F/K and the y, z compone
 CROSS_TOL_M; after the push (PUSH_T0 + 1 s + RETURN_WAIT_S <= t <= RETURN_END_S) |d| < RETURN_TOL_M
 (see RETURN_END_S for why the window ends there).
 
-    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.admittance_contact
+Quick and full form are the same (two 5 s runs).
+
+    .venv/bin/python -m skillfmu_validation.experiments.admittance_contact
 """
 
 from __future__ import annotations
@@ -47,7 +49,7 @@ import mujoco
 import numpy as np
 from fmpy.fmi2 import fmi2True
 
-from .. import figures, paths, perturbed_plant, report, skills
+from .. import experiment, figures, paths, perturbed_plant, skills
 from .. import pouring_demos as pdm
 from .. import robot as robot_mod
 from ..fmu_io import OpenFmu, indexed
@@ -146,10 +148,10 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
     t = np.arange(steps + 1) * h
     w = push_profile(t) if push else np.zeros_like(t)
     force = np.outer(w, F_PUSH)
-    dmp = OpenFmu(dmp_fmu, instance_name="dmp")
-    ftc = None
-    try:
-        ftc = OpenFmu(paths.fmu_file("AdmittanceFtc"), instance_name="ftc")
+    with (
+        OpenFmu(dmp_fmu, instance_name="dmp") as dmp,
+        OpenFmu(paths.fmu_file("AdmittanceFtc"), instance_name="ftc") as ftc,
+    ):
         pairs = connections(dmp.md, ftc.md)
         src, dst = dmp.port([a for a, _ in pairs]), ftc.port([b for _, b in pairs])
         k_out = dmp.port(indexed("K", 6))
@@ -226,13 +228,6 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
         viol, sat = f.getInteger(
             [by_name["funnel_violations"].valueReference, by_name["saturation_episodes"].valueReference]
         )
-    except BaseException:
-        dmp.abort()
-        if ftc is not None:
-            ftc.abort()
-        raise
-    dmp.close()
-    ftc.close()
     return {
         "t": t,
         "flange": flange,
@@ -251,7 +246,7 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
     }
 
 
-def run(work: Path | None = None) -> tuple[dict, dict]:
+def evaluate(work: Path | None = None) -> tuple[dict, dict]:
     rob = robot_mod.load(paths.robot_file("wam"))
     m = perturbed_plant.load_model(rob, mass_scale=1.0, payload_mass=BOTTLE_MASS)
     p0, quat0 = flange_pose(m, Q0)
@@ -327,14 +322,14 @@ def run(work: Path | None = None) -> tuple[dict, dict]:
     res["badqacc_warnings"] = free["badqacc"] + pushed["badqacc"]
     cross = [i for i in range(3) if i != ax]
     res["plateau_max_abs_cross_axis_deflection_mm"] = 1e3 * float(np.abs(defl[plateau][:, cross]).max())
-    res["passed"] = bool(
-        abs(mean_d[ax] / mean_fk[ax] - 1.0) <= DEFLECTION_REL_TOL
-        and np.abs(defl[plateau][:, cross]).max() <= CROSS_TOL_M
-        and res["return_error_max_mm_after"] <= 1e3 * RETURN_TOL_M
-        and free["funnel_violations"] == 0
-        and pushed["funnel_violations"] == 0
-        and res["badqacc_warnings"] == 0
-    )
+    res["checks"] = {
+        "yields_by_F_over_K": abs(mean_d[ax] / mean_fk[ax] - 1.0) <= DEFLECTION_REL_TOL,
+        "cross_axis_small": np.abs(defl[plateau][:, cross]).max() <= CROSS_TOL_M,
+        "returns": res["return_error_max_mm_after"] <= 1e3 * RETURN_TOL_M,
+        "no_funnel_violation": free["funnel_violations"] == 0 and pushed["funnel_violations"] == 0,
+        "no_badqacc": res["badqacc_warnings"] == 0,
+    }
+    res["passed"] = all(res["checks"].values())
     return res, {"t": t, "defl": defl, "defl_cmd": defl_cmd, "f_over_k": f_over_k}
 
 
@@ -358,15 +353,13 @@ def figure(tr: dict, path: Path) -> Path:
     return path
 
 
-def main(argv: list[str] | None = None) -> int:
-    out_dir = paths.REPORT_DIR / NAME
+def run(out_dir: Path, quick: bool) -> experiment.Result:
     out_dir.mkdir(parents=True, exist_ok=True)
     wall0 = time.perf_counter()
-    res, tr = run()
+    res, tr = evaluate()
     figure(tr, out_dir / "deflection.png")
     res["figures"] = ["deflection.png"]
     res["wall_total_s"] = time.perf_counter() - wall0
-    (out_dir / "results.json").write_text(json.dumps(res, indent=2) + "\n")
     print(
         json.dumps(
             {
@@ -384,9 +377,8 @@ def main(argv: list[str] | None = None) -> int:
             indent=1,
         )
     )
-    report.write_index()
-    return 0 if res["passed"] else 1
+    return experiment.finish(NAME, out_dir, res, res.pop("checks"), quick)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(experiment.main(sys.modules[__name__]))

@@ -20,12 +20,14 @@ Errors: joint e1 = q - q_cmd (the FMU's own e1 output for (b), (c); the same for
 Cartesian = |flange(q) - p(t)| with the flange from MuJoCo's kinematics of the measured q (the
 perturbed plant's kinematics equal the nominal ones). RMSE over t < 10 s and t >= 10 s.
 
-    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.admittance_ftc_circle [--quick]
+Quick form: the WAM only (the LWR-4 arm and the not-asserted payload-COM case run in the full form);
+the claims are per arm, so the bounds stay the same.
+
+    .venv/bin/python -m skillfmu_validation.experiments.admittance_ftc_circle [--full]
 """
 
 from __future__ import annotations
 
-import json
 import sys
 import time
 from dataclasses import dataclass
@@ -35,7 +37,7 @@ import mujoco
 import numpy as np
 from fmpy.fmi2 import fmi2True
 
-from .. import cosim, cosim_arms, figures, paths, perturbed_plant, report
+from .. import cosim, cosim_arms, experiment, figures, paths, perturbed_plant
 from .. import robot as robot_mod
 from ..fmu_io import OpenFmu, indexed
 from ..plant import badqacc
@@ -118,8 +120,7 @@ def run_ftc(
     extra_params: further FMU parameters by name (e.g. {"wrench_filter_tau": 0.0})."""
     n, h = m.nu, m.opt.timestep
     steps = len(p_ref) - 1
-    fmu = OpenFmu(fmu_path or paths.fmu_file("AdmittanceFtc"), instance_name=f"ftc_{robot}")
-    try:
+    with OpenFmu(fmu_path or paths.fmu_file("AdmittanceFtc"), instance_name=f"ftc_{robot}") as fmu:
         f = fmu.fmu
         params = {"dt": h, "k_inf": k_inf}
         if not adapt:
@@ -201,10 +202,6 @@ def run_ftc(
         logs[steps] = logs[steps - 1]
         vi, vs = by_name["funnel_violations"].valueReference, by_name["saturation_episodes"].valueReference
         viol, sat = f.getInteger([vi, vs])
-    except BaseException:
-        fmu.abort()
-        raise
-    fmu.close()
     cols = [logs[:, i * n : (i + 1) * n] for i in range(6)]
     e1 = cols[3].copy()
     e1[steps] = q_log[steps] - cols[1][steps]
@@ -229,13 +226,10 @@ def run_ftc(
 
 
 def run_pd(m, rob, robot: str, q0, q_ref, qd_ref, fmu_path: Path | None = None):
-    fmu = cosim_arms.open_pd(fmu_path or paths.fmu_file("PdBaseline"), f"pd_{robot}", rob, robot, [0.0, 0.0, 0.0])
-    try:
+    with cosim_arms.open_pd(
+        fmu_path or paths.fmu_file("PdBaseline"), f"pd_{robot}", rob, robot, [0.0, 0.0, 0.0]
+    ) as fmu:
         res = cosim.run(m, fmu, q0, q_ref, qd_ref, gravity_ff=False)  # tau_ff = 0: G0 is the FMU's own
-    except BaseException:
-        fmu.abort()
-        raise
-    fmu.close()
     return res
 
 
@@ -421,10 +415,8 @@ def table(result: dict) -> list[list]:
     return rows
 
 
-def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    arms = ["wam"] if "--quick" in argv else ["wam", "lwr4"]
-    out_dir = paths.REPORT_DIR / NAME
+def run(out_dir: Path, quick: bool) -> experiment.Result:
+    arms = ["wam"] if quick else ["wam", "lwr4"]
     out_dir.mkdir(parents=True, exist_ok=True)
     result = {
         "perturbation": perturbed_plant.description(),
@@ -435,7 +427,7 @@ def main(argv: list[str] | None = None) -> int:
         "arms": {},
         "figures": [],
     }
-    ok = True
+    checks = {}
     for arm in arms:
         wall0 = time.perf_counter()
         met, (t, p_ref, traces) = simulate_arm(arm, progress=True)
@@ -453,19 +445,19 @@ def main(argv: list[str] | None = None) -> int:
             result["figures"].append(fn)
         for key, r in met["runs"].items():
             if key != "a_pd":
-                ok &= r["funnel_violations_fmu"] == 0 and r["max_abs_e1_over_rho"] < 1.0
-            ok &= r["badqacc_warnings"] == 0
+                checks[f"{arm}_{key}_inside_funnel"] = (
+                    r["funnel_violations_fmu"] == 0 and r["max_abs_e1_over_rho"] < 1.0
+                )
+            checks[f"{arm}_{key}_no_badqacc"] = r["badqacc_warnings"] == 0
         print(f"[{NAME}] {arm} done in {met['wall_total_s']:.1f} s", flush=True)
-    # Not asserted: the same payload with its COM 5 cm out along the flange z axis (seed gains).
-    met, _ = simulate_arm("wam", k_infs=(0.05,), runs=("b", "c"), plant_kw={"payload_com": (0.0, 0.0, 0.05)})
-    result["arms"]["wam_payload_com_5cm_out"] = met
+    if not quick:  # not asserted: the same payload with its COM 5 cm out along the flange z axis (seed gains)
+        met, _ = simulate_arm("wam", k_infs=(0.05,), runs=("b", "c"), plant_kw={"payload_com": (0.0, 0.0, 0.05)})
+        result["arms"]["wam_payload_com_5cm_out"] = met
     result["table"] = table(result)
     for row in result["table"]:
         print("  " + " | ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in row))
-    (out_dir / "results.json").write_text(json.dumps(result, indent=2) + "\n")
-    report.write_index()
-    return 0 if ok else 1
+    return experiment.finish(NAME, out_dir, result, checks, quick)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(experiment.main(sys.modules[__name__]))

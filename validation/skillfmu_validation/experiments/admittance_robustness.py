@@ -26,21 +26,23 @@ from ~10 mm to ~1 mm at t ~ 10.5 s when the adaptation has learnt the payload; w
 (barrier stiffness ~ 1/rho^2) the compliance to the measured wrench noise delays that drop, so the
 second-half RMSE is the most noise-sensitive number of the whole table.
 
-    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.admittance_robustness
+Quick form: seed 1 only (QUICK_SEEDS) and without the reported-only cases (moment sensitivity, filter
+off); the bound is checked per seed, so it stays the same.
+
+    .venv/bin/python -m skillfmu_validation.experiments.admittance_robustness [--full]
 """
 
 from __future__ import annotations
 
 import contextlib
 import io
-import json
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-from .. import figures, paths, perturbed_plant, report
+from .. import experiment, figures, paths, perturbed_plant
 from .. import robot as robot_mod
 from . import admittance_ftc_circle as circ
 
@@ -48,6 +50,7 @@ NAME = "admittance_robustness"
 ROBOT = "wam"
 SIGMA_Q, SIGMA_QD, SIGMA_F, SIGMA_M = 1e-4, 1e-3, 0.5, 0.01
 SEEDS = (1, 2, 3)
+QUICK_SEEDS = (1,)
 K_INFS = (0.05, 0.01)
 # The bound (stated before the runs; checked per seed): k_inf -> (REL, ABS) for the Cartesian RMSE of the
 # whole run [mm], of the second half [mm], and the joint RMSE of the second half [rad].
@@ -267,11 +270,13 @@ def error_figure(t, p_ref, traces, k_inf, seed, path: Path) -> Path:
     return path
 
 
-def main(argv: list[str] | None = None) -> int:
-    out_dir = paths.REPORT_DIR / NAME
+def run(out_dir: Path, quick: bool) -> experiment.Result:
     out_dir.mkdir(parents=True, exist_ok=True)
     wall0 = time.perf_counter()
-    result, (t, p_ref, traces) = simulate(channels=CHANNELS + REPORTED_ONLY, progress=True)
+    if quick:
+        result, (t, p_ref, traces) = simulate(seeds=QUICK_SEEDS, channels=CHANNELS, progress=True)
+    else:
+        result, (t, p_ref, traces) = simulate(channels=CHANNELS + REPORTED_ONLY, progress=True)
     result["wall_total_s"] = time.perf_counter() - wall0
     result["figures"] = []
     for k_inf in K_INFS:
@@ -311,14 +316,11 @@ def main(argv: list[str] | None = None) -> int:
     result["table"] = rows
     for row in rows:
         print("  " + " | ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in row))
-    (out_dir / "results.json").write_text(json.dumps(result, indent=2) + "\n")
-    report.write_index()
-    ok = not result["failures"]
-    if not ok:
+    if result["failures"]:
         print(f"[{NAME}] FAILED: {result['failures']}", file=sys.stderr)
     print(f"[{NAME}] done in {result['wall_total_s']:.1f} s", flush=True)
-    return 0 if ok else 1
+    return experiment.finish(NAME, out_dir, result, {"bounds_hold": not result["failures"]}, quick)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(experiment.main(sys.modules[__name__]))

@@ -11,18 +11,19 @@ the fine-step difference must be much smaller than the 1 ms one, and the 1 ms Mu
 about as far from fine-step MuJoCo as it is from exudyn. A modelling error shared by neither plant
 (wrong inertia transform, armature, gravity sign) would not shrink with the step.
 
-    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.exudyn_vs_mujoco
+Quick and full form are the same (the 1 ms and 0.1 ms pairs are both needed for the convergence claim).
+
+    .venv/bin/python -m skillfmu_validation.experiments.exudyn_vs_mujoco
 """
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from .. import cosim_arms, exudyn_plant, figures, mjcf, paths, report
+from .. import cosim_arms, experiment, exudyn_plant, figures, mjcf, paths
 from .. import robot as robot_mod
 from . import wam_pd
 
@@ -49,21 +50,11 @@ def simulate(substeps: int = 1):
     rob = robot_mod.load(paths.robot_file("wam"))
     _, q_ref, qd_ref = wam_pd.reference(H)
     m = mjcf.load_model(rob, timestep=H / substeps)
-    fmu = _pd(f"{NAME}_mujoco", rob)
-    try:
+    with _pd(f"{NAME}_mujoco", rob) as fmu:
         io = cosim_arms.ArmIo(fmu, np.arange(rob.n), np.arange(rob.n), 0)
         mj = cosim_arms.run(m, [io], wam_pd.Q_A, q_ref, qd_ref, substeps=substeps)
-    except BaseException:
-        fmu.abort()
-        raise
-    fmu.close()
-    fmu = _pd(f"{NAME}_exudyn", rob)
-    try:
+    with _pd(f"{NAME}_exudyn", rob) as fmu:
         ex = exudyn_plant.run(rob, fmu, wam_pd.Q_A, q_ref, qd_ref, h=H, substeps=substeps)
-    except BaseException:
-        fmu.abort()
-        raise
-    fmu.close()
     return rob, mj, ex
 
 
@@ -71,8 +62,7 @@ def compare(a, b) -> np.ndarray:
     return np.abs(a.q - b.q).max(axis=0)
 
 
-def main() -> int:
-    out = paths.REPORT_DIR / NAME
+def run(out: Path, quick: bool) -> experiment.Result:
     out.mkdir(parents=True, exist_ok=True)
     print(f"[{NAME}] WAM + PdBaseline(robot = wam) on MuJoCo and exudyn, 1 ms", flush=True)
     rob, mj, ex = simulate(1)
@@ -119,20 +109,18 @@ def main() -> int:
         "plant-to-plant difference over time",
         log=True,
     )
-    (out / "results.json").write_text(json.dumps(result, indent=2) + "\n")
     print(
         f"[{NAME}] max |q_mj - q_ex| 1 ms: {d1.max():.2e} rad, fine: {df.max():.2e} rad; "
         f"MuJoCo 1 ms vs fine {d_mj_step.max():.2e}, exudyn 1 ms vs fine {d_ex_step.max():.2e}",
         flush=True,
     )
-    report.write_index()
-    ok = (
-        d1.max() <= BOUND_1MS
-        and df.max() <= BOUND_FINE
-        and result["badqacc_warnings"] == 0
-        and result["convergence_ratio"] <= CONVERGENCE_RATIO_BOUND
-    )
-    return 0 if ok else 1
+    checks = {
+        "agree_1ms": d1.max() <= BOUND_1MS,
+        "agree_fine": df.max() <= BOUND_FINE,
+        "no_badqacc": result["badqacc_warnings"] == 0,
+        "first_order_convergence": result["convergence_ratio"] <= CONVERGENCE_RATIO_BOUND,
+    }
+    return experiment.finish(NAME, out, result, checks, quick)
 
 
 def _overlay(runs: dict, path: Path) -> None:
@@ -156,4 +144,4 @@ def _overlay(runs: dict, path: Path) -> None:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(experiment.main(sys.modules[__name__]))

@@ -9,19 +9,20 @@ the drift bound separates working from broken compensation.
 Poses: WAM Q_A of wam_pd (elbow bent, j2 gravity ~35 % of its limit); LWR-4 the pose at which
 robots/lwr4.json's gains were bandwidth-matched to the WAM's (gains.note).
 
-    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.gravity_hold
+Quick and full form are the same (four 10 s holds, seconds of wall time).
+
+    .venv/bin/python -m skillfmu_validation.experiments.gravity_hold
 """
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
-from .. import cosim_arms, figures, mjcf, paths, report
+from .. import cosim_arms, experiment, figures, mjcf, paths
 from .. import robot as robot_mod
 from .wam_pd import Q_A as WAM_POSE
 
@@ -38,21 +39,16 @@ def simulate(arm: str, compensation: bool = True, fmu_path: Path | None = None, 
     steps = int(round(t_hold / m.opt.timestep))
     q0 = POSES[arm]
     q_ref, qd_ref = np.tile(q0, (steps + 1, 1)), np.zeros((steps + 1, rob.n))
-    fmu = cosim_arms.open_pd(
+    site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "flange")
+    with cosim_arms.open_pd(
         fmu_path or paths.fmu_file(FMU_MODEL),
         f"{NAME}_{arm}",
         rob,
         arm if compensation else "none",
         rob.raw["base"]["rpy"],
-    )
-    site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "flange")
-    io = cosim_arms.ArmIo(fmu, np.arange(rob.n), np.arange(rob.n), site)
-    try:
+    ) as fmu:
+        io = cosim_arms.ArmIo(fmu, np.arange(rob.n), np.arange(rob.n), site)
         res = cosim_arms.run(m, [io], q0, q_ref, qd_ref)
-    except BaseException:
-        fmu.abort()
-        raise
-    fmu.close()
     return rob, res
 
 
@@ -74,8 +70,7 @@ def metrics(rob, res) -> dict:
     }
 
 
-def main() -> int:
-    out = paths.REPORT_DIR / NAME
+def run(out: Path, quick: bool) -> experiment.Result:
     out.mkdir(parents=True, exist_ok=True)
     result = {
         "t_hold_s": T_HOLD,
@@ -87,7 +82,7 @@ def main() -> int:
         "arms": {},
         "figures": [],
     }
-    ok = True
+    checks = {}
     curves, t = {}, None
     for arm in POSES:
         print(
@@ -116,11 +111,9 @@ def main() -> int:
             f"max |tau|/limit {max(r['max_tau_over_limit']):.3f}, BADQACC {r['badqacc_warnings']}",
             flush=True,
         )
-        ok &= (
-            r["max_flange_drift_mm"] <= DRIFT_BOUND_M * 1e3
-            and r["badqacc_warnings"] == 0
-            and max(r["max_tau_over_limit"]) < 1.0
-        )
+        checks[f"{arm}_drift_within_bound"] = r["max_flange_drift_mm"] <= DRIFT_BOUND_M * 1e3
+        checks[f"{arm}_no_badqacc"] = r["badqacc_warnings"] == 0
+        checks[f"{arm}_tau_below_limits"] = max(r["max_tau_over_limit"]) < 1.0
     figures.series(
         t,
         {k: np.maximum(v, 1e-12) for k, v in curves.items()},
@@ -134,10 +127,8 @@ def main() -> int:
     result["max_flange_drift_mm"] = max(a["max_flange_drift_mm"] for a in result["arms"].values())
     result["badqacc_warnings"] = sum(a["badqacc_warnings"] for a in result["arms"].values())
     result["max_tau_over_limit"] = max(max(a["max_tau_over_limit"]) for a in result["arms"].values())
-    (out / "results.json").write_text(json.dumps(result, indent=2) + "\n")
-    report.write_index()
-    return 0 if ok else 1
+    return experiment.finish(NAME, out, result, checks, quick)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(experiment.main(sys.modules[__name__]))

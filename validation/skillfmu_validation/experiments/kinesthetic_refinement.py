@@ -61,7 +61,10 @@ pushed segment after each cycle; the change of the table outside the pushed segm
 total); the jump of the streamed nominal and of the executed pose at each model swap, and the
 executed velocity jump; nu(t); Sigma(x) recorded and encoded; |tau|/limit, MuJoCo warnings.
 
-    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.kinesthetic_refinement
+Quick and full form are the same: the claim is the lateral error after three cycles (8 -> 1.9 -> 0.45
+-> 0.11 mm against a 0.5 mm bound), which fewer cycles would not show.
+
+    .venv/bin/python -m skillfmu_validation.experiments.kinesthetic_refinement
 """
 
 from __future__ import annotations
@@ -71,6 +74,7 @@ import math
 import sys
 import tempfile
 import time
+from contextlib import ExitStack
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -79,7 +83,7 @@ import numpy as np
 from fmpy import read_model_description
 from fmpy.fmi2 import fmi2True
 
-from .. import paths, report, skills
+from .. import experiment, paths, skills
 from .. import peg_in_hole as ph
 from .. import rig as rig_mod
 from ..fmu_io import OpenFmu, indexed
@@ -388,11 +392,7 @@ class Dmp:
 
     def __init__(self, model: Path, src: list[str], label: str, fmu_dir: Path):
         self.fmu = OpenFmu(fmu_dir / "BimanualDmp.fmu", instance_name=label)
-        try:
-            self.fmu.initialize(0.0, None, {"model": str(Path(model).resolve())})
-        except BaseException:
-            self.fmu.abort()
-            raise
+        self.fmu.initialize(0.0, None, {"model": str(Path(model).resolve())})  # frees it on failure
         by = {v.name: v for v in self.fmu.md.modelVariables}
         self.nu = self.fmu.port(["nu"])
         self.out = self.fmu.port(src)
@@ -508,9 +508,10 @@ def simulate(
     fmu_dir = work / "fmu"
     if not (fmu_dir / "BimanualDmp.fmu").is_file():
         snapshot_fmus(fmu_dir)
-    imp = OpenFmu(fmu_dir / "BimanualImpedance.fmu", instance_name=f"{label}_imp")
-    dmps = []
-    try:
+    # Every instance is ended by the stack (abort on an exception); a DMP replaced at a direction
+    # change is closed there and then, which makes the stack's close of it a no-op.
+    with ExitStack() as fmus:
+        imp = fmus.enter_context(OpenFmu(fmu_dir / "BimanualImpedance.fmu", instance_name=f"{label}_imp"))
         params = {"rig": ph.RIG}
         for i, v in enumerate(ph.HOLE_OFFSET, 1):
             params[f"tool_offset[{i}]"] = float(v)
@@ -524,7 +525,7 @@ def simulate(
         alpha_x = json.loads(model.read_text())["model"]["config"]["params"]["alpha_x"]
         src, dst = _connections(read_model_description(str(fmu_dir / "BimanualDmp.fmu")), imp.md)
         dmp = Dmp(model, src, f"{label}_dmp0", fmu_dir)
-        dmps.append(dmp)
+        fmus.enter_context(dmp.fmu)
         ref, meas, outs = imp.port(dst), imp.port(IMP_MEAS), imp.port(IMP_OUT)
         # nu-dot feed-forward (problem found: BimanualDmp's a / omegadot outputs omit the (nu-dot / nu) v
         # term of equations.md §D.1 when the INPUT nu changes; measured 8 vs 255 mm/s^2 during a
@@ -678,11 +679,10 @@ def simulate(
                 tan_table = table.rel_tangent()
                 old_pose = dp
                 new = Dmp(model, src, f"{label}_dmp{pass_i + 1}", fmu_dir)
+                fmus.enter_context(new.fmu)
                 new.fast_forward(te, h)
                 dmp.close()
-                dmps.remove(dmp)
                 dmp = new
-                dmps.append(dmp)
                 dp = dmp.pose.get(dmp.fmu.fmu).copy()
                 swaps.append(
                     {
@@ -756,14 +756,6 @@ def simulate(
         table = finish_pass(n, table)
         wall = time.perf_counter() - wall0
         sat = f.getInteger([by["saturation_episodes"].valueReference])[0]
-    except BaseException:
-        imp.abort()
-        for dm in dmps:
-            dm.fmu.abort()
-        raise
-    imp.close()
-    for dm in dmps:
-        dm.close()
     cut = {k: v[:n] for k, v in L.items()}
     s = {k: v[:n] for k, v in S.items()}
     return RunLog(
@@ -883,7 +875,7 @@ def reversal_metrics(log: RunLog) -> list[dict]:
     return out
 
 
-def run(quick: bool = False, out_dir: Path | None = None, progress: bool = True) -> dict:
+def evaluate(out_dir: Path | None = None, progress: bool = True) -> dict:
     wall0 = time.perf_counter()
     out_dir = out_dir or paths.REPORT_DIR / NAME
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -1015,7 +1007,6 @@ def run(quick: bool = False, out_dir: Path | None = None, progress: bool = True)
     if res["badqacc_warnings"] or any(c["mujoco_warnings"] for c in cycles) or final.warnings:
         failures.append("MuJoCo warnings")
     res["failures"] = failures
-    (out_dir / "results.json").write_text(json.dumps(res, indent=2) + "\n")
     return res
 
 
@@ -1099,9 +1090,8 @@ def impedance_defaults() -> dict:
     }
 
 
-def main(argv=None) -> int:
-    res = run()
-    report.write_index()
+def run(out_dir: Path, quick: bool) -> experiment.Result:
+    res = evaluate(out_dir)
     print(
         json.dumps(
             {
@@ -1119,9 +1109,8 @@ def main(argv=None) -> int:
     )
     if res["failures"]:
         print("FAILED: " + "; ".join(res["failures"]))
-        return 1
-    return 0
+    return experiment.finish(NAME, out_dir, res, {"bounds_hold": not res["failures"]}, quick)
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    sys.exit(experiment.main(sys.modules[__name__]))

@@ -11,12 +11,14 @@ Bounds (measured values and reasons in tests/python/test_lasa.py):
 Reported, not bounded: the overshoot past the goal after τ, and the GPR error at 3 τ (which does not
 go to 0: see results.json "gpr_does_not_converge_after_tau").
 
-    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.lasa_reproduction
+Quick form: every fifth shape (6 of 30, QUICK_SHAPES), the same per-shape bounds (each bound is per
+shape, so fewer shapes need no wider bound; the medians and maxima are over the 6).
+
+    .venv/bin/python -m skillfmu_validation.experiments.lasa_reproduction [--full]
 """
 
 from __future__ import annotations
 
-import json
 import sys
 import tempfile
 from pathlib import Path
@@ -27,7 +29,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .. import lasa, paths, report  # noqa: E402
+from .. import experiment, lasa  # noqa: E402
 
 NAME = "lasa_reproduction"
 LWR_RMS_OVER_EXTENT = 0.025
@@ -35,6 +37,7 @@ LWR_ENDPOINT_M = 1.5e-3
 LWR_FINAL_M = 5e-5
 GPR_RMS_OVER_MAX_DEMO = 1.0
 GPR_ENDPOINT_M = 4e-3
+QUICK_SHAPES = lasa.NAMES[::5]
 CONVERGED_M = 1e-3  # what "converged to the goal by 3 τ" would mean (the GPR models miss it)
 
 
@@ -145,9 +148,8 @@ def summary(results: dict) -> dict:
     }
 
 
-def main(names: list[str] | None = None) -> int:
-    names = names or lasa.NAMES
-    out = paths.REPORT_DIR / NAME
+def run(out: Path, quick: bool, names: list[str] | None = None) -> experiment.Result:
+    names = names or (QUICK_SHAPES if quick else lasa.NAMES)
     out.mkdir(parents=True, exist_ok=True)
     print(f"[{NAME}] {len(names)} shapes × (LWR on demo 0, GPR on 7 demos), 4 CLI processes at a time", flush=True)
     with tempfile.TemporaryDirectory() as work:  # demo CSVs, models, rollouts (~140 MB for 30 shapes)
@@ -182,14 +184,13 @@ def main(names: list[str] | None = None) -> int:
         "gpr_final_error_3tau_max_mm": s["gpr_final_error_3tau_m"]["max"] * 1e3,
         "figures": ["shapes.png", "errors.png"],
     }
-    (out / "results.json").write_text(json.dumps(result, indent=2) + "\n")
     for k, v in s.items():
         print(f"[{NAME}] {k}: median {v['median']:.4g}, max {v['max']:.4g} ({v['argmax']})")
     print(f"[{NAME}] GPR error at 3τ > 1 mm on {len(not_converged)}/{len(names)} shapes (known defect, reported)")
     print(f"[{NAME}] {'all bounds hold' if not failed else f'bounds FAILED: {failed}'}", flush=True)
-    report.write_index()
-    return 0 if not failed else 1
+    checks = {f"{k}_every_shape": all(c[k] for c in checks.values()) for k in next(iter(checks.values()))}
+    return experiment.finish(NAME, out, result, checks, quick)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(experiment.main(sys.modules[__name__]))

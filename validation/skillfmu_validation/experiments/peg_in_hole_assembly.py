@@ -50,7 +50,10 @@ the fixture placement outcome (switch_metrics, placement_metrics); max |tau|/lim
 MuJoCo warnings. sigma_study (full run, 1 and 3 mm): Σ across / along and the adapted insertion per
 refinement estimator setting (alpha_s 0.995 / 0.999 / 0.9995, raw or 10 ms-filtered wrenches).
 
-    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.peg_in_hole_assembly [--quick]
+Quick form: misalignments 1 and 3 mm (of MISALIGNMENTS_MM) without the Σ estimator study; every bound is
+per misalignment (the force factor over those >= 1 mm), so the bounds stay the same.
+
+    .venv/bin/python -m skillfmu_validation.experiments.peg_in_hole_assembly [--full]
 """
 
 from __future__ import annotations
@@ -68,7 +71,7 @@ import mujoco
 import numpy as np
 from fmpy.fmi2 import fmi2True
 
-from .. import figures, paths, report, skills
+from .. import experiment, figures, paths, skills
 from .. import peg_in_hole as ph
 from .. import rig as rig_mod
 from ..fmu_io import OpenFmu, indexed
@@ -400,8 +403,7 @@ def simulate(
     nom = Nominal(scene, init, plan)
     h = m.opt.timestep
     steps = int(round(plan.t_end / h))
-    fmu = OpenFmu(paths.fmu_file("BimanualImpedance"), instance_name=label or "bimanual")
-    try:
+    with OpenFmu(paths.fmu_file("BimanualImpedance"), instance_name=label or "bimanual") as fmu:
         fmu.initialize(
             0.0, None, fmu_params(profile if adapt else None, payload_params(m) if payload else None, **(params or {}))
         )
@@ -525,10 +527,6 @@ def simulate(
                 print(f"    {label}: t = {t + h:4.1f} s  depth {depth[k] * 1e3:6.2f} mm  W_a {wa:.2f}", flush=True)
         wall = time.perf_counter() - wall0
         sat = f.getInteger([by_name["saturation_episodes"].valueReference])[0]
-    except BaseException:
-        fmu.abort()
-        raise
-    fmu.close()
     return Run(
         label,
         scene,
@@ -1260,10 +1258,7 @@ def summarize(cases: dict) -> dict:
     return {"cases": per, "table": rows}
 
 
-def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    quick = "--quick" in argv
-    out_dir = paths.REPORT_DIR / NAME
+def run(out_dir: Path, quick: bool) -> experiment.Result:
     out_dir.mkdir(parents=True, exist_ok=True)
     wall0 = time.perf_counter()
     mis_list = (1.0, 3.0) if quick else MISALIGNMENTS_MM
@@ -1389,17 +1384,18 @@ def main(argv: list[str] | None = None) -> int:
         sw["ramp_reanchor"]["max_abs_qdd_filtered"] < REANCHOR_QDD_MAX
         and sw["step"]["max_abs_qdd_filtered"] > REANCHOR_STEP_FACTOR * sw["ramp_reanchor"]["max_abs_qdd_filtered"]
     )
-    res["passed"] = bool(
-        res["all_completed"]
-        and res["badqacc_warnings"] == 0
-        and res["sigma_across_gt_along"]
-        and all(np.isfinite(c["max_tau_over_limit"]) and c["max_tau_over_limit"] <= 1.0 + 1e-12 for c in allc)
-        and res["switch_smoother"]
-        and k_along_ok
-        and force_ok
-        and reanchor_ok
-    )
-    (out_dir / "results.json").write_text(json.dumps(res, indent=2, default=float) + "\n")
+    checks = {
+        "all_completed": res["all_completed"],
+        "no_badqacc": res["badqacc_warnings"] == 0,
+        "sigma_across_gt_along": res["sigma_across_gt_along"],
+        "tau_finite_within_limits": all(
+            np.isfinite(c["max_tau_over_limit"]) and c["max_tau_over_limit"] <= 1.0 + 1e-12 for c in allc
+        ),
+        "switch_smoother": res["switch_smoother"],
+        "k_along_above_min": k_along_ok,
+        "lateral_force_reduced": force_ok,
+        "reanchor_qdd": reanchor_ok,
+    }
     for row in res["table"]:
         print("  " + " | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in row))
     for row in res.get("sigma_study", []):
@@ -1417,7 +1413,6 @@ def main(argv: list[str] | None = None) -> int:
                     "w_a_switch",
                     "w_a_zero",
                     "hold_drift",
-                    "passed",
                     "wall_total_s",
                 )
             },
@@ -1425,9 +1420,8 @@ def main(argv: list[str] | None = None) -> int:
             default=float,
         )
     )
-    report.write_index()
-    return 0 if res["passed"] else 1
+    return experiment.finish(NAME, out_dir, res, checks, quick)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(experiment.main(sys.modules[__name__]))

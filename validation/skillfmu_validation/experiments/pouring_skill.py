@@ -12,12 +12,13 @@ Measured, per rollout (reproduction: the model's own goal; generalisation: `--go
   position, orientation (rotation vector from the common start q₀) and stiffness, with the spread of
   the demonstrations about their mean as the reference scale.
 
-    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.pouring_skill
+Quick and full form are the same (seconds).
+
+    .venv/bin/python -m skillfmu_validation.experiments.pouring_skill
 """
 
 from __future__ import annotations
 
-import json
 import shutil
 import sys
 import tempfile
@@ -29,7 +30,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .. import paths, report, skills  # noqa: E402
+from .. import experiment, skills  # noqa: E402
 from .. import pouring_demos as pd  # noqa: E402
 
 NAME = "pouring_skill"
@@ -301,8 +302,7 @@ def plot(res: dict, out: Path) -> list[str]:
     return figs
 
 
-def main() -> int:
-    out = paths.REPORT_DIR / NAME
+def run(out: Path, quick: bool) -> experiment.Result:
     out.mkdir(parents=True, exist_ok=True)
     print(
         f"[{NAME}] generating {pd.N_DEMOS} demonstrations (seed {pd.SEED}), learning with GPR, rolling out", flush=True
@@ -338,7 +338,6 @@ def main() -> int:
         print(f"[{NAME}] {'ok  ' if ok else 'FAIL'} {k}")
     result = {
         **m,
-        "checks": {k: bool(v) for k, v in c.items()},
         "figures": figs,
         "reproduction_position_error_at_tau_mm": m["reproduction"]["position_error_at_tau_m"] * 1e3,
         "generalisation_position_error_at_tau_mm": m["generalisation"]["position_error_at_tau_m"] * 1e3,
@@ -347,10 +346,8 @@ def main() -> int:
         ),
         "generalisation_position_error_at_3tau_mm": m["generalisation"]["position_error_at_end_m"] * 1e3,
     }
-    (out / "results.json").write_text(json.dumps(result, indent=2) + "\n")
-    report.write_index()
-    return 0 if all(c.values()) else 1
+    return experiment.finish(NAME, out, result, c, quick)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(experiment.main(sys.modules[__name__]))

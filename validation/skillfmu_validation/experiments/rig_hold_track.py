@@ -6,19 +6,21 @@ gravity G0 depends only on its own q and its base orientation (gravity is -z in 
 translation does not enter G). Arm 2's poses mirror arm 1's so both arms work in the same way
 (checked by the mirrored flange positions printed in results.json).
 
-    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.rig_hold_track
+Quick and full form are the same (two 5 s runs).
+
+    .venv/bin/python -m skillfmu_validation.experiments.rig_hold_track
 """
 
 from __future__ import annotations
 
-import json
 import sys
+from contextlib import ExitStack
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
-from .. import cosim_arms, figures, paths, report
+from .. import cosim_arms, experiment, figures, paths
 from .. import rig as rig_mod
 from ..trajectories import quintic
 from .wam_pd import Q_A as WAM_A
@@ -56,27 +58,23 @@ def simulate(rig_name: str, fmu_path: Path | None = None, progress: bool = False
     t = np.arange(steps + 1) * h
     q_ref, qd_ref, q0 = np.zeros((steps + 1, m.nv)), np.zeros((steps + 1, m.nv)), np.zeros(m.nv)
     ios = []
-    try:
+    with ExitStack() as fmus:
         for i, arm in enumerate(r.arms):
             dof = rig_mod.dof_index(m, arm)
             a, b = poses(rig_name, i)
             q_ref[:, dof], qd_ref[:, dof], _ = quintic(a, b, T_HOLD, T_MOVE, t)
             q0[dof] = a
-            fmu = cosim_arms.open_pd(
-                fmu_path or paths.fmu_file(FMU_MODEL),
-                f"{rig_name}.{arm.prefix}",
-                arm.robot,
-                arm.robot.name,
-                arm.doc["base"]["rpy"],
+            fmu = fmus.enter_context(
+                cosim_arms.open_pd(
+                    fmu_path or paths.fmu_file(FMU_MODEL),
+                    f"{rig_name}.{arm.prefix}",
+                    arm.robot,
+                    arm.robot.name,
+                    arm.doc["base"]["rpy"],
+                )
             )
             ios.append(cosim_arms.ArmIo(fmu, dof, rig_mod.actuator_index(m, arm), rig_mod.site_id(m, arm)))
         res = cosim_arms.run(m, ios, q0, q_ref, qd_ref, progress_every=1.0 if progress else None, label=f"{rig_name} ")
-    except BaseException:
-        for io in ios:
-            io.fmu.abort()
-        raise
-    for io in ios:
-        io.fmu.close()
     return r, m, ios, res
 
 
@@ -151,8 +149,7 @@ def write(rig_name, r, m, ios, res, out: Path) -> dict:
     return result
 
 
-def main() -> int:
-    out = paths.REPORT_DIR / NAME
+def run(out: Path, quick: bool) -> experiment.Result:
     summary = {
         "timing_s": {"hold": T_HOLD, "move": T_MOVE, "final_hold": T_FINAL},
         "step_size_s": 0.001,
@@ -160,7 +157,7 @@ def main() -> int:
         "rigs": {},
         "figures": [],
     }
-    ok = True
+    checks = {}
     for rig_name in RIGS:
         print(f"[{NAME}] {rig_name}: two PdBaseline instances on one plant", flush=True)
         r, m, ios, res = simulate(rig_name, progress=True)
@@ -174,15 +171,13 @@ def main() -> int:
                 f"{a['max_flange_drift_initial_hold_mm']:.1e} mm; max |tau|/limit {max(a['max_tau_over_limit']):.3f}",
                 flush=True,
             )
-        ok &= res_d["badqacc_warnings"] == 0 and res_d["max_tau_over_limit"] < 1.0
+        checks[f"{rig_name}_no_badqacc"] = res_d["badqacc_warnings"] == 0
+        checks[f"{rig_name}_tau_below_limits"] = res_d["max_tau_over_limit"] < 1.0
     for key in ("max_abs_error_tracking_rad", "max_flange_error_tracking_mm", "max_tau_over_limit"):
         summary[key] = max(s[key] for s in summary["rigs"].values())
     summary["badqacc_warnings"] = sum(s["badqacc_warnings"] for s in summary["rigs"].values())
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "results.json").write_text(json.dumps(summary, indent=2) + "\n")
-    report.write_index()
-    return 0 if ok else 1
+    return experiment.finish(NAME, out, summary, checks, quick)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(experiment.main(sys.modules[__name__]))

@@ -22,7 +22,13 @@ Choices (all stated in results.json too):
   seed-mean DL curve; a variant's count is K × the first iteration whose seed-mean policy return reaches
   it (also per seed, against that seed's own DL run: median and how many seeds reach it).
 
-    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.symmetric_rl [--scheduler ADDR]
+Quick form (QUICK): 3 seeds x 6 iterations x K = 15 of every case (the reduced campaign of
+tests/python/test_symmetric_rl.py). Claims, both forms: every variant lowers the seed-mean policy cost
+below COST_RATIO of its initial value on both tests, and RSL turns the wrong plane below
+WRONG_ANGLE_AFTER_DEG (bounds set on the quick form, measured 0.32-0.52 and 5.0°; the full campaign's
+30 iterations can only improve on 6).
+
+    .venv/bin/python -m skillfmu_validation.experiments.symmetric_rl [--full] [--scheduler ADDR]
 """
 
 from __future__ import annotations
@@ -47,7 +53,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from dask.distributed import Client, LocalCluster  # noqa: E402
 
-from .. import paths, report  # noqa: E402
+from .. import experiment, paths  # noqa: E402
 
 NAME = "symmetric_rl"
 CLI = Path(os.environ.get("SKILLFMU_CLI", paths.REPO / "target" / "release" / "skillfmu"))
@@ -55,6 +61,9 @@ K = 25
 ITERATIONS = 30
 SEEDS = 10
 CHUNK = 7  # rollouts per Dask task: 4 tasks per iteration of K + 1 = 26
+QUICK = {"seeds": 3, "iterations": 6, "k": 15, "chunk": 4}
+COST_RATIO = 0.8
+WRONG_ANGLE_AFTER_DEG = 8.5
 CONCURRENT_RUNS = 4  # seed loops in flight, so the workers never wait for a sample/update step
 VARIANTS = ("dl", "sl", "rsl")
 # (task, variant, surface case); the wrong-surface case matters only where arm 2 is a reflection.
@@ -418,23 +427,60 @@ def table(summary: dict, timing: dict | None) -> list:
     return rows
 
 
-def main(argv: list[str] | None = None) -> int:
+def checks(results: dict) -> dict[str, bool]:
+    out = {}
+    for cfg, runs in ((c, r) for c, r in results.items() if c.endswith("/estimated")):
+        first, last = curves(runs, "policy_return")[0][[0, -1]]
+        out[f"{cfg}_cost_below_{COST_RATIO:g}"] = bool(np.isfinite(last) and -last < COST_RATIO * -first)
+    for cfg in (c for c in results if c.endswith("/rsl/wrong")):
+        out[f"{cfg}_plane_error_below_{WRONG_ANGLE_AFTER_DEG:g}deg"] = bool(
+            curves(results[cfg], "surface_error_deg")[0][-1] < WRONG_ANGLE_AFTER_DEG
+        )
+    return out
+
+
+def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a LocalCluster)")
     ap.add_argument("--workers", type=int, default=2, help="LocalCluster workers (default 2)")
     ap.add_argument("--worker-cli", default=None, help="skillfmu path on the workers (default: the client's)")
-    ap.add_argument("--seeds", type=int, default=SEEDS)
-    ap.add_argument("--iterations", type=int, default=ITERATIONS)
-    ap.add_argument("--k", type=int, default=K)
-    ap.add_argument("--chunk", type=int, default=CHUNK)
+    ap.add_argument("--full", action="store_true", help="the full campaign (default: the sizes of QUICK)")
+    ap.add_argument("--seeds", type=int, help=f"seeds per case (full {SEEDS}, quick {QUICK['seeds']})")
+    ap.add_argument("--iterations", type=int, help=f"REPS iterations (full {ITERATIONS}, quick {QUICK['iterations']})")
+    ap.add_argument("--k", type=int, help=f"rollouts per iteration (full {K}, quick {QUICK['k']})")
+    ap.add_argument("--chunk", type=int, help=f"rollouts per Dask task (full {CHUNK}, quick {QUICK['chunk']})")
     ap.add_argument("--out", type=Path, default=paths.REPORT_DIR / NAME)
-    args = ap.parse_args(argv)
+    return ap
+
+
+def run(out_dir: Path, quick: bool, argv: list[str] | None = None) -> experiment.Result:
+    """argv: further command-line options (Dask scheduler, campaign sizes)."""
+    args = parser().parse_args(argv or [])
+    args.out = out_dir
+    full = {"seeds": SEEDS, "iterations": ITERATIONS, "k": K, "chunk": CHUNK}
+    for key, value in (QUICK if quick else full).items():
+        if getattr(args, key) is None:
+            setattr(args, key, value)
+    return campaign(args, quick)
+
+
+def main(argv: list[str] | None = None) -> int:
+    from .. import report
+
+    argv = sys.argv[1:] if argv is None else argv
+    args = parser().parse_args(argv)
+    result = run(args.out, not args.full, [a for a in argv if a != "--full"])
+    if args.out == paths.REPORT_DIR / NAME:
+        report.write_index()
+    print(experiment.summary_line(result))
+    return 0 if result.passed else 1
+
+
+def campaign(args, quick: bool) -> experiment.Result:
     if not CLI.is_file():
-        print(
-            f"{CLI} not found: build it with `cargo build --release -p skillfmu-cli` or set SKILLFMU_CLI",
-            file=sys.stderr,
+        raise FileNotFoundError(
+            f"{CLI} not found: build it with `cargo build --release -p skillfmu-cli` or set SKILLFMU_CLI"
         )
-        return 1
     worker_cli = args.worker_cli or str(CLI)
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
@@ -507,12 +553,10 @@ def main(argv: list[str] | None = None) -> int:
         "table": table(summary, timing),
         "figures": figures,
     }
-    (out / "results.json").write_text(json.dumps(res, indent=1))
     for row in res["table"]:
         print(" | ".join(str(c) for c in row))
     print(f"campaign wall time {wall:.0f} s; wrote {out}")
-    report.write_index()
-    return 0
+    return experiment.finish(NAME, out, res, checks(results), quick)
 
 
 if __name__ == "__main__":

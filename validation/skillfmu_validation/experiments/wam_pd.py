@@ -7,18 +7,19 @@ measured q (plant.GravityProbe), i.e. perfect gravity compensation; the PD loop 
 supply inertial and Coriolis torques. (Model-based compensation inside the FMU, robot = "wam", is
 the subject of the gravity-compensation experiments.)
 
-    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.experiments.wam_pd
+Quick and full form are the same 6 s run (a few seconds of wall time).
+
+    .venv/bin/python -m skillfmu_validation.experiments.wam_pd
 """
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from .. import cosim, figures, mjcf, paths, report
+from .. import cosim, experiment, figures, mjcf, paths
 from .. import robot as robot_mod
 from ..fmu_io import OpenFmu, indexed
 from ..trajectories import quintic
@@ -45,18 +46,13 @@ def simulate(fmu_path: Path | None = None, progress: bool = False, gravity_ff: b
     rob = robot_mod.load(paths.robot_file("wam"))
     m = mjcf.load_model(rob)
     _, q_ref, qd_ref = reference(m.opt.timestep)
-    fmu = OpenFmu(fmu_path or paths.fmu_file(FMU_MODEL), instance_name=NAME)
-    try:
+    with OpenFmu(fmu_path or paths.fmu_file(FMU_MODEL), instance_name=NAME) as fmu:
         params = dict(zip(indexed("kp", rob.n), rob.kp))
         params.update(zip(indexed("kd", rob.n), rob.kd))
         params.update(zip(indexed("tau_max", rob.n), rob.array("torque_limit")))
         params["robot"] = "none"
         fmu.initialize(0.0, T_HOLD + T_MOVE + T_FINAL, params)
         res = cosim.run(m, fmu, Q_A, q_ref, qd_ref, gravity_ff=gravity_ff, progress_every=0.5 if progress else None)
-    except BaseException:
-        fmu.abort()
-        raise
-    fmu.close()
     return rob, res
 
 
@@ -83,22 +79,16 @@ def metrics(rob, res) -> dict:
     }
 
 
-def write(rob, res, out: Path) -> dict:
-    out.mkdir(parents=True, exist_ok=True)
-    result = metrics(rob, res)
-    figures.joints(res, out / "joints.png", "WAM + PdBaseline: reference vs measured")
-    figures.error_and_torque(
-        res, rob.array("torque_limit"), out / "error_torque.png", "tracking error and torque / continuous limit"
-    )
-    result["figures"] = ["joints.png", "error_torque.png"]
-    (out / "results.json").write_text(json.dumps(result, indent=2) + "\n")
-    return result
-
-
-def main() -> int:
+def run(out_dir: Path, quick: bool) -> experiment.Result:
     print(f"[{NAME}] co-simulating {FMU_MODEL} with the WAM plant", flush=True)
     rob, res = simulate(progress=True)
-    result = write(rob, res, paths.REPORT_DIR / NAME)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    result = metrics(rob, res)
+    figures.joints(res, out_dir / "joints.png", "WAM + PdBaseline: reference vs measured")
+    figures.error_and_torque(
+        res, rob.array("torque_limit"), out_dir / "error_torque.png", "tracking error and torque / continuous limit"
+    )
+    result["figures"] = ["joints.png", "error_torque.png"]
     print(f"[{NAME}] final |error| [rad]: " + " ".join(f"{e:.2e}" for e in result["final_error_rad"]))
     print(
         f"[{NAME}] max |error| while tracking [rad]: "
@@ -106,12 +96,14 @@ def main() -> int:
     )
     print(f"[{NAME}] max |tau|/limit: " + " ".join(f"{e:.3f}" for e in result["max_tau_over_limit"]))
     print(f"[{NAME}] BADQACC warnings: {result['badqacc_warnings']}   {result['steps_per_s']:.0f} steps/s")
-    report.write_index()
     # Failure = the plant diverged or the controller exceeded the drive limits; accuracy bounds
     # are asserted by tests/python/test_closed_loop.py.
-    ok = result["badqacc_warnings"] == 0 and max(result["max_tau_over_limit"]) <= 1.0
-    return 0 if ok else 1
+    checks = {
+        "no_badqacc": result["badqacc_warnings"] == 0,
+        "tau_within_limits": max(result["max_tau_over_limit"]) <= 1.0,
+    }
+    return experiment.finish(NAME, out_dir, result, checks, quick)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(experiment.main(sys.modules[__name__]))

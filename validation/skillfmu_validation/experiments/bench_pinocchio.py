@@ -9,25 +9,29 @@ which removes the loop, indexing and Python-call overhead but not pybind11's arg
 (t_loop - t_empty) / 1000; the median over R repetitions is reported, with the raw loop median
 for reference. States: crosscheck.random_states (q uniform within the limits, v ~ N(0, 1), a ~ N(0, 9)).
 
-    PYTHONPATH=validation .venv/bin/python -m skillfmu_validation.bench_pinocchio
+Quick form: 5 repetitions instead of 21 (a median of fewer samples, same claim: every median time is finite
+and positive).
+
+    .venv/bin/python -m skillfmu_validation.experiments.bench_pinocchio [--full]
 """
 
 from __future__ import annotations
 
-import json
 import platform
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
-from . import crosscheck, paths, urdf
-from . import robot as robot_mod
+from .. import crosscheck, experiment, paths, urdf
+from .. import robot as robot_mod
 
+NAME = "bench_pinocchio"
 STATES = 1000
 REPEATS = 21
-OUT = paths.REPORT_DIR / "benchmarks" / "pinocchio.json"
+REPEATS_QUICK = 5
 
 
 def _noop(*_args):
@@ -41,7 +45,7 @@ def _time(fn, args) -> float:
     return time.perf_counter() - t0
 
 
-def bench(name: str) -> dict:
+def bench(name: str, repeats: int = REPEATS) -> dict:
     rob = robot_mod.load(paths.robot_file(name))
     model, _ = urdf.load_pinocchio(rob)
     data = model.createData()
@@ -56,7 +60,7 @@ def bench(name: str) -> dict:
     for label, (fn, args) in cases.items():
         _time(fn, args)  # warm-up
         per_call, raw = [], []
-        for _ in range(REPEATS):
+        for _ in range(repeats):
             t_fn = _time(fn, args)
             t_empty = _time(_noop, args)
             per_call.append((t_fn - t_empty) / STATES)
@@ -74,21 +78,23 @@ def bench(name: str) -> dict:
     return out
 
 
-def main() -> int:
+def run(out_dir: Path, quick: bool) -> experiment.Result:
+    repeats = REPEATS_QUICK if quick else REPEATS
     result = {
         "method": __doc__.split("Method: ")[1].split("\n\n")[0].replace("\n", " "),
         "states": STATES,
-        "repeats": REPEATS,
+        "repeats": repeats,
         "pinocchio": pin.__version__,
         "python": platform.python_version(),
         "machine": platform.machine(),
-        "robots": {name: bench(name) for name in ("wam", "lwr4")},
+        "robots": {name: bench(name, repeats) for name in ("wam", "lwr4")},
     }
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(json.dumps(result, indent=2) + "\n")
-    print(f"wrote {OUT}")
-    return 0
+    # The min of (loop - empty loop) can be negative on a loaded machine; the medians cannot be, unless broken.
+    medians = [c["median_us_per_call"] for r in result["robots"].values() for c in r.values()]
+    return experiment.finish(
+        NAME, out_dir, result, {"median_times_finite_positive": all(0 < t < 1e6 for t in medians)}, quick
+    )
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(experiment.main(sys.modules[__name__]))
