@@ -50,4 +50,6 @@ def test_pd_baseline_runs_on_the_same_reference(wam_circle):
     a = wam_circle["runs"]["a_pd"]
     assert a["badqacc_warnings"] == 0
     assert np.isfinite(a["cartesian_rmse_mm_second_half"])
-    assert a["cartesian_max_mm"] < 50.0
+    # Measured (WAM, perturbed plant): max 11.38 mm, second-half RMSE 6.56 mm; bounds 10 % above.
+    assert a["cartesian_max_mm"] < 12.5
+    assert a["cartesian_rmse_mm_second_half"] < 7.2

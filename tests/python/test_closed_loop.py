@@ -59,7 +59,17 @@ def test_writes_joint_figure(closed_loop, tmp_path):
     rob, res = closed_loop
     png = figures.joints(res, tmp_path / "wam_pd_joints.png", "test: WAM + PdBaseline")
     print("figure:", png)
-    assert png.stat().st_size > 10_000
+    # Read it back: 8 x 11.2 in at 110 dpi, one panel per joint. Measured on the wam_pd figure: 5.7 % of the
+    # pixels are not white (axes, text, curves), 0.69 % are the blue measured curves (C0). A blank or
+    # curve-less figure has ~0 of the latter; the bounds are half / twice those values.
+    img = figures.plt.imread(png)
+    assert img.shape == (1232, 880, 4)
+    rgb = img[..., :3]
+    nonwhite = (rgb.min(axis=2) < 0.9).mean()
+    blue = ((rgb[..., 2] - rgb[..., 0]) > 0.3).mean()
+    print(f"non-white {nonwhite:.4f}, blue (measured q) {blue:.4f}")
+    assert 0.028 < nonwhite < 0.11
+    assert 0.0035 < blue < 0.014
 
 
 def test_bounds_detect_missing_gravity_feedforward(pd_fmu):

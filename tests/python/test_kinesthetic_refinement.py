@@ -15,8 +15,8 @@ Bounds (the measured values of the run that set them, MuJoCo 4.0.1, 1 ms, in res
     in total;
   * the nominal jumps by < 0.2 mm at each model swap (direction change);
   * the final pass inserts (depth > 20 mm of 25), Σ is recorded and encoded (RMS encoding error < 25 %
-    of the largest recorded value), finite torques below the limits, no MuJoCo warning. The DIRECTION
-    of Σ (seed 004 Fig. 7) is not asserted: the estimate is bursty and above kappa on all axes (open).
+    of the largest recorded value), finite torques below the limits, no MuJoCo warning; Σ in the bore
+    is larger across the insertion axis than along it (the measured values are in the last test).
 Runtime ~35 s.
 """
 
@@ -86,7 +86,18 @@ def test_final_pass_sigma_recorded_and_encoded(result):
     assert sig_in is not None and np.all(np.isfinite(sig_in)) and min(sig_in) >= 0.0
     # the encoding reproduces what was recorded (30 RBFs over the phase)
     assert fp["encoding_rms_error_N_per_m"] < 0.25 * max(1.0, float(np.abs(samples[:, 1:]).max()))
-    # NOT asserted (open, see results.json): a clean seed-004-Fig.-7 shape. The estimate is bursty (non-zero
-    # in 38-58 % of the in-bore samples); means in the bore rel x / y / z = 12.5 / 5.8 / 2.9 kN/m (lateral
-    # 2-4x the axial, but all far above kappa), medians 0 / 0 / 570 N/m.
+    # Direction and magnitude of Σ in the bore (seed 004 Fig. 7: stiffer across the insertion axis than
+    # along it). Measured means rel x / y / z = 12 515 / 5 822 / 2 874 N/m recorded (12 157 / 6 191 / 2 759
+    # encoded): lateral / axial = 4.4 and 2.0; all far above kappa (300 N/m). Asserted: each lateral mean
+    # > 1.5 x the axial one, recorded means within a factor 1.5 of the measured ones, the axial mean
+    # > 5 kappa. Not asserted: a clean Fig.-7 shape (the estimate is bursty: non-zero in 38-58 % of the
+    # in-bore samples; medians 0 / 0 / 570 N/m).
+    for key in ("recorded_rel_Sigma_in_bore_mean_N_per_m", "encoded_rel_Sigma_in_bore_mean_N_per_m"):
+        sx, sy, sz = fp[key]
+        assert sx > 1.5 * sz and sy > 1.5 * sz, (key, fp[key])
+    measured = (12515.0, 5822.0, 2874.0)
+    for got, want in zip(fp["recorded_rel_Sigma_in_bore_mean_N_per_m"], measured):
+        assert want / 1.5 < got < want * 1.5, (fp["recorded_rel_Sigma_in_bore_mean_N_per_m"], measured)
+    kappa_rel = result["parameters"]["kappa"][1]
+    assert fp["recorded_rel_Sigma_in_bore_mean_N_per_m"][2] > 5 * kappa_rel
     assert result["failures"] == []
