@@ -49,7 +49,7 @@ def test_exudyn_detects_a_wrong_armature(pd_fmu):
     doc = dict(rob.raw, joints=[dict(j, armature=0.0) for j in rob.raw["joints"]])
     bare = robot.parse(doc)
     _, q_ref, qd_ref = evm.wam_pd.reference(evm.H)
-    with evm.cosim_arms.open_pd(pd_fmu, "no_armature", rob, "wam", [0.0, 0.0, 0.0]) as fmu:
+    with evm.cosim.open_pd(pd_fmu, "no_armature", rob, "wam", [0.0, 0.0, 0.0]) as fmu:
         ex = exudyn_plant.run(bare, fmu, evm.wam_pd.Q_A, q_ref[:3001], qd_ref[:3001])
     _, mj, _ = evm.simulate(1)
     diff = np.abs(ex.q - mj.q[:3001]).max()

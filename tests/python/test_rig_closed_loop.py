@@ -75,14 +75,14 @@ def test_wrong_mount_orientation_is_detected(pd_fmu):
             q0[dof] = q_ref[:, dof] = rht.poses("rig_lwr2", i)[0]
             rpy = r.arms[0].doc["base"]["rpy"]  # arm 2 deliberately gets arm 1's rpy
             ios.append(
-                rht.cosim_arms.ArmIo(
-                    fmus.enter_context(rht.cosim_arms.open_pd(pd_fmu, a.prefix, a.robot, a.robot.name, rpy)),
+                rht.cosim.ArmIo(
+                    fmus.enter_context(rht.cosim.open_pd(pd_fmu, a.prefix, a.robot, a.robot.name, rpy)),
                     dof,
                     rht.rig_mod.actuator_index(m, a),
                     rht.rig_mod.site_id(m, a),
                 )
             )
-        res = rht.cosim_arms.run(m, ios, q0, q_ref, np.zeros_like(q_ref))
+        res = rht.cosim.run_arms(m, ios, q0, q_ref, np.zeros_like(q_ref))
     drift = np.linalg.norm(res.flange[:, 1] - res.flange[0, 1], axis=1).max() * 1e3
     drift_ok = np.linalg.norm(res.flange[:, 0] - res.flange[0, 0], axis=1).max() * 1e3
     print(f"{arm.prefix} with the wrong base_rpy: drift {drift:.2f} mm (arm1, right rpy: {drift_ok:.1e} mm)")

@@ -37,7 +37,7 @@ import mujoco
 import numpy as np
 from fmpy.fmi2 import fmi2True
 
-from .. import cosim, cosim_arms, experiment, figures, paths, perturbed_plant
+from .. import cosim, experiment, figures, paths, perturbed_plant
 from .. import robot as robot_mod
 from ..fmu_io import OpenFmu, indexed
 from ..plant import badqacc
@@ -226,9 +226,7 @@ def run_ftc(
 
 
 def run_pd(m, rob, robot: str, q0, q_ref, qd_ref, fmu_path: Path | None = None):
-    with cosim_arms.open_pd(
-        fmu_path or paths.fmu_file("PdBaseline"), f"pd_{robot}", rob, robot, [0.0, 0.0, 0.0]
-    ) as fmu:
+    with cosim.open_pd(fmu_path or paths.fmu_file("PdBaseline"), f"pd_{robot}", rob, robot, [0.0, 0.0, 0.0]) as fmu:
         res = cosim.run(m, fmu, q0, q_ref, qd_ref, gravity_ff=False)  # tau_ff = 0: G0 is the FMU's own
     return res
 

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import cosim_arms, experiment, exudyn_plant, figures, mjcf, paths
+from .. import cosim, experiment, exudyn_plant, figures, mjcf, paths
 from .. import robot as robot_mod
 from . import wam_pd
 
@@ -42,7 +42,7 @@ CONVERGENCE_RATIO_BOUND = 0.2
 
 
 def _pd(name: str, rob):
-    return cosim_arms.open_pd(paths.fmu_file(FMU_MODEL), name, rob, "wam", rob.raw["base"]["rpy"])
+    return cosim.open_pd(paths.fmu_file(FMU_MODEL), name, rob, "wam", rob.raw["base"]["rpy"])
 
 
 def simulate(substeps: int = 1):
@@ -51,8 +51,8 @@ def simulate(substeps: int = 1):
     _, q_ref, qd_ref = wam_pd.reference(H)
     m = mjcf.load_model(rob, timestep=H / substeps)
     with _pd(f"{NAME}_mujoco", rob) as fmu:
-        io = cosim_arms.ArmIo(fmu, np.arange(rob.n), np.arange(rob.n), 0)
-        mj = cosim_arms.run(m, [io], wam_pd.Q_A, q_ref, qd_ref, substeps=substeps)
+        io = cosim.ArmIo(fmu, np.arange(rob.n), np.arange(rob.n), 0)
+        mj = cosim.run_arms(m, [io], wam_pd.Q_A, q_ref, qd_ref, substeps=substeps)
     with _pd(f"{NAME}_exudyn", rob) as fmu:
         ex = exudyn_plant.run(rob, fmu, wam_pd.Q_A, q_ref, qd_ref, h=H, substeps=substeps)
     return rob, mj, ex

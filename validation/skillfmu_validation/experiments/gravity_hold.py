@@ -22,7 +22,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from .. import cosim_arms, experiment, figures, mjcf, paths
+from .. import cosim, experiment, figures, mjcf, paths
 from .. import robot as robot_mod
 from .wam_pd import Q_A as WAM_POSE
 
@@ -40,15 +40,15 @@ def simulate(arm: str, compensation: bool = True, fmu_path: Path | None = None, 
     q0 = POSES[arm]
     q_ref, qd_ref = np.tile(q0, (steps + 1, 1)), np.zeros((steps + 1, rob.n))
     site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "flange")
-    with cosim_arms.open_pd(
+    with cosim.open_pd(
         fmu_path or paths.fmu_file(FMU_MODEL),
         f"{NAME}_{arm}",
         rob,
         arm if compensation else "none",
         rob.raw["base"]["rpy"],
     ) as fmu:
-        io = cosim_arms.ArmIo(fmu, np.arange(rob.n), np.arange(rob.n), site)
-        res = cosim_arms.run(m, [io], q0, q_ref, qd_ref)
+        io = cosim.ArmIo(fmu, np.arange(rob.n), np.arange(rob.n), site)
+        res = cosim.run_arms(m, [io], q0, q_ref, qd_ref)
     return rob, res
 
 

@@ -10,7 +10,7 @@ raised-cosine detour of OFFSET = 8 mm centred at tip distance 50 mm, zero outsid
 90 ... 10 mm (max slope 0.31). Written per arm (inverse of §E.1, tool offset o = HOLE_OFFSET) and
 learned with `skillfmu learn bimanual --offset 0,1,0,0`.
 
-Co-simulation (1 ms, step order of cosim_arms): mj_step1 -> operator forces (xfrc_applied) -> nu from
+Co-simulation (1 ms, step order of cosim.run_arms): mj_step1 -> operator forces (xfrc_applied) -> nu from
 the measured wrenches -> BimanualDmp outputs (at t_k) -> BimanualImpedance inputs by name, doStep ->
 torques (+ payload compensation) -> BimanualDmp doStep(t_k, h) with nu -> mj_step2 -> F/T read.
   * BimanualImpedance: FMU defaults kappa = 1000 N/m / 300 N m/rad (no adaptation during refinement),

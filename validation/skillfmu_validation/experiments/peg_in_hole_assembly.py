@@ -2,7 +2,7 @@
 (validation/skillfmu_validation/peg_in_hole.py), seed 004 §V simplified.
 
 Task (both phases in one run, one BimanualImpedance instance, 1 ms lock-step, step order of
-cosim_arms: mj_step1 -> set inputs -> fmi2DoStep(t, h) -> get torques -> ctrl -> mj_step2):
+cosim.run_arms: mj_step1 -> set inputs -> fmi2DoStep(t, h) -> get torques -> ctrl -> mj_step2):
   1. relative insertion: from the scene's initial configuration (peg tip STANDOFF before the tube
      mouth, flanges coaxial; the tube axis itself is `misalignment` off that axis, along arm 2's flange x
      = world z), a minimum-jerk decrease of p_r,z by STANDOFF + insertion_depth over T_INS, the absolute

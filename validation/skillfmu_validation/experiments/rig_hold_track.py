@@ -20,7 +20,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from .. import cosim_arms, experiment, figures, paths
+from .. import cosim, experiment, figures, paths
 from .. import rig as rig_mod
 from ..trajectories import quintic
 from .wam_pd import Q_A as WAM_A
@@ -65,7 +65,7 @@ def simulate(rig_name: str, fmu_path: Path | None = None, progress: bool = False
             q_ref[:, dof], qd_ref[:, dof], _ = quintic(a, b, T_HOLD, T_MOVE, t)
             q0[dof] = a
             fmu = fmus.enter_context(
-                cosim_arms.open_pd(
+                cosim.open_pd(
                     fmu_path or paths.fmu_file(FMU_MODEL),
                     f"{rig_name}.{arm.prefix}",
                     arm.robot,
@@ -73,8 +73,8 @@ def simulate(rig_name: str, fmu_path: Path | None = None, progress: bool = False
                     arm.doc["base"]["rpy"],
                 )
             )
-            ios.append(cosim_arms.ArmIo(fmu, dof, rig_mod.actuator_index(m, arm), rig_mod.site_id(m, arm)))
-        res = cosim_arms.run(m, ios, q0, q_ref, qd_ref, progress_every=1.0 if progress else None, label=f"{rig_name} ")
+            ios.append(cosim.ArmIo(fmu, dof, rig_mod.actuator_index(m, arm), rig_mod.site_id(m, arm)))
+        res = cosim.run_arms(m, ios, q0, q_ref, qd_ref, progress_every=1.0 if progress else None, label=f"{rig_name} ")
     return r, m, ios, res
 
 
