@@ -1,4 +1,4 @@
-"""Issue 6 item 4: BimanualImpedance on the MuJoCo peg-in-hole scene (experiments/peg_in_hole_assembly.py).
+"""Issue 6 item 4: BimanualImpedance on the MuJoCo peg-in-hole scene (experiments/peg_in_hole_assembly/: scene, studies, plots).
 
 Subset of the experiment's sweep (misalignment 1 and 3 mm; the full 0.5-3 mm sweep and the estimator
 study run in the experiment's main): per misalignment one refinement pass (kappa fixed, estimator on with
@@ -38,7 +38,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from skillfmu_validation import peg_in_hole as ph
-from skillfmu_validation.experiments import peg_in_hole_assembly as pia
+from skillfmu_validation.experiments.peg_in_hole_assembly import scene as pia
+from skillfmu_validation.experiments.peg_in_hole_assembly import studies
 
 MIS_MM = (1.0, 3.0)
 
@@ -146,7 +147,7 @@ def test_w_a_switch_is_smooth():
     scene = ph.Scene(misalignment=0.001)
     init = ph.initial_configuration(scene, pia.STANDOFF)
     assert pia.Plan().reanchors  # the experiment's default
-    cmp = pia.switch_comparison(scene, init, None, adapt=False)
+    cmp = studies.switch_comparison(scene, init, None, adapt=False)
     st, rp, ra = (cmp[k]["metrics"] for k in ("step", "ramp", "ramp_reanchor"))
     for k in ("step", "ramp", "ramp_reanchor"):
         m = cmp[k]["metrics"]
