@@ -9,15 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from skillfmu_validation import paths
 from skillfmu_validation.experiments import admittance_ftc_circle as exp
 
 
 @pytest.fixture(scope="module")
-def wam_circle():
-    for model in ("AdmittanceFtc", "PdBaseline"):
-        if not paths.fmu_file(model).is_file():
-            pytest.fail(f"{paths.fmu_file(model)} is not built; run `cargo xtask fmus`")
+def wam_circle(fmu_file):
+    fmu_file("AdmittanceFtc"), fmu_file("PdBaseline")
     met, _ = exp.simulate_arm("wam", k_infs=(0.05, 0.01), runs=("a", "b", "c"))
     return met
 
@@ -53,4 +50,6 @@ def test_pd_baseline_runs_on_the_same_reference(wam_circle):
     a = wam_circle["runs"]["a_pd"]
     assert a["badqacc_warnings"] == 0
     assert np.isfinite(a["cartesian_rmse_mm_second_half"])
-    assert a["cartesian_max_mm"] < 50.0
+    # Measured (WAM, perturbed plant): max 11.38 mm, second-half RMSE 6.56 mm; bounds 10 % above.
+    assert a["cartesian_max_mm"] < 12.5
+    assert a["cartesian_rmse_mm_second_half"] < 7.2

@@ -1,4 +1,4 @@
-"""Issue 6 item 4: BimanualImpedance on the MuJoCo peg-in-hole scene (experiments/peg_in_hole_assembly.py).
+"""Issue 6 item 4: BimanualImpedance on the MuJoCo peg-in-hole scene (experiments/peg_in_hole_assembly/: scene, studies, plots).
 
 Subset of the experiment's sweep (misalignment 1 and 3 mm; the full 0.5-3 mm sweep and the estimator
 study run in the experiment's main): per misalignment one refinement pass (kappa fixed, estimator on with
@@ -38,13 +38,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from skillfmu_validation import peg_in_hole as ph
-from skillfmu_validation.experiments import peg_in_hole_assembly as pia
+from skillfmu_validation.experiments.peg_in_hole_assembly import scene as pia
+from skillfmu_validation.experiments.peg_in_hole_assembly import studies
 
 MIS_MM = (1.0, 3.0)
 
 
 @pytest.fixture(scope="module", params=MIS_MM, ids=[f"{m:g}mm" for m in MIS_MM])
-def case(request, tmp_path_factory):
+def case(request, tmp_path_factory, fmu_file):
+    fmu_file("BimanualImpedance")
     c = pia.run_case(request.param, tmp_path_factory.mktemp(f"pih_{request.param:g}mm"))
     c["metrics"] = {k: pia.metrics(c[k]) for k in ("refine", "fixed", "adapted")}
     for k, m in c["metrics"].items():
@@ -145,7 +147,7 @@ def test_w_a_switch_is_smooth():
     scene = ph.Scene(misalignment=0.001)
     init = ph.initial_configuration(scene, pia.STANDOFF)
     assert pia.Plan().reanchors  # the experiment's default
-    cmp = pia.switch_comparison(scene, init, None, adapt=False)
+    cmp = studies.switch_comparison(scene, init, None, adapt=False)
     st, rp, ra = (cmp[k]["metrics"] for k in ("step", "ramp", "ramp_reanchor"))
     for k in ("step", "ramp", "ramp_reanchor"):
         m = cmp[k]["metrics"]
