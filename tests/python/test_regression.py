@@ -116,31 +116,23 @@ def replay(fmu_path: Path, case: Path):
         expected[:, 0], t + h, rtol=0, atol=1e-12, err_msg=f"{case}: expected.csv time must be t_k + h_k"
     )
 
-    fmu = OpenFmu(fmu_path, instance_name=case.name)
     got = np.empty_like(expected)
     got[:, 0] = expected[:, 0]
-    try:
+    with OpenFmu(fmu_path, instance_name=case.name) as fmu:
         initialize(fmu, float(t[0]), params)
         ins, outs = TypedPort(fmu, in_names[1:]), TypedPort(fmu, out_names[1:])
         for k in range(len(t)):
             ins.set(fmu.fmu, inputs[k, 1:])
             fmu.fmu.doStep(float(t[k]), float(h[k]))
             outs.get(fmu.fmu, got[k, 1:])
-    except BaseException:
-        fmu.abort()
-        raise
-    fmu.close()
     return out_names, expected, got, tol
 
 
 @pytest.mark.parametrize("case", cases(), ids=lambda c: "none" if c is None else f"{c.parent.name}/{c.name}")
-def test_regression_case(case):
+def test_regression_case(case, fmu_file):
     if case is None:
         pytest.fail(f"no regression cases under {REGRESSION}/<Model>/<case>/")
-    model = case.parent.name
-    fmu_path = paths.fmu_file(model)
-    if not fmu_path.is_file():
-        pytest.fail(f"{fmu_path} is not built; run `cargo xtask fmus`")
+    fmu_path = fmu_file(case.parent.name)
     names, expected, got, tol = replay(fmu_path, case)
     a = np.array([tol[n][0] for n in names[1:]])
     r = np.array([tol[n][1] for n in names[1:]])
