@@ -269,7 +269,7 @@ fn the_defaults_are_the_seed_and_library_defaults_and_a_consistent_pose() {
         (f.funnel.k0, f.funnel.k_inf, f.funnel.a, f.funnel.mu1, f.funnel.mu2),
         (0.2, 0.05, 1.0, [1.0; N], [1.0; N])
     );
-    assert_eq!(fmu.md.variable("L").unwrap().start(), Some(f.rbf.capacity.to_string().as_str()));
+    assert_eq!(fmu.md.variable("L").unwrap().start.as_deref(), Some(f.rbf.capacity.to_string().as_str()));
     // The default reference is the WAM's tool pose at the default q: the standalone run is a hold.
     let sc = Scenario::new("wam", Q0);
     for i in 0..3 {

@@ -262,7 +262,7 @@ fn a_sigma_profile_adapts_the_stiffness_as_e5_says() {
     let values = vec![row; phase.len()];
     let sigma = PhaseProfile::fit(RbfBasis::new(10, 4.0, 0.5).unwrap(), &phase, &values, 1e-9).unwrap();
     let profile = StiffnessProfile { sigma, wrench: None };
-    let dir = importer::TempDir::new("sigma-profile").unwrap();
+    let dir = importer::TempDir::with_prefix("sigma-profile").unwrap();
     let path = dir.path().join("profile.json");
     std::fs::write(&path, profile.to_json()).unwrap();
     let inst = fmu.instantiate("adapt").unwrap_or_else(|e| panic!("{e}"));

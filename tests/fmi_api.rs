@@ -7,7 +7,7 @@
 mod common;
 use common::*;
 use importer::ffi::*;
-use importer::Instance;
+use importer::{Instance, Variability};
 use std::ptr::{null, null_mut};
 
 #[test]
@@ -239,14 +239,14 @@ fn set_of_fixed_or_constant_variables_after_initialization() {
     // Data-driven over every fixed parameter and constant (PdBaseline: robot, base_rpy).
     let fmu = pd();
     let md = fmu.md.clone();
-    for v in md.variables.iter().filter(|v| v.variability == "fixed" || v.variability == "constant") {
+    for v in md.variables.iter().filter(|v| matches!(v.variability, Variability::Fixed | Variability::Constant)) {
         let inst = ready(&fmu, "fixed");
         let s = if v.ty == importer::VarType::String {
             inst.set_string(&[v.value_reference], &["wam"])
         } else {
             inst.set_by_name(&v.name, v.start_f64().unwrap_or(0.0)).unwrap()
         };
-        assert_refused(s, &inst, &format!("set {} ({}) in step mode", v.name, v.variability), &[&v.name]);
+        assert_refused(s, &inst, &format!("set {} ({:?}) in step mode", v.name, v.variability), &[&v.name]);
     }
     // Tunable parameters may be changed in step mode (Co-Simulation, FMI 2.0 §4.2.4).
     let pd = Pd::new(&fmu);
@@ -545,7 +545,7 @@ fn instantiate_without_callbacks_or_logger() {
 fn instantiate_with_a_null_or_empty_name() {
     let fmu = pd();
     let cfg = fmu.config("x");
-    let guid = std::ffi::CString::new(fmu.md.guid.clone()).unwrap();
+    let guid = std::ffi::CString::new(fmu.md.guid()).unwrap();
     let res = std::ffi::CString::new(fmu.resource_uri()).unwrap();
     let log = importer::LogBuffer::new();
     let cb = fmi2CallbackFunctions {
@@ -610,7 +610,7 @@ fn debug_logging_with_no_categories_enables_all() {
     assert_eq!(w2, 1, "logging off again, yet a new warning arrived:\n{}", inst.log().dump());
     // Every category used is declared in the modelDescription.
     for r in inst.log().records() {
-        assert!(fmu.md.log_categories.contains(&r.category), "undeclared category {}", r.category);
+        assert!(fmu.md.has_log_category(&r.category), "undeclared category {}", r.category);
     }
 }
 

@@ -188,7 +188,7 @@ fn serialized_state_of_another_model_is_refused() {
     let good = good_bytes();
     let fmu = pd();
     let mut forged = None;
-    for needle in [fmu.md.guid.as_bytes(), fmu.md.model_identifier.as_bytes()] {
+    for needle in [fmu.md.guid().as_bytes(), fmu.md.model_identifier().as_bytes()] {
         if let Some(p) = good.windows(needle.len()).position(|w| w == needle) {
             let mut b = good.clone();
             b[p + needle.len() / 2] ^= 0x01;

@@ -31,8 +31,8 @@ fn model_description_declarations() {
     let fmu = pd();
     let md = &fmu.md;
     let xml = String::from_utf8(fmu_file(&fmu, "modelDescription.xml").unwrap()).unwrap();
-    assert_eq!(md.fmi_version, "2.0");
-    assert_eq!(md.attrs.get("variableNamingConvention").map(String::as_str), Some("structured"));
+    assert_eq!(md.fmi_version(), "2.0");
+    assert_eq!(md.root_attr("variableNamingConvention"), Some("structured"));
     for flag in ["canNotUseMemoryManagementFunctions", "canGetAndSetFMUstate", "canSerializeFMUstate"] {
         assert!(md.flag(flag), "{flag}=\"true\" missing");
     }
@@ -40,29 +40,34 @@ fn model_description_declarations() {
     assert!(xml.contains("<UnitDefinitions>"), "no UnitDefinitions");
     // Every unit used is defined.
     for v in &md.variables {
-        if let Some(u) = v.type_attrs.get("unit") {
+        if let Some(u) = &v.unit {
             assert!(xml.contains(&format!("<Unit name=\"{u}\"")), "unit {u} of {} not defined", v.name);
         }
     }
     // ModelStructure: every output listed, 1-based indices pointing at outputs.
-    let outputs: Vec<usize> =
-        md.variables.iter().enumerate().filter(|(_, v)| v.causality == "output").map(|(i, _)| i + 1).collect();
-    assert_eq!(md.outputs_structure, outputs, "<Outputs> must list every output by its 1-based index");
-    for idx in &md.initial_unknowns_structure {
+    let outputs: Vec<usize> = md
+        .variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == importer::Causality::Output)
+        .map(|(i, _)| i + 1)
+        .collect();
+    assert_eq!(md.output_indices(), outputs, "<Outputs> must list every output by its 1-based index");
+    for idx in &md.initial_unknown_indices() {
         assert!(*idx >= 1 && *idx <= md.variables.len());
     }
     for o in &outputs {
-        assert!(md.initial_unknowns_structure.contains(o), "InitialUnknowns misses output index {o}");
+        assert!(md.initial_unknown_indices().contains(o), "InitialUnknowns misses output index {o}");
     }
     // Standard log categories, kp/kd/tau_max bounded below by 0.
     for c in ["logStatusWarning", "logStatusError", "logAll"] {
-        assert!(md.log_categories.iter().any(|x| x == c), "log category {c} not declared");
+        assert!(md.has_log_category(c), "log category {c} not declared");
     }
     for base in ["kp", "kd", "tau_max"] {
         for j in 1..=N {
             let v = md.variable(&format!("{base}[{j}]")).unwrap();
-            assert_eq!(v.min_f64(), Some(0.0), "{} must declare min=\"0\"", v.name);
-            assert_eq!(v.variability, "tunable");
+            assert_eq!(v.min, Some(0.0), "{} must declare min=\"0\"", v.name);
+            assert_eq!(v.variability, importer::Variability::Tunable);
         }
     }
 }

@@ -177,7 +177,7 @@ fn saturation_warns_once_per_episode_per_joint() {
     assert_eq!(j3, 1, "joint 3 saturated in one episode; warnings:\n{dump}");
     assert_eq!(warnings.len(), 3, "exactly three saturation warnings expected:\n{dump}");
     for w in &warnings {
-        assert!(fmu.md.log_categories.contains(&w.category), "undeclared category {}", w.category);
+        assert!(fmu.md.has_log_category(&w.category), "undeclared category {}", w.category);
     }
 }
 
@@ -243,7 +243,7 @@ fn out_of_range_parameters_refused() {
     for (vr, name, value) in [(pd.kp[0], "kp[1]", -1.0), (pd.kd[3], "kd[4]", -0.5), (pd.tau_max[6], "tau_max[7]", -2.0)]
     {
         let v = fmu.md.variable(name).unwrap();
-        assert_eq!(v.min_f64(), Some(0.0), "{name} should declare min=\"0\" in the modelDescription");
+        assert_eq!(v.min, Some(0.0), "{name} should declare min=\"0\" in the modelDescription");
         // Instantiated ...
         let inst = instantiate(&fmu, "range");
         let rec = assert_refused(inst.set_real(&[vr], &[value]), &inst, &format!("setReal({name} = {value})"), &[name]);

@@ -37,7 +37,7 @@ fn pd_baseline_expectations_match_the_pd_law() {
     for case in cases().into_iter().filter(|c| c.model_identifier == "PdBaseline") {
         let mut par: HashMap<String, f64> = fmu
             .md
-            .with_causality("parameter")
+            .with_causality(importer::Causality::Parameter)
             .filter(|v| v.ty != importer::VarType::String)
             .map(|v| (v.name.clone(), v.start_f64().unwrap()))
             .collect();

@@ -7,7 +7,8 @@
 //!   ([`Fmi2Api::from_lookup`], e.g. the exports of an in-process rlib, see
 //!   [`in_process_lookup!`]).
 //! * [`Fmu`]: a packaged `.fmu` unzipped into a temporary directory, its
-//!   [`ModelDescription`] and its library.
+//!   [`ModelDescription`] (read by [`md`], the `model-description` crate that also checks the
+//!   descriptions at build time) and its library.
 //! * [`Instance`]: one `fmi2Component` with a per-instance [`LogBuffer`]; every method returns the
 //!   raw `fmi2Status` so that tests can assert exact statuses.
 //! * [`regression`]: the controller regression cases of `tests/regression/`.
@@ -19,16 +20,17 @@
 
 pub mod ffi;
 pub mod log;
-pub mod md;
 pub mod regression;
 
 use ffi::*;
 pub use log::{LogBuffer, LogRecord};
-pub use md::{ModelDescription, ScalarVariable, VarType};
+pub use model_description as md;
+pub use model_description::{Causality, ModelDescription, VarType, Variability, Variable};
 use std::ffi::{CStr, CString};
 use std::os::raw::c_void;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+pub use tempfile::TempDir;
 
 /// The name of an `fmi2Status` value.
 pub fn status_name(s: fmi2Status) -> &'static str {
@@ -240,53 +242,14 @@ unsafe fn cstr_to_string(p: *const std::os::raw::c_char) -> String {
     }
 }
 
-/// A directory removed (recursively) on drop.
-#[derive(Debug)]
-pub struct TempDir(PathBuf);
-
-impl TempDir {
-    pub fn new(prefix: &str) -> Result<TempDir, String> {
-        use std::sync::atomic::{AtomicUsize, Ordering};
-        static N: AtomicUsize = AtomicUsize::new(0);
-        let base = std::env::temp_dir();
-        for _ in 0..1000 {
-            let nanos = std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map(|d| d.subsec_nanos())
-                .unwrap_or(0);
-            let p = base.join(format!("{prefix}-{}-{}-{nanos}", std::process::id(), N.fetch_add(1, Ordering::SeqCst)));
-            match std::fs::create_dir(&p) {
-                Ok(()) => return Ok(TempDir(p)),
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-                Err(e) => return Err(format!("cannot create a temporary directory {}: {e}", p.display())),
-            }
-        }
-        Err("cannot create a temporary directory".into())
+/// Reads a modelDescription.xml (`file` names it in messages) and checks what instantiation
+/// needs: a GUID.
+pub fn parse_model_description(xml: &str, file: &str) -> Result<ModelDescription, String> {
+    let md = model_description::parse_str(xml, file)?;
+    if md.guid().trim().is_empty() {
+        return Err(format!("{file}: no guid attribute (fmi2Instantiate needs it)"));
     }
-    pub fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-/// A `file://` URI for a local path (RFC 3986 percent-encoding of everything but unreserved
-/// characters and `/`).
-pub fn file_uri(path: &Path) -> String {
-    let abs = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-    let mut s = String::from("file://");
-    for b in abs.to_string_lossy().bytes() {
-        if b.is_ascii_alphanumeric() || b"-._~/".contains(&b) {
-            s.push(b as char);
-        } else {
-            s.push_str(&format!("%{b:02X}"));
-        }
-    }
-    s
+    Ok(md)
 }
 
 /// A packaged FMU: unzipped, described and loaded.
@@ -305,18 +268,19 @@ impl Fmu {
         let file = std::fs::File::open(fmu_path).map_err(|e| format!("cannot open {}: {e}", fmu_path.display()))?;
         let mut zip =
             zip::ZipArchive::new(file).map_err(|e| format!("{} is not a zip archive: {e}", fmu_path.display()))?;
-        let dir = TempDir::new("importer-fmu")?;
+        let dir = TempDir::with_prefix("importer-fmu-")
+            .map_err(|e| format!("cannot create a temporary directory for {}: {e}", fmu_path.display()))?;
         zip.extract(dir.path()).map_err(|e| format!("cannot unzip {}: {e}", fmu_path.display()))?;
         let md_path = dir.path().join("modelDescription.xml");
         let xml = std::fs::read_to_string(&md_path)
             .map_err(|e| format!("{}: no modelDescription.xml: {e}", fmu_path.display()))?;
-        let md = ModelDescription::parse(&xml).map_err(|e| format!("{}: {e}", fmu_path.display()))?;
-        if md.model_identifier.is_empty() {
+        let md = parse_model_description(&xml, &format!("{}: modelDescription.xml", fmu_path.display()))?;
+        if md.model_identifier().is_empty() {
             return Err(format!("{}: no <CoSimulation> interface", fmu_path.display()));
         }
         let lib = dir.path().join("binaries").join(platform_dir()).join(format!(
             "{}{}",
-            md.model_identifier,
+            md.model_identifier(),
             std::env::consts::DLL_SUFFIX
         ));
         if !lib.is_file() {
@@ -335,7 +299,7 @@ impl Fmu {
     pub fn in_process(api: Fmi2Api, model_description: &Path) -> Result<Fmu, String> {
         let xml = std::fs::read_to_string(model_description)
             .map_err(|e| format!("cannot read {}: {e}", model_description.display()))?;
-        let md = ModelDescription::parse(&xml).map_err(|e| format!("{}: {e}", model_description.display()))?;
+        let md = parse_model_description(&xml, &model_description.display().to_string())?;
         Ok(Fmu { md: Arc::new(md), api: Arc::new(api), dir: None, path: model_description.to_path_buf() })
     }
 
@@ -344,11 +308,12 @@ impl Fmu {
     pub fn resource_uri(&self) -> String {
         let base = match &self.dir {
             Some(d) => d.path().to_path_buf(),
-            None => self.path.parent().map(Path::to_path_buf).unwrap_or_default(),
+            None => match self.path.parent() {
+                Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+                _ => PathBuf::from("."),
+            },
         };
-        let mut u = file_uri(&base);
-        u.push_str("/resources");
-        u
+        resources_uri(&base)
     }
 
     /// The default configuration: Co-Simulation, the modelDescription's GUID, the unzipped
@@ -357,7 +322,7 @@ impl Fmu {
         InstanceConfig {
             name: name.to_string(),
             fmu_type: fmi2CoSimulation,
-            guid: Some(self.md.guid.clone()),
+            guid: Some(self.md.guid().to_string()),
             resource_location: Some(self.resource_uri()),
             visible: false,
             logging_on: true,
@@ -375,6 +340,17 @@ impl Fmu {
     pub fn instantiate_with(&self, cfg: &InstanceConfig) -> Result<Instance, InstantiateFailure> {
         Instance::instantiate(self.api.clone(), Some(self.md.clone()), cfg)
     }
+}
+
+/// The `file://` URI of `base/resources`, percent-encoded (RFC 8089).
+fn resources_uri(base: &Path) -> String {
+    // An absolute path always has a file URI; canonical where it exists (no `..`, no links).
+    let abs = std::fs::canonicalize(base)
+        .or_else(|_| std::path::absolute(base))
+        .unwrap_or_else(|e| panic!("{}: no absolute path: {e}", base.display()));
+    let mut uri = url::Url::from_file_path(&abs).unwrap_or_else(|()| panic!("{} has no file:// URI", abs.display()));
+    uri.path_segments_mut().expect("a file URI has a path").pop_if_empty().push("resources");
+    uri.into()
 }
 
 /// Arguments of `fmi2Instantiate`. `None` strings are passed as null pointers.
@@ -589,14 +565,14 @@ impl Instance {
         (s, out)
     }
 
-    /// Set one variable of any numeric type by name (Integer/Enumeration rounded, Boolean != 0).
+    /// Set one variable of any numeric type by name (Integer rounded, Boolean != 0).
     pub fn set_by_name(&self, name: &str, value: f64) -> Result<fmi2Status, String> {
         let md = self.md.as_ref().ok_or("no modelDescription attached")?;
         let v = md.variable(name).ok_or_else(|| format!("no variable named {name:?}"))?;
         let vr = [v.value_reference];
         Ok(match v.ty {
             VarType::Real => self.set_real(&vr, &[value]),
-            VarType::Integer | VarType::Enumeration => self.set_integer(&vr, &[value.round() as i32]),
+            VarType::Integer => self.set_integer(&vr, &[value.round() as i32]),
             VarType::Boolean => self.set_boolean(&vr, &[value != 0.0]),
             VarType::String => return Err(format!("{name} is a String variable")),
         })
@@ -611,7 +587,7 @@ impl Instance {
                 let mut x = [0.0];
                 (self.get_real(&vr, &mut x), x[0])
             }
-            VarType::Integer | VarType::Enumeration => {
+            VarType::Integer => {
                 let mut x = [0];
                 (self.get_integer(&vr, &mut x), x[0] as f64)
             }
@@ -758,4 +734,16 @@ fn _assert_sync() {
     fn s<T: Send + Sync>() {}
     s::<Fmi2Api>();
     s::<Fmu>();
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn resources_uri_is_absolute_and_percent_encoded() {
+        let uri = super::resources_uri(std::path::Path::new("/nonexistent dir/50%"));
+        assert_eq!(uri, "file:///nonexistent%20dir/50%25/resources");
+        let here = super::resources_uri(std::path::Path::new("."));
+        let cwd = std::fs::canonicalize(".").unwrap();
+        assert_eq!(url::Url::parse(&here).unwrap().to_file_path().unwrap(), cwd.join("resources"));
+    }
 }

@@ -17,7 +17,7 @@
 //! Lines starting with `#` and blank lines are ignored in every CSV file.
 
 use crate::ffi::{fmi2Status, fmi2Warning};
-use crate::{status_name, Fmu, Instance, VarType};
+use crate::{status_name, Causality, Fmu, Instance, VarType, Variability};
 use std::collections::HashMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -425,10 +425,14 @@ pub fn drive(
     }
     let h = step_sizes(inputs)?;
     let settable = |name: &str, allow_params: bool| -> Result<(), String> {
-        let v = md.variable(name).ok_or_else(|| format!("{name}: no such variable in {}", md.model_name))?;
-        let ok = v.causality == "input" || (v.causality == "parameter" && (allow_params || v.variability == "tunable"));
+        let v = md.variable(name).ok_or_else(|| format!("{name}: no such variable in {}", md.model_name()))?;
+        let ok = v.causality == Causality::Input
+            || (v.causality == Causality::Parameter && (allow_params || v.variability == Variability::Tunable));
         if !ok {
-            return Err(format!("{name}: causality {} variability {} cannot be set here", v.causality, v.variability));
+            return Err(format!(
+                "{name}: causality {:?} variability {:?} cannot be set here",
+                v.causality, v.variability
+            ));
         }
         if v.ty == VarType::String && !allow_params {
             return Err(format!("{name}: String variables can only be set in parameters.csv, not as input columns"));
@@ -442,7 +446,7 @@ pub fn drive(
         settable(n, false).map_err(|e| format!("inputs column {e}"))?;
     }
     for n in outputs {
-        let v = md.variable(n).ok_or_else(|| format!("output {n}: no such variable in {}", md.model_name))?;
+        let v = md.variable(n).ok_or_else(|| format!("output {n}: no such variable in {}", md.model_name()))?;
         if v.ty == VarType::String {
             return Err(ReplayError::Failed(format!("output {n}: String variables are not supported")));
         }
@@ -498,12 +502,12 @@ pub fn drive(
 
 /// Replay a case; the first divergence is an error.
 pub fn replay(fmu: &Fmu, case: &Case) -> Result<ReplaySummary, ReplayError> {
-    if case.model_identifier != fmu.md.model_identifier {
+    if case.model_identifier != fmu.md.model_identifier() {
         return Err(ReplayError::Failed(format!(
             "case {} is for model {}, the FMU is {}",
             case.id(),
             case.model_identifier,
-            fmu.md.model_identifier
+            fmu.md.model_identifier()
         )));
     }
     let outputs: Vec<String> = case.expected.columns[1..].to_vec();
@@ -551,9 +555,9 @@ pub fn replay(fmu: &Fmu, case: &Case) -> Result<ReplaySummary, ReplayError> {
 /// in modelDescription order.
 pub fn record(fmu: &Fmu, inputs: &Table, parameters: &[(String, ParamValue)]) -> Result<Table, String> {
     let outputs: Vec<String> =
-        fmu.md.with_causality("output").filter(|v| v.ty != VarType::String).map(|v| v.name.clone()).collect();
+        fmu.md.with_causality(Causality::Output).filter(|v| v.ty != VarType::String).map(|v| v.name.clone()).collect();
     if outputs.is_empty() {
-        return Err(format!("{} has no numeric outputs", fmu.md.model_name));
+        return Err(format!("{} has no numeric outputs", fmu.md.model_name()));
     }
     let mut columns = vec!["time".to_string()];
     columns.extend(outputs.iter().cloned());

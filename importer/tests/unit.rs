@@ -1,31 +1,31 @@
 //! Importer self-tests that need no FMU: modelDescription parsing, the C logger shim.
 
 use importer::ffi::*;
-use importer::{LogBuffer, ModelDescription, VarType};
+use importer::{parse_model_description, Causality, LogBuffer, ModelDescription, VarType, Variability};
 use std::os::raw::c_void;
 
 fn pd_md() -> ModelDescription {
     let p = concat!(env!("CARGO_MANIFEST_DIR"), "/../modelDescription/PdBaseline.xml");
-    ModelDescription::parse(&std::fs::read_to_string(p).unwrap()).unwrap()
+    parse_model_description(&std::fs::read_to_string(p).unwrap(), p).unwrap()
 }
 
 #[test]
 fn parses_the_pd_baseline_model_description() {
     let md = pd_md();
-    assert_eq!(md.fmi_version, "2.0");
-    assert_eq!(md.model_identifier, "PdBaseline");
-    assert!(md.guid.starts_with('{'));
-    assert_eq!(md.with_causality("input").count(), 35);
-    assert_eq!(md.with_causality("output").count(), 7);
-    assert_eq!(md.with_causality("parameter").count(), 25); // kp, kd, tau_max, robot, base_rpy
+    assert_eq!(md.fmi_version(), "2.0");
+    assert_eq!(md.model_identifier(), "PdBaseline");
+    assert!(md.guid().starts_with('{'));
+    assert_eq!(md.with_causality(Causality::Input).count(), 35);
+    assert_eq!(md.with_causality(Causality::Output).count(), 7);
+    assert_eq!(md.with_causality(Causality::Parameter).count(), 25); // kp, kd, tau_max, robot, base_rpy
     assert_eq!(md.variable("robot").unwrap().ty, VarType::String);
     let kp1 = md.variable("kp[1]").unwrap();
     assert_eq!((kp1.value_reference, kp1.ty, kp1.start_f64()), (43, VarType::Real, Some(900.0)));
-    assert_eq!(kp1.variability, "tunable");
+    assert_eq!(kp1.variability, Variability::Tunable);
     assert_eq!(md.vr("tau[7]").unwrap(), 42);
-    assert_eq!(md.outputs_structure.len(), 7);
-    assert_eq!(md.initial_unknowns_structure.len(), 7);
-    assert!(md.log_categories.iter().any(|c| c == "logAll"));
+    assert_eq!(md.output_indices().len(), 7);
+    assert_eq!(md.initial_unknown_indices().len(), 7);
+    assert!(md.has_log_category("logAll"));
     assert!(
         md.flag("canGetAndSetFMUstate") && md.flag("canSerializeFMUstate") && !md.flag("providesDirectionalDerivative")
     );
@@ -33,11 +33,15 @@ fn parses_the_pd_baseline_model_description() {
 
 #[test]
 fn rejects_broken_model_descriptions() {
-    assert!(ModelDescription::parse("<fmiModelDescription fmiVersion=\"2.0\"/>").unwrap_err().contains("guid"));
+    let parse = |xml: &str| parse_model_description(xml, "m.xml");
+    let e = parse("<fmiModelDescription fmiVersion=\"2.0\"/>").unwrap_err();
+    assert!(e.contains("m.xml") && e.contains("guid"), "{e}");
     let untyped = r#"<fmiModelDescription guid="g"><ModelVariables><ScalarVariable name="x" valueReference="1"/></ModelVariables></fmiModelDescription>"#;
-    assert!(ModelDescription::parse(untyped).unwrap_err().contains("x"));
+    let e = parse(untyped).unwrap_err();
+    assert!(e.contains("m.xml:1: variable 'x'") && e.contains("no type element"), "{e}");
     let bad_vr = r#"<fmiModelDescription guid="g"><ModelVariables><ScalarVariable name="x" valueReference="-1"><Real/></ScalarVariable></ModelVariables></fmiModelDescription>"#;
-    assert!(ModelDescription::parse(bad_vr).unwrap_err().contains("valueReference"));
+    let e = parse(bad_vr).unwrap_err();
+    assert!(e.contains("variable 'x'") && e.contains("valueReference"), "{e}");
 }
 
 #[test]

@@ -3,9 +3,13 @@
 //! `build.rs` of the FMU library parses each `modelDescription/<ModelIdentifier>.xml` with
 //! [`load`], which also checks it against the rules of the FMI 2.0 standard ([`rules`]); a
 //! violation is a build error naming the file, the variable and the rule. [`codegen`] then writes
-//! the Rust tables the runtime uses. `xtask` reuses the parser to write each FMU's documentation.
+//! the Rust tables the runtime uses. `xtask` reuses the parser to write each FMU's documentation,
+//! and the `importer` reads the modelDescription.xml of a packaged FMU with [`parse_str`] (the
+//! rules are what this exporter promises, not what an importer checks) and finds its variables with
+//! the look-ups of `lookup.rs`.
 
 mod codegen;
+mod lookup;
 mod parse;
 pub mod rules;
 

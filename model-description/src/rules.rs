@@ -83,7 +83,7 @@ pub fn is_structured_name(name: &str) -> bool {
         })
 }
 
-fn parse_start(v: &Variable, s: &str) -> Result<Option<f64>, String> {
+pub(crate) fn parse_start(v: &Variable, s: &str) -> Result<Option<f64>, String> {
     match v.ty {
         VarType::Real => s.trim().parse::<f64>().map(Some).map_err(|_| format!("start=\"{s}\" is not a Real")),
         VarType::Integer => s
