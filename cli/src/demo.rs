@@ -43,15 +43,15 @@ fn contiguous(path: &str, prefix: &str, found: &BTreeMap<usize, usize>) -> Resul
 }
 
 pub fn parse(text: &str, path: &str) -> Result<Demonstration, String> {
-    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let mut records = crate::table::rows(text, path)?.into_iter();
     let (header_line, header) =
-        lines.next().ok_or_else(|| format!("{path}: empty file; expected a header row ({EXPECTED})"))?;
-    let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
+        records.next().ok_or_else(|| format!("{path}: empty file; expected a header row ({EXPECTED})"))?;
+    let names: Vec<String> = header.iter().map(|s| s.trim().to_string()).collect();
     let mut column = BTreeMap::new();
     let (mut emg, mut joints) = (BTreeMap::new(), BTreeMap::new());
     let mut stiffness = Vec::new();
     for (c, name) in names.iter().enumerate() {
-        let at = format!("{path}:{}:{}", header_line + 1, c + 1);
+        let at = format!("{path}:{header_line}:{}", c + 1);
         if column.insert(name.clone(), c).is_some() {
             return Err(format!("{at}: column '{name}' appears twice"));
         }
@@ -69,38 +69,34 @@ pub fn parse(text: &str, path: &str) -> Result<Demonstration, String> {
         }
     }
     if !column.contains_key("t") {
-        return Err(format!("{path}:{}: no column 't' (time, s)", header_line + 1));
+        return Err(format!("{path}:{header_line}: no column 't' (time, s)"));
     }
     for group in [&["x", "y", "z"][..], &["qw", "qx", "qy", "qz"][..]] {
         let present = group.iter().filter(|n| column.contains_key(**n)).count();
         if present != 0 && present != group.len() {
-            return Err(format!(
-                "{path}:{}: columns {} come together; some are missing",
-                header_line + 1,
-                group.join(",")
-            ));
+            return Err(format!("{path}:{header_line}: columns {} come together; some are missing", group.join(",")));
         }
     }
     contiguous(path, "emg", &emg)?;
     contiguous(path, "j", &joints)?;
 
-    let mut rows: Vec<Vec<f64>> = Vec::new();
-    for (line, text) in lines {
-        let fields: Vec<&str> = text.split(',').collect();
+    let (mut rows, mut lines): (Vec<Vec<f64>>, Vec<u64>) = (Vec::new(), Vec::new());
+    for (line, fields) in records {
         if fields.len() != names.len() {
-            return Err(format!("{path}:{}: {} fields, the header has {}", line + 1, fields.len(), names.len()));
+            return Err(format!("{path}:{line}: {} fields, the header has {}", fields.len(), names.len()));
         }
         let mut row = Vec::with_capacity(fields.len());
         for (c, f) in fields.iter().enumerate() {
             let v: f64 = f.trim().parse().map_err(|_| {
-                format!("{path}:{}:{}: column '{}': expected a number, found '{}'", line + 1, c + 1, names[c], f.trim())
+                format!("{path}:{line}:{}: column '{}': expected a number, found '{}'", c + 1, names[c], f.trim())
             })?;
             if !v.is_finite() {
-                return Err(format!("{path}:{}:{}: column '{}': {v} is not finite", line + 1, c + 1, names[c]));
+                return Err(format!("{path}:{line}:{}: column '{}': {v} is not finite", c + 1, names[c]));
             }
             row.push(v);
         }
         rows.push(row);
+        lines.push(line);
     }
     if rows.len() < 3 {
         return Err(format!("{path}: {} samples; a demonstration needs at least 3", rows.len()));
@@ -108,14 +104,9 @@ pub fn parse(text: &str, path: &str) -> Result<Demonstration, String> {
     let col = |c: usize| -> Vec<f64> { rows.iter().map(|r| r[c]).collect() };
     let t = col(column["t"]);
     if let Some(k) = (1..t.len()).find(|&k| t[k] <= t[k - 1]) {
-        let line = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
-            .nth(k + 1)
-            .map_or(0, |(i, _)| i + 1);
         return Err(format!(
-            "{path}:{line}:{}: time must increase strictly ({} after {})",
+            "{path}:{}:{}: time must increase strictly ({} after {})",
+            lines[k],
             column["t"] + 1,
             t[k],
             t[k - 1]

@@ -1,37 +1,75 @@
 //! `skillfmu learn dmp`: demonstrations (CSV) → skill model file (equations.md §A–§C, §G).
 
-use crate::args::Args;
+use crate::cli::{numbers, Numbers};
 use crate::demo::{self, Demonstration};
+use clap::{Args, ValueEnum};
 use controllers::dmp::discrete::Scaling;
 use controllers::dmp::gpr::{GprOptions, SupportSpacing};
 use controllers::dmp::semg::{self, SemgParams};
 use controllers::dmp::skill::{learn, ForcingKind, LearnOptions, OrientationKind, SkillDemo};
 use controllers::math::quaternion::Quat;
 
-const FLAGS: &[&str] = &[
-    "demo",
-    "basis",
-    "forcing",
-    "scaling",
-    "orientation",
-    "out",
-    "emg-window",
-    "emg-eta",
-    "emg-kmin",
-    "emg-kmax",
-    "gpr-support",
-];
+/// Learn a skill from demonstration CSVs (t, x,y,z, qw,qx,qy,qz, k_* or emg1..emgD, or j1..jn): a DMP with
+/// LWR or GPR forcing, quaternion or Riemannian orientation, stiffness from k_* or sEMG columns.
+#[derive(Args, Debug)]
+pub struct DmpArgs {
+    /// A demonstration CSV (repeat the flag for several; aligned by DTW to the medoid, §B.1)
+    #[arg(long = "demo", value_name = "CSV", required = true)]
+    pub demos: Vec<String>,
+    /// Basis functions per DMP dimension (LWR forcing)
+    #[arg(long, default_value_t = 50.0, allow_hyphen_values = true)]
+    pub basis: f64,
+    #[arg(long, value_enum, default_value_t = Forcing::Lwr)]
+    pub forcing: Forcing,
+    #[arg(long, value_enum, default_value_t = ScalingArg::Amplitude)]
+    pub scaling: ScalingArg,
+    #[arg(long, value_enum, default_value_t = Orientation::Quaternion)]
+    pub orientation: Orientation,
+    /// At most this many GPR support points
+    #[arg(long, default_value_t = 500.0, allow_hyphen_values = true)]
+    pub gpr_support: f64,
+    /// sEMG envelope window (samples, §G)
+    #[arg(long, allow_hyphen_values = true)]
+    pub emg_window: Option<f64>,
+    /// sEMG co-contraction gain η (§G)
+    #[arg(long, allow_hyphen_values = true)]
+    pub emg_eta: Option<f64>,
+    /// Stiffness at rest, x,y,z,rx,ry,rz (§G)
+    #[arg(long, value_name = "K1,..,K6", value_parser = numbers, allow_hyphen_values = true)]
+    pub emg_kmin: Option<Numbers>,
+    /// Stiffness at full co-contraction, x,y,z,rx,ry,rz (§G)
+    #[arg(long, value_name = "K1,..,K6", value_parser = numbers, allow_hyphen_values = true)]
+    pub emg_kmax: Option<Numbers>,
+    /// The model file to write
+    #[arg(long, value_name = "JSON")]
+    pub out: String,
+}
 
-pub const USAGE: &str = "skillfmu learn dmp --demo A.csv [--demo B.csv …] [--basis 50] [--forcing lwr|gpr] [--scaling amplitude|none] \
-[--orientation quaternion|riemannian] [--gpr-support 500] [--emg-window 40 --emg-eta 15 --emg-kmin 200,200,200,10,10,10 \
---emg-kmax 500,500,500,20,20,20] --out model.json";
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum Forcing {
+    Lwr,
+    Gpr,
+}
 
-fn six(v: Option<Vec<f64>>, default: [f64; 6], flag: &str) -> Result<[f64; 6], String> {
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum ScalingArg {
+    Amplitude,
+    None,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum Orientation {
+    Quaternion,
+    Riemannian,
+}
+
+fn six(v: Option<&Numbers>, default: [f64; 6], flag: &str) -> Result<[f64; 6], String> {
     match v {
         None => Ok(default),
-        Some(v) => v
+        Some(Numbers(v)) => v
+            .as_slice()
             .try_into()
-            .map_err(|v: Vec<f64>| format!("learn dmp: --{flag} needs 6 values (x,y,z,rx,ry,rz), got {}", v.len())),
+            .map_err(|_| format!("learn dmp: --{flag} needs 6 values (x,y,z,rx,ry,rz), got {}", v.len())),
     }
 }
 
@@ -61,45 +99,38 @@ fn skill_demo(d: &Demonstration, emg: &SemgParams) -> Result<SkillDemo, String> 
     })
 }
 
-pub fn run(args: &[&str]) -> Result<(), String> {
-    let a = Args::parse("learn dmp", args, FLAGS)?;
-    let files = a.all("demo");
-    if files.is_empty() {
-        return Err(format!("learn dmp: at least one --demo is required\nusage: {USAGE}"));
-    }
-    let out = a.required("out")?;
-    let basis = a.number("basis")?.unwrap_or(50.0);
+pub fn run(a: &DmpArgs) -> Result<(), String> {
+    let files = &a.demos;
+    let out = &a.out;
+    let basis = a.basis;
     if !(basis >= 2.0 && basis.fract() == 0.0) {
         return Err(format!("learn dmp: --basis {basis}: expected a whole number ≥ 2"));
     }
-    let support = a.number("gpr-support")?.unwrap_or(500.0);
-    let forcing = match a.get("forcing")?.unwrap_or("lwr") {
-        "lwr" => ForcingKind::Lwr { basis: basis as usize },
+    let support = a.gpr_support;
+    let forcing = match a.forcing {
+        Forcing::Lwr => ForcingKind::Lwr { basis: basis as usize },
         // Support points evenly in time rather than in phase: measured 5× more accurate at the
         // end of the motion, where the phase bins are coarse (equations.md §B.4 says phase).
-        "gpr" => ForcingKind::Gpr(GprOptions {
+        Forcing::Gpr => ForcingKind::Gpr(GprOptions {
             max_support: support as usize,
             spacing: SupportSpacing::LogPhase,
             ..GprOptions::default()
         }),
-        f => return Err(format!("learn dmp: --forcing {f}: expected lwr or gpr")),
     };
-    let scaling = match a.get("scaling")?.unwrap_or("amplitude") {
-        "amplitude" => Scaling::Amplitude,
-        "none" => Scaling::None,
-        s => return Err(format!("learn dmp: --scaling {s}: expected amplitude or none")),
+    let scaling = match a.scaling {
+        ScalingArg::Amplitude => Scaling::Amplitude,
+        ScalingArg::None => Scaling::None,
     };
-    let orientation = match a.get("orientation")?.unwrap_or("quaternion") {
-        "quaternion" => OrientationKind::Quaternion,
-        "riemannian" => OrientationKind::Riemannian,
-        o => return Err(format!("learn dmp: --orientation {o}: expected quaternion or riemannian")),
+    let orientation = match a.orientation {
+        Orientation::Quaternion => OrientationKind::Quaternion,
+        Orientation::Riemannian => OrientationKind::Riemannian,
     };
     let defaults = SemgParams::default();
     let emg = SemgParams {
-        window: a.number("emg-window")?.map_or(defaults.window, |w| w as usize),
-        eta: a.number("emg-eta")?.unwrap_or(defaults.eta),
-        k_min: six(a.numbers("emg-kmin")?, defaults.k_min, "emg-kmin")?,
-        k_max: six(a.numbers("emg-kmax")?, defaults.k_max, "emg-kmax")?,
+        window: a.emg_window.map_or(defaults.window, |w| w as usize),
+        eta: a.emg_eta.unwrap_or(defaults.eta),
+        k_min: six(a.emg_kmin.as_ref(), defaults.k_min, "emg-kmin")?,
+        k_max: six(a.emg_kmax.as_ref(), defaults.k_max, "emg-kmax")?,
         ..defaults
     };
     eprintln!("learn dmp: reading {} demonstration(s)", files.len());
@@ -116,7 +147,7 @@ pub fn run(args: &[&str]) -> Result<(), String> {
         }
     );
     let opts = LearnOptions { forcing, scaling, orientation, ..LearnOptions::default() };
-    let provenance = vec![format!("skillfmu learn dmp {}", args.join(" "))];
+    let provenance = vec![crate::cli::provenance()];
     let model = learn(&demos, &opts, provenance)?;
     std::fs::write(out, model.to_json()).map_err(|e| format!("{out}: {e}"))?;
     eprintln!("learn dmp: wrote {out} (τ = {:.3} s)", model.params.tau);

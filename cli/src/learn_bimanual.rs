@@ -1,18 +1,35 @@
 //! `skillfmu learn bimanual --left L.csv --right R.csv --out model.json`: two time-synchronous arm
 //! demonstrations → absolute/relative speed-scaled DMPs (equations.md §D.1, §E.1).
 
-use crate::args::Args;
+use crate::cli::{numbers, Numbers};
 use crate::demo::{self, Demonstration};
+use clap::Args;
 use controllers::dmp::bimanual::{ArmPose, BimanualDmp};
 use controllers::dmp::bimanual_file::BimanualFile;
 use controllers::dmp::speed_scaled::SsConfig;
 use controllers::math::quaternion::Quat;
 use nalgebra::Vector3;
 
-const FLAGS: &[&str] = &["left", "right", "basis", "out", "offset"];
-
-pub const USAGE: &str =
-    "skillfmu learn bimanual --left L.csv --right R.csv [--basis 50] [--offset qw,qx,qy,qz] --out model.json   (CSV: t,x,y,z,qw,qx,qy,qz)";
+/// Learn a bimanual skill from two time-synchronous arm demonstrations (CSV t,x,y,z,qw,qx,qy,qz each):
+/// absolute/relative speed-scaled DMPs (equations.md §D.1, §E.1).
+#[derive(Args, Debug)]
+pub struct BimanualArgs {
+    /// Left arm's demonstration CSV
+    #[arg(long, value_name = "CSV")]
+    pub left: String,
+    /// Right arm's demonstration CSV, sampled at the same times
+    #[arg(long, value_name = "CSV")]
+    pub right: String,
+    /// Basis functions per DMP dimension
+    #[arg(long, default_value_t = 50.0, allow_hyphen_values = true)]
+    pub basis: f64,
+    /// Rotation offset of the relative frame, away from 180° relative rotations
+    #[arg(long, value_name = "QW,QX,QY,QZ", value_parser = numbers, allow_hyphen_values = true)]
+    pub offset: Option<Numbers>,
+    /// The model file to write
+    #[arg(long, value_name = "JSON")]
+    pub out: String,
+}
 
 fn poses(d: &Demonstration) -> Result<Vec<ArmPose>, String> {
     let (Some(p), Some(q)) = (&d.position, &d.orientation) else {
@@ -21,10 +38,9 @@ fn poses(d: &Demonstration) -> Result<Vec<ArmPose>, String> {
     Ok(p.iter().zip(q).map(|(p, q)| ArmPose { p: Vector3::from(*p), q: Quat::from_array(*q) }).collect())
 }
 
-pub fn run(args: &[&str]) -> Result<(), String> {
-    let a = Args::parse("learn bimanual", args, FLAGS)?;
-    let (left, right) = (demo::read(a.required("left")?)?, demo::read(a.required("right")?)?);
-    let out = a.required("out")?;
+pub fn run(a: &BimanualArgs) -> Result<(), String> {
+    let (left, right) = (demo::read(&a.left)?, demo::read(&a.right)?);
+    let out = &a.out;
     if left.t.len() != right.t.len() || left.t.iter().zip(&right.t).any(|(x, y)| (x - y).abs() > 1e-9 * (1.0 + x.abs()))
     {
         return Err(format!(
@@ -32,11 +48,11 @@ pub fn run(args: &[&str]) -> Result<(), String> {
             left.path, right.path
         ));
     }
-    let basis = a.number("basis")?.unwrap_or(50.0);
+    let basis = a.basis;
     if !(basis >= 2.0 && basis.fract() == 0.0) {
         return Err(format!("learn bimanual: --basis {basis}: expected a whole number ≥ 2"));
     }
-    let offset = match a.numbers("offset")? {
+    let offset = match a.offset.as_ref().map(|n| &n.0) {
         None => Quat::IDENTITY,
         Some(v) if v.len() == 4 => Quat::from_array([v[0], v[1], v[2], v[3]]).normalized(),
         Some(v) => return Err(format!("learn bimanual: --offset needs 4 values (qw,qx,qy,qz), got {}", v.len())),
@@ -50,7 +66,7 @@ pub fn run(args: &[&str]) -> Result<(), String> {
             report.max_relative_angle.to_degrees()
         );
     }
-    let file = BimanualFile::new(dmp.model(), vec![format!("skillfmu learn bimanual {}", args.join(" "))]);
+    let file = BimanualFile::new(dmp.model(), vec![crate::cli::provenance()]);
     std::fs::write(out, file.to_json()).map_err(|e| format!("{out}: {e}"))?;
     eprintln!("learn bimanual: wrote {out}");
     Ok(())

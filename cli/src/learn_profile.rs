@@ -8,13 +8,27 @@
 //! further columns ignored), phase in (0, 1]; optionally the 12 measured task wrenches as
 //! `F_e[1]…F_e[12]` ([F_a; M_a; F_r; M_r]), encoded alongside.
 
-use crate::args::Args;
+use clap::Args;
 use controllers::bimanual_impedance::profile::{PhaseProfile, StiffnessProfile};
 use controllers::dmp::basis::RbfBasis;
 
-const FLAGS: &[&str] = &["samples", "out", "basis", "ridge"];
-
-pub const USAGE: &str = "skillfmu learn sigma-profile --samples S.csv [--basis 30] [--ridge 1e-6] --out profile.json   (CSV: phase,abs.Sigma[1..6],rel.Sigma[1..6][,F_e[1..12]])";
+/// Encode the effective environment stiffness Σ recorded during a refinement pass as a phase-dependent
+/// RBF profile (CSV: phase,abs.Sigma[1..6],rel.Sigma[1..6][,F_e[1..12]]; equations.md §E.4).
+#[derive(Args, Debug)]
+pub struct ProfileArgs {
+    /// The samples CSV (column order free, further columns ignored)
+    #[arg(long, value_name = "CSV")]
+    pub samples: String,
+    /// RBF basis functions over the phase
+    #[arg(long, default_value_t = 30.0, allow_hyphen_values = true)]
+    pub basis: f64,
+    /// Ridge regularisation of the fit
+    #[arg(long, default_value = "1e-6", allow_hyphen_values = true)]
+    pub ridge: f64,
+    /// The profile file to write
+    #[arg(long, value_name = "JSON")]
+    pub out: String,
+}
 
 #[derive(Debug)]
 struct Samples {
@@ -28,9 +42,9 @@ fn column(header: &[&str], name: &str) -> Option<usize> {
 }
 
 fn parse(text: &str, path: &str) -> Result<Samples, String> {
-    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
-    let (_, head) = lines.next().ok_or_else(|| format!("{path}: empty file"))?;
-    let header: Vec<&str> = head.split(',').collect();
+    let mut rows = crate::table::rows(text, path)?.into_iter();
+    let (_, head) = rows.next().ok_or_else(|| format!("{path}: empty file"))?;
+    let header: Vec<&str> = head.iter().collect();
     let need = |name: String| column(&header, &name).ok_or_else(|| format!("{path}:1: column `{name}` missing"));
     let phase_col = need("phase".into())?;
     let sigma_cols: Vec<usize> = ["abs", "rel"]
@@ -40,24 +54,23 @@ fn parse(text: &str, path: &str) -> Result<Samples, String> {
         .collect::<Result<_, _>>()?;
     let wrench_cols: Option<Vec<usize>> = (1..=12).map(|i| column(&header, &format!("F_e[{i}]"))).collect();
     let mut s = Samples { phase: Vec::new(), sigma: Vec::new(), wrench: wrench_cols.as_ref().map(|_| Vec::new()) };
-    for (n, line) in lines {
-        let cells: Vec<&str> = line.split(',').collect();
+    for (line, cells) in rows {
         let num = |c: usize| -> Result<f64, String> {
             let cell = cells.get(c).ok_or_else(|| {
-                format!("{path}:{}: {} columns, column {} (`{}`) missing", n + 1, cells.len(), c + 1, header[c])
+                format!("{path}:{line}: {} columns, column {} (`{}`) missing", cells.len(), c + 1, header[c])
             })?;
             let v: f64 = cell.trim().parse().map_err(|_| {
-                format!("{path}:{}:{}: `{}` is not a number (column `{}`)", n + 1, c + 1, cell.trim(), header[c])
+                format!("{path}:{line}:{}: `{}` is not a number (column `{}`)", c + 1, cell.trim(), header[c])
             })?;
             if v.is_finite() {
                 Ok(v)
             } else {
-                Err(format!("{path}:{}:{}: {v} is not finite (column `{}`)", n + 1, c + 1, header[c]))
+                Err(format!("{path}:{line}:{}: {v} is not finite (column `{}`)", c + 1, header[c]))
             }
         };
         let x = num(phase_col)?;
         if !(x > 0.0 && x <= 1.0) {
-            return Err(format!("{path}:{}:{}: phase = {x} is not in (0, 1]", n + 1, phase_col + 1));
+            return Err(format!("{path}:{line}:{}: phase = {x} is not in (0, 1]", phase_col + 1));
         }
         s.phase.push(x);
         let mut row = [0.0; 12];
@@ -79,17 +92,16 @@ fn parse(text: &str, path: &str) -> Result<Samples, String> {
     Ok(s)
 }
 
-pub fn run(args: &[&str]) -> Result<(), String> {
-    let a = Args::parse("learn sigma-profile", args, FLAGS)?;
-    let path = a.required("samples")?;
-    let out = a.required("out")?;
+pub fn run(a: &ProfileArgs) -> Result<(), String> {
+    let path = &a.samples;
+    let out = &a.out;
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
     let s = parse(&text, path)?;
-    let n = a.number("basis")?.unwrap_or(30.0);
+    let n = a.basis;
     if !(n >= 2.0 && n.fract() == 0.0) {
         return Err(format!("learn sigma-profile: --basis {n}: expected a whole number ≥ 2"));
     }
-    let ridge = a.number("ridge")?.unwrap_or(1e-6);
+    let ridge = a.ridge;
     // The phase decays like the DMP's (§A.3, α_x = 4 over the motion, overlap 0.5 as the DMP bases).
     let basis = RbfBasis::new(n as usize, 4.0, 0.5)?;
     let sigma = PhaseProfile::fit(basis.clone(), &s.phase, &s.sigma, ridge)?;

@@ -1,27 +1,38 @@
 //! `skillfmu learn promp --demo A.csv [--demo B.csv …] [--basis M] [--out promp.json]`: one arm's
 //! end-effector demonstrations (CSV t,x,y,z) → ProMP file (equations.md §H.1).
 
-use crate::args::{Args, Extra};
 use crate::promp_demos;
+use clap::Args;
 use controllers::promp::{Basis, LearnOptions, ProMp, ProMpFile};
 
-const FLAGS: &[&str] = &["demo", "basis", "out"];
-
-pub const USAGE: &str =
-    "skillfmu learn promp --demo A.csv [--demo B.csv …] [--basis 15] [--out promp.json]   (CSV: t,x,y,z; ≥ 2 demos)";
+/// Learn one arm's ProMP from end-effector demonstrations (CSV t,x,y,z; at least 2; equations.md §H.1).
+#[derive(Args, Debug)]
+pub struct PrompArgs {
+    /// Demonstration CSVs: one or more after each --demo (a shell glob works)
+    #[arg(long = "demo", value_name = "CSV", num_args = 1..)]
+    pub demos: Vec<String>,
+    /// Gaussian basis functions per coordinate
+    #[arg(long, default_value_t = DEFAULT_BASIS, allow_hyphen_values = true)]
+    pub basis: f64,
+    /// The ProMP file to write
+    #[arg(long, value_name = "JSON", default_value = "promp.json")]
+    pub out: String,
+}
 
 /// Default number of basis functions: enough for a reach with one via-point at the 0.1 mm level
 /// on the example demos, few enough that 6–10 demos give a usable covariance.
 const DEFAULT_BASIS: f64 = 15.0;
 
-pub fn run(args: &[&str]) -> Result<(), String> {
-    let a = Args::parse_extra("learn promp", args, FLAGS, &Extra { switches: &[], multi: &["demo"] })?;
-    let files = a.all("demo");
+pub fn run(a: &PrompArgs) -> Result<(), String> {
+    let files = &a.demos;
     if files.len() < 2 {
-        return Err(format!("learn promp: {} --demo given; a ProMP needs at least 2 demonstrations (for its covariance)\nusage: {USAGE}", files.len()));
+        return Err(format!(
+            "learn promp: {} --demo given; a ProMP needs at least 2 demonstrations (for its covariance)",
+            files.len()
+        ));
     }
-    let out = a.get("out")?.unwrap_or("promp.json");
-    let m = a.number("basis")?.unwrap_or(DEFAULT_BASIS);
+    let out = &a.out;
+    let m = a.basis;
     if !(m >= 2.0 && m.fract() == 0.0 && m <= 1000.0) {
         return Err(format!("learn promp: --basis {m}: expected a whole number in [2, 1000]"));
     }
@@ -47,7 +58,7 @@ pub fn run(args: &[&str]) -> Result<(), String> {
         report.delta,
         report.fit_rms
     );
-    let file = ProMpFile::new(promp, duration, report, vec![format!("skillfmu learn promp {}", args.join(" "))]);
+    let file = ProMpFile::new(promp, duration, report, vec![crate::cli::provenance()]);
     std::fs::write(out, file.to_json()).map_err(|e| format!("{out}: {e}"))?;
     eprintln!("learn promp: wrote {out}");
     Ok(())

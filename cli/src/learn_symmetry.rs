@@ -3,19 +3,43 @@
 //! ProMPs (equations.md §H.4): estimated from the mean trajectories, its parameter covariance from
 //! the per-demonstration estimates, optionally refined by minimising `KL(N₂ ‖ N_s1(surface))`.
 
-use crate::args::{Args, Extra};
 use crate::promp_demos;
+use clap::Args;
 use controllers::promp::files::{parse_kind, SURFACE_FORMAT, VERSION};
 use controllers::promp::{
     estimate_from_promps, kl_to_symmetric, refine_surface, surface_statistics, ProMpFile, RefineOptions, Surface,
     SurfaceFile, SymmetriseOptions, Symmetriser,
 };
 
-const FLAGS: &[&str] = &["arm1", "arm2", "surface", "refine", "demos1", "demos2", "times", "out"];
-
-pub const USAGE: &str =
-    "skillfmu learn symmetry --arm1 P1.json --arm2 P2.json --surface plane|sphere|cylinder [--refine] \
-[--demos1 A1.csv … --demos2 A2.csv …] [--times 100] [--out surface.json]   (demo pair k = k-th of each list)";
+/// The symmetry surface of two arms' ProMPs (equations.md §H.4): estimated from the mean trajectories, its
+/// parameter covariance from per-demonstration estimates, optionally refined by minimising KL(N₂ ‖ N_s1).
+#[derive(Args, Debug)]
+pub struct SymmetryArgs {
+    /// Arm 1's ProMP file (`learn promp`)
+    #[arg(long, value_name = "JSON")]
+    pub arm1: String,
+    /// Arm 2's ProMP file, learned with the same --basis
+    #[arg(long, value_name = "JSON")]
+    pub arm2: String,
+    /// plane, sphere or cylinder
+    #[arg(long)]
+    pub surface: String,
+    /// Refine the estimate by Nelder-Mead on the KL divergence
+    #[arg(long)]
+    pub refine: bool,
+    /// Arm 1's demonstration CSVs (pair k = the k-th of each list): the parameter covariance
+    #[arg(long, value_name = "CSV", num_args = 1..)]
+    pub demos1: Vec<String>,
+    /// Arm 2's demonstration CSVs, as many as --demos1
+    #[arg(long, value_name = "CSV", num_args = 1..)]
+    pub demos2: Vec<String>,
+    /// Evenly spaced times the trajectories are compared at (≥ the ProMPs' basis size)
+    #[arg(long, default_value_t = 100.0, allow_hyphen_values = true)]
+    pub times: f64,
+    /// The surface file to write
+    #[arg(long, value_name = "JSON", default_value = "surface.json")]
+    pub out: String,
+}
 
 fn load(path: &str) -> Result<ProMpFile, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
@@ -40,17 +64,11 @@ fn param_names(s: &Surface) -> &'static [&'static str] {
     }
 }
 
-pub fn run(args: &[&str]) -> Result<(), String> {
-    let a = Args::parse_extra(
-        "learn symmetry",
-        args,
-        FLAGS,
-        &Extra { switches: &["refine"], multi: &["demos1", "demos2"] },
-    )?;
-    let (path1, path2) = (a.required("arm1")?, a.required("arm2")?);
-    let kind = parse_kind(a.required("surface")?).map_err(|e| format!("learn symmetry: --surface {e}"))?;
-    let out = a.get("out")?.unwrap_or("surface.json");
-    let times = a.number("times")?.unwrap_or(100.0);
+pub fn run(a: &SymmetryArgs) -> Result<(), String> {
+    let (path1, path2) = (&a.arm1, &a.arm2);
+    let kind = parse_kind(&a.surface).map_err(|e| format!("learn symmetry: --surface {e}"))?;
+    let out = &a.out;
+    let times = a.times;
     let (f1, f2) = (load(path1)?, load(path2)?);
     if !(times >= 2.0 && times.fract() == 0.0 && times as usize >= f1.promp.basis().n_basis) {
         return Err(format!(
@@ -70,16 +88,16 @@ pub fn run(args: &[&str]) -> Result<(), String> {
     let estimated = estimate_from_promps(kind, p1, p2, n_times).map_err(|e| format!("learn symmetry: {e}"))?;
     eprintln!("learn symmetry: estimated from the mean trajectories (equations.md §H.4): {}", describe(&estimated));
 
-    let (d1, d2) = (a.all("demos1"), a.all("demos2"));
+    let (d1, d2) = (&a.demos1, &a.demos2);
     let stats = match (d1.is_empty(), d2.is_empty()) {
         (true, true) => None,
         (false, false) if d1.len() == d2.len() => {
-            let read = |fs: &[&str]| {
+            let read = |fs: &[String]| {
                 fs.iter()
                     .map(|f| promp_demos::read(f, Some(n_times)).map(|d| d.positions))
                     .collect::<Result<Vec<_>, _>>()
             };
-            Some(surface_statistics(kind, &read(&d1)?, &read(&d2)?).map_err(|e| format!("learn symmetry: {e}"))?)
+            Some(surface_statistics(kind, &read(d1)?, &read(d2)?).map_err(|e| format!("learn symmetry: {e}"))?)
         }
         _ => {
             return Err(format!(
@@ -107,7 +125,7 @@ pub fn run(args: &[&str]) -> Result<(), String> {
     let sym = Symmetriser::new(p1.basis(), SymmetriseOptions { n_times, ..SymmetriseOptions::default() })?;
     let kl_estimated =
         kl_to_symmetric(p1, p2, &estimated, &sym).map_err(|e| format!("learn symmetry: KL of the estimate: {e}"))?;
-    let (surface, kl_final) = if a.switch("refine") {
+    let (surface, kl_final) = if a.refine {
         let opts = RefineOptions {
             symmetrise: SymmetriseOptions { n_times, ..SymmetriseOptions::default() },
             ..RefineOptions::default()
@@ -134,8 +152,8 @@ pub fn run(args: &[&str]) -> Result<(), String> {
         params_cov: stats.map(|s| s.cov),
         kl_estimated,
         kl_final,
-        refined: a.switch("refine"),
-        provenance: vec![format!("skillfmu learn symmetry {}", args.join(" "))],
+        refined: a.refine,
+        provenance: vec![crate::cli::provenance()],
     };
     std::fs::write(out, file.to_json()).map_err(|e| format!("{out}: {e}"))?;
     eprintln!("learn symmetry: wrote {out}");

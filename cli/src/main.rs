@@ -14,7 +14,7 @@
 //! - `skillfmu rl init|sample|evaluate|update`: the steps of symmetric bimanual REPS on the two-WAM
 //!   rig (equations.md §H.5–H.6), orchestrated from Python (validation/…/symmetric_rl.py).
 
-mod args;
+mod cli;
 mod demo;
 mod learn;
 mod learn_bimanual;
@@ -27,46 +27,32 @@ mod promp_demos;
 mod rl;
 mod robot_eval;
 mod rollout;
+mod table;
 
+use clap::error::ErrorKind;
+use clap::Parser;
 use std::process::ExitCode;
 
-fn usage() -> String {
-    format!(
-        "usage:\n  {}\n  {}\n  {}\n  {}\n  {}\n  {}\n  {}\n  {}\n  skillfmu robot eval --robot <description.json>   (states as JSON on stdin, values as JSON on stdout)",
-        learn::USAGE,
-        learn_bimanual::USAGE,
-        learn_profile::USAGE,
-        learn_promp::USAGE,
-        learn_symmetry::USAGE,
-        rollout::USAGE,
-        pack::USAGE,
-        rl::USAGE
-    )
-}
-
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    if args.iter().any(|a| a == "--help" || a == "-h") {
-        println!("{}", usage());
-        return ExitCode::SUCCESS;
-    }
-    let result = match args.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
-        ["robot", "eval", rest @ ..] => robot_eval::run(rest),
-        ["learn", "dmp", rest @ ..] => learn::run(rest),
-        ["learn", "bimanual", rest @ ..] => learn_bimanual::run(rest),
-        ["learn", "sigma-profile", rest @ ..] => learn_profile::run(rest),
-        ["learn", "promp", rest @ ..] => learn_promp::run(rest),
-        ["learn", "symmetry", rest @ ..] => learn_symmetry::run(rest),
-        ["rollout", rest @ ..] => rollout::run(rest),
-        ["pack", rest @ ..] => pack::run(rest),
-        ["rl", rest @ ..] => rl::run(rest),
-        [] => {
-            println!("{}", usage());
-            Ok(())
+    let cli = match cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e)
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) =>
+        {
+            e.exit()
         }
-        _ => Err(format!("unknown command: {}\n{}", args.join(" "), usage())),
+        Err(e) => {
+            // clap's message starts with "error: "; usage errors exit 2, as clap's own do.
+            eprint!("skillfmu: {}", e.render());
+            return ExitCode::from(2);
+        }
     };
-    match result {
+    match cli.command.run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("skillfmu: error: {e}");

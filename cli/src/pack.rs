@@ -3,7 +3,8 @@
 //! `SymmetricProMp` is packed from a ProMP file and a surface file instead (`--promp`, `--surface`,
 //! see [`crate::pack_symmetric`]).
 
-use crate::args::Args;
+use crate::cli::{numbers, Numbers};
+use clap::Args;
 use controllers::dmp::bimanual_file::BimanualFile;
 use controllers::dmp::skill::SkillModel;
 use std::io::{Read, Write};
@@ -11,13 +12,50 @@ use std::path::PathBuf;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
 
-const FLAGS: &[&str] = &["model", "out", "base"];
 const SKILL_FMUS: &[&str] = &["CartesianDmp", "BimanualDmp", "SymmetricProMp"];
 
-pub const USAGE: &str =
-    "skillfmu pack CartesianDmp|BimanualDmp --model model.json --out my.fmu [--base target/fmu/<Id>.fmu]\n  \
-skillfmu pack SymmetricProMp --promp promp.json --surface surface.json [--arm2-base r11,..,r33,tx,ty,tz] \
-[--out my.fmu] [--model-out model.json] [--base target/fmu/SymmetricProMp.fmu]";
+/// Pack a learned model into a copy of a packaged FMU (its `resources/model.json`).
+///
+/// CartesianDmp and BimanualDmp take --model (from `learn dmp` / `learn bimanual`) and --out;
+/// SymmetricProMp takes --promp and --surface (from `learn promp` / `learn symmetry`), and --out
+/// and/or --model-out.
+#[derive(Args, Debug)]
+pub struct PackArgs {
+    /// The FMU's model identifier: CartesianDmp, BimanualDmp or SymmetricProMp
+    pub id: String,
+    /// The skill model file (CartesianDmp, BimanualDmp)
+    #[arg(long, value_name = "JSON")]
+    pub model: Option<String>,
+    /// The FMU to write
+    #[arg(long, value_name = "FMU")]
+    pub out: Option<String>,
+    /// The packaged FMU to start from [default: ../fmu/<ID>.fmu beside this binary]
+    #[arg(long, value_name = "FMU")]
+    pub base: Option<String>,
+    /// Arm 1's ProMP file (SymmetricProMp)
+    #[arg(long, value_name = "JSON", help_heading = "SymmetricProMp")]
+    pub promp: Option<String>,
+    /// The symmetry surface file (SymmetricProMp)
+    #[arg(long, value_name = "JSON", help_heading = "SymmetricProMp")]
+    pub surface: Option<String>,
+    /// Arm 2's base in arm 1's: rotation row-major r11..r33, then tx,ty,tz (SymmetricProMp)
+    #[arg(
+        long,
+        value_name = "R11,..,R33,TX,TY,TZ",
+        value_parser = numbers,
+        allow_hyphen_values = true,
+        help_heading = "SymmetricProMp"
+    )]
+    pub arm2_base: Option<Numbers>,
+    /// Also write the model file (SymmetricProMp: for the FMU's `model` parameter)
+    #[arg(long, value_name = "JSON", help_heading = "SymmetricProMp")]
+    pub model_out: Option<String>,
+}
+
+/// The value of `--flag`, which this FMU needs.
+pub fn required<'a>(a: &PackArgs, value: &'a Option<String>, flag: &str) -> Result<&'a str, String> {
+    value.as_deref().ok_or_else(|| format!("pack {}: --{flag} is required", a.id))
+}
 
 /// The packaged FMU to start from: `--base`, else `../fmu/<Id>.fmu` beside this binary
 /// (`target/release/skillfmu` → `target/fmu/`).
@@ -32,19 +70,20 @@ pub fn base(id: &str, given: Option<&str>) -> Result<PathBuf, String> {
     })
 }
 
-pub fn run(args: &[&str]) -> Result<(), String> {
-    let (id, rest) = args.split_first().ok_or_else(|| format!("pack: which FMU?\nusage: {USAGE}"))?;
-    if !SKILL_FMUS.contains(id) {
+pub fn run(a: &PackArgs) -> Result<(), String> {
+    let id = a.id.as_str();
+    if !SKILL_FMUS.contains(&id) {
         return Err(format!("pack: {id} does not take a skill model; expected one of {}", SKILL_FMUS.join(", ")));
     }
-    if *id == "SymmetricProMp" {
-        return crate::pack_symmetric::run(rest);
+    if id == "SymmetricProMp" {
+        return crate::pack_symmetric::run(a);
     }
-    let a = Args::parse("pack", rest, FLAGS)?;
-    let model_path = a.required("model")?;
-    let out = a.required("out")?;
+    if a.promp.is_some() || a.surface.is_some() || a.arm2_base.is_some() || a.model_out.is_some() {
+        return Err(format!("pack {id}: --promp, --surface, --arm2-base and --model-out are for SymmetricProMp"));
+    }
+    let (model_path, out) = (required(a, &a.model, "model")?, required(a, &a.out, "out")?);
     let text = std::fs::read_to_string(model_path).map_err(|e| format!("{model_path}: {e}"))?;
-    if *id == "BimanualDmp" {
+    if id == "BimanualDmp" {
         BimanualFile::from_json(&text, model_path)?; // learned by `skillfmu learn bimanual`
     } else {
         let model = SkillModel::from_json(&text, model_path)?;
@@ -52,7 +91,7 @@ pub fn run(args: &[&str]) -> Result<(), String> {
             return Err(format!("{model_path}: {id} needs a skill with position and orientation (learn it from x,y,z and qw,qx,qy,qz columns)"));
         }
     }
-    let base = base(id, a.get("base")?)?;
+    let base = base(id, a.base.as_deref())?;
     write_fmu(&base, out, text.into_bytes())?;
     eprintln!("pack: wrote {out} ({id} with {model_path})");
     Ok(())

@@ -6,9 +6,19 @@
 //! `mass` (N×N row-major, armature included), `coriolis` (C q̇), `gravity` (G), `rnea`
 //! (M q̈ + C q̇ + G).
 
+use clap::Args;
 use controllers::robot::{Arm, Frame};
 use serde::{Deserialize, Serialize};
 use std::io::Read;
+
+/// Evaluate the Rust robot model (FK, Jacobian, J̇q̇, M, C q̇, G, RNEA) on a batch of states: states as JSON
+/// on stdin (`[{"q": [..], "qd": [..], "qdd": [..]}, …]`), values as JSON on stdout.
+#[derive(Args, Debug)]
+pub struct EvalArgs {
+    /// The robot description (robots/*.json)
+    #[arg(long, value_name = "JSON")]
+    pub robot: String,
+}
 
 #[derive(Deserialize)]
 struct State {
@@ -63,11 +73,8 @@ fn evaluate(arm: &Arm<7>, s: &State, k: usize) -> Result<Values, String> {
     })
 }
 
-pub fn run(args: &[&str]) -> Result<(), String> {
-    let path = match args {
-        ["--robot", path] => *path,
-        _ => return Err("robot eval needs --robot <description.json>".into()),
-    };
+pub fn run(a: &EvalArgs) -> Result<(), String> {
+    let path = &a.robot;
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
     let arm: Arm<7> = Arm::from_json(&text, path)?;
     let mut input = String::new();

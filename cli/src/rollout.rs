@@ -1,43 +1,61 @@
 //! `skillfmu rollout`: a skill model → a sampled trajectory (CSV: the demonstration columns plus
 //! velocities and accelerations).
 
-use crate::args::Args;
+use crate::cli::{numbers, Numbers};
+use clap::Args;
 use controllers::dmp::canonical::Speed;
 use controllers::dmp::skill::{Skill, SkillModel};
 use controllers::math::quaternion::Quat;
 use std::fmt::Write;
 
-const FLAGS: &[&str] = &["model", "dt", "goal", "tau", "duration", "out"];
+/// Reproduce or generalise a learned skill (`learn dmp` or `learn bimanual`): a sampled trajectory as CSV
+/// (the demonstration columns plus velocities, accelerations and the phase).
+#[derive(Args, Debug)]
+pub struct RolloutArgs {
+    /// The model file
+    #[arg(long, value_name = "JSON")]
+    pub model: String,
+    /// Sample period (s)
+    #[arg(long, default_value = "0.001", allow_hyphen_values = true)]
+    pub dt: f64,
+    /// A new goal: x,y,z[,qw,qx,qy,qz], or j1,…,jn for a joint skill
+    #[arg(long, value_name = "X,Y,Z[,QW,QX,QY,QZ]", value_parser = numbers, allow_hyphen_values = true)]
+    pub goal: Option<Numbers>,
+    /// Temporal scaling: the motion's duration τ (s; equations.md §A.6)
+    #[arg(long, allow_hyphen_values = true)]
+    pub tau: Option<f64>,
+    /// Rollout length (s; default 1.2 τ)
+    #[arg(long, allow_hyphen_values = true)]
+    pub duration: Option<f64>,
+    /// The CSV to write
+    #[arg(long, value_name = "CSV")]
+    pub out: String,
+}
 
-pub const USAGE: &str =
-    "skillfmu rollout --model model.json [--dt 0.001] [--goal x,y,z[,qw,qx,qy,qz] | j1,…,jn] [--tau T] \
-[--duration D] --out rollout.csv";
-
-pub fn run(args: &[&str]) -> Result<(), String> {
-    let a = Args::parse("rollout", args, FLAGS)?;
-    let path = a.required("model")?;
-    let out = a.required("out")?;
+pub fn run(a: &RolloutArgs) -> Result<(), String> {
+    let path = &a.model;
+    let out = &a.out;
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-    let dt = a.number("dt")?.unwrap_or(1e-3);
+    let dt = a.dt;
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(format!("rollout: --dt {dt} must be > 0"));
     }
     if text.contains(controllers::dmp::bimanual_file::BIMANUAL_FORMAT) {
-        return bimanual(&text, path, &a, dt, out);
+        return bimanual(&text, path, a, dt, out);
     }
     let mut skill = Skill::new(SkillModel::from_json(&text, path)?)?;
-    if let Some(tau) = a.number("tau")? {
+    if let Some(tau) = a.tau {
         if !(tau > 0.0 && tau.is_finite()) {
             return Err(format!("rollout: --tau {tau} must be > 0"));
         }
         skill.canonical_mut().tau = tau; // temporal scaling (equations.md §A.6)
     }
-    if let Some(goal) = a.numbers("goal")? {
-        set_goal(&mut skill, &goal)?;
+    if let Some(Numbers(goal)) = &a.goal {
+        set_goal(&mut skill, goal)?;
     }
     skill.refresh(Speed::NOMINAL);
     // Long enough for the phase to decay and the motion to settle unless told otherwise.
-    let duration = a.number("duration")?.unwrap_or(1.2 * skill.canonical().tau);
+    let duration = a.duration.unwrap_or(1.2 * skill.canonical().tau);
     let steps = (duration / dt).round() as usize;
     let mut csv = header(&skill);
     for k in 0..=steps {
@@ -113,15 +131,15 @@ fn row(csv: &mut String, t: f64, s: &Skill) {
 }
 
 /// A bimanual model: both arms and the absolute/relative coordinates (pose, velocity, acceleration).
-fn bimanual(text: &str, path: &str, a: &Args, dt: f64, out: &str) -> Result<(), String> {
+fn bimanual(text: &str, path: &str, a: &RolloutArgs, dt: f64, out: &str) -> Result<(), String> {
     let (_, mut dmp) = controllers::dmp::bimanual_file::BimanualFile::from_json(text, path)?;
-    if let Some(tau) = a.number("tau")? {
+    if let Some(tau) = a.tau {
         dmp.phase_mut().set_tau(tau)?;
     }
-    if a.get("goal")?.is_some() {
+    if a.goal.is_some() {
         return Err("rollout: --goal is not supported for bimanual models yet (use the FMU's goal inputs)".into());
     }
-    let duration = a.number("duration")?.unwrap_or(1.2 * dmp.phase().tau());
+    let duration = a.duration.unwrap_or(1.2 * dmp.phase().tau());
     let mut header = vec!["t".to_string()];
     for c in ["arm1", "arm2", "abs", "rel"] {
         for k in [

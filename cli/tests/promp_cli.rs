@@ -6,18 +6,11 @@
 use controllers::promp::{Rng, Surface, SurfaceFile, SymmetricProMpFile};
 use nalgebra::Vector3;
 use std::io::{Read, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 fn exe() -> Command {
     Command::new(env!("CARGO_BIN_EXE_skillfmu"))
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("skillfmu-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 /// Runs the CLI; returns (success, stdout + stderr).
@@ -74,8 +67,9 @@ fn plane_errors(s: &Surface) -> (f64, f64) {
 
 #[test]
 fn learn_promp_then_symmetry_recovers_the_plane_and_packs() {
-    let dir = temp_dir("plane");
-    let (d1, d2) = write_demos(&dir, 8);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let (d1, d2) = write_demos(dir, 8);
     let p = |name: &str| dir.join(name).to_string_lossy().into_owned();
     let (p1, p2, s_est, s_ref, model) = (p("arm1.json"), p("arm2.json"), p("est.json"), p("ref.json"), p("model.json"));
     let learn = |demos: &[String], out: &str| {
@@ -151,13 +145,13 @@ fn learn_promp_then_symmetry_recovers_the_plane_and_packs() {
         "packed model differs"
     );
     assert!(archive.by_name("modelDescription.xml").is_ok());
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn bad_inputs_give_errors_naming_file_line_and_column() {
-    let dir = temp_dir("bad");
-    let (d1, d2) = write_demos(&dir, 3);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let (d1, d2) = write_demos(dir, 3);
     let bad = dir.join("bad.csv").to_string_lossy().into_owned();
     std::fs::write(&bad, "t,x,y,z\n0,1,2,3\n0.1,1,oops,3\n0.2,1,2,3\n").unwrap();
     let (success, text) = run(&["learn", "promp", "--demo", &d1[0], "--demo", &bad, "--out", "/dev/null"]);
@@ -209,5 +203,4 @@ fn bad_inputs_give_errors_naming_file_line_and_column() {
         &p("m.json"),
     ]);
     assert!(!success && text.contains("not a symmetry-surface file"), "{text}");
-    std::fs::remove_dir_all(dir).unwrap();
 }

@@ -4,9 +4,29 @@ use super::files::{self, Detail, Returns, Samples, Trajectories, RETURNS_SCHEMA,
 use super::reward;
 use super::rollout::{Executor, Variant};
 use super::task::TaskKind;
-use crate::args::Args;
+use clap::{ArgAction, Args};
 use controllers::promp::Basis;
 use nalgebra::Vector3;
+
+/// The returns of rollouts [a, b) of one iteration's samples (one Dask task per range).
+#[derive(Args, Debug)]
+pub struct EvaluateArgs {
+    /// test1 or test2: the task the samples were drawn for
+    #[arg(long)]
+    pub task: String,
+    /// The samples file (`rl sample`)
+    #[arg(long, value_name = "JSON")]
+    pub samples: String,
+    /// Half-open range a:b of the rollouts [default: all]
+    #[arg(long, value_name = "A:B")]
+    pub range: Option<String>,
+    /// Also write each rollout's commanded and reached trajectories
+    #[arg(long, value_name = "true|false", action = ArgAction::Set, default_value_t = false)]
+    pub trajectories: bool,
+    /// The returns file to write
+    #[arg(long, value_name = "JSON")]
+    pub out: String,
+}
 
 /// `a:b` → [a, b), within `n` rollouts.
 pub fn parse_range(text: &str, n: usize) -> Result<[usize; 2], String> {
@@ -63,24 +83,18 @@ pub fn evaluate(task: TaskKind, samples: &Samples, range: [usize; 2], trajectori
     Ok(out)
 }
 
-pub fn run(args: &[&str]) -> Result<(), String> {
-    let a = Args::parse("rl evaluate", args, &["task", "samples", "range", "trajectories", "out"])?;
-    let path = a.required("samples")?;
+pub fn run(a: &EvaluateArgs) -> Result<(), String> {
+    let path = &a.samples;
     let samples: Samples = files::read(path, |s: &Samples| s.schema.as_str(), SAMPLES_SCHEMA)?;
-    let task = TaskKind::parse(a.required("task")?)?;
+    let task = TaskKind::parse(&a.task)?;
     if task.name() != samples.task {
         return Err(format!("rl evaluate: --task {} but {path} holds samples of {}", task.name(), samples.task));
     }
     let n = samples.rollouts.len();
-    let range = match a.get("range")? {
+    let range = match &a.range {
         Some(r) => parse_range(r, n)?,
         None => [0, n],
     };
-    let trajectories = match a.get("trajectories")?.unwrap_or("false") {
-        "true" => true,
-        "false" => false,
-        v => return Err(format!("rl evaluate: --trajectories {v}: expected true or false")),
-    };
-    let returns = evaluate(task, &samples, range, trajectories).map_err(|e| format!("{path}: {e}"))?;
-    files::write(a.required("out")?, &returns)
+    let returns = evaluate(task, &samples, range, a.trajectories).map_err(|e| format!("{path}: {e}"))?;
+    files::write(&a.out, &returns)
 }

@@ -20,13 +20,82 @@ mod task;
 #[cfg(test)]
 mod tests;
 
-use crate::args::Args;
+use clap::{Args, Subcommand, ValueEnum};
 use files::{Returns, Samples, State, RETURNS_SCHEMA, SAMPLES_SCHEMA, STATE_SCHEMA};
 
-pub const USAGE: &str = "skillfmu rl init --task test1|test2 --variant dl|sl|rsl --seed S [--surface estimated|wrong] [--k 25] [--basis 8] [--epsilon 0.5] [--lambda 1e-4] [--lambda-rho 1e-3] --out state.json\n  \
-     skillfmu rl sample --state state.json --out samples.json\n  \
-     skillfmu rl evaluate --task test1|test2 --samples samples.json [--range a:b] [--trajectories true|false] --out returns.json\n  \
-     skillfmu rl update --state state.json --samples samples.json --returns returns.json --out state.json";
+#[derive(Debug, Subcommand)]
+pub enum Rl {
+    Init(InitArgs),
+    Sample(SampleArgs),
+    Evaluate(evaluate::EvaluateArgs),
+    Update(UpdateArgs),
+}
+
+/// The initial REPS search distribution, from the task's synthetic demonstrations.
+#[derive(Args, Debug)]
+pub struct InitArgs {
+    /// test1 (via-points) or test2 (mid-point path)
+    #[arg(long)]
+    pub task: String,
+    /// dl (double), sl (symmetric) or rsl (robust symmetric learning)
+    #[arg(long)]
+    pub variant: String,
+    /// The run's seed
+    #[arg(long)]
+    pub seed: u64,
+    /// The §H.4 estimate of the symmetry plane, or the deliberately wrong one (10°, 5 cm)
+    #[arg(long, value_enum, default_value_t = SurfaceCase::Estimated)]
+    pub surface: SurfaceCase,
+    /// Rollouts per iteration [default: 25]
+    #[arg(long, allow_hyphen_values = true)]
+    pub k: Option<f64>,
+    /// Gaussian basis functions per coordinate [default: 8]
+    #[arg(long, allow_hyphen_values = true)]
+    pub basis: Option<f64>,
+    /// REPS KL bound ε [default: 0.5]
+    #[arg(long, allow_hyphen_values = true)]
+    pub epsilon: Option<f64>,
+    /// Regulariser of the weights (m²) [default: 1e-4]
+    #[arg(long, allow_hyphen_values = true)]
+    pub lambda: Option<f64>,
+    /// Regulariser of the surface parameters ρ [default: 1e-3]
+    #[arg(long, allow_hyphen_values = true)]
+    pub lambda_rho: Option<f64>,
+    /// The state file to write
+    #[arg(long, value_name = "JSON")]
+    pub out: String,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum SurfaceCase {
+    Estimated,
+    Wrong,
+}
+
+/// One iteration's K samples of the search distribution, plus its mean.
+#[derive(Args, Debug)]
+pub struct SampleArgs {
+    /// The state file (`rl init` or `rl update`)
+    #[arg(long, value_name = "JSON")]
+    pub state: String,
+    /// The samples file to write
+    #[arg(long, value_name = "JSON")]
+    pub out: String,
+}
+
+/// The REPS update of the search distribution from one iteration's returns (every range merged).
+#[derive(Args, Debug)]
+pub struct UpdateArgs {
+    #[arg(long, value_name = "JSON")]
+    pub state: String,
+    #[arg(long, value_name = "JSON")]
+    pub samples: String,
+    #[arg(long, value_name = "JSON")]
+    pub returns: String,
+    /// The next state file to write
+    #[arg(long, value_name = "JSON")]
+    pub out: String,
+}
 
 fn read_state(path: &str) -> Result<State, String> {
     files::read(path, |s: &State| s.schema.as_str(), STATE_SCHEMA)
@@ -35,58 +104,46 @@ fn read_samples(path: &str) -> Result<Samples, String> {
     files::read(path, |s: &Samples| s.schema.as_str(), SAMPLES_SCHEMA)
 }
 
-fn positive_integer(a: &Args, flag: &str, default: usize) -> Result<usize, String> {
-    match a.number(flag)? {
+fn positive_integer(value: Option<f64>, flag: &str, default: usize) -> Result<usize, String> {
+    match value {
         None => Ok(default),
         Some(v) if v >= 1.0 && v.fract() == 0.0 && v < 1e9 => Ok(v as usize),
         Some(v) => Err(format!("rl: --{flag} {v}: expected a positive integer")),
     }
 }
 
-fn init(args: &[&str]) -> Result<(), String> {
-    const FLAGS: &[&str] =
-        &["task", "variant", "seed", "surface", "k", "basis", "epsilon", "lambda", "lambda-rho", "out"];
-    let a = Args::parse("rl init", args, FLAGS)?;
-    let seed_text = a.required("seed")?;
-    let seed = seed_text
-        .parse::<u64>()
-        .map_err(|_| format!("rl init: --seed {seed_text}: expected a non-negative integer"))?;
-    let wrong_surface = match a.get("surface")?.unwrap_or("estimated") {
-        "estimated" => false,
-        "wrong" => true,
-        s => return Err(format!("rl init: --surface {s}: expected estimated or wrong")),
-    };
-    let positive = |flag: &str, default: f64| -> Result<f64, String> {
-        match a.number(flag)? {
+fn init(a: &InitArgs) -> Result<(), String> {
+    let seed = a.seed;
+    let wrong_surface = matches!(a.surface, SurfaceCase::Wrong);
+    let positive = |value: Option<f64>, flag: &str, default: f64| -> Result<f64, String> {
+        match value {
             None => Ok(default),
             Some(v) if v > 0.0 && v.is_finite() => Ok(v),
             Some(v) => Err(format!("rl init: --{flag} {v}: must be positive and finite")),
         }
     };
     let opts = learning::InitOptions {
-        task: task::TaskKind::parse(a.required("task")?)?,
-        variant: rollout::Variant::parse(a.required("variant")?)?,
+        task: task::TaskKind::parse(&a.task)?,
+        variant: rollout::Variant::parse(&a.variant)?,
         seed,
         wrong_surface,
-        k: positive_integer(&a, "k", learning::DEFAULT_K)?,
-        n_basis: positive_integer(&a, "basis", learning::DEFAULT_N_BASIS)?,
-        epsilon: positive("epsilon", controllers::promp::learning::DEFAULT_EPSILON)?,
-        lambda: positive("lambda", learning::DEFAULT_LAMBDA)?,
-        lambda_rho: positive("lambda-rho", learning::DEFAULT_LAMBDA_RHO)?,
+        k: positive_integer(a.k, "k", learning::DEFAULT_K)?,
+        n_basis: positive_integer(a.basis, "basis", learning::DEFAULT_N_BASIS)?,
+        epsilon: positive(a.epsilon, "epsilon", controllers::promp::learning::DEFAULT_EPSILON)?,
+        lambda: positive(a.lambda, "lambda", learning::DEFAULT_LAMBDA)?,
+        lambda_rho: positive(a.lambda_rho, "lambda-rho", learning::DEFAULT_LAMBDA_RHO)?,
     };
-    files::write(a.required("out")?, &learning::init(&opts)?)
+    files::write(&a.out, &learning::init(&opts)?)
 }
 
-fn sample(args: &[&str]) -> Result<(), String> {
-    let a = Args::parse("rl sample", args, &["state", "out"])?;
-    let state = read_state(a.required("state")?)?;
-    files::write(a.required("out")?, &learning::sample(&state)?)
+fn sample(a: &SampleArgs) -> Result<(), String> {
+    let state = read_state(&a.state)?;
+    files::write(&a.out, &learning::sample(&state)?)
 }
 
-fn update(args: &[&str]) -> Result<(), String> {
-    let a = Args::parse("rl update", args, &["state", "samples", "returns", "out"])?;
-    let (sp, rp) = (a.required("samples")?, a.required("returns")?);
-    let state = read_state(a.required("state")?)?;
+fn update(a: &UpdateArgs) -> Result<(), String> {
+    let (sp, rp) = (&a.samples, &a.returns);
+    let state = read_state(&a.state)?;
     let samples = read_samples(sp)?;
     let returns: Returns = files::read(rp, |r: &Returns| r.schema.as_str(), RETURNS_SCHEMA)?;
     if returns.range != [0, samples.rollouts.len()]
@@ -104,15 +161,14 @@ fn update(args: &[&str]) -> Result<(), String> {
         ));
     }
     let next = learning::update(&state, &samples, &returns.returns).map_err(|e| format!("{rp}: {e}"))?;
-    files::write(a.required("out")?, &next)
+    files::write(&a.out, &next)
 }
 
-pub fn run(args: &[&str]) -> Result<(), String> {
-    match args {
-        ["init", rest @ ..] => init(rest),
-        ["sample", rest @ ..] => sample(rest),
-        ["evaluate", rest @ ..] => evaluate::run(rest),
-        ["update", rest @ ..] => update(rest),
-        _ => Err(format!("rl: expected init, sample, evaluate or update\nusage:\n  {USAGE}")),
+pub fn run(command: &Rl) -> Result<(), String> {
+    match command {
+        Rl::Init(a) => init(a),
+        Rl::Sample(a) => sample(a),
+        Rl::Evaluate(a) => evaluate::run(a),
+        Rl::Update(a) => update(a),
     }
 }
