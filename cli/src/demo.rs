@@ -2,8 +2,8 @@
 //!
 //! Columns: `t` (s, strictly increasing, required) and any of `x,y,z` (position, m),
 //! `qw,qx,qy,qz` (orientation), `k_*` (stiffness, N/m or N·m/rad), `emg1..emgD` (raw sEMG) or
-//! `j1..jn` (joint positions, rad). Every problem is reported with file, line and column and
-//! what was expected.
+//! `j1..jn` (joint positions, rad); blank lines and `#` comment lines are skipped. Every problem is
+//! reported with file, line and column and what was expected.
 
 use std::collections::BTreeMap;
 

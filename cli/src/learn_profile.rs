@@ -43,9 +43,10 @@ fn column(header: &[&str], name: &str) -> Option<usize> {
 
 fn parse(text: &str, path: &str) -> Result<Samples, String> {
     let mut rows = crate::table::rows(text, path)?.into_iter();
-    let (_, head) = rows.next().ok_or_else(|| format!("{path}: empty file"))?;
+    let (header_line, head) = rows.next().ok_or_else(|| format!("{path}: empty file"))?;
     let header: Vec<&str> = head.iter().collect();
-    let need = |name: String| column(&header, &name).ok_or_else(|| format!("{path}:1: column `{name}` missing"));
+    let need =
+        |name: String| column(&header, &name).ok_or_else(|| format!("{path}:{header_line}: column `{name}` missing"));
     let phase_col = need("phase".into())?;
     let sigma_cols: Vec<usize> = ["abs", "rel"]
         .iter()
