@@ -9,9 +9,6 @@ use crate::types::*;
 use crate::values::Values;
 use std::ffi::CString;
 
-/// Marks live instances, so that a stale or foreign pointer is refused rather than used.
-pub const INSTANCE_MAGIC: u64 = 0x534b_494c_4c46_4d55; // "SKILLFMU"
-
 /// Relative tolerance for comparing communication points and stop times: importers accumulate
 /// time (fmpy sends h = 0.10000000000000003), so exact equality would reject valid calls.
 pub const TIME_TOLERANCE: f64 = 1e-9;
@@ -19,7 +16,6 @@ pub const TIME_TOLERANCE: f64 = 1e-9;
 pub type CallResult = Result<fmi2Status, String>;
 
 pub struct Instance {
-    pub magic: u64,
     pub state: State,
     pub info: &'static ModelInfo,
     pub logger: Logger,
@@ -40,7 +36,6 @@ fn same_time(a: f64, b: f64) -> bool {
 impl Instance {
     pub fn new(info: &'static ModelInfo, logger: Logger, model: Box<dyn Model>) -> Self {
         Instance {
-            magic: INSTANCE_MAGIC,
             state: State::Instantiated,
             info,
             logger,

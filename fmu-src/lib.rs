@@ -5,7 +5,6 @@
 //! `models/` one adapter per FMU onto the math of the `controllers` crate. The variable tables
 //! come from `modelDescription/*.xml` through build.rs (`model_info::tables`).
 
-mod bytes;
 pub mod export;
 mod fmu_state;
 mod instance;

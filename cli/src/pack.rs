@@ -12,7 +12,6 @@ use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
 
 const FLAGS: &[&str] = &["model", "out", "base"];
-const SKILL_FMUS: &[&str] = &["CartesianDmp", "BimanualDmp", "SymmetricProMp"];
 
 pub const USAGE: &str =
     "skillfmu pack CartesianDmp|BimanualDmp --model model.json --out my.fmu [--base target/fmu/<Id>.fmu]\n  \
@@ -34,8 +33,9 @@ pub fn base(id: &str, given: Option<&str>) -> Result<PathBuf, String> {
 
 pub fn run(args: &[&str]) -> Result<(), String> {
     let (id, rest) = args.split_first().ok_or_else(|| format!("pack: which FMU?\nusage: {USAGE}"))?;
-    if !SKILL_FMUS.contains(id) {
-        return Err(format!("pack: {id} does not take a skill model; expected one of {}", SKILL_FMUS.join(", ")));
+    let skill_fmus = model_description::repository::skill_fmus()?; // the FMUs with a `model` parameter
+    if !skill_fmus.iter().any(|m| m == id) {
+        return Err(format!("pack: {id} does not take a skill model; expected one of {}", skill_fmus.join(", ")));
     }
     if *id == "SymmetricProMp" {
         return crate::pack_symmetric::run(rest);

@@ -10,7 +10,8 @@ macro_rules! model_exchange_only {
         #[no_mangle]
         pub unsafe extern "C" fn $name(c: fmi2Component $(, $arg: $ty)*) -> fmi2Status {
             $(let _ = $arg;)*
-            call(c, stringify!($name), state::NEVER, |_| Ok(fmi2OK))
+            // SAFETY: refused before the instance is touched; no other call runs on it (FMI 2.0).
+            unsafe { call(c, stringify!($name), state::NEVER, |_| Ok(fmi2OK)) }
         }
     };
 }

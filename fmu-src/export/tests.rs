@@ -34,8 +34,8 @@ impl Model for Panics {
         panic!("injected fault")
     }
     fn reset(&mut self) {}
-    fn save(&self, _: &mut Vec<u8>) {}
-    fn load(&mut self, _: &[u8]) -> Result<(), String> {
+    fn save_state(&self, _: &mut Vec<u8>) {}
+    fn restore_state(&mut self, _: &Values, _: &[u8], _: &Logger) -> Result<(), String> {
         Ok(())
     }
 }
@@ -46,7 +46,7 @@ fn a_panic_becomes_fmi2fatal_and_the_instance_refuses_everything_after() {
     let logger =
         Logger::new(callback, std::ptr::null_mut(), CString::new("p").unwrap(), true, pd_baseline::INFO.log_categories);
     let inst = Box::new(crate::instance::Instance::new(&pd_baseline::INFO, logger, Box::new(Panics)));
-    let c = Box::into_raw(inst) as fmi2Component;
+    let c = register_instance(inst).unwrap();
     unsafe {
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
         assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);

@@ -38,6 +38,7 @@
 //!   controller state and the outputs keep their last valid values.
 
 use super::{Instantiation, Model};
+use crate::fmu_state::{decode, encode};
 use crate::log;
 use crate::logger::{Category, Logger};
 use crate::model_info::tables::admittance_ftc as var;
@@ -51,16 +52,9 @@ use std::path::PathBuf;
 const N: usize = 7;
 /// Relative tolerance between the communication step and `dt`.
 const STEP_TOLERANCE: f64 = 1e-6;
-/// Tag and version of the model part of the FMU state.
-const STATE_MAGIC: &[u8; 4] = b"AFTC";
-const STATE_VERSION: u32 = 1;
-
-/// What `restored` prepared from the restored values, committed by `load`.
-struct Pending {
-    nominal: Result<(Arm<N>, (String, [f64; 3])), String>,
-    /// Parameters without the rest posture (that comes from the model state).
-    params: Result<AdmittanceFtcParams, String>,
-}
+/// What the FMU state holds besides the values: rest posture, approach flags, the library's flat
+/// controller state.
+type Saved = ([f64; N], [bool; N], Vec<f64>);
 
 pub struct AdmittanceFtcModel {
     robots_dir: PathBuf,
@@ -74,7 +68,6 @@ pub struct AdmittanceFtcModel {
     scratch: Vec<f64>,
     /// Per joint: inside an approach episode (|e₁| ≥ (1 − ε)ρ, violation included).
     approach: [bool; N],
-    pending: Option<Pending>,
 }
 
 pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
@@ -85,7 +78,6 @@ pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
         ctl: None,
         scratch: Vec::new(),
         approach: [false; N],
-        pending: None,
     }))
 }
 
@@ -472,32 +464,28 @@ impl Model for AdmittanceFtcModel {
         self.ctl = None;
         self.scratch = Vec::new();
         self.approach = [false; N];
-        self.pending = None;
     }
 
-    /// `"AFTC"` · version u32 · rest posture 7·f64 · approach flags 7·u8 · state length u32 ·
-    /// the library's flat state (f64, little endian). Empty before initialization.
-    fn save(&self, out: &mut Vec<u8>) {
-        let Some(ctl) = &self.ctl else { return };
-        let mut state = vec![0.0; ctl.state_len()];
-        ctl.save(&mut state).expect("the state buffer has the controller's length");
-        out.extend_from_slice(STATE_MAGIC);
-        out.extend_from_slice(&STATE_VERSION.to_le_bytes());
-        for x in ctl.params().rest {
-            out.extend_from_slice(&x.to_le_bytes());
-        }
-        out.extend(self.approach.iter().map(|&a| a as u8));
-        out.extend_from_slice(&(state.len() as u32).to_le_bytes());
-        for x in state {
-            out.extend_from_slice(&x.to_le_bytes());
-        }
+    /// `None` before initialization.
+    fn save_state(&self, out: &mut Vec<u8>) {
+        let saved: Option<Saved> = self.ctl.as_ref().map(|ctl| {
+            let mut state = vec![0.0; ctl.state_len()];
+            ctl.save(&mut state).expect("the state buffer has the controller's length");
+            (ctl.params().rest, self.approach, state)
+        });
+        encode(&saved, out);
     }
 
-    fn load(&mut self, data: &[u8]) -> Result<(), String> {
-        let pending = self.pending.take().ok_or("AdmittanceFtc state: restore without the restored parameters")?;
-        if data.is_empty() {
+    /// Builds the nominal model and the controller of the restored values (unless the ones in use
+    /// fit) before anything is replaced, so a refused state changes nothing.
+    fn restore_state(&mut self, v: &Values, data: &[u8], _: &Logger) -> Result<(), String> {
+        let saved: Option<Saved> = decode(data, "AdmittanceFtc state")?;
+        let key = (v.string[var::ROBOT].to_string_lossy().into_owned(), v.reals(&var::BASE_RPY));
+        let kept = self.nominal.is_some() && self.loaded_for.as_ref() == Some(&key);
+        let fresh = (!kept).then(|| build_nominal(&self.robots_dir, v));
+        let Some((rest, approach, state)) = saved else {
             // A state from before initialization: no controller.
-            if let Ok((arm, key)) = pending.nominal {
+            if let Some(Ok((arm, key))) = fresh {
                 self.nominal = Some(arm);
                 self.loaded_for = Some(key);
             }
@@ -505,59 +493,27 @@ impl Model for AdmittanceFtcModel {
             self.scratch = Vec::new();
             self.approach = [false; N];
             return Ok(());
-        }
+        };
         let bad = |what: &str| format!("AdmittanceFtc state: {what}");
-        let head = 4 + 4 + 8 * N + N + 4;
-        if data.len() < head || &data[..4] != STATE_MAGIC {
-            return Err(bad("not an AdmittanceFtc controller state"));
-        }
-        if u32::from_le_bytes(data[4..8].try_into().unwrap()) != STATE_VERSION {
-            return Err(bad("unsupported version"));
-        }
-        let f64_at = |k: usize| f64::from_le_bytes(data[k..k + 8].try_into().unwrap());
-        let rest: [f64; N] = std::array::from_fn(|i| f64_at(8 + 8 * i));
-        let flags = &data[8 + 8 * N..8 + 9 * N];
-        if flags.iter().any(|&b| b > 1) {
-            return Err(bad("episode flags must be 0 or 1"));
-        }
-        let len = u32::from_le_bytes(data[8 + 9 * N..head].try_into().unwrap()) as usize;
-        if data.len() != head + 8 * len {
-            return Err(bad("length does not match"));
-        }
-        let state: Vec<f64> = (0..len).map(|k| f64_at(head + 8 * k)).collect();
-        let (arm, key) = pending.nominal?;
-        let mut params = pending.params?;
+        let fresh = fresh.transpose()?;
+        let Some(arm) = fresh.as_ref().map(|(a, _)| a).or(self.nominal.as_ref()) else {
+            return Err(bad("no nominal model"));
+        };
+        let mut params = params_from(v, arm, [0.0; N])?;
         params.rest = rest;
-        let reuse = self.ctl.as_ref().is_some_and(|c| *c.params() == params) && self.loaded_for.as_ref() == Some(&key);
-        if reuse {
+        if fresh.is_none() && self.ctl.as_ref().is_some_and(|c| *c.params() == params) {
             self.ctl.as_mut().unwrap().load(&state).map_err(|e| bad(&e.to_string()))?;
         } else {
-            let mut ctl = build(&arm, params)?;
+            let mut ctl = build(arm, params)?;
             ctl.load(&state).map_err(|e| bad(&e.to_string()))?;
             self.ctl = Some(ctl);
-            self.nominal = Some(arm);
-            self.loaded_for = Some(key);
+            if let Some((arm, key)) = fresh {
+                self.nominal = Some(arm);
+                self.loaded_for = Some(key);
+            }
         }
-        self.scratch = vec![0.0; len];
-        for (a, &f) in self.approach.iter_mut().zip(flags) {
-            *a = f == 1;
-        }
-        Ok(())
-    }
-
-    /// Prepares the nominal model and the parameters of the restored values; `load` commits them
-    /// with the controller state, so a refused state changes nothing.
-    fn restored(&mut self, v: &Values, _: &Logger) -> Result<(), String> {
-        let key = (v.string[var::ROBOT].to_string_lossy().into_owned(), v.reals(&var::BASE_RPY));
-        let nominal = match (&self.nominal, &self.loaded_for) {
-            (Some(arm), Some(k)) if *k == key => Ok((arm.clone(), key)),
-            _ => build_nominal(&self.robots_dir, v),
-        };
-        let params = match &nominal {
-            Ok((arm, _)) => params_from(v, arm, [0.0; N]),
-            Err(e) => Err(e.clone()),
-        };
-        self.pending = Some(Pending { nominal, params });
+        self.scratch = vec![0.0; state.len()];
+        self.approach = approach;
         Ok(())
     }
 }

@@ -2,7 +2,9 @@
 //! (controllers::dmp::bimanual, equations.md §D.1, §E.1–E.2), streaming both arms and the abs/rel
 //! coordinates; ν < 0 retraces the path with the reversed DMPs (§D.1).
 
+use super::resource_model::ResourceModel;
 use super::{Instantiation, Model};
+use crate::fmu_state::{decode, encode};
 use crate::log;
 use crate::logger::{Category, Logger};
 use crate::model_info::tables::bimanual_dmp as var;
@@ -13,14 +15,17 @@ use controllers::dmp::bimanual_file::BimanualFile;
 use controllers::dmp::canonical::Speed;
 use controllers::math::quaternion::Quat;
 use nalgebra::Vector3;
-use std::path::PathBuf;
+use std::path::Path;
+
+/// A loaded bimanual skill, its learned τ and its run-time state right after loading (fmi2Reset).
+struct Loaded {
+    dmp: Dmp,
+    learned_tau: f64,
+    initial: BimanualState,
+}
 
 pub struct BimanualDmp {
-    resource_dir: PathBuf,
-    dmp: Option<Dmp>,
-    learned_tau: f64,
-    initial: Option<BimanualState>,
-    loaded_from: Option<PathBuf>,
+    model: ResourceModel<Loaded>,
     /// Whether the near-180° warning of the relative rotation is active (logged once per episode).
     near_pi: bool,
     /// `done` latches once reached (the least-squares forcing term drifts by ~0.5 mm after τ,
@@ -29,15 +34,7 @@ pub struct BimanualDmp {
 }
 
 pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
-    Ok(Box::new(BimanualDmp {
-        resource_dir: inst.resource_dir.clone(),
-        dmp: None,
-        learned_tau: 0.0,
-        initial: None,
-        loaded_from: None,
-        near_pi: false,
-        done: false,
-    }))
+    Ok(Box::new(BimanualDmp { model: ResourceModel::new(inst), near_pi: false, done: false }))
 }
 
 const SETTLED: f64 = 1e-3;
@@ -114,32 +111,30 @@ fn write(v: &mut Values, s: &Stream, p: &Vector3<f64>, q: &Quat, vel: &Twist, ac
     set3(v, &s.omegadot, &acc.angular);
 }
 
+/// The bimanual skill of a model file (the resource loader's parse step).
+fn open(text: &str, path: &Path, log: &Logger) -> Result<Loaded, String> {
+    let (_, dmp) = BimanualFile::from_json(text, &path.display().to_string())?;
+    let learned_tau = dmp.phase().tau();
+    log!(log, Category::Events, "loaded bimanual skill {} (tau = {} s)", path.display(), learned_tau);
+    Ok(Loaded { initial: dmp.state(), learned_tau, dmp })
+}
+
+/// What the FMU state holds besides the values: the DMPs' state, `near_pi`, `done`.
+type Saved = (BimanualState, bool, bool);
+
 impl BimanualDmp {
     fn load(&mut self, v: &Values, log: &Logger) -> Result<(), String> {
-        let name = v.string[var::MODEL].to_str().map_err(|_| "model is not UTF-8".to_string())?;
-        let path = if name.is_empty() { self.resource_dir.join("model.json") } else { PathBuf::from(name) };
-        if self.loaded_from.as_ref() == Some(&path) && self.dmp.is_some() {
-            return Ok(());
-        }
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| format!("model = \"{}\": cannot read it ({e})", path.display()))?;
-        let (_, dmp) = BimanualFile::from_json(&text, &path.display().to_string())?;
-        self.learned_tau = dmp.phase().tau();
-        log!(log, Category::Events, "loaded bimanual skill {} (tau = {} s)", path.display(), self.learned_tau);
-        self.initial = Some(dmp.state());
-        self.dmp = Some(dmp);
-        self.loaded_from = Some(path);
-        Ok(())
+        self.model.load(&v.string[var::MODEL], |text, path| open(text, path, log))
     }
 
-    fn dmp(&mut self) -> Result<&mut Dmp, String> {
-        self.dmp.as_mut().ok_or_else(|| "no bimanual skill loaded".to_string())
+    fn loaded(&mut self) -> Result<&mut Loaded, String> {
+        self.model.get_mut().ok_or_else(|| "no bimanual skill loaded".to_string())
     }
 
     fn apply_inputs(&mut self, v: &Values) -> Result<(), String> {
         let (dt, scale) = (v.real[var::DT_INTERNAL], v.real[var::TAU_SCALE]);
-        let tau = self.learned_tau * scale;
-        let dmp = self.dmp()?;
+        let Loaded { dmp, learned_tau, .. } = self.loaded()?;
+        let tau = *learned_tau * scale;
         dmp.phase_mut().max_step = dt;
         dmp.phase_mut().set_tau(tau)?;
         if v.boolean[var::GOAL_OVERRIDE] {
@@ -165,7 +160,7 @@ impl Model for BimanualDmp {
     }
 
     fn evaluate(&mut self, v: &mut Values, log: &Logger) -> fmi2Status {
-        let Some(dmp) = self.dmp.as_ref() else { return fmi2OK };
+        let Some(Loaded { dmp, .. }) = self.model.get() else { return fmi2OK };
         let arms: &[ArmReference; 2] = dmp.arms();
         for (k, arm) in arms.iter().enumerate() {
             write(v, &STREAMS[k], &arm.pose.p, &arm.pose.q, &arm.velocity, &arm.acceleration);
@@ -195,42 +190,36 @@ impl Model for BimanualDmp {
 
     fn do_step(&mut self, v: &mut Values, _t: f64, h: f64, _: &Logger) -> Result<fmi2Status, String> {
         self.apply_inputs(v)?;
-        self.dmp()?.step(h, Speed::constant(v.real[var::NU]));
+        self.loaded()?.dmp.step(h, Speed::constant(v.real[var::NU]));
         Ok(fmi2OK)
     }
 
     fn reset(&mut self) {
-        if let (Some(dmp), Some(initial)) = (self.dmp.as_mut(), self.initial.as_ref()) {
-            dmp.set_state(initial);
+        if let Some(l) = self.model.get_mut() {
+            l.dmp.set_state(&l.initial);
         }
         self.near_pi = false;
         self.done = false;
     }
 
-    fn save(&self, out: &mut Vec<u8>) {
-        if let Some(d) = &self.dmp {
-            out.extend(serde_json::to_vec(&(d.state(), self.near_pi, self.done)).expect("a bimanual state serialises"));
-        }
+    /// `None` before a skill was loaded.
+    fn save_state(&self, out: &mut Vec<u8>) {
+        let saved: Option<Saved> = self.model.get().map(|l| (l.dmp.state(), self.near_pi, self.done));
+        encode(&saved, out);
     }
 
-    fn load(&mut self, data: &[u8]) -> Result<(), String> {
-        match self.dmp.as_mut() {
-            None if data.is_empty() => Ok(()),
-            None => Err("the FMU state holds a bimanual state but no skill is loaded in this instance".into()),
-            Some(dmp) => {
-                let (s, near, done): (BimanualState, bool, bool) =
-                    serde_json::from_slice(data).map_err(|e| format!("bimanual state: {e}"))?;
-                dmp.set_state(&s);
+    fn restore_state(&mut self, v: &Values, data: &[u8], log: &Logger) -> Result<(), String> {
+        match decode::<Option<Saved>>(data, "BimanualDmp state")? {
+            None => self.reset(),
+            Some((s, near, done)) => {
+                let restore = |l: &mut Loaded| {
+                    l.dmp.set_state(&s);
+                    Ok(())
+                };
+                self.model.load_and(&v.string[var::MODEL], |t, p| open(t, p, log), restore)?;
                 self.near_pi = near;
                 self.done = done;
-                Ok(())
             }
-        }
-    }
-
-    fn restored(&mut self, v: &Values, log: &Logger) -> Result<(), String> {
-        if self.dmp.is_some() || !v.string[var::MODEL].as_bytes().is_empty() {
-            self.load(v, log)?;
         }
         Ok(())
     }

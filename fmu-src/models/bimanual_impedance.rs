@@ -32,6 +32,7 @@
 //! and counted (`saturation_episodes`).
 
 use super::{Instantiation, Model};
+use crate::fmu_state::{decode, encode};
 use crate::log;
 use crate::logger::{Category, Logger};
 use crate::model_info::tables::bimanual_impedance as var;
@@ -51,8 +52,10 @@ use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 
 const N: usize = 14;
-const STATE_MAGIC: &[u8; 4] = b"BIMP";
-const STATE_VERSION: u32 = 1;
+
+/// What the FMU state holds besides the values: saturation episodes, saturation flags,
+/// `warned_no_profile`, the §E.4 estimator.
+type Saved = (i32, [bool; N], bool, StiffnessEstimator);
 
 /// The fixed parameters a loaded rig depends on: `rig`, `sigma_profile` and both payloads (bits).
 type LoadKey = (String, String, [u64; 14]);
@@ -74,7 +77,6 @@ pub struct BimanualImpedanceModel {
     episodes: i32,
     /// `adapt_stiffness` without a profile was already reported.
     warned_no_profile: bool,
-    pending: Option<Result<(Loaded, BimanualImpedanceParams), String>>,
 }
 
 pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
@@ -86,7 +88,6 @@ pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
         saturated: [false; N],
         episodes: 0,
         warned_no_profile: false,
-        pending: None,
     }))
 }
 
@@ -216,6 +217,13 @@ fn params_from(v: &Values) -> Result<BimanualImpedanceParams, String> {
     Ok(p)
 }
 
+fn build(l: &Loaded, p: BimanualImpedanceParams) -> Result<BimanualImpedance, String> {
+    let mut c =
+        BimanualImpedance::new(l.rig.clone(), p).map_err(|e| format!("BimanualImpedance parameters refused: {e}"))?;
+    c.set_profile(l.profile.clone())?;
+    Ok(c)
+}
+
 fn vec3(v: &Values, s: &[usize; 3]) -> Vector3<f64> {
     Vector3::from(v.reals(s))
 }
@@ -300,11 +308,7 @@ impl BimanualImpedanceModel {
     }
 
     fn build(&self, p: BimanualImpedanceParams) -> Result<BimanualImpedance, String> {
-        let l = self.loaded.as_ref().ok_or("the rig is not loaded")?;
-        let mut c = BimanualImpedance::new(l.rig.clone(), p)
-            .map_err(|e| format!("BimanualImpedance parameters refused: {e}"))?;
-        c.set_profile(l.profile.clone())?;
-        Ok(c)
+        build(self.loaded.as_ref().ok_or("the rig is not loaded")?, p)
     }
 
     /// The outputs before the first step: hold torque (nominal gravity, clamped), K = κ, Σ = 0 and the
@@ -435,76 +439,52 @@ impl Model for BimanualImpedanceModel {
         self.saturated = [false; N];
         self.episodes = 0;
         self.warned_no_profile = false;
-        self.pending = None;
     }
 
-    /// `"BIMP"` · version u32 · episodes i32 · flags 14·u8 + 1·u8 · estimator JSON (serde). Empty
-    /// before initialization.
-    fn save(&self, out: &mut Vec<u8>) {
-        let Some(ctl) = &self.ctl else { return };
-        out.extend_from_slice(STATE_MAGIC);
-        out.extend_from_slice(&STATE_VERSION.to_le_bytes());
-        out.extend_from_slice(&self.episodes.to_le_bytes());
-        out.extend(self.saturated.iter().map(|&b| b as u8));
-        out.push(self.warned_no_profile as u8);
-        out.extend_from_slice(serde_json::to_string(ctl.estimator()).expect("the estimator serialises").as_bytes());
+    /// `None` before initialization.
+    fn save_state(&self, out: &mut Vec<u8>) {
+        let saved: Option<Saved> =
+            self.ctl.as_ref().map(|c| (self.episodes, self.saturated, self.warned_no_profile, *c.estimator()));
+        encode(&saved, out);
     }
 
-    fn load(&mut self, data: &[u8]) -> Result<(), String> {
-        let pending = self.pending.take().ok_or("BimanualImpedance state: restore without the restored parameters")?;
-        let bad = |what: &str| format!("BimanualImpedance state: {what}");
-        if data.is_empty() {
-            if let Ok((l, _)) = pending {
+    /// Loads the rig and profile of the restored values (unless the ones in use fit) and builds the
+    /// controller before anything is replaced, so a refused state changes nothing.
+    fn restore_state(&mut self, v: &Values, data: &[u8], _: &Logger) -> Result<(), String> {
+        let saved: Option<Saved> = decode(data, "BimanualImpedance state")?;
+        let fresh = match &self.loaded {
+            Some(l) if l.key == key_of(v) => None,
+            _ => Some(load(&self.resource_dir, v)),
+        };
+        let Some((episodes, saturated, warned_no_profile, estimator)) = saved else {
+            if let Some(Ok(l)) = fresh {
                 self.limits = torque_limits(&l.rig);
                 self.loaded = Some(l);
             }
             self.reset();
             return Ok(());
-        }
-        let head = 4 + 4 + 4 + N + 1;
-        if data.len() < head || &data[..4] != STATE_MAGIC {
-            return Err(bad("not a BimanualImpedance controller state"));
-        }
-        if u32::from_le_bytes(data[4..8].try_into().unwrap()) != STATE_VERSION {
-            return Err(bad("unsupported version"));
-        }
-        let episodes = i32::from_le_bytes(data[8..12].try_into().unwrap());
-        let flags = &data[12..head];
-        if episodes < 0 || flags.iter().any(|&b| b > 1) {
-            return Err(bad("episode counter or flags out of range"));
-        }
-        let text = std::str::from_utf8(&data[head..]).map_err(|_| bad("estimator is not UTF-8"))?;
-        let est: StiffnessEstimator = serde_json::from_str(text).map_err(|e| bad(&format!("estimator: {e}")))?;
-        let (l, params) = pending?;
-        let old = self.loaded.replace(l);
-        let ctl = self.build(params).and_then(|mut c| {
-            c.set_estimator(est)?;
-            Ok(c)
-        });
-        let ctl = match ctl {
-            Ok(c) => c,
-            Err(e) => {
-                self.loaded = old;
-                return Err(bad(&e));
-            }
         };
-        let l = self.loaded.as_ref().unwrap();
-        self.limits = torque_limits(&l.rig);
+        let bad = |what: &str| format!("BimanualImpedance state: {what}");
+        if episodes < 0 {
+            return Err(bad("episode counter out of range"));
+        }
+        let fresh = fresh.transpose()?;
+        let params = params_from(v)?;
+        let l = fresh.as_ref().or(self.loaded.as_ref()).ok_or_else(|| bad("the rig is not loaded"))?;
+        let ctl = build(l, params)
+            .and_then(|mut c| {
+                c.set_estimator(estimator)?;
+                Ok(c)
+            })
+            .map_err(|e| bad(&e))?;
+        if let Some(l) = fresh {
+            self.limits = torque_limits(&l.rig);
+            self.loaded = Some(l);
+        }
         self.ctl = Some(ctl);
         self.episodes = episodes;
-        for (s, &f) in self.saturated.iter_mut().zip(&flags[..N]) {
-            *s = f == 1;
-        }
-        self.warned_no_profile = flags[N] == 1;
-        Ok(())
-    }
-
-    fn restored(&mut self, v: &Values, _: &Logger) -> Result<(), String> {
-        let loaded = match &self.loaded {
-            Some(l) if l.key == key_of(v) => Ok(l.clone()),
-            _ => load(&self.resource_dir, v),
-        };
-        self.pending = Some(loaded.and_then(|l| Ok((l, params_from(v)?))));
+        self.saturated = saturated;
+        self.warned_no_profile = warned_no_profile;
         Ok(())
     }
 }

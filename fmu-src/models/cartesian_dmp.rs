@@ -8,7 +8,9 @@
 //! running backwards. A version-1 skill (no reversed DMPs) runs the forward dynamics backward in
 //! time instead (a warning is logged when it is loaded).
 
+use super::resource_model::ResourceModel;
 use super::{Instantiation, Model};
+use crate::fmu_state::{decode, encode};
 use crate::log;
 use crate::logger::{Category, Logger};
 use crate::model_info::tables::cartesian_dmp as var;
@@ -17,23 +19,20 @@ use crate::values::Values;
 use controllers::dmp::canonical::Speed;
 use controllers::dmp::skill::{Skill, SkillModel, SkillState};
 use controllers::math::quaternion::Quat;
-use std::path::PathBuf;
+use std::path::Path;
+
+/// A loaded skill and its run-time state right after loading (fmi2Reset goes back to it).
+struct Loaded {
+    skill: Skill,
+    initial: SkillState,
+}
 
 pub struct CartesianDmp {
-    resource_dir: PathBuf,
-    skill: Option<Skill>,
-    /// The run-time state right after loading (fmi2Reset and re-initialisation go back to it).
-    initial: Option<SkillState>,
-    loaded_from: Option<PathBuf>,
+    model: ResourceModel<Loaded>,
 }
 
 pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
-    Ok(Box::new(CartesianDmp {
-        resource_dir: inst.resource_dir.clone(),
-        skill: None,
-        initial: None,
-        loaded_from: None,
-    }))
+    Ok(Box::new(CartesianDmp { model: ResourceModel::new(inst) }))
 }
 
 /// Phase below which the motion counts as finished once it has settled (x(τ) = 0.01, §A.2).
@@ -41,42 +40,33 @@ const DONE_PHASE: f64 = 0.01;
 /// Speeds below which the motion counts as settled [m/s, rad/s].
 const SETTLED: f64 = 1e-3;
 
-impl CartesianDmp {
-    fn model_path(&self, v: &Values) -> Result<PathBuf, String> {
-        let name = v.string[var::MODEL].to_str().map_err(|_| "model is not UTF-8".to_string())?;
-        Ok(if name.is_empty() { self.resource_dir.join("model.json") } else { PathBuf::from(name) })
+/// The skill of a model file (the resource loader's parse step).
+fn open(text: &str, path: &Path, log: &Logger) -> Result<Loaded, String> {
+    let model = SkillModel::from_json(text, &path.display().to_string())?;
+    if model.position.is_none() || model.orientation.is_none() {
+        return Err(format!("{}: a CartesianDmp needs a skill with position and orientation", path.display()));
     }
+    let skill = Skill::new(model)?;
+    log!(log, Category::Events, "loaded skill {} (tau = {} s)", path.display(), skill.learned_tau());
+    if !skill.reversible() {
+        log!(
+            log,
+            Category::Warning,
+            "{}: the skill has no reversed DMPs (a version-1 model file): nu < 0 runs the forward dynamics backward in time, \
+             which is unstable for long; re-learn it with this version of skillfmu to retrace the path (equations.md §D.1)",
+            path.display()
+        );
+    }
+    Ok(Loaded { initial: skill.state(), skill })
+}
 
+impl CartesianDmp {
     fn load(&mut self, v: &Values, log: &Logger) -> Result<(), String> {
-        let path = self.model_path(v)?;
-        if self.loaded_from.as_ref() == Some(&path) && self.skill.is_some() {
-            return Ok(());
-        }
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| format!("model = \"{}\": cannot read it ({e})", path.display()))?;
-        let model = SkillModel::from_json(&text, &path.display().to_string())?;
-        if model.position.is_none() || model.orientation.is_none() {
-            return Err(format!("{}: a CartesianDmp needs a skill with position and orientation", path.display()));
-        }
-        let skill = Skill::new(model)?;
-        log!(log, Category::Events, "loaded skill {} (tau = {} s)", path.display(), skill.learned_tau());
-        if !skill.reversible() {
-            log!(
-                log,
-                Category::Warning,
-                "{}: the skill has no reversed DMPs (a version-1 model file): nu < 0 runs the forward dynamics backward in time, \
-                 which is unstable for long; re-learn it with this version of skillfmu to retrace the path (equations.md §D.1)",
-                path.display()
-            );
-        }
-        self.initial = Some(skill.state());
-        self.skill = Some(skill);
-        self.loaded_from = Some(path);
-        Ok(())
+        self.model.load(&v.string[var::MODEL], |text, path| open(text, path, log))
     }
 
     fn skill(&mut self) -> Result<&mut Skill, String> {
-        self.skill.as_mut().ok_or_else(|| "no skill loaded".to_string())
+        self.model.get_mut().map(|l| &mut l.skill).ok_or_else(|| "no skill loaded".to_string())
     }
 
     /// Goal and start overrides, τ scaling and the internal step, from the current inputs.
@@ -130,7 +120,7 @@ impl Model for CartesianDmp {
     }
 
     fn evaluate(&mut self, v: &mut Values, _: &Logger) -> fmi2Status {
-        let Some(skill) = self.skill.as_ref() else {
+        let Some(Loaded { skill, .. }) = self.model.get() else {
             return fmi2OK; // before initialization: outputs keep their start values
         };
         // The running DMPs (the reversed ones while nu < 0).
@@ -163,32 +153,23 @@ impl Model for CartesianDmp {
     }
 
     fn reset(&mut self) {
-        if let (Some(skill), Some(initial)) = (self.skill.as_mut(), self.initial.as_ref()) {
-            let _ = skill.set_state(initial);
+        if let Some(l) = self.model.get_mut() {
+            let _ = l.skill.set_state(&l.initial);
         }
     }
 
-    fn save(&self, out: &mut Vec<u8>) {
-        if let Some(s) = &self.skill {
-            out.extend(serde_json::to_vec(&s.state()).expect("a skill state serialises"));
-        }
+    /// The skill's run-time state, `None` before a skill was loaded.
+    fn save_state(&self, out: &mut Vec<u8>) {
+        encode(&self.model.get().map(|l| l.skill.state()), out);
     }
 
-    fn load(&mut self, data: &[u8]) -> Result<(), String> {
-        match self.skill.as_mut() {
-            None if data.is_empty() => Ok(()),
-            None => Err("the FMU state holds a skill state but no skill is loaded in this instance".into()),
-            Some(skill) => {
-                let s: SkillState = serde_json::from_slice(data).map_err(|e| format!("skill state: {e}"))?;
-                skill.set_state(&s)
+    fn restore_state(&mut self, v: &Values, data: &[u8], log: &Logger) -> Result<(), String> {
+        match decode::<Option<SkillState>>(data, "CartesianDmp state")? {
+            None => {
+                self.reset();
+                Ok(())
             }
+            Some(s) => self.model.load_and(&v.string[var::MODEL], |t, p| open(t, p, log), |l| l.skill.set_state(&s)),
         }
-    }
-
-    fn restored(&mut self, v: &Values, log: &Logger) -> Result<(), String> {
-        if self.skill.is_some() || !v.string[var::MODEL].as_bytes().is_empty() {
-            self.load(v, log)?;
-        }
-        Ok(())
     }
 }

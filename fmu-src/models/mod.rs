@@ -6,6 +6,7 @@ mod bimanual_dmp;
 mod bimanual_impedance;
 mod cartesian_dmp;
 mod pd_baseline;
+mod resource_model;
 mod symmetric_promp;
 
 use crate::logger::Logger;
@@ -48,15 +49,14 @@ pub trait Model: Send {
     }
     /// Back to the state right after instantiation (fmi2Reset).
     fn reset(&mut self);
-    /// Appends the internal state (everything not in `Values`) to `out`.
-    fn save(&self, out: &mut Vec<u8>);
-    /// Restores what `save` wrote; rejects malformed data without changing anything.
-    fn load(&mut self, data: &[u8]) -> Result<(), String>;
-    /// After fmi2SetFMUstate replaced the values: rebuild what was derived from parameters
-    /// (e.g. a nominal model named by a String parameter).
-    fn restored(&mut self, _values: &Values, _log: &Logger) -> Result<(), String> {
-        Ok(())
-    }
+    /// fmi2GetFMUstate: appends the internal state (everything not in `Values`) to `out`, with
+    /// [`crate::fmu_state::encode`] (the one encoding of every adapter).
+    fn save_state(&self, out: &mut Vec<u8>);
+    /// fmi2SetFMUstate: `values` are the restored values and `data` what `save_state` wrote, in this
+    /// instance or another one of the same model. The instance may have been only instantiated:
+    /// load or rebuild what the values name (resource files, a nominal model) before applying the
+    /// state. Refuses malformed data without changing anything.
+    fn restore_state(&mut self, values: &Values, data: &[u8], log: &Logger) -> Result<(), String>;
 }
 
 pub struct Factory {

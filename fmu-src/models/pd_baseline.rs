@@ -2,6 +2,7 @@
 //! torque saturation (`controllers::pd`, `controllers::robot`).
 
 use super::{Instantiation, Model};
+use crate::fmu_state::{decode, encode};
 use crate::logger::{Category, Logger};
 use crate::model_info::tables::pd_baseline as var;
 use crate::types::*;
@@ -74,10 +75,6 @@ impl Model for PdBaseline {
         self.load_nominal(v)
     }
 
-    fn restored(&mut self, v: &Values, _: &Logger) -> Result<(), String> {
-        self.load_nominal(v)
-    }
-
     fn evaluate(&mut self, v: &mut Values, log: &Logger) -> fmi2Status {
         let q = v.reals(&var::Q);
         let mut feed_forward = v.reals(&var::TAU_FF);
@@ -130,17 +127,15 @@ impl Model for PdBaseline {
         self.saturation = Saturation::default();
     }
 
-    fn save(&self, out: &mut Vec<u8>) {
-        out.extend(self.saturation.active.iter().map(|&a| a as u8));
+    /// The saturation episode flags.
+    fn save_state(&self, out: &mut Vec<u8>) {
+        encode(&self.saturation.active, out);
     }
 
-    fn load(&mut self, data: &[u8]) -> Result<(), String> {
-        if data.len() != N || data.iter().any(|&b| b > 1) {
-            return Err(format!("PdBaseline state must be {N} saturation flags (0/1), got {} bytes", data.len()));
-        }
-        for i in 0..N {
-            self.saturation.active[i] = data[i] == 1;
-        }
+    fn restore_state(&mut self, v: &Values, data: &[u8], _: &Logger) -> Result<(), String> {
+        let active: [bool; N] = decode(data, "PdBaseline state")?;
+        self.load_nominal(v)?;
+        self.saturation.active = active;
         Ok(())
     }
 }

@@ -10,7 +10,9 @@
 //! r ≤ 0 and arm 1 outside (0, 2R) of a curved surface's centre are refused with fmi2Error.
 //! Everything is sized at initialization; fmi2DoStep does not allocate on success.
 
+use super::resource_model::ResourceModel;
 use super::{Instantiation, Model};
+use crate::fmu_state::{decode, encode};
 use crate::log;
 use crate::logger::{Category, Logger};
 use crate::model_info::tables::symmetric_pro_mp as var;
@@ -19,7 +21,7 @@ use crate::values::Values;
 use controllers::promp::files::{SymmetricProMpFile, CHECK_POINTS};
 use controllers::promp::{EigenSampler, Motion, Rng, Surface, WeightMotion};
 use nalgebra::Vector3;
-use std::path::PathBuf;
+use std::path::Path;
 
 /// Outputs arm1.p, v, a, arm2.p, v, a (the slots of [`OUT`]).
 type Cache = [f64; 18];
@@ -30,9 +32,7 @@ const OUT: [[usize; 3]; 6] = [var::ARM1_P, var::ARM1_V, var::ARM1_A, var::ARM2_P
 const MIN_NORMAL: f64 = 1e-9;
 
 pub struct SymmetricProMp {
-    resource_dir: PathBuf,
-    file: Option<SymmetricProMpFile>,
-    loaded_from: Option<PathBuf>,
+    file: ResourceModel<SymmetricProMpFile>,
     /// Arm 1's weights (mean or sample) with the basis buffers; built at initialization.
     motion: Option<WeightMotion>,
     /// Phase s ∈ [0, 1].
@@ -41,45 +41,34 @@ pub struct SymmetricProMp {
 }
 
 pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
-    Ok(Box::new(SymmetricProMp {
-        resource_dir: inst.resource_dir.clone(),
-        file: None,
-        loaded_from: None,
-        motion: None,
-        s: 0.0,
-        cache: [0.0; 18],
-    }))
+    Ok(Box::new(SymmetricProMp { file: ResourceModel::new(inst), motion: None, s: 0.0, cache: [0.0; 18] }))
 }
 
 /// What the FMU state holds besides the values: (phase, arm 1's weights, the outputs).
-type Saved = (f64, Vec<f64>, Vec<f64>);
+type Saved = (f64, Vec<f64>, Cache);
+
+/// The symmetric ProMP of a model file (the resource loader's parse step).
+fn open(text: &str, path: &Path, log: &Logger) -> Result<SymmetricProMpFile, String> {
+    let file = SymmetricProMpFile::from_json(text, &format!("model = \"{}\"", path.display()))?;
+    log!(
+        log,
+        Category::Events,
+        "loaded symmetric ProMP {} ({} basis functions, duration {} s, surface {:?})",
+        path.display(),
+        file.promp.basis().n_basis,
+        file.duration,
+        file.surface
+    );
+    Ok(file)
+}
 
 impl SymmetricProMp {
     fn load(&mut self, v: &Values, log: &Logger) -> Result<(), String> {
-        let name = v.string[var::MODEL].to_str().map_err(|_| "model is not UTF-8".to_string())?;
-        let path = if name.is_empty() { self.resource_dir.join("model.json") } else { PathBuf::from(name) };
-        if self.loaded_from.as_ref() == Some(&path) && self.file.is_some() {
-            return Ok(());
-        }
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| format!("model = \"{}\": cannot read it ({e})", path.display()))?;
-        let file = SymmetricProMpFile::from_json(&text, &format!("model = \"{}\"", path.display()))?;
-        log!(
-            log,
-            Category::Events,
-            "loaded symmetric ProMP {} ({} basis functions, duration {} s, surface {:?})",
-            path.display(),
-            file.promp.basis().n_basis,
-            file.duration,
-            file.surface
-        );
-        self.file = Some(file);
-        self.loaded_from = Some(path);
-        Ok(())
+        self.file.load(&v.string[var::MODEL], |text, path| open(text, path, log))
     }
 
     fn file(&self) -> Result<&SymmetricProMpFile, String> {
-        self.file.as_ref().ok_or_else(|| "no symmetric ProMP model loaded".to_string())
+        self.file.get().ok_or_else(|| "no symmetric ProMP model loaded".to_string())
     }
 
     /// The surface in use for the step starting now (allocation-free unless it is refused). Inputs
@@ -229,40 +218,27 @@ impl Model for SymmetricProMp {
         self.cache = [0.0; 18];
     }
 
-    fn save(&self, out: &mut Vec<u8>) {
-        if let Some(m) = &self.motion {
-            let saved: Saved = (self.s, m.weights().to_vec(), self.cache.to_vec());
-            out.extend(serde_json::to_vec(&saved).expect("a SymmetricProMp state serialises"));
-        }
+    /// `None` before initialization.
+    fn save_state(&self, out: &mut Vec<u8>) {
+        let saved: Option<Saved> = self.motion.as_ref().map(|m| (self.s, m.weights().to_vec(), self.cache));
+        encode(&saved, out);
     }
 
-    fn load(&mut self, data: &[u8]) -> Result<(), String> {
-        if data.is_empty() {
+    fn restore_state(&mut self, v: &Values, data: &[u8], log: &Logger) -> Result<(), String> {
+        let Some((s, weights, cache)) = decode::<Option<Saved>>(data, "SymmetricProMp state")? else {
             // A state taken before initialization.
             self.reset();
             return Ok(());
+        };
+        if !(0.0..=1.0).contains(&s) || cache.iter().any(|x| !x.is_finite()) {
+            return Err(format!("SymmetricProMp state: phase {s} or outputs invalid"));
         }
-        let file = self
-            .file
-            .as_ref()
-            .ok_or("the FMU state holds a SymmetricProMp run but no model is loaded in this instance")?;
-        let (s, weights, cache): Saved =
-            serde_json::from_slice(data).map_err(|e| format!("SymmetricProMp state: {e}"))?;
-        if !(0.0..=1.0).contains(&s) || cache.len() != 18 || cache.iter().any(|x| !x.is_finite()) {
-            return Err(format!("SymmetricProMp state: phase {s} or outputs ({} values) invalid", cache.len()));
-        }
-        let motion =
-            WeightMotion::new(file.promp.basis(), weights).map_err(|e| format!("SymmetricProMp state: {e}"))?;
-        self.motion = Some(motion);
+        let motion = |file: &mut SymmetricProMpFile| {
+            WeightMotion::new(file.promp.basis(), weights).map_err(|e| format!("SymmetricProMp state: {e}"))
+        };
+        self.motion = Some(self.file.load_and(&v.string[var::MODEL], |t, p| open(t, p, log), motion)?);
         self.s = s;
-        self.cache.copy_from_slice(&cache);
-        Ok(())
-    }
-
-    fn restored(&mut self, v: &Values, log: &Logger) -> Result<(), String> {
-        if self.file.is_some() || !v.string[var::MODEL].as_bytes().is_empty() {
-            self.load(v, log)?;
-        }
+        self.cache = cache;
         Ok(())
     }
 }

@@ -122,6 +122,32 @@ impl ModelDescription {
     pub fn guid(&self) -> &str {
         self.root_attr("guid").unwrap_or("")
     }
+    /// Whether this is a skill FMU: one that streams a learned model file named by its String
+    /// parameter `model` (empty: its `resources/model.json`, which `skillfmu pack` replaces and
+    /// `cargo xtask fmus` fills with an example skill). The one rule both packers use.
+    pub fn takes_skill_model(&self) -> bool {
+        self.variables
+            .iter()
+            .any(|v| v.name == "model" && v.ty == VarType::String && v.causality == Causality::Parameter)
+    }
+}
+
+/// The workspace's modelDescription files, embedded at build time (`build.rs`).
+pub mod repository {
+    include!(concat!(env!("OUT_DIR"), "/repository.rs"));
+
+    /// The model identifiers of the skill FMUs ([`super::ModelDescription::takes_skill_model`]),
+    /// sorted.
+    pub fn skill_fmus() -> Result<Vec<String>, String> {
+        let mut ids = Vec::new();
+        for (file, text) in FILES {
+            let md = super::parse_str(text, file)?;
+            if md.takes_skill_model() {
+                ids.push(md.model_identifier().to_string());
+            }
+        }
+        Ok(ids)
+    }
 }
 
 /// Every problem found in one file, each naming the file, the variable and the rule.

@@ -147,3 +147,9 @@ fn file_must_be_named_after_model_identifier() {
     assert!(err.contains("must be named after its modelIdentifier ('PdBaseline')"), "{err}");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn the_skill_fmus_are_the_ones_with_a_model_parameter() {
+    let ids = model_description::repository::skill_fmus().unwrap();
+    assert_eq!(ids, ["BimanualDmp", "CartesianDmp", "SymmetricProMp"]);
+}

@@ -105,8 +105,21 @@ fn symmetric_demos(arm: usize) -> Vec<String> {
     (1..=8).map(|k| format!("examples/demos/symmetric_reach/arm{arm}_{k:02}.csv")).collect()
 }
 
-fn default_skill(id: &str, target: &Path) -> Result<Option<PathBuf>, String> {
-    let Some((_, steps)) = DEFAULT_SKILLS.iter().find(|(m, _)| *m == id) else { return Ok(None) };
+/// The example skill of a skill FMU (`ModelDescription::takes_skill_model`, the rule `skillfmu pack`
+/// uses too); `None` for the other FMUs. A recipe must exist for exactly the skill FMUs.
+fn default_skill(md: &model_description::ModelDescription, target: &Path) -> Result<Option<PathBuf>, String> {
+    let id = md.model_identifier();
+    let recipe = DEFAULT_SKILLS.iter().find(|(m, _)| *m == id);
+    let steps = match (md.takes_skill_model(), recipe) {
+        (false, None) => return Ok(None),
+        (true, Some((_, steps))) => steps,
+        (true, None) => {
+            return Err(format!("{id} takes a skill model (String parameter `model`) but xtask/src/pack.rs has no DEFAULT_SKILLS recipe for it"))
+        }
+        (false, Some(_)) => {
+            return Err(format!("xtask/src/pack.rs has a DEFAULT_SKILLS recipe for {id}, which has no String parameter `model`"))
+        }
+    };
     let out = target.join("skills").join(format!("{id}.json"));
     let dir = target.join("skills").join(id);
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
@@ -207,7 +220,7 @@ pub fn build_and_pack_all() -> Result<Vec<PathBuf>, String> {
     for (xml, md) in model_descriptions()? {
         let out = out_dir.join(format!("{}.fmu", md.model_identifier()));
         let extra: Vec<(PathBuf, String)> =
-            default_skill(md.model_identifier(), &target)?.map(|s| (s, "model.json".to_string())).into_iter().collect();
+            default_skill(&md, &target)?.map(|s| (s, "model.json".to_string())).into_iter().collect();
         pack(&xml, &md, &library, &out, &extra)?;
         eprintln!("xtask: wrote {}", out.display());
         written.push(out);
@@ -219,6 +232,16 @@ pub fn build_and_pack_all() -> Result<Vec<PathBuf>, String> {
 mod tests {
     use super::*;
     use std::io::Read;
+
+    #[test]
+    fn every_skill_fmu_has_a_default_skill_recipe_and_no_other_fmu_has_one() {
+        let mds = model_descriptions().unwrap();
+        for (_, md) in &mds {
+            let id = md.model_identifier();
+            assert_eq!(md.takes_skill_model(), DEFAULT_SKILLS.iter().any(|(m, _)| *m == id), "{id}");
+        }
+        assert!(DEFAULT_SKILLS.iter().all(|(m, _)| mds.iter().any(|(_, md)| md.model_identifier() == *m)));
+    }
 
     #[test]
     fn packing_is_reproducible_and_has_the_standard_layout() {
