@@ -227,3 +227,81 @@ fn fmu_state_calls_are_allowed_in_the_error_state() {
     }
     assert_ok(inst.free_fmu_state(&mut st), &inst, "free in Error");
 }
+
+/// FMI 2.0 lets fmi2SetFMUstate run on an instance that has only been instantiated: a skill FMU then
+/// loads the skill its restored `model` parameter names, and its outputs and their continuation are
+/// those of the instance the state came from, bit for bit.
+#[test]
+fn skill_fmus_restore_into_an_instance_that_was_only_instantiated() {
+    for id in ["CartesianDmp", "BimanualDmp", "SymmetricProMp"] {
+        let fmu = load(id);
+        let outputs: Vec<u32> = fmu
+            .md
+            .variables
+            .iter()
+            .filter(|v| v.causality == "output" && v.ty == importer::md::VarType::Real)
+            .map(|v| v.value_reference)
+            .collect();
+        let h = 0.01;
+        let trace = |inst: &Instance, k0: usize, n: usize| -> Vec<u64> {
+            let mut out = vec![0.0; outputs.len()];
+            let mut bits = Vec::new();
+            for k in k0..k0 + n {
+                assert_ok(inst.get_real(&outputs, &mut out), inst, &format!("{id}: outputs before step {k}"));
+                bits.extend(out.iter().map(|x| x.to_bits()));
+                assert_ok(inst.do_step(k as f64 * h, h), inst, &format!("{id}: step {k}"));
+            }
+            bits
+        };
+        let a = ready(&fmu, "source");
+        trace(&a, 0, 40);
+        let mut st: fmi2FMUstate = null_mut();
+        assert_ok(a.get_fmu_state(&mut st), &a, "get");
+        let bytes = a.serialize(st).unwrap();
+        let expect = trace(&a, 40, 30);
+
+        let b = instantiate(&fmu, "fresh");
+        let mut sb: fmi2FMUstate = null_mut();
+        assert_ok(b.deserialize_fmu_state(&bytes, &mut sb), &b, &format!("{id}: deserialize"));
+        assert_ok(b.set_fmu_state(sb), &b, &format!("{id}: fmi2SetFMUstate on an instantiated-only instance"));
+        assert_eq!(trace(&b, 40, 30), expect, "{id}: outputs after the restore differ from the source's");
+        for (i, s) in [(&a, &mut st), (&b, &mut sb)] {
+            assert_ok(i.free_fmu_state(s), i, "free");
+        }
+    }
+}
+
+#[test]
+fn a_freed_fmu_state_is_refused() {
+    let fmu = pd();
+    let (inst, _) = warm(&fmu, "freed");
+    let mut st: fmi2FMUstate = null_mut();
+    assert_ok(inst.get_fmu_state(&mut st), &inst, "get");
+    let stale = st;
+    assert_ok(inst.free_fmu_state(&mut st), &inst, "free");
+    assert_refused(inst.set_fmu_state(stale), &inst, "fmi2SetFMUstate of a freed state", &["already freed"]);
+    let mut again = stale;
+    assert_refused(inst.free_fmu_state(&mut again), &inst, "second fmi2FreeFMUstate", &["already freed"]);
+    let mut size = 0;
+    assert_refused(
+        inst.serialized_fmu_state_size(stale, &mut size),
+        &inst,
+        "size of a freed state",
+        &["already freed"],
+    );
+}
+
+/// A state written by an older format (version 1, checksum intact) is refused, saying why.
+#[test]
+fn a_state_of_an_older_format_version_is_refused() {
+    let mut b = good_bytes();
+    b[8..12].copy_from_slice(&1u32.to_le_bytes());
+    let n = b.len() - 8;
+    let sum = b[..n].iter().fold(0xcbf29ce484222325u64, |h, &x| (h ^ x as u64).wrapping_mul(0x100000001b3));
+    b[n..].copy_from_slice(&sum.to_le_bytes());
+    let fmu = pd();
+    let inst = ready(&fmu, "old");
+    let mut st: fmi2FMUstate = null_mut();
+    let s = inst.deserialize_fmu_state(&b, &mut st);
+    assert_refused(s, &inst, "format version 1", &["format version 1 is not supported"]);
+}

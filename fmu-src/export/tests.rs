@@ -11,6 +11,9 @@ use std::ffi::{c_char, CStr, CString};
 use std::sync::Mutex;
 
 static LOG: Mutex<Vec<(fmi2Status, String)>> = Mutex::new(Vec::new());
+/// Held by the tests that free instances: no other test of this module may allocate an instance at
+/// a freed address while a test checks that the address is refused.
+static SERIAL: Mutex<()> = Mutex::new(());
 
 // The logger is declared variadic; the runtime passes no varargs (the message is the format, with
 // every % doubled), so a non-variadic receiver of the fixed arguments is called correctly.
@@ -42,6 +45,7 @@ impl Model for Panics {
 
 #[test]
 fn a_panic_becomes_fmi2fatal_and_the_instance_refuses_everything_after() {
+    let _serial = SERIAL.lock().unwrap();
     let callback: fmi2CallbackLogger = unsafe { std::mem::transmute(record as *const ()) };
     let logger =
         Logger::new(callback, std::ptr::null_mut(), CString::new("p").unwrap(), true, pd_baseline::INFO.log_categories);
@@ -122,4 +126,46 @@ fn resource_uris_are_decoded() {
     assert!(resource_dir_from_uri("http://x/a").is_err());
     assert!(resource_dir_from_uri("file:///a%zz").is_err());
     assert!(resource_dir_from_uri("file://relative").is_err());
+}
+
+fn logged(needle: &str) -> bool {
+    LOG.lock().unwrap().iter().any(|(s, m)| *s == fmi2Error && m.contains(needle))
+}
+
+/// Freed instances and FMU states, double frees and foreign FMU states are refused by the registry
+/// of live objects, without the pointer being dereferenced.
+#[test]
+fn freed_and_foreign_pointers_are_refused() {
+    let _serial = SERIAL.lock().unwrap();
+    let callback: fmi2CallbackLogger = unsafe { std::mem::transmute(record as *const ()) };
+    let functions = fmi2CallbackFunctions {
+        logger: callback,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
+    let guid = CString::new(pd_baseline::INFO.guid).unwrap();
+    unsafe {
+        let c =
+            fmi2Instantiate(c"r".as_ptr(), fmi2CoSimulation, guid.as_ptr(), c"file:///tmp".as_ptr(), &functions, 0, 0);
+        assert!(!c.is_null());
+        let mut s: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut s), fmi2OK);
+        let stale = s;
+        assert_eq!(fmi2FreeFMUstate(c, &mut s), fmi2OK);
+        assert!(s.is_null());
+        assert_eq!(fmi2SetFMUstate(c, stale), fmi2Error, "a freed FMU state");
+        let mut again = stale;
+        assert_eq!(fmi2FreeFMUstate(c, &mut again), fmi2Error, "an FMU state freed twice");
+        let mut foreign = [0u64; 8];
+        assert_eq!(fmi2SetFMUstate(c, foreign.as_mut_ptr() as fmi2FMUstate), fmi2Error, "a foreign FMU state");
+        assert!(logged("FMUstate was not created by this FMU (or was already freed)"));
+        assert_eq!(fmi2Reset(c), fmi2OK, "the instance itself stays usable");
+        fmi2FreeInstance(c);
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Error, "use after free");
+        assert_eq!(fmi2DoStep(c, 0.0, 0.001, 1), fmi2Error, "use after free");
+        fmi2FreeInstance(c); // a double free: refused without touching the memory
+        assert_eq!(fmi2Terminate(c), fmi2Error);
+    }
 }
