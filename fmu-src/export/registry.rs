@@ -48,35 +48,29 @@ impl<const SIZE: usize> Registry<SIZE> {
         Err(format!("more than {SIZE} objects of this kind are alive at once; free some first"))
     }
 
-    pub fn contains(&self, addr: usize) -> bool {
+    /// The slot holding `addr`, if it is recorded.
+    fn find(&self, addr: usize) -> Option<usize> {
         if addr <= REMOVED {
-            return false;
+            return None;
         }
         for i in Self::probe(addr) {
             match self.slots[i].load(Ordering::Acquire) {
-                EMPTY => return false,
-                a if a == addr => return true,
+                EMPTY => return None,
+                a if a == addr => return Some(i),
                 _ => {}
             }
         }
-        false
+        None
+    }
+
+    pub fn contains(&self, addr: usize) -> bool {
+        self.find(addr).is_some()
     }
 
     /// Forgets `addr`; false if it was not recorded (already freed, or never handed out).
     pub fn remove(&self, addr: usize) -> bool {
-        if addr <= REMOVED {
-            return false;
-        }
-        for i in Self::probe(addr) {
-            match self.slots[i].load(Ordering::Acquire) {
-                EMPTY => return false,
-                a if a == addr => {
-                    return self.slots[i].compare_exchange(a, REMOVED, Ordering::AcqRel, Ordering::Acquire).is_ok()
-                }
-                _ => {}
-            }
-        }
-        false
+        self.find(addr)
+            .is_some_and(|i| self.slots[i].compare_exchange(addr, REMOVED, Ordering::AcqRel, Ordering::Acquire).is_ok())
     }
 }
 

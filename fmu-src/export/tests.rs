@@ -126,6 +126,7 @@ fn resource_uris_are_decoded() {
     assert!(resource_dir_from_uri("http://x/a").is_err());
     assert!(resource_dir_from_uri("file:///a%zz").is_err());
     assert!(resource_dir_from_uri("file://relative").is_err());
+    assert!(resource_dir_from_uri("file:relative").is_err());
 }
 
 fn logged(needle: &str) -> bool {

@@ -1,10 +1,39 @@
 //! fmi2Get*/fmi2Set* for Real, Integer, Boolean and String variables.
 
 use super::{call, slice, slice_mut};
+use crate::instance::Instance;
 use crate::model_info::VarType;
 use crate::state;
 use crate::types::*;
 use std::ffi::{CStr, CString};
+
+/// fmi2Get* of one type: refreshes the outputs, then copies the values named by `vr` into `value`.
+///
+/// # Safety
+/// As for [`call`]; `vr` and `value` are NULL or hold `nvr` elements (the contract of fmi2Get*).
+unsafe fn get<T>(
+    c: fmi2Component,
+    function: &'static str,
+    ty: VarType,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    read: impl Fn(&Instance, usize) -> T,
+) -> fmi2Status {
+    // SAFETY: no other call on this instance runs at the same time, and vr and value hold nvr
+    // elements (this function's contract), as `call`, `slice` and `slice_mut` require.
+    unsafe {
+        call(c, function, state::GET_VALUES, |inst| {
+            let vrs = slice(vr, nvr, "vr")?;
+            let out = slice_mut(value, nvr, "value")?;
+            let status = inst.refresh_outputs();
+            for (k, &r) in vrs.iter().enumerate() {
+                out[k] = read(inst, inst.slot(ty, r)?);
+            }
+            Ok(status)
+        })
+    }
+}
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetReal(
@@ -13,19 +42,8 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: no other call on this instance runs at the same time (the importer's contract).
-    unsafe {
-        call(c, "fmi2GetReal", state::GET_VALUES, |inst| {
-            // SAFETY: vr and value hold nvr elements (the contract of fmi2Get*).
-            let vrs = slice(vr, nvr, "vr")?;
-            let out = slice_mut(value, nvr, "value")?;
-            let status = inst.refresh_outputs();
-            for (k, &r) in vrs.iter().enumerate() {
-                out[k] = inst.values.real[inst.slot(VarType::Real, r)?];
-            }
-            Ok(status)
-        })
-    }
+    // SAFETY: fmi2GetReal's contract is `get`'s.
+    unsafe { get(c, "fmi2GetReal", VarType::Real, vr, nvr, value, |inst, s| inst.values.real[s]) }
 }
 
 #[no_mangle]
@@ -35,19 +53,8 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    // SAFETY: no other call on this instance runs at the same time (the importer's contract).
-    unsafe {
-        call(c, "fmi2GetInteger", state::GET_VALUES, |inst| {
-            // SAFETY: vr and value hold nvr elements (the contract of fmi2Get*).
-            let vrs = slice(vr, nvr, "vr")?;
-            let out = slice_mut(value, nvr, "value")?;
-            let status = inst.refresh_outputs();
-            for (k, &r) in vrs.iter().enumerate() {
-                out[k] = inst.values.integer[inst.slot(VarType::Integer, r)?];
-            }
-            Ok(status)
-        })
-    }
+    // SAFETY: fmi2GetInteger's contract is `get`'s.
+    unsafe { get(c, "fmi2GetInteger", VarType::Integer, vr, nvr, value, |inst, s| inst.values.integer[s]) }
 }
 
 #[no_mangle]
@@ -57,18 +64,9 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    // SAFETY: no other call on this instance runs at the same time (the importer's contract).
+    // SAFETY: fmi2GetBoolean's contract is `get`'s.
     unsafe {
-        call(c, "fmi2GetBoolean", state::GET_VALUES, |inst| {
-            // SAFETY: vr and value hold nvr elements (the contract of fmi2Get*).
-            let vrs = slice(vr, nvr, "vr")?;
-            let out = slice_mut(value, nvr, "value")?;
-            let status = inst.refresh_outputs();
-            for (k, &r) in vrs.iter().enumerate() {
-                out[k] = inst.values.boolean[inst.slot(VarType::Boolean, r)?] as fmi2Boolean;
-            }
-            Ok(status)
-        })
+        get(c, "fmi2GetBoolean", VarType::Boolean, vr, nvr, value, |inst, s| inst.values.boolean[s] as fmi2Boolean)
     }
 }
 
@@ -80,19 +78,8 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    // SAFETY: no other call on this instance runs at the same time (the importer's contract).
-    unsafe {
-        call(c, "fmi2GetString", state::GET_VALUES, |inst| {
-            // SAFETY: vr and value hold nvr elements (the contract of fmi2Get*).
-            let vrs = slice(vr, nvr, "vr")?;
-            let out = slice_mut(value, nvr, "value")?;
-            let status = inst.refresh_outputs();
-            for (k, &r) in vrs.iter().enumerate() {
-                out[k] = inst.values.string[inst.slot(VarType::String, r)?].as_ptr();
-            }
-            Ok(status)
-        })
-    }
+    // SAFETY: fmi2GetString's contract is `get`'s.
+    unsafe { get(c, "fmi2GetString", VarType::String, vr, nvr, value, |inst, s| inst.values.string[s].as_ptr()) }
 }
 
 #[no_mangle]
