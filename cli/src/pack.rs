@@ -12,7 +12,6 @@ use std::path::PathBuf;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
 
-const SKILL_FMUS: &[&str] = &["CartesianDmp", "BimanualDmp", "SymmetricProMp"];
 
 /// Pack a learned model into a copy of a packaged FMU (its `resources/model.json`).
 ///
@@ -72,8 +71,9 @@ pub fn base(id: &str, given: Option<&str>) -> Result<PathBuf, String> {
 
 pub fn run(a: &PackArgs) -> Result<(), String> {
     let id = a.id.as_str();
-    if !SKILL_FMUS.contains(&id) {
-        return Err(format!("pack: {id} does not take a skill model; expected one of {}", SKILL_FMUS.join(", ")));
+    let skill_fmus = model_description::repository::skill_fmus()?; // the FMUs with a `model` parameter
+    if !skill_fmus.iter().any(|m| m == id) {
+        return Err(format!("pack: {id} does not take a skill model; expected one of {}", skill_fmus.join(", ")));
     }
     if id == "SymmetricProMp" {
         return crate::pack_symmetric::run(a);
