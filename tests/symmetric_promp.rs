@@ -7,8 +7,9 @@
 mod common;
 
 use common::*;
+use controllers::numerics::Rng;
 use controllers::promp::files::{SymmetricProMpFile, SYMMETRIC_FORMAT};
-use controllers::promp::{EigenSampler, Motion, Rng, Surface};
+use controllers::promp::{EigenSampler, Motion, Surface};
 use importer::ffi::*;
 use importer::{Fmu, Instance};
 use nalgebra::Vector3;

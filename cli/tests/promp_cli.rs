@@ -3,7 +3,8 @@
 //! the plane is recovered within 0.5° / 1 mm (stated tolerance; measured values are printed), with
 //! and without KL refinement; bad input files give errors that name file, line and column.
 
-use controllers::promp::{Rng, Surface, SurfaceFile, SymmetricProMpFile};
+use controllers::numerics::Rng;
+use controllers::promp::{Surface, SurfaceFile, SymmetricProMpFile};
 use nalgebra::Vector3;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};

@@ -8,6 +8,7 @@ pub mod admittance;
 pub mod bimanual_impedance;
 pub mod dmp;
 pub mod math;
+pub mod numerics;
 pub mod pd;
 pub mod promp;
 pub mod robot;

@@ -16,8 +16,9 @@ use crate::logger::{Category, Logger};
 use crate::model_info::tables::symmetric_pro_mp as var;
 use crate::types::*;
 use crate::values::Values;
+use controllers::numerics::Rng;
 use controllers::promp::files::{SymmetricProMpFile, CHECK_POINTS};
-use controllers::promp::{EigenSampler, Motion, Rng, Surface, WeightMotion};
+use controllers::promp::{EigenSampler, Motion, Surface, WeightMotion};
 use nalgebra::Vector3;
 use std::path::PathBuf;
 

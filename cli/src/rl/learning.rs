@@ -4,9 +4,10 @@
 use super::files::{InitInfo, Samples, State, UpdateInfo, SAMPLES_SCHEMA, STATE_SCHEMA};
 use super::rollout::Variant;
 use super::task::{self, TaskKind};
+use controllers::numerics::Rng;
 use controllers::promp::{
-    estimate_from_promps, reps_weights, surface_statistics, weighted_update, Basis, LearnOptions, ProMp, Reps, Rng,
-    Surface, SurfaceKind,
+    estimate_from_promps, reps_weights, surface_statistics, weighted_update, Basis, LearnOptions, ProMp, Reps, Surface,
+    SurfaceKind,
 };
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 

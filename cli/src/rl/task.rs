@@ -17,7 +17,8 @@
 //!   mirror image about y = 0 (H R H = R for H = diag(1, −1, 1)), so a reflected position trajectory
 //!   is a complete symmetric pose trajectory. Orientation is not learned (the ProMPs are 3-D, §H.1).
 
-use controllers::promp::{Rng, Surface};
+use controllers::numerics::Rng;
+use controllers::promp::Surface;
 use controllers::robot::{Frame, Rig};
 use nalgebra::{Matrix3, Vector3};
 

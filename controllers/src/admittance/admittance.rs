@@ -29,9 +29,14 @@
 //!   for a rotation about a fixed axis, O(‖r‖²) otherwise). q_e is renormalised every step (unit).
 //! * The reported ω_r (and ẏ_r) satisfy the admittance equation at the end of the step.
 
-use super::quat::{self, Q};
+use super::error::ConfigError;
 use super::state::{Reader, StateError, Writer};
+use crate::math::quaternion::Quat;
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
+
+/// The Taylor-series threshold of the orientation step's exponential (`Quat::exp_series_below`).
+const EXP_SERIES_BELOW: f64 = 1e-8;
 
 /// Parameters of [`Admittance`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -52,16 +57,16 @@ impl Default for AdmittanceParams {
 }
 
 impl AdmittanceParams {
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), ConfigError> {
         let ok = |x: f64| x.is_finite() && x >= 0.0;
         if !(self.zeta.is_finite() && self.zeta > 0.0) {
-            return Err("admittance: zeta must be positive and finite".into());
+            return Err(ConfigError::rule("admittance", "zeta must be positive and finite"));
         }
         if !self.min_damping.iter().all(|&b| b.is_finite() && b > 0.0) {
-            return Err("admittance: min_damping must be positive and finite".into());
+            return Err(ConfigError::rule("admittance", "min_damping must be positive and finite"));
         }
         if !self.virtual_mass.iter().all(|&m| ok(m)) {
-            return Err("admittance: virtual_mass must be >= 0 and finite".into());
+            return Err(ConfigError::rule("admittance", "virtual_mass must be >= 0 and finite"));
         }
         Ok(())
     }
@@ -73,7 +78,7 @@ pub struct CartesianTarget {
     pub p: [f64; 3],
     pub v: [f64; 3],
     /// Unit quaternion (w, x, y, z).
-    pub quat: Q,
+    pub quat: [f64; 4],
     /// Base-frame angular velocity.
     pub omega: [f64; 3],
 }
@@ -83,7 +88,7 @@ pub struct CartesianTarget {
 pub struct CommandPose {
     pub p: [f64; 3],
     pub v: [f64; 3],
-    pub quat: Q,
+    pub quat: [f64; 4],
     pub omega: [f64; 3],
 }
 
@@ -96,7 +101,7 @@ pub struct Admittance {
     /// δ̇ (state only with a virtual mass).
     dev_v: [f64; 3],
     /// q_e = z_r * z̄_d.
-    dev_q: Q,
+    dev_q: Quat,
     /// ω_r − ω_d (state only with a virtual inertia).
     dev_w: [f64; 3],
 }
@@ -117,9 +122,9 @@ fn axis_step(m: f64, b: f64, k: f64, f: f64, x: f64, v: f64, dt: f64) -> (f64, f
 }
 
 impl Admittance {
-    pub fn new(params: AdmittanceParams) -> Result<Self, String> {
+    pub fn new(params: AdmittanceParams) -> Result<Self, ConfigError> {
         params.check()?;
-        Ok(Admittance { params, dev_p: [0.0; 3], dev_v: [0.0; 3], dev_q: quat::IDENTITY, dev_w: [0.0; 3] })
+        Ok(Admittance { params, dev_p: [0.0; 3], dev_v: [0.0; 3], dev_q: Quat::IDENTITY, dev_w: [0.0; 3] })
     }
 
     pub fn params(&self) -> &AdmittanceParams {
@@ -130,13 +135,13 @@ impl Admittance {
     pub fn reset(&mut self) {
         self.dev_p = [0.0; 3];
         self.dev_v = [0.0; 3];
-        self.dev_q = quat::IDENTITY;
+        self.dev_q = Quat::IDENTITY;
         self.dev_w = [0.0; 3];
     }
 
     /// Current deviation (δ, rotation vector 2 log q_e).
     pub fn deviation(&self) -> ([f64; 3], [f64; 3]) {
-        let r = quat::log(&self.dev_q);
+        let r = self.dev_q.shortest().log();
         (self.dev_p, [2.0 * r[0], 2.0 * r[1], 2.0 * r[2]])
     }
 
@@ -159,9 +164,11 @@ impl Admittance {
             out.v[j] = d.v[j] + v;
         }
         // Orientation (module notes): per-axis step on r, then the geometric update on S³.
-        let h = quat::log(&self.dev_q);
+        let h = self.dev_q.shortest().log();
         let r = [2.0 * h[0], 2.0 * h[1], 2.0 * h[2]];
-        let rw = quat::rotate(&self.dev_q, &d.omega);
+        // R(q_e) ω_d in the product form q_e (0, ω_d) q̄_e: `Quat::rotate`'s cross-product form rounds
+        // differently, and AdmittanceFtc's outputs are pinned to this one.
+        let rw = (self.dev_q * Quat::from_parts(0.0, Vector3::from(d.omega)) * self.dev_q.conj()).vec();
         let mut half = [0.0; 3];
         for j in 0..3 {
             let b = self.damping(k, 3 + j);
@@ -169,8 +176,8 @@ impl Admittance {
             self.dev_w[j] = if m[3 + j] > 0.0 { w1 } else { 0.0 };
             half[j] = 0.5 * ((r1 - r[j]) + (d.omega[j] - rw[j]) * dt);
         }
-        self.dev_q = quat::normalize(&quat::mul(&quat::exp(&half), &self.dev_q));
-        let h = quat::log(&self.dev_q);
+        self.dev_q = (Quat::exp_series_below(&Vector3::from(half), EXP_SERIES_BELOW) * self.dev_q).normalized();
+        let h = self.dev_q.shortest().log();
         for j in 0..3 {
             // ω_r from the law at the end of the step (first order), or the mass state.
             let w = if m[3 + j] > 0.0 {
@@ -181,8 +188,8 @@ impl Admittance {
             out.omega[j] = d.omega[j] + w;
         }
         // With no deviation the desired quaternion is passed through untouched (exactness, §F.1).
-        if self.dev_q != quat::IDENTITY {
-            out.quat = quat::normalize(&quat::mul(&self.dev_q, &d.quat));
+        if self.dev_q != Quat::IDENTITY {
+            out.quat = (self.dev_q * Quat::from_array(d.quat)).normalized().to_array();
         }
         out
     }
@@ -192,7 +199,7 @@ impl Admittance {
     pub fn save(&self, w: &mut Writer) -> Result<(), StateError> {
         w.put(&self.dev_p)?;
         w.put(&self.dev_v)?;
-        w.put(&self.dev_q)?;
+        w.put(&self.dev_q.to_array())?;
         w.put(&self.dev_w)
     }
 
@@ -200,13 +207,14 @@ impl Admittance {
         let mut s = *self;
         r.get(&mut s.dev_p)?;
         r.get(&mut s.dev_v)?;
-        r.get(&mut s.dev_q)?;
+        let mut dev_q = [0.0; 4];
+        r.get(&mut dev_q)?;
         r.get(&mut s.dev_w)?;
-        let n = quat::norm(&s.dev_q);
+        let n = Quat::from_array(dev_q).norm();
         if !((n - 1.0).abs() < 1e-6) {
-            return Err(StateError::Invalid("admittance relative quaternion is not unit"));
+            return Err(StateError::Invalid { what: "admittance relative quaternion is not unit" });
         }
-        s.dev_q = quat::normalize(&s.dev_q);
+        s.dev_q = Quat::from_array(dev_q).normalized();
         *self = s;
         Ok(())
     }

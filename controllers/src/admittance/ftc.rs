@@ -44,6 +44,7 @@
 // Index loops over the joints keep the per-joint formulas readable next to equations.md.
 #![allow(clippy::needless_range_loop)]
 
+use super::error::ConfigError;
 use super::funnel::{barrier, spow, FunnelParams};
 use super::joint_command::JointRef;
 use super::rbf::{RbfNet, RbfParams};
@@ -114,29 +115,29 @@ impl Default for FtcParams {
 }
 
 impl FtcParams {
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), ConfigError> {
         self.funnel.check()?;
         self.rbf.check()?;
         let nonneg = |x: &f64| x.is_finite() && *x >= 0.0;
         if ![&self.k1, &self.k2, &self.h1, &self.h2, &self.beta].iter().all(|a| a.iter().all(nonneg)) {
-            return Err("ftc: k1, k2, h1, h2, beta must be >= 0 and finite".into());
+            return Err(ConfigError::rule("ftc", "k1, k2, h1, h2, beta must be >= 0 and finite"));
         }
         if !(self.gamma > 0.5 && self.gamma < 1.0) {
-            return Err("ftc: gamma must be in (0.5, 1) (§F.4)".into());
+            return Err(ConfigError::rule("ftc", "gamma must be in (0.5, 1) (§F.4)"));
         }
         if !(self.c.is_finite() && self.c > 0.0 && self.phi.is_finite() && self.phi > 0.0) {
-            return Err("ftc: c and phi must be > 0 and finite".into());
+            return Err(ConfigError::rule("ftc", "c and phi must be > 0 and finite"));
         }
         if !(self.alpha_dot_tau.is_finite() && self.alpha_dot_tau >= 0.0) {
-            return Err("ftc: alpha_dot_tau must be >= 0 and finite".into());
+            return Err(ConfigError::rule("ftc", "alpha_dot_tau must be >= 0 and finite"));
         }
         if let Some(t) = &self.torque_limit {
             if !t.iter().all(|&x| x.is_finite() && x > 0.0) {
-                return Err("ftc: torque limits must be > 0 and finite".into());
+                return Err(ConfigError::rule("ftc", "torque limits must be > 0 and finite"));
             }
         }
         if ![self.max_abs_q, self.max_abs_qd, self.max_wrench].iter().all(|&x| x.is_finite() && x > 0.0) {
-            return Err("ftc: input bounds must be > 0 and finite".into());
+            return Err(ConfigError::rule("ftc", "input bounds must be > 0 and finite"));
         }
         Ok(())
     }
@@ -226,10 +227,10 @@ pub(crate) fn check_bound(x: &[f64], bound: f64, what: &'static str) -> Result<(
 
 impl Ftc {
     /// `arm` is the controller's nominal model (M₀, C₀, G₀, J₀); `dt` the control period [s].
-    pub fn new(arm: &Arm<DOF>, params: FtcParams, dt: f64) -> Result<Self, String> {
+    pub fn new(arm: &Arm<DOF>, params: FtcParams, dt: f64) -> Result<Self, ConfigError> {
         params.check()?;
         if !(dt.is_finite() && dt > 0.0) {
-            return Err("ftc: dt must be > 0 and finite".into());
+            return Err(ConfigError::rule("ftc", "dt must be > 0 and finite"));
         }
         let tau_max = params.torque_limit.unwrap_or(std::array::from_fn(|i| arm.links[i].torque_limit));
         Ok(Ftc {

@@ -18,6 +18,7 @@
 //!
 //! Both conditions are reported per joint (flags and counters) so the FMU can log them.
 
+use super::error::ConfigError;
 use serde::{Deserialize, Serialize};
 
 /// `pow(v, p) = sign(v)|v|^p` (odd power, §F.4).
@@ -52,16 +53,16 @@ impl Default for FunnelParams {
 }
 
 impl FunnelParams {
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), ConfigError> {
         let pos = |x: f64| x.is_finite() && x > 0.0;
         if !(pos(self.k0) && pos(self.k_inf) && self.a.is_finite() && self.a >= 0.0) {
-            return Err("funnel: k0, k_inf must be > 0 and a >= 0, all finite".into());
+            return Err(ConfigError::rule("funnel", "k0, k_inf must be > 0 and a >= 0, all finite"));
         }
         if !self.mu1.iter().chain(&self.mu2).all(|&m| pos(m)) {
-            return Err("funnel: mu1, mu2 must be > 0 and finite".into());
+            return Err(ConfigError::rule("funnel", "mu1, mu2 must be > 0 and finite"));
         }
         if !(self.barrier_eps > 0.0 && self.barrier_eps < 1.0) {
-            return Err("funnel: barrier_eps must be in (0, 1)".into());
+            return Err(ConfigError::rule("funnel", "barrier_eps must be in (0, 1)"));
         }
         Ok(())
     }

@@ -23,9 +23,10 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::admittance::CommandPose;
-use super::quat;
+use super::error::ConfigError;
 use super::state::{Reader, StateError, Writer};
 use super::DOF;
+use crate::math::quaternion::Quat;
 use crate::robot::diff_ik::{DiffIk, DiffIkError, DiffIkSettings};
 use crate::robot::Arm;
 use nalgebra::Vector6;
@@ -83,12 +84,16 @@ pub struct JointCommand {
 
 impl JointCommand {
     /// `ik_settings.dt` is the controller period; `ik_settings.rest` the posture of the null-space task.
-    pub fn new(arm: &Arm<DOF>, ik_settings: DiffIkSettings<DOF>, params: JointCommandParams) -> Result<Self, String> {
+    pub fn new(
+        arm: &Arm<DOF>,
+        ik_settings: DiffIkSettings<DOF>,
+        params: JointCommandParams,
+    ) -> Result<Self, ConfigError> {
         if !params.clik_gain.iter().all(|&k| k.is_finite() && k >= 0.0 && k * ik_settings.dt <= 1.0) {
-            return Err("joint command: clik_gain must be in [0, 1/dt]".into());
+            return Err(ConfigError::rule("joint command", "clik_gain must be in [0, 1/dt]"));
         }
         if !(params.accel_filter_tau.is_finite() && params.accel_filter_tau >= 0.0) {
-            return Err("joint command: accel_filter_tau must be >= 0 and finite".into());
+            return Err(ConfigError::rule("joint command", "accel_filter_tau must be >= 0 and finite"));
         }
         Ok(JointCommand { ik: DiffIk::new(arm, ik_settings)?, params, state: JointCommandState::default() })
     }
@@ -119,8 +124,8 @@ impl JointCommand {
         }
         let q = st.q_next;
         let pose = self.ik.arm().tool_pose(&q);
-        let zq = quat::from_matrix(&pose.r);
-        let rot = quat::log(&quat::mul(&cmd.quat, &quat::conj(&zq)));
+        let zq = Quat::from_rotation_matrix(&pose.r);
+        let rot = (Quat::from_array(cmd.quat) * zq.conj()).shortest().log();
         let [kp, ko] = self.params.clik_gain;
         let mut twist = Vector6::zeros();
         for j in 0..3 {

@@ -19,15 +19,16 @@
 // admittance::admittance: the model file is named after the model, as the module is.
 #[allow(clippy::module_inception)]
 pub mod admittance;
+pub mod error;
 pub mod ftc;
 pub mod funnel;
 pub mod joint_command;
-mod quat;
 pub mod rbf;
 pub mod state;
 pub mod wrench_filter;
 
 pub use admittance::{Admittance, AdmittanceParams, CartesianTarget, CommandPose};
+pub use error::ConfigError;
 pub use ftc::{AlphaDot, Ftc, FtcCounters, FtcOutput, FtcParams};
 pub use funnel::FunnelParams;
 pub use joint_command::{IkMode, JointCommand, JointCommandParams, JointRef};
@@ -35,6 +36,7 @@ pub use rbf::{RbfNet, RbfParams};
 pub use state::StateError;
 pub use wrench_filter::WrenchFilter;
 
+use crate::math::quaternion::Quat;
 use crate::robot::diff_ik::{DiffIkError, DiffIkSettings};
 use crate::robot::Arm;
 use ftc::{check_bound, check_finite};
@@ -47,33 +49,25 @@ pub const DOF: usize = 7;
 /// Why a step was refused. In every case the controller's state is unchanged (except the
 /// `rejected_inputs` counter) and no torque is produced: the caller holds its previous output or
 /// uses [`Ftc::hold_torque`] / [`AdmittanceFtc::hold_torque`].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum StepError {
     /// An input holds NaN or ±Inf.
+    #[error("admittance/FTC: input `{what}` is not finite")]
     NonFinite { what: &'static str },
     /// An input is finite but outside its plausibility bound (ftc.rs notes).
+    #[error("admittance/FTC: input `{what}` is out of its plausible range")]
     OutOfRange { what: &'static str },
     /// The reference quaternion's norm is not within 1e-3 of 1.
+    #[error("admittance/FTC: reference quaternion is not unit")]
     BadQuaternion,
     /// The differential IK failed (not observed with validated inputs).
+    #[error("admittance/FTC: {0}")]
     Ik(DiffIkError),
     /// The law produced a non-finite number (not reachable with validated inputs).
+    #[error("admittance/FTC: the control law produced a non-finite value")]
     Numerical,
 }
-
-impl std::fmt::Display for StepError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            StepError::NonFinite { what } => write!(f, "admittance/FTC: input `{what}` is not finite"),
-            StepError::OutOfRange { what } => write!(f, "admittance/FTC: input `{what}` is out of its plausible range"),
-            StepError::BadQuaternion => write!(f, "admittance/FTC: reference quaternion is not unit"),
-            StepError::Ik(e) => write!(f, "admittance/FTC: {e}"),
-            StepError::Numerical => write!(f, "admittance/FTC: the control law produced a non-finite value"),
-        }
-    }
-}
-
-impl std::error::Error for StepError {}
 
 /// All parameters of [`AdmittanceFtc`] (serde: the FMU maps its tunable parameters onto these).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -143,7 +137,7 @@ pub struct AdmittanceFtcOutput {
 impl Default for AdmittanceFtcOutput {
     fn default() -> Self {
         AdmittanceFtcOutput {
-            pose: CommandPose { p: [0.0; 3], v: [0.0; 3], quat: quat::IDENTITY, omega: [0.0; 3] },
+            pose: CommandPose { p: [0.0; 3], v: [0.0; 3], quat: Quat::IDENTITY.to_array(), omega: [0.0; 3] },
             joint: JointRef::default(),
             ftc: FtcOutput::default(),
         }
@@ -169,7 +163,7 @@ const JOINT_LEN: usize = 3 * DOF;
 impl AdmittanceFtc {
     /// `arm` is the nominal model (M₀, C₀, G₀, kinematics for the IK); the IK uses
     /// `DiffIkSettings::new(dt, rest)` (its documented defaults).
-    pub fn new(arm: &Arm<DOF>, params: AdmittanceFtcParams) -> Result<Self, String> {
+    pub fn new(arm: &Arm<DOF>, params: AdmittanceFtcParams) -> Result<Self, ConfigError> {
         Self::with_ik_settings(arm, params, DiffIkSettings::new(params.dt, params.rest))
     }
 
@@ -177,12 +171,12 @@ impl AdmittanceFtc {
         arm: &Arm<DOF>,
         params: AdmittanceFtcParams,
         ik: DiffIkSettings<DOF>,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, ConfigError> {
         if ik.dt != params.dt {
-            return Err("admittance/FTC: the IK's dt must equal the controller's dt".into());
+            return Err(ConfigError::rule("admittance/FTC", "the IK's dt must equal the controller's dt"));
         }
         if !(params.max_stiffness.is_finite() && params.max_stiffness > 0.0) {
-            return Err("admittance/FTC: max_stiffness must be > 0 and finite".into());
+            return Err(ConfigError::rule("admittance/FTC", "max_stiffness must be > 0 and finite"));
         }
         Ok(AdmittanceFtc {
             params,
@@ -255,7 +249,7 @@ impl AdmittanceFtc {
         if !x.k_ref.iter().all(|&k| (0.0..=self.params.max_stiffness).contains(&k)) {
             return Err(StepError::OutOfRange { what: "K_ref" });
         }
-        if !((quat::norm(&x.quat_ref) - 1.0).abs() <= 1e-3) {
+        if !((Quat::from_array(x.quat_ref).norm() - 1.0).abs() <= 1e-3) {
             return Err(StepError::BadQuaternion);
         }
         check_bound(&x.q, self.params.ftc.max_abs_q, "q")?;
@@ -269,8 +263,9 @@ impl AdmittanceFtc {
             self.ftc.note_rejected();
             return Err(e);
         }
-        let n = quat::norm(&x.quat_ref);
-        let quat = if (n - 1.0).abs() > 1e-12 { quat::normalize(&x.quat_ref) } else { x.quat_ref };
+        let n = Quat::from_array(x.quat_ref).norm();
+        let quat =
+            if (n - 1.0).abs() > 1e-12 { Quat::from_array(x.quat_ref).normalized().to_array() } else { x.quat_ref };
         let target = CartesianTarget { p: x.p_ref, v: x.v_ref, quat, omega: x.omega_ref };
         let measured = [x.f_ext[0], x.f_ext[1], x.f_ext[2], x.m_ext[0], x.m_ext[1], x.m_ext[2]];
         let (filter0, adm0, jc0) = (self.wrench_filter, self.adm, *self.jc.state());
@@ -382,5 +377,7 @@ impl AdmittanceFtc {
     }
 }
 
+#[cfg(test)]
+mod closed_loop;
 #[cfg(test)]
 mod tests;

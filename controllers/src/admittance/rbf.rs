@@ -22,6 +22,7 @@
 // Index loops over the joints keep the per-joint formulas readable next to equations.md.
 #![allow(clippy::needless_range_loop)]
 
+use super::error::ConfigError;
 use super::state::{Reader, StateError, Writer};
 use super::DOF;
 use serde::{Deserialize, Serialize};
@@ -52,16 +53,16 @@ impl Default for RbfParams {
 }
 
 impl RbfParams {
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), ConfigError> {
         let pos = |x: f64| x.is_finite() && x > 0.0;
         if self.capacity == 0 || self.capacity > 4096 {
-            return Err("rbf: capacity must be in 1..=4096".into());
+            return Err(ConfigError::rule("rbf", "capacity must be in 1..=4096"));
         }
         if !(pos(self.width_q) && pos(self.width_qd) && pos(self.spacing)) {
-            return Err("rbf: widths and spacing must be > 0 and finite".into());
+            return Err(ConfigError::rule("rbf", "widths and spacing must be > 0 and finite"));
         }
         if !(self.gain.iter().all(|&g| g.is_finite() && g >= 0.0) && self.sigma.is_finite() && self.sigma >= 0.0) {
-            return Err("rbf: gain (Γ) and sigma must be >= 0 and finite".into());
+            return Err(ConfigError::rule("rbf", "gain (Γ) and sigma must be >= 0 and finite"));
         }
         Ok(())
     }
@@ -80,7 +81,7 @@ pub struct RbfNet {
 }
 
 impl RbfNet {
-    pub fn new(params: RbfParams) -> Result<Self, String> {
+    pub fn new(params: RbfParams) -> Result<Self, ConfigError> {
         params.check()?;
         let l = params.capacity;
         Ok(RbfNet {
@@ -200,7 +201,7 @@ impl RbfNet {
     pub fn load(&mut self, r: &mut Reader) -> Result<(), StateError> {
         let count = r.get_count()? as usize;
         if count > self.params.capacity {
-            return Err(StateError::Invalid("RBF node count exceeds capacity"));
+            return Err(StateError::Invalid { what: "RBF node count exceeds capacity" });
         }
         for j in 0..self.params.capacity {
             r.get(&mut self.centres[j])?;

@@ -3,31 +3,19 @@
 //! reads them back with validation. Booleans are 0.0/1.0, counters are exact integers in f64.
 
 /// Why a state could not be saved or loaded.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum StateError {
     /// The slice has the wrong length (`expected` = `state_len()`).
+    #[error("controller state: expected {expected} values, got {got}")]
     Length { expected: usize, got: usize },
     /// The header does not match this controller (format version or network capacity).
+    #[error("controller state: header does not match this controller (version or RBF capacity)")]
     Header,
-    /// A field is non-finite or out of its domain.
-    Invalid(&'static str),
+    /// A field is non-finite or out of its domain (`what` says which and why).
+    #[error("controller state: {what}")]
+    Invalid { what: &'static str },
 }
-
-impl std::fmt::Display for StateError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            StateError::Length { expected, got } => {
-                write!(f, "controller state: expected {expected} values, got {got}")
-            }
-            StateError::Header => {
-                write!(f, "controller state: header does not match this controller (version or RBF capacity)")
-            }
-            StateError::Invalid(w) => write!(f, "controller state: {w}"),
-        }
-    }
-}
-
-impl std::error::Error for StateError {}
 
 pub struct Writer<'a> {
     buf: &'a mut [f64],
@@ -81,7 +69,7 @@ impl<'a> Reader<'a> {
         if x.iter().all(|v| v.is_finite()) {
             Ok(())
         } else {
-            Err(StateError::Invalid("non-finite value"))
+            Err(StateError::Invalid { what: "non-finite value" })
         }
     }
     pub fn get1(&mut self) -> Result<f64, StateError> {
@@ -93,7 +81,7 @@ impl<'a> Reader<'a> {
         for v in b.iter_mut() {
             let x = self.get1()?;
             if x != 0.0 && x != 1.0 {
-                return Err(StateError::Invalid("flag is neither 0 nor 1"));
+                return Err(StateError::Invalid { what: "flag is neither 0 nor 1" });
             }
             *v = x == 1.0;
         }
@@ -103,7 +91,7 @@ impl<'a> Reader<'a> {
     pub fn get_count(&mut self) -> Result<u64, StateError> {
         let x = self.get1()?;
         if !(x >= 0.0 && x.fract() == 0.0 && x < 9.0e15) {
-            return Err(StateError::Invalid("counter is not a non-negative integer"));
+            return Err(StateError::Invalid { what: "counter is not a non-negative integer" });
         }
         Ok(x as u64)
     }

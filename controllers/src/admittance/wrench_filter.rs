@@ -18,6 +18,7 @@
 //! wrench through. The filter starts at the first sample it sees (no start-up
 //! transient from an assumed zero wrench while a bottle already hangs at the flange).
 
+use super::error::ConfigError;
 use super::state::{Reader, StateError, Writer};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,12 +34,12 @@ pub struct WrenchFilter {
 
 impl WrenchFilter {
     /// `tau` [s] ≥ 0 (0 = off), `dt` [s] > 0 the control period.
-    pub fn new(tau: f64, dt: f64) -> Result<Self, String> {
+    pub fn new(tau: f64, dt: f64) -> Result<Self, ConfigError> {
         if !(tau.is_finite() && tau >= 0.0) {
-            return Err(format!("wrench_filter_tau = {tau} refused: must be >= 0 and finite (0 = no filter)"));
+            return Err(ConfigError::WrenchFilterTau { tau });
         }
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(format!("wrench filter: dt = {dt} refused: must be > 0"));
+            return Err(ConfigError::WrenchFilterDt { dt });
         }
         let gain = if tau == 0.0 { 1.0 } else { -(-dt / tau).exp_m1() };
         Ok(WrenchFilter { gain, y1: [0.0; 6], y: [0.0; 6], started: false })
@@ -151,7 +152,7 @@ mod tests {
         assert_eq!(f.step(&[3.0; 6]), [3.0; 6]);
         for bad in [-1e-3, f64::NAN, f64::INFINITY] {
             let e = WrenchFilter::new(bad, 0.001).unwrap_err();
-            assert!(e.contains("wrench_filter_tau"), "{e}");
+            assert!(matches!(e, ConfigError::WrenchFilterTau { tau } if tau.to_bits() == bad.to_bits()), "{e}");
         }
     }
 }

@@ -4,6 +4,7 @@
 //! m_i for ξ = 1, §E.5 **[choice]**). The upper clip also keeps K bounded when Σ < 0 would come out of
 //! the profile fit.
 
+use super::error::BimanualError;
 use serde::{Deserialize, Serialize};
 
 /// Per-axis constants of the 12 task axes `[p_a; o_a; p_r; o_r]` for translations and rotations.
@@ -51,33 +52,31 @@ impl Default for AdaptationParams {
 }
 
 impl AdaptationParams {
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), BimanualError> {
         for (kind, k, kmin, m) in [
             ("translational", self.kappa.translation, self.k_min.translation, self.mass.translation),
             ("rotational", self.kappa.rotation, self.k_min.rotation, self.mass.rotation),
         ] {
             if !(kmin >= 0.0) || !kmin.is_finite() {
-                return Err(format!("stiffness adaptation: {kind} K_min = {kmin} must be finite and ≥ 0"));
+                return Err(BimanualError::KMin { kind, value: kmin });
             }
             if !(k > kmin) || !k.is_finite() {
-                return Err(format!(
-                    "stiffness adaptation: {kind} target stiffness κ = {k} must be finite and > K_min = {kmin}"
-                ));
+                return Err(BimanualError::Kappa { kind, kappa: k, k_min: kmin });
             }
             if !(m > 0.0) || !m.is_finite() {
-                return Err(format!("stiffness adaptation: {kind} apparent mass = {m} must be finite and > 0"));
+                return Err(BimanualError::AdaptationMass { kind, value: m });
             }
         }
         if !(self.xi > 0.0) || !self.xi.is_finite() {
-            return Err(format!("stiffness adaptation: damping ratio ξ = {} must be finite and > 0", self.xi));
+            return Err(BimanualError::DampingRatio { value: self.xi });
         }
         Ok(())
     }
 
     /// §E.5 `K_i = clip(κ_i − Σ_i, K_min,i, κ_i)`; a non-finite Σ_i is an error.
-    pub fn stiffness(&self, sigma: &[f64; 12]) -> Result<[f64; 12], String> {
+    pub fn stiffness(&self, sigma: &[f64; 12]) -> Result<[f64; 12], BimanualError> {
         if let Some(i) = sigma.iter().position(|s| !s.is_finite()) {
-            return Err(format!("stiffness adaptation: Σ[{i}] = {} is not finite", sigma[i]));
+            return Err(BimanualError::Sigma { index: i, value: sigma[i] });
         }
         let (kappa, kmin) = (self.kappa.expand(), self.k_min.expand());
         Ok(std::array::from_fn(|i| (kappa[i] - sigma[i]).clamp(kmin[i], kappa[i])))

@@ -3,6 +3,7 @@
 //! variables.
 
 use super::adaptation::AdaptationParams;
+use super::error::BimanualError;
 use super::impedance_law::{ImpedanceLaw, LawInput, LawOutput, LawParams, Nominal};
 use super::profile::StiffnessProfile;
 use super::stiffness_estimation::{EstimatorParams, StiffnessEstimator};
@@ -53,7 +54,7 @@ impl BimanualImpedanceParams {
             mass: self.adaptation.mass,
         }
     }
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), BimanualError> {
         self.adaptation.check()?;
         self.law().check()?;
         self.estimator.check()
@@ -98,7 +99,7 @@ pub struct BimanualImpedance {
 }
 
 impl BimanualImpedance {
-    pub fn new(rig: Rig, params: BimanualImpedanceParams) -> Result<Self, String> {
+    pub fn new(rig: Rig, params: BimanualImpedanceParams) -> Result<Self, BimanualError> {
         params.check()?;
         Ok(Self {
             law: ImpedanceLaw::new(rig, params.law(), params.tool_offset)?,
@@ -114,7 +115,7 @@ impl BimanualImpedance {
         &self.law
     }
     /// Loads (validated) or removes the §E.4 profile used by `adapt`.
-    pub fn set_profile(&mut self, profile: Option<StiffnessProfile>) -> Result<(), String> {
+    pub fn set_profile(&mut self, profile: Option<StiffnessProfile>) -> Result<(), BimanualError> {
         if let Some(p) = &profile {
             p.check()?;
         }
@@ -128,7 +129,7 @@ impl BimanualImpedance {
     pub fn estimator(&self) -> &StiffnessEstimator {
         &self.estimator
     }
-    pub fn set_estimator(&mut self, e: StiffnessEstimator) -> Result<(), String> {
+    pub fn set_estimator(&mut self, e: StiffnessEstimator) -> Result<(), BimanualError> {
         e.params().check()?;
         self.estimator = e;
         Ok(())
@@ -138,23 +139,23 @@ impl BimanualImpedance {
     }
 
     /// The K, D of this step: §E.5 from Σ(x) of the profile, or K = κ.
-    pub fn gains(&self, adapt: bool, phase: f64) -> Result<([f64; 12], [f64; 12]), String> {
+    pub fn gains(&self, adapt: bool, phase: f64) -> Result<([f64; 12], [f64; 12]), BimanualError> {
         let a = &self.params.adaptation;
         if !adapt {
             return Ok(a.nominal());
         }
         let Some(p) = &self.profile else {
-            return Err("bimanual impedance: stiffness adaptation is enabled but no stiffness profile is loaded".into());
+            return Err(BimanualError::NoProfile);
         };
         if !(phase > 0.0 && phase <= 1.0) {
-            return Err(format!("bimanual impedance: phase = {phase} is not in (0, 1]"));
+            return Err(BimanualError::Phase { phase });
         }
         let k = a.stiffness(&p.sigma_at(phase))?;
         Ok((k, a.damping(&k)))
     }
 
     /// One control step (allocation-free). The estimator is updated only when the law succeeded.
-    pub fn step(&mut self, u: &StepInput) -> Result<StepOutput, String> {
+    pub fn step(&mut self, u: &StepInput) -> Result<StepOutput, BimanualError> {
         let (k, d) = self.gains(u.adapt, u.phase)?;
         let law = self.law.compute(&LawInput {
             q: u.q,

@@ -27,6 +27,7 @@
 //!   Cholesky of H (for `H⁻¹J_eᵀ`), one of A (SPD for λ > 0, also at singular J), no inverse formed.
 
 use super::adaptation::AxisPair;
+use super::error::BimanualError;
 use super::jacobians::{PairGeometry, PairKinematics, Vec12, Vec14};
 use super::orientation_error::task_error;
 use super::wrenches::abs_rel_wrench;
@@ -81,13 +82,10 @@ impl Default for LawParams {
 }
 
 impl LawParams {
-    pub fn check(&self) -> Result<(), String> {
-        let pos = |name: &str, v: f64, strict: bool| -> Result<(), String> {
-            if !v.is_finite() || !(v > 0.0 || (!strict && v == 0.0)) {
-                return Err(format!(
-                    "bimanual impedance: {name} = {v} must be finite and {}",
-                    if strict { "> 0" } else { "≥ 0" }
-                ));
+    pub fn check(&self) -> Result<(), BimanualError> {
+        let pos = |name: &'static str, value: f64, strict: bool| -> Result<(), BimanualError> {
+            if !value.is_finite() || !(value > 0.0 || (!strict && value == 0.0)) {
+                return Err(BimanualError::Param { name, value, rule: if strict { "> 0" } else { "≥ 0" } });
             }
             Ok(())
         };
@@ -132,14 +130,14 @@ pub struct LawOutput {
     pub velocity: [f64; 12],
 }
 
-fn finite(name: &str, v: &[f64]) -> Result<(), String> {
+fn finite(name: &'static str, v: &[f64]) -> Result<(), BimanualError> {
     match v.iter().position(|x| !x.is_finite()) {
-        Some(i) => Err(format!("bimanual impedance: {name}[{i}] = {} is not finite", v[i])),
+        Some(index) => Err(BimanualError::NotFinite { name, index, value: v[index] }),
         None => Ok(()),
     }
 }
 
-fn check_input(u: &LawInput) -> Result<(), String> {
+fn check_input(u: &LawInput) -> Result<(), BimanualError> {
     finite("q", &u.q)?;
     finite("qd", &u.qd)?;
     finite("arm1 wrench", &u.wrench[0])?;
@@ -150,7 +148,7 @@ fn check_input(u: &LawInput) -> Result<(), String> {
     finite("nominal p_r", p.p_r.as_slice())?;
     for (name, q) in [("nominal q_a", p.q_a), ("nominal q_r", p.q_r)] {
         if !q.is_finite() || !((q.norm() - 1.0).abs() < 1e-6) {
-            return Err(format!("bimanual impedance: {name} = {:?} is not a unit quaternion", q.to_array()));
+            return Err(BimanualError::NotUnitQuaternion { name, value: q.to_array() });
         }
     }
     for (name, t) in [
@@ -166,7 +164,7 @@ fn check_input(u: &LawInput) -> Result<(), String> {
     for (name, v) in [("W_a", &u.w_a[..]), ("K", &u.k[..]), ("D", &u.d[..])] {
         finite(name, v)?;
         if let Some(i) = v.iter().position(|x| *x < 0.0) {
-            return Err(format!("bimanual impedance: {name}[{i}] = {} must be ≥ 0", v[i]));
+            return Err(BimanualError::Negative { name, index: i, value: v[i] });
         }
     }
     Ok(())
@@ -196,19 +194,16 @@ pub struct ImpedanceLaw {
 
 impl ImpedanceLaw {
     /// `offset`: arm 2's constant tool offset in §E.1 (`q₂ * o`, see `PairKinematics::new`).
-    pub fn new(rig: Rig, params: LawParams, offset: Quat) -> Result<Self, String> {
+    pub fn new(rig: Rig, params: LawParams, offset: Quat) -> Result<Self, BimanualError> {
         params.check()?;
         if !offset.is_finite() || !((offset.norm() - 1.0).abs() < 1e-6) {
-            return Err(format!("bimanual impedance: tool offset {:?} is not a unit quaternion", offset.to_array()));
+            return Err(BimanualError::ToolOffset { value: offset.to_array() });
         }
         let link = |i: usize| &rig.arms[i / 7].links[i % 7];
         let mid = std::array::from_fn(|i| 0.5 * (link(i).lower + link(i).upper));
         let half: [f64; 14] = std::array::from_fn(|i| 0.5 * (link(i).upper - link(i).lower));
         if let Some(i) = half.iter().position(|h| !(*h > 0.0) || !h.is_finite()) {
-            return Err(format!(
-                "bimanual impedance: joint {i} has the range half-width {} (need finite > 0)",
-                half[i]
-            ));
+            return Err(BimanualError::JointRange { joint: i, half_width: half[i] });
         }
         Ok(Self { rig, params, offset: offset.normalized(), mid, half })
     }
@@ -229,7 +224,7 @@ impl ImpedanceLaw {
 
     /// ρ and the task quantities (allocation-free; `Err` for non-finite or invalid inputs, or a
     /// non-finite result).
-    pub fn compute(&self, u: &LawInput) -> Result<LawOutput, String> {
+    pub fn compute(&self, u: &LawInput) -> Result<LawOutput, BimanualError> {
         check_input(u)?;
         let p = &self.params;
         let kin = PairKinematics::new(&self.rig, &u.q, &u.qd, &self.offset);
@@ -252,14 +247,10 @@ impl ImpedanceLaw {
         let b = wrow.component_mul(&(acc - kin.bias));
         let h_mat = self.rig.mass_matrix(&u.q);
         let h = Vec14::from(self.rig.rnea(&u.q, &u.qd, &[0.0; 14])); // C θ̇ + G
-        let chol_h = Cholesky::new(h_mat).ok_or_else(|| {
-            format!("bimanual impedance: the joint inertia at q = {:?} is not positive definite", u.q)
-        })?;
+        let chol_h = Cholesky::new(h_mat).ok_or(BimanualError::JointInertia { q: u.q })?;
         let x: SMatrix<f64, 14, 12> = chol_h.solve(&j_e.transpose()); // H⁻¹ J_eᵀ
         let a = j_e * x + SMatrix::<f64, 12, 12>::identity() * p.lambda; // §E.6 (seed eq. 32)
-        let chol_a = Cholesky::new(a).ok_or_else(|| {
-            format!("bimanual impedance: J_e H⁻¹ J_eᵀ + λI is not positive definite (λ = {})", p.lambda)
-        })?;
+        let chol_a = Cholesky::new(a).ok_or(BimanualError::TaskInertia { lambda: p.lambda })?;
         let qd = Vec14::from(u.qd);
         let xi = (self.joint_limit_velocity(&u.q) - qd) * p.k_n; // seed eq. 30
         let tau_task = j_e.transpose() * chol_a.solve(&(b - j_e * xi));
@@ -268,7 +259,7 @@ impl ImpedanceLaw {
         tau_f.fixed_rows_mut::<7>(7).copy_from(&-(kin.arm_jacobians[1].transpose() * w2));
         let tau = tau_task + h_mat * xi + h + tau_f;
         if let Some(i) = tau.iter().position(|t| !t.is_finite()) {
-            return Err(format!("bimanual impedance: torque {i} is not finite ({})", tau[i]));
+            return Err(BimanualError::Torque { joint: i, value: tau[i] });
         }
         Ok(LawOutput {
             tau: tau.into(),

@@ -17,6 +17,7 @@
 
 pub mod adaptation;
 pub mod controller;
+pub mod error;
 pub mod impedance_law;
 pub mod jacobians;
 pub mod orientation_error;
@@ -26,6 +27,7 @@ pub mod wrenches;
 
 pub use adaptation::{AdaptationParams, AxisPair};
 pub use controller::{BimanualImpedance, BimanualImpedanceParams, StepInput, StepOutput};
+pub use error::BimanualError;
 pub use impedance_law::{ImpedanceLaw, LawInput, LawOutput, LawParams, Nominal};
 pub use profile::{PhaseProfile, StiffnessProfile};
 pub use stiffness_estimation::{EstimatorParams, StiffnessEstimator};

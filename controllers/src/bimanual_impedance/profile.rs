@@ -6,6 +6,7 @@
 //! `min ‖Φw_d − y_d‖² + λ‖w_d‖²`, λ = `ridge` · trace(ΦᵀΦ)/N **[choice: the ridge pulls unvisited basis
 //! functions to 0 — no environment stiffness, no wrench — where the pass recorded nothing]**.
 
+use super::error::BimanualError;
 use crate::dmp::basis::RbfBasis;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -22,21 +23,17 @@ impl PhaseProfile {
     pub fn dims(&self) -> usize {
         self.weights.len()
     }
-    pub fn check(&self) -> Result<(), String> {
-        self.basis.check()?;
+    pub fn check(&self) -> Result<(), BimanualError> {
+        self.basis.check().map_err(|message| BimanualError::ProfileBasis { message })?;
         if self.weights.is_empty() {
-            return Err("phase profile: no dimensions".into());
+            return Err(BimanualError::ProfileEmpty);
         }
         for (d, w) in self.weights.iter().enumerate() {
             if w.len() != self.basis.len() {
-                return Err(format!(
-                    "phase profile: dimension {d} has {} weights for {} basis functions",
-                    w.len(),
-                    self.basis.len()
-                ));
+                return Err(BimanualError::ProfileWeightCount { dim: d, weights: w.len(), basis: self.basis.len() });
             }
             if let Some(j) = w.iter().position(|v| !v.is_finite()) {
-                return Err(format!("phase profile: weight [{d}][{j}] = {} is not finite", w[j]));
+                return Err(BimanualError::ProfileWeight { dim: d, index: j, value: w[j] });
             }
         }
         Ok(())
@@ -49,23 +46,19 @@ impl PhaseProfile {
         phase: &[f64],
         values: &[[f64; D]],
         ridge: f64,
-    ) -> Result<Self, String> {
-        basis.check()?;
+    ) -> Result<Self, BimanualError> {
+        basis.check().map_err(|message| BimanualError::ProfileBasis { message })?;
         if phase.len() != values.len() || phase.is_empty() {
-            return Err(format!(
-                "phase profile: {} phases and {} samples (need equal, ≥ 1)",
-                phase.len(),
-                values.len()
-            ));
+            return Err(BimanualError::ProfileSampleCount { phases: phase.len(), samples: values.len() });
         }
         if let Some(k) = phase.iter().position(|x| !(*x > 0.0 && *x <= 1.0)) {
-            return Err(format!("phase profile: phase[{k}] = {} is not in (0, 1]", phase[k]));
+            return Err(BimanualError::ProfilePhase { k, phase: phase[k] });
         }
         if let Some(k) = values.iter().position(|v| v.iter().any(|y| !y.is_finite())) {
-            return Err(format!("phase profile: sample {k} = {:?} is not finite", values[k]));
+            return Err(BimanualError::ProfileSample { k, sample: values[k].to_vec() });
         }
         if !(ridge > 0.0) || !ridge.is_finite() {
-            return Err(format!("phase profile: ridge = {ridge} must be finite and > 0"));
+            return Err(BimanualError::ProfileRidge { ridge });
         }
         let n = basis.len();
         let (mut ata, mut atb) = (DMatrix::<f64>::zeros(n, n), DMatrix::<f64>::zeros(n, D));
@@ -85,9 +78,7 @@ impl PhaseProfile {
         for i in 0..n {
             ata[(i, i)] += lambda;
         }
-        let chol = ata.cholesky().ok_or_else(|| {
-            format!("phase profile: the regularised normal equations are not positive definite (ridge = {ridge})")
-        })?;
+        let chol = ata.cholesky().ok_or(BimanualError::ProfileNormalEquations { ridge })?;
         let w = chol.solve(&atb);
         let weights = (0..D).map(|d| DVector::from(w.column(d)).iter().copied().collect()).collect();
         let p = Self { basis, weights };
@@ -118,20 +109,25 @@ pub struct StiffnessProfile {
 }
 
 impl StiffnessProfile {
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), BimanualError> {
         for (name, p) in [("sigma", Some(&self.sigma)), ("wrench", self.wrench.as_ref())] {
             let Some(p) = p else { continue };
-            p.check().map_err(|e| format!("stiffness profile {name}: {e}"))?;
+            p.check().map_err(|e| BimanualError::InProfile { name, source: Box::new(e) })?;
             if p.dims() != 12 {
-                return Err(format!("stiffness profile {name}: {} dimensions, the 12 task axes are needed", p.dims()));
+                return Err(BimanualError::ProfileDims { name, dims: p.dims() });
             }
         }
         Ok(())
     }
     /// Parses and validates (`origin` names the text in errors).
-    pub fn from_json(text: &str, origin: &str) -> Result<Self, String> {
-        let p: Self = serde_json::from_str(text).map_err(|e| format!("{origin}:{}:{}: {e}", e.line(), e.column()))?;
-        p.check().map_err(|e| format!("{origin}: {e}"))?;
+    pub fn from_json(text: &str, origin: &str) -> Result<Self, BimanualError> {
+        let p: Self = serde_json::from_str(text).map_err(|e| BimanualError::Json {
+            origin: origin.to_string(),
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })?;
+        p.check().map_err(|e| BimanualError::InFile { origin: origin.to_string(), source: Box::new(e) })?;
         Ok(p)
     }
     pub fn to_json(&self) -> String {

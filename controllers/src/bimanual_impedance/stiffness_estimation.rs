@@ -25,6 +25,7 @@
 //! Rotational axes use the displacement `2 log(q_a q̄_a,latch)` and `R_hᵀ 2 log(q_r q̄_r,latch)`
 //! (the negative §E.6 errors: the frames of ω_a, ω_r and of the §E.3 moments M_a, M_r).
 
+use super::error::BimanualError;
 use super::jacobians::{PairGeometry, Vec12};
 use super::orientation_error::task_error;
 use crate::dmp::bimanual::AbsRel;
@@ -64,21 +65,15 @@ impl Default for EstimatorParams {
 }
 
 impl EstimatorParams {
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), BimanualError> {
         if !(self.forgetting > 0.0 && self.forgetting <= 1.0) {
-            return Err(format!("stiffness estimation: forgetting factor α_s = {} must be in (0, 1]", self.forgetting));
+            return Err(BimanualError::Forgetting { value: self.forgetting });
         }
         if !(self.contact_force > 0.0) || !self.contact_force.is_finite() {
-            return Err(format!(
-                "stiffness estimation: contact force threshold = {} N must be finite and > 0",
-                self.contact_force
-            ));
+            return Err(BimanualError::ContactForce { value: self.contact_force });
         }
         if !(self.release_force >= 0.0 && self.release_force < self.contact_force) {
-            return Err(format!(
-                "stiffness estimation: release force = {} N must be ≥ 0 and below the contact threshold {} N",
-                self.release_force, self.contact_force
-            ));
+            return Err(BimanualError::ReleaseForce { release: self.release_force, contact: self.contact_force });
         }
         for (name, v) in [
             ("ridge_translation", self.ridge_translation),
@@ -86,7 +81,7 @@ impl EstimatorParams {
             ("offset_prior", self.offset_prior),
         ] {
             if !(v > 0.0) || !v.is_finite() {
-                return Err(format!("stiffness estimation: {name} = {v} must be finite and > 0"));
+                return Err(BimanualError::EstimatorParam { name, value: v });
             }
         }
         Ok(())
@@ -138,7 +133,7 @@ pub struct StiffnessEstimator {
 }
 
 impl StiffnessEstimator {
-    pub fn new(params: EstimatorParams) -> Result<Self, String> {
+    pub fn new(params: EstimatorParams) -> Result<Self, BimanualError> {
         params.check()?;
         Ok(Self {
             params,
@@ -155,7 +150,7 @@ impl StiffnessEstimator {
     }
     /// The same estimate and contact state under new parameters (a tunable-parameter change): the
     /// discounted sums stay valid, the new forgetting factor and thresholds apply from the next sample.
-    pub fn with_params(&self, params: EstimatorParams) -> Result<Self, String> {
+    pub fn with_params(&self, params: EstimatorParams) -> Result<Self, BimanualError> {
         params.check()?;
         Ok(Self { params, ..*self })
     }

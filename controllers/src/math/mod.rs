@@ -5,21 +5,37 @@ pub mod quaternion;
 
 pub use quaternion::Quat;
 
+/// Why a sampled demonstration was refused.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MathError {
+    #[error("demonstration: {len} samples, at least {min_len} are needed")]
+    TooFewSamples { len: usize, min_len: usize },
+    #[error("demonstration: t[{k}] = {value} is not finite")]
+    TimeNotFinite { k: usize, value: f64 },
+    #[error("demonstration: time is not strictly increasing at sample {k} (t = {t} after {previous})")]
+    TimeNotIncreasing { k: usize, t: f64, previous: f64 },
+    #[error("orientation demonstration: {quaternions} quaternions for {times} times")]
+    QuaternionCount { quaternions: usize, times: usize },
+}
+
+/// The FMU and CLI boundary (and the not yet typed DMP callers) take the message.
+impl From<MathError> for String {
+    fn from(e: MathError) -> String {
+        e.to_string()
+    }
+}
+
 /// Checks that `t` has at least `min_len` samples, all finite and strictly increasing.
-pub fn check_times(t: &[f64], min_len: usize) -> Result<(), String> {
+pub fn check_times(t: &[f64], min_len: usize) -> Result<(), MathError> {
     if t.len() < min_len {
-        return Err(format!("demonstration: {} samples, at least {min_len} are needed", t.len()));
+        return Err(MathError::TooFewSamples { len: t.len(), min_len });
     }
     if let Some(k) = t.iter().position(|v| !v.is_finite()) {
-        return Err(format!("demonstration: t[{k}] = {} is not finite", t[k]));
+        return Err(MathError::TimeNotFinite { k, value: t[k] });
     }
     if let Some(k) = t.windows(2).position(|w| !(w[1] > w[0])) {
-        return Err(format!(
-            "demonstration: time is not strictly increasing at sample {} (t = {} after {})",
-            k + 1,
-            t[k + 1],
-            t[k]
-        ));
+        return Err(MathError::TimeNotIncreasing { k: k + 1, t: t[k + 1], previous: t[k] });
     }
     Ok(())
 }
@@ -85,6 +101,6 @@ mod tests {
         for (k, d) in second_derivative(&t, &y).iter().enumerate() {
             assert!((d - (6.0 * t[k] - 2.0)).abs() < 1e-9, "k {k}: {d}");
         }
-        assert!(check_times(&[0.0, 1.0, 1.0], 2).unwrap_err().contains("sample 2"));
+        assert!(matches!(check_times(&[0.0, 1.0, 1.0], 2), Err(MathError::TimeNotIncreasing { k: 2, .. })));
     }
 }

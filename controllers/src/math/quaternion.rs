@@ -109,9 +109,16 @@ impl Quat {
 
     /// Half-angle exp: `(cos‖r‖, sin‖r‖ · r/‖r‖)`, with the Taylor series of sin‖r‖/‖r‖ for tiny ‖r‖.
     pub fn exp(r: &Vector3<f64>) -> Self {
+        Self::exp_series_below(r, SERIES_BELOW)
+    }
+
+    /// [`Quat::exp`] with the Taylor series used only below `series_below`. Any threshold in
+    /// [1e-8, 1e-4] is accurate to rounding; they differ in the last bit between the thresholds, so
+    /// each caller keeps the one its FMU outputs were recorded with (the admittance of §F.8: 1e-8).
+    pub fn exp_series_below(r: &Vector3<f64>, series_below: f64) -> Self {
         let n2 = r.norm_squared();
         let n = n2.sqrt();
-        let s = if n < SERIES_BELOW { 1.0 - n2 / 6.0 + n2 * n2 / 120.0 } else { n.sin() / n };
+        let s = if n < series_below { 1.0 - n2 / 6.0 + n2 * n2 / 120.0 } else { n.sin() / n };
         Self::from_parts(n.cos(), r * s)
     }
 
@@ -195,10 +202,10 @@ pub fn make_sign_continuous(q: &mut [Quat]) -> usize {
 /// the body-frame `2 log(q̄_k * q_{k+1})/Δt`); at the ends the one-sided second-order formula on the
 /// rotation vectors relative to the end sample (whose derivative there is exactly ω).
 /// The samples should be sign-continuous (the w < 0 flip makes it irrelevant for small steps).
-pub fn angular_velocities(t: &[f64], q: &[Quat]) -> Result<Vec<Vector3<f64>>, String> {
+pub fn angular_velocities(t: &[f64], q: &[Quat]) -> Result<Vec<Vector3<f64>>, super::MathError> {
     crate::math::check_times(t, 3)?;
     if q.len() != t.len() {
-        return Err(format!("orientation demonstration: {} quaternions for {} times", q.len(), t.len()));
+        return Err(super::MathError::QuaternionCount { quaternions: q.len(), times: t.len() });
     }
     let n = t.len();
     let mut w = vec![Vector3::zeros(); n];
@@ -256,19 +263,15 @@ pub fn transport(from: &Quat, to: &Quat, v: &Vector3<f64>) -> Vector3<f64> {
 mod tests {
     use super::*;
 
-    fn rng(seed: &mut u64) -> f64 {
-        *seed ^= *seed << 13;
-        *seed ^= *seed >> 7;
-        *seed ^= *seed << 17;
-        (*seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-    fn unit(seed: &mut u64) -> Vector3<f64> {
-        Vector3::new(rng(seed), rng(seed), rng(seed) + 1e-3).normalize()
+    use crate::numerics::Rng;
+
+    fn unit(rng: &mut Rng) -> Vector3<f64> {
+        Vector3::new(rng.symmetric(), rng.symmetric(), rng.symmetric() + 1e-3).normalize()
     }
 
     #[test]
     fn log_exp_are_inverse_from_1e_10_rad_to_pi() {
-        let mut s = 0x1234_5678_9abc_def1u64;
+        let mut s = Rng::new(0x1234_5678_9abc_def1);
         let mut worst = 0.0f64;
         let mut worst_q = 0.0f64;
         for k in 0..2000 {
@@ -302,11 +305,11 @@ mod tests {
 
     #[test]
     fn product_conjugate_and_rotation_matrix_agree() {
-        let mut s = 77u64;
+        let mut s = Rng::new(77);
         for _ in 0..200 {
-            let q = Quat::from_rotation_vector(&(unit(&mut s) * 3.0 * rng(&mut s)));
-            let p = Quat::from_rotation_vector(&(unit(&mut s) * 3.0 * rng(&mut s)));
-            let v = Vector3::new(rng(&mut s), rng(&mut s), rng(&mut s));
+            let q = Quat::from_rotation_vector(&(unit(&mut s) * 3.0 * s.symmetric()));
+            let p = Quat::from_rotation_vector(&(unit(&mut s) * 3.0 * s.symmetric()));
+            let v = Vector3::new(s.symmetric(), s.symmetric(), s.symmetric());
             let qv = q * Quat::from_parts(0.0, v) * q.conj();
             assert!((qv.vec() - q.rotation_matrix() * v).norm() < 1e-14);
             assert!((q.rotate(&v) - q.rotation_matrix() * v).norm() < 1e-14);
@@ -357,10 +360,10 @@ mod tests {
 
     #[test]
     fn dexp_matches_finite_differences_and_inverts() {
-        let mut s = 99u64;
+        let mut s = Rng::new(99);
         for _ in 0..100 {
-            let phi = unit(&mut s) * (3.0 * rng(&mut s).abs() + 1e-6);
-            let v = Vector3::new(rng(&mut s), rng(&mut s), rng(&mut s));
+            let phi = unit(&mut s) * (3.0 * s.symmetric().abs() + 1e-6);
+            let v = Vector3::new(s.symmetric(), s.symmetric(), s.symmetric());
             let h = 1e-6;
             let qp = Quat::from_rotation_vector(&(phi + v * h));
             let qm = Quat::from_rotation_vector(&(phi - v * h));
@@ -375,11 +378,11 @@ mod tests {
     #[test]
     fn transport_equals_the_r4_embedding_formula() {
         // equations.md §C.2: Γ(v) = v + ⟨û, v⟩((cos m − 1)û − sin m Σ), v₄ = (0, Ω) * Σ, back Ω = vec(v₄ * Λ̄).
-        let mut s = 5u64;
+        let mut s = Rng::new(5);
         for _ in 0..200 {
-            let sig = Quat::from_rotation_vector(&(unit(&mut s) * 3.0 * rng(&mut s)));
-            let lam = Quat::from_rotation_vector(&(unit(&mut s) * 2.0 * rng(&mut s))) * sig;
-            let om = Vector3::new(rng(&mut s), rng(&mut s), rng(&mut s));
+            let sig = Quat::from_rotation_vector(&(unit(&mut s) * 3.0 * s.symmetric()));
+            let lam = Quat::from_rotation_vector(&(unit(&mut s) * 2.0 * s.symmetric())) * sig;
+            let om = Vector3::new(s.symmetric(), s.symmetric(), s.symmetric());
             let r = (lam * sig.conj()).shortest().log();
             let lam_s = Quat::exp(&r) * sig; // = ±Λ on the shortest geodesic
             let u4 = Quat::from_parts(0.0, r) * sig;

@@ -7,7 +7,7 @@
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
-use super::linalg::cholesky;
+use crate::numerics::linalg::cholesky;
 
 /// M normalised Gaussians of width h (standard deviation, in normalised time).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -139,7 +139,7 @@ impl Basis {
         }
         let l = cholesky(gram.as_ref(), "ProMP basis: Gram matrix BᵀB + λI (too few distinct time samples?)")?;
         let mut x = b.transpose().to_owned();
-        super::linalg::solve_lower(l.as_ref(), &mut x);
+        crate::numerics::linalg::solve_lower(l.as_ref(), &mut x);
         faer::linalg::triangular_solve::solve_upper_triangular_in_place(l.transpose(), x.as_mut(), faer::Par::Seq);
         Ok(x)
     }

@@ -50,7 +50,7 @@ impl ProMp {
         ikp -= &k * phi.transpose();
         let sy = Mat::from_fn(3, 3, |i, j| sigma_y[(i, j)]);
         let joseph = &ikp * cov * ikp.transpose() + &k * &sy * k.transpose();
-        let joseph = super::linalg::symmetrised(joseph.as_ref());
+        let joseph = crate::numerics::linalg::symmetrised(joseph.as_ref());
         ProMp::from_parts(basis, mean, joseph.as_ref()).map_err(|e| format!("ProMP conditioning at s = {s}: {e}"))
     }
 }

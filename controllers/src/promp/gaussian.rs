@@ -1,13 +1,13 @@
 //! Multivariate Gaussians in weight space: SPD check, KL divergence (equations.md §H.3, thesis
 //! eq. 3.15) and sampling through an eigen-decomposition (§H.5: Cholesky fails on singular covariances).
 
-use super::linalg::{cholesky, solve_lower, sym_eigen};
-use super::rng::Rng;
+use crate::numerics::linalg::{cholesky, solve_lower, sym_eigen};
+use crate::numerics::Rng;
 use faer::{Mat, MatRef};
 
 /// Checks that `cov` is symmetric positive definite (square, finite, symmetric, Cholesky succeeds).
 pub fn check_spd(cov: MatRef<'_, f64>, what: &str) -> Result<(), String> {
-    cholesky(cov, what).map(|_| ())
+    cholesky(cov, what).map(|_| ()).map_err(String::from)
 }
 
 /// `KL(N₀ ‖ N₁) = ½ (tr(Σ₁⁻¹Σ₀) + (μ₁−μ₀)ᵀΣ₁⁻¹(μ₁−μ₀) − D + ln det Σ₁ − ln det Σ₀)` (§H.3, eq. 3.15).

@@ -12,8 +12,8 @@ use super::gaussian::EigenSampler;
 use super::model::ProMp;
 use super::promp_symmetry::Symmetriser;
 use super::reps::{reps_weights, weighted_update, RepsWeights};
-use super::rng::Rng;
 use super::symmetry::{Surface, SurfaceKind};
+use crate::numerics::Rng;
 use faer::{Mat, MatRef};
 
 /// Default decay of the regulariser `λ·decayⁱ` (§H.5).

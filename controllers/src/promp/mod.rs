@@ -4,19 +4,15 @@
 //! Dense weight-space algebra (3M × 3M) by faer, per-position 3×3 algebra by nalgebra.
 
 pub mod basis;
-mod brent;
 pub mod condition;
 pub mod files;
 pub mod gaussian;
 pub mod learning;
-mod linalg;
 pub mod model;
 pub mod motion;
-pub mod nelder_mead;
 pub mod promp_symmetry;
 pub mod refine;
 pub mod reps;
-pub mod rng;
 pub mod surface_estimation;
 pub mod symmetry;
 
@@ -31,7 +27,6 @@ pub use promp_symmetry::{
 };
 pub use refine::{kl_to_symmetric, refine_surface, RefineOptions, RefineReport};
 pub use reps::{reps_weights, weighted_update, RepsWeights};
-pub use rng::Rng;
 pub use surface_estimation::{
     estimate_cylinder, estimate_from_promps, estimate_plane, estimate_sphere, estimate_surface, surface_statistics,
     SurfaceStatistics,

@@ -3,8 +3,8 @@
 
 use super::basis::{normalised_times, Basis};
 use super::gaussian::{check_spd, EigenSampler};
-use super::linalg::{check_symmetric, sym_eigen, symmetrised};
-use super::rng::Rng;
+use crate::numerics::linalg::{check_symmetric, sym_eigen, symmetrised};
+use crate::numerics::Rng;
 use faer::{Mat, MatRef};
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};

@@ -12,9 +12,9 @@
 //! with an eigenvalue floor.
 
 use super::basis::{normalised_times, Basis};
-use super::linalg::{from_eigen, sym_eigen, symmetrised};
 use super::model::ProMp;
 use super::symmetry::Surface;
+use crate::numerics::linalg::{from_eigen, sym_eigen, symmetrised};
 use faer::Mat;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};

@@ -9,9 +9,9 @@
 
 use super::gaussian::kl_divergence;
 use super::model::ProMp;
-use super::nelder_mead::{nelder_mead, NmOptions};
 use super::promp_symmetry::{SymmetriseOptions, Symmetriser};
 use super::symmetry::Surface;
+use crate::numerics::nelder_mead::{nelder_mead, NmOptions};
 use nalgebra::Vector3;
 
 /// Optimiser coordinates → surface.

@@ -8,7 +8,7 @@
 //! `g'(η) = ε − KL_sample(η)`, so the minimiser is where the sample KL equals ε (if attainable).
 //! Weights `d_k = exp(r_k/η')` (max 1); the sample KL is `Σ p_k ln(K p_k)`, p = d/Σd.
 
-use super::brent::minimise_bounded;
+use crate::numerics::brent::minimise_bounded;
 use faer::Mat;
 
 /// Search interval of η' = η / (R_max − R_min). At η' = 1e8 the sample KL is ≤ 1e-16, at 1e-8 the
@@ -99,7 +99,7 @@ pub fn weighted_update(samples: &[Vec<f64>], weights: &[f64], reg: &[f64]) -> Re
     let mean: Vec<f64> =
         (0..n).map(|i| samples.iter().zip(weights).map(|(s, d)| d * s[i]).sum::<f64>() / total).collect();
     let dev = Mat::from_fn(n, samples.len(), |i, k| (weights[k] / total).sqrt() * (samples[k][i] - mean[i]));
-    let mut cov = super::linalg::symmetrised((&dev * dev.transpose()).as_ref());
+    let mut cov = crate::numerics::linalg::symmetrised((&dev * dev.transpose()).as_ref());
     for (i, l) in reg.iter().enumerate() {
         cov[(i, i)] += l;
     }

@@ -3,6 +3,7 @@
 //! Fixed sizes, no allocation after construction.
 
 use super::description::ArmDescription;
+use super::error::RobotError;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// A rigid transform as a rotation matrix and a translation (cheaper to compose than quaternions).
@@ -73,10 +74,10 @@ pub struct Arm<const N: usize> {
 pub const GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
 
 impl<const N: usize> Arm<N> {
-    pub fn from_description(d: &ArmDescription) -> Result<Self, String> {
+    pub fn from_description(d: &ArmDescription) -> Result<Self, RobotError> {
         d.check()?;
         if d.joints.len() != N {
-            return Err(format!("robot '{}' has {} joints, this model needs {N}", d.name, d.joints.len()));
+            return Err(RobotError::JointCount { robot: d.name.clone(), found: d.joints.len(), needed: N });
         }
         let links = std::array::from_fn(|i| {
             let j = &d.joints[i];
@@ -105,7 +106,7 @@ impl<const N: usize> Arm<N> {
         })
     }
 
-    pub fn from_json(text: &str, origin: &str) -> Result<Self, String> {
+    pub fn from_json(text: &str, origin: &str) -> Result<Self, RobotError> {
         Self::from_description(&ArmDescription::from_json(text, origin)?)
     }
 }

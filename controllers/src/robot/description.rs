@@ -1,6 +1,7 @@
 //! Robot description files (`robots/*.json`, schema `skillfmu-robot/1`, see robots/README.md):
 //! parsing and the physical-validity checks every description must pass before it is used.
 
+use super::error::{LinkRule, RobotError};
 use serde::Deserialize;
 
 #[derive(Clone, Debug, Deserialize)]
@@ -56,70 +57,61 @@ pub const SCHEMA: &str = "skillfmu-robot/1";
 
 impl ArmDescription {
     /// Parses and checks a description; `origin` names the file in messages.
-    pub fn from_json(text: &str, origin: &str) -> Result<Self, String> {
-        let d: ArmDescription =
-            serde_json::from_str(text).map_err(|e| format!("{origin}:{}:{}: {e}", e.line(), e.column()))?;
-        d.check().map_err(|e| format!("{origin}: {e}"))?;
+    pub fn from_json(text: &str, origin: &str) -> Result<Self, RobotError> {
+        let d: ArmDescription = serde_json::from_str(text).map_err(|e| RobotError::json(origin, &e))?;
+        d.check().map_err(|e| RobotError::in_file(origin, e))?;
         Ok(d)
     }
 
     /// The physical-validity rules: positive mass, inertia positive definite and satisfying the
     /// triangle inequality of its principal moments, ordered limits, positive torque limits.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), RobotError> {
         if self.schema != SCHEMA {
-            return Err(format!("schema \"{}\" is not {SCHEMA}", self.schema));
+            return Err(RobotError::Schema { found: self.schema.clone(), expected: SCHEMA });
         }
         if self.dh_convention != "standard" {
-            return Err(format!("dh_convention \"{}\" is not supported (only \"standard\")", self.dh_convention));
+            return Err(RobotError::DhConvention { found: self.dh_convention.clone() });
         }
         if self.flange.frame != self.joints.len() {
-            return Err(format!(
-                "flange.frame = {} must be the last DH frame ({})",
-                self.flange.frame,
-                self.joints.len()
-            ));
+            return Err(RobotError::FlangeFrame { frame: self.flange.frame, joints: self.joints.len() });
         }
         for j in &self.joints {
-            let who = format!("link '{}'", j.name);
+            let rule = |rule| Err(RobotError::Link { link: j.name.clone(), rule });
             let finite = [j.a, j.alpha, j.d, j.theta_offset, j.lower, j.upper, j.torque_limit, j.armature, j.link.mass]
                 .iter()
                 .chain(&j.link.com)
                 .chain(&j.link.inertia)
                 .all(|x| x.is_finite());
             if !finite {
-                return Err(format!("{who}: rule: every number must be finite"));
+                return rule(LinkRule::NotFinite);
             }
             if !(j.lower < j.upper) {
-                return Err(format!("{who}: rule: lower limit {} must be below upper limit {}", j.lower, j.upper));
+                return rule(LinkRule::Limits { lower: j.lower, upper: j.upper });
             }
             if !(j.torque_limit > 0.0) {
-                return Err(format!("{who}: rule: torque_limit {} must be > 0", j.torque_limit));
+                return rule(LinkRule::TorqueLimit { value: j.torque_limit });
             }
             if let Some(v) = j.velocity_limit {
                 if !(v > 0.0) {
-                    return Err(format!("{who}: rule: velocity_limit {v} must be > 0"));
+                    return rule(LinkRule::VelocityLimit { value: v });
                 }
             }
             if !(j.armature >= 0.0) {
-                return Err(format!("{who}: rule: armature {} must be >= 0", j.armature));
+                return rule(LinkRule::Armature { value: j.armature });
             }
             if !(j.link.mass > 0.0) {
-                return Err(format!("{who}: rule: mass {} must be > 0", j.link.mass));
+                return rule(LinkRule::Mass { value: j.link.mass });
             }
             let [ixx, iyy, izz, ixy, ixz, iyz] = j.link.inertia;
             let i = nalgebra::Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
             let e = i.symmetric_eigenvalues();
             let (e0, e1, e2) = (e[0], e[1], e[2]);
             if e.min() <= 0.0 {
-                return Err(format!(
-                    "{who}: rule: inertia must be positive definite (principal moments {e0}, {e1}, {e2})"
-                ));
+                return rule(LinkRule::InertiaNotPositive { e0, e1, e2 });
             }
             let tol = 1e-12 * e.max();
             if e0 + e1 < e2 - tol || e1 + e2 < e0 - tol || e0 + e2 < e1 - tol {
-                return Err(format!(
-                    "{who}: rule: principal moments {e0}, {e1}, {e2} break the triangle inequality (no rigid body has them)"
-                ));
+                return rule(LinkRule::InertiaTriangle { e0, e1, e2 });
             }
         }
         Ok(())

@@ -52,32 +52,30 @@
 use super::arm::Arm;
 use nalgebra::{Cholesky, SMatrix, SVector, SymmetricEigen, Vector6};
 
-/// Why a step produced no joint velocity.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Why the differential IK refused its settings or a step produced no joint velocity.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum DiffIkError {
     /// An input (`what`: "q", "twist") holds NaN or ±Inf.
+    #[error("differential IK: `{what}` is not finite")]
     NonFinite { what: &'static str },
     /// The QP Hessian is not positive definite (only with ε = λ_p = 0, or non-finite data).
+    #[error("differential IK: QP Hessian not positive definite")]
     NotPositiveDefinite,
     /// The active-set solver hit its iteration cap (not observed; finite termination is guaranteed
     /// for strictly convex box QPs up to round-off).
+    #[error("differential IK: active-set QP did not converge")]
     NotConverged,
     /// clarabel (reference path only) did not report `Solved`.
-    Clarabel(&'static str),
+    #[error("differential IK: clarabel returned {status}")]
+    Clarabel { status: &'static str },
+    /// A setting of [`DiffIkSettings`] is outside its domain (`rule` says which).
+    #[error("diff IK: {rule}")]
+    Settings { rule: &'static str },
+    /// Joint `joint` (1-based) cannot be served with these settings (`rule` says why).
+    #[error("diff IK: joint {joint} {rule}")]
+    Joint { joint: usize, rule: &'static str },
 }
-
-impl std::fmt::Display for DiffIkError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            DiffIkError::NonFinite { what } => write!(f, "differential IK: `{what}` is not finite"),
-            DiffIkError::NotPositiveDefinite => write!(f, "differential IK: QP Hessian not positive definite"),
-            DiffIkError::NotConverged => write!(f, "differential IK: active-set QP did not converge"),
-            DiffIkError::Clarabel(s) => write!(f, "differential IK: clarabel returned {s}"),
-        }
-    }
-}
-
-impl std::error::Error for DiffIkError {}
 
 /// Settings of [`DiffIk`]; `DiffIkSettings::new(dt, rest)` gives the documented defaults.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -169,11 +167,11 @@ fn check_finite(x: &[f64], what: &'static str) -> Result<(), DiffIkError> {
 
 impl<const N: usize> DiffIk<N> {
     /// Velocity limits come from the description where present, else `default_velocity_limit`.
-    pub fn new(arm: &Arm<N>, settings: DiffIkSettings<N>) -> Result<Self, String> {
+    pub fn new(arm: &Arm<N>, settings: DiffIkSettings<N>) -> Result<Self, DiffIkError> {
         let s = &settings;
         let pos = |x: f64| x > 0.0 && x.is_finite();
         if !pos(s.dt) || !pos(s.default_velocity_limit) {
-            return Err("diff IK: dt and default_velocity_limit must be positive and finite".into());
+            return Err(DiffIkError::Settings { rule: "dt and default_velocity_limit must be positive and finite" });
         }
         let nonneg = [
             s.position_margin,
@@ -186,23 +184,27 @@ impl<const N: usize> DiffIk<N> {
             s.dls_singular_threshold,
         ];
         if nonneg.iter().chain(&s.task_weights).any(|&x| !(x >= 0.0 && x.is_finite())) {
-            return Err("diff IK: weights, gains, dampings and the margin must be ≥ 0 and finite".into());
+            return Err(DiffIkError::Settings {
+                rule: "weights, gains, dampings and the margin must be ≥ 0 and finite",
+            });
         }
         if !(s.regularization > 0.0 || s.posture_weight > 0.0 && s.null_space_damping > 0.0) {
-            return Err("diff IK: need regularization > 0 (or a posture term) for a unique solution".into());
+            return Err(DiffIkError::Settings {
+                rule: "need regularization > 0 (or a posture term) for a unique solution",
+            });
         }
         if !(s.dls_damping_floor > 0.0) {
-            return Err("diff IK: dls_damping_floor must be > 0".into());
+            return Err(DiffIkError::Settings { rule: "dls_damping_floor must be > 0" });
         }
-        check_finite(&s.rest, "rest").map_err(|e| e.to_string())?;
+        check_finite(&s.rest, "rest")?;
         let mut v_max = [0.0; N];
         for (i, l) in arm.links.iter().enumerate() {
             if !(2.0 * s.position_margin < l.upper - l.lower) {
-                return Err(format!("diff IK: joint {} range is not wider than twice the margin", i + 1));
+                return Err(DiffIkError::Joint { joint: i + 1, rule: "range is not wider than twice the margin" });
             }
             v_max[i] = l.velocity_limit.unwrap_or(s.default_velocity_limit);
             if !pos(v_max[i]) {
-                return Err(format!("diff IK: joint {} velocity limit must be positive", i + 1));
+                return Err(DiffIkError::Joint { joint: i + 1, rule: "velocity limit must be positive" });
             }
         }
         Ok(DiffIk {
@@ -540,14 +542,14 @@ impl<const N: usize> ClarabelBoxQp<N> {
         );
         let cones = [SupportedConeT::NonnegativeConeT(2 * N)];
         let solver = DefaultSolver::new(&p, &q_vals, &a, &b_vals, &cones, Self::settings())
-            .map_err(|_| DiffIkError::Clarabel("a setup error"))?;
+            .map_err(|_| DiffIkError::Clarabel { status: "a setup error" })?;
         Ok(ClarabelBoxQp { solver, p_vals, q_vals, b_vals })
     }
 
     /// Overwrite H, g and the box in place (clarabel's data-update API).
     pub fn update(&mut self, qp: &BoxQp<N>) -> Result<(), DiffIkError> {
         self.fill(qp);
-        let err = |_| DiffIkError::Clarabel("a data-update error");
+        let err = |_| DiffIkError::Clarabel { status: "a data-update error" };
         self.solver.update_P(&self.p_vals).map_err(err)?;
         self.solver.update_q(&self.q_vals).map_err(err)?;
         self.solver.update_b(&self.b_vals).map_err(err)?;
@@ -560,7 +562,7 @@ impl<const N: usize> ClarabelBoxQp<N> {
         self.solver.solve();
         match self.solver.solution.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => {}
-            _ => return Err(DiffIkError::Clarabel("a status other than Solved")),
+            _ => return Err(DiffIkError::Clarabel { status: "a status other than Solved" }),
         }
         Ok(std::array::from_fn(|i| self.solver.solution.x[i]))
     }

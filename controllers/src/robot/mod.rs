@@ -4,6 +4,7 @@ mod arm;
 pub mod description;
 pub mod diff_ik;
 mod dynamics;
+pub mod error;
 mod kinematics;
 mod payload;
 pub mod rig;
@@ -11,6 +12,7 @@ pub mod wam_ik;
 
 pub use arm::{Arm, Frame, Link, GRAVITY};
 pub use description::ArmDescription;
+pub use error::{LinkRule, RobotError};
 pub use kinematics::Frames;
 pub use payload::Payload;
 pub use rig::Rig;

@@ -7,7 +7,7 @@
 //! payload (m_p, c_p, I_p) in DH frame N, `m = m_l + m_p`, `c = (m_l c_l + m_p c_p)/m`,
 //! `I = Σ_b I_b + m_b (‖d_b‖² 𝟙 − d_b d_bᵀ)` with `d_b = c_b − c`.
 
-use super::{Arm, Frame};
+use super::{Arm, Frame, RobotError};
 use nalgebra::{Matrix3, Vector3};
 
 /// A payload given in the tool (flange) frame.
@@ -25,19 +25,19 @@ pub struct Payload {
 impl Payload {
     pub const NONE: Payload = Payload { mass: 0.0, com: [0.0; 3], inertia: [0.0; 3] };
 
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), RobotError> {
         if !(self.mass >= 0.0 && self.mass.is_finite()) {
-            return Err(format!("payload mass = {} kg must be finite and ≥ 0", self.mass));
+            return Err(RobotError::PayloadMass { mass: self.mass });
         }
         if let Some(c) = self.com.iter().find(|c| !c.is_finite()) {
-            return Err(format!("payload centre of mass {:?}: {c} is not finite", self.com));
+            return Err(RobotError::PayloadCom { com: self.com, value: *c });
         }
         if let Some(i) = self.inertia.iter().find(|i| !(**i >= 0.0 && i.is_finite())) {
-            return Err(format!("payload inertia {:?}: {i} must be finite and ≥ 0", self.inertia));
+            return Err(RobotError::PayloadInertia { inertia: self.inertia, value: *i });
         }
         let [a, b, c] = self.inertia;
         if a > b + c + 1e-12 || b > a + c + 1e-12 || c > a + b + 1e-12 {
-            return Err(format!("payload inertia {:?} violates the triangle inequality of a rigid body", self.inertia));
+            return Err(RobotError::PayloadTriangle { inertia: self.inertia });
         }
         Ok(())
     }
@@ -45,7 +45,7 @@ impl Payload {
 
 impl<const N: usize> Arm<N> {
     /// This arm with `p` merged into link N (module doc). A zero mass returns the arm unchanged.
-    pub fn with_payload(&self, p: &Payload) -> Result<Arm<N>, String> {
+    pub fn with_payload(&self, p: &Payload) -> Result<Arm<N>, RobotError> {
         p.check()?;
         let mut arm = self.clone();
         if p.mass == 0.0 {
@@ -96,10 +96,9 @@ mod tests {
             let err = (loaded.mass_matrix(&q) - arm.mass_matrix(&q) - dm).abs().max();
             assert!(err < 1e-10, "M: {err}");
         }
-        assert!(arm.with_payload(&Payload { mass: -1.0, ..Payload::NONE }).unwrap_err().contains("mass = -1"));
-        assert!(arm
-            .with_payload(&Payload { mass: 1.0, com: [0.0; 3], inertia: [1.0, 0.1, 0.1] })
-            .unwrap_err()
-            .contains("triangle"));
+        let e = arm.with_payload(&Payload { mass: -1.0, ..Payload::NONE }).unwrap_err();
+        assert!(matches!(e, RobotError::PayloadMass { mass: -1.0 }), "{e}");
+        let e = arm.with_payload(&Payload { mass: 1.0, com: [0.0; 3], inertia: [1.0, 0.1, 0.1] }).unwrap_err();
+        assert!(matches!(e, RobotError::PayloadTriangle { inertia: [1.0, 0.1, 0.1] }), "{e}");
     }
 }

@@ -4,6 +4,7 @@
 
 use super::arm::{Arm, Frame};
 use super::description::Pose;
+use super::error::RobotError;
 use nalgebra::{SMatrix, SVector};
 use serde::Deserialize;
 
@@ -41,18 +42,23 @@ fn join(a: [f64; 7], b: [f64; 7]) -> [f64; 14] {
 
 impl Rig {
     /// Parses a rig; `robot(name)` returns the text of the named arm description.
-    pub fn from_json(text: &str, origin: &str, robot: impl Fn(&str) -> Result<String, String>) -> Result<Rig, String> {
-        let d: RigDescription =
-            serde_json::from_str(text).map_err(|e| format!("{origin}:{}:{}: {e}", e.line(), e.column()))?;
+    pub fn from_json(
+        text: &str,
+        origin: &str,
+        robot: impl Fn(&str) -> Result<String, String>,
+    ) -> Result<Rig, RobotError> {
+        let d: RigDescription = serde_json::from_str(text).map_err(|e| RobotError::json(origin, &e))?;
         if d.schema != RIG_SCHEMA {
-            return Err(format!("{origin}: schema \"{}\" is not {RIG_SCHEMA}", d.schema));
+            return Err(RobotError::in_file(origin, RobotError::Schema { found: d.schema, expected: RIG_SCHEMA }));
         }
         if d.arms.len() != 2 {
-            return Err(format!("{origin}: a rig has two arms, found {}", d.arms.len()));
+            return Err(RobotError::in_file(origin, RobotError::RigArmCount { found: d.arms.len() }));
         }
-        let load = |a: &RigArm| -> Result<Arm<7>, String> {
-            let mut arm =
-                Arm::from_json(&robot(&a.robot)?, &a.robot).map_err(|e| format!("{origin}: arm {}: {e}", a.prefix))?;
+        let load = |a: &RigArm| -> Result<Arm<7>, RobotError> {
+            let text = robot(&a.robot).map_err(|message| RobotError::RobotText { robot: a.robot.clone(), message })?;
+            let mut arm = Arm::from_json(&text, &a.robot).map_err(|e| {
+                RobotError::in_file(origin, RobotError::RigArm { prefix: a.prefix.clone(), source: Box::new(e) })
+            })?;
             arm.base = Frame::from_xyz_rpy(a.base.xyz, a.base.rpy);
             Ok(arm)
         };

@@ -3,6 +3,7 @@
 //! (MuJoCo and Pinocchio cross-checks live in tests/python.)
 
 use super::*;
+use crate::numerics::Rng;
 use nalgebra::{Matrix3, SVector, Vector3};
 
 const WAM: &str = include_str!("../../../robots/wam.json");
@@ -11,23 +12,20 @@ fn wam() -> Arm<7> {
     Arm::from_json(WAM, "robots/wam.json").unwrap()
 }
 
-/// A deterministic pseudo-random sequence in [−1, 1] (xorshift), so failures reproduce.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
+/// Random joint configurations and vectors from the seeded [`Rng`], so failures reproduce.
+trait Draw {
+    fn joints(&mut self, arm: &Arm<7>) -> [f64; 7];
+    fn vec(&mut self, scale: f64) -> [f64; 7];
+}
+impl Draw for Rng {
     fn joints(&mut self, arm: &Arm<7>) -> [f64; 7] {
         std::array::from_fn(|i| {
             let l = &arm.links[i];
-            0.5 * (l.lower + l.upper) + 0.5 * (l.upper - l.lower) * self.next()
+            0.5 * (l.lower + l.upper) + 0.5 * (l.upper - l.lower) * self.symmetric()
         })
     }
     fn vec(&mut self, scale: f64) -> [f64; 7] {
-        std::array::from_fn(|_| scale * self.next())
+        std::array::from_fn(|_| scale * self.symmetric())
     }
 }
 
@@ -43,7 +41,7 @@ fn add(q: &[f64; 7], dq: &[f64; 7], h: f64) -> [f64; 7] {
 #[test]
 fn jacobian_matches_finite_differences_of_the_tool_pose() {
     let arm = wam();
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     for _ in 0..50 {
         let q = rng.joints(&arm);
         let jac = arm.tool_jacobian(&q);
@@ -70,7 +68,7 @@ fn jacobian_matches_finite_differences_of_the_tool_pose() {
 #[test]
 fn jdot_qdot_matches_the_time_derivative_of_j_qdot() {
     let arm = wam();
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     for _ in 0..50 {
         let (q, qd) = (rng.joints(&arm), rng.vec(2.0));
         let h = 1e-6;
@@ -88,7 +86,7 @@ fn gravity_torque_is_the_gradient_of_potential_energy() {
         let f = arm.frames(q);
         (1..=7).map(|i| -arm.links[i - 1].mass * arm.gravity.dot(&f.frame(i).apply(&arm.links[i - 1].com))).sum::<f64>()
     };
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     for _ in 0..50 {
         let q = rng.joints(&arm);
         let g = arm.gravity_torque(&q);
@@ -105,7 +103,7 @@ fn gravity_torque_is_the_gradient_of_potential_energy() {
 #[test]
 fn rnea_equals_mass_matrix_times_acceleration_plus_bias() {
     let arm = wam();
-    let mut rng = Rng(5);
+    let mut rng = Rng::new(5);
     for _ in 0..100 {
         let (q, qd, qdd) = (rng.joints(&arm), rng.vec(2.0), rng.vec(5.0));
         let m = arm.mass_matrix(&q);
@@ -129,7 +127,7 @@ fn rnea_equals_mass_matrix_times_acceleration_plus_bias() {
 fn kinetic_energy_rate_matches_power() {
     // d/dt(½ q̇ᵀ M q̇) = q̇ᵀ (τ − G) along free motion: checks C against M independently.
     let arm = wam();
-    let mut rng = Rng(13);
+    let mut rng = Rng::new(13);
     for _ in 0..20 {
         let (q, qd, qdd) = (rng.joints(&arm), rng.vec(1.0), rng.vec(1.0));
         let ke = |q: &[f64; 7], qd: &[f64; 7]| {
@@ -146,34 +144,42 @@ fn kinetic_energy_rate_matches_power() {
 
 #[test]
 fn invalid_descriptions_are_rejected_naming_link_and_rule() {
+    // The rule broken by link `name` of the file bad.json.
+    let link_rule = |e: RobotError, name: &str| match e {
+        RobotError::InFile { origin, source } if origin == "bad.json" => match *source {
+            RobotError::Link { link, rule } if link == name => rule,
+            other => panic!("{other}"),
+        },
+        other => panic!("{other}"),
+    };
     let mut d: serde_json::Value = serde_json::from_str(WAM).unwrap();
     d["joints"][2]["link"]["inertia"] = serde_json::json!([0.01, 0.01, 0.05, 0.0, 0.0, 0.0]);
     let e = ArmDescription::from_json(&d.to_string(), "bad.json").unwrap_err();
-    assert!(e.contains("link 'j3'") && e.contains("triangle inequality"), "{e}");
+    assert!(matches!(link_rule(e, "j3"), LinkRule::InertiaTriangle { .. }));
 
     let mut d: serde_json::Value = serde_json::from_str(WAM).unwrap();
     d["joints"][0]["link"]["inertia"] = serde_json::json!([0.1, 0.1, 0.1, 0.2, 0.0, 0.0]);
     let e = ArmDescription::from_json(&d.to_string(), "bad.json").unwrap_err();
-    assert!(e.contains("link 'j1'") && e.contains("positive definite"), "{e}");
+    assert!(matches!(link_rule(e, "j1"), LinkRule::InertiaNotPositive { .. }));
 
     let mut d: serde_json::Value = serde_json::from_str(WAM).unwrap();
     d["joints"][3]["lower"] = serde_json::json!(3.5);
     let e = ArmDescription::from_json(&d.to_string(), "bad.json").unwrap_err();
-    assert!(e.contains("link 'j4'") && e.contains("lower limit"), "{e}");
+    assert!(matches!(link_rule(e, "j4"), LinkRule::Limits { lower: 3.5, .. }));
 
     let mut d: serde_json::Value = serde_json::from_str(WAM).unwrap();
     d["joints"][6]["link"]["mass"] = serde_json::json!(0.0);
     let e = ArmDescription::from_json(&d.to_string(), "bad.json").unwrap_err();
-    assert!(e.contains("link 'j7'") && e.contains("mass"), "{e}");
+    assert!(matches!(link_rule(e, "j7"), LinkRule::Mass { value: 0.0 }));
 
     let e = ArmDescription::from_json("{\"schema\": 3}", "bad.json").unwrap_err();
-    assert!(e.starts_with("bad.json:1:"), "{e}");
+    assert!(matches!(&e, RobotError::Json { origin, line: 1, .. } if origin == "bad.json"), "{e}");
 }
 
 #[test]
 fn the_lwr4_description_loads_and_is_consistent() {
     let arm: Arm<7> = Arm::from_json(include_str!("../../../robots/lwr4.json"), "robots/lwr4.json").unwrap();
-    let mut rng = Rng(17);
+    let mut rng = Rng::new(17);
     let q = rng.joints(&arm);
     let m = arm.mass_matrix(&q);
     assert!(m.cholesky().is_some());
@@ -194,7 +200,7 @@ mod ik {
     fn ten_thousand_random_reachable_poses_are_solved_exactly_and_nearest() {
         let arm = wam();
         let ik = WamIk::new(&arm).unwrap();
-        let mut rng = Rng(23);
+        let mut rng = Rng::new(23);
         let mut worst = 0.0f64;
         for n in 0..10_000 {
             let q_true = rng.joints(&arm);
@@ -223,7 +229,7 @@ mod ik {
     fn the_previous_configuration_itself_is_recovered() {
         let arm = wam();
         let ik = WamIk::new(&arm).unwrap();
-        let mut rng = Rng(29);
+        let mut rng = Rng::new(29);
         for _ in 0..200 {
             let q_true = rng.joints(&arm);
             let q = ik.solve(&arm.tool_pose(&q_true), &q_true).unwrap();
@@ -253,7 +259,7 @@ mod ik {
     #[test]
     fn a_non_wam_arm_is_refused() {
         let lwr: Arm<7> = Arm::from_json(include_str!("../../../robots/lwr4.json"), "lwr4").unwrap();
-        assert!(WamIk::new(&lwr).unwrap_err().contains("WAM's kinematic structure"));
+        assert!(matches!(WamIk::new(&lwr), Err(RobotError::NotWam { robot, .. }) if robot == lwr.name));
     }
 }
 
@@ -275,13 +281,13 @@ mod rigs {
             (include_str!("../../../robots/rig_lwr2.json"), "rig_lwr2"),
         ] {
             let rig = Rig::from_json(text, name, robot).unwrap();
-            let mut rng = Rng(31);
+            let mut rng = Rng::new(31);
             let q: [f64; 14] = std::array::from_fn(|i| {
                 let l = &rig.arms[i / 7].links[i % 7];
-                0.5 * (l.lower + l.upper) + 0.5 * (l.upper - l.lower) * rng.next()
+                0.5 * (l.lower + l.upper) + 0.5 * (l.upper - l.lower) * rng.symmetric()
             });
-            let qd: [f64; 14] = std::array::from_fn(|_| rng.next());
-            let qdd: [f64; 14] = std::array::from_fn(|_| rng.next());
+            let qd: [f64; 14] = std::array::from_fn(|_| rng.symmetric());
+            let qdd: [f64; 14] = std::array::from_fn(|_| rng.symmetric());
             let m = rig.mass_matrix(&q);
             assert!(
                 m.fixed_view::<7, 7>(0, 7).amax() == 0.0 && m.fixed_view::<7, 7>(7, 0).amax() == 0.0,

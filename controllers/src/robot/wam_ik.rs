@@ -18,6 +18,7 @@
 //! solution is verified by forward kinematics.
 
 use super::arm::{Arm, Frame};
+use super::error::RobotError;
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -89,7 +90,7 @@ fn rotation_angle(r: &Matrix3<f64>) -> f64 {
 }
 
 impl WamIk {
-    pub fn new(arm: &Arm<7>) -> Result<Self, String> {
+    pub fn new(arm: &Arm<7>) -> Result<Self, RobotError> {
         let l = &arm.links;
         let checks = [
             (
@@ -106,7 +107,7 @@ impl WamIk {
         ];
         for (ok, rule) in checks {
             if !ok {
-                return Err(format!("robot '{}' does not have the WAM's kinematic structure: needs {rule}", arm.name));
+                return Err(RobotError::NotWam { robot: arm.name.clone(), rule });
             }
         }
         let ik = WamIk { arm: arm.clone(), k: 0.0, a: 0.0, b: 0.0, sweep: 96 };

@@ -1,6 +1,7 @@
 //! §E.4 stiffness estimation: batch equivalence, spring recovery from noisy data, forgetting.
 
 use super::Rng;
+use crate::bimanual_impedance::error::BimanualError;
 use crate::bimanual_impedance::jacobians::PairGeometry;
 use crate::bimanual_impedance::stiffness_estimation::{AxisLs, EstimatorParams, StiffnessEstimator};
 use crate::bimanual_impedance::wrenches::abs_rel_wrench;
@@ -10,9 +11,9 @@ use nalgebra::{Matrix2, SVector, Vector2, Vector3};
 
 #[test]
 fn the_recursion_equals_batch_weighted_least_squares() {
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     let (alpha, ridge, prior, c0) = (0.98, 1e-4, 2.0, 0.7);
-    let data: Vec<(f64, f64)> = (0..500).map(|_| (0.01 * rng.next(), 30.0 * rng.next() + 2.0)).collect();
+    let data: Vec<(f64, f64)> = (0..500).map(|_| (0.01 * rng.symmetric(), 30.0 * rng.symmetric() + 2.0)).collect();
     let mut ls = AxisLs::default();
     let mut worst = 0.0f64;
     for n in 1..=data.len() {
@@ -59,7 +60,7 @@ fn wrenches(z: f64, w: f64, table: f64, spring: f64, noise: f64, rng: &mut Rng) 
 #[test]
 fn recovers_a_spring_environment_from_noisy_data() {
     let mut est = StiffnessEstimator::new(EstimatorParams::default()).unwrap();
-    let mut rng = Rng(17);
+    let mut rng = Rng::new(17);
     let (table, spring, dt) = (1500.0, 800.0, 1e-3);
     let mut contact_at = [None, None];
     for k in 0..4000 {
@@ -96,7 +97,7 @@ fn recovers_a_spring_environment_from_noisy_data() {
 fn forgetting_tracks_a_stiffness_step() {
     let params = EstimatorParams::default();
     let mut est = StiffnessEstimator::new(params).unwrap();
-    let mut rng = Rng(23);
+    let mut rng = Rng::new(23);
     let dt = 1e-3;
     let at = |t_end: f64, k0: usize, table: f64, est: &mut StiffnessEstimator, rng: &mut Rng| {
         for k in k0..(t_end / dt) as usize {
@@ -122,14 +123,19 @@ fn forgetting_tracks_a_stiffness_step() {
 #[test]
 fn invalid_estimator_parameters_are_rejected() {
     let d = EstimatorParams::default();
-    for (p, what) in [
-        (EstimatorParams { forgetting: 1.5, ..d }, "forgetting"),
-        (EstimatorParams { forgetting: f64::NAN, ..d }, "forgetting"),
-        (EstimatorParams { release_force: 6.0, ..d }, "release"),
-        (EstimatorParams { contact_force: -1.0, ..d }, "contact"),
-        (EstimatorParams { ridge_translation: 0.0, ..d }, "ridge_translation"),
-    ] {
+    let forgetting = |e: &BimanualError| matches!(e, BimanualError::Forgetting { .. });
+    let release = |e: &BimanualError| matches!(e, BimanualError::ReleaseForce { release: 6.0, .. });
+    let contact = |e: &BimanualError| matches!(e, BimanualError::ContactForce { value: -1.0 });
+    let ridge = |e: &BimanualError| matches!(e, BimanualError::EstimatorParam { name: "ridge_translation", .. });
+    let cases: [(EstimatorParams, &dyn Fn(&BimanualError) -> bool); 5] = [
+        (EstimatorParams { forgetting: 1.5, ..d }, &forgetting),
+        (EstimatorParams { forgetting: f64::NAN, ..d }, &forgetting),
+        (EstimatorParams { release_force: 6.0, ..d }, &release),
+        (EstimatorParams { contact_force: -1.0, ..d }, &contact),
+        (EstimatorParams { ridge_translation: 0.0, ..d }, &ridge),
+    ];
+    for (p, expected) in cases {
         let e = StiffnessEstimator::new(p).unwrap_err();
-        assert!(e.contains(what), "{e}");
+        assert!(expected(&e), "{e}");
     }
 }

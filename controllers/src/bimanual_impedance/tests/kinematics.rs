@@ -1,6 +1,6 @@
 //! §E.2 Jacobians and J̇θ̇, §E.3 wrenches, §E.6 errors: finite differences and duality.
 
-use super::{random_q, rig, Rng};
+use super::{random_q, rig, uniform_vec, Rng};
 use crate::bimanual_impedance::jacobians::{arm_pose, PairGeometry, PairKinematics, Vec12};
 use crate::bimanual_impedance::orientation_error::task_error;
 use crate::bimanual_impedance::wrenches::abs_rel_wrench;
@@ -38,11 +38,11 @@ fn fd_velocity(rig: &Rig, q: &[f64; 14], qd: &[f64; 14], h: f64) -> Vec12 {
 #[test]
 fn jacobians_match_finite_differences_of_the_coordinates() {
     let rig = rig();
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let mut worst = (0.0f64, 0.0f64);
     for _ in 0..20 {
         let q = random_q(&rig, &mut rng);
-        let qd: [f64; 14] = rng.vec(1.0);
+        let qd: [f64; 14] = uniform_vec(&mut rng, 1.0);
         let k = PairKinematics::new(&rig, &q, &qd, &I);
         let fd = fd_velocity(&rig, &q, &qd, 1e-5);
         worst.0 = worst.0.max((k.velocity - fd).amax() / (1.0 + fd.amax()));
@@ -61,10 +61,10 @@ fn jacobians_match_finite_differences_of_the_coordinates() {
 #[test]
 fn jacobian_equals_the_velocity_map_and_rigid_motion_has_no_relative_velocity() {
     let rig = rig();
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     for _ in 0..20 {
         let q = random_q(&rig, &mut rng);
-        let qd: [f64; 14] = rng.vec(1.0);
+        let qd: [f64; 14] = uniform_vec(&mut rng, 1.0);
         let k = PairKinematics::new(&rig, &q, &qd, &I);
         let v = [0, 1].map(|a| k.arm_jacobians[a] * SVector::<f64, 7>::from_fn(|i, _| qd[7 * a + i]));
         let tw = v.map(|v| Twist { linear: v.fixed_rows::<3>(0).into(), angular: v.fixed_rows::<3>(3).into() });
@@ -73,8 +73,10 @@ fn jacobian_equals_the_velocity_map_and_rigid_motion_has_no_relative_velocity() 
         let exact = Vec12::from_fn(|i, _| parts[i / 3][i % 3]);
         assert!((k.velocity - exact).amax() < 1e-12 * (1.0 + exact.amax()));
         // §E.2 [correction]: both tools moving as one rigid body (ω₁ = ω₂ = ω, ṗ₂ − ṗ₁ = ω × d) give v_r = 0.
-        let (w, vp) =
-            (Vector3::new(rng.next(), rng.next(), rng.next()), Vector3::new(rng.next(), rng.next(), rng.next()));
+        let (w, vp) = (
+            Vector3::new(rng.symmetric(), rng.symmetric(), rng.symmetric()),
+            Vector3::new(rng.symmetric(), rng.symmetric(), rng.symmetric()),
+        );
         let g = &k.geometry;
         let rigid = [Twist { linear: vp, angular: w }, Twist { linear: vp + w.cross(&g.d), angular: w }];
         let r = abs_rel_velocity(&g.coords, &rigid[0], &rigid[1]);
@@ -84,23 +86,23 @@ fn jacobian_equals_the_velocity_map_and_rigid_motion_has_no_relative_velocity() 
 
 fn random_pose(rng: &mut Rng) -> ArmPose {
     ArmPose {
-        p: Vector3::new(rng.next(), rng.next(), rng.next()),
-        q: Quat::new(rng.next(), rng.next(), rng.next(), rng.next()).normalized(),
+        p: Vector3::new(rng.symmetric(), rng.symmetric(), rng.symmetric()),
+        q: Quat::new(rng.symmetric(), rng.symmetric(), rng.symmetric(), rng.symmetric()).normalized(),
     }
 }
 
 #[test]
 fn wrenches_are_dual_to_the_velocities() {
     let rig = rig();
-    let mut rng = Rng(5);
+    let mut rng = Rng::new(5);
     let mut worst = (0.0f64, 0.0f64);
     for _ in 0..200 {
         let g = PairGeometry::new(&random_pose(&mut rng), &random_pose(&mut rng));
         let (v1, v2, w1, w2) = (
-            SVector::<f64, 6>::from(rng.vec(1.0)),
-            SVector::<f64, 6>::from(rng.vec(1.0)),
-            SVector::<f64, 6>::from(rng.vec(10.0)),
-            SVector::<f64, 6>::from(rng.vec(10.0)),
+            SVector::<f64, 6>::from(uniform_vec(&mut rng, 1.0)),
+            SVector::<f64, 6>::from(uniform_vec(&mut rng, 1.0)),
+            SVector::<f64, 6>::from(uniform_vec(&mut rng, 10.0)),
+            SVector::<f64, 6>::from(uniform_vec(&mut rng, 10.0)),
         );
         let tw =
             |v: &SVector<f64, 6>| Twist { linear: v.fixed_rows::<3>(0).into(), angular: v.fixed_rows::<3>(3).into() };
@@ -114,7 +116,10 @@ fn wrenches_are_dual_to_the_velocities() {
     for _ in 0..20 {
         let q = random_q(&rig, &mut rng);
         let k = PairKinematics::new(&rig, &q, &[0.0; 14], &I);
-        let (w1, w2) = (SVector::<f64, 6>::from(rng.vec(10.0)), SVector::<f64, 6>::from(rng.vec(10.0)));
+        let (w1, w2) = (
+            SVector::<f64, 6>::from(uniform_vec(&mut rng, 10.0)),
+            SVector::<f64, 6>::from(uniform_vec(&mut rng, 10.0)),
+        );
         let tau = k.jacobian.transpose() * abs_rel_wrench(&k.geometry, &w1, &w2);
         let (t1, t2) = (k.arm_jacobians[0].transpose() * w1, k.arm_jacobians[1].transpose() * w2);
         let e = (0..14).map(|i| (tau[i] - if i < 7 { t1[i] } else { t2[i - 7] }).abs()).fold(0.0, f64::max);
@@ -127,11 +132,11 @@ fn wrenches_are_dual_to_the_velocities() {
 #[test]
 fn task_error_rates_are_minus_the_velocities() {
     let rig = rig();
-    let mut rng = Rng(13);
+    let mut rng = Rng::new(13);
     let mut worst = 0.0f64;
     for _ in 0..20 {
         let q = random_q(&rig, &mut rng);
-        let qd: [f64; 14] = rng.vec(1.0);
+        let qd: [f64; 14] = uniform_vec(&mut rng, 1.0);
         let nominal: AbsRel = geometry(&rig, &q).coords;
         let h = 1e-5;
         let (em, ep) = (
@@ -151,7 +156,7 @@ fn the_uncorrected_relative_orientation_error_has_the_wrong_rate() {
     // Without R_hᵀ the relative orientation error's rate is −R_h ω_r, not −ω_r (§E.6): the check above
     // is sensitive to the frame.
     let rig = rig();
-    let q = random_q(&rig, &mut Rng(3));
+    let q = random_q(&rig, &mut Rng::new(3));
     let qd = [0.2, -0.1, 0.3, 0.1, -0.2, 0.4, 0.3, -0.1, 0.2, 0.1, -0.3, 0.2, 0.1, -0.4];
     let g = geometry(&rig, &q);
     let h = 1e-5;

@@ -1,6 +1,7 @@
 //! §E.6 law: gravity hold, task acceleration = v̇*, null space, singular poses, bad inputs, no heap.
 
-use super::{nominal_of, rig, work_offset, Rng, Q_WORK};
+use super::{nominal_of, rig, uniform_vec, work_offset, Rng, Q_WORK};
+use crate::bimanual_impedance::error::BimanualError;
 use crate::bimanual_impedance::jacobians::PairKinematics;
 use crate::bimanual_impedance::profile::{PhaseProfile, StiffnessProfile};
 use crate::bimanual_impedance::{
@@ -46,13 +47,13 @@ fn holding_the_actual_pose_at_rest_gives_gravity_exactly() {
 
 /// A random state near Q_WORK with a tracking error, nominal rates, wrenches and weights.
 fn random_case(l: &ImpedanceLaw, rng: &mut Rng) -> LawInput {
-    let q: [f64; 14] = std::array::from_fn(|i| Q_WORK[i] + 0.1 * rng.next());
-    let qn: [f64; 14] = std::array::from_fn(|i| q[i] + 0.02 * rng.next());
-    let nominal = nominal_of(l.rig(), &l.offset(), &qn, &rng.vec(0.5), &rng.vec(1.0));
-    let mut u = input(nominal, q, rng.vec(0.5));
-    u.wrench = [rng.vec(10.0), rng.vec(10.0)];
-    u.desired_wrench = rng.vec(5.0);
-    u.w_a = std::array::from_fn(|_| 0.75 + 0.25 * rng.next());
+    let q: [f64; 14] = std::array::from_fn(|i| Q_WORK[i] + 0.1 * rng.symmetric());
+    let qn: [f64; 14] = std::array::from_fn(|i| q[i] + 0.02 * rng.symmetric());
+    let nominal = nominal_of(l.rig(), &l.offset(), &qn, &uniform_vec(rng, 0.5), &uniform_vec(rng, 1.0));
+    let mut u = input(nominal, q, uniform_vec(rng, 0.5));
+    u.wrench = [uniform_vec(rng, 10.0), uniform_vec(rng, 10.0)];
+    u.desired_wrench = uniform_vec(rng, 5.0);
+    u.w_a = std::array::from_fn(|_| 0.75 + 0.25 * rng.symmetric());
     u
 }
 
@@ -70,7 +71,7 @@ fn task_acceleration(l: &ImpedanceLaw, u: &LawInput, tau: &[f64; 14]) -> SVector
 
 #[test]
 fn the_plant_realises_the_commanded_task_acceleration() {
-    let mut rng = Rng(19);
+    let mut rng = Rng::new(19);
     for (lambda, tol) in [(1e-9, 1e-6), (1e-3, 0.05)] {
         let l = law(lambda, 5.0, 0.5);
         let mut worst = 0.0f64;
@@ -90,7 +91,7 @@ fn the_plant_realises_the_commanded_task_acceleration() {
 
 #[test]
 fn the_null_space_term_produces_no_task_acceleration() {
-    let mut rng = Rng(29);
+    let mut rng = Rng::new(29);
     let (with, without) = (law(1e-9, 5.0, 0.5), law(1e-9, 0.0, 0.0));
     let mut worst = 0.0f64;
     for _ in 0..20 {
@@ -132,22 +133,26 @@ fn singular_poses_give_bounded_torques_and_bad_inputs_errors() {
     let good = input(nominal, Q_WORK, [0.0; 14]);
     let mut bad = good;
     bad.q[3] = f64::NAN;
-    assert!(l.compute(&bad).unwrap_err().contains("q[3] = NaN"));
+    assert!(matches!(l.compute(&bad), Err(BimanualError::NotFinite { name: "q", index: 3, .. })));
     let mut bad = good;
     bad.wrench[1][4] = f64::INFINITY;
-    assert!(l.compute(&bad).unwrap_err().contains("arm2 wrench[4] = inf"));
+    assert!(matches!(
+        l.compute(&bad),
+        Err(BimanualError::NotFinite { name: "arm2 wrench", index: 4, value: f64::INFINITY })
+    ));
     let mut bad = good;
     bad.nominal.pose.q_r.w = 2.0;
-    assert!(l.compute(&bad).unwrap_err().contains("nominal q_r"));
+    assert!(matches!(l.compute(&bad), Err(BimanualError::NotUnitQuaternion { name: "nominal q_r", .. })));
     let mut bad = good;
     bad.k[7] = -1.0;
-    assert!(l.compute(&bad).unwrap_err().contains("K[7] = -1"));
+    assert!(matches!(l.compute(&bad), Err(BimanualError::Negative { name: "K", index: 7, value: -1.0 })));
     let mut bad = good;
     bad.nominal.acceleration.rel.angular.z = f64::NAN;
-    assert!(l.compute(&bad).unwrap_err().contains("nominal rel acceleration"));
-    assert!(ImpedanceLaw::new(rig(), LawParams { lambda: 0.0, ..LawParams::default() }, l.offset())
-        .unwrap_err()
-        .contains("λ (lambda) = 0"));
+    assert!(matches!(l.compute(&bad), Err(BimanualError::NotFinite { name: "nominal rel acceleration", .. })));
+    assert!(matches!(
+        ImpedanceLaw::new(rig(), LawParams { lambda: 0.0, ..LawParams::default() }, l.offset()),
+        Err(BimanualError::Param { name: "λ (lambda)", value: 0.0, .. })
+    ));
 }
 
 fn flat_profile(sigma: [f64; 12]) -> StiffnessProfile {
@@ -167,7 +172,7 @@ fn the_controller_step_adapts_and_does_not_allocate() {
     sigma[2] = 600.0;
     sigma[7] = 5000.0;
     c.set_profile(Some(flat_profile(sigma))).unwrap();
-    let mut rng = Rng(41);
+    let mut rng = Rng::new(41);
     let u = random_case(c.law(), &mut rng);
     let mut s = StepInput {
         q: u.q,
@@ -195,8 +200,11 @@ fn the_controller_step_adapts_and_does_not_allocate() {
     assert_eq!(c.step(&s).unwrap().k[2], 1000.0);
     c.set_profile(None).unwrap();
     s.adapt = true;
-    assert!(c.step(&s).unwrap_err().contains("no stiffness profile"));
+    assert!(matches!(c.step(&s), Err(BimanualError::NoProfile)));
     let bad =
         BimanualImpedanceParams { adaptation: AdaptationParams { xi: -1.0, ..AdaptationParams::default() }, ..params };
-    assert!(BimanualImpedance::new(c.law().rig().clone(), bad).unwrap_err().contains("ξ = -1"));
+    assert!(matches!(
+        BimanualImpedance::new(c.law().rig().clone(), bad),
+        Err(BimanualError::DampingRatio { value: -1.0 })
+    ));
 }

@@ -1,5 +1,6 @@
 //! §E.4 phase profiles: encoding a known Σ(x), serde round trip and validation.
 
+use crate::bimanual_impedance::error::BimanualError;
 use crate::bimanual_impedance::profile::{PhaseProfile, StiffnessProfile};
 use crate::dmp::basis::RbfBasis;
 
@@ -45,15 +46,18 @@ fn invalid_profiles_are_rejected_with_the_reason() {
     let good = PhaseProfile { basis: basis.clone(), weights: vec![vec![0.0; 5]; 12] };
     let wrong_dims =
         StiffnessProfile { sigma: PhaseProfile { basis: basis.clone(), weights: vec![vec![0.0; 5]; 6] }, wrench: None };
-    assert!(wrong_dims.check().unwrap_err().contains("6 dimensions"));
+    assert!(matches!(wrong_dims.check(), Err(BimanualError::ProfileDims { name: "sigma", dims: 6 })));
     let mut nan = good.clone();
     nan.weights[3][2] = f64::NAN;
     let e = StiffnessProfile { sigma: good.clone(), wrench: Some(nan) }.check().unwrap_err();
-    assert!(e.contains("wrench") && e.contains("[3][2]"), "{e}");
+    let BimanualError::InProfile { name: "wrench", source } = &e else { panic!("{e}") };
+    assert!(matches!(**source, BimanualError::ProfileWeight { dim: 3, index: 2, .. }), "{e}");
     let short = PhaseProfile { basis, weights: vec![vec![0.0; 4]; 12] };
-    assert!(short.check().unwrap_err().contains("4 weights"));
+    assert!(matches!(short.check(), Err(BimanualError::ProfileWeightCount { dim: 0, weights: 4, basis: 5 })));
     let text = StiffnessProfile { sigma: good.clone(), wrench: None }.to_json().replace("\"weights\"", "\"w\"");
-    assert!(StiffnessProfile::from_json(&text, "bad.json").unwrap_err().starts_with("bad.json:"));
+    let e = StiffnessProfile::from_json(&text, "bad.json").unwrap_err();
+    assert!(matches!(&e, BimanualError::Json { origin, .. } if origin == "bad.json"), "{e}");
     let x = [0.5, 1.5];
-    assert!(PhaseProfile::fit(good.basis.clone(), &x, &[[1.0; 12]; 2], 1e-6).unwrap_err().contains("phase[1] = 1.5"));
+    let e = PhaseProfile::fit(good.basis.clone(), &x, &[[1.0; 12]; 2], 1e-6).unwrap_err();
+    assert!(matches!(e, BimanualError::ProfilePhase { k: 1, phase: 1.5 }), "{e}");
 }

@@ -1,5 +1,5 @@
 use super::super::gaussian::{check_spd, kl_divergence, EigenSampler};
-use super::super::rng::Rng;
+use crate::numerics::Rng;
 use faer::Mat;
 
 /// KL between diagonal Gaussians has the closed form Σᵢ ½(σ₀ᵢ²/σ₁ᵢ² + Δᵢ²/σ₁ᵢ² − 1 + ln(σ₁ᵢ²/σ₀ᵢ²)).

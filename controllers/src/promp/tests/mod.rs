@@ -9,8 +9,8 @@ mod reps;
 mod surface;
 mod symmetry;
 
-use super::rng::Rng;
 use super::symmetry::Surface;
+use crate::numerics::Rng;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// Random anisotropic SPD 3×3: random rotation, standard deviations spread over `ratio` (log-uniform).

@@ -3,8 +3,8 @@
 
 use super::super::basis::Basis;
 use super::super::motion::{Motion, WeightMotion};
-use super::super::rng::Rng;
 use super::super::symmetry::Surface;
+use crate::numerics::Rng;
 use nalgebra::Vector3;
 
 #[test]

@@ -1,7 +1,7 @@
 use super::super::basis::{normalised_times, Basis};
 use super::super::model::{LearnOptions, ProMp, ProMpData};
-use super::super::rng::Rng;
 use super::demos_arm1;
+use crate::numerics::Rng;
 use nalgebra::{Matrix3, Vector3};
 
 fn base(s: f64) -> Vector3<f64> {

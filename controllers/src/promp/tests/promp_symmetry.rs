@@ -4,9 +4,9 @@ use super::super::model::{LearnOptions, ProMp};
 use super::super::promp_symmetry::{
     symmetrise_promp, RigidTransform, SymmetrisationMethod, SymmetriseOptions, Symmetriser,
 };
-use super::super::rng::Rng;
 use super::super::symmetry::Surface;
 use super::{demos_arm1, reflect_demos};
+use crate::numerics::Rng;
 use faer::Mat;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 

@@ -1,10 +1,10 @@
 use super::super::learning::{split_robust_sample, Reps};
 use super::super::promp_symmetry::{SymmetriseOptions, Symmetriser};
 use super::super::reps::{reps_weights, weighted_update};
-use super::super::rng::Rng;
 use super::super::symmetry::{Surface, SurfaceKind};
 use super::promp_symmetry::{learn, plane, plane_base};
 use super::{demos_arm1, reflect_demos};
+use crate::numerics::Rng;
 use faer::Mat;
 
 /// Independent sample KL: KL(p ‖ uniform) from the weights.

@@ -1,11 +1,11 @@
 use super::super::model::ProMp;
 use super::super::promp_symmetry::{SymmetriseOptions, Symmetriser};
 use super::super::refine::{kl_to_symmetric, refine_surface, RefineOptions};
-use super::super::rng::Rng;
 use super::super::surface_estimation::{estimate_from_promps, estimate_plane, estimate_sphere, surface_statistics};
 use super::super::symmetry::{Surface, SurfaceKind};
 use super::promp_symmetry::{learn, plane, plane_base};
 use super::{demos_arm1, reflect_demos};
+use crate::numerics::Rng;
 use nalgebra::Vector3;
 
 const M: usize = 10;

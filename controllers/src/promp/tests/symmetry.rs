@@ -1,6 +1,6 @@
-use super::super::rng::Rng;
 use super::super::symmetry::Surface;
 use super::{random_cov, random_unit};
+use crate::numerics::Rng;
 use nalgebra::{Matrix3, Vector3};
 
 fn surfaces() -> Vec<Surface> {

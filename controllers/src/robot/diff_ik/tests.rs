@@ -1,8 +1,9 @@
 //! Tests of the differential IK (equations.md §F.2) on the WAM and the LWR-4: limits, tracking,
 //! singular poses, a position-only task with posture, typed errors, agreement of the active-set
-//! solver with clarabel, and allocation counts. Deterministic seeds (xorshift).
+//! solver with clarabel, and allocation counts. Deterministic seeds (`numerics::Rng`).
 
 use super::*;
+use crate::numerics::Rng;
 use nalgebra::{Matrix3, Vector3};
 
 const WAM: &str = include_str!("../../../../robots/wam.json");
@@ -32,21 +33,12 @@ use alloc_counter::count as count_allocs;
 
 // ---- helpers ------------------------------------------------------------------------------------
 
-struct Rng(u64);
-impl Rng {
-    /// Uniform in [−1, 1].
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-    fn joints(&mut self, arm: &Arm<7>, shrink: f64) -> [f64; 7] {
-        std::array::from_fn(|i| {
-            let l = &arm.links[i];
-            0.5 * (l.lower + l.upper) + shrink * 0.5 * (l.upper - l.lower) * self.next()
-        })
-    }
+/// Random configurations within `shrink` of every joint's half range, from the seeded [`Rng`].
+fn joints(rng: &mut Rng, arm: &Arm<7>, shrink: f64) -> [f64; 7] {
+    std::array::from_fn(|i| {
+        let l = &arm.links[i];
+        0.5 * (l.lower + l.upper) + shrink * 0.5 * (l.upper - l.lower) * rng.symmetric()
+    })
 }
 
 /// Rotation vector (axis·angle) of `r`, by the atan2 form of equations.md's conventions (acos-based
@@ -82,10 +74,10 @@ fn limits_hold_on_paths_that_push_into_them() {
     for (name, arm) in robots() {
         let mut ik = DiffIk::new(&arm, DiffIkSettings::new(1e-3, home(name))).unwrap();
         let m = ik.settings().position_margin;
-        let mut rng = Rng(11);
+        let mut rng = Rng::new(11);
         let (mut worst_margin, mut steps_at_position_limit) = (f64::INFINITY, 0usize);
         for _ in 0..16 {
-            let twist = Vector6::from_fn(|r, _| if r < 3 { 1.0 } else { 2.0 } * rng.next());
+            let twist = Vector6::from_fn(|r, _| if r < 3 { 1.0 } else { 2.0 } * rng.symmetric());
             let mut q = home(name);
             for _ in 0..3000 {
                 let qd = ik.step(&q, &twist, ALL).unwrap();
@@ -338,18 +330,18 @@ fn non_finite_inputs_give_a_typed_error() {
 fn random_box_qp(rng: &mut Rng) -> BoxQp<7> {
     // H = BᵀB + μI, μ ∈ [1e-2, 1], B uniform in [−1, 1]; boxes that cut the unconstrained optimum in
     // a random subset of coordinates; ~5 % fixed variables (lo = hi).
-    let b = SMatrix::<f64, 7, 7>::from_fn(|_, _| rng.next());
-    let mu = 10f64.powf(rng.next() - 1.0); // 1e-2 … 1
+    let b = SMatrix::<f64, 7, 7>::from_fn(|_, _| rng.symmetric());
+    let mu = 10f64.powf(rng.symmetric() - 1.0); // 1e-2 … 1
     let h = b.transpose() * b + Mat::<7>::identity() * mu;
-    let g = SVector::<f64, 7>::from_fn(|_, _| 3.0 * rng.next());
+    let g = SVector::<f64, 7>::from_fn(|_, _| 3.0 * rng.symmetric());
     let mut lo = [0.0; 7];
     let mut hi = [0.0; 7];
     for i in 0..7 {
-        let c = rng.next();
-        let w = 0.05 + rng.next().abs();
+        let c = rng.symmetric();
+        let w = 0.05 + rng.symmetric().abs();
         lo[i] = c - w;
         hi[i] = c + w;
-        if rng.next() > 0.9 {
+        if rng.symmetric() > 0.9 {
             hi[i] = lo[i];
         }
     }
@@ -376,7 +368,7 @@ fn kkt(qp: &BoxQp<7>, x: &[f64; 7]) -> (f64, f64) {
 /// bounds are active, random axis subsets); it is exact (KKT residual ~1e-15) and never infeasible.
 #[test]
 fn active_set_solver_agrees_with_clarabel() {
-    let mut rng = Rng(2024);
+    let mut rng = Rng::new(2024);
     let (mut worst, mut worst_raw, mut worst_kkt, mut active_total, mut max_iter) =
         (0.0f64, 0.0f64, 0.0f64, 0usize, 0usize);
     let mut check = |qp: &BoxQp<7>, what: &str| {
@@ -404,9 +396,9 @@ fn active_set_solver_agrees_with_clarabel() {
     for (name, arm) in robots() {
         let ik = DiffIk::new(&arm, DiffIkSettings::new(1e-3, home(name))).unwrap();
         for _ in 0..1000 {
-            let q = rng.joints(&arm, 0.999);
-            let twist = Vector6::from_fn(|r, _| if r < 3 { 2.0 } else { 4.0 } * rng.next());
-            let axes = std::array::from_fn(|_| rng.next() > -0.6);
+            let q = joints(&mut rng, &arm, 0.999);
+            let twist = Vector6::from_fn(|r, _| if r < 3 { 2.0 } else { 4.0 } * rng.symmetric());
+            let axes = std::array::from_fn(|_| rng.symmetric() > -0.6);
             let qp = ik.qp(&q, &twist, axes).unwrap();
             check(&qp, name);
         }

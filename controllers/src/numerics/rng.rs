@@ -1,6 +1,7 @@
-//! Small deterministic random source for sampling ProMPs and REPS rollouts (equations.md §H.1, §H.5):
-//! SplitMix64 (Steele et al. 2014) for the bits, Box–Muller for standard normals. Seeded, so every
-//! experiment and test is reproducible bit-for-bit on every platform; no `rand` dependency.
+//! Small deterministic random source for sampling ProMPs and REPS rollouts (equations.md §H.1, §H.5)
+//! and for the randomised tests: SplitMix64 (Steele et al. 2014) for the bits, Box–Muller for
+//! standard normals. Seeded, so every experiment and test is reproducible bit-for-bit on every
+//! platform; no `rand` dependency.
 
 /// SplitMix64 generator with a Box–Muller normal cache.
 #[derive(Clone, Debug)]
@@ -25,6 +26,11 @@ impl Rng {
     /// Uniform in the open interval (0, 1): the 53 high bits plus one half-ULP, so `ln` never sees 0.
     pub fn uniform(&mut self) -> f64 {
         ((self.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Uniform in [−1, 1): the 53 high bits scaled to [0, 2), minus 1.
+    pub fn symmetric(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 52) as f64) - 1.0
     }
 
     /// Standard normal by the Box–Muller transform (both values of a pair are used).
