@@ -188,5 +188,5 @@ pub fn rig() -> Result<Rig, String> {
         "wam" => Ok(include_str!("../../../robots/wam.json").to_string()),
         _ => Err(format!("rig_wam2.json: robot '{name}' is not compiled into skillfmu rl")),
     };
-    Rig::from_json(include_str!("../../../robots/rig_wam2.json"), "robots/rig_wam2.json", robot)
+    Rig::from_json(include_str!("../../../robots/rig_wam2.json"), "robots/rig_wam2.json", robot).map_err(String::from)
 }
