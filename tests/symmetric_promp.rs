@@ -174,7 +174,10 @@ fn a_seeded_sample_is_reproducible_and_equals_the_library_sample() {
     let first_sample: Vec<f64> = a[..3].iter().map(|&x| f64::from_bits(x)).collect();
     let gap = (Vector3::from_column_slice(&first_sample) - v3(&o, 0)).norm();
     eprintln!("seeded sample: reproducible bit for bit; start differs from the mean's by {gap:.2e} m");
-    assert!(gap > 1e-5);
+    // Measured 2.12e-4 m (seed 7 on the shipped model); ±5 %: a sampler that collapsed towards the
+    // mean or scaled the covariance fails (the draw itself is fixed by the seed).
+    const MEASURED_GAP: f64 = 2.12e-4;
+    assert!((gap - MEASURED_GAP).abs() < 0.05 * MEASURED_GAP, "gap {gap:e} m, measured {MEASURED_GAP:e} m");
 }
 
 #[test]
