@@ -17,7 +17,8 @@
 //!   mirror image about y = 0 (H R H = R for H = diag(1, −1, 1)), so a reflected position trajectory
 //!   is a complete symmetric pose trajectory. Orientation is not learned (the ProMPs are 3-D, §H.1).
 
-use controllers::promp::{Rng, Surface};
+use controllers::numerics::Rng;
+use controllers::promp::Surface;
 use controllers::robot::{Frame, Rig};
 use nalgebra::{Matrix3, Vector3};
 
@@ -187,5 +188,5 @@ pub fn rig() -> Result<Rig, String> {
         "wam" => Ok(include_str!("../../../robots/wam.json").to_string()),
         _ => Err(format!("rig_wam2.json: robot '{name}' is not compiled into skillfmu rl")),
     };
-    Rig::from_json(include_str!("../../../robots/rig_wam2.json"), "robots/rig_wam2.json", robot)
+    Rig::from_json(include_str!("../../../robots/rig_wam2.json"), "robots/rig_wam2.json", robot).map_err(String::from)
 }
