@@ -5,7 +5,7 @@ use crate::args::Args;
 use crate::demo::{self, Demonstration};
 use controllers::dmp::bimanual::{ArmPose, BimanualDmp};
 use controllers::dmp::bimanual_file::BimanualFile;
-use controllers::dmp::speed_scaled::SsConfig;
+use controllers::dmp::pose_pair::SsConfig;
 use controllers::math::quaternion::Quat;
 use nalgebra::Vector3;
 

@@ -24,6 +24,7 @@ mod learn_symmetry;
 mod pack;
 mod pack_symmetric;
 mod promp_demos;
+mod refine;
 mod rl;
 mod robot_eval;
 mod rollout;
@@ -60,6 +61,17 @@ fn main() -> ExitCode {
         ["rollout", rest @ ..] => rollout::run(rest),
         ["pack", rest @ ..] => pack::run(rest),
         ["rl", rest @ ..] => rl::run(rest),
+        ["refine", rest @ ..] => {
+            // Interim wiring until the clap subcommand enum takes `refine::RefineArgs`.
+            #[derive(clap::Parser)]
+            struct Refine {
+                #[command(flatten)]
+                args: refine::RefineArgs,
+            }
+            <Refine as clap::Parser>::try_parse_from(std::iter::once("skillfmu refine").chain(rest.iter().copied()))
+                .map_err(|e| e.to_string())
+                .and_then(|r| refine::run(&r.args))
+        }
         [] => {
             println!("{}", usage());
             Ok(())

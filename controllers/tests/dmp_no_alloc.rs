@@ -5,7 +5,8 @@
 use controllers::dmp::basis::RbfFit;
 use controllers::dmp::canonical::{DmpParams, Speed};
 use controllers::dmp::discrete::{self, Demonstration, Scaling};
-use controllers::dmp::quaternion_dmp::{self as qd, OrientationDemonstration, OrientationSystem};
+use controllers::dmp::orientation::{OrientationDemonstration, OrientationSystem};
+use controllers::dmp::quaternion_dmp as qd;
 use controllers::dmp::rm_dmp::{self as rm, RmScaling};
 use controllers::math::Quat;
 use nalgebra::Vector3;

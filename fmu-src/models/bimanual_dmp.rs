@@ -201,7 +201,7 @@ impl Model for BimanualDmp {
 
     fn reset(&mut self) {
         if let (Some(dmp), Some(initial)) = (self.dmp.as_mut(), self.initial.as_ref()) {
-            dmp.set_state(initial);
+            let _ = dmp.set_state(initial);
         }
         self.near_pi = false;
         self.done = false;
@@ -220,7 +220,7 @@ impl Model for BimanualDmp {
             Some(dmp) => {
                 let (s, near, done): (BimanualState, bool, bool) =
                     serde_json::from_slice(data).map_err(|e| format!("bimanual state: {e}"))?;
-                dmp.set_state(&s);
+                dmp.set_state(&s)?;
                 self.near_pi = near;
                 self.done = done;
                 Ok(())

@@ -24,9 +24,9 @@
 use super::basis::{RbfBasis, RbfForcing};
 use super::canonical::Speed;
 use super::forcing::Forcing;
-use super::speed_scaled::{
-    PhaseState, PosePair, PosePairModel, PosePairState, SpeedProfile, SpeedScaledPhase, SsConfig,
-};
+use super::pose_pair::{PosePair, PosePairModel, PosePairState, SsConfig};
+use super::speed_profile::SpeedProfile;
+use super::speed_scaled::{PhaseState, SpeedScaledPhase};
 use crate::math::quaternion::{dexp_inv, make_sign_continuous, Quat};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -255,8 +255,8 @@ pub struct ArmReference {
     pub acceleration: Twist,
 }
 
-/// Run-time state (Copy; FMU-state round trips). Outputs are recomputed from it.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// Run-time state (FMU-state round trips). Outputs are recomputed from it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BimanualState {
     pub phase: PhaseState,
     pub absolute: PosePairState,
@@ -436,11 +436,17 @@ impl<F: ?Sized + Forcing> BimanualDmp<F> {
     pub fn state(&self) -> BimanualState {
         BimanualState { phase: self.phase.state(), absolute: self.abs.state(), relative: self.rel.state() }
     }
-    pub fn set_state(&mut self, s: &BimanualState) {
+    /// Restores a state of a DMP of the same dimensions (no allocation).
+    pub fn set_state(&mut self, s: &BimanualState) -> Result<(), String> {
+        let fits = |p: &PosePairState| p.forward_position.has_dims(3) && p.reverse_position.has_dims(3);
+        if !fits(&s.absolute) || !fits(&s.relative) {
+            return Err("bimanual DMP state: a position state does not have 3 dimensions".into());
+        }
         self.phase.set_state(&s.phase);
-        self.abs.set_state(&s.absolute);
-        self.rel.set_state(&s.relative);
+        self.abs.set_state(&s.absolute)?;
+        self.rel.set_state(&s.relative)?;
         self.update_arms();
+        Ok(())
     }
 
     fn update_arms(&mut self) {

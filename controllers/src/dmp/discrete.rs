@@ -156,6 +156,15 @@ pub struct DiscreteState {
     pub started: bool,
 }
 
+impl DiscreteState {
+    /// Every vector has `d` entries.
+    pub fn has_dims(&self, d: usize) -> bool {
+        [self.y.len(), self.z.len(), self.yd.len(), self.ydd.len(), self.start.len(), self.goal.len()]
+            .iter()
+            .all(|&n| n == d)
+    }
+}
+
 /// `clone_from` field by field (the derived one would be `*self = source.clone()`, which
 /// allocates): [`DiscreteDmp::set_state`] with a state of the same dimensions allocates nothing, as
 /// the reversal of equations.md §D.1 in a run-time skill needs.
@@ -280,7 +289,7 @@ impl<F: ?Sized + Forcing> DiscreteDmp<F> {
     /// Restores a state taken with [`Self::state`] (no allocation).
     pub fn set_state(&mut self, s: &DiscreteState) -> Result<(), String> {
         let d = self.dims();
-        if [s.y.len(), s.z.len(), s.yd.len(), s.ydd.len(), s.start.len(), s.goal.len()].iter().any(|&n| n != d) {
+        if !s.has_dims(d) {
             return Err(format!("discrete DMP state: dimensions do not match the model's {d}"));
         }
         self.state.clone_from(s);
@@ -312,6 +321,32 @@ impl<F: ?Sized + Forcing> DiscreteDmp<F> {
         self.state.z.iter_mut().for_each(|z| *z = 0.0);
         self.update_scaling();
         Ok(())
+    }
+    /// Sets start and goal (the amplitude scaling follows; the state stays). For a reversed twin
+    /// (equations.md §D.1), whose start moves with the forward goal also after the motion started.
+    /// Touches nothing when they are unchanged.
+    pub(crate) fn set_ends(&mut self, start: &[f64], goal: &[f64]) {
+        if self.state.start == start && self.state.goal == goal {
+            return;
+        }
+        self.state.start.copy_from_slice(start);
+        self.state.goal.copy_from_slice(goal);
+        self.update_scaling();
+        self.fs.invalidate();
+    }
+    /// Continues from `src` (its twin's state) with the velocity state reversed, `z → −z`
+    /// (equations.md §D.1); start and goal are kept. No allocation.
+    pub(crate) fn take_reversed_state(&mut self, src: &DiscreteState) {
+        let st = &mut self.state;
+        st.y.copy_from_slice(&src.y);
+        for (z, s) in st.z.iter_mut().zip(&src.z) {
+            *z = -*s;
+        }
+        st.yd.copy_from_slice(&src.yd);
+        st.ydd.copy_from_slice(&src.ydd);
+        st.started = true;
+        self.update_scaling();
+        self.fs.invalidate();
     }
     /// Back to rest at the current start, keeping the current goal.
     pub fn reset(&mut self) {

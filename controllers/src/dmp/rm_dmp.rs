@@ -6,16 +6,15 @@
 //! ż_z = ν Γ_{z₀→z}(η) / τ,   z(t + δt) = Exp_z(ż_z δt) = exp(ż_z δt) * z
 //! ```
 //! with `Γ³_{Σ→Λ}(Ω) = R(exp(½ log(Λ * Σ̄))) Ω`. Components of S that are ~0 at learning time use
-//! scaling 1 (recorded in the spec, reported by the learner). Integrated with RKMK4 like §C.1.
+//! scaling 1 (recorded in the spec, reported by the learner). The right-hand side of the shared
+//! [`OrientationDmp`] (orientation.rs: state, RKMK4 step).
 
 use super::basis::{RbfBasis, RbfFit, RbfForcing};
-use super::canonical::{CanonicalSystem, DmpParams, PhaseStep, TransformationSystem};
+use super::canonical::DmpParams;
 use super::forcing::{Forcing, ForcingData};
-use super::quaternion_dmp::rkmk4;
-use super::quaternion_dmp::{
-    gradient3, phases, prepare, OrientationDemonstration, OrientationState, OrientationSystem,
+use super::orientation::{
+    gradient3, phases, prepare, OrientationDemonstration, OrientationDmp, OrientationRhs, OrientationState,
 };
-use super::step_forcing::StepForcing;
 use crate::math::quaternion::{dexp, dexp_inv, Quat};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -140,19 +139,79 @@ pub fn learn_rbf(
     Ok((RmDmp::new(l.spec, Box::new(forcing))?, l.notes))
 }
 
-/// The RM-DMP of equations.md §C.2 (corrected), any [`Forcing`] with 3 dimensions.
-#[derive(Debug)]
-pub struct RmDmp<F: ?Sized + Forcing = dyn Forcing> {
+/// The right-hand side of §C.2 (corrected), with the current S (from the current start and goal).
+#[derive(Clone, Copy, Debug)]
+pub struct RmRhs {
     spec: RmSpec,
-    state: OrientationState,
-    /// Current S (from the current start and goal).
     s: Vector3<f64>,
-    /// The forcing term at the phases of the current step (step_forcing.rs).
-    fs: StepForcing<[f64; 3]>,
-    forcing: Box<F>,
 }
 
-impl<F: ?Sized + Forcing> RmDmp<F> {
+/// The RM-DMP of equations.md §C.2 (corrected), any [`Forcing`] with 3 dimensions.
+pub type RmDmp<F = dyn Forcing> = OrientationDmp<RmRhs, F>;
+
+impl RmRhs {
+    /// τ η̇ / ν without ν: `α_z(β_z Γ_{z→z₀}(Log_z(g)) − η) + S ⊙ f`, and m, r of the transport at z.
+    #[inline]
+    fn accel(
+        &self,
+        st: &OrientationState,
+        z: &Quat,
+        eta: &Vector3<f64>,
+        f: &[f64; 3],
+    ) -> (Vector3<f64>, Quat, Vector3<f64>) {
+        let p = &self.spec.params;
+        let (m, r) = transport_rotation(&st.start, z);
+        let attr = m.conj().rotate(&log_at(z, &st.goal));
+        ((attr * p.beta_z - eta) * p.alpha_z + self.s.component_mul(&Vector3::from(*f)), m, r)
+    }
+}
+
+impl OrientationRhs for RmRhs {
+    fn params(&self) -> &DmpParams {
+        &self.spec.params
+    }
+    /// (φ̇, η̇) at `z = Exp(φ) * z_n` (φ a full-angle rotation vector; ω = 2 ż_z).
+    #[inline]
+    fn rhs(
+        &self,
+        st: &OrientationState,
+        zn: &Quat,
+        phi: &Vector3<f64>,
+        eta: &Vector3<f64>,
+        nu: f64,
+        tau: f64,
+        f: &[f64; 3],
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let z = Quat::from_rotation_vector(phi) * *zn;
+        let (acc, m, _) = self.accel(st, &z, eta, f);
+        let omega = m.rotate(eta) * (2.0 * nu / tau);
+        (dexp_inv(phi, &omega), acc * (nu / tau))
+    }
+    fn outputs(&self, st: &mut OrientationState, f1: &[f64; 3], nu: f64, nu_dot: f64, tau: f64) {
+        // ω = 2ν R(m) η/τ; ω̇ = (2/τ)[ν̇ R(m)η + ν ω_m × R(m)η + ν R(m) η̇], with ω_m the base-frame
+        // angular velocity of m = exp(½ r), r = Log_{z₀}(z): ω_m = dexp(r, ½ dexp⁻¹(2r, ω)).
+        let eta = Vector3::from(st.eta);
+        let (acc, m, r) = self.accel(st, &st.q, &eta, f1);
+        let v = m.rotate(&eta);
+        let omega = v * (2.0 * nu / tau);
+        let omega_m = dexp(&r, &(dexp_inv(&(r * 2.0), &omega) * 0.5));
+        let eta_dot = acc * (nu / tau);
+        let wd = (v * nu_dot + omega_m.cross(&v) * nu + m.rotate(&eta_dot) * nu) * (2.0 / tau);
+        st.omega = omega.into();
+        st.omega_dot = wd.into();
+    }
+    fn changed(&mut self, st: &OrientationState) {
+        self.s = scaling_vector(&self.spec, &st.start, &st.goal);
+    }
+    /// ω = 2ν R(m₀) η/τ with m₀ = exp(½ Log_{z₀}(q)) and η in the tangent space at the DMP's own z₀:
+    /// the twin continues with `η' = −R(m₀')ᵀ R(m₀) η` so that ω is continuous (§D.1).
+    fn reversed_eta(&self, own: &OrientationState, src: &OrientationState) -> Vector3<f64> {
+        let m = |z0: &Quat| Quat::exp(&(log_at(z0, &src.q) * 0.5));
+        -m(&own.start).conj().rotate(&m(&src.start).rotate(&Vector3::from(src.eta)))
+    }
+}
+
+impl<F: ?Sized + Forcing> OrientationDmp<RmRhs, F> {
     pub fn new(spec: RmSpec, forcing: Box<F>) -> Result<Self, String> {
         spec.params.check()?;
         if forcing.dims() != 3 {
@@ -162,120 +221,9 @@ impl<F: ?Sized + Forcing> RmDmp<F> {
         if !s.is_finite() || !g.is_finite() {
             return Err("RM-DMP: start and goal must be finite non-zero quaternions".into());
         }
-        let mut dmp = Self {
-            spec,
-            state: OrientationState::at_rest(s, g),
-            s: scaling_vector(&spec, &s, &g),
-            fs: StepForcing::new([0.0; 3]),
-            forcing,
-        };
-        dmp.advance(&PhaseStep { h: 0.0, tau: spec.params.tau, x: [1.0; 3], nu: [1.0; 3], nu_dot: 0.0 });
-        Ok(dmp)
+        Ok(Self::with_rhs(RmRhs { spec, s: scaling_vector(&spec, &s, &g) }, s, g, forcing))
     }
     pub fn spec(&self) -> &RmSpec {
-        &self.spec
-    }
-    pub fn forcing(&self) -> &F {
-        &self.forcing
-    }
-    pub fn canonical(&self) -> CanonicalSystem {
-        self.spec.params.canonical()
-    }
-    pub fn state(&self) -> &OrientationState {
-        &self.state
-    }
-    pub fn set_state(&mut self, s: &OrientationState) {
-        self.state = *s;
-        self.changed();
-    }
-
-    /// τ η̇ / ν without ν: `α_z(β_z Γ_{z→z₀}(Log_z(g)) − η) + S ⊙ f`, and m, r of the transport at z.
-    #[inline]
-    fn accel(&self, z: &Quat, eta: &Vector3<f64>, f: &[f64; 3]) -> (Vector3<f64>, Quat, Vector3<f64>) {
-        let p = &self.spec.params;
-        let (m, r) = transport_rotation(&self.state.start, z);
-        let attr = m.conj().rotate(&log_at(z, &self.state.goal));
-        ((attr * p.beta_z - eta) * p.alpha_z + self.s.component_mul(&Vector3::from(*f)), m, r)
-    }
-
-    /// (φ̇, η̇) at `z = Exp(φ) * z_n` (φ a full-angle rotation vector; ω = 2 ż_z).
-    #[inline]
-    fn rhs(
-        &self,
-        zn: &Quat,
-        phi: &Vector3<f64>,
-        eta: &Vector3<f64>,
-        nu: f64,
-        tau: f64,
-        f: &[f64; 3],
-    ) -> (Vector3<f64>, Vector3<f64>) {
-        let z = Quat::from_rotation_vector(phi) * *zn;
-        let (acc, m, _) = self.accel(&z, eta, f);
-        let omega = m.rotate(eta) * (2.0 * nu / tau);
-        (dexp_inv(phi, &omega), acc * (nu / tau))
-    }
-
-    fn outputs(&mut self, nu: f64, nu_dot: f64, tau: f64) {
-        // ω = 2ν R(m) η/τ; ω̇ = (2/τ)[ν̇ R(m)η + ν ω_m × R(m)η + ν R(m) η̇], with ω_m the base-frame
-        // angular velocity of m = exp(½ r), r = Log_{z₀}(z): ω_m = dexp(r, ½ dexp⁻¹(2r, ω)).
-        let eta = Vector3::from(self.state.eta);
-        let (acc, m, r) = self.accel(&self.state.q, &eta, &self.fs.f1);
-        let v = m.rotate(&eta);
-        let omega = v * (2.0 * nu / tau);
-        let omega_m = dexp(&r, &(dexp_inv(&(r * 2.0), &omega) * 0.5));
-        let eta_dot = acc * (nu / tau);
-        let wd = (v * nu_dot + omega_m.cross(&v) * nu + m.rotate(&eta_dot) * nu) * (2.0 / tau);
-        self.state.omega = omega.into();
-        self.state.omega_dot = wd.into();
-    }
-}
-
-impl<F: ?Sized + Forcing> TransformationSystem for RmDmp<F> {
-    fn advance(&mut self, step: &PhaseStep) {
-        let tau = step.tau;
-        if step.h == 0.0 {
-            self.fs.at(&*self.forcing, step.x[2]);
-            self.outputs(step.nu[2], step.nu_dot, tau);
-            return;
-        }
-        self.state.started = true;
-        self.fs.step(&*self.forcing, &step.x);
-        let h = step.h;
-        let [n0, nm, n1] = step.nu;
-        let zn = self.state.q;
-        let fs = &self.fs;
-        let (q, eta) = rkmk4(
-            &zn,
-            &Vector3::from(self.state.eta),
-            h,
-            [(n0, &fs.f0), (nm, &fs.fm), (n1, &fs.f1)],
-            |phi, eta, nu, f| self.rhs(&zn, phi, eta, nu, tau, f),
-        );
-        self.state.q = q;
-        self.state.eta = eta.into();
-        self.outputs(n1, step.nu_dot, tau);
-    }
-}
-
-impl<F: ?Sized + Forcing> OrientationSystem for RmDmp<F> {
-    fn orientation_state(&self) -> &OrientationState {
-        &self.state
-    }
-    fn orientation_state_mut(&mut self) -> &mut OrientationState {
-        &mut self.state
-    }
-    fn changed(&mut self) {
-        self.s = scaling_vector(&self.spec, &self.state.start, &self.state.goal);
-        self.fs.invalidate();
-    }
-    fn learned(&self) -> &DmpParams {
-        &self.spec.params
-    }
-}
-
-impl RmDmp<RbfForcing> {
-    pub fn into_dyn(self) -> RmDmp {
-        let Self { spec, state, s, fs, forcing } = self;
-        RmDmp { spec, state, s, fs, forcing }
+        &self.rhs.spec
     }
 }

@@ -333,7 +333,7 @@ fn bimanual_dmp_reproduces_both_arms_and_streams_consistent_rates() {
     let s = dmp.state();
     let m: BimanualModel = serde_json::from_str(&serde_json::to_string(&dmp.model()).unwrap()).unwrap();
     let mut other = BimanualDmp::from_model(&m).unwrap();
-    other.set_state(&s);
+    other.set_state(&s).unwrap();
     for _ in 0..100 {
         dmp.step(DT, Speed::constant(0.7));
         other.step(DT, Speed::constant(0.7));

@@ -1,6 +1,9 @@
 //! The skill pipeline end to end: demonstrations → model file → run-time skill.
 
 use super::*;
+use crate::dmp::canonical::Speed;
+use crate::dmp::gpr::GprOptions;
+use crate::math::Quat;
 use nalgebra::Vector3;
 
 /// A smooth Cartesian demonstration: a curved reach, a 60° tilt, stiffness rising then falling.

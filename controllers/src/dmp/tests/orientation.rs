@@ -4,9 +4,8 @@ use super::{min_jerk, Rng};
 use crate::dmp::basis::{RbfBasis, RbfFit, RbfForcing};
 use crate::dmp::canonical::{DmpParams, Speed, TransformationSystem};
 use crate::dmp::discrete::{self, Demonstration, Scaling};
-use crate::dmp::quaternion_dmp::{
-    self as qd, OrientationDemonstration, OrientationSystem, QuaternionDmp, QuaternionSpec,
-};
+use crate::dmp::orientation::{OrientationDemonstration, OrientationSystem};
+use crate::dmp::quaternion_dmp::{self as qd, QuaternionDmp, QuaternionSpec};
 use crate::dmp::rm_dmp::{self as rm, RmDmp, RmScaling, RmSpec};
 use crate::math::quaternion::{rotation_vector_between, Quat};
 use nalgebra::Vector3;

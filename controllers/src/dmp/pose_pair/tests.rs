@@ -1,10 +1,109 @@
-//! Speed-scaled Cartesian DMP (equations.md §D.1), refinement (§D.3) and speed learning (§D.4).
+//! A pose pair on a speed-scaled phase (equations.md §D.1) and speed learning (§D.4).
 //! Deterministic: synthetic demonstrations, no random numbers.
 #![allow(clippy::needless_range_loop)]
 
 use super::*;
+use crate::dmp::canonical::Speed;
+use crate::dmp::speed_profile::SpeedProfile;
+use crate::dmp::speed_scaled::{PhaseState, SpeedScaledPhase};
 use crate::math::quaternion::rotation_vector_between;
 use std::f64::consts::PI;
+
+/// One pose pair on its own speed-scaled phase (the bimanual DMP runs two on one phase).
+struct SsPose {
+    config: SsConfig,
+    phase: SpeedScaledPhase,
+    pose: PosePair,
+}
+
+type SsPoseState = (PhaseState, PosePairState);
+
+/// A sampled run (forward phase, total ν, direction, pose and rates per sample).
+#[derive(Default)]
+struct CartesianRollout {
+    t: Vec<f64>,
+    x: Vec<f64>,
+    nu: Vec<f64>,
+    reversed: Vec<bool>,
+    p: Vec<Vector3<f64>>,
+    v: Vec<Vector3<f64>>,
+    a: Vec<Vector3<f64>>,
+    q: Vec<Quat>,
+    omega: Vec<Vector3<f64>>,
+    omega_dot: Vec<Vector3<f64>>,
+}
+
+impl SsPose {
+    fn learn(t: &[f64], p: &[Vector3<f64>], q: &[Quat], config: SsConfig) -> Result<Self, String> {
+        Self::new(config, PosePair::learn(t, p, q, &config)?)
+    }
+    fn new(config: SsConfig, pose: PosePair) -> Result<Self, String> {
+        let params = pose.params();
+        let profile = SpeedProfile::nominal(RbfBasis::new(config.n_speed_basis, params.alpha_x, config.overlap)?);
+        Ok(Self { config, phase: SpeedScaledPhase::new(params, profile)?, pose })
+    }
+    fn phase(&self) -> &SpeedScaledPhase {
+        &self.phase
+    }
+    fn phase_mut(&mut self) -> &mut SpeedScaledPhase {
+        &mut self.phase
+    }
+    fn pose(&self) -> &PosePair {
+        &self.pose
+    }
+    fn pose_mut(&mut self) -> &mut PosePair {
+        &mut self.pose
+    }
+    fn learn_speed(&mut self, phase: &[f64], nu: &[f64]) -> Result<(), String> {
+        let basis = self.phase.profile.basis.clone();
+        self.phase.profile = SpeedProfile::fit(basis, phase, nu, self.config.speed_ridge)?;
+        Ok(())
+    }
+    fn step(&mut self, dt: f64, ext: Speed) {
+        let Self { phase, pose, .. } = self;
+        phase.step(dt, ext, &mut [pose]);
+    }
+    fn reset(&mut self) {
+        self.phase.reset();
+        self.pose.reset();
+        let Self { phase, pose, .. } = self;
+        phase.refresh(Speed::NOMINAL, &mut [pose]);
+    }
+    fn state(&self) -> SsPoseState {
+        (self.phase.state(), self.pose.state())
+    }
+    fn set_state(&mut self, s: &SsPoseState) {
+        self.phase.set_state(&s.0);
+        self.pose.set_state(&s.1).unwrap();
+    }
+    /// Resets, then samples every `dt` for `duration`; `ext(t)` is the external speed of the step
+    /// starting at t (sample 0 is the state after reset, refreshed with `ext(0)`).
+    fn rollout(&mut self, dt: f64, duration: f64, mut ext: impl FnMut(f64) -> Speed) -> CartesianRollout {
+        self.reset();
+        let steps = (duration / dt).round() as usize;
+        let mut r = CartesianRollout::default();
+        {
+            let Self { phase, pose, .. } = self;
+            phase.refresh(ext(0.0), &mut [pose]);
+        }
+        for k in 0..=steps {
+            if k > 0 {
+                self.step(dt, ext((k - 1) as f64 * dt));
+            }
+            r.t.push(k as f64 * dt);
+            r.x.push(self.phase.forward_phase());
+            r.nu.push(self.phase.nu());
+            r.reversed.push(self.phase.reversed());
+            r.p.push(self.pose.p());
+            r.v.push(self.pose.v());
+            r.a.push(self.pose.a());
+            r.q.push(self.pose.q());
+            r.omega.push(self.pose.omega());
+            r.omega_dot.push(self.pose.omega_dot());
+        }
+        r
+    }
+}
 
 const T: f64 = 2.0;
 const DT: f64 = 1e-3;
@@ -42,9 +141,9 @@ fn demo() -> (Vec<f64>, Vec<Vector3<f64>>, Vec<Quat>) {
     (t, p, q)
 }
 
-fn learned() -> SsCartesianDmp {
+fn learned() -> SsPose {
     let (t, p, q) = demo();
-    SsCartesianDmp::learn(&t, &p, &q, SsConfig::default()).unwrap()
+    SsPose::learn(&t, &p, &q, SsConfig::default()).unwrap()
 }
 
 fn angle(a: &Quat, b: &Quat) -> f64 {
@@ -61,7 +160,7 @@ fn demo_at_phase(x: f64, t: &[f64], p: &[Vector3<f64>], q: &[Quat]) -> (Vector3<
 }
 
 /// Reproduction error of the forward DMP at ν = 1 (position m, orientation rad).
-fn forward_error(dmp: &mut SsCartesianDmp) -> (f64, f64) {
+fn forward_error(dmp: &mut SsPose) -> (f64, f64) {
     let (t, p, q) = demo();
     let r = dmp.rollout(DT, T, |_| Speed::NOMINAL);
     let ep = (0..t.len()).map(|k| (r.p[k] - p[k]).norm()).fold(0.0, f64::max);
@@ -83,7 +182,7 @@ fn forward_and_reverse_reproduce_the_demonstration() {
     assert!(ep < TOL_P && eq < TOL_Q);
     // The reverse DMP alone (started at the end at rest, x_rev = 1) retraces the demonstration backwards.
     let (_t, p, q) = demo();
-    let mut rev = SsCartesianDmp::learn(
+    let mut rev = SsPose::learn(
         &reversed_times(&demo().0),
         &p.iter().rev().copied().collect::<Vec<_>>(),
         &q.iter().rev().copied().collect::<Vec<_>>(),
@@ -361,81 +460,10 @@ fn speed_learning_recovers_a_recorded_profile() {
 }
 
 #[test]
-fn refinement_update_follows_d3() {
-    let mut dmp = learned();
-    let nominal = dmp.nominal(DT);
-    // A person pushes the robot during 0.6 s … 1.0 s: a smooth 2 cm bump and a 10° tilt.
-    let bump = |t: f64| if (0.6..=1.0).contains(&t) { (PI * (t - 0.6) / 0.4).sin().powi(4) } else { 0.0 };
-    let meas_p: Vec<Vector3<f64>> =
-        nominal.t.iter().zip(&nominal.p).map(|(t, p)| p + Vector3::new(0.0, 0.02, -0.01) * bump(*t)).collect();
-    let meas_q: Vec<Quat> = nominal
-        .t
-        .iter()
-        .zip(&nominal.q)
-        .enumerate()
-        // Measured quaternions on the other hemisphere every other sample: sign must not matter.
-        .map(|(k, (t, q))| {
-            let m = Quat::from_rotation_vector(&(Vector3::new(1.0, 0.0, 0.0) * 10f64.to_radians() * bump(*t))) * *q;
-            if k % 2 == 1 {
-                -m
-            } else {
-                m
-            }
-        })
-        .collect();
-    let sign_free = |a: &Quat, b: &Quat| (a.dot(b).abs() - 1.0).abs().max(angle(a, b));
-    // ζ = 1: the measurement; ζ = 0: the nominal.
-    let (p1, q1) = refine(&nominal.p, &nominal.q, &meas_p, &meas_q, 1.0).unwrap();
-    let e1 = (0..p1.len()).map(|k| (p1[k] - meas_p[k]).norm().max(sign_free(&q1[k], &meas_q[k]))).fold(0.0, f64::max);
-    let (p0, q0) = refine(&nominal.p, &nominal.q, &meas_p, &meas_q, 0.0).unwrap();
-    let e0 =
-        (0..p0.len()).map(|k| (p0[k] - nominal.p[k]).norm().max(sign_free(&q0[k], &nominal.q[k]))).fold(0.0, f64::max);
-    eprintln!("ζ = 1 vs measurement {e1:.1e}, ζ = 0 vs nominal {e0:.1e}");
-    assert!(e1 < 1e-14 && e0 < 1e-14);
-    assert!(q1.windows(2).all(|w| w[0].dot(&w[1]) > 0.0), "sign continuity");
-    // ζ = ½: unchanged outside the pushed segment, half-way inside (slerp).
-    let (ph, qh) = refine(&nominal.p, &nominal.q, &meas_p, &meas_q, 0.5).unwrap();
-    let (mut out, mut inside) = (0.0f64, 0.0f64);
-    for k in 0..ph.len() {
-        let t = nominal.t[k];
-        let half_q =
-            Quat::from_rotation_vector(&(Vector3::new(1.0, 0.0, 0.0) * 5f64.to_radians() * bump(t))) * nominal.q[k];
-        let e = (ph[k] - (nominal.p[k] + (meas_p[k] - nominal.p[k]) * 0.5)).norm().max(sign_free(&qh[k], &half_q));
-        if bump(t) == 0.0 {
-            out = out.max((ph[k] - nominal.p[k]).norm().max(sign_free(&qh[k], &nominal.q[k])));
-        } else {
-            inside = inside.max(e);
-        }
-    }
-    eprintln!("ζ = ½: outside the segment {out:.1e}, inside vs half-way {inside:.1e}");
-    assert!(out < 1e-14 && inside < 1e-12);
-    // Re-encoding (the new nominal is an SS-DMP of the updated trajectory).
-    let (mut new, (up_p, up_q)) = dmp.refined(&nominal, &meas_p, &meas_q, 0.5).unwrap();
-    let nn = new.nominal(DT);
-    let (mut e_all, mut e_out_old) = (0.0f64, 0.0f64);
-    for k in 0..nn.t.len() {
-        e_all = e_all.max((nn.p[k] - up_p[k]).norm()).max(angle(&nn.q[k], &up_q[k]));
-        // Away from the segment (50 ms margin for the DMP's smoothing) the new nominal is the old one.
-        let t = nn.t[k];
-        if !(0.55..=1.05).contains(&t) {
-            e_out_old = e_out_old.max((nn.p[k] - nominal.p[k]).norm()).max(angle(&nn.q[k], &nominal.q[k]));
-        }
-    }
-    let moved = (0..nn.t.len()).map(|k| (nn.p[k] - nominal.p[k]).norm()).fold(0.0, f64::max);
-    eprintln!("re-encoded ζ = ½: vs updated trajectory {e_all:.2e}; outside the segment vs old nominal {e_out_old:.2e}; largest move {moved:.3} m");
-    assert!(e_all < TOL_P && e_out_old < 2.0 * TOL_P && (moved - 0.5 * 0.02f64.hypot(0.01)).abs() < 1e-3);
-    // Resampling a recording at the nominal phases is the identity on the same phases.
-    let (rp, rq) = resample_at_phases(&nominal.x, &meas_p, &meas_q, &nominal.x).unwrap();
-    let er = (0..rp.len()).map(|k| (rp[k] - meas_p[k]).norm().max(sign_free(&rq[k], &meas_q[k]))).fold(0.0, f64::max);
-    assert!(er < 1e-14, "resampling {er:e}");
-    assert!(refine(&nominal.p, &nominal.q, &meas_p, &meas_q, 1.5).is_err());
-}
-
-#[test]
 fn model_json_and_state_round_trips() {
     let mut a = learned();
-    let json = serde_json::to_string(&a.model()).unwrap();
-    let mut b = SsCartesianDmp::from_model(&serde_json::from_str(&json).unwrap()).unwrap();
+    let json = serde_json::to_string(&a.pose.model()).unwrap();
+    let mut b = SsPose::new(a.config, PosePair::from_model(&serde_json::from_str(&json).unwrap()).unwrap()).unwrap();
     let ra = a.rollout(DT, 3.0, back_and_forth);
     let rb = b.rollout(DT, 3.0, back_and_forth);
     assert_eq!(ra.p, rb.p);
@@ -449,8 +477,8 @@ fn model_json_and_state_round_trips() {
     }
     assert!(a.phase().reversed());
     let s = a.state();
-    let s_json: SsCartesianState = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
-    let run = |d: &mut SsCartesianDmp| {
+    let s_json: SsPoseState = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
+    let run = |d: &mut SsPose| {
         let mut t = 1.5;
         let mut out = vec![];
         for _ in 0..1200 {
