@@ -53,7 +53,7 @@ pub fn run(args: &[&str]) -> Result<(), String> {
 
 fn set_goal(skill: &mut Skill, goal: &[f64]) -> Result<(), String> {
     if let Some(j) = skill.joints.as_mut() {
-        return j.set_goal(goal);
+        return j.set_goal(goal).map_err(|e| e.to_string());
     }
     match goal.len() {
         3 | 7 => {

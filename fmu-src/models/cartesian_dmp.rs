@@ -180,7 +180,7 @@ impl Model for CartesianDmp {
             None => Err("the FMU state holds a skill state but no skill is loaded in this instance".into()),
             Some(skill) => {
                 let s: SkillState = serde_json::from_slice(data).map_err(|e| format!("skill state: {e}"))?;
-                skill.set_state(&s)
+                skill.set_state(&s).map_err(|e| e.to_string())
             }
         }
     }

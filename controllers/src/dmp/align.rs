@@ -33,6 +33,8 @@
 //! Every aligned demonstration is thus sampled on the same uniform grid of duration T_r: compute
 //! f_target (§A.4) of all of them with the common τ = T_r and the grid's Δt = T_r/(L−1), and stack them
 //! (same phases for every demonstration, which the GPR merges exactly, see gpr.rs).
+use crate::dmp::error::invalid;
+use crate::dmp::error::DmpError;
 
 /// One demonstration: time stamps `t` (strictly increasing) and values `y[d][k]` at `t[k]`.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -83,25 +85,30 @@ impl Alignment {
     }
 }
 
-fn check_demos(demos: &[Demo]) -> Result<usize, String> {
-    let first = demos.first().ok_or("align: no demonstrations")?;
+fn check_demos(demos: &[Demo]) -> Result<usize, DmpError> {
+    let first = demos.first().ok_or(invalid!("align", "no demonstrations"))?;
     let dims = first.y.len();
     if dims == 0 {
-        return Err("align: demonstration 0 has no dimensions".into());
+        return Err(invalid!("align", "demonstration 0 has no dimensions"));
     }
     for (i, d) in demos.iter().enumerate() {
         if d.y.len() != dims {
-            return Err(format!("align: demonstration {i} has {} dimensions, demonstration 0 has {dims}", d.y.len()));
+            return Err(invalid!(
+                "align",
+                "demonstration {i} has {} dimensions, demonstration 0 has {dims}",
+                d.y.len()
+            ));
         }
         if d.t.len() < 2 {
-            return Err(format!("align: demonstration {i} has {} samples (at least 2 needed)", d.t.len()));
+            return Err(invalid!("align", "demonstration {i} has {} samples (at least 2 needed)", d.t.len()));
         }
         if let Some(k) = d.t.iter().position(|t| !t.is_finite()) {
-            return Err(format!("align: demonstration {i}: t[{k}] = {} is not finite", d.t[k]));
+            return Err(invalid!("align", "demonstration {i}: t[{k}] = {} is not finite", d.t[k]));
         }
         if let Some(k) = d.t.windows(2).position(|w| !(w[1] > w[0])) {
-            return Err(format!(
-                "align: demonstration {i}: time stamps not strictly increasing at sample {} (t = {} then {})",
+            return Err(invalid!(
+                "align",
+                "demonstration {i}: time stamps not strictly increasing at sample {} (t = {} then {})",
                 k + 1,
                 d.t[k],
                 d.t[k + 1]
@@ -109,14 +116,15 @@ fn check_demos(demos: &[Demo]) -> Result<usize, String> {
         }
         for (dim, y) in d.y.iter().enumerate() {
             if y.len() != d.t.len() {
-                return Err(format!(
-                    "align: demonstration {i}: dimension {dim} has {} values for {} time stamps",
+                return Err(invalid!(
+                    "align",
+                    "demonstration {i}: dimension {dim} has {} values for {} time stamps",
                     y.len(),
                     d.t.len()
                 ));
             }
             if let Some(k) = y.iter().position(|v| !v.is_finite()) {
-                return Err(format!("align: demonstration {i}: y[{dim}][{k}] = {} is not finite", y[k]));
+                return Err(invalid!("align", "demonstration {i}: y[{dim}][{k}] = {} is not finite", y[k]));
             }
         }
     }
@@ -169,13 +177,13 @@ fn dtw_cost(a: &Demo, b: &Demo, w: &[f64]) -> f64 {
 
 /// DTW (module docs, step 1) of `a` against `b` with per-dimension weights `w`: the total cost and the
 /// warping path `(index in a, index in b)` from (0, 0) to (n_a − 1, n_b − 1).
-pub fn dtw(a: &Demo, b: &Demo, w: &[f64]) -> Result<(f64, Vec<(usize, usize)>), String> {
+pub fn dtw(a: &Demo, b: &Demo, w: &[f64]) -> Result<(f64, Vec<(usize, usize)>), DmpError> {
     check_demos(&[a.clone(), b.clone()])?;
     if w.len() != a.y.len() {
-        return Err(format!("align: {} DTW weights for {} dimensions", w.len(), a.y.len()));
+        return Err(invalid!("align", "{} DTW weights for {} dimensions", w.len(), a.y.len()));
     }
     if let Some(d) = w.iter().position(|&v| !(v >= 0.0) || !v.is_finite()) {
-        return Err(format!("align: DTW weight {d} = {} must be finite and non-negative", w[d]));
+        return Err(invalid!("align", "DTW weight {d} = {} must be finite and non-negative", w[d]));
     }
     Ok(dtw_path(a, b, w))
 }
@@ -372,22 +380,22 @@ impl<'a> Spline<'a> {
 }
 
 /// DTW to the medoid and resampling to a common uniform grid (module docs, steps 1–5).
-pub fn align_to_medoid(demos: &[Demo], opts: &AlignOptions) -> Result<Alignment, String> {
+pub fn align_to_medoid(demos: &[Demo], opts: &AlignOptions) -> Result<Alignment, DmpError> {
     let dims = check_demos(demos)?;
     let w = match &opts.weights {
         Some(w) => {
             if w.len() != dims {
-                return Err(format!("align: {} DTW weights for {dims} dimensions", w.len()));
+                return Err(invalid!("align", "{} DTW weights for {dims} dimensions", w.len()));
             }
             if let Some(d) = w.iter().position(|&v| !(v >= 0.0) || !v.is_finite()) {
-                return Err(format!("align: DTW weight {d} = {} must be finite and non-negative", w[d]));
+                return Err(invalid!("align", "DTW weight {d} = {} must be finite and non-negative", w[d]));
             }
             w.clone()
         }
         None => default_weights(demos),
     };
     if !(opts.warp_smoothing >= 0.0) || !opts.warp_smoothing.is_finite() {
-        return Err(format!("align: warp_smoothing = {} must be finite and non-negative", opts.warp_smoothing));
+        return Err(invalid!("align", "warp_smoothing = {} must be finite and non-negative", opts.warp_smoothing));
     }
     let p = demos.len();
     let mut cost = vec![vec![0.0; p]; p];
@@ -404,7 +412,7 @@ pub fn align_to_medoid(demos: &[Demo], opts: &AlignOptions) -> Result<Alignment,
     let n_r = r.t.len();
     let len = opts.len.unwrap_or(n_r);
     if len < 2 {
-        return Err(format!("align: common length {len} must be at least 2"));
+        return Err(invalid!("align", "common length {len} must be at least 2"));
     }
     let t_r = r.t[n_r - 1] - r.t[0];
     let t: Vec<f64> = (0..len).map(|j| t_r * j as f64 / (len - 1) as f64).collect();

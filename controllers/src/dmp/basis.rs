@@ -3,6 +3,8 @@
 //! least squares on the normalised basis (§A.4 allows both).
 
 use super::forcing::{Forcing, ForcingData};
+use crate::dmp::error::invalid;
+use crate::dmp::error::DmpError;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
@@ -20,12 +22,12 @@ pub struct RbfBasis {
 
 impl RbfBasis {
     /// `overlap` scales the widths hᵢ (default 1; larger = narrower). Needs n ≥ 2.
-    pub fn new(n: usize, alpha_x: f64, overlap: f64) -> Result<Self, String> {
+    pub fn new(n: usize, alpha_x: f64, overlap: f64) -> Result<Self, DmpError> {
         if n < 2 {
-            return Err(format!("RBF basis: {n} basis functions, at least 2 are needed"));
+            return Err(invalid!("RBF basis", "{n} basis functions, at least 2 are needed"));
         }
         if !(alpha_x > 0.0) || !(overlap > 0.0) || !alpha_x.is_finite() || !overlap.is_finite() {
-            return Err(format!("RBF basis: alpha_x = {alpha_x} and overlap = {overlap} must be finite and > 0"));
+            return Err(invalid!("RBF basis", "alpha_x = {alpha_x} and overlap = {overlap} must be finite and > 0"));
         }
         let centres: Vec<f64> = (0..n).map(|i| (-alpha_x * i as f64 / (n - 1) as f64).exp()).collect();
         let mut widths: Vec<f64> = centres.windows(2).map(|c| overlap / (c[1] - c[0]).powi(2)).collect();
@@ -38,16 +40,17 @@ impl RbfBasis {
     pub fn is_empty(&self) -> bool {
         self.centres.is_empty()
     }
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), DmpError> {
         if self.centres.len() < 2 || self.widths.len() != self.centres.len() {
-            return Err(format!(
-                "RBF basis: {} centres and {} widths (need equal, ≥ 2)",
+            return Err(invalid!(
+                "RBF basis",
+                "{} centres and {} widths (need equal, ≥ 2)",
                 self.centres.len(),
                 self.widths.len()
             ));
         }
         if self.centres.iter().chain(&self.widths).any(|v| !v.is_finite()) || self.widths.iter().any(|h| !(*h > 0.0)) {
-            return Err("RBF basis: centres must be finite and widths finite and > 0".into());
+            return Err(invalid!("RBF basis", "centres must be finite and widths finite and > 0"));
         }
         Ok(())
     }
@@ -114,25 +117,26 @@ impl RbfForcing {
     }
 
     /// Shapes and finiteness (use after deserialising a model file).
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), DmpError> {
         self.basis.check()?;
         for (d, w) in self.weights.iter().enumerate() {
             if w.len() != self.basis.len() {
-                return Err(format!(
-                    "RBF forcing: dimension {d} has {} weights for {} basis functions",
+                return Err(invalid!(
+                    "RBF forcing",
+                    "dimension {d} has {} weights for {} basis functions",
                     w.len(),
                     self.basis.len()
                 ));
             }
             if let Some(i) = w.iter().position(|v| !v.is_finite()) {
-                return Err(format!("RBF forcing: weight[{d}][{i}] = {} is not finite", w[i]));
+                return Err(invalid!("RBF forcing", "weight[{d}][{i}] = {} is not finite", w[i]));
             }
         }
         Ok(())
     }
 
     /// Fits the weights to `data` (equations.md §A.4).
-    pub fn fit(basis: RbfBasis, data: &ForcingData, method: RbfFit) -> Result<Self, String> {
+    pub fn fit(basis: RbfBasis, data: &ForcingData, method: RbfFit) -> Result<Self, DmpError> {
         basis.check()?;
         data.check()?;
         let n = basis.len();
@@ -161,7 +165,7 @@ impl RbfForcing {
                 .collect(),
             RbfFit::LeastSquares { ridge } => {
                 if !(ridge >= 0.0) {
-                    return Err(format!("RBF least squares: ridge = {ridge} must be ≥ 0"));
+                    return Err(invalid!("RBF least squares", "ridge = {ridge} must be ≥ 0"));
                 }
                 let m = data.phase.len();
                 let mut a = DMatrix::zeros(m, n);
@@ -177,7 +181,9 @@ impl RbfForcing {
                 for i in 0..n {
                     ata[(i, i)] += lambda;
                 }
-                let chol = ata.cholesky().ok_or("RBF least squares: the normal equations are not positive definite")?;
+                let chol = ata
+                    .cholesky()
+                    .ok_or(invalid!("RBF least squares", "the normal equations are not positive definite"))?;
                 data.target
                     .iter()
                     .map(|f| {

@@ -27,6 +27,8 @@ use super::forcing::Forcing;
 use super::pose_pair::{PosePair, PosePairModel, PosePairState, SsConfig};
 use super::speed_profile::SpeedProfile;
 use super::speed_scaled::{PhaseState, SpeedScaledPhase};
+use crate::dmp::error::DmpError;
+use crate::dmp::error::{invalid, state_mismatch};
 use crate::math::quaternion::{dexp_inv, make_sign_continuous, Quat};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -287,17 +289,18 @@ impl BimanualDmp<RbfForcing> {
         arm2: &[ArmPose],
         config: SsConfig,
         offset: Quat,
-    ) -> Result<(Self, BimanualLearnReport), String> {
+    ) -> Result<(Self, BimanualLearnReport), DmpError> {
         if arm1.len() != t.len() || arm2.len() != t.len() {
-            return Err(format!(
-                "bimanual demonstration: {} times, {} arm-1 and {} arm-2 poses",
+            return Err(invalid!(
+                "bimanual demonstration",
+                "{} times, {} arm-1 and {} arm-2 poses",
                 t.len(),
                 arm1.len(),
                 arm2.len()
             ));
         }
         if !offset.is_finite() || !((offset.norm() - 1.0).abs() < 1e-6) {
-            return Err(format!("bimanual demonstration: the tool offset {offset:?} is not a unit quaternion"));
+            return Err(invalid!("bimanual demonstration", "the tool offset {offset:?} is not a unit quaternion"));
         }
         let mut q1: Vec<Quat> = arm1.iter().map(|a| a.q.normalized()).collect();
         let mut q2: Vec<Quat> = arm2.iter().map(|a| a.q.normalized() * offset).collect();
@@ -314,8 +317,7 @@ impl BimanualDmp<RbfForcing> {
             // Along the sign-continuous q₁, q₂ the raw relative rotation q̄₁q₂ changes hemisphere exactly
             // when θ passes π: there the canonical q_r (and q_a) jump.
             if k > 0 && (q1[k].conj() * q2[k]).w * (q1[k - 1].conj() * q2[k - 1]).w < 0.0 {
-                return Err(format!(
-                    "bimanual demonstration: the relative rotation passes through 180° at sample {k} (t = {}); the absolute orientation would jump by π there (equations.md §E.1) — learn with a constant tool offset that keeps the relative angle below 180°",
+                return Err(invalid!("bimanual demonstration", "the relative rotation passes through 180° at sample {k} (t = {}); the absolute orientation would jump by π there (equations.md §E.1) — learn with a constant tool offset that keeps the relative angle below 180°",
                     t[k]
                 ));
             }
@@ -325,8 +327,8 @@ impl BimanualDmp<RbfForcing> {
         let p_a: Vec<Vector3<f64>> = c.iter().map(|c| c.p_a).collect();
         let p_r: Vec<Vector3<f64>> = c.iter().map(|c| c.p_r).collect();
         let q_r: Vec<Quat> = c.iter().map(|c| c.q_r).collect();
-        let abs = PosePair::learn(t, &p_a, &q_a, &config).map_err(|e| format!("absolute coordinates: {e}"))?;
-        let rel = PosePair::learn(t, &p_r, &q_r, &config).map_err(|e| format!("relative coordinates: {e}"))?;
+        let abs = PosePair::learn(t, &p_a, &q_a, &config).map_err(|e| invalid!("absolute coordinates", "{e}"))?;
+        let rel = PosePair::learn(t, &p_r, &q_r, &config).map_err(|e| invalid!("relative coordinates", "{e}"))?;
         let params = abs.params();
         let profile = SpeedProfile::nominal(RbfBasis::new(config.n_speed_basis, params.alpha_x, config.overlap)?);
         let dmp = Self::from_parts(config, abs, rel, profile, offset)?;
@@ -341,13 +343,13 @@ impl BimanualDmp<RbfForcing> {
             offset: self.offset,
         }
     }
-    pub fn from_model(m: &BimanualModel) -> Result<Self, String> {
-        let abs = PosePair::from_model(&m.absolute).map_err(|e| format!("absolute coordinates: {e}"))?;
-        let rel = PosePair::from_model(&m.relative).map_err(|e| format!("relative coordinates: {e}"))?;
+    pub fn from_model(m: &BimanualModel) -> Result<Self, DmpError> {
+        let abs = PosePair::from_model(&m.absolute).map_err(|e| invalid!("absolute coordinates", "{e}"))?;
+        let rel = PosePair::from_model(&m.relative).map_err(|e| invalid!("relative coordinates", "{e}"))?;
         Self::from_parts(m.config, abs, rel, m.speed.clone(), m.offset)
     }
     /// Speed learning (§D.4) for the shared ν(x).
-    pub fn learn_speed(&mut self, phase: &[f64], nu: &[f64]) -> Result<(), String> {
+    pub fn learn_speed(&mut self, phase: &[f64], nu: &[f64]) -> Result<(), DmpError> {
         let basis = self.phase.profile.basis.clone();
         self.phase.profile = SpeedProfile::fit(basis, phase, nu, self.config.speed_ridge)?;
         Ok(())
@@ -361,12 +363,16 @@ impl<F: ?Sized + Forcing> BimanualDmp<F> {
         rel: PosePair<F>,
         profile: SpeedProfile,
         offset: Quat,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, DmpError> {
         let (pa, pr) = (abs.params(), rel.params());
         if (pa.alpha_x - pr.alpha_x).abs() > 1e-12 * pa.alpha_x || (pa.tau - pr.tau).abs() > 1e-9 * pa.tau {
-            return Err(format!(
-                "bimanual DMP: absolute (α_x = {}, τ = {}) and relative (α_x = {}, τ = {}) DMPs must share one phase",
-                pa.alpha_x, pa.tau, pr.alpha_x, pr.tau
+            return Err(invalid!(
+                "bimanual DMP",
+                "absolute (α_x = {}, τ = {}) and relative (α_x = {}, τ = {}) DMPs must share one phase",
+                pa.alpha_x,
+                pa.tau,
+                pr.alpha_x,
+                pr.tau
             ));
         }
         let zero = ArmReference {
@@ -437,10 +443,10 @@ impl<F: ?Sized + Forcing> BimanualDmp<F> {
         BimanualState { phase: self.phase.state(), absolute: self.abs.state(), relative: self.rel.state() }
     }
     /// Restores a state of a DMP of the same dimensions (no allocation).
-    pub fn set_state(&mut self, s: &BimanualState) -> Result<(), String> {
+    pub fn set_state(&mut self, s: &BimanualState) -> Result<(), DmpError> {
         let fits = |p: &PosePairState| p.forward_position.has_dims(3) && p.reverse_position.has_dims(3);
         if !fits(&s.absolute) || !fits(&s.relative) {
-            return Err("bimanual DMP state: a position state does not have 3 dimensions".into());
+            return Err(state_mismatch!("bimanual DMP", "a position state does not have 3 dimensions"));
         }
         self.phase.set_state(&s.phase);
         self.abs.set_state(&s.absolute)?;

@@ -4,6 +4,7 @@
 //! ≤ `max_step` (§A.5) and hands each system a [`PhaseStep`] with the exact phase at the start, the
 //! middle and the end of the internal step, so that every system can take one RK4 step.
 
+use crate::dmp::error::DmpError;
 use serde::{Deserialize, Serialize};
 
 /// Default internal step (equations.md §A.5): 1 ms.
@@ -32,12 +33,12 @@ impl Default for DmpParams {
 }
 
 impl DmpParams {
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), DmpError> {
         for (name, v) in
             [("alpha_z", self.alpha_z), ("beta_z", self.beta_z), ("alpha_x", self.alpha_x), ("tau", self.tau)]
         {
             if !(v > 0.0) || !v.is_finite() {
-                return Err(format!("DMP parameter {name} = {v} must be finite and > 0"));
+                return Err(DmpError::OutOfRange { name, value: v, allowed: "finite and > 0" });
             }
         }
         Ok(())
@@ -99,7 +100,7 @@ pub struct CanonicalSystem {
 }
 
 impl CanonicalSystem {
-    pub fn new(alpha_x: f64, tau: f64) -> Result<Self, String> {
+    pub fn new(alpha_x: f64, tau: f64) -> Result<Self, DmpError> {
         DmpParams { alpha_x, tau, ..DmpParams::default() }.check()?;
         Ok(DmpParams { alpha_x, tau, ..DmpParams::default() }.canonical())
     }

@@ -6,6 +6,8 @@ use super::basis::{RbfBasis, RbfFit, RbfForcing};
 use super::canonical::{CanonicalSystem, DmpParams, PhaseStep, Speed, TransformationSystem};
 use super::forcing::{Forcing, ForcingData};
 use super::step_forcing::StepForcing;
+use crate::dmp::error::DmpError;
+use crate::dmp::error::{invalid, state_mismatch};
 use serde::{Deserialize, Serialize};
 
 /// Amplitude scaling is refused when `|g − y₀|` is below this fraction of the demonstration's range
@@ -36,26 +38,27 @@ impl<'a> Demonstration<'a> {
     pub fn new(t: &'a [f64], y: &'a [Vec<f64>]) -> Self {
         Self { t, y, yd: None, ydd: None }
     }
-    fn check(&self) -> Result<(), String> {
-        crate::math::check_times(self.t, 4)?;
+    fn check(&self) -> Result<(), DmpError> {
+        crate::math::check_times(self.t, 4).map_err(|e| DmpError::invalid("demonstration", e))?;
         if self.y.is_empty() {
-            return Err("demonstration: no dimensions".into());
+            return Err(invalid!("demonstration", "no dimensions"));
         }
         for (name, v) in [("y", Some(self.y)), ("yd", self.yd), ("ydd", self.ydd)] {
             let Some(v) = v else { continue };
             if v.len() != self.y.len() {
-                return Err(format!("demonstration: {name} has {} dimensions, y has {}", v.len(), self.y.len()));
+                return Err(invalid!("demonstration", "{name} has {} dimensions, y has {}", v.len(), self.y.len()));
             }
             for (d, c) in v.iter().enumerate() {
                 if c.len() != self.t.len() {
-                    return Err(format!(
-                        "demonstration: {name} dimension {d} has {} samples for {} times",
+                    return Err(invalid!(
+                        "demonstration",
+                        "{name} dimension {d} has {} samples for {} times",
                         c.len(),
                         self.t.len()
                     ));
                 }
                 if let Some(k) = c.iter().position(|v| !v.is_finite()) {
-                    return Err(format!("demonstration: {name}[{d}][{k}] = {} is not finite", c[k]));
+                    return Err(invalid!("demonstration", "{name}[{d}][{k}] = {} is not finite", c[k]));
                 }
             }
         }
@@ -77,17 +80,18 @@ impl DiscreteSpec {
     pub fn dims(&self) -> usize {
         self.start.len()
     }
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), DmpError> {
         self.params.check()?;
         if self.start.is_empty() || self.start.len() != self.goal.len() {
-            return Err(format!(
-                "discrete DMP: start has {} and goal {} dimensions",
+            return Err(invalid!(
+                "discrete DMP",
+                "start has {} and goal {} dimensions",
                 self.start.len(),
                 self.goal.len()
             ));
         }
         if self.start.iter().chain(&self.goal).any(|v| !v.is_finite()) {
-            return Err("discrete DMP: start and goal must be finite".into());
+            return Err(invalid!("discrete DMP", "start and goal must be finite"));
         }
         Ok(())
     }
@@ -101,7 +105,7 @@ pub fn forcing_targets(
     demo: &Demonstration,
     params: DmpParams,
     scaling: Scaling,
-) -> Result<(DiscreteSpec, ForcingData), String> {
+) -> Result<(DiscreteSpec, ForcingData), DmpError> {
     demo.check()?;
     let t = demo.t;
     let n = t.len();
@@ -116,11 +120,7 @@ pub fn forcing_targets(
             let (lo, hi) = y.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
             let amp = goal[d] - start[d];
             if !(amp.abs() >= AMPLITUDE_MIN_RATIO * (hi - lo)) || !(amp.abs() > 1e-12) {
-                return Err(format!(
-                    "amplitude scaling is singular in dimension {d}: goal − start = {amp:e} while the demonstration spans {:e} \
-                     (needs |g − y₀| ≥ {AMPLITUDE_MIN_RATIO} × span); learn this model with scaling \"none\"",
-                    hi - lo
-                ));
+                return Err(DmpError::SingularAmplitude { dim: d, amplitude: amp, span: hi - lo });
             }
             s[d] = amp;
         }
@@ -224,7 +224,7 @@ pub fn learn_rbf(
     n_basis: usize,
     overlap: f64,
     fit: RbfFit,
-) -> Result<DiscreteDmp<RbfForcing>, String> {
+) -> Result<DiscreteDmp<RbfForcing>, DmpError> {
     let (spec, data) = forcing_targets(demo, params, scaling)?;
     let forcing = RbfForcing::fit(RbfBasis::new(n_basis, spec.params.alpha_x, overlap)?, &data, fit)?;
     DiscreteDmp::new(spec, Box::new(forcing))
@@ -232,11 +232,11 @@ pub fn learn_rbf(
 
 impl<F: ?Sized + Forcing> DiscreteDmp<F> {
     /// Checks the spec and that `forcing.dims() == spec.dims()`; the state starts at rest at y₀.
-    pub fn new(spec: DiscreteSpec, forcing: Box<F>) -> Result<Self, String> {
+    pub fn new(spec: DiscreteSpec, forcing: Box<F>) -> Result<Self, DmpError> {
         spec.check()?;
         let d = spec.dims();
         if forcing.dims() != d {
-            return Err(format!("discrete DMP: the forcing term has {} dimensions, the DMP {d}", forcing.dims()));
+            return Err(invalid!("discrete DMP", "the forcing term has {} dimensions, the DMP {d}", forcing.dims()));
         }
         let state = DiscreteState {
             y: spec.start.clone(),
@@ -287,10 +287,10 @@ impl<F: ?Sized + Forcing> DiscreteDmp<F> {
         &self.state
     }
     /// Restores a state taken with [`Self::state`] (no allocation).
-    pub fn set_state(&mut self, s: &DiscreteState) -> Result<(), String> {
+    pub fn set_state(&mut self, s: &DiscreteState) -> Result<(), DmpError> {
         let d = self.dims();
         if !s.has_dims(d) {
-            return Err(format!("discrete DMP state: dimensions do not match the model's {d}"));
+            return Err(state_mismatch!("discrete DMP", "dimensions do not match the model's {d}"));
         }
         self.state.clone_from(s);
         self.update_scaling();
@@ -300,21 +300,21 @@ impl<F: ?Sized + Forcing> DiscreteDmp<F> {
 
     /// Run-time goal change (allowed at any time; equations.md §A.6). With amplitude scaling s = g − y₀
     /// follows the new goal. Outputs are refreshed by the next step (or `CanonicalSystem::refresh`).
-    pub fn set_goal(&mut self, goal: &[f64]) -> Result<(), String> {
+    pub fn set_goal(&mut self, goal: &[f64]) -> Result<(), DmpError> {
         if goal.len() != self.dims() || goal.iter().any(|g| !g.is_finite()) {
-            return Err(format!("discrete DMP: goal must be {} finite values", self.dims()));
+            return Err(invalid!("discrete DMP", "goal must be {} finite values", self.dims()));
         }
         self.state.goal.copy_from_slice(goal);
         self.update_scaling();
         Ok(())
     }
     /// Start override: sets y₀ and the state (at rest) — only before the first step (after `reset`).
-    pub fn set_start(&mut self, start: &[f64]) -> Result<(), String> {
+    pub fn set_start(&mut self, start: &[f64]) -> Result<(), DmpError> {
         if self.state.started {
-            return Err("discrete DMP: the start can only be overridden before the motion starts (reset first)".into());
+            return Err(DmpError::AlreadyStarted { what: "discrete DMP" });
         }
         if start.len() != self.dims() || start.iter().any(|g| !g.is_finite()) {
-            return Err(format!("discrete DMP: start must be {} finite values", self.dims()));
+            return Err(invalid!("discrete DMP", "start must be {} finite values", self.dims()));
         }
         self.state.start.copy_from_slice(start);
         self.state.y.copy_from_slice(start);

@@ -14,12 +14,31 @@ pub enum DmpError {
     /// A number outside its allowed range.
     #[error("{name} = {value} must be {allowed}")]
     OutOfRange { name: &'static str, value: f64, allowed: &'static str },
+    /// Amplitude scaling s = g − y₀ (equations.md §A.2) would amplify the shape by more than 1/ratio.
+    #[error(
+        "amplitude scaling is singular in dimension {dim}: goal − start = {amplitude:e} while the demonstration spans {span:e} \
+         (needs |g − y₀| ≥ {ratio} × span); learn this model with scaling \"none\"",
+        ratio = crate::dmp::discrete::AMPLITUDE_MIN_RATIO
+    )]
+    SingularAmplitude { dim: usize, amplitude: f64, span: f64 },
+    /// A start override after the motion started.
+    #[error("{what}: the start can only be overridden before the motion starts (reset first)")]
+    AlreadyStarted { what: &'static str },
     /// Sample times or phases that must increase strictly do not.
     #[error("{what}: sample {index} does not increase strictly")]
     NotIncreasing { what: String, index: usize },
-    /// A model file of another format or an unsupported version, or malformed JSON.
-    #[error("{origin}: {problem}")]
-    ModelFile { origin: String, problem: String },
+    /// A model file that is not JSON.
+    #[error("{origin}:{line}:{column}: not JSON: {message}")]
+    NotJson { origin: String, line: usize, column: usize, message: String },
+    /// A model file of another format.
+    #[error("{origin}: not a {kind} model (format \"{found}\", expected \"{expected}\")")]
+    WrongFormat { origin: String, kind: &'static str, found: String, expected: &'static str },
+    /// A model file of a version this build does not read.
+    #[error("{origin}: {kind} model version {version} is not supported (this build reads versions {min} to {max})")]
+    UnsupportedVersion { origin: String, kind: &'static str, version: u64, min: u32, max: u32 },
+    /// JSON that does not have the model's structure.
+    #[error("{origin}: malformed {kind} model: {message}")]
+    Malformed { origin: String, kind: &'static str, message: String },
     /// A state restored into a model it does not fit.
     #[error("{what} state: {problem}")]
     StateMismatch { what: &'static str, problem: String },
@@ -48,3 +67,27 @@ impl DmpError {
         }
     }
 }
+
+/// `DmpError::Invalid { what, problem: format!(…) }`.
+macro_rules! invalid {
+    ($what:expr, $($fmt:tt)+) => {
+        $crate::dmp::error::DmpError::Invalid { what: $what.into(), problem: format!($($fmt)+) }
+    };
+}
+pub(crate) use invalid;
+
+/// The boundary conversion: callers that report errors as text (the FMU adapters, the CLI, and the
+/// controllers that have no error type of their own yet) take the message.
+impl From<DmpError> for String {
+    fn from(e: DmpError) -> String {
+        e.to_string()
+    }
+}
+
+/// `DmpError::StateMismatch { what, problem: format!(…) }`.
+macro_rules! state_mismatch {
+    ($what:expr, $($fmt:tt)+) => {
+        $crate::dmp::error::DmpError::StateMismatch { what: $what, problem: format!($($fmt)+) }
+    };
+}
+pub(crate) use state_mismatch;

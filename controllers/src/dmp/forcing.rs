@@ -1,5 +1,7 @@
 //! The forcing term f(x) of a DMP (equations.md §A.3, §B.2): the one interface between the DMP
 //! dynamics and whatever learned it (RBF weights by locally weighted regression, or a GPR).
+use crate::dmp::error::invalid;
+use crate::dmp::error::DmpError;
 
 /// The learned forcing term of a DMP with `dims()` dimensions, evaluated at phase `x`.
 ///
@@ -24,23 +26,24 @@ impl ForcingData {
     }
 
     /// Checks shapes and finiteness; messages say which dimension and sample is wrong.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), DmpError> {
         if self.phase.is_empty() {
-            return Err("forcing data: no samples".into());
+            return Err(invalid!("forcing data", "no samples"));
         }
         if let Some(k) = self.phase.iter().position(|x| !x.is_finite()) {
-            return Err(format!("forcing data: phase[{k}] = {} is not finite", self.phase[k]));
+            return Err(invalid!("forcing data", "phase[{k}] = {} is not finite", self.phase[k]));
         }
         for (d, t) in self.target.iter().enumerate() {
             if t.len() != self.phase.len() {
-                return Err(format!(
-                    "forcing data: dimension {d} has {} targets for {} phases",
+                return Err(invalid!(
+                    "forcing data",
+                    "dimension {d} has {} targets for {} phases",
                     t.len(),
                     self.phase.len()
                 ));
             }
             if let Some(k) = t.iter().position(|x| !x.is_finite()) {
-                return Err(format!("forcing data: target[{d}][{k}] = {} is not finite", t[k]));
+                return Err(invalid!("forcing data", "target[{d}][{k}] = {} is not finite", t[k]));
             }
         }
         Ok(())

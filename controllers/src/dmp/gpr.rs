@@ -41,6 +41,8 @@
 //! bit-identical factor and α.
 
 use super::forcing::{Forcing, ForcingData};
+use crate::dmp::error::invalid;
+use crate::dmp::error::DmpError;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor as llt;
 use faer::{Col, Mat, Par};
@@ -62,16 +64,17 @@ pub struct GprHyper {
 }
 
 impl GprHyper {
-    fn check(&self) -> Result<(), String> {
+    fn check(&self) -> Result<(), DmpError> {
         for (name, v) in [("sigma_f", self.sigma_f), ("length_scale", self.length_scale), ("sigma_n", self.sigma_n)] {
             if !(v > 0.0) || !v.is_finite() {
-                return Err(format!("GPR hyper-parameters: {name} = {v} must be positive and finite"));
+                return Err(invalid!("GPR hyper-parameters", "{name} = {v} must be positive and finite"));
             }
         }
         let ratio = self.sigma_n / self.sigma_f;
         if ratio < NOISE_RATIO_FLOOR {
-            return Err(format!(
-                "GPR hyper-parameters: sigma_n/sigma_f = {ratio:e} is below the noise floor {NOISE_RATIO_FLOOR:e} \
+            return Err(invalid!(
+                "GPR hyper-parameters",
+                "sigma_n/sigma_f = {ratio:e} is below the noise floor {NOISE_RATIO_FLOOR:e} \
                  (K + sigma_n^2 I would not be safely factorisable)"
             ));
         }
@@ -407,26 +410,28 @@ fn sorted_order(data: &ForcingData) -> Vec<usize> {
     order
 }
 
-fn check_data(data: &ForcingData, opts: &GprOptions) -> Result<(), String> {
+fn check_data(data: &ForcingData, opts: &GprOptions) -> Result<(), DmpError> {
     data.check()?;
     if data.dims() == 0 {
-        return Err("forcing data: no dimensions (target is empty)".into());
+        return Err(invalid!("forcing data", "no dimensions (target is empty)"));
     }
     if opts.max_support < 2 {
-        return Err(format!("GPR options: max_support = {} must be at least 2", opts.max_support));
+        return Err(invalid!("GPR options", "max_support = {} must be at least 2", opts.max_support));
     }
     if !(opts.min_noise_ratio >= NOISE_RATIO_FLOOR)
         || !(opts.max_noise_ratio > opts.min_noise_ratio)
         || !opts.max_noise_ratio.is_finite()
     {
-        return Err(format!(
-            "GPR options: noise-ratio bounds [{}, {}] must satisfy {NOISE_RATIO_FLOOR:e} <= min < max < inf",
-            opts.min_noise_ratio, opts.max_noise_ratio
+        return Err(invalid!(
+            "GPR options",
+            "noise-ratio bounds [{}, {}] must satisfy {NOISE_RATIO_FLOOR:e} <= min < max < inf",
+            opts.min_noise_ratio,
+            opts.max_noise_ratio
         ));
     }
     if let Some((lo, hi)) = opts.length_scale_bounds {
         if !(lo > 0.0) || !(hi > lo) || !hi.is_finite() {
-            return Err(format!("GPR options: length-scale bounds [{lo}, {hi}] must satisfy 0 < lo < hi < inf"));
+            return Err(invalid!("GPR options", "length-scale bounds [{lo}, {hi}] must satisfy 0 < lo < hi < inf"));
         }
     }
     if let Some(h) = &opts.hyper {
@@ -434,8 +439,9 @@ fn check_data(data: &ForcingData, opts: &GprOptions) -> Result<(), String> {
     }
     if opts.spacing == SupportSpacing::LogPhase {
         if let Some(k) = data.phase.iter().position(|&x| !(x > 0.0)) {
-            return Err(format!(
-                "forcing data: phase[{k}] = {} is not positive (support spacing LogPhase needs x > 0)",
+            return Err(invalid!(
+                "forcing data",
+                "phase[{k}] = {} is not positive (support spacing LogPhase needs x > 0)",
                 data.phase[k]
             ));
         }
@@ -446,7 +452,7 @@ fn check_data(data: &ForcingData, opts: &GprOptions) -> Result<(), String> {
 /// Maximises the profiled likelihood over (ln ℓ, ln r) in bounds (§B.3): a 7 × 7 grid, then a
 /// compass search from the best grid point down to steps of 0.02 in the log-parameters (≈ 90
 /// factorisations of the support set in all).
-fn search_hyper(red: &Reduced, scale: &[f64], opts: &GprOptions) -> Result<GprHyper, String> {
+fn search_hyper(red: &Reduced, scale: &[f64], opts: &GprOptions) -> Result<GprHyper, DmpError> {
     let dims = scale.len();
     let (x0, x1) = (red.phase[0], *red.phase.last().unwrap());
     let range = x1 - x0;
@@ -477,7 +483,7 @@ fn search_hyper(red: &Reduced, scale: &[f64], opts: &GprOptions) -> Result<GprHy
         }
     }
     let (mut p, mut v, mut s2) =
-        best.ok_or("GPR: no hyper-parameters in the search bounds gave a factorisable kernel matrix")?;
+        best.ok_or(invalid!("GPR", "no hyper-parameters in the search bounds gave a factorisable kernel matrix"))?;
     let mut step =
         [(bounds[0].1 - bounds[0].0) / (G - 1) as f64 / 2.0, (bounds[1].1 - bounds[1].0) / (G - 1) as f64 / 2.0];
     while step[0] > 0.02 || step[1] > 0.02 {
@@ -548,25 +554,26 @@ impl<'de> Deserialize<'de> for GprForcing {
 impl GprForcing {
     /// The run-time model (§B.2–§B.4): support set of at most `opts.max_support` points,
     /// hyper-parameters by marginal likelihood unless fixed in `opts`.
-    pub fn fit(data: &ForcingData, opts: &GprOptions) -> Result<Self, String> {
+    pub fn fit(data: &ForcingData, opts: &GprOptions) -> Result<Self, DmpError> {
         Self::fit_impl(data, opts, false)
     }
 
     /// The offline full-data model (§B.4): every distinct training phase is a support point (exact
     /// duplicates merged, which is exact); hyper-parameters as in [`fit`](Self::fit) (searched on the
     /// bounded support set, then used on the full set). Cost O(N³) in the number N of distinct phases.
-    pub fn fit_full(data: &ForcingData, opts: &GprOptions) -> Result<Self, String> {
+    pub fn fit_full(data: &ForcingData, opts: &GprOptions) -> Result<Self, DmpError> {
         Self::fit_impl(data, opts, true)
     }
 
-    fn fit_impl(data: &ForcingData, opts: &GprOptions, full: bool) -> Result<Self, String> {
+    fn fit_impl(data: &ForcingData, opts: &GprOptions, full: bool) -> Result<Self, DmpError> {
         check_data(data, opts)?;
         let order = sorted_order(data);
         let scale = rms_scales(data);
         let red = support_set(data, &order, &scale, Some(opts.max_support), opts.spacing);
         if red.phase.len() < 2 {
-            return Err(format!(
-                "forcing data: all {} samples have the same phase {}; a GPR needs at least 2 distinct phases",
+            return Err(invalid!(
+                "forcing data",
+                "all {} samples have the same phase {}; a GPR needs at least 2 distinct phases",
                 data.phase.len(),
                 data.phase[0]
             ));
@@ -602,37 +609,45 @@ impl GprForcing {
         scale: Vec<f64>,
         support: GprSupport,
         log_likelihood: f64,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, DmpError> {
         hyper.check()?;
         let m = support.phase.len();
         let dims = support.target.len();
         if m == 0 {
-            return Err("GPR model: empty support set".into());
+            return Err(invalid!("GPR model", "empty support set"));
         }
         if dims == 0 {
-            return Err("GPR model: no output dimensions".into());
+            return Err(invalid!("GPR model", "no output dimensions"));
         }
         if scale.len() != dims {
-            return Err(format!("GPR model: {} scales for {dims} dimensions", scale.len()));
+            return Err(invalid!("GPR model", "{} scales for {dims} dimensions", scale.len()));
         }
         if let Some(d) = scale.iter().position(|&s| !(s > 0.0) || !s.is_finite()) {
-            return Err(format!("GPR model: scale[{d}] = {} must be positive and finite", scale[d]));
+            return Err(invalid!("GPR model", "scale[{d}] = {} must be positive and finite", scale[d]));
         }
         if support.count.len() != m {
-            return Err(format!("GPR model: {} support counts for {m} support phases", support.count.len()));
+            return Err(invalid!("GPR model", "{} support counts for {m} support phases", support.count.len()));
         }
         if let Some(k) = support.phase.iter().position(|x| !x.is_finite()) {
-            return Err(format!("GPR model: support phase[{k}] = {} is not finite", support.phase[k]));
+            return Err(invalid!("GPR model", "support phase[{k}] = {} is not finite", support.phase[k]));
         }
         if let Some(k) = support.count.iter().position(|c| !(*c >= 1.0) || !c.is_finite()) {
-            return Err(format!("GPR model: support count[{k}] = {} must be a finite number >= 1", support.count[k]));
+            return Err(invalid!(
+                "GPR model",
+                "support count[{k}] = {} must be a finite number >= 1",
+                support.count[k]
+            ));
         }
         for (d, t) in support.target.iter().enumerate() {
             if t.len() != m {
-                return Err(format!("GPR model: support target dimension {d} has {} values for {m} phases", t.len()));
+                return Err(invalid!(
+                    "GPR model",
+                    "support target dimension {d} has {} values for {m} phases",
+                    t.len()
+                ));
             }
             if let Some(k) = t.iter().position(|v| !v.is_finite()) {
-                return Err(format!("GPR model: support target[{d}][{k}] = {} is not finite", t[k]));
+                return Err(invalid!("GPR model", "support target[{d}][{k}] = {} is not finite", t[k]));
             }
         }
         let r = (hyper.sigma_n / hyper.sigma_f).powi(2);
@@ -641,7 +656,7 @@ impl GprForcing {
         while f.factor(hyper.length_scale, r, jitter).is_none() {
             jitter *= 10.0;
             if jitter > 1e-2 {
-                return Err(format!("GPR model: the kernel matrix of {m} support points is not positive definite even with a diagonal jitter of 1e-2"));
+                return Err(invalid!("GPR model", "the kernel matrix of {m} support points is not positive definite even with a diagonal jitter of 1e-2"));
             }
         }
         let mut beta = vec![0.0; m * dims];
@@ -774,7 +789,7 @@ impl GprForcing {
 /// model of this module with hyper-parameters `hyper` (normalised units, with the RMS scales of
 /// `data`): no support-set reduction beyond merging bit-identical phases. O(N³); for tests and offline
 /// model selection.
-pub fn log_marginal_likelihood(data: &ForcingData, hyper: &GprHyper) -> Result<f64, String> {
+pub fn log_marginal_likelihood(data: &ForcingData, hyper: &GprHyper) -> Result<f64, DmpError> {
     check_data(data, &GprOptions::default())?;
     hyper.check()?;
     let order = sorted_order(data);
@@ -784,7 +799,7 @@ pub fn log_marginal_likelihood(data: &ForcingData, hyper: &GprHyper) -> Result<f
     let mut f = Factor::new(&red.phase, &red.count, &red.mean, &scale);
     let hld = f
         .factor(hyper.length_scale, r, floor_diag())
-        .ok_or("GPR: kernel matrix not positive definite at these hyper-parameters")?;
+        .ok_or(invalid!("GPR", "kernel matrix not positive definite at these hyper-parameters"))?;
     Ok(lml(&red, scale.len(), hyper.sigma_f.powi(2), r, hld, f.quad()) + jacobian(&scale, red.n_total))
 }
 

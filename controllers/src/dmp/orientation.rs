@@ -7,6 +7,8 @@
 use super::canonical::{CanonicalSystem, DmpParams, PhaseStep, Speed, TransformationSystem};
 use super::forcing::Forcing;
 use super::step_forcing::StepForcing;
+use crate::dmp::error::invalid;
+use crate::dmp::error::DmpError;
 use crate::math::quaternion::{angular_velocities, make_sign_continuous, Quat};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -25,20 +27,21 @@ pub(crate) struct Prepared {
     pub tau: f64,
 }
 
-pub(crate) fn prepare(demo: &OrientationDemonstration) -> Result<Prepared, String> {
-    crate::math::check_times(demo.t, 4)?;
+pub(crate) fn prepare(demo: &OrientationDemonstration) -> Result<Prepared, DmpError> {
+    crate::math::check_times(demo.t, 4).map_err(|e| DmpError::invalid("orientation demonstration", e))?;
     if demo.q.len() != demo.t.len() {
-        return Err(format!("orientation demonstration: {} quaternions for {} times", demo.q.len(), demo.t.len()));
+        return Err(invalid!("orientation demonstration", "{} quaternions for {} times", demo.q.len(), demo.t.len()));
     }
     if let Some(k) = demo.q.iter().position(|q| !q.is_finite() || !(q.norm() > 0.5) || !(q.norm() < 1.5)) {
-        return Err(format!(
-            "orientation demonstration: quaternion {k} = {:?} is not finite or far from unit norm",
+        return Err(invalid!(
+            "orientation demonstration",
+            "quaternion {k} = {:?} is not finite or far from unit norm",
             demo.q[k]
         ));
     }
     let mut q: Vec<Quat> = demo.q.iter().map(|q| q.normalized()).collect();
     make_sign_continuous(&mut q);
-    let omega = angular_velocities(demo.t, &q)?;
+    let omega = angular_velocities(demo.t, &q).map_err(|e| DmpError::invalid("orientation demonstration", e))?;
     Ok(Prepared { q, omega, tau: demo.t[demo.t.len() - 1] - demo.t[0] })
 }
 
@@ -101,23 +104,21 @@ pub trait OrientationSystem: TransformationSystem {
         Vector3::from(self.orientation_state().omega_dot)
     }
     /// Run-time goal change (q and −q are the same goal).
-    fn set_goal(&mut self, goal: Quat) -> Result<(), String> {
+    fn set_goal(&mut self, goal: Quat) -> Result<(), DmpError> {
         if !goal.is_finite() || !(goal.norm() > 0.5) {
-            return Err(format!("orientation DMP: goal {goal:?} is not a unit quaternion"));
+            return Err(invalid!("orientation DMP", "goal {goal:?} is not a unit quaternion"));
         }
         self.orientation_state_mut().goal = goal.normalized();
         self.changed();
         Ok(())
     }
     /// Start override, only before the first step.
-    fn set_start(&mut self, start: Quat) -> Result<(), String> {
+    fn set_start(&mut self, start: Quat) -> Result<(), DmpError> {
         if self.orientation_state().started {
-            return Err(
-                "orientation DMP: the start can only be overridden before the motion starts (reset first)".into()
-            );
+            return Err(DmpError::AlreadyStarted { what: "orientation DMP" });
         }
         if !start.is_finite() || !(start.norm() > 0.5) {
-            return Err(format!("orientation DMP: start {start:?} is not a unit quaternion"));
+            return Err(invalid!("orientation DMP", "start {start:?} is not a unit quaternion"));
         }
         let s = self.orientation_state_mut();
         s.start = start.normalized();

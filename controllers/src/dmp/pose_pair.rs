@@ -12,6 +12,8 @@ use super::orientation::{OrientationDemonstration, OrientationState, Orientation
 use super::quaternion_dmp::{self as qd, QuaternionDmp, QuaternionSpec};
 use super::reversible::{Reversal, Reversible};
 use super::speed_scaled::ReversibleSystem;
+use crate::dmp::error::DmpError;
+use crate::dmp::error::{invalid, state_mismatch};
 use crate::math::quaternion::Quat;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -96,10 +98,11 @@ fn learn_pose(
     p: &[Vector3<f64>],
     q: &[Quat],
     cfg: &SsConfig,
-) -> Result<(DiscreteDmp<RbfForcing>, QuaternionDmp<RbfForcing>), String> {
+) -> Result<(DiscreteDmp<RbfForcing>, QuaternionDmp<RbfForcing>), DmpError> {
     if p.len() != t.len() || q.len() != t.len() {
-        return Err(format!(
-            "Cartesian demonstration: {} times, {} positions, {} orientations",
+        return Err(invalid!(
+            "Cartesian demonstration",
+            "{} times, {} positions, {} orientations",
             t.len(),
             p.len(),
             q.len()
@@ -114,9 +117,9 @@ fn learn_pose(
 }
 
 /// A 3-D discrete DMP (the position part of a pose).
-fn position_dmp<F: ?Sized + Forcing>(spec: DiscreteSpec, forcing: Box<F>) -> Result<DiscreteDmp<F>, String> {
+fn position_dmp<F: ?Sized + Forcing>(spec: DiscreteSpec, forcing: Box<F>) -> Result<DiscreteDmp<F>, DmpError> {
     if spec.dims() != 3 {
-        return Err(format!("position DMP: {} dimensions, 3 are needed", spec.dims()));
+        return Err(invalid!("position DMP", "{} dimensions, 3 are needed", spec.dims()));
     }
     DiscreteDmp::new(spec, forcing)
 }
@@ -128,12 +131,12 @@ fn vec3(v: &[f64]) -> Vector3<f64> {
 impl PosePair<RbfForcing> {
     /// Learns the forward pair on (t, p, q) and the reverse pair on the time-reversed samples
     /// (equations.md §D.1). Quaternions are normalised and made sign-continuous by the learner.
-    pub fn learn(t: &[f64], p: &[Vector3<f64>], q: &[Quat], cfg: &SsConfig) -> Result<Self, String> {
+    pub fn learn(t: &[f64], p: &[Vector3<f64>], q: &[Quat], cfg: &SsConfig) -> Result<Self, DmpError> {
         let (fwd_p, fwd_q) = learn_pose(t, p, q, cfg)?;
         let tr = reversed_times(t);
         let pr: Vec<Vector3<f64>> = p.iter().rev().copied().collect();
         let qr: Vec<Quat> = q.iter().rev().copied().collect();
-        let (rev_p, rev_q) = learn_pose(&tr, &pr, &qr, cfg).map_err(|e| format!("reversed demonstration: {e}"))?;
+        let (rev_p, rev_q) = learn_pose(&tr, &pr, &qr, cfg).map_err(|e| invalid!("reversed demonstration", "{e}"))?;
         Self::from_parts(fwd_p, fwd_q, rev_p, rev_q)
     }
     pub fn model(&self) -> PosePairModel {
@@ -145,8 +148,8 @@ impl PosePair<RbfForcing> {
         };
         PosePairModel { forward: m(&self.fwd_p, &self.fwd_q), reverse: m(&self.rev_p, &self.rev_q) }
     }
-    pub fn from_model(m: &PosePairModel) -> Result<Self, String> {
-        let build = |m: &PoseModel| -> Result<(DiscreteDmp<RbfForcing>, QuaternionDmp<RbfForcing>), String> {
+    pub fn from_model(m: &PosePairModel) -> Result<Self, DmpError> {
+        let build = |m: &PoseModel| -> Result<(DiscreteDmp<RbfForcing>, QuaternionDmp<RbfForcing>), DmpError> {
             m.position_forcing.check()?;
             m.orientation_forcing.check()?;
             Ok((
@@ -154,8 +157,8 @@ impl PosePair<RbfForcing> {
                 QuaternionDmp::new(m.orientation, Box::new(m.orientation_forcing.clone()))?,
             ))
         };
-        let (fp, fq) = build(&m.forward).map_err(|e| format!("forward pose DMP: {e}"))?;
-        let (rp, rq) = build(&m.reverse).map_err(|e| format!("reverse pose DMP: {e}"))?;
+        let (fp, fq) = build(&m.forward).map_err(|e| invalid!("forward pose DMP", "{e}"))?;
+        let (rp, rq) = build(&m.reverse).map_err(|e| invalid!("reverse pose DMP", "{e}"))?;
         Self::from_parts(fp, fq, rp, rq)
     }
 }
@@ -167,10 +170,11 @@ impl<F: ?Sized + Forcing> PosePair<F> {
         fwd_q: QuaternionDmp<F>,
         rev_p: DiscreteDmp<F>,
         rev_q: QuaternionDmp<F>,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, DmpError> {
         if fwd_p.dims() != 3 || rev_p.dims() != 3 {
-            return Err(format!(
-                "pose DMP pair: the position DMPs have {} and {} dimensions, 3 are needed",
+            return Err(invalid!(
+                "pose DMP pair",
+                "the position DMPs have {} and {} dimensions, 3 are needed",
                 fwd_p.dims(),
                 rev_p.dims()
             ));
@@ -182,9 +186,13 @@ impl<F: ?Sized + Forcing> PosePair<F> {
             ("reverse orientation", rev_q.spec().params),
         ] {
             if (o.alpha_x - p.alpha_x).abs() > 1e-12 * p.alpha_x || (o.tau - p.tau).abs() > 1e-9 * p.tau {
-                return Err(format!(
-                    "pose DMP pair: the {name} DMP has α_x = {}, τ = {} but the forward position DMP α_x = {}, τ = {}",
-                    o.alpha_x, o.tau, p.alpha_x, p.tau
+                return Err(invalid!(
+                    "pose DMP pair",
+                    "the {name} DMP has α_x = {}, τ = {} but the forward position DMP α_x = {}, τ = {}",
+                    o.alpha_x,
+                    o.tau,
+                    p.alpha_x,
+                    p.tau
                 ));
             }
         }
@@ -243,16 +251,16 @@ impl<F: ?Sized + Forcing> PosePair<F> {
         (vec3(self.fwd_p.start()), self.fwd_q.orientation_state().start)
     }
     /// Run-time goal change of the forward motion (§A.6); the reverse DMP's start follows.
-    pub fn set_goal(&mut self, p: &Vector3<f64>, q: Quat) -> Result<(), String> {
+    pub fn set_goal(&mut self, p: &Vector3<f64>, q: Quat) -> Result<(), DmpError> {
         self.fwd_p.set_goal(p.as_slice())?;
         self.fwd_q.set_goal(q)?;
         self.mirror_ends();
         Ok(())
     }
     /// Start override before the motion starts; the reverse DMP's goal follows.
-    pub fn set_start(&mut self, p: &Vector3<f64>, q: Quat) -> Result<(), String> {
+    pub fn set_start(&mut self, p: &Vector3<f64>, q: Quat) -> Result<(), DmpError> {
         if self.reversed || self.fwd_p.started() || self.fwd_q.orientation_state().started {
-            return Err("pose DMP: the start can only be overridden before the motion starts (reset first)".into());
+            return Err(DmpError::AlreadyStarted { what: "pose DMP" });
         }
         self.fwd_p.set_start(p.as_slice())?;
         self.fwd_q.set_start(q)?;
@@ -278,10 +286,10 @@ impl<F: ?Sized + Forcing> PosePair<F> {
     }
     /// Restores a state of a pair of the same dimensions; checks before changing anything. No
     /// allocation.
-    pub fn set_state(&mut self, s: &PosePairState) -> Result<(), String> {
+    pub fn set_state(&mut self, s: &PosePairState) -> Result<(), DmpError> {
         for (what, st) in [("forward", &s.forward_position), ("reverse", &s.reverse_position)] {
             if !st.has_dims(3) {
-                return Err(format!("pose DMP state: the {what} position state does not have 3 dimensions"));
+                return Err(state_mismatch!("pose DMP", "the {what} position state does not have 3 dimensions"));
             }
         }
         self.fwd_p.set_state(&s.forward_position)?;

@@ -8,6 +8,8 @@ use super::forcing::{Forcing, ForcingData};
 use super::orientation::{
     gradient3, phases, prepare, OrientationDemonstration, OrientationDmp, OrientationRhs, OrientationState,
 };
+use crate::dmp::error::invalid;
+use crate::dmp::error::DmpError;
 use crate::math::quaternion::{dexp_inv, rotation_vector_between, Quat};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -25,7 +27,7 @@ pub struct QuaternionSpec {
 pub fn forcing_targets(
     demo: &OrientationDemonstration,
     params: DmpParams,
-) -> Result<(QuaternionSpec, ForcingData), String> {
+) -> Result<(QuaternionSpec, ForcingData), DmpError> {
     let p = prepare(demo)?;
     let params = DmpParams { tau: p.tau, ..params };
     params.check()?;
@@ -51,7 +53,7 @@ pub fn learn_rbf(
     n_basis: usize,
     overlap: f64,
     fit: RbfFit,
-) -> Result<QuaternionDmp<RbfForcing>, String> {
+) -> Result<QuaternionDmp<RbfForcing>, DmpError> {
     let (spec, data) = forcing_targets(demo, params)?;
     let forcing = RbfForcing::fit(RbfBasis::new(n_basis, spec.params.alpha_x, overlap)?, &data, fit)?;
     QuaternionDmp::new(spec, Box::new(forcing))
@@ -104,14 +106,14 @@ impl OrientationRhs for QuaternionRhs {
 }
 
 impl<F: ?Sized + Forcing> OrientationDmp<QuaternionRhs, F> {
-    pub fn new(spec: QuaternionSpec, forcing: Box<F>) -> Result<Self, String> {
+    pub fn new(spec: QuaternionSpec, forcing: Box<F>) -> Result<Self, DmpError> {
         spec.params.check()?;
         if forcing.dims() != 3 {
-            return Err(format!("quaternion DMP: the forcing term has {} dimensions, 3 are needed", forcing.dims()));
+            return Err(invalid!("quaternion DMP", "the forcing term has {} dimensions, 3 are needed", forcing.dims()));
         }
         let (s, g) = (spec.start.normalized(), spec.goal.normalized());
         if !s.is_finite() || !g.is_finite() {
-            return Err("quaternion DMP: start and goal must be finite non-zero quaternions".into());
+            return Err(invalid!("quaternion DMP", "start and goal must be finite non-zero quaternions"));
         }
         Ok(Self::with_rhs(QuaternionRhs { spec }, s, g, forcing))
     }

@@ -15,6 +15,8 @@ use super::forcing::{Forcing, ForcingData};
 use super::orientation::{
     gradient3, phases, prepare, OrientationDemonstration, OrientationDmp, OrientationRhs, OrientationState,
 };
+use crate::dmp::error::invalid;
+use crate::dmp::error::DmpError;
 use crate::math::quaternion::{dexp, dexp_inv, Quat};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -80,7 +82,7 @@ pub fn forcing_targets(
     demo: &OrientationDemonstration,
     params: DmpParams,
     scaling: RmScaling,
-) -> Result<RmLearned, String> {
+) -> Result<RmLearned, DmpError> {
     let p = prepare(demo)?;
     let params = DmpParams { tau: p.tau, ..params };
     params.check()?;
@@ -133,7 +135,7 @@ pub fn learn_rbf(
     n_basis: usize,
     overlap: f64,
     fit: RbfFit,
-) -> Result<(RmDmp<RbfForcing>, Vec<String>), String> {
+) -> Result<(RmDmp<RbfForcing>, Vec<String>), DmpError> {
     let l = forcing_targets(demo, params, scaling)?;
     let forcing = RbfForcing::fit(RbfBasis::new(n_basis, l.spec.params.alpha_x, overlap)?, &l.data, fit)?;
     Ok((RmDmp::new(l.spec, Box::new(forcing))?, l.notes))
@@ -212,14 +214,14 @@ impl OrientationRhs for RmRhs {
 }
 
 impl<F: ?Sized + Forcing> OrientationDmp<RmRhs, F> {
-    pub fn new(spec: RmSpec, forcing: Box<F>) -> Result<Self, String> {
+    pub fn new(spec: RmSpec, forcing: Box<F>) -> Result<Self, DmpError> {
         spec.params.check()?;
         if forcing.dims() != 3 {
-            return Err(format!("RM-DMP: the forcing term has {} dimensions, 3 are needed", forcing.dims()));
+            return Err(invalid!("RM-DMP", "the forcing term has {} dimensions, 3 are needed", forcing.dims()));
         }
         let (s, g) = (spec.start.normalized(), spec.goal.normalized());
         if !s.is_finite() || !g.is_finite() {
-            return Err("RM-DMP: start and goal must be finite non-zero quaternions".into());
+            return Err(invalid!("RM-DMP", "start and goal must be finite non-zero quaternions"));
         }
         Ok(Self::with_rhs(RmRhs { spec, s: scaling_vector(&spec, &s, &g) }, s, g, forcing))
     }

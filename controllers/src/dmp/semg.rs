@@ -19,6 +19,8 @@
 //!
 //! Defaults: the seed 002 §5.2 values (k ∈ [200, 500] N/m, [10, 20] N·m/rad, η = 15), all axes
 //! selected, W = 40 samples **[choice: the seed does not give W]**.
+use crate::dmp::error::invalid;
+use crate::dmp::error::DmpError;
 
 /// Parameters of §G.
 #[derive(Clone, Debug, PartialEq)]
@@ -51,34 +53,35 @@ impl Default for SemgParams {
 
 impl SemgParams {
     /// W from a window length in seconds at sampling rate `fs` (rounded, at least 1).
-    pub fn window_from_seconds(seconds: f64, fs: f64) -> Result<usize, String> {
+    pub fn window_from_seconds(seconds: f64, fs: f64) -> Result<usize, DmpError> {
         if !(seconds > 0.0) || !(fs > 0.0) || !seconds.is_finite() || !fs.is_finite() {
-            return Err(format!("sEMG: window {seconds} s at {fs} Hz: both must be positive and finite"));
+            return Err(invalid!("sEMG", "window {seconds} s at {fs} Hz: both must be positive and finite"));
         }
         Ok(((seconds * fs).round() as usize).max(1))
     }
 
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), DmpError> {
         if self.window == 0 {
-            return Err("sEMG: window W = 0 (at least 1 sample)".into());
+            return Err(invalid!("sEMG", "window W = 0 (at least 1 sample)"));
         }
         if !(self.eta > 0.0) || !self.eta.is_finite() {
-            return Err(format!("sEMG: eta = {} must be positive and finite", self.eta));
+            return Err(invalid!("sEMG", "eta = {} must be positive and finite", self.eta));
         }
         if let Some(k) = self.kappa_max {
             if !(k > 0.0) || !k.is_finite() {
-                return Err(format!("sEMG: kappa_max = {k} must be positive and finite"));
+                return Err(invalid!("sEMG", "kappa_max = {k} must be positive and finite"));
             }
         }
         for i in 0..6 {
             let (lo, hi) = (self.k_min[i], self.k_max[i]);
             if !(lo >= 0.0) || !lo.is_finite() || !(hi >= lo) || !hi.is_finite() {
-                return Err(format!(
-                    "sEMG: axis {i}: need 0 <= k_min <= k_max (finite), got k_min = {lo}, k_max = {hi}"
+                return Err(invalid!(
+                    "sEMG",
+                    "axis {i}: need 0 <= k_min <= k_max (finite), got k_min = {lo}, k_max = {hi}"
                 ));
             }
             if !(self.selection[i] >= 0.0) || !self.selection[i].is_finite() {
-                return Err(format!("sEMG: selection[{i}] = {} must be finite and non-negative", self.selection[i]));
+                return Err(invalid!("sEMG", "selection[{i}] = {} must be finite and non-negative", self.selection[i]));
             }
         }
         Ok(())
@@ -96,29 +99,29 @@ pub struct SemgStiffness {
     pub k: Vec<[f64; 6]>,
 }
 
-fn check_channels<C: AsRef<[f64]>>(channels: &[C]) -> Result<usize, String> {
-    let first = channels.first().ok_or("sEMG: no channels")?.as_ref();
+fn check_channels<C: AsRef<[f64]>>(channels: &[C]) -> Result<usize, DmpError> {
+    let first = channels.first().ok_or(invalid!("sEMG", "no channels"))?.as_ref();
     let n = first.len();
     if n == 0 {
-        return Err("sEMG: channel 0 is empty".into());
+        return Err(invalid!("sEMG", "channel 0 is empty"));
     }
     for (c, ch) in channels.iter().enumerate() {
         let ch = ch.as_ref();
         if ch.len() != n {
-            return Err(format!("sEMG: channel {c} has {} samples, channel 0 has {n}", ch.len()));
+            return Err(invalid!("sEMG", "channel {c} has {} samples, channel 0 has {n}", ch.len()));
         }
         if let Some(k) = ch.iter().position(|v| !v.is_finite()) {
-            return Err(format!("sEMG: channel {c}, sample {k}: {} is not finite", ch[k]));
+            return Err(invalid!("sEMG", "channel {c}, sample {k}: {} is not finite", ch[k]));
         }
     }
     Ok(n)
 }
 
 /// Envelope of one raw channel (eq. 18, step 1 of the module docs).
-pub fn envelope(raw: &[f64], window: usize) -> Result<Vec<f64>, String> {
+pub fn envelope(raw: &[f64], window: usize) -> Result<Vec<f64>, DmpError> {
     check_channels(&[raw])?;
     if window == 0 {
-        return Err("sEMG: window W = 0 (at least 1 sample)".into());
+        return Err(invalid!("sEMG", "window W = 0 (at least 1 sample)"));
     }
     let mut out = Vec::with_capacity(raw.len());
     let mut sum = 0.0;
@@ -143,7 +146,7 @@ pub fn stiffness_index(kappa_bar: f64, eta: f64) -> f64 {
 }
 
 /// Raw sEMG channels (`channels[c][t]`, equal lengths) → stiffness per sample (eqs. 18–22).
-pub fn stiffness<C: AsRef<[f64]>>(channels: &[C], p: &SemgParams) -> Result<SemgStiffness, String> {
+pub fn stiffness<C: AsRef<[f64]>>(channels: &[C], p: &SemgParams) -> Result<SemgStiffness, DmpError> {
     let n = check_channels(channels)?;
     p.check()?;
     let d = channels.len() as f64;
@@ -158,7 +161,7 @@ pub fn stiffness<C: AsRef<[f64]>>(channels: &[C], p: &SemgParams) -> Result<Semg
         None => {
             let m = kappa.iter().fold(0.0f64, |m, &k| m.max(k));
             if !(m > 0.0) {
-                return Err("sEMG: every channel is zero, so kappa_max = 0 and the normalised activation is undefined (give kappa_max)".into());
+                return Err(invalid!("sEMG", "every channel is zero, so kappa_max = 0 and the normalised activation is undefined (give kappa_max)"));
             }
             m
         }
@@ -254,23 +257,23 @@ mod tests {
     fn errors_name_what_is_wrong() {
         let p = SemgParams::default();
         let none: [Vec<f64>; 0] = [];
-        assert!(stiffness(&none, &p).unwrap_err().contains("no channels"));
-        assert!(stiffness(&[Vec::<f64>::new()], &p).unwrap_err().contains("channel 0 is empty"));
-        let e = stiffness(&[vec![1.0, 2.0], vec![1.0]], &p).unwrap_err();
+        assert!(stiffness(&none, &p).unwrap_err().to_string().contains("no channels"));
+        assert!(stiffness(&[Vec::<f64>::new()], &p).unwrap_err().to_string().contains("channel 0 is empty"));
+        let e = stiffness(&[vec![1.0, 2.0], vec![1.0]], &p).unwrap_err().to_string();
         assert!(e.contains("channel 1 has 1 samples, channel 0 has 2"), "{e}");
-        let e = stiffness(&[vec![1.0, 2.0], vec![1.0, f64::NAN]], &p).unwrap_err();
+        let e = stiffness(&[vec![1.0, 2.0], vec![1.0, f64::NAN]], &p).unwrap_err().to_string();
         assert!(e.contains("channel 1, sample 1"), "{e}");
-        let e = stiffness(&[vec![0.0; 5]], &p).unwrap_err();
+        let e = stiffness(&[vec![0.0; 5]], &p).unwrap_err().to_string();
         assert!(e.contains("kappa_max = 0"), "{e}");
-        let e = stiffness(&[vec![1.0; 5]], &SemgParams { window: 0, ..p.clone() }).unwrap_err();
+        let e = stiffness(&[vec![1.0; 5]], &SemgParams { window: 0, ..p.clone() }).unwrap_err().to_string();
         assert!(e.contains("window"), "{e}");
-        let e = stiffness(&[vec![1.0; 5]], &SemgParams { eta: -1.0, ..p.clone() }).unwrap_err();
+        let e = stiffness(&[vec![1.0; 5]], &SemgParams { eta: -1.0, ..p.clone() }).unwrap_err().to_string();
         assert!(e.contains("eta"), "{e}");
         let mut q = p.clone();
         q.k_min[4] = 30.0;
-        let e = stiffness(&[vec![1.0; 5]], &q).unwrap_err();
+        let e = stiffness(&[vec![1.0; 5]], &q).unwrap_err().to_string();
         assert!(e.contains("axis 4"), "{e}");
-        let e = stiffness(&[vec![1.0; 5]], &SemgParams { kappa_max: Some(0.0), ..p.clone() }).unwrap_err();
+        let e = stiffness(&[vec![1.0; 5]], &SemgParams { kappa_max: Some(0.0), ..p.clone() }).unwrap_err().to_string();
         assert!(e.contains("kappa_max"), "{e}");
         assert_eq!(SemgParams::window_from_seconds(0.2, 200.0).unwrap(), 40);
         assert!(SemgParams::window_from_seconds(0.0, 200.0).is_err());

@@ -2,6 +2,8 @@
 //! (equations.md §D.1) and its learning from a recorded pass (§D.4).
 
 use super::basis::RbfBasis;
+use crate::dmp::error::invalid;
+use crate::dmp::error::DmpError;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
@@ -18,13 +20,13 @@ impl SpeedProfile {
         let n = basis.len();
         Self { basis, v: vec![1.0; n] }
     }
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), DmpError> {
         self.basis.check()?;
         if self.v.len() != self.basis.len() {
-            return Err(format!("speed profile: {} weights for {} basis functions", self.v.len(), self.basis.len()));
+            return Err(invalid!("speed profile", "{} weights for {} basis functions", self.v.len(), self.basis.len()));
         }
         if let Some(j) = self.v.iter().position(|v| !v.is_finite()) {
-            return Err(format!("speed profile: v[{j}] = {} is not finite", self.v[j]));
+            return Err(invalid!("speed profile", "v[{j}] = {} is not finite", self.v[j]));
         }
         Ok(())
     }
@@ -48,16 +50,16 @@ impl SpeedProfile {
     /// ridge pulls towards the nominal speed 1, so basis functions the pass never visited keep ν = 1]**.
     /// Phases are forward phases (a pass that went back and forth gives several ν per phase; least
     /// squares averages them).
-    pub fn fit(basis: RbfBasis, phase: &[f64], nu: &[f64], ridge: f64) -> Result<Self, String> {
+    pub fn fit(basis: RbfBasis, phase: &[f64], nu: &[f64], ridge: f64) -> Result<Self, DmpError> {
         basis.check()?;
         if phase.len() != nu.len() || phase.is_empty() {
-            return Err(format!("speed learning: {} phases and {} speeds (need equal, ≥ 1)", phase.len(), nu.len()));
+            return Err(invalid!("speed learning", "{} phases and {} speeds (need equal, ≥ 1)", phase.len(), nu.len()));
         }
         if let Some(k) = phase.iter().zip(nu).position(|(x, v)| !x.is_finite() || !v.is_finite()) {
-            return Err(format!("speed learning: sample {k} (x = {}, ν = {}) is not finite", phase[k], nu[k]));
+            return Err(invalid!("speed learning", "sample {k} (x = {}, ν = {}) is not finite", phase[k], nu[k]));
         }
         if !(ridge >= 0.0) {
-            return Err(format!("speed learning: ridge = {ridge} must be ≥ 0"));
+            return Err(invalid!("speed learning", "ridge = {ridge} must be ≥ 0"));
         }
         let n = basis.len();
         let mut ata = DMatrix::<f64>::zeros(n, n);
@@ -77,7 +79,8 @@ impl SpeedProfile {
             ata[(i, i)] += lambda;
             atb[i] += lambda;
         }
-        let chol = ata.cholesky().ok_or("speed learning: the normal equations are not positive definite")?;
+        let chol =
+            ata.cholesky().ok_or(invalid!("speed learning", "the normal equations are not positive definite"))?;
         let v = chol.solve(&atb).iter().copied().collect();
         let out = Self { basis, v };
         out.check()?;

@@ -20,6 +20,7 @@
 
 use super::canonical::{CanonicalSystem, DmpParams, PhaseStep, Speed, TransformationSystem, DEFAULT_MAX_STEP};
 use super::speed_profile::SpeedProfile;
+use crate::dmp::error::DmpError;
 use serde::{Deserialize, Serialize};
 
 /// A system the [`SpeedScaledPhase`] can run in either direction.
@@ -54,7 +55,7 @@ pub struct SpeedScaledPhase {
 }
 
 impl SpeedScaledPhase {
-    pub fn new(params: DmpParams, profile: SpeedProfile) -> Result<Self, String> {
+    pub fn new(params: DmpParams, profile: SpeedProfile) -> Result<Self, DmpError> {
         params.check()?;
         profile.check()?;
         Ok(Self {
@@ -79,9 +80,9 @@ impl SpeedScaledPhase {
         &mut self.canon
     }
     /// Temporal scaling at run time (§A.6; both directions share it).
-    pub fn set_tau(&mut self, tau: f64) -> Result<(), String> {
+    pub fn set_tau(&mut self, tau: f64) -> Result<(), DmpError> {
         if !(tau > 0.0) || !tau.is_finite() {
-            return Err(format!("τ = {tau} must be finite and > 0"));
+            return Err(DmpError::OutOfRange { name: "tau", value: tau, allowed: "finite and > 0" });
         }
         self.canon.tau = tau;
         Ok(())

@@ -17,6 +17,8 @@
 //!
 //! Extremes: y is clamped to at most [`Y_MAX`] = 700 (K finite), and a NaN y decodes to K_min
 //! (the compliant floor, never NaN) — a NaN there is a bug upstream, but the stream stays a stiffness.
+use crate::dmp::error::invalid;
+use crate::dmp::error::DmpError;
 
 /// Largest y decoded as is (e^700 ≈ 1e304; larger y are clamped so that K stays finite).
 pub const Y_MAX: f64 = 700.0;
@@ -28,44 +30,46 @@ pub struct StiffnessEncoding {
 }
 
 impl StiffnessEncoding {
-    pub fn new(k_min: f64) -> Result<Self, String> {
+    pub fn new(k_min: f64) -> Result<Self, DmpError> {
         if !(k_min > 0.0) || !k_min.is_finite() {
-            return Err(format!("stiffness encoding: K_min = {k_min} must be positive and finite"));
+            return Err(invalid!("stiffness encoding", "K_min = {k_min} must be positive and finite"));
         }
         Ok(Self { k_min })
     }
 
     /// K_min = `fraction` × the smallest value of all profiles (`fraction` in (0, 1); 0.5 is a good
     /// default). Errors on empty, non-finite or non-positive profiles.
-    pub fn for_profiles(profiles: &[&[f64]], fraction: f64) -> Result<Self, String> {
+    pub fn for_profiles(profiles: &[&[f64]], fraction: f64) -> Result<Self, DmpError> {
         if !(fraction > 0.0 && fraction < 1.0) {
-            return Err(format!("stiffness encoding: fraction = {fraction} must be in (0, 1)"));
+            return Err(invalid!("stiffness encoding", "fraction = {fraction} must be in (0, 1)"));
         }
         let mut min = f64::INFINITY;
         for (p, prof) in profiles.iter().enumerate() {
             if prof.is_empty() {
-                return Err(format!("stiffness encoding: profile {p} is empty"));
+                return Err(invalid!("stiffness encoding", "profile {p} is empty"));
             }
             for (k, &v) in prof.iter().enumerate() {
                 if !(v > 0.0) || !v.is_finite() {
-                    return Err(format!(
-                        "stiffness encoding: profile {p}, sample {k}: K = {v} must be positive and finite"
+                    return Err(invalid!(
+                        "stiffness encoding",
+                        "profile {p}, sample {k}: K = {v} must be positive and finite"
                     ));
                 }
                 min = min.min(v);
             }
         }
         if profiles.is_empty() {
-            return Err("stiffness encoding: no profiles".into());
+            return Err(invalid!("stiffness encoding", "no profiles"));
         }
         Self::new(fraction * min)
     }
 
     /// y = ln(K − K_min); K must be finite and > K_min.
-    pub fn encode(&self, k: f64) -> Result<f64, String> {
+    pub fn encode(&self, k: f64) -> Result<f64, DmpError> {
         if !(k > self.k_min) || !k.is_finite() {
-            return Err(format!(
-                "stiffness encoding: K = {k} is not above the floor K_min = {} (choose a lower K_min)",
+            return Err(invalid!(
+                "stiffness encoding",
+                "K = {k} is not above the floor K_min = {} (choose a lower K_min)",
                 self.k_min
             ));
         }
@@ -73,8 +77,8 @@ impl StiffnessEncoding {
     }
 
     /// [`encode`](Self::encode) of a whole profile; the error names the sample.
-    pub fn encode_profile(&self, k: &[f64]) -> Result<Vec<f64>, String> {
-        k.iter().enumerate().map(|(i, &v)| self.encode(v).map_err(|e| format!("sample {i}: {e}"))).collect()
+    pub fn encode_profile(&self, k: &[f64]) -> Result<Vec<f64>, DmpError> {
+        k.iter().enumerate().map(|(i, &v)| self.encode(v).map_err(|e| e.context(format!("sample {i}")))).collect()
     }
 
     /// K = K_min + e^min(y, Y_MAX) (≥ K_min for every y, equal only where e^y is below the rounding of
@@ -156,13 +160,13 @@ mod tests {
 
     #[test]
     fn errors_name_what_is_wrong() {
-        assert!(StiffnessEncoding::new(0.0).unwrap_err().contains("K_min = 0"));
+        assert!(StiffnessEncoding::new(0.0).unwrap_err().to_string().contains("K_min = 0"));
         let enc = StiffnessEncoding::new(10.0).unwrap();
-        let e = enc.encode_profile(&[20.0, 10.0]).unwrap_err();
+        let e = enc.encode_profile(&[20.0, 10.0]).unwrap_err().to_string();
         assert!(e.contains("sample 1") && e.contains("not above the floor"), "{e}");
-        let e = StiffnessEncoding::for_profiles(&[&[1.0], &[2.0, -1.0]], 0.5).unwrap_err();
+        let e = StiffnessEncoding::for_profiles(&[&[1.0], &[2.0, -1.0]], 0.5).unwrap_err().to_string();
         assert!(e.contains("profile 1, sample 1"), "{e}");
-        assert!(StiffnessEncoding::for_profiles(&[], 0.5).unwrap_err().contains("no profiles"));
-        assert!(StiffnessEncoding::for_profiles(&[&[1.0]], 1.0).unwrap_err().contains("fraction"));
+        assert!(StiffnessEncoding::for_profiles(&[], 0.5).unwrap_err().to_string().contains("no profiles"));
+        assert!(StiffnessEncoding::for_profiles(&[&[1.0]], 1.0).unwrap_err().to_string().contains("fraction"));
     }
 }

@@ -143,29 +143,30 @@ fn dtw_basics() {
 #[test]
 fn errors_name_what_is_wrong() {
     let o = AlignOptions::default();
-    let e = align_to_medoid(&[], &o).unwrap_err();
+    let e = align_to_medoid(&[], &o).unwrap_err().to_string();
     assert!(e.contains("no demonstrations"), "{e}");
     let good = demo(10, 1.0, 0.0, 0.0);
     let mut bad = good.clone();
     bad.y[1][4] = f64::NAN;
-    let e = align_to_medoid(&[good.clone(), bad], &o).unwrap_err();
+    let e = align_to_medoid(&[good.clone(), bad], &o).unwrap_err().to_string();
     assert!(e.contains("demonstration 1") && e.contains("y[1][4]"), "{e}");
     let mut bad = good.clone();
     bad.t[3] = bad.t[2];
-    let e = align_to_medoid(&[good.clone(), bad], &o).unwrap_err();
+    let e = align_to_medoid(&[good.clone(), bad], &o).unwrap_err().to_string();
     assert!(e.contains("not strictly increasing at sample 3"), "{e}");
     let mut bad = good.clone();
     bad.y[2].pop();
-    let e = align_to_medoid(&[bad], &o).unwrap_err();
+    let e = align_to_medoid(&[bad], &o).unwrap_err().to_string();
     assert!(e.contains("dimension 2 has 9 values for 10 time stamps"), "{e}");
     let mut bad = good.clone();
     bad.y.pop();
-    let e = align_to_medoid(&[good.clone(), bad], &o).unwrap_err();
+    let e = align_to_medoid(&[good.clone(), bad], &o).unwrap_err().to_string();
     assert!(e.contains("2 dimensions, demonstration 0 has 3"), "{e}");
     let e =
         align_to_medoid(std::slice::from_ref(&good), &AlignOptions { weights: Some(vec![1.0]), ..Default::default() })
-            .unwrap_err();
+            .unwrap_err()
+            .to_string();
     assert!(e.contains("1 DTW weights for 3 dimensions"), "{e}");
-    let e = align_to_medoid(&[Demo { t: vec![0.0], y: vec![vec![1.0]] }], &o).unwrap_err();
+    let e = align_to_medoid(&[Demo { t: vec![0.0], y: vec![vec![1.0]] }], &o).unwrap_err().to_string();
     assert!(e.contains("1 samples"), "{e}");
 }

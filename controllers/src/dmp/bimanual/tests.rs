@@ -355,7 +355,7 @@ fn a_demonstration_through_180_degrees_is_refused_and_an_offset_fixes_it() {
             q: q1 * Quat::from_rotation_vector(&Vector3::new(0.0, 0.0, (170.0 + 20.0 * m).to_radians())),
         });
     }
-    let e = BimanualDmp::learn(&t, &a1, &a2, SsConfig::default(), Quat::IDENTITY).unwrap_err();
+    let e = BimanualDmp::learn(&t, &a1, &a2, SsConfig::default(), Quat::IDENTITY).unwrap_err().to_string();
     assert!(e.contains("180°") && e.contains("offset"), "{e}");
     // A constant offset of −90° about z keeps the relative angle at 80°…100°.
     let off = Quat::from_rotation_vector(&Vector3::new(0.0, 0.0, -PI / 2.0));

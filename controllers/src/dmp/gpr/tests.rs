@@ -261,22 +261,22 @@ fn model_file_round_trip_and_corruption() {
     assert_eq!(back.log_likelihood(), g.log_likelihood());
     let mut v: serde_json::Value = serde_json::from_str(&json).unwrap();
     v["support"]["count"].as_array_mut().unwrap().pop();
-    let e = serde_json::from_value::<GprForcing>(v).unwrap_err().to_string();
+    let e = serde_json::from_value::<GprForcing>(v).unwrap_err().to_string().to_string();
     assert!(e.contains("support counts"), "{e}");
     let mut v: serde_json::Value = serde_json::from_str(&json).unwrap();
     v["hyper"]["length_scale"] = serde_json::json!(-1.0);
-    let e = serde_json::from_value::<GprForcing>(v).unwrap_err().to_string();
+    let e = serde_json::from_value::<GprForcing>(v).unwrap_err().to_string().to_string();
     assert!(e.contains("length_scale"), "{e}");
     let mut v: serde_json::Value = serde_json::from_str(&json).unwrap();
     v["scale"] = serde_json::json!([1.0, 2.0]);
-    let e = serde_json::from_value::<GprForcing>(v).unwrap_err().to_string();
+    let e = serde_json::from_value::<GprForcing>(v).unwrap_err().to_string().to_string();
     assert!(e.contains("2 scales for 1 dimensions"), "{e}");
 }
 
 #[test]
 fn errors_name_what_is_wrong() {
     let o = GprOptions::default();
-    let err = |d: &ForcingData, o: &GprOptions| GprForcing::fit(d, o).unwrap_err();
+    let err = |d: &ForcingData, o: &GprOptions| GprForcing::fit(d, o).unwrap_err().to_string();
     let e = err(&ForcingData::default(), &o);
     assert!(e.contains("no samples"), "{e}");
     let e = err(&ForcingData { phase: vec![0.1, 0.2], target: vec![] }, &o);

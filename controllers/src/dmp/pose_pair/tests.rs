@@ -512,7 +512,7 @@ fn goal_change_keeps_reverse_start_mirrored() {
     let r = d.rollout(DT, 4.0, |_| Speed::NOMINAL);
     eprintln!("goal change: end {:.2e} m from the new goal", (r.p.last().unwrap() - g2).norm());
     assert!((r.p.last().unwrap() - g2).norm() < 1e-4);
-    assert!(d.pose_mut().set_start(&g, qg).is_err());
+    assert!(matches!(d.pose_mut().set_start(&g, qg), Err(crate::dmp::error::DmpError::AlreadyStarted { .. })));
     d.reset();
     d.pose_mut().set_start(&(g - Vector3::new(0.3, 0.2, 0.0)), qg).unwrap();
 }

@@ -10,6 +10,8 @@ use crate::dmp::align::{align_to_medoid, AlignOptions, Demo};
 use crate::dmp::basis::{RbfBasis, RbfFit, RbfForcing};
 use crate::dmp::canonical::DmpParams;
 use crate::dmp::discrete::{forcing_targets, Demonstration, Scaling};
+use crate::dmp::error::invalid;
+use crate::dmp::error::DmpError;
 use crate::dmp::forcing::ForcingData;
 use crate::dmp::gpr::{GprForcing, GprOptions};
 use crate::dmp::orientation::OrientationDemonstration;
@@ -68,7 +70,7 @@ impl Default for LearnOptions {
     }
 }
 
-fn fit(data: &ForcingData, kind: &ForcingKind, alpha_x: f64) -> Result<ForcingModel, String> {
+fn fit(data: &ForcingData, kind: &ForcingKind, alpha_x: f64) -> Result<ForcingModel, DmpError> {
     match kind {
         ForcingKind::Lwr { basis } => {
             Ok(ForcingModel::Rbf(RbfForcing::fit(RbfBasis::new(*basis, alpha_x, 1.0)?, data, RbfFit::Lwr)?))
@@ -95,7 +97,7 @@ fn columns<const D: usize>(v: &[[f64; D]]) -> Vec<Vec<f64>> {
 /// The demonstrations on one time axis: DTW to the medoid (§B.1) when there are several, on the
 /// position, stiffness and joint channels and the orientation as a rotation vector from its start;
 /// every channel is then resampled at the warped times (orientation by slerp).
-fn aligned(demos: &[SkillDemo]) -> Result<(Vec<SkillDemo>, usize), String> {
+fn aligned(demos: &[SkillDemo]) -> Result<(Vec<SkillDemo>, usize), DmpError> {
     if demos.len() == 1 {
         return Ok((demos.to_vec(), 0));
     }
@@ -192,7 +194,7 @@ fn learn_parts(
     medoid: usize,
     opts: &LearnOptions,
     encoding: Option<&StiffnessEncoding>,
-) -> Result<Parts, String> {
+) -> Result<Parts, DmpError> {
     let ax = opts.params.alpha_x;
     let mut out = Parts {
         params: opts.params,
@@ -203,12 +205,12 @@ fn learn_parts(
         notes: Vec::new(),
     };
     // Each part: per-demonstration targets (own start and goal), stacked; the medoid's spec.
-    let discrete = |ys: Vec<Vec<Vec<f64>>>, scaling: Scaling, what: &str| -> Result<DiscreteModel, String> {
+    let discrete = |ys: Vec<Vec<Vec<f64>>>, scaling: Scaling, what: &str| -> Result<DiscreteModel, DmpError> {
         let mut specs = Vec::new();
         let mut data = Vec::new();
         for (k, y) in ys.iter().enumerate() {
             let (spec, d) = forcing_targets(&Demonstration::new(&demos[k].t, y), opts.params, scaling)
-                .map_err(|e| format!("{what}, demonstration {}: {e}", k + 1))?;
+                .map_err(|e| e.context(format!("{what}, demonstration {}", k + 1)))?;
             specs.push(spec);
             data.push(d);
         }
@@ -258,7 +260,7 @@ fn learn_parts(
                 for (k, d) in demos.iter().enumerate() {
                     let demo = OrientationDemonstration { t: &d.t, q: d.orientation.as_ref().unwrap() };
                     let (spec, f) = qd::forcing_targets(&demo, opts.params)
-                        .map_err(|e| format!("orientation, demonstration {}: {e}", k + 1))?;
+                        .map_err(|e| e.context(format!("orientation, demonstration {}", k + 1)))?;
                     specs.push(spec);
                     data.push(f);
                 }
@@ -272,7 +274,7 @@ fn learn_parts(
                 for (k, d) in demos.iter().enumerate() {
                     let demo = OrientationDemonstration { t: &d.t, q: d.orientation.as_ref().unwrap() };
                     let l = rm::forcing_targets(&demo, opts.params, RmScaling::Elementwise)
-                        .map_err(|e| format!("orientation, demonstration {}: {e}", k + 1))?;
+                        .map_err(|e| e.context(format!("orientation, demonstration {}", k + 1)))?;
                     out.notes.extend(l.notes.iter().map(|n| format!("orientation, demonstration {}: {n}", k + 1)));
                     specs.push(l.spec);
                     data.push(l.data);
@@ -290,14 +292,17 @@ fn learn_parts(
 /// Learns a skill from one or several demonstrations (each with the same parts): the forward parts
 /// and, when `opts.reverse` (the default), the same parts on the time-reversed aligned
 /// demonstrations (equations.md §D.1) with the same forcing kind and options.
-pub fn learn(demos: &[SkillDemo], opts: &LearnOptions, provenance: Vec<String>) -> Result<SkillModel, String> {
+pub fn learn(demos: &[SkillDemo], opts: &LearnOptions, provenance: Vec<String>) -> Result<SkillModel, DmpError> {
     if demos.is_empty() {
-        return Err("no demonstrations".into());
+        return Err(invalid!("input", "no demonstrations"));
     }
     let parts =
         |d: &SkillDemo| (d.position.is_some(), d.orientation.is_some(), d.stiffness.is_some(), d.joints.is_some());
     if demos.iter().any(|d| parts(d) != parts(&demos[0])) {
-        return Err("every demonstration must have the same parts (position, orientation, stiffness, joints)".into());
+        return Err(invalid!(
+            "input",
+            "every demonstration must have the same parts (position, orientation, stiffness, joints)"
+        ));
     }
     let (demos, medoid) = aligned(demos)?;
     let fwd = learn_parts(&demos, medoid, opts, None)?;
@@ -318,7 +323,7 @@ pub fn learn(demos: &[SkillDemo], opts: &LearnOptions, provenance: Vec<String>) 
     if opts.reverse {
         let reversed: Vec<SkillDemo> = demos.iter().map(time_reversed).collect();
         let rev = learn_parts(&reversed, medoid, opts, encoding.as_ref())
-            .map_err(|e| format!("time-reversed demonstration: {e}"))?;
+            .map_err(|e| invalid!("time-reversed demonstration", "{e}"))?;
         model.provenance.extend(rev.notes.into_iter().map(|n| format!("time-reversed: {n}")));
         model.reverse = Some(ReverseModel {
             position: rev.position,

@@ -10,6 +10,8 @@
 use crate::dmp::basis::RbfForcing;
 use crate::dmp::canonical::DmpParams;
 use crate::dmp::discrete::DiscreteSpec;
+use crate::dmp::error::invalid;
+use crate::dmp::error::DmpError;
 use crate::dmp::forcing::Forcing;
 use crate::dmp::gpr::GprForcing;
 use crate::dmp::quaternion_dmp::QuaternionSpec;
@@ -135,32 +137,48 @@ impl SkillModel {
     }
 
     /// Parses and checks a model file (format, version, dimensions, one shared τ).
-    pub fn from_json(text: &str, origin: &str) -> Result<SkillModel, String> {
-        let head: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| format!("{origin}:{}:{}: not JSON: {e}", e.line(), e.column()))?;
+    pub fn from_json(text: &str, origin: &str) -> Result<SkillModel, DmpError> {
+        let head: serde_json::Value = serde_json::from_str(text).map_err(|e| DmpError::NotJson {
+            origin: origin.into(),
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })?;
         let format = head.get("format").and_then(|v| v.as_str()).unwrap_or("");
         if format != SKILL_FORMAT {
-            return Err(format!("{origin}: not a skill model (format \"{format}\", expected \"{SKILL_FORMAT}\")"));
+            return Err(DmpError::WrongFormat {
+                origin: origin.into(),
+                kind: "skill",
+                found: format.into(),
+                expected: SKILL_FORMAT,
+            });
         }
         let version = head.get("version").and_then(|v| v.as_u64()).unwrap_or(0);
         if !(SKILL_VERSION_MIN as u64..=SKILL_VERSION as u64).contains(&version) {
-            return Err(format!(
-                "{origin}: skill model version {version} is not supported (this build reads versions {SKILL_VERSION_MIN} to {SKILL_VERSION})"
-            ));
+            return Err(DmpError::UnsupportedVersion {
+                origin: origin.into(),
+                kind: "skill",
+                version,
+                min: SKILL_VERSION_MIN,
+                max: SKILL_VERSION,
+            });
         }
-        let m: SkillModel =
-            serde_json::from_value(head).map_err(|e| format!("{origin}: malformed skill model: {e}"))?;
-        m.check().map_err(|e| format!("{origin}: {e}"))?;
+        let m: SkillModel = serde_json::from_value(head).map_err(|e| DmpError::Malformed {
+            origin: origin.into(),
+            kind: "skill",
+            message: e.to_string(),
+        })?;
+        m.check().map_err(|e| e.context(origin))?;
         Ok(m)
     }
 
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), DmpError> {
         self.params.check()?;
         let tau_ok = |p: &DmpParams, what: &str| {
             if (p.tau - self.params.tau).abs() > 1e-12 * self.params.tau
                 || (p.alpha_x - self.params.alpha_x).abs() > 1e-12
             {
-                Err(format!("{what}: τ/α_x differ from the skill's canonical system"))
+                Err(invalid!(what, "τ/α_x differ from the skill's canonical system"))
             } else {
                 Ok(())
             }
@@ -169,7 +187,7 @@ impl SkillModel {
             m.spec.check()?;
             tau_ok(&m.spec.params, what)?;
             if m.forcing.dims() != m.spec.dims() || n.is_some_and(|n| n != m.spec.dims()) {
-                return Err(format!("{what}: {} dimensions but a forcing term of {}", m.spec.dims(), m.forcing.dims()));
+                return Err(invalid!(what, "{} dimensions but a forcing term of {}", m.spec.dims(), m.forcing.dims()));
             }
             Ok(())
         };
@@ -186,14 +204,14 @@ impl SkillModel {
             Some(OrientationModel::Quaternion { spec, forcing }) => {
                 tau_ok(&spec.params, what)?;
                 if forcing.dims() != 3 {
-                    return Err(format!("{what}: the forcing term must have 3 dimensions"));
+                    return Err(invalid!(what, "the forcing term must have 3 dimensions"));
                 }
                 Ok(())
             }
             Some(OrientationModel::Riemannian { spec, forcing }) => {
                 tau_ok(&spec.params, what)?;
                 if forcing.dims() != 3 {
-                    return Err(format!("{what}: the forcing term must have 3 dimensions"));
+                    return Err(invalid!(what, "the forcing term must have 3 dimensions"));
                 }
                 Ok(())
             }
@@ -201,7 +219,7 @@ impl SkillModel {
         };
         orientation_ok(&self.orientation, "orientation")?;
         if self.position.is_none() && self.orientation.is_none() && self.joints.is_none() {
-            return Err("the model has no position, orientation or joint part".into());
+            return Err(invalid!("input", "the model has no position, orientation or joint part"));
         }
         if let Some(r) = &self.reverse {
             let kind =
@@ -209,7 +227,10 @@ impl SkillModel {
             if (r.position.is_some(), kind(&r.orientation), r.stiffness.is_some(), r.joints.is_some())
                 != (self.position.is_some(), kind(&self.orientation), self.stiffness.is_some(), self.joints.is_some())
             {
-                return Err("reverse: its parts (position, orientation kind, stiffness, joints) differ from the forward skill's".into());
+                return Err(invalid!(
+                    "reverse",
+                    "its parts (position, orientation kind, stiffness, joints) differ from the forward skill's"
+                ));
             }
             let n = |m: &Option<DiscreteModel>| m.as_ref().map(|m| m.spec.dims());
             if let Some(p) = &r.position {

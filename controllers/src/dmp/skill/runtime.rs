@@ -12,6 +12,8 @@ use super::model::{DiscreteModel, OrientationModel, SkillModel};
 use crate::dmp::basis::RbfBasis;
 use crate::dmp::canonical::{CanonicalSystem, Speed, TransformationSystem};
 use crate::dmp::discrete::{DiscreteDmp, DiscreteState};
+use crate::dmp::error::state_mismatch;
+use crate::dmp::error::DmpError;
 use crate::dmp::orientation::{OrientationState, OrientationSystem};
 use crate::dmp::quaternion_dmp::QuaternionDmp;
 use crate::dmp::reversible::{Reversal, Reversible};
@@ -91,7 +93,7 @@ impl std::fmt::Debug for Skill {
     }
 }
 
-fn orientation_system(m: OrientationModel, ax: f64) -> Result<Box<dyn OrientationSystem + Send>, String> {
+fn orientation_system(m: OrientationModel, ax: f64) -> Result<Box<dyn OrientationSystem + Send>, DmpError> {
     Ok(match m {
         OrientationModel::Quaternion { spec, forcing } => Box::new(QuaternionDmp::new(spec, forcing.boxed(ax))?),
         OrientationModel::Riemannian { spec, forcing } => Box::new(RmDmp::new(spec, forcing.boxed(ax))?),
@@ -99,7 +101,7 @@ fn orientation_system(m: OrientationModel, ax: f64) -> Result<Box<dyn Orientatio
 }
 
 impl Skill {
-    pub fn new(model: SkillModel) -> Result<Skill, String> {
+    pub fn new(model: SkillModel) -> Result<Skill, DmpError> {
         model.check()?;
         let ax = model.params.alpha_x;
         // ν(x) = 1 (all vⱼ = 1 evaluates to exactly 1 with derivative exactly 0): ν is the input.
@@ -345,18 +347,21 @@ impl Skill {
     }
 
     /// Restores a [`SkillState`] of the same model; checks everything before changing anything.
-    pub fn set_state(&mut self, s: &SkillState) -> Result<(), String> {
+    pub fn set_state(&mut self, s: &SkillState) -> Result<(), DmpError> {
         let parts =
             (self.position.is_some(), self.orientation.is_some(), self.stiffness.is_some(), self.joints.is_some());
         if parts != (s.position.is_some(), s.orientation.is_some(), s.stiffness.is_some(), s.joints.is_some()) {
-            return Err("skill state: its parts do not match the model's".into());
+            return Err(state_mismatch!("skill", "its parts do not match the model's"));
         }
         if self.rev.is_some() != s.reverse.is_some() || (s.reversed && self.rev.is_none()) {
-            return Err("skill state: reversed DMP states present/absent but the model has/lacks reversed DMPs".into());
+            return Err(state_mismatch!(
+                "skill",
+                "reversed DMP states present/absent but the model has/lacks reversed DMPs"
+            ));
         }
         if let Some(r) = &s.reverse {
             if parts != (r.position.is_some(), r.orientation.is_some(), r.stiffness.is_some(), r.joints.is_some()) {
-                return Err("skill state: the reversed parts do not match the model's".into());
+                return Err(state_mismatch!("skill", "the reversed parts do not match the model's"));
             }
         }
         if !(s.x.is_finite()
@@ -367,7 +372,7 @@ impl Skill {
             && s.nu.is_finite()
             && s.nu_dot.is_finite())
         {
-            return Err("skill state: phase, time, τ or ν out of range".into());
+            return Err(state_mismatch!("skill", "phase, time, τ or ν out of range"));
         }
         // Each part's set_state checks its own sizes; check them all first so a bad state changes nothing.
         let fits = |d: Option<&DiscreteDmp>, st: &Option<DiscreteState>| match (d, st) {
@@ -384,7 +389,7 @@ impl Skill {
                     || !fits(self.stiffness.as_ref().map(|(d, _)| d), &r.stiffness)
             })
         {
-            return Err("skill state: dimensions do not match the model's".into());
+            return Err(state_mismatch!("skill", "dimensions do not match the model's"));
         }
         if let (Some(p), Some(st)) = (self.position.as_mut(), &s.position) {
             p.set_state(st)?;

@@ -86,13 +86,16 @@ fn corrupt_or_foreign_model_files_are_refused() {
     let d = demo(0.0, 1.0);
     let model = learn(&[d], &LearnOptions::default(), vec![]).unwrap();
     let text = model.to_json();
-    assert!(SkillModel::from_json("{", "m.json").unwrap_err().starts_with("m.json:1:"));
-    assert!(SkillModel::from_json(&text.replace(SKILL_FORMAT, "other"), "m")
-        .unwrap_err()
-        .contains("not a skill model"));
-    assert!(SkillModel::from_json(&text.replacen("\"version\": 2", "\"version\": 7", 1), "m")
-        .unwrap_err()
-        .contains("version 7"));
+    use crate::dmp::error::DmpError;
+    assert!(matches!(SkillModel::from_json("{", "m.json"), Err(DmpError::NotJson { line: 1, .. })));
+    assert!(matches!(
+        SkillModel::from_json(&text.replace(SKILL_FORMAT, "other"), "m"),
+        Err(DmpError::WrongFormat { found, .. }) if found == "other"
+    ));
+    assert!(matches!(
+        SkillModel::from_json(&text.replacen("\"version\": 2", "\"version\": 7", 1), "m"),
+        Err(DmpError::UnsupportedVersion { version: 7, .. })
+    ));
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["position"]["spec"]["goal"] = serde_json::json!([1.0, 2.0]);
     assert!(SkillModel::from_json(&v.to_string(), "m").is_err());
@@ -105,7 +108,7 @@ fn amplitude_scaling_is_refused_for_a_closed_curve() {
     let first = p[0];
     let n = p.len();
     p[n - 1] = first; // start == goal
-    let e = learn(&[d], &LearnOptions::default(), vec![]).unwrap_err();
+    let e = learn(&[d], &LearnOptions::default(), vec![]).unwrap_err().to_string();
     assert!(e.contains("position") && e.contains("amplitude scaling"), "{e}");
 }
 
@@ -390,7 +393,7 @@ fn skill_state_round_trip_mid_reverse_continues_bit_identically() {
     let mut m = learn(&[demo(0.0, 1.0)], &LearnOptions { reverse: false, ..Default::default() }, vec![]).unwrap();
     m.reverse = None;
     let mut c = Skill::new(m).unwrap();
-    assert!(c.set_state(&st).is_err());
+    assert!(matches!(c.set_state(&st), Err(crate::dmp::error::DmpError::StateMismatch { what: "skill", .. })));
 }
 
 #[test]
@@ -414,5 +417,5 @@ fn version_1_files_without_reversed_dmps_still_load() {
     // A model whose reversed parts differ from the forward ones is refused.
     let mut m = learn(&[demo(0.0, 1.0)], &LearnOptions::default(), vec![]).unwrap();
     m.reverse.as_mut().unwrap().stiffness = None;
-    assert!(m.check().unwrap_err().contains("reverse"));
+    assert!(m.check().unwrap_err().to_string().contains("reverse"));
 }

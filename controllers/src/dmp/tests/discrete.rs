@@ -160,7 +160,7 @@ fn goal_and_start_changes_scale_the_shape_with_amplitude_scaling() {
     // Start override is refused once moving.
     let mut canon = dmp.canonical();
     canon.step(0.01, Speed::NOMINAL, &mut [&mut dmp]);
-    assert!(dmp.set_start(&[0.0, 0.0]).unwrap_err().contains("before the motion starts"));
+    assert!(matches!(dmp.set_start(&[0.0, 0.0]), Err(crate::dmp::error::DmpError::AlreadyStarted { .. })));
 }
 
 #[test]
@@ -203,7 +203,8 @@ fn amplitude_scaling_is_refused_when_start_equals_goal() {
         t.iter().map(|t| (std::f64::consts::PI * t).sin().powi(2)).collect(),
     ];
     let err = forcing_targets(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::Amplitude).unwrap_err();
-    assert!(err.contains("dimension 1") && err.contains("scaling \"none\""), "{err}");
+    assert!(matches!(err, crate::dmp::error::DmpError::SingularAmplitude { dim: 1, .. }), "{err}");
+    assert!(err.to_string().contains("scaling \"none\""), "{err}");
     assert!(forcing_targets(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::None).is_ok());
 }
 
@@ -302,7 +303,7 @@ fn any_forcing_plugs_in_and_state_round_trips() {
     // A wrong-sized forcing term is refused.
     let spec = dmp.spec().clone();
     let f = RbfForcing::zeros(RbfBasis::new(5, 4.6, 1.0).unwrap(), 3);
-    assert!(DiscreteDmp::new(spec, Box::new(f)).unwrap_err().contains("3 dimensions"));
+    assert!(DiscreteDmp::new(spec, Box::new(f)).unwrap_err().to_string().contains("3 dimensions"));
 }
 
 #[test]

@@ -1,0 +1,133 @@
+"""`skillfmu refine` (the Rust §D.3 update, controllers::dmp::refinement) against the numpy `d3_update` of
+the kinesthetic refinement experiment (equations.md §D.3) on a synthetic two-arm table and pass: the ν window
+with a validity mask, interpolation in demonstration time of an unsorted pass, and the orthogonal projection."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from skillfmu_validation import skills
+from skillfmu_validation.experiments.kinesthetic_refinement import NU_UPDATE_MIN, Table, d3_update
+
+# Measured max |Rust − numpy| over every table entry: 0 for positions, ~1e-16 for quaternions (the two
+# quaternion log/exp differ in their last bits); bound = 10 × the largest measured.
+BOUND = 3e-15
+
+
+def _quat(axis, angle):
+    axis = np.asarray(axis, float) / np.linalg.norm(axis, axis=-1, keepdims=True)
+    return np.concatenate([np.cos(angle / 2)[:, None], np.sin(angle / 2)[:, None] * axis], axis=1)
+
+
+def _scene():
+    rng = np.random.default_rng(7)
+    t = np.linspace(0.0, 2.0, 1001)
+    s = t / 2.0
+    table = Table(
+        t,
+        np.column_stack([0.4 + 0.2 * s, 0.1 * np.sin(np.pi * s), 0.3 + 0.0 * s]),
+        _quat(np.tile([0.0, 0.0, 1.0], (len(t), 1)), 0.4 * s),
+        np.column_stack([0.4 + 0.2 * s, -0.2 + 0.1 * np.sin(np.pi * s), 0.3 + 0.05 * s]),
+        _quat(np.tile([0.2, 1.0, 0.1], (len(t), 1)), 2.5 + 0.3 * s),
+    )
+    # A pass over demonstration times 0.3 … 1.6 s at its own (uneven, partly reversed) sampling.
+    m = 700
+    te = np.sort(rng.uniform(0.3, 1.6, m))
+    te[100:140] = te[100:140][::-1]
+    nu = 0.8 * np.cos(np.linspace(0.0, 3.0, m))
+    valid = np.ones(m, bool)
+    valid[:25] = False
+
+    def at(a):
+        return np.column_stack([np.interp(te, t, a[:, i]) for i in range(a.shape[1])])
+
+    cmd = [at(table.p1), at(table.q1), at(table.p2), at(table.q2)]
+    cmd[1] /= np.linalg.norm(cmd[1], axis=1, keepdims=True)
+    cmd[3] /= np.linalg.norm(cmd[3], axis=1, keepdims=True)
+    bump = np.sin(np.pi * (te - 0.3) / 1.3)[:, None] ** 2
+    exe_p1 = cmd[0] + bump * np.array([0.004, 0.02, -0.01])
+    exe_p2 = cmd[2] + bump * np.array([-0.01, 0.005, 0.015])
+    tilt = _quat(np.tile([1.0, 0.3, 0.0], (m, 1)), 0.15 * bump[:, 0])
+    exe_q1 = np.array([_qmul(a, b) for a, b in zip(tilt, cmd[1])])
+    exe_q2 = -np.array([_qmul(b, a) for a, b in zip(tilt, cmd[3])])  # other hemisphere: sign-free
+    tangent = np.column_stack([np.ones(m), 0.2 * np.cos(np.pi * te / 2), 0.1 * np.ones(m)])
+    tangent[::7] *= -1.0
+    pass_ = dict(te=te, exe=[exe_p1, exe_q1, exe_p2, exe_q2], cmd=cmd, nu=nu, valid=valid, tangent=tangent)
+    return table, pass_
+
+
+def _qmul(a, b):
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return np.array(
+        [
+            aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+        ]
+    )
+
+
+def _write(path, names, cols):
+    np.savetxt(path, np.column_stack(cols), delimiter=",", header=",".join(names), comments="", fmt="%.17g")
+
+
+def _pose_names(prefix):
+    return [f"{prefix}.{c}" for c in ("x", "y", "z", "qw", "qx", "qy", "qz")]
+
+
+@pytest.mark.parametrize("orthogonal", [False, True])
+def test_refine_cli_matches_the_numpy_d3_update(tmp_path, orthogonal):
+    table, ps = _scene()
+    zeta = 0.8
+    want, want_mask = d3_update(
+        table, ps["te"], *ps["exe"], *ps["cmd"], zeta=zeta, orthogonal=orthogonal, nu=ps["nu"],
+        tangent=ps["tangent"], valid=ps["valid"],
+    )  # fmt: skip
+    assert want_mask.any() and not want_mask.all()
+
+    _write(
+        tmp_path / "table.csv",
+        ["t", *_pose_names("arm1"), *_pose_names("arm2")],
+        [table.t, table.p1, table.q1, table.p2, table.q2],
+    )
+    _write(
+        tmp_path / "pass.csv",
+        ["te", "nu", "valid", "tangent.x", "tangent.y", "tangent.z"]
+        + [n for a in (1, 2) for kind in ("exec", "dmp") for n in _pose_names(f"arm{a}.{kind}")],
+        [ps["te"], ps["nu"], ps["valid"].astype(float), ps["tangent"]]
+        + [ps["exe"][0], ps["exe"][1], ps["cmd"][0], ps["cmd"][1], ps["exe"][2], ps["exe"][3], ps["cmd"][2]]
+        + [ps["cmd"][3]],
+    )
+    args = ["refine", "--table", tmp_path / "table.csv", "--pass", tmp_path / "pass.csv", "--zeta", zeta]
+    args += ["--nu-min", NU_UPDATE_MIN, "--out", tmp_path / "new.csv"] + (["--orthogonal"] if orthogonal else [])
+    skills.run(args)
+    got = np.genfromtxt(tmp_path / "new.csv", delimiter=",", names=True)
+
+    np.testing.assert_array_equal(got["updated"].astype(bool), want_mask)
+    np.testing.assert_array_equal(got["t"], table.t)
+    worst = {}
+    for a, (p, q) in enumerate(((want.p1, want.q1), (want.p2, want.q2)), start=1):
+        gp = np.column_stack([got[f"arm{a}{c}"] for c in ("x", "y", "z")])
+        gq = np.column_stack([got[f"arm{a}{c}"] for c in ("qw", "qx", "qy", "qz")])
+        worst[f"p{a}"] = np.abs(gp - p).max()
+        worst[f"q{a}"] = np.abs(gq - q).max()
+        # the update really moved the table (the comparison is not of two unchanged copies)
+        assert np.abs(p - (table.p1 if a == 1 else table.p2)).max() > 1e-3
+    print(f"orthogonal={orthogonal}: max |Rust - numpy| " + ", ".join(f"{k} {v:.1e}" for k, v in worst.items()))
+    assert max(worst.values()) < BOUND, worst
+
+
+def test_refine_cli_refuses_a_bad_zeta(tmp_path):
+    table, ps = _scene()
+    _write(tmp_path / "table.csv", ["t", *_pose_names("arm1")], [table.t, table.p1, table.q1])
+    _write(
+        tmp_path / "pass.csv",
+        ["te", *_pose_names("arm1.exec"), *_pose_names("arm1.dmp")],
+        [ps["te"], ps["exe"][0], ps["exe"][1], ps["cmd"][0], ps["cmd"][1]],
+    )
+    with pytest.raises(skills.CliError, match="zeta = 1.5"):
+        args = ["refine", "--table", tmp_path / "table.csv", "--pass", tmp_path / "pass.csv"]
+        skills.run(args + ["--zeta", 1.5, "--out", tmp_path / "new.csv"])
