@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from skillfmu_validation import skills
 from skillfmu_validation.experiments.kinesthetic_refinement import NU_UPDATE_MIN, Table, d3_update
+from skillfmu_validation.peg_in_hole import quat_mul
 
 # Measured max |Rust − numpy| over every table entry: 0 for positions, ~1e-16 for quaternions (the two
 # quaternion log/exp differ in their last bits); bound = 10 × the largest measured.
@@ -49,25 +49,12 @@ def _scene():
     exe_p1 = cmd[0] + bump * np.array([0.004, 0.02, -0.01])
     exe_p2 = cmd[2] + bump * np.array([-0.01, 0.005, 0.015])
     tilt = _quat(np.tile([1.0, 0.3, 0.0], (m, 1)), 0.15 * bump[:, 0])
-    exe_q1 = np.array([_qmul(a, b) for a, b in zip(tilt, cmd[1])])
-    exe_q2 = -np.array([_qmul(b, a) for a, b in zip(tilt, cmd[3])])  # other hemisphere: sign-free
+    exe_q1 = np.array([quat_mul(a, b) for a, b in zip(tilt, cmd[1])])
+    exe_q2 = -np.array([quat_mul(b, a) for a, b in zip(tilt, cmd[3])])  # other hemisphere: sign-free
     tangent = np.column_stack([np.ones(m), 0.2 * np.cos(np.pi * te / 2), 0.1 * np.ones(m)])
     tangent[::7] *= -1.0
     pass_ = dict(te=te, exe=[exe_p1, exe_q1, exe_p2, exe_q2], cmd=cmd, nu=nu, valid=valid, tangent=tangent)
     return table, pass_
-
-
-def _qmul(a, b):
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return np.array(
-        [
-            aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-        ]
-    )
 
 
 def _write(path, names, cols):
@@ -83,9 +70,16 @@ def test_refine_cli_matches_the_numpy_d3_update(tmp_path, orthogonal):
     table, ps = _scene()
     zeta = 0.8
     want, want_mask = d3_update(
-        table, ps["te"], *ps["exe"], *ps["cmd"], zeta=zeta, orthogonal=orthogonal, nu=ps["nu"],
-        tangent=ps["tangent"], valid=ps["valid"],
-    )  # fmt: skip
+        table,
+        ps["te"],
+        *ps["exe"],
+        *ps["cmd"],
+        zeta=zeta,
+        orthogonal=orthogonal,
+        nu=ps["nu"],
+        tangent=ps["tangent"],
+        valid=ps["valid"],
+    )
     assert want_mask.any() and not want_mask.all()
 
     _write(

@@ -2,6 +2,7 @@
 //! BimanualDmp FMU reads (equations.md §D.1, §E.1).
 
 use super::bimanual::{BimanualDmp, BimanualModel};
+use super::model_file::{self, FileKind};
 use crate::dmp::error::DmpError;
 use serde::{Deserialize, Serialize};
 
@@ -28,36 +29,12 @@ impl BimanualFile {
 
     /// Parses a model file and builds the DMP from it (which checks the model).
     pub fn from_json(text: &str, origin: &str) -> Result<(BimanualFile, BimanualDmp), DmpError> {
-        let head: serde_json::Value = serde_json::from_str(text).map_err(|e| DmpError::NotJson {
-            origin: origin.into(),
-            line: e.line(),
-            column: e.column(),
-            message: e.to_string(),
-        })?;
-        let format = head.get("format").and_then(|v| v.as_str()).unwrap_or("");
-        if format != BIMANUAL_FORMAT {
-            return Err(DmpError::WrongFormat {
-                origin: origin.into(),
-                kind: "bimanual skill",
-                found: format.into(),
-                expected: BIMANUAL_FORMAT,
-            });
-        }
-        let version = head.get("version").and_then(|v| v.as_u64()).unwrap_or(0);
-        if version != BIMANUAL_VERSION as u64 {
-            return Err(DmpError::UnsupportedVersion {
-                origin: origin.into(),
-                kind: "bimanual skill",
-                version,
-                min: BIMANUAL_VERSION,
-                max: BIMANUAL_VERSION,
-            });
-        }
-        let file: BimanualFile = serde_json::from_value(head).map_err(|e| DmpError::Malformed {
-            origin: origin.into(),
+        let kind = FileKind {
             kind: "bimanual skill",
-            message: e.to_string(),
-        })?;
+            format: BIMANUAL_FORMAT,
+            versions: (BIMANUAL_VERSION, BIMANUAL_VERSION),
+        };
+        let file: BimanualFile = model_file::parse(text, origin, &kind)?;
         let dmp = BimanualDmp::from_model(&file.model).map_err(|e| e.context(origin))?;
         Ok((file, dmp))
     }

@@ -11,6 +11,7 @@ pub mod discrete;
 pub mod error;
 pub mod forcing;
 pub mod gpr;
+mod model_file;
 pub mod orientation;
 pub mod pose_pair;
 pub mod quaternion_dmp;

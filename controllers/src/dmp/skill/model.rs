@@ -14,6 +14,7 @@ use crate::dmp::error::invalid;
 use crate::dmp::error::DmpError;
 use crate::dmp::forcing::Forcing;
 use crate::dmp::gpr::GprForcing;
+use crate::dmp::model_file::{self, FileKind};
 use crate::dmp::quaternion_dmp::QuaternionSpec;
 use crate::dmp::rm_dmp::RmSpec;
 use crate::dmp::stiffness::StiffnessEncoding;
@@ -138,36 +139,8 @@ impl SkillModel {
 
     /// Parses and checks a model file (format, version, dimensions, one shared τ).
     pub fn from_json(text: &str, origin: &str) -> Result<SkillModel, DmpError> {
-        let head: serde_json::Value = serde_json::from_str(text).map_err(|e| DmpError::NotJson {
-            origin: origin.into(),
-            line: e.line(),
-            column: e.column(),
-            message: e.to_string(),
-        })?;
-        let format = head.get("format").and_then(|v| v.as_str()).unwrap_or("");
-        if format != SKILL_FORMAT {
-            return Err(DmpError::WrongFormat {
-                origin: origin.into(),
-                kind: "skill",
-                found: format.into(),
-                expected: SKILL_FORMAT,
-            });
-        }
-        let version = head.get("version").and_then(|v| v.as_u64()).unwrap_or(0);
-        if !(SKILL_VERSION_MIN as u64..=SKILL_VERSION as u64).contains(&version) {
-            return Err(DmpError::UnsupportedVersion {
-                origin: origin.into(),
-                kind: "skill",
-                version,
-                min: SKILL_VERSION_MIN,
-                max: SKILL_VERSION,
-            });
-        }
-        let m: SkillModel = serde_json::from_value(head).map_err(|e| DmpError::Malformed {
-            origin: origin.into(),
-            kind: "skill",
-            message: e.to_string(),
-        })?;
+        let kind = FileKind { kind: "skill", format: SKILL_FORMAT, versions: (SKILL_VERSION_MIN, SKILL_VERSION) };
+        let m: SkillModel = model_file::parse(text, origin, &kind)?;
         m.check().map_err(|e| e.context(origin))?;
         Ok(m)
     }
