@@ -7,8 +7,7 @@
 use super::canonical::{CanonicalSystem, DmpParams, PhaseStep, Speed, TransformationSystem};
 use super::forcing::Forcing;
 use super::step_forcing::StepForcing;
-use crate::dmp::error::invalid;
-use crate::dmp::error::DmpError;
+use crate::dmp::error::{invalid, DmpError};
 use crate::math::quaternion::{angular_velocities, make_sign_continuous, Quat};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -203,14 +202,29 @@ pub struct OrientationDmp<R, F: ?Sized + Forcing = dyn Forcing> {
 }
 
 impl<R: OrientationRhs, F: ?Sized + Forcing> OrientationDmp<R, F> {
-    /// At rest at `start` (normalised), outputs refreshed at x = 1, ν = 1.
-    pub(crate) fn with_rhs(mut rhs: R, start: Quat, goal: Quat, forcing: Box<F>) -> Self {
+    /// Checks the parameters, the forcing term (3 dimensions) and start/goal (`what` names the DMP in
+    /// errors); at rest at `start` (normalised), outputs refreshed at x = 1, ν = 1.
+    pub(crate) fn with_rhs(
+        what: &'static str,
+        mut rhs: R,
+        start: Quat,
+        goal: Quat,
+        forcing: Box<F>,
+    ) -> Result<Self, DmpError> {
+        rhs.params().check()?;
+        if forcing.dims() != 3 {
+            return Err(invalid!(what, "the forcing term has {} dimensions, 3 are needed", forcing.dims()));
+        }
+        let (start, goal) = (start.normalized(), goal.normalized());
+        if !start.is_finite() || !goal.is_finite() {
+            return Err(invalid!(what, "start and goal must be finite non-zero quaternions"));
+        }
         let state = OrientationState::at_rest(start, goal);
         rhs.changed(&state);
         let tau = rhs.params().tau;
         let mut dmp = Self { rhs, state, fs: StepForcing::new([0.0; 3]), forcing };
         dmp.advance(&PhaseStep { h: 0.0, tau, x: [1.0; 3], nu: [1.0; 3], nu_dot: 0.0 });
-        dmp
+        Ok(dmp)
     }
     pub fn forcing(&self) -> &F {
         &self.forcing

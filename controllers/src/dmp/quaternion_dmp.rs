@@ -8,7 +8,6 @@ use super::forcing::{Forcing, ForcingData};
 use super::orientation::{
     gradient3, phases, prepare, OrientationDemonstration, OrientationDmp, OrientationRhs, OrientationState,
 };
-use crate::dmp::error::invalid;
 use crate::dmp::error::DmpError;
 use crate::math::quaternion::{dexp_inv, rotation_vector_between, Quat};
 use nalgebra::Vector3;
@@ -107,15 +106,7 @@ impl OrientationRhs for QuaternionRhs {
 
 impl<F: ?Sized + Forcing> OrientationDmp<QuaternionRhs, F> {
     pub fn new(spec: QuaternionSpec, forcing: Box<F>) -> Result<Self, DmpError> {
-        spec.params.check()?;
-        if forcing.dims() != 3 {
-            return Err(invalid!("quaternion DMP", "the forcing term has {} dimensions, 3 are needed", forcing.dims()));
-        }
-        let (s, g) = (spec.start.normalized(), spec.goal.normalized());
-        if !s.is_finite() || !g.is_finite() {
-            return Err(invalid!("quaternion DMP", "start and goal must be finite non-zero quaternions"));
-        }
-        Ok(Self::with_rhs(QuaternionRhs { spec }, s, g, forcing))
+        Self::with_rhs("quaternion DMP", QuaternionRhs { spec }, spec.start, spec.goal, forcing)
     }
     pub fn spec(&self) -> &QuaternionSpec {
         &self.rhs.spec

@@ -15,7 +15,6 @@ use super::forcing::{Forcing, ForcingData};
 use super::orientation::{
     gradient3, phases, prepare, OrientationDemonstration, OrientationDmp, OrientationRhs, OrientationState,
 };
-use crate::dmp::error::invalid;
 use crate::dmp::error::DmpError;
 use crate::math::quaternion::{dexp, dexp_inv, Quat};
 use nalgebra::Vector3;
@@ -214,16 +213,9 @@ impl OrientationRhs for RmRhs {
 }
 
 impl<F: ?Sized + Forcing> OrientationDmp<RmRhs, F> {
+    /// S follows from the normalised start and goal ([`OrientationRhs::changed`]).
     pub fn new(spec: RmSpec, forcing: Box<F>) -> Result<Self, DmpError> {
-        spec.params.check()?;
-        if forcing.dims() != 3 {
-            return Err(invalid!("RM-DMP", "the forcing term has {} dimensions, 3 are needed", forcing.dims()));
-        }
-        let (s, g) = (spec.start.normalized(), spec.goal.normalized());
-        if !s.is_finite() || !g.is_finite() {
-            return Err(invalid!("RM-DMP", "start and goal must be finite non-zero quaternions"));
-        }
-        Ok(Self::with_rhs(RmRhs { spec, s: scaling_vector(&spec, &s, &g) }, s, g, forcing))
+        Self::with_rhs("RM-DMP", RmRhs { spec, s: Vector3::zeros() }, spec.start, spec.goal, forcing)
     }
     pub fn spec(&self) -> &RmSpec {
         &self.rhs.spec
