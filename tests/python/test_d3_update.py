@@ -10,9 +10,9 @@ from skillfmu_validation import skills
 from skillfmu_validation.experiments.kinesthetic_refinement import NU_UPDATE_MIN, Table, d3_update
 from skillfmu_validation.peg_in_hole import quat_mul
 
-# Measured max |Rust − numpy| over every table entry: 0 for positions, ~1e-16 for quaternions (the two
-# quaternion log/exp differ in their last bits); bound = 10 × the largest measured.
-BOUND = 3e-15
+# Measured max |Rust - numpy| over every table entry: positions 0 (5.6e-17 with the orthogonal projection),
+# quaternions 1.1e-16 (the two quaternion log/exp differ in their last bits); bound = 10 x the largest measured.
+BOUND = 1.1e-15
 
 
 def _quat(axis, angle):
