@@ -24,7 +24,9 @@ pub enum Command {
     /// Python (validation/…/symmetric_rl.py).
     #[command(subcommand)]
     Rl(crate::rl::Rl),
-    // Further commands (e.g. `refine`, cli/src/refine.rs) are one variant here and one arm in `run`.
+    /// One kinesthetic refinement update (equations.md §D.3) of a demonstration table with a recorded pass.
+    Refine(crate::refine::RefineArgs),
+    // A further command is one variant here and one arm in `run`.
 }
 
 #[derive(Debug, Subcommand)]
@@ -53,6 +55,7 @@ impl Command {
             Command::Pack(a) => crate::pack::run(a),
             Command::Robot(Robot::Eval(a)) => crate::robot_eval::run(a),
             Command::Rl(c) => crate::rl::run(c),
+            Command::Refine(a) => crate::refine::run(a),
         }
     }
 }

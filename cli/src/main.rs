@@ -24,6 +24,7 @@ mod learn_symmetry;
 mod pack;
 mod pack_symmetric;
 mod promp_demos;
+mod refine;
 mod rl;
 mod robot_eval;
 mod rollout;

@@ -12,7 +12,6 @@ use std::path::PathBuf;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
 
-
 /// Pack a learned model into a copy of a packaged FMU (its `resources/model.json`).
 ///
 /// CartesianDmp and BimanualDmp take --model (from `learn dmp` / `learn bimanual`) and --out;

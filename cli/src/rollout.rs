@@ -71,7 +71,7 @@ pub fn run(a: &RolloutArgs) -> Result<(), String> {
 
 fn set_goal(skill: &mut Skill, goal: &[f64]) -> Result<(), String> {
     if let Some(j) = skill.joints.as_mut() {
-        return j.set_goal(goal);
+        return j.set_goal(goal).map_err(|e| e.to_string());
     }
     match goal.len() {
         3 | 7 => {

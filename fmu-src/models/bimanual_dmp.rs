@@ -196,7 +196,8 @@ impl Model for BimanualDmp {
 
     fn reset(&mut self) {
         if let Some(l) = self.model.get_mut() {
-            l.dmp.set_state(&l.initial);
+            // The initial state was taken from this DMP: its dimensions match, set_state cannot fail.
+            let _ = l.dmp.set_state(&l.initial);
         }
         self.near_pi = false;
         self.done = false;
@@ -212,10 +213,7 @@ impl Model for BimanualDmp {
         match decode::<Option<Saved>>(data, "BimanualDmp state")? {
             None => self.reset(),
             Some((s, near, done)) => {
-                let restore = |l: &mut Loaded| {
-                    l.dmp.set_state(&s);
-                    Ok(())
-                };
+                let restore = |l: &mut Loaded| l.dmp.set_state(&s).map_err(|e| e.to_string());
                 self.model.load_and(&v.string[var::MODEL], |t, p| open(t, p, log), restore)?;
                 self.near_pi = near;
                 self.done = done;

@@ -169,7 +169,11 @@ impl Model for CartesianDmp {
                 self.reset();
                 Ok(())
             }
-            Some(s) => self.model.load_and(&v.string[var::MODEL], |t, p| open(t, p, log), |l| l.skill.set_state(&s)),
+            Some(s) => self.model.load_and(
+                &v.string[var::MODEL],
+                |t, p| open(t, p, log),
+                |l| l.skill.set_state(&s).map_err(|e| e.to_string()),
+            ),
         }
     }
 }

@@ -24,7 +24,7 @@ impl PhaseProfile {
         self.weights.len()
     }
     pub fn check(&self) -> Result<(), BimanualError> {
-        self.basis.check().map_err(|message| BimanualError::ProfileBasis { message })?;
+        self.basis.check().map_err(|e| BimanualError::ProfileBasis { message: e.to_string() })?;
         if self.weights.is_empty() {
             return Err(BimanualError::ProfileEmpty);
         }
@@ -47,7 +47,7 @@ impl PhaseProfile {
         values: &[[f64; D]],
         ridge: f64,
     ) -> Result<Self, BimanualError> {
-        basis.check().map_err(|message| BimanualError::ProfileBasis { message })?;
+        basis.check().map_err(|e| BimanualError::ProfileBasis { message: e.to_string() })?;
         if phase.len() != values.len() || phase.is_empty() {
             return Err(BimanualError::ProfileSampleCount { phases: phase.len(), samples: values.len() });
         }

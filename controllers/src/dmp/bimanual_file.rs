@@ -2,6 +2,8 @@
 //! BimanualDmp FMU reads (equations.md §D.1, §E.1).
 
 use super::bimanual::{BimanualDmp, BimanualModel};
+use super::model_file::{self, FileKind};
+use crate::dmp::error::DmpError;
 use serde::{Deserialize, Serialize};
 
 pub const BIMANUAL_FORMAT: &str = "skillfmu-bimanual-skill";
@@ -26,22 +28,14 @@ impl BimanualFile {
     }
 
     /// Parses a model file and builds the DMP from it (which checks the model).
-    pub fn from_json(text: &str, origin: &str) -> Result<(BimanualFile, BimanualDmp), String> {
-        let head: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| format!("{origin}:{}:{}: not JSON: {e}", e.line(), e.column()))?;
-        let format = head.get("format").and_then(|v| v.as_str()).unwrap_or("");
-        if format != BIMANUAL_FORMAT {
-            return Err(format!(
-                "{origin}: not a bimanual skill model (format \"{format}\", expected \"{BIMANUAL_FORMAT}\")"
-            ));
-        }
-        let version = head.get("version").and_then(|v| v.as_u64()).unwrap_or(0);
-        if version != BIMANUAL_VERSION as u64 {
-            return Err(format!("{origin}: bimanual model version {version} is not supported (this build reads version {BIMANUAL_VERSION})"));
-        }
-        let file: BimanualFile =
-            serde_json::from_value(head).map_err(|e| format!("{origin}: malformed bimanual model: {e}"))?;
-        let dmp = BimanualDmp::from_model(&file.model).map_err(|e| format!("{origin}: {e}"))?;
+    pub fn from_json(text: &str, origin: &str) -> Result<(BimanualFile, BimanualDmp), DmpError> {
+        let kind = FileKind {
+            kind: "bimanual skill",
+            format: BIMANUAL_FORMAT,
+            versions: (BIMANUAL_VERSION, BIMANUAL_VERSION),
+        };
+        let file: BimanualFile = model_file::parse(text, origin, &kind)?;
+        let dmp = BimanualDmp::from_model(&file.model).map_err(|e| e.context(origin))?;
         Ok((file, dmp))
     }
 }

@@ -333,7 +333,7 @@ fn bimanual_dmp_reproduces_both_arms_and_streams_consistent_rates() {
     let s = dmp.state();
     let m: BimanualModel = serde_json::from_str(&serde_json::to_string(&dmp.model()).unwrap()).unwrap();
     let mut other = BimanualDmp::from_model(&m).unwrap();
-    other.set_state(&s);
+    other.set_state(&s).unwrap();
     for _ in 0..100 {
         dmp.step(DT, Speed::constant(0.7));
         other.step(DT, Speed::constant(0.7));
@@ -355,7 +355,7 @@ fn a_demonstration_through_180_degrees_is_refused_and_an_offset_fixes_it() {
             q: q1 * Quat::from_rotation_vector(&Vector3::new(0.0, 0.0, (170.0 + 20.0 * m).to_radians())),
         });
     }
-    let e = BimanualDmp::learn(&t, &a1, &a2, SsConfig::default(), Quat::IDENTITY).unwrap_err();
+    let e = BimanualDmp::learn(&t, &a1, &a2, SsConfig::default(), Quat::IDENTITY).unwrap_err().to_string();
     assert!(e.contains("180°") && e.contains("offset"), "{e}");
     // A constant offset of −90° about z keeps the relative angle at 80°…100°.
     let off = Quat::from_rotation_vector(&Vector3::new(0.0, 0.0, -PI / 2.0));
