@@ -3,7 +3,7 @@
   fmiVersion="2.0"
   modelName="AdmittanceFtc"
   guid="{0d343e5f-338c-457a-8780-18ec9cdc45c6}"
-  description="Variable admittance + adaptive RBF-NN finite-time backstepping controller (seed 002, equations.md F): the admittance turns the desired pose, learned stiffness and the wrench on the tool into a command pose, the limited differential IK into a joint command, and the funnel-constrained finite-time law with sigma-modified RBF adaptation into joint torques. A sampled controller: each fmi2DoStep(t, h) runs one control period with the inputs at t; the outputs are held until the next step."
+  description="Variable admittance + adaptive RBF-NN finite-time backstepping controller (seed 002, docs/methods.md F): the admittance turns the desired pose, learned stiffness and the wrench on the tool into a command pose, the limited differential IK into a joint command, and the funnel-constrained finite-time law with sigma-modified RBF adaptation into joint torques. A sampled controller: each fmi2DoStep(t, h) runs one control period with the inputs at t; the outputs are held until the next step."
   author="skillfmu"
   version="0.1.0"
   generationTool="skillfmu"
@@ -64,13 +64,13 @@
     <ScalarVariable name="v_ref[3]" valueReference="6" causality="input" variability="continuous" description="Desired tool velocity z, base frame (CartesianDmp v[3])">
       <Real unit="m/s" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="a_ref[1]" valueReference="7" causality="input" variability="continuous" description="Desired tool acceleration x (CartesianDmp a[1]); accepted for the interface, not used by the first-order admittance (equations.md §F.1)">
+    <ScalarVariable name="a_ref[1]" valueReference="7" causality="input" variability="continuous" description="Desired tool acceleration x (CartesianDmp a[1]); accepted for the interface, not used by the first-order admittance (docs/methods.md §F.1)">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="a_ref[2]" valueReference="8" causality="input" variability="continuous" description="Desired tool acceleration y (CartesianDmp a[2]); accepted for the interface, not used by the first-order admittance (equations.md §F.1)">
+    <ScalarVariable name="a_ref[2]" valueReference="8" causality="input" variability="continuous" description="Desired tool acceleration y (CartesianDmp a[2]); accepted for the interface, not used by the first-order admittance (docs/methods.md §F.1)">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="a_ref[3]" valueReference="9" causality="input" variability="continuous" description="Desired tool acceleration z (CartesianDmp a[3]); accepted for the interface, not used by the first-order admittance (equations.md §F.1)">
+    <ScalarVariable name="a_ref[3]" valueReference="9" causality="input" variability="continuous" description="Desired tool acceleration z (CartesianDmp a[3]); accepted for the interface, not used by the first-order admittance (docs/methods.md §F.1)">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="quat_ref[1]" valueReference="10" causality="input" variability="continuous" description="Desired tool orientation quaternion (w), base frame (CartesianDmp quat[1]); must be unit within 1e-3 (renormalised); default: the WAM's tool orientation at the default q">
@@ -103,22 +103,22 @@
     <ScalarVariable name="omegadot_ref[3]" valueReference="19" causality="input" variability="continuous" description="Desired tool angular acceleration z (CartesianDmp omegadot[3]); accepted for the interface, not used by the first-order admittance">
       <Real unit="rad/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="K_ref[1]" valueReference="20" causality="input" variability="continuous" description="Learned diagonal stiffness of the admittance, x (CartesianDmp K[1]; equations.md §F.1 K_pd, K_od)">
+    <ScalarVariable name="K_ref[1]" valueReference="20" causality="input" variability="continuous" description="Learned diagonal stiffness of the admittance, x (CartesianDmp K[1]; docs/methods.md §F.1 K_pd, K_od)">
       <Real unit="N/m" min="0.0" max="100000.0" start="500.0"/>
     </ScalarVariable>
-    <ScalarVariable name="K_ref[2]" valueReference="21" causality="input" variability="continuous" description="Learned diagonal stiffness of the admittance, y (CartesianDmp K[2]; equations.md §F.1 K_pd, K_od)">
+    <ScalarVariable name="K_ref[2]" valueReference="21" causality="input" variability="continuous" description="Learned diagonal stiffness of the admittance, y (CartesianDmp K[2]; docs/methods.md §F.1 K_pd, K_od)">
       <Real unit="N/m" min="0.0" max="100000.0" start="500.0"/>
     </ScalarVariable>
-    <ScalarVariable name="K_ref[3]" valueReference="22" causality="input" variability="continuous" description="Learned diagonal stiffness of the admittance, z (CartesianDmp K[3]; equations.md §F.1 K_pd, K_od)">
+    <ScalarVariable name="K_ref[3]" valueReference="22" causality="input" variability="continuous" description="Learned diagonal stiffness of the admittance, z (CartesianDmp K[3]; docs/methods.md §F.1 K_pd, K_od)">
       <Real unit="N/m" min="0.0" max="100000.0" start="500.0"/>
     </ScalarVariable>
-    <ScalarVariable name="K_ref[4]" valueReference="23" causality="input" variability="continuous" description="Learned diagonal stiffness of the admittance, rx (CartesianDmp K[4]; equations.md §F.1 K_pd, K_od)">
+    <ScalarVariable name="K_ref[4]" valueReference="23" causality="input" variability="continuous" description="Learned diagonal stiffness of the admittance, rx (CartesianDmp K[4]; docs/methods.md §F.1 K_pd, K_od)">
       <Real unit="N.m/rad" min="0.0" max="100000.0" start="50.0"/>
     </ScalarVariable>
-    <ScalarVariable name="K_ref[5]" valueReference="24" causality="input" variability="continuous" description="Learned diagonal stiffness of the admittance, ry (CartesianDmp K[5]; equations.md §F.1 K_pd, K_od)">
+    <ScalarVariable name="K_ref[5]" valueReference="24" causality="input" variability="continuous" description="Learned diagonal stiffness of the admittance, ry (CartesianDmp K[5]; docs/methods.md §F.1 K_pd, K_od)">
       <Real unit="N.m/rad" min="0.0" max="100000.0" start="50.0"/>
     </ScalarVariable>
-    <ScalarVariable name="K_ref[6]" valueReference="25" causality="input" variability="continuous" description="Learned diagonal stiffness of the admittance, rz (CartesianDmp K[6]; equations.md §F.1 K_pd, K_od)">
+    <ScalarVariable name="K_ref[6]" valueReference="25" causality="input" variability="continuous" description="Learned diagonal stiffness of the admittance, rz (CartesianDmp K[6]; docs/methods.md §F.1 K_pd, K_od)">
       <Real unit="N.m/rad" min="0.0" max="100000.0" start="50.0"/>
     </ScalarVariable>
     <ScalarVariable name="f_ext[1]" valueReference="26" causality="input" variability="continuous" description="Force applied TO the tool by the environment, x, base frame (§F sign convention: a push moves the command with the push)">
@@ -202,34 +202,34 @@
     <ScalarVariable name="tau[7]" valueReference="52" causality="output" variability="continuous" initial="calculated" description="Commanded joint 7 torque, saturated to the torque limit; apply it over [t, t + h] (sampled: computed by fmi2DoStep(t, h) from the inputs at t and held over the step); before the first step: the nominal gravity torque G0(q) (hold torque)">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_unsaturated[1]" valueReference="53" causality="output" variability="continuous" initial="calculated" description="Control law of joint 1 before saturation (equations.md §F.7)">
+    <ScalarVariable name="tau_unsaturated[1]" valueReference="53" causality="output" variability="continuous" initial="calculated" description="Control law of joint 1 before saturation (docs/methods.md §F.7)">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_unsaturated[2]" valueReference="54" causality="output" variability="continuous" initial="calculated" description="Control law of joint 2 before saturation (equations.md §F.7)">
+    <ScalarVariable name="tau_unsaturated[2]" valueReference="54" causality="output" variability="continuous" initial="calculated" description="Control law of joint 2 before saturation (docs/methods.md §F.7)">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_unsaturated[3]" valueReference="55" causality="output" variability="continuous" initial="calculated" description="Control law of joint 3 before saturation (equations.md §F.7)">
+    <ScalarVariable name="tau_unsaturated[3]" valueReference="55" causality="output" variability="continuous" initial="calculated" description="Control law of joint 3 before saturation (docs/methods.md §F.7)">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_unsaturated[4]" valueReference="56" causality="output" variability="continuous" initial="calculated" description="Control law of joint 4 before saturation (equations.md §F.7)">
+    <ScalarVariable name="tau_unsaturated[4]" valueReference="56" causality="output" variability="continuous" initial="calculated" description="Control law of joint 4 before saturation (docs/methods.md §F.7)">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_unsaturated[5]" valueReference="57" causality="output" variability="continuous" initial="calculated" description="Control law of joint 5 before saturation (equations.md §F.7)">
+    <ScalarVariable name="tau_unsaturated[5]" valueReference="57" causality="output" variability="continuous" initial="calculated" description="Control law of joint 5 before saturation (docs/methods.md §F.7)">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_unsaturated[6]" valueReference="58" causality="output" variability="continuous" initial="calculated" description="Control law of joint 6 before saturation (equations.md §F.7)">
+    <ScalarVariable name="tau_unsaturated[6]" valueReference="58" causality="output" variability="continuous" initial="calculated" description="Control law of joint 6 before saturation (docs/methods.md §F.7)">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_unsaturated[7]" valueReference="59" causality="output" variability="continuous" initial="calculated" description="Control law of joint 7 before saturation (equations.md §F.7)">
+    <ScalarVariable name="tau_unsaturated[7]" valueReference="59" causality="output" variability="continuous" initial="calculated" description="Control law of joint 7 before saturation (docs/methods.md §F.7)">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="p_cmd[1]" valueReference="60" causality="output" variability="continuous" initial="calculated" description="Command position y_r x of the admittance (equations.md §F.1), base frame">
+    <ScalarVariable name="p_cmd[1]" valueReference="60" causality="output" variability="continuous" initial="calculated" description="Command position y_r x of the admittance (docs/methods.md §F.1), base frame">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="p_cmd[2]" valueReference="61" causality="output" variability="continuous" initial="calculated" description="Command position y_r y of the admittance (equations.md §F.1), base frame">
+    <ScalarVariable name="p_cmd[2]" valueReference="61" causality="output" variability="continuous" initial="calculated" description="Command position y_r y of the admittance (docs/methods.md §F.1), base frame">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="p_cmd[3]" valueReference="62" causality="output" variability="continuous" initial="calculated" description="Command position y_r z of the admittance (equations.md §F.1), base frame">
+    <ScalarVariable name="p_cmd[3]" valueReference="62" causality="output" variability="continuous" initial="calculated" description="Command position y_r z of the admittance (docs/methods.md §F.1), base frame">
       <Real unit="m"/>
     </ScalarVariable>
     <ScalarVariable name="v_cmd[1]" valueReference="63" causality="output" variability="continuous" initial="calculated" description="Command velocity of the admittance x">
@@ -262,25 +262,25 @@
     <ScalarVariable name="omega_cmd[3]" valueReference="72" causality="output" variability="continuous" initial="calculated" description="Command angular velocity of the admittance z">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="q_cmd[1]" valueReference="73" causality="output" variability="continuous" initial="calculated" description="Joint command q_r of joint 1 (limited differential IK, equations.md §F.2)">
+    <ScalarVariable name="q_cmd[1]" valueReference="73" causality="output" variability="continuous" initial="calculated" description="Joint command q_r of joint 1 (limited differential IK, docs/methods.md §F.2)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_cmd[2]" valueReference="74" causality="output" variability="continuous" initial="calculated" description="Joint command q_r of joint 2 (limited differential IK, equations.md §F.2)">
+    <ScalarVariable name="q_cmd[2]" valueReference="74" causality="output" variability="continuous" initial="calculated" description="Joint command q_r of joint 2 (limited differential IK, docs/methods.md §F.2)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_cmd[3]" valueReference="75" causality="output" variability="continuous" initial="calculated" description="Joint command q_r of joint 3 (limited differential IK, equations.md §F.2)">
+    <ScalarVariable name="q_cmd[3]" valueReference="75" causality="output" variability="continuous" initial="calculated" description="Joint command q_r of joint 3 (limited differential IK, docs/methods.md §F.2)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_cmd[4]" valueReference="76" causality="output" variability="continuous" initial="calculated" description="Joint command q_r of joint 4 (limited differential IK, equations.md §F.2)">
+    <ScalarVariable name="q_cmd[4]" valueReference="76" causality="output" variability="continuous" initial="calculated" description="Joint command q_r of joint 4 (limited differential IK, docs/methods.md §F.2)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_cmd[5]" valueReference="77" causality="output" variability="continuous" initial="calculated" description="Joint command q_r of joint 5 (limited differential IK, equations.md §F.2)">
+    <ScalarVariable name="q_cmd[5]" valueReference="77" causality="output" variability="continuous" initial="calculated" description="Joint command q_r of joint 5 (limited differential IK, docs/methods.md §F.2)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_cmd[6]" valueReference="78" causality="output" variability="continuous" initial="calculated" description="Joint command q_r of joint 6 (limited differential IK, equations.md §F.2)">
+    <ScalarVariable name="q_cmd[6]" valueReference="78" causality="output" variability="continuous" initial="calculated" description="Joint command q_r of joint 6 (limited differential IK, docs/methods.md §F.2)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_cmd[7]" valueReference="79" causality="output" variability="continuous" initial="calculated" description="Joint command q_r of joint 7 (limited differential IK, equations.md §F.2)">
+    <ScalarVariable name="q_cmd[7]" valueReference="79" causality="output" variability="continuous" initial="calculated" description="Joint command q_r of joint 7 (limited differential IK, docs/methods.md §F.2)">
       <Real unit="rad"/>
     </ScalarVariable>
     <ScalarVariable name="qd_cmd[1]" valueReference="80" causality="output" variability="continuous" initial="calculated" description="Joint command velocity of joint 1">
@@ -325,88 +325,88 @@
     <ScalarVariable name="qdd_cmd[7]" valueReference="93" causality="output" variability="continuous" initial="calculated" description="Joint command acceleration of joint 7 (filtered difference)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="rho[1]" valueReference="94" causality="output" variability="continuous" initial="calculated" description="Funnel half-width rho of joint 1 = b k_a(t) (equations.md §F.4)">
+    <ScalarVariable name="rho[1]" valueReference="94" causality="output" variability="continuous" initial="calculated" description="Funnel half-width rho of joint 1 = b k_a(t) (docs/methods.md §F.4)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="rho[2]" valueReference="95" causality="output" variability="continuous" initial="calculated" description="Funnel half-width rho of joint 2 = b k_a(t) (equations.md §F.4)">
+    <ScalarVariable name="rho[2]" valueReference="95" causality="output" variability="continuous" initial="calculated" description="Funnel half-width rho of joint 2 = b k_a(t) (docs/methods.md §F.4)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="rho[3]" valueReference="96" causality="output" variability="continuous" initial="calculated" description="Funnel half-width rho of joint 3 = b k_a(t) (equations.md §F.4)">
+    <ScalarVariable name="rho[3]" valueReference="96" causality="output" variability="continuous" initial="calculated" description="Funnel half-width rho of joint 3 = b k_a(t) (docs/methods.md §F.4)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="rho[4]" valueReference="97" causality="output" variability="continuous" initial="calculated" description="Funnel half-width rho of joint 4 = b k_a(t) (equations.md §F.4)">
+    <ScalarVariable name="rho[4]" valueReference="97" causality="output" variability="continuous" initial="calculated" description="Funnel half-width rho of joint 4 = b k_a(t) (docs/methods.md §F.4)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="rho[5]" valueReference="98" causality="output" variability="continuous" initial="calculated" description="Funnel half-width rho of joint 5 = b k_a(t) (equations.md §F.4)">
+    <ScalarVariable name="rho[5]" valueReference="98" causality="output" variability="continuous" initial="calculated" description="Funnel half-width rho of joint 5 = b k_a(t) (docs/methods.md §F.4)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="rho[6]" valueReference="99" causality="output" variability="continuous" initial="calculated" description="Funnel half-width rho of joint 6 = b k_a(t) (equations.md §F.4)">
+    <ScalarVariable name="rho[6]" valueReference="99" causality="output" variability="continuous" initial="calculated" description="Funnel half-width rho of joint 6 = b k_a(t) (docs/methods.md §F.4)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="rho[7]" valueReference="100" causality="output" variability="continuous" initial="calculated" description="Funnel half-width rho of joint 7 = b k_a(t) (equations.md §F.4)">
+    <ScalarVariable name="rho[7]" valueReference="100" causality="output" variability="continuous" initial="calculated" description="Funnel half-width rho of joint 7 = b k_a(t) (docs/methods.md §F.4)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="e1[1]" valueReference="101" causality="output" variability="continuous" initial="calculated" description="Tracking error e1 = q - q_r of joint 1 (equations.md §F.4)">
+    <ScalarVariable name="e1[1]" valueReference="101" causality="output" variability="continuous" initial="calculated" description="Tracking error e1 = q - q_r of joint 1 (docs/methods.md §F.4)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="e1[2]" valueReference="102" causality="output" variability="continuous" initial="calculated" description="Tracking error e1 = q - q_r of joint 2 (equations.md §F.4)">
+    <ScalarVariable name="e1[2]" valueReference="102" causality="output" variability="continuous" initial="calculated" description="Tracking error e1 = q - q_r of joint 2 (docs/methods.md §F.4)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="e1[3]" valueReference="103" causality="output" variability="continuous" initial="calculated" description="Tracking error e1 = q - q_r of joint 3 (equations.md §F.4)">
+    <ScalarVariable name="e1[3]" valueReference="103" causality="output" variability="continuous" initial="calculated" description="Tracking error e1 = q - q_r of joint 3 (docs/methods.md §F.4)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="e1[4]" valueReference="104" causality="output" variability="continuous" initial="calculated" description="Tracking error e1 = q - q_r of joint 4 (equations.md §F.4)">
+    <ScalarVariable name="e1[4]" valueReference="104" causality="output" variability="continuous" initial="calculated" description="Tracking error e1 = q - q_r of joint 4 (docs/methods.md §F.4)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="e1[5]" valueReference="105" causality="output" variability="continuous" initial="calculated" description="Tracking error e1 = q - q_r of joint 5 (equations.md §F.4)">
+    <ScalarVariable name="e1[5]" valueReference="105" causality="output" variability="continuous" initial="calculated" description="Tracking error e1 = q - q_r of joint 5 (docs/methods.md §F.4)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="e1[6]" valueReference="106" causality="output" variability="continuous" initial="calculated" description="Tracking error e1 = q - q_r of joint 6 (equations.md §F.4)">
+    <ScalarVariable name="e1[6]" valueReference="106" causality="output" variability="continuous" initial="calculated" description="Tracking error e1 = q - q_r of joint 6 (docs/methods.md §F.4)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="e1[7]" valueReference="107" causality="output" variability="continuous" initial="calculated" description="Tracking error e1 = q - q_r of joint 7 (equations.md §F.4)">
+    <ScalarVariable name="e1[7]" valueReference="107" causality="output" variability="continuous" initial="calculated" description="Tracking error e1 = q - q_r of joint 7 (docs/methods.md §F.4)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="s[1]" valueReference="108" causality="output" variability="continuous" initial="calculated" description="Sliding surface s = c e1 + e2 of joint 1 (equations.md §F.6)">
+    <ScalarVariable name="s[1]" valueReference="108" causality="output" variability="continuous" initial="calculated" description="Sliding surface s = c e1 + e2 of joint 1 (docs/methods.md §F.6)">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="s[2]" valueReference="109" causality="output" variability="continuous" initial="calculated" description="Sliding surface s = c e1 + e2 of joint 2 (equations.md §F.6)">
+    <ScalarVariable name="s[2]" valueReference="109" causality="output" variability="continuous" initial="calculated" description="Sliding surface s = c e1 + e2 of joint 2 (docs/methods.md §F.6)">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="s[3]" valueReference="110" causality="output" variability="continuous" initial="calculated" description="Sliding surface s = c e1 + e2 of joint 3 (equations.md §F.6)">
+    <ScalarVariable name="s[3]" valueReference="110" causality="output" variability="continuous" initial="calculated" description="Sliding surface s = c e1 + e2 of joint 3 (docs/methods.md §F.6)">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="s[4]" valueReference="111" causality="output" variability="continuous" initial="calculated" description="Sliding surface s = c e1 + e2 of joint 4 (equations.md §F.6)">
+    <ScalarVariable name="s[4]" valueReference="111" causality="output" variability="continuous" initial="calculated" description="Sliding surface s = c e1 + e2 of joint 4 (docs/methods.md §F.6)">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="s[5]" valueReference="112" causality="output" variability="continuous" initial="calculated" description="Sliding surface s = c e1 + e2 of joint 5 (equations.md §F.6)">
+    <ScalarVariable name="s[5]" valueReference="112" causality="output" variability="continuous" initial="calculated" description="Sliding surface s = c e1 + e2 of joint 5 (docs/methods.md §F.6)">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="s[6]" valueReference="113" causality="output" variability="continuous" initial="calculated" description="Sliding surface s = c e1 + e2 of joint 6 (equations.md §F.6)">
+    <ScalarVariable name="s[6]" valueReference="113" causality="output" variability="continuous" initial="calculated" description="Sliding surface s = c e1 + e2 of joint 6 (docs/methods.md §F.6)">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="s[7]" valueReference="114" causality="output" variability="continuous" initial="calculated" description="Sliding surface s = c e1 + e2 of joint 7 (equations.md §F.6)">
+    <ScalarVariable name="s[7]" valueReference="114" causality="output" variability="continuous" initial="calculated" description="Sliding surface s = c e1 + e2 of joint 7 (docs/methods.md §F.6)">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="W_norm[1]" valueReference="115" causality="output" variability="continuous" initial="calculated" description="Norm of the adaptive RBF weights of joint 1 (equations.md §F.8)">
+    <ScalarVariable name="W_norm[1]" valueReference="115" causality="output" variability="continuous" initial="calculated" description="Norm of the adaptive RBF weights of joint 1 (docs/methods.md §F.8)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="W_norm[2]" valueReference="116" causality="output" variability="continuous" initial="calculated" description="Norm of the adaptive RBF weights of joint 2 (equations.md §F.8)">
+    <ScalarVariable name="W_norm[2]" valueReference="116" causality="output" variability="continuous" initial="calculated" description="Norm of the adaptive RBF weights of joint 2 (docs/methods.md §F.8)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="W_norm[3]" valueReference="117" causality="output" variability="continuous" initial="calculated" description="Norm of the adaptive RBF weights of joint 3 (equations.md §F.8)">
+    <ScalarVariable name="W_norm[3]" valueReference="117" causality="output" variability="continuous" initial="calculated" description="Norm of the adaptive RBF weights of joint 3 (docs/methods.md §F.8)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="W_norm[4]" valueReference="118" causality="output" variability="continuous" initial="calculated" description="Norm of the adaptive RBF weights of joint 4 (equations.md §F.8)">
+    <ScalarVariable name="W_norm[4]" valueReference="118" causality="output" variability="continuous" initial="calculated" description="Norm of the adaptive RBF weights of joint 4 (docs/methods.md §F.8)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="W_norm[5]" valueReference="119" causality="output" variability="continuous" initial="calculated" description="Norm of the adaptive RBF weights of joint 5 (equations.md §F.8)">
+    <ScalarVariable name="W_norm[5]" valueReference="119" causality="output" variability="continuous" initial="calculated" description="Norm of the adaptive RBF weights of joint 5 (docs/methods.md §F.8)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="W_norm[6]" valueReference="120" causality="output" variability="continuous" initial="calculated" description="Norm of the adaptive RBF weights of joint 6 (equations.md §F.8)">
+    <ScalarVariable name="W_norm[6]" valueReference="120" causality="output" variability="continuous" initial="calculated" description="Norm of the adaptive RBF weights of joint 6 (docs/methods.md §F.8)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="W_norm[7]" valueReference="121" causality="output" variability="continuous" initial="calculated" description="Norm of the adaptive RBF weights of joint 7 (equations.md §F.8)">
+    <ScalarVariable name="W_norm[7]" valueReference="121" causality="output" variability="continuous" initial="calculated" description="Norm of the adaptive RBF weights of joint 7 (docs/methods.md §F.8)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
     <ScalarVariable name="saturated[1]" valueReference="122" causality="output" variability="discrete" initial="calculated" description="true while the torque of joint 1 is saturated">
@@ -478,268 +478,268 @@
     <ScalarVariable name="saturation_episodes" valueReference="144" causality="output" variability="discrete" initial="calculated" description="Torque-saturation episodes so far (a joint entering saturation counts once per episode)">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="k0" valueReference="145" causality="parameter" variability="tunable" initial="exact" description="Initial funnel width k0 of k_a(t) = (k0 - k_inf) exp(-a t) + k_inf, &gt; 0 (equations.md §F.4, §F.9: 0.2)">
+    <ScalarVariable name="k0" valueReference="145" causality="parameter" variability="tunable" initial="exact" description="Initial funnel width k0 of k_a(t) = (k0 - k_inf) exp(-a t) + k_inf, &gt; 0 (docs/methods.md §F.4, §F.9: 0.2)">
       <Real unit="rad" min="0.0" start="0.2"/>
     </ScalarVariable>
-    <ScalarVariable name="k_inf" valueReference="146" causality="parameter" variability="tunable" initial="exact" description="Final funnel width k_inf, &gt; 0 (equations.md §F.4, §F.9: 0.05; 0.01 = tightened funnel)">
+    <ScalarVariable name="k_inf" valueReference="146" causality="parameter" variability="tunable" initial="exact" description="Final funnel width k_inf, &gt; 0 (docs/methods.md §F.4, §F.9: 0.05; 0.01 = tightened funnel)">
       <Real unit="rad" min="0.0" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="a" valueReference="147" causality="parameter" variability="tunable" initial="exact" description="Funnel decay rate a (equations.md §F.4, §F.9: 1)">
+    <ScalarVariable name="a" valueReference="147" causality="parameter" variability="tunable" initial="exact" description="Funnel decay rate a (docs/methods.md §F.4, §F.9: 1)">
       <Real unit="1/s" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu1[1]" valueReference="148" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_1,1: b = 1/mu1 for e1 &gt;= 0, joint 1, &gt; 0 (equations.md §F.4, §F.9: 1)">
+    <ScalarVariable name="mu1[1]" valueReference="148" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_1,1: b = 1/mu1 for e1 &gt;= 0, joint 1, &gt; 0 (docs/methods.md §F.4, §F.9: 1)">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu1[2]" valueReference="149" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_2,1: b = 1/mu1 for e1 &gt;= 0, joint 2, &gt; 0 (equations.md §F.4, §F.9: 1)">
+    <ScalarVariable name="mu1[2]" valueReference="149" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_2,1: b = 1/mu1 for e1 &gt;= 0, joint 2, &gt; 0 (docs/methods.md §F.4, §F.9: 1)">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu1[3]" valueReference="150" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_3,1: b = 1/mu1 for e1 &gt;= 0, joint 3, &gt; 0 (equations.md §F.4, §F.9: 1)">
+    <ScalarVariable name="mu1[3]" valueReference="150" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_3,1: b = 1/mu1 for e1 &gt;= 0, joint 3, &gt; 0 (docs/methods.md §F.4, §F.9: 1)">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu1[4]" valueReference="151" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_4,1: b = 1/mu1 for e1 &gt;= 0, joint 4, &gt; 0 (equations.md §F.4, §F.9: 1)">
+    <ScalarVariable name="mu1[4]" valueReference="151" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_4,1: b = 1/mu1 for e1 &gt;= 0, joint 4, &gt; 0 (docs/methods.md §F.4, §F.9: 1)">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu1[5]" valueReference="152" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_5,1: b = 1/mu1 for e1 &gt;= 0, joint 5, &gt; 0 (equations.md §F.4, §F.9: 1)">
+    <ScalarVariable name="mu1[5]" valueReference="152" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_5,1: b = 1/mu1 for e1 &gt;= 0, joint 5, &gt; 0 (docs/methods.md §F.4, §F.9: 1)">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu1[6]" valueReference="153" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_6,1: b = 1/mu1 for e1 &gt;= 0, joint 6, &gt; 0 (equations.md §F.4, §F.9: 1)">
+    <ScalarVariable name="mu1[6]" valueReference="153" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_6,1: b = 1/mu1 for e1 &gt;= 0, joint 6, &gt; 0 (docs/methods.md §F.4, §F.9: 1)">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu1[7]" valueReference="154" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_7,1: b = 1/mu1 for e1 &gt;= 0, joint 7, &gt; 0 (equations.md §F.4, §F.9: 1)">
+    <ScalarVariable name="mu1[7]" valueReference="154" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_7,1: b = 1/mu1 for e1 &gt;= 0, joint 7, &gt; 0 (docs/methods.md §F.4, §F.9: 1)">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu2[1]" valueReference="155" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_1,2: b = 1/mu2 for e1 &lt; 0, joint 1, &gt; 0 (equations.md §F.4, §F.9: 1)">
+    <ScalarVariable name="mu2[1]" valueReference="155" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_1,2: b = 1/mu2 for e1 &lt; 0, joint 1, &gt; 0 (docs/methods.md §F.4, §F.9: 1)">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu2[2]" valueReference="156" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_2,2: b = 1/mu2 for e1 &lt; 0, joint 2, &gt; 0 (equations.md §F.4, §F.9: 1)">
+    <ScalarVariable name="mu2[2]" valueReference="156" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_2,2: b = 1/mu2 for e1 &lt; 0, joint 2, &gt; 0 (docs/methods.md §F.4, §F.9: 1)">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu2[3]" valueReference="157" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_3,2: b = 1/mu2 for e1 &lt; 0, joint 3, &gt; 0 (equations.md §F.4, §F.9: 1)">
+    <ScalarVariable name="mu2[3]" valueReference="157" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_3,2: b = 1/mu2 for e1 &lt; 0, joint 3, &gt; 0 (docs/methods.md §F.4, §F.9: 1)">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu2[4]" valueReference="158" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_4,2: b = 1/mu2 for e1 &lt; 0, joint 4, &gt; 0 (equations.md §F.4, §F.9: 1)">
+    <ScalarVariable name="mu2[4]" valueReference="158" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_4,2: b = 1/mu2 for e1 &lt; 0, joint 4, &gt; 0 (docs/methods.md §F.4, §F.9: 1)">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu2[5]" valueReference="159" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_5,2: b = 1/mu2 for e1 &lt; 0, joint 5, &gt; 0 (equations.md §F.4, §F.9: 1)">
+    <ScalarVariable name="mu2[5]" valueReference="159" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_5,2: b = 1/mu2 for e1 &lt; 0, joint 5, &gt; 0 (docs/methods.md §F.4, §F.9: 1)">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu2[6]" valueReference="160" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_6,2: b = 1/mu2 for e1 &lt; 0, joint 6, &gt; 0 (equations.md §F.4, §F.9: 1)">
+    <ScalarVariable name="mu2[6]" valueReference="160" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_6,2: b = 1/mu2 for e1 &lt; 0, joint 6, &gt; 0 (docs/methods.md §F.4, §F.9: 1)">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mu2[7]" valueReference="161" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_7,2: b = 1/mu2 for e1 &lt; 0, joint 7, &gt; 0 (equations.md §F.4, §F.9: 1)">
+    <ScalarVariable name="mu2[7]" valueReference="161" causality="parameter" variability="tunable" initial="exact" description="Asymmetric funnel mu_7,2: b = 1/mu2 for e1 &lt; 0, joint 7, &gt; 0 (docs/methods.md §F.4, §F.9: 1)">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="k1[1]" valueReference="162" causality="parameter" variability="tunable" initial="exact" description="Virtual-control gain k1 of joint 1 (equations.md §F.5, §F.9: 20)">
+    <ScalarVariable name="k1[1]" valueReference="162" causality="parameter" variability="tunable" initial="exact" description="Virtual-control gain k1 of joint 1 (docs/methods.md §F.5, §F.9: 20)">
       <Real unit="1/s" min="0.0" start="20.0"/>
     </ScalarVariable>
-    <ScalarVariable name="k1[2]" valueReference="163" causality="parameter" variability="tunable" initial="exact" description="Virtual-control gain k1 of joint 2 (equations.md §F.5, §F.9: 20)">
+    <ScalarVariable name="k1[2]" valueReference="163" causality="parameter" variability="tunable" initial="exact" description="Virtual-control gain k1 of joint 2 (docs/methods.md §F.5, §F.9: 20)">
       <Real unit="1/s" min="0.0" start="20.0"/>
     </ScalarVariable>
-    <ScalarVariable name="k1[3]" valueReference="164" causality="parameter" variability="tunable" initial="exact" description="Virtual-control gain k1 of joint 3 (equations.md §F.5, §F.9: 20)">
+    <ScalarVariable name="k1[3]" valueReference="164" causality="parameter" variability="tunable" initial="exact" description="Virtual-control gain k1 of joint 3 (docs/methods.md §F.5, §F.9: 20)">
       <Real unit="1/s" min="0.0" start="20.0"/>
     </ScalarVariable>
-    <ScalarVariable name="k1[4]" valueReference="165" causality="parameter" variability="tunable" initial="exact" description="Virtual-control gain k1 of joint 4 (equations.md §F.5, §F.9: 20)">
+    <ScalarVariable name="k1[4]" valueReference="165" causality="parameter" variability="tunable" initial="exact" description="Virtual-control gain k1 of joint 4 (docs/methods.md §F.5, §F.9: 20)">
       <Real unit="1/s" min="0.0" start="20.0"/>
     </ScalarVariable>
-    <ScalarVariable name="k1[5]" valueReference="166" causality="parameter" variability="tunable" initial="exact" description="Virtual-control gain k1 of joint 5 (equations.md §F.5, §F.9: 20)">
+    <ScalarVariable name="k1[5]" valueReference="166" causality="parameter" variability="tunable" initial="exact" description="Virtual-control gain k1 of joint 5 (docs/methods.md §F.5, §F.9: 20)">
       <Real unit="1/s" min="0.0" start="20.0"/>
     </ScalarVariable>
-    <ScalarVariable name="k1[6]" valueReference="167" causality="parameter" variability="tunable" initial="exact" description="Virtual-control gain k1 of joint 6 (equations.md §F.5, §F.9: 20)">
+    <ScalarVariable name="k1[6]" valueReference="167" causality="parameter" variability="tunable" initial="exact" description="Virtual-control gain k1 of joint 6 (docs/methods.md §F.5, §F.9: 20)">
       <Real unit="1/s" min="0.0" start="20.0"/>
     </ScalarVariable>
-    <ScalarVariable name="k1[7]" valueReference="168" causality="parameter" variability="tunable" initial="exact" description="Virtual-control gain k1 of joint 7 (equations.md §F.5, §F.9: 20)">
+    <ScalarVariable name="k1[7]" valueReference="168" causality="parameter" variability="tunable" initial="exact" description="Virtual-control gain k1 of joint 7 (docs/methods.md §F.5, §F.9: 20)">
       <Real unit="1/s" min="0.0" start="20.0"/>
     </ScalarVariable>
-    <ScalarVariable name="k2[1]" valueReference="169" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface gain k2 of joint 1 (equations.md §F.7, §F.9: 10)">
+    <ScalarVariable name="k2[1]" valueReference="169" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface gain k2 of joint 1 (docs/methods.md §F.7, §F.9: 10)">
       <Real unit="1/s" min="0.0" start="10.0"/>
     </ScalarVariable>
-    <ScalarVariable name="k2[2]" valueReference="170" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface gain k2 of joint 2 (equations.md §F.7, §F.9: 10)">
+    <ScalarVariable name="k2[2]" valueReference="170" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface gain k2 of joint 2 (docs/methods.md §F.7, §F.9: 10)">
       <Real unit="1/s" min="0.0" start="10.0"/>
     </ScalarVariable>
-    <ScalarVariable name="k2[3]" valueReference="171" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface gain k2 of joint 3 (equations.md §F.7, §F.9: 10)">
+    <ScalarVariable name="k2[3]" valueReference="171" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface gain k2 of joint 3 (docs/methods.md §F.7, §F.9: 10)">
       <Real unit="1/s" min="0.0" start="10.0"/>
     </ScalarVariable>
-    <ScalarVariable name="k2[4]" valueReference="172" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface gain k2 of joint 4 (equations.md §F.7, §F.9: 10)">
+    <ScalarVariable name="k2[4]" valueReference="172" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface gain k2 of joint 4 (docs/methods.md §F.7, §F.9: 10)">
       <Real unit="1/s" min="0.0" start="10.0"/>
     </ScalarVariable>
-    <ScalarVariable name="k2[5]" valueReference="173" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface gain k2 of joint 5 (equations.md §F.7, §F.9: 10)">
+    <ScalarVariable name="k2[5]" valueReference="173" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface gain k2 of joint 5 (docs/methods.md §F.7, §F.9: 10)">
       <Real unit="1/s" min="0.0" start="10.0"/>
     </ScalarVariable>
-    <ScalarVariable name="k2[6]" valueReference="174" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface gain k2 of joint 6 (equations.md §F.7, §F.9: 10)">
+    <ScalarVariable name="k2[6]" valueReference="174" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface gain k2 of joint 6 (docs/methods.md §F.7, §F.9: 10)">
       <Real unit="1/s" min="0.0" start="10.0"/>
     </ScalarVariable>
-    <ScalarVariable name="k2[7]" valueReference="175" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface gain k2 of joint 7 (equations.md §F.7, §F.9: 10)">
+    <ScalarVariable name="k2[7]" valueReference="175" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface gain k2 of joint 7 (docs/methods.md §F.7, §F.9: 10)">
       <Real unit="1/s" min="0.0" start="10.0"/>
     </ScalarVariable>
-    <ScalarVariable name="h1[1]" valueReference="176" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h1 of joint 1 on K_v1 (equations.md §F.5, §F.9: 0.01; unit depends on gamma)">
+    <ScalarVariable name="h1[1]" valueReference="176" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h1 of joint 1 on K_v1 (docs/methods.md §F.5, §F.9: 0.01; unit depends on gamma)">
       <Real unit="1" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="h1[2]" valueReference="177" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h1 of joint 2 on K_v1 (equations.md §F.5, §F.9: 0.01; unit depends on gamma)">
+    <ScalarVariable name="h1[2]" valueReference="177" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h1 of joint 2 on K_v1 (docs/methods.md §F.5, §F.9: 0.01; unit depends on gamma)">
       <Real unit="1" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="h1[3]" valueReference="178" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h1 of joint 3 on K_v1 (equations.md §F.5, §F.9: 0.01; unit depends on gamma)">
+    <ScalarVariable name="h1[3]" valueReference="178" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h1 of joint 3 on K_v1 (docs/methods.md §F.5, §F.9: 0.01; unit depends on gamma)">
       <Real unit="1" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="h1[4]" valueReference="179" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h1 of joint 4 on K_v1 (equations.md §F.5, §F.9: 0.01; unit depends on gamma)">
+    <ScalarVariable name="h1[4]" valueReference="179" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h1 of joint 4 on K_v1 (docs/methods.md §F.5, §F.9: 0.01; unit depends on gamma)">
       <Real unit="1" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="h1[5]" valueReference="180" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h1 of joint 5 on K_v1 (equations.md §F.5, §F.9: 0.01; unit depends on gamma)">
+    <ScalarVariable name="h1[5]" valueReference="180" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h1 of joint 5 on K_v1 (docs/methods.md §F.5, §F.9: 0.01; unit depends on gamma)">
       <Real unit="1" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="h1[6]" valueReference="181" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h1 of joint 6 on K_v1 (equations.md §F.5, §F.9: 0.01; unit depends on gamma)">
+    <ScalarVariable name="h1[6]" valueReference="181" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h1 of joint 6 on K_v1 (docs/methods.md §F.5, §F.9: 0.01; unit depends on gamma)">
       <Real unit="1" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="h1[7]" valueReference="182" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h1 of joint 7 on K_v1 (equations.md §F.5, §F.9: 0.01; unit depends on gamma)">
+    <ScalarVariable name="h1[7]" valueReference="182" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h1 of joint 7 on K_v1 (docs/methods.md §F.5, §F.9: 0.01; unit depends on gamma)">
       <Real unit="1" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="h2[1]" valueReference="183" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h2 of joint 1 on K_s (equations.md §F.7, §F.9: 0.01; unit depends on gamma)">
+    <ScalarVariable name="h2[1]" valueReference="183" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h2 of joint 1 on K_s (docs/methods.md §F.7, §F.9: 0.01; unit depends on gamma)">
       <Real unit="1" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="h2[2]" valueReference="184" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h2 of joint 2 on K_s (equations.md §F.7, §F.9: 0.01; unit depends on gamma)">
+    <ScalarVariable name="h2[2]" valueReference="184" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h2 of joint 2 on K_s (docs/methods.md §F.7, §F.9: 0.01; unit depends on gamma)">
       <Real unit="1" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="h2[3]" valueReference="185" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h2 of joint 3 on K_s (equations.md §F.7, §F.9: 0.01; unit depends on gamma)">
+    <ScalarVariable name="h2[3]" valueReference="185" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h2 of joint 3 on K_s (docs/methods.md §F.7, §F.9: 0.01; unit depends on gamma)">
       <Real unit="1" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="h2[4]" valueReference="186" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h2 of joint 4 on K_s (equations.md §F.7, §F.9: 0.01; unit depends on gamma)">
+    <ScalarVariable name="h2[4]" valueReference="186" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h2 of joint 4 on K_s (docs/methods.md §F.7, §F.9: 0.01; unit depends on gamma)">
       <Real unit="1" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="h2[5]" valueReference="187" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h2 of joint 5 on K_s (equations.md §F.7, §F.9: 0.01; unit depends on gamma)">
+    <ScalarVariable name="h2[5]" valueReference="187" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h2 of joint 5 on K_s (docs/methods.md §F.7, §F.9: 0.01; unit depends on gamma)">
       <Real unit="1" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="h2[6]" valueReference="188" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h2 of joint 6 on K_s (equations.md §F.7, §F.9: 0.01; unit depends on gamma)">
+    <ScalarVariable name="h2[6]" valueReference="188" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h2 of joint 6 on K_s (docs/methods.md §F.7, §F.9: 0.01; unit depends on gamma)">
       <Real unit="1" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="h2[7]" valueReference="189" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h2 of joint 7 on K_s (equations.md §F.7, §F.9: 0.01; unit depends on gamma)">
+    <ScalarVariable name="h2[7]" valueReference="189" causality="parameter" variability="tunable" initial="exact" description="Finite-time gain h2 of joint 7 on K_s (docs/methods.md §F.7, §F.9: 0.01; unit depends on gamma)">
       <Real unit="1" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="gamma" valueReference="190" causality="parameter" variability="tunable" initial="exact" description="Finite-time exponent gamma, in (0.5, 1) (equations.md §F.4-F.6, §F.9: 0.6)">
+    <ScalarVariable name="gamma" valueReference="190" causality="parameter" variability="tunable" initial="exact" description="Finite-time exponent gamma, in (0.5, 1) (docs/methods.md §F.4-F.6, §F.9: 0.6)">
       <Real unit="1" min="0.5" max="1.0" start="0.6"/>
     </ScalarVariable>
-    <ScalarVariable name="c" valueReference="191" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface slope c of s = c e1 + e2, &gt; 0 (equations.md §F.6, §F.9: 2)">
+    <ScalarVariable name="c" valueReference="191" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface slope c of s = c e1 + e2, &gt; 0 (docs/methods.md §F.6, §F.9: 2)">
       <Real unit="1/s" min="0.0" start="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="beta[1]" valueReference="192" causality="parameter" variability="tunable" initial="exact" description="Robust term beta of joint 1 on sat(s/phi) (equations.md §F.7; not given by the seed, controllers/src/admittance/ftc.rs: 0.5)">
+    <ScalarVariable name="beta[1]" valueReference="192" causality="parameter" variability="tunable" initial="exact" description="Robust term beta of joint 1 on sat(s/phi) (docs/methods.md §F.7; not given by the seed, controllers/src/admittance/ftc.rs: 0.5)">
       <Real unit="rad/s2" min="0.0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="beta[2]" valueReference="193" causality="parameter" variability="tunable" initial="exact" description="Robust term beta of joint 2 on sat(s/phi) (equations.md §F.7; not given by the seed, controllers/src/admittance/ftc.rs: 0.5)">
+    <ScalarVariable name="beta[2]" valueReference="193" causality="parameter" variability="tunable" initial="exact" description="Robust term beta of joint 2 on sat(s/phi) (docs/methods.md §F.7; not given by the seed, controllers/src/admittance/ftc.rs: 0.5)">
       <Real unit="rad/s2" min="0.0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="beta[3]" valueReference="194" causality="parameter" variability="tunable" initial="exact" description="Robust term beta of joint 3 on sat(s/phi) (equations.md §F.7; not given by the seed, controllers/src/admittance/ftc.rs: 0.5)">
+    <ScalarVariable name="beta[3]" valueReference="194" causality="parameter" variability="tunable" initial="exact" description="Robust term beta of joint 3 on sat(s/phi) (docs/methods.md §F.7; not given by the seed, controllers/src/admittance/ftc.rs: 0.5)">
       <Real unit="rad/s2" min="0.0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="beta[4]" valueReference="195" causality="parameter" variability="tunable" initial="exact" description="Robust term beta of joint 4 on sat(s/phi) (equations.md §F.7; not given by the seed, controllers/src/admittance/ftc.rs: 0.5)">
+    <ScalarVariable name="beta[4]" valueReference="195" causality="parameter" variability="tunable" initial="exact" description="Robust term beta of joint 4 on sat(s/phi) (docs/methods.md §F.7; not given by the seed, controllers/src/admittance/ftc.rs: 0.5)">
       <Real unit="rad/s2" min="0.0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="beta[5]" valueReference="196" causality="parameter" variability="tunable" initial="exact" description="Robust term beta of joint 5 on sat(s/phi) (equations.md §F.7; not given by the seed, controllers/src/admittance/ftc.rs: 0.5)">
+    <ScalarVariable name="beta[5]" valueReference="196" causality="parameter" variability="tunable" initial="exact" description="Robust term beta of joint 5 on sat(s/phi) (docs/methods.md §F.7; not given by the seed, controllers/src/admittance/ftc.rs: 0.5)">
       <Real unit="rad/s2" min="0.0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="beta[6]" valueReference="197" causality="parameter" variability="tunable" initial="exact" description="Robust term beta of joint 6 on sat(s/phi) (equations.md §F.7; not given by the seed, controllers/src/admittance/ftc.rs: 0.5)">
+    <ScalarVariable name="beta[6]" valueReference="197" causality="parameter" variability="tunable" initial="exact" description="Robust term beta of joint 6 on sat(s/phi) (docs/methods.md §F.7; not given by the seed, controllers/src/admittance/ftc.rs: 0.5)">
       <Real unit="rad/s2" min="0.0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="beta[7]" valueReference="198" causality="parameter" variability="tunable" initial="exact" description="Robust term beta of joint 7 on sat(s/phi) (equations.md §F.7; not given by the seed, controllers/src/admittance/ftc.rs: 0.5)">
+    <ScalarVariable name="beta[7]" valueReference="198" causality="parameter" variability="tunable" initial="exact" description="Robust term beta of joint 7 on sat(s/phi) (docs/methods.md §F.7; not given by the seed, controllers/src/admittance/ftc.rs: 0.5)">
       <Real unit="rad/s2" min="0.0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="phi" valueReference="199" causality="parameter" variability="tunable" initial="exact" description="Boundary layer phi of sat(s/phi), &gt; 0 (equations.md §F.7; not given by the seed: 0.05)">
+    <ScalarVariable name="phi" valueReference="199" causality="parameter" variability="tunable" initial="exact" description="Boundary layer phi of sat(s/phi), &gt; 0 (docs/methods.md §F.7; not given by the seed: 0.05)">
       <Real unit="rad/s" min="0.0" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="Gamma_adapt[1]" valueReference="200" causality="parameter" variability="tunable" initial="exact" description="Adaptation gain Gamma_1 of dW_1/dt = -Gamma (theta s + sigma W); 0 disables adaptation (equations.md §F.8 eq. 47; not given by the seed: 100)">
+    <ScalarVariable name="Gamma_adapt[1]" valueReference="200" causality="parameter" variability="tunable" initial="exact" description="Adaptation gain Gamma_1 of dW_1/dt = -Gamma (theta s + sigma W); 0 disables adaptation (docs/methods.md §F.8 eq. 47; not given by the seed: 100)">
       <Real unit="1" min="0.0" start="100.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Gamma_adapt[2]" valueReference="201" causality="parameter" variability="tunable" initial="exact" description="Adaptation gain Gamma_2 of dW_2/dt = -Gamma (theta s + sigma W); 0 disables adaptation (equations.md §F.8 eq. 47; not given by the seed: 100)">
+    <ScalarVariable name="Gamma_adapt[2]" valueReference="201" causality="parameter" variability="tunable" initial="exact" description="Adaptation gain Gamma_2 of dW_2/dt = -Gamma (theta s + sigma W); 0 disables adaptation (docs/methods.md §F.8 eq. 47; not given by the seed: 100)">
       <Real unit="1" min="0.0" start="100.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Gamma_adapt[3]" valueReference="202" causality="parameter" variability="tunable" initial="exact" description="Adaptation gain Gamma_3 of dW_3/dt = -Gamma (theta s + sigma W); 0 disables adaptation (equations.md §F.8 eq. 47; not given by the seed: 100)">
+    <ScalarVariable name="Gamma_adapt[3]" valueReference="202" causality="parameter" variability="tunable" initial="exact" description="Adaptation gain Gamma_3 of dW_3/dt = -Gamma (theta s + sigma W); 0 disables adaptation (docs/methods.md §F.8 eq. 47; not given by the seed: 100)">
       <Real unit="1" min="0.0" start="100.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Gamma_adapt[4]" valueReference="203" causality="parameter" variability="tunable" initial="exact" description="Adaptation gain Gamma_4 of dW_4/dt = -Gamma (theta s + sigma W); 0 disables adaptation (equations.md §F.8 eq. 47; not given by the seed: 100)">
+    <ScalarVariable name="Gamma_adapt[4]" valueReference="203" causality="parameter" variability="tunable" initial="exact" description="Adaptation gain Gamma_4 of dW_4/dt = -Gamma (theta s + sigma W); 0 disables adaptation (docs/methods.md §F.8 eq. 47; not given by the seed: 100)">
       <Real unit="1" min="0.0" start="100.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Gamma_adapt[5]" valueReference="204" causality="parameter" variability="tunable" initial="exact" description="Adaptation gain Gamma_5 of dW_5/dt = -Gamma (theta s + sigma W); 0 disables adaptation (equations.md §F.8 eq. 47; not given by the seed: 100)">
+    <ScalarVariable name="Gamma_adapt[5]" valueReference="204" causality="parameter" variability="tunable" initial="exact" description="Adaptation gain Gamma_5 of dW_5/dt = -Gamma (theta s + sigma W); 0 disables adaptation (docs/methods.md §F.8 eq. 47; not given by the seed: 100)">
       <Real unit="1" min="0.0" start="100.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Gamma_adapt[6]" valueReference="205" causality="parameter" variability="tunable" initial="exact" description="Adaptation gain Gamma_6 of dW_6/dt = -Gamma (theta s + sigma W); 0 disables adaptation (equations.md §F.8 eq. 47; not given by the seed: 100)">
+    <ScalarVariable name="Gamma_adapt[6]" valueReference="205" causality="parameter" variability="tunable" initial="exact" description="Adaptation gain Gamma_6 of dW_6/dt = -Gamma (theta s + sigma W); 0 disables adaptation (docs/methods.md §F.8 eq. 47; not given by the seed: 100)">
       <Real unit="1" min="0.0" start="100.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Gamma_adapt[7]" valueReference="206" causality="parameter" variability="tunable" initial="exact" description="Adaptation gain Gamma_7 of dW_7/dt = -Gamma (theta s + sigma W); 0 disables adaptation (equations.md §F.8 eq. 47; not given by the seed: 100)">
+    <ScalarVariable name="Gamma_adapt[7]" valueReference="206" causality="parameter" variability="tunable" initial="exact" description="Adaptation gain Gamma_7 of dW_7/dt = -Gamma (theta s + sigma W); 0 disables adaptation (docs/methods.md §F.8 eq. 47; not given by the seed: 100)">
       <Real unit="1" min="0.0" start="100.0"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma" valueReference="207" causality="parameter" variability="tunable" initial="exact" description="sigma-modification (leakage) of the adaptation (equations.md §F.8; not given by the seed: 1e-4)">
+    <ScalarVariable name="sigma" valueReference="207" causality="parameter" variability="tunable" initial="exact" description="sigma-modification (leakage) of the adaptation (docs/methods.md §F.8; not given by the seed: 1e-4)">
       <Real unit="1" min="0.0" start="0.0001"/>
     </ScalarVariable>
-    <ScalarVariable name="width_q" valueReference="208" causality="parameter" variability="tunable" initial="exact" description="RBF node width in q, &gt; 0 (equations.md §F.8; not given by the seed: 0.05)">
+    <ScalarVariable name="width_q" valueReference="208" causality="parameter" variability="tunable" initial="exact" description="RBF node width in q, &gt; 0 (docs/methods.md §F.8; not given by the seed: 0.05)">
       <Real unit="rad" min="0.0" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="width_qd" valueReference="209" causality="parameter" variability="tunable" initial="exact" description="RBF node width in qd, &gt; 0 (equations.md §F.8; not given by the seed: 0.25)">
+    <ScalarVariable name="width_qd" valueReference="209" causality="parameter" variability="tunable" initial="exact" description="RBF node width in qd, &gt; 0 (docs/methods.md §F.8; not given by the seed: 0.25)">
       <Real unit="rad/s" min="0.0" start="0.25"/>
     </ScalarVariable>
-    <ScalarVariable name="rbf_spacing" valueReference="210" causality="parameter" variability="tunable" initial="exact" description="RBF node placement: a reference point farther than this many widths from every node becomes a node, &gt; 0 (equations.md §F.8)">
+    <ScalarVariable name="rbf_spacing" valueReference="210" causality="parameter" variability="tunable" initial="exact" description="RBF node placement: a reference point farther than this many widths from every node becomes a node, &gt; 0 (docs/methods.md §F.8)">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="alpha_dot_tau" valueReference="211" causality="parameter" variability="tunable" initial="exact" description="Time constant of the filtered derivative of the virtual control alpha; 0 = unfiltered backward difference (equations.md §F.5 [choice, verified]: 5 ms)">
+    <ScalarVariable name="alpha_dot_tau" valueReference="211" causality="parameter" variability="tunable" initial="exact" description="Time constant of the filtered derivative of the virtual control alpha; 0 = unfiltered backward difference (docs/methods.md §F.5 [choice, verified]: 5 ms)">
       <Real unit="s" min="0.0" start="0.005"/>
     </ScalarVariable>
     <ScalarVariable name="barrier_eps" valueReference="212" causality="parameter" variability="tunable" initial="exact" description="Barrier clamp: the barrier terms are evaluated at |e1| &lt;= (1 - barrier_eps) rho, in (0, 1) (controllers/src/admittance/funnel.rs)">
       <Real unit="1" min="0.0" max="1.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="zeta" valueReference="213" causality="parameter" variability="tunable" initial="exact" description="Admittance damping ratio: B = zeta sqrt(K) elementwise, &gt; 0 (equations.md §F.1; not given by the seed: 1; unit sqrt(kg) resp. sqrt(kg m2))">
+    <ScalarVariable name="zeta" valueReference="213" causality="parameter" variability="tunable" initial="exact" description="Admittance damping ratio: B = zeta sqrt(K) elementwise, &gt; 0 (docs/methods.md §F.1; not given by the seed: 1; unit sqrt(kg) resp. sqrt(kg m2))">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="clik_gain[1]" valueReference="214" causality="parameter" variability="tunable" initial="exact" description="Closed-loop IK gain of the joint command, linear (equations.md §F.2)">
+    <ScalarVariable name="clik_gain[1]" valueReference="214" causality="parameter" variability="tunable" initial="exact" description="Closed-loop IK gain of the joint command, linear (docs/methods.md §F.2)">
       <Real unit="1/s" min="0.0" start="100.0"/>
     </ScalarVariable>
-    <ScalarVariable name="clik_gain[2]" valueReference="215" causality="parameter" variability="tunable" initial="exact" description="Closed-loop IK gain of the joint command, angular (equations.md §F.2)">
+    <ScalarVariable name="clik_gain[2]" valueReference="215" causality="parameter" variability="tunable" initial="exact" description="Closed-loop IK gain of the joint command, angular (docs/methods.md §F.2)">
       <Real unit="1/s" min="0.0" start="100.0"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_filter_tau" valueReference="216" causality="parameter" variability="tunable" initial="exact" description="Time constant of the filtered joint-command acceleration qdd_cmd (equations.md §F.2)">
+    <ScalarVariable name="qdd_filter_tau" valueReference="216" causality="parameter" variability="tunable" initial="exact" description="Time constant of the filtered joint-command acceleration qdd_cmd (docs/methods.md §F.2)">
       <Real unit="s" min="0.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_max[1]" valueReference="217" causality="parameter" variability="tunable" initial="exact" description="Torque limit of joint 1; 0 = the robot description's continuous torque limit (equations.md §F.10)">
+    <ScalarVariable name="tau_max[1]" valueReference="217" causality="parameter" variability="tunable" initial="exact" description="Torque limit of joint 1; 0 = the robot description's continuous torque limit (docs/methods.md §F.10)">
       <Real unit="N.m" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_max[2]" valueReference="218" causality="parameter" variability="tunable" initial="exact" description="Torque limit of joint 2; 0 = the robot description's continuous torque limit (equations.md §F.10)">
+    <ScalarVariable name="tau_max[2]" valueReference="218" causality="parameter" variability="tunable" initial="exact" description="Torque limit of joint 2; 0 = the robot description's continuous torque limit (docs/methods.md §F.10)">
       <Real unit="N.m" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_max[3]" valueReference="219" causality="parameter" variability="tunable" initial="exact" description="Torque limit of joint 3; 0 = the robot description's continuous torque limit (equations.md §F.10)">
+    <ScalarVariable name="tau_max[3]" valueReference="219" causality="parameter" variability="tunable" initial="exact" description="Torque limit of joint 3; 0 = the robot description's continuous torque limit (docs/methods.md §F.10)">
       <Real unit="N.m" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_max[4]" valueReference="220" causality="parameter" variability="tunable" initial="exact" description="Torque limit of joint 4; 0 = the robot description's continuous torque limit (equations.md §F.10)">
+    <ScalarVariable name="tau_max[4]" valueReference="220" causality="parameter" variability="tunable" initial="exact" description="Torque limit of joint 4; 0 = the robot description's continuous torque limit (docs/methods.md §F.10)">
       <Real unit="N.m" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_max[5]" valueReference="221" causality="parameter" variability="tunable" initial="exact" description="Torque limit of joint 5; 0 = the robot description's continuous torque limit (equations.md §F.10)">
+    <ScalarVariable name="tau_max[5]" valueReference="221" causality="parameter" variability="tunable" initial="exact" description="Torque limit of joint 5; 0 = the robot description's continuous torque limit (docs/methods.md §F.10)">
       <Real unit="N.m" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_max[6]" valueReference="222" causality="parameter" variability="tunable" initial="exact" description="Torque limit of joint 6; 0 = the robot description's continuous torque limit (equations.md §F.10)">
+    <ScalarVariable name="tau_max[6]" valueReference="222" causality="parameter" variability="tunable" initial="exact" description="Torque limit of joint 6; 0 = the robot description's continuous torque limit (docs/methods.md §F.10)">
       <Real unit="N.m" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_max[7]" valueReference="223" causality="parameter" variability="tunable" initial="exact" description="Torque limit of joint 7; 0 = the robot description's continuous torque limit (equations.md §F.10)">
+    <ScalarVariable name="tau_max[7]" valueReference="223" causality="parameter" variability="tunable" initial="exact" description="Torque limit of joint 7; 0 = the robot description's continuous torque limit (docs/methods.md §F.10)">
       <Real unit="N.m" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="L" valueReference="224" causality="parameter" variability="fixed" initial="exact" description="Capacity L of the RBF network per joint (nodes placed online along the reference, equations.md §F.8); fixed">
+    <ScalarVariable name="L" valueReference="224" causality="parameter" variability="fixed" initial="exact" description="Capacity L of the RBF network per joint (nodes placed online along the reference, docs/methods.md §F.8); fixed">
       <Integer min="1" max="4096" start="64"/>
     </ScalarVariable>
-    <ScalarVariable name="dt" valueReference="225" causality="parameter" variability="fixed" initial="exact" description="Control period = the communication step size this sampled controller runs at; fmi2DoStep with another step size is refused (equations.md §F.8: integrated with the controller step)">
+    <ScalarVariable name="dt" valueReference="225" causality="parameter" variability="fixed" initial="exact" description="Control period = the communication step size this sampled controller runs at; fmi2DoStep with another step size is refused (docs/methods.md §F.8: integrated with the controller step)">
       <Real unit="s" min="1e-06" max="1.0" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="q_rest[1]" valueReference="226" causality="parameter" variability="fixed" initial="exact" description="Rest posture of the IK's null-space task, joint 1; used when rest_from_q0 is false (equations.md §F.2)">
+    <ScalarVariable name="q_rest[1]" valueReference="226" causality="parameter" variability="fixed" initial="exact" description="Rest posture of the IK's null-space task, joint 1; used when rest_from_q0 is false (docs/methods.md §F.2)">
       <Real unit="rad" min="-12.566370614359172" max="12.566370614359172" start="0.2"/>
     </ScalarVariable>
-    <ScalarVariable name="q_rest[2]" valueReference="227" causality="parameter" variability="fixed" initial="exact" description="Rest posture of the IK's null-space task, joint 2; used when rest_from_q0 is false (equations.md §F.2)">
+    <ScalarVariable name="q_rest[2]" valueReference="227" causality="parameter" variability="fixed" initial="exact" description="Rest posture of the IK's null-space task, joint 2; used when rest_from_q0 is false (docs/methods.md §F.2)">
       <Real unit="rad" min="-12.566370614359172" max="12.566370614359172" start="0.6"/>
     </ScalarVariable>
-    <ScalarVariable name="q_rest[3]" valueReference="228" causality="parameter" variability="fixed" initial="exact" description="Rest posture of the IK's null-space task, joint 3; used when rest_from_q0 is false (equations.md §F.2)">
+    <ScalarVariable name="q_rest[3]" valueReference="228" causality="parameter" variability="fixed" initial="exact" description="Rest posture of the IK's null-space task, joint 3; used when rest_from_q0 is false (docs/methods.md §F.2)">
       <Real unit="rad" min="-12.566370614359172" max="12.566370614359172" start="-0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="q_rest[4]" valueReference="229" causality="parameter" variability="fixed" initial="exact" description="Rest posture of the IK's null-space task, joint 4; used when rest_from_q0 is false (equations.md §F.2)">
+    <ScalarVariable name="q_rest[4]" valueReference="229" causality="parameter" variability="fixed" initial="exact" description="Rest posture of the IK's null-space task, joint 4; used when rest_from_q0 is false (docs/methods.md §F.2)">
       <Real unit="rad" min="-12.566370614359172" max="12.566370614359172" start="1.6"/>
     </ScalarVariable>
-    <ScalarVariable name="q_rest[5]" valueReference="230" causality="parameter" variability="fixed" initial="exact" description="Rest posture of the IK's null-space task, joint 5; used when rest_from_q0 is false (equations.md §F.2)">
+    <ScalarVariable name="q_rest[5]" valueReference="230" causality="parameter" variability="fixed" initial="exact" description="Rest posture of the IK's null-space task, joint 5; used when rest_from_q0 is false (docs/methods.md §F.2)">
       <Real unit="rad" min="-12.566370614359172" max="12.566370614359172" start="-0.3"/>
     </ScalarVariable>
-    <ScalarVariable name="q_rest[6]" valueReference="231" causality="parameter" variability="fixed" initial="exact" description="Rest posture of the IK's null-space task, joint 6; used when rest_from_q0 is false (equations.md §F.2)">
+    <ScalarVariable name="q_rest[6]" valueReference="231" causality="parameter" variability="fixed" initial="exact" description="Rest posture of the IK's null-space task, joint 6; used when rest_from_q0 is false (docs/methods.md §F.2)">
       <Real unit="rad" min="-12.566370614359172" max="12.566370614359172" start="0.6"/>
     </ScalarVariable>
-    <ScalarVariable name="q_rest[7]" valueReference="232" causality="parameter" variability="fixed" initial="exact" description="Rest posture of the IK's null-space task, joint 7; used when rest_from_q0 is false (equations.md §F.2)">
+    <ScalarVariable name="q_rest[7]" valueReference="232" causality="parameter" variability="fixed" initial="exact" description="Rest posture of the IK's null-space task, joint 7; used when rest_from_q0 is false (docs/methods.md §F.2)">
       <Real unit="rad" min="-12.566370614359172" max="12.566370614359172" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="rest_from_q0" valueReference="233" causality="parameter" variability="fixed" initial="exact" description="true: the IK's rest posture is the measured q at fmi2ExitInitializationMode (set q in initialization mode); false: q_rest">
@@ -757,7 +757,7 @@
     <ScalarVariable name="base_rpy[3]" valueReference="237" causality="parameter" variability="fixed" initial="exact" description="Orientation of the arm's base in the world (roll, pitch, yaw; gravity is world -z): yaw. Cartesian inputs and outputs stay in the base frame">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="wrench_filter_tau" valueReference="238" causality="parameter" variability="tunable" initial="exact" description="Time constant of the first-order low-pass applied to the measured wrench f_ext, m_ext before the admittance (equations.md §F.1) and the wrench compensation (§F.7), like an F/T sensor's filter (§E.5 note); 0 = unfiltered. Without it, sensor noise passes straight into the commanded velocity">
+    <ScalarVariable name="wrench_filter_tau" valueReference="238" causality="parameter" variability="tunable" initial="exact" description="Time constant of the first-order low-pass applied to the measured wrench f_ext, m_ext before the admittance (docs/methods.md §F.1) and the wrench compensation (§F.7), like an F/T sensor's filter (§E.5 note); 0 = unfiltered. Without it, sensor noise passes straight into the commanded velocity">
       <Real unit="s" min="0.0" max="1.0" start="0.01"/>
     </ScalarVariable>
   </ModelVariables>

@@ -3,7 +3,7 @@
   fmiVersion="2.0"
   modelName="BimanualDmp"
   guid="{9d2e4f61-7b3a-4c58-a1e0-6f2b8c7d5e34}"
-  description="Bimanual speed-scaled DMP: absolute and relative coordinates of two arms on one phase and one speed factor, streaming both arms' poses, velocities and accelerations (equations.md D, E.1-E.2)"
+  description="Bimanual speed-scaled DMP: absolute and relative coordinates of two arms on one phase and one speed factor, streaming both arms' poses, velocities and accelerations (docs/methods.md D, E.1-E.2)"
   author="skillfmu"
   version="0.1.0"
   generationTool="skillfmu"
@@ -40,13 +40,13 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="5.0" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="goal.abs.p[1]" valueReference="1" causality="input" variability="continuous" description="Goal absolute position x (equations.md E.1); used when goal_override is true">
+    <ScalarVariable name="goal.abs.p[1]" valueReference="1" causality="input" variability="continuous" description="Goal absolute position x (docs/methods.md E.1); used when goal_override is true">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="goal.abs.p[2]" valueReference="2" causality="input" variability="continuous" description="Goal absolute position y (equations.md E.1); used when goal_override is true">
+    <ScalarVariable name="goal.abs.p[2]" valueReference="2" causality="input" variability="continuous" description="Goal absolute position y (docs/methods.md E.1); used when goal_override is true">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="goal.abs.p[3]" valueReference="3" causality="input" variability="continuous" description="Goal absolute position z (equations.md E.1); used when goal_override is true">
+    <ScalarVariable name="goal.abs.p[3]" valueReference="3" causality="input" variability="continuous" description="Goal absolute position z (docs/methods.md E.1); used when goal_override is true">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="goal.abs.quat[1]" valueReference="4" causality="input" variability="continuous" description="Goal absolute orientation quaternion w; used when goal_override is true">
@@ -61,13 +61,13 @@
     <ScalarVariable name="goal.abs.quat[4]" valueReference="7" causality="input" variability="continuous" description="Goal absolute orientation quaternion z; used when goal_override is true">
       <Real unit="1" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="goal.rel.p[1]" valueReference="8" causality="input" variability="continuous" description="Goal relative position x (equations.md E.1); used when goal_override is true">
+    <ScalarVariable name="goal.rel.p[1]" valueReference="8" causality="input" variability="continuous" description="Goal relative position x (docs/methods.md E.1); used when goal_override is true">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="goal.rel.p[2]" valueReference="9" causality="input" variability="continuous" description="Goal relative position y (equations.md E.1); used when goal_override is true">
+    <ScalarVariable name="goal.rel.p[2]" valueReference="9" causality="input" variability="continuous" description="Goal relative position y (docs/methods.md E.1); used when goal_override is true">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="goal.rel.p[3]" valueReference="10" causality="input" variability="continuous" description="Goal relative position z (equations.md E.1); used when goal_override is true">
+    <ScalarVariable name="goal.rel.p[3]" valueReference="10" causality="input" variability="continuous" description="Goal relative position z (docs/methods.md E.1); used when goal_override is true">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="goal.rel.quat[1]" valueReference="11" causality="input" variability="continuous" description="Goal relative orientation quaternion w; used when goal_override is true">
@@ -82,10 +82,10 @@
     <ScalarVariable name="goal.rel.quat[4]" valueReference="14" causality="input" variability="continuous" description="Goal relative orientation quaternion z; used when goal_override is true">
       <Real unit="1" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="goal_override" valueReference="15" causality="input" variability="discrete" description="true: the goal inputs replace the demonstrated absolute and relative goals (equations.md A.6)">
+    <ScalarVariable name="goal_override" valueReference="15" causality="input" variability="discrete" description="true: the goal inputs replace the demonstrated absolute and relative goals (docs/methods.md A.6)">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="nu" valueReference="16" causality="input" variability="continuous" description="Speed factor of both arms (equations.md D.1): 1 nominal, 0 stands still, negative retraces the path backwards">
+    <ScalarVariable name="nu" valueReference="16" causality="input" variability="continuous" description="Speed factor of both arms (docs/methods.md D.1): 1 nominal, 0 stands still, negative retraces the path backwards">
       <Real unit="1" start="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="arm1.p[1]" valueReference="17" causality="output" variability="continuous" initial="calculated" description="arm 1 position x">
@@ -259,13 +259,13 @@
     <ScalarVariable name="abs.omegadot[3]" valueReference="73" causality="output" variability="continuous" initial="calculated" description="absolute coordinates angular acceleration (base frame) z">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="rel.p[1]" valueReference="74" causality="output" variability="continuous" initial="calculated" description="relative coordinates position x (relative: in the absolute frame, equations.md E.2)">
+    <ScalarVariable name="rel.p[1]" valueReference="74" causality="output" variability="continuous" initial="calculated" description="relative coordinates position x (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="rel.p[2]" valueReference="75" causality="output" variability="continuous" initial="calculated" description="relative coordinates position y (relative: in the absolute frame, equations.md E.2)">
+    <ScalarVariable name="rel.p[2]" valueReference="75" causality="output" variability="continuous" initial="calculated" description="relative coordinates position y (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="rel.p[3]" valueReference="76" causality="output" variability="continuous" initial="calculated" description="relative coordinates position z (relative: in the absolute frame, equations.md E.2)">
+    <ScalarVariable name="rel.p[3]" valueReference="76" causality="output" variability="continuous" initial="calculated" description="relative coordinates position z (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="m"/>
     </ScalarVariable>
     <ScalarVariable name="rel.quat[1]" valueReference="77" causality="output" variability="continuous" initial="calculated" description="relative coordinates orientation quaternion w">
@@ -280,55 +280,55 @@
     <ScalarVariable name="rel.quat[4]" valueReference="80" causality="output" variability="continuous" initial="calculated" description="relative coordinates orientation quaternion z">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="rel.v[1]" valueReference="81" causality="output" variability="continuous" initial="calculated" description="relative coordinates velocity x (relative: in the absolute frame, equations.md E.2)">
+    <ScalarVariable name="rel.v[1]" valueReference="81" causality="output" variability="continuous" initial="calculated" description="relative coordinates velocity x (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="rel.v[2]" valueReference="82" causality="output" variability="continuous" initial="calculated" description="relative coordinates velocity y (relative: in the absolute frame, equations.md E.2)">
+    <ScalarVariable name="rel.v[2]" valueReference="82" causality="output" variability="continuous" initial="calculated" description="relative coordinates velocity y (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="rel.v[3]" valueReference="83" causality="output" variability="continuous" initial="calculated" description="relative coordinates velocity z (relative: in the absolute frame, equations.md E.2)">
+    <ScalarVariable name="rel.v[3]" valueReference="83" causality="output" variability="continuous" initial="calculated" description="relative coordinates velocity z (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="rel.omega[1]" valueReference="84" causality="output" variability="continuous" initial="calculated" description="relative coordinates angular velocity (base frame) x (relative: in the absolute frame, equations.md E.2)">
+    <ScalarVariable name="rel.omega[1]" valueReference="84" causality="output" variability="continuous" initial="calculated" description="relative coordinates angular velocity (base frame) x (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="rel.omega[2]" valueReference="85" causality="output" variability="continuous" initial="calculated" description="relative coordinates angular velocity (base frame) y (relative: in the absolute frame, equations.md E.2)">
+    <ScalarVariable name="rel.omega[2]" valueReference="85" causality="output" variability="continuous" initial="calculated" description="relative coordinates angular velocity (base frame) y (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="rel.omega[3]" valueReference="86" causality="output" variability="continuous" initial="calculated" description="relative coordinates angular velocity (base frame) z (relative: in the absolute frame, equations.md E.2)">
+    <ScalarVariable name="rel.omega[3]" valueReference="86" causality="output" variability="continuous" initial="calculated" description="relative coordinates angular velocity (base frame) z (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="rel.a[1]" valueReference="87" causality="output" variability="continuous" initial="calculated" description="relative coordinates acceleration x (relative: in the absolute frame, equations.md E.2)">
+    <ScalarVariable name="rel.a[1]" valueReference="87" causality="output" variability="continuous" initial="calculated" description="relative coordinates acceleration x (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="rel.a[2]" valueReference="88" causality="output" variability="continuous" initial="calculated" description="relative coordinates acceleration y (relative: in the absolute frame, equations.md E.2)">
+    <ScalarVariable name="rel.a[2]" valueReference="88" causality="output" variability="continuous" initial="calculated" description="relative coordinates acceleration y (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="rel.a[3]" valueReference="89" causality="output" variability="continuous" initial="calculated" description="relative coordinates acceleration z (relative: in the absolute frame, equations.md E.2)">
+    <ScalarVariable name="rel.a[3]" valueReference="89" causality="output" variability="continuous" initial="calculated" description="relative coordinates acceleration z (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="rel.omegadot[1]" valueReference="90" causality="output" variability="continuous" initial="calculated" description="relative coordinates angular acceleration (base frame) x (relative: in the absolute frame, equations.md E.2)">
+    <ScalarVariable name="rel.omegadot[1]" valueReference="90" causality="output" variability="continuous" initial="calculated" description="relative coordinates angular acceleration (base frame) x (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="rel.omegadot[2]" valueReference="91" causality="output" variability="continuous" initial="calculated" description="relative coordinates angular acceleration (base frame) y (relative: in the absolute frame, equations.md E.2)">
+    <ScalarVariable name="rel.omegadot[2]" valueReference="91" causality="output" variability="continuous" initial="calculated" description="relative coordinates angular acceleration (base frame) y (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="rel.omegadot[3]" valueReference="92" causality="output" variability="continuous" initial="calculated" description="relative coordinates angular acceleration (base frame) z (relative: in the absolute frame, equations.md E.2)">
+    <ScalarVariable name="rel.omegadot[3]" valueReference="92" causality="output" variability="continuous" initial="calculated" description="relative coordinates angular acceleration (base frame) z (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="phase" valueReference="93" causality="output" variability="continuous" initial="calculated" description="Forward canonical phase x (equations.md A.1, D.1)">
+    <ScalarVariable name="phase" valueReference="93" causality="output" variability="continuous" initial="calculated" description="Forward canonical phase x (docs/methods.md A.1, D.1)">
       <Real unit="1"/>
     </ScalarVariable>
     <ScalarVariable name="done" valueReference="94" causality="output" variability="discrete" initial="calculated" description="true once the forward phase is below x(tau) and the motion has settled">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="tau_scale" valueReference="95" causality="parameter" variability="tunable" initial="exact" description="Temporal scaling: tau = tau_scale times the demonstration's duration (equations.md A.6)">
+    <ScalarVariable name="tau_scale" valueReference="95" causality="parameter" variability="tunable" initial="exact" description="Temporal scaling: tau = tau_scale times the demonstration's duration (docs/methods.md A.6)">
       <Real min="0.001" unit="1" start="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="model" valueReference="96" causality="parameter" variability="fixed" initial="exact" description="Learned bimanual skill model file; empty: resources/model.json of this FMU">
       <String start=""/>
     </ScalarVariable>
-    <ScalarVariable name="dt_internal" valueReference="97" causality="parameter" variability="fixed" initial="exact" description="Internal integration step (RK4, equations.md A.5)">
+    <ScalarVariable name="dt_internal" valueReference="97" causality="parameter" variability="fixed" initial="exact" description="Internal integration step (RK4, docs/methods.md A.5)">
       <Real min="1e-06" unit="s" start="0.001"/>
     </ScalarVariable>
   </ModelVariables>

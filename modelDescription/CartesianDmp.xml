@@ -3,7 +3,7 @@
   fmiVersion="2.0"
   modelName="CartesianDmp"
   guid="{3b1c7e52-9a4d-4f0e-8c21-5d6e7f809a12}"
-  description="Cartesian dynamic movement primitive: position, orientation and stiffness driven by one canonical system, learned from demonstrations (equations.md A-D, G)"
+  description="Cartesian dynamic movement primitive: position, orientation and stiffness driven by one canonical system, learned from demonstrations (docs/methods.md A-D, G)"
   author="skillfmu"
   version="0.1.0"
   generationTool="skillfmu"
@@ -81,7 +81,7 @@
     <ScalarVariable name="goal.K[6]" valueReference="13" causality="input" variability="continuous" description="Goal stiffness 6; used when goal_override is true">
       <Real min="0.0" unit="N.m/rad" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="goal_override" valueReference="14" causality="input" variability="discrete" description="true: the goal inputs replace the demonstrated goal (equations.md §A.6)">
+    <ScalarVariable name="goal_override" valueReference="14" causality="input" variability="discrete" description="true: the goal inputs replace the demonstrated goal (docs/methods.md §A.6)">
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="start.p[1]" valueReference="15" causality="input" variability="continuous" description="Start position x; used when start_override is true at the first step">
@@ -108,7 +108,7 @@
     <ScalarVariable name="start_override" valueReference="22" causality="input" variability="discrete" description="true at the first step: start from the start inputs (e.g. the robot's measured pose) instead of the demonstrated start">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="nu" valueReference="23" causality="input" variability="continuous" description="Speed factor (equations.md §A.1, §D.1): 1 nominal, 0 stands still, negative runs backwards along the path">
+    <ScalarVariable name="nu" valueReference="23" causality="input" variability="continuous" description="Speed factor (docs/methods.md §A.1, §D.1): 1 nominal, 0 stands still, negative runs backwards along the path">
       <Real unit="1" start="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="p[1]" valueReference="24" causality="output" variability="continuous" initial="calculated" description="Position x">
@@ -186,19 +186,19 @@
     <ScalarVariable name="K[6]" valueReference="48" causality="output" variability="continuous" initial="calculated" description="Diagonal Cartesian stiffness 6 (rotational), > 0">
       <Real unit="N.m/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="phase" valueReference="49" causality="output" variability="continuous" initial="calculated" description="Canonical phase x (equations.md §A.1), 1 at the start, decays towards 0">
+    <ScalarVariable name="phase" valueReference="49" causality="output" variability="continuous" initial="calculated" description="Canonical phase x (docs/methods.md §A.1), 1 at the start, decays towards 0">
       <Real unit="1"/>
     </ScalarVariable>
     <ScalarVariable name="done" valueReference="50" causality="output" variability="discrete" initial="calculated" description="true once the phase is below the model's end threshold and the motion has settled">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="tau_scale" valueReference="51" causality="parameter" variability="tunable" initial="exact" description="Temporal scaling: tau = tau_scale times the demonstration's duration (equations.md §A.6)">
+    <ScalarVariable name="tau_scale" valueReference="51" causality="parameter" variability="tunable" initial="exact" description="Temporal scaling: tau = tau_scale times the demonstration's duration (docs/methods.md §A.6)">
       <Real min="0.001" unit="1" start="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="model" valueReference="52" causality="parameter" variability="fixed" initial="exact" description="Learned skill model file; empty: resources/model.json of this FMU">
       <String start=""/>
     </ScalarVariable>
-    <ScalarVariable name="dt_internal" valueReference="53" causality="parameter" variability="fixed" initial="exact" description="Internal integration step (RK4, equations.md §A.5); communication steps are divided into steps of at most this length">
+    <ScalarVariable name="dt_internal" valueReference="53" causality="parameter" variability="fixed" initial="exact" description="Internal integration step (RK4, docs/methods.md §A.5); communication steps are divided into steps of at most this length">
       <Real min="1e-06" unit="s" start="0.001"/>
     </ScalarVariable>
   </ModelVariables>

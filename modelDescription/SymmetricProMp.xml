@@ -3,7 +3,7 @@
   fmiVersion="2.0"
   modelName="SymmetricProMp"
   guid="{a8a4b518-943b-4519-b616-77d5ec887148}"
-  description="Symmetric bimanual ProMP: arm 1 streams a ProMP (mean or a seeded sample) and arm 2 its reflection through a plane, sphere or vertical cylinder, with positions, velocities and accelerations (equations.md H.1-H.3)"
+  description="Symmetric bimanual ProMP: arm 1 streams a ProMP (mean or a seeded sample) and arm 2 its reflection through a plane, sphere or vertical cylinder, with positions, velocities and accelerations (docs/methods.md H.1-H.3)"
   author="skillfmu"
   version="0.1.0"
   generationTool="skillfmu"
@@ -38,103 +38,103 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="5.0" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="surface.n[1]" valueReference="1" causality="input" variability="continuous" description="Plane normal x of n^T x + d = 0 (equations.md H.2); used when surface_override is true and surface_kind = 1. Normalised by the FMU together with surface.d; zero length refused">
+    <ScalarVariable name="surface.n[1]" valueReference="1" causality="input" variability="continuous" description="Plane normal x of n^T x + d = 0 (docs/methods.md H.2); used when surface_override is true and surface_kind = 1. Normalised by the FMU together with surface.d; zero length refused">
       <Real unit="1" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="surface.n[2]" valueReference="2" causality="input" variability="continuous" description="Plane normal y of n^T x + d = 0 (equations.md H.2); used when surface_override is true and surface_kind = 1. Normalised by the FMU together with surface.d; zero length refused">
+    <ScalarVariable name="surface.n[2]" valueReference="2" causality="input" variability="continuous" description="Plane normal y of n^T x + d = 0 (docs/methods.md H.2); used when surface_override is true and surface_kind = 1. Normalised by the FMU together with surface.d; zero length refused">
       <Real unit="1" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="surface.n[3]" valueReference="3" causality="input" variability="continuous" description="Plane normal z of n^T x + d = 0 (equations.md H.2); used when surface_override is true and surface_kind = 1. Normalised by the FMU together with surface.d; zero length refused">
+    <ScalarVariable name="surface.n[3]" valueReference="3" causality="input" variability="continuous" description="Plane normal z of n^T x + d = 0 (docs/methods.md H.2); used when surface_override is true and surface_kind = 1. Normalised by the FMU together with surface.d; zero length refused">
       <Real unit="1" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="surface.d" valueReference="4" causality="input" variability="continuous" description="Plane offset d of n^T x + d = 0 (equations.md H.2); used when surface_override is true and surface_kind = 1">
+    <ScalarVariable name="surface.d" valueReference="4" causality="input" variability="continuous" description="Plane offset d of n^T x + d = 0 (docs/methods.md H.2); used when surface_override is true and surface_kind = 1">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="surface.c[1]" valueReference="5" causality="input" variability="continuous" description="Sphere centre x (surface_kind = 2); for the vertical cylinder (surface_kind = 3) c[1], c[2] are the axis and c[3] is unused (equations.md H.2)">
+    <ScalarVariable name="surface.c[1]" valueReference="5" causality="input" variability="continuous" description="Sphere centre x (surface_kind = 2); for the vertical cylinder (surface_kind = 3) c[1], c[2] are the axis and c[3] is unused (docs/methods.md H.2)">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="surface.c[2]" valueReference="6" causality="input" variability="continuous" description="Sphere centre y (surface_kind = 2); for the vertical cylinder (surface_kind = 3) c[1], c[2] are the axis and c[3] is unused (equations.md H.2)">
+    <ScalarVariable name="surface.c[2]" valueReference="6" causality="input" variability="continuous" description="Sphere centre y (surface_kind = 2); for the vertical cylinder (surface_kind = 3) c[1], c[2] are the axis and c[3] is unused (docs/methods.md H.2)">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="surface.c[3]" valueReference="7" causality="input" variability="continuous" description="Sphere centre z (surface_kind = 2); for the vertical cylinder (surface_kind = 3) c[1], c[2] are the axis and c[3] is unused (equations.md H.2)">
+    <ScalarVariable name="surface.c[3]" valueReference="7" causality="input" variability="continuous" description="Sphere centre z (surface_kind = 2); for the vertical cylinder (surface_kind = 3) c[1], c[2] are the axis and c[3] is unused (docs/methods.md H.2)">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="surface.r" valueReference="8" causality="input" variability="continuous" description="Sphere / cylinder radius R &gt; 0 (equations.md H.2); arm 1 must stay within radial distance (0, 2R) of the centre">
+    <ScalarVariable name="surface.r" valueReference="8" causality="input" variability="continuous" description="Sphere / cylinder radius R &gt; 0 (docs/methods.md H.2); arm 1 must stay within radial distance (0, 2R) of the centre">
       <Real unit="m" start="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="surface_override" valueReference="9" causality="input" variability="discrete" description="true: the surface inputs (surface_kind, surface.*) replace the surface of the model file">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="arm1.p[1]" valueReference="10" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, equations.md H.1): end-effector position x">
+    <ScalarVariable name="arm1.p[1]" valueReference="10" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, docs/methods.md H.1): end-effector position x">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="arm1.p[2]" valueReference="11" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, equations.md H.1): end-effector position y">
+    <ScalarVariable name="arm1.p[2]" valueReference="11" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, docs/methods.md H.1): end-effector position y">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="arm1.p[3]" valueReference="12" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, equations.md H.1): end-effector position z">
+    <ScalarVariable name="arm1.p[3]" valueReference="12" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, docs/methods.md H.1): end-effector position z">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="arm1.v[1]" valueReference="13" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, equations.md H.1): end-effector velocity x">
+    <ScalarVariable name="arm1.v[1]" valueReference="13" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, docs/methods.md H.1): end-effector velocity x">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="arm1.v[2]" valueReference="14" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, equations.md H.1): end-effector velocity y">
+    <ScalarVariable name="arm1.v[2]" valueReference="14" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, docs/methods.md H.1): end-effector velocity y">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="arm1.v[3]" valueReference="15" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, equations.md H.1): end-effector velocity z">
+    <ScalarVariable name="arm1.v[3]" valueReference="15" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, docs/methods.md H.1): end-effector velocity z">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="arm1.a[1]" valueReference="16" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, equations.md H.1): end-effector acceleration x">
+    <ScalarVariable name="arm1.a[1]" valueReference="16" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, docs/methods.md H.1): end-effector acceleration x">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="arm1.a[2]" valueReference="17" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, equations.md H.1): end-effector acceleration y">
+    <ScalarVariable name="arm1.a[2]" valueReference="17" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, docs/methods.md H.1): end-effector acceleration y">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="arm1.a[3]" valueReference="18" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, equations.md H.1): end-effector acceleration z">
+    <ScalarVariable name="arm1.a[3]" valueReference="18" causality="output" variability="continuous" initial="calculated" description="arm 1 (ProMP mean or sample, docs/methods.md H.1): end-effector acceleration z">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="arm2.p[1]" valueReference="19" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (equations.md H.2), in arm 2's base frame when the model has a base change: end-effector position x">
+    <ScalarVariable name="arm2.p[1]" valueReference="19" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (docs/methods.md H.2), in arm 2's base frame when the model has a base change: end-effector position x">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="arm2.p[2]" valueReference="20" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (equations.md H.2), in arm 2's base frame when the model has a base change: end-effector position y">
+    <ScalarVariable name="arm2.p[2]" valueReference="20" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (docs/methods.md H.2), in arm 2's base frame when the model has a base change: end-effector position y">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="arm2.p[3]" valueReference="21" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (equations.md H.2), in arm 2's base frame when the model has a base change: end-effector position z">
+    <ScalarVariable name="arm2.p[3]" valueReference="21" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (docs/methods.md H.2), in arm 2's base frame when the model has a base change: end-effector position z">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="arm2.v[1]" valueReference="22" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (equations.md H.2), in arm 2's base frame when the model has a base change: end-effector velocity x">
+    <ScalarVariable name="arm2.v[1]" valueReference="22" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (docs/methods.md H.2), in arm 2's base frame when the model has a base change: end-effector velocity x">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="arm2.v[2]" valueReference="23" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (equations.md H.2), in arm 2's base frame when the model has a base change: end-effector velocity y">
+    <ScalarVariable name="arm2.v[2]" valueReference="23" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (docs/methods.md H.2), in arm 2's base frame when the model has a base change: end-effector velocity y">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="arm2.v[3]" valueReference="24" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (equations.md H.2), in arm 2's base frame when the model has a base change: end-effector velocity z">
+    <ScalarVariable name="arm2.v[3]" valueReference="24" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (docs/methods.md H.2), in arm 2's base frame when the model has a base change: end-effector velocity z">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="arm2.a[1]" valueReference="25" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (equations.md H.2), in arm 2's base frame when the model has a base change: end-effector acceleration x">
+    <ScalarVariable name="arm2.a[1]" valueReference="25" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (docs/methods.md H.2), in arm 2's base frame when the model has a base change: end-effector acceleration x">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="arm2.a[2]" valueReference="26" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (equations.md H.2), in arm 2's base frame when the model has a base change: end-effector acceleration y">
+    <ScalarVariable name="arm2.a[2]" valueReference="26" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (docs/methods.md H.2), in arm 2's base frame when the model has a base change: end-effector acceleration y">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="arm2.a[3]" valueReference="27" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (equations.md H.2), in arm 2's base frame when the model has a base change: end-effector acceleration z">
+    <ScalarVariable name="arm2.a[3]" valueReference="27" causality="output" variability="continuous" initial="calculated" description="arm 2: the reflection of arm 1 through the surface (docs/methods.md H.2), in arm 2's base frame when the model has a base change: end-effector acceleration z">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="phase" valueReference="28" causality="output" variability="continuous" initial="calculated" description="Normalised time s in [0, 1] of the ProMP (equations.md H.1), advanced by h / duration">
+    <ScalarVariable name="phase" valueReference="28" causality="output" variability="continuous" initial="calculated" description="Normalised time s in [0, 1] of the ProMP (docs/methods.md H.1), advanced by h / duration">
       <Real unit="1"/>
     </ScalarVariable>
     <ScalarVariable name="done" valueReference="29" causality="output" variability="discrete" initial="calculated" description="true once phase has reached 1 (the trajectories then hold their final position)">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="surface_kind" valueReference="30" causality="parameter" variability="tunable" initial="exact" description="Surface used when surface_override is true: 1 plane, 2 sphere, 3 vertical cylinder (equations.md H.2)">
+    <ScalarVariable name="surface_kind" valueReference="30" causality="parameter" variability="tunable" initial="exact" description="Surface used when surface_override is true: 1 plane, 2 sphere, 3 vertical cylinder (docs/methods.md H.2)">
       <Integer min="1" max="3" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="sample" valueReference="31" causality="parameter" variability="fixed" initial="exact" description="false: arm 1 streams the ProMP mean; true: a weight vector sampled at initialization from N(mu_w, Sigma_w) with seed (equations.md H.1)">
+    <ScalarVariable name="sample" valueReference="31" causality="parameter" variability="fixed" initial="exact" description="false: arm 1 streams the ProMP mean; true: a weight vector sampled at initialization from N(mu_w, Sigma_w) with seed (docs/methods.md H.1)">
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="seed" valueReference="32" causality="parameter" variability="fixed" initial="exact" description="Seed of the sample drawn when sample is true (SplitMix64 + Box-Muller, reproducible on every platform)">
       <Integer min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="duration" valueReference="33" causality="parameter" variability="tunable" initial="exact" description="Duration of the movement (time scaling, equations.md H.1: s = t / duration); 0: the demonstrations' mean duration from the model file">
+    <ScalarVariable name="duration" valueReference="33" causality="parameter" variability="tunable" initial="exact" description="Duration of the movement (time scaling, docs/methods.md H.1: s = t / duration); 0: the demonstrations' mean duration from the model file">
       <Real min="0.0" unit="s" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="model" valueReference="34" causality="parameter" variability="fixed" initial="exact" description="Symmetric ProMP model file (skillfmu pack SymmetricProMp --model-out); empty: resources/model.json of this FMU">

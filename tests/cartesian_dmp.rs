@@ -1,7 +1,7 @@
 //! CartesianDmp through the packaged FMU: its outputs equal the library's rollout of the same model,
 //! the trajectory does not depend on the communication step (internal RK4), FMU-state round trips
 //! continue bit-identically, reset restarts the motion, a bad model file is refused, nu < 0
-//! retraces the path continuously (equations.md §D.1).
+//! retraces the path continuously (docs/methods.md §D.1).
 
 mod common;
 

@@ -133,7 +133,7 @@ fn cartesian_dmp_do_step_allocates_nothing() {
 }
 
 /// CartesianDmp with nu < 0: the direction switches (phase mirror, state hand-over to the reversed
-/// DMPs and back, equations.md §D.1) and the reversed run allocate nothing.
+/// DMPs and back, docs/methods.md §D.1) and the reversed run allocate nothing.
 #[test]
 fn cartesian_dmp_reversing_allocates_nothing() {
     let fmu = in_process("CartesianDmp");

@@ -1,5 +1,5 @@
 //! SymmetricProMp through the packaged FMU (importer, C API): arm 1 equals the library's ProMP
-//! mean (equations.md §H.1) to 1e-12, arm 2 its reflection (§H.2) with consistent velocities; the
+//! mean (docs/methods.md §H.1) to 1e-12, arm 2 its reflection (§H.2) with consistent velocities; the
 //! surface inputs move arm 2; a seeded sample is reproducible and equals the library's sample;
 //! `duration` scales time; bad model files and bad surfaces are refused with fmi2Error naming the
 //! variable and the value; FMU-state round trips continue bit-identically (sampled weights included).

@@ -20,11 +20,11 @@ pub enum Command {
     /// The Rust robot model from Python (the MuJoCo / Pinocchio cross-checks).
     #[command(subcommand)]
     Robot(Robot),
-    /// One step of symmetric bimanual REPS on the two-WAM rig (equations.md §H.5–H.6), orchestrated from
+    /// One step of symmetric bimanual REPS on the two-WAM rig (docs/methods.md §H.5–H.6), orchestrated from
     /// Python (validation/…/symmetric_rl.py).
     #[command(subcommand)]
     Rl(crate::rl::Rl),
-    /// One kinesthetic refinement update (equations.md §D.3) of a demonstration table with a recorded pass.
+    /// One kinesthetic refinement update (docs/methods.md §D.3) of a demonstration table with a recorded pass.
     Refine(crate::refine::RefineArgs),
     // A further command is one variant here and one arm in `run`.
 }

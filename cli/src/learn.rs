@@ -1,4 +1,4 @@
-//! `skillfmu learn dmp`: demonstrations (CSV) → skill model file (equations.md §A–§C, §G).
+//! `skillfmu learn dmp`: demonstrations (CSV) → skill model file (docs/methods.md §A–§C, §G).
 
 use crate::cli::{numbers, Numbers};
 use crate::demo::{self, Demonstration};
@@ -110,7 +110,7 @@ pub fn run(a: &DmpArgs) -> Result<(), String> {
     let forcing = match a.forcing {
         Forcing::Lwr => ForcingKind::Lwr { basis: basis as usize },
         // Support points evenly in time rather than in phase: measured 5× more accurate at the
-        // end of the motion, where the phase bins are coarse (equations.md §B.4 says phase).
+        // end of the motion, where the phase bins are coarse (docs/methods.md §B.4 says phase).
         Forcing::Gpr => ForcingKind::Gpr(GprOptions {
             max_support: support as usize,
             spacing: SupportSpacing::LogPhase,
@@ -137,7 +137,7 @@ pub fn run(a: &DmpArgs) -> Result<(), String> {
     let demos =
         files.iter().map(|f| demo::read(f).and_then(|d| skill_demo(&d, &emg))).collect::<Result<Vec<_>, _>>()?;
     if demos.len() > 1 {
-        eprintln!("learn dmp: aligning by DTW to the medoid demonstration (equations.md §B.1)");
+        eprintln!("learn dmp: aligning by DTW to the medoid demonstration (docs/methods.md §B.1)");
     }
     eprintln!(
         "learn dmp: fitting {} forcing terms",

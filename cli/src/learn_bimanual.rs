@@ -1,5 +1,5 @@
 //! `skillfmu learn bimanual --left L.csv --right R.csv --out model.json`: two time-synchronous arm
-//! demonstrations → absolute/relative speed-scaled DMPs (equations.md §D.1, §E.1).
+//! demonstrations → absolute/relative speed-scaled DMPs (docs/methods.md §D.1, §E.1).
 
 use crate::cli::{numbers, Numbers};
 use crate::demo::{self, Demonstration};
@@ -11,7 +11,7 @@ use controllers::math::quaternion::Quat;
 use nalgebra::Vector3;
 
 /// Learn a bimanual skill from two time-synchronous arm demonstrations (CSV t,x,y,z,qw,qx,qy,qz each):
-/// absolute/relative speed-scaled DMPs (equations.md §D.1, §E.1).
+/// absolute/relative speed-scaled DMPs (docs/methods.md §D.1, §E.1).
 #[derive(Args, Debug)]
 pub struct BimanualArgs {
     /// Left arm's demonstration CSV
@@ -57,7 +57,7 @@ pub fn run(a: &BimanualArgs) -> Result<(), String> {
         Some(v) if v.len() == 4 => Quat::from_array([v[0], v[1], v[2], v[3]]).normalized(),
         Some(v) => return Err(format!("learn bimanual: --offset needs 4 values (qw,qx,qy,qz), got {}", v.len())),
     };
-    eprintln!("learn bimanual: absolute/relative coordinates of {} samples (equations.md §E.1)", left.t.len());
+    eprintln!("learn bimanual: absolute/relative coordinates of {} samples (docs/methods.md §E.1)", left.t.len());
     let config = SsConfig { n_basis: basis as usize, ..SsConfig::default() };
     let (dmp, report) = BimanualDmp::learn(&left.t, &poses(&left)?, &poses(&right)?, config, offset)?;
     if report.near_pi {

@@ -1,7 +1,7 @@
 //! `skillfmu learn sigma-profile --samples S.csv --out profile.json`: the effective environment
 //! stiffness Σ estimated during a refinement pass (the `abs.Sigma[i]`, `rel.Sigma[i]` outputs of
 //! `BimanualImpedance`, recorded against the `phase`) encoded as a phase-dependent RBF profile
-//! (equations.md §E.4 [choice, verified]); `BimanualImpedance` loads it as `sigma_profile` and adapts
+//! (docs/methods.md §E.4 [choice, verified]); `BimanualImpedance` loads it as `sigma_profile` and adapts
 //! K(x) = clip(κ − Σ(x), K_min, κ) (§E.5).
 //!
 //! CSV: a header `phase,abs.Sigma[1],…,abs.Sigma[6],rel.Sigma[1],…,rel.Sigma[6]` (column order free,
@@ -13,7 +13,7 @@ use controllers::bimanual_impedance::profile::{PhaseProfile, StiffnessProfile};
 use controllers::dmp::basis::RbfBasis;
 
 /// Encode the effective environment stiffness Σ recorded during a refinement pass as a phase-dependent
-/// RBF profile (CSV: phase,abs.Sigma[1..6],rel.Sigma[1..6][,F_e[1..12]]; equations.md §E.4).
+/// RBF profile (CSV: phase,abs.Sigma[1..6],rel.Sigma[1..6][,F_e[1..12]]; docs/methods.md §E.4).
 #[derive(Args, Debug)]
 pub struct ProfileArgs {
     /// The samples CSV (column order free, further columns ignored)

@@ -1,11 +1,11 @@
 //! `skillfmu learn promp --demo A.csv [--demo B.csv …] [--basis M] [--out promp.json]`: one arm's
-//! end-effector demonstrations (CSV t,x,y,z) → ProMP file (equations.md §H.1).
+//! end-effector demonstrations (CSV t,x,y,z) → ProMP file (docs/methods.md §H.1).
 
 use crate::promp_demos;
 use clap::Args;
 use controllers::promp::{Basis, LearnOptions, ProMp, ProMpFile};
 
-/// Learn one arm's ProMP from end-effector demonstrations (CSV t,x,y,z; at least 2; equations.md §H.1).
+/// Learn one arm's ProMP from end-effector demonstrations (CSV t,x,y,z; at least 2; docs/methods.md §H.1).
 #[derive(Args, Debug)]
 pub struct PrompArgs {
     /// Demonstration CSVs: one or more after each --demo (a shell glob works)
@@ -50,7 +50,7 @@ pub fn run(a: &PrompArgs) -> Result<(), String> {
         report.n_demos, basis.n_basis, basis.width
     );
     eprintln!(
-        "learn promp: covariance rank {} of {}, eigenvalues {:.3e} .. {:.3e} m², delta = {:.3e} m² (equations.md §H.1), fit RMS {:.3e} m",
+        "learn promp: covariance rank {} of {}, eigenvalues {:.3e} .. {:.3e} m², delta = {:.3e} m² (docs/methods.md §H.1), fit RMS {:.3e} m",
         report.rank,
         basis.dim(),
         report.smallest_eigenvalue,

@@ -1,6 +1,6 @@
 //! `skillfmu learn symmetry --arm1 P1.json --arm2 P2.json --surface plane|sphere|cylinder [--refine]
 //! [--demos1 A1.csv … --demos2 A2.csv …] [--out surface.json]`: the symmetry surface of two arms'
-//! ProMPs (equations.md §H.4): estimated from the mean trajectories, its parameter covariance from
+//! ProMPs (docs/methods.md §H.4): estimated from the mean trajectories, its parameter covariance from
 //! the per-demonstration estimates, optionally refined by minimising `KL(N₂ ‖ N_s1(surface))`.
 
 use crate::promp_demos;
@@ -11,7 +11,7 @@ use controllers::promp::{
     SurfaceFile, SymmetriseOptions, Symmetriser,
 };
 
-/// The symmetry surface of two arms' ProMPs (equations.md §H.4): estimated from the mean trajectories, its
+/// The symmetry surface of two arms' ProMPs (docs/methods.md §H.4): estimated from the mean trajectories, its
 /// parameter covariance from per-demonstration estimates, optionally refined by minimising KL(N₂ ‖ N_s1).
 #[derive(Args, Debug)]
 pub struct SymmetryArgs {
@@ -86,7 +86,7 @@ pub fn run(a: &SymmetryArgs) -> Result<(), String> {
     }
     let (p1, p2) = (&f1.promp, &f2.promp);
     let estimated = estimate_from_promps(kind, p1, p2, n_times).map_err(|e| format!("learn symmetry: {e}"))?;
-    eprintln!("learn symmetry: estimated from the mean trajectories (equations.md §H.4): {}", describe(&estimated));
+    eprintln!("learn symmetry: estimated from the mean trajectories (docs/methods.md §H.4): {}", describe(&estimated));
 
     let (d1, d2) = (&a.demos1, &a.demos2);
     let stats = match (d1.is_empty(), d2.is_empty()) {
@@ -132,7 +132,7 @@ pub fn run(a: &SymmetryArgs) -> Result<(), String> {
         };
         let r = refine_surface(p1, p2, &estimated, &opts).map_err(|e| format!("learn symmetry: refinement: {e}"))?;
         eprintln!(
-            "learn symmetry: refined by Nelder-Mead on KL (equations.md §H.4): {} ({} evaluations{})",
+            "learn symmetry: refined by Nelder-Mead on KL (docs/methods.md §H.4): {} ({} evaluations{})",
             describe(&r.surface),
             r.evaluations,
             if r.converged { "" } else { ", NOT converged" }

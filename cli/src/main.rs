@@ -4,7 +4,7 @@
 //!   forcing, quaternion or Riemannian orientation, stiffness from k_* or sEMG columns).
 //! - `skillfmu rollout --model model.json --out rollout.csv`: reproduce / generalise it.
 //! - `skillfmu learn promp --demo A.csv …` / `skillfmu learn symmetry --arm1 … --arm2 …`: one
-//!   arm's ProMP and the symmetry surface of two arms (equations.md §H.1, §H.4).
+//!   arm's ProMP and the symmetry surface of two arms (docs/methods.md §H.1, §H.4).
 //! - `skillfmu pack CartesianDmp --model model.json --out my.fmu`: ship it as an FMU
 //!   (`pack SymmetricProMp --promp … --surface …` for the symmetric bimanual skill).
 //! - `skillfmu robot eval --robot robots/wam.json < states.json > values.json`
@@ -12,7 +12,7 @@
 //!   Python cross-checks against MuJoCo and Pinocchio call it, so they test this code and not a
 //!   copy of its formulas.
 //! - `skillfmu rl init|sample|evaluate|update`: the steps of symmetric bimanual REPS on the two-WAM
-//!   rig (equations.md §H.5–H.6), orchestrated from Python (validation/…/symmetric_rl.py).
+//!   rig (docs/methods.md §H.5–H.6), orchestrated from Python (validation/…/symmetric_rl.py).
 
 mod cli;
 mod demo;

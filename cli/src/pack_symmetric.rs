@@ -1,6 +1,6 @@
 //! `skillfmu pack SymmetricProMp --promp promp.json --surface surface.json [--arm2-base …]
 //! [--out my.fmu] [--model-out model.json]`: arm 1's ProMP (`learn promp`) and the symmetry surface
-//! (`learn symmetry`) → the FMU's `resources/model.json` (equations.md §H.1–H.3), validated as the
+//! (`learn symmetry`) → the FMU's `resources/model.json` (docs/methods.md §H.1–H.3), validated as the
 //! FMU validates it (surface, duration, and that the mean trajectory can be reflected).
 //! `--model-out` writes that model file too (for the FMU's `model` parameter, or `cargo xtask fmus`,
 //! which packs the example before a base FMU exists).

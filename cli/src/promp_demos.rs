@@ -1,4 +1,4 @@
-//! End-effector demonstrations for ProMP learning (equations.md §H.1): CSV `t,x,y,z` files read by
+//! End-effector demonstrations for ProMP learning (docs/methods.md §H.1): CSV `t,x,y,z` files read by
 //! [`crate::demo`] (errors name file, line and column), resampled to evenly spaced times.
 //!
 //! Why resample: the ProMP learner places sample i of a demo at normalised time i/(T − 1), which is

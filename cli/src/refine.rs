@@ -1,4 +1,4 @@
-//! `skillfmu refine`: one kinesthetic refinement update (equations.md §D.3) of a demonstration table
+//! `skillfmu refine`: one kinesthetic refinement update (docs/methods.md §D.3) of a demonstration table
 //! with a recorded pass, `controllers::dmp::refinement::d3_update`.
 //!
 //! Table CSV (the nominal trajectory, one row per demonstration sample): `t` and per arm `armN.x,

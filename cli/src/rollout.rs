@@ -21,7 +21,7 @@ pub struct RolloutArgs {
     /// A new goal: x,y,z[,qw,qx,qy,qz], or j1,…,jn for a joint skill
     #[arg(long, value_name = "X,Y,Z[,QW,QX,QY,QZ]", value_parser = numbers, allow_hyphen_values = true)]
     pub goal: Option<Numbers>,
-    /// Temporal scaling: the motion's duration τ (s; equations.md §A.6)
+    /// Temporal scaling: the motion's duration τ (s; docs/methods.md §A.6)
     #[arg(long, allow_hyphen_values = true)]
     pub tau: Option<f64>,
     /// Rollout length (s; default 1.2 τ)
@@ -48,7 +48,7 @@ pub fn run(a: &RolloutArgs) -> Result<(), String> {
         if !(tau > 0.0 && tau.is_finite()) {
             return Err(format!("rollout: --tau {tau} must be > 0"));
         }
-        skill.canonical_mut().tau = tau; // temporal scaling (equations.md §A.6)
+        skill.canonical_mut().tau = tau; // temporal scaling (docs/methods.md §A.6)
     }
     if let Some(Numbers(goal)) = &a.goal {
         set_goal(&mut skill, goal)?;

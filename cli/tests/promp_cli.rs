@@ -1,5 +1,5 @@
 //! `skillfmu learn promp` → `learn symmetry` → `pack SymmetricProMp` on synthetic demonstrations
-//! symmetric about a tilted plane (equations.md §H.1, §H.4), written to a temporary directory:
+//! symmetric about a tilted plane (docs/methods.md §H.1, §H.4), written to a temporary directory:
 //! the plane is recovered within 0.5° / 1 mm (stated tolerance; measured values are printed), with
 //! and without KL refinement; bad input files give errors that name file, line and column.
 

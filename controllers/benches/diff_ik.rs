@@ -1,4 +1,4 @@
-//! One differential-IK step (equations.md §F.2) on the 7-DOF arms: the allocation-free active-set
+//! One differential-IK step (docs/methods.md §F.2) on the 7-DOF arms: the allocation-free active-set
 //! QP (`DiffIk::step`), the DLS path, and the clarabel reference (fresh solve and re-solve after a
 //! data update) for comparison.
 

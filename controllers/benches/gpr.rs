@@ -1,4 +1,4 @@
-//! GPR forcing term (equations.md §B): learning on 4 × 1000 samples (issue 4 target ≤ 1 s) and
+//! GPR forcing term (docs/methods.md §B): learning on 4 × 1000 samples (issue 4 target ≤ 1 s) and
 //! evaluation of the posterior mean with a 500-point support set for 1 and 7 dimensions (a
 //! CartesianDmp step: 3 position + 3 orientation + stiffness; the DMP step with GPR must stay ≤ 20 µs),
 //! plus the posterior variance (O(M²), offline/diagnostic).

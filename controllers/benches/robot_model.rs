@@ -1,4 +1,4 @@
-//! The robot model on the 7-DOF arms (equations.md §I): FK, Jacobian, RNEA, CRBA, gravity, and the
+//! The robot model on the 7-DOF arms (docs/methods.md §I): FK, Jacobian, RNEA, CRBA, gravity, and the
 //! WAM's analytic IK. States are fixed, representative configurations; Pinocchio's numbers for the
 //! same arms come from validation/skillfmu_validation/bench_pinocchio.py.
 

@@ -1,4 +1,4 @@
-//! `AdmittanceFtc::step` and `save` allocate nothing (equations.md §F; no allocation in per-step
+//! `AdmittanceFtc::step` and `save` allocate nothing (docs/methods.md §F; no allocation in per-step
 //! paths). Own binary, own counting global allocator (the unit-test binary's counter in
 //! robot/diff_ik/tests.rs is private to that module).
 

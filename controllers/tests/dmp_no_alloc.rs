@@ -1,4 +1,4 @@
-//! No allocation in the per-step path of the DMPs (equations.md §A, §C.1, §C.2): one canonical
+//! No allocation in the per-step path of the DMPs (docs/methods.md §A, §C.1, §C.2): one canonical
 //! system stepping a position DMP and both orientation DMPs, with goal changes and varying ν, under a
 //! counting global allocator (this integration-test binary has its own; thread-local arming).
 

@@ -1,5 +1,5 @@
 //! `GprForcing::eval` (and `variance` with its scratch) must not allocate: they run in the real-time
-//! step of an FMU (equations.md §B.4, dmp/forcing.rs). Own counting allocator (an integration test
+//! step of an FMU (docs/methods.md §B.4, dmp/forcing.rs). Own counting allocator (an integration test
 //! is its own binary), armed per thread so concurrently running tests do not count.
 
 use controllers::dmp::forcing::{Forcing, ForcingData};

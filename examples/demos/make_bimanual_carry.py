@@ -2,7 +2,7 @@
 
 A synthetic two-arm demonstration (not recorded), seed 004 style: both grippers approach an object
 from either side (the relative distance closes from 0.40 m to 0.30 m while the relative rotation
-stays 150 deg, below the 180 deg singularity of equations.md E.1), then carry it 0.20 m forward and
+stays 150 deg, below the 180 deg singularity of docs/methods.md E.1), then carry it 0.20 m forward and
 0.10 m up while turning the absolute orientation by 30 deg about z. 3 s, minimum-jerk, 1 kHz.
 Deterministic; `python3 examples/demos/make_bimanual_carry.py` (standard library only).
 """

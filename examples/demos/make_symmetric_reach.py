@@ -3,7 +3,7 @@
 A synthetic plane-symmetric two-arm demonstration set (not recorded), seed 000 style, in the frame of
 the two-WAM rig (robots/rig_wam2.json: bases at y = +0.4 and -0.4 m): arm 1 reaches from beside its
 base towards the middle, over a 6 cm bump, and arm 2 mirrors it about the plane y = 0
-(n = (0, 1, 0) pointing to arm 1, d = 0; equations.md H.2). Each of the 8 demonstrations adds a
+(n = (0, 1, 0) pointing to arm 1, d = 0; docs/methods.md H.2). Each of the 8 demonstrations adds a
 smooth random deformation (about 1 cm) to arm 1; arm 2 is the exact mirror image of its partner
 plus 0.3 mm white noise on both arms, so the pair is symmetric up to sensor noise. 4 s at 50 Hz.
 Deterministic (random.Random(2026)); `python3 examples/demos/make_symmetric_reach.py`

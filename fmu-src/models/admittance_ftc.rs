@@ -1,5 +1,5 @@
 //! `AdmittanceFtc`: variable admittance + adaptive RBF-NN finite-time backstepping controller of
-//! seed 002 (equations.md §F; `controllers::admittance::AdmittanceFtc`) as a **sampled** controller.
+//! seed 002 (docs/methods.md §F; `controllers::admittance::AdmittanceFtc`) as a **sampled** controller.
 //!
 //! # Timing
 //! * The control period is the fixed parameter `dt` (default 1 ms = the DefaultExperiment step).
@@ -172,8 +172,8 @@ fn params_from(v: &Values, arm: &Arm<N>, rest: [f64; N]) -> Result<AdmittanceFtc
     // The strict bounds that a modelDescription min/max cannot express.
     let pos = "must be > 0";
     check(p.dt > 0.0, "dt", p.dt, pos)?;
-    check(f.funnel.k0 > 0.0, "k0", f.funnel.k0, "must be > 0 (equations.md §F.4)")?;
-    check(f.funnel.k_inf > 0.0, "k_inf", f.funnel.k_inf, "must be > 0 (equations.md §F.4)")?;
+    check(f.funnel.k0 > 0.0, "k0", f.funnel.k0, "must be > 0 (docs/methods.md §F.4)")?;
+    check(f.funnel.k_inf > 0.0, "k_inf", f.funnel.k_inf, "must be > 0 (docs/methods.md §F.4)")?;
     for (name, mu) in [("mu1", &f.funnel.mu1), ("mu2", &f.funnel.mu2)] {
         if let Some(i) = mu.iter().position(|&m| m.is_nan() || m <= 0.0) {
             return Err(format!("{name}[{}] = {} refused: {pos}", i + 1, mu[i]));
@@ -183,7 +183,7 @@ fn params_from(v: &Values, arm: &Arm<N>, rest: [f64; N]) -> Result<AdmittanceFtc
         f.gamma > 0.5 && f.gamma < 1.0,
         "gamma",
         f.gamma,
-        "must be in the open interval (0.5, 1) (equations.md §F.4)",
+        "must be in the open interval (0.5, 1) (docs/methods.md §F.4)",
     )?;
     check(f.c > 0.0, "c", f.c, pos)?;
     check(f.phi > 0.0, "phi", f.phi, pos)?;

@@ -1,5 +1,5 @@
 //! `BimanualDmp`: absolute and relative speed-scaled DMPs on one phase and one ν
-//! (controllers::dmp::bimanual, equations.md §D.1, §E.1–E.2), streaming both arms and the abs/rel
+//! (controllers::dmp::bimanual, docs/methods.md §D.1, §E.1–E.2), streaming both arms and the abs/rel
 //! coordinates; ν < 0 retraces the path with the reversed DMPs (§D.1).
 
 use super::resource_model::ResourceModel;
@@ -181,7 +181,7 @@ impl Model for BimanualDmp {
             log!(
                 log,
                 Category::Warning,
-                "the relative rotation is {theta:.1} deg, near 180 deg where the absolute orientation is ill-defined (equations.md E.1)"
+                "the relative rotation is {theta:.1} deg, near 180 deg where the absolute orientation is ill-defined (docs/methods.md E.1)"
             );
         }
         self.near_pi = near;

@@ -1,5 +1,5 @@
 //! `BimanualImpedance`: seed 004's bimanual task-space impedance law in absolute/relative coordinates
-//! with compliance estimation and stiffness adaptation (equations.md §E.2–E.6;
+//! with compliance estimation and stiffness adaptation (docs/methods.md §E.2–E.6;
 //! `controllers::bimanual_impedance::BimanualImpedance`) for the two 7-DOF arms of a rig, as a
 //! **sampled** controller.
 //!
@@ -194,7 +194,7 @@ fn params_from(v: &Values) -> Result<BimanualImpedanceParams, String> {
         let (k, kmin, m) = (r(var::KAPPA[i]), r(var::K_MIN[i]), r(var::MASS[i]));
         if k.is_nan() || kmin.is_nan() || k <= kmin {
             return Err(format!(
-                "kappa[{}] = {k} refused: must exceed K_min[{}] = {kmin} ({what}, equations.md §E.5)",
+                "kappa[{}] = {k} refused: must exceed K_min[{}] = {kmin} ({what}, docs/methods.md §E.5)",
                 i + 1,
                 i + 1
             ));
@@ -204,8 +204,8 @@ fn params_from(v: &Values) -> Result<BimanualImpedanceParams, String> {
         }
     }
     check(p.adaptation.xi > 0.0, "xi", p.adaptation.xi, "must be > 0")?;
-    check(p.lambda > 0.0, "lambda", p.lambda, "must be > 0 (equations.md §E.6)")?;
-    check(p.estimator.forgetting > 0.0, "alpha_s", p.estimator.forgetting, "must be in (0, 1] (equations.md §E.4)")?;
+    check(p.lambda > 0.0, "lambda", p.lambda, "must be > 0 (docs/methods.md §E.6)")?;
+    check(p.estimator.forgetting > 0.0, "alpha_s", p.estimator.forgetting, "must be in (0, 1] (docs/methods.md §E.4)")?;
     check(p.estimator.contact_force > 0.0, "contact_threshold", p.estimator.contact_force, "must be > 0")?;
     check(
         p.estimator.release_force < p.estimator.contact_force,

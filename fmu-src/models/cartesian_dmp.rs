@@ -1,9 +1,9 @@
 //! `CartesianDmp`: a learned skill (controllers::dmp::skill) streamed from an FMU — position,
-//! orientation and stiffness on one canonical system (equations.md §A–§C, §G), integrated
+//! orientation and stiffness on one canonical system (docs/methods.md §A–§C, §G), integrated
 //! internally with RK4 steps of at most `dt_internal`, so the trajectory does not depend on the
 //! host's communication step.
 //!
-//! `nu` < 0 runs the skill's reversed DMPs (equations.md §D.1): the motion retraces its path
+//! `nu` < 0 runs the skill's reversed DMPs (docs/methods.md §D.1): the motion retraces its path
 //! continuously towards the start; `phase` stays the forward phase and `done` is false while
 //! running backwards. A version-1 skill (no reversed DMPs) runs the forward dynamics backward in
 //! time instead (a warning is logged when it is loaded).
@@ -53,7 +53,7 @@ fn open(text: &str, path: &Path, log: &Logger) -> Result<Loaded, String> {
             log,
             Category::Warning,
             "{}: the skill has no reversed DMPs (a version-1 model file): nu < 0 runs the forward dynamics backward in time, \
-             which is unstable for long; re-learn it with this version of skillfmu to retrace the path (equations.md §D.1)",
+             which is unstable for long; re-learn it with this version of skillfmu to retrace the path (docs/methods.md §D.1)",
             path.display()
         );
     }
@@ -147,7 +147,7 @@ impl Model for CartesianDmp {
 
     fn do_step(&mut self, v: &mut Values, _t: f64, h: f64, _: &Logger) -> Result<fmi2Status, String> {
         self.apply_inputs(v)?;
-        // ν is held over the communication step (zero-order hold, ν̇ = 0; equations.md §D.1).
+        // ν is held over the communication step (zero-order hold, ν̇ = 0; docs/methods.md §D.1).
         self.skill()?.step(h, Speed::constant(v.real[var::NU]));
         Ok(fmi2OK)
     }

@@ -1,4 +1,4 @@
-//! `SymmetricProMp`: arm 1 streams a ProMP (controllers::promp, equations.md §H.1) — its mean, or a
+//! `SymmetricProMp`: arm 1 streams a ProMP (controllers::promp, docs/methods.md §H.1) — its mean, or a
 //! weight vector sampled once at initialization from `seed` — and arm 2 the reflection of arm 1's
 //! motion through a plane, sphere or vertical cylinder (§H.2, differentiated in
 //! controllers::promp::motion), optionally in arm 2's base frame (§H.3's base change).

@@ -1,5 +1,5 @@
 //! `rl init`, `rl sample`, `rl update`: the REPS loop of seed 000 Algorithm 4 split into steps
-//! (equations.md §H.1, §H.4–H.6).
+//! (docs/methods.md §H.1, §H.4–H.6).
 
 use super::files::{InitInfo, Samples, State, UpdateInfo, SAMPLES_SCHEMA, STATE_SCHEMA};
 use super::rollout::Variant;

@@ -1,5 +1,5 @@
 //! `skillfmu rl …`: Symmetric bimanual reinforcement learning on the two-WAM rig (seed 000 §5.2–5.3,
-//! equations.md §H.5–H.6, §I.2), split into steps so that Python orchestrates the loop and Dask
+//! docs/methods.md §H.5–H.6, §I.2), split into steps so that Python orchestrates the loop and Dask
 //! distributes the rollouts of one iteration (issue 7 items 5–6):
 //!
 //! ```text

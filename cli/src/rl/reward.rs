@@ -1,4 +1,4 @@
-//! Returns of Test 1 and Test 2 (seed 000 §5.3; maximised by REPS, equations.md §H.5), computed from
+//! Returns of Test 1 and Test 2 (seed 000 §5.3; maximised by REPS, docs/methods.md §H.5), computed from
 //! what the robots reached (forward kinematics of the IK joint trajectories), not from the commanded
 //! positions: a rollout is judged by what the arms do.
 //!

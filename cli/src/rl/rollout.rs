@@ -1,5 +1,5 @@
 //! One rollout: a sampled parameter vector → both arms' end-effector trajectories → WAM IK per time
-//! step → forward kinematics → return (seed 000 §5.2–5.3, equations.md §H.1, §H.6, §I.2).
+//! step → forward kinematics → return (seed 000 §5.2–5.3, docs/methods.md §H.1, §H.6, §I.2).
 
 use super::reward::Executed;
 use super::task::{self, N_STEPS};

@@ -1,4 +1,4 @@
-//! Gain tuning of the admittance/FTC stack (equations.md §F.10): the 20 s circle on the perturbed
+//! Gain tuning of the admittance/FTC stack (docs/methods.md §F.10): the 20 s circle on the perturbed
 //! arm of the admittance tests for each adaptation gain Γ, printing the tracking metrics.
 //!
 //! ```text

@@ -1,4 +1,4 @@
-//! Variable admittance (equations.md §F.1, seed 002 eq. 27–28), position and orientation, in the
+//! Variable admittance (docs/methods.md §F.1, seed 002 eq. 27–28), position and orientation, in the
 //! **velocity-error form** [choice of §F.1]:
 //! ```text
 //! M_d (ÿ_r − ÿ_d) + B_p (ẏ_r − ẏ_d) + K_p (y_r − y_d)        = F_e

@@ -1,4 +1,4 @@
-//! The closed loop of the admittance tests (equations.md §F.10): the controller on nominal model
+//! The closed loop of the admittance tests (docs/methods.md §F.10): the controller on nominal model
 //! data drives a **perturbed** arm integrated with RK4 at 1 ms (torque held over the step), the true
 //! dynamics `M q̈ + C q̇ + G = u + Jᵀw` (§F.3). Perturbation (stated exactly): every link's mass and
 //! inertia ×1.2 (uniform density scaling, COMs unchanged), and a 1.5 kg payload (solid sphere,

@@ -1,4 +1,4 @@
-//! Adaptive RBF-NN finite-time backstepping controller (equations.md §F.3–F.9, seed 002 §4) for a
+//! Adaptive RBF-NN finite-time backstepping controller (docs/methods.md §F.3–F.9, seed 002 §4) for a
 //! 7-DOF arm with nominal model M₀, C₀, G₀ from an [`Arm<7>`]. Per joint i, every step:
 //! ```text
 //! e₁ = q − q_r,  ė₁ = q̇ − q̇_r,  ρ = b k_a(t)                                    (§F.4, funnel.rs)
@@ -41,7 +41,7 @@
 //!   itself (not reachable with validated inputs) gives `StepError::Numerical`, also without state
 //!   change. The step never returns NaN.
 
-// Index loops over the joints keep the per-joint formulas readable next to equations.md.
+// Index loops over the joints keep the per-joint formulas readable next to docs/methods.md.
 #![allow(clippy::needless_range_loop)]
 
 use super::error::ConfigError;

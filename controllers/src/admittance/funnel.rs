@@ -1,4 +1,4 @@
-//! Prescribed-performance funnel and log-barrier terms (equations.md §F.4–F.6), with the explicit
+//! Prescribed-performance funnel and log-barrier terms (docs/methods.md §F.4–F.6), with the explicit
 //! handling of the barrier's approach and violation that §F.10 asks for.
 //!
 //! ```text

@@ -1,4 +1,4 @@
-//! Joint command from the admittance's command pose (equations.md §F.2): closed-loop differential
+//! Joint command from the admittance's command pose (docs/methods.md §F.2): closed-loop differential
 //! IK on top of [`DiffIk`] (limit-aware box QP by default, DLS optional), with its null-space
 //! posture task for the redundant DOF.
 //!
@@ -19,7 +19,7 @@
 //! * On the first step q_r is initialised to the measured q (so the arm starts at e₁ = 0 when the
 //!   command pose is the arm's pose; otherwise the CLIK term pulls q_r to the pose at ≤ v_max).
 
-// Index loops over the joints keep the per-joint formulas readable next to equations.md.
+// Index loops over the joints keep the per-joint formulas readable next to docs/methods.md.
 #![allow(clippy::needless_range_loop)]
 
 use super::admittance::CommandPose;

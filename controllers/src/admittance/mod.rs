@@ -1,4 +1,4 @@
-//! Variable admittance + adaptive RBF-NN finite-time controller of seed 002 (equations.md §F):
+//! Variable admittance + adaptive RBF-NN finite-time controller of seed 002 (docs/methods.md §F):
 //!
 //! ```text
 //! DMP (y_d, z_d, K) ─▶ Admittance §F.1 ─(y_r, z_r)─▶ JointCommand §F.2 ─(q_r, q̇_r)─▶ Ftc §F.4–F.8 ─▶ τ

@@ -1,4 +1,4 @@
-//! RBF network approximating `f = M₀⁻¹Δ` (equations.md §F.7–F.8), one weight vector per joint,
+//! RBF network approximating `f = M₀⁻¹Δ` (docs/methods.md §F.7–F.8), one weight vector per joint,
 //! σ-modified adaptation exactly as seed 002 eq. 47: `dŴᵢ/dt = −Γᵢ (θ(Z) sᵢ + σ Ŵᵢ)`.
 //!
 //! # Input and nodes [choice]
@@ -19,7 +19,7 @@
 //! * Integration of eq. 47: explicit Euler with the controller step (Γσ dt ≪ 1 and Γ‖θ‖² dt ≪ 1 for
 //!   the defaults).
 
-// Index loops over the joints keep the per-joint formulas readable next to equations.md.
+// Index loops over the joints keep the per-joint formulas readable next to docs/methods.md.
 #![allow(clippy::needless_range_loop)]
 
 use super::error::ConfigError;
@@ -76,7 +76,7 @@ pub struct RbfNet {
     weights: Vec<[f64; DOF]>,
     theta: Vec<f64>,
     /// Test-only: flips the sign of the θ sᵢ term of eq. 47 (the sign error of an earlier
-    /// equations.md), to show that the closed-loop tests detect it.
+    /// docs/methods.md), to show that the closed-loop tests detect it.
     flip_sign: bool,
 }
 

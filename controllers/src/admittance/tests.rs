@@ -1,4 +1,4 @@
-//! Tests of the admittance + finite-time controller stack (equations.md §F), deterministic. The
+//! Tests of the admittance + finite-time controller stack (docs/methods.md §F), deterministic. The
 //! closed-loop checks run the controller on the perturbed arm of `closed_loop.rs` (§F.10 circle,
 //! through admittance + joint command).
 

@@ -5,7 +5,7 @@
 //! into the commanded velocity, `ẏ_r − ẏ_d = (F_e − K δ)/B`. White force noise of 0.5 N at 1 kHz
 //! through B = 22 N s/m (K = 500 N/m, ζ = 1) is a 23 mm/s white velocity command, which the
 //! finite-time law turns into torque saturation and a funnel breach (issue 5 robustness run). A force/
-//! torque sensor's own filter (≈ 10 ms, equations.md §E.5's simulation note) removes it, while a push
+//! torque sensor's own filter (≈ 10 ms, docs/methods.md §E.5's simulation note) removes it, while a push
 //! that lasts longer than a few τ is passed unchanged (the static deflection F/K is exact).
 //! Why second order: the law differentiates the commanded velocity once more (the filtered α̇ of
 //! §F.5, multiplied by M₀), so a first-order filter still leaves a white-like α̇ (measured once on the

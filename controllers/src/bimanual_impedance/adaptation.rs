@@ -1,4 +1,4 @@
-//! Stiffness adaptation from the encoded environment stiffness (equations.md §E.5, seed 004 eq. 33–34):
+//! Stiffness adaptation from the encoded environment stiffness (docs/methods.md §E.5, seed 004 eq. 33–34):
 //! `K_i(x) = clip(κ_i − Σ_i(x), K_min,i, κ_i)` so that robot + environment stiffness stays at the target
 //! κ (eq. 33: `K + Σ = F/x̃ = κ`), and `D_i = 2 ξ √(K_i m_i)` (critical damping of the apparent mass
 //! m_i for ξ = 1, §E.5 **[choice]**). The upper clip also keeps K bounded when Σ < 0 would come out of

@@ -1,4 +1,4 @@
-//! The bimanual impedance law for two 7-DOF arms (equations.md §E.6, seed 004 eq. 28–32):
+//! The bimanual impedance law for two 7-DOF arms (docs/methods.md §E.6, seed 004 eq. 28–32):
 //! ```text
 //! J_e  = [W_a J_a ; J_r]                               (§E.2 exact J_a, J_r)
 //! A    = J_e H⁻¹ J_eᵀ + λI,   J_e⁺ = H⁻¹ J_eᵀ A⁻¹,   N_e = I − J_e⁺ J_e

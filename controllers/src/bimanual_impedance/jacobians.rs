@@ -1,4 +1,4 @@
-//! Exact absolute/relative Jacobians of two 7-DOF arms (equations.md §E.2) and `J̇_e θ̇`.
+//! Exact absolute/relative Jacobians of two 7-DOF arms (docs/methods.md §E.2) and `J̇_e θ̇`.
 //!
 //! With `θ n̂ = 2 log(q₂ * q̄₁)` (base frame), `u = t n̂`, `t = tan(θ/4)`, `d = p₂ − p₁`, `R_a = R(q_a)`:
 //! ```text

@@ -1,4 +1,4 @@
-//! Bimanual impedance control with stiffness adaptation (equations.md §E.2–§E.6; seed 004 §III-A, §IV)
+//! Bimanual impedance control with stiffness adaptation (docs/methods.md §E.2–§E.6; seed 004 §III-A, §IV)
 //! for two 7-DOF arms of a [`Rig`](crate::robot::Rig):
 //!
 //! ```text

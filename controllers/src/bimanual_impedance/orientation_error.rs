@@ -1,4 +1,4 @@
-//! Task errors of the bimanual impedance law (equations.md §E.6, seed 004 eq. 31), in the frames of
+//! Task errors of the bimanual impedance law (docs/methods.md §E.6, seed 004 eq. 31), in the frames of
 //! the §E.2 velocities so that each error's rate at zero error is exactly `−(v − v_n)`.
 //!
 //! * absolute orientation: `e_{a,o} = 2 log(q_{a,n} * q̄_a)` (base frame; its rate is `−ω_a` for a

@@ -1,4 +1,4 @@
-//! Phase-dependent profiles (equations.md §E.4 **[choice, verified]**: Σ estimated during the
+//! Phase-dependent profiles (docs/methods.md §E.4 **[choice, verified]**: Σ estimated during the
 //! refinement pass is encoded as RBFs of the phase and used during autonomous execution).
 //!
 //! `y_d(x) = Σⱼ w_{d,j} Ψⱼ(x) / Σⱼ Ψⱼ(x)`, the normalised Gaussian form of §D.1's ν(x) (basis of

@@ -1,4 +1,4 @@
-//! Effective environment stiffness per task axis (equations.md §E.4, seed 004 §III-A eq. 25).
+//! Effective environment stiffness per task axis (docs/methods.md §E.4, seed 004 §III-A eq. 25).
 //!
 //! Sign convention: `F` is the wrench the environment applies **to** the robot (what the tool F/T
 //! sensors measure, mapped by §E.3). A spring environment pushed by a displacement `p − p₀` pushes

@@ -1,4 +1,4 @@
-//! Absolute/relative wrenches dual to the exact §E.2 velocities (equations.md §E.3).
+//! Absolute/relative wrenches dual to the exact §E.2 velocities (docs/methods.md §E.3).
 //!
 //! With (f₁, m₁), (f₂, m₂) the tool wrenches (base frame), `d = p₂ − p₁`, `u = tan(θ/4) n̂`:
 //! ```text

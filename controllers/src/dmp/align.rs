@@ -1,4 +1,4 @@
-//! Time alignment of several demonstrations (equations.md §B.1 **[choice]**: multi-dimensional DTW of
+//! Time alignment of several demonstrations (docs/methods.md §B.1 **[choice]**: multi-dimensional DTW of
 //! every demonstration to the medoid demonstration, then resampling to a common length; GTW is not
 //! implemented).
 //!
@@ -7,7 +7,7 @@
 //!    weight, both ends anchored. Default weights `w_d = 1/var_d`, the variance of dimension d over all
 //!    samples of all demonstrations (0 for a constant dimension), so metres, radians and N/m count
 //!    alike. Orientation should be passed as a sign-continuous quaternion (conventions of
-//!    equations.md) or a rotation vector; DTW treats every dimension as Euclidean.
+//!    docs/methods.md) or a rotation vector; DTW treats every dimension as Euclidean.
 //! 2. **Medoid**: the demonstration with the least sum of DTW costs to all others (ties: lowest index).
 //! 3. **Warp of demonstration i onto the medoid r** (r has n_r samples):
 //!    (a) `u_i(b)` = mean of the indices a of demonstration i that the DTW path pairs with medoid sample

@@ -1,4 +1,4 @@
-//! Gaussian basis functions in the phase (equations.md §A.3) and the RBF forcing term
+//! Gaussian basis functions in the phase (docs/methods.md §A.3) and the RBF forcing term
 //! `f(x) = x Σψᵢwᵢ / Σψᵢ` learned by locally weighted regression (§A.4) or, optionally, by ridge
 //! least squares on the normalised basis (§A.4 allows both).
 
@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 const SKIP_EXPONENT: f64 = 60.0;
 
 /// N Gaussians `ψᵢ(x) = exp(−hᵢ (x − cᵢ)²)` with `cᵢ = exp(−α_x (i−1)/(N−1))` (evenly spaced in
-/// time), `hᵢ = overlap / (cᵢ₊₁ − cᵢ)²` and `h_N = h_{N−1}` (equations.md §A.3).
+/// time), `hᵢ = overlap / (cᵢ₊₁ − cᵢ)²` and `h_N = h_{N−1}` (docs/methods.md §A.3).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RbfBasis {
     pub centres: Vec<f64>,
@@ -91,7 +91,7 @@ impl RbfBasis {
     }
 }
 
-/// How [`RbfForcing::fit`] computes the weights (equations.md §A.4).
+/// How [`RbfForcing::fit`] computes the weights (docs/methods.md §A.4).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum RbfFit {
     /// Locally weighted regression `wᵢ = Σ ψᵢ x f / Σ ψᵢ x²` (seed 002; the default).
@@ -101,7 +101,7 @@ pub enum RbfFit {
     LeastSquares { ridge: f64 },
 }
 
-/// The RBF forcing term `f_d(x) = x Σψᵢ w_{d,i} / Σψᵢ` of every dimension d (equations.md §A.3).
+/// The RBF forcing term `f_d(x) = x Σψᵢ w_{d,i} / Σψᵢ` of every dimension d (docs/methods.md §A.3).
 /// `weights[d][i]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RbfForcing {
@@ -135,7 +135,7 @@ impl RbfForcing {
         Ok(())
     }
 
-    /// Fits the weights to `data` (equations.md §A.4).
+    /// Fits the weights to `data` (docs/methods.md §A.4).
     pub fn fit(basis: RbfBasis, data: &ForcingData, method: RbfFit) -> Result<Self, DmpError> {
         basis.check()?;
         data.check()?;

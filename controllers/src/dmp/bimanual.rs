@@ -1,4 +1,4 @@
-//! Bimanual absolute/relative coordinates (equations.md §E.1), their exact velocity and
+//! Bimanual absolute/relative coordinates (docs/methods.md §E.1), their exact velocity and
 //! acceleration maps (§E.2, differentiated once more for accelerations) in both directions, and the
 //! [`BimanualDmp`]: absolute and relative speed-scaled pose DMPs (§D.1) on ONE phase and one ν,
 //! streaming both arms' poses, velocities and accelerations.
@@ -50,7 +50,7 @@ pub struct Twist {
     pub angular: Vector3<f64>,
 }
 
-/// Absolute and relative coordinates (equations.md §E.1).
+/// Absolute and relative coordinates (docs/methods.md §E.1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AbsRel {
     pub p_a: Vector3<f64>,
@@ -123,7 +123,7 @@ impl AbsRel {
     }
 }
 
-/// Arm poses → absolute/relative coordinates (equations.md §E.1), q_r canonicalised to w ≥ 0.
+/// Arm poses → absolute/relative coordinates (docs/methods.md §E.1), q_r canonicalised to w ≥ 0.
 pub fn to_abs_rel(a1: &ArmPose, a2: &ArmPose) -> AbsRel {
     let (q1, q2) = (a1.q.normalized(), a2.q.normalized());
     let q_r = (q1.conj() * q2).shortest();
@@ -265,7 +265,7 @@ pub struct BimanualState {
     pub relative: PosePairState,
 }
 
-/// Absolute and relative SS-DMPs on one phase and one ν (equations.md §D.1, §E.1), streaming both
+/// Absolute and relative SS-DMPs on one phase and one ν (docs/methods.md §D.1, §E.1), streaming both
 /// arms (the inverse maps of this module). Allocation-free step.
 #[derive(Debug)]
 pub struct BimanualDmp<F: ?Sized + Forcing = RbfForcing> {
@@ -317,7 +317,7 @@ impl BimanualDmp<RbfForcing> {
             // Along the sign-continuous q₁, q₂ the raw relative rotation q̄₁q₂ changes hemisphere exactly
             // when θ passes π: there the canonical q_r (and q_a) jump.
             if k > 0 && (q1[k].conj() * q2[k]).w * (q1[k - 1].conj() * q2[k - 1]).w < 0.0 {
-                return Err(invalid!("bimanual demonstration", "the relative rotation passes through 180° at sample {k} (t = {}); the absolute orientation would jump by π there (equations.md §E.1) — learn with a constant tool offset that keeps the relative angle below 180°",
+                return Err(invalid!("bimanual demonstration", "the relative rotation passes through 180° at sample {k} (t = {}); the absolute orientation would jump by π there (docs/methods.md §E.1) — learn with a constant tool offset that keeps the relative angle below 180°",
                     t[k]
                 ));
             }

@@ -1,5 +1,5 @@
 //! The bimanual skill model file (versioned JSON): what `skillfmu learn bimanual` writes and the
-//! BimanualDmp FMU reads (equations.md §D.1, §E.1).
+//! BimanualDmp FMU reads (docs/methods.md §D.1, §E.1).
 
 use super::bimanual::{BimanualDmp, BimanualModel};
 use super::model_file::{self, FileKind};

@@ -1,4 +1,4 @@
-//! The canonical system (equations.md §A.1) with speed factor ν (§D.1), and the stepping contract
+//! The canonical system (docs/methods.md §A.1) with speed factor ν (§D.1), and the stepping contract
 //! through which ONE phase drives several transformation systems (position, orientation,
 //! stiffness, …): [`CanonicalSystem::step`] subdivides a communication step into internal steps
 //! ≤ `max_step` (§A.5) and hands each system a [`PhaseStep`] with the exact phase at the start, the
@@ -7,15 +7,15 @@
 use crate::dmp::error::DmpError;
 use serde::{Deserialize, Serialize};
 
-/// Default internal step (equations.md §A.5): 1 ms.
+/// Default internal step (docs/methods.md §A.5): 1 ms.
 pub const DEFAULT_MAX_STEP: f64 = 1e-3;
 
-/// `α_x = −ln(0.01)`: the phase has decayed to 0.01 at t = τ (equations.md §A.2).
+/// `α_x = −ln(0.01)`: the phase has decayed to 0.01 at t = τ (docs/methods.md §A.2).
 pub fn default_alpha_x() -> f64 {
     -(0.01f64).ln()
 }
 
-/// The parameters every transformation system shares (equations.md §A.2 defaults:
+/// The parameters every transformation system shares (docs/methods.md §A.2 defaults:
 /// `α_z = 25`, `β_z = α_z/4`, `α_x = −ln 0.01`, τ = the demonstration's duration).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DmpParams {
@@ -49,7 +49,7 @@ impl DmpParams {
     }
 }
 
-/// The speed input of one communication step (equations.md §D.1): ν and dν/dt. Over the step ν is
+/// The speed input of one communication step (docs/methods.md §D.1): ν and dν/dt. Over the step ν is
 /// taken as `ν(t₀ + s) = ν + ν̇ s` (first-order hold), so that ν and ν̇ are consistent.
 /// ν multiplies every time derivative: ν = 0 stands still, ν < 0 runs the dynamics backward in time
 /// (which is unstable for long; §D.1's reversed DMP is the way to go backward).
@@ -78,7 +78,7 @@ pub struct PhaseStep {
     pub nu_dot: f64,
 }
 
-/// A transformation system driven by a canonical system (equations.md §A.2, §C.1, §C.2).
+/// A transformation system driven by a canonical system (docs/methods.md §A.2, §C.1, §C.2).
 /// `advance` must not allocate.
 pub trait TransformationSystem {
     /// Integrates the system over `step.h` (one RK4 step) and updates its streamed outputs to the end
@@ -86,7 +86,7 @@ pub trait TransformationSystem {
     fn advance(&mut self, step: &PhaseStep);
 }
 
-/// `τ ẋ = −ν α_x x`, `x(0) = 1` (equations.md §A.1), integrated exactly:
+/// `τ ẋ = −ν α_x x`, `x(0) = 1` (docs/methods.md §A.1), integrated exactly:
 /// `x(t₀ + s) = x(t₀) exp(−α_x (ν s + ½ ν̇ s²)/τ)`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CanonicalSystem {

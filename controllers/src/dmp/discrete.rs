@@ -1,4 +1,4 @@
-//! Discrete DMP in D dimensions sharing one canonical system (equations.md §A): learning from one
+//! Discrete DMP in D dimensions sharing one canonical system (docs/methods.md §A): learning from one
 //! demonstration into [`ForcingData`] (so that any [`Forcing`] — RBF/LWR or GPR — can be fitted),
 //! and an allocation-free RK4 step with run-time goal change, start override and speed ν (§D.1).
 
@@ -12,10 +12,10 @@ use serde::{Deserialize, Serialize};
 
 /// Amplitude scaling is refused when `|g − y₀|` is below this fraction of the demonstration's range
 /// in that dimension (or below 1e-12): the learned shape would be amplified by more than 1/ratio
-/// under goal changes (equations.md §A.2).
+/// under goal changes (docs/methods.md §A.2).
 pub const AMPLITUDE_MIN_RATIO: f64 = 0.01;
 
-/// Amplitude scaling `s` of the forcing term (equations.md §A.2 **[choice: a model option]**).
+/// Amplitude scaling `s` of the forcing term (docs/methods.md §A.2 **[choice: a model option]**).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Scaling {
     /// `s = g − y₀` (seed 002, the default): the shape scales with the start–goal distance.
@@ -97,7 +97,7 @@ impl DiscreteSpec {
     }
 }
 
-/// The forcing-term targets of one demonstration (equations.md §A.4), t measured from `t[0]`,
+/// The forcing-term targets of one demonstration (docs/methods.md §A.4), t measured from `t[0]`,
 /// τ = T = duration, g = last sample, y₀ = first sample, phase `x = exp(−α_x t/τ)`:
 /// `f_target = (τ² ÿ − α_z(β_z(g − y) − τ ẏ)) / s`. `params.tau` is replaced by T.
 /// With [`Scaling::Amplitude`] a dimension whose `|g − y₀|` is tiny is refused (message names it).
@@ -167,7 +167,7 @@ impl DiscreteState {
 
 /// `clone_from` field by field (the derived one would be `*self = source.clone()`, which
 /// allocates): [`DiscreteDmp::set_state`] with a state of the same dimensions allocates nothing, as
-/// the reversal of equations.md §D.1 in a run-time skill needs.
+/// the reversal of docs/methods.md §D.1 in a run-time skill needs.
 impl Clone for DiscreteState {
     fn clone(&self) -> Self {
         Self {
@@ -201,7 +201,7 @@ pub struct Rollout {
     pub ydd: Vec<Vec<f64>>,
 }
 
-/// Discrete DMP (equations.md §A.2, ν as in §D.1), per dimension:
+/// Discrete DMP (docs/methods.md §A.2, ν as in §D.1), per dimension:
 /// `τ ż = ν [α_z(β_z(g − y) − z) + s f(x)]`, `τ ẏ = ν z`; RK4 per internal step of the canonical system.
 /// `F` is any [`Forcing`]: `DiscreteDmp<RbfForcing>` (static) or `DiscreteDmp` = `DiscreteDmp<dyn Forcing>`
 /// (a GPR or anything else boxed).
@@ -216,7 +216,7 @@ pub struct DiscreteDmp<F: ?Sized + Forcing = dyn Forcing> {
     forcing: Box<F>,
 }
 
-/// Learns a discrete DMP with an RBF forcing term from one demonstration (equations.md §A.3–A.4).
+/// Learns a discrete DMP with an RBF forcing term from one demonstration (docs/methods.md §A.3–A.4).
 pub fn learn_rbf(
     demo: &Demonstration,
     params: DmpParams,
@@ -298,7 +298,7 @@ impl<F: ?Sized + Forcing> DiscreteDmp<F> {
         Ok(())
     }
 
-    /// Run-time goal change (allowed at any time; equations.md §A.6). With amplitude scaling s = g − y₀
+    /// Run-time goal change (allowed at any time; docs/methods.md §A.6). With amplitude scaling s = g − y₀
     /// follows the new goal. Outputs are refreshed by the next step (or `CanonicalSystem::refresh`).
     pub fn set_goal(&mut self, goal: &[f64]) -> Result<(), DmpError> {
         if goal.len() != self.dims() || goal.iter().any(|g| !g.is_finite()) {
@@ -323,7 +323,7 @@ impl<F: ?Sized + Forcing> DiscreteDmp<F> {
         Ok(())
     }
     /// Sets start and goal (the amplitude scaling follows; the state stays). For a reversed twin
-    /// (equations.md §D.1), whose start moves with the forward goal also after the motion started.
+    /// (docs/methods.md §D.1), whose start moves with the forward goal also after the motion started.
     /// Touches nothing when they are unchanged.
     pub(crate) fn set_ends(&mut self, start: &[f64], goal: &[f64]) {
         if self.state.start == start && self.state.goal == goal {
@@ -335,7 +335,7 @@ impl<F: ?Sized + Forcing> DiscreteDmp<F> {
         self.fs.invalidate();
     }
     /// Continues from `src` (its twin's state) with the velocity state reversed, `z → −z`
-    /// (equations.md §D.1); start and goal are kept. No allocation.
+    /// (docs/methods.md §D.1); start and goal are kept. No allocation.
     pub(crate) fn take_reversed_state(&mut self, src: &DiscreteState) {
         let st = &mut self.state;
         st.y.copy_from_slice(&src.y);
@@ -365,7 +365,7 @@ impl<F: ?Sized + Forcing> DiscreteDmp<F> {
         }
     }
 
-    /// yd, ydd at the current state with f = `f1` (equations.md §D.1):
+    /// yd, ydd at the current state with f = `f1` (docs/methods.md §D.1):
     /// `ẏ = ν z/τ`, `ÿ = ν² [α_z(β_z(g − y) − z) + s f]/τ² + ν̇ z/τ` (ν̇ z/τ = (ν̇/ν) ẏ, defined at ν = 0).
     fn outputs(&mut self, _x: f64, nu: f64, nu_dot: f64, tau: f64) {
         let p = self.spec.params;
@@ -430,7 +430,7 @@ impl<F: ?Sized + Forcing> TransformationSystem for DiscreteDmp<F> {
         let st = &mut self.state;
         for d in 0..st.y.len() {
             let (g, s) = (st.goal[d], self.s[d]);
-            // equations.md §A.2 with ν (§D.1): (ẏ, ż) = (ν z/τ, ν [α_z(β_z(g − y) − z) + s f]/τ).
+            // docs/methods.md §A.2 with ν (§D.1): (ẏ, ż) = (ν z/τ, ν [α_z(β_z(g − y) − z) + s f]/τ).
             let rhs = |y: f64, z: f64, nu: f64, f: f64| {
                 (nu * z / tau, nu * (p.alpha_z * (p.beta_z * (g - y) - z) + s * f) / tau)
             };

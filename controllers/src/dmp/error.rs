@@ -14,7 +14,7 @@ pub enum DmpError {
     /// A number outside its allowed range.
     #[error("{name} = {value} must be {allowed}")]
     OutOfRange { name: &'static str, value: f64, allowed: &'static str },
-    /// Amplitude scaling s = g − y₀ (equations.md §A.2) would amplify the shape by more than 1/ratio.
+    /// Amplitude scaling s = g − y₀ (docs/methods.md §A.2) would amplify the shape by more than 1/ratio.
     #[error(
         "amplitude scaling is singular in dimension {dim}: goal − start = {amplitude:e} while the demonstration spans {span:e} \
          (needs |g − y₀| ≥ {ratio} × span); learn this model with scaling \"none\"",

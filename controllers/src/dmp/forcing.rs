@@ -1,4 +1,4 @@
-//! The forcing term f(x) of a DMP (equations.md §A.3, §B.2): the one interface between the DMP
+//! The forcing term f(x) of a DMP (docs/methods.md §A.3, §B.2): the one interface between the DMP
 //! dynamics and whatever learned it (RBF weights by locally weighted regression, or a GPR).
 use crate::dmp::error::invalid;
 use crate::dmp::error::DmpError;
@@ -13,7 +13,7 @@ pub trait Forcing: Send + Sync + std::fmt::Debug {
 }
 
 /// Training data of a forcing term: `target[d][k]` is the wanted f of dimension d at phase
-/// `phase[k]` (equations.md §A.4 / §B.2: the f_target of all aligned demonstrations, stacked).
+/// `phase[k]` (docs/methods.md §A.4 / §B.2: the f_target of all aligned demonstrations, stacked).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ForcingData {
     pub phase: Vec<f64>,

@@ -1,4 +1,4 @@
-//! Gaussian-process forcing term learned from several demonstrations (equations.md §B).
+//! Gaussian-process forcing term learned from several demonstrations (docs/methods.md §B).
 //!
 //! # Model (§B.2)
 //! Squared-exponential kernel on the phase, `k(x, x') = σ_f² exp(−(x − x')² / (2ℓ²))`, noise σ_n,
@@ -85,7 +85,7 @@ impl GprHyper {
 /// How the support-set bins are laid out when there are more distinct phases than `max_support`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum SupportSpacing {
-    /// Equal-width bins in the phase x (equations.md §B.4, the default).
+    /// Equal-width bins in the phase x (docs/methods.md §B.4, the default).
     Phase,
     /// Equal-width bins in ln x, i.e. evenly in time (finer near the end of the motion; needs x > 0).
     LogPhase,
@@ -130,7 +130,7 @@ pub struct GprSupport {
     pub target: Vec<Vec<f64>>,
 }
 
-/// A GPR forcing term (equations.md §B). Serialises its hyper-parameters, scales and support set; α
+/// A GPR forcing term (docs/methods.md §B). Serialises its hyper-parameters, scales and support set; α
 /// and the Cholesky factor are rebuilt (deterministically) when a model file is read.
 #[derive(Clone)]
 pub struct GprForcing {

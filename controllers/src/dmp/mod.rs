@@ -1,4 +1,4 @@
-//! Movement primitives (equations.md §A–§D, §G): discrete, orientation and speed-scaled DMPs,
+//! Movement primitives (docs/methods.md §A–§D, §G): discrete, orientation and speed-scaled DMPs,
 //! their forcing terms (RBF/LWR and GPR), reverse execution, kinesthetic refinement, demonstration
 //! alignment and sEMG stiffness.
 

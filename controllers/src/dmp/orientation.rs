@@ -1,4 +1,4 @@
-//! The orientation system shared by the quaternion DMP (equations.md §C.1) and the RM-DMP (§C.2):
+//! The orientation system shared by the quaternion DMP (docs/methods.md §C.1) and the RM-DMP (§C.2):
 //! state, forcing samples, the RKMK4 step on S³ and the run-time API are one implementation; the two
 //! DMPs differ only in their right-hand side ([`OrientationRhs`]). RKMK4 is classic RK4 in the local
 //! coordinates `q = Exp(φ) * q_n`, `φ̇ = dexp⁻¹_φ(ω)`, so that every internal step is fourth order and
@@ -19,7 +19,7 @@ pub struct OrientationDemonstration<'a> {
     pub q: &'a [Quat],
 }
 
-/// The prepared demonstration: sign-continuous unit quaternions and base-frame ω (equations.md conventions).
+/// The prepared demonstration: sign-continuous unit quaternions and base-frame ω (docs/methods.md conventions).
 pub(crate) struct Prepared {
     pub q: Vec<Quat>,
     pub omega: Vec<Vector3<f64>>,
@@ -181,7 +181,7 @@ pub trait OrientationRhs: std::fmt::Debug {
         tau: f64,
         f: &[f64; 3],
     ) -> (Vector3<f64>, Vector3<f64>);
-    /// The streamed ω, ω̇ of `st` with the forcing value `f1` (equations.md §D.1 applied to §C).
+    /// The streamed ω, ω̇ of `st` with the forcing value `f1` (docs/methods.md §D.1 applied to §C).
     fn outputs(&self, st: &mut OrientationState, f1: &[f64; 3], nu: f64, nu_dot: f64, tau: f64);
     /// Recomputes what depends on start and goal.
     fn changed(&mut self, _st: &OrientationState) {}
@@ -252,7 +252,7 @@ impl<R: OrientationRhs, F: ?Sized + Forcing> OrientationDmp<R, F> {
     }
 }
 
-/// One RKMK4 step on S³ (equations.md §C): classic RK4 on (φ, η) with φ(0) = 0 in the tangent space at
+/// One RKMK4 step on S³ (docs/methods.md §C): classic RK4 on (φ, η) with φ(0) = 0 in the tangent space at
 /// q, then `q⁺ = exp(φ) q`. `samples` are (ν, f) at the step's start, midpoint and end; `rhs(φ, η, ν, f)`
 /// returns (φ̇, η̇).
 fn rkmk4(

@@ -1,4 +1,4 @@
-//! A pose DMP pair of a speed-scaled DMP (equations.md §D.1, seed 004 §II): a position DMP (§A.2,
+//! A pose DMP pair of a speed-scaled DMP (docs/methods.md §D.1, seed 004 §II): a position DMP (§A.2,
 //! a 3-D [`DiscreteDmp`]) plus a quaternion DMP (§C.1), once learned on the demonstration ("forward")
 //! and once on the time-reversed demonstration ("reverse", seed 004 footnote 2). Only one of the two
 //! runs at a time; the switch is [`Reversible`]'s. The [`super::bimanual::BimanualDmp`] runs two pairs
@@ -58,7 +58,7 @@ pub struct PoseModel {
     pub orientation_forcing: RbfForcing,
 }
 
-/// Forward and reverse pose DMPs (equations.md §D.1, seed 004 footnote 2).
+/// Forward and reverse pose DMPs (docs/methods.md §D.1, seed 004 footnote 2).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PosePairModel {
     pub forward: PoseModel,
@@ -76,7 +76,7 @@ pub struct PosePairState {
     pub reversed: bool,
 }
 
-/// Position + quaternion DMP, forward and reverse (equations.md §D.1). Start/goal are kept mirrored:
+/// Position + quaternion DMP, forward and reverse (docs/methods.md §D.1). Start/goal are kept mirrored:
 /// the reverse DMP's start is the forward goal and its goal the forward start.
 #[derive(Debug)]
 pub struct PosePair<F: ?Sized + Forcing = RbfForcing> {
@@ -130,7 +130,7 @@ fn vec3(v: &[f64]) -> Vector3<f64> {
 
 impl PosePair<RbfForcing> {
     /// Learns the forward pair on (t, p, q) and the reverse pair on the time-reversed samples
-    /// (equations.md §D.1). Quaternions are normalised and made sign-continuous by the learner.
+    /// (docs/methods.md §D.1). Quaternions are normalised and made sign-continuous by the learner.
     pub fn learn(t: &[f64], p: &[Vector3<f64>], q: &[Quat], cfg: &SsConfig) -> Result<Self, DmpError> {
         let (fwd_p, fwd_q) = learn_pose(t, p, q, cfg)?;
         let tr = reversed_times(t);
@@ -299,7 +299,7 @@ impl<F: ?Sized + Forcing> PosePair<F> {
         self.reversed = s.reversed;
         Ok(())
     }
-    /// Runs `f` on the position and the orientation switch (equations.md §D.1).
+    /// Runs `f` on the position and the orientation switch (docs/methods.md §D.1).
     fn with_switches(&mut self, mut f: impl FnMut(&mut dyn ReversibleSystem)) {
         let Self { fwd_p, fwd_q, rev_p, rev_q, reversed } = self;
         f(&mut Reversible { fwd: fwd_p, rev: rev_p, reversed: *reversed });

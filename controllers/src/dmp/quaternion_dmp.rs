@@ -1,4 +1,4 @@
-//! Cartesian quaternion DMP (Ude et al. 2014; equations.md §C.1), ω in the base frame, η = τ ω:
+//! Cartesian quaternion DMP (Ude et al. 2014; docs/methods.md §C.1), ω in the base frame, η = τ ω:
 //! `τ η̇ = ν [α_z(β_z · 2 log(g * q̄) − η) + s_o f(x)]`, `τ q̇ = ν · ½ η * q`, s_o = 1 **[choice]**.
 //! The right-hand side of the shared [`OrientationDmp`] (orientation.rs: state, RKMK4 step).
 
@@ -21,7 +21,7 @@ pub struct QuaternionSpec {
     pub goal: Quat,
 }
 
-/// Forcing targets of a quaternion DMP from one demonstration (equations.md §C.1):
+/// Forcing targets of a quaternion DMP from one demonstration (docs/methods.md §C.1):
 /// `η = τ ω_demo`, `f_target = τ η̇ − α_z(β_z 2 log(g * q̄) − η)` (s_o = 1), τ = duration, g = last sample.
 pub fn forcing_targets(
     demo: &OrientationDemonstration,
@@ -45,7 +45,7 @@ pub fn forcing_targets(
     Ok((QuaternionSpec { params, start, goal }, data))
 }
 
-/// Learns a quaternion DMP with an RBF forcing term (equations.md §C.1, §A.3–A.4).
+/// Learns a quaternion DMP with an RBF forcing term (docs/methods.md §C.1, §A.3–A.4).
 pub fn learn_rbf(
     demo: &OrientationDemonstration,
     params: DmpParams,
@@ -64,7 +64,7 @@ pub struct QuaternionRhs {
     spec: QuaternionSpec,
 }
 
-/// The Cartesian quaternion DMP of equations.md §C.1 (any [`Forcing`] with 3 dimensions).
+/// The Cartesian quaternion DMP of docs/methods.md §C.1 (any [`Forcing`] with 3 dimensions).
 pub type QuaternionDmp<F = dyn Forcing> = OrientationDmp<QuaternionRhs, F>;
 
 impl OrientationRhs for QuaternionRhs {
@@ -90,7 +90,7 @@ impl OrientationRhs for QuaternionRhs {
         (dexp_inv(phi, &(eta * (nu / tau))), eta_dot)
     }
     fn outputs(&self, st: &mut OrientationState, f1: &[f64; 3], nu: f64, nu_dot: f64, tau: f64) {
-        // ω = ν η/τ, ω̇ = ν² [α_z(β_z e − η) + f]/τ² + ν̇ η/τ (equations.md §D.1 applied to §C.1).
+        // ω = ν η/τ, ω̇ = ν² [α_z(β_z e − η) + f]/τ² + ν̇ η/τ (docs/methods.md §D.1 applied to §C.1).
         let p = &self.spec.params;
         let eta = Vector3::from(st.eta);
         let e = rotation_vector_between(&st.goal, &st.q);

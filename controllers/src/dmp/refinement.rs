@@ -1,4 +1,4 @@
-//! Kinesthetic refinement (equations.md §D.3, seed 004 eq. 19–20): one pass of a person guiding the
+//! Kinesthetic refinement (docs/methods.md §D.3, seed 004 eq. 19–20): one pass of a person guiding the
 //! robot moves the nominal trajectory (the demonstration table the skill is learned from) towards the
 //! executed one, per arm ("regarding the nominal trajectory of each robot independently"):
 //!
@@ -143,7 +143,7 @@ fn interp3(tj: &[f64], te: &[f64], order: &[usize], v: &[Vector3<f64>]) -> Vec<V
         .collect()
 }
 
-/// Applies equations.md §D.3 with one pass (see the module documentation) to `table`. Returns the new
+/// Applies docs/methods.md §D.3 with one pass (see the module documentation) to `table`. Returns the new
 /// table and which of its samples were updated.
 pub fn d3_update(table: &PoseTable, pass: &Pass, opts: &Refinement) -> Result<(PoseTable, Vec<bool>), DmpError> {
     if !(0.0..=1.0).contains(&opts.zeta) {

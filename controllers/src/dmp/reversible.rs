@@ -1,4 +1,4 @@
-//! Reverse execution (equations.md §D.1, seed 004 footnote 2): every DMP has a twin learned on the
+//! Reverse execution (docs/methods.md §D.1, seed 004 footnote 2): every DMP has a twin learned on the
 //! time-reversed demonstration, whose start is the forward goal and whose goal the forward start.
 //! Only one of the two runs. Where the sign of ν changes, the other one takes over at the current
 //! state with **the velocity state reversed** (`z → −z`, `η → −η`; for the RM-DMP η is moved to the
@@ -18,7 +18,7 @@ use super::forcing::Forcing;
 use super::orientation::{OrientationDmp, OrientationRhs, OrientationSystem};
 use super::speed_scaled::ReversibleSystem;
 
-/// A DMP that can hand over to its time-reversed twin (equations.md §D.1). Nothing here allocates.
+/// A DMP that can hand over to its time-reversed twin (docs/methods.md §D.1). Nothing here allocates.
 pub trait Reversal: TransformationSystem {
     /// Makes this (reversed) DMP's start `fwd`'s goal and its goal `fwd`'s start; touches nothing
     /// when they already are.
@@ -28,7 +28,7 @@ pub trait Reversal: TransformationSystem {
     fn take_over(&mut self, src: &Self);
 }
 
-/// A forward DMP and its reversed twin, running one of them (equations.md §D.1): a view on two
+/// A forward DMP and its reversed twin, running one of them (docs/methods.md §D.1): a view on two
 /// DMPs owned elsewhere, built for each step.
 pub struct Reversible<'a, T: ?Sized> {
     pub fwd: &'a mut T,

@@ -1,4 +1,4 @@
-//! Riemannian-metric DMP on S³ (RM-DMP, seed 002 eq. 24–26; equations.md §C.2) with parallel
+//! Riemannian-metric DMP on S³ (RM-DMP, seed 002 eq. 24–26; docs/methods.md §C.2) with parallel
 //! transport, in the corrected form **[correction]**: the state is η = τ ż (ż = dz/dt in the
 //! tangent space at z₀, half-angle coordinates of `Log_Σ(Λ) = log(Λ * Σ̄)`), so that no extra /τ appears:
 //! ```text
@@ -26,7 +26,7 @@ pub const RM_SCALING_MIN_RATIO: f64 = 0.01;
 /// Forcing scaling of the RM-DMP.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum RmScaling {
-    /// `Log_{z₀}(g) ⊙ f` (seed 002 eq. 25; equations.md §C.2 **[choice]**).
+    /// `Log_{z₀}(g) ⊙ f` (seed 002 eq. 25; docs/methods.md §C.2 **[choice]**).
     Elementwise,
     /// `f` unscaled (like s_o = 1 of §C.1).
     None,
@@ -43,12 +43,12 @@ pub struct RmSpec {
     pub goal: Quat,
 }
 
-/// `Log_Σ(Λ) = log(Λ * Σ̄)` with the w < 0 flip (half-angle; equations.md §C.2 and conventions).
+/// `Log_Σ(Λ) = log(Λ * Σ̄)` with the w < 0 flip (half-angle; docs/methods.md §C.2 and conventions).
 pub fn log_at(sigma: &Quat, lambda: &Quat) -> Vector3<f64> {
     (*lambda * sigma.conj()).shortest().log()
 }
 
-/// `m = exp(½ Log_{z₀}(z))`: `R(m)` is Γ_{z₀→z} and `R(m)ᵀ` is Γ_{z→z₀} (equations.md §C.2).
+/// `m = exp(½ Log_{z₀}(z))`: `R(m)` is Γ_{z₀→z} and `R(m)ᵀ` is Γ_{z→z₀} (docs/methods.md §C.2).
 fn transport_rotation(z0: &Quat, z: &Quat) -> (Quat, Vector3<f64>) {
     let r = log_at(z0, z);
     (Quat::exp(&(r * 0.5)), r)
@@ -73,7 +73,7 @@ pub struct RmLearned {
     pub notes: Vec<String>,
 }
 
-/// Forcing targets of an RM-DMP from one demonstration (equations.md §C.2). The demonstrated
+/// Forcing targets of an RM-DMP from one demonstration (docs/methods.md §C.2). The demonstrated
 /// velocity at z_k, `ω_k/2` in half-angle coordinates (ω_k base frame, central differences), is
 /// transported to z₀: `η_k = τ Γ_{z_k→z₀}(ω_k/2)`; η̇ by central differences in T_{z₀}; then
 /// `f_target = (τ η̇ − α_z(β_z Γ_{z→z₀}(Log_z(g)) − η)) ⊘ S`.
@@ -147,7 +147,7 @@ pub struct RmRhs {
     s: Vector3<f64>,
 }
 
-/// The RM-DMP of equations.md §C.2 (corrected), any [`Forcing`] with 3 dimensions.
+/// The RM-DMP of docs/methods.md §C.2 (corrected), any [`Forcing`] with 3 dimensions.
 pub type RmDmp<F = dyn Forcing> = OrientationDmp<RmRhs, F>;
 
 impl RmRhs {

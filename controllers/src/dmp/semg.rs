@@ -1,4 +1,4 @@
-//! sEMG envelope → stiffness (equations.md §G, seed 002 §3.1, eqs. 18–22), implemented as written:
+//! sEMG envelope → stiffness (docs/methods.md §G, seed 002 §3.1, eqs. 18–22), implemented as written:
 //!
 //! 1. Envelope per channel (eq. 18, rectified moving average **[choice of §G]**):
 //!    `l_t = (1/W) Σ_{i=0}^{W−1} |EMG_{t−i}|`. The low-pass filter is this causal boxcar FIR of length

@@ -1,5 +1,5 @@
 //! The phase-dependent speed profile `ν(x) = Σ vⱼΨⱼ(x)/ΣΨⱼ(x)` of a speed-scaled DMP
-//! (equations.md §D.1) and its learning from a recorded pass (§D.4).
+//! (docs/methods.md §D.1) and its learning from a recorded pass (§D.4).
 
 use super::basis::RbfBasis;
 use crate::dmp::error::invalid;
@@ -7,7 +7,7 @@ use crate::dmp::error::DmpError;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-/// `ν(x) = Σ vⱼ Ψⱼ(x) / Σ Ψⱼ(x)` (equations.md §D.1: the RBF form of §A.3 without the factor x).
+/// `ν(x) = Σ vⱼ Ψⱼ(x) / Σ Ψⱼ(x)` (docs/methods.md §D.1: the RBF form of §A.3 without the factor x).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SpeedProfile {
     pub basis: RbfBasis,
@@ -45,7 +45,7 @@ impl SpeedProfile {
         (nu, (da - nu * ds) / s)
     }
 
-    /// Speed learning (equations.md §D.4): the vⱼ from ν recorded at phases `phase` by least squares
+    /// Speed learning (docs/methods.md §D.4): the vⱼ from ν recorded at phases `phase` by least squares
     /// on the normalised basis, `min ‖Φv − ν‖² + λ‖v − 1‖²`, λ = `ridge` · trace(ΦᵀΦ)/N **[choice: the
     /// ridge pulls towards the nominal speed 1, so basis functions the pass never visited keep ν = 1]**.
     /// Phases are forward phases (a pass that went back and forth gives several ν per phase; least

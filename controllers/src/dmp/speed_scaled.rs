@@ -1,4 +1,4 @@
-//! The phase of a speed-scaled DMP (equations.md §D.1, seed 004 §II).
+//! The phase of a speed-scaled DMP (docs/methods.md §D.1, seed 004 §II).
 //!
 //! A [`SpeedScaledPhase`] owns the ONE canonical system (§A.1) and the phase-dependent speed profile
 //! `ν(x)` ([`SpeedProfile`], §D.1). The total speed is `ν = ν_ext(t) · ν(x_f)` (x_f = the forward
@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 /// A system the [`SpeedScaledPhase`] can run in either direction.
 pub trait ReversibleSystem: TransformationSystem {
     /// Switches to the reverse (`true`) or forward DMP, starting it at the current state with the
-    /// velocity state reversed (equations.md §D.1). A no-op when already in that direction.
+    /// velocity state reversed (docs/methods.md §D.1). A no-op when already in that direction.
     fn set_reversed(&mut self, reversed: bool);
 }
 

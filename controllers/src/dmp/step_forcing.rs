@@ -1,5 +1,5 @@
 //! The forcing term sampled at the three phase points of one RK4 step (start, midpoint, end:
-//! `PhaseStep::x`), shared by every transformation system (equations.md §A.2, §C, §D.1). The value at
+//! `PhaseStep::x`), shared by every transformation system (docs/methods.md §A.2, §C, §D.1). The value at
 //! the end of a step is reused as the start of the next one when the phase matches (saves one
 //! evaluation per step); `invalidate` forgets it whenever the forcing or the state was replaced.
 

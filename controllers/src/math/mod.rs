@@ -1,5 +1,5 @@
 //! Shared math of the movement primitives: unit quaternions with the conventions of
-//! equations.md (top section) and finite differences of sampled demonstrations (§A.4).
+//! docs/methods.md (top section) and finite differences of sampled demonstrations (§A.4).
 
 pub mod quaternion;
 

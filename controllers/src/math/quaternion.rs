@@ -1,4 +1,4 @@
-//! Unit quaternions with the conventions of equations.md (top section): (w, x, y, z), Hamilton
+//! Unit quaternions with the conventions of docs/methods.md (top section): (w, x, y, z), Hamilton
 //! product, `R(q)` with `q * (0, v) * q̄ = R(q) v`, the HALF-ANGLE log/exp
 //! (`log(q) = atan2(‖u‖, w) u/‖u‖`, `exp(r) = (cos‖r‖, sin‖r‖ r/‖r‖)`), base-frame angular velocity
 //! (`q̇ = ½ (0, ω) * q`), the w < 0 flip before the log of a relative rotation, and sign continuity
@@ -86,7 +86,7 @@ impl Quat {
     pub fn is_finite(&self) -> bool {
         self.w.is_finite() && self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
     }
-    /// `q` or `−q`, whichever has w ≥ 0 (the shortest rotation; equations.md conventions **[choice]**).
+    /// `q` or `−q`, whichever has w ≥ 0 (the shortest rotation; docs/methods.md conventions **[choice]**).
     pub fn shortest(self) -> Self {
         if self.w < 0.0 {
             -self
@@ -95,7 +95,7 @@ impl Quat {
         }
     }
 
-    /// Half-angle log (equations.md conventions): `atan2(‖u‖, w) · u/‖u‖`, 0 when u = 0.
+    /// Half-angle log (docs/methods.md conventions): `atan2(‖u‖, w) · u/‖u‖`, 0 when u = 0.
     /// Exact to rounding for every rotation angle, unlike `arccos(w)` which loses all digits below
     /// ~1e-8 rad. Assumes unit norm (the scalar part `ln‖q‖` is dropped).
     pub fn log(&self) -> Vector3<f64> {
@@ -184,7 +184,7 @@ pub fn rotation_vector_between(q1: &Quat, q2: &Quat) -> Vector3<f64> {
     (*q1 * q2.conj()).rotation_vector()
 }
 
-/// Makes a demonstrated sequence sign-continuous (equations.md conventions **[choice]**): a sample is
+/// Makes a demonstrated sequence sign-continuous (docs/methods.md conventions **[choice]**): a sample is
 /// flipped when its dot product with the previous one is negative. Returns the number of flips.
 pub fn make_sign_continuous(q: &mut [Quat]) -> usize {
     let mut flips = 0;
@@ -197,7 +197,7 @@ pub fn make_sign_continuous(q: &mut [Quat]) -> usize {
     flips
 }
 
-/// Base-frame angular velocities of sampled orientations (equations.md conventions):
+/// Base-frame angular velocities of sampled orientations (docs/methods.md conventions):
 /// `ω_k = 2 log(q_{k+1} * q̄_{k−1}) / (t_{k+1} − t_{k−1})` inside (second order on an even grid, never
 /// the body-frame `2 log(q̄_k * q_{k+1})/Δt`); at the ends the one-sided second-order formula on the
 /// rotation vectors relative to the end sample (whose derivative there is exactly ω).
@@ -237,7 +237,7 @@ pub fn dexp(phi: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
 }
 
 /// The inverse of [`dexp`]: `φ̇ = ω − ½ φ×ω + (1 − (θ/2) cot(θ/2))/θ² φ×(φ×ω)` (series for tiny θ).
-/// Used by the Runge–Kutta–Munthe-Kaas steps of the orientation DMPs (equations.md §C).
+/// Used by the Runge–Kutta–Munthe-Kaas steps of the orientation DMPs (docs/methods.md §C).
 pub fn dexp_inv(phi: &Vector3<f64>, w: &Vector3<f64>) -> Vector3<f64> {
     let t2 = phi.norm_squared();
     let t = t2.sqrt();
@@ -251,7 +251,7 @@ pub fn dexp_inv(phi: &Vector3<f64>, w: &Vector3<f64>) -> Vector3<f64> {
     w - c * 0.5 + phi.cross(&c) * b
 }
 
-/// Parallel transport on S³ in R³ coordinates (equations.md §C.2): a tangent vector Ω at Σ, in the
+/// Parallel transport on S³ in R³ coordinates (docs/methods.md §C.2): a tangent vector Ω at Σ, in the
 /// coordinates of `Log_Σ(Λ) = log(Λ * Σ̄)`, carried along the geodesic to Λ:
 /// `Γ³_{Σ→Λ}(Ω) = R(exp(½ log(Λ * Σ̄))) Ω` (with the w < 0 flip of the relative rotation).
 pub fn transport(from: &Quat, to: &Quat, v: &Vector3<f64>) -> Vector3<f64> {
@@ -377,7 +377,7 @@ mod tests {
 
     #[test]
     fn transport_equals_the_r4_embedding_formula() {
-        // equations.md §C.2: Γ(v) = v + ⟨û, v⟩((cos m − 1)û − sin m Σ), v₄ = (0, Ω) * Σ, back Ω = vec(v₄ * Λ̄).
+        // docs/methods.md §C.2: Γ(v) = v + ⟨û, v⟩((cos m − 1)û − sin m Σ), v₄ = (0, Ω) * Σ, back Ω = vec(v₄ * Λ̄).
         let mut s = Rng::new(5);
         for _ in 0..200 {
             let sig = Quat::from_rotation_vector(&(unit(&mut s) * 3.0 * s.symmetric()));

@@ -1,5 +1,5 @@
 //! Brent's bounded 1-D minimisation (golden section + parabolic steps; Brent 1973, ch. 5), used for
-//! the REPS dual on log η (equations.md §H.5).
+//! the REPS dual on log η (docs/methods.md §H.5).
 
 /// Minimises a unimodal `f` on [a, b] to an absolute x tolerance `xtol`; returns (x, f(x), iterations).
 pub fn minimise_bounded<F: FnMut(f64) -> f64>(

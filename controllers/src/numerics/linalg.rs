@@ -1,4 +1,4 @@
-//! Dense helpers on faer matrices (used by the ProMP modules, equations.md §H): symmetric checks,
+//! Dense helpers on faer matrices (used by the ProMP modules, docs/methods.md §H): symmetric checks,
 //! Cholesky factors, symmetric eigen-decompositions. Never an explicit inverse (§H.3).
 
 use faer::linalg::triangular_solve::solve_lower_triangular_in_place;

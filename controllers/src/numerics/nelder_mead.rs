@@ -1,4 +1,4 @@
-//! Nelder–Mead simplex minimisation (used by the KL refinement of the surface, equations.md §H.4).
+//! Nelder–Mead simplex minimisation (used by the KL refinement of the surface, docs/methods.md §H.4).
 //! Standard coefficients (reflection 1, expansion 2, contraction ½, shrink ½). Non-finite objective
 //! values count as +∞, so invalid parameters (e.g. r ≥ 2R) are simply rejected by the simplex.
 

@@ -1,4 +1,4 @@
-//! Small deterministic random source for sampling ProMPs and REPS rollouts (equations.md §H.1, §H.5)
+//! Small deterministic random source for sampling ProMPs and REPS rollouts (docs/methods.md §H.1, §H.5)
 //! and for the randomised tests: SplitMix64 (Steele et al. 2014) for the bits, Box–Muller for
 //! standard normals. Seeded, so every experiment and test is reproducible bit-for-bit on every
 //! platform; no `rand` dependency.

@@ -1,4 +1,4 @@
-//! Normalised Gaussian basis in normalised time for a 3-D ProMP (equations.md §H.1):
+//! Normalised Gaussian basis in normalised time for a 3-D ProMP (docs/methods.md §H.1):
 //! `bᵢ(s) = gᵢ(s) / Σⱼ gⱼ(s)`, `gᵢ(s) = exp(−(s − cᵢ)² / (2h²))`, centres `cᵢ = i/(M−1)` on s ∈ [0, 1].
 //! Normalised (Σ bᵢ = 1) **[choice §H.1]** so a constant offset — what a reflection adds — is exactly
 //! representable. The block basis is `Φ_tᵀ = I₃ ⊗ b(s_t)ᵀ`, weights ordered `w = [w_x; w_y; w_z]`,

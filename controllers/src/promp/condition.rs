@@ -1,4 +1,4 @@
-//! Conditioning a ProMP on a via-point (equations.md §H.1; standard Gaussian conditioning of
+//! Conditioning a ProMP on a via-point (docs/methods.md §H.1; standard Gaussian conditioning of
 //! `w ~ N(μ, Σ)` on the observation `y* = Φ_tᵀ w + v`, `v ~ N(0, Σ_y)`).
 //!
 //! `S = Σ_y + Φᵀ Σ Φ`, `K = Σ Φ S⁻¹`, `μ' = μ + K (y* − Φᵀ μ)`, and the covariance in **Joseph form**

@@ -1,4 +1,4 @@
-//! The versioned JSON files of symmetric bimanual learning (equations.md §H):
+//! The versioned JSON files of symmetric bimanual learning (docs/methods.md §H):
 //! - [`ProMpFile`]: one arm's ProMP (§H.1), written by `skillfmu learn promp`;
 //! - [`SurfaceFile`]: an estimated / refined symmetry surface with its per-demonstration parameter
 //!   covariance and KL values (§H.4), written by `skillfmu learn symmetry`;

@@ -1,4 +1,4 @@
-//! Multivariate Gaussians in weight space: SPD check, KL divergence (equations.md §H.3, thesis
+//! Multivariate Gaussians in weight space: SPD check, KL divergence (docs/methods.md §H.3, thesis
 //! eq. 3.15) and sampling through an eigen-decomposition (§H.5: Cholesky fails on singular covariances).
 
 use crate::numerics::linalg::{cholesky, solve_lower, sym_eigen};

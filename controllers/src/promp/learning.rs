@@ -1,5 +1,5 @@
 //! REPS search distribution and the building blocks of the bimanual learning variants
-//! (equations.md §H.5–H.6). The experiments drive these from Python / the CLI.
+//! (docs/methods.md §H.5–H.6). The experiments drive these from Python / the CLI.
 //!
 //! - Double Learning: one REPS over `[w₁; w₂]` ([`Reps::double_learning`]).
 //! - Symmetric Learning: REPS over w₁; arm 2 executes the reflection of **each sampled** w₁

@@ -1,5 +1,5 @@
 //! Probabilistic movement primitives, their symmetrisation about a plane, sphere or cylinder,
-//! symmetry-surface estimation and REPS policy search (equations.md §H; seed 000 ch. 2–5).
+//! symmetry-surface estimation and REPS policy search (docs/methods.md §H; seed 000 ch. 2–5).
 //!
 //! Dense weight-space algebra (3M × 3M) by faer, per-position 3×3 algebra by nalgebra.
 

@@ -1,4 +1,4 @@
-//! ProMP of one arm in 3-D (equations.md §H.1): `y_t = Φ_tᵀ w`, `w ~ N(μ_w, Σ_w)`, learned from
+//! ProMP of one arm in 3-D (docs/methods.md §H.1): `y_t = Φ_tᵀ w`, `w ~ N(μ_w, Σ_w)`, learned from
 //! demonstrations by per-demo least squares and unbiased ML, regularised `Σ_w + δI`.
 
 use super::basis::{normalised_times, Basis};

@@ -1,5 +1,5 @@
 //! The symmetric *motion* of a point: position, velocity and acceleration of `x_s(x(t))` for the
-//! symmetry maps of equations.md §H.2 — what the SymmetricProMp FMU streams for arm 2.
+//! symmetry maps of docs/methods.md §H.2 — what the SymmetricProMp FMU streams for arm 2.
 //!
 //! Plane: `x_s = H x + L`, so `ẋ_s = H ẋ`, `ẍ_s = H ẍ`.
 //! Sphere: `x_s = C + (2R − r) u = C + k v` with `v = x − C`, `r = ‖v‖`, `k = 2R/r − 1` (the same map

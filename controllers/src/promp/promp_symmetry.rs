@@ -1,4 +1,4 @@
-//! ProMP symmetrisation (equations.md §H.3). The trajectory on a grid of T normalised times is
+//! ProMP symmetrisation (docs/methods.md §H.3). The trajectory on a grid of T normalised times is
 //! `A w` with `A = B ⊗ I₃` (B the T×M basis matrix, [`Basis::matrix`]); `A⁺ = B⁺ ⊗ I₃`.
 //!
 //! Default, "method 3" **[choice, verified §H.3]**: map the mean trajectory point by point,

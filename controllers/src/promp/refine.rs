@@ -1,4 +1,4 @@
-//! KL refinement of a symmetry surface (equations.md §H.4, thesis eq. 4.9–4.11): minimise
+//! KL refinement of a symmetry surface (docs/methods.md §H.4, thesis eq. 4.9–4.11): minimise
 //! `KL(N₂ ‖ N_s1(surface))` — ProMP 2's weight distribution against the symmetric ProMP of arm 1 —
 //! over the surface parameters by Nelder–Mead.
 //!

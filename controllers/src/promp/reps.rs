@@ -1,4 +1,4 @@
-//! Relative Entropy Policy Search (equations.md §H.5, thesis §5.1 Algorithm 4).
+//! Relative Entropy Policy Search (docs/methods.md §H.5, thesis §5.1 Algorithm 4).
 //!
 //! Dual `g(η) = η ε + η ln((1/K) Σ_k exp((R_k − R_max)/η))` (the thesis omits η ε; the constant
 //! R_max is left out, it would cost precision at |R| ~ 1e12), minimised over ln η by Brent's method.

@@ -1,4 +1,4 @@
-//! Symmetry-surface estimation from the two arms' trajectories (equations.md §H.4, thesis ch. 4).
+//! Symmetry-surface estimation from the two arms' trajectories (docs/methods.md §H.4, thesis ch. 4).
 //!
 //! Plane: PCA of the mid-points `m_t = (p₁,t + p₂,t)/2` (normal = least-variance direction, through
 //! their centroid), normal oriented so that `nᵀ mean(p₁ − p₂) ≥ 0` (arm 1 on the positive side; the

@@ -1,4 +1,4 @@
-//! Symmetry surfaces and the symmetrisation of 3-D Gaussians (equations.md §H.2).
+//! Symmetry surfaces and the symmetrisation of 3-D Gaussians (docs/methods.md §H.2).
 //!
 //! Plane `nᵀx + d = 0` (unit n): `x_s = H x + L`, `H = I − 2nnᵀ`, `L = −2nd`, `Σ_s = HΣHᵀ`.
 //! Sphere (centre C, radius R) / vertical cylinder (axis through (x_C, y_C)): with r = ‖x − C‖

@@ -1,5 +1,5 @@
-//! A serial arm of N revolute joints in standard DH (equations.md conventions:
-//! `ⁱ⁻¹Tᵢ = Rz(θᵢ) Tz(dᵢ) Tx(aᵢ) Rx(αᵢ)`, equations.md §I.1/§I.3), with link inertials in DH frame i.
+//! A serial arm of N revolute joints in standard DH (docs/methods.md conventions:
+//! `ⁱ⁻¹Tᵢ = Rz(θᵢ) Tz(dᵢ) Tx(aᵢ) Rx(αᵢ)`, docs/methods.md §I.1/§I.3), with link inertials in DH frame i.
 //! Fixed sizes, no allocation after construction.
 
 use super::description::ArmDescription;

@@ -1,9 +1,9 @@
-//! Differential inverse kinematics with joint position and velocity limits (equations.md §F.2:
+//! Differential inverse kinematics with joint position and velocity limits (docs/methods.md §F.2:
 //! the admittance controller's command pose (y_r, z_r) and twist become the joint command
 //! q_r, q̇_r by differential IK "with joint position and velocity limits (a QP …), or damped least
 //! squares where no limit is active, plus a null-space posture task for the redundant DOF").
 //!
-//! Conventions (equations.md header): the twist is the tool frame's **world-frame** twist, rows
+//! Conventions (docs/methods.md header): the twist is the tool frame's **world-frame** twist, rows
 //! (linear velocity of the tool origin; angular velocity ω), matching `Arm::tool_jacobian`.
 //!
 //! # The QP (`DiffIk::step`)

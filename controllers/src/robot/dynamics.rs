@@ -1,4 +1,4 @@
-//! Rigid-body dynamics `τ = M(q) q̈ + C(q, q̇) q̇ + G(q)` (equations.md §I.4): recursive Newton–Euler
+//! Rigid-body dynamics `τ = M(q) q̈ + C(q, q̇) q̇ + G(q)` (docs/methods.md §I.4): recursive Newton–Euler
 //! (RNEA) and the composite-rigid-body algorithm (CRBA), both in world coordinates. The rotor
 //! inertia (`armature`) adds `armature·q̈` to each joint, as in MuJoCo.
 

@@ -1,4 +1,4 @@
-//! Forward kinematics, geometric Jacobian and `J̇ q̇` (equations.md §I.4; conventions of the
+//! Forward kinematics, geometric Jacobian and `J̇ q̇` (docs/methods.md §I.4; conventions of the
 //! file header: world-frame Jacobians, rows linear then angular).
 
 use super::arm::{Arm, Frame};

@@ -1,4 +1,4 @@
-//! Robot models: description files, kinematics and dynamics of serial arms (equations.md §I).
+//! Robot models: description files, kinematics and dynamics of serial arms (docs/methods.md §I).
 
 mod arm;
 pub mod description;

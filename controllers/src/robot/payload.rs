@@ -1,5 +1,5 @@
 //! A rigid payload (tool, gripped part) merged into the last link of an arm, so that the nominal
-//! model's G(q), M(q) and C(q, q̇)q̇ (equations.md §I.4) include it. Used when a controller knows what
+//! model's G(q), M(q) and C(q, q̇)q̇ (docs/methods.md §I.4) include it. Used when a controller knows what
 //! it carries (a peg, a tube, a bottle of known mass) but the force/torque sensor, mounted between
 //! the flange and the tool, does not see the tool's own weight and inertia.
 //!

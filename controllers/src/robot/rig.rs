@@ -1,5 +1,5 @@
 //! Two-arm rigs (robots/rig_*.json, schema `skillfmu-rig/1`): two 7-DOF arms on a fixed mount.
-//! The arms are separate bodies, so the rig's dynamics are block-diagonal (equations.md §I.4) and
+//! The arms are separate bodies, so the rig's dynamics are block-diagonal (docs/methods.md §I.4) and
 //! its Jacobian stacks the two tool Jacobians: joint vector `(arm1 q₁..q₇, arm2 q₁..q₇)`.
 
 use super::arm::{Arm, Frame};

@@ -1,5 +1,5 @@
 //! Analytic inverse kinematics of the Barrett WAM with elbow-redundancy optimisation
-//! (seed 000 §1.3, equations.md §I.2).
+//! (seed 000 §1.3, docs/methods.md §I.2).
 //!
 //! Structure used (checked against the description at construction): a spherical shoulder
 //! (joints 1–3 meet at the base origin: a₁ = a₂ = d₁ = d₂ = 0, α₁ = −π/2, α₂ = +π/2, so
@@ -22,7 +22,7 @@ use super::error::RobotError;
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::{FRAC_PI_2, PI};
 
-/// The seed's branch-selection weights (seed 000 §1.3, equations.md §I.2).
+/// The seed's branch-selection weights (seed 000 §1.3, docs/methods.md §I.2).
 pub const BRANCH_WEIGHTS: [f64; 7] = [2.5, 2.0, 2.0, 1.5, 1.0, 1.0, 1.0];
 
 #[derive(Clone, Debug, PartialEq)]

@@ -1,4 +1,4 @@
-//! Tests of the bimanual impedance library (equations.md §E.2–§E.6) on the rig_lwr2 model.
+//! Tests of the bimanual impedance library (docs/methods.md §E.2–§E.6) on the rig_lwr2 model.
 
 mod adaptation;
 mod estimation;

@@ -1,4 +1,4 @@
-//! Tests of the DTW-to-medoid alignment (equations.md §B.1) on synthetic time-warped copies of one curve.
+//! Tests of the DTW-to-medoid alignment (docs/methods.md §B.1) on synthetic time-warped copies of one curve.
 
 use super::*;
 use std::f64::consts::PI;

@@ -1,4 +1,4 @@
-//! Bimanual coordinates (equations.md §E.1), velocity/acceleration maps (§E.2) against finite
+//! Bimanual coordinates (docs/methods.md §E.1), velocity/acceleration maps (§E.2) against finite
 //! differences, and the BimanualDmp on one phase (§D.1). Deterministic (xorshift with fixed seeds).
 #![allow(clippy::needless_range_loop)]
 
@@ -6,20 +6,14 @@ use super::*;
 use crate::math::quaternion::rotation_vector_between;
 use std::f64::consts::PI;
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-    fn vec(&mut self, s: f64) -> Vector3<f64> {
-        Vector3::new(self.next(), self.next(), self.next()) * s
-    }
-    fn quat(&mut self) -> Quat {
-        Quat::new(self.next(), self.next(), self.next(), self.next()).normalized()
-    }
+use crate::numerics::Rng;
+
+fn random_vec(r: &mut Rng, s: f64) -> Vector3<f64> {
+    Vector3::new(r.symmetric(), r.symmetric(), r.symmetric()) * s
+}
+
+fn random_quat(r: &mut Rng) -> Quat {
+    Quat::new(r.symmetric(), r.symmetric(), r.symmetric(), r.symmetric()).normalized()
 }
 
 fn qdist(a: &Quat, b: &Quat) -> f64 {
@@ -43,17 +37,17 @@ fn slerp_half(a: &Quat, b: &Quat) -> Quat {
 
 #[test]
 fn coordinates_round_trip_and_q_a_is_the_slerp_midpoint() {
-    let mut r = Rng(0x5eed_1234_abcd_9876);
+    let mut r = Rng::new(0x5eed_1234_abcd_9876);
     let (mut e_fwd, mut e_inv, mut e_slerp) = (0.0f64, 0.0f64, 0.0f64);
     for k in 0..2000 {
-        let a1 = ArmPose { p: r.vec(1.0), q: r.quat() };
+        let a1 = ArmPose { p: random_vec(&mut r, 1.0), q: random_quat(&mut r) };
         // Include tiny and near-π relative rotations.
         let q2 = match k % 4 {
-            0 => Quat::from_rotation_vector(&r.vec(1e-9)) * a1.q,
-            1 => Quat::from_rotation_vector(&(r.vec(1.0).normalize() * (PI - 1e-6))) * a1.q,
-            _ => r.quat(),
+            0 => Quat::from_rotation_vector(&random_vec(&mut r, 1e-9)) * a1.q,
+            1 => Quat::from_rotation_vector(&(random_vec(&mut r, 1.0).normalize() * (PI - 1e-6))) * a1.q,
+            _ => random_quat(&mut r),
         };
-        let a2 = ArmPose { p: r.vec(1.0), q: q2 };
+        let a2 = ArmPose { p: random_vec(&mut r, 1.0), q: q2 };
         let c = to_abs_rel(&a1, &a2);
         assert!(c.q_r.w >= 0.0);
         let (b1, b2) = from_abs_rel(&c);
@@ -61,7 +55,12 @@ fn coordinates_round_trip_and_q_a_is_the_slerp_midpoint() {
             e_fwd.max((b1.p - a1.p).norm()).max((b2.p - a2.p).norm()).max(qdist(&b1.q, &a1.q)).max(qdist(&b2.q, &a2.q));
         e_slerp = e_slerp.max(qdist(&c.q_a, &slerp_half(&a1.q, &a2.q)));
         // And the other way: abs/rel → arms → abs/rel (q_r with w ≥ 0 comes back exactly).
-        let c2 = AbsRel { p_a: r.vec(1.0), q_a: r.quat(), p_r: r.vec(0.5), q_r: r.quat().shortest() };
+        let c2 = AbsRel {
+            p_a: random_vec(&mut r, 1.0),
+            q_a: random_quat(&mut r),
+            p_r: random_vec(&mut r, 0.5),
+            q_r: random_quat(&mut r).shortest(),
+        };
         let (x1, x2) = from_abs_rel(&c2);
         let c3 = to_abs_rel(&x1, &x2);
         e_inv = e_inv
@@ -89,13 +88,13 @@ struct Motion {
 impl Motion {
     fn random(r: &mut Rng, rate: f64) -> Self {
         Self {
-            p0: r.vec(0.5),
-            v0: r.vec(0.3),
-            a0: r.vec(0.5),
-            c: r.vec(0.1),
-            a: r.vec(rate),
-            b: r.vec(rate),
-            q0: r.quat(),
+            p0: random_vec(r, 0.5),
+            v0: random_vec(r, 0.3),
+            a0: random_vec(r, 0.5),
+            c: random_vec(r, 0.1),
+            a: random_vec(r, rate),
+            b: random_vec(r, rate),
+            q0: random_quat(r),
         }
     }
     fn pose(&self, t: f64) -> ArmPose {
@@ -123,7 +122,7 @@ fn velocity_and_acceleration_maps_agree_with_finite_differences() {
     // Central differences with h = 1e-5 have truncation error ~h²·(third derivative) ≈ 1e-10 and
     // rounding ~1e-16/h ≈ 1e-11: stated tolerance 1e-8 (absolute, rates of order 1).
     let h = 1e-5;
-    let mut r = Rng(42);
+    let mut r = Rng::new(42);
     let (mut ev, mut ewr, mut ea, mut einv_v, mut einv_a, mut econv) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let mut thetas = vec![];
     for k in 0..300 {
@@ -131,10 +130,10 @@ fn velocity_and_acceleration_maps_agree_with_finite_differences() {
         let mut m2 = Motion::random(&mut r, 1.0);
         // Relative rotations from tiny to close to π.
         let target = [1e-4, 0.3, 1.5, 2.5, 3.1][k % 5];
-        let axis = r.vec(1.0).normalize();
+        let axis = random_vec(&mut r, 1.0).normalize();
         m2.q0 = Quat::from_rotation_vector(&(axis * target)) * m1.q0;
-        m2.a = m1.a + r.vec(0.3);
-        m2.b = m1.b + r.vec(0.3);
+        m2.a = m1.a + random_vec(&mut r, 0.3);
+        m2.b = m1.b + random_vec(&mut r, 0.3);
         let t = 0.0;
         let c = |t: f64| to_abs_rel(&m1.pose(t), &m2.pose(t));
         let c0 = c(t);
@@ -192,7 +191,7 @@ fn inverse_maps_are_continuous_through_theta_pi() {
     // inverse maps (no canonicalisation) stay exact — FD of from_abs_rel vs arm_velocities, FD of
     // arm_velocities vs arm_accelerations; the hazard flag is raised there.
     let h = 1e-5;
-    let mut r = Rng(7);
+    let mut r = Rng::new(7);
     let ma = Motion::random(&mut r, 0.7);
     let mut mr = Motion::random(&mut r, 0.0);
     mr.q0 = Quat::from_rotation_vector(&(Vector3::new(0.0, 0.0, 1.0) * (PI - 0.2)));

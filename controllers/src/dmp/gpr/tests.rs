@@ -1,22 +1,10 @@
-//! Tests of the GPR forcing term (equations.md §B.2–§B.4). Deterministic (xorshift + Box–Muller).
+//! Tests of the GPR forcing term (docs/methods.md §B.2–§B.4). Deterministic (xorshift + Box–Muller).
 //! The no-allocation test of `eval` is the integration test `controllers/tests/gpr_no_alloc.rs`.
 
 use super::*;
 use nalgebra::{DMatrix, DVector};
 
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        ((self.0 >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let (u, v) = (self.uniform(), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
-    }
-}
+use crate::numerics::Rng;
 
 /// Phases of `n` samples evenly in time over a movement with α_x = −ln 0.01 (x from 1 to 0.01).
 fn phases(n: usize) -> Vec<f64> {
@@ -30,7 +18,7 @@ fn truth(x: f64) -> f64 {
 
 /// `demos` noisy copies (noise std `noise`) of `truth` on the common phases of `n` samples.
 fn noisy(demos: usize, n: usize, noise: f64, seed: u64) -> ForcingData {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let mut data = ForcingData { phase: vec![], target: vec![vec![]] };
     for _ in 0..demos {
         for x in phases(n) {
@@ -87,7 +75,7 @@ fn marginal_likelihood_recovers_the_length_scale_and_beats_bad_choices() {
         (-(xs[i] - xs[j]).powi(2) / (2.0 * ell * ell)).exp() + if i == j { 1e-10 } else { 0.0 }
     });
     let l = k.cholesky().unwrap().l();
-    let mut rng = Rng(99);
+    let mut rng = Rng::new(99);
     let mut data = ForcingData { phase: xs.clone(), target: vec![] };
     for _ in 0..3 {
         let z = DVector::from_fn(n, |_, _| rng.normal());
@@ -187,7 +175,7 @@ fn posterior_variance_is_small_at_data_and_large_between() {
 /// (3994 distinct phases, same hyper-parameters) within 0.1 % of the targets' RMS (measured: 1e-4).
 #[test]
 fn support_set_model_agrees_with_full_model() {
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     let mut data = ForcingData { phase: vec![], target: vec![vec![], vec![]] };
     for _ in 0..4 {
         for (k, x) in phases(1000).into_iter().enumerate() {
@@ -230,7 +218,7 @@ fn support_set_model_agrees_with_full_model() {
 /// the criterion bench `gpr`, not asserted here: tests assert behaviour, benches measure speed.)
 #[test]
 fn learning_4x1000_merges_phases_into_the_support_set() {
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     let mut data = ForcingData { phase: vec![], target: vec![vec![]; 7] };
     for demo in 0..4 {
         for x in phases(1000) {

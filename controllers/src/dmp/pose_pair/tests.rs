@@ -1,4 +1,4 @@
-//! A pose pair on a speed-scaled phase (equations.md §D.1) and speed learning (§D.4).
+//! A pose pair on a speed-scaled phase (docs/methods.md §D.1) and speed learning (§D.4).
 //! Deterministic: synthetic demonstrations, no random numbers.
 #![allow(clippy::needless_range_loop)]
 
@@ -396,7 +396,7 @@ fn abrupt_sign_change_reverses_the_velocity() {
 #[test]
 fn streamed_acceleration_includes_the_nu_dot_term() {
     // Non-trivial ν(x) and a ramp of the external factor: a (and ω̇) must be the time derivative of the
-    // streamed v (and ω), including ν̇ = ν̇_ext ν(x) + ν_ext ν'(x) ẋ (equations.md §D.1).
+    // streamed v (and ω), including ν̇ = ν̇_ext ν(x) + ν_ext ν'(x) ẋ (docs/methods.md §D.1).
     let mut dmp = learned();
     let n = dmp.phase().profile.v.len();
     dmp.phase_mut().profile.v = (0..n).map(|j| 1.0 + 0.4 * (0.9 * j as f64).sin()).collect();
@@ -422,7 +422,7 @@ fn streamed_acceleration_includes_the_nu_dot_term() {
 #[test]
 fn speed_learning_recovers_a_recorded_profile() {
     // A pass in which ν(x_f) = 0.6 + 0.5 sin²(π s), s = −ln x_f/α_x ∈ [0, 1] (slow, fast in the middle,
-    // slow), is recorded and encoded into vⱼ (equations.md §D.4).
+    // slow), is recorded and encoded into vⱼ (docs/methods.md §D.4).
     let truth = |x: f64| {
         let s = (-x.ln() / crate::dmp::canonical::default_alpha_x()).clamp(0.0, 1.0);
         0.6 + 0.5 * (PI * s).sin().powi(2)

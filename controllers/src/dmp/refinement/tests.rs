@@ -1,4 +1,4 @@
-//! §D.3 update (equations.md §D.3): the limits ζ = 0 and ζ = 1, the half-way update, the ν window,
+//! §D.3 update (docs/methods.md §D.3): the limits ζ = 0 and ζ = 1, the half-way update, the ν window,
 //! the orthogonal projection and the errors.
 
 use super::*;

@@ -1,4 +1,4 @@
-//! Learning a skill from one or several demonstrations (equations.md §A.4, §B, §C, §G): alignment
+//! Learning a skill from one or several demonstrations (docs/methods.md §A.4, §B, §C, §G): alignment
 //! to the medoid (§B.1), per-part forcing targets, the forcing fit (LWR or GPR), and the same parts
 //! on the time-reversed demonstrations (§D.1).
 
@@ -53,7 +53,7 @@ pub struct LearnOptions {
     pub orientation: OrientationKind,
     /// K_min of the stiffness encoding as a fraction of the smallest demonstrated K.
     pub stiffness_floor: f64,
-    /// Also learn the reversed DMPs for ν < 0 (equations.md §D.1; default true).
+    /// Also learn the reversed DMPs for ν < 0 (docs/methods.md §D.1; default true).
     pub reverse: bool,
 }
 
@@ -164,7 +164,7 @@ fn aligned(demos: &[SkillDemo]) -> Result<(Vec<SkillDemo>, usize), DmpError> {
 }
 
 /// The demonstration read backwards on the same time axis: `t'_k = t_{n−1} − t_{n−1−k}` (starts at
-/// 0 and has exactly the forward duration), every channel reversed (equations.md §D.1).
+/// 0 and has exactly the forward duration), every channel reversed (docs/methods.md §D.1).
 fn time_reversed(d: &SkillDemo) -> SkillDemo {
     let n = d.t.len();
     let rev = |v: &[[f64; 3]]| v.iter().rev().copied().collect::<Vec<_>>();
@@ -291,7 +291,7 @@ fn learn_parts(
 
 /// Learns a skill from one or several demonstrations (each with the same parts): the forward parts
 /// and, when `opts.reverse` (the default), the same parts on the time-reversed aligned
-/// demonstrations (equations.md §D.1) with the same forcing kind and options.
+/// demonstrations (docs/methods.md §D.1) with the same forcing kind and options.
 pub fn learn(demos: &[SkillDemo], opts: &LearnOptions, provenance: Vec<String>) -> Result<SkillModel, DmpError> {
     if demos.is_empty() {
         return Err(invalid!("input", "no demonstrations"));

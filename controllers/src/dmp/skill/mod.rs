@@ -1,4 +1,4 @@
-//! A learned skill (equations.md §A–§C, §D.1, §G): the versioned model file ([`model`]), the learner
+//! A learned skill (docs/methods.md §A–§C, §D.1, §G): the versioned model file ([`model`]), the learner
 //! that builds it from demonstrations ([`learn`]) and the run-time skill that steps position,
 //! orientation and stiffness on one canonical system ([`runtime`]).
 

@@ -1,5 +1,5 @@
 //! The skill model file (versioned JSON, serde) that `skillfmu learn` writes and the CartesianDmp
-//! FMU reads (equations.md §A–§C, §D.1, §G).
+//! FMU reads (docs/methods.md §A–§C, §D.1, §G).
 //!
 //! **Model versions.** Version 2 files have the optional `reverse` part (the parts learned on the
 //! time-reversed demonstration, §D.1); version 1 files (no `reverse`) still load. **[choice]**
@@ -21,7 +21,7 @@ use crate::dmp::stiffness::StiffnessEncoding;
 use serde::{Deserialize, Serialize};
 
 pub const SKILL_FORMAT: &str = "skillfmu-skill";
-/// Version 2 added the optional reversed DMPs ([`SkillModel::reverse`], equations.md §D.1).
+/// Version 2 added the optional reversed DMPs ([`SkillModel::reverse`], docs/methods.md §D.1).
 pub const SKILL_VERSION: u32 = 2;
 /// The oldest version this build reads (version 1: no reversed DMPs).
 pub const SKILL_VERSION_MIN: u32 = 1;
@@ -51,7 +51,7 @@ impl ForcingModel {
     }
 }
 
-/// The GPR posterior mean μ*(x) (equations.md §B.2) multiplied by `min(1, x/x_T)`.
+/// The GPR posterior mean μ*(x) (docs/methods.md §B.2) multiplied by `min(1, x/x_T)`.
 ///
 /// **[choice]** μ* models f_target itself, not f/x as the RBF form does (§A.3), so nothing makes it
 /// vanish as the phase decays: with a length scale of 0.01–0.02 in phase, μ*(x → 0) stays near its
@@ -99,7 +99,7 @@ pub struct StiffnessModel {
     pub dmp: DiscreteModel,
 }
 
-/// The parts of a skill learned on the time-reversed demonstration(s) (equations.md §D.1, seed 004
+/// The parts of a skill learned on the time-reversed demonstration(s) (docs/methods.md §D.1, seed 004
 /// footnote 2): the same parts as the forward skill, each started at the forward goal and ending at
 /// the forward start. The stiffness uses the forward part's encoding.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -123,7 +123,7 @@ pub struct SkillModel {
     pub stiffness: Option<StiffnessModel>,
     /// Joint-space skill (j1..jn) instead of a Cartesian one.
     pub joints: Option<DiscreteModel>,
-    /// The same parts learned on the time-reversed demonstration(s), run for ν < 0 (equations.md
+    /// The same parts learned on the time-reversed demonstration(s), run for ν < 0 (docs/methods.md
     /// §D.1). Absent in version 1 files.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reverse: Option<ReverseModel>,

@@ -1,7 +1,7 @@
 //! The run-time skill: position, orientation, stiffness and joint DMPs stepped on one phase
-//! (equations.md §A–§C, §G), run backwards by their reversed twins for ν < 0 (§D.1).
+//! (docs/methods.md §A–§C, §G), run backwards by their reversed twins for ν < 0 (§D.1).
 //!
-//! **Reverse execution (equations.md §D.1).** The skill's phase is a [`SpeedScaledPhase`] with the
+//! **Reverse execution (docs/methods.md §D.1).** The skill's phase is a [`SpeedScaledPhase`] with the
 //! nominal speed profile ν(x) = 1, so ν = the input ν: ν > 0 runs the forward DMPs, ν = 0 stands
 //! still, ν < 0 runs the reversed DMPs at speed |ν|, each part through the one forward/reverse switch
 //! [`Reversible`] (see reversible.rs for why the streamed velocity and acceleration are continuous).
@@ -35,7 +35,7 @@ pub struct SkillState {
     pub orientation: Option<OrientationState>,
     pub stiffness: Option<DiscreteState>,
     pub joints: Option<DiscreteState>,
-    /// Running the reversed DMPs (ν < 0, equations.md §D.1).
+    /// Running the reversed DMPs (ν < 0, docs/methods.md §D.1).
     #[serde(default)]
     pub reversed: bool,
     /// Total ν, ν̇ of the last output refresh (outputs only).
@@ -129,7 +129,7 @@ impl Skill {
         Ok(skill)
     }
 
-    /// The model has reversed DMPs: ν < 0 retraces the path (equations.md §D.1). Without them
+    /// The model has reversed DMPs: ν < 0 retraces the path (docs/methods.md §D.1). Without them
     /// (version 1 files) ν < 0 runs the forward dynamics backward in time.
     pub fn reversible(&self) -> bool {
         self.rev.is_some()
@@ -290,7 +290,7 @@ impl Skill {
 
     /// Advances every part by `dt` (internal steps of at most `canonical().max_step`) at the speed
     /// ν (first-order hold over the step). With reversed DMPs: ν < 0 runs them, switching where the
-    /// sign of ν changes (equations.md §D.1).
+    /// sign of ν changes (docs/methods.md §D.1).
     pub fn step(&mut self, dt: f64, speed: Speed) {
         if self.rev.is_none() {
             self.with_systems(|canon, systems| canon.step(dt, speed, systems));

@@ -136,7 +136,7 @@ fn a_gpr_skill_converges_to_its_goal_after_the_demonstration() {
 }
 
 // ------------------------------------------------------------------------------------------------
-// Reverse execution (equations.md §D.1)
+// Reverse execution (docs/methods.md §D.1)
 
 /// The running outputs: p, v, q, ω, K.
 #[derive(Clone, Copy, Debug)]

@@ -1,4 +1,4 @@
-//! Discrete DMP (equations.md §A, §D.1 where ν enters).
+//! Discrete DMP (docs/methods.md §A, §D.1 where ν enters).
 #![allow(clippy::needless_range_loop)] // index loops over dimensions read clearer in tests
 
 use super::{min_jerk, Rng};
@@ -36,11 +36,11 @@ fn rms(a: &[f64], b: &[f64]) -> f64 {
 #[test]
 fn converges_to_the_goal_from_any_start_without_overshoot() {
     // f = 0: critically damped (β_z = α_z/4), so from rest y approaches g monotonically (§A.6).
-    let mut rng = Rng(42);
+    let mut rng = Rng::new(42);
     for _ in 0..50 {
-        let start: Vec<f64> = (0..3).map(|_| 2.0 * rng.next()).collect();
-        let goal: Vec<f64> = (0..3).map(|_| 2.0 * rng.next()).collect();
-        let tau = 0.5 + rng.next().abs();
+        let start: Vec<f64> = (0..3).map(|_| 2.0 * rng.symmetric()).collect();
+        let goal: Vec<f64> = (0..3).map(|_| 2.0 * rng.symmetric()).collect();
+        let tau = 0.5 + rng.symmetric().abs();
         for scaling in [Scaling::Amplitude, Scaling::None] {
             let mut dmp = zero_dmp(start.clone(), goal.clone(), scaling, tau);
             let r = dmp.rollout(1e-3, 4.0 * tau);

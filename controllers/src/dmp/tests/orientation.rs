@@ -1,4 +1,4 @@
-//! Orientation DMPs (equations.md §C.1, §C.2 with the [correction], conventions, §D.1 where ν enters).
+//! Orientation DMPs (docs/methods.md §C.1, §C.2 with the [correction], conventions, §D.1 where ν enters).
 
 use super::{min_jerk, Rng};
 use crate::dmp::basis::{RbfBasis, RbfFit, RbfForcing};
@@ -67,7 +67,7 @@ fn zero(start: Quat, goal: Quat) -> (QuaternionDmp<RbfForcing>, RmDmp<RbfForcing
 }
 
 fn random_quat(rng: &mut Rng) -> Quat {
-    Quat::new(rng.next(), rng.next(), rng.next(), rng.next()).normalized()
+    Quat::new(rng.symmetric(), rng.symmetric(), rng.symmetric(), rng.symmetric()).normalized()
 }
 
 #[test]
@@ -115,7 +115,7 @@ fn unit_norm_over_long_rollouts_and_convergence_with_f_zero() {
         assert!(angle_between(r.q.last().unwrap(), &q[q.len() - 1]) < 1e-9);
     }
     // f = 0 from any start to any goal (up to ~180°): geodesic, monotone, no overshoot (§C.3).
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     for _ in 0..30 {
         let (s, g) = (random_quat(&mut rng), random_quat(&mut rng));
         let (mut a, mut b) = zero(s, g);

@@ -1,4 +1,4 @@
-//! Tests of the ProMP / symmetrisation / REPS library (equations.md §H; issue 7 item 2). Every
+//! Tests of the ProMP / symmetrisation / REPS library (docs/methods.md §H; issue 7 item 2). Every
 //! check compares against an independent reference: closed forms, finite differences, Monte Carlo.
 
 mod gaussian;

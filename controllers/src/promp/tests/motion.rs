@@ -1,4 +1,4 @@
-//! Basis derivatives and the symmetric motion (equations.md §H.1–H.2) against central finite
+//! Basis derivatives and the symmetric motion (docs/methods.md §H.1–H.2) against central finite
 //! differences of the positions they differentiate.
 
 use super::super::basis::Basis;

@@ -1,4 +1,4 @@
-//! Tests of the differential IK (equations.md §F.2) on the WAM and the LWR-4: limits, tracking,
+//! Tests of the differential IK (docs/methods.md §F.2) on the WAM and the LWR-4: limits, tracking,
 //! singular poses, a position-only task with posture, typed errors, agreement of the active-set
 //! solver with clarabel, and allocation counts. Deterministic seeds (`numerics::Rng`).
 
@@ -41,7 +41,7 @@ fn joints(rng: &mut Rng, arm: &Arm<7>, shrink: f64) -> [f64; 7] {
     })
 }
 
-/// Rotation vector (axis·angle) of `r`, by the atan2 form of equations.md's conventions (acos-based
+/// Rotation vector (axis·angle) of `r`, by the atan2 form of docs/methods.md's conventions (acos-based
 /// formulas lose every digit below ~1e-8 rad), shortest rotation (w ≥ 0).
 fn rotation_vector(r: &Matrix3<f64>) -> Vector3<f64> {
     let q = nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(*r));
