@@ -30,6 +30,7 @@ import pytest
 from skillfmu_validation import peg_in_hole as ph
 from skillfmu_validation import rig as rig_mod
 from skillfmu_validation.plant import badqacc
+from skillfmu_validation.trajectories import min_jerk
 
 STANDOFF = 0.020
 TAU_F = 0.010  # F/T report filter (equations.md §E.5)
@@ -233,7 +234,7 @@ def _run_insertion(scene, guard=False, T_move=1.5, T_hold=0.5):
     h = m.opt.timestep
     ts = np.arange(0.0, T_move + 1e-9, 0.005)
     u = ts / T_move
-    qs = ph.approach_path(scene, init, (10 * u**3 - 15 * u**4 + 6 * u**5) * (STANDOFF + scene.insertion_depth))
+    qs = ph.approach_path(scene, init, min_jerk(u).s * (STANDOFF + scene.insertion_depth))
     n = int(round((T_move + T_hold) / h))
     t = np.arange(n + 1) * h
     q_ref = np.column_stack([np.interp(np.minimum(t, T_move), ts, qs[:, j]) for j in range(7)])

@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from . import skills
+from .trajectories import min_jerk
 
 FS = 200.0  # Hz (MYO armband, seed 002 §5)
 T_NOMINAL = 4.0  # s
@@ -49,11 +50,6 @@ class PourDemo:
     emg: np.ndarray  # (n, 8)
     tilt: np.ndarray  # (n,) rad, the generating tilt angle θ
     axis: np.ndarray  # (3,) the tilt axis
-
-
-def min_jerk(u: np.ndarray) -> np.ndarray:
-    u = np.clip(u, 0.0, 1.0)
-    return u**3 * (10 - 15 * u + 6 * u**2)
 
 
 def qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -102,17 +98,17 @@ def generate(seed: int = SEED, n_demos: int = N_DEMOS) -> list[PourDemo]:
         p0 = np.array([0.40, -0.15, 0.20]) + rng.uniform(-0.01, 0.01, 3)
         p1 = np.array([0.55, 0.05, 0.32]) + rng.uniform(-0.01, 0.01, 3)
         lift = 0.08 + rng.uniform(-0.01, 0.01)
-        reach = min_jerk(s / 0.45)[:, None]
+        reach = min_jerk(s / 0.45).s[:, None]
         p = p0 + reach * (p1 - p0)
         p[:, 2] += lift * 4 * reach[:, 0] * (1 - reach[:, 0])  # an arc over the reach
-        p[:, 0] += 0.03 * min_jerk((s - 0.45) / 0.35)
+        p[:, 0] += 0.03 * min_jerk((s - 0.45) / 0.35).s
         th_max = np.radians(120.0 + rng.uniform(-6, 6))
         th_end = np.radians(45.0 + rng.uniform(-5, 5))
-        theta = th_max * min_jerk((s - 0.15) / 0.30) - (th_max - th_end) * min_jerk((s - 0.60) / 0.30)
+        theta = th_max * min_jerk((s - 0.15) / 0.30).s - (th_max - th_end) * min_jerk((s - 0.60) / 0.30).s
         phi = np.radians(rng.uniform(-3, 3))
         axis = np.array([np.cos(phi), np.sin(phi), 0.0])
         q = qmul(axis_angle_quat(axis, theta), np.broadcast_to(Q0, (n, 4)))
-        activation = min_jerk((s - 0.12) / 0.18) - min_jerk((s - 0.62) / 0.18)
+        activation = min_jerk((s - 0.12) / 0.18).s - min_jerk((s - 0.62) / 0.18).s
         amp = rng.uniform(0.8, 1.2)
         envelope = 0.01 + amp * gains[None, :] * activation[:, None]
         emg = envelope * rng.standard_normal((n, N_EMG)) * np.sqrt(np.pi / 2)

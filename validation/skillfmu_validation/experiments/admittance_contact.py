@@ -54,6 +54,7 @@ from .. import pouring_demos as pdm
 from .. import robot as robot_mod
 from ..fmu_io import OpenFmu, indexed
 from ..plant import badqacc
+from ..trajectories import min_jerk
 
 NAME = "admittance_contact"
 Q0 = np.array([0.2, 0.6, -0.1, 1.6, -0.3, 0.6, 0.2])
@@ -78,11 +79,6 @@ CROSS_TOL_M = 2e-3
 RETURN_TOL_M = 1e-3
 
 
-def min_jerk(s: np.ndarray) -> np.ndarray:
-    s = np.clip(s, 0.0, 1.0)
-    return s**3 * (10 - 15 * s + 6 * s**2)
-
-
 def push_profile(t: np.ndarray) -> np.ndarray:
     """w(t) in [0, 1]: raised-cosine ramps of RAMP_S at both ends of [PUSH_T0, PUSH_T0 + PUSH_LEN]."""
     t = np.asarray(t, float)
@@ -103,7 +99,7 @@ def flange_pose(m: mujoco.MjModel, q: np.ndarray):
 
 def demo(p0: np.ndarray, quat0: np.ndarray, dt: float = 0.01) -> tuple[np.ndarray, dict]:
     t = np.arange(int(round(DEMO_T / dt)) + 1) * dt
-    s = min_jerk(t / DEMO_T)
+    s = min_jerk(t / DEMO_T).s
     p = p0 + np.outer(s, [0.0, 0.0, LIFT_M])
     q = pdm.qmul(pdm.axis_angle_quat(np.array([0.0, 1.0, 0.0]), np.radians(TILT_DEG) * s), quat0)
     cols = {"x": p[:, 0], "y": p[:, 1], "z": p[:, 2], "qw": q[:, 0], "qx": q[:, 1], "qy": q[:, 2], "qz": q[:, 3]}

@@ -10,6 +10,7 @@ import numpy as np
 
 from ... import peg_in_hole as ph
 from ... import skills
+from ...trajectories import min_jerk
 
 NAME = "kinesthetic_refinement"
 STANDOFF = 0.100  # m, peg tip before the tube mouth at the start
@@ -49,14 +50,9 @@ SIGMA_BASIS = 30
 # ---------------------------------------------------------------- geometry of the nominal
 
 
-def min_jerk(u):
-    u = np.clip(u, 0.0, 1.0)
-    return 10 * u**3 - 15 * u**4 + 6 * u**5
-
-
 def tip_distance(t):
     """Nominal distance of the peg tip before the tube mouth (negative: inside), demo time t."""
-    return STANDOFF - (STANDOFF + DEPTH) * min_jerk(np.asarray(t, float) / T_DEMO)
+    return STANDOFF - (STANDOFF + DEPTH) * min_jerk(np.asarray(t, float) / T_DEMO).s
 
 
 def time_at_distance(dist: float) -> float:

@@ -19,6 +19,7 @@ from ... import peg_in_hole as ph
 from ... import rig as rig_mod
 from ...fmu_io import OpenFmu, indexed
 from ...plant import badqacc
+from ...trajectories import min_jerk
 
 NAME = "peg_in_hole_assembly"
 STANDOFF = 0.020  # m, peg tip before the tube mouth at the start
@@ -49,12 +50,6 @@ SWITCH_QDD_MAX = (
 REANCHOR_QDD_MAX = 10.0  # rad/s2, asserted bound with ramp + re-anchoring (measured 1.3 fixed / 1.3 adapted, 1 mm)
 REANCHOR_STEP_FACTOR = 20.0  # asserted: step's filtered max |qdd| / re-anchored one > this (measured 87-89)
 PROFILE_BASIS = 30
-
-
-def min_jerk(s):
-    """s(u), s'(u), s''(u) of 10u^3 - 15u^4 + 6u^5 (u clipped to [0, 1])."""
-    u = np.clip(s, 0.0, 1.0)
-    return (10 * u**3 - 15 * u**4 + 6 * u**5, 30 * u**2 - 60 * u**3 + 30 * u**4, 60 * u - 180 * u**2 + 120 * u**3)
 
 
 def phase(t):
@@ -148,8 +143,6 @@ class Nominal:
         a_r = -np.array([0, 0, self.d_rel * sdd / T_INS**2])
         u = (t - self.plan.t_low0) / T_LOW
         s, sd, sdd = min_jerk(u)
-        if u <= 0 or u >= 1:
-            sd = sdd = 0.0
         p_a = self.p_a0 - np.array([0, 0, self.d_abs * s])
         v_a = -np.array([0, 0, self.d_abs * sd / T_LOW])
         a_a = -np.array([0, 0, self.d_abs * sdd / T_LOW**2])
