@@ -27,6 +27,7 @@ import time
 import mujoco
 import numpy as np
 import pytest
+from skillfmu_validation import geometry as geo
 from skillfmu_validation import peg_in_hole as ph
 from skillfmu_validation import rig as rig_mod
 from skillfmu_validation.plant import badqacc
@@ -151,7 +152,7 @@ def test_ik_residuals_limits_and_coordinates(scene, init, rig):
     (p1, q1), (p2, q2) = init.poses
     assert p1[0] > 0.3 and p2[0] > 0.3  # in front of the torso
     # Coaxial facing flanges: z1 = -z2 along the world y axis, p2 - p1 on that axis.
-    z1, z2 = ph.quat_to_mat(q1)[:, 2], ph.quat_to_mat(q2)[:, 2]
+    z1, z2 = geo.quat_to_mat(q1)[:, 2], geo.quat_to_mat(q2)[:, 2]
     np.testing.assert_allclose(z1, -z2, atol=1e-9)
     np.testing.assert_allclose(np.cross(p2 - p1, z1), 0, atol=1e-9)
     span = scene.peg_length + STANDOFF + scene.tube_length
@@ -170,15 +171,15 @@ def test_absolute_relative_matches_equations_e1():
         q1, q2 = (x / np.linalg.norm(x) for x in rng.normal(size=(2, 4)))
         c = ph.absolute_relative(p1, q1, p2, q2)
         # q_a rotated by the other half of q_r lands on q2 (modulo sign).
-        half = ph.quat_exp(0.5 * ph.quat_log(c["q_r"]))
-        q2b = ph.quat_mul(c["q_a"], half)
+        half = geo.quat_exp(0.5 * geo.quat_log(c["q_r"]))
+        q2b = geo.quat_mul(c["q_a"], half)
         assert min(np.abs(q2b - q2).max(), np.abs(q2b + q2).max()) < 1e-12
-        R_a = ph.quat_to_mat(c["q_a"])
+        R_a = geo.quat_to_mat(c["q_a"])
         np.testing.assert_allclose(c["p_a"] - 0.5 * R_a @ c["p_r"], p1, atol=1e-12)
         np.testing.assert_allclose(c["p_a"] + 0.5 * R_a @ c["p_r"], p2, atol=1e-12)
     R1 = np.column_stack([[0, 0, 1], [-1, 0, 0], [0, -1, 0]])
     R2 = np.column_stack([[0, 0, 1], [1, 0, 0], [0, 1, 0]])
-    qr = ph.absolute_relative(np.zeros(3), ph.mat_to_quat(R1), np.zeros(3), ph.mat_to_quat(R2))["q_r"]
+    qr = ph.absolute_relative(np.zeros(3), geo.mat_to_quat(R1), np.zeros(3), geo.mat_to_quat(R2))["q_r"]
     assert abs(qr[0]) < 1e-12  # theta = pi
 
 

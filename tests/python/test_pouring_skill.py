@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from skillfmu_validation import geometry as geo
 from skillfmu_validation import pouring_demos as pd
 from skillfmu_validation.experiments import pouring_skill as exp
 
@@ -42,7 +43,7 @@ def test_demonstrations_are_as_specified():
         assert d.emg.shape[1] == 8
         assert np.allclose(np.linalg.norm(d.q, axis=1), 1, atol=1e-14)
         # the generating tilt is the rotation from the start (no sign or axis mix-up in the generator)
-        assert np.allclose(np.linalg.norm(pd.rotvec_between(d.q, d.q[0]), axis=1), d.tilt, atol=1e-9)
+        assert np.allclose(np.linalg.norm(geo.rotvec_between(d.q, d.q[0]), axis=1), d.tilt, atol=1e-9)
         k = pd.stiffness_g(d.emg)
         assert np.all(k.min(axis=0) >= pd.K_MIN - 1e-9) and np.all(k.max(axis=0) <= pd.K_MAX + 1e-9)
     assert pd.generate()[0].emg[5, 3] == ds[0].emg[5, 3]  # fixed seed

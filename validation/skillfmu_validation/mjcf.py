@@ -23,24 +23,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import geometry as geo
 from .dh import rot_x, rpy_matrix
 from .robot import Robot
 
 
 def _f(x) -> str:
     return " ".join(repr(float(v)) for v in np.atleast_1d(x))
-
-
-def _quat_x(alpha: float) -> np.ndarray:
-    return np.array([np.cos(alpha / 2), np.sin(alpha / 2), 0.0, 0.0])
-
-
-def _quat_from_matrix(R: np.ndarray) -> np.ndarray:
-    import mujoco
-
-    q = np.zeros(4)
-    mujoco.mju_mat2Quat(q, R.flatten())
-    return q
 
 
 def body_inertial(j) -> tuple[np.ndarray, np.ndarray]:
@@ -63,7 +52,7 @@ def arm_lines(robot: Robot, prefix: str = "", frictionloss=None, indent: str = "
     base = robot.raw["base"]
     lines = []
     # Body 1 sits at frame 0 (the base pose); body i+1 at Tz(d_i)Tx(a_i)Rx(alpha_i) inside body i.
-    pos, quat = np.array(base["xyz"], float), _quat_from_matrix(rpy_matrix(base["rpy"]))
+    pos, quat = np.array(base["xyz"], float), geo.mat_to_quat(rpy_matrix(base["rpy"]))
     for i, j in enumerate(robot.joints):
         lines.append(f'{indent}<body name="{prefix}link{i + 1}" pos="{_f(pos)}" quat="{_f(quat)}">')
         ipos, I = body_inertial(j)
@@ -79,12 +68,12 @@ def arm_lines(robot: Robot, prefix: str = "", frictionloss=None, indent: str = "
             lines.append(f'{indent}  <geom type="capsule" fromto="0 0 0 {_f(end)}" size="0.03"/>')
         else:
             lines.append(f'{indent}  <geom type="sphere" size="0.04"/>')
-        pos, quat = end, _quat_x(j.alpha)
+        pos, quat = end, geo.axis_angle_quat([1.0, 0.0, 0.0], j.alpha)
         indent += "  "
     R_fl = rot_x(robot.joints[-1].alpha) @ rpy_matrix(robot.flange_rpy)
     p_fl = pos + rot_x(robot.joints[-1].alpha) @ robot.flange_xyz
     lines.append(
-        f'{indent}<site name="{prefix}flange" pos="{_f(p_fl)}" quat="{_f(_quat_from_matrix(R_fl))}" size="0.01"/>'
+        f'{indent}<site name="{prefix}flange" pos="{_f(p_fl)}" quat="{_f(geo.mat_to_quat(R_fl))}" size="0.01"/>'
     )
     for _ in range(n):
         indent = indent[:-2]

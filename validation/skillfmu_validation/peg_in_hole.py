@@ -45,6 +45,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from . import geometry as geo
 from . import rig as rig_mod
 
 RIG = "rig_lwr2"
@@ -198,79 +199,22 @@ class Scene:
         return self.misalignment * np.array([math.cos(self.misalignment_dir), math.sin(self.misalignment_dir), 0.0])
 
 
-# ---------------------------------------------------------------- quaternions (w, x, y, z), numpy
-
-
-def quat_mul(a, b) -> np.ndarray:
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return np.array(
-        [
-            aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-        ]
-    )
-
-
-def quat_conj(q) -> np.ndarray:
-    return np.array([q[0], -q[1], -q[2], -q[3]])
-
-
-def quat_log(q) -> np.ndarray:
-    """log of a unit quaternion as its vector part (theta/2) n, theta in [0, pi] (q canonicalised to w >= 0:
-    q and -q are one rotation; without this the half rotation of §E.1 could take the long way)."""
-    q = np.asarray(q, float)
-    if q[0] < 0:
-        q = -q
-    s = np.linalg.norm(q[1:])
-    if s < 1e-15:
-        return np.zeros(3)
-    return math.atan2(s, q[0]) * q[1:] / s
-
-
-def quat_exp(v) -> np.ndarray:
-    """Inverse of quat_log: pure quaternion (0, v) -> (cos|v|, sin|v| v/|v|)."""
-    a = np.linalg.norm(v)
-    if a < 1e-15:
-        return np.array([1.0, *v])  # first order, exact to O(a^2)
-    return np.concatenate([[math.cos(a)], math.sin(a) * np.asarray(v) / a])
-
-
-def quat_to_mat(q) -> np.ndarray:
-    R = np.zeros(9)
-    mujoco.mju_quat2Mat(R, np.asarray(q, float))
-    return R.reshape(3, 3)
-
-
-def mat_to_quat(R) -> np.ndarray:
-    q = np.zeros(4)
-    mujoco.mju_mat2Quat(q, np.asarray(R, float).flatten())
-    return q
-
-
-def rot_error(R_target, R) -> np.ndarray:
-    """Rotation vector of R_target R^T (world axes): the angular step that turns R into R_target."""
-    return 2.0 * quat_log(mat_to_quat(R_target @ R.T))
-
-
 def absolute_relative(p1, q1, p2, q2) -> dict:
     """equations.md §E.1: p_a = (p1+p2)/2, q_r = conj(q1) q2, q_a = q1 exp(log(q_r)/2), p_r = R(q_a)^T (p2-p1).
     Use the scene's tool frames (arm 2's hole frame, `scene_absolute_relative`) so that the relative angle
     stays near 0 and not at pi, where q_a is discontinuous."""
     p1, p2 = np.asarray(p1, float), np.asarray(p2, float)
-    q_r = quat_mul(quat_conj(q1), q2)
+    q_r = geo.quat_mul(geo.quat_conj(q1), q2)
     if q_r[0] < 0:
         q_r = -q_r
-    q_a = quat_mul(q1, quat_exp(0.5 * quat_log(q_r)))
-    p_r = quat_to_mat(q_a).T @ (p2 - p1)
+    q_a = geo.quat_mul(q1, geo.quat_exp(0.5 * geo.quat_log(q_r)))
+    p_r = geo.quat_to_mat(q_a).T @ (p2 - p1)
     return {"p_a": 0.5 * (p1 + p2), "q_a": q_a, "p_r": p_r, "q_r": q_r}
 
 
 def hole_frame(q_flange2) -> np.ndarray:
     """Arm 2's hole frame orientation (flange quaternion times HOLE_OFFSET)."""
-    return quat_mul(q_flange2, HOLE_OFFSET)
+    return geo.quat_mul(q_flange2, HOLE_OFFSET)
 
 
 def scene_absolute_relative(poses) -> dict:
@@ -386,7 +330,7 @@ def _add_tube(body: ET.Element, s: Scene):
                 "box",
                 [half_side, slant / 2, tau / 2],
                 face_mid + tau / 2 * out,
-                mat_to_quat(np.column_stack([tang, up, out])),
+                geo.mat_to_quat(np.column_stack([tang, up, out])),
             )
     ET.SubElement(body, "site", {"name": "arm2.tube_mouth", "pos": _f(o + [0, 0, zm]), "size": "0.003"})
 
@@ -441,7 +385,7 @@ def _add_fixture(world: ET.Element, s: Scene):
                 "box",
                 [hl, ch * math.sqrt(0.5), tau / 2],
                 mid + tau / 2 * out,
-                mat_to_quat(np.column_stack([ax, up, out])),
+                geo.mat_to_quat(np.column_stack([ax, up, out])),
                 cls="fixture",
             )
     base_bottom = c[2] + z0 - s.fixture_base
@@ -548,7 +492,7 @@ def tool_poses(m, d) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, n
     out = []
     for prefix in ("arm1.", "arm2."):
         s = _id(m, mujoco.mjtObj.mjOBJ_SITE, prefix + "flange")
-        out.append((d.site_xpos[s].copy(), mat_to_quat(d.site_xmat[s].reshape(3, 3))))
+        out.append((d.site_xpos[s].copy(), geo.mat_to_quat(d.site_xmat[s].reshape(3, 3))))
     return tuple(out)
 
 
@@ -682,7 +626,7 @@ def solve_ik(
         d.qpos[qadr] = q
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
-        e = np.concatenate([p_t - d.site_xpos[site], rot_error(R_t, d.site_xmat[site].reshape(3, 3))])
+        e = np.concatenate([p_t - d.site_xpos[site], geo.rot_error(R_t, d.site_xmat[site].reshape(3, 3))])
         err = np.linalg.norm(e)
         if np.linalg.norm(e[:3]) < 1e-12 and np.linalg.norm(e[3:]) < 1e-12:
             break
@@ -700,7 +644,7 @@ def solve_ik(
     d.qpos[qadr] = q
     mujoco.mj_kinematics(m, d)
     ep = np.linalg.norm(p_t - d.site_xpos[site])
-    er = np.linalg.norm(rot_error(R_t, d.site_xmat[site].reshape(3, 3)))
+    er = np.linalg.norm(geo.rot_error(R_t, d.site_xmat[site].reshape(3, 3)))
     lo0, hi0 = lo - limit_margin, hi + limit_margin
     return IkResult(q, float(ep), float(er), it + 1, float(min((q - lo0).min(), (hi0 - q).min())))
 

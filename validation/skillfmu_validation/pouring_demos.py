@@ -52,6 +52,8 @@ class PourDemo:
     axis: np.ndarray  # (3,) the tilt axis
 
 
+# The demonstrations keep their own quaternion arithmetic (not geometry's scipy one): the pouring study's
+# headline numbers move by up to 70 % (orientation error at tau) under last-ulp changes of its demos.
 def qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     aw, ax, ay, az = np.moveaxis(a, -1, 0)
     bw, bx, by, bz = np.moveaxis(b, -1, 0)
@@ -64,19 +66,6 @@ def qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
         ],
         axis=-1,
     )
-
-
-def qconj(q: np.ndarray) -> np.ndarray:
-    return q * np.array([1.0, -1.0, -1.0, -1.0])
-
-
-def rotvec_between(q: np.ndarray, q_ref: np.ndarray) -> np.ndarray:
-    """2 log(q * q̄_ref) (base frame, shortest rotation; equations.md conventions)."""
-    d = qmul(q, qconj(np.broadcast_to(q_ref, q.shape)))
-    d = np.where(d[..., :1] < 0, -d, d)
-    u = np.linalg.norm(d[..., 1:], axis=-1, keepdims=True)
-    ang = 2.0 * np.arctan2(u, d[..., :1])
-    return np.where(u > 0, ang * d[..., 1:] / np.where(u > 0, u, 1.0), 0.0)
 
 
 def axis_angle_quat(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:

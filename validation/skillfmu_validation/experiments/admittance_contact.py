@@ -50,7 +50,7 @@ import numpy as np
 from fmpy.fmi2 import fmi2True
 
 from .. import experiment, figures, paths, perturbed_plant, skills
-from .. import pouring_demos as pdm
+from .. import geometry as geo
 from .. import robot as robot_mod
 from ..fmu_io import OpenFmu, indexed
 from ..plant import badqacc
@@ -92,16 +92,14 @@ def flange_pose(m: mujoco.MjModel, q: np.ndarray):
     d.qpos[:] = q
     mujoco.mj_kinematics(m, d)
     sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "flange")
-    quat = np.zeros(4)
-    mujoco.mju_mat2Quat(quat, d.site_xmat[sid])
-    return d.site_xpos[sid].copy(), quat
+    return d.site_xpos[sid].copy(), geo.mat_to_quat(d.site_xmat[sid].reshape(3, 3))
 
 
 def demo(p0: np.ndarray, quat0: np.ndarray, dt: float = 0.01) -> tuple[np.ndarray, dict]:
     t = np.arange(int(round(DEMO_T / dt)) + 1) * dt
     s = min_jerk(t / DEMO_T).s
     p = p0 + np.outer(s, [0.0, 0.0, LIFT_M])
-    q = pdm.qmul(pdm.axis_angle_quat(np.array([0.0, 1.0, 0.0]), np.radians(TILT_DEG) * s), quat0)
+    q = geo.quat_mul(geo.axis_angle_quat(np.array([0.0, 1.0, 0.0]), np.radians(TILT_DEG) * s), quat0)
     cols = {"x": p[:, 0], "y": p[:, 1], "z": p[:, 2], "qw": q[:, 0], "qx": q[:, 1], "qy": q[:, 2], "qz": q[:, 3]}
     for a in ("x", "y", "z"):
         cols[f"k_{a}"] = np.full_like(t, K_TRANS)

@@ -38,6 +38,7 @@ import numpy as np
 from fmpy.fmi2 import fmi2True
 
 from .. import cosim, experiment, figures, paths, perturbed_plant
+from .. import geometry as geo
 from .. import robot as robot_mod
 from ..fmu_io import OpenFmu, indexed
 from ..plant import badqacc
@@ -64,9 +65,7 @@ def flange_pose(m: mujoco.MjModel, q: np.ndarray):
     d.qpos[:] = q
     mujoco.mj_kinematics(m, d)
     sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "flange")
-    quat = np.zeros(4)
-    mujoco.mju_mat2Quat(quat, d.site_xmat[sid])
-    return d.site_xpos[sid].copy(), quat
+    return d.site_xpos[sid].copy(), geo.mat_to_quat(d.site_xmat[sid].reshape(3, 3))
 
 
 def flange_path(m: mujoco.MjModel, q: np.ndarray) -> np.ndarray:

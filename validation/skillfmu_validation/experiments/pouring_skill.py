@@ -31,6 +31,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .. import experiment, skills  # noqa: E402
+from .. import geometry as geo
 from .. import pouring_demos as pd  # noqa: E402
 
 NAME = "pouring_skill"
@@ -61,8 +62,8 @@ def rollouts(work: Path, demos=None) -> dict:
     g = model["orientation"]["spec"]["goal"]
     goal_q = np.array([g["w"], g["x"], g["y"], g["z"]])
     new_p = goal_p + GOAL_SHIFT
-    yaw = pd.axis_angle_quat(np.array([0.0, 0.0, 1.0]), np.radians(GOAL_YAW_DEG))
-    new_q = pd.qmul(yaw, goal_q)
+    yaw = geo.axis_angle_quat(np.array([0.0, 0.0, 1.0]), np.radians(GOAL_YAW_DEG))
+    new_q = geo.quat_mul(yaw, goal_q)
     rep = skills.rollout(model_path, work / "reproduction.csv", duration=SETTLE * tau)
     gen = skills.rollout(model_path, work / "generalisation.csv", duration=SETTLE * tau, goal=[*new_p, *new_q])
     return {
@@ -89,7 +90,7 @@ def goal_metrics(r, tau: float, goal_p: np.ndarray, goal_q: np.ndarray, approach
     p, q, k = _pq(r)
     i_tau = int(np.argmin(np.abs(t - tau)))
     after = t >= t[i_tau]
-    ang = np.linalg.norm(pd.rotvec_between(q, goal_q), axis=1)
+    ang = np.linalg.norm(geo.rotvec_between(q, goal_q), axis=1)
     dist = np.linalg.norm(p - goal_p, axis=1)
     v = np.column_stack([r["vx"], r["vy"], r["vz"]])
     w = np.column_stack([r["wx"], r["wy"], r["wz"]])
@@ -110,7 +111,7 @@ def goal_metrics(r, tau: float, goal_p: np.ndarray, goal_q: np.ndarray, approach
         "stiffness_min": k.min(axis=0).tolist(),
         "stiffness_max": k.max(axis=0).tolist(),
         "max_tilt_from_start_deg": float(
-            np.degrees(np.linalg.norm(pd.rotvec_between(q, q[0]), axis=1)[: i_tau + 1].max())
+            np.degrees(np.linalg.norm(geo.rotvec_between(q, q[0]), axis=1)[: i_tau + 1].max())
         ),
     }
 
@@ -121,7 +122,7 @@ def shape_metrics(res: dict) -> dict:
     s = np.linspace(0, 1, N_NORM)
     demos, tau, r = res.get("reference") or res["demos"], res["tau"], res["reproduction"]
     p, q, k = _pq(r)
-    rvec = lambda qq: pd.rotvec_between(qq, pd.Q0)  # noqa: E731  (every demonstration starts at Q0)
+    rvec = lambda qq: geo.rotvec_between(qq, pd.Q0)  # noqa: E731  (every demonstration starts at Q0)
 
     def norm_demo(d):
         ts = s * d.t[-1]
@@ -232,13 +233,13 @@ def plot(res: dict, out: Path) -> list[str]:
     # orientation: rotation angle from the start, and quaternion components
     fig, axes = plt.subplots(5, 1, figsize=(9, 10), sharex=True)
     for i, d in enumerate(demos):
-        ang = np.degrees(np.linalg.norm(pd.rotvec_between(d.q, d.q[0]), axis=1))
+        ang = np.degrees(np.linalg.norm(geo.rotvec_between(d.q, d.q[0]), axis=1))
         axes[0].plot(d.t, ang, color="0.6", lw=1, label="demonstrations" if i == 0 else None)
         for c in range(4):
             axes[c + 1].plot(d.t, d.q[:, c], color="0.6", lw=1)
     for r, col, label in ((rep, "C0", "reproduction"), (gen, "C3", "generalisation (new goal)")):
         q = np.column_stack([r["qw"], r["qx"], r["qy"], r["qz"]])
-        axes[0].plot(r["t"], np.degrees(np.linalg.norm(pd.rotvec_between(q, q[0]), axis=1)), col, lw=1.5, label=label)
+        axes[0].plot(r["t"], np.degrees(np.linalg.norm(geo.rotvec_between(q, q[0]), axis=1)), col, lw=1.5, label=label)
         for c in range(4):
             axes[c + 1].plot(r["t"], q[:, c], col, lw=1.5)
     for gq, col in ((res["goal"][1], "C0"), (res["new_goal"][1], "C3")):

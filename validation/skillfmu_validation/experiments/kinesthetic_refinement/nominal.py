@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ... import geometry as geo
 from ... import peg_in_hole as ph
 from ... import skills
 from ...trajectories import min_jerk
@@ -115,11 +116,11 @@ def nominal_table(init: ph.InitialConfiguration) -> Table:
     dist = tip_distance(t)
     pr[:, 2] = c["p_r"][2] - (STANDOFF - dist)
     pr[:, 1] += bump(dist)
-    Ra = ph.quat_to_mat(c["q_a"])
+    Ra = geo.quat_to_mat(c["q_a"])
     p1 = c["p_a"] - 0.5 * pr @ Ra.T
     p2 = c["p_a"] + 0.5 * pr @ Ra.T
     q1 = np.tile(c["q_a"], (len(t), 1))  # q_r = 1: q1 = q_a, hole frame = q_a
-    q2 = np.tile(ph.quat_mul(c["q_a"], ph.quat_conj(ph.HOLE_OFFSET)), (len(t), 1))
+    q2 = np.tile(geo.quat_mul(c["q_a"], geo.quat_conj(ph.HOLE_OFFSET)), (len(t), 1))
     return Table(t, p1, q1, p2, q2)
 
 

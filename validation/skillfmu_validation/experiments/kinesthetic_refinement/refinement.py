@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ... import peg_in_hole as ph
+from ... import geometry as geo
 from .nominal import NU_UPDATE_MIN, ZETA, Table, _sign_continuous
 
 
@@ -71,10 +71,10 @@ def d3_update(
             dpos -= np.einsum("ij,ij->i", dpos, uw)[:, None] * uw
         # rotation deviation as the half-angle log of q * conj(q_dmp), compared modulo sign (quat_log
         # canonicalises w >= 0), interpolated as a vector (small angles)
-        dlog = interp(np.array([ph.quat_log(ph.quat_mul(a, ph.quat_conj(b))) for a, b in zip(eq, dq)]))
+        dlog = interp(np.array([geo.quat_log(geo.quat_mul(a, geo.quat_conj(b))) for a, b in zip(eq, dq)]))
         P = new.p1 if arm == 0 else new.p2
         Q = new.q1 if arm == 0 else new.q2
         P[mask] += zeta * dpos
-        Q[mask] = np.array([ph.quat_mul(ph.quat_exp(zeta * v), q) for v, q in zip(dlog, Q[mask])])
+        Q[mask] = np.array([geo.quat_mul(geo.quat_exp(zeta * v), q) for v, q in zip(dlog, Q[mask])])
         Q[:] = _sign_continuous(Q / np.linalg.norm(Q, axis=1, keepdims=True))
     return new, mask

@@ -15,6 +15,7 @@ import numpy as np
 from fmpy import read_model_description
 from fmpy.fmi2 import fmi2True
 
+from ... import geometry as geo
 from ... import paths
 from ... import peg_in_hole as ph
 from ... import rig as rig_mod
@@ -346,7 +347,7 @@ def simulate(
             tr /= np.linalg.norm(tr)
             poses = ph.tool_poses(m, d)
             co = ph.scene_absolute_relative(poses)
-            Ra = ph.quat_to_mat(co["q_a"])
+            Ra = geo.quat_to_mat(co["q_a"])
             u_w = -Ra @ tr
             # ---- operator
             d.xfrc_applied[:] = 0.0
@@ -455,7 +456,7 @@ def simulate(
             (L["p1"][k], L["q1"][k]), (L["p2"][k], L["q2"][k]) = poses
             L["dp1"][k], L["dq1"][k], L["dp2"][k], L["dq2"][k] = dp[0:3], dp[3:7], dp[7:10], dp[10:14]
             L["rel"][k], L["reld"][k] = co["p_r"], dp[14:17]
-            L["tw"][k] = ph.quat_to_mat(dp[20:24]) @ dp[17:20] + 1e-12 * u_w  # nominal rel velocity, world
+            L["tw"][k] = geo.quat_to_mat(dp[20:24]) @ dp[17:20] + 1e-12 * u_w  # nominal rel velocity, world
             L["fop"][k, :3], L["fop"][k, 3:] = f_peg, fw
             L["sigma"][k], L["K"][k], L["tau"][k] = y[26:38], y[14:26], y[:14]
             L["qd"][k] = d.qvel[dof]

@@ -14,6 +14,7 @@ import mujoco
 import numpy as np
 from fmpy.fmi2 import fmi2True
 
+from ... import geometry as geo
 from ... import paths, skills
 from ... import peg_in_hole as ph
 from ... import rig as rig_mod
@@ -107,7 +108,7 @@ class Reanchor:
         q_act = np.asarray(q_act, float)
         if np.dot(q_act, q_n) < 0:
             q_act = -q_act
-        self.phi = 2.0 * ph.quat_log(ph.quat_mul(q_act, ph.quat_conj(q_n)))
+        self.phi = 2.0 * geo.quat_log(geo.quat_mul(q_act, geo.quat_conj(q_n)))
 
     def apply(self, t, p, v, a, q, w, al):
         u = (t - self.t0) / self.T
@@ -119,7 +120,7 @@ class Reanchor:
             p + c * self.dp,
             v + cd * self.dp,
             a + cdd * self.dp,
-            ph.quat_mul(ph.quat_exp(0.5 * c * self.phi), q),
+            geo.quat_mul(geo.quat_exp(0.5 * c * self.phi), q),
             w + cd * self.phi,
             al + cdd * self.phi,
         )
