@@ -60,6 +60,29 @@ class ArmsResult:
 CosimResult = ArmsResult
 
 
+def lockstep(
+    m: mujoco.MjModel,
+    d: mujoco.MjData,
+    steps: int,
+    control: Callable[[int], None],
+    after: Callable[[int], None] | None = None,
+    substeps: int = 1,
+) -> None:
+    """The master loop every experiment steps its plant with. Per communication step k:
+    mj_step1 (positions/velocities at t_k, site poses); control(k): the experiment's hook that reads the
+    measurements, applies pushes/probes, steps its FMUs, sets d.ctrl and logs step k; mj_step2 and
+    substeps - 1 further mj_step with the torque held (zero-order hold to t_{k+1}); after(k): a hook
+    that sees the state at t_{k+1} (progress reports)."""
+    for k in range(steps):
+        mujoco.mj_step1(m, d)
+        control(k)
+        mujoco.mj_step2(m, d)
+        for _ in range(substeps - 1):
+            mujoco.mj_step(m, d)
+        if after is not None:
+            after(k)
+
+
 def run_arms(
     m: mujoco.MjModel,
     arms: list[ArmIo],
@@ -92,8 +115,8 @@ def run_arms(
     fl_log = np.empty((steps + 1, len(arms), 3))
     wall0 = time.perf_counter()
     next_report = progress_every
-    for k in range(steps):
-        mujoco.mj_step1(m, d)
+
+    def control(k: int) -> None:
         t = t_log[k]
         for a, n, inp, out in io:
             u = inp.values
@@ -107,15 +130,18 @@ def run_arms(
             d.ctrl[a.actuators] = out.get(a.fmu.fmu)
         q_log[k], qd_log[k], tau_log[k] = d.qpos, d.qvel, d.ctrl
         fl_log[k] = [d.site_xpos[a.site] for a in arms]
-        mujoco.mj_step2(m, d)
-        for _ in range(substeps - 1):
-            mujoco.mj_step(m, d)
+
+    def report(k: int) -> None:
+        nonlocal next_report
+        t = t_log[k]
         if next_report is not None and t + h >= next_report - 1e-12:
             print(
                 f"  {label}t = {t + h:5.2f} s   max|q_ref - q| = {np.abs(q_ref[k + 1] - d.qpos).max():.3e} rad",
                 flush=True,
             )
             next_report += progress_every
+
+    lockstep(m, d, steps, control, report, substeps)
     wall = time.perf_counter() - wall0
     q_log[steps], qd_log[steps], tau_log[steps], ff_log[steps] = d.qpos, d.qvel, tau_log[steps - 1], ff_log[steps - 1]
     mujoco.mj_kinematics(m, d)

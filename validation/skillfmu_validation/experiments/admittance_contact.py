@@ -49,7 +49,7 @@ import mujoco
 import numpy as np
 from fmpy.fmi2 import fmi2True
 
-from .. import experiment, figures, paths, perturbed_plant, skills
+from .. import cosim, experiment, figures, paths, perturbed_plant, skills
 from .. import geometry as geo
 from .. import robot as robot_mod
 from ..fmu_io import OpenFmu, indexed
@@ -183,9 +183,9 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
         e1_rho = np.empty((steps + 1, n))
         i_p = [a for a, _ in pairs].index("p[1]")
         warnings = 0
-        wall0 = time.perf_counter()
-        for k in range(steps):
-            mujoco.mj_step1(m, d)  # positions/velocities at t_k, site poses updated
+
+        def control(k: int) -> None:
+            nonlocal warnings
             flange[k] = d.site_xpos[sid]
             # external push at the flange origin: force F, moment (p_flange - p_com) x F about the COM
             d.xfrc_applied[bid, :3] = force[k]
@@ -212,7 +212,9 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
             tau[k], p_cmd[k] = y[:n], y[n : n + 3]
             e1_rho[k] = np.abs(y[n + 3 : 2 * n + 3]) / y[2 * n + 3 : 3 * n + 3]
             dmp.fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
-            mujoco.mj_step2(m, d)
+
+        wall0 = time.perf_counter()
+        cosim.lockstep(m, d, steps, control)
         wall = time.perf_counter() - wall0
         mujoco.mj_kinematics(m, d)
         flange[steps] = d.site_xpos[sid]
