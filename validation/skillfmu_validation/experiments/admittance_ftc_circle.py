@@ -173,9 +173,9 @@ def run_ftc(
         raw, comp = f.fmi2DoStep, f.component
         p0, v0 = 2 * n, 2 * n + 3
         warnings = 0
-        wall0 = time.perf_counter()
-        for k in range(steps):
-            mujoco.mj_step1(m, d)
+
+        def control(k: int) -> None:
+            nonlocal warnings
             u[:n], u[n : 2 * n] = d.qpos, d.qvel
             u[p0 : p0 + 3], u[v0 : v0 + 3] = p_ref[k], v_ref[k]
             if noise is not None:
@@ -193,7 +193,9 @@ def run_ftc(
             if log_warnings:
                 sat_log[k] = f.getBoolean(sat_vr)
             q_log[k], qd_log[k] = d.qpos, d.qvel
-            mujoco.mj_step2(m, d)
+
+        wall0 = time.perf_counter()
+        cosim.lockstep(m, d, steps, control)
         wall = time.perf_counter() - wall0
         q_log[steps], qd_log[steps] = d.qpos, d.qvel
         # The state at t_N: one more input/output exchange without a step (outputs of doStep(t_{N-1})
