@@ -14,8 +14,8 @@ import mujoco
 import numpy as np
 from fmpy.fmi2 import fmi2True
 
+from ... import cosim, paths, skills
 from ... import geometry as geo
-from ... import paths, skills
 from ... import peg_in_hole as ph
 from ... import rig as rig_mod
 from ...fmu_io import OpenFmu, indexed
@@ -383,10 +383,10 @@ def simulate(
         p2_port = fmu.port(list(params_phase2)) if params_phase2 else None
         op_on = None
         dostep_warn = 0
-        wall0 = time.perf_counter()
-        for k in range(steps):
+
+        def control(k: int) -> None:
+            nonlocal op_on, anchor, w1_in, w2_in, dostep_warn
             t = t_log[k]
-            mujoco.mj_step1(m, d)
             if p2_port is not None and abs(t - plan.t_low0) < 0.5 * h:
                 p2_port.values[:] = list(params_phase2.values())
                 p2_port.set(f)
@@ -456,12 +456,20 @@ def simulate(
             depth[k], lat[k] = ph.insertion_depth(m, d), ph.lateral_offset(m, d)
             logs["op"][k] = fop
             w_a_log[k] = wa
-            mujoco.mj_step2(m, d)
+
+        def after(k: int) -> None:  # state at t_{k+1}
+            nonlocal w1, w2
+            t = t_log[k]
             w1, w2 = ph.ft_wrenches(m, d)  # fed at the next step (one-sample sensor delay)
             logs["w1"][k], logs["w2"][k] = w1, w2
             logs["ffix"][k] = _fixture_force(m, d, tube_b, fix_b)
             if progress and (k + 1) % 1000 == 0:
-                print(f"    {label}: t = {t + h:4.1f} s  depth {depth[k] * 1e3:6.2f} mm  W_a {wa:.2f}", flush=True)
+                print(
+                    f"    {label}: t = {t + h:4.1f} s  depth {depth[k] * 1e3:6.2f} mm  W_a {w_a_log[k]:.2f}", flush=True
+                )
+
+        wall0 = time.perf_counter()
+        cosim.lockstep(m, d, steps, control, after)
         wall = time.perf_counter() - wall0
         sat = f.getInteger([by_name["saturation_episodes"].valueReference])[0]
     return Run(
