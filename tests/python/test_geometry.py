@@ -1,6 +1,6 @@
 """skillfmu_validation.geometry (scipy Rotation, (w, x, y, z) at the boundary) against the hand-written
-quaternion algebra it replaced (reproduced here as the reference) and MuJoCo's conversions, on random
-inputs. Bound: twice the largest measured difference (8.9e-16, rotvec_between; the others ≤ 6.7e-16)."""
+quaternion algebra it replaced (pouring_demos keeps its product and axis-angle form; the log is reproduced
+here) and MuJoCo's conversions, on random inputs. Bound: twice the largest measured difference (8.9e-16, rotvec_between; the others ≤ 6.7e-16)."""
 
 import math
 
@@ -8,23 +8,11 @@ import mujoco
 import numpy as np
 import pytest
 from skillfmu_validation import geometry as geo
+from skillfmu_validation.pouring_demos import axis_angle_quat as ref_axis_angle
+from skillfmu_validation.pouring_demos import qmul as ref_mul  # the product geometry replaced
 
 N = 2000
 TOL = 2e-15
-
-
-def ref_mul(a, b):
-    aw, ax, ay, az = np.moveaxis(a, -1, 0)
-    bw, bx, by, bz = np.moveaxis(b, -1, 0)
-    return np.stack(
-        [
-            aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-        ],
-        axis=-1,
-    )
 
 
 def ref_log(q):
@@ -91,9 +79,4 @@ def test_rotation_vectors(quats):
     )
     th = np.linspace(-3.0, 3.0, 101)
     axis = np.array([0.0, 0.6, 0.8])
-    np.testing.assert_allclose(
-        geo.axis_angle_quat(axis, th),
-        np.column_stack([np.cos(th / 2), np.sin(th / 2)[:, None] * axis]),
-        rtol=0,
-        atol=TOL,
-    )
+    np.testing.assert_allclose(geo.axis_angle_quat(axis, th), ref_axis_angle(axis, th), rtol=0, atol=TOL)
