@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from . import skills
+from .trajectories import min_jerk
 
 FS = 200.0  # Hz (MYO armband, seed 002 §5)
 T_NOMINAL = 4.0  # s
@@ -51,11 +52,8 @@ class PourDemo:
     axis: np.ndarray  # (3,) the tilt axis
 
 
-def min_jerk(u: np.ndarray) -> np.ndarray:
-    u = np.clip(u, 0.0, 1.0)
-    return u**3 * (10 - 15 * u + 6 * u**2)
-
-
+# The demonstrations keep their own quaternion arithmetic (not geometry's scipy one): the pouring study's
+# headline numbers move by up to 70 % (orientation error at tau) under last-ulp changes of its demos.
 def qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     aw, ax, ay, az = np.moveaxis(a, -1, 0)
     bw, bx, by, bz = np.moveaxis(b, -1, 0)
@@ -68,19 +66,6 @@ def qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
         ],
         axis=-1,
     )
-
-
-def qconj(q: np.ndarray) -> np.ndarray:
-    return q * np.array([1.0, -1.0, -1.0, -1.0])
-
-
-def rotvec_between(q: np.ndarray, q_ref: np.ndarray) -> np.ndarray:
-    """2 log(q * q̄_ref) (base frame, shortest rotation; equations.md conventions)."""
-    d = qmul(q, qconj(np.broadcast_to(q_ref, q.shape)))
-    d = np.where(d[..., :1] < 0, -d, d)
-    u = np.linalg.norm(d[..., 1:], axis=-1, keepdims=True)
-    ang = 2.0 * np.arctan2(u, d[..., :1])
-    return np.where(u > 0, ang * d[..., 1:] / np.where(u > 0, u, 1.0), 0.0)
 
 
 def axis_angle_quat(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
@@ -102,17 +87,17 @@ def generate(seed: int = SEED, n_demos: int = N_DEMOS) -> list[PourDemo]:
         p0 = np.array([0.40, -0.15, 0.20]) + rng.uniform(-0.01, 0.01, 3)
         p1 = np.array([0.55, 0.05, 0.32]) + rng.uniform(-0.01, 0.01, 3)
         lift = 0.08 + rng.uniform(-0.01, 0.01)
-        reach = min_jerk(s / 0.45)[:, None]
+        reach = min_jerk(s / 0.45).s[:, None]
         p = p0 + reach * (p1 - p0)
         p[:, 2] += lift * 4 * reach[:, 0] * (1 - reach[:, 0])  # an arc over the reach
-        p[:, 0] += 0.03 * min_jerk((s - 0.45) / 0.35)
+        p[:, 0] += 0.03 * min_jerk((s - 0.45) / 0.35).s
         th_max = np.radians(120.0 + rng.uniform(-6, 6))
         th_end = np.radians(45.0 + rng.uniform(-5, 5))
-        theta = th_max * min_jerk((s - 0.15) / 0.30) - (th_max - th_end) * min_jerk((s - 0.60) / 0.30)
+        theta = th_max * min_jerk((s - 0.15) / 0.30).s - (th_max - th_end) * min_jerk((s - 0.60) / 0.30).s
         phi = np.radians(rng.uniform(-3, 3))
         axis = np.array([np.cos(phi), np.sin(phi), 0.0])
         q = qmul(axis_angle_quat(axis, theta), np.broadcast_to(Q0, (n, 4)))
-        activation = min_jerk((s - 0.12) / 0.18) - min_jerk((s - 0.62) / 0.18)
+        activation = min_jerk((s - 0.12) / 0.18).s - min_jerk((s - 0.62) / 0.18).s
         amp = rng.uniform(0.8, 1.2)
         envelope = 0.01 + amp * gains[None, :] * activation[:, None]
         emg = envelope * rng.standard_normal((n, N_EMG)) * np.sqrt(np.pi / 2)

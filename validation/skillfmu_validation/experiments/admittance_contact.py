@@ -49,11 +49,12 @@ import mujoco
 import numpy as np
 from fmpy.fmi2 import fmi2True
 
-from .. import experiment, figures, paths, perturbed_plant, skills
-from .. import pouring_demos as pdm
+from .. import cosim, experiment, figures, paths, perturbed_plant, skills
+from .. import geometry as geo
 from .. import robot as robot_mod
 from ..fmu_io import OpenFmu, indexed
 from ..plant import badqacc
+from ..trajectories import min_jerk
 
 NAME = "admittance_contact"
 Q0 = np.array([0.2, 0.6, -0.1, 1.6, -0.3, 0.6, 0.2])
@@ -78,11 +79,6 @@ CROSS_TOL_M = 2e-3
 RETURN_TOL_M = 1e-3
 
 
-def min_jerk(s: np.ndarray) -> np.ndarray:
-    s = np.clip(s, 0.0, 1.0)
-    return s**3 * (10 - 15 * s + 6 * s**2)
-
-
 def push_profile(t: np.ndarray) -> np.ndarray:
     """w(t) in [0, 1]: raised-cosine ramps of RAMP_S at both ends of [PUSH_T0, PUSH_T0 + PUSH_LEN]."""
     t = np.asarray(t, float)
@@ -96,16 +92,14 @@ def flange_pose(m: mujoco.MjModel, q: np.ndarray):
     d.qpos[:] = q
     mujoco.mj_kinematics(m, d)
     sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "flange")
-    quat = np.zeros(4)
-    mujoco.mju_mat2Quat(quat, d.site_xmat[sid])
-    return d.site_xpos[sid].copy(), quat
+    return d.site_xpos[sid].copy(), geo.mat_to_quat(d.site_xmat[sid].reshape(3, 3))
 
 
 def demo(p0: np.ndarray, quat0: np.ndarray, dt: float = 0.01) -> tuple[np.ndarray, dict]:
     t = np.arange(int(round(DEMO_T / dt)) + 1) * dt
-    s = min_jerk(t / DEMO_T)
+    s = min_jerk(t / DEMO_T).s
     p = p0 + np.outer(s, [0.0, 0.0, LIFT_M])
-    q = pdm.qmul(pdm.axis_angle_quat(np.array([0.0, 1.0, 0.0]), np.radians(TILT_DEG) * s), quat0)
+    q = geo.quat_mul(geo.axis_angle_quat(np.array([0.0, 1.0, 0.0]), np.radians(TILT_DEG) * s), quat0)
     cols = {"x": p[:, 0], "y": p[:, 1], "z": p[:, 2], "qw": q[:, 0], "qx": q[:, 1], "qy": q[:, 2], "qz": q[:, 3]}
     for a in ("x", "y", "z"):
         cols[f"k_{a}"] = np.full_like(t, K_TRANS)
@@ -189,9 +183,9 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
         e1_rho = np.empty((steps + 1, n))
         i_p = [a for a, _ in pairs].index("p[1]")
         warnings = 0
-        wall0 = time.perf_counter()
-        for k in range(steps):
-            mujoco.mj_step1(m, d)  # positions/velocities at t_k, site poses updated
+
+        def control(k: int) -> None:
+            nonlocal warnings
             flange[k] = d.site_xpos[sid]
             # external push at the flange origin: force F, moment (p_flange - p_com) x F about the COM
             d.xfrc_applied[bid, :3] = force[k]
@@ -218,7 +212,9 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
             tau[k], p_cmd[k] = y[:n], y[n : n + 3]
             e1_rho[k] = np.abs(y[n + 3 : 2 * n + 3]) / y[2 * n + 3 : 3 * n + 3]
             dmp.fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
-            mujoco.mj_step2(m, d)
+
+        wall0 = time.perf_counter()
+        cosim.lockstep(m, d, steps, control)
         wall = time.perf_counter() - wall0
         mujoco.mj_kinematics(m, d)
         flange[steps] = d.site_xpos[sid]

@@ -38,6 +38,7 @@ import numpy as np
 from fmpy.fmi2 import fmi2True
 
 from .. import cosim, experiment, figures, paths, perturbed_plant
+from .. import geometry as geo
 from .. import robot as robot_mod
 from ..fmu_io import OpenFmu, indexed
 from ..plant import badqacc
@@ -64,9 +65,7 @@ def flange_pose(m: mujoco.MjModel, q: np.ndarray):
     d.qpos[:] = q
     mujoco.mj_kinematics(m, d)
     sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "flange")
-    quat = np.zeros(4)
-    mujoco.mju_mat2Quat(quat, d.site_xmat[sid])
-    return d.site_xpos[sid].copy(), quat
+    return d.site_xpos[sid].copy(), geo.mat_to_quat(d.site_xmat[sid].reshape(3, 3))
 
 
 def flange_path(m: mujoco.MjModel, q: np.ndarray) -> np.ndarray:
@@ -174,9 +173,9 @@ def run_ftc(
         raw, comp = f.fmi2DoStep, f.component
         p0, v0 = 2 * n, 2 * n + 3
         warnings = 0
-        wall0 = time.perf_counter()
-        for k in range(steps):
-            mujoco.mj_step1(m, d)
+
+        def control(k: int) -> None:
+            nonlocal warnings
             u[:n], u[n : 2 * n] = d.qpos, d.qvel
             u[p0 : p0 + 3], u[v0 : v0 + 3] = p_ref[k], v_ref[k]
             if noise is not None:
@@ -194,7 +193,9 @@ def run_ftc(
             if log_warnings:
                 sat_log[k] = f.getBoolean(sat_vr)
             q_log[k], qd_log[k] = d.qpos, d.qvel
-            mujoco.mj_step2(m, d)
+
+        wall0 = time.perf_counter()
+        cosim.lockstep(m, d, steps, control)
         wall = time.perf_counter() - wall0
         q_log[steps], qd_log[steps] = d.qpos, d.qvel
         # The state at t_N: one more input/output exchange without a step (outputs of doStep(t_{N-1})

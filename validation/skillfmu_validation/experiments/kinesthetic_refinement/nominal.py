@@ -8,8 +8,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ... import geometry as geo
 from ... import peg_in_hole as ph
 from ... import skills
+from ...trajectories import min_jerk
 
 NAME = "kinesthetic_refinement"
 STANDOFF = 0.100  # m, peg tip before the tube mouth at the start
@@ -49,14 +51,9 @@ SIGMA_BASIS = 30
 # ---------------------------------------------------------------- geometry of the nominal
 
 
-def min_jerk(u):
-    u = np.clip(u, 0.0, 1.0)
-    return 10 * u**3 - 15 * u**4 + 6 * u**5
-
-
 def tip_distance(t):
     """Nominal distance of the peg tip before the tube mouth (negative: inside), demo time t."""
-    return STANDOFF - (STANDOFF + DEPTH) * min_jerk(np.asarray(t, float) / T_DEMO)
+    return STANDOFF - (STANDOFF + DEPTH) * min_jerk(np.asarray(t, float) / T_DEMO).s
 
 
 def time_at_distance(dist: float) -> float:
@@ -119,11 +116,11 @@ def nominal_table(init: ph.InitialConfiguration) -> Table:
     dist = tip_distance(t)
     pr[:, 2] = c["p_r"][2] - (STANDOFF - dist)
     pr[:, 1] += bump(dist)
-    Ra = ph.quat_to_mat(c["q_a"])
+    Ra = geo.quat_to_mat(c["q_a"])
     p1 = c["p_a"] - 0.5 * pr @ Ra.T
     p2 = c["p_a"] + 0.5 * pr @ Ra.T
     q1 = np.tile(c["q_a"], (len(t), 1))  # q_r = 1: q1 = q_a, hole frame = q_a
-    q2 = np.tile(ph.quat_mul(c["q_a"], ph.quat_conj(ph.HOLE_OFFSET)), (len(t), 1))
+    q2 = np.tile(geo.quat_mul(c["q_a"], geo.quat_conj(ph.HOLE_OFFSET)), (len(t), 1))
     return Table(t, p1, q1, p2, q2)
 
 

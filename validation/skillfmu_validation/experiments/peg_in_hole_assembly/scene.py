@@ -14,11 +14,13 @@ import mujoco
 import numpy as np
 from fmpy.fmi2 import fmi2True
 
-from ... import paths, skills
+from ... import cosim, paths, skills
+from ... import geometry as geo
 from ... import peg_in_hole as ph
 from ... import rig as rig_mod
 from ...fmu_io import OpenFmu, indexed
 from ...plant import badqacc
+from ...trajectories import min_jerk
 
 NAME = "peg_in_hole_assembly"
 STANDOFF = 0.020  # m, peg tip before the tube mouth at the start
@@ -49,12 +51,6 @@ SWITCH_QDD_MAX = (
 REANCHOR_QDD_MAX = 10.0  # rad/s2, asserted bound with ramp + re-anchoring (measured 1.3 fixed / 1.3 adapted, 1 mm)
 REANCHOR_STEP_FACTOR = 20.0  # asserted: step's filtered max |qdd| / re-anchored one > this (measured 87-89)
 PROFILE_BASIS = 30
-
-
-def min_jerk(s):
-    """s(u), s'(u), s''(u) of 10u^3 - 15u^4 + 6u^5 (u clipped to [0, 1])."""
-    u = np.clip(s, 0.0, 1.0)
-    return (10 * u**3 - 15 * u**4 + 6 * u**5, 30 * u**2 - 60 * u**3 + 30 * u**4, 60 * u - 180 * u**2 + 120 * u**3)
 
 
 def phase(t):
@@ -112,7 +108,7 @@ class Reanchor:
         q_act = np.asarray(q_act, float)
         if np.dot(q_act, q_n) < 0:
             q_act = -q_act
-        self.phi = 2.0 * ph.quat_log(ph.quat_mul(q_act, ph.quat_conj(q_n)))
+        self.phi = 2.0 * geo.quat_log(geo.quat_mul(q_act, geo.quat_conj(q_n)))
 
     def apply(self, t, p, v, a, q, w, al):
         u = (t - self.t0) / self.T
@@ -124,7 +120,7 @@ class Reanchor:
             p + c * self.dp,
             v + cd * self.dp,
             a + cdd * self.dp,
-            ph.quat_mul(ph.quat_exp(0.5 * c * self.phi), q),
+            geo.quat_mul(geo.quat_exp(0.5 * c * self.phi), q),
             w + cd * self.phi,
             al + cdd * self.phi,
         )
@@ -148,8 +144,6 @@ class Nominal:
         a_r = -np.array([0, 0, self.d_rel * sdd / T_INS**2])
         u = (t - self.plan.t_low0) / T_LOW
         s, sd, sdd = min_jerk(u)
-        if u <= 0 or u >= 1:
-            sd = sdd = 0.0
         p_a = self.p_a0 - np.array([0, 0, self.d_abs * s])
         v_a = -np.array([0, 0, self.d_abs * sd / T_LOW])
         a_a = -np.array([0, 0, self.d_abs * sdd / T_LOW**2])
@@ -389,10 +383,10 @@ def simulate(
         p2_port = fmu.port(list(params_phase2)) if params_phase2 else None
         op_on = None
         dostep_warn = 0
-        wall0 = time.perf_counter()
-        for k in range(steps):
+
+        def control(k: int) -> None:
+            nonlocal op_on, anchor, w1_in, w2_in, dostep_warn
             t = t_log[k]
-            mujoco.mj_step1(m, d)
             if p2_port is not None and abs(t - plan.t_low0) < 0.5 * h:
                 p2_port.values[:] = list(params_phase2.values())
                 p2_port.set(f)
@@ -462,12 +456,20 @@ def simulate(
             depth[k], lat[k] = ph.insertion_depth(m, d), ph.lateral_offset(m, d)
             logs["op"][k] = fop
             w_a_log[k] = wa
-            mujoco.mj_step2(m, d)
+
+        def after(k: int) -> None:  # state at t_{k+1}
+            nonlocal w1, w2
+            t = t_log[k]
             w1, w2 = ph.ft_wrenches(m, d)  # fed at the next step (one-sample sensor delay)
             logs["w1"][k], logs["w2"][k] = w1, w2
             logs["ffix"][k] = _fixture_force(m, d, tube_b, fix_b)
             if progress and (k + 1) % 1000 == 0:
-                print(f"    {label}: t = {t + h:4.1f} s  depth {depth[k] * 1e3:6.2f} mm  W_a {wa:.2f}", flush=True)
+                print(
+                    f"    {label}: t = {t + h:4.1f} s  depth {depth[k] * 1e3:6.2f} mm  W_a {w_a_log[k]:.2f}", flush=True
+                )
+
+        wall0 = time.perf_counter()
+        cosim.lockstep(m, d, steps, control, after)
         wall = time.perf_counter() - wall0
         sat = f.getInteger([by_name["saturation_episodes"].valueReference])[0]
     return Run(
