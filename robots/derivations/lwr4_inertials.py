@@ -127,7 +127,7 @@ def document():
             "velocity": "rad/s",
         },
         "sources": {
-            "kuka_lwr4_spec": "KUKA LWR 4+ specification as reproduced in CentroEPiaggio/kuka-lwr lwr_description/model/kuka_lwr.urdf.xacro: standard DH (all a = 0, alpha, d), ranges +-170/120 deg, max torques, max speeds; restated in /work/shared/design/robots.md",
+            "kuka_lwr4_spec": "KUKA LWR 4+ specification as reproduced in CentroEPiaggio/kuka-lwr lwr_description/model/kuka_lwr.urdf.xacro: standard DH (all a = 0, alpha, d), ranges +-170/120 deg, max torques, max speeds; summarised in docs/README.md (Robots)",
             "gaz2016": "Gaz, Flacco, De Luca 2016, 'Extracting feasible robot parameters from dynamic coefficients using nonlinear optimization methods': link masses and centres of mass (standard-DH frames, d7 = 0), as stored in kjyv/FloBaRoID model/kuka_lwr4_gaz.urdf; link 7's COM shifted by -0.078 m along z7 for our d7 (robots/derivations/lwr4_inertials.py)",
             "cylinder_estimate": "ESTIMATE: inertia of a uniform solid cylinder of the link's mass along the arm axis (lengths 0.20, 0.20, 0.20, 0.20, 0.19, 0.078, 0.04 m; radii 0.06 x5, 0.05, 0.04 m), because no physically valid published inertia tensor exists (robots.md); robots/derivations/lwr4_inertials.py",
             "jubien2014": "Jubien, Gautier, Janot 2014 identified friction (ISIR-SYROCO/kukaKDL include/kukakdl/kukakdl_const.hpp), motor side: Coulomb and viscous per joint",

@@ -1,5 +1,5 @@
 """Issue 6 item 3: simulated kinesthetic refinement (validation/skillfmu_validation/experiments/
-kinesthetic_refinement/; equations.md §D.2, §D.3, §E.3, §E.4).
+kinesthetic_refinement/; docs/methods.md §D.2, §D.3, §E.3, §E.4).
 
 A nominal relative path with an 8 mm lateral detour before the tube is refined by an operator model in
 MuJoCo (two-LWR-4 peg-in-hole rig, BimanualDmp driven by nu from the measured wrenches, BimanualImpedance

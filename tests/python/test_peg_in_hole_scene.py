@@ -34,7 +34,7 @@ from skillfmu_validation.plant import badqacc
 from skillfmu_validation.trajectories import min_jerk
 
 STANDOFF = 0.020
-TAU_F = 0.010  # F/T report filter (equations.md §E.5)
+TAU_F = 0.010  # F/T report filter (docs/methods.md §E.5)
 GUARD_AXIAL_N = 30.0  # guarded-move stop on the filtered axial force
 
 

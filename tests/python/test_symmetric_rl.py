@@ -1,4 +1,4 @@
-"""Reduced symmetric-RL campaign (issue 7 items 5-6; equations.md §H.5-H.6): 3 seeds x 6 iterations of
+"""Reduced symmetric-RL campaign (issue 7 items 5-6; docs/methods.md §H.5-H.6): 3 seeds x 6 iterations of
 Test 1, K = 15, on a LocalCluster with 2 Dask workers (32 s measured; 86 s while the full campaign ran).
 
 Margins (measured in this reduced run: after 6 iterations the seed-mean policy cost is 0.52 (DL),

@@ -16,7 +16,7 @@ Two models per shape (issue 4 item 4):
 
 **Scaling `none`** for every shape: the LASA shapes end at the origin and many start with one
 coordinate near 0 (e.g. Angle: y₀ = −3 mm of a 41 mm span), where amplitude scaling `g − y₀` is
-singular and the CLI refuses it (equations.md §A.2) — one setting for all shapes keeps them comparable.
+singular and the CLI refuses it (docs/methods.md §A.2) — one setting for all shapes keeps them comparable.
 
 After the demonstration's end (t > τ) the phase is 0.01 and decays further: the forcing term fades
 gradually, so the DMP can run past the goal before the critically damped spring brings it back.

@@ -1,4 +1,4 @@
-"""Bimanual peg-in-hole scene on the two-LWR-4 rig (issue 6, seed 004 §V, equations.md §E).
+"""Bimanual peg-in-hole scene on the two-LWR-4 rig (issue 6, seed 004 §V, docs/methods.md §E).
 
 Arm 1 holds a solid peg, arm 2 a chamfered tube; the relative task inserts one into the other, the
 absolute task then lowers the assembly into a chamfered slot of a fixed fixture in front of the torso.
@@ -20,7 +20,7 @@ Geometry (defaults of `Scene`, every number is a field there):
     absolute position kept.
 
 Frames. The flanges face each other: arm 1's flange z = -y_world (towards arm 2), arm 2's = +y_world,
-both flange x = +z_world. Facing flanges put the relative rotation at exactly pi, where equations.md
+both flange x = +z_world. Facing flanges put the relative rotation at exactly pi, where docs/methods.md
 §E.1 warns that q_a jumps; so the relative/absolute coordinates use arm 2's *hole frame* = its flange
 frame turned by pi about flange x (`HOLE_OFFSET`), which coincides with arm 1's flange frame when the
 parts are aligned (q_r = identity) and makes the insertion a decrease of p_r,z.
@@ -33,7 +33,7 @@ the ENVIRONMENT applies TO the tool follows from Newton-Euler for the rigid tool
 (c the tool's centre of mass, p the flange origin), i.e. the sensor with the tool's weight *and* its
 inertial wrench compensated; a real F/T sensor compensates at least the weight the same way. Returned
 in world axes about the flange origin: the `f_ext`/`m_ext` convention of ARCHITECTURE.md ("wrench
-applied to the robot's tool, base frame"), the F of equations.md §E.4.
+applied to the robot's tool, base frame"), the F of docs/methods.md §E.4.
 """
 
 from __future__ import annotations
@@ -200,7 +200,7 @@ class Scene:
 
 
 def absolute_relative(p1, q1, p2, q2) -> dict:
-    """equations.md §E.1: p_a = (p1+p2)/2, q_r = conj(q1) q2, q_a = q1 exp(log(q_r)/2), p_r = R(q_a)^T (p2-p1).
+    """docs/methods.md §E.1: p_a = (p1+p2)/2, q_r = conj(q1) q2, q_a = q1 exp(log(q_r)/2), p_r = R(q_a)^T (p2-p1).
     Use the scene's tool frames (arm 2's hole frame, `scene_absolute_relative`) so that the relative angle
     stays near 0 and not at pi, where q_a is discontinuous."""
     p1, p2 = np.asarray(p1, float), np.asarray(p2, float)

@@ -1,6 +1,6 @@
 """A MuJoCo plant that differs from the controllers' nominal model (robots/*.json).
 
-Perturbation (seed 002 §5.1, equations.md §F.10 prototype):
+Perturbation (seed 002 §5.1, docs/methods.md §F.10 prototype):
   * every link mass and every link inertia tensor (about its COM) multiplied by `mass_scale` (1.2,
     i.e. +20 %); COM positions, kinematics, armature and torque limits unchanged;
   * an unknown payload of `payload_mass` (1.5 kg) rigidly attached at the flange: a body whose frame is

@@ -15,7 +15,7 @@ with |a_i| ≤ 0.15, duration T_i = 4 s · (1 ± 8 %)):
   [0.62, 0.80] — the tutor stiffens the arm while holding the tilted bottle.
 - Small offsets of start and end (≤ 1 cm), lift height 8 cm ± 1 cm.
 
-`stiffness_g` is an independent numpy implementation of equations.md §G (rectified moving average,
+`stiffness_g` is an independent numpy implementation of docs/methods.md §G (rectified moving average,
 κ̄ = κ/max κ, c_κ, k) used only to draw the demonstrations' stiffness; the CLI does its own.
 """
 
@@ -123,7 +123,7 @@ def write(demos: list[PourDemo], directory: Path) -> list[Path]:
 
 
 def stiffness_g(emg: np.ndarray, window: int = WINDOW, eta: float = ETA, k_min=K_MIN, k_max=K_MAX) -> np.ndarray:
-    """equations.md §G from raw sEMG (n × D) → k (n × 6); the first W−1 samples average what exists."""
+    """docs/methods.md §G from raw sEMG (n × D) → k (n × 6); the first W−1 samples average what exists."""
     a = np.abs(emg)
     c = np.cumsum(a, axis=0)
     n = len(a)

@@ -1,4 +1,4 @@
-"""Seed 002 §5.1: the circle of equations.md §F.10 on a MuJoCo arm whose dynamics differ from the
+"""Seed 002 §5.1: the circle of docs/methods.md §F.10 on a MuJoCo arm whose dynamics differ from the
 controllers' nominal model (perturbed_plant.py: links +20 % mass and inertia, unknown 1.5 kg payload at
 the flange). Compared:
   (a) PdBaseline(robot = arm): joint PD with the arm's gains (WAM: libbarrett defaults; LWR-4: the

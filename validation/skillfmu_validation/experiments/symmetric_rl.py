@@ -1,5 +1,5 @@
 """Symmetric bimanual reinforcement learning on the two-WAM rig (issue 7 items 5-6; seed 000 §5.2-5.3,
-equations.md §H.5-H.6, §I.2): Double (DL), Symmetric (SL) and Robust Symmetric Learning (RSL) with
+docs/methods.md §H.5-H.6, §I.2): Double (DL), Symmetric (SL) and Robust Symmetric Learning (RSL) with
 REPS on Test 1 (both end effectors through via-points) and Test 2 (the end effectors' mid-point follows
 a path), plus a deliberately wrong initial surface (the true mid-plane tilted 10° and shifted 5 cm).
 

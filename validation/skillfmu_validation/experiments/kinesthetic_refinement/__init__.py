@@ -1,4 +1,4 @@
-"""Issue 6 item 3: kinesthetic refinement, simulated (seed 004 §III, equations.md §D.1-D.3, §E.1-E.4).
+"""Issue 6 item 3: kinesthetic refinement, simulated (seed 004 §III, docs/methods.md §D.1-D.3, §E.1-E.4).
 
 Plant: the two-LWR-4 peg-in-hole scene of peg_in_hole.py (misalignment 0: the tube axis is arm 2's
 flange z axis, so the hole axis in relative coordinates is p_r,x = p_r,y = 0 with q_r = 1).
@@ -123,7 +123,7 @@ def write_sigma_samples(log: RunLog, path: Path, alpha_x: float) -> Path:
 
 def eval_sigma_profile(profile: dict, x: np.ndarray) -> np.ndarray | None:
     """Σ(x) (len(x) x 12) from a `skillfmu learn sigma-profile` file: normalised Gaussian RBFs
-    (equations.md A.3 form without the factor x, as §D.1), clipped >= 0. None if the format is not
+    (docs/methods.md A.3 form without the factor x, as §D.1), clipped >= 0. None if the format is not
     understood (the report then says so)."""
     try:
         p = profile.get("sigma", profile)

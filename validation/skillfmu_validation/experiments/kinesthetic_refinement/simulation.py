@@ -261,7 +261,7 @@ def simulate(
         fmus.enter_context(dmp.fmu)
         ref, meas, outs = imp.port(dst), imp.port(IMP_MEAS), imp.port(IMP_OUT)
         # nu-dot feed-forward (problem found: BimanualDmp's a / omegadot outputs omit the (nu-dot / nu) v
-        # term of equations.md §D.1 when the INPUT nu changes; measured 8 vs 255 mm/s^2 during a
+        # term of docs/methods.md §D.1 when the INPUT nu changes; measured 8 vs 255 mm/s^2 during a
         # 0.3 s reversal ramp): the master adds nu-dot * (v / nu) to each streamed acceleration
         pairs = []
         for vel, acc in (

@@ -35,7 +35,7 @@ lateral push of constant magnitude OP_FORCE whose direction rotates in the plane
 axis (OP_FREQ revolutions per second) is applied with xfrc_applied to arm 1's link 7 (the body above
 the F/T sensor, so the sensor measures the walls' reaction, not the push; an operator pushing on the
 arm). It ramps in/out over 0.1 s and stops 0.15 s before the absolute phase. Without the probe, an estimate from
-the insertion alone is dominated by the chamfer (Σ negative laterally, large axially; equations.md
+the insertion alone is dominated by the chamfer (Σ negative laterally, large axially; docs/methods.md
 §E.4 note), so the probe is part of the method here, not decoration. The recorded Σ(x) (FMU outputs
 abs.Sigma, rel.Sigma; rows where an engaged coordinate set is not contact-latched are left out as missing,
 sample_mask) is encoded with `skillfmu learn sigma-profile` (30 basis functions, ridge 1e-6),

@@ -33,7 +33,7 @@ T_REANCHOR = 0.5  # s, minimum-jerk blend of the re-anchored absolute reference 
 T_TASK = T_INS + T_HOLD1 + T_LOW + T_HOLD2
 ALPHA_X = 4.0  # phase x = exp(-ALPHA_X t / T_TASK)
 PRESS = 0.002  # m, nominal p_a goes this far below the fixture seat
-TAU_F = 0.010  # s, report filter of the contact forces (equations.md §E.5)
+TAU_F = 0.010  # s, report filter of the contact forces (docs/methods.md §E.5)
 OP_FORCE = 20.0  # N, operator probe magnitude (refinement pass only)
 OP_FREQ = 2.0  # rev/s of the probe direction
 OP_ANGLE = 0.0  # rad, direction of the push in the cross plane at its start
