@@ -20,8 +20,8 @@
 //!   interpolated as a vector (small angles); the updated table is normalised and made
 //!   sign-continuous.
 //!
-//! The validation experiment `kinesthetic_refinement.py` has the same update in numpy (`d3_update`);
-//! `tests/python/test_d3_update.py` compares the two through `skillfmu refine`.
+//! The kinesthetic refinement experiment calls it through `skillfmu refine`;
+//! `tests/python/test_d3_update.py` checks it against an independent numpy transcription.
 
 use super::bimanual::ArmPose;
 use super::error::DmpError;

@@ -114,7 +114,7 @@ impl Quat {
 
     /// [`Quat::exp`] with the Taylor series used only below `series_below`. Any threshold in
     /// [1e-8, 1e-4] is accurate to rounding; they differ in the last bit between the thresholds, so
-    /// each caller keeps the one its FMU outputs were recorded with (the admittance of §F.8: 1e-8).
+    /// each caller keeps the one its FMU outputs were recorded with (the admittance of §F.1: 1e-8).
     pub fn exp_series_below(r: &Vector3<f64>, series_below: f64) -> Self {
         let n2 = r.norm_squared();
         let n = n2.sqrt();

@@ -46,7 +46,7 @@ torques (+ payload compensation) -> BimanualDmp doStep(t_k, h) with nu -> mj_ste
       p_{n,l+1}(x_j) = p_{n,l}(x_j) + zeta (p(x_j) - p_dmp(x_j))
       q_{n,l+1}(x_j) = exp(zeta log(q(x_j) * conj(q_dmp(x_j)))) * q_{n,l}(x_j)
     with p(x), q(x) the executed flange poses and p_dmp, q_dmp the streamed nominal (BimanualDmp output)
-    at the same phase, linearly interpolated in phase. This is §D.3 with the deviation measured against
+    at the same demonstration time, linearly interpolated in demonstration time (`skillfmu refine`). This is §D.3 with the deviation measured against
     what was commanded; it equals p_n + zeta (p - p_n) up to the DMP's reproduction error, which then is
     not folded into the table. log canonicalises w >= 0 (quaternions compared modulo sign), sign
     continuity re-applied before encoding. ZETA = 0.8 (seed 004 §V).
