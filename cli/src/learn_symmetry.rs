@@ -43,7 +43,7 @@ pub struct SymmetryArgs {
 
 fn load(path: &str) -> Result<ProMpFile, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-    ProMpFile::from_json(&text, path)
+    Ok(ProMpFile::from_json(&text, path)?)
 }
 
 fn describe(s: &Surface) -> String {

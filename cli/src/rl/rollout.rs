@@ -44,10 +44,10 @@ impl Variant {
 /// representable by the normalised basis, §H.1) is reproduced to round-off (1e-15 m, not the 1e-10 m
 /// a 1e-12 ridge would leave).
 pub fn symmetriser(basis: Basis) -> Result<Symmetriser, String> {
-    Symmetriser::new(
+    Ok(Symmetriser::new(
         basis,
         SymmetriseOptions { n_times: 100, ridge: 0.0, method: SymmetrisationMethod::Propagate, base_change: None },
-    )
+    )?)
 }
 
 /// Everything a batch of rollouts shares: rig IK solvers, basis, reflection grid.

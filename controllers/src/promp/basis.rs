@@ -4,6 +4,7 @@
 //! representable. The block basis is `Φ_tᵀ = I₃ ⊗ b(s_t)ᵀ`, weights ordered `w = [w_x; w_y; w_z]`,
 //! so `w[d·M + i]` multiplies `bᵢ` in coordinate d.
 
+use super::error::{invalid, PrompError};
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
@@ -17,7 +18,7 @@ pub struct Basis {
 }
 
 impl Basis {
-    pub fn new(n_basis: usize, width: f64) -> Result<Self, String> {
+    pub fn new(n_basis: usize, width: f64) -> Result<Self, PrompError> {
         let b = Self { n_basis, width };
         b.validate()?;
         Ok(b)
@@ -25,19 +26,19 @@ impl Basis {
 
     /// Width equal to the centre spacing 1/(M−1): neighbouring Gaussians overlap enough for a smooth
     /// partition of unity while the Gram matrix stays well conditioned (cond ≈ 1e3 for M = 10).
-    pub fn with_default_width(n_basis: usize) -> Result<Self, String> {
+    pub fn with_default_width(n_basis: usize) -> Result<Self, PrompError> {
         if n_basis < 2 {
-            return Err(format!("ProMP basis: n_basis = {n_basis}, at least 2 are needed"));
+            return Err(invalid!("ProMP basis", "n_basis = {n_basis}, at least 2 are needed"));
         }
         Self::new(n_basis, 1.0 / (n_basis - 1) as f64)
     }
 
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), PrompError> {
         if self.n_basis < 2 {
-            return Err(format!("ProMP basis: n_basis = {}, at least 2 are needed", self.n_basis));
+            return Err(invalid!("ProMP basis", "n_basis = {}, at least 2 are needed", self.n_basis));
         }
         if !(self.width > 0.0) || !self.width.is_finite() {
-            return Err(format!("ProMP basis: width = {} must be positive and finite", self.width));
+            return Err(invalid!("ProMP basis", "width = {} must be positive and finite", self.width));
         }
         Ok(())
     }
@@ -93,9 +94,9 @@ impl Basis {
         }
     }
 
-    pub fn values(&self, s: f64) -> Result<Vec<f64>, String> {
+    pub fn values(&self, s: f64) -> Result<Vec<f64>, PrompError> {
         if !s.is_finite() {
-            return Err(format!("ProMP basis: normalised time s = {s} is not finite"));
+            return Err(invalid!("ProMP basis", "normalised time s = {s} is not finite"));
         }
         let mut v = vec![0.0; self.n_basis];
         self.values_into(s, &mut v);
@@ -104,12 +105,12 @@ impl Basis {
 
     /// The T×M matrix B with `B[t][i] = bᵢ(s_t)`; the stacked basis of §H.3 is `A = B ⊗ I₃` up to the
     /// ordering of rows and columns, which every user of B exploits instead of forming A.
-    pub fn matrix(&self, times: &[f64]) -> Result<Mat<f64>, String> {
+    pub fn matrix(&self, times: &[f64]) -> Result<Mat<f64>, PrompError> {
         let mut b = Mat::zeros(times.len(), self.n_basis);
         let mut row = vec![0.0; self.n_basis];
         for (t, &s) in times.iter().enumerate() {
             if !s.is_finite() {
-                return Err(format!("ProMP basis: normalised time s[{t}] = {s} is not finite"));
+                return Err(invalid!("ProMP basis", "normalised time s[{t}] = {s} is not finite"));
             }
             self.values_into(s, &mut row);
             for (i, &v) in row.iter().enumerate() {
@@ -123,12 +124,12 @@ impl Basis {
     /// (§H.1 "least squares (pseudo-inverse)"; the ridge only guards against T < M or clustered
     /// samples, the default 1e-12 leaves well-posed fits unchanged to ~1e-9 relative). It maps a
     /// sampled coordinate to its weights and — as `A⁺` — the symmetric trajectory to weights (§H.3).
-    pub fn pseudo_inverse(&self, times: &[f64], ridge: f64) -> Result<Mat<f64>, String> {
+    pub fn pseudo_inverse(&self, times: &[f64], ridge: f64) -> Result<Mat<f64>, PrompError> {
         if !(ridge >= 0.0) || !ridge.is_finite() {
-            return Err(format!("ProMP basis: ridge = {ridge} must be finite and >= 0"));
+            return Err(invalid!("ProMP basis", "ridge = {ridge} must be finite and >= 0"));
         }
         if times.len() < 2 {
-            return Err(format!("ProMP basis: {} time samples, at least 2 are needed", times.len()));
+            return Err(invalid!("ProMP basis", "{} time samples, at least 2 are needed", times.len()));
         }
         let b = self.matrix(times)?;
         let mut gram = b.transpose() * &b;

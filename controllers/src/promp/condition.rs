@@ -6,23 +6,24 @@
 //! so it stays symmetric positive (semi-)definite under round-off, where `Σ − KΦᵀΣ` can lose
 //! definiteness when Σ_y ≪ ΦᵀΣΦ. The result is symmetrised and checked SPD (Cholesky).
 
+use super::error::{invalid, PrompError};
 use super::model::ProMp;
 use faer::Mat;
 use nalgebra::{Matrix3, Vector3};
 
 impl ProMp {
     /// The ProMP conditioned on passing through `y` at normalised time `s` with SPD noise `sigma_y`.
-    pub fn condition(&self, s: f64, y: Vector3<f64>, sigma_y: Matrix3<f64>) -> Result<ProMp, String> {
+    pub fn condition(&self, s: f64, y: Vector3<f64>, sigma_y: Matrix3<f64>) -> Result<ProMp, PrompError> {
         if y.iter().any(|v| !v.is_finite()) {
-            return Err(format!("ProMP conditioning: via-point {y:?} is not finite"));
+            return Err(invalid!("ProMP conditioning", "via-point {y:?} is not finite"));
         }
         if sigma_y.iter().any(|v| !v.is_finite())
             || (sigma_y - sigma_y.transpose()).abs().max() > 1e-12 * sigma_y.abs().max()
         {
-            return Err(format!("ProMP conditioning: via-point noise {sigma_y:?} must be finite and symmetric"));
+            return Err(invalid!("ProMP conditioning", "via-point noise {sigma_y:?} must be finite and symmetric"));
         }
         if sigma_y.cholesky().is_none() {
-            return Err(format!("ProMP conditioning: via-point noise {sigma_y:?} is not positive definite"));
+            return Err(invalid!("ProMP conditioning", "via-point noise {sigma_y:?} is not positive definite"));
         }
         let basis = self.basis();
         let (m, n) = (basis.n_basis, self.dim());
@@ -32,9 +33,9 @@ impl ProMp {
         let phi = Mat::from_fn(n, 3, |r, d| if r / m == d { b[r % m] } else { 0.0 });
         let sphi = cov * &phi; // Σ Φ, n × 3
         let s_mat = sigma_y + Matrix3::from_fn(|i, j| (0..n).map(|r| phi[(r, i)] * sphi[(r, j)]).sum());
-        let s_chol = s_mat
-            .cholesky()
-            .ok_or_else(|| format!("ProMP conditioning: innovation covariance {s_mat:?} is not positive definite"))?;
+        let s_chol = s_mat.cholesky().ok_or_else(|| {
+            invalid!("ProMP conditioning", "innovation covariance {s_mat:?} is not positive definite")
+        })?;
         // K = Σ Φ S⁻¹ row by row: Kᵣ = S⁻¹ (ΣΦ)ᵣᵀ (S symmetric), by the 3×3 Cholesky solve.
         let mut k = Mat::zeros(n, 3);
         for r in 0..n {
@@ -51,6 +52,6 @@ impl ProMp {
         let sy = Mat::from_fn(3, 3, |i, j| sigma_y[(i, j)]);
         let joseph = &ikp * cov * ikp.transpose() + &k * &sy * k.transpose();
         let joseph = crate::numerics::linalg::symmetrised(joseph.as_ref());
-        ProMp::from_parts(basis, mean, joseph.as_ref()).map_err(|e| format!("ProMP conditioning at s = {s}: {e}"))
+        ProMp::from_parts(basis, mean, joseph.as_ref()).map_err(|e| e.context(format!("ProMP conditioning at s = {s}")))
     }
 }

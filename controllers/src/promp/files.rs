@@ -8,6 +8,7 @@
 //! Every reader checks format and version first, so a file of the wrong kind is named as such
 //! rather than reported as a missing field; then the content is validated.
 
+use super::error::{invalid, PrompError};
 use super::model::{LearnReport, ProMp};
 use super::promp_symmetry::RigidTransform;
 use super::symmetry::{Surface, SurfaceKind};
@@ -21,25 +22,41 @@ pub const SYMMETRIC_FORMAT: &str = "skillfmu-symmetric-promp";
 pub const VERSION: u32 = 1;
 
 /// Parses `text` as a file of `format` / [`VERSION`]; errors name `origin` (line:column for JSON).
-fn read<T: DeserializeOwned>(text: &str, origin: &str, format: &str, what: &str) -> Result<T, String> {
-    let head: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| format!("{origin}:{}:{}: not JSON: {e}", e.line(), e.column()))?;
+fn read<T: DeserializeOwned>(text: &str, origin: &str, format: &str, what: &str) -> Result<T, PrompError> {
+    let head: serde_json::Value = serde_json::from_str(text).map_err(|e| PrompError::NotJson {
+        origin: origin.into(),
+        line: e.line(),
+        column: e.column(),
+        message: e.to_string(),
+    })?;
     let found = head.get("format").and_then(|v| v.as_str()).unwrap_or("");
     if found != format {
-        return Err(format!("{origin}: not a {what} (format \"{found}\", expected \"{format}\")"));
+        return Err(PrompError::WrongFormat {
+            origin: origin.into(),
+            kind: what.into(),
+            found: found.into(),
+            expected: format.into(),
+        });
     }
     let version = head.get("version").and_then(|v| v.as_u64()).unwrap_or(0);
     if version != VERSION as u64 {
-        return Err(format!(
-            "{origin}: {what} version {version} is not supported (this build reads version {VERSION})"
-        ));
+        return Err(PrompError::UnsupportedVersion {
+            origin: origin.into(),
+            kind: what.into(),
+            version,
+            supported: VERSION,
+        });
     }
-    serde_json::from_value(head).map_err(|e| format!("{origin}: malformed {what}: {e}"))
+    serde_json::from_value(head).map_err(|e| PrompError::Malformed {
+        origin: origin.into(),
+        kind: what.into(),
+        message: e.to_string(),
+    })
 }
 
-fn positive_duration(duration: f64, origin: &str) -> Result<(), String> {
+fn positive_duration(duration: f64, origin: &str) -> Result<(), PrompError> {
     if !(duration > 0.0) || !duration.is_finite() {
-        return Err(format!("{origin}: duration = {duration} s must be positive and finite"));
+        return Err(invalid!(origin, "duration = {duration} s must be positive and finite"));
     }
     Ok(())
 }
@@ -65,7 +82,7 @@ impl ProMpFile {
         serde_json::to_string_pretty(self).expect("a ProMP file serialises")
     }
     /// Reads and validates (the ProMP itself is validated while deserialising: dimensions, finite, SPD).
-    pub fn from_json(text: &str, origin: &str) -> Result<Self, String> {
+    pub fn from_json(text: &str, origin: &str) -> Result<Self, PrompError> {
         let f: Self = read(text, origin, PROMP_FORMAT, "ProMP file")?;
         positive_duration(f.duration, origin)?;
         Ok(f)
@@ -97,15 +114,16 @@ impl SurfaceFile {
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a surface file serialises")
     }
-    pub fn from_json(text: &str, origin: &str) -> Result<Self, String> {
+    pub fn from_json(text: &str, origin: &str) -> Result<Self, PrompError> {
         let f: Self = read(text, origin, SURFACE_FORMAT, "symmetry-surface file")?;
-        f.surface.validate().map_err(|e| format!("{origin}: surface: {e}"))?;
-        f.estimated.validate().map_err(|e| format!("{origin}: estimated: {e}"))?;
+        f.surface.validate().map_err(|e| e.context(format!("{origin}: surface")))?;
+        f.estimated.validate().map_err(|e| e.context(format!("{origin}: estimated")))?;
         if let (Some(m), Some(c)) = (&f.params_mean, &f.params_cov) {
             let n = f.surface.kind().n_params();
             if m.len() != n || c.len() != n || c.iter().any(|r| r.len() != n) {
-                return Err(format!(
-                    "{origin}: params_mean / params_cov must have {n} / {n}x{n} entries for a {:?}",
+                return Err(invalid!(
+                    origin,
+                    "params_mean / params_cov must have {n} / {n}x{n} entries for a {:?}",
                     f.surface.kind()
                 ));
             }
@@ -135,7 +153,7 @@ pub struct SymmetricProMpFile {
 pub const CHECK_POINTS: usize = 201;
 
 impl SymmetricProMpFile {
-    pub fn new(promp: ProMp, surface: Surface, duration: f64, provenance: Vec<String>) -> Result<Self, String> {
+    pub fn new(promp: ProMp, surface: Surface, duration: f64, provenance: Vec<String>) -> Result<Self, PrompError> {
         let f = Self {
             format: SYMMETRIC_FORMAT.into(),
             version: VERSION,
@@ -151,7 +169,7 @@ impl SymmetricProMpFile {
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a symmetric ProMP file serialises")
     }
-    pub fn from_json(text: &str, origin: &str) -> Result<Self, String> {
+    pub fn from_json(text: &str, origin: &str) -> Result<Self, PrompError> {
         let f: Self = read(text, origin, SYMMETRIC_FORMAT, "symmetric ProMP model")?;
         f.validate(origin)?;
         Ok(f)
@@ -159,32 +177,32 @@ impl SymmetricProMpFile {
 
     /// Surface and base change valid, duration positive, and the mean trajectory inside the region
     /// where the surface's map is defined (r < 2R for sphere / cylinder, §H.2) on [`CHECK_POINTS`].
-    pub fn validate(&self, origin: &str) -> Result<(), String> {
-        self.surface.validate().map_err(|e| format!("{origin}: surface: {e}"))?;
+    pub fn validate(&self, origin: &str) -> Result<(), PrompError> {
+        self.surface.validate().map_err(|e| e.context(format!("{origin}: surface")))?;
         positive_duration(self.duration, origin)?;
         if let Some(t) = &self.base_change {
-            t.validate().map_err(|e| format!("{origin}: base_change: {e}"))?;
+            t.validate().map_err(|e| e.context(format!("{origin}: base_change")))?;
         }
-        check_reflectable(&self.promp, &self.surface).map_err(|e| format!("{origin}: {e}"))
+        check_reflectable(&self.promp, &self.surface).map_err(|e| e.context(origin))
     }
 }
 
 /// Fails, naming the normalised time, if the surface cannot reflect the mean trajectory.
-pub fn check_reflectable(promp: &ProMp, surface: &Surface) -> Result<(), String> {
+pub fn check_reflectable(promp: &ProMp, surface: &Surface) -> Result<(), PrompError> {
     for (i, p) in promp.mean_trajectory(CHECK_POINTS)?.iter().enumerate() {
-        surface.reflect_point(&Vector3::from(*p)).map_err(|e| {
-            format!("the mean trajectory at s = {:.3} cannot be reflected: {e}", i as f64 / (CHECK_POINTS - 1) as f64)
-        })?;
+        surface
+            .reflect_point(&Vector3::from(*p))
+            .map_err(|e| PrompError::NotReflectable { s: i as f64 / (CHECK_POINTS - 1) as f64, source: Box::new(e) })?;
     }
     Ok(())
 }
 
 /// Parses `plane|sphere|cylinder`.
-pub fn parse_kind(s: &str) -> Result<SurfaceKind, String> {
+pub fn parse_kind(s: &str) -> Result<SurfaceKind, PrompError> {
     match s {
         "plane" => Ok(SurfaceKind::Plane),
         "sphere" => Ok(SurfaceKind::Sphere),
         "cylinder" => Ok(SurfaceKind::Cylinder),
-        other => Err(format!("surface kind '{other}': expected plane, sphere or cylinder")),
+        other => Err(PrompError::UnknownSurfaceKind { name: other.into() }),
     }
 }

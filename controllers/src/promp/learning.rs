@@ -8,6 +8,7 @@
 //!   initialised from §H.4, with its own regulariser λ_ρ on the ρ block ([`Reps::robust_symmetric`],
 //!   [`split_robust_sample`]); without λ_ρ the ρ block collapses and RSL stalls with the wrong surface.
 
+use super::error::{invalid, PrompError};
 use super::gaussian::EigenSampler;
 use super::model::ProMp;
 use super::promp_symmetry::Symmetriser;
@@ -44,18 +45,19 @@ pub struct RepsStep {
 
 impl Reps {
     /// `blocks`: (length, λ) pairs covering the parameter vector in order.
-    pub fn new(mean: Vec<f64>, cov: MatRef<'_, f64>, blocks: &[(usize, f64)]) -> Result<Self, String> {
+    pub fn new(mean: Vec<f64>, cov: MatRef<'_, f64>, blocks: &[(usize, f64)]) -> Result<Self, PrompError> {
         let n = mean.len();
         let covered: usize = blocks.iter().map(|b| b.0).sum();
         if covered != n || cov.nrows() != n || cov.ncols() != n {
-            return Err(format!(
-                "REPS: mean {n}, covariance {}x{}, regulariser blocks cover {covered}",
+            return Err(invalid!(
+                "REPS",
+                "mean {n}, covariance {}x{}, regulariser blocks cover {covered}",
                 cov.nrows(),
                 cov.ncols()
             ));
         }
         if let Some(&(_, l)) = blocks.iter().find(|b| !(b.1 >= 0.0) || !b.1.is_finite()) {
-            return Err(format!("REPS: regulariser lambda = {l} must be finite and >= 0"));
+            return Err(invalid!("REPS", "regulariser lambda = {l} must be finite and >= 0"));
         }
         EigenSampler::new(&mean, cov)?; // validates: finite, symmetric, PSD
         let reg = blocks.iter().flat_map(|&(len, l)| std::iter::repeat_n(l, len)).collect();
@@ -63,7 +65,7 @@ impl Reps {
     }
 
     /// Double Learning: `[w₁; w₂]`, block-diagonal initial covariance, λ on everything.
-    pub fn double_learning(p1: &ProMp, p2: &ProMp, lambda: f64) -> Result<Self, String> {
+    pub fn double_learning(p1: &ProMp, p2: &ProMp, lambda: f64) -> Result<Self, PrompError> {
         let (n1, n2) = (p1.dim(), p2.dim());
         let mean = [p1.mean_weights(), p2.mean_weights()].concat();
         let cov = Mat::from_fn(n1 + n2, n1 + n2, |i, j| match (i < n1, j < n1) {
@@ -75,7 +77,7 @@ impl Reps {
     }
 
     /// Symmetric Learning: REPS over w₁ only.
-    pub fn symmetric_learning(p1: &ProMp, lambda: f64) -> Result<Self, String> {
+    pub fn symmetric_learning(p1: &ProMp, lambda: f64) -> Result<Self, PrompError> {
         Self::new(p1.mean_weights().to_vec(), p1.cov_weights(), &[(p1.dim(), lambda)])
     }
 
@@ -87,10 +89,10 @@ impl Reps {
         cov_rho: &[Vec<f64>],
         lambda: f64,
         lambda_rho: f64,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, PrompError> {
         let (n1, nr) = (p1.dim(), rho.len());
         if cov_rho.len() != nr || cov_rho.iter().any(|r| r.len() != nr) {
-            return Err(format!("REPS (RSL): surface covariance must be {nr}x{nr}"));
+            return Err(invalid!("REPS (RSL)", "surface covariance must be {nr}x{nr}"));
         }
         let mean = [p1.mean_weights(), rho].concat();
         let cov = Mat::from_fn(n1 + nr, n1 + nr, |i, j| match (i < n1, j < n1) {
@@ -112,16 +114,16 @@ impl Reps {
     }
 
     /// K samples from the current distribution (eigen-decomposition: works when singular).
-    pub fn sample(&self, rng: &mut Rng, k: usize) -> Result<Vec<Vec<f64>>, String> {
+    pub fn sample(&self, rng: &mut Rng, k: usize) -> Result<Vec<Vec<f64>>, PrompError> {
         let s = EigenSampler::new(&self.mean, self.cov.as_ref())?;
         Ok((0..k).map(|_| s.sample(rng)).collect())
     }
 
     /// REPS weights for `returns` (one per sample), then the normalised weighted ML update with
     /// `reg · decayⁱ` (§H.5); i counts updates from 0.
-    pub fn update(&mut self, samples: &[Vec<f64>], returns: &[f64]) -> Result<RepsStep, String> {
+    pub fn update(&mut self, samples: &[Vec<f64>], returns: &[f64]) -> Result<RepsStep, PrompError> {
         if samples.len() != returns.len() {
-            return Err(format!("REPS: {} samples but {} returns", samples.len(), returns.len()));
+            return Err(invalid!("REPS", "{} samples but {} returns", samples.len(), returns.len()));
         }
         let weights = reps_weights(returns, self.epsilon)?;
         let factor = self.decay.powi(self.iteration as i32);
@@ -141,10 +143,10 @@ pub fn split_robust_sample(
     sample: &[f64],
     kind: SurfaceKind,
     sym: &Symmetriser,
-) -> Result<(Vec<f64>, Surface, Vec<f64>), String> {
+) -> Result<(Vec<f64>, Surface, Vec<f64>), PrompError> {
     let nr = kind.n_params();
     if sample.len() < nr {
-        return Err(format!("RSL sample has {} entries, fewer than the {nr} surface parameters", sample.len()));
+        return Err(PrompError::ShortRslSample { len: sample.len(), needed: nr });
     }
     let (w1, rho) = sample.split_at(sample.len() - nr);
     let surface = Surface::from_params(kind, rho)?;

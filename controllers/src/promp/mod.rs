@@ -5,6 +5,7 @@
 
 pub mod basis;
 pub mod condition;
+pub mod error;
 pub mod files;
 pub mod gaussian;
 pub mod learning;
@@ -17,6 +18,7 @@ pub mod surface_estimation;
 pub mod symmetry;
 
 pub use basis::{normalised_times, Basis};
+pub use error::PrompError;
 pub use files::{ProMpFile, SurfaceFile, SymmetricProMpFile};
 pub use gaussian::{check_spd, kl_divergence, EigenSampler};
 pub use learning::{split_robust_sample, Reps, RepsStep};

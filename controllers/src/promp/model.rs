@@ -2,6 +2,7 @@
 //! demonstrations by per-demo least squares and unbiased ML, regularised `Σ_w + δI`.
 
 use super::basis::{normalised_times, Basis};
+use super::error::{invalid, PrompError};
 use super::gaussian::{check_spd, EigenSampler};
 use crate::numerics::linalg::{check_symmetric, sym_eigen, symmetrised};
 use crate::numerics::Rng;
@@ -63,12 +64,12 @@ pub struct ProMp {
 }
 
 impl TryFrom<ProMpData> for ProMp {
-    type Error = String;
-    fn try_from(d: ProMpData) -> Result<Self, String> {
+    type Error = PrompError;
+    fn try_from(d: ProMpData) -> Result<Self, PrompError> {
         let n = d.basis.dim();
         d.basis.validate()?;
         if d.cov.len() != n || d.cov.iter().any(|r| r.len() != n) {
-            return Err(format!("ProMP file: cov must be {n}x{n} for n_basis = {}", d.basis.n_basis));
+            return Err(invalid!("ProMP file", "cov must be {n}x{n} for n_basis = {}", d.basis.n_basis));
         }
         let cov = Mat::from_fn(n, n, |i, j| d.cov[i][j]);
         Self::from_parts(d.basis, d.mean, cov.as_ref())
@@ -85,17 +86,17 @@ impl From<ProMp> for ProMpData {
 impl ProMp {
     /// Builds a model from a basis, weight mean and SPD weight covariance (symmetrised after the check,
     /// so a JSON round trip that perturbs the last digit keeps it exactly symmetric).
-    pub fn from_parts(basis: Basis, mean: Vec<f64>, cov: MatRef<'_, f64>) -> Result<Self, String> {
+    pub fn from_parts(basis: Basis, mean: Vec<f64>, cov: MatRef<'_, f64>) -> Result<Self, PrompError> {
         basis.validate()?;
         let n = basis.dim();
         if mean.len() != n {
-            return Err(format!("ProMP: mean has {} entries, 3 * n_basis = {n} expected", mean.len()));
+            return Err(invalid!("ProMP", "mean has {} entries, 3 * n_basis = {n} expected", mean.len()));
         }
         if let Some((i, v)) = mean.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(format!("ProMP: mean entry {i} = {v} is not finite"));
+            return Err(invalid!("ProMP", "mean entry {i} = {v} is not finite"));
         }
         if cov.nrows() != n || cov.ncols() != n {
-            return Err(format!("ProMP: covariance is {}x{}, {n}x{n} expected", cov.nrows(), cov.ncols()));
+            return Err(invalid!("ProMP", "covariance is {}x{}, {n}x{n} expected", cov.nrows(), cov.ncols()));
         }
         check_symmetric(cov, "ProMP covariance")?;
         let cov = symmetrised(cov);
@@ -106,24 +107,29 @@ impl ProMp {
     /// §H.1: for every demo (samples at normalised times i/(T_k − 1)) `w_k = B⁺ y_k` per coordinate;
     /// `μ_w = mean(w_k)`, `Σ_w = Σ (w_k − μ)(w_k − μ)ᵀ / (K − 1)` (outer product, §H.1 [correction of
     /// eq. 2.6]), then `Σ_w + δI`.
-    pub fn learn(basis: Basis, demos: &[Vec<[f64; 3]>], opts: &LearnOptions) -> Result<(Self, LearnReport), String> {
+    pub fn learn(
+        basis: Basis,
+        demos: &[Vec<[f64; 3]>],
+        opts: &LearnOptions,
+    ) -> Result<(Self, LearnReport), PrompError> {
         basis.validate()?;
         let k = demos.len();
         if k < 2 {
-            return Err(format!("ProMP learning: {k} demonstrations, at least 2 are needed for a covariance"));
+            return Err(invalid!("ProMP learning", "{k} demonstrations, at least 2 are needed for a covariance"));
         }
         let (m, n) = (basis.n_basis, basis.dim());
         let mut weights = Vec::with_capacity(k);
         let (mut sq, mut count) = (0.0, 0usize);
         for (kd, demo) in demos.iter().enumerate() {
             if demo.len() < m {
-                return Err(format!(
-                    "ProMP learning: demo {kd} has {} samples, at least n_basis = {m} needed",
+                return Err(invalid!(
+                    "ProMP learning",
+                    "demo {kd} has {} samples, at least n_basis = {m} needed",
                     demo.len()
                 ));
             }
             if let Some((t, p)) = demo.iter().enumerate().find(|(_, p)| p.iter().any(|v| !v.is_finite())) {
-                return Err(format!("ProMP learning: demo {kd} sample {t} = {p:?} is not finite"));
+                return Err(invalid!("ProMP learning", "demo {kd} sample {t} = {p:?} is not finite"));
             }
             let times = normalised_times(demo.len());
             let pinv = basis.pseudo_inverse(&times, opts.ridge)?;
@@ -153,8 +159,9 @@ impl ProMp {
         let smallest = above.first().copied().unwrap_or(0.0);
         let delta = if above.is_empty() { opts.delta_floor } else { opts.delta_fraction * smallest };
         if !(delta > 0.0) || !delta.is_finite() {
-            return Err(format!(
-                "ProMP learning: regulariser delta = {delta} must be positive (check delta_fraction, delta_floor)"
+            return Err(invalid!(
+                "ProMP learning",
+                "regulariser delta = {delta} must be positive (check delta_fraction, delta_floor)"
             ));
         }
         let mut cov = ml;
@@ -186,9 +193,9 @@ impl ProMp {
     }
 
     /// `Φ_tᵀ w` for a weight vector (§H.1).
-    pub fn position_of(&self, w: &[f64], s: f64) -> Result<Vector3<f64>, String> {
+    pub fn position_of(&self, w: &[f64], s: f64) -> Result<Vector3<f64>, PrompError> {
         if w.len() != self.dim() {
-            return Err(format!("ProMP: weight vector has {} entries, {} expected", w.len(), self.dim()));
+            return Err(invalid!("ProMP", "weight vector has {} entries, {} expected", w.len(), self.dim()));
         }
         let b = self.basis.values(s)?;
         let m = self.basis.n_basis;
@@ -196,12 +203,12 @@ impl ProMp {
     }
 
     /// Mean position `Φ_tᵀ μ_w` at normalised time s.
-    pub fn mean_at(&self, s: f64) -> Result<Vector3<f64>, String> {
+    pub fn mean_at(&self, s: f64) -> Result<Vector3<f64>, PrompError> {
         self.position_of(&self.mean, s)
     }
 
     /// Position covariance `Φ_tᵀ Σ_w Φ_t` at s: block (d, d') is `bᵀ Σ_{dd'} b`.
-    pub fn cov_at(&self, s: f64) -> Result<Matrix3<f64>, String> {
+    pub fn cov_at(&self, s: f64) -> Result<Matrix3<f64>, PrompError> {
         let b = self.basis.values(s)?;
         let m = self.basis.n_basis;
         Ok(Matrix3::from_fn(|d, e| {
@@ -210,12 +217,12 @@ impl ProMp {
     }
 
     /// Mean trajectory at `n` evenly spaced normalised times.
-    pub fn mean_trajectory(&self, n: usize) -> Result<Vec<[f64; 3]>, String> {
+    pub fn mean_trajectory(&self, n: usize) -> Result<Vec<[f64; 3]>, PrompError> {
         normalised_times(n).iter().map(|&s| self.mean_at(s).map(|p| [p.x, p.y, p.z])).collect()
     }
 
     /// `count` weight vectors sampled through the eigen-decomposition of Σ_w (§H.1, §H.5).
-    pub fn sample_weights(&self, rng: &mut Rng, count: usize) -> Result<Vec<Vec<f64>>, String> {
+    pub fn sample_weights(&self, rng: &mut Rng, count: usize) -> Result<Vec<Vec<f64>>, PrompError> {
         let sampler = EigenSampler::new(&self.mean, self.cov.as_ref())?;
         Ok((0..count).map(|_| sampler.sample(rng)).collect())
     }

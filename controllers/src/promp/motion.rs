@@ -10,6 +10,7 @@
 //! Vertical cylinder: the same in the horizontal components; z passes through unchanged.
 //! Allocation-free: stack-sized nalgebra types only.
 
+use super::error::{invalid, PrompError};
 use super::symmetry::Surface;
 use nalgebra::Vector3;
 
@@ -24,10 +25,10 @@ pub struct Motion {
 impl Surface {
     /// The symmetric motion of `m` (§H.2, differentiated as in this module's header). Fails where
     /// [`Surface::reflect_point`] fails (r ∉ (0, 2R), invalid surface, non-finite input).
-    pub fn reflect_motion(&self, m: &Motion) -> Result<Motion, String> {
+    pub fn reflect_motion(&self, m: &Motion) -> Result<Motion, PrompError> {
         let p = self.reflect_point(&m.p)?; // validates the surface and the radial range
         if m.v.iter().chain(m.a.iter()).any(|x| !x.is_finite()) {
-            return Err(format!("symmetry map: velocity {:?} / acceleration {:?} not finite", m.v, m.a));
+            return Err(invalid!("symmetry map", "velocity {:?} / acceleration {:?} not finite", m.v, m.a));
         }
         let (centre, big_r, flat) = match *self {
             Surface::Plane { .. } => {
@@ -67,13 +68,13 @@ pub struct WeightMotion {
 }
 
 impl WeightMotion {
-    pub fn new(basis: super::basis::Basis, weights: Vec<f64>) -> Result<Self, String> {
+    pub fn new(basis: super::basis::Basis, weights: Vec<f64>) -> Result<Self, PrompError> {
         basis.validate()?;
         if weights.len() != basis.dim() {
-            return Err(format!("ProMP motion: {} weights, 3 * n_basis = {} expected", weights.len(), basis.dim()));
+            return Err(invalid!("ProMP motion", "{} weights, 3 * n_basis = {} expected", weights.len(), basis.dim()));
         }
         if let Some((i, w)) = weights.iter().enumerate().find(|(_, w)| !w.is_finite()) {
-            return Err(format!("ProMP motion: weight {i} = {w} is not finite"));
+            return Err(invalid!("ProMP motion", "weight {i} = {w} is not finite"));
         }
         let m = basis.n_basis;
         Ok(Self { basis, weights, b: vec![0.0; m], db: vec![0.0; m], ddb: vec![0.0; m] })

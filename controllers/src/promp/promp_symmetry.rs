@@ -12,6 +12,7 @@
 //! with an eigenvalue floor.
 
 use super::basis::{normalised_times, Basis};
+use super::error::{invalid, PrompError};
 use super::model::ProMp;
 use super::symmetry::Surface;
 use crate::numerics::linalg::{from_eigen, sym_eigen, symmetrised};
@@ -27,7 +28,7 @@ pub struct RigidTransform {
 }
 
 impl RigidTransform {
-    pub fn new(rotation: Matrix3<f64>, translation: Vector3<f64>) -> Result<Self, String> {
+    pub fn new(rotation: Matrix3<f64>, translation: Vector3<f64>) -> Result<Self, PrompError> {
         let t = Self {
             rotation: [0, 1, 2].map(|i| [0, 1, 2].map(|j| rotation[(i, j)])),
             translation: [translation.x, translation.y, translation.z],
@@ -38,14 +39,14 @@ impl RigidTransform {
     pub fn rotation(&self) -> Matrix3<f64> {
         Matrix3::from_fn(|i, j| self.rotation[i][j])
     }
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), PrompError> {
         let r = self.rotation();
         if r.iter().chain(&self.translation).any(|v| !v.is_finite()) {
-            return Err(format!("base change: {self:?} has non-finite entries"));
+            return Err(invalid!("base change", "{self:?} has non-finite entries"));
         }
         let err = (r.transpose() * r - Matrix3::identity()).abs().max();
         if err > 1e-9 || r.determinant() < 0.0 {
-            return Err(format!("base change: rotation {r:?} is not a proper rotation (|RᵀR − I| = {err:e})"));
+            return Err(invalid!("base change", "rotation {r:?} is not a proper rotation (|RᵀR − I| = {err:e})"));
         }
         Ok(())
     }
@@ -102,17 +103,18 @@ pub struct Symmetriser {
 }
 
 impl Symmetriser {
-    pub fn new(basis: Basis, opts: SymmetriseOptions) -> Result<Self, String> {
+    pub fn new(basis: Basis, opts: SymmetriseOptions) -> Result<Self, PrompError> {
         if opts.n_times < basis.n_basis {
-            return Err(format!("ProMP symmetrisation: n_times = {} < n_basis = {}", opts.n_times, basis.n_basis));
+            return Err(invalid!("ProMP symmetrisation", "n_times = {} < n_basis = {}", opts.n_times, basis.n_basis));
         }
         if let Some(t) = &opts.base_change {
             t.validate()?;
         }
         if let SymmetrisationMethod::PerTime { floor_fraction } = opts.method {
             if !(floor_fraction > 0.0 && floor_fraction < 1.0) {
-                return Err(format!(
-                    "ProMP symmetrisation: method-2 floor_fraction = {floor_fraction} must be in (0, 1)"
+                return Err(invalid!(
+                    "ProMP symmetrisation",
+                    "method-2 floor_fraction = {floor_fraction} must be in (0, 1)"
                 ));
             }
         }
@@ -123,7 +125,7 @@ impl Symmetriser {
     }
 
     /// Symmetric point and Jacobian (with the base change) at one position.
-    fn map(&self, surface: &Surface, p: &Vector3<f64>) -> Result<(Vector3<f64>, Matrix3<f64>), String> {
+    fn map(&self, surface: &Surface, p: &Vector3<f64>) -> Result<(Vector3<f64>, Matrix3<f64>), PrompError> {
         let (q, j) = (surface.reflect_point(p)?, surface.jacobian(p)?);
         Ok(match &self.opts.base_change {
             Some(t) => (t.apply(&q), t.rotation() * j),
@@ -139,10 +141,11 @@ impl Symmetriser {
     }
 
     /// `A⁺ (point-wise symmetric trajectory of A w)` (§H.3 mean; §H.6 arm 2 of each SL rollout).
-    pub fn weights(&self, w: &[f64], surface: &Surface) -> Result<Vec<f64>, String> {
+    pub fn weights(&self, w: &[f64], surface: &Surface) -> Result<Vec<f64>, PrompError> {
         if w.len() != self.basis.dim() {
-            return Err(format!(
-                "ProMP symmetrisation: weight vector has {} entries, {} expected",
+            return Err(invalid!(
+                "ProMP symmetrisation",
+                "weight vector has {} entries, {} expected",
                 w.len(),
                 self.basis.dim()
             ));
@@ -165,10 +168,11 @@ impl Symmetriser {
     }
 
     /// The symmetric ProMP of `p` about `surface` (§H.3).
-    pub fn promp(&self, p: &ProMp, surface: &Surface) -> Result<(ProMp, SymmetriseReport), String> {
+    pub fn promp(&self, p: &ProMp, surface: &Surface) -> Result<(ProMp, SymmetriseReport), PrompError> {
         if p.basis() != self.basis {
-            return Err(format!(
-                "ProMP symmetrisation: model basis {:?} differs from the symmetriser's {:?}",
+            return Err(invalid!(
+                "ProMP symmetrisation",
+                "model basis {:?} differs from the symmetriser's {:?}",
                 p.basis(),
                 self.basis
             ));
@@ -199,7 +203,7 @@ impl Symmetriser {
             SymmetrisationMethod::PerTime { floor_fraction } => self.per_time(p, &maps, floor_fraction)?,
         };
         let sym = ProMp::from_parts(self.basis, mean, cov.as_ref())
-            .map_err(|e| format!("ProMP symmetrisation about {surface:?}: {e}"))?;
+            .map_err(|e| e.context(format!("ProMP symmetrisation about {surface:?}")))?;
         Ok((sym, report))
     }
 
@@ -209,7 +213,7 @@ impl Symmetriser {
         p: &ProMp,
         maps: &[(Vector3<f64>, Matrix3<f64>)],
         floor_fraction: f64,
-    ) -> Result<(Mat<f64>, SymmetriseReport), String> {
+    ) -> Result<(Mat<f64>, SymmetriseReport), PrompError> {
         let (m, nt) = (self.basis.n_basis, self.times.len());
         let mut cov = Mat::zeros(3 * m, 3 * m);
         let mut sigma_s = Vec::with_capacity(nt);
@@ -236,7 +240,7 @@ impl Symmetriser {
         let min = vals[0];
         let floor = floor_fraction * vals.last().copied().unwrap_or(0.0).max(0.0);
         if !(floor > 0.0) {
-            return Err(format!("ProMP symmetrisation (method 2): largest eigenvalue {floor:e} is not positive"));
+            return Err(invalid!("ProMP symmetrisation (method 2)", "largest eigenvalue {floor:e} is not positive"));
         }
         let floored = vals.iter().filter(|&&v| v < floor).count();
         vals.iter_mut().for_each(|v| *v = v.max(floor));
@@ -249,6 +253,6 @@ pub fn symmetrise_promp(
     p: &ProMp,
     surface: &Surface,
     opts: SymmetriseOptions,
-) -> Result<(ProMp, SymmetriseReport), String> {
+) -> Result<(ProMp, SymmetriseReport), PrompError> {
     Symmetriser::new(p.basis(), opts)?.promp(p, surface)
 }

@@ -7,6 +7,7 @@
 //! through the point `x₀ + c n₀` (c an offset in m). The chart is regular at q = 0, unlike two
 //! spherical angles at a pole. Sphere: (C, R) directly; cylinder: (c_x, c_y, R).
 
+use super::error::{invalid, PrompError};
 use super::gaussian::kl_divergence;
 use super::model::ProMp;
 use super::promp_symmetry::{SymmetriseOptions, Symmetriser};
@@ -15,7 +16,7 @@ use crate::numerics::nelder_mead::{nelder_mead, NmOptions};
 use nalgebra::Vector3;
 
 /// Optimiser coordinates → surface.
-type Chart = Box<dyn Fn(&[f64]) -> Result<Surface, String>>;
+type Chart = Box<dyn Fn(&[f64]) -> Result<Surface, PrompError>>;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RefineOptions {
@@ -48,22 +49,27 @@ pub struct RefineReport {
 }
 
 /// `KL(N₂ ‖ N_s1)` in weight space, N_s1 the symmetric ProMP of `p1` about `surface` (§H.3–H.4).
-pub fn kl_to_symmetric(p1: &ProMp, p2: &ProMp, surface: &Surface, sym: &Symmetriser) -> Result<f64, String> {
+pub fn kl_to_symmetric(p1: &ProMp, p2: &ProMp, surface: &Surface, sym: &Symmetriser) -> Result<f64, PrompError> {
     let (s1, _) = sym.promp(p1, surface)?;
     kl_divergence(p2.mean_weights(), p2.cov_weights(), s1.mean_weights(), s1.cov_weights())
 }
 
 /// Refines `initial` by Nelder–Mead on `KL(N₂ ‖ N_s1(surface))`.
-pub fn refine_surface(p1: &ProMp, p2: &ProMp, initial: &Surface, opts: &RefineOptions) -> Result<RefineReport, String> {
+pub fn refine_surface(
+    p1: &ProMp,
+    p2: &ProMp,
+    initial: &Surface,
+    opts: &RefineOptions,
+) -> Result<RefineReport, PrompError> {
     initial.validate()?;
     for (name, v) in [("angle_step", opts.angle_step), ("length_step", opts.length_step)] {
         if !(v > 0.0) || !v.is_finite() {
-            return Err(format!("surface refinement: {name} = {v} must be positive and finite"));
+            return Err(invalid!("surface refinement", "{name} = {v} must be positive and finite"));
         }
     }
     let sym = Symmetriser::new(p1.basis(), opts.symmetrise)?;
     let kl_initial =
-        kl_to_symmetric(p1, p2, initial, &sym).map_err(|e| format!("surface refinement, initial surface: {e}"))?;
+        kl_to_symmetric(p1, p2, initial, &sym).map_err(|e| invalid!("surface refinement, initial surface", "{e}"))?;
     let (x0, steps, to_surface): (Vec<f64>, Vec<f64>, Chart) = match *initial {
         Surface::Plane { n, d } => {
             let n0 = Vector3::from(n);

@@ -8,6 +8,7 @@
 //! `g'(η) = ε − KL_sample(η)`, so the minimiser is where the sample KL equals ε (if attainable).
 //! Weights `d_k = exp(r_k/η')` (max 1); the sample KL is `Σ p_k ln(K p_k)`, p = d/Σd.
 
+use super::error::{invalid, PrompError};
 use crate::numerics::brent::minimise_bounded;
 use faer::Mat;
 
@@ -30,12 +31,12 @@ pub struct RepsWeights {
     pub solved: bool,
 }
 
-fn check_returns(returns: &[f64]) -> Result<(), String> {
+fn check_returns(returns: &[f64]) -> Result<(), PrompError> {
     if returns.len() < 2 {
-        return Err(format!("REPS: {} returns, at least 2 are needed", returns.len()));
+        return Err(invalid!("REPS", "{} returns, at least 2 are needed", returns.len()));
     }
     if let Some((k, r)) = returns.iter().enumerate().find(|(_, r)| !r.is_finite()) {
-        return Err(format!("REPS: return {k} = {r} is not finite (NaN and ±inf returns are refused)"));
+        return Err(invalid!("REPS", "return {k} = {r} is not finite (NaN and ±inf returns are refused)"));
     }
     Ok(())
 }
@@ -50,10 +51,10 @@ fn kl_and_weights(r: &[f64], eta: f64) -> (f64, Vec<f64>) {
 }
 
 /// Solves the dual for the bound ε > 0 and returns the sample weights (§H.5).
-pub fn reps_weights(returns: &[f64], epsilon: f64) -> Result<RepsWeights, String> {
+pub fn reps_weights(returns: &[f64], epsilon: f64) -> Result<RepsWeights, PrompError> {
     check_returns(returns)?;
     if !(epsilon > 0.0) || !epsilon.is_finite() {
-        return Err(format!("REPS: epsilon = {epsilon} must be positive and finite"));
+        return Err(invalid!("REPS", "epsilon = {epsilon} must be positive and finite"));
     }
     let max = returns.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let min = returns.iter().copied().fold(f64::INFINITY, f64::min);
@@ -81,20 +82,20 @@ pub fn reps_weights(returns: &[f64], epsilon: f64) -> Result<RepsWeights, String
 /// Normalised weighted ML update (§H.5 [correction]): `μ = Σ d_k w_k / Σ d_k`,
 /// `Σ = Σ d_k (w_k − μ)(w_k − μ)ᵀ / Σ d_k + diag(reg)` (reg = λ·0.99ⁱ per coordinate, over the
 /// whole parameter vector).
-pub fn weighted_update(samples: &[Vec<f64>], weights: &[f64], reg: &[f64]) -> Result<(Vec<f64>, Mat<f64>), String> {
+pub fn weighted_update(samples: &[Vec<f64>], weights: &[f64], reg: &[f64]) -> Result<(Vec<f64>, Mat<f64>), PrompError> {
     let n = reg.len();
     if samples.len() != weights.len() || samples.is_empty() {
-        return Err(format!("REPS update: {} samples and {} weights", samples.len(), weights.len()));
+        return Err(invalid!("REPS update", "{} samples and {} weights", samples.len(), weights.len()));
     }
     if let Some((k, s)) = samples.iter().enumerate().find(|(_, s)| s.len() != n || s.iter().any(|v| !v.is_finite())) {
-        return Err(format!("REPS update: sample {k} has {} entries ({n} expected) or a non-finite entry", s.len()));
+        return Err(invalid!("REPS update", "sample {k} has {} entries ({n} expected) or a non-finite entry", s.len()));
     }
     if weights.iter().any(|&d| !(d >= 0.0) || !d.is_finite()) || reg.iter().any(|&l| !(l >= 0.0) || !l.is_finite()) {
-        return Err("REPS update: weights and regulariser must be finite and >= 0".to_string());
+        return Err(invalid!("REPS update", "weights and regulariser must be finite and >= 0"));
     }
     let total: f64 = weights.iter().sum();
     if !(total > 0.0) {
-        return Err(format!("REPS update: weights sum to {total}"));
+        return Err(invalid!("REPS update", "weights sum to {total}"));
     }
     let mean: Vec<f64> =
         (0..n).map(|i| samples.iter().zip(weights).map(|(s, d)| d * s[i]).sum::<f64>() / total).collect();

@@ -10,6 +10,7 @@
 //! (the plane-symmetric case). Cylinder: the same in XY. **[correction §H.4]** Radius = mean of
 //! ‖m_t − C‖ (horizontal for the cylinder).
 
+use super::error::{invalid, PrompError};
 use super::model::ProMp;
 use super::symmetry::{Surface, SurfaceKind};
 use nalgebra::{Matrix2, Matrix3, SymmetricEigen, Vector2, Vector3};
@@ -23,17 +24,18 @@ pub const PARALLEL_TOLERANCE: f64 = 1e-10;
 /// Simultaneous positions of arm 1 and arm 2.
 type Pair = (Vector3<f64>, Vector3<f64>);
 
-fn pairs(t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Vec<Pair>, String> {
+fn pairs(t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Vec<Pair>, PrompError> {
     if t1.len() != t2.len() || t1.is_empty() {
-        return Err(format!(
-            "surface estimation: trajectories have {} and {} samples, equal and > 0 needed",
+        return Err(invalid!(
+            "surface estimation",
+            "trajectories have {} and {} samples, equal and > 0 needed",
             t1.len(),
             t2.len()
         ));
     }
     let out: Vec<_> = t1.iter().zip(t2).map(|(a, b)| (Vector3::from(*a), Vector3::from(*b))).collect();
     if let Some((t, _)) = out.iter().enumerate().find(|(_, (a, b))| a.iter().chain(b.iter()).any(|v| !v.is_finite())) {
-        return Err(format!("surface estimation: sample {t} is not finite"));
+        return Err(invalid!("surface estimation", "sample {t} is not finite"));
     }
     Ok(out)
 }
@@ -47,7 +49,7 @@ fn eigen_sorted(m: Matrix3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
 }
 
 /// Plane by PCA of the mid-points (§H.4).
-pub fn estimate_plane(t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Surface, String> {
+pub fn estimate_plane(t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Surface, PrompError> {
     let p = pairs(t1, t2)?;
     let n_pts = p.len() as f64;
     let mids: Vec<Vector3<f64>> = p.iter().map(|(a, b)| 0.5 * (a + b)).collect();
@@ -64,8 +66,9 @@ pub fn estimate_plane(t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Surface, Strin
         sep
     };
     if !(n.norm() > 1e-12 * (1.0 + centroid.norm())) {
-        return Err(format!(
-            "surface estimation: the plane normal is undetermined (collinear mid-points and mean arm separation {sep:?} along them)"
+        return Err(invalid!(
+            "surface estimation",
+            "the plane normal is undetermined (collinear mid-points and mean arm separation {sep:?} along them)"
         ));
     }
     n.normalize_mut();
@@ -88,13 +91,11 @@ macro_rules! line_centre {
         let e = q.symmetric_eigen();
         let (lo, hi) = (e.eigenvalues.min(), e.eigenvalues.max());
         if !(lo > PARALLEL_TOLERANCE * hi) {
-            return Err(format!(
-                "surface estimation ({}): the lines through the two end-effectors are parallel (eigenvalues {lo:e} / {hi:e}): \
-                 the demonstrations are plane-symmetric, estimate a plane",
-                $what
-            ));
+            return Err(PrompError::ParallelLines { kind: $what.to_string(), lo, hi });
         }
-        q.cholesky().ok_or_else(|| format!("surface estimation ({}): line system not positive definite", $what))?.solve(&rhs)
+        q.cholesky()
+            .ok_or_else(|| invalid!(format!("surface estimation ({})", $what), "line system not positive definite"))?
+            .solve(&rhs)
     }};
 }
 
@@ -108,7 +109,7 @@ fn scale(p: &[Pair]) -> f64 {
 }
 
 /// Sphere centre from the lines, radius = mean ‖m_t − C‖ (§H.4).
-pub fn estimate_sphere(t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Surface, String> {
+pub fn estimate_sphere(t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Surface, PrompError> {
     let p = pairs(t1, t2)?;
     let c: Vector3<f64> = line_centre!(lines(&p, scale(&p)), Matrix3<f64>, Vector3<f64>, "sphere");
     let r = p.iter().map(|(a, b)| (0.5 * (a + b) - c).norm()).sum::<f64>() / p.len() as f64;
@@ -117,7 +118,7 @@ pub fn estimate_sphere(t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Surface, Stri
 
 /// Vertical-cylinder axis from the horizontal projections of the lines, radius = mean horizontal
 /// distance of the mid-points (§H.4).
-pub fn estimate_cylinder(t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Surface, String> {
+pub fn estimate_cylinder(t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Surface, PrompError> {
     let p = pairs(t1, t2)?;
     let s = scale(&p);
     let flat = p.iter().filter_map(|(a, b)| {
@@ -130,7 +131,7 @@ pub fn estimate_cylinder(t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Surface, St
     Surface::cylinder([c.x, c.y], r)
 }
 
-pub fn estimate_surface(kind: SurfaceKind, t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Surface, String> {
+pub fn estimate_surface(kind: SurfaceKind, t1: &[[f64; 3]], t2: &[[f64; 3]]) -> Result<Surface, PrompError> {
     match kind {
         SurfaceKind::Plane => estimate_plane(t1, t2),
         SurfaceKind::Sphere => estimate_sphere(t1, t2),
@@ -139,7 +140,7 @@ pub fn estimate_surface(kind: SurfaceKind, t1: &[[f64; 3]], t2: &[[f64; 3]]) -> 
 }
 
 /// The surface of the two ProMPs' mean trajectories on `n_times` evenly spaced normalised times.
-pub fn estimate_from_promps(kind: SurfaceKind, p1: &ProMp, p2: &ProMp, n_times: usize) -> Result<Surface, String> {
+pub fn estimate_from_promps(kind: SurfaceKind, p1: &ProMp, p2: &ProMp, n_times: usize) -> Result<Surface, PrompError> {
     estimate_surface(kind, &p1.mean_trajectory(n_times)?, &p2.mean_trajectory(n_times)?)
 }
 
@@ -156,10 +157,11 @@ pub fn surface_statistics(
     kind: SurfaceKind,
     demos1: &[Vec<[f64; 3]>],
     demos2: &[Vec<[f64; 3]>],
-) -> Result<SurfaceStatistics, String> {
+) -> Result<SurfaceStatistics, PrompError> {
     if demos1.len() != demos2.len() || demos1.len() < 2 {
-        return Err(format!(
-            "surface statistics: {} and {} demos, equal numbers >= 2 needed",
+        return Err(invalid!(
+            "surface statistics",
+            "{} and {} demos, equal numbers >= 2 needed",
             demos1.len(),
             demos2.len()
         ));
@@ -168,7 +170,7 @@ pub fn surface_statistics(
         .iter()
         .zip(demos2)
         .enumerate()
-        .map(|(k, (a, b))| estimate_surface(kind, a, b).map_err(|e| format!("demo pair {k}: {e}")))
+        .map(|(k, (a, b))| estimate_surface(kind, a, b).map_err(|e| e.context(format!("demo pair {k}"))))
         .collect::<Result<_, _>>()?;
     let params: Vec<Vec<f64>> = estimates.iter().map(|s| s.params()).collect();
     let (k, n) = (params.len() as f64, params[0].len());

@@ -8,6 +8,7 @@
 //! Every map here is an involution (x_s of x_s is x) and `J(x_s) J(x) = I`, so reflecting twice
 //! returns (μ, Σ) exactly up to round-off.
 
+use super::error::{invalid, PrompError};
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -50,9 +51,9 @@ pub enum Surface {
     },
 }
 
-fn finite(what: &str, v: &[f64]) -> Result<(), String> {
+fn finite(what: &str, v: &[f64]) -> Result<(), PrompError> {
     match v.iter().find(|x| !x.is_finite()) {
-        Some(x) => Err(format!("symmetry surface: {what} {v:?} has a non-finite entry {x}")),
+        Some(x) => Err(invalid!("symmetry surface", "{what} {v:?} has a non-finite entry {x}")),
         None => Ok(()),
     }
 }
@@ -65,35 +66,35 @@ const UNIT_TOLERANCE: f64 = 1e-9;
 
 impl Surface {
     /// Plane `nᵀx + d = 0`; n and d are divided by ‖n‖.
-    pub fn plane(n: Vector3<f64>, d: f64) -> Result<Self, String> {
+    pub fn plane(n: Vector3<f64>, d: f64) -> Result<Self, PrompError> {
         finite("plane normal", n.as_slice())?;
         finite("plane offset", &[d])?;
         let norm = n.norm();
         if !(norm > 1e-300) {
-            return Err(format!("symmetry surface: plane normal {n:?} has zero length"));
+            return Err(invalid!("symmetry surface", "plane normal {n:?} has zero length"));
         }
         let u = n / norm;
         Ok(Self::Plane { n: [u.x, u.y, u.z], d: d / norm })
     }
-    pub fn sphere(c: Vector3<f64>, r: f64) -> Result<Self, String> {
+    pub fn sphere(c: Vector3<f64>, r: f64) -> Result<Self, PrompError> {
         let s = Self::Sphere { c: [c.x, c.y, c.z], r };
         s.validate()?;
         Ok(s)
     }
-    pub fn cylinder(c_xy: [f64; 2], r: f64) -> Result<Self, String> {
+    pub fn cylinder(c_xy: [f64; 2], r: f64) -> Result<Self, PrompError> {
         let s = Self::Cylinder { c_xy, r };
         s.validate()?;
         Ok(s)
     }
 
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), PrompError> {
         match *self {
             Self::Plane { n, d } => {
                 finite("plane normal", &n)?;
                 finite("plane offset", &[d])?;
                 let norm = Vector3::from(n).norm();
                 if (norm - 1.0).abs() > UNIT_TOLERANCE {
-                    return Err(format!("symmetry surface: plane normal {n:?} has length {norm}, 1 expected"));
+                    return Err(invalid!("symmetry surface", "plane normal {n:?} has length {norm}, 1 expected"));
                 }
             }
             Self::Sphere { c, r } => {
@@ -128,10 +129,10 @@ impl Surface {
 
     /// Inverse of [`Surface::params`]; a plane's (n, d) are normalised by ‖n‖ (so a sampled ρ of
     /// Robust Symmetric Learning, §H.6, is always a valid plane).
-    pub fn from_params(kind: SurfaceKind, p: &[f64]) -> Result<Self, String> {
+    pub fn from_params(kind: SurfaceKind, p: &[f64]) -> Result<Self, PrompError> {
         let want = kind.n_params();
         if p.len() != want {
-            return Err(format!("symmetry surface: {kind:?} needs {want} parameters, got {}", p.len()));
+            return Err(invalid!("symmetry surface", "{kind:?} needs {want} parameters, got {}", p.len()));
         }
         match kind {
             SurfaceKind::Plane => Self::plane(Vector3::new(p[0], p[1], p[2]), p[3]),
@@ -141,7 +142,7 @@ impl Surface {
     }
 
     /// Radial geometry of a curved surface at x: (centre projected to x's height, R, r, u).
-    fn radial(&self, x: &Vector3<f64>) -> Option<Result<Radial, String>> {
+    fn radial(&self, x: &Vector3<f64>) -> Option<Result<Radial, PrompError>> {
         let (c, rad) = match *self {
             Self::Plane { .. } => return None,
             Self::Sphere { c, r } => (Vector3::from(c), r),
@@ -151,8 +152,9 @@ impl Surface {
         let r = v.norm();
         // r = 0: no radial direction; r ≥ 2R: the image would lie beyond the centre (§H.2: refuse).
         if !(r > 1e-12 * rad) || !(r < 2.0 * rad) {
-            return Some(Err(format!(
-                "symmetry map: point {x:?} is at radial distance {r:e} from the {:?} centre, valid range is (0, 2R) with R = {rad}",
+            return Some(Err(invalid!(
+                "symmetry map",
+                "point {x:?} is at radial distance {r:e} from the {:?} centre, valid range is (0, 2R) with R = {rad}",
                 self.kind()
             )));
         }
@@ -160,7 +162,7 @@ impl Surface {
     }
 
     /// The symmetric point of x (§H.2).
-    pub fn reflect_point(&self, x: &Vector3<f64>) -> Result<Vector3<f64>, String> {
+    pub fn reflect_point(&self, x: &Vector3<f64>) -> Result<Vector3<f64>, PrompError> {
         finite("point", x.as_slice())?;
         self.validate()?;
         match self.radial(x) {
@@ -176,7 +178,7 @@ impl Surface {
     }
 
     /// Jacobian ∂x_s/∂x of [`Surface::reflect_point`] at x (§H.2 [correction]).
-    pub fn jacobian(&self, x: &Vector3<f64>) -> Result<Matrix3<f64>, String> {
+    pub fn jacobian(&self, x: &Vector3<f64>) -> Result<Matrix3<f64>, PrompError> {
         finite("point", x.as_slice())?;
         self.validate()?;
         match self.radial(x) {
@@ -203,9 +205,9 @@ impl Surface {
         &self,
         mu: &Vector3<f64>,
         sigma: &Matrix3<f64>,
-    ) -> Result<(Vector3<f64>, Matrix3<f64>), String> {
+    ) -> Result<(Vector3<f64>, Matrix3<f64>), PrompError> {
         if sigma.iter().any(|v| !v.is_finite()) || (sigma - sigma.transpose()).abs().max() > 1e-9 * sigma.abs().max() {
-            return Err(format!("Gaussian symmetrisation: covariance {sigma:?} must be finite and symmetric"));
+            return Err(invalid!("Gaussian symmetrisation", "covariance {sigma:?} must be finite and symmetric"));
         }
         let j = self.jacobian(mu)?;
         let s = j * sigma * j.transpose();
@@ -224,9 +226,9 @@ impl Surface {
     }
 }
 
-fn positive_radius(what: &str, r: f64) -> Result<(), String> {
+fn positive_radius(what: &str, r: f64) -> Result<(), PrompError> {
     if !(r > 0.0) || !r.is_finite() {
-        return Err(format!("symmetry surface: {what} radius = {r} must be positive and finite"));
+        return Err(invalid!("symmetry surface", "{what} radius = {r} must be positive and finite"));
     }
     Ok(())
 }

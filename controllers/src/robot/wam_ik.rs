@@ -25,29 +25,18 @@ use std::f64::consts::{FRAC_PI_2, PI};
 /// The seed's branch-selection weights (seed 000 §1.3, docs/methods.md §I.2).
 pub const BRANCH_WEIGHTS: [f64; 7] = [2.5, 2.0, 2.0, 1.5, 1.0, 1.0, 1.0];
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum IkError {
     /// The wrist centre is outside the annulus the elbow can reach.
+    #[error("unreachable: wrist centre at {wrist_distance:.4} m from the shoulder, reachable {min:.4}..{max:.4} m")]
     Unreachable { wrist_distance: f64, min: f64, max: f64 },
     /// Solutions exist, but each needs a joint outside its limits.
+    #[error("every solution needs a joint outside its limits")]
     OutsideJointLimits,
     /// The pose contains NaN or infinity.
+    #[error("the target pose is not finite")]
     NotFinite,
 }
-
-impl std::fmt::Display for IkError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            IkError::Unreachable { wrist_distance, min, max } => {
-                write!(f, "unreachable: wrist centre at {wrist_distance:.4} m from the shoulder, reachable {min:.4}..{max:.4} m")
-            }
-            IkError::OutsideJointLimits => write!(f, "every solution needs a joint outside its limits"),
-            IkError::NotFinite => write!(f, "the target pose is not finite"),
-        }
-    }
-}
-
-impl std::error::Error for IkError {}
 
 /// Accuracy every returned solution is checked to (position [m] and rotation [rad]).
 pub const FK_TOLERANCE: f64 = 1e-9;

@@ -1,4 +1,6 @@
+use super::super::error::PrompError;
 use super::super::gaussian::{check_spd, kl_divergence, EigenSampler};
+use crate::numerics::linalg::LinalgError;
 use crate::numerics::Rng;
 use faer::Mat;
 
@@ -41,7 +43,9 @@ fn spd_check_rejects_bad_matrices_with_named_errors() {
     let ok = Mat::from_fn(2, 2, |i, j| if i == j { 2.0 } else { 1.0 });
     assert!(check_spd(ok.as_ref(), "A").is_ok());
     let indefinite = Mat::from_fn(2, 2, |i, j| if i == j { 1.0 } else { 2.0 });
-    assert!(check_spd(indefinite.as_ref(), "B").unwrap_err().contains("B: not positive definite"));
+    let e = check_spd(indefinite.as_ref(), "B").unwrap_err();
+    assert!(matches!(&e, PrompError::Linalg(LinalgError::NotPositiveDefinite { what, .. }) if what == "B"), "{e}");
+    assert!(e.to_string().starts_with("B: not positive definite"), "{e}");
     let asym = Mat::from_fn(2, 2, |i, j| {
         if i == j {
             2.0
@@ -51,9 +55,11 @@ fn spd_check_rejects_bad_matrices_with_named_errors() {
             0.5
         }
     });
-    assert!(check_spd(asym.as_ref(), "C").unwrap_err().contains("not symmetric"));
+    let e = check_spd(asym.as_ref(), "C").unwrap_err();
+    assert!(matches!(&e, PrompError::Linalg(LinalgError::NotSymmetric { what, .. }) if what == "C"), "{e}");
     let nan = Mat::from_fn(2, 2, |i, j| if i == j { f64::NAN } else { 0.0 });
-    assert!(check_spd(nan.as_ref(), "D").unwrap_err().contains("not finite"));
+    let e = check_spd(nan.as_ref(), "D").unwrap_err();
+    assert!(matches!(&e, PrompError::Linalg(LinalgError::NotFinite { what, .. }) if what == "D"), "{e}");
     assert!(kl_divergence(&[0.0; 2], ok.as_ref(), &[0.0; 2], indefinite.as_ref()).is_err());
 }
 

@@ -2,6 +2,7 @@
 //! differences of the positions they differentiate.
 
 use super::super::basis::Basis;
+use super::super::error::PrompError;
 use super::super::motion::{Motion, WeightMotion};
 use super::super::symmetry::Surface;
 use crate::numerics::Rng;
@@ -86,5 +87,9 @@ fn weight_motion_is_the_promp_position_and_its_time_derivatives() {
         let fd_v = (pos(s + h) - pos(s - h)) / (2.0 * h * duration);
         assert!((m.v - fd_v).norm() < 1e-8, "{} vs {}", m.v, fd_v);
     }
-    assert!(WeightMotion::new(basis, vec![0.0; 5]).unwrap_err().contains("24 expected"));
+    let e = WeightMotion::new(basis, vec![0.0; 5]).unwrap_err();
+    assert!(
+        matches!(&e, PrompError::Invalid { what, problem } if what == "ProMP motion" && problem.contains("24 expected")),
+        "{e}"
+    );
 }

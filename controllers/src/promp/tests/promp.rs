@@ -1,6 +1,8 @@
 use super::super::basis::{normalised_times, Basis};
+use super::super::error::PrompError;
 use super::super::model::{LearnOptions, ProMp, ProMpData};
 use super::demos_arm1;
+use crate::numerics::linalg::LinalgError;
 use crate::numerics::Rng;
 use nalgebra::{Matrix3, Vector3};
 
@@ -131,16 +133,24 @@ fn serde_round_trip_and_validation_on_load() {
         .contains("mean has"));
     let mut bad = data.clone();
     bad.cov[0][1] += 1.0;
-    assert!(ProMp::try_from(bad).unwrap_err().contains("not symmetric"));
+    let e = ProMp::try_from(bad).unwrap_err();
+    assert!(matches!(e, PrompError::Linalg(LinalgError::NotSymmetric { .. })), "{e}");
     let mut bad = data.clone();
     bad.cov[2][2] = -1.0;
-    assert!(ProMp::try_from(bad).unwrap_err().contains("not positive definite"));
+    let e = ProMp::try_from(bad).unwrap_err();
+    assert!(matches!(e, PrompError::Linalg(LinalgError::NotPositiveDefinite { .. })), "{e}");
     let mut bad = data;
     bad.basis.width = -1.0;
-    assert!(ProMp::try_from(bad).unwrap_err().contains("width"));
+    let e = ProMp::try_from(bad).unwrap_err();
+    assert!(
+        matches!(&e, PrompError::Invalid { what, problem } if what == "ProMP basis" && problem.starts_with("width")),
+        "{e}"
+    );
     assert!(ProMp::learn(Basis::with_default_width(6).unwrap(), &demos[..1], &LearnOptions::default()).is_err());
     let nan = vec![vec![[f64::NAN, 0.0, 0.0]; 80]; 2];
-    assert!(ProMp::learn(Basis::with_default_width(6).unwrap(), &nan, &LearnOptions::default())
-        .unwrap_err()
-        .contains("not finite"));
+    let e = ProMp::learn(Basis::with_default_width(6).unwrap(), &nan, &LearnOptions::default()).unwrap_err();
+    assert!(
+        matches!(&e, PrompError::Invalid { what, problem } if what == "ProMP learning" && problem.contains("not finite")),
+        "{e}"
+    );
 }

@@ -1,3 +1,4 @@
+use super::super::error::PrompError;
 use super::super::learning::{split_robust_sample, Reps};
 use super::super::promp_symmetry::{SymmetriseOptions, Symmetriser};
 use super::super::reps::{reps_weights, weighted_update};
@@ -69,7 +70,11 @@ fn extreme_returns_are_numerically_safe() {
     let un = reps_weights(&[0.0, -1.0], 1.0).unwrap();
     assert!(!un.solved && (un.sample_kl - 2f64.ln()).abs() < 1e-9);
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-        assert!(reps_weights(&[0.0, bad, 1.0], 0.5).unwrap_err().contains("not finite"));
+        let e = reps_weights(&[0.0, bad, 1.0], 0.5).unwrap_err();
+        assert!(
+            matches!(&e, PrompError::Invalid { what, problem } if what == "REPS" && problem.contains("not finite")),
+            "{e}"
+        );
     }
     assert!(reps_weights(&[0.0, 1.0], 0.0).is_err() && reps_weights(&[0.0], 0.5).is_err());
 }

@@ -1,3 +1,4 @@
+use super::super::error::PrompError;
 use super::super::model::ProMp;
 use super::super::promp_symmetry::{SymmetriseOptions, Symmetriser};
 use super::super::refine::{kl_to_symmetric, refine_surface, RefineOptions};
@@ -103,7 +104,8 @@ fn plane_collinear_fallback() {
         .collect();
     let Surface::Plane { n, d } = estimate_plane(&t1, &t2).unwrap() else { unreachable!() };
     assert!(angle_deg(n, n0) < 1e-6 && (d - d0).abs() < 1e-9);
-    assert!(estimate_sphere(&t1, &t2).unwrap_err().contains("parallel"));
+    let e = estimate_sphere(&t1, &t2).unwrap_err();
+    assert!(matches!(&e, PrompError::ParallelLines { kind, .. } if kind == "sphere"), "{e}");
     let Surface::Plane { n, .. } = estimate_plane(&t2, &t1).unwrap() else { unreachable!() };
     assert!(angle_deg(n, n0) > 179.9);
 }

@@ -1,3 +1,4 @@
+use super::super::error::PrompError;
 use super::super::symmetry::Surface;
 use super::{random_cov, random_unit};
 use crate::numerics::Rng;
@@ -147,7 +148,11 @@ fn large_sphere_tends_to_plane() {
 #[test]
 fn invalid_inputs_are_refused() {
     let sphere = Surface::sphere(Vector3::zeros(), 0.3).unwrap();
-    assert!(sphere.reflect_point(&Vector3::zeros()).unwrap_err().contains("radial distance"));
+    let e = sphere.reflect_point(&Vector3::zeros()).unwrap_err();
+    assert!(
+        matches!(&e, PrompError::Invalid { what, problem } if what == "symmetry map" && problem.contains("radial distance")),
+        "{e}"
+    );
     assert!(sphere.reflect_point(&Vector3::new(0.6, 0.0, 0.0)).is_err()); // r = 2R
     assert!(sphere.reflect_point(&Vector3::new(0.7, 0.0, 0.0)).is_err());
     let cyl = Surface::cylinder([0.0, 0.0], 0.3).unwrap();
