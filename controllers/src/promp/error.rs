@@ -51,13 +51,6 @@ impl PrompError {
     pub fn context(self, context: impl Into<String>) -> Self {
         PrompError::Context { context: context.into(), source: Box::new(self) }
     }
-    /// The innermost error (without the [`PrompError::Context`] wrappers).
-    pub fn root(&self) -> &PrompError {
-        match self {
-            PrompError::Context { source, .. } => source.root(),
-            e => e,
-        }
-    }
 }
 
 /// `PrompError::Invalid { what, problem: format!(…) }`.

@@ -69,7 +69,7 @@ pub fn refine_surface(
     }
     let sym = Symmetriser::new(p1.basis(), opts.symmetrise)?;
     let kl_initial =
-        kl_to_symmetric(p1, p2, initial, &sym).map_err(|e| invalid!("surface refinement, initial surface", "{e}"))?;
+        kl_to_symmetric(p1, p2, initial, &sym).map_err(|e| e.context("surface refinement, initial surface"))?;
     let (x0, steps, to_surface): (Vec<f64>, Vec<f64>, Chart) = match *initial {
         Surface::Plane { n, d } => {
             let n0 = Vector3::from(n);
