@@ -22,7 +22,7 @@ pub enum LinalgError {
     Eigen { what: String, detail: String },
 }
 
-/// The FMU and CLI boundary (and the not yet typed ProMP callers) take the message.
+/// The FMU and CLI boundary take the message.
 impl From<LinalgError> for String {
     fn from(e: LinalgError) -> String {
         e.to_string()
