@@ -24,10 +24,15 @@ fn in_process(id: &str) -> importer::Fmu {
 
 /// The example skill that `cargo xtask fmus` learns and packs into CartesianDmp.
 fn example_skill() -> std::path::PathBuf {
+    learned_skill("CartesianDmp")
+}
+
+/// The example skill that `cargo xtask fmus` learns and packs into the FMU `id`.
+fn learned_skill(id: &str) -> std::path::PathBuf {
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(std::path::PathBuf::from)
         .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
-    let skill = target.join("skills/CartesianDmp.json");
+    let skill = target.join(format!("skills/{id}.json"));
     assert!(skill.is_file(), "{} missing: run `cargo xtask fmus`", skill.display());
     skill
 }
@@ -176,6 +181,44 @@ fn cartesian_dmp_reversing_allocates_nothing() {
         }
     });
     assert_eq!(n, 0, "{n} heap allocations in 4000 CartesianDmp set/step/get cycles with nu < 0");
+}
+
+/// BimanualDmp: both arms' pose pairs on one phase, forward, reversed (ν < 0: the phase mirror and the
+/// state hand-over of docs/methods.md §D.1 for both pairs), standing still and forward again, with the
+/// goal override on: nothing allocates.
+#[test]
+fn bimanual_dmp_do_step_and_reversal_allocate_nothing() {
+    let fmu = in_process("BimanualDmp");
+    let skill = learned_skill("BimanualDmp");
+    let mut cfg = fmu.config("no-alloc-bimanual-dmp");
+    cfg.record_log = false;
+    let inst = fmu.instantiate_with(&cfg).unwrap_or_else(|e| panic!("{e}"));
+    let vr = |n: &str| fmu.md.vr(n).unwrap();
+    assert_eq!(inst.set_string(&[vr("model")], &[skill.to_str().unwrap()]), fmi2OK);
+    assert_eq!(inst.initialize(0.0, None), fmi2OK);
+    let mut outputs: Vec<u32> = Vec::new();
+    for part in ["arm1", "arm2", "abs", "rel"] {
+        outputs.extend((1..=3).map(|i| vr(&format!("{part}.p[{i}]"))));
+        outputs.extend((1..=4).map(|i| vr(&format!("{part}.quat[{i}]"))));
+    }
+    outputs.push(vr("phase"));
+    let nu = [vr("nu")];
+    let mut out = vec![0.0; outputs.len()];
+    let (n, ()) = count(|| {
+        for k in 0..4000 {
+            let v = match k {
+                0..=899 => 1.0,
+                900..=1499 => -1.0,
+                1500..=1599 => 0.0,
+                1600..=2599 => 1.0,
+                _ => 1.0 - 2.0 * ((k - 2600) as f64 / 1400.0),
+            };
+            assert_eq!(inst.set_real(&nu, &[v]), fmi2OK);
+            assert!(inst.do_step(k as f64 * 1e-3, 1e-3) <= fmi2Warning);
+            assert_eq!(inst.get_real(&outputs, &mut out), fmi2OK);
+        }
+    });
+    assert_eq!(n, 0, "{n} heap allocations in 4000 BimanualDmp set/step/get cycles with nu < 0");
 }
 
 /// AdmittanceFtc: a moving reference with a varying stiffness, a push on the tool and torque limits
