@@ -251,6 +251,29 @@ fn python_rl_and_robot_model() {
 /// cli/tests/promp_cli.rs and the README's usage block.
 #[test]
 fn cli_tests_and_readme() {
+    let Command::Refine(a) =
+        parse(&["refine", "--table", "T.csv", "--pass", "P.csv", "--zeta", "0.8", "--out", "T2.csv"])
+    else {
+        panic!()
+    };
+    assert_eq!((a.zeta, a.orthogonal, a.nu_min), (0.8, false, controllers::dmp::refinement::NU_UPDATE_MIN));
+    let Command::Refine(a) = parse(&[
+        "refine",
+        "--table",
+        "T.csv",
+        "--pass",
+        "P.csv",
+        "--zeta",
+        "1",
+        "--orthogonal",
+        "--nu-min",
+        "0.1",
+        "--out",
+        "o.csv",
+    ]) else {
+        panic!()
+    };
+    assert!(a.orthogonal && a.nu_min == 0.1 && a.out == std::path::Path::new("o.csv"));
     let Command::Learn(Learn::Promp(a)) =
         parse(&["learn", "promp", "--basis", "12", "--out", "a.json", "--demo", "1.csv", "2.csv", "3.csv"])
     else {
