@@ -47,8 +47,31 @@ import numpy as np
 
 from . import geometry as geo
 from . import rig as rig_mod
+from .fmu_io import indexed
 
 RIG = "rig_lwr2"
+# BimanualImpedance's measurement inputs (both arms' joints and flange wrenches, in the master's order) and
+# the outputs the experiments log; the names are modelDescription/BimanualImpedance.xml's.
+IMPEDANCE_MEASURED = (
+    indexed("arm1.q", 7)
+    + indexed("arm1.qd", 7)
+    + indexed("arm2.q", 7)
+    + indexed("arm2.qd", 7)
+    + indexed("arm1.f_ext", 3)
+    + indexed("arm1.m_ext", 3)
+    + indexed("arm2.f_ext", 3)
+    + indexed("arm2.m_ext", 3)
+)
+IMPEDANCE_OUTPUTS = (
+    indexed("arm1.tau", 7)
+    + indexed("arm2.tau", 7)
+    + indexed("abs.K", 6)
+    + indexed("rel.K", 6)
+    + indexed("abs.Sigma", 6)
+    + indexed("rel.Sigma", 6)
+    + indexed("abs.e", 6)
+    + indexed("rel.e", 6)
+)
 N_ARM = 7
 
 # Contact model for the parts (all other geoms of the rig keep contype = conaffinity = 0).

@@ -49,28 +49,8 @@ from .nominal import (
 )
 from .refinement import d3_update
 
-IMP_MEAS = (
-    indexed("arm1.q", 7)
-    + indexed("arm1.qd", 7)
-    + indexed("arm2.q", 7)
-    + indexed("arm2.qd", 7)
-    + indexed("arm1.f_ext", 3)
-    + indexed("arm1.m_ext", 3)
-    + indexed("arm2.f_ext", 3)
-    + indexed("arm2.m_ext", 3)
-    + indexed("W_a", 6)
-    + ["phase"]
-)
-IMP_OUT = (
-    indexed("arm1.tau", 7)
-    + indexed("arm2.tau", 7)
-    + indexed("abs.K", 6)
-    + indexed("rel.K", 6)
-    + indexed("abs.Sigma", 6)
-    + indexed("rel.Sigma", 6)
-    + indexed("abs.e", 6)
-    + indexed("rel.e", 6)
-)
+IMP_MEAS = ph.IMPEDANCE_MEASURED + indexed("W_a", 6) + ["phase"]
+IMP_OUT = ph.IMPEDANCE_OUTPUTS
 DMP_POSE = (
     indexed("arm1.p", 3)
     + indexed("arm1.quat", 4)

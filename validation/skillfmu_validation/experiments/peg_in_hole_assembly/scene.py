@@ -188,14 +188,7 @@ def fmu_params(profile: Path | None = None, payload: dict | None = None, **extra
 
 
 REAL_INPUTS = (
-    indexed("arm1.q", 7)
-    + indexed("arm1.qd", 7)
-    + indexed("arm2.q", 7)
-    + indexed("arm2.qd", 7)
-    + indexed("arm1.f_ext", 3)
-    + indexed("arm1.m_ext", 3)
-    + indexed("arm2.f_ext", 3)
-    + indexed("arm2.m_ext", 3)
+    ph.IMPEDANCE_MEASURED
     + indexed("abs.p_ref", 3)
     + indexed("abs.quat_ref", 4)
     + indexed("abs.v_ref", 3)
@@ -211,16 +204,7 @@ REAL_INPUTS = (
     + indexed("W_a", 6)
     + ["phase"]
 )
-OUTPUTS = (
-    indexed("arm1.tau", 7)
-    + indexed("arm2.tau", 7)
-    + indexed("abs.K", 6)
-    + indexed("rel.K", 6)
-    + indexed("abs.Sigma", 6)
-    + indexed("rel.Sigma", 6)
-    + indexed("abs.e", 6)
-    + indexed("rel.e", 6)
-)
+OUTPUTS = ph.IMPEDANCE_OUTPUTS
 SL = {
     n: slice(a, a + k)
     for n, a, k in (
