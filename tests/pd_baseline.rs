@@ -189,7 +189,7 @@ fn nan_inf_case(value: f64, var: usize) {
     assert_ok(set_inputs(&inst, &pd, &u), &inst, "valid inputs");
     assert_ok_or_warning(inst.do_step(0.0, 1e-3), &inst, "doStep");
     let before = read_tau(&inst, &pd);
-    let name = fmu.md.variables.iter().find(|v| v.value_reference == pd.inputs[var]).unwrap().name.clone();
+    let name = fmu.md.variable_by_vr(importer::VarType::Real, pd.inputs[var]).unwrap().name.clone();
     let s = inst.set_real(&pd.inputs[var..var + 1], &[value]);
     let text = if value.is_nan() { "nan".to_string() } else { format!("{value}").to_lowercase() };
     let rec = assert_refused(s, &inst, &format!("setReal({name} = {value})"), &[&name]);

@@ -82,13 +82,18 @@ pub fn run(a: &PackArgs) -> Result<(), String> {
     }
     let (model_path, out) = (required(a, &a.model, "model")?, required(a, &a.out, "out")?);
     let text = std::fs::read_to_string(model_path).map_err(|e| format!("{model_path}: {e}"))?;
-    if id == "BimanualDmp" {
-        BimanualFile::from_json(&text, model_path)?; // learned by `skillfmu learn bimanual`
-    } else {
-        let model = SkillModel::from_json(&text, model_path)?;
-        if model.position.is_none() || model.orientation.is_none() {
-            return Err(format!("{model_path}: {id} needs a skill with position and orientation (learn it from x,y,z and qw,qx,qy,qz columns)"));
+    match id {
+        "BimanualDmp" => {
+            BimanualFile::from_json(&text, model_path)?; // learned by `skillfmu learn bimanual`
         }
+        "CartesianDmp" => {
+            let model = SkillModel::from_json(&text, model_path)?;
+            if model.position.is_none() || model.orientation.is_none() {
+                return Err(format!("{model_path}: {id} needs a skill with position and orientation (learn it from x,y,z and qw,qx,qy,qz columns)"));
+            }
+        }
+        // A new skill FMU in modelDescription/ needs its model-file check here before it can be packed.
+        other => return Err(format!("pack: no model-file check for {other} yet")),
     }
     let base = base(id, a.base.as_deref())?;
     write_fmu(&base, out, text.into_bytes())?;

@@ -51,8 +51,13 @@ impl Columns {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| format!("{file}: cannot read it ({e})"))?;
         let mut rows = crate::table::rows(&text, &file)?.into_iter();
-        let (_, header) = rows.next().ok_or_else(|| format!("{file}: empty file"))?;
-        let index = header.iter().enumerate().map(|(i, n)| (n.trim().to_string(), i)).collect();
+        let (hline, header) = rows.next().ok_or_else(|| format!("{file}: empty file"))?;
+        let mut index = HashMap::new();
+        for (i, n) in header.iter().enumerate() {
+            if index.insert(n.trim().to_string(), i).is_some() {
+                return Err(format!("{file}:{hline}: column \"{}\" appears twice", n.trim()));
+            }
+        }
         let rows = rows
             .map(|(line, rec)| {
                 if rec.len() != header.len() {
@@ -62,7 +67,10 @@ impl Columns {
                     .enumerate()
                     .map(|(c, v)| {
                         let v = v.trim();
-                        v.parse::<f64>().map_err(|_| format!("{file}:{line}:{}: \"{v}\" is not a number", c + 1))
+                        match v.parse::<f64>() {
+                            Ok(x) if x.is_finite() => Ok(x),
+                            _ => Err(format!("{file}:{line}:{}: \"{v}\" is not a finite number", c + 1)),
+                        }
                     })
                     .collect::<Result<Vec<f64>, String>>()
             })
@@ -145,4 +153,26 @@ fn write(path: &Path, new: &PoseTable, mask: &[bool]) -> Result<(), String> {
         w.write_record(&row).map_err(err)?;
     }
     w.flush().map_err(|e| format!("{file}: cannot write it ({e})"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Columns;
+
+    fn read(text: &str) -> Result<Columns, String> {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.csv");
+        std::fs::write(&path, text).unwrap();
+        Columns::read(&path)
+    }
+
+    #[test]
+    fn refuses_repeated_columns_and_non_finite_cells_naming_line_and_column() {
+        let e = read("# a comment\nt,te,t\n0,1,2\n").err().unwrap();
+        assert!(e.ends_with("t.csv:2: column \"t\" appears twice"), "{e}");
+        let e = read("t,te\n0,1\n\n0.5,inf\n").err().unwrap();
+        assert!(e.ends_with("t.csv:4:2: \"inf\" is not a finite number"), "{e}");
+        let c = read("t,te\n0,1\n0.5,2\n").unwrap();
+        assert_eq!(c.col("te").unwrap(), vec![1.0, 2.0]);
+    }
 }

@@ -81,42 +81,12 @@ pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
     }))
 }
 
-/// The robot descriptions in `dir` that are 7-joint arms (for messages).
-fn available_robots(dir: &std::path::Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .map(|d| {
-            d.flatten()
-                .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
-                .filter(|e| std::fs::read_to_string(e.path()).is_ok_and(|t| Arm::<N>::from_json(&t, "").is_ok()))
-                .filter_map(|e| e.path().file_stem()?.to_str().map(str::to_string))
-                .collect()
-        })
-        .unwrap_or_default();
-    names.sort();
-    names
-}
-
 /// The nominal arm named by `robot` (resources/robots/<robot>.json): Cartesian quantities in its
 /// base frame, gravity turned into that frame by `base_rpy`.
 fn build_nominal(dir: &std::path::Path, v: &Values) -> Result<(Arm<N>, (String, [f64; 3])), String> {
     let name = v.string[var::ROBOT].to_str().map_err(|_| "robot is not UTF-8".to_string())?.to_string();
     let rpy = v.reals(&var::BASE_RPY);
-    let list = || {
-        let a = available_robots(dir);
-        if a.is_empty() {
-            "no robot descriptions".to_string()
-        } else {
-            a.join(", ")
-        }
-    };
-    if name.is_empty() || name.contains(['/', '\\']) || name.starts_with('.') {
-        return Err(format!("robot = \"{name}\" refused: not a robot name; this FMU has: {}", list()));
-    }
-    let file = dir.join(format!("{name}.json"));
-    let text = std::fs::read_to_string(&file)
-        .map_err(|e| format!("robot = \"{name}\": cannot read {} ({e}); this FMU has: {}", file.display(), list()))?;
-    let mut arm: Arm<N> = Arm::from_json(&text, &file.display().to_string())
-        .map_err(|e| format!("robot = \"{name}\": {e}; this FMU has: {}", list()))?;
+    let mut arm: Arm<N> = super::robot_file::read(dir, &name, "")?;
     arm.base = Frame::identity();
     if rpy != [0.0; 3] {
         let r = Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]);

@@ -47,16 +47,6 @@ fn set_quat(v: &mut Values, slots: &[usize; 4], q: &Quat) {
     v.set_reals(slots, &[q.w, q.x, q.y, q.z]);
 }
 
-fn quat(v: &Values, slots: &[usize; 4], name: &str) -> Result<Quat, String> {
-    let a = v.reals(slots);
-    let q = Quat::from_array(a);
-    let n = q.norm();
-    if !(n > 0.5 && n < 1.5) {
-        return Err(format!("{name} = {a:?} is not a unit quaternion (norm {n})"));
-    }
-    Ok(q.normalized())
-}
-
 /// The output slots of one pose stream (arm1, arm2, abs, rel).
 struct Stream {
     p: [usize; 3],
@@ -140,8 +130,8 @@ impl BimanualDmp {
         if v.boolean[var::GOAL_OVERRIDE] {
             let pa = Vector3::from(v.reals(&var::GOAL_ABS_P));
             let pr = Vector3::from(v.reals(&var::GOAL_REL_P));
-            let qa = quat(v, &var::GOAL_ABS_QUAT, "goal.abs.quat")?;
-            let qr = quat(v, &var::GOAL_REL_QUAT, "goal.rel.quat")?;
+            let qa = super::unit_quat(v, &var::GOAL_ABS_QUAT, "goal.abs.quat")?;
+            let qr = super::unit_quat(v, &var::GOAL_REL_QUAT, "goal.rel.quat")?;
             dmp.absolute_mut().set_goal(&pa, qa).map_err(|e| format!("goal.abs: {e}"))?;
             dmp.relative_mut().set_goal(&pr, qr).map_err(|e| format!("goal.rel: {e}"))?;
         }

@@ -18,7 +18,6 @@ use crate::types::*;
 use crate::values::Values;
 use controllers::dmp::canonical::Speed;
 use controllers::dmp::skill::{Skill, SkillModel, SkillState};
-use controllers::math::quaternion::Quat;
 use std::path::Path;
 
 /// A loaded skill and its run-time state right after loading (fmi2Reset goes back to it).
@@ -79,11 +78,11 @@ impl CartesianDmp {
         if v.boolean[var::START_OVERRIDE] && !skill.position.as_ref().is_some_and(|p| p.started()) {
             let p = v.reals(&var::START_P);
             skill.position.as_mut().unwrap().set_start(&p).map_err(|e| format!("start.p: {e}"))?;
-            skill.orientation.as_mut().unwrap().set_start(quat(v, &var::START_QUAT, "start.quat")?)?;
+            skill.orientation.as_mut().unwrap().set_start(super::unit_quat(v, &var::START_QUAT, "start.quat")?)?;
         }
         if v.boolean[var::GOAL_OVERRIDE] {
             skill.position.as_mut().unwrap().set_goal(&v.reals(&var::GOAL_P)).map_err(|e| format!("goal.p: {e}"))?;
-            skill.orientation.as_mut().unwrap().set_goal(quat(v, &var::GOAL_QUAT, "goal.quat")?)?;
+            skill.orientation.as_mut().unwrap().set_goal(super::unit_quat(v, &var::GOAL_QUAT, "goal.quat")?)?;
             if let Some((dmp, enc)) = skill.stiffness.as_mut() {
                 let k = v.reals(&var::GOAL_K);
                 let mut y = [0.0; 6];
@@ -95,16 +94,6 @@ impl CartesianDmp {
         }
         Ok(())
     }
-}
-
-fn quat(v: &Values, slots: &[usize; 4], name: &str) -> Result<Quat, String> {
-    let a = v.reals(slots);
-    let q = Quat::from_array(a);
-    let n = q.norm();
-    if !(n > 0.5 && n < 1.5) {
-        return Err(format!("{name} = {a:?} is not a unit quaternion (norm {n})"));
-    }
-    Ok(q.normalized())
 }
 
 impl Model for CartesianDmp {

@@ -7,6 +7,7 @@ mod bimanual_impedance;
 mod cartesian_dmp;
 mod pd_baseline;
 mod resource_model;
+mod robot_file;
 mod symmetric_promp;
 
 use crate::logger::Logger;
@@ -57,6 +58,18 @@ pub trait Model: Send {
     /// load or rebuild what the values name (resource files, a nominal model) before applying the
     /// state. Refuses malformed data without changing anything.
     fn restore_state(&mut self, values: &Values, data: &[u8], log: &Logger) -> Result<(), String>;
+}
+
+/// A quaternion input (w, x, y, z) of the variables `slots`: refused, naming `name` and the value, unless its
+/// norm is within (0.5, 1.5); normalised (importers round-trip unit quaternions through text).
+pub(crate) fn unit_quat(v: &Values, slots: &[usize; 4], name: &str) -> Result<controllers::math::Quat, String> {
+    let a = v.reals(slots);
+    let q = controllers::math::Quat::from_array(a);
+    let n = q.norm();
+    if !(n > 0.5 && n < 1.5) {
+        return Err(format!("{name} = {a:?} is not a unit quaternion (norm {n})"));
+    }
+    Ok(q.normalized())
 }
 
 pub struct Factory {

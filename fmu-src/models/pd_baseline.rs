@@ -44,19 +44,7 @@ impl PdBaseline {
         self.nominal = if name == "none" {
             None
         } else {
-            let file = self.robots_dir.join(format!("{name}.json"));
-            let text = std::fs::read_to_string(&file).map_err(|e| {
-                let available: Vec<String> = std::fs::read_dir(&self.robots_dir)
-                    .map(|d| d.flatten().filter_map(|e| e.path().file_stem()?.to_str().map(str::to_string)).collect())
-                    .unwrap_or_default();
-                format!(
-                    "robot = \"{name}\": cannot read {} ({e}); this FMU has: {}, or \"none\"",
-                    file.display(),
-                    if available.is_empty() { "no robot descriptions".into() } else { available.join(", ") }
-                )
-            })?;
-            let mut arm: Arm<N> =
-                Arm::from_json(&text, &file.display().to_string()).map_err(|e| format!("robot = \"{name}\": {e}"))?;
+            let mut arm: Arm<N> = super::robot_file::read(&self.robots_dir, &name, ", or \"none\"")?;
             arm.base = Frame::from_xyz_rpy([0.0; 3], rpy); // only the orientation matters for G₀
             Some(arm)
         };

@@ -150,6 +150,7 @@ pub mod repository {
                 ids.push(md.model_identifier().to_string());
             }
         }
+        ids.sort();
         Ok(ids)
     }
 }

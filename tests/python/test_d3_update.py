@@ -10,6 +10,7 @@ from skillfmu_validation import geometry as geo
 from skillfmu_validation import skills
 from skillfmu_validation.experiments.kinesthetic_refinement import d3_update
 from skillfmu_validation.experiments.kinesthetic_refinement.nominal import NU_UPDATE_MIN, ZETA, Table, _sign_continuous
+from skillfmu_validation.experiments.kinesthetic_refinement.refinement import _names, _write
 
 # Measured max |Rust - numpy| over every table entry: positions 0 (5.6e-17 with the orthogonal projection),
 # quaternions 1.1e-16 (the two quaternion log/exp differ in their last bits); bound = 10 x the largest measured.
@@ -132,81 +133,37 @@ def _scene():
     return table, pass_
 
 
-def _write(path, names, cols):
-    np.savetxt(path, np.column_stack(cols), delimiter=",", header=",".join(names), comments="", fmt="%.17g")
-
-
-def _pose_names(prefix):
-    return [f"{prefix}.{c}" for c in ("x", "y", "z", "qw", "qx", "qy", "qz")]
-
-
 @pytest.mark.parametrize("orthogonal", [False, True])
-def test_refine_cli_matches_the_numpy_d3_update(tmp_path, orthogonal):
+def test_the_experiment_refines_through_the_rust_update(orthogonal):
     table, ps = _scene()
-    zeta = 0.8
-    want, want_mask = numpy_d3_update(
-        table,
-        ps["te"],
-        *ps["exe"],
-        *ps["cmd"],
-        zeta=zeta,
-        orthogonal=orthogonal,
-        nu=ps["nu"],
-        tangent=ps["tangent"],
-        valid=ps["valid"],
-    )
+    kw = dict(zeta=0.8, orthogonal=orthogonal, nu=ps["nu"], tangent=ps["tangent"], valid=ps["valid"])
+    want, want_mask = numpy_d3_update(table, ps["te"], *ps["exe"], *ps["cmd"], **kw)
     assert want_mask.any() and not want_mask.all()
-
-    _write(
-        tmp_path / "table.csv",
-        ["t", *_pose_names("arm1"), *_pose_names("arm2")],
-        [table.t, table.p1, table.q1, table.p2, table.q2],
-    )
-    _write(
-        tmp_path / "pass.csv",
-        ["te", "nu", "valid", "tangent.x", "tangent.y", "tangent.z"]
-        + [n for a in (1, 2) for kind in ("exec", "dmp") for n in _pose_names(f"arm{a}.{kind}")],
-        [ps["te"], ps["nu"], ps["valid"].astype(float), ps["tangent"]]
-        + [ps["exe"][0], ps["exe"][1], ps["cmd"][0], ps["cmd"][1], ps["exe"][2], ps["exe"][3], ps["cmd"][2]]
-        + [ps["cmd"][3]],
-    )
-    args = ["refine", "--table", tmp_path / "table.csv", "--pass", tmp_path / "pass.csv", "--zeta", zeta]
-    args += ["--nu-min", NU_UPDATE_MIN, "--out", tmp_path / "new.csv"] + (["--orthogonal"] if orthogonal else [])
-    skills.run(args)
-    got = np.genfromtxt(tmp_path / "new.csv", delimiter=",", names=True)
-
-    np.testing.assert_array_equal(got["updated"].astype(bool), want_mask)
-    np.testing.assert_array_equal(got["t"], table.t)
+    got, got_mask = d3_update(table, ps["te"], *ps["exe"], *ps["cmd"], **kw)  # `skillfmu refine`
+    np.testing.assert_array_equal(got_mask, want_mask)
+    np.testing.assert_array_equal(got.t, table.t)
     worst = {}
-    for a, (p, q) in enumerate(((want.p1, want.q1), (want.p2, want.q2)), start=1):
-        gp = np.column_stack([got[f"arm{a}{c}"] for c in ("x", "y", "z")])
-        gq = np.column_stack([got[f"arm{a}{c}"] for c in ("qw", "qx", "qy", "qz")])
-        worst[f"p{a}"] = np.abs(gp - p).max()
-        worst[f"q{a}"] = np.abs(gq - q).max()
+    for name, g, w, before in (
+        ("p1", got.p1, want.p1, table.p1),
+        ("q1", got.q1, want.q1, table.q1),
+        ("p2", got.p2, want.p2, table.p2),
+        ("q2", got.q2, want.q2, table.q2),
+    ):
+        worst[name] = np.abs(g - w).max()
         # the update really moved the table (the comparison is not of two unchanged copies)
-        assert np.abs(p - (table.p1 if a == 1 else table.p2)).max() > 1e-3
+        assert np.abs(w - before).max() > 1e-3, name
     print(f"orthogonal={orthogonal}: max |Rust - numpy| " + ", ".join(f"{k} {v:.1e}" for k, v in worst.items()))
     assert max(worst.values()) < BOUND, worst
 
 
 def test_refine_cli_refuses_a_bad_zeta(tmp_path):
     table, ps = _scene()
-    _write(tmp_path / "table.csv", ["t", *_pose_names("arm1")], [table.t, table.p1, table.q1])
+    _write(tmp_path / "table.csv", ["t", *_names("arm1")], [table.t, table.p1, table.q1])
     _write(
         tmp_path / "pass.csv",
-        ["te", *_pose_names("arm1.exec"), *_pose_names("arm1.dmp")],
+        ["te", *_names("arm1.exec"), *_names("arm1.dmp")],
         [ps["te"], ps["exe"][0], ps["exe"][1], ps["cmd"][0], ps["cmd"][1]],
     )
     with pytest.raises(skills.CliError, match="zeta = 1.5"):
         args = ["refine", "--table", tmp_path / "table.csv", "--pass", tmp_path / "pass.csv"]
         skills.run(args + ["--zeta", 1.5, "--out", tmp_path / "new.csv"])
-
-
-def test_the_experiment_refines_through_the_rust_update():
-    table, ps = _scene()
-    kw = dict(zeta=0.8, orthogonal=True, nu=ps["nu"], tangent=ps["tangent"], valid=ps["valid"])
-    want, want_mask = numpy_d3_update(table, ps["te"], *ps["exe"], *ps["cmd"], **kw)
-    got, got_mask = d3_update(table, ps["te"], *ps["exe"], *ps["cmd"], **kw)
-    np.testing.assert_array_equal(got_mask, want_mask)
-    for g, w in ((got.p1, want.p1), (got.q1, want.q1), (got.p2, want.p2), (got.q2, want.q2)):
-        assert np.abs(g - w).max() < BOUND

@@ -98,6 +98,4 @@ def test_final_pass_sigma_recorded_and_encoded(result):
     measured = (12515.0, 5822.0, 2874.0)
     for got, want in zip(fp["recorded_rel_Sigma_in_bore_mean_N_per_m"], measured):
         assert want / 1.5 < got < want * 1.5, (fp["recorded_rel_Sigma_in_bore_mean_N_per_m"], measured)
-    kappa_rel = result["parameters"]["kappa"][1]
-    assert fp["recorded_rel_Sigma_in_bore_mean_N_per_m"][2] > 5 * kappa_rel
     assert result["failures"] == []

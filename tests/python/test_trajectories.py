@@ -44,5 +44,6 @@ def test_min_jerk_blend():
     s, ds, dds = min_jerk(u)
     # the expanded polynomial agrees with the factored one to round-off
     np.testing.assert_allclose(s, 10 * u**3 - 15 * u**4 + 6 * u**5, rtol=0, atol=5e-15)  # measured 4.0e-15 on [0, 1]
-    np.testing.assert_allclose(ds, (min_jerk(u + e).s - min_jerk(u - e).s) / (2 * e), rtol=0, atol=1e-8)
-    np.testing.assert_allclose(dds, (min_jerk(u + e).ds - min_jerk(u - e).ds) / (2 * e), rtol=0, atol=1e-7)
+    # central differences (h = 1e-6): measured 5.5e-10 for ds and 6.3e-10 for dds; bounds 2x
+    np.testing.assert_allclose(ds, (min_jerk(u + e).s - min_jerk(u - e).s) / (2 * e), rtol=0, atol=1.1e-9)
+    np.testing.assert_allclose(dds, (min_jerk(u + e).ds - min_jerk(u - e).ds) / (2 * e), rtol=0, atol=1.3e-9)

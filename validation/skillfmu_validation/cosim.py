@@ -103,6 +103,9 @@ def run_arms(
     io = []
     for a in arms:
         n = len(a.dof)
+        if a.feedforward is not None and n != m.nv:
+            # the hooks there are (plant.GravityProbe) evaluate the whole model at this arm's q
+            raise ValueError(f"a feedforward hook needs a single-arm model ({n} arm joints, model nv = {m.nv})")
         inp = a.fmu.port(
             indexed("q", n) + indexed("qd", n) + indexed("q_ref", n) + indexed("qd_ref", n) + indexed("tau_ff", n)
         )

@@ -17,7 +17,7 @@ pub fn index_html(md: &ModelDescription) -> String {
         ("Locals", Causality::Local),
     ];
     for (title, causality) in sections {
-        let vars: Vec<_> = md.variables.iter().filter(|v| v.causality == causality).collect();
+        let vars: Vec<_> = md.with_causality(causality).collect();
         if vars.is_empty() {
             continue;
         }

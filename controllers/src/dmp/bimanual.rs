@@ -448,6 +448,11 @@ impl<F: ?Sized + Forcing> BimanualDmp<F> {
         if !fits(&s.absolute) || !fits(&s.relative) {
             return Err(state_mismatch!("bimanual DMP", "a position state does not have 3 dimensions"));
         }
+        // The pairs' direction is the phase's (one canonical system): a state that disagrees is not one
+        // this DMP wrote.
+        if s.absolute.reversed != s.phase.reversed || s.relative.reversed != s.phase.reversed {
+            return Err(state_mismatch!("bimanual DMP", "the pose pairs' direction differs from the phase's"));
+        }
         self.phase.set_state(&s.phase);
         self.abs.set_state(&s.absolute)?;
         self.rel.set_state(&s.relative)?;
