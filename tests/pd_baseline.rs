@@ -320,3 +320,19 @@ fn reset_from_initialization_mode_and_a_new_start_time() {
     assert_ok(inst.get_real_status(fmi2LastSuccessfulTime, &mut t), &inst, "time");
     assert!((t - 3.0).abs() < 1e-12, "{t}");
 }
+
+/// `robot` names a description in resources/robots/, never a path: "../robots/wam" points at the very
+/// file "wam" names, and is refused all the same (as AdmittanceFtc refuses it), with the choices listed.
+#[test]
+fn a_robot_given_as_a_path_is_refused() {
+    let fmu = pd();
+    let inst = instantiate(&fmu, "robot-path");
+    let robot = fmu.md.variable("robot").unwrap().value_reference;
+    assert_ok(inst.set_string(&[robot], &["../robots/wam"]), &inst, "robot = ../robots/wam");
+    assert_refused(
+        inst.initialize(0.0, None),
+        &inst,
+        "initialize",
+        &["../robots/wam", "not a robot name", "wam", "none"],
+    );
+}
