@@ -1,0 +1,43 @@
+//! MuJoCo's log messages (warnings such as "Nan, Inf or huge value in QACC") go to a thread-local
+//! buffer instead of stdout and MUJOCO_LOG.TXT: the caller that just stepped reads the last one and
+//! puts it into its own error message. The buffer is fixed-size, so the handler never allocates.
+
+use crate::abi;
+use std::cell::RefCell;
+use std::ffi::c_void;
+
+const CAPACITY: usize = 512;
+
+thread_local! {
+    static LAST: RefCell<([u8; CAPACITY], usize)> = const { RefCell::new(([0; CAPACITY], 0)) };
+}
+
+/// `mjfLogHandler`: copies the subject of the message (NUL-terminated, at most 1024 bytes).
+pub(crate) unsafe extern "C" fn handler(msg: *const c_void) {
+    if msg.is_null() {
+        return;
+    }
+    let subject = msg.cast::<u8>().add(abi::LOG_SUBJECT);
+    let mut n = 0;
+    while n < abi::LOG_SUBJECT_LEN && *subject.add(n) != 0 {
+        n += 1;
+    }
+    let text = std::slice::from_raw_parts(subject, n);
+    let _ = LAST.try_with(|cell| {
+        if let Ok(mut last) = cell.try_borrow_mut() {
+            let k = text.len().min(CAPACITY);
+            last.0[..k].copy_from_slice(&text[..k]);
+            last.1 = k;
+        }
+    });
+}
+
+/// The last message MuJoCo logged on this thread since the last [`take`] (empty if none).
+pub fn take() -> String {
+    LAST.with(|cell| {
+        let mut last = cell.borrow_mut();
+        let text = String::from_utf8_lossy(&last.0[..last.1]).trim().to_string();
+        last.1 = 0;
+        text
+    })
+}
