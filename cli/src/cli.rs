@@ -17,7 +17,7 @@ pub enum Command {
     Learn(Learn),
     Rollout(crate::rollout::RolloutArgs),
     Pack(crate::pack::PackArgs),
-    /// The Rust robot model from Python (the MuJoCo / Pinocchio cross-checks); URDF import.
+    /// The Rust robot model from Python (the MuJoCo / Pinocchio cross-checks); URDF import; MuJoCo scenes.
     #[command(subcommand)]
     Robot(Robot),
     /// One step of symmetric bimanual REPS on the two-WAM rig (docs/methods.md §H.5–H.6), orchestrated from
@@ -42,6 +42,7 @@ pub enum Learn {
 pub enum Robot {
     Eval(crate::robot_eval::EvalArgs),
     Import(crate::robot_import::ImportArgs),
+    Mjcf(crate::robot_mjcf::MjcfArgs),
 }
 
 impl Command {
@@ -56,6 +57,7 @@ impl Command {
             Command::Pack(a) => crate::pack::run(a),
             Command::Robot(Robot::Eval(a)) => crate::robot_eval::run(a),
             Command::Robot(Robot::Import(a)) => crate::robot_import::run(a),
+            Command::Robot(Robot::Mjcf(a)) => crate::robot_mjcf::run(a),
             Command::Rl(c) => crate::rl::run(c),
             Command::Refine(a) => crate::refine::run(a),
         }

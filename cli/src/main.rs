@@ -13,6 +13,8 @@
 //!   copy of its formulas.
 //! - `skillfmu robot import ARM.urdf --base LINK --tip LINK --out arm.json` (or `--rig --arm1 B:T
 //!   --arm2 B:T`): a URDF as a robot description or a two-arm rig (controllers::robot::urdf).
+//! - `skillfmu robot mjcf --robot wam --out scene.xml` (or `--rig rig.json`): the MuJoCo scene of an
+//!   arm or a rig, as the MujocoPlant FMU loads it (crate::mjcf).
 //! - `skillfmu rl init|sample|evaluate|update`: the steps of symmetric bimanual REPS on the two-WAM
 //!   rig (docs/methods.md §H.5–H.6), orchestrated from Python (validation/…/symmetric_rl.py).
 
@@ -23,6 +25,7 @@ mod learn_bimanual;
 mod learn_profile;
 mod learn_promp;
 mod learn_symmetry;
+mod mjcf;
 mod pack;
 mod pack_robot;
 mod pack_symmetric;
@@ -31,6 +34,7 @@ mod refine;
 mod rl;
 mod robot_eval;
 mod robot_import;
+mod robot_mjcf;
 mod rollout;
 mod table;
 

@@ -112,6 +112,41 @@ fn pack_arm(id: &str, path: &str) -> Result<(String, Packed), String> {
     Ok((build, (d.name.clone(), vec![(d.name, text.into_bytes())], html)))
 }
 
+/// The description a robot or rig `name` names: `<dir>/<name>.json`, else `resources/robots/<name>.json`
+/// of a packaged FMU (`shipped` reads a file of its archive). Returns `(where it was read, text)`.
+pub fn named(
+    dir: &Path,
+    name: &str,
+    shipped: &dyn Fn(&str) -> Result<String, String>,
+) -> Result<(String, String), String> {
+    if name.is_empty() || name.contains(['/', '\\']) || name.starts_with('.') {
+        return Err(format!("\"{name}\" is not a robot name (resources/robots/<name>.json)"));
+    }
+    let beside = dir.join(format!("{name}.json"));
+    match std::fs::read_to_string(&beside) {
+        Ok(t) => Ok((beside.display().to_string(), t)),
+        Err(e) => {
+            let inside = format!("resources/robots/{name}.json");
+            let t = shipped(&inside).map_err(|s| format!("cannot read {} ({e}), and {s}", beside.display()))?;
+            Ok((format!("{inside} of the FMU"), t))
+        }
+    }
+}
+
+/// A reader of the files inside the packaged FMU `id` (`base`, else the one beside this binary, see
+/// [`crate::pack::base`]): the descriptions it ships under `resources/robots/`.
+pub fn shipped_by<'a>(id: &str, base: Option<&'a str>) -> impl Fn(&str) -> Result<String, String> + 'a {
+    let id = id.to_string();
+    move |inside: &str| {
+        let b = crate::pack::base(&id, base)?;
+        let entries = crate::pack::read_entries(&b)?;
+        let found = entries.into_iter().find(|(n, _, _)| n == inside);
+        found
+            .map(|(_, d, _)| String::from_utf8_lossy(&d).into_owned())
+            .ok_or_else(|| format!("{} ships no {inside}", b.display()))
+    }
+}
+
 /// The rig file and the arm files it names, read from beside the rig file or else from the FMU's
 /// own `resources/robots/` (the shipped arms).
 fn pack_rig(path: &str, shipped: &dyn Fn(&str) -> Result<String, String>) -> Result<Packed, String> {
@@ -119,18 +154,7 @@ fn pack_rig(path: &str, shipped: &dyn Fn(&str) -> Result<String, String>) -> Res
     let dir = Path::new(path).parent().unwrap_or(Path::new("."));
     let read: RefCell<Vec<(String, String, String)>> = RefCell::new(Vec::new()); // (name, from, text)
     let reader = |arm: &str| -> Result<String, String> {
-        if arm.is_empty() || arm.contains(['/', '\\']) || arm.starts_with('.') {
-            return Err(format!("\"{arm}\" is not a robot name (resources/robots/<name>.json)"));
-        }
-        let beside = dir.join(format!("{arm}.json"));
-        let (from, t) = match std::fs::read_to_string(&beside) {
-            Ok(t) => (beside.display().to_string(), t),
-            Err(e) => {
-                let inside = format!("resources/robots/{arm}.json");
-                let t = shipped(&inside).map_err(|s| format!("cannot read {} ({e}), and {s}", beside.display()))?;
-                (format!("{inside} of the FMU"), t)
-            }
-        };
+        let (from, t) = named(dir, arm, shipped)?;
         read.borrow_mut().push((arm.to_string(), from, t.clone()));
         Ok(t)
     };
@@ -182,17 +206,7 @@ pub fn run(a: &PackArgs) -> Result<(), String> {
     let out = required(a, &a.out, "out")?;
     let (build, (name, files, html)) = match (parameter, &a.robot, &a.rig) {
         ("robot", Some(path), None) => pack_arm(id, path)?,
-        ("rig", None, Some(path)) => {
-            let shipped = |inside: &str| -> Result<String, String> {
-                let b = base(id, a.base.as_deref())?;
-                let entries = crate::pack::read_entries(&b)?;
-                let found = entries.into_iter().find(|(n, _, _)| n == inside);
-                found
-                    .map(|(_, d, _)| String::from_utf8_lossy(&d).into_owned())
-                    .ok_or_else(|| format!("{} ships no {inside}", b.display()))
-            };
-            (id.to_string(), pack_rig(path, &shipped)?)
-        }
+        ("rig", None, Some(path)) => (id.to_string(), pack_rig(path, &shipped_by(id, a.base.as_deref()))?),
         _ => return Err(format!("pack {id}: give --{parameter} (and only that of --robot / --rig)")),
     };
     let base_path = base(&build, a.base.as_deref())?;
