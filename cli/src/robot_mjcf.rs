@@ -28,6 +28,10 @@ pub struct MjcfArgs {
     /// Joint friction loss [N m]: one value for every joint or one per joint (each arm of a rig)
     #[arg(long, value_name = "F|F1,..,FN", value_parser = numbers)]
     pub frictionloss: Option<Numbers>,
+    /// Joint damping and friction loss from the description's `damping` / `friction` (a URDF's
+    /// <dynamics>) instead of 0 and --frictionloss
+    #[arg(long, conflicts_with = "frictionloss")]
+    pub description_dynamics: bool,
     /// Enable contacts (off by default: the arms have no collision geometry)
     #[arg(long)]
     pub contact: bool,
@@ -53,6 +57,7 @@ pub fn run(a: &MjcfArgs) -> Result<(), String> {
         timestep: a.timestep,
         contact: a.contact,
         frictionloss: a.frictionloss.clone().map(|n| n.0).unwrap_or_default(),
+        description_dynamics: a.description_dynamics,
     };
     let xml = match (&a.robot, &a.rig) {
         (Some(robot), None) => {

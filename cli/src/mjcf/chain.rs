@@ -62,14 +62,14 @@ pub struct ArmParts {
 }
 
 /// The body chain of `arm` with its joint `names` (base to tip), every name prefixed by `prefix`;
-/// `frictionloss` per joint. Bodies `link<i>`, joints `<name>`, motors `m_<name>`, site `flange` at the
+/// `damping` and `frictionloss` per joint. Bodies `link<i>`, joints `<name>`, motors `m_<name>`, site `flange` at the
 /// flange frame, and at the flange two bodies fixed to the last link: `payload` (massless until a user
 /// sets it) and `tool` (massless, site `ft` at its origin, measured by the force/torque sensors).
 pub fn arm<const N: usize>(
     arm: &Arm<N>,
     names: &[String; N],
     prefix: &str,
-    frictionloss: &[f64; N],
+    (damping, frictionloss): ([f64; N], [f64; N]),
     indent: &str,
 ) -> ArmParts {
     let p = esc(prefix);
@@ -95,9 +95,10 @@ pub fn arm<const N: usize>(
             r#"limited="false""#.to_string()
         };
         bodies.push(format!(
-            r#"{indent}  <joint name="{p}{}" type="hinge" axis="0 0 1" pos="0 0 0" {range} armature="{}" damping="0" frictionloss="{}"/>"#,
+            r#"{indent}  <joint name="{p}{}" type="hinge" axis="0 0 1" pos="0 0 0" {range} armature="{}" damping="{}" frictionloss="{}"/>"#,
             esc(name),
             f(link.armature),
+            f(damping[i]),
             f(frictionloss[i])
         ));
         // Visual only (massless, no contact): a capsule to the next joint's origin.
@@ -116,10 +117,15 @@ pub fn arm<const N: usize>(
     let flange = Placement::of(&link_in_body(&arm.links[N - 1]).0.compose(&arm.tool));
     let at = flange.attrs();
     bodies.push(format!(r#"{indent}<site name="{p}flange" {at} size="0.01"/>"#));
+    // Both bodies state their (empty) inertial at their origin: a body without <inertial> under
+    // inertiafromgeom="false" gets MuJoCo's body_ipos = its pos in the parent (measured: 0.0609 m for the
+    // WAM's tool), and xfrc_applied acts at xipos, so a push on `tool` would act off the ft site.
+    let massless = format!(r#"{indent}  <inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>"#);
     bodies.push(format!(r#"{indent}<body name="{p}payload" {at}>"#));
-    bodies.push(format!(r#"{indent}  <inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>"#));
+    bodies.push(massless.clone());
     bodies.push(format!("{indent}</body>"));
     bodies.push(format!(r#"{indent}<body name="{p}tool" {at}>"#));
+    bodies.push(massless);
     bodies.push(format!(r#"{indent}  <site name="{p}ft" size="0.005"/>"#));
     bodies.push(format!("{indent}</body>"));
     for _ in 0..N {

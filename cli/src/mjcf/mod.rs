@@ -14,17 +14,24 @@ pub use scene::Options;
 use controllers::robot::rig::{RigDescription, RigRobot};
 use controllers::robot::{Arm, ArmDescription, Rig};
 
-/// The per-joint friction losses of an `N`-joint arm from [`Options::frictionloss`].
-fn frictionloss<const N: usize>(given: &[f64], arm: &str) -> Result<[f64; N], String> {
+/// Joint damping and friction losses of `arm` (named `what` in messages) from `options`.
+fn dynamics<const N: usize>(arm: &Arm<N>, options: &Options, what: &str) -> Result<([f64; N], [f64; N]), String> {
+    let given = &options.frictionloss;
+    if options.description_dynamics {
+        if !given.is_empty() {
+            return Err("frictionloss: give either values or the description's dynamics, not both".to_string());
+        }
+        return Ok((arm.links.each_ref().map(|l| l.damping), arm.links.each_ref().map(|l| l.friction)));
+    }
     let v: [f64; N] = match given.len() {
         0 => [0.0; N],
         1 => [given[0]; N],
         n if n == N => std::array::from_fn(|i| given[i]),
-        n => return Err(format!("frictionloss: {n} values for {arm}, which has {N} joints (give 1 or {N})")),
+        n => return Err(format!("frictionloss: {n} values for {what}, which has {N} joints (give 1 or {N})")),
     };
     match v.iter().position(|x| !(x.is_finite() && *x >= 0.0)) {
-        Some(i) => Err(format!("frictionloss[{}] = {} for {arm}: must be finite and >= 0", i + 1, v[i])),
-        None => Ok(v),
+        Some(i) => Err(format!("frictionloss[{}] = {} for {what}: must be finite and >= 0", i + 1, v[i])),
+        None => Ok(([0.0; N], v)),
     }
 }
 
@@ -34,7 +41,7 @@ fn names<const N: usize>(d: &ArmDescription) -> [String; N] {
 
 fn one_arm<const N: usize>(d: &ArmDescription, options: &Options) -> Result<String, String> {
     let arm = Arm::<N>::from_description(d).map_err(|e| e.to_string())?;
-    let parts = chain::arm(&arm, &names(d), "", &frictionloss::<N>(&options.frictionloss, &d.name)?, "    ");
+    let parts = chain::arm(&arm, &names(d), "", dynamics(&arm, options, &d.name)?, "    ");
     Ok(scene::document(&d.name, options, &[parts]))
 }
 
@@ -69,13 +76,7 @@ pub fn rig(
             RigRobot::Inline(desc) => (**desc).clone(),
         };
         let what = format!("{origin}: arm {}", RIG_PREFIXES[k]);
-        parts.push(chain::arm(
-            arm,
-            &names(&desc),
-            RIG_PREFIXES[k],
-            &frictionloss::<7>(&options.frictionloss, &what)?,
-            "    ",
-        ));
+        parts.push(chain::arm(arm, &names(&desc), RIG_PREFIXES[k], dynamics(arm, options, &what)?, "    "));
     }
     Ok(scene::document(&d.name, options, &parts))
 }

@@ -16,12 +16,15 @@ pub struct Options {
     /// Joint friction losses [N m]: none = 0 (mjcf.py's default: the descriptions state no per-joint
     /// split of an arm's friction), one value for every joint, or one per joint (each arm of a rig).
     pub frictionloss: Vec<f64>,
+    /// Joint damping and friction loss from the description (`damping`, `friction`: a URDF's
+    /// `<dynamics>`, kept by urdf_plant.py) instead of 0 and `frictionloss`.
+    pub description_dynamics: bool,
 }
 
 impl Default for Options {
     /// validation/skillfmu_validation/mjcf.py's: 1 ms, contacts off, no friction.
     fn default() -> Self {
-        Options { timestep: 0.001, contact: false, frictionloss: Vec::new() }
+        Options { timestep: 0.001, contact: false, frictionloss: Vec::new(), description_dynamics: false }
     }
 }
 
