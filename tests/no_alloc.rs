@@ -457,3 +457,62 @@ fn symmetric_promp_do_step_allocates_nothing() {
     assert!(out.iter().all(|x| x.is_finite()) && out[6] == 1.0, "{out:?}");
     assert_eq!(n, 0, "{n} heap allocations in 6000 SymmetricProMp set/step/get cycles");
 }
+
+/// The MujocoPlant's files as an unzipped FMU would hold them: `resources/scene.xml` (the default scene
+/// `cargo xtask fmus` generated) and `binaries/linux64/libmujoco.so*` (the pinned wheel's, linked).
+fn plant_dir() -> tempfile::TempDir {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let target =
+        std::env::var_os("CARGO_TARGET_DIR").map(std::path::PathBuf::from).unwrap_or_else(|| root.join("target"));
+    let scene = target.join("scenes/MujocoPlant/scene.xml");
+    assert!(scene.is_file(), "{} missing: run `cargo xtask fmus`", scene.display());
+    let site = std::fs::read_dir(root.join(".venv/lib"))
+        .unwrap()
+        .flatten()
+        .next()
+        .unwrap()
+        .path()
+        .join("site-packages/mujoco");
+    let lib = std::fs::read_dir(&site)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .find(|p| p.file_name().unwrap().to_string_lossy().starts_with("libmujoco.so"))
+        .expect("the mujoco wheel in .venv (cargo xtask venv)");
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("resources")).unwrap();
+    std::fs::create_dir_all(dir.path().join("binaries/linux64")).unwrap();
+    std::fs::copy(&scene, dir.path().join("resources/scene.xml")).unwrap();
+    std::os::unix::fs::symlink(&lib, dir.path().join("binaries/linux64").join(lib.file_name().unwrap())).unwrap();
+    dir
+}
+
+#[test]
+fn mujoco_plant_do_step_allocates_nothing() {
+    let fmu = in_process("MujocoPlant");
+    let files = plant_dir();
+    let mut cfg = fmu.config("no-alloc");
+    cfg.record_log = false;
+    cfg.resource_location = Some(format!("file://{}/resources", files.path().display()));
+    let inst = fmu.instantiate_with(&cfg).unwrap_or_else(|e| panic!("{e}"));
+    let vr = |n: &str| fmu.md.vr(n).unwrap();
+    assert_eq!(inst.set_real(&[vr("f_ext_filter")], &[0.01]), fmi2OK);
+    assert_eq!(inst.initialize(0.0, None), fmi2OK);
+    let inputs: Vec<u32> = (1..=7).map(|j| vr(&format!("tau[{j}]"))).chain([vr("push.f[3]")]).collect();
+    let outputs: Vec<u32> = ["q[1]", "qd[7]", "p[1]", "quat[1]", "v[2]", "omega[3]", "f_ext[3]", "m_ext[1]"]
+        .iter()
+        .map(|n| vr(n))
+        .collect();
+    let mut out = [0.0; 8];
+    let (n, ()) = count(|| {
+        for k in 0..3000 {
+            let t = k as f64 * 2e-3;
+            let tau = [2.0 * t.sin(), 1.0, 0.5, 0.2, 0.1, 0.05, 0.01, 3.0 * (5.0 * t).cos()];
+            assert_eq!(inst.set_real(&inputs, &tau), fmi2OK);
+            assert_eq!(inst.do_step(t, 2e-3), fmi2OK); // two physics sub-steps
+            assert_eq!(inst.get_real(&outputs, &mut out), fmi2OK);
+        }
+    });
+    assert!(out.iter().all(|x| x.is_finite()), "{out:?}");
+    assert_eq!(n, 0, "{n} heap allocations in 3000 MujocoPlant set/step/get cycles");
+}

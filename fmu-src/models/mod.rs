@@ -5,6 +5,8 @@ mod admittance_ftc;
 mod bimanual_dmp;
 mod bimanual_impedance;
 mod cartesian_dmp;
+mod mujoco_plant;
+mod mujoco_scene;
 mod pd_baseline;
 mod resource_model;
 mod robot_file;
@@ -87,6 +89,8 @@ pub static FACTORIES: &[Factory] = &[
     Factory { info: &tables::bimanual_dmp::INFO, create: bimanual_dmp::create },
     Factory { info: &tables::bimanual_impedance::INFO, create: bimanual_impedance::create },
     Factory { info: &tables::symmetric_pro_mp::INFO, create: symmetric_promp::create },
+    Factory { info: &tables::mujoco_plant::INFO, create: mujoco_plant::create },
+    Factory { info: &tables::mujoco_plant6::INFO, create: mujoco_plant::create6 },
 ];
 
 pub fn factory(info: &ModelInfo) -> Option<&'static Factory> {

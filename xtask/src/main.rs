@@ -7,6 +7,7 @@
 //!   `validate --full` runs the full studies (the 80-run REPS campaign, every case)
 //! - `regress`   replay (or `--record`) the controller regression cases (tests/regression/)
 
+mod mujoco;
 mod pack;
 mod python;
 mod regress;

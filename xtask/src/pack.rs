@@ -170,13 +170,14 @@ pub fn resources_of(md: &model_description::ModelDescription) -> Vec<(PathBuf, S
 }
 
 /// Writes one .fmu with the modelDescription `xml` (text); `extra` are further `(source, path under
-/// resources/)` files.
+/// resources/)` files, `files` further `(source, path in the archive)` ones (e.g. binaries/…).
 pub fn pack(
     xml: &str,
     md: &model_description::ModelDescription,
     library: &Path,
     out: &Path,
     extra: &[(PathBuf, String)],
+    files: &[(PathBuf, String)],
 ) -> Result<(), String> {
     let id = md.model_identifier();
     let mut entries: Vec<(String, Vec<u8>)> = vec![
@@ -193,10 +194,14 @@ pub fn pack(
         let data = std::fs::read(&source).map_err(|e| format!("{}: {e}", source.display()))?;
         entries.push((format!("resources/{dest}"), data));
     }
+    for (source, dest) in files {
+        let data = std::fs::read(source).map_err(|e| format!("{}: {e}", source.display()))?;
+        entries.push((dest.clone(), data));
+    }
     let file = std::fs::File::create(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut zip = ZipWriter::new(file);
     for (name, data) in entries {
-        let mode = if name.ends_with(".so") { 0o755 } else { 0o644 };
+        let mode = if name.starts_with("binaries/") { 0o755 } else { 0o644 };
         let options = SimpleFileOptions::default()
             .compression_method(CompressionMethod::Deflated)
             .last_modified_time(DateTime::default()) // 1980-01-01 00:00: reproducible archives
@@ -221,9 +226,15 @@ pub fn build_and_pack_all() -> Result<Vec<PathBuf>, String> {
     let mut written = Vec::new();
     for (xml, md) in model_descriptions()? {
         let out = out_dir.join(format!("{}.fmu", md.model_identifier()));
-        let extra: Vec<(PathBuf, String)> =
+        let id = md.model_identifier();
+        let mut extra: Vec<(PathBuf, String)> =
             default_skill(&md, &target)?.map(|s| (s, "model.json".to_string())).into_iter().collect();
-        pack(&xml, &md, &library, &out, &extra)?;
+        let mut files = Vec::new();
+        if crate::mujoco::is_plant(id) {
+            extra.push((crate::mujoco::default_scene(id, &target)?, "scene.xml".into()));
+            files = crate::mujoco::wheel_files()?;
+        }
+        pack(&xml, &md, &library, &out, &extra, &files)?;
         eprintln!("xtask: wrote {}", out.display());
         written.push(out);
     }
@@ -254,9 +265,9 @@ mod tests {
         let (xml, md) =
             model_descriptions().unwrap().into_iter().find(|(_, m)| m.model_identifier() == "PdBaseline").unwrap();
         let (a, b) = (dir.join("a.fmu"), dir.join("b.fmu"));
-        pack(&xml, &md, &library, &a, &[]).unwrap();
+        pack(&xml, &md, &library, &a, &[], &[]).unwrap();
         std::thread::sleep(std::time::Duration::from_millis(1100)); // a clock tick would show in the bytes
-        pack(&xml, &md, &library, &b, &[]).unwrap();
+        pack(&xml, &md, &library, &b, &[], &[]).unwrap();
         assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap(), "same inputs must give the same bytes");
 
         let mut zip = zip::ZipArchive::new(std::fs::File::open(&a).unwrap()).unwrap();

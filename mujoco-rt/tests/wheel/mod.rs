@@ -1,3 +1,6 @@
+// Each test file uses part of this module.
+#![allow(dead_code)]
+
 //! The pinned `mujoco` wheel in the project's `.venv` (created by `cargo xtask venv`): its library and
 //! headers.
 

@@ -1,0 +1,264 @@
+"""The MujocoPlant FMU against MuJoCo's own Python bindings on the scene it ships (resources/scene.xml).
+
+The reference is `mujoco.mj_step` (the pinned wheel, the same libmujoco the FMU carries) on the scene
+compiled from the FMU's file: the plant must step exactly like it, take a communication step as
+h / timestep sub-steps, restore its state bit-exactly, apply its parameters as the same edits of the
+compiled model, measure the wrench on the tool, and refuse bad scenes and steps with MuJoCo's message.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import zipfile
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+from fmpy.fmi1 import FMICallException
+from skillfmu_validation import perturbed_plant
+from skillfmu_validation.fmu_io import OpenFmu, indexed
+
+N = 7
+Q0 = np.array([0.2, 0.6, -0.1, 1.6, -0.3, 0.6, 0.2])  # MujocoPlant.xml's q0 start values
+
+
+@pytest.fixture(scope="module")
+def plant_fmu(fmu_file) -> Path:
+    return fmu_file("MujocoPlant")
+
+
+def scene_text(fmu: Path) -> str:
+    with zipfile.ZipFile(fmu) as z:
+        return z.read("resources/scene.xml").decode()
+
+
+def reference(fmu: Path) -> tuple[mujoco.MjModel, mujoco.MjData]:
+    m = mujoco.MjModel.from_xml_string(scene_text(fmu))
+    d = mujoco.MjData(m)
+    d.qpos[:N] = Q0
+    mujoco.mj_forward(m, d)
+    return m, d
+
+
+def with_scene(fmu: Path, text: str, out: Path) -> Path:
+    """A copy of the FMU whose resources/scene.xml is `text`."""
+    with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(out, "w") as dst:
+        for item in src.infolist():
+            data = text.encode() if item.filename == "resources/scene.xml" else src.read(item.filename)
+            dst.writestr(item, data)
+    return out
+
+
+def torques(steps: int, seed: int = 0) -> np.ndarray:
+    return np.random.default_rng(seed).normal(0.0, 5.0, (steps, N))
+
+
+def test_steps_exactly_like_mj_step_for_ten_seconds(plant_fmu):
+    m, d = reference(plant_fmu)
+    u = torques(10_000)
+    worst = 0.0
+    with OpenFmu(plant_fmu, "exact") as f:
+        f.initialize(0.0, None, {})
+        tau, meas = f.port(indexed("tau", N)), f.port(indexed("q", N) + indexed("qd", N))
+        assert np.array_equal(meas.get(f.fmu)[:N], Q0)
+        for k in range(len(u)):
+            tau.values[:] = u[k]
+            tau.set(f.fmu)
+            d.ctrl[:N] = u[k]
+            f.fmu.doStep(k * 1e-3, 1e-3)
+            mujoco.mj_step(m, d)
+            worst = max(worst, np.max(np.abs(meas.get(f.fmu) - np.concatenate([d.qpos[:N], d.qvel[:N]]))))
+    # Issue bound 1e-12 over 10 s; measured 0.0 (the same library, the same operations).
+    assert worst <= 1e-12, worst
+
+
+def test_the_six_joint_build_steps_its_ur5e_scene_like_mj_step(fmu_file):
+    fmu = fmu_file("MujocoPlant6")
+    q0 = np.array([0.0, -1.2, 1.5, -1.9, -1.57, 0.3])  # MujocoPlant6's q0 (a UR posture)
+    m = mujoco.MjModel.from_xml_string(scene_text(fmu))
+    d = mujoco.MjData(m)
+    d.qpos[:6] = q0
+    u = torques(2000, seed=5)[:, :6]
+    worst = 0.0
+    with OpenFmu(fmu, "six") as f:
+        f.initialize(0.0, None, {})
+        tau, q = f.port(indexed("tau", 6)), f.port(indexed("q", 6))
+        for k in range(len(u)):
+            tau.values[:] = u[k]
+            tau.set(f.fmu)
+            d.ctrl[:6] = u[k]
+            f.fmu.doStep(k * 1e-3, 1e-3)
+            mujoco.mj_step(m, d)
+            worst = max(worst, np.max(np.abs(q.get(f.fmu) - d.qpos[:6])))
+    assert m.nu == 6 and worst <= 1e-12, worst  # measured 0.0
+
+
+def test_a_communication_step_is_whole_physics_sub_steps_and_the_outputs_are_the_state_at_its_end(plant_fmu):
+    m, d = reference(plant_fmu)
+    u = torques(40, seed=1)
+    names = indexed("q", N) + indexed("qd", N) + indexed("p", 3) + indexed("quat", 4)
+    names += indexed("v", 3) + indexed("omega", 3)
+    flange = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "flange")
+    with OpenFmu(plant_fmu, "substeps") as f:
+        f.initialize(0.0, None, {})
+        tau, out = f.port(indexed("tau", N)), f.port(names)
+        for k in range(len(u)):
+            tau.values[:] = u[k]
+            tau.set(f.fmu)
+            d.ctrl[:N] = u[k]
+            f.fmu.doStep(k * 5e-3, 5e-3)  # 5 sub-steps of the default 1 ms
+            for _ in range(5):
+                mujoco.mj_step(m, d)
+        mujoco.mj_forward(m, d)
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, d.site_xmat[flange])
+        vel = np.zeros(6)
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, flange, vel, 0)
+        want = np.concatenate([d.qpos[:N], d.qvel[:N], d.site_xpos[flange], quat, vel[3:], vel[:3]])
+        got = out.get(f.fmu).copy()
+        assert np.max(np.abs(got - want)) == 0.0, got - want  # measured: 0.0
+        with pytest.raises(FMICallException):
+            f.fmu.doStep(0.2, 1.5e-3)  # not a whole multiple of 1 ms
+        f.abort()  # the instance is in its Error state
+
+
+def test_mass_scale_and_payload_are_the_perturbed_plant_of_the_model_error_studies(plant_fmu, wam):
+    """The FMU's parameters edit the compiled model (link masses and inertias x mass_scale, the payload
+    body's mass, COM, inertia); the reference is the perturbed MJCF text of validation's perturbed_plant.py,
+    an independent construction of the same plant (the +20 % / 1.5 kg study of §F.10)."""
+    ref = perturbed_plant.load_model(wam)  # mass_scale 1.2, payload 1.5 kg at the flange, sphere r = 0.05
+    d = mujoco.MjData(ref)
+    d.qpos[:N] = Q0
+    i = 0.4 * perturbed_plant.PAYLOAD_MASS * perturbed_plant.PAYLOAD_RADIUS**2
+    params = {"mass_scale": 1.2, "payload.mass": perturbed_plant.PAYLOAD_MASS}
+    params |= {f"payload.inertia[{k}]": i for k in (1, 2, 3)}
+    u = torques(2000, seed=2)
+    worst = 0.0
+    with OpenFmu(plant_fmu, "perturbed") as f:
+        f.initialize(0.0, None, params)
+        tau, q = f.port(indexed("tau", N)), f.port(indexed("q", N))
+        for k in range(len(u)):
+            tau.values[:] = u[k]
+            tau.set(f.fmu)
+            d.ctrl[:N] = u[k]
+            f.fmu.doStep(k * 1e-3, 1e-3)
+            mujoco.mj_step(ref, d)
+            worst = max(worst, np.max(np.abs(q.get(f.fmu) - d.qpos[:N])))
+    # The text route diagonalises 1.2 x fullinertia, the FMU scales the compiled principal moments:
+    # round-off apart, grown by 2 s of random torques. Measured 8.1e-11 rad; bound 1e-9.
+    assert worst < 1e-9, worst
+
+
+def test_state_get_set_and_serialization_continue_bit_exactly(plant_fmu):
+    u = torques(300, seed=3)
+    with OpenFmu(plant_fmu, "a") as a, OpenFmu(plant_fmu, "b") as b:
+        a.initialize(0.0, None, {"mass_scale": 1.1})
+        b.initialize(0.0, None, {"mass_scale": 1.1})
+        ta, qa = a.port(indexed("tau", N)), a.port(indexed("q", N) + indexed("f_ext", 3))
+        tb, qb = b.port(indexed("tau", N)), b.port(indexed("q", N) + indexed("f_ext", 3))
+
+        def run(f, tau, q, k0):
+            out = []
+            for k in range(k0, k0 + 100):
+                tau.values[:] = u[k]
+                tau.set(f.fmu)
+                f.fmu.doStep(k * 1e-3, 1e-3)
+                out.append(q.get(f.fmu).copy())
+            return np.array(out)
+
+        run(a, ta, qa, 0)
+        state = a.fmu.getFMUstate()
+        blob = a.fmu.serializeFMUstate(state)
+        first = run(a, ta, qa, 100)
+        a.fmu.setFMUstate(state)
+        again = run(a, ta, qa, 100)
+        assert np.array_equal(first, again)
+        b.fmu.setFMUstate(b.fmu.deSerializeFMUstate(blob))  # another instance
+        assert np.array_equal(first, run(b, tb, qb, 100))
+        a.fmu.freeFMUstate(state)
+
+
+def test_the_push_on_the_tool_is_measured_as_the_wrench_on_the_robot(plant_fmu):
+    """f_ext / m_ext are the wrench the environment applies to the tool (the AdmittanceFtc input convention):
+    a push through push.f / push.m on body 'tool' reads back as itself, raw and through the filter (which
+    starts at the reading of the initial state: here zero, the tool is massless)."""
+    push = np.array([3.0, -2.0, 5.0, 0.1, 0.2, -0.3])
+    for filt in (0.0, 0.01):
+        with OpenFmu(plant_fmu, "push") as f:
+            f.initialize(0.0, None, {"f_ext_filter": filt})
+            w = f.port(indexed("f_ext", 3) + indexed("m_ext", 3))
+            assert np.max(np.abs(w.get(f.fmu))) < 1e-12  # measured 0.0 at rest, gravity on
+            u = f.port(indexed("push.f", 3) + indexed("push.m", 3))
+            u.values[:] = push
+            u.set(f.fmu)
+            got = []
+            for k in range(20):
+                f.fmu.doStep(k * 1e-3, 1e-3)
+                got.append(w.get(f.fmu).copy())
+        got = np.array(got)
+        if filt == 0.0:
+            # measured 2.7e-15 (the arm falls under gravity; the massless tool transmits the push)
+            assert np.max(np.abs(got - push)) < 1e-12, got[-1] - push
+        else:
+            # first-order step response sampled at 1 ms: y_k = push (1 - (1 - a)^(k+1)), a = 1 - exp(-0.1)
+            a = 1.0 - np.exp(-1e-3 / filt)
+            want = push * (1.0 - (1.0 - a) ** (np.arange(20)[:, None] + 1))
+            assert np.max(np.abs(got - want)) < 1e-12, got[:3] - want[:3]
+
+
+def broken(plant_fmu, tmp_path, old: str, new: str) -> Path:
+    text = scene_text(plant_fmu)
+    assert old in text
+    return with_scene(plant_fmu, text.replace(old, new), tmp_path / "broken.fmu")
+
+
+@pytest.mark.parametrize(
+    "old, new, message",
+    [
+        ('<force name="flange_force"', '<force name="other"', "no sensor 'flange_force'"),
+        ('name="flange"', 'name="wrist"', "no site 'flange'"),
+        ("<actuator>", "<actuator><motor name='extra' joint='nowhere'/>", "nowhere"),
+    ],
+)
+def test_a_scene_that_breaks_the_conventions_or_does_not_compile_is_refused_by_name(
+    plant_fmu, tmp_path, capfd, old, new, message
+):
+    fmu = broken(plant_fmu, tmp_path, old, new)
+    with OpenFmu(fmu, "broken", logging=True) as f, pytest.raises(FMICallException):
+        f.initialize(0.0, None, {})
+    assert message in capfd.readouterr().out
+
+
+def test_a_payload_without_a_payload_body_and_a_missing_push_body_are_refused(plant_fmu, capfd):
+    for params, message in [
+        ({"push_body": "nowhere"}, 'push_body = "nowhere"'),
+        ({"payload.inertia[1]": 1.0}, "triangle inequality"),
+    ]:
+        with OpenFmu(plant_fmu, "bad", logging=True) as f, pytest.raises(FMICallException):
+            f.initialize(0.0, None, params)
+        assert message in capfd.readouterr().out
+
+
+def test_a_diverging_simulation_is_an_error_with_mujocos_message(plant_fmu, capfd):
+    # A 1e5 N push on the 1 kg-class wrist with a 20 ms physics step: the velocities explode.
+    with OpenFmu(plant_fmu, "diverge", logging=True) as f:
+        f.initialize(0.0, None, {"timestep": 0.02, "push.f[3]": 1e5, "push.m[1]": 1e5})
+        with pytest.raises(FMICallException):
+            for k in range(2000):
+                f.fmu.doStep(k * 0.02, 0.02)
+        out = capfd.readouterr().out
+        assert "diverged" in out and "MuJoCo" in out, out[-500:]
+        f.abort()
+
+
+def test_no_other_fmu_depends_on_mujoco(fmu_file):
+    """Only MujocoPlant* carry libmujoco; the shared library itself links no MuJoCo (it opens it)."""
+    for fmu in sorted(fmu_file("PdBaseline").parent.glob("*.fmu")):
+        with zipfile.ZipFile(fmu) as z:
+            has = any("libmujoco" in n for n in z.namelist())
+        assert has == fmu.stem.startswith("MujocoPlant"), fmu.name
+    with zipfile.ZipFile(fmu_file("PdBaseline")) as z, open("/tmp/skillfmu-pd.so", "wb") as out:
+        out.write(z.read("binaries/linux64/PdBaseline.so"))
+    needed = subprocess.run(["readelf", "-d", "/tmp/skillfmu-pd.so"], capture_output=True, text=True, check=True)
+    assert "libmujoco" not in needed.stdout
