@@ -91,6 +91,7 @@ pub static FACTORIES: &[Factory] = &[
     Factory { info: &tables::symmetric_pro_mp::INFO, create: symmetric_promp::create },
     Factory { info: &tables::mujoco_plant::INFO, create: mujoco_plant::create },
     Factory { info: &tables::mujoco_plant6::INFO, create: mujoco_plant::create6 },
+    Factory { info: &tables::mujoco_plant_bimanual::INFO, create: mujoco_plant::create_bimanual },
 ];
 
 pub fn factory(info: &ModelInfo) -> Option<&'static Factory> {

@@ -1,9 +1,10 @@
-//! `MujocoPlant` (7 joints) and `MujocoPlant6`: MuJoCo simulating the MJCF scene packed in the
-//! FMU's resources (`mujoco_scene.rs`), driven by joint torques and an external push. The MuJoCo
-//! library is the one in the FMU's own `binaries/<platform>/`, opened at fmi2Instantiate of this
-//! model only: no other model of this library touches it.
+//! `MujocoPlant` (one 7-joint arm), `MujocoPlant6` (one 6-joint arm) and `MujocoPlantBimanual` (a
+//! rig of two 7-joint arms, names prefixed `arm1.`/`arm2.`): MuJoCo simulating the MJCF scene packed
+//! in the FMU's resources (`mujoco_scene.rs`), driven by joint torques and external pushes. The
+//! MuJoCo library is the one in the FMU's own `binaries/<platform>/`, opened at fmi2Instantiate of
+//! these models only: no other model of this library touches it.
 
-use super::mujoco_scene::{Scene, Setup};
+use super::mujoco_scene::{Payload, Scene, Schedule, Setup};
 use super::{Instantiation, Model};
 use crate::fmu_state::{decode, encode};
 use crate::logger::{Category, Logger};
@@ -14,20 +15,14 @@ use mujoco_rt::MuJoCo;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-pub struct Slots<const N: usize> {
-    scene: usize,
-    timestep: usize,
+/// The slots of one arm's variables.
+pub struct ArmSlots<const N: usize> {
     q0: [usize; N],
     qd0: [usize; N],
-    mass_scale: usize,
     payload_mass: usize,
     payload_com: [usize; 3],
     payload_inertia: [usize; 3],
-    push_body: usize,
-    f_ext_filter: usize,
     tau: [usize; N],
-    push_f: [usize; 3],
-    push_m: [usize; 3],
     q: [usize; N],
     qd: [usize; N],
     p: [usize; 3],
@@ -38,44 +33,157 @@ pub struct Slots<const N: usize> {
     m_ext: [usize; 3],
 }
 
-macro_rules! slots {
-    ($m:ident) => {
-        Slots {
-            scene: tables::$m::SCENE,
-            timestep: tables::$m::TIMESTEP,
-            q0: tables::$m::Q0,
-            qd0: tables::$m::QD0,
-            mass_scale: tables::$m::MASS_SCALE,
-            payload_mass: tables::$m::PAYLOAD_MASS,
-            payload_com: tables::$m::PAYLOAD_COM,
-            payload_inertia: tables::$m::PAYLOAD_INERTIA,
-            push_body: tables::$m::PUSH_BODY,
-            f_ext_filter: tables::$m::F_EXT_FILTER,
-            tau: tables::$m::TAU,
-            push_f: tables::$m::PUSH_F,
-            push_m: tables::$m::PUSH_M,
-            q: tables::$m::Q,
-            qd: tables::$m::QD,
-            p: tables::$m::P,
-            quat: tables::$m::QUAT,
-            v: tables::$m::V,
-            omega: tables::$m::OMEGA,
-            f_ext: tables::$m::F_EXT,
-            m_ext: tables::$m::M_EXT,
+pub struct Slots<const N: usize, const A: usize> {
+    scene: usize,
+    timestep: usize,
+    mass_scale: usize,
+    push_body: usize,
+    f_ext_filter: usize,
+    push_f: [usize; 3],
+    push_m: [usize; 3],
+    schedule: [usize; 3],
+    schedule_f: [usize; 3],
+    schedule_m: [usize; 3],
+    arms: [ArmSlots<N>; A],
+    /// The scene's name prefix of each arm.
+    prefixes: [&'static str; A],
+}
+
+/// `ArmSlots` from one arm's generated constants (`Q0`, … or `ARM1_Q0`, …).
+macro_rules! arm {
+    ($m:ident, $q0:ident, $qd0:ident, $pm:ident, $pc:ident, $pi:ident, $tau:ident, $q:ident, $qd:ident, $p:ident, $quat:ident, $v:ident, $om:ident, $f:ident, $mm:ident) => {
+        ArmSlots {
+            q0: tables::$m::$q0,
+            qd0: tables::$m::$qd0,
+            payload_mass: tables::$m::$pm,
+            payload_com: tables::$m::$pc,
+            payload_inertia: tables::$m::$pi,
+            tau: tables::$m::$tau,
+            q: tables::$m::$q,
+            qd: tables::$m::$qd,
+            p: tables::$m::$p,
+            quat: tables::$m::$quat,
+            v: tables::$m::$v,
+            omega: tables::$m::$om,
+            f_ext: tables::$m::$f,
+            m_ext: tables::$m::$mm,
         }
     };
 }
 
-static SLOTS7: Slots<7> = slots!(mujoco_plant);
-static SLOTS6: Slots<6> = slots!(mujoco_plant6);
+macro_rules! slots {
+    ($m:ident, $arms:expr, $prefixes:expr) => {
+        Slots {
+            scene: tables::$m::SCENE,
+            timestep: tables::$m::TIMESTEP,
+            mass_scale: tables::$m::MASS_SCALE,
+            push_body: tables::$m::PUSH_BODY,
+            f_ext_filter: tables::$m::F_EXT_FILTER,
+            push_f: tables::$m::PUSH_F,
+            push_m: tables::$m::PUSH_M,
+            schedule: [
+                tables::$m::PUSH_SCHEDULE_T0,
+                tables::$m::PUSH_SCHEDULE_DURATION,
+                tables::$m::PUSH_SCHEDULE_RAMP,
+            ],
+            schedule_f: tables::$m::PUSH_SCHEDULE_F,
+            schedule_m: tables::$m::PUSH_SCHEDULE_M,
+            arms: $arms,
+            prefixes: $prefixes,
+        }
+    };
+}
 
-pub struct MujocoPlant<const N: usize> {
-    var: &'static Slots<N>,
+static SLOTS7: Slots<7, 1> = slots!(
+    mujoco_plant,
+    [arm!(
+        mujoco_plant,
+        Q0,
+        QD0,
+        PAYLOAD_MASS,
+        PAYLOAD_COM,
+        PAYLOAD_INERTIA,
+        TAU,
+        Q,
+        QD,
+        P,
+        QUAT,
+        V,
+        OMEGA,
+        F_EXT,
+        M_EXT
+    )],
+    [""]
+);
+static SLOTS6: Slots<6, 1> = slots!(
+    mujoco_plant6,
+    [arm!(
+        mujoco_plant6,
+        Q0,
+        QD0,
+        PAYLOAD_MASS,
+        PAYLOAD_COM,
+        PAYLOAD_INERTIA,
+        TAU,
+        Q,
+        QD,
+        P,
+        QUAT,
+        V,
+        OMEGA,
+        F_EXT,
+        M_EXT
+    )],
+    [""]
+);
+static SLOTS_RIG: Slots<7, 2> = slots!(
+    mujoco_plant_bimanual,
+    [
+        arm!(
+            mujoco_plant_bimanual,
+            ARM1_Q0,
+            ARM1_QD0,
+            ARM1_PAYLOAD_MASS,
+            ARM1_PAYLOAD_COM,
+            ARM1_PAYLOAD_INERTIA,
+            ARM1_TAU,
+            ARM1_Q,
+            ARM1_QD,
+            ARM1_P,
+            ARM1_QUAT,
+            ARM1_V,
+            ARM1_OMEGA,
+            ARM1_F_EXT,
+            ARM1_M_EXT
+        ),
+        arm!(
+            mujoco_plant_bimanual,
+            ARM2_Q0,
+            ARM2_QD0,
+            ARM2_PAYLOAD_MASS,
+            ARM2_PAYLOAD_COM,
+            ARM2_PAYLOAD_INERTIA,
+            ARM2_TAU,
+            ARM2_Q,
+            ARM2_QD,
+            ARM2_P,
+            ARM2_QUAT,
+            ARM2_V,
+            ARM2_OMEGA,
+            ARM2_F_EXT,
+            ARM2_M_EXT
+        ),
+    ],
+    ["arm1.", "arm2."]
+);
+
+pub struct MujocoPlant<const N: usize, const A: usize> {
+    var: &'static Slots<N, A>,
     lib: Arc<MuJoCo>,
     resource_dir: PathBuf,
-    scene: Option<Scene<N>>,
-    /// The filtered wrench (force, torque) before the current sample (docs: f_ext_filter).
-    filtered: [f64; 6],
+    scene: Option<Scene<N, A>>,
+    /// Each arm's filtered wrench (force, torque) before the current sample (f_ext_filter).
+    filtered: [[f64; 6]; A],
 }
 
 /// The FMI 2.0 platform folder of this build (§2.4: binaries/<platform>/).
@@ -99,7 +207,10 @@ fn library_path(resource_dir: &Path) -> Result<PathBuf, String> {
         .ok_or_else(|| format!("no MuJoCo library (libmujoco.so*) in {}: the FMU is incomplete", dir.display()))
 }
 
-fn new<const N: usize>(var: &'static Slots<N>, inst: &Instantiation) -> Result<Box<dyn Model>, String> {
+fn new<const N: usize, const A: usize>(
+    var: &'static Slots<N, A>,
+    inst: &Instantiation,
+) -> Result<Box<dyn Model>, String> {
     let path = library_path(&inst.resource_dir)?;
     let lib = MuJoCo::open(&path).map_err(|e| e.to_string())?;
     Ok(Box::new(MujocoPlant {
@@ -107,7 +218,7 @@ fn new<const N: usize>(var: &'static Slots<N>, inst: &Instantiation) -> Result<B
         lib: Arc::new(lib),
         resource_dir: inst.resource_dir.clone(),
         scene: None,
-        filtered: [0.0; 6],
+        filtered: [[0.0; 6]; A],
     }))
 }
 
@@ -119,37 +230,43 @@ pub fn create6(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
     new(&SLOTS6, inst)
 }
 
+pub fn create_bimanual(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
+    new(&SLOTS_RIG, inst)
+}
+
 fn text(v: &Values, slot: usize, name: &str) -> Result<String, String> {
     v.string[slot].to_str().map(str::to_string).map_err(|_| format!("{name} is not UTF-8"))
 }
 
-impl<const N: usize> MujocoPlant<N> {
-    fn setup(&self, v: &Values) -> Result<Setup, String> {
-        let r = |s: usize| v.real[s];
-        let inertia = v.reals(&self.var.payload_inertia);
-        let [a, b, c] = inertia;
-        if a > b + c || b > a + c || c > a + b {
-            return Err(format!(
-                "payload.inertia = {inertia:?} refused: principal moments must satisfy the triangle inequality"
-            ));
+impl<const N: usize, const A: usize> MujocoPlant<N, A> {
+    fn setup(&self, v: &Values) -> Result<Setup<A>, String> {
+        let mut payloads = [Payload { mass: 0.0, com: [0.0; 3], inertia: [0.0; 3] }; A];
+        for (k, arm) in self.var.arms.iter().enumerate() {
+            let inertia = v.reals(&arm.payload_inertia);
+            let [a, b, c] = inertia;
+            if a > b + c || b > a + c || c > a + b {
+                return Err(format!(
+                    "{}payload.inertia = {inertia:?} refused: principal moments must satisfy the triangle inequality",
+                    self.var.prefixes[k]
+                ));
+            }
+            payloads[k] = Payload { mass: v.real[arm.payload_mass], com: v.reals(&arm.payload_com), inertia };
         }
         Ok(Setup {
             scene: text(v, self.var.scene, "scene")?,
-            timestep: r(self.var.timestep),
-            mass_scale: r(self.var.mass_scale),
-            payload_mass: r(self.var.payload_mass),
-            payload_com: v.reals(&self.var.payload_com),
-            payload_inertia: inertia,
+            timestep: v.real[self.var.timestep],
+            mass_scale: v.real[self.var.mass_scale],
+            payloads,
             push_body: text(v, self.var.push_body, "push_body")?,
         })
     }
 
     /// The simulation the parameters ask for, rebuilt only when they changed.
-    fn ensure_scene(&mut self, v: &Values, log: &Logger) -> Result<&mut Scene<N>, String> {
+    fn ensure_scene(&mut self, v: &Values, log: &Logger) -> Result<&mut Scene<N, A>, String> {
         let setup = self.setup(v)?;
         if self.scene.as_ref().map(|s| &s.setup) != Some(&setup) {
             self.scene = None;
-            let scene = Scene::build(&self.lib, &self.resource_dir, &setup)?;
+            let scene = Scene::build(&self.lib, &self.resource_dir, &setup, &self.var.prefixes)?;
             log.log(Category::Events, format_args!("MuJoCo {} loaded {}", self.lib.path().display(), setup.scene));
             self.scene = Some(scene);
         }
@@ -157,37 +274,49 @@ impl<const N: usize> MujocoPlant<N> {
     }
 
     fn push(&self, v: &Values) -> [f64; 6] {
-        let f = v.reals(&self.var.push_f);
-        let m = v.reals(&self.var.push_m);
+        let (f, m) = (v.reals(&self.var.push_f), v.reals(&self.var.push_m));
         [f[0], f[1], f[2], m[0], m[1], m[2]]
+    }
+
+    fn schedule(&self, v: &Values) -> Schedule {
+        let [t0, duration, ramp] = v.reals(&self.var.schedule);
+        let (f, m) = (v.reals(&self.var.schedule_f), v.reals(&self.var.schedule_m));
+        Schedule { t0, duration, ramp, wrench: [f[0], f[1], f[2], m[0], m[1], m[2]] }
+    }
+
+    fn torques(&self, v: &Values) -> [[f64; N]; A] {
+        std::array::from_fn(|k| v.reals(&self.var.arms[k].tau))
     }
 
     fn publish(&self, v: &mut Values) {
         let Some(scene) = &self.scene else { return };
-        let o = scene.outputs();
-        v.set_reals(&self.var.q, &o.q);
-        v.set_reals(&self.var.qd, &o.qd);
-        v.set_reals(&self.var.p, &o.p);
-        v.set_reals(&self.var.quat, &o.quat);
-        v.set_reals(&self.var.v, &o.v);
-        v.set_reals(&self.var.omega, &o.omega);
-        let w = self.filtered;
-        v.set_reals(&self.var.f_ext, &[w[0], w[1], w[2]]);
-        v.set_reals(&self.var.m_ext, &[w[3], w[4], w[5]]);
+        for (k, arm) in self.var.arms.iter().enumerate() {
+            let o = scene.outputs(k);
+            v.set_reals(&arm.q, &o.q);
+            v.set_reals(&arm.qd, &o.qd);
+            v.set_reals(&arm.p, &o.p);
+            v.set_reals(&arm.quat, &o.quat);
+            v.set_reals(&arm.v, &o.v);
+            v.set_reals(&arm.omega, &o.omega);
+            let w = self.filtered[k];
+            v.set_reals(&arm.f_ext, &[w[0], w[1], w[2]]);
+            v.set_reals(&arm.m_ext, &[w[3], w[4], w[5]]);
+        }
     }
 }
 
-impl<const N: usize> Model for MujocoPlant<N> {
+impl<const N: usize, const A: usize> Model for MujocoPlant<N, A> {
     fn enter_initialization(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {
         self.ensure_scene(v, log).map(|_| ())
     }
 
     fn initialize(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {
-        let (q0, qd0, tau, push) =
-            (v.reals(&self.var.q0), v.reals(&self.var.qd0), v.reals(&self.var.tau), self.push(v));
+        let q0: [[f64; N]; A] = std::array::from_fn(|k| v.reals(&self.var.arms[k].q0));
+        let qd0: [[f64; N]; A] = std::array::from_fn(|k| v.reals(&self.var.arms[k].qd0));
+        let (tau, push) = (self.torques(v), self.push(v));
         let scene = self.ensure_scene(v, log)?;
         scene.start(&q0, &qd0, &tau, &push);
-        self.filtered = scene.wrench();
+        self.filtered = std::array::from_fn(|k| scene.wrench(k));
         self.publish(v);
         Ok(())
     }
@@ -198,7 +327,7 @@ impl<const N: usize> Model for MujocoPlant<N> {
     }
 
     fn do_step(&mut self, v: &mut Values, _t: f64, h: f64, _: &Logger) -> Result<fmi2Status, String> {
-        let (tau, push) = (v.reals(&self.var.tau), self.push(v));
+        let (tau, push, schedule) = (self.torques(v), self.push(v), self.schedule(v));
         let Some(scene) = self.scene.as_mut() else {
             return Err("MujocoPlant: no simulation (not initialized)".into());
         };
@@ -214,9 +343,9 @@ impl<const N: usize> Model for MujocoPlant<N> {
         let t_filter = v.real[self.var.f_ext_filter];
         let alpha = if t_filter > 0.0 { 1.0 - (-dt / t_filter).exp() } else { 1.0 };
         let y = &mut self.filtered;
-        scene.step(n as usize, &tau, &push, |w| {
-            for k in 0..6 {
-                y[k] += alpha * (w[k] - y[k]);
+        scene.step(n as usize, &tau, &push, &schedule, |k, w| {
+            for i in 0..6 {
+                y[k][i] += alpha * (w[i] - y[k][i]);
             }
         })?;
         self.publish(v);
@@ -225,7 +354,7 @@ impl<const N: usize> Model for MujocoPlant<N> {
 
     fn reset(&mut self) {
         self.scene = None;
-        self.filtered = [0.0; 6];
+        self.filtered = [[0.0; 6]; A];
     }
 
     fn save_state(&self, out: &mut Vec<u8>) {
@@ -234,14 +363,15 @@ impl<const N: usize> Model for MujocoPlant<N> {
             s.save(&mut x);
             x
         });
-        encode(&(state, self.filtered.to_vec()), out);
+        let filtered: Vec<f64> = self.filtered.iter().flatten().copied().collect();
+        encode(&(state, filtered), out);
     }
 
     fn restore_state(&mut self, v: &Values, data: &[u8], log: &Logger) -> Result<(), String> {
         let (state, filtered): (Option<Vec<f64>>, Vec<f64>) = decode(data, "MujocoPlant state")?;
-        let filtered: [f64; 6] = filtered
-            .try_into()
-            .map_err(|f: Vec<f64>| format!("MujocoPlant state refused: {} filter values", f.len()))?;
+        if filtered.len() != 6 * A {
+            return Err(format!("MujocoPlant state refused: {} filter values for {A} arms", filtered.len()));
+        }
         match state {
             None => self.scene = None,
             Some(x) => {
@@ -256,7 +386,7 @@ impl<const N: usize> Model for MujocoPlant<N> {
                 scene.restore(&x);
             }
         }
-        self.filtered = filtered;
+        self.filtered = std::array::from_fn(|k| std::array::from_fn(|i| filtered[6 * k + i]));
         Ok(())
     }
 }

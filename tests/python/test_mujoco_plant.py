@@ -262,3 +262,55 @@ def test_no_other_fmu_depends_on_mujoco(fmu_file):
         out.write(z.read("binaries/linux64/PdBaseline.so"))
     needed = subprocess.run(["readelf", "-d", "/tmp/skillfmu-pd.so"], capture_output=True, text=True, check=True)
     assert "libmujoco" not in needed.stdout
+
+
+def test_the_bimanual_build_steps_its_rig_scene_like_mj_step_arm_by_arm(fmu_file):
+    """MujocoPlantBimanual on rig_lwr2's scene: arm1.* are actuators 1..7, arm2.* 8..14 (prefixed names),
+    each arm's flange pose is its own site's, and a push on arm2's tool is measured by arm2's sensor only."""
+    fmu = fmu_file("MujocoPlantBimanual")
+    m = mujoco.MjModel.from_xml_string(scene_text(fmu))
+    d = mujoco.MjData(m)
+    q1 = [-1.627912, 1.579557, 0.087555, -1.169725, -0.225691, 0.401433, -1.03702]  # the XML's q0 starts
+    q2 = [-1.382684, 1.604651, -0.290527, -1.169725, 0.696005, 0.462878, 0.743711]
+    adr = [m.jnt_qposadr[m.actuator_trnid[a, 0]] for a in range(14)]
+    d.qpos[adr] = q1 + q2
+    push = np.array([1.0, -2.0, 3.0])
+    d.xfrc_applied[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "arm2.tool"), :3] = push
+    u = torques(1000, seed=6)
+    u = np.hstack([u, u[::-1]])
+    worst = 0.0
+    with OpenFmu(fmu, "rig") as f:
+        f.initialize(0.0, None, {"push_body": "arm2.tool"} | {f"push.f[{k}]": push[k - 1] for k in (1, 2, 3)})
+        tau = f.port(indexed("arm1.tau", 7) + indexed("arm2.tau", 7))
+        q = f.port(indexed("arm1.q", 7) + indexed("arm2.q", 7))
+        for k in range(len(u)):
+            tau.values[:] = u[k]
+            tau.set(f.fmu)
+            d.ctrl[:14] = u[k]
+            f.fmu.doStep(k * 1e-3, 1e-3)
+            mujoco.mj_step(m, d)
+            worst = max(worst, np.max(np.abs(q.get(f.fmu) - d.qpos[adr])))
+        mujoco.mj_forward(m, d)
+        p = f.port(indexed("arm1.p", 3) + indexed("arm2.p", 3)).get(f.fmu)
+        sites = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"arm{a}.flange") for a in (1, 2)]
+        assert np.array_equal(p, np.concatenate([d.site_xpos[s] for s in sites]))
+        w = f.port(indexed("arm1.f_ext", 3) + indexed("arm2.f_ext", 3)).get(f.fmu)
+        assert np.max(np.abs(w[:3])) < 1e-12 and np.max(np.abs(w[3:] - push)) < 1e-12, w  # measured 0.0 / 1e-15
+    assert worst <= 1e-12, worst  # measured 0.0
+
+
+def test_the_scheduled_push_is_a_raised_cosine_in_time(plant_fmu):
+    """push_schedule.*: the wrench weight at each physics step's start time, read back through f_ext."""
+    params = {"push_schedule.t0": 0.01, "push_schedule.duration": 0.05, "push_schedule.ramp": 0.02}
+    params |= {"push_schedule.f[1]": 10.0}
+    with OpenFmu(plant_fmu, "schedule") as f:
+        f.initialize(0.0, None, params)
+        fx = f.port(["f_ext[1]"])
+        got = []
+        for k in range(80):
+            f.fmu.doStep(k * 1e-3, 1e-3)
+            got.append(fx.get(f.fmu)[0])
+    t = np.arange(80) * 1e-3  # f_ext after step k = the push during step k (its start time t_k)
+    x = np.clip(np.minimum((t - 0.01) / 0.02, (0.06 - t) / 0.02), 0.0, 1.0)
+    want = 10.0 * 0.5 * (1.0 - np.cos(np.pi * x))
+    assert np.max(np.abs(np.array(got) - want)) < 1e-9, np.array(got)[:30] - want[:30]

@@ -10,12 +10,13 @@ pub fn is_plant(id: &str) -> bool {
     id.starts_with("MujocoPlant")
 }
 
-/// The default arm of a plant build: the one its default `q0` was written for.
-fn default_robot(id: &str) -> &'static str {
-    if id == "MujocoPlant6" {
-        "ur5e"
-    } else {
-        "wam"
+/// The `skillfmu robot mjcf` source of a plant build's default scene: the arm (or rig) its default
+/// `q0` was written for.
+fn default_source(id: &str) -> [&'static str; 2] {
+    match id {
+        "MujocoPlant6" => ["--robot", "ur5e"],
+        "MujocoPlantBimanual" => ["--rig", "rig_lwr2"],
+        _ => ["--robot", "wam"],
     }
 }
 
@@ -47,15 +48,17 @@ pub fn wheel_files() -> Result<Vec<(PathBuf, String)>, String> {
     ])
 }
 
-/// The default scene of a plant (`resources/scene.xml`): its default arm's MJCF, generated from
-/// robots/ by `skillfmu robot mjcf`.
+/// The default scene of a plant (`resources/scene.xml`): its default arm's or rig's MJCF, generated
+/// from robots/ by `skillfmu robot mjcf`.
 pub fn default_scene(id: &str, target: &Path) -> Result<PathBuf, String> {
     let dir = target.join("scenes").join(id);
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
     let out = dir.join("scene.xml");
     run(std::process::Command::new(target.join("release/skillfmu"))
         .current_dir(root())
-        .args(["robot", "mjcf", "--robot", default_robot(id), "--out"])
+        .args(["robot", "mjcf"])
+        .args(default_source(id))
+        .arg("--out")
         .arg(&out))?;
     Ok(out)
 }
