@@ -26,7 +26,7 @@ impl Placement {
 }
 
 /// Link frame i in body i (E_i) and where body i's child body sits in it.
-fn link_in_body(link: &Link) -> (Frame, Placement) {
+pub(super) fn link_in_body(link: &Link) -> (Frame, Placement) {
     match link.joint {
         Joint::Dh(dh) => {
             let e = Frame::dh(dh.theta_offset, dh.d, dh.a, dh.alpha);
@@ -42,7 +42,7 @@ fn link_in_body(link: &Link) -> (Frame, Placement) {
 
 /// Where body i sits in body i−1 (in the world for i = 1, at the arm's base): at link frame i−1 (E_{i−1})
 /// in the DH form; after the joint's fixed transform T_i in the URDF form, where E_{i−1} is the identity.
-fn body_placement<const N: usize>(arm: &Arm<N>, i: usize) -> Placement {
+pub(super) fn body_placement<const N: usize>(arm: &Arm<N>, i: usize) -> Placement {
     match (i, arm.links[i].joint) {
         (0, Joint::Dh(_)) => Placement::of(&arm.base),
         (0, Joint::Fixed(t)) => Placement::of(&arm.base.compose(&t)),
