@@ -414,3 +414,42 @@ fn help_is_per_subcommand_and_bad_lines_are_usage_errors() {
     );
     assert_eq!(error(&["learn", "fly"]), ErrorKind::InvalidSubcommand);
 }
+
+/// tests/python/test_mjcf_scene.py's `skillfmu robot mjcf` lines.
+#[test]
+fn robot_mjcf_lines() {
+    let Command::Robot(Robot::Mjcf(a)) = parse(&[
+        "robot",
+        "mjcf",
+        "--robot",
+        "robots/wam.json",
+        "--timestep",
+        "0.0005",
+        "--frictionloss",
+        "0.5",
+        "--out",
+        "s.xml",
+    ]) else {
+        panic!()
+    };
+    assert_eq!(
+        (a.robot.as_deref(), a.rig, a.timestep, a.out.as_str()),
+        (Some("robots/wam.json"), None, 0.0005, "s.xml")
+    );
+    assert_eq!(a.frictionloss, Some(Numbers(vec![0.5])));
+    let Command::Robot(Robot::Mjcf(a)) = parse(&["robot", "mjcf", "--rig", "rig_lwr2", "--contact", "--out", "s.xml"])
+    else {
+        panic!()
+    };
+    assert_eq!(
+        (a.rig.as_deref(), a.timestep, a.contact, a.description_dynamics),
+        (Some("rig_lwr2"), 0.001, true, false)
+    );
+    assert_eq!(error(&["robot", "mjcf", "--out", "s.xml"]), ErrorKind::MissingRequiredArgument);
+    assert_eq!(
+        error(&["robot", "mjcf", "--robot", "wam", "--rig", "r", "--out", "s.xml"]),
+        ErrorKind::ArgumentConflict
+    );
+    let conflict = ["robot", "mjcf", "--robot", "wam", "--frictionloss", "1", "--description-dynamics", "--out", "s"];
+    assert_eq!(error(&conflict), ErrorKind::ArgumentConflict);
+}

@@ -48,7 +48,8 @@ fn read(given: &str) -> Result<(String, String, std::path::PathBuf), String> {
         let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
         return Ok((given.to_string(), text, dir));
     }
-    let (from, text) = named(Path::new("."), given, &shipped_by("PdBaseline", None))?;
+    let (from, text) = named(Path::new("."), given, &shipped_by("PdBaseline", None))
+        .map_err(|e| format!("{given}: {e}; or give the description's .json file"))?;
     Ok((from, text, Path::new(".").to_path_buf()))
 }
 
