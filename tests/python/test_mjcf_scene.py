@@ -27,16 +27,21 @@ STATES = 50
 STEPS = 1000
 
 
-def scene(tmp_path: Path, *args: str) -> mujoco.MjModel:
+def scene_text(tmp_path: Path, *args: str, cwd: Path | None = None) -> str:
     out = tmp_path / "scene.xml"
     proc = subprocess.run(
         [str(rust_model.cli_path()), "robot", "mjcf", *args, "--out", str(out)],
         capture_output=True,
         text=True,
         check=False,
+        cwd=cwd,
     )
     assert proc.returncode == 0, proc.stderr
-    return mujoco.MjModel.from_xml_path(str(out))
+    return out.read_text()
+
+
+def scene(tmp_path: Path, *args: str) -> mujoco.MjModel:
+    return mujoco.MjModel.from_xml_string(scene_text(tmp_path, *args))
 
 
 def flange_sites(m: mujoco.MjModel) -> list[int]:
@@ -249,3 +254,15 @@ def test_scene_conventions(tmp_path):
         ]:
             assert mujoco.mj_name2id(rig, kind, p + name) >= 0, p + name
     assert [rig.actuator(i).name[:5] for i in range(14)] == ["arm1."] * 7 + ["arm2."] * 7
+
+
+def test_names_resolve_beside_the_working_directory(tmp_path):
+    """`--robot NAME` / `--rig NAME` read NAME.json from the working directory (else the packaged
+    PdBaseline.fmu's resources/robots/), and a rig's arms from beside the rig, as `skillfmu pack --rig`."""
+    for f in ("wam", "lwr4", "rig_lwr2"):
+        (tmp_path / f"{f}.json").write_bytes(paths.robot_file(f).read_bytes())
+    by_file = scene_text(tmp_path, "--rig", str(paths.robot_file("rig_lwr2")))
+    assert scene_text(tmp_path, "--rig", "rig_lwr2", cwd=tmp_path) == by_file
+    assert scene_text(tmp_path, "--robot", "wam", cwd=tmp_path) == scene_text(
+        tmp_path, "--robot", str(paths.robot_file("wam"))
+    )
