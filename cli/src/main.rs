@@ -27,6 +27,7 @@ mod learn_promp;
 mod learn_symmetry;
 mod mjcf;
 mod pack;
+mod pack_plant;
 mod pack_robot;
 mod pack_symmetric;
 mod promp_demos;

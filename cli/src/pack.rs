@@ -19,11 +19,12 @@ use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
 /// SymmetricProMp takes --promp and --surface (from `learn promp` / `learn symmetry`), and --out
 /// and/or --model-out. PdBaseline and AdmittanceFtc take --robot (a skillfmu-robot/1 file; the
 /// build for its joint count is chosen), BimanualImpedance --rig (a skillfmu-rig/1 file), and --out:
-/// the description becomes the FMU's default robot / rig.
+/// the description becomes the FMU's default robot / rig. MujocoPlant (MujocoPlant6,
+/// MujocoPlantBimanual) takes --scene [--assets] or --robot / --rig (a generated scene), and --out.
 #[derive(Args, Debug)]
 pub struct PackArgs {
     /// The FMU's model identifier: CartesianDmp, BimanualDmp, SymmetricProMp, PdBaseline,
-    /// AdmittanceFtc or BimanualImpedance
+    /// AdmittanceFtc, BimanualImpedance, MujocoPlant, MujocoPlant6 or MujocoPlantBimanual
     pub id: String,
     /// The skill model file (CartesianDmp, BimanualDmp)
     #[arg(long, value_name = "JSON")]
@@ -56,9 +57,16 @@ pub struct PackArgs {
     /// The arm the FMU controls by default (PdBaseline, AdmittanceFtc): a skillfmu-robot/1 file
     #[arg(long, value_name = "JSON", help_heading = "Controllers")]
     pub robot: Option<String>,
-    /// The two-arm rig the FMU controls by default (BimanualImpedance): a skillfmu-rig/1 file
+    /// The two-arm rig the FMU controls by default (BimanualImpedance): a skillfmu-rig/1 file;
+    /// MujocoPlantBimanual: the rig whose scene it simulates
     #[arg(long, value_name = "JSON", help_heading = "Controllers")]
     pub rig: Option<String>,
+    /// The MJCF scene the plant simulates (MujocoPlant*; or --robot / --rig: a generated one)
+    #[arg(long, value_name = "XML", help_heading = "MujocoPlant")]
+    pub scene: Option<String>,
+    /// A folder of files the scene refers to (meshes, textures, includes), packed beside it in resources/
+    #[arg(long, value_name = "DIR", help_heading = "MujocoPlant")]
+    pub assets: Option<String>,
 }
 
 /// The value of `--flag`, which this FMU needs.
@@ -81,6 +89,12 @@ pub fn base(id: &str, given: Option<&str>) -> Result<PathBuf, String> {
 
 pub fn run(a: &PackArgs) -> Result<(), String> {
     let id = a.id.as_str();
+    if id.starts_with("MujocoPlant") {
+        return crate::pack_plant::run(a);
+    }
+    if a.scene.is_some() || a.assets.is_some() {
+        return Err(format!("pack {id}: --scene and --assets are for the MujocoPlant FMUs"));
+    }
     if a.robot.is_some() || a.rig.is_some() {
         return crate::pack_robot::run(a);
     }

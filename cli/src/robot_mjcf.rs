@@ -53,6 +53,37 @@ fn read(given: &str) -> Result<(String, String, std::path::PathBuf), String> {
     Ok((from, text, Path::new(".").to_path_buf()))
 }
 
+/// What a scene was generated from.
+pub struct Generated {
+    pub xml: String,
+    /// Where the description was read.
+    pub from: String,
+    /// Joints per arm.
+    pub joints: usize,
+    pub rig: bool,
+}
+
+/// The scene of the arm `robot` or the rig `rig` (a file or a shipped name).
+pub fn generate(robot: Option<&str>, rig: Option<&str>, options: &Options) -> Result<Generated, String> {
+    match (robot, rig) {
+        (Some(robot), None) => {
+            let (from, text, _) = read(robot)?;
+            let d = ArmDescription::from_json(&text, &from).map_err(|e| e.to_string())?;
+            let xml = mjcf::robot(&d, options).map_err(|e| format!("{from}: {e}"))?;
+            Ok(Generated { xml, from, joints: d.joints.len(), rig: false })
+        }
+        (None, Some(rig)) => {
+            let (from, text, dir) = read(rig)?;
+            let d: RigDescription = serde_json::from_str(&text).map_err(|e| format!("{from}: {e}"))?;
+            let shipped = shipped_by("PdBaseline", None);
+            let arm = |stem: &str| named(&dir, stem, &shipped).map(|(_, t)| t);
+            let xml = mjcf::rig(&d, &from, &arm, options)?;
+            Ok(Generated { xml, from, joints: 7, rig: true })
+        }
+        _ => Err("give --robot or --rig".to_string()),
+    }
+}
+
 pub fn run(a: &MjcfArgs) -> Result<(), String> {
     let options = Options {
         timestep: a.timestep,
@@ -60,20 +91,6 @@ pub fn run(a: &MjcfArgs) -> Result<(), String> {
         frictionloss: a.frictionloss.clone().map(|n| n.0).unwrap_or_default(),
         description_dynamics: a.description_dynamics,
     };
-    let xml = match (&a.robot, &a.rig) {
-        (Some(robot), None) => {
-            let (from, text, _) = read(robot)?;
-            let d = ArmDescription::from_json(&text, &from).map_err(|e| e.to_string())?;
-            mjcf::robot(&d, &options).map_err(|e| format!("{from}: {e}"))?
-        }
-        (None, Some(rig)) => {
-            let (from, text, dir) = read(rig)?;
-            let d: RigDescription = serde_json::from_str(&text).map_err(|e| format!("{from}: {e}"))?;
-            let shipped = shipped_by("PdBaseline", None);
-            let arm = |stem: &str| named(&dir, stem, &shipped).map(|(_, t)| t);
-            mjcf::rig(&d, &from, &arm, &options)?
-        }
-        _ => return Err("give --robot or --rig".to_string()),
-    };
-    std::fs::write(&a.out, xml).map_err(|e| format!("{}: {e}", a.out))
+    let scene = generate(a.robot.as_deref(), a.rig.as_deref(), &options)?;
+    std::fs::write(&a.out, scene.xml).map_err(|e| format!("{}: {e}", a.out))
 }
