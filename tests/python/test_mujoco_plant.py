@@ -314,3 +314,16 @@ def test_the_scheduled_push_is_a_raised_cosine_in_time(plant_fmu):
     x = np.clip(np.minimum((t - 0.01) / 0.02, (0.06 - t) / 0.02), 0.0, 1.0)
     want = 10.0 * 0.5 * (1.0 - np.cos(np.pi * x))
     assert np.max(np.abs(np.array(got) - want)) < 1e-9, np.array(got)[:30] - want[:30]
+
+
+def test_the_outputs_in_initialization_mode_are_the_start_state(plant_fmu):
+    """An importer's initial exchange (libcosim) reads the plant before exitInitializationMode."""
+    with OpenFmu(plant_fmu, "init") as f:
+        by_name = {v.name: v.valueReference for v in f.md.modelVariables}
+        q0 = Q0 + 0.1
+        f.fmu.setReal([by_name[f"q0[{i}]"] for i in range(1, N + 1)], list(q0))
+        f.fmu.setupExperiment(startTime=0.0)
+        f.fmu.enterInitializationMode()
+        assert np.array_equal(f.fmu.getReal([by_name[f"q[{i}]"] for i in range(1, N + 1)]), q0)
+        f.fmu.exitInitializationMode()
+        f.initialized = True
