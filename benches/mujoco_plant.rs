@@ -6,7 +6,7 @@
 //! `cargo bench --bench mujoco_plant` (needs `cargo xtask fmus`)
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use importer::ffi::fmi2Error;
+use importer::ffi::{fmi2Error, fmi2OK};
 use importer::Fmu;
 use mujoco_rt::{Data, Model, MuJoCo};
 use std::path::{Path, PathBuf};
@@ -71,6 +71,9 @@ fn plant(c: &mut Criterion) {
         })
     });
     g.finish();
+    // A failed step would leave the instance in its Error state, where every later call returns at
+    // once: the timings above would then be of nothing.
+    assert_eq!(inst.do_step(t, 1e-3), fmi2OK, "the plant failed during the benchmark");
 }
 
 criterion_group!(benches, plant);

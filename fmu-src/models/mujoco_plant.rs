@@ -184,6 +184,8 @@ pub struct MujocoPlant<const N: usize, const A: usize> {
     scene: Option<Scene<N, A>>,
     /// Each arm's filtered wrench (force, torque) before the current sample (f_ext_filter).
     filtered: [[f64; 6]; A],
+    /// In Initialization Mode: the outputs follow the start parameters.
+    initializing: bool,
 }
 
 /// The FMI 2.0 platform folder of this build (§2.4: binaries/<platform>/).
@@ -219,6 +221,7 @@ fn new<const N: usize, const A: usize>(
         resource_dir: inst.resource_dir.clone(),
         scene: None,
         filtered: [[0.0; 6]; A],
+        initializing: false,
     }))
 }
 
@@ -261,11 +264,11 @@ impl<const N: usize, const A: usize> MujocoPlant<N, A> {
         })
     }
 
-    /// The simulation the parameters ask for, rebuilt only when they changed.
+    /// The simulation the parameters ask for, rebuilt only when they changed; on failure the
+    /// current one stays.
     fn ensure_scene(&mut self, v: &Values, log: &Logger) -> Result<&mut Scene<N, A>, String> {
         let setup = self.setup(v)?;
         if self.scene.as_ref().map(|s| &s.setup) != Some(&setup) {
-            self.scene = None;
             let scene = Scene::build(&self.lib, &self.resource_dir, &setup, &self.var.prefixes)?;
             log.log(Category::Events, format_args!("MuJoCo {} loaded {}", self.lib.path().display(), setup.scene));
             self.scene = Some(scene);
@@ -286,6 +289,18 @@ impl<const N: usize, const A: usize> MujocoPlant<N, A> {
 
     fn torques(&self, v: &Values) -> [[f64; N]; A] {
         std::array::from_fn(|k| v.reals(&self.var.arms[k].tau))
+    }
+
+    /// The start state (q0, qd0) with the current inputs, its outputs published.
+    fn start(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {
+        let q0: [[f64; N]; A] = std::array::from_fn(|k| v.reals(&self.var.arms[k].q0));
+        let qd0: [[f64; N]; A] = std::array::from_fn(|k| v.reals(&self.var.arms[k].qd0));
+        let (tau, push) = (self.torques(v), self.push(v));
+        let scene = self.ensure_scene(v, log)?;
+        scene.start(&q0, &qd0, &tau, &push);
+        self.filtered = std::array::from_fn(|k| scene.wrench(k));
+        self.publish(v);
+        Ok(())
     }
 
     fn publish(&self, v: &mut Values) {
@@ -310,26 +325,32 @@ impl<const N: usize, const A: usize> Model for MujocoPlant<N, A> {
     /// exchange (libcosim's) passes them to the controllers before the first step, and an AdmittanceFtc
     /// takes its start posture from them. `initialize` starts again from the values at exit.
     fn enter_initialization(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {
-        self.initialize(v, log)
-    }
-
-    fn initialize(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {
-        let q0: [[f64; N]; A] = std::array::from_fn(|k| v.reals(&self.var.arms[k].q0));
-        let qd0: [[f64; N]; A] = std::array::from_fn(|k| v.reals(&self.var.arms[k].qd0));
-        let (tau, push) = (self.torques(v), self.push(v));
-        let scene = self.ensure_scene(v, log)?;
-        scene.start(&q0, &qd0, &tau, &push);
-        self.filtered = std::array::from_fn(|k| scene.wrench(k));
-        self.publish(v);
+        self.start(v, log)?;
+        self.initializing = true;
         Ok(())
     }
 
-    /// The outputs are written by `initialize` and `do_step`: they depend on the state only.
-    fn evaluate(&mut self, _: &mut Values, _: &Logger) -> fmi2Status {
-        fmi2OK
+    fn initialize(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {
+        self.initializing = false;
+        self.start(v, log)
     }
 
-    fn do_step(&mut self, v: &mut Values, _t: f64, h: f64, _: &Logger) -> Result<fmi2Status, String> {
+    /// The outputs are written by `initialize` and `do_step`: they depend on the state only. In
+    /// Initialization Mode they follow the parameters and inputs set there (the start state again).
+    fn evaluate(&mut self, v: &mut Values, log: &Logger) -> fmi2Status {
+        if !self.initializing {
+            return fmi2OK;
+        }
+        match self.start(v, log) {
+            Ok(()) => fmi2OK,
+            Err(e) => {
+                log.log(Category::Error, format_args!("{e}"));
+                fmi2Error
+            }
+        }
+    }
+
+    fn do_step(&mut self, v: &mut Values, t: f64, h: f64, _: &Logger) -> Result<fmi2Status, String> {
         let (tau, push, schedule) = (self.torques(v), self.push(v), self.schedule(v));
         let Some(scene) = self.scene.as_mut() else {
             return Err("MujocoPlant: no simulation (not initialized)".into());
@@ -346,7 +367,7 @@ impl<const N: usize, const A: usize> Model for MujocoPlant<N, A> {
         let t_filter = v.real[self.var.f_ext_filter];
         let alpha = if t_filter > 0.0 { 1.0 - (-dt / t_filter).exp() } else { 1.0 };
         let y = &mut self.filtered;
-        scene.step(n as usize, &tau, &push, &schedule, |k, w| {
+        scene.step(t, n as usize, &tau, &push, &schedule, |k, w| {
             for i in 0..6 {
                 y[k][i] += alpha * (w[i] - y[k][i]);
             }
@@ -358,6 +379,7 @@ impl<const N: usize, const A: usize> Model for MujocoPlant<N, A> {
     fn reset(&mut self) {
         self.scene = None;
         self.filtered = [[0.0; 6]; A];
+        self.initializing = false;
     }
 
     fn save_state(&self, out: &mut Vec<u8>) {
@@ -375,20 +397,27 @@ impl<const N: usize, const A: usize> Model for MujocoPlant<N, A> {
         if filtered.len() != 6 * A {
             return Err(format!("MujocoPlant state refused: {} filter values for {A} arms", filtered.len()));
         }
+        // Checked in full before anything changes (a refused state leaves the instance as it was).
         match state {
             None => self.scene = None,
             Some(x) => {
-                let scene = self.ensure_scene(v, log)?;
-                if x.len() != scene.state_size() {
-                    return Err(format!(
-                        "MujocoPlant state refused: {} state values, the scene has {}",
-                        x.len(),
-                        scene.state_size()
-                    ));
+                let setup = self.setup(v)?;
+                let fresh = match &self.scene {
+                    Some(s) if s.setup == setup => None,
+                    _ => Some(Scene::build(&self.lib, &self.resource_dir, &setup, &self.var.prefixes)?),
+                };
+                let size = fresh.as_ref().or(self.scene.as_ref()).expect("one of them").state_size();
+                if x.len() != size {
+                    return Err(format!("MujocoPlant state refused: {} state values, the scene has {size}", x.len()));
                 }
-                scene.restore(&x);
+                if let Some(scene) = fresh {
+                    log.log(Category::Events, format_args!("MuJoCo loaded {} to restore a state", setup.scene));
+                    self.scene = Some(scene);
+                }
+                self.scene.as_mut().expect("set above").restore(&x);
             }
         }
+        self.initializing = false;
         self.filtered = std::array::from_fn(|k| std::array::from_fn(|i| filtered[6 * k + i]));
         Ok(())
     }

@@ -53,6 +53,8 @@ impl Schedule {
 struct Arm<const N: usize> {
     qpos: [usize; N],
     dof: [usize; N],
+    /// `ctrl` index of each joint's motor.
+    ctrl: [usize; N],
     flange: usize,
     ft: usize,
     force: usize,
@@ -96,33 +98,66 @@ fn sensor(m: &Model, name: &str, ty: i32, ft: usize, scene: &str) -> Result<usiz
     Ok(m.sensor_adr()[id] as usize)
 }
 
-/// Arm `k`'s ids: actuators k·N .. (k+1)·N drive its joints in order; its sites, sensors and bodies
-/// carry `prefix`. Returns the bodies that carry its joints too (for mass_scale).
+/// Whether body `b` is `ancestor` or below it.
+fn under(m: &Model, mut b: usize, ancestor: usize) -> bool {
+    loop {
+        if b == ancestor {
+            return true;
+        }
+        if b == 0 {
+            return false;
+        }
+        b = m.body_parent()[b] as usize;
+    }
+}
+
+/// Arm `k`'s ids: actuators k·N .. (k+1)·N are plain torque motors (one control, no dynamics, gain
+/// and gear 1, no bias) on hinge joints of one chain, base to tip, that carries `<prefix>flange`; its
+/// sites, sensors and bodies carry `prefix`. Returns the bodies that carry its joints too.
 fn arm<const N: usize>(m: &Model, k: usize, prefix: &str, scene: &str) -> Result<(Arm<N>, [usize; N]), String> {
+    let flange = site(m, &format!("{prefix}flange"), scene)?;
+    let flange_body = m.site_bodyid()[flange] as usize;
     let mut qpos = [0; N];
     let mut dof = [0; N];
+    let mut ctrl = [0; N];
     let mut bodies = [0; N];
     for i in 0..N {
         let a = k * N + i;
-        let joint = m.actuator_trnid()[2 * a] as usize;
-        if m.actuator_trntype()[a] != abi::TRN_JOINT || m.jnt_type()[joint] != abi::JNT_HINGE {
-            return Err(format!(
-                "scene = \"{scene}\": actuator {a} ({prefix}tau[{}]) must drive a hinge joint directly (actuators {}..{} are arm {}'s motors, in joint order)",
+        let refuse = |why: &str| {
+            Err(format!(
+                "scene = \"{scene}\": actuator {a} ({prefix}tau[{}]) {why} (actuators {}..{} are arm {}'s joint torque motors, base to tip)",
                 i + 1,
                 k * N,
                 k * N + N - 1,
                 k + 1
-            ));
+            ))
+        };
+        let joint = m.actuator_trnid()[2 * a] as usize;
+        if m.actuator_trntype()[a] != abi::TRN_JOINT || m.jnt_type()[joint] != abi::JNT_HINGE {
+            return refuse("must drive a hinge joint directly");
+        }
+        let plain = m.actuator_ctrlnum()[a] == 1
+            && m.actuator_dyntype()[a] == abi::DYN_NONE
+            && m.actuator_gaintype()[a] == abi::GAIN_FIXED
+            && m.actuator_gainprm()[abi::NGAIN * a] == 1.0
+            && m.actuator_biastype()[a] == abi::BIAS_NONE
+            && m.actuator_gear()[6 * m.actuator_outadr()[a] as usize] == 1.0;
+        if !plain {
+            return refuse("must be a <motor> with gear 1 (tau is the joint torque)");
+        }
+        let body = m.jnt_bodyid()[joint] as usize;
+        if !under(m, flange_body, body) || (i > 0 && (body == bodies[i - 1] || !under(m, body, bodies[i - 1]))) {
+            return refuse(&format!("must drive the next joint of the chain that carries site '{prefix}flange'"));
         }
         qpos[i] = m.jnt_qposadr()[joint] as usize;
         dof[i] = m.jnt_dofadr()[joint] as usize;
-        bodies[i] = m.jnt_bodyid()[joint] as usize;
+        ctrl[i] = m.actuator_ctrladr()[a] as usize;
+        bodies[i] = body;
     }
-    let flange = site(m, &format!("{prefix}flange"), scene)?;
     let ft = site(m, &format!("{prefix}ft"), scene)?;
     let force = sensor(m, &format!("{prefix}flange_force"), abi::SENS_FORCE, ft, scene)?;
     let torque = sensor(m, &format!("{prefix}flange_torque"), abi::SENS_TORQUE, ft, scene)?;
-    Ok((Arm { qpos, dof, flange, ft, force, torque }, bodies))
+    Ok((Arm { qpos, dof, ctrl, flange, ft, force, torque }, bodies))
 }
 
 impl<const N: usize, const A: usize> Scene<N, A> {
@@ -139,13 +174,24 @@ impl<const N: usize, const A: usize> Scene<N, A> {
             return Err(format!("scene = \"{s}\" refused: a path inside the FMU's resources/ (e.g. scene.xml)"));
         }
         let mut model = Model::load(lib.clone(), &resource_dir.join(s)).map_err(|e| format!("scene = \"{s}\": {e}"))?;
-        if model.nu() < N * A {
-            return Err(format!("scene = \"{s}\" has {} actuators; this FMU drives {A} x {N} arm joints", model.nu()));
+        if model.nactuator() < N * A {
+            return Err(format!(
+                "scene = \"{s}\" has {} actuators; this FMU drives {A} x {N} arm joints",
+                model.nactuator()
+            ));
+        }
+        if model.integrator() == abi::INT_RK4 {
+            // mj_step1 + mj_step2 integrate RK4 scenes with Euler (MuJoCo's documented limit).
+            return Err(format!("scene = \"{s}\": integrator RK4 cannot be stepped in the plant's split; use implicitfast (or Euler, implicit)"));
         }
         let mut arms = Vec::with_capacity(A);
+        let mut scaled = vec![false; model.nbody()];
         for (k, prefix) in prefixes.iter().enumerate() {
             let (ids, bodies) = arm::<N>(&model, k, prefix, s)?;
             for &b in &bodies {
+                if std::mem::replace(&mut scaled[b], true) {
+                    continue; // two joints on one body: scaled once
+                }
                 model.body_mass_mut()[b] *= setup.mass_scale;
                 for j in 0..3 {
                     model.body_inertia_mut()[3 * b + j] *= setup.mass_scale;
@@ -176,6 +222,7 @@ impl<const N: usize, const A: usize> Scene<N, A> {
     /// The scene's initial state with arm k at (q0[k], qd0[k]), everything computed there.
     pub fn start(&mut self, q0: &[[f64; N]; A], qd0: &[[f64; N]; A], tau: &[[f64; N]; A], push: &[f64; 6]) {
         self.data.reset(&self.model);
+        self.data.clear_warnings();
         for (k, arm) in self.arms.iter().enumerate() {
             for i in 0..N {
                 self.data.qpos_mut()[arm.qpos[i]] = q0[k][i];
@@ -189,8 +236,10 @@ impl<const N: usize, const A: usize> Scene<N, A> {
     }
 
     fn set_torques(&mut self, tau: &[[f64; N]; A]) {
-        for (k, t) in tau.iter().enumerate() {
-            self.data.ctrl_mut()[k * N..(k + 1) * N].copy_from_slice(t);
+        for (arm, t) in self.arms.iter().zip(tau) {
+            for i in 0..N {
+                self.data.ctrl_mut()[arm.ctrl[i]] = t[i];
+            }
         }
     }
 
@@ -199,11 +248,13 @@ impl<const N: usize, const A: usize> Scene<N, A> {
         self.data.xfrc_applied_mut()[6 * b..6 * b + 6].copy_from_slice(push);
     }
 
-    /// `n` physics steps with the torques and `push` held, plus the scheduled push at each step's
-    /// start time; `sample` sees each arm's measured wrench of each step (at the state it started
-    /// from). Stops at the first step in which MuJoCo reports a diverging state.
+    /// `n` physics steps of `dt` from FMU time `t` with the torques and `push` held, plus the scheduled
+    /// push at each step's start time; `sample` sees each arm's measured wrench of each step (at the
+    /// state it started from). Stops at the first step in which MuJoCo reports a diverging state
+    /// (any bad qpos/qvel/qacc/ctrl warning: MuJoCo then resets its state, so nothing is continued).
     pub fn step(
         &mut self,
+        t: f64,
         n: usize,
         tau: &[[f64; N]; A],
         push: &[f64; 6],
@@ -211,38 +262,44 @@ impl<const N: usize, const A: usize> Scene<N, A> {
         mut sample: impl FnMut(usize, &[f64; 6]),
     ) -> Result<(), String> {
         self.set_torques(tau);
-        let before = self.data.warnings();
-        for _ in 0..n {
-            let w = schedule.weight(self.data.time());
+        self.data.clear_warnings();
+        mujoco_rt::clear_log_message();
+        let dt = self.model.timestep();
+        for j in 0..n {
+            let w = schedule.weight(t + j as f64 * dt);
             self.set_push(&std::array::from_fn(|i| push[i] + w * schedule.wrench[i]));
             if !self.stage1 {
                 self.data.step1(&self.model);
             }
             self.data.step2(&self.model);
             self.stage1 = false;
-            let now = self.data.warnings();
-            if now != before {
-                return Err(self.diverged(before, now));
-            }
+            self.check_diverged()?;
             for k in 0..A {
                 sample(k, &self.wrench(k));
             }
         }
         self.data.step1(&self.model);
         self.stage1 = true;
-        Ok(())
+        self.check_diverged()
+    }
+
+    fn check_diverged(&self) -> Result<(), String> {
+        let w = self.data.warnings();
+        if w == Warnings::default() {
+            Ok(())
+        } else {
+            Err(self.diverged(w))
+        }
     }
 
     #[cold]
-    fn diverged(&self, before: Warnings, now: Warnings) -> String {
+    fn diverged(&self, w: Warnings) -> String {
         let text = mujoco_rt::take_log_message();
         format!(
-            "MuJoCo: the simulation diverged at t = {:.6} s ({}; bad qpos/qvel/qacc/ctrl counts {:?} -> {:?}); \
-             MuJoCo reset its state. Restore an earlier FMU state, lower the gains or the timestep",
-            self.data.time(),
+            "MuJoCo: the simulation diverged ({}; bad qpos/qvel/qacc/ctrl warnings {:?}); MuJoCo reset its \
+             state, so the step is refused. Restore an earlier FMU state, lower the gains or the timestep",
             if text.is_empty() { "no message" } else { &text },
-            [before.bad_qpos, before.bad_qvel, before.bad_qacc, before.bad_ctrl],
-            [now.bad_qpos, now.bad_qvel, now.bad_qacc, now.bad_ctrl],
+            [w.bad_qpos, w.bad_qvel, w.bad_qacc, w.bad_ctrl],
         )
     }
 
@@ -289,6 +346,7 @@ impl<const N: usize, const A: usize> Scene<N, A> {
     /// Restores a state of [`Scene::save`] (of a scene built from the same setup).
     pub fn restore(&mut self, state: &[f64]) {
         self.data.set_state(&self.model, state);
+        self.data.clear_warnings();
         self.data.step1(&self.model);
         self.stage1 = true;
     }

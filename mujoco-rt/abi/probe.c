@@ -15,12 +15,16 @@ int main(void) {
   printf("/// `mjVERSION_HEADER` of the headers: the library must report the same `mj_version()`.\n");
   printf("pub const VERSION: i32 = %d;\n\n", mjVERSION_HEADER);
   printf("pub mod model {\n");
-  FIELD(mjModel, nq) FIELD(mjModel, nv) FIELD(mjModel, nu) FIELD(mjModel, nbody) FIELD(mjModel, njnt)
+  FIELD(mjModel, nq) FIELD(mjModel, nv) FIELD(mjModel, nu) FIELD(mjModel, nactuator) FIELD(mjModel, nbody) FIELD(mjModel, njnt)
   FIELD(mjModel, nsite) FIELD(mjModel, nsensor) FIELD(mjModel, nsensordata)
   printf("    pub const opt_timestep: usize = %zu; // 8 bytes\n", offsetof(mjModel, opt) + offsetof(mjOption, timestep));
+  printf("    pub const opt_integrator: usize = %zu; // 4 bytes\n", offsetof(mjModel, opt) + offsetof(mjOption, integrator));
   FIELD(mjModel, body_parentid) FIELD(mjModel, body_mass) FIELD(mjModel, body_inertia) FIELD(mjModel, body_ipos)
   FIELD(mjModel, jnt_type) FIELD(mjModel, jnt_qposadr) FIELD(mjModel, jnt_dofadr) FIELD(mjModel, jnt_bodyid)
-  FIELD(mjModel, actuator_trntype) FIELD(mjModel, actuator_trnid) FIELD(mjModel, sensor_type)
+  FIELD(mjModel, actuator_trntype) FIELD(mjModel, actuator_trnid) FIELD(mjModel, actuator_dyntype)
+  FIELD(mjModel, actuator_gaintype) FIELD(mjModel, actuator_biastype) FIELD(mjModel, actuator_ctrladr)
+  FIELD(mjModel, actuator_ctrlnum) FIELD(mjModel, actuator_outadr) FIELD(mjModel, actuator_gainprm)
+  FIELD(mjModel, actuator_gear) FIELD(mjModel, nout) FIELD(mjModel, sensor_type)
   FIELD(mjModel, sensor_objid) FIELD(mjModel, sensor_adr) FIELD(mjModel, sensor_dim) FIELD(mjModel, site_bodyid)
   printf("}\n\npub mod data {\n");
   FIELD(mjData, time) FIELD(mjData, qpos) FIELD(mjData, qvel) FIELD(mjData, ctrl) FIELD(mjData, xfrc_applied)
@@ -28,10 +32,14 @@ int main(void) {
   printf("    /// `mjWarningStat` is {int lastinfo; int number}.\n");
   printf("    pub const WARNING_STAT_SIZE: usize = %zu;\n", sizeof(mjWarningStat));
   printf("    pub const WARNING_NUMBER: usize = %zu;\n", offsetof(mjWarningStat, number));
+  printf("    pub const NWARNING: usize = %d;\n", mjNWARNING);
   printf("}\n\n");
   printf("pub const OBJ_BODY: i32 = %d;\npub const OBJ_JOINT: i32 = %d;\npub const OBJ_SITE: i32 = %d;\n", mjOBJ_BODY, mjOBJ_JOINT, mjOBJ_SITE);
   printf("pub const OBJ_ACTUATOR: i32 = %d;\npub const OBJ_SENSOR: i32 = %d;\n", mjOBJ_ACTUATOR, mjOBJ_SENSOR);
   printf("pub const JNT_HINGE: i32 = %d;\npub const TRN_JOINT: i32 = %d;\n", mjJNT_HINGE, mjTRN_JOINT);
+  printf("pub const DYN_NONE: i32 = %d;\npub const GAIN_FIXED: i32 = %d;\npub const BIAS_NONE: i32 = %d;\n", mjDYN_NONE, mjGAIN_FIXED, mjBIAS_NONE);
+  printf("/// `mjNGAIN`: gain parameters per actuator.\npub const NGAIN: usize = %d;\n", mjNGAIN);
+  printf("pub const INT_RK4: i32 = %d;\n", mjINT_RK4);
   printf("pub const SENS_FORCE: i32 = %d;\npub const SENS_TORQUE: i32 = %d;\n", mjSENS_FORCE, mjSENS_TORQUE);
   printf("pub const STATE_INTEGRATION: i32 = %d;\n", mjSTATE_INTEGRATION);
   printf("pub const WARN_BADQPOS: usize = %d;\npub const WARN_BADQVEL: usize = %d;\npub const WARN_BADQACC: usize = %d;\n", mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC);
@@ -39,6 +47,6 @@ int main(void) {
   printf("/// `mjLogMessage`: level (int), then the subject text.\n");
   printf("pub const LOG_LEVEL: usize = %zu;\npub const LOG_SUBJECT: usize = %zu;\npub const LOG_SUBJECT_LEN: usize = %zu;\n",
          offsetof(mjLogMessage, level), offsetof(mjLogMessage, subject), SIZE_OF(mjLogMessage, subject));
-  printf("pub const LOG_ERROR: i32 = %d;\n", mjLOG_ERROR);
+  printf("pub const LOG_WARNING: i32 = %d;\npub const LOG_ERROR: i32 = %d;\n", mjLOG_WARNING, mjLOG_ERROR);
   return 0;
 }

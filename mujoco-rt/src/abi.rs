@@ -9,12 +9,14 @@ pub mod model {
     pub const nq: usize = 0; // 8 bytes
     pub const nv: usize = 8; // 8 bytes
     pub const nu: usize = 16; // 8 bytes
+    pub const nactuator: usize = 24; // 8 bytes
     pub const nbody: usize = 48; // 8 bytes
     pub const njnt: usize = 88; // 8 bytes
     pub const nsite: usize = 144; // 8 bytes
     pub const nsensor: usize = 496; // 8 bytes
     pub const nsensordata: usize = 744; // 8 bytes
     pub const opt_timestep: usize = 792; // 8 bytes
+    pub const opt_integrator: usize = 1040; // 4 bytes
     pub const body_parentid: usize = 1808; // 8 bytes
     pub const body_mass: usize = 1944; // 8 bytes
     pub const body_inertia: usize = 1960; // 8 bytes
@@ -25,6 +27,15 @@ pub mod model {
     pub const jnt_bodyid: usize = 2128; // 8 bytes
     pub const actuator_trntype: usize = 4768; // 8 bytes
     pub const actuator_trnid: usize = 4856; // 8 bytes
+    pub const actuator_dyntype: usize = 4776; // 8 bytes
+    pub const actuator_gaintype: usize = 4784; // 8 bytes
+    pub const actuator_biastype: usize = 4792; // 8 bytes
+    pub const actuator_ctrladr: usize = 4800; // 8 bytes
+    pub const actuator_ctrlnum: usize = 4808; // 8 bytes
+    pub const actuator_outadr: usize = 4824; // 8 bytes
+    pub const actuator_gainprm: usize = 4880; // 8 bytes
+    pub const actuator_gear: usize = 5024; // 8 bytes
+    pub const nout: usize = 32; // 8 bytes
     pub const sensor_type: usize = 5056; // 8 bytes
     pub const sensor_objid: usize = 5088; // 8 bytes
     pub const sensor_adr: usize = 5128; // 8 bytes
@@ -45,6 +56,7 @@ pub mod data {
     /// `mjWarningStat` is {int lastinfo; int number}.
     pub const WARNING_STAT_SIZE: usize = 8;
     pub const WARNING_NUMBER: usize = 4;
+    pub const NWARNING: usize = 7;
 }
 
 pub const OBJ_BODY: i32 = 1;
@@ -54,6 +66,12 @@ pub const OBJ_ACTUATOR: i32 = 19;
 pub const OBJ_SENSOR: i32 = 20;
 pub const JNT_HINGE: i32 = 3;
 pub const TRN_JOINT: i32 = 0;
+pub const DYN_NONE: i32 = 0;
+pub const GAIN_FIXED: i32 = 0;
+pub const BIAS_NONE: i32 = 0;
+/// `mjNGAIN`: gain parameters per actuator.
+pub const NGAIN: usize = 10;
+pub const INT_RK4: i32 = 1;
 pub const SENS_FORCE: i32 = 4;
 pub const SENS_TORQUE: i32 = 5;
 pub const STATE_INTEGRATION: i32 = 32767;
@@ -65,4 +83,5 @@ pub const WARN_BADCTRL: usize = 6;
 pub const LOG_LEVEL: usize = 0;
 pub const LOG_SUBJECT: usize = 8;
 pub const LOG_SUBJECT_LEN: usize = 1024;
+pub const LOG_WARNING: i32 = 2;
 pub const LOG_ERROR: i32 = 3;

@@ -13,7 +13,7 @@ pub struct Data {
     model: *const std::ffi::c_void,
     nq: usize,
     nv: usize,
-    nu: usize,
+    nctrl: usize,
     nbody: usize,
     nsite: usize,
     nsensordata: usize,
@@ -51,17 +51,22 @@ impl Data {
             model: model.ptr,
             nq: model.nq(),
             nv: model.nv(),
-            nu: model.nu(),
+            nctrl: model.nu(),
             nbody: model.nbody(),
             nsite: model.nsite(),
             nsensordata: model.nsensordata(),
         })
     }
 
-    fn check(&self, m: &Model) {
-        debug_assert!(std::ptr::eq(m.ptr, self.model), "mjData used with another mjModel");
+    /// An mjData sized for another model would be read and written out of bounds: one pointer
+    /// comparison per call, in every build.
+    pub(crate) fn check(&self, m: &Model) {
+        assert!(std::ptr::eq(m.ptr, self.model), "mjData used with another mjModel");
     }
     fn array(&self, offset: usize, len: usize) -> &[f64] {
+        if len == 0 {
+            return &[];
+        }
         // SAFETY: offset is that of an mjtNum pointer field of mjData to at least len elements.
         unsafe {
             let p = std::ptr::read(self.ptr.cast::<u8>().add(offset).cast::<*const f64>());
@@ -69,6 +74,9 @@ impl Data {
         }
     }
     fn array_mut(&mut self, offset: usize, len: usize) -> &mut [f64] {
+        if len == 0 {
+            return &mut [];
+        }
         // SAFETY: as `array`; exclusive through &mut self.
         unsafe {
             let p = std::ptr::read(self.ptr.cast::<u8>().add(offset).cast::<*mut f64>());
@@ -97,7 +105,7 @@ impl Data {
         self.array_mut(f::qvel, self.nv)
     }
     pub fn ctrl_mut(&mut self) -> &mut [f64] {
-        self.array_mut(f::ctrl, self.nu)
+        self.array_mut(f::ctrl, self.nctrl)
     }
     /// Applied Cartesian wrenches (nbody × 6: force, torque; world axes, at each body's COM).
     pub fn xfrc_applied_mut(&mut self) -> &mut [f64] {
@@ -128,6 +136,13 @@ impl Data {
             bad_qacc: number(abi::WARN_BADQACC),
             bad_ctrl: number(abi::WARN_BADCTRL),
         }
+    }
+
+    /// Zeroes MuJoCo's warning counters, so that the next divergence counts from zero (MuJoCo's own
+    /// reset sets the counter of the warning that caused it to 1 and leaves it there).
+    pub fn clear_warnings(&mut self) {
+        // SAFETY: warning[mjNWARNING] of mjWarningStat (plain ints) inside mjData.
+        unsafe { std::ptr::write_bytes(self.ptr.cast::<u8>().add(f::warning), 0, f::NWARNING * f::WARNING_STAT_SIZE) }
     }
 
     pub fn reset(&mut self, m: &Model) {
@@ -180,6 +195,7 @@ impl Data {
     /// The 6-D velocity (angular, linear) of site `site` at its origin, in world axes.
     pub fn site_velocity(&self, m: &Model, site: usize) -> [f64; 6] {
         self.check(m);
+        assert!(site < self.nsite, "site id {site} of {} sites", self.nsite);
         let mut res = [0.0; 6];
         // SAFETY: a site id of m, a 6-element buffer; flg_local = 0 (world orientation).
         unsafe { (self.lib.object_velocity)(m.ptr, self.ptr, abi::OBJ_SITE, site as i32, res.as_mut_ptr(), 0) };

@@ -17,5 +17,5 @@ mod model;
 pub use data::{Data, Warnings};
 pub use error::MjError;
 pub use library::MuJoCo;
-pub use log::take as take_log_message;
+pub use log::{clear as clear_log_message, take as take_log_message};
 pub use model::Model;

@@ -78,6 +78,12 @@ impl Model {
     pub fn nu(&self) -> usize {
         self.count(f::nu)
     }
+    pub fn nactuator(&self) -> usize {
+        self.count(f::nactuator)
+    }
+    pub fn nout(&self) -> usize {
+        self.count(f::nout)
+    }
     pub fn nbody(&self) -> usize {
         self.count(f::nbody)
     }
@@ -101,6 +107,11 @@ impl Model {
     pub fn set_timestep(&mut self, dt: f64) {
         // SAFETY: as `timestep`, exclusive through &mut self.
         unsafe { std::ptr::write(self.ptr.cast::<u8>().add(f::opt_timestep).cast::<f64>(), dt) }
+    }
+    /// `opt.integrator` (`abi::INT_*`).
+    pub fn integrator(&self) -> i32 {
+        // SAFETY: opt.integrator is an int of mjModel.
+        unsafe { std::ptr::read(self.ptr.cast::<u8>().add(f::opt_integrator).cast::<i32>()) }
     }
 
     pub fn body_parent(&self) -> &[i32] {
@@ -133,11 +144,38 @@ impl Model {
         self.array(f::jnt_bodyid, self.njnt())
     }
     pub fn actuator_trntype(&self) -> &[i32] {
-        self.array(f::actuator_trntype, self.nu())
+        self.array(f::actuator_trntype, self.nactuator())
     }
-    /// Transmission targets (nu × 2): for a joint transmission, the joint id first.
+    /// Transmission targets (nactuator × 2): for a joint transmission, the joint id first.
     pub fn actuator_trnid(&self) -> &[i32] {
-        self.array(f::actuator_trnid, 2 * self.nu())
+        self.array(f::actuator_trnid, 2 * self.nactuator())
+    }
+    pub fn actuator_dyntype(&self) -> &[i32] {
+        self.array(f::actuator_dyntype, self.nactuator())
+    }
+    pub fn actuator_gaintype(&self) -> &[i32] {
+        self.array(f::actuator_gaintype, self.nactuator())
+    }
+    pub fn actuator_biastype(&self) -> &[i32] {
+        self.array(f::actuator_biastype, self.nactuator())
+    }
+    /// Index of each actuator's first control in `ctrl` (MuJoCo 4: an actuator may take several).
+    pub fn actuator_ctrladr(&self) -> &[i32] {
+        self.array(f::actuator_ctrladr, self.nactuator())
+    }
+    pub fn actuator_ctrlnum(&self) -> &[i32] {
+        self.array(f::actuator_ctrlnum, self.nactuator())
+    }
+    pub fn actuator_outadr(&self) -> &[i32] {
+        self.array(f::actuator_outadr, self.nactuator())
+    }
+    /// Gain parameters (nactuator × `abi::NGAIN`).
+    pub fn actuator_gainprm(&self) -> &[f64] {
+        self.array(f::actuator_gainprm, abi::NGAIN * self.nactuator())
+    }
+    /// Gear of each force output (nout × 6).
+    pub fn actuator_gear(&self) -> &[f64] {
+        self.array(f::actuator_gear, 6 * self.nout())
     }
     pub fn sensor_type(&self) -> &[i32] {
         self.array(f::sensor_type, self.nsensor())
@@ -168,7 +206,8 @@ impl Model {
 
     /// Recomputes the constants derived from masses and inertias (`mj_setConst`) after they changed.
     pub fn set_const(&mut self, data: &mut Data) {
-        // SAFETY: data was made for this model.
+        data.check(self);
+        // SAFETY: data was made for this model (checked).
         unsafe { (self.lib.set_const)(self.ptr, data.ptr) }
     }
 }

@@ -127,11 +127,12 @@ def test_mass_scale_and_payload_are_the_perturbed_plant_of_the_model_error_studi
     """The FMU's parameters edit the compiled model (link masses and inertias x mass_scale, the payload
     body's mass, COM, inertia); the reference is the perturbed MJCF text of validation's perturbed_plant.py,
     an independent construction of the same plant (the +20 % / 1.5 kg study of §F.10)."""
-    ref = perturbed_plant.load_model(wam)  # mass_scale 1.2, payload 1.5 kg at the flange, sphere r = 0.05
+    # mass_scale 1.2, payload 1.5 kg 5 cm out along the flange z axis (a COM offset: mj_setConst must see it)
+    ref = perturbed_plant.load_model(wam, payload_com=(0.0, 0.0, 0.05))
     d = mujoco.MjData(ref)
     d.qpos[:N] = Q0
     i = 0.4 * perturbed_plant.PAYLOAD_MASS * perturbed_plant.PAYLOAD_RADIUS**2
-    params = {"mass_scale": 1.2, "payload.mass": perturbed_plant.PAYLOAD_MASS}
+    params = {"mass_scale": 1.2, "payload.mass": perturbed_plant.PAYLOAD_MASS, "payload.com[3]": 0.05}
     params |= {f"payload.inertia[{k}]": i for k in (1, 2, 3)}
     u = torques(2000, seed=2)
     worst = 0.0
@@ -146,7 +147,8 @@ def test_mass_scale_and_payload_are_the_perturbed_plant_of_the_model_error_studi
             mujoco.mj_step(ref, d)
             worst = max(worst, np.max(np.abs(q.get(f.fmu) - d.qpos[:N])))
     # The text route diagonalises 1.2 x fullinertia, the FMU scales the compiled principal moments:
-    # round-off apart, grown by 2 s of random torques. Measured 8.1e-11 rad; bound 1e-9.
+    # round-off apart, grown by 2 s of random torques. Measured 9.7e-12 rad (8.1e-11 with the COM at the
+    # flange); bound 1e-9.
     assert worst < 1e-9, worst
 
 
@@ -219,6 +221,9 @@ def broken(plant_fmu, tmp_path, old: str, new: str) -> Path:
         ('<force name="flange_force"', '<force name="other"', "no sensor 'flange_force'"),
         ('name="flange"', 'name="wrist"', "no site 'flange'"),
         ("<actuator>", "<actuator><motor name='extra' joint='nowhere'/>", "nowhere"),
+        ('<motor name="m_j1" joint="j1" gear="1"', '<motor name="m_j1" joint="j1" gear="2"', "gear 1"),
+        ('<motor name="m_j2" joint="j2"', '<position name="m_j2" joint="j2" kp="100"', "must be a <motor>"),
+        ('integrator="implicitfast"', 'integrator="RK4"', "RK4"),
     ],
 )
 def test_a_scene_that_breaks_the_conventions_or_does_not_compile_is_refused_by_name(
@@ -230,25 +235,38 @@ def test_a_scene_that_breaks_the_conventions_or_does_not_compile_is_refused_by_n
     assert message in capfd.readouterr().out
 
 
-def test_a_payload_without_a_payload_body_and_a_missing_push_body_are_refused(plant_fmu, capfd):
-    for params, message in [
-        ({"push_body": "nowhere"}, 'push_body = "nowhere"'),
-        ({"payload.inertia[1]": 1.0}, "triangle inequality"),
-    ]:
-        with OpenFmu(plant_fmu, "bad", logging=True) as f, pytest.raises(FMICallException):
+def test_a_payload_without_a_payload_body_and_a_missing_push_body_are_refused(plant_fmu, tmp_path, capfd):
+    import re
+
+    no_payload = re.sub(r'<body name="payload".*?</body>', "", scene_text(plant_fmu), flags=re.S)
+    cases = [
+        (plant_fmu, {"push_body": "nowhere"}, 'push_body = "nowhere"'),
+        (plant_fmu, {"payload.inertia[1]": 1.0}, "triangle inequality"),
+        (with_scene(plant_fmu, no_payload, tmp_path / "np.fmu"), {"payload.mass": 1.0}, "no body 'payload'"),
+    ]
+    for fmu, params, message in cases:
+        with OpenFmu(fmu, "bad", logging=True) as f, pytest.raises(FMICallException):
             f.initialize(0.0, None, params)
         assert message in capfd.readouterr().out
 
 
-def test_a_diverging_simulation_is_an_error_with_mujocos_message(plant_fmu, capfd):
-    # A 1e5 N push on the 1 kg-class wrist with a 20 ms physics step: the velocities explode.
+def test_a_diverging_simulation_is_an_error_with_mujocos_message_every_time(plant_fmu, capfd):
+    """A 1e5 N push on the wrist with a 20 ms physics step: the velocities explode. MuJoCo's warning text
+    reaches the error message; after restoring the state from before, the same divergence is refused again
+    (MuJoCo leaves its warning counter at 1 after its reset: the plant clears it before each step)."""
     with OpenFmu(plant_fmu, "diverge", logging=True) as f:
         f.initialize(0.0, None, {"timestep": 0.02, "push.f[3]": 1e5, "push.m[1]": 1e5})
-        with pytest.raises(FMICallException):
-            for k in range(2000):
-                f.fmu.doStep(k * 0.02, 0.02)
-        out = capfd.readouterr().out
-        assert "diverged" in out and "MuJoCo" in out, out[-500:]
+        state = f.fmu.getFMUstate()
+        for attempt in range(2):
+            with pytest.raises(FMICallException):
+                for k in range(2000):
+                    f.fmu.doStep(k * 0.02, 0.02)
+            out = capfd.readouterr().out
+            assert "diverged" in out and "huge value" in out, (attempt, out[-800:])
+            assert k < 1999, "never diverged"
+            f.fmu.setFMUstate(state)
+        q = f.port(indexed("q", N)).get(f.fmu)
+        assert np.array_equal(q, Q0)  # the restored start state, not MuJoCo's reset posture
         f.abort()
 
 
@@ -299,16 +317,18 @@ def test_the_bimanual_build_steps_its_rig_scene_like_mj_step_arm_by_arm(fmu_file
     assert worst <= 1e-12, worst  # measured 0.0
 
 
-def test_the_scheduled_push_is_a_raised_cosine_in_time(plant_fmu):
-    """push_schedule.*: the wrench weight at each physics step's start time, read back through f_ext."""
-    params = {"push_schedule.t0": 0.01, "push_schedule.duration": 0.05, "push_schedule.ramp": 0.02}
+@pytest.mark.parametrize("t_start", [0.0, 1.0])
+def test_the_scheduled_push_is_a_raised_cosine_in_time(plant_fmu, t_start):
+    """push_schedule.*: the wrench weight at each physics step's start time (FMU time: the experiment's
+    start time counts), read back through f_ext."""
+    params = {"push_schedule.t0": t_start + 0.01, "push_schedule.duration": 0.05, "push_schedule.ramp": 0.02}
     params |= {"push_schedule.f[1]": 10.0}
     with OpenFmu(plant_fmu, "schedule") as f:
-        f.initialize(0.0, None, params)
+        f.initialize(t_start, None, params)
         fx = f.port(["f_ext[1]"])
         got = []
         for k in range(80):
-            f.fmu.doStep(k * 1e-3, 1e-3)
+            f.fmu.doStep(t_start + k * 1e-3, 1e-3)
             got.append(fx.get(f.fmu)[0])
     t = np.arange(80) * 1e-3  # f_ext after step k = the push during step k (its start time t_k)
     x = np.clip(np.minimum((t - 0.01) / 0.02, (0.06 - t) / 0.02), 0.0, 1.0)
@@ -317,13 +337,58 @@ def test_the_scheduled_push_is_a_raised_cosine_in_time(plant_fmu):
 
 
 def test_the_outputs_in_initialization_mode_are_the_start_state(plant_fmu):
-    """An importer's initial exchange (libcosim) reads the plant before exitInitializationMode."""
+    """An importer's initial exchange (libcosim) reads the plant before exitInitializationMode, also after
+    setting q0 there."""
     with OpenFmu(plant_fmu, "init") as f:
         by_name = {v.name: v.valueReference for v in f.md.modelVariables}
-        q0 = Q0 + 0.1
-        f.fmu.setReal([by_name[f"q0[{i}]"] for i in range(1, N + 1)], list(q0))
+        q0, qs = [by_name[f"q0[{i}]"] for i in range(1, N + 1)], [by_name[f"q[{i}]"] for i in range(1, N + 1)]
+        f.fmu.setReal(q0, list(Q0 + 0.1))
         f.fmu.setupExperiment(startTime=0.0)
         f.fmu.enterInitializationMode()
-        assert np.array_equal(f.fmu.getReal([by_name[f"q[{i}]"] for i in range(1, N + 1)]), q0)
+        assert np.array_equal(f.fmu.getReal(qs), Q0 + 0.1)
+        f.fmu.setReal(q0, list(Q0 - 0.1))
+        assert np.array_equal(f.fmu.getReal(qs), Q0 - 0.1)
         f.fmu.exitInitializationMode()
         f.initialized = True
+        assert np.array_equal(f.fmu.getReal(qs), Q0 - 0.1)
+
+
+def test_a_state_restores_into_an_instance_only_instantiated_with_other_parameters(plant_fmu):
+    """The state carries the parameters it was taken with (the engine restores the values first): the
+    receiving instance rebuilds its scene for them (here mass_scale and payload.com differ)."""
+    params = {"mass_scale": 1.3, "payload.mass": 2.0, "payload.com[3]": 0.05}
+    params |= {f"payload.inertia[{k}]": 0.002 for k in (1, 2, 3)}
+    with OpenFmu(plant_fmu, "src") as a, OpenFmu(plant_fmu, "dst") as b:
+        a.initialize(0.0, None, params)
+        for k in range(50):
+            a.fmu.doStep(k * 1e-3, 1e-3)
+        blob = a.fmu.serializeFMUstate(a.fmu.getFMUstate())
+        q = a.port(indexed("q", N))
+        first = []
+        for k in range(50, 150):
+            a.fmu.doStep(k * 1e-3, 1e-3)
+            first.append(q.get(a.fmu).copy())
+        b.fmu.setFMUstate(b.fmu.deSerializeFMUstate(blob))  # b: instantiated, default parameters
+        qb = b.port(indexed("q", N))
+        again = []
+        for k in range(50, 150):
+            b.fmu.doStep(k * 1e-3, 1e-3)
+            again.append(qb.get(b.fmu).copy())
+        b.initialized = True
+        assert np.array_equal(np.array(first), np.array(again))
+
+
+def test_a_rig_scene_whose_motors_are_not_arm_by_arm_is_refused(fmu_file, tmp_path, capfd):
+    fmu = fmu_file("MujocoPlantBimanual")
+    text = scene_text(fmu)
+    lines = text.split("\n")
+    motors = [i for i, ln in enumerate(lines) if "<motor " in ln]
+    assert len(motors) == 14
+    order = motors[7:] + motors[:7]  # arm 2's motors first
+    swapped = list(lines)
+    for dst, src in zip(motors, order):
+        swapped[dst] = lines[src]
+    broken_fmu = with_scene(fmu, "\n".join(swapped), tmp_path / "swapped.fmu")
+    with OpenFmu(broken_fmu, "swapped", logging=True) as f, pytest.raises(FMICallException):
+        f.initialize(0.0, None, {})
+    assert "chain that carries site 'arm1.flange'" in capfd.readouterr().out
