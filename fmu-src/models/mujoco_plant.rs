@@ -363,7 +363,7 @@ impl<const N: usize, const A: usize> Model for MujocoPlant<N, A> {
                 h / dt
             ));
         }
-        // First-order low-pass sampled at the physics step, exact discretisation (α = 1: raw).
+        // First-order low-pass sampled at the physics step, exact discretisation (docs/methods.md §I.7; α = 1: raw).
         let t_filter = v.real[self.var.f_ext_filter];
         let alpha = if t_filter > 0.0 { 1.0 - (-dt / t_filter).exp() } else { 1.0 };
         let y = &mut self.filtered;

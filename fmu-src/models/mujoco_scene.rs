@@ -1,4 +1,4 @@
-//! One MuJoCo simulation of a MujocoPlant FMU: the scene compiled with the parameters applied, the
+//! One MuJoCo simulation of a MujocoPlant FMU (docs/methods.md §I.7): the scene compiled with the parameters applied, the
 //! ids the scene conventions name (README "MujocoPlant"), stepping and reading the outputs. `A` arms
 //! of `N` joints each; a rig's names carry the arm's prefix (`arm1.`, `arm2.`).
 //! `Scene::step` neither allocates nor does I/O; errors are built only when MuJoCo reports one.
@@ -25,7 +25,7 @@ pub struct Setup<const A: usize> {
     pub push_body: String,
 }
 
-/// A push scheduled by parameters: `wrench · w(t)`, w a raised-cosine ramp of `ramp` s up from `t0`
+/// A push scheduled by parameters (docs/methods.md §I.7): `wrench · w(t)`, w a raised-cosine ramp of `ramp` s up from `t0`
 /// and down to `t0 + duration` (rectangular for ramp = 0), so a scenario needs no signal source.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Schedule {
@@ -303,7 +303,7 @@ impl<const N: usize, const A: usize> Scene<N, A> {
         )
     }
 
-    /// The wrench the environment applies to arm k's tool, world axes, about its ft site (force,
+    /// The wrench the environment applies to arm k's tool, world axes, about its ft site (§I.7; force,
     /// torque): MuJoCo's force/torque sensors give the tool's reaction on its parent in the site frame.
     pub fn wrench(&self, k: usize) -> [f64; 6] {
         let a = &self.arms[k];
