@@ -1,6 +1,6 @@
-//! One MuJoCo simulation of a MujocoPlant FMU (docs/methods.md §I.7): the scene compiled with the parameters applied, the
-//! ids the scene conventions name (README "MujocoPlant"), stepping and reading the outputs. `A` arms
-//! of `N` joints each; a rig's names carry the arm's prefix (`arm1.`, `arm2.`).
+//! One MuJoCo simulation of a MujocoPlant FMU (docs/methods.md §I.7): the scene compiled with the
+//! parameters applied, the ids the scene conventions name (README "MujocoPlant"), stepping and reading
+//! the outputs. `A` arms of `N` joints each; a rig's names carry the arm's prefix (`arm1.`, `arm2.`).
 //! `Scene::step` neither allocates nor does I/O; errors are built only when MuJoCo reports one.
 
 use mujoco_rt::{abi, Data, Model, MuJoCo, Warnings};
