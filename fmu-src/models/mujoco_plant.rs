@@ -94,48 +94,35 @@ macro_rules! slots {
     };
 }
 
-static SLOTS7: Slots<7, 1> = slots!(
-    mujoco_plant,
-    [arm!(
-        mujoco_plant,
-        Q0,
-        QD0,
-        PAYLOAD_MASS,
-        PAYLOAD_COM,
-        PAYLOAD_INERTIA,
-        TAU,
-        Q,
-        QD,
-        P,
-        QUAT,
-        V,
-        OMEGA,
-        F_EXT,
-        M_EXT
-    )],
-    [""]
-);
-static SLOTS6: Slots<6, 1> = slots!(
-    mujoco_plant6,
-    [arm!(
-        mujoco_plant6,
-        Q0,
-        QD0,
-        PAYLOAD_MASS,
-        PAYLOAD_COM,
-        PAYLOAD_INERTIA,
-        TAU,
-        Q,
-        QD,
-        P,
-        QUAT,
-        V,
-        OMEGA,
-        F_EXT,
-        M_EXT
-    )],
-    [""]
-);
+/// A one-arm build's slots (its constants carry no prefix).
+macro_rules! one_arm {
+    ($m:ident) => {
+        slots!(
+            $m,
+            [arm!(
+                $m,
+                Q0,
+                QD0,
+                PAYLOAD_MASS,
+                PAYLOAD_COM,
+                PAYLOAD_INERTIA,
+                TAU,
+                Q,
+                QD,
+                P,
+                QUAT,
+                V,
+                OMEGA,
+                F_EXT,
+                M_EXT
+            )],
+            [""]
+        )
+    };
+}
+
+static SLOTS7: Slots<7, 1> = one_arm!(mujoco_plant);
+static SLOTS6: Slots<6, 1> = one_arm!(mujoco_plant6);
 static SLOTS_RIG: Slots<7, 2> = slots!(
     mujoco_plant_bimanual,
     [

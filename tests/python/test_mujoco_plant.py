@@ -54,21 +54,28 @@ def torques(steps: int, seed: int = 0) -> np.ndarray:
     return np.random.default_rng(seed).normal(0.0, 5.0, (steps, N))
 
 
+def lockstep(f, m, d, u, taus: list[str], outs: list[str], want) -> float:
+    """Steps the open FMU `f` and MuJoCo's (m, d) side by side, 1 ms, torques u[k] on the first actuators;
+    returns max |outs - want(d)| over the run."""
+    tau, out = f.port(taus), f.port(outs)
+    worst = 0.0
+    for k in range(len(u)):
+        tau.values[:] = u[k]
+        tau.set(f.fmu)
+        d.ctrl[: len(taus)] = u[k]
+        f.fmu.doStep(k * 1e-3, 1e-3)
+        mujoco.mj_step(m, d)
+        worst = max(worst, np.max(np.abs(out.get(f.fmu) - want(d))))
+    return worst
+
+
 def test_steps_exactly_like_mj_step_for_ten_seconds(plant_fmu):
     m, d = reference(plant_fmu)
-    u = torques(10_000)
-    worst = 0.0
     with OpenFmu(plant_fmu, "exact") as f:
         f.initialize(0.0, None, {})
-        tau, meas = f.port(indexed("tau", N)), f.port(indexed("q", N) + indexed("qd", N))
-        assert np.array_equal(meas.get(f.fmu)[:N], Q0)
-        for k in range(len(u)):
-            tau.values[:] = u[k]
-            tau.set(f.fmu)
-            d.ctrl[:N] = u[k]
-            f.fmu.doStep(k * 1e-3, 1e-3)
-            mujoco.mj_step(m, d)
-            worst = max(worst, np.max(np.abs(meas.get(f.fmu) - np.concatenate([d.qpos[:N], d.qvel[:N]]))))
+        assert np.array_equal(f.port(indexed("q", N)).get(f.fmu), Q0)
+        outs = indexed("q", N) + indexed("qd", N)
+        worst = lockstep(f, m, d, torques(10_000), indexed("tau", N), outs, lambda d: np.r_[d.qpos[:N], d.qvel[:N]])
     # Issue bound 1e-12 over 10 s; measured 0.0 (the same library, the same operations).
     assert worst <= 1e-12, worst
 
@@ -79,18 +86,10 @@ def test_the_six_joint_build_steps_its_ur5e_scene_like_mj_step(fmu_file):
     m = mujoco.MjModel.from_xml_string(scene_text(fmu))
     d = mujoco.MjData(m)
     d.qpos[:6] = q0
-    u = torques(2000, seed=5)[:, :6]
-    worst = 0.0
     with OpenFmu(fmu, "six") as f:
         f.initialize(0.0, None, {})
-        tau, q = f.port(indexed("tau", 6)), f.port(indexed("q", 6))
-        for k in range(len(u)):
-            tau.values[:] = u[k]
-            tau.set(f.fmu)
-            d.ctrl[:6] = u[k]
-            f.fmu.doStep(k * 1e-3, 1e-3)
-            mujoco.mj_step(m, d)
-            worst = max(worst, np.max(np.abs(q.get(f.fmu) - d.qpos[:6])))
+        u = torques(2000, seed=5)[:, :6]
+        worst = lockstep(f, m, d, u, indexed("tau", 6), indexed("q", 6), lambda d: d.qpos[:6])
     assert m.nu == 6 and worst <= 1e-12, worst  # measured 0.0
 
 
@@ -134,18 +133,9 @@ def test_mass_scale_and_payload_are_the_perturbed_plant_of_the_model_error_studi
     i = 0.4 * perturbed_plant.PAYLOAD_MASS * perturbed_plant.PAYLOAD_RADIUS**2
     params = {"mass_scale": 1.2, "payload.mass": perturbed_plant.PAYLOAD_MASS, "payload.com[3]": 0.05}
     params |= {f"payload.inertia[{k}]": i for k in (1, 2, 3)}
-    u = torques(2000, seed=2)
-    worst = 0.0
     with OpenFmu(plant_fmu, "perturbed") as f:
         f.initialize(0.0, None, params)
-        tau, q = f.port(indexed("tau", N)), f.port(indexed("q", N))
-        for k in range(len(u)):
-            tau.values[:] = u[k]
-            tau.set(f.fmu)
-            d.ctrl[:N] = u[k]
-            f.fmu.doStep(k * 1e-3, 1e-3)
-            mujoco.mj_step(ref, d)
-            worst = max(worst, np.max(np.abs(q.get(f.fmu) - d.qpos[:N])))
+        worst = lockstep(f, ref, d, torques(2000, seed=2), indexed("tau", N), indexed("q", N), lambda d: d.qpos[:N])
     # The text route diagonalises 1.2 x fullinertia, the FMU scales the compiled principal moments:
     # round-off apart, grown by 2 s of random torques. Measured 9.7e-12 rad (8.1e-11 with the COM at the
     # flange); bound 1e-9.
@@ -296,18 +286,10 @@ def test_the_bimanual_build_steps_its_rig_scene_like_mj_step_arm_by_arm(fmu_file
     d.xfrc_applied[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "arm2.tool"), :3] = push
     u = torques(1000, seed=6)
     u = np.hstack([u, u[::-1]])
-    worst = 0.0
     with OpenFmu(fmu, "rig") as f:
         f.initialize(0.0, None, {"push_body": "arm2.tool"} | {f"push.f[{k}]": push[k - 1] for k in (1, 2, 3)})
-        tau = f.port(indexed("arm1.tau", 7) + indexed("arm2.tau", 7))
-        q = f.port(indexed("arm1.q", 7) + indexed("arm2.q", 7))
-        for k in range(len(u)):
-            tau.values[:] = u[k]
-            tau.set(f.fmu)
-            d.ctrl[:14] = u[k]
-            f.fmu.doStep(k * 1e-3, 1e-3)
-            mujoco.mj_step(m, d)
-            worst = max(worst, np.max(np.abs(q.get(f.fmu) - d.qpos[adr])))
+        taus = indexed("arm1.tau", 7) + indexed("arm2.tau", 7)
+        worst = lockstep(f, m, d, u, taus, indexed("arm1.q", 7) + indexed("arm2.q", 7), lambda d: d.qpos[adr])
         mujoco.mj_forward(m, d)
         p = f.port(indexed("arm1.p", 3) + indexed("arm2.p", 3)).get(f.fmu)
         sites = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"arm{a}.flange") for a in (1, 2)]
