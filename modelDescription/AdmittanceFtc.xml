@@ -3,7 +3,7 @@
   fmiVersion="2.0"
   modelName="AdmittanceFtc"
   guid="{0d343e5f-338c-457a-8780-18ec9cdc45c6}"
-  description="Variable admittance + adaptive RBF-NN finite-time backstepping controller (seed 002, docs/methods.md F): the admittance turns the desired pose, learned stiffness and the wrench on the tool into a command pose, the limited differential IK into a joint command, and the funnel-constrained finite-time law with sigma-modified RBF adaptation into joint torques. A sampled controller: each fmi2DoStep(t, h) runs one control period with the inputs at t; the outputs are held until the next step."
+  description="Variable admittance + adaptive RBF-NN finite-time backstepping controller (seed 002, docs/methods.md F): the admittance turns the desired pose, learned stiffness and the wrench on the tool into a command pose, the limited differential IK into a joint command, and the funnel-constrained finite-time law with sigma-modified RBF adaptation into joint torques. A sampled controller: each fmi2DoStep(t, h) runs h / dt control periods with the inputs at t; the outputs are held until the next step."
   author="skillfmu"
   version="0.1.0"
   generationTool="skillfmu"
@@ -12,7 +12,7 @@
   <CoSimulation
     modelIdentifier="AdmittanceFtc"
     needsExecutionTool="false"
-    canHandleVariableCommunicationStepSize="false"
+    canHandleVariableCommunicationStepSize="true"
     canInterpolateInputs="false"
     maxOutputDerivativeOrder="0"
     canRunAsynchronuously="false"
@@ -738,7 +738,7 @@
     <ScalarVariable name="L" valueReference="224" causality="parameter" variability="fixed" initial="exact" description="Capacity L of the RBF network per joint (nodes placed online along the reference, docs/methods.md §F.8); fixed">
       <Integer min="1" max="4096" start="64"/>
     </ScalarVariable>
-    <ScalarVariable name="dt" valueReference="225" causality="parameter" variability="fixed" initial="exact" description="Control period = the communication step size this sampled controller runs at; fmi2DoStep with another step size is refused (docs/methods.md §F.8: integrated with the controller step)">
+    <ScalarVariable name="dt" valueReference="225" causality="parameter" variability="fixed" initial="exact" description="Control period of this sampled controller: a communication step must be a whole multiple of it (n periods with the inputs held; at most 100000 per step), others are refused (docs/methods.md §F.8: integrated with the controller step)">
       <Real unit="s" min="1e-06" max="1.0" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="q_rest[1]" valueReference="226" causality="parameter" variability="fixed" initial="exact" description="Rest posture of the IK's null-space task, joint 1; used when rest_from_q0 is false (docs/methods.md §F.2)">

@@ -521,9 +521,11 @@ fn bad_parameters_step_sizes_and_inputs_are_refused_with_reasons() {
     assert_ok(inst.set_real(&[fmu.md.vr("gamma").unwrap()], &[0.5]), &inst, "gamma");
     assert_refused(inst.initialize(0.0, None), &inst, "gamma = 0.5", &["gamma", "0.5", "(0.5, 1)"]);
 
-    // A step size other than dt.
+    // A step size that is not a whole multiple of dt, and one beyond the sub-step budget.
     let inst = started(&fmu, "h", "wam", &Q0);
-    assert_refused(inst.do_step(0.0, 2e-3), &inst, "h = 2 ms", &["0.002", "dt = 0.001"]);
+    assert_refused(inst.do_step(0.0, 1.5e-3), &inst, "h = 1.5 ms", &["0.0015", "dt = 0.001", "whole multiple"]);
+    let inst = started(&fmu, "h-huge", "wam", &Q0);
+    assert_refused(inst.do_step(0.0, 1e3), &inst, "h = 1000 s", &["1000", "at most 100000"]);
 
     // A non-unit reference quaternion: refused by the library at fmi2DoStep, outputs unchanged.
     let inst = started(&fmu, "quat", "wam", &Q0);
@@ -585,4 +587,22 @@ fn saturation_and_funnel_episodes_are_logged_once_per_episode() {
     assert_eq!(o[o.len() - 1], saturations as f64, "saturation_episodes = logged saturation warnings");
     assert!(left[0].message.contains("rho[4]"), "{}", left[0].message);
     eprintln!("max |tau| {max_tau:?}");
+}
+
+#[test]
+fn a_step_of_n_control_periods_is_n_periods_with_the_inputs_held() {
+    // A generic importer's step (the Compliance Checker's 2 ms, a 5 ms master) at dt = 1 ms: the same
+    // outputs and state, bit for bit, as n steps of dt with the inputs unchanged in between.
+    let fmu = fmu();
+    let (a, b) = (started(&fmu, "n-periods", "wam", &Q0), started(&fmu, "one-by-one", "wam", &Q0));
+    let mut t = 0.0;
+    for n in [2usize, 5, 1, 3] {
+        assert_ok(a.do_step(t, n as f64 * H), &a, "multiple step");
+        for j in 0..n {
+            assert_ok(b.do_step(t + j as f64 * H, H), &b, "period step");
+        }
+        t += n as f64 * H;
+        let (oa, ob) = (outputs(&fmu, &a), outputs(&fmu, &b));
+        assert!(oa.iter().zip(&ob).all(|(x, y)| x.to_bits() == y.to_bits()), "after a step of {n} periods");
+    }
 }

@@ -49,8 +49,6 @@ use controllers::robot::{Arm, Frame, GRAVITY};
 use nalgebra::{Rotation3, Vector3};
 use std::path::PathBuf;
 
-/// Relative tolerance between the communication step and `dt`.
-const STEP_TOLERANCE: f64 = 1e-6;
 /// What the FMU state holds besides the values: rest posture, approach flags, the library's flat
 /// controller state.
 /// (Vectors: serde has no [T; N] for a generic N.)
@@ -518,23 +516,30 @@ impl<const N: usize> Model for AdmittanceFtcModel<N> {
         fmi2OK
     }
 
+    /// A communication step of n control periods runs the controller n times with the inputs held
+    /// (a generic importer's step size, e.g. the Compliance Checker's 2 ms at dt = 1 ms); the outputs
+    /// are those of the last period.
     fn do_step(&mut self, v: &mut Values, t: f64, h: f64, log: &Logger) -> Result<fmi2Status, String> {
         let var = self.var;
         let dt = self.ctl.as_ref().map_or(v.real[var.dt], |c| c.params().dt);
-        if (h - dt).abs() > STEP_TOLERANCE * dt {
-            return Err(format!(
-                "communicationStepSize = {h} s differs from the control period dt = {dt} s. AdmittanceFtc is a sampled controller that runs one control period per step: step with h = dt, or set the parameter dt to the step size before initialization"
-            ));
-        }
+        let n = super::sub_steps(h, dt, "the control period dt")
+            .map_err(|e| format!("{e}. AdmittanceFtc is a sampled controller that runs whole control periods (or set the parameter dt before initialization)"))?;
         self.sync_parameters(v, log)?;
         let x = input(self.var, v);
-        let ctl = self.ctl.as_mut().unwrap();
-        let o = match ctl.step(t, &x) {
-            Ok(o) => *o,
-            Err(e) => return Err(describe(&e, &x, t)),
-        };
-        write_outputs(self.var, v, &o, ctl);
-        Ok(if self.log_episodes(&o, t, log) { fmi2Warning } else { fmi2OK })
+        let mut warned = false;
+        for j in 0..n {
+            let tj = t + j as f64 * dt;
+            let ctl = self.ctl.as_mut().unwrap();
+            let o = match ctl.step(tj, &x) {
+                Ok(o) => *o,
+                Err(e) => return Err(describe(&e, &x, tj)),
+            };
+            if j + 1 == n {
+                write_outputs(self.var, v, &o, ctl);
+            }
+            warned |= self.log_episodes(&o, tj, log);
+        }
+        Ok(if warned { fmi2Warning } else { fmi2OK })
     }
 
     fn reset(&mut self) {

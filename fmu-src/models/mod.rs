@@ -74,6 +74,30 @@ pub(crate) fn unit_quat(v: &Values, slots: &[usize; 4], name: &str) -> Result<co
     Ok(q.normalized())
 }
 
+/// Most fixed-period sub-steps one fmi2DoStep takes (a step of h = 1e5 s would otherwise run for
+/// minutes and cannot be cancelled): 100 000, about 0.5 s of the slowest model (AdmittanceFtc,
+/// MujocoPlant: 4-6 µs per period, benches/).
+pub(crate) const MAX_SUB_STEPS: usize = 100_000;
+
+/// The number of periods of `period` in a communication step `h`, if `h` is a whole multiple of it (to
+/// 1e-6 of a period: importers accumulate time) and within [`MAX_SUB_STEPS`]; the message otherwise
+/// names `what` the period is.
+pub(crate) fn sub_steps(h: f64, period: f64, what: &str) -> Result<usize, String> {
+    let n = (h / period).round();
+    if !(n >= 1.0 && (n * period - h).abs() <= 1e-6 * period) {
+        return Err(format!(
+            "communicationStepSize = {h} s is not a whole multiple of {what} = {period} s (h / {what} = {}): step with a multiple of it",
+            h / period
+        ));
+    }
+    if n > MAX_SUB_STEPS as f64 {
+        return Err(format!(
+            "communicationStepSize = {h} s is {n} periods of {what} = {period} s; one step takes at most {MAX_SUB_STEPS} (split it)"
+        ));
+    }
+    Ok(n as usize)
+}
+
 pub struct Factory {
     pub info: &'static ModelInfo,
     pub create: fn(&Instantiation) -> Result<Box<dyn Model>, String>,

@@ -343,18 +343,12 @@ impl<const N: usize, const A: usize> Model for MujocoPlant<N, A> {
             return Err("MujocoPlant: no simulation (not initialized)".into());
         };
         let dt = scene.timestep();
-        let n = (h / dt).round();
-        if n < 1.0 || (n * dt - h).abs() > 1e-9 * h.max(dt) {
-            return Err(format!(
-                "communication step h = {h} s refused: not a whole multiple of timestep = {dt} s (h / timestep = {})",
-                h / dt
-            ));
-        }
+        let n = super::sub_steps(h, dt, "timestep")?;
         // First-order low-pass sampled at the physics step, exact discretisation (docs/methods.md §I.7; α = 1: raw).
         let t_filter = v.real[self.var.f_ext_filter];
         let alpha = if t_filter > 0.0 { 1.0 - (-dt / t_filter).exp() } else { 1.0 };
         let y = &mut self.filtered;
-        scene.step(t, n as usize, &tau, &push, &schedule, |k, w| {
+        scene.step(t, n, &tau, &push, &schedule, |k, w| {
             for i in 0..6 {
                 y[k][i] += alpha * (w[i] - y[k][i]);
             }
