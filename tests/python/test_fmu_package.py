@@ -25,3 +25,22 @@ def test_simulates_standalone_with_finite_outputs(fmu_path):
     assert len(res) == 1001 and res["time"][-1] == 1.0
     for name in outputs:
         assert np.isfinite(res[name]).all(), f"{fmu_path.name}: {name} is not finite"
+
+
+def test_the_packed_library_is_lean_and_its_glibc_floor_is_the_stated_one(fmu_path, tmp_path):
+    """No debug info in the packed binary (it stays in target/fmu-symbols/), and the newest glibc symbol
+    version it needs is README's stated floor (GLIBC_2.34 today: the build machine's toolchain)."""
+    import re
+    import subprocess
+    import zipfile
+
+    md = read_model_description(str(fmu_path))
+    so = tmp_path / "lib.so"
+    with zipfile.ZipFile(fmu_path) as z:
+        so.write_bytes(z.read(f"binaries/linux64/{md.coSimulation.modelIdentifier}.so"))
+    sections = subprocess.run(["readelf", "-S", "-W", str(so)], capture_output=True, text=True, check=True).stdout
+    assert ".debug_info" not in sections and ".gnu_debuglink" in sections
+    assert so.stat().st_size < 10e6, so.stat().st_size  # measured 6.2 MB (30 MB with debug info)
+    symbols = subprocess.run(["objdump", "-T", str(so)], capture_output=True, text=True, check=True).stdout
+    versions = {tuple(int(x) for x in v.split(".")) for v in re.findall(r"GLIBC_(\d+(?:\.\d+)+)", symbols)}
+    assert max(versions) == (2, 34), max(versions)

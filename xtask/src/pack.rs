@@ -213,6 +213,21 @@ pub fn pack(
     Ok(())
 }
 
+/// The library the FMUs carry: the release build without its debug info (30 MB → 6 MB), which stays
+/// for developers in `target/fmu-symbols/libskillfmu.so.debug` (gdb finds it through the library's
+/// .gnu_debuglink: `set debug-file-directory target/fmu-symbols`, or copy it next to the unzipped .so).
+fn lean_library(built: &Path, out_dir: &Path) -> Result<PathBuf, String> {
+    let debug = out_dir.join("libskillfmu.so.debug");
+    let lean = out_dir.join("libskillfmu.so");
+    run(std::process::Command::new("objcopy").arg("--only-keep-debug").arg(built).arg(&debug))?;
+    run(std::process::Command::new("objcopy")
+        .arg("--strip-debug")
+        .arg(format!("--add-gnu-debuglink={}", debug.display()))
+        .arg(built)
+        .arg(&lean))?;
+    Ok(lean)
+}
+
 /// `cargo xtask fmus`.
 pub fn build_and_pack_all() -> Result<Vec<PathBuf>, String> {
     run(cargo().args(["build", "--release", "--package", "skillfmu", "--lib"]))?;
@@ -220,9 +235,11 @@ pub fn build_and_pack_all() -> Result<Vec<PathBuf>, String> {
     // would apply to it too and build nothing).
     run(cargo().args(["build", "--release", "--package", "skillfmu-cli"]))?;
     let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
-    let library = target.join("release/libskillfmu.so");
     let out_dir = target.join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
+    let symbols = target.join("fmu-symbols");
+    std::fs::create_dir_all(&symbols).map_err(|e| e.to_string())?;
+    let library = lean_library(&target.join("release/libskillfmu.so"), &symbols)?;
     let mut written = Vec::new();
     for (xml, md) in model_descriptions()? {
         let out = out_dir.join(format!("{}.fmu", md.model_identifier()));
