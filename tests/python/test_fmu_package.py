@@ -29,7 +29,8 @@ def test_simulates_standalone_with_finite_outputs(fmu_path):
 
 def test_the_packed_library_is_lean_and_its_glibc_floor_is_the_stated_one(fmu_path, tmp_path):
     """No debug info in the packed binary (it stays in target/fmu-symbols/), and the newest glibc symbol
-    version it needs is README's stated floor (GLIBC_2.34 today: the build machine's toolchain)."""
+    version it needs is within README's stated floor (glibc 2.17: linked by zig, xtask/src/portable.rs;
+    measured: GLIBC_2.15 is the newest it references; the host toolchain's build needs 2.34)."""
     import re
     import subprocess
     import zipfile
@@ -43,4 +44,4 @@ def test_the_packed_library_is_lean_and_its_glibc_floor_is_the_stated_one(fmu_pa
     assert so.stat().st_size < 10e6, so.stat().st_size  # measured 6.2 MB (30 MB with debug info)
     symbols = subprocess.run(["objdump", "-T", str(so)], capture_output=True, text=True, check=True).stdout
     versions = {tuple(int(x) for x in v.split(".")) for v in re.findall(r"GLIBC_(\d+(?:\.\d+)+)", symbols)}
-    assert max(versions) == (2, 34), max(versions)
+    assert max(versions) <= (2, 17), max(versions)

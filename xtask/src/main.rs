@@ -9,6 +9,7 @@
 
 mod mujoco;
 mod pack;
+mod portable;
 mod python;
 mod regress;
 

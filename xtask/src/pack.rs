@@ -230,7 +230,6 @@ fn lean_library(built: &Path, out_dir: &Path) -> Result<PathBuf, String> {
 
 /// `cargo xtask fmus`.
 pub fn build_and_pack_all() -> Result<Vec<PathBuf>, String> {
-    run(cargo().args(["build", "--release", "--package", "skillfmu", "--lib"]))?;
     // The CLI learns the example skills packed into the skill FMUs (a separate invocation: `--lib`
     // would apply to it too and build nothing).
     run(cargo().args(["build", "--release", "--package", "skillfmu-cli"]))?;
@@ -239,7 +238,7 @@ pub fn build_and_pack_all() -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
     let symbols = target.join("fmu-symbols");
     std::fs::create_dir_all(&symbols).map_err(|e| e.to_string())?;
-    let library = lean_library(&target.join("release/libskillfmu.so"), &symbols)?;
+    let library = lean_library(&crate::portable::library(&target)?, &symbols)?;
     let mut written = Vec::new();
     for (xml, md) in model_descriptions()? {
         let out = out_dir.join(format!("{}.fmu", md.model_identifier()));
