@@ -5,11 +5,13 @@
 //! - `test`      everything: fmus, venv, Rust tests of the workspace, Python tests
 //! - `validate`  the main job: fmus, venv, every co-simulation experiment in its quick form and the report;
 //!   `validate --full` runs the full studies (the 80-run REPS campaign, every case)
+//! - `ssp`       the scenarios of `scenarios/*.json` as SSP 1.0 packages `target/ssp/<scenario>.ssp`
 //! - `regress`   replay (or `--record`) the controller regression cases (tests/regression/)
 
 mod pack;
 mod python;
 mod regress;
+mod ssp;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -36,7 +38,7 @@ fn cargo() -> Command {
 }
 
 fn usage() -> String {
-    "usage: cargo xtask <fmus | venv | test | validate [--full] | regress [--record …]>".into()
+    "usage: cargo xtask <fmus | venv | test | validate [--full] | ssp [SCENARIO …] | regress [--record …]>".into()
 }
 
 fn main() -> ExitCode {
@@ -47,6 +49,7 @@ fn main() -> ExitCode {
         Some("test") => test_all(),
         Some("validate") => validate(&args[1..]),
         Some("regress") => regress::main(&args[1..]),
+        Some("ssp") => ssp::main(&args[1..]),
         _ => Err(usage()),
     };
     match result {
