@@ -40,7 +40,7 @@ def order(units: dict[str, Unit], wiring: Wiring) -> tuple[list[Unit], list[Unit
 
 
 def run(ssp: Path, record: list[str], stop_time: float | None = None, python_plant=None) -> Trace:
-    """python_plant: None, or a factory (scenario, plant unit) -> a unit with the same methods (see
+    """python_plant: None, or a factory (plant unit) -> a unit with the same methods (see
     plant_python.PythonPlant) that takes the plant FMU's place."""
     sc = read_scenario(ssp)
     steps = sc.steps if stop_time is None else int(round(stop_time / sc.step_size))
@@ -53,7 +53,7 @@ def run(ssp: Path, record: list[str], stop_time: float | None = None, python_pla
         if python_plant is not None:
             if len(plants) != 1:
                 raise ValueError(f"python_plant replaces one plant unit, the system has {len(plants)}")
-            plants = [python_plant(sc, plants[0])]
+            plants = [python_plant(plants[0])]
             units[plants[0].name] = plants[0]
             wiring = Wiring.of(sc, units)
         initialize(ctrl + plants, wiring)
@@ -63,6 +63,7 @@ def run(ssp: Path, record: list[str], stop_time: float | None = None, python_pla
             t, h = sc.time(k), sc.time(k + 1) - sc.time(k)
             for p in plants:
                 p.begin_step()
+                p.get_outputs()
                 logs[p.name][k] = p.record()
             for u in ctrl:
                 wiring.transfer(u)
@@ -74,7 +75,6 @@ def run(ssp: Path, record: list[str], stop_time: float | None = None, python_pla
                 wiring.transfer(p)
                 p.set_inputs()
                 p.do_step(t, h)
-                p.get_outputs()
         wall = time.perf_counter() - wall0
         for p in plants:
             p.begin_step()

@@ -1,0 +1,121 @@
+"""validation's Python MuJoCo plant in the place of a scenario's MujocoPlant unit (lockstep.run's
+`python_plant`): the model perturbed_plant.py generates for the robot with the unit's .ssv values
+(mass_scale, payload.mass / com / inertia, timestep, q0, qd0), stepped as cosim.lockstep steps it:
+begin_step = mj_step1 (kinematics at t_k), the controllers run, do_step = ctrl <- tau, mj_step2 (and
+further mj_step for a communication step of several physics steps). The measured wrench is zero (this
+plant has no contact), as the Python experiments feed it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from .. import paths, perturbed_plant
+from .. import robot as robot_mod
+from ..plant import badqacc
+
+
+class Buffer:
+    """The part of fmu_io.RealPort the wiring uses: names and a value array."""
+
+    def __init__(self, names: list[str]):
+        self.names = list(names)
+        self.n = len(names)
+        self.values = np.zeros(self.n)
+
+
+def _index(name: str, base: str) -> int | None:
+    """i - 1 for `base[i]`, else None."""
+    if name.startswith(base + "[") and name.endswith("]"):
+        return int(name[len(base) + 1 : -1]) - 1
+    return None
+
+
+class PythonPlant:
+    def __init__(self, unit, robot: str):
+        self.name = unit.name
+        par = dict(unit.parameters)
+        rob = robot_mod.load(paths.robot_file(robot))
+        n = rob.n
+        mass = par.get("payload.mass", 0.0)
+        inertia = [par.get(f"payload.inertia[{i}]", 0.0) for i in (1, 2, 3)]
+        if mass > 0.0 and (max(inertia) != min(inertia) or inertia[0] <= 0.0):
+            raise ValueError(f"{self.name}: perturbed_plant's payload is a solid sphere, inertia {inertia} is not")
+        kw = {
+            "mass_scale": par.get("mass_scale", 1.0),
+            "payload_mass": mass,
+            "payload_com": tuple(par.get(f"payload.com[{i}]", 0.0) for i in (1, 2, 3)),
+            "timestep": par.get("timestep", 0.001),
+        }
+        if mass > 0.0:
+            kw["payload_radius"] = math.sqrt(inertia[0] / (0.4 * mass))  # I = 2/5 m r^2
+        self.m = perturbed_plant.load_model(rob, **kw)
+        self.d = mujoco.MjData(self.m)
+        self.d.qpos[:] = [par.get(f"q0[{i}]", 0.0) for i in range(1, n + 1)]
+        self.d.qvel[:] = [par.get(f"qd0[{i}]", 0.0) for i in range(1, n + 1)]
+        self.site = mujoco.mj_name2id(self.m, mujoco.mjtObj.mjOBJ_SITE, "flange")
+        self.inputs = Buffer(unit.inputs.names)
+        self.outputs = Buffer(unit.outputs.names)
+        self.recorded = Buffer(unit.recorded.names)
+        self.tau_index = np.array([self._input_index(x) for x in self.inputs.names], dtype=int)
+        self.readers = {x: self._reader(x) for x in self.outputs.names + self.recorded.names}
+        self.parameters = unit.parameters
+
+    def _input_index(self, name: str) -> int:
+        i = _index(name, "tau")
+        if i is None:
+            raise KeyError(f"{self.name}: the Python plant takes tau[i] inputs only, not {name!r}")
+        return i
+
+    def _reader(self, name: str):
+        d = self.d
+        for base, arr in (("q", lambda: d.qpos), ("qd", lambda: d.qvel)):
+            i = _index(name, base)
+            if i is not None:
+                return lambda arr=arr, i=i: arr()[i]
+        i = _index(name, "p")
+        if i is not None:
+            return lambda i=i: d.site_xpos[self.site][i]
+        if _index(name, "f_ext") is not None or _index(name, "m_ext") is not None:
+            return lambda: 0.0
+        raise KeyError(f"{self.name}: the Python plant has no output {name!r}")
+
+    def set_parameters(self) -> None:
+        """Applied when the model was built."""
+
+    def enter_initialization(self) -> None:
+        mujoco.mj_kinematics(self.m, self.d)
+
+    def exit_initialization(self) -> None:
+        pass
+
+    def set_inputs(self) -> None:
+        self.d.ctrl[self.tau_index] = self.inputs.values
+
+    def get_outputs(self) -> None:
+        self.outputs.values[:] = [self.readers[x]() for x in self.outputs.names]
+
+    def record(self) -> np.ndarray:
+        self.recorded.values[:] = [self.readers[x]() for x in self.recorded.names]
+        return self.recorded.values
+
+    def begin_step(self) -> None:
+        mujoco.mj_step1(self.m, self.d)
+
+    def do_step(self, t: float, h: float) -> None:
+        sub = int(round(h / self.m.opt.timestep))
+        if sub < 1 or abs(sub * self.m.opt.timestep - h) > 1e-12:
+            raise ValueError(f"{self.name}: step {h} s is not a whole multiple of the physics step")
+        mujoco.mj_step2(self.m, self.d)
+        for _ in range(sub - 1):
+            mujoco.mj_step(self.m, self.d)
+
+    @property
+    def badqacc(self) -> int:
+        return badqacc(self.d)
+
+    def end(self, ok: bool) -> None:
+        pass

@@ -1,0 +1,224 @@
+"""Issue 13: the scenarios as SSP 1.0 packages (`cargo xtask ssp`, target/ssp/<scenario>.ssp) run by three
+engines (validation/skillfmu_validation/engines/): libcosim (fixed-step), fmpy (a fixed-step master with
+libcosim's algorithm over fmpy's SSP reader) and the lock-step master (zero delay, validation/cosim.py's
+ordering) with the package's MujocoPlant FMU; and, as the existing Python experiments run it, the
+lock-step master with validation's Python MuJoCo plant in the FMU's place ("python").
+
+Per scenario: max |q_A - q_B| and max |tau_A - tau_B| between engines (row k: the plant's state at t_k and
+the torque it applies over [t_k, t_k+1]); the scenario's metrics and the claim the existing experiment
+asserts for it, per engine:
+  wam_hold (gravity_hold): flange drift <= 1 mm over the hold, |tau| below the limits;
+  circle (admittance_ftc_circle, run c_kinf0.05): AdmittanceFtc's e1 inside its funnel (max |e1|/rho < 1;
+    funnel margin = 1 - max |e1|/rho), Cartesian RMSE of the flange against the analytic circle, joint
+    RMSE of e1, peak |f_ext|.
+A fixed-step engine delays every connection by one communication step (the controller's torque over
+[t_k, t_k+1] comes from the state at t_{k-1}): the cost of that delay is the fixed-step minus lock-step
+difference. Speed: closed-loop steps/s of every engine on the circle in one run, as a ratio to the Python
+master (admittance_ftc_circle's own loop, run c_kinf0.05 on the analytic circle).
+
+Quick and full form are the same (every scenario once per engine, about a minute).
+
+    .venv/bin/python -m skillfmu_validation.experiments.engines
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from .. import experiment, figures, paths
+from ..engines import fixed_step, libcosim, lockstep
+from ..engines.plant_python import PythonPlant
+from . import admittance_ftc_circle as circle_exp
+from . import gravity_hold
+
+NAME = "engines"
+N = 7
+SSP_DIR = paths.REPO / "target" / "ssp"
+# scenario -> (controller component, nominal robot of the Python plant)
+SCENARIOS = {"wam_hold": ("pd", "wam"), "circle": ("ftc", "wam")}
+ENGINES = ("libcosim", "fmpy", "lockstep", "python")
+
+
+def idx(comp: str, base: str, n: int) -> list[str]:
+    return [f"{comp}.{base}[{i}]" for i in range(1, n + 1)]
+
+
+def record_of(ctrl: str) -> list[str]:
+    rec = idx("plant", "q", N) + idx("plant", "qd", N) + idx("plant", "p", 3) + idx(ctrl, "tau", N)
+    if ctrl == "ftc":
+        rec += idx("plant", "f_ext", 3) + idx("ftc", "e1", N) + idx("ftc", "rho", N)
+    return rec
+
+
+def run_engine(engine: str, ssp: Path, ctrl: str, robot: str):
+    rec = record_of(ctrl)
+    if engine == "libcosim":
+        return libcosim.run(ssp, rec)
+    if engine == "fmpy":
+        return fixed_step.run(ssp, rec)
+    if engine == "lockstep":
+        return lockstep.run(ssp, rec)
+    python_rec = [r for r in rec if not r.startswith("plant.f_ext")]  # the Python plant feeds a zero wrench
+    return lockstep.run(ssp, python_rec, python_plant=lambda unit: PythonPlant(unit, robot))
+
+
+def _rmse(x: np.ndarray) -> float:
+    return float(np.sqrt((x**2).sum(axis=1).mean()))
+
+
+def metrics(scenario: str, tr, ctrl: str) -> dict:
+    q, tau, p = tr.array("plant", "q", N), tr.array(ctrl, "tau", N), tr.array("plant", "p", 3)
+    out = {"steps_per_s": tr.steps_per_s, "wall_s": tr.wall_s}
+    if scenario == "wam_hold":
+        from .. import robot as robot_mod
+
+        limits = robot_mod.load(paths.robot_file("wam")).array("torque_limit")
+        drift = np.linalg.norm(p - p[0], axis=1)
+        out.update(
+            {
+                "max_flange_drift_mm": 1e3 * float(drift.max()),
+                "joint_rmse_rad": _rmse(q - gravity_hold.POSES["wam"]),
+                "max_tau_over_limit": float((np.abs(tau) / limits).max()),
+            }
+        )
+        out["claim_holds"] = bool(
+            out["max_flange_drift_mm"] <= gravity_hold.DRIFT_BOUND_M * 1e3 and out["max_tau_over_limit"] < 1.0
+        )
+    else:
+        e1, rho = tr.array("ftc", "e1", N), tr.array("ftc", "rho", N)
+        c = p[0]  # the circle starts at the flange position at q0 (admittance_ftc_circle)
+        p_ref, _ = circle_exp.circle(c, tr.t)
+        ratio = float((np.abs(e1) / rho).max())
+        f = tr.array("plant", "f_ext", 3) if "plant.f_ext[1]" in tr.values else np.zeros((len(tr.t), 3))
+        out.update(
+            {
+                "cartesian_rmse_mm": 1e3 * _rmse(p - p_ref),
+                "cartesian_max_mm": 1e3 * float(np.linalg.norm(p - p_ref, axis=1).max()),
+                "joint_rmse_e1_rad": _rmse(e1),
+                "max_abs_e1_over_rho": ratio,
+                "funnel_margin": 1.0 - ratio,
+                "peak_f_ext_N": float(np.linalg.norm(f, axis=1).max()),
+            }
+        )
+        out["claim_holds"] = bool(ratio < 1.0)
+    return out
+
+
+def differences(traces: dict, ctrl: str) -> dict:
+    out = {}
+    pairs = [("libcosim", "fmpy"), ("fmpy", "lockstep"), ("libcosim", "lockstep"), ("lockstep", "python")]
+    for a, b in pairs:
+        ta, tb = traces[a], traces[b]
+        out[f"{a}_vs_{b}"] = {
+            "max_abs_q_rad": float(np.abs(ta.array("plant", "q", N) - tb.array("plant", "q", N)).max()),
+            "max_abs_tau_Nm": float(np.abs(ta.array(ctrl, "tau", N) - tb.array(ctrl, "tau", N)).max()),
+        }
+    return out
+
+
+def figure(scenario: str, traces: dict, path: Path) -> Path:
+    plt = figures.plt
+    fig, axes = plt.subplots(N, 2, figsize=(12, 1.5 * N), sharex=True)
+    for e, style in zip(ENGINES, ("C0-", "C1--", "C2-", "k:")):
+        tr = traces[e]
+        q, tau = tr.array("plant", "q", N), tr.array(SCENARIOS[scenario][0], "tau", N)
+        for i in range(N):
+            axes[i, 0].plot(tr.t, q[:, i], style, lw=0.8, label=e)
+            axes[i, 1].plot(tr.t, tau[:, i], style, lw=0.8, label=e)
+    for i in range(N):
+        axes[i, 0].set_ylabel(f"q[{i + 1}] [rad]", fontsize=8)
+        axes[i, 1].set_ylabel(f"tau[{i + 1}] [N m]", fontsize=8)
+    axes[0, 0].legend(fontsize=7, loc="upper right")
+    axes[-1, 0].set_xlabel("t [s]")
+    axes[-1, 1].set_xlabel("t [s]")
+    fig.suptitle(f"{scenario}: the three engines (and the Python plant) overlaid")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
+def python_master_circle() -> dict:
+    """The existing experiment's own loop (cosim.lockstep, Python MuJoCo, analytic circle), run c_kinf0.05."""
+    met, (t, _, traces) = circle_exp.simulate_arm("wam", k_infs=(0.05,), runs=("c",))
+    r = met["runs"]["c_kinf0.05"]
+    return {
+        "cartesian_rmse_mm": r["cartesian_rmse_mm_full"],
+        "joint_rmse_e1_rad": r["joint_rmse_norm_rad_full"],
+        "max_abs_e1_over_rho": r["max_abs_e1_over_rho"],
+        "steps_per_s": (len(t) - 1) / r["wall_s"],
+        "wall_s": r["wall_s"],
+    }
+
+
+def table(result: dict) -> list[list]:
+    rows = [["scenario", "engine", "claim holds", "RMSE", "funnel margin / drift [mm]", "peak |f_ext| [N]", "steps/s"]]
+    for sc, res in result["scenarios"].items():
+        for e in ENGINES:
+            m = res["engines"][e]
+            rmse = m.get("cartesian_rmse_mm", m.get("joint_rmse_rad"))
+            rows.append(
+                [
+                    sc,
+                    e,
+                    m["claim_holds"],
+                    rmse,
+                    m.get("funnel_margin", m.get("max_flange_drift_mm")),
+                    m.get("peak_f_ext_N", "-"),
+                    m["steps_per_s"],
+                ]
+            )
+    return rows
+
+
+def run(out_dir: Path, quick: bool) -> experiment.Result:
+    out_dir.mkdir(parents=True, exist_ok=True)
+    result: dict = {
+        "ssp_dir": str(SSP_DIR),
+        "engines": {
+            "libcosim": "libcosimpy 0.0.6, SSP loader, fixed-step algorithm (one step of delay per connection)",
+            "fmpy": "fixed-step master on fmpy 0.3.32's FMI API over fmpy.ssp.ssd.read_ssd, libcosim's algorithm",
+            "lockstep": "Gauss-Seidel zero-delay master over the SSD, the MujocoPlant FMU",
+            "python": "the same lock-step master with validation's Python MuJoCo plant (the existing experiments)",
+        },
+        "scenarios": {},
+        "figures": [],
+    }
+    checks = {}
+    for sc, (ctrl, robot) in SCENARIOS.items():
+        ssp = SSP_DIR / f"{sc}.ssp"
+        if not ssp.is_file():
+            raise FileNotFoundError(f"{ssp} is not built; run `cargo xtask ssp`")
+        traces = {}
+        for e in ENGINES:
+            print(f"[{NAME}] {sc}: {e} ...", flush=True)
+            traces[e] = run_engine(e, ssp, ctrl, robot)
+        res = {"engines": {e: metrics(sc, traces[e], ctrl) for e in ENGINES}, "differences": differences(traces, ctrl)}
+        result["scenarios"][sc] = res
+        fn = f"{sc}_engines.png"
+        figure(sc, traces, out_dir / fn)
+        result["figures"].append(fn)
+        d = res["differences"]
+        print(f"[{NAME}] {sc}: " + ", ".join(f"{k} |dq| {v['max_abs_q_rad']:.3g}" for k, v in d.items()), flush=True)
+        # Same algorithm, same FMUs: libcosim and fmpy differ only in round-off (measured 0.0 on every scenario).
+        checks[f"{sc}_libcosim_equals_fmpy"] = d["libcosim_vs_fmpy"]["max_abs_q_rad"] <= 1e-12
+        checks[f"{sc}_lockstep_claim_holds"] = res["engines"]["lockstep"]["claim_holds"]
+        checks[f"{sc}_python_plant_claim_holds"] = res["engines"]["python"]["claim_holds"]
+    print(f"[{NAME}] circle: the Python master (admittance_ftc_circle's loop) ...", flush=True)
+    py = python_master_circle()
+    result["python_master_circle"] = py
+    speed = {e: result["scenarios"]["circle"]["engines"][e]["steps_per_s"] for e in ENGINES}
+    speed["python_master"] = py["steps_per_s"]
+    result["circle_steps_per_s"] = speed
+    result["circle_steps_per_s_ratio_to_python_master"] = {e: v / py["steps_per_s"] for e, v in speed.items()}
+    result["table"] = table(result)
+    for row in result["table"]:
+        print("  " + " | ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in row))
+    return experiment.finish(NAME, out_dir, result, checks, quick)
+
+
+if __name__ == "__main__":
+    sys.exit(experiment.main(sys.modules[__name__]))
