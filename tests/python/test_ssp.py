@@ -95,7 +95,11 @@ def test_structure_is_the_scenario_file(name, tmp_path):
         for k, v in want.items():
             kind = variables[c["name"]][k].type
             assert kind in ("Real", "String", "Boolean", "Integer")
-            assert (float(got[k]) == v) if kind == "Real" else (got[k] == str(v).lower() if kind == "Boolean" else got[k] == str(v))
+            assert (
+                (float(got[k]) == v)
+                if kind == "Real"
+                else (got[k] == str(v).lower() if kind == "Boolean" else got[k] == str(v))
+            )
 
 
 @pytest.mark.parametrize("name", SCENARIOS)

@@ -12,13 +12,14 @@ from ctypes import POINTER, c_double, c_int, c_int64, c_size_t, c_uint32
 from pathlib import Path
 
 import numpy as np
+from libcosimpy._internal import libcosimc, wrap_function
 from libcosimpy.CosimEnums import CosimVariableType
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+from libcosimpy.CosimManipulator import CosimManipulator
 from libcosimpy.CosimObserver import CosimObserver
-from libcosimpy._internal import libcosimc, wrap_function
 
-from .common import Trace, read_scenario
+from .common import Trace, read_scenario, split_stimuli
 
 
 def _real_samples(obs: CosimObserver, idx: int, vr: int, n: int) -> tuple[np.ndarray, np.ndarray, int]:
@@ -28,7 +29,8 @@ def _real_samples(obs: CosimObserver, idx: int, vr: int, n: int) -> tuple[np.nda
     get = wrap_function(
         lib=libcosimc(),
         funcname="cosim_observer_slave_get_real_samples",
-        argtypes=[POINTER(CosimObserver), c_int, c_uint32, c_int64, c_size_t] + [c_double * n, c_int64 * n, c_int64 * n],
+        argtypes=[POINTER(CosimObserver), c_int, c_uint32, c_int64, c_size_t]
+        + [c_double * n, c_int64 * n, c_int64 * n],
         restype=c_int64,
     )
     values, steps, times = (c_double * n)(), (c_int64 * n)(), (c_int64 * n)()
@@ -36,15 +38,18 @@ def _real_samples(obs: CosimObserver, idx: int, vr: int, n: int) -> tuple[np.nda
     return np.array(times[:]), np.array(values[:]), int(count)
 
 
-def run(ssp: Path, record: list[str], stop_time: float | None = None) -> Trace:
-    sc = read_scenario(ssp)  # the same file: only for the step count
+def run(ssp: Path, record: list[str], stop_time: float | None = None, stimuli: dict | None = None) -> Trace:
+    """stimuli: set through an override manipulator before every step, the steps taken one at a time
+    (without stimuli the run is one simulate_until)."""
+    sc = read_scenario(ssp)  # the same file: only for the step count and the stimuli's checks
     steps = sc.steps if stop_time is None else int(round(stop_time / sc.step_size))
+    stim = split_stimuli(sc, stimuli, steps)
     log_output_level(CosimLogLevel.ERROR)
     ex = CosimExecution.from_ssp_file(str(ssp))
     index = {}
-    refs = []
-    for r in record:
-        comp, var = r.split(".", 1)
+
+    def ref(name: str) -> tuple[int, int]:
+        comp, var = name.split(".", 1)
         if comp not in index:
             index[comp] = ex.slave_index_from_instance_name(comp)
             if index[comp] is None:
@@ -53,15 +58,34 @@ def run(ssp: Path, record: list[str], stop_time: float | None = None) -> Trace:
         vr = index[(comp, "vars")].get(var)
         if vr is None:
             raise KeyError(f"{ssp}: component {comp!r} has no variable {var!r}")
-        refs.append((index[comp], vr))
+        return index[comp], vr
+
+    refs = [ref(r) for r in record]
+    overrides = []
+    for comp, per_var in stim.items():
+        if per_var:
+            slave = ref(f"{comp}.{next(iter(per_var))}")[0]
+            vrs = [ref(f"{comp}.{v}")[1] for v in per_var]
+            overrides.append((slave, vrs, np.column_stack(list(per_var.values()))))
+    manipulator = None
+    if overrides:
+        manipulator = CosimManipulator.create_override()
+        ex.add_manipulator(manipulator)
     obs = CosimObserver.create_time_series(buffer_size=steps + 2)
     ex.add_observer(obs)
     for idx, vr in refs:
         if not obs.start_time_series(idx, vr, CosimVariableType.REAL):
             raise RuntimeError(f"libcosim: cannot observe slave {idx} variable {vr}")
     wall0 = time.perf_counter()
-    if not ex.simulate_until(steps * sc.step_ns):
-        raise RuntimeError(f"libcosim: simulation of {ssp} failed (status {ex.status()})")
+    if manipulator is None:
+        if not ex.simulate_until(steps * sc.step_ns):
+            raise RuntimeError(f"libcosim: simulation of {ssp} failed (status {ex.status()})")
+    else:
+        for k in range(steps):
+            for slave, vrs, rows in overrides:
+                manipulator.slave_real_values(slave, vrs, rows[k].tolist())
+            if not ex.step():
+                raise RuntimeError(f"libcosim: step {k} of {ssp} failed (status {ex.status()})")
     wall = time.perf_counter() - wall0
     values = {}
     t = None

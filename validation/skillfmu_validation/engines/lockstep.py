@@ -39,12 +39,14 @@ def order(units: dict[str, Unit], wiring: Wiring) -> tuple[list[Unit], list[Unit
     return ordered, plants
 
 
-def run(ssp: Path, record: list[str], stop_time: float | None = None, python_plant=None) -> Trace:
+def run(
+    ssp: Path, record: list[str], stop_time: float | None = None, stimuli: dict | None = None, python_plant=None
+) -> Trace:
     """python_plant: None, or a factory (plant unit) -> a unit with the same methods (see
     plant_python.PythonPlant) that takes the plant FMU's place."""
     sc = read_scenario(ssp)
     steps = sc.steps if stop_time is None else int(round(stop_time / sc.step_size))
-    tmp, fmu_units = open_units(sc, record)
+    tmp, fmu_units = open_units(sc, record, stimuli, steps)
     ok = False
     try:
         units = dict(fmu_units)
@@ -62,28 +64,26 @@ def run(ssp: Path, record: list[str], stop_time: float | None = None, python_pla
         for k in range(steps):
             t, h = sc.time(k), sc.time(k + 1) - sc.time(k)
             for p in plants:
-                p.begin_step()
+                p.begin_step(k)
                 p.get_outputs()
                 logs[p.name][k] = p.record()
             for u in ctrl:
                 wiring.transfer(u)
-                u.set_inputs()
+                u.set_inputs(k)
                 u.do_step(t, h)
                 u.get_outputs()
                 logs[u.name][k] = u.record()
             for p in plants:
                 wiring.transfer(p)
-                p.set_inputs()
+                p.set_inputs(k)
                 p.do_step(t, h)
         wall = time.perf_counter() - wall0
         for p in plants:
-            p.begin_step()
+            p.begin_step(steps)
             logs[p.name][steps] = p.record()
         for u in ctrl:  # not stepped at t_N: the last outputs are held (as the Python experiments log them)
             logs[u.name][steps] = logs[u.name][steps - 1]
-        values = {
-            f"{u.name}.{n}": logs[u.name][:, i] for u in units.values() for i, n in enumerate(u.recorded.names)
-        }
+        values = {f"{u.name}.{n}": logs[u.name][:, i] for u in units.values() for i, n in enumerate(u.recorded.names)}
         ok = True
     finally:
         close_units(tmp, fmu_units, ok)

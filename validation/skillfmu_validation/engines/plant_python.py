@@ -2,8 +2,10 @@
 `python_plant`): the model perturbed_plant.py generates for the robot with the unit's .ssv values
 (mass_scale, payload.mass / com / inertia, timestep, q0, qd0), stepped as cosim.lockstep steps it:
 begin_step = mj_step1 (kinematics at t_k), the controllers run, do_step = ctrl <- tau, mj_step2 (and
-further mj_step for a communication step of several physics steps). The measured wrench is zero (this
-plant has no contact), as the Python experiments feed it.
+further mj_step for a communication step of several physics steps). A push (stimuli push.f[1..3]) is
+applied as experiments/admittance_contact.py applies it: xfrc_applied on the payload body with its line
+of action through the flange origin; the measured wrench (f_ext, m_ext) is that push, exactly, and zero
+without one (this plant has no contact), as the Python experiments feed it.
 """
 
 from __future__ import annotations
@@ -61,6 +63,11 @@ class PythonPlant:
         self.outputs = Buffer(unit.outputs.names)
         self.recorded = Buffer(unit.recorded.names)
         self.tau_index = np.array([self._input_index(x) for x in self.inputs.names], dtype=int)
+        if unit.stimulus.names and unit.stimulus.names != [f"push.f[{i}]" for i in (1, 2, 3)]:
+            raise KeyError(f"{self.name}: the Python plant takes the stimuli push.f[1..3], not {unit.stimulus.names}")
+        self.push_rows = unit.stimulus_rows
+        self.push = np.zeros(3)
+        self.body = mujoco.mj_name2id(self.m, mujoco.mjtObj.mjOBJ_BODY, "payload")
         self.readers = {x: self._reader(x) for x in self.outputs.names + self.recorded.names}
         self.parameters = unit.parameters
 
@@ -79,7 +86,10 @@ class PythonPlant:
         i = _index(name, "p")
         if i is not None:
             return lambda i=i: d.site_xpos[self.site][i]
-        if _index(name, "f_ext") is not None or _index(name, "m_ext") is not None:
+        i = _index(name, "f_ext")
+        if i is not None:
+            return lambda i=i: self.push[i]
+        if _index(name, "m_ext") is not None:
             return lambda: 0.0
         raise KeyError(f"{self.name}: the Python plant has no output {name!r}")
 
@@ -92,8 +102,12 @@ class PythonPlant:
     def exit_initialization(self) -> None:
         pass
 
-    def set_inputs(self) -> None:
+    def set_inputs(self, k: int = 0) -> None:
         self.d.ctrl[self.tau_index] = self.inputs.values
+        if self.push_rows is not None:
+            d, b = self.d, self.body
+            d.xfrc_applied[b, :3] = self.push
+            d.xfrc_applied[b, 3:] = np.cross(d.site_xpos[self.site] - d.xipos[b], self.push)
 
     def get_outputs(self) -> None:
         self.outputs.values[:] = [self.readers[x]() for x in self.outputs.names]
@@ -102,8 +116,11 @@ class PythonPlant:
         self.recorded.values[:] = [self.readers[x]() for x in self.recorded.names]
         return self.recorded.values
 
-    def begin_step(self) -> None:
+    def begin_step(self, k: int) -> None:
+        """mj_step1, and the push of step k (its f_ext is what the controllers measure at t_k)."""
         mujoco.mj_step1(self.m, self.d)
+        if self.push_rows is not None:
+            self.push[:] = self.push_rows[min(k, len(self.push_rows) - 1)]
 
     def do_step(self, t: float, h: float) -> None:
         sub = int(round(h / self.m.opt.timestep))
