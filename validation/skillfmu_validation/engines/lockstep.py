@@ -39,6 +39,13 @@ def order(units: dict[str, Unit], wiring: Wiring) -> tuple[list[Unit], list[Unit
     return ordered, plants
 
 
+def step(u, wiring: Wiring, k: int, t: float, h: float) -> None:
+    """Inputs <- the current outputs of the units feeding u, and u steps from t_k."""
+    wiring.transfer(u)
+    u.set_inputs(k)
+    u.do_step(t, h)
+
+
 def run(
     ssp: Path, record: list[str], stop_time: float | None = None, stimuli: dict | None = None, python_plant=None
 ) -> Trace:
@@ -68,15 +75,11 @@ def run(
                 p.get_outputs()
                 logs[p.name][k] = p.record()
             for u in ctrl:
-                wiring.transfer(u)
-                u.set_inputs(k)
-                u.do_step(t, h)
+                step(u, wiring, k, t, h)
                 u.get_outputs()
                 logs[u.name][k] = u.record()
             for p in plants:
-                wiring.transfer(p)
-                p.set_inputs(k)
-                p.do_step(t, h)
+                step(p, wiring, k, t, h)
         wall = time.perf_counter() - wall0
         for p in plants:
             p.begin_step(steps)

@@ -17,4 +17,5 @@ REGISTRY = (
     "kinesthetic_refinement",
     "peg_in_hole_assembly",
     "symmetric_rl",
+    "engines",
 )

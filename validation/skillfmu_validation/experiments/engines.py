@@ -10,7 +10,12 @@ asserts for it, per engine:
   wam_hold (gravity_hold): flange drift <= 1 mm over the hold, |tau| below the limits;
   circle (admittance_ftc_circle, run c_kinf0.05): AdmittanceFtc's e1 inside its funnel (max |e1|/rho < 1;
     funnel margin = 1 - max |e1|/rho), Cartesian RMSE of the flange against the analytic circle, joint
-    RMSE of e1, peak |f_ext|.
+    RMSE of e1, peak |f_ext|;
+  pouring_contact (admittance_contact): run with and without the push (admittance_contact.push_profile on
+    the plant's push.f[1], a stimulus every engine applies before each step); the flange deflection
+    push minus no-push yields by F/K within 10 % on the push axis in the plateau, the cross axes stay
+    below 2 mm, it returns below 1 mm in the return window, e1 stays inside the funnel in both runs;
+    tracking RMSE = |flange - DMP p| of the no-push run.
 A fixed-step engine delays every connection by one communication step (the controller's torque over
 [t_k, t_k+1] comes from the state at t_{k-1}): the cost of that delay is the fixed-step minus lock-step
 difference. Speed: closed-loop steps/s of every engine on the circle in one run, as a ratio to the Python
@@ -31,6 +36,7 @@ import numpy as np
 from .. import experiment, figures, paths
 from ..engines import fixed_step, libcosim, lockstep
 from ..engines.plant_python import PythonPlant
+from . import admittance_contact as contact_exp
 from . import admittance_ftc_circle as circle_exp
 from . import gravity_hold
 
@@ -38,7 +44,7 @@ NAME = "engines"
 N = 7
 SSP_DIR = paths.REPO / "target" / "ssp"
 # scenario -> (controller component, nominal robot of the Python plant)
-SCENARIOS = {"wam_hold": ("pd", "wam"), "circle": ("ftc", "wam")}
+SCENARIOS = {"wam_hold": ("pd", "wam"), "circle": ("ftc", "wam"), "pouring_contact": ("ftc", "wam")}
 ENGINES = ("libcosim", "fmpy", "lockstep", "python")
 
 
@@ -50,19 +56,25 @@ def record_of(ctrl: str) -> list[str]:
     rec = idx("plant", "q", N) + idx("plant", "qd", N) + idx("plant", "p", 3) + idx(ctrl, "tau", N)
     if ctrl == "ftc":
         rec += idx("plant", "f_ext", 3) + idx("ftc", "e1", N) + idx("ftc", "rho", N)
+        rec += idx("dmp", "p", 3) + idx("dmp", "K", 3)
     return rec
 
 
-def run_engine(engine: str, ssp: Path, ctrl: str, robot: str):
+def push_stimulus(steps: int, h: float) -> dict[str, np.ndarray]:
+    """admittance_contact's push on the plant's push.f over steps 0..steps-1 (the value at t_k held)."""
+    w = contact_exp.push_profile(np.arange(steps) * h)
+    return {f"plant.push.f[{i + 1}]": w * f for i, f in enumerate(contact_exp.F_PUSH)}
+
+
+def run_engine(engine: str, ssp: Path, ctrl: str, robot: str, stimuli: dict | None = None):
     rec = record_of(ctrl)
     if engine == "libcosim":
-        return libcosim.run(ssp, rec)
+        return libcosim.run(ssp, rec, stimuli=stimuli)
     if engine == "fmpy":
-        return fixed_step.run(ssp, rec)
+        return fixed_step.run(ssp, rec, stimuli=stimuli)
     if engine == "lockstep":
-        return lockstep.run(ssp, rec)
-    python_rec = [r for r in rec if not r.startswith("plant.f_ext")]  # the Python plant feeds a zero wrench
-    return lockstep.run(ssp, python_rec, python_plant=lambda unit: PythonPlant(unit, robot))
+        return lockstep.run(ssp, rec, stimuli=stimuli)
+    return lockstep.run(ssp, rec, stimuli=stimuli, python_plant=lambda unit: PythonPlant(unit, robot))
 
 
 def _rmse(x: np.ndarray) -> float:
@@ -104,6 +116,42 @@ def metrics(scenario: str, tr, ctrl: str) -> dict:
             }
         )
         out["claim_holds"] = bool(ratio < 1.0)
+    return out
+
+
+def contact_metrics(free, pushed) -> dict:
+    """admittance_contact's claims from the plant's flange position in the two runs."""
+    t = free.t
+    out = metrics("circle", pushed, "ftc")
+    for k in ("cartesian_rmse_mm", "cartesian_max_mm"):  # the circle's reference does not apply here
+        out.pop(k)
+    p_free, p_push = free.array("plant", "p", 3), pushed.array("plant", "p", 3)
+    defl = p_push - p_free
+    f = np.outer(contact_exp.push_profile(t), contact_exp.F_PUSH)
+    f_over_k = f / pushed.array("dmp", "K", 3)
+    t0, length, ramp = contact_exp.PUSH_T0, contact_exp.PUSH_LEN, contact_exp.RAMP_S
+    plateau = (t >= t0 + ramp + 0.15) & (t <= t0 + length - ramp)
+    after = (t >= t0 + length + contact_exp.RETURN_WAIT_S) & (t <= contact_exp.RETURN_END_S)
+    ax = int(np.argmax(np.abs(contact_exp.F_PUSH)))
+    cross = [i for i in range(3) if i != ax]
+    ratio_free = float((np.abs(free.array("ftc", "e1", N)) / free.array("ftc", "rho", N)).max())
+    out.update(
+        {
+            "tracking_rmse_mm": 1e3 * _rmse(p_free - free.array("dmp", "p", 3)),
+            "plateau_deflection_over_F_over_K": float(defl[plateau, ax].mean() / f_over_k[plateau, ax].mean()),
+            "plateau_max_cross_axis_deflection_mm": 1e3 * float(np.abs(defl[plateau][:, cross]).max()),
+            "return_error_max_mm": 1e3 * float(np.linalg.norm(defl[after], axis=1).max()),
+            "max_abs_e1_over_rho": max(out["max_abs_e1_over_rho"], ratio_free),
+            "funnel_margin": 1.0 - max(out["max_abs_e1_over_rho"], ratio_free),
+            "steps_per_s": 0.5 * (free.steps_per_s + pushed.steps_per_s),
+        }
+    )
+    out["claim_holds"] = bool(
+        abs(out["plateau_deflection_over_F_over_K"] - 1.0) <= contact_exp.DEFLECTION_REL_TOL
+        and out["plateau_max_cross_axis_deflection_mm"] <= 1e3 * contact_exp.CROSS_TOL_M
+        and out["return_error_max_mm"] <= 1e3 * contact_exp.RETURN_TOL_M
+        and out["max_abs_e1_over_rho"] < 1.0
+    )
     return out
 
 
@@ -159,7 +207,7 @@ def table(result: dict) -> list[list]:
     for sc, res in result["scenarios"].items():
         for e in ENGINES:
             m = res["engines"][e]
-            rmse = m.get("cartesian_rmse_mm", m.get("joint_rmse_rad"))
+            rmse = m.get("cartesian_rmse_mm", m.get("tracking_rmse_mm", m.get("joint_rmse_rad")))
             rows.append(
                 [
                     sc,
@@ -192,11 +240,20 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
         ssp = SSP_DIR / f"{sc}.ssp"
         if not ssp.is_file():
             raise FileNotFoundError(f"{ssp} is not built; run `cargo xtask ssp`")
-        traces = {}
+        traces, free = {}, {}
         for e in ENGINES:
             print(f"[{NAME}] {sc}: {e} ...", flush=True)
-            traces[e] = run_engine(e, ssp, ctrl, robot)
-        res = {"engines": {e: metrics(sc, traces[e], ctrl) for e in ENGINES}, "differences": differences(traces, ctrl)}
+            if sc == "pouring_contact":
+                free[e] = run_engine(e, ssp, ctrl, robot)
+                steps = len(free[e].t) - 1
+                traces[e] = run_engine(e, ssp, ctrl, robot, push_stimulus(steps, free[e].t[1]))
+            else:
+                traces[e] = run_engine(e, ssp, ctrl, robot)
+        if sc == "pouring_contact":
+            per_engine = {e: contact_metrics(free[e], traces[e]) for e in ENGINES}
+        else:
+            per_engine = {e: metrics(sc, traces[e], ctrl) for e in ENGINES}
+        res = {"engines": per_engine, "differences": differences(traces, ctrl)}
         result["scenarios"][sc] = res
         fn = f"{sc}_engines.png"
         figure(sc, traces, out_dir / fn)
@@ -215,8 +272,8 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
     result["circle_steps_per_s"] = speed
     result["circle_steps_per_s_ratio_to_python_master"] = {e: v / py["steps_per_s"] for e, v in speed.items()}
     result["table"] = table(result)
-    for row in result["table"]:
-        print("  " + " | ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in row))
+    for sc, e, claim, rmse, margin, _, sps in result["table"][1:]:
+        print(f"  {sc:16s} {e:9s} claim {claim!s:5s} RMSE {rmse:.4g}  margin/drift {margin:.4g}  {sps:.0f} steps/s")
     return experiment.finish(NAME, out_dir, result, checks, quick)
 
 
