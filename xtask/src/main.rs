@@ -8,6 +8,7 @@
 //! - `ssp`       the scenarios of `scenarios/*.json` as SSP 1.0 packages `target/ssp/<scenario>.ssp`
 //! - `regress`   replay (or `--record`) the controller regression cases (tests/regression/)
 
+mod mujoco;
 mod pack;
 mod python;
 mod regress;
