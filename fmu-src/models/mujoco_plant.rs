@@ -178,8 +178,11 @@ impl<const N: usize> MujocoPlant<N> {
 }
 
 impl<const N: usize> Model for MujocoPlant<N> {
+    /// The outputs in Initialization Mode are those of the start state (q0, qd0): an importer's initial
+    /// exchange (libcosim's iterations) passes them to the controllers before the first step, and an
+    /// AdmittanceFtc takes its start posture from them. `initialize` starts again from the values at exit.
     fn enter_initialization(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {
-        self.ensure_scene(v, log).map(|_| ())
+        self.initialize(v, log)
     }
 
     fn initialize(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {

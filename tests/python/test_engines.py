@@ -71,5 +71,5 @@ def test_lockstep_with_the_plant_fmu_equals_the_python_plant_master():
     ssp = ssp_file("circle")
     rec = CLOSED + names("ftc", "tau", N)
     fmu = lockstep.run(ssp, rec, stop_time=2.0)
-    py = lockstep.run(ssp, rec, stop_time=2.0, python_plant=lambda unit: PythonPlant(unit, "wam"))
+    py = lockstep.run(ssp, rec, stop_time=2.0, python_plant=("plant", lambda unit: PythonPlant(unit, "wam")))
     assert max_diff(fmu, py, CLOSED) <= 1e-9  # measured: see the report

@@ -1,11 +1,12 @@
 """The lock-step (Gauss–Seidel, zero-delay) master over an SSD: validation/cosim.py's ordering
 (mj_step1 -> FMUs -> mj_step2) for any flat system. Per communication step k:
 
-    the plant units (every output declared independent of the inputs in the ModelStructure: outputs at
-    t_k from the state alone) give their outputs at t_k;
+    the state units (every output declared independent of the inputs in the ModelStructure: outputs at
+    t_k from the state alone; the plant, and a skill FMU such as CartesianDmp, whose doStep(t_k-1, h)
+    leaves the sample at t_k) give their outputs at t_k;
     every other unit, in the connections' dependency order: inputs <- the current outputs, doStep(t_k, h),
     outputs (direct feed-through: the torque a controller computes from the state at t_k);
-    the plant units: inputs <- those outputs, doStep(t_k, h) (the torque held over [t_k, t_k+1]).
+    the state units: inputs <- those outputs, doStep(t_k, h) (the torque held over [t_k, t_k+1]).
 
 Initialization is libcosim's (common.initialize), so the three engines start from the same state.
 `python_plant`: replace the plant FMU by validation's MuJoCo model stepped as cosim.lockstep steps it
@@ -23,7 +24,8 @@ from .common import Trace, Unit, Wiring, close_units, initialize, open_units, re
 
 
 def order(units: dict[str, Unit], wiring: Wiring) -> tuple[list[Unit], list[Unit]]:
-    """(controllers in dependency order, plants). A cycle among non-plant units has no zero-delay order."""
+    """(controllers in dependency order, state units). A cycle among the controllers has no zero-delay
+    order."""
     plants = [u for u in units.values() if u.state_outputs]
     rest = [u for u in units.values() if not u.state_outputs]
     done = {u.name for u in plants}
@@ -49,8 +51,8 @@ def step(u, wiring: Wiring, k: int, t: float, h: float) -> None:
 def run(
     ssp: Path, record: list[str], stop_time: float | None = None, stimuli: dict | None = None, python_plant=None
 ) -> Trace:
-    """python_plant: None, or a factory (plant unit) -> a unit with the same methods (see
-    plant_python.PythonPlant) that takes the plant FMU's place."""
+    """python_plant: None, or (component name, factory(unit) -> a unit with the same methods, see
+    plant_python.PythonPlant) that takes that plant FMU's place."""
     sc = read_scenario(ssp)
     steps = sc.steps if stop_time is None else int(round(stop_time / sc.step_size))
     tmp, fmu_units = open_units(sc, record, stimuli, steps)
@@ -60,10 +62,9 @@ def run(
         wiring = Wiring.of(sc, units)
         ctrl, plants = order(units, wiring)
         if python_plant is not None:
-            if len(plants) != 1:
-                raise ValueError(f"python_plant replaces one plant unit, the system has {len(plants)}")
-            plants = [python_plant(plants[0])]
-            units[plants[0].name] = plants[0]
+            name, factory = python_plant
+            i = [p.name for p in plants].index(name)  # a unit with state outputs only
+            plants[i] = units[name] = factory(units[name])
             wiring = Wiring.of(sc, units)
         initialize(ctrl + plants, wiring)
         logs = {u.name: np.empty((steps + 1, u.recorded.n)) for u in units.values()}

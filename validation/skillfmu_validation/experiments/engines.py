@@ -18,8 +18,16 @@ asserts for it, per engine:
     tracking RMSE = |flange - DMP p| of the no-push run.
 A fixed-step engine delays every connection by one communication step (the controller's torque over
 [t_k, t_k+1] comes from the state at t_{k-1}): the cost of that delay is the fixed-step minus lock-step
-difference. Speed: closed-loop steps/s of every engine on the circle in one run, as a ratio to the Python
-master (admittance_ftc_circle's own loop, run c_kinf0.05 on the analytic circle).
+difference. "lockstep" vs "python" is the MujocoPlant FMU against the Python plant under the same master
+and reference; on the pouring push they differ by construction: the FMU measures f_ext with its
+force/torque sensors at the flange and takes the push on body `tool`, the Python plant (as
+admittance_contact) applies it to the bottle body through the flange origin and feeds the exact push.
+The circle's reference is the CartesianDmp skill learned from the sampled circle (its own reproduction
+error against the analytic circle is reported: skill_vs_circle_rmse_mm), so its RMSE against the analytic
+circle is not the Python experiment's (python_master_circle: that experiment's loop on the analytic
+circle itself); tracking its own reference (cartesian_rmse_vs_skill_mm) is the comparable number.
+Speed: closed-loop steps/s of every engine on the circle in one process (circle_speed), as a ratio to the
+Python master (admittance_ftc_circle's own loop, run c_kinf0.05 on the analytic circle).
 
 Quick and full form are the same (every scenario once per engine, about a minute).
 
@@ -74,7 +82,7 @@ def run_engine(engine: str, ssp: Path, ctrl: str, robot: str, stimuli: dict | No
         return fixed_step.run(ssp, rec, stimuli=stimuli)
     if engine == "lockstep":
         return lockstep.run(ssp, rec, stimuli=stimuli)
-    return lockstep.run(ssp, rec, stimuli=stimuli, python_plant=lambda unit: PythonPlant(unit, robot))
+    return lockstep.run(ssp, rec, stimuli=stimuli, python_plant=("plant", lambda unit: PythonPlant(unit, robot)))
 
 
 def _rmse(x: np.ndarray) -> float:
@@ -105,9 +113,12 @@ def metrics(scenario: str, tr, ctrl: str) -> dict:
         p_ref, _ = circle_exp.circle(c, tr.t)
         ratio = float((np.abs(e1) / rho).max())
         f = tr.array("plant", "f_ext", 3) if "plant.f_ext[1]" in tr.values else np.zeros((len(tr.t), 3))
+        p_dmp = tr.array("dmp", "p", 3)
         out.update(
             {
                 "cartesian_rmse_mm": 1e3 * _rmse(p - p_ref),
+                "cartesian_rmse_vs_skill_mm": 1e3 * _rmse(p - p_dmp),
+                "skill_vs_circle_rmse_mm": 1e3 * _rmse(p_dmp - p_ref),
                 "cartesian_max_mm": 1e3 * float(np.linalg.norm(p - p_ref, axis=1).max()),
                 "joint_rmse_e1_rad": _rmse(e1),
                 "max_abs_e1_over_rho": ratio,
@@ -123,7 +134,7 @@ def contact_metrics(free, pushed) -> dict:
     """admittance_contact's claims from the plant's flange position in the two runs."""
     t = free.t
     out = metrics("circle", pushed, "ftc")
-    for k in ("cartesian_rmse_mm", "cartesian_max_mm"):  # the circle's reference does not apply here
+    for k in ("cartesian_rmse_mm", "cartesian_max_mm", "cartesian_rmse_vs_skill_mm", "skill_vs_circle_rmse_mm"):
         out.pop(k)
     p_free, p_push = free.array("plant", "p", 3), pushed.array("plant", "p", 3)
     defl = p_push - p_free
@@ -189,17 +200,36 @@ def figure(scenario: str, traces: dict, path: Path) -> Path:
     return path
 
 
-def python_master_circle() -> dict:
-    """The existing experiment's own loop (cosim.lockstep, Python MuJoCo, analytic circle), run c_kinf0.05."""
+def python_master_circle() -> tuple[dict, float]:
+    """The existing experiment's own loop (cosim.lockstep, Python MuJoCo, analytic circle), run c_kinf0.05:
+    its metrics and its stepping wall time."""
     met, (t, _, traces) = circle_exp.simulate_arm("wam", k_infs=(0.05,), runs=("c",))
     r = met["runs"]["c_kinf0.05"]
-    return {
+    out = {
         "cartesian_rmse_mm": r["cartesian_rmse_mm_full"],
         "joint_rmse_e1_rad": r["joint_rmse_norm_rad_full"],
         "max_abs_e1_over_rho": r["max_abs_e1_over_rho"],
-        "steps_per_s": (len(t) - 1) / r["wall_s"],
-        "wall_s": r["wall_s"],
+        "funnel_margin": 1.0 - r["max_abs_e1_over_rho"],
+        "steps": len(t) - 1,
     }
+    return out, r["wall_s"]
+
+
+def circle_speed(ssp: Path, repeats: int = 3) -> dict:
+    """Closed-loop steps/s on the circle, every engine recording the plant's q only, the best of `repeats`
+    runs each (the machine is shared: the best run is the least disturbed), in one process."""
+    rec = idx("plant", "q", N)
+    runs = {
+        "libcosim": lambda: libcosim.run(ssp, rec),
+        "fmpy": lambda: fixed_step.run(ssp, rec),
+        "lockstep": lambda: lockstep.run(ssp, rec),
+        "python": lambda: lockstep.run(ssp, rec, python_plant=("plant", lambda unit: PythonPlant(unit, "wam"))),
+    }
+    best = {e: max(f().steps_per_s for _ in range(repeats)) for e, f in runs.items()}
+    walls = [python_master_circle()[1] for _ in range(repeats)]
+    steps = int(round(circle_exp.T_END / 0.001))
+    best["python_master"] = steps / min(walls)
+    return best
 
 
 def table(result: dict) -> list[list]:
@@ -262,15 +292,16 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
         print(f"[{NAME}] {sc}: " + ", ".join(f"{k} |dq| {v['max_abs_q_rad']:.3g}" for k, v in d.items()), flush=True)
         # Same algorithm, same FMUs: libcosim and fmpy differ only in round-off (measured 0.0 on every scenario).
         checks[f"{sc}_libcosim_equals_fmpy"] = d["libcosim_vs_fmpy"]["max_abs_q_rad"] <= 1e-12
+        if sc != "pouring_contact":  # with the push the two plants measure the wrench differently (docstring)
+            # measured 0.0 (wam_hold) and 2.3e-14 rad (circle, 20 s)
+            checks[f"{sc}_plant_fmu_equals_python_plant"] = d["lockstep_vs_python"]["max_abs_q_rad"] <= 1e-12
         checks[f"{sc}_lockstep_claim_holds"] = res["engines"]["lockstep"]["claim_holds"]
         checks[f"{sc}_python_plant_claim_holds"] = res["engines"]["python"]["claim_holds"]
-    print(f"[{NAME}] circle: the Python master (admittance_ftc_circle's loop) ...", flush=True)
-    py = python_master_circle()
-    result["python_master_circle"] = py
-    speed = {e: result["scenarios"]["circle"]["engines"][e]["steps_per_s"] for e in ENGINES}
-    speed["python_master"] = py["steps_per_s"]
+    print(f"[{NAME}] circle: the Python master (admittance_ftc_circle's loop) and the speed runs ...", flush=True)
+    result["python_master_circle"] = python_master_circle()[0]
+    speed = circle_speed(SSP_DIR / "circle.ssp")
     result["circle_steps_per_s"] = speed
-    result["circle_steps_per_s_ratio_to_python_master"] = {e: v / py["steps_per_s"] for e, v in speed.items()}
+    result["circle_steps_per_s_ratio_to_python_master"] = {e: v / speed["python_master"] for e, v in speed.items()}
     result["table"] = table(result)
     for sc, e, claim, rmse, margin, _, sps in result["table"][1:]:
         print(f"  {sc:16s} {e:9s} claim {claim!s:5s} RMSE {rmse:.4g}  margin/drift {margin:.4g}  {sps:.0f} steps/s")
