@@ -1,12 +1,15 @@
 """The three engines of skillfmu_validation.engines on the SSP packages of `cargo xtask ssp`:
 - libcosim and the fmpy fixed-step master run the same algorithm on the same FMUs: their traces are equal
   (measured: bit for bit, max difference 0.0, on circle_reference and, over 1 s, on circle and wam_hold);
-- the fixed-step engines delay every connection by one step: on circle_reference (CartesianDmp ->
-  AdmittanceFtc, open loop) the skill's outputs of the lock-step master at row k are the fixed-step
-  engines' at row k + 1, exactly;
+- the fixed-step engines delay a sampled controller's output by one step and a state unit's not: on
+  circle_reference (CartesianDmp -> AdmittanceFtc, open loop) the skill's outputs are the same in both
+  masters and the controller's torque of the lock-step master at row k is the fixed-step engines' at
+  row k + 1, exactly;
 - the lock-step master with the MujocoPlant FMU equals the same master with validation's Python MuJoCo
   plant (the existing experiments' master, cosim.lockstep's mj_step1 -> FMUs -> mj_step2) within the
-  bound below (measured value next to it), on the circle over 2 s."""
+  bound below (measured value next to it), on the circle over 2 s;
+- with the Python plant, the lock-step master over pouring_contact.ssp reproduces the existing
+  experiment admittance_contact's own loop (its push run) to round-off."""
 
 from __future__ import annotations
 
@@ -48,12 +51,13 @@ def test_libcosim_equals_fmpy_on_two_connected_fmus(open_loop):
     assert max_diff(open_loop["libcosim"], open_loop["fmpy"], OPEN_LOOP) <= 1e-12  # measured 0.0
 
 
-def test_fixed_step_engines_delay_a_connection_by_one_step(open_loop):
+def test_fixed_step_engines_delay_the_controller_by_one_step(open_loop):
     fixed, lock = open_loop["fmpy"], open_loop["lockstep"]
     for r in names("dmp", "p", 3) + names("dmp", "quat", 4):
+        np.testing.assert_array_equal(fixed.values[r], lock.values[r])
+    for r in names("ftc", "tau", N) + names("ftc", "q_cmd", N):
         np.testing.assert_array_equal(fixed.values[r][1:], lock.values[r][:-1])
-    # and the controller downstream sees it: its torque differs (measured max 0.56 N m over 2 s)
-    assert max_diff(fixed, lock, names("ftc", "tau", N)) > 1e-3
+    assert max_diff(fixed, lock, names("ftc", "tau", N)) > 1e-3  # the shift is visible
 
 
 CLOSED = names("plant", "q", N) + names("plant", "qd", N)
@@ -72,4 +76,27 @@ def test_lockstep_with_the_plant_fmu_equals_the_python_plant_master():
     rec = CLOSED + names("ftc", "tau", N)
     fmu = lockstep.run(ssp, rec, stop_time=2.0)
     py = lockstep.run(ssp, rec, stop_time=2.0, python_plant=("plant", lambda unit: PythonPlant(unit, "wam")))
-    assert max_diff(fmu, py, CLOSED) <= 1e-9  # measured: see the report
+    assert max_diff(fmu, py, CLOSED) <= 1e-12  # measured 1.3e-14 rad (q, qd)
+
+
+def test_lockstep_over_the_pouring_package_is_admittance_contacts_own_loop(tmp_path):
+    """With the Python plant, the push as a stimulus and the skill learned from examples/demos/pour.csv,
+    the lock-step master over pouring_contact.ssp is experiments/admittance_contact.py's loop."""
+    from skillfmu_validation import perturbed_plant, robot
+    from skillfmu_validation.experiments import admittance_contact as contact
+    from skillfmu_validation.experiments import engines as exp
+
+    m = perturbed_plant.load_model(
+        robot.load(paths.robot_file("wam")), mass_scale=1.0, payload_mass=contact.BOTTLE_MASS
+    )
+    p0, quat0 = contact.flange_pose(m, contact.Q0)
+    ex = contact.simulate(m, contact.build_dmp_fmu(tmp_path, p0, quat0), push=True)
+    steps = len(ex["t"]) - 1
+    tr = lockstep.run(
+        ssp_file("pouring_contact"),
+        names("plant", "p", 3) + names("ftc", "tau", N),
+        stimuli=exp.push_stimulus(steps, 0.001),
+        python_plant=("plant", lambda unit: PythonPlant(unit, "wam")),
+    )
+    assert np.abs(tr.array("plant", "p", 3) - ex["flange"]).max() <= 1e-12  # measured 1.6e-14 m
+    assert np.abs(tr.array("ftc", "tau", N) - ex["tau"]).max() <= 1e-8  # measured 1.5e-10 N m

@@ -10,9 +10,11 @@ target/ssp/<scenario>.ssp) and return the same Trace:
   either the package's FMU or validation's Python MuJoCo plant.
 
 A fixed-step engine steps every unit from t_k and only then moves values along the connections: every
-connection carries one communication step of delay. Row k of a Trace holds the values when the plant
-starts its step from t_k: the plant's outputs at t_k, the inputs it applies over [t_k, t_k+1] and the
-controllers' outputs that produced them.
+connection carries one communication step. From a state unit (the plant, a skill FMU: common.STATE_MODELS)
+that costs nothing, its outputs after doStep(t_k-1, h) are those at t_k; from a sampled controller it is
+one step of delay: the plant applies over [t_k, t_k+1] the torque computed from the state at t_k-1 (the
+lock-step master: from the state at t_k). Row k of a Trace holds the values when the plant starts its
+step from t_k: the plant's outputs at t_k, the controllers' outputs it applies over [t_k, t_k+1].
 """
 
 from .common import Trace

@@ -21,6 +21,15 @@ NS = {
 }
 
 
+# Models whose doStep(t, h) advances their state to t + h and leaves the outputs of that state: after
+# doStep(t_k-1, h) they hold their outputs at t_k, before any input of step k is known (the plant; a skill
+# streaming its rollout, CartesianDmp's `skill.step(h)`). The other models are sampled laws: doStep(t, h)
+# computes the outputs over [t, t + h] from the inputs at t. FMI 2.0's ModelStructure cannot tell the two
+# apart (AdmittanceFtc declares its sampled outputs independent of the inputs, as MujocoPlant does; the DMPs
+# declare nothing), so the lock-step master takes it from the model identifier (a 6-joint build's too).
+STATE_MODELS = ("MujocoPlant", "CartesianDmp", "BimanualDmp", "SymmetricProMp")
+
+
 @dataclass
 class Trace:
     t: np.ndarray  # (N+1,) communication points
@@ -123,10 +132,7 @@ class Unit:
         self.recorded = RealPort(md, record)
         self.stimulus = RealPort(md, list(stimuli))
         self.stimulus_rows = np.column_stack(list(stimuli.values())) if stimuli else None
-        # A unit whose every output is declared to depend on no input (ModelStructure) needs no input at
-        # t_k to give its outputs at t_k: the plant, stepped last by the lock-step master.
-        outs = md.outputs
-        self.state_outputs = bool(outs) and all(o.dependencies == [] for o in outs)
+        self.state_outputs = md.coSimulation.modelIdentifier.rstrip("0123456789") in STATE_MODELS
         self.parameters = [(n, typed(kind, text)) for n, kind, text in scenario.parameters.get(name, [])]
 
     def set_parameters(self) -> None:

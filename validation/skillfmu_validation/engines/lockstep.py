@@ -1,9 +1,8 @@
 """The lock-step (Gauss–Seidel, zero-delay) master over an SSD: validation/cosim.py's ordering
 (mj_step1 -> FMUs -> mj_step2) for any flat system. Per communication step k:
 
-    the state units (every output declared independent of the inputs in the ModelStructure: outputs at
-    t_k from the state alone; the plant, and a skill FMU such as CartesianDmp, whose doStep(t_k-1, h)
-    leaves the sample at t_k) give their outputs at t_k;
+    the state units (common.STATE_MODELS: the plant, a skill FMU such as CartesianDmp; their
+    doStep(t_k-1, h) left their outputs at t_k) give their outputs at t_k;
     every other unit, in the connections' dependency order: inputs <- the current outputs, doStep(t_k, h),
     outputs (direct feed-through: the torque a controller computes from the state at t_k);
     the state units: inputs <- those outputs, doStep(t_k, h) (the torque held over [t_k, t_k+1]).

@@ -22,6 +22,8 @@ difference. "lockstep" vs "python" is the MujocoPlant FMU against the Python pla
 and reference; on the pouring push they differ by construction: the FMU measures f_ext with its
 force/torque sensors at the flange and takes the push on body `tool`, the Python plant (as
 admittance_contact) applies it to the bottle body through the flange origin and feeds the exact push.
+With the Python plant the lock-step master over pouring_contact.ssp is admittance_contact's own loop:
+existing_experiment_vs_engine compares every engine's push run with that loop (its DMP FMU, its plant).
 The circle's reference is the CartesianDmp skill learned from the sampled circle (its own reproduction
 error against the analytic circle is reported: skill_vs_circle_rmse_mm), so its RMSE against the analytic
 circle is not the Python experiment's (python_master_circle: that experiment's loop on the analytic
@@ -37,11 +39,13 @@ Quick and full form are the same (every scenario once per engine, about a minute
 from __future__ import annotations
 
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
 
-from .. import experiment, figures, paths
+from .. import experiment, figures, paths, perturbed_plant
+from .. import robot as robot_mod
 from ..engines import fixed_step, libcosim, lockstep
 from ..engines.plant_python import PythonPlant
 from . import admittance_contact as contact_exp
@@ -93,8 +97,6 @@ def metrics(scenario: str, tr, ctrl: str) -> dict:
     q, tau, p = tr.array("plant", "q", N), tr.array(ctrl, "tau", N), tr.array("plant", "p", 3)
     out = {"steps_per_s": tr.steps_per_s, "wall_s": tr.wall_s}
     if scenario == "wam_hold":
-        from .. import robot as robot_mod
-
         limits = robot_mod.load(paths.robot_file("wam")).array("torque_limit")
         drift = np.linalg.norm(p - p[0], axis=1)
         out.update(
@@ -132,7 +134,7 @@ def metrics(scenario: str, tr, ctrl: str) -> dict:
 
 def contact_metrics(free, pushed) -> dict:
     """admittance_contact's claims from the plant's flange position in the two runs."""
-    t = free.t
+    t = np.arange(len(free.t)) * free.t[1]  # admittance_contact's grid k h (its window masks)
     out = metrics("circle", pushed, "ftc")
     for k in ("cartesian_rmse_mm", "cartesian_max_mm", "cartesian_rmse_vs_skill_mm", "skill_vs_circle_rmse_mm"):
         out.pop(k)
@@ -232,6 +234,23 @@ def circle_speed(ssp: Path, repeats: int = 3) -> dict:
     return best
 
 
+def existing_contact_run(traces: dict) -> dict:
+    """admittance_contact's own loop (its DMP FMU, Python MuJoCo plant, the push) against every engine's
+    push run: max |flange difference| [m] and max |tau difference| [N m]."""
+    rob = robot_mod.load(paths.robot_file("wam"))
+    m = perturbed_plant.load_model(rob, mass_scale=1.0, payload_mass=contact_exp.BOTTLE_MASS)
+    p0, quat0 = contact_exp.flange_pose(m, contact_exp.Q0)
+    with tempfile.TemporaryDirectory(prefix="engines_contact_") as work:
+        ex = contact_exp.simulate(m, contact_exp.build_dmp_fmu(Path(work), p0, quat0), push=True)
+    return {
+        e: {
+            "max_abs_flange_m": float(np.abs(tr.array("plant", "p", 3) - ex["flange"]).max()),
+            "max_abs_tau_Nm": float(np.abs(tr.array("ftc", "tau", N) - ex["tau"]).max()),
+        }
+        for e, tr in traces.items()
+    }
+
+
 def table(result: dict) -> list[list]:
     rows = [["scenario", "engine", "claim holds", "RMSE", "funnel margin / drift [mm]", "peak |f_ext| [N]", "steps/s"]]
     for sc, res in result["scenarios"].items():
@@ -284,6 +303,9 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
         else:
             per_engine = {e: metrics(sc, traces[e], ctrl) for e in ENGINES}
         res = {"engines": per_engine, "differences": differences(traces, ctrl)}
+        if sc == "pouring_contact":
+            print(f"[{NAME}] {sc}: admittance_contact's own loop ...", flush=True)
+            res["existing_experiment_vs_engine"] = existing_contact_run(traces)
         result["scenarios"][sc] = res
         fn = f"{sc}_engines.png"
         figure(sc, traces, out_dir / fn)
@@ -292,7 +314,12 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
         print(f"[{NAME}] {sc}: " + ", ".join(f"{k} |dq| {v['max_abs_q_rad']:.3g}" for k, v in d.items()), flush=True)
         # Same algorithm, same FMUs: libcosim and fmpy differ only in round-off (measured 0.0 on every scenario).
         checks[f"{sc}_libcosim_equals_fmpy"] = d["libcosim_vs_fmpy"]["max_abs_q_rad"] <= 1e-12
-        if sc != "pouring_contact":  # with the push the two plants measure the wrench differently (docstring)
+        if sc == "pouring_contact":  # the existing experiment's loop: measured 1.6e-14 m, 1.5e-10 N m
+            ex = res["existing_experiment_vs_engine"]["python"]
+            checks[f"{sc}_python_plant_reproduces_admittance_contact"] = (
+                ex["max_abs_flange_m"] <= 1e-12 and ex["max_abs_tau_Nm"] <= 1e-8
+            )
+        else:  # with the push the two plants measure the wrench differently (docstring)
             # measured 0.0 (wam_hold) and 2.3e-14 rad (circle, 20 s)
             checks[f"{sc}_plant_fmu_equals_python_plant"] = d["lockstep_vs_python"]["max_abs_q_rad"] <= 1e-12
         checks[f"{sc}_lockstep_claim_holds"] = res["engines"]["lockstep"]["claim_holds"]
