@@ -213,7 +213,10 @@ fn read_model_description(fmu: &Path) -> Result<ModelDescription, String> {
 
 /// The parameter set of one component: every `name` (or `name[1..n]` for an array) checked against
 /// the modelDescription (a parameter or an input, of the value's type).
-fn parameters(md: &ModelDescription, given: &BTreeMap<String, serde_json::Value>) -> Result<Vec<(String, Value)>, String> {
+fn parameters(
+    md: &ModelDescription,
+    given: &BTreeMap<String, serde_json::Value>,
+) -> Result<Vec<(String, Value)>, String> {
     let find = |n: &str| md.variables.iter().find(|v| v.name == n);
     let mut out = Vec::new();
     for (name, value) in given {
@@ -221,14 +224,18 @@ fn parameters(md: &ModelDescription, given: &BTreeMap<String, serde_json::Value>
             serde_json::Value::Array(items) => {
                 let len = (1..).take_while(|i| find(&format!("{name}[{i}]")).is_some()).count();
                 if len != items.len() {
-                    return Err(format!("parameter {name:?}: {} values given, the FMU has {name}[1..{len}]", items.len()));
+                    return Err(format!(
+                        "parameter {name:?}: {} values given, the FMU has {name}[1..{len}]",
+                        items.len()
+                    ));
                 }
                 items.iter().enumerate().map(|(i, v)| (format!("{name}[{}]", i + 1), v)).collect()
             }
             v => vec![(name.clone(), v)],
         };
         for (var, v) in scalars {
-            let decl = find(&var).ok_or_else(|| format!("parameter {var:?}: no such variable in {}", md.model_identifier()))?;
+            let decl = find(&var)
+                .ok_or_else(|| format!("parameter {var:?}: no such variable in {}", md.model_identifier()))?;
             if !matches!(decl.causality, Causality::Parameter | Causality::Input) {
                 return Err(format!("parameter {var:?}: causality {:?}, not a parameter or an input", decl.causality));
             }

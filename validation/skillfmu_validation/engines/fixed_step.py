@@ -8,7 +8,8 @@ Why not fmpy 0.3.32's own `fmpy.ssp.simulate.simulate_ssp`: it ignores the SSD's
 only through its `parameter_set` argument, and there Real/Integer/Boolean only: the `robot` String
 parameter cannot be set), starts every connector at 0.0 and exchanges nothing during initialization, so
 AdmittanceFtc's first step sees q = 0 and a zero quaternion reference instead of the plant's q0 and the
-skill's start pose; it also accumulates t += h.
+skill's start pose: on circle.ssp its fmi2DoStep(t = 0) returns fmi2Error ("reference quaternion is not
+unit: quat_ref[1] = 0, …") and simulate_ssp raises. It also accumulates t += h.
 """
 
 from __future__ import annotations
