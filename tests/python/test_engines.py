@@ -80,23 +80,21 @@ def test_lockstep_with_the_plant_fmu_equals_the_python_plant_master():
 
 
 def test_lockstep_over_the_pouring_package_is_admittance_contacts_own_loop(tmp_path):
-    """With the Python plant, the push as a stimulus and the skill learned from examples/demos/pour.csv,
-    the lock-step master over pouring_contact.ssp is experiments/admittance_contact.py's loop."""
+    """With the Python plant (the package's scheduled push applied as that experiment applies its push)
+    and the skill learned from examples/demos/pour.csv, the lock-step master over pouring_contact.ssp is
+    experiments/admittance_contact.py's loop."""
     from skillfmu_validation import perturbed_plant, robot
     from skillfmu_validation.experiments import admittance_contact as contact
-    from skillfmu_validation.experiments import engines as exp
 
     m = perturbed_plant.load_model(
         robot.load(paths.robot_file("wam")), mass_scale=1.0, payload_mass=contact.BOTTLE_MASS
     )
     p0, quat0 = contact.flange_pose(m, contact.Q0)
     ex = contact.simulate(m, contact.build_dmp_fmu(tmp_path, p0, quat0), push=True)
-    steps = len(ex["t"]) - 1
     tr = lockstep.run(
         ssp_file("pouring_contact"),
         names("plant", "p", 3) + names("ftc", "tau", N),
-        stimuli=exp.push_stimulus(steps, 0.001),
         python_plant=("plant", lambda unit: PythonPlant(unit, "wam")),
     )
-    assert np.abs(tr.array("plant", "p", 3) - ex["flange"]).max() <= 1e-12  # measured 1.6e-14 m
-    assert np.abs(tr.array("ftc", "tau", N) - ex["tau"]).max() <= 1e-8  # measured 1.5e-10 N m
+    assert np.abs(tr.array("plant", "p", 3) - ex["flange"]).max() <= 1e-12  # measured 1.9e-14 m
+    assert np.abs(tr.array("ftc", "tau", N) - ex["tau"]).max() <= 1e-8  # measured 1.7e-10 N m

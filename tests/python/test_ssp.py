@@ -17,7 +17,10 @@ from lxml import etree
 from skillfmu_validation import paths
 from skillfmu_validation.engines.common import NS, read_scenario
 
-SCENARIOS = sorted(p.stem for p in (paths.REPO / "scenarios").glob("*.json"))
+SPECS = {p.stem: json.loads(p.read_text()) for p in sorted((paths.REPO / "scenarios").glob("*.json"))}
+# every package: (package name, scenario, variant or None)
+PACKAGES = [(n, n, None) for n in SPECS] + [(f"{n}_{v}", n, v) for n, s in SPECS.items() for v in s.get("variants", {})]
+SCENARIOS = [p for p, _, _ in PACKAGES]
 SCHEMAS = Path(fmpy.ssp.ssd.__file__).parent / "schema"
 
 
@@ -45,11 +48,12 @@ def test_ssd_and_ssv_validate_against_the_ssp_1_0_schemas(name):
             assert ssv_schema.validate(doc), (n, ssv_schema.error_log)
 
 
-@pytest.mark.parametrize("name", SCENARIOS)
-def test_structure_is_the_scenario_file(name, tmp_path):
-    spec = json.loads((paths.REPO / "scenarios" / f"{name}.json").read_text())
+@pytest.mark.parametrize("name,scenario,variant", PACKAGES)
+def test_structure_is_the_scenario_file(name, scenario, variant, tmp_path):
+    spec = SPECS[scenario]
     ssp = ssp_file(name)
     sc = read_scenario(ssp)  # fmpy's reader (validates too)
+    assert sc.name == name
     assert sc.components == [c["name"] for c in spec["components"]]
     assert sc.step_size == spec["step_size"] and sc.stop_time == spec["stop_time"]
     with zipfile.ZipFile(ssp) as z:
@@ -87,7 +91,8 @@ def test_structure_is_the_scenario_file(name, tmp_path):
     for c in spec["components"]:
         got = {n: v for n, _, v in sc.parameters[c["name"]]}
         want = {}
-        for k, v in c.get("parameters", {}).items():
+        given = {**c.get("parameters", {}), **(spec["variants"][variant].get(c["name"], {}) if variant else {})}
+        for k, v in given.items():
             items = v if isinstance(v, list) else [v]
             names = [f"{k}[{i}]" for i in range(1, len(v) + 1)] if isinstance(v, list) else [k]
             want.update(zip(names, items))

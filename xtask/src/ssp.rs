@@ -15,7 +15,8 @@
 //!                 ["pack", "CartesianDmp", "--model", "{dir}/skill.json", "--out", "{fmu}"]] } ],
 //!   "connections": [
 //!     { "from": "dmp", "to": "ftc", "by_name": true, "input_suffix": "_ref" },
-//!     { "from": "plant.q[1]", "to": "pd.q[1]" } ] }
+//!     { "from": "plant.q[1]", "to": "pd.q[1]" } ],
+//!   "variants": { "free": { "plant": { "push_schedule.duration": 0.0 } } } }
 //! ```
 //! `fmu` is a model identifier: `target/fmu/<fmu>.fmu` (`cargo xtask fmus` builds it first), or, with
 //! `build`, the packed variant the `skillfmu` commands write to `{fmu}` (`{dir}`: the scenario's build
@@ -24,7 +25,8 @@
 //! held while unconnected); the type comes from the modelDescription. A `by_name` connection joins
 //! every output `x` (`x[i]`) of `from` to the input `x<suffix>` (`x<suffix>[i]`) of `to` of the same
 //! type; explicit ones name `component.variable` at both ends. Every connection is written out
-//! explicitly; an input fed twice, an unknown name or a wrong causality is an error naming it.
+//! explicitly; an input fed twice, an unknown name or a wrong causality is an error naming it. A variant
+//! is the same system with some parameter values replaced or added: `<scenario>_<variant>.ssp`.
 
 mod xml;
 
@@ -45,6 +47,10 @@ struct ScenarioFile {
     stop_time: f64,
     components: Vec<ComponentSpec>,
     connections: Vec<ConnectionSpec>,
+    /// Further packages of the same system: variant name -> component -> parameter values that replace
+    /// or add to the component's (`<scenario>_<variant>.ssp`).
+    #[serde(default)]
+    variants: BTreeMap<String, BTreeMap<String, BTreeMap<String, serde_json::Value>>>,
 }
 
 #[derive(Deserialize)]
@@ -117,17 +123,18 @@ pub fn main(args: &[String]) -> Result<(), String> {
     let target = root().join("target");
     let out_dir = target.join("ssp");
     for name in names {
-        let system = load(&dir.join(format!("{name}.json")), &name, &target)?;
-        let out = out_dir.join(format!("{name}.ssp"));
-        write_ssp(&system, &out)?;
-        eprintln!("xtask: wrote {}", out.display());
+        for system in load(&dir.join(format!("{name}.json")), &name, &target)? {
+            let out = out_dir.join(format!("{}.ssp", system.name));
+            write_ssp(&system, &out)?;
+            eprintln!("xtask: wrote {}", out.display());
+        }
     }
     Ok(())
 }
 
 /// Reads a scenario file, runs its build commands and resolves every name against the FMUs'
-/// modelDescriptions.
-fn load(path: &Path, name: &str, target: &Path) -> Result<System, String> {
+/// modelDescriptions: the system and one per variant.
+fn load(path: &Path, name: &str, target: &Path) -> Result<Vec<System>, String> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| format!("{file}: {e}"))?;
     let spec: ScenarioFile = serde_json::from_str(&text).map_err(|e| format!("{file}: {e}"))?;
@@ -188,14 +195,48 @@ fn load(path: &Path, name: &str, target: &Path) -> Result<System, String> {
     if !(spec.step_size > 0.0 && spec.stop_time > spec.step_size) {
         return Err(format!("{file}: need 0 < step_size < stop_time, got {} and {}", spec.step_size, spec.stop_time));
     }
-    Ok(System {
+    let mut systems = vec![System {
         name: name.to_string(),
-        description: spec.description,
+        description: spec.description.clone(),
         step_size: spec.step_size,
         stop_time: spec.stop_time,
         components,
         connections,
-    })
+    }];
+    for (variant, changes) in &spec.variants {
+        let ctx = format!("{file}: variant {variant:?}");
+        let base = &systems[0];
+        let mut components = Vec::new();
+        for (c, given) in base.components.iter().zip(&spec.components) {
+            let mut values = given.parameters.clone();
+            values.extend(changes.get(&c.name).cloned().unwrap_or_default());
+            let parameters = parameters(&mds[&c.name], &values).map_err(|e| format!("{ctx}: {:?}: {e}", c.name))?;
+            components.push(Component {
+                parameters,
+                fmu: c.fmu.clone(),
+                name: c.name.clone(),
+                connectors: c.connectors.clone(),
+            });
+        }
+        if let Some(unknown) = changes.keys().find(|k| !mds.contains_key(*k)) {
+            return Err(format!("{ctx}: no component {unknown:?}"));
+        }
+        let shown: Vec<String> = changes
+            .iter()
+            .map(|(c, p)| {
+                format!("{c}: {}", serde_json::Value::from(p.clone().into_iter().collect::<serde_json::Map<_, _>>()))
+            })
+            .collect();
+        systems.push(System {
+            name: format!("{name}_{variant}"),
+            description: format!("{} (variant {variant}: {})", spec.description, shown.join("; ")),
+            step_size: spec.step_size,
+            stop_time: spec.stop_time,
+            components,
+            connections: base.connections.clone(),
+        });
+    }
+    Ok(systems)
 }
 
 /// The modelDescription.xml inside a packaged FMU (parsed as an importer reads it).

@@ -120,9 +120,7 @@ class Unit:
     """One component's FMU instance (fmpy FMU2Slave) with ports for its connected inputs and outputs and
     for the variables recorded from it."""
 
-    def __init__(
-        self, scenario: Scenario, name: str, unzipped: Path, record: list[str], stimuli: dict[str, np.ndarray]
-    ):
+    def __init__(self, scenario: Scenario, name: str, unzipped: Path, record: list[str]):
         self.name = name
         self.fmu = OpenFmu(unzipped / scenario.sources[name], instance_name=name)
         md = self.fmu.md
@@ -130,8 +128,6 @@ class Unit:
         self.inputs = RealPort(md, [ec for _, _, ee, ec in scenario.connections if ee == name])
         self.outputs = RealPort(md, list(dict.fromkeys(sc for se, sc, _, _ in scenario.connections if se == name)))
         self.recorded = RealPort(md, record)
-        self.stimulus = RealPort(md, list(stimuli))
-        self.stimulus_rows = np.column_stack(list(stimuli.values())) if stimuli else None
         self.state_outputs = md.coSimulation.modelIdentifier.rstrip("0123456789") in STATE_MODELS
         self.parameters = [(n, typed(kind, text)) for n, kind, text in scenario.parameters.get(name, [])]
 
@@ -159,12 +155,8 @@ class Unit:
         self.fmu.fmu.exitInitializationMode()
         self.fmu.initialized = True
 
-    def set_inputs(self, k: int = 0) -> None:
-        """The connected inputs, and the stimulus values of step k (applied over [t_k, t_k+1])."""
+    def set_inputs(self) -> None:
         self.inputs.set(self.fmu.fmu)
-        if self.stimulus_rows is not None:
-            self.stimulus.values[:] = self.stimulus_rows[k]
-            self.stimulus.set(self.fmu.fmu)
 
     def get_outputs(self) -> None:
         self.outputs.get(self.fmu.fmu)
@@ -172,7 +164,7 @@ class Unit:
     def record(self) -> np.ndarray:
         return self.recorded.get(self.fmu.fmu)
 
-    def begin_step(self, k: int) -> None:
+    def begin_step(self, t: float) -> None:
         """Nothing to do before an FMU's outputs at t_k are read (see plant_python.PythonPlant)."""
 
     def do_step(self, t: float, h: float) -> None:
@@ -212,28 +204,8 @@ class Wiring:
             dst.inputs.values[d] = src.outputs.values[s]
 
 
-def split_stimuli(scenario: Scenario, stimuli: dict[str, np.ndarray] | None, steps: int) -> dict[str, dict]:
-    """Per component, {variable: values of steps 0..steps-1} of the stimuli ("component.variable" ->
-    values): inputs no connection feeds, set by the engine before every step (an external push)."""
-    per_unit: dict[str, dict] = {n: {} for n in scenario.components}
-    for name, values in (stimuli or {}).items():
-        comp, var = name.split(".", 1)
-        if comp not in per_unit:
-            raise KeyError(f"stimulus {name!r}: no component {comp!r}")
-        if any(ee == comp and ec == var for _, _, ee, ec in scenario.connections):
-            raise ValueError(f"stimulus {name!r}: that input is connected")
-        values = np.asarray(values, float)
-        if values.shape != (steps,):
-            raise ValueError(f"stimulus {name!r}: {values.shape} values, the run has {steps} steps")
-        per_unit[comp][var] = values
-    return per_unit
-
-
-def open_units(
-    scenario: Scenario, record: list[str], stimuli: dict[str, np.ndarray] | None = None, steps: int = 0
-) -> tuple[tempfile.TemporaryDirectory, dict[str, Unit]]:
+def open_units(scenario: Scenario, record: list[str]) -> tuple[tempfile.TemporaryDirectory, dict[str, Unit]]:
     """Extracts the .ssp and instantiates every component (the caller ends them with close_units)."""
-    stim = split_stimuli(scenario, stimuli, steps)
     tmp = tempfile.TemporaryDirectory(prefix=f"ssp_{scenario.name}_")
     with zipfile.ZipFile(scenario.path) as z:
         z.extractall(tmp.name)
@@ -244,7 +216,7 @@ def open_units(
     units: dict[str, Unit] = {}
     try:
         for n in scenario.components:
-            units[n] = Unit(scenario, n, Path(tmp.name), per_unit[n], stim[n])
+            units[n] = Unit(scenario, n, Path(tmp.name), per_unit[n])
     except BaseException:
         close_units(tmp, units, ok=False)
         raise

@@ -22,10 +22,10 @@ import numpy as np
 from .common import Trace, Wiring, close_units, initialize, open_units, read_scenario
 
 
-def run(ssp: Path, record: list[str], stop_time: float | None = None, stimuli: dict | None = None) -> Trace:
+def run(ssp: Path, record: list[str], stop_time: float | None = None) -> Trace:
     sc = read_scenario(ssp)
     steps = sc.steps if stop_time is None else int(round(stop_time / sc.step_size))
-    tmp, units = open_units(sc, record, stimuli, steps)
+    tmp, units = open_units(sc, record)
     ok = False
     try:
         order = list(units.values())
@@ -38,7 +38,7 @@ def run(ssp: Path, record: list[str], stop_time: float | None = None, stimuli: d
         for k in range(steps):
             t, h = sc.time(k), sc.time(k + 1) - sc.time(k)
             for u in order:
-                u.set_inputs(k)
+                u.set_inputs()
                 u.do_step(t, h)
                 u.get_outputs()
             for u in order:

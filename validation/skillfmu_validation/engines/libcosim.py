@@ -16,10 +16,9 @@ from libcosimpy._internal import libcosimc, wrap_function
 from libcosimpy.CosimEnums import CosimVariableType
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-from libcosimpy.CosimManipulator import CosimManipulator
 from libcosimpy.CosimObserver import CosimObserver
 
-from .common import Trace, read_scenario, split_stimuli
+from .common import Trace, read_scenario
 
 
 def _real_samples(obs: CosimObserver, idx: int, vr: int, n: int) -> tuple[np.ndarray, np.ndarray, int]:
@@ -38,12 +37,9 @@ def _real_samples(obs: CosimObserver, idx: int, vr: int, n: int) -> tuple[np.nda
     return np.array(times[:]), np.array(values[:]), int(count)
 
 
-def run(ssp: Path, record: list[str], stop_time: float | None = None, stimuli: dict | None = None) -> Trace:
-    """stimuli: set through an override manipulator before every step, the steps taken one at a time
-    (without stimuli the run is one simulate_until)."""
-    sc = read_scenario(ssp)  # the same file: only for the step count and the stimuli's checks
+def run(ssp: Path, record: list[str], stop_time: float | None = None) -> Trace:
+    sc = read_scenario(ssp)  # the same file: only for the step count
     steps = sc.steps if stop_time is None else int(round(stop_time / sc.step_size))
-    stim = split_stimuli(sc, stimuli, steps)
     log_output_level(CosimLogLevel.ERROR)
     ex = CosimExecution.from_ssp_file(str(ssp))
     index = {}
@@ -61,31 +57,14 @@ def run(ssp: Path, record: list[str], stop_time: float | None = None, stimuli: d
         return index[comp], vr
 
     refs = [ref(r) for r in record]
-    overrides = []
-    for comp, per_var in stim.items():
-        if per_var:
-            slave = ref(f"{comp}.{next(iter(per_var))}")[0]
-            vrs = [ref(f"{comp}.{v}")[1] for v in per_var]
-            overrides.append((slave, vrs, np.column_stack(list(per_var.values()))))
-    manipulator = None
-    if overrides:
-        manipulator = CosimManipulator.create_override()
-        ex.add_manipulator(manipulator)
     obs = CosimObserver.create_time_series(buffer_size=steps + 2)
     ex.add_observer(obs)
     for idx, vr in refs:
         if not obs.start_time_series(idx, vr, CosimVariableType.REAL):
             raise RuntimeError(f"libcosim: cannot observe slave {idx} variable {vr}")
     wall0 = time.perf_counter()
-    if manipulator is None:
-        if not ex.simulate_until(steps * sc.step_ns):
-            raise RuntimeError(f"libcosim: simulation of {ssp} failed (status {ex.status()})")
-    else:
-        for k in range(steps):
-            for slave, vrs, rows in overrides:
-                manipulator.slave_real_values(slave, vrs, rows[k].tolist())
-            if not ex.step():
-                raise RuntimeError(f"libcosim: step {k} of {ssp} failed (status {ex.status()})")
+    if not ex.simulate_until(steps * sc.step_ns):
+        raise RuntimeError(f"libcosim: simulation of {ssp} failed (status {ex.status()})")
     wall = time.perf_counter() - wall0
     values = {}
     t = None

@@ -40,21 +40,19 @@ def order(units: dict[str, Unit], wiring: Wiring) -> tuple[list[Unit], list[Unit
     return ordered, plants
 
 
-def step(u, wiring: Wiring, k: int, t: float, h: float) -> None:
+def step(u, wiring: Wiring, t: float, h: float) -> None:
     """Inputs <- the current outputs of the units feeding u, and u steps from t_k."""
     wiring.transfer(u)
-    u.set_inputs(k)
+    u.set_inputs()
     u.do_step(t, h)
 
 
-def run(
-    ssp: Path, record: list[str], stop_time: float | None = None, stimuli: dict | None = None, python_plant=None
-) -> Trace:
+def run(ssp: Path, record: list[str], stop_time: float | None = None, python_plant=None) -> Trace:
     """python_plant: None, or (component name, factory(unit) -> a unit with the same methods, see
     plant_python.PythonPlant) that takes that plant FMU's place."""
     sc = read_scenario(ssp)
     steps = sc.steps if stop_time is None else int(round(stop_time / sc.step_size))
-    tmp, fmu_units = open_units(sc, record, stimuli, steps)
+    tmp, fmu_units = open_units(sc, record)
     ok = False
     try:
         units = dict(fmu_units)
@@ -71,18 +69,18 @@ def run(
         for k in range(steps):
             t, h = sc.time(k), sc.time(k + 1) - sc.time(k)
             for p in plants:
-                p.begin_step(k)
+                p.begin_step(t)
                 p.get_outputs()
                 logs[p.name][k] = p.record()
             for u in ctrl:
-                step(u, wiring, k, t, h)
+                step(u, wiring, t, h)
                 u.get_outputs()
                 logs[u.name][k] = u.record()
             for p in plants:
-                step(p, wiring, k, t, h)
+                step(p, wiring, t, h)
         wall = time.perf_counter() - wall0
         for p in plants:
-            p.begin_step(steps)
+            p.begin_step(sc.time(steps))
             logs[p.name][steps] = p.record()
         for u in ctrl:  # not stepped at t_N: the last outputs are held (as the Python experiments log them)
             logs[u.name][steps] = logs[u.name][steps - 1]

@@ -2,10 +2,11 @@
 `python_plant`): the model perturbed_plant.py generates for the robot with the unit's .ssv values
 (mass_scale, payload.mass / com / inertia, timestep, q0, qd0), stepped as cosim.lockstep steps it:
 begin_step = mj_step1 (kinematics at t_k), the controllers run, do_step = ctrl <- tau, mj_step2 (and
-further mj_step for a communication step of several physics steps). A push (stimuli push.f[1..3]) is
-applied as experiments/admittance_contact.py applies it: xfrc_applied on the payload body with its line
-of action through the flange origin; the measured wrench (f_ext, m_ext) is that push, exactly, and zero
-without one (this plant has no contact), as the Python experiments feed it.
+further mj_step for a communication step of several physics steps). The scheduled push (the unit's
+push_schedule.t0, duration, ramp, f: the raised cosine the MujocoPlant evaluates) is applied as
+experiments/admittance_contact.py applies its push: xfrc_applied on the payload body with its line of
+action through the flange origin, and the measured wrench (f_ext, m_ext) is that push, exactly (zero
+without one: this plant has no contact), as the Python experiments feed it.
 """
 
 from __future__ import annotations
@@ -63,9 +64,12 @@ class PythonPlant:
         self.outputs = Buffer(unit.outputs.names)
         self.recorded = Buffer(unit.recorded.names)
         self.tau_index = np.array([self._input_index(x) for x in self.inputs.names], dtype=int)
-        if unit.stimulus.names and unit.stimulus.names != [f"push.f[{i}]" for i in (1, 2, 3)]:
-            raise KeyError(f"{self.name}: the Python plant takes the stimuli push.f[1..3], not {unit.stimulus.names}")
-        self.push_rows = unit.stimulus_rows
+        if any(x.startswith("push") for x in self.inputs.names) or any(
+            par.get(f"push_schedule.m[{i}]", 0.0) != 0.0 for i in (1, 2, 3)
+        ):
+            raise KeyError(f"{self.name}: the Python plant takes a scheduled push force only")
+        self.schedule = [par.get(f"push_schedule.{k}", 0.0) for k in ("t0", "duration", "ramp")]
+        self.push_f = np.array([par.get(f"push_schedule.f[{i}]", 0.0) for i in (1, 2, 3)])
         self.push = np.zeros(3)
         self.body = mujoco.mj_name2id(self.m, mujoco.mjtObj.mjOBJ_BODY, "payload")
         self.readers = {x: self._reader(x) for x in self.outputs.names + self.recorded.names}
@@ -102,9 +106,9 @@ class PythonPlant:
     def exit_initialization(self) -> None:
         pass
 
-    def set_inputs(self, k: int = 0) -> None:
+    def set_inputs(self) -> None:
         self.d.ctrl[self.tau_index] = self.inputs.values
-        if self.push_rows is not None:
+        if self.schedule[1] > 0.0:
             d, b = self.d, self.body
             d.xfrc_applied[b, :3] = self.push
             d.xfrc_applied[b, 3:] = np.cross(d.site_xpos[self.site] - d.xipos[b], self.push)
@@ -116,11 +120,14 @@ class PythonPlant:
         self.recorded.values[:] = [self.readers[x]() for x in self.recorded.names]
         return self.recorded.values
 
-    def begin_step(self, k: int) -> None:
-        """mj_step1, and the push of step k (its f_ext is what the controllers measure at t_k)."""
+    def begin_step(self, t: float) -> None:
+        """mj_step1, and the push from t (its f_ext is what the controllers measure at t)."""
         mujoco.mj_step1(self.m, self.d)
-        if self.push_rows is not None:
-            self.push[:] = self.push_rows[min(k, len(self.push_rows) - 1)]
+        t0, length, ramp = self.schedule
+        if length > 0.0:
+            x = min(t - t0, t0 + length - t)  # w: the MujocoPlant's (and admittance_contact's) raised cosine
+            w = 0.5 * (1.0 - np.cos(np.pi * np.clip(x / ramp, 0.0, 1.0))) if ramp > 0.0 else float(x >= 0.0)
+            self.push[:] = w * self.push_f
 
     def do_step(self, t: float, h: float) -> None:
         sub = int(round(h / self.m.opt.timestep))

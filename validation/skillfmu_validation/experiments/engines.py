@@ -11,9 +11,9 @@ asserts for it, per engine:
   circle (admittance_ftc_circle, run c_kinf0.05): AdmittanceFtc's e1 inside its funnel (max |e1|/rho < 1;
     funnel margin = 1 - max |e1|/rho), Cartesian RMSE of the flange against the analytic circle, joint
     RMSE of e1, peak |f_ext|;
-  pouring_contact (admittance_contact): run with and without the push (admittance_contact.push_profile on
-    the plant's push.f[1], a stimulus every engine applies before each step); the flange deflection
-    push minus no-push yields by F/K within 10 % on the push axis in the plateau, the cross axes stay
+  pouring_contact (admittance_contact): run with the push (the plant's push_schedule: admittance_contact's
+    raised cosine on the tool) and without (the package's variant pouring_contact_free); the flange
+    deflection push minus no-push yields by F/K within 10 % on the push axis in the plateau, the cross axes stay
     below 2 mm, it returns below 1 mm in the return window, e1 stays inside the funnel in both runs;
     tracking RMSE = |flange - DMP p| of the no-push run.
 A fixed-step engine delays every connection by one communication step (the controller's torque over
@@ -57,6 +57,7 @@ N = 7
 SSP_DIR = paths.REPO / "target" / "ssp"
 # scenario -> (controller component, nominal robot of the Python plant)
 SCENARIOS = {"wam_hold": ("pd", "wam"), "circle": ("ftc", "wam"), "pouring_contact": ("ftc", "wam")}
+FREE_RUN = {"pouring_contact": "pouring_contact_free"}  # the variant without the push
 ENGINES = ("libcosim", "fmpy", "lockstep", "python")
 
 
@@ -72,21 +73,15 @@ def record_of(ctrl: str) -> list[str]:
     return rec
 
 
-def push_stimulus(steps: int, h: float) -> dict[str, np.ndarray]:
-    """admittance_contact's push on the plant's push.f over steps 0..steps-1 (the value at t_k held)."""
-    w = contact_exp.push_profile(np.arange(steps) * h)
-    return {f"plant.push.f[{i + 1}]": w * f for i, f in enumerate(contact_exp.F_PUSH)}
-
-
-def run_engine(engine: str, ssp: Path, ctrl: str, robot: str, stimuli: dict | None = None):
+def run_engine(engine: str, ssp: Path, ctrl: str, robot: str):
     rec = record_of(ctrl)
     if engine == "libcosim":
-        return libcosim.run(ssp, rec, stimuli=stimuli)
+        return libcosim.run(ssp, rec)
     if engine == "fmpy":
-        return fixed_step.run(ssp, rec, stimuli=stimuli)
+        return fixed_step.run(ssp, rec)
     if engine == "lockstep":
-        return lockstep.run(ssp, rec, stimuli=stimuli)
-    return lockstep.run(ssp, rec, stimuli=stimuli, python_plant=("plant", lambda unit: PythonPlant(unit, robot)))
+        return lockstep.run(ssp, rec)
+    return lockstep.run(ssp, rec, python_plant=("plant", lambda unit: PythonPlant(unit, robot)))
 
 
 def _rmse(x: np.ndarray) -> float:
@@ -292,13 +287,10 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
         traces, free = {}, {}
         for e in ENGINES:
             print(f"[{NAME}] {sc}: {e} ...", flush=True)
-            if sc == "pouring_contact":
-                free[e] = run_engine(e, ssp, ctrl, robot)
-                steps = len(free[e].t) - 1
-                traces[e] = run_engine(e, ssp, ctrl, robot, push_stimulus(steps, free[e].t[1]))
-            else:
-                traces[e] = run_engine(e, ssp, ctrl, robot)
-        if sc == "pouring_contact":
+            traces[e] = run_engine(e, ssp, ctrl, robot)
+            if sc in FREE_RUN:
+                free[e] = run_engine(e, SSP_DIR / f"{FREE_RUN[sc]}.ssp", ctrl, robot)
+        if sc in FREE_RUN:
             per_engine = {e: contact_metrics(free[e], traces[e]) for e in ENGINES}
         else:
             per_engine = {e: metrics(sc, traces[e], ctrl) for e in ENGINES}
@@ -314,7 +306,7 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
         print(f"[{NAME}] {sc}: " + ", ".join(f"{k} |dq| {v['max_abs_q_rad']:.3g}" for k, v in d.items()), flush=True)
         # Same algorithm, same FMUs: libcosim and fmpy differ only in round-off (measured 0.0 on every scenario).
         checks[f"{sc}_libcosim_equals_fmpy"] = d["libcosim_vs_fmpy"]["max_abs_q_rad"] <= 1e-12
-        if sc == "pouring_contact":  # the existing experiment's loop: measured 1.6e-14 m, 1.5e-10 N m
+        if sc == "pouring_contact":  # the existing experiment's loop: measured 1.9e-14 m, 1.7e-10 N m
             ex = res["existing_experiment_vs_engine"]["python"]
             checks[f"{sc}_python_plant_reproduces_admittance_contact"] = (
                 ex["max_abs_flange_m"] <= 1e-12 and ex["max_abs_tau_Nm"] <= 1e-8
