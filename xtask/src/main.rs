@@ -3,7 +3,7 @@
 //! - `fmus`      build the FMU library in release mode and pack `target/fmu/<ModelIdentifier>.fmu`
 //! - `venv`      create/refresh the project-local Python environment from requirements.txt
 //! - `test`      everything: fmus, venv, Rust tests of the workspace, Python tests
-//! - `validate`  the main job: fmus, venv, every co-simulation experiment in its quick form and the report;
+//! - `validate`  the main job: fmus, ssp, venv, every co-simulation experiment in its quick form and the report;
 //!   `validate --full` runs the full studies (the 80-run REPS campaign, every case)
 //! - `ssp`       the scenarios of `scenarios/*.json` as SSP 1.0 packages `target/ssp/<scenario>.ssp`
 //! - `regress`   replay (or `--record`) the controller regression cases (tests/regression/)
@@ -67,6 +67,7 @@ fn test_all() -> Result<(), String> {
     lint_rust()?;
     pack::build_and_pack_all()?;
     build_cli()?;
+    ssp::write_all()?; // tests/python/test_ssp.py and test_engines.py read target/ssp/
     let py = python::ensure_venv()?;
     lint_python(&py)?;
     run(cargo().args(["test", "--workspace", "--release", "--no-fail-fast"]))?;
@@ -100,6 +101,7 @@ fn validate(args: &[String]) -> Result<(), String> {
     };
     pack::build_and_pack_all()?;
     build_cli()?;
+    ssp::write_all()?; // the engines experiment runs the packages
     let py = python::ensure_venv()?;
     let mut cmd = Command::new(py);
     cmd.args(["-m", "skillfmu_validation.run_all"]);

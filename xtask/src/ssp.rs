@@ -105,7 +105,8 @@ pub struct System {
     pub connections: Vec<Connection>,
 }
 
-pub fn main(args: &[String]) -> Result<(), String> {
+/// The scenario names of `scenarios/*.json`, sorted.
+fn scenario_names() -> Result<Vec<String>, String> {
     let dir = root().join("scenarios");
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .map_err(|e| format!("{}: {e}", dir.display()))?
@@ -113,6 +114,16 @@ pub fn main(args: &[String]) -> Result<(), String> {
         .filter_map(|e| e.file_name().to_str().and_then(|n| n.strip_suffix(".json")).map(String::from))
         .collect();
     names.sort();
+    Ok(names)
+}
+
+/// Every scenario's packages (`cargo xtask validate` and `test`, after their build).
+pub fn write_all() -> Result<(), String> {
+    write(&scenario_names()?)
+}
+
+pub fn main(args: &[String]) -> Result<(), String> {
+    let mut names = scenario_names()?;
     if let Some(unknown) = args.iter().find(|a| !names.contains(a)) {
         return Err(format!("ssp: no scenario {unknown:?} in scenarios/ (there are {names:?})"));
     }
@@ -120,10 +131,16 @@ pub fn main(args: &[String]) -> Result<(), String> {
         names.retain(|n| args.contains(n));
     }
     pack::build_and_pack_all()?;
+    write(&names)
+}
+
+/// Writes the packages of the named scenarios (all: `write_all`), the FMUs and the CLI already built.
+fn write(names: &[String]) -> Result<(), String> {
+    let dir = root().join("scenarios");
     let target = root().join("target");
     let out_dir = target.join("ssp");
     for name in names {
-        for system in load(&dir.join(format!("{name}.json")), &name, &target)? {
+        for system in load(&dir.join(format!("{name}.json")), name, &target)? {
             let out = out_dir.join(format!("{}.ssp", system.name));
             write_ssp(&system, &out)?;
             eprintln!("xtask: wrote {}", out.display());
