@@ -197,6 +197,24 @@ def figure(scenario: str, traces: dict, path: Path) -> Path:
     return path
 
 
+def difference_figure(scenario: str, traces: dict, path: Path) -> Path:
+    """|q_A - q_B| (max over the joints) against t, per engine pair, log scale (floored at 1e-18)."""
+    plt = figures.plt
+    fig, ax = plt.subplots(figsize=(9, 3.5))
+    for a, b in (("libcosim", "fmpy"), ("fmpy", "lockstep"), ("lockstep", "python")):
+        d = np.abs(traces[a].array("plant", "q", N) - traces[b].array("plant", "q", N)).max(axis=1)
+        ax.semilogy(traces[a].t, np.maximum(d, 1e-18), lw=0.8, label=f"{a} - {b}")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("max_i |q_i difference| [rad]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    ax.set_title(f"{scenario}: engine differences (0 shown as 1e-18)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
 def python_master_circle() -> tuple[dict, float]:
     """The existing experiment's own loop (cosim.lockstep, Python MuJoCo, analytic circle), run c_kinf0.05:
     its metrics and its stepping wall time."""
@@ -299,9 +317,9 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
             print(f"[{NAME}] {sc}: admittance_contact's own loop ...", flush=True)
             res["existing_experiment_vs_engine"] = existing_contact_run(traces)
         result["scenarios"][sc] = res
-        fn = f"{sc}_engines.png"
-        figure(sc, traces, out_dir / fn)
-        result["figures"].append(fn)
+        for fn, draw in ((f"{sc}_engines.png", figure), (f"{sc}_differences.png", difference_figure)):
+            draw(sc, traces, out_dir / fn)
+            result["figures"].append(fn)
         d = res["differences"]
         print(f"[{NAME}] {sc}: " + ", ".join(f"{k} |dq| {v['max_abs_q_rad']:.3g}" for k, v in d.items()), flush=True)
         # Same algorithm, same FMUs: libcosim and fmpy differ only in round-off (measured 0.0 on every scenario).

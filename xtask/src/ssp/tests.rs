@@ -72,3 +72,36 @@ fn the_xml_escapes_names_and_values_and_keeps_reals_exact() {
     let ssv = xml::ssv("c", &system.components[0].parameters);
     assert!(ssv.contains("value=\"1 &lt; 2 &amp; &apos;x&apos;\""), "{ssv}");
 }
+
+#[test]
+fn packages_are_reproducible_and_hold_the_ssd_the_fmus_and_the_parameter_sets() {
+    let dir = std::env::temp_dir().join(format!("ssp-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fmu = dir.join("c.fmu");
+    std::fs::write(&fmu, b"PK not really an fmu").unwrap();
+    let system = System {
+        name: "s".into(),
+        description: "d".into(),
+        step_size: 1e-3,
+        stop_time: 1.0,
+        components: vec![Component {
+            name: "c".into(),
+            fmu,
+            connectors: vec![],
+            parameters: vec![("k".into(), Value::Real(0.5))],
+        }],
+        connections: vec![],
+    };
+    let (a, b) = (dir.join("a.ssp"), dir.join("b.ssp"));
+    write_ssp(&system, &a).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1100)); // a clock tick would show in the bytes
+    write_ssp(&system, &b).unwrap();
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(&a).unwrap()).unwrap();
+    let names: Vec<String> = (0..zip.len()).map(|i| zip.by_index(i).unwrap().name().to_string()).collect();
+    assert_eq!(names, ["SystemStructure.ssd", "resources/c.fmu", "resources/c.ssv"]);
+    let mut data = Vec::new();
+    zip.by_name("resources/c.fmu").unwrap().read_to_end(&mut data).unwrap();
+    assert_eq!(data, b"PK not really an fmu", "the FMU is stored as it is");
+    std::fs::remove_dir_all(dir).unwrap();
+}
