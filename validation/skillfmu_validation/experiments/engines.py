@@ -199,20 +199,14 @@ def figure(scenario: str, traces: dict, path: Path) -> Path:
 
 def difference_figure(scenario: str, traces: dict, path: Path) -> Path:
     """|q_A - q_B| (max over the joints) against t, per engine pair, log scale (floored at 1e-18)."""
-    plt = figures.plt
-    fig, ax = plt.subplots(figsize=(9, 3.5))
-    for a, b in (("libcosim", "fmpy"), ("fmpy", "lockstep"), ("lockstep", "python")):
-        d = np.abs(traces[a].array("plant", "q", N) - traces[b].array("plant", "q", N)).max(axis=1)
-        ax.semilogy(traces[a].t, np.maximum(d, 1e-18), lw=0.8, label=f"{a} - {b}")
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("max_i |q_i difference| [rad]")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
-    ax.set_title(f"{scenario}: engine differences (0 shown as 1e-18)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    curves = {
+        f"{a} - {b}": np.maximum(
+            np.abs(traces[a].array("plant", "q", N) - traces[b].array("plant", "q", N)).max(axis=1), 1e-18
+        )
+        for a, b in (("libcosim", "fmpy"), ("fmpy", "lockstep"), ("lockstep", "python"))
+    }
+    title = f"{scenario}: engine differences (0 shown as 1e-18)"
+    return figures.series(traces["lockstep"].t, curves, "max_i |q_i difference| [rad]", path, title, log=True)
 
 
 def python_master_circle() -> tuple[dict, float]:
