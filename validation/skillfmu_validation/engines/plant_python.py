@@ -125,7 +125,7 @@ class PythonPlant:
         mujoco.mj_step1(self.m, self.d)
         t0, length, ramp = self.schedule
         if length > 0.0:
-            x = min(t - t0, t0 + length - t)  # w: the MujocoPlant's (and admittance_contact's) raised cosine
+            x = min(t - t0, t0 + length - t)  # docs/methods.md §I.7 (admittance_contact's)
             w = 0.5 * (1.0 - np.cos(np.pi * np.clip(x / ramp, 0.0, 1.0))) if ramp > 0.0 else float(x >= 0.0)
             self.push[:] = w * self.push_f
 
