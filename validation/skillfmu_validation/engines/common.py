@@ -25,8 +25,8 @@ NS = {
 # doStep(t_k-1, h) they hold their outputs at t_k, before any input of step k is known (the plant; a skill
 # streaming its rollout, CartesianDmp's `skill.step(h)`). The other models are sampled laws: doStep(t, h)
 # computes the outputs over [t, t + h] from the inputs at t. FMI 2.0's ModelStructure cannot tell the two
-# apart (AdmittanceFtc declares its sampled outputs independent of the inputs, as MujocoPlant does; the DMPs
-# declare nothing), so the lock-step master takes it from the model identifier (a 6-joint build's too).
+# apart (every one of them computes its outputs in fmi2DoStep and declares them independent of the inputs),
+# so the lock-step master takes it from the model identifier (a 6-joint build's too).
 STATE_MODELS = ("MujocoPlant", "CartesianDmp", "BimanualDmp", "SymmetricProMp")
 
 
