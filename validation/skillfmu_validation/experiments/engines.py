@@ -259,21 +259,30 @@ def existing_contact_run(traces: dict) -> dict:
 
 
 def table(result: dict) -> list[list]:
-    rows = [["scenario", "engine", "claim holds", "RMSE", "funnel margin / drift [mm]", "peak |f_ext| [N]", "steps/s"]]
+    """One row per scenario and engine; the differences are against the lock-step master (FMU plant)."""
+    rows = [
+        [
+            "scenario",
+            "engine",
+            "claim holds",
+            "tracking RMSE (mm vs the skill; hold: rad)",
+            "funnel margin / drift [mm]",
+            "peak |f_ext| [N]",
+            "max |dq| vs lockstep [rad]",
+            "max |dtau| vs lockstep [N m]",
+            "steps/s",
+        ]
+    ]
+    pair = {"libcosim": "libcosim_vs_lockstep", "fmpy": "fmpy_vs_lockstep", "python": "lockstep_vs_python"}
     for sc, res in result["scenarios"].items():
         for e in ENGINES:
             m = res["engines"][e]
-            rmse = m.get("cartesian_rmse_mm", m.get("tracking_rmse_mm", m.get("joint_rmse_rad")))
+            d = res["differences"].get(pair.get(e, ""), {"max_abs_q_rad": 0.0, "max_abs_tau_Nm": 0.0})
+            rmse = m.get("cartesian_rmse_vs_skill_mm", m.get("tracking_rmse_mm", m.get("joint_rmse_rad")))
+            margin = m.get("funnel_margin", m.get("max_flange_drift_mm"))
             rows.append(
-                [
-                    sc,
-                    e,
-                    m["claim_holds"],
-                    rmse,
-                    m.get("funnel_margin", m.get("max_flange_drift_mm")),
-                    m.get("peak_f_ext_N", "-"),
-                    m["steps_per_s"],
-                ]
+                [sc, e, m["claim_holds"], rmse, margin, m.get("peak_f_ext_N", "-")]
+                + [d["max_abs_q_rad"], d["max_abs_tau_Nm"], m["steps_per_s"]]
             )
     return rows
 
@@ -334,8 +343,8 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
     result["circle_steps_per_s"] = speed
     result["circle_steps_per_s_ratio_to_python_master"] = {e: v / speed["python_master"] for e, v in speed.items()}
     result["table"] = table(result)
-    for sc, e, claim, rmse, margin, _, sps in result["table"][1:]:
-        print(f"  {sc:16s} {e:9s} claim {claim!s:5s} RMSE {rmse:.4g}  margin/drift {margin:.4g}  {sps:.0f} steps/s")
+    for sc, e, claim, rmse, margin, _, dq, *_ in result["table"][1:]:
+        print(f"  {sc:16s} {e:9s} claim {claim!s:5s} RMSE {rmse:.4g}  margin/drift {margin:.4g}  |dq| {dq:.2g}")
     return experiment.finish(NAME, out_dir, result, checks, quick)
 
 
