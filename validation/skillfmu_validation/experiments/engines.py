@@ -258,21 +258,15 @@ def existing_contact_run(traces: dict) -> dict:
     }
 
 
+TABLE_HEADER = (
+    "scenario | engine | claim holds | tracking RMSE (mm vs the skill; hold: rad) | funnel margin / drift [mm]"
+    " | peak |f_ext| [N] | max |dq| vs lockstep [rad] | max |dtau| vs lockstep [N m] | steps/s"
+)
+
+
 def table(result: dict) -> list[list]:
     """One row per scenario and engine; the differences are against the lock-step master (FMU plant)."""
-    rows = [
-        [
-            "scenario",
-            "engine",
-            "claim holds",
-            "tracking RMSE (mm vs the skill; hold: rad)",
-            "funnel margin / drift [mm]",
-            "peak |f_ext| [N]",
-            "max |dq| vs lockstep [rad]",
-            "max |dtau| vs lockstep [N m]",
-            "steps/s",
-        ]
-    ]
+    rows = [TABLE_HEADER.split(" | ")]
     pair = {"libcosim": "libcosim_vs_lockstep", "fmpy": "fmpy_vs_lockstep", "python": "lockstep_vs_python"}
     for sc, res in result["scenarios"].items():
         for e in ENGINES:
