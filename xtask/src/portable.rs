@@ -18,7 +18,7 @@ fn zigbuild(target_dir: &Path) -> Result<PathBuf, String> {
     let exe = tools.join("bin/cargo-zigbuild");
     let current =
         Command::new(&exe).arg("--version").output().ok().map(|o| String::from_utf8_lossy(&o.stdout).into_owned());
-    if !current.is_some_and(|v| v.trim() == format!("cargo-zigbuild {ZIGBUILD_VERSION}")) {
+    if current.is_none_or(|v| v.trim() != format!("cargo-zigbuild {ZIGBUILD_VERSION}")) {
         run(cargo()
             .args(["install", "cargo-zigbuild", "--version", ZIGBUILD_VERSION, "--locked", "--root"])
             .arg(&tools))?;
