@@ -197,6 +197,7 @@ impl Instance {
             }
         }
         self.start_time = start;
+        self.model.start_time(start);
         self.time = start;
         self.last_successful_time = start;
         self.stop_time = stop;

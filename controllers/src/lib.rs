@@ -11,4 +11,5 @@ pub mod math;
 pub mod numerics;
 pub mod pd;
 pub mod promp;
+pub mod quintic;
 pub mod robot;

@@ -5,6 +5,7 @@ mod admittance_ftc;
 mod bimanual_dmp;
 mod bimanual_impedance;
 mod cartesian_dmp;
+mod joint_quintic;
 mod mujoco_plant;
 mod mujoco_scene;
 mod pd_baseline;
@@ -29,6 +30,8 @@ pub struct Instantiation {
 /// adapter owns the math and its internal state. Nothing here may allocate, lock or do I/O in
 /// `evaluate` or `do_step`.
 pub trait Model: Send {
+    /// `fmi2SetupExperiment`: the start time (models whose outputs are a function of time need it).
+    fn start_time(&mut self, _t0: f64) {}
     /// `fmi2EnterInitializationMode`: the parameters set so far are final unless changed in
     /// initialization mode; load what they name (resource files) here, outside the step loop.
     fn enter_initialization(&mut self, _values: &mut Values, _log: &Logger) -> Result<(), String> {
@@ -113,6 +116,7 @@ pub static FACTORIES: &[Factory] = &[
     Factory { info: &tables::bimanual_dmp::INFO, create: bimanual_dmp::create },
     Factory { info: &tables::bimanual_impedance::INFO, create: bimanual_impedance::create },
     Factory { info: &tables::symmetric_pro_mp::INFO, create: symmetric_promp::create },
+    Factory { info: &tables::joint_quintic::INFO, create: joint_quintic::create },
     Factory { info: &tables::mujoco_plant::INFO, create: mujoco_plant::create },
     Factory { info: &tables::mujoco_plant6::INFO, create: mujoco_plant::create6 },
     Factory { info: &tables::mujoco_plant_bimanual::INFO, create: mujoco_plant::create_bimanual },

@@ -27,7 +27,7 @@ NS = {
 # computes the outputs over [t, t + h] from the inputs at t. FMI 2.0's ModelStructure cannot tell the two
 # apart (every one of them computes its outputs in fmi2DoStep and declares them independent of the inputs),
 # so the lock-step master takes it from the model identifier (a 6-joint build's too).
-STATE_MODELS = ("MujocoPlant", "CartesianDmp", "BimanualDmp", "SymmetricProMp")
+STATE_MODELS = ("MujocoPlant", "MujocoPlantBimanual", "JointQuintic", "CartesianDmp", "BimanualDmp", "SymmetricProMp")
 
 
 @dataclass

@@ -8,6 +8,7 @@ Per scenario: max |q_A - q_B| and max |tau_A - tau_B| between engines (row k: th
 the torque it applies over [t_k, t_k+1]); the scenario's metrics and the claim the existing experiment
 asserts for it, per engine:
   wam_hold (gravity_hold): flange drift <= 1 mm over the hold, |tau| below the limits;
+  wam_quintic (wam_pd): JointQuintic -> PdBaseline -> plant; |tau| within the limits, tracking error <= 1e-3 rad;
   circle (admittance_ftc_circle, run c_kinf0.05): AdmittanceFtc's e1 inside its funnel (max |e1|/rho < 1;
     funnel margin = 1 - max |e1|/rho), Cartesian RMSE of the flange against the analytic circle, joint
     RMSE of e1, peak |f_ext|;
@@ -50,13 +51,18 @@ from ..engines import fixed_step, libcosim, lockstep
 from ..engines.plant_python import PythonPlant
 from . import admittance_contact as contact_exp
 from . import admittance_ftc_circle as circle_exp
-from . import gravity_hold
+from . import gravity_hold, wam_pd
 
 NAME = "engines"
 N = 7
 SSP_DIR = paths.REPO / "target" / "ssp"
 # scenario -> (controller component, nominal robot of the Python plant)
-SCENARIOS = {"wam_hold": ("pd", "wam"), "circle": ("ftc", "wam"), "pouring_contact": ("ftc", "wam")}
+SCENARIOS = {
+    "wam_hold": ("pd", "wam"),
+    "wam_quintic": ("pd", "wam"),
+    "circle": ("ftc", "wam"),
+    "pouring_contact": ("ftc", "wam"),
+}
 FREE_RUN = {"pouring_contact": "pouring_contact_free"}  # the variant without the push
 ENGINES = ("libcosim", "fmpy", "lockstep", "python")
 
@@ -67,6 +73,8 @@ def idx(comp: str, base: str, n: int) -> list[str]:
 
 def record_of(ctrl: str) -> list[str]:
     rec = idx("plant", "q", N) + idx("plant", "qd", N) + idx("plant", "p", 3) + idx(ctrl, "tau", N)
+    if ctrl == "pd":
+        rec += idx("pd", "q_ref", N)  # the hold's parameter or JointQuintic's output
     if ctrl == "ftc":
         rec += idx("plant", "f_ext", 3) + idx("ftc", "e1", N) + idx("ftc", "rho", N)
         rec += idx("dmp", "p", 3) + idx("dmp", "K", 3)
@@ -104,6 +112,22 @@ def metrics(scenario: str, tr, ctrl: str) -> dict:
         out["claim_holds"] = bool(
             out["max_flange_drift_mm"] <= gravity_hold.DRIFT_BOUND_M * 1e3 and out["max_tau_over_limit"] < 1.0
         )
+    elif scenario == "wam_quintic":
+        limits = robot_mod.load(paths.robot_file("wam")).array("torque_limit")
+        err = tr.array("pd", "q_ref", N) - q
+        track = (tr.t >= wam_pd.T_HOLD) & (tr.t <= wam_pd.T_HOLD + wam_pd.T_MOVE)
+        out.update(
+            {
+                "max_abs_error_tracking_rad": float(np.abs(err[track]).max()),
+                "joint_rmse_rad": _rmse(err[track]),
+                "final_error_rad": float(np.abs(err[-1]).max()),
+                "max_tau_over_limit": float((np.abs(tau) / limits).max()),
+            }
+        )
+        # wam_pd's claims (tests/python/test_closed_loop.py): torques within the drive limits, tracking
+        # error <= 1e-3 rad; the final error bound there (1e-5) assumes MuJoCo's exact G(q) as feed-forward,
+        # here the nominal model's compensates gravity: reported, not asserted.
+        out["claim_holds"] = bool(out["max_tau_over_limit"] <= 1.0 and out["max_abs_error_tracking_rad"] <= 1e-3)
     else:
         e1, rho = tr.array("ftc", "e1", N), tr.array("ftc", "rho", N)
         c = p[0]  # the circle starts at the flange position at q0 (admittance_ftc_circle)
@@ -259,7 +283,8 @@ def existing_contact_run(traces: dict) -> dict:
 
 
 TABLE_HEADER = (
-    "scenario | engine | claim holds | tracking RMSE (mm vs the skill; hold: rad) | funnel margin / drift [mm]"
+    "scenario | engine | claim holds | tracking RMSE (mm vs the skill; hold, quintic: rad)"
+    " | funnel margin / drift [mm] / quintic max |e| [rad]"
     " | peak |f_ext| [N] | max |dq| vs lockstep [rad] | max |dtau| vs lockstep [N m] | steps/s"
 )
 
@@ -273,7 +298,7 @@ def table(result: dict) -> list[list]:
             m = res["engines"][e]
             d = res["differences"].get(pair.get(e, ""), {"max_abs_q_rad": 0.0, "max_abs_tau_Nm": 0.0})
             rmse = m.get("cartesian_rmse_vs_skill_mm", m.get("tracking_rmse_mm", m.get("joint_rmse_rad")))
-            margin = m.get("funnel_margin", m.get("max_flange_drift_mm"))
+            margin = m.get("funnel_margin", m.get("max_flange_drift_mm", m.get("max_abs_error_tracking_rad")))
             rows.append(
                 [sc, e, m["claim_holds"], rmse, margin, m.get("peak_f_ext_N", "-")]
                 + [d["max_abs_q_rad"], d["max_abs_tau_Nm"], m["steps_per_s"]]
