@@ -35,6 +35,12 @@ impl Model for JointQuintic {
         self.start_time = t0;
     }
 
+    /// The outputs are valid in Initialization Mode already: an importer's initial exchange (libcosim's)
+    /// passes them to the controller before the first step.
+    fn enter_initialization(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {
+        self.initialize(v, log)
+    }
+
     fn initialize(&mut self, v: &mut Values, _: &Logger) -> Result<(), String> {
         let m =
             Quintic::new(v.reals(&var::Q_START), v.reals(&var::Q_GOAL), v.real[var::T_START], v.real[var::DURATION])

@@ -93,7 +93,8 @@ def test_messages_reach_a_non_variadic_logger_verbatim(recorded_slave):
 def test_inputs_set_while_instantiated_are_accepted(recorded_slave):
     slave, md, _ = recorded_slave
     inputs = [v for v in md.modelVariables if v.causality == "input" and v.type == "Real"]
-    assert inputs
+    if not inputs:
+        pytest.skip(f"{md.modelName} has no inputs (a signal source)")
     assert (
         slave.fmi2SetReal(
             slave.component, (ctypes.c_uint * 1)(inputs[0].valueReference), 1, (ctypes.c_double * 1)(0.25)
