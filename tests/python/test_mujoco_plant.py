@@ -190,13 +190,13 @@ def test_the_push_on_the_tool_is_measured_as_the_wrench_on_the_robot(plant_fmu):
                 got.append(w.get(f.fmu).copy())
         got = np.array(got)
         if filt == 0.0:
-            # measured 2.7e-15 (the arm falls under gravity; the massless tool transmits the push)
+            # measured 1.1e-14 (the arm falls under gravity; the massless tool transmits the push)
             assert np.max(np.abs(got - push)) < 1e-12, got[-1] - push
         else:
             # first-order step response sampled at 1 ms: y_k = push (1 - (1 - a)^(k+1)), a = 1 - exp(-0.1)
             a = 1.0 - np.exp(-1e-3 / filt)
             want = push * (1.0 - (1.0 - a) ** (np.arange(20)[:, None] + 1))
-            assert np.max(np.abs(got - want)) < 1e-12, got[:3] - want[:3]
+            assert np.max(np.abs(got - want)) < 1e-12, got[:3] - want[:3]  # measured 1.8e-15
 
 
 def broken(plant_fmu, tmp_path, old: str, new: str) -> Path:
@@ -295,7 +295,7 @@ def test_the_bimanual_build_steps_its_rig_scene_like_mj_step_arm_by_arm(fmu_file
         sites = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"arm{a}.flange") for a in (1, 2)]
         assert np.array_equal(p, np.concatenate([d.site_xpos[s] for s in sites]))
         w = f.port(indexed("arm1.f_ext", 3) + indexed("arm2.f_ext", 3)).get(f.fmu)
-        assert np.max(np.abs(w[:3])) < 1e-12 and np.max(np.abs(w[3:] - push)) < 1e-12, w  # measured 0.0 / 1e-15
+        assert np.max(np.abs(w[:3])) < 1e-12 and np.max(np.abs(w[3:] - push)) < 1e-12, w  # measured 0.0 / 8.9e-16
     assert worst <= 1e-12, worst  # measured 0.0
 
 
