@@ -11,12 +11,13 @@ pub fn is_plant(id: &str) -> bool {
 }
 
 /// The `skillfmu robot mjcf` source of a plant build's default scene: the arm (or rig) its default
-/// `q0` was written for.
+/// `q0` was written for, as a file of robots/ (a name would be looked up in a packed PdBaseline, which
+/// a fresh build has not written yet).
 fn default_source(id: &str) -> [&'static str; 2] {
     match id {
-        "MujocoPlant6" => ["--robot", "ur5e"],
-        "MujocoPlantBimanual" => ["--rig", "rig_lwr2"],
-        _ => ["--robot", "wam"],
+        "MujocoPlant6" => ["--robot", "robots/ur5e.json"],
+        "MujocoPlantBimanual" => ["--rig", "robots/rig_lwr2.json"],
+        _ => ["--robot", "robots/wam.json"],
     }
 }
 
