@@ -235,7 +235,27 @@ impl Instance {
         self.time = t + h;
         self.last_successful_time = self.time;
         self.dirty |= self.model.outputs_depend_on_state();
+        status = worst(status, self.refresh_outputs());
+        self.check_outputs_finite(t + h)?;
         Ok(status)
+    }
+
+    /// No step ends with fmi2OK and a non-finite output (an extreme but finite input can overflow
+    /// a model): the first one is named and the step is an error. A scan of the Real outputs, no
+    /// allocation unless one is found.
+    fn check_outputs_finite(&self, t: f64) -> Result<(), String> {
+        for var in self.info.variables {
+            if var.causality == Causality::Output && var.ty == VarType::Real {
+                let x = self.values.real[var.slot];
+                if !x.is_finite() {
+                    return Err(format!(
+                        "output '{}' = {x} at t = {t} is not finite (an input or parameter out of the model's working range); the step is refused",
+                        var.name
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// fmi2Reset: back to *instantiated* with every variable at its start value.

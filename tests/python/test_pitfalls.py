@@ -101,3 +101,21 @@ def test_inputs_set_while_instantiated_are_accepted(recorded_slave):
         )
         == 0
     )
+
+
+def test_a_step_never_ends_ok_with_a_non_finite_output(fmu_file, capfd):
+    """Issue 14's adversarial finding: CartesianDmp with nu = 1000 (finite, within its range) overflowed to
+    NaN outputs after 54 steps, each with fmi2OK. Now the step that produces one is an fmi2Error naming it."""
+    from skillfmu_validation.fmu_io import OpenFmu
+
+    with OpenFmu(fmu_file("CartesianDmp"), "overflow", logging=True) as f:
+        f.initialize(0.0, None, {})
+        nu = [v.valueReference for v in f.md.modelVariables if v.name == "nu"]
+        f.fmu.setReal(nu, [1000.0])
+        with pytest.raises(FMICallException):
+            for k in range(1000):
+                f.fmu.doStep(k * 1e-3, 1e-3)
+        assert 50 <= k < 1000, k  # measured: refused at step 54
+        out = capfd.readouterr().out
+        assert "is not finite" in out and "output '" in out, out[-400:]
+        f.abort()
