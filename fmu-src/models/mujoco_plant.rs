@@ -11,6 +11,7 @@ use crate::logger::{Category, Logger};
 use crate::model_info::tables;
 use crate::types::*;
 use crate::values::Values;
+use controllers::numerics::low_pass::LowPass;
 use mujoco_rt::MuJoCo;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -169,8 +170,8 @@ pub struct MujocoPlant<const N: usize, const A: usize> {
     lib: Arc<MuJoCo>,
     resource_dir: PathBuf,
     scene: Option<Scene<N, A>>,
-    /// Each arm's filtered wrench (force, torque) before the current sample (f_ext_filter).
-    filtered: [[f64; 6]; A],
+    /// Each arm's filtered wrench (force, torque), f_ext_filter's low-pass (docs/methods.md §I.7).
+    filtered: [LowPass<6>; A],
     /// In Initialization Mode: the outputs follow the start parameters.
     initializing: bool,
 }
@@ -207,7 +208,7 @@ fn new<const N: usize, const A: usize>(
         lib: Arc::new(lib),
         resource_dir: inst.resource_dir.clone(),
         scene: None,
-        filtered: [[0.0; 6]; A],
+        filtered: [LowPass::new(0.0, 1.0); A],
         initializing: false,
     }))
 }
@@ -283,9 +284,15 @@ impl<const N: usize, const A: usize> MujocoPlant<N, A> {
         let q0: [[f64; N]; A] = std::array::from_fn(|k| v.reals(&self.var.arms[k].q0));
         let qd0: [[f64; N]; A] = std::array::from_fn(|k| v.reals(&self.var.arms[k].qd0));
         let (tau, push) = (self.torques(v), self.push(v));
+        let tau_filter = v.real[self.var.f_ext_filter];
         let scene = self.ensure_scene(v, log)?;
         scene.start(&q0, &qd0, &tau, &push);
-        self.filtered = std::array::from_fn(|k| scene.wrench(k));
+        let dt = scene.timestep();
+        self.filtered = std::array::from_fn(|k| {
+            let mut f = LowPass::new(tau_filter, dt);
+            f.step(&scene.wrench(k)); // starts at the initial reading
+            f
+        });
         self.publish(v);
         Ok(())
     }
@@ -300,7 +307,7 @@ impl<const N: usize, const A: usize> MujocoPlant<N, A> {
             v.set_reals(&arm.quat, &o.quat);
             v.set_reals(&arm.v, &o.v);
             v.set_reals(&arm.omega, &o.omega);
-            let w = self.filtered[k];
+            let w = self.filtered[k].value();
             v.set_reals(&arm.f_ext, &[w[0], w[1], w[2]]);
             v.set_reals(&arm.m_ext, &[w[3], w[4], w[5]]);
         }
@@ -344,14 +351,9 @@ impl<const N: usize, const A: usize> Model for MujocoPlant<N, A> {
         };
         let dt = scene.timestep();
         let n = super::sub_steps(h, dt, "timestep")?;
-        // First-order low-pass sampled at the physics step, exact discretisation (docs/methods.md §I.7; α = 1: raw).
-        let t_filter = v.real[self.var.f_ext_filter];
-        let alpha = if t_filter > 0.0 { 1.0 - (-dt / t_filter).exp() } else { 1.0 };
-        let y = &mut self.filtered;
+        let filters = &mut self.filtered;
         scene.step(t, n, &tau, &push, &schedule, |k, w| {
-            for i in 0..6 {
-                y[k][i] += alpha * (w[i] - y[k][i]);
-            }
+            filters[k].step(w);
         })?;
         self.publish(v);
         Ok(fmi2OK)
@@ -359,7 +361,7 @@ impl<const N: usize, const A: usize> Model for MujocoPlant<N, A> {
 
     fn reset(&mut self) {
         self.scene = None;
-        self.filtered = [[0.0; 6]; A];
+        self.filtered.iter_mut().for_each(LowPass::reset);
         self.initializing = false;
     }
 
@@ -369,7 +371,7 @@ impl<const N: usize, const A: usize> Model for MujocoPlant<N, A> {
             s.save(&mut x);
             x
         });
-        let filtered: Vec<f64> = self.filtered.iter().flatten().copied().collect();
+        let filtered: Vec<f64> = self.filtered.iter().flat_map(|f| *f.value()).collect();
         encode(&(state, filtered), out);
     }
 
@@ -399,7 +401,12 @@ impl<const N: usize, const A: usize> Model for MujocoPlant<N, A> {
             }
         }
         self.initializing = false;
-        self.filtered = std::array::from_fn(|k| std::array::from_fn(|i| filtered[6 * k + i]));
+        let tau_filter = v.real[self.var.f_ext_filter];
+        let dt = self.scene.as_ref().map_or(1.0, |s| s.timestep());
+        for (k, f) in self.filtered.iter_mut().enumerate() {
+            *f = LowPass::new(tau_filter, dt);
+            f.restore(std::array::from_fn(|i| filtered[6 * k + i]), true);
+        }
         Ok(())
     }
 }

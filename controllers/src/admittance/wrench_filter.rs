@@ -20,16 +20,14 @@
 
 use super::error::ConfigError;
 use super::state::{Reader, StateError, Writer};
+use crate::numerics::low_pass::LowPass;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WrenchFilter {
-    /// 1 − e^{−Δt/τ} (1 = no filtering).
-    gain: f64,
     /// First stage.
-    y1: [f64; 6],
+    first: LowPass<6>,
     /// Second stage = the output.
-    y: [f64; 6],
-    started: bool,
+    second: LowPass<6>,
 }
 
 impl WrenchFilter {
@@ -41,42 +39,31 @@ impl WrenchFilter {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(ConfigError::WrenchFilterDt { dt });
         }
-        let gain = if tau == 0.0 { 1.0 } else { -(-dt / tau).exp_m1() };
-        Ok(WrenchFilter { gain, y1: [0.0; 6], y: [0.0; 6], started: false })
+        Ok(WrenchFilter { first: LowPass::new(tau, dt), second: LowPass::new(tau, dt) })
     }
 
     pub fn reset(&mut self) {
-        self.y1 = [0.0; 6];
-        self.y = [0.0; 6];
-        self.started = false;
+        self.first.reset();
+        self.second.reset();
     }
 
     /// Filters one sample `[f; m]` and returns the filtered wrench.
     pub fn step(&mut self, x: &[f64; 6]) -> [f64; 6] {
-        if !self.started {
-            self.y1 = *x;
-            self.y = *x;
-            self.started = true;
-        } else {
-            for ((y1, y), &xj) in self.y1.iter_mut().zip(self.y.iter_mut()).zip(x) {
-                *y1 += self.gain * (xj - *y1);
-                *y += self.gain * (*y1 - *y);
-            }
-        }
-        self.y
+        let y1 = *self.first.step(x);
+        *self.second.step(&y1)
     }
 
     /// The last filtered wrench (zero before the first sample).
     pub fn value(&self) -> &[f64; 6] {
-        &self.y
+        self.second.value()
     }
 
     pub const STATE_LEN: usize = 13;
 
     pub fn save(&self, w: &mut Writer) -> Result<(), StateError> {
-        w.put(&self.y1)?;
-        w.put(&self.y)?;
-        w.put_bools(&[self.started])
+        w.put(self.first.value())?;
+        w.put(self.second.value())?;
+        w.put_bools(&[self.second.started()])
     }
 
     /// All-or-nothing: on error the filter is unchanged.
@@ -86,9 +73,8 @@ impl WrenchFilter {
         r.get(&mut y1)?;
         r.get(&mut y)?;
         r.get_bools(&mut started)?;
-        self.y1 = y1;
-        self.y = y;
-        self.started = started[0];
+        self.first.restore(y1, started[0]);
+        self.second.restore(y, started[0]);
         Ok(())
     }
 }

@@ -3,6 +3,7 @@
 
 pub mod brent;
 pub mod linalg;
+pub mod low_pass;
 pub mod nelder_mead;
 pub mod rng;
 
