@@ -18,7 +18,7 @@ use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
 /// CartesianDmp and BimanualDmp take --model (from `learn dmp` / `learn bimanual`) and --out;
 /// SymmetricProMp takes --promp and --surface (from `learn promp` / `learn symmetry`), and --out
 /// and/or --model-out. PdBaseline and AdmittanceFtc take --robot (a skillfmu-robot/1 file; the
-/// build for its joint count is chosen), BimanualImpedance --rig (a skillfmu-rig/1 file), and --out:
+/// build for its joint count is chosen), BimanualImpedance --rig (a skillfmu-rig/1 file) and/or --sigma-profile, and --out:
 /// the description becomes the FMU's default robot / rig. MujocoPlant (MujocoPlant6,
 /// MujocoPlantBimanual) takes --scene [--assets] or --robot / --rig (a generated scene), and --out.
 #[derive(Args, Debug)]
@@ -61,6 +61,10 @@ pub struct PackArgs {
     /// MujocoPlantBimanual: the rig whose scene it simulates
     #[arg(long, value_name = "JSON", help_heading = "Controllers")]
     pub rig: Option<String>,
+    /// The stiffness profile Σ(x) the FMU adapts with by default (BimanualImpedance): a file from
+    /// `skillfmu learn sigma-profile`, packed as resources/sigma_profile.json
+    #[arg(long, value_name = "JSON", help_heading = "Controllers")]
+    pub sigma_profile: Option<String>,
     /// The MJCF scene the plant simulates (MujocoPlant*; or --robot / --rig: a generated one)
     #[arg(long, value_name = "XML", help_heading = "MujocoPlant")]
     pub scene: Option<String>,
@@ -95,7 +99,7 @@ pub fn run(a: &PackArgs) -> Result<(), String> {
     if a.scene.is_some() || a.assets.is_some() {
         return Err(format!("pack {id}: --scene and --assets are for the MujocoPlant FMUs"));
     }
-    if a.robot.is_some() || a.rig.is_some() {
+    if a.robot.is_some() || a.rig.is_some() || a.sigma_profile.is_some() {
         return crate::pack_robot::run(a);
     }
     let skill_fmus = model_description::repository::skill_fmus()?; // the FMUs with a `model` parameter

@@ -8,11 +8,15 @@
 //! `PdBaseline<n>` for the other counts listed in `modelDescription/`).
 
 use crate::pack::{base, required, PackArgs};
+use controllers::bimanual_impedance::profile::StiffnessProfile;
 use controllers::robot::{Arm, ArmDescription, Rig};
 use model_description::docs::esc;
 use model_description::ModelDescription;
 use std::cell::RefCell;
 use std::path::Path;
+
+/// The name of a packed stiffness profile in the FMU's resources/.
+const PROFILE_FILE: &str = "sigma_profile.json";
 
 /// What the FMU `id` selects its nominal robot by: `robot` or `rig` (a String parameter).
 pub fn robot_parameter(md: &ModelDescription) -> Option<&'static str> {
@@ -203,19 +207,25 @@ pub fn run(a: &PackArgs) -> Result<(), String> {
             "pack {id}: --model, --promp, --surface, --arm2-base and --model-out are for the skill FMUs"
         ));
     }
+    if a.sigma_profile.is_some() && md.variable("sigma_profile").is_none() {
+        return Err(format!("pack {id}: --sigma-profile is for BimanualImpedance"));
+    }
     let out = required(a, &a.out, "out")?;
-    let (build, (name, files, html)) = match (parameter, &a.robot, &a.rig) {
-        ("robot", Some(path), None) => pack_arm(id, path)?,
-        ("rig", None, Some(path)) => (id.to_string(), pack_rig(path, &shipped_by(id, a.base.as_deref()))?),
+    let (build, robot) = match (parameter, &a.robot, &a.rig) {
+        ("robot", Some(path), None) => {
+            let (build, packed) = pack_arm(id, path)?;
+            (build, Some(packed))
+        }
+        ("rig", None, Some(path)) => (id.to_string(), Some(pack_rig(path, &shipped_by(id, a.base.as_deref()))?)),
+        ("rig", None, None) if a.sigma_profile.is_some() => (id.to_string(), None),
         _ => return Err(format!("pack {id}: give --{parameter} (and only that of --robot / --rig)")),
     };
     let base_path = base(&build, a.base.as_deref())?;
     let entries = crate::pack::read_entries(&base_path)?;
-    let xml_entry = entries
-        .iter()
-        .find(|(n, _, _)| n == "modelDescription.xml")
-        .ok_or_else(|| format!("{}: no modelDescription.xml", base_path.display()))?;
-    let xml = String::from_utf8(xml_entry.1.clone()).map_err(|e| format!("{}: {e}", base_path.display()))?;
+    let entry = |name: &str| entries.iter().find(|(n, _, _)| n == name).map(|(_, d, _)| d.clone());
+    let xml =
+        entry("modelDescription.xml").ok_or_else(|| format!("{}: no modelDescription.xml", base_path.display()))?;
+    let mut xml = String::from_utf8(xml).map_err(|e| format!("{}: {e}", base_path.display()))?;
     let found = model_description::parse_str(&xml, &base_path.display().to_string())?;
     if found.model_identifier() != build {
         return Err(format!(
@@ -224,22 +234,53 @@ pub fn run(a: &PackArgs) -> Result<(), String> {
             found.model_identifier()
         ));
     }
-    let xml = model_description::edit::with_string_start(&xml, "modelDescription.xml", parameter, &name)?;
+    // Start values: those the base already carries (an FMU packed before), then the new ones.
+    let mut starts: serde_json::Map<String, serde_json::Value> = match entry("resources/start_values.json") {
+        Some(d) => {
+            serde_json::from_slice(&d).map_err(|e| format!("{}: start_values.json: {e}", base_path.display()))?
+        }
+        None => serde_json::Map::new(),
+    };
+    let (mut files, mut html, mut said) = (Vec::new(), String::new(), Vec::new());
+    if let Some((name, arms, text)) = robot {
+        for (file, data) in arms {
+            files.push((format!("resources/robots/{file}.json"), data));
+        }
+        said.push(format!("{parameter} = \"{name}\""));
+        starts.insert(parameter.into(), name.into());
+        html += &text;
+    }
+    if let Some(path) = &a.sigma_profile {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("pack: {path}: {e}"))?;
+        let profile = StiffnessProfile::from_json(&text, path).map_err(|e| format!("pack: {path} refused: {e}"))?;
+        files.push((format!("resources/{PROFILE_FILE}"), text.into_bytes()));
+        said.push(format!("sigma_profile = \"{PROFILE_FILE}\""));
+        starts.insert("sigma_profile".into(), PROFILE_FILE.into());
+        html += &format!(
+            "<h2>Packed stiffness profile</h2>\n<p>The default of <code>sigma_profile</code> is <code>{PROFILE_FILE}</code> (resources/), from <code>{}</code>: {} basis functions over the phase{}.</p>\n",
+            esc(&file_name(path)),
+            profile.sigma.weights.first().map_or(0, Vec::len),
+            if profile.wrench.is_some() { ", with the recorded wrenches" } else { "" }
+        );
+    }
+    for (k, v) in &starts {
+        let v = v.as_str().ok_or_else(|| format!("{}: start_values.json: {k} is not a string", base_path.display()))?;
+        xml = model_description::edit::with_string_start(&xml, "modelDescription.xml", k, v)?;
+    }
     let packed_md = model_description::parse_str(&xml, "modelDescription.xml")?;
-    let starts = serde_json::to_string_pretty(&serde_json::json!({ parameter: name })).map_err(|e| e.to_string())?;
+    let starts = serde_json::to_string_pretty(&starts).map_err(|e| e.to_string())?;
     let mut replace: Vec<(String, Vec<u8>)> = vec![
         ("modelDescription.xml".into(), xml.into_bytes()),
         ("documentation/index.html".into(), model_description::docs::index_html(&packed_md, &html).into_bytes()),
         ("resources/start_values.json".into(), starts.into_bytes()),
     ];
-    for (file, data) in files {
-        let entry = format!("resources/robots/{file}.json");
+    for (entry, data) in files {
         if entries.iter().any(|(n, _, _)| *n == entry) {
-            eprintln!("pack: {entry} replaces the description of that name the FMU shipped");
+            eprintln!("pack: {entry} replaces the file of that name the FMU shipped");
         }
         replace.push((entry, data));
     }
     crate::pack::write_entries(entries, out, replace)?;
-    eprintln!("pack: wrote {out} ({build} with {parameter} = \"{name}\")");
+    eprintln!("pack: wrote {out} ({build} with {})", said.join(", "));
     Ok(())
 }

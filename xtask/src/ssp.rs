@@ -27,6 +27,12 @@
 //! type; explicit ones name `component.variable` at both ends. Every connection is written out
 //! explicitly; an input fed twice, an unknown name or a wrong causality is an error naming it. A variant
 //! is the same system with some parameter values replaced or added: `<scenario>_<variant>.ssp`.
+//!
+//! Data a scenario computes (a scene, a learned plan, a start configuration): `prepare` steps run
+//! before the components' `build`, in order, each a `skillfmu` command line or `["python", …]` (the
+//! project's `.venv` interpreter, for what only the validation package computes, e.g. a refinement
+//! pass); a component's `parameter_file` (a JSON object of values by name, like `parameters`,
+//! typically written by a prepare step) adds values, and a name given in both is an error.
 
 mod xml;
 
@@ -45,6 +51,9 @@ struct ScenarioFile {
     description: String,
     step_size: f64,
     stop_time: f64,
+    /// Steps before the components' build (module documentation).
+    #[serde(default)]
+    prepare: Vec<Vec<String>>,
     components: Vec<ComponentSpec>,
     connections: Vec<ConnectionSpec>,
     /// Further packages of the same system: variant name -> component -> parameter values that replace
@@ -62,6 +71,9 @@ struct ComponentSpec {
     build: Vec<Vec<String>>,
     #[serde(default)]
     parameters: BTreeMap<String, serde_json::Value>,
+    /// More values by name from a JSON file (`{dir}` substituted), e.g. written by a prepare step.
+    #[serde(default)]
+    parameter_file: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -157,7 +169,11 @@ fn load(path: &Path, name: &str, target: &Path) -> Result<Vec<System>, String> {
     let spec: ScenarioFile = serde_json::from_str(&text).map_err(|e| format!("{file}: {e}"))?;
     let build_dir = target.join("ssp").join(name);
     std::fs::create_dir_all(&build_dir).map_err(|e| format!("{}: {e}", build_dir.display()))?;
+    for step in &spec.prepare {
+        run_step(step, &build_dir, None, target).map_err(|e| format!("{file}: prepare: {e}"))?;
+    }
     let mut components = Vec::new();
+    let mut given = Vec::new(); // each component's values (parameters and parameter_file)
     let mut mds = BTreeMap::new();
     for c in &spec.components {
         let ctx = format!("{file}: component {:?}", c.name);
@@ -169,11 +185,7 @@ fn load(path: &Path, name: &str, target: &Path) -> Result<Vec<System>, String> {
         } else {
             let fmu = build_dir.join(format!("{}.fmu", c.name));
             for step in &c.build {
-                let mut cmd = std::process::Command::new(target.join("release/skillfmu"));
-                cmd.args(step.iter().map(|a| {
-                    a.replace("{dir}", &build_dir.to_string_lossy()).replace("{fmu}", &fmu.to_string_lossy())
-                }));
-                run(&mut cmd).map_err(|e| format!("{ctx}: build: {e}"))?;
+                run_step(step, &build_dir, Some(&fmu), target).map_err(|e| format!("{ctx}: build: {e}"))?;
             }
             fmu
         };
@@ -181,7 +193,9 @@ fn load(path: &Path, name: &str, target: &Path) -> Result<Vec<System>, String> {
         if md.model_identifier() != c.fmu {
             return Err(format!("{ctx}: {} is model {:?}, not {:?}", fmu.display(), md.model_identifier(), c.fmu));
         }
-        let parameters = parameters(&md, &c.parameters).map_err(|e| format!("{ctx}: {e}"))?;
+        let values = values_of(c, &build_dir).map_err(|e| format!("{ctx}: {e}"))?;
+        let parameters = parameters(&md, &values).map_err(|e| format!("{ctx}: {e}"))?;
+        given.push(values);
         components.push(Component { name: c.name.clone(), fmu, connectors: Vec::new(), parameters });
         mds.insert(c.name.clone(), md);
     }
@@ -224,8 +238,8 @@ fn load(path: &Path, name: &str, target: &Path) -> Result<Vec<System>, String> {
         let ctx = format!("{file}: variant {variant:?}");
         let base = &systems[0];
         let mut components = Vec::new();
-        for (c, given) in base.components.iter().zip(&spec.components) {
-            let mut values = given.parameters.clone();
+        for (c, given) in base.components.iter().zip(&given) {
+            let mut values = given.clone();
             values.extend(changes.get(&c.name).cloned().unwrap_or_default());
             let parameters = parameters(&mds[&c.name], &values).map_err(|e| format!("{ctx}: {:?}: {e}", c.name))?;
             components.push(Component {
@@ -254,6 +268,46 @@ fn load(path: &Path, name: &str, target: &Path) -> Result<Vec<System>, String> {
         });
     }
     Ok(systems)
+}
+
+/// One prepare or build step: `["python", …]` runs the project's venv interpreter, anything else the
+/// `skillfmu` CLI; `{dir}` is the scenario's build folder, `{fmu}` the component's FMU (build steps).
+fn run_step(step: &[String], dir: &Path, fmu: Option<&Path>, target: &Path) -> Result<(), String> {
+    let subst = |a: &String| {
+        let a = a.replace("{dir}", &dir.to_string_lossy());
+        fmu.map_or(a.clone(), |f| a.replace("{fmu}", &f.to_string_lossy()))
+    };
+    let mut cmd = match step.first().map(String::as_str) {
+        None => return Err("an empty step".into()),
+        Some("python") => {
+            let mut c = std::process::Command::new(crate::python::ensure_venv()?);
+            c.args(step[1..].iter().map(subst));
+            c
+        }
+        Some(_) => {
+            let mut c = std::process::Command::new(target.join("release/skillfmu"));
+            c.args(step.iter().map(subst));
+            c
+        }
+    };
+    run(cmd.current_dir(root()))
+}
+
+/// A component's values by name: `parameters` and the `parameter_file`'s (a name in both is an error).
+fn values_of(c: &ComponentSpec, dir: &Path) -> Result<BTreeMap<String, serde_json::Value>, String> {
+    let mut values = c.parameters.clone();
+    if let Some(file) = &c.parameter_file {
+        let path = file.replace("{dir}", &dir.to_string_lossy());
+        let text = std::fs::read_to_string(&path).map_err(|e| format!("parameter_file {path}: {e}"))?;
+        let more: BTreeMap<String, serde_json::Value> =
+            serde_json::from_str(&text).map_err(|e| format!("parameter_file {path}: {e}"))?;
+        for (k, v) in more {
+            if values.insert(k.clone(), v).is_some() {
+                return Err(format!("parameter {k:?} is given in parameters and in parameter_file {path}"));
+            }
+        }
+    }
+    Ok(values)
 }
 
 /// The modelDescription.xml inside a packaged FMU (parsed as an importer reads it).
