@@ -142,3 +142,75 @@ def test_a_rig_with_a_urdf_form_arm_beside_it(tmp_path, fmu_file):
     diff = float(np.max(np.abs(packed - shipped)))
     print("max |packed - shipped| arm torques:", diff)
     assert diff < 1e-12  # measured 7.1e-15 N.m
+
+
+def _sigma_profile(tmp_path: Path) -> Path:
+    """A profile learned from synthetic samples: rel.Sigma[1] = 600 N/m for phase x > 0.5, 0 below."""
+    x = np.linspace(0.01, 1.0, 400)
+    cols = [f"abs.Sigma[{i}]" for i in range(1, 7)] + [f"rel.Sigma[{i}]" for i in range(1, 7)]
+    rows = np.zeros((len(x), 12))
+    rows[:, 6] = np.where(x > 0.5, 600.0, 0.0)
+    csv = tmp_path / "samples.csv"
+    csv.write_text(
+        "phase,"
+        + ",".join(cols)
+        + "\n"
+        + "\n".join(",".join(repr(float(v)) for v in [xi, *r]) for xi, r in zip(x, rows))
+        + "\n"
+    )
+    out = tmp_path / "profile.json"
+    cmd = [str(rust_model.cli_path()), "learn", "sigma-profile", "--samples", str(csv), "--out", str(out)]
+    subprocess.run(cmd, check=True, capture_output=True)
+    return out
+
+
+def test_a_packed_sigma_profile_is_the_default_and_adapts_the_stiffness(tmp_path, fmu_file):
+    from skillfmu_validation.experiments.peg_in_hole_assembly.scene import profile_eval
+
+    profile = _sigma_profile(tmp_path)
+    rigged = tmp_path / "BiUrdf.fmu"
+    shutil.copy(URDF_ARM, tmp_path / "lwr4_urdf.json")
+    rig = json.loads(paths.robot_file("rig_lwr2").read_text())
+    rig["name"] = "rig_lwr2_urdf"
+    (tmp_path / "my_rig.json").write_text(json.dumps(rig))
+    pack("BimanualImpedance", "--rig", tmp_path / "my_rig.json", rigged)
+    out = tmp_path / "BiProfile.fmu"
+    proc = subprocess.run(
+        [str(rust_model.cli_path()), "pack", "BimanualImpedance", "--sigma-profile", str(profile)]
+        + ["--base", str(rigged), "--out", str(out)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    md = read_model_description(str(out))
+    start = {v.name: v.start for v in md.modelVariables}
+    assert start["sigma_profile"] == "sigma_profile.json" and start["rig"] == "rig_lwr2_urdf"  # both kept
+    with zipfile.ZipFile(out) as z:
+        assert z.read("resources/sigma_profile.json") == profile.read_bytes()
+        assert json.loads(z.read("resources/start_values.json")) == {
+            "rig": "rig_lwr2_urdf",
+            "sigma_profile": "sigma_profile.json",
+        }
+    for x in (0.9, 0.2):
+        k = _run(out, 0.002, ["rel.K[1]"], {"adapt_stiffness": True, "phase": x})[-1, 0]
+        # §E.5: K = clip(kappa - Sigma(x), K_min, kappa), kappa 1000, K_min 100 (the FMU's defaults);
+        # Sigma(x) recomputed from the profile file (the normalised RBF form)
+        want = float(np.clip(1000.0 - profile_eval(profile, [x])[0, 6], 100.0, 1000.0))
+        print("rel.K[1]", x, k, want)
+        assert abs(k - want) <= 1e-9, (x, k, want)  # measured 1.1e-13 N/m (x = 0.9: K 399.74), 0.0 (x = 0.2)
+    assert _run(out, 0.002, ["rel.K[1]"], {"adapt_stiffness": True, "phase": 0.9})[-1, 0] < 500.0
+
+
+def test_a_corrupt_sigma_profile_is_refused_by_pack(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"sigma": {"basis": {"centres": [1.0], "widths": [1.0]}, "weights": [[1.0]]}}')
+    proc = subprocess.run(
+        [str(rust_model.cli_path()), "pack", "BimanualImpedance", "--sigma-profile", str(bad)]
+        + ["--out", str(tmp_path / "x.fmu")],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode != 0 and str(bad) in proc.stderr and "refused" in proc.stderr, proc.stderr
+    assert not (tmp_path / "x.fmu").exists()

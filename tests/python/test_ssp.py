@@ -91,7 +91,16 @@ def test_structure_is_the_scenario_file(name, scenario, variant, tmp_path):
     for c in spec["components"]:
         got = {n: v for n, _, v in sc.parameters[c["name"]]}
         want = {}
-        given = {**c.get("parameters", {}), **(spec["variants"][variant].get(c["name"], {}) if variant else {})}
+        from_file = {}
+        if "parameter_file" in c:  # written by the scenario's prepare steps into its build folder
+            build_dir = paths.REPO / "target" / "ssp" / scenario
+            from_file = json.loads(Path(c["parameter_file"].replace("{dir}", str(build_dir))).read_text())
+            assert not set(from_file) & set(c.get("parameters", {})), "a name in both is refused by xtask"
+        given = {
+            **c.get("parameters", {}),
+            **from_file,
+            **(spec["variants"][variant].get(c["name"], {}) if variant else {}),
+        }
         for k, v in given.items():
             items = v if isinstance(v, list) else [v]
             names = [f"{k}[{i}]" for i in range(1, len(v) + 1)] if isinstance(v, list) else [k]

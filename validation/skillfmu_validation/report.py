@@ -79,8 +79,13 @@ def write_index(results: list[Result] | None = None, root: Path = paths.REPORT_D
         for key, ok in r.checks.items():
             parts.append(f"<tr><th>check {html.escape(key)}</th><td>{'passed' if ok else 'FAILED'}</td></tr>")
         parts.append("</table>")
-        if isinstance(res.get("table"), list) and res["table"]:  # optional [header, rows...] table
-            head, *rows = res["table"]
+        # optional tables: "table" and every "<what>_table", each [header, rows...]
+        for key in ["table"] + sorted(k for k in res if k.endswith("_table")):
+            if not (isinstance(res.get(key), list) and res[key]):
+                continue
+            head, *rows = res[key]
+            if key != "table":
+                parts.append(f"<p><b>{html.escape(key[: -len('_table')])}</b></p>")
             parts.append(
                 "<table border='1' style='border-collapse:collapse'><tr>"
                 + "".join(f"<th>{html.escape(str(h))}</th>" for h in head)

@@ -51,7 +51,7 @@ from ..engines import fixed_step, libcosim, lockstep
 from ..engines.plant_python import PythonPlant
 from . import admittance_contact as contact_exp
 from . import admittance_ftc_circle as circle_exp
-from . import gravity_hold, wam_pd
+from . import engines_peg, gravity_hold, wam_pd
 
 NAME = "engines"
 N = 7
@@ -356,6 +356,17 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
             checks[f"{sc}_plant_fmu_equals_python_plant"] = d["lockstep_vs_python"]["max_abs_q_rad"] <= 1e-12
         checks[f"{sc}_lockstep_claim_holds"] = res["engines"]["lockstep"]["claim_holds"]
         checks[f"{sc}_python_plant_claim_holds"] = res["engines"]["python"]["claim_holds"]
+    peg, fn = engines_peg.run(SSP_DIR, out_dir, lambda msg: print(f"[{NAME}] {msg}", flush=True))
+    result["peg_in_hole"] = peg
+    result["peg_in_hole_table"] = peg.pop("table")
+    result["figures"].append(fn)
+    for mode, d in peg["differences"].items():  # measured 0.0 (same algorithm, same FMUs)
+        checks[f"peg_in_hole_{mode}_libcosim_equals_fmpy"] = d["libcosim_vs_fmpy"]["max_abs_q_rad"] <= 1e-12
+    checks["peg_in_hole_lockstep_claim_holds"] = peg["engines"]["lockstep"]["claim_holds"]
+    checks["peg_in_hole_python_master_claim_holds"] = peg["python_master"]["claim_holds"]
+    # the skill's relative position against the min-jerk plan it was learned from: measured 1.1e-3 mm
+    # (along the bore; across 1.3e-10 mm: the plan has no lateral motion)
+    checks["peg_in_hole_skill_reproduces_the_plan"] = peg["skill_vs_plan"]["rel_p_max_mm"] <= 0.01
     print(f"[{NAME}] circle: the Python master (admittance_ftc_circle's loop) and the speed runs ...", flush=True)
     result["python_master_circle"] = python_master_circle()[0]
     speed = circle_speed(SSP_DIR / "circle.ssp")

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import figures
 from .. import geometry as geo
 from .. import peg_in_hole as ph
 from .. import rig as rig_mod
@@ -174,8 +175,55 @@ def differences(traces: dict) -> dict:
     return out
 
 
-def run(ssp_dir: Path, log) -> tuple[dict, dict]:
-    """Every package in every engine: (result, traces of the adapted package per engine)."""
+def figure(runs: dict, path: Path) -> Path:
+    """Insertion depth and 10 ms-filtered lateral force on the peg against t, per engine, adapted and fixed."""
+    plt = figures.plt
+    fig, axes = plt.subplots(2, 2, figsize=(12, 6), sharex=True)
+    for col, mode in enumerate(PACKAGES):
+        for e, style in zip(ENGINES, ("C0-", "C1--", "C2-")):
+            r = runs[mode][e]
+            axes[0, col].plot(r.t, 1e3 * r.depth, style, lw=0.9, label=e)
+            axes[1, col].plot(r.t, r.forces()[1], style, lw=0.9, label=e)
+        axes[0, col].axhline(1e3 * S.COMPLETION * ssp_assets.SCENE.insertion_depth, color="k", ls=":", lw=0.8)
+        axes[0, col].set_title(f"{mode} stiffness", fontsize=9)
+        axes[1, col].set_xlabel("t [s]")
+    axes[0, 0].set_ylabel("peg tip depth [mm]")
+    axes[1, 0].set_ylabel("lateral force on the peg [N]")
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle("peg_in_hole: the engines on the SSP packages (dotted: 95 % of the target depth)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
+TABLE_HEADER = (
+    "engine | claim holds | completed adapted / fixed | depth adapted [mm] | t95 adapted / fixed [s]"
+    " | steady lateral force adapted / fixed [N] | fixed / adapted | max |dq| vs lockstep adapted [rad] | steps/s"
+)
+
+
+def table(result: dict) -> list[list]:
+    rows = [TABLE_HEADER.split(" | ")]
+    for e in (*ENGINES, "python_master"):
+        m = result["python_master"] if e == "python_master" else result["engines"][e]
+        a, f = m["adapted"], m["fixed"]
+        d = (
+            result["differences"]["adapted"]
+            .get(f"{e}_vs_lockstep", {})
+            .get("max_abs_q_rad", 0.0 if e == "lockstep" else "-")
+        )
+        rows.append(
+            [e, m["claim_holds"], f"{a['completed']} / {f['completed']}", a["depth_end_insertion_mm"]]
+            + [f"{a['insertion_time_s']} / {f['insertion_time_s']}"]
+            + [f"{a['lateral_force_steady_N']:.4f} / {f['lateral_force_steady_N']:.4f}"]
+            + [m["lateral_steady_fixed_over_adapted"], d, m.get("steps_per_s", "-")]
+        )
+    return rows
+
+
+def run(ssp_dir: Path, out_dir: Path, log) -> tuple[dict, str]:
+    """Every package in every engine, the Python master beside them: (result, the figure's file name)."""
     traces: dict = {mode: {} for mode in PACKAGES}
     for mode, name in PACKAGES.items():
         ssp = ssp_dir / f"{name}.ssp"
@@ -184,9 +232,12 @@ def run(ssp_dir: Path, log) -> tuple[dict, dict]:
         for e in ENGINES:
             log(f"peg_in_hole ({mode}): {e} ...")
             traces[mode][e] = run_engine(e, ssp)
+    runs = {
+        mode: {e: as_run(tr, ssp_assets.SCENE, f"{e}_{mode}") for e, tr in per.items()} for mode, per in traces.items()
+    }
     per_engine = {}
     for e in ENGINES:
-        m = {mode: metrics(as_run(traces[mode][e], ssp_assets.SCENE, f"{e}_{mode}")) for mode in PACKAGES}
+        m = {mode: metrics(runs[mode][e]) for mode in PACKAGES}
         per_engine[e] = {
             **m,
             **claim(m["adapted"], m["fixed"]),
@@ -200,4 +251,7 @@ def run(ssp_dir: Path, log) -> tuple[dict, dict]:
         "python_master": {**py, **claim(py["adapted"], py["fixed"])},
         "skill_vs_plan": skill_reproduction(traces["adapted"]["lockstep"]),
     }
-    return result, traces["adapted"]
+    result["table"] = table(result)
+    fn = "peg_in_hole_engines.png"
+    figure(runs, out_dir / fn)
+    return result, fn
