@@ -4,7 +4,8 @@
 //! * `inputs.csv` — header `time,<name>…`, one row per communication point `t_k`. A column may
 //!   name an input or a tunable parameter of the FMU; it is set before the step of its row.
 //! * `parameters.csv` (optional) — header `name,value`; set while the instance is *instantiated*
-//!   (before `fmi2SetupExperiment`).
+//!   (before `fmi2SetupExperiment`). A text value starting with `./` names a file of the case
+//!   directory (e.g. a `sigma_profile` shipped with the case) and is set as its absolute path.
 //! * `expected.csv` — header `time,<output name>…`, one row per input row: the outputs read
 //!   after `fmi2DoStep(t_k, h_k)`, so its time column is `t_k + h_k` (`h_k = t_{k+1} - t_k`; the
 //!   last row steps with the previous `h`).
@@ -258,7 +259,15 @@ impl Case {
             dir.parent().and_then(Path::file_name).map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         let inputs = Table::read(&dir.join("inputs.csv"))?;
         let pfile = dir.join("parameters.csv");
-        let parameters = if pfile.exists() { read_parameters(&pfile)? } else { Vec::new() };
+        let mut parameters = if pfile.exists() { read_parameters(&pfile)? } else { Vec::new() };
+        for (_, v) in &mut parameters {
+            if let ParamValue::Text(t) = v {
+                if let Some(file) = t.strip_prefix("./") {
+                    let abs = std::path::absolute(dir.join(file)).map_err(|e| format!("{}: {e}", pfile.display()))?;
+                    *t = abs.to_string_lossy().into_owned();
+                }
+            }
+        }
         let expected = Table::read(&dir.join("expected.csv"))?;
         let tolerances = read_tolerances(&dir.join("tolerances.csv"))?;
         let case = Case { model_identifier, name, dir: dir.to_path_buf(), inputs, parameters, expected, tolerances };

@@ -103,6 +103,10 @@ def replay(fmu_path: Path, case: Path):
         if (case / "parameters.csv").exists()
         else {}
     )
+    # a text value "./file" names a file of the case directory (tests/regression/README.md)
+    params = {
+        k: str((case / v[2:]).resolve()) if isinstance(v, str) and v.startswith("./") else v for k, v in params.items()
+    }
     tol = {r[0]: (float(r[1]), float(r[2])) for r in read_rows(case / "tolerances.csv")}
     assert in_names[0] == "time" and out_names[0] == "time"
     missing = [n for n in out_names[1:] if n not in tol]

@@ -118,5 +118,51 @@ def tracking_wa_switch():
     return t, c, {}
 
 
+PROFILE_SAMPLES = "sigma_samples.csv"  # written beside in.csv by sigma_profile_adapt
+
+
+def profile_samples(out_dir: Path) -> None:
+    """Synthetic refinement-pass samples (phase, abs.Sigma[1..6], rel.Sigma[1..6]) for the Σ profile of
+    sigma_profile_adapt: a lateral environment on the relative x, y (1.5 kN/m) and rotations about them
+    (400 N m/rad) for phase 0.35-0.75, 200 N/m on abs z (a support) for phase < 0.5, 0 elsewhere."""
+    x = np.linspace(0.05, 1.0, 400)
+    sig = np.zeros((len(x), 12))
+    band = ((x > 0.35) & (x < 0.75)).astype(float)
+    sig[:, 6] = sig[:, 7] = 1500.0 * band
+    sig[:, 9] = sig[:, 10] = 400.0 * band
+    sig[:, 2] = 200.0 * (x < 0.5)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    names = [f"abs.Sigma[{i}]" for i in range(1, 7)] + [f"rel.Sigma[{i}]" for i in range(1, 7)]
+    with open(out_dir / PROFILE_SAMPLES, "w") as f:
+        f.write(",".join(["phase", *names]) + "\n")
+        for xi, row in zip(x, sig):
+            f.write(",".join(repr(float(v)) for v in [xi, *row]) + "\n")
+
+
+def sigma_profile_adapt():
+    """0.5 s: adapt_stiffness on with a Σ profile shipped in the case directory (parameters.csv
+    sigma_profile = ./sigma_profile.json, learned by `skillfmu learn sigma-profile` from
+    profile_samples); the phase runs 1 -> 0.2, so K(x) = clip(kappa - Σ(x), K_min, kappa) enters and leaves
+    the band; moving references (abs 1 cm, rel closing 5 mm, 0.05 rad yaw) and an 8 N squeeze at
+    0.2-0.4 s."""
+    t = ci.grid(H, 500)
+    c: dict = {}
+    references(t, c, 0.01, 0.005, 0.05)
+    squeeze(t, c, 0.2, 0.4, 8.0)
+    b, bd = bump_and_rate(t, 0.2, 0.4)
+    joints(t, c, 0.3 * b, 0.3 * bd)
+    c["adapt_stiffness"] = np.ones_like(t)
+    c["phase"] = 1.0 - 1.6 * t
+    return t, c, {"sigma_profile": "./sigma_profile.json"}
+
+
 if __name__ == "__main__":
-    ci.main({"hold_push_estimate": hold_push_estimate, "tracking_wa_switch": tracking_wa_switch})
+    if sys.argv[1:2] == ["sigma_profile_adapt"] and len(sys.argv) == 3:
+        profile_samples(Path(sys.argv[2]))
+    ci.main(
+        {
+            "hold_push_estimate": hold_push_estimate,
+            "tracking_wa_switch": tracking_wa_switch,
+            "sigma_profile_adapt": sigma_profile_adapt,
+        }
+    )

@@ -1,0 +1,176 @@
+"""The expected outputs of golden traces in tests/regression/, recomputed independently of the FMUs (each test
+names its case and its reference; the replay itself is test_regression.py and tests/regression.rs):
+- JointQuintic (both cases): the minimum-jerk quintic of docs/methods.md §I.8 written out in numpy;
+- MujocoPlant (both cases): Python MuJoCo (the pinned wheel) on the FMU's own scene with the case's
+  parameters applied as README "MujocoPlant" states them (timestep, mass_scale on the arm's link bodies,
+  the payload body, the push on body `tool` plus the raised-cosine schedule of §I.7 evaluated at each
+  physics sub-step's start, the first-order F/T filter of §I.7 sampled at the physics step).
+Row k of expected.csv holds the outputs at t_k + h_k (tests/regression/README.md)."""
+
+from __future__ import annotations
+
+import csv
+import math
+import zipfile
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+from skillfmu_validation import geometry as geo
+from skillfmu_validation import paths
+
+REGRESSION = paths.REPO / "tests" / "regression"
+
+
+def table(path: Path) -> dict[str, np.ndarray]:
+    with open(path, newline="") as f:
+        rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
+    head, body = [h.strip() for h in rows[0]], np.array([[float(x) for x in r] for r in rows[1:]])
+    return {h: body[:, i] for i, h in enumerate(head)}
+
+
+def parameters(case: Path) -> dict[str, float]:
+    p = case / "parameters.csv"
+    if not p.is_file():
+        return {}
+    with open(p, newline="") as f:
+        rows = [r for r in csv.reader(f) if r and not r[0].startswith("#")][1:]
+    return {k.strip(): float(v) for k, v in rows}
+
+
+def vec(d: dict, name: str, n: int, default=None) -> np.ndarray:
+    return np.array([d.get(f"{name}[{i}]", None if default is None else default[i - 1]) for i in range(1, n + 1)])
+
+
+def stack(d: dict, name: str, n: int) -> np.ndarray:
+    return np.stack([d[f"{name}[{i}]"] for i in range(1, n + 1)], axis=1)
+
+
+def quintic(qs, qg, t0, T, t):
+    """§I.8: u = clip((t - t0)/T, 0, 1), s = 10u^3 - 15u^4 + 6u^5 and its derivatives."""
+    u = np.clip((np.asarray(t) - t0) / T, 0.0, 1.0)[:, None]
+    dq = (np.asarray(qg) - np.asarray(qs))[None, :]
+    return (
+        qs + (10 * u**3 - 15 * u**4 + 6 * u**5) * dq,
+        30 * u**2 * (1 - u) ** 2 / T * dq,
+        60 * u * (1 - u) * (1 - 2 * u) / T**2 * dq,
+    )
+
+
+@pytest.mark.parametrize("case", ["wam_move", "late_start_variable_steps"])
+def test_joint_quintic_expectations_are_the_quintic(case):
+    d = REGRESSION / "JointQuintic" / case
+    p, exp = parameters(d), table(d / "expected.csv")
+    q, qd, qdd = quintic(vec(p, "q_start", 7), vec(p, "q_goal", 7), p["t_start"], p["duration"], exp["time"])
+    # measured 6.2e-15 rad, 3.6e-15 rad/s, 0.0 rad/s2 (late_start; wam_move 2.3e-15, 2.2e-16, 0.0): the same
+    # polynomial, another evaluation order
+    assert np.abs(stack(exp, "q_ref", 7) - q).max() <= 1e-13
+    assert np.abs(stack(exp, "qd_ref", 7) - qd).max() <= 1e-12
+    assert np.abs(stack(exp, "qdd_ref", 7) - qdd).max() <= 1e-11
+
+
+N = 7
+Q0_DEFAULT = [0.2, 0.6, -0.1, 1.6, -0.3, 0.6, 0.2]  # modelDescription/MujocoPlant.xml's q0 start values
+
+
+def raised_cosine(t: float, t0: float, duration: float, ramp: float) -> float:
+    """§I.7: 0 outside [t0, t0 + duration], raised-cosine ramps of `ramp` s at both ends."""
+    if duration <= 0 or t < t0 or t > t0 + duration:
+        return 0.0
+    if ramp <= 0:
+        return 1.0
+    x = min(max(min((t - t0) / ramp, (t0 + duration - t) / ramp), 0.0), 1.0)
+    return 0.5 * (1 - math.cos(math.pi * x))
+
+
+def mujoco_plant(case: Path) -> dict[str, np.ndarray]:
+    p = parameters(case)
+    inp = table(case / "inputs.csv")
+    with zipfile.ZipFile(paths.REPO / "target" / "fmu" / "MujocoPlant.fmu") as z:
+        m = mujoco.MjModel.from_xml_string(z.read("resources/scene.xml").decode())
+    m.opt.timestep = p.get("timestep", 0.001)
+    scale = p.get("mass_scale", 1.0)
+    for b in {m.jnt_bodyid[m.actuator_trnid[i, 0]] for i in range(N)}:  # the links the motors drive
+        m.body_mass[b] *= scale
+        m.body_inertia[b] *= scale
+    pay = m.body("payload").id
+    if p.get("payload.mass", 0.0) > 0:
+        m.body_mass[pay] = p["payload.mass"]
+        m.body_ipos[pay] = vec(p, "payload.com", 3, [0, 0, 0])
+        m.body_inertia[pay] = vec(p, "payload.inertia", 3, [0, 0, 0])
+    d = mujoco.MjData(m)
+    mujoco.mj_setConst(m, d)
+    d.qpos[:N] = vec(p, "q0", N, Q0_DEFAULT)
+    mujoco.mj_forward(m, d)
+    tool, flange, ft = m.body("tool").id, m.site("flange").id, m.site("ft").id
+    sched = [p.get(f"push_schedule.{k}", 0.0) for k in ("t0", "duration", "ramp")]
+    sched_w = np.concatenate([vec(p, "push_schedule.f", 3, [0, 0, 0]), vec(p, "push_schedule.m", 3, [0, 0, 0])])
+
+    def wrench():
+        R = d.site_xmat[ft].reshape(3, 3)
+        return -np.concatenate([R @ d.sensor("flange_force").data, R @ d.sensor("flange_torque").data])
+
+    T = p.get("f_ext_filter", 0.0)
+    a = 1.0 - math.exp(-m.opt.timestep / T) if T > 0 else 1.0
+    y = wrench()
+    t = inp["time"]
+    out = {k: [] for k in ("q", "qd", "p", "quat", "v", "omega", "w")}
+    push_in = np.concatenate([stack(inp, "push.f", 3), stack(inp, "push.m", 3)], axis=1) if "push.f[1]" in inp else None
+    for k in range(len(t)):
+        h = t[k + 1] - t[k] if k + 1 < len(t) else t[k] - t[k - 1]
+        d.ctrl[:N] = stack(inp, "tau", N)[k]
+        n = int(round(h / m.opt.timestep))
+        for j in range(n):
+            w = raised_cosine(t[k] + j * m.opt.timestep, *sched) * sched_w
+            push = w + (push_in[k] if push_in is not None else 0.0)
+            d.xfrc_applied[tool] = push
+            mujoco.mj_step(m, d)
+            y = y + a * (wrench() - y)
+        mujoco.mj_step1(m, d)  # the state at t_k + h: kinematics for the outputs
+        vel = np.zeros(6)
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, flange, vel, 0)
+        out["q"].append(d.qpos[:N].copy())
+        out["qd"].append(d.qvel[:N].copy())
+        out["p"].append(d.site_xpos[flange].copy())
+        out["quat"].append(geo.mat_to_quat(d.site_xmat[flange].reshape(3, 3)))
+        out["v"].append(vel[3:].copy())
+        out["omega"].append(vel[:3].copy())
+        out["w"].append(y.copy())
+    return {k: np.array(v) for k, v in out.items()}
+
+
+@pytest.mark.parametrize("case", ["torque_push", "model_error_schedule"])
+def test_mujoco_plant_expectations_are_mujocos(case):
+    d = REGRESSION / "MujocoPlant" / case
+    exp, ref = table(d / "expected.csv"), mujoco_plant(d)
+    errors = {
+        "q": np.abs(stack(exp, "q", N) - ref["q"]).max(),
+        "qd": np.abs(stack(exp, "qd", N) - ref["qd"]).max(),
+        "p": np.abs(stack(exp, "p", 3) - ref["p"]).max(),
+        "quat": np.abs(stack(exp, "quat", 4) - ref["quat"]).max(),
+        "v": np.abs(stack(exp, "v", 3) - ref["v"]).max(),
+        "omega": np.abs(stack(exp, "omega", 3) - ref["omega"]).max(),
+        "f_ext": np.abs(stack(exp, "f_ext", 3) - ref["w"][:, :3]).max(),
+        "m_ext": np.abs(stack(exp, "m_ext", 3) - ref["w"][:, 3:]).max(),
+    }
+    print(case, {k: f"{v:.2g}" for k, v in errors.items()})
+    # measured 0.0 for q, qd, p, v, omega; quat 8.9e-16, f_ext 3.6e-15 N, m_ext 5.6e-17 N m (torque_push)
+    assert max(errors.values()) <= 1e-12, errors
+
+
+def test_bimanual_impedance_sigma_profile_case_is_the_adaptation_law():
+    """BimanualImpedance/sigma_profile_adapt: K(x) = clip(kappa - Σ(x), K_min, kappa) (docs/methods.md §E.5) with
+    Σ(x) the profile's normalised RBFs recomputed in numpy (peg_in_hole_assembly's profile_eval) at the phase
+    input of each row; kappa (1000 N/m, 300 N m/rad) and K_min (100, 30) are the FMU's defaults."""
+    from skillfmu_validation.experiments.peg_in_hole_assembly.scene import profile_eval
+
+    d = REGRESSION / "BimanualImpedance" / "sigma_profile_adapt"
+    inp, exp = table(d / "inputs.csv"), table(d / "expected.csv")
+    sigma = profile_eval(d / "sigma_profile.json", inp["phase"])
+    kappa = np.array([1000.0] * 3 + [300.0] * 3)
+    k_min = np.array([100.0] * 3 + [30.0] * 3)
+    want = np.hstack([np.clip(kappa - sigma[:, :6], k_min, kappa), np.clip(kappa - sigma[:, 6:], k_min, kappa)])
+    got = np.hstack([stack(exp, "abs.K", 6), stack(exp, "rel.K", 6)])
+    assert np.abs(got - want).max() <= 1e-9  # measured 4.5e-13 N/m
+    assert got[:, 6].min() < 200.0 and got[:, 6].max() == 1000.0  # the run enters and leaves the band
