@@ -174,3 +174,20 @@ def test_bimanual_impedance_sigma_profile_case_is_the_adaptation_law():
     got = np.hstack([stack(exp, "abs.K", 6), stack(exp, "rel.K", 6)])
     assert np.abs(got - want).max() <= 1e-9  # measured 4.5e-13 N/m
     assert got[:, 6].min() < 200.0 and got[:, 6].max() == 1000.0  # the run enters and leaves the band
+
+
+def test_admittance_closed_loop_case_replays_the_closed_loop():
+    """AdmittanceFtc/circle_closed_loop: its inputs are what the lock-step master over circle_nominal.ssp fed
+    the controller; the closed loop's own torques and errors (the FMU in the loop, the MuJoCo plant FMU
+    answering) are the case's expected outputs — a replay of recorded inputs reproduces the loop."""
+    from skillfmu_validation.engines import lockstep
+
+    ssp = paths.REPO / "target" / "ssp" / "circle_nominal.ssp"
+    if not ssp.is_file():
+        pytest.fail(f"{ssp} is not built; run `cargo xtask ssp`")
+    exp = table(REGRESSION / "AdmittanceFtc" / "circle_closed_loop" / "expected.csv")
+    rec = [f"ftc.{b}[{i}]" for b in ("tau", "e1", "q_cmd") for i in range(1, N + 1)]
+    tr = lockstep.run(ssp, rec, stop_time=1.0)
+    n = len(exp["time"])
+    worst = max(float(np.abs(tr.values[r][:n] - exp[r.split(".", 1)[1]]).max()) for r in rec)
+    assert worst == 0.0  # measured 0.0: deterministic, the same inputs bit for bit

@@ -107,5 +107,35 @@ def funnel_saturation():
     return t, c, params
 
 
+CLOSED_LOOP_S = 1.0
+
+
+def circle_closed_loop():
+    """The circle's first second in closed loop (1000 steps at 1 ms): the inputs AdmittanceFtc received in the
+    lock-step master over target/ssp/circle_nominal.ssp (the CartesianDmp circle skill -> AdmittanceFtc with
+    robot wam, k_inf 0.05, default adaptation -> the nominal MuJoCo WAM): the plant's recorded states and
+    wrenches and the skill's reference, row k = the values at t_k. Needs `cargo xtask ssp circle`."""
+    from skillfmu_validation import paths
+    from skillfmu_validation.engines import lockstep
+    from skillfmu_validation.engines.common import read_scenario
+
+    ssp = paths.REPO / "target" / "ssp" / "circle_nominal.ssp"
+    sc = read_scenario(ssp)
+    feeds = [(f"{se}.{sc_}", ec) for se, sc_, ee, ec in sc.connections if ee == "ftc"]
+    tr = lockstep.run(ssp, [src for src, _ in feeds], stop_time=CLOSED_LOOP_S)
+    k = int(round(CLOSED_LOOP_S / 0.001))
+    t = ci.grid(0.001, k)
+    c = {name: tr.values[src][:k] for src, name in feeds}
+    params = {n: float(v) if kind == "Real" else v for n, kind, v in sc.parameters["ftc"]}
+    return t, c, params
+
+
 if __name__ == "__main__":
-    ci.main({"circle_push": circle_push, "gain_change": gain_change, "funnel_saturation": funnel_saturation})
+    ci.main(
+        {
+            "circle_push": circle_push,
+            "gain_change": gain_change,
+            "funnel_saturation": funnel_saturation,
+            "circle_closed_loop": circle_closed_loop,
+        }
+    )
