@@ -34,6 +34,7 @@ back, allocateMemory/freeMemory balance.
 from __future__ import annotations
 
 import ctypes
+import shutil
 from ctypes import c_void_p
 
 import pytest
@@ -171,6 +172,7 @@ def default_run(path) -> dict:
         fails.append(f"Simulation loop terminated at time {tcur!r}: {e}")
     finally:
         fmu.freeInstance()
+        shutil.rmtree(unzip, ignore_errors=True)
     if checker.blocks:
         fails.append(
             f"Memory leak: freeMemory was not called for {checker.blocks} block(s) allocated by allocateMemory"
