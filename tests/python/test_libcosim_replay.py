@@ -2,7 +2,8 @@
 
 1. The regression cases tests/regression/<Model>/<case>/ replayed in libcosim, the FMU the only slave
    (skillfmu_validation.engines.replay_libcosim: parameters.csv and the first row as initial values, each
-   row through the override manipulator before its step, the outputs after it), compared with fmpy's
+   row through the override manipulator before its step, the outputs after it; in a child process, since
+   libcosim ends its process on an fmi2Error during initialization), compared with fmpy's
    replay of the same case (test_regression.replay) and with expected.csv under the case's tolerances.
    libcosim's grid is start + k·step in integer ns, given to the FMU as t_k = ns/1e9 and
    h = t_{k+1} − t_k. On a case's rows 0..N−2 these are the doubles fmpy gets (the CSV's t_k and
@@ -26,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from fmpy import read_model_description
-from skillfmu_validation.engines.replay_libcosim import NS, fixed_grid, replay
+from skillfmu_validation.engines.replay_libcosim import NS, fixed_grid, replay_isolated
 from skillfmu_validation.fmu_io import OpenFmu
 from test_regression import REGRESSION, TypedPort, cases, initialize, number_or_text, read_rows, read_table
 from test_regression import replay as fmpy_replay
@@ -43,6 +44,10 @@ def read_case(case):
     out_names, expected = read_table(case / "expected.csv")
     params_file = case / "parameters.csv"
     params = {r[0]: number_or_text(r[1]) for r in read_rows(params_file)} if params_file.exists() else {}
+    # a text value "./file" names a file of the case directory, as in test_regression.replay
+    params = {
+        k: str((case / v[2:]).resolve()) if isinstance(v, str) and v.startswith("./") else v for k, v in params.items()
+    }
     return in_names[1:], inputs, out_names[1:], expected, params
 
 
@@ -57,7 +62,7 @@ def test_regression_case_in_libcosim(case, fmu_file):
     if isinstance(grid, str):
         pytest.skip(f"{case.parent.name}/{case.name}: {grid}")
     start, step = grid
-    times, got = replay(fmu, start, step, params, in_names, inputs[:, 1:], out_names)
+    times, got = replay_isolated(fmu, start, step, params, in_names, inputs[:, 1:], out_names)
     n = len(t)
     assert np.array_equal(times, start + step * np.arange(1, n + 1)), "libcosim's step times"
 
@@ -141,7 +146,7 @@ def test_short_run_in_libcosim_and_fmpy(fmu_path):
     row = np.array([inputs[k] for k in in_names])
     out_names = [v.name for v in md.modelVariables if v.causality == "output"]
     params = SHORT_RUN_PARAMS.get(fmu_path.stem, {})
-    times, got = replay(fmu_path, 0, step, params, in_names, np.tile(row, (n, 1)), out_names)
+    times, got = replay_isolated(fmu_path, 0, step, params, in_names, np.tile(row, (n, 1)), out_names)
     assert times[-1] == n * step
     fm = fmpy_run(fmu_path, np.arange(n + 1) * step / NS, params, in_names, row, out_names)
     assert np.isfinite(fm).all()

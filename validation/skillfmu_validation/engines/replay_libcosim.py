@@ -6,11 +6,15 @@ libcosim's time is integer nanoseconds and its fixed-step algorithm steps every 
 `fixed_grid` says whether a sequence of communication points is such a grid, or why not.
 The FMU gets t_k and h as doubles converted from nanoseconds (h as t_{k+1} − t_k), so they can differ from
 the ones an importer computes in seconds by the round-off of the step size.
-libcosim ends the whole process (not an exception) when an FMU returns fmi2Error during initialization.
+libcosim ends the whole process (not an exception) when an FMU returns fmi2Error during initialization:
+`replay_isolated` runs `replay` in a child process, so such an FMU fails the one call, not the caller.
 """
 
 from __future__ import annotations
 
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from ctypes import POINTER, c_int64
 from pathlib import Path
 
@@ -139,3 +143,30 @@ def replay(
             got[k, cols] = np.asarray(read[ty](vrs), dtype=float)
         times[k] = ex.status().current_time
     return times, got
+
+
+_pool: ProcessPoolExecutor | None = None
+
+
+def replay_isolated(
+    fmu: Path,
+    start_ns: int,
+    step_ns: int,
+    params: dict[str, float | str],
+    in_names: list[str],
+    inputs: np.ndarray,
+    out_names: list[str],
+) -> tuple[np.ndarray, np.ndarray]:
+    """`replay` in one long-lived child process (a forkserver's: no libcosim or FMU state inherited). When
+    libcosim ends that process the call raises and the next call starts a new one."""
+    global _pool
+    if _pool is None:
+        _pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("forkserver"))
+    try:
+        return _pool.submit(replay, fmu, start_ns, step_ns, params, in_names, inputs, out_names).result()
+    except BrokenProcessPool:
+        _pool = None
+        raise RuntimeError(
+            f"libcosim ended its process while replaying {fmu.name} (it does on an fmi2Error during "
+            "initialization; the FMU's message is in the log above)"
+        ) from None
