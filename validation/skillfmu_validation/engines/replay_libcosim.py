@@ -148,22 +148,14 @@ def replay(
 _pool: ProcessPoolExecutor | None = None
 
 
-def replay_isolated(
-    fmu: Path,
-    start_ns: int,
-    step_ns: int,
-    params: dict[str, float | str],
-    in_names: list[str],
-    inputs: np.ndarray,
-    out_names: list[str],
-) -> tuple[np.ndarray, np.ndarray]:
-    """`replay` in one long-lived child process (a forkserver's: no libcosim or FMU state inherited). When
-    libcosim ends that process the call raises and the next call starts a new one."""
+def replay_isolated(fmu: Path, *args) -> tuple[np.ndarray, np.ndarray]:
+    """`replay(fmu, *args)` in one long-lived child process (a forkserver's: no libcosim or FMU state
+    inherited). When libcosim ends that process the call raises and the next call starts a new one."""
     global _pool
     if _pool is None:
         _pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("forkserver"))
     try:
-        return _pool.submit(replay, fmu, start_ns, step_ns, params, in_names, inputs, out_names).result()
+        return _pool.submit(replay, fmu, *args).result()
     except BrokenProcessPool:
         _pool = None
         raise RuntimeError(
