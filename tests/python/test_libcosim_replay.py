@@ -9,12 +9,14 @@
    h = t_{k+1} − t_k. On a case's rows 0..N−2 these are the doubles fmpy gets (the CSV's t_k and
    t_{k+1} − t_k: asserted), so the outputs must be bit-identical; on the last row fmpy repeats the
    previous h while libcosim steps to start + N·step, a relative step difference δ = |Δh|/h (6.3e-14 at
-   7 ms, 0 at 1 ms), and the bound there is δ·max_k|y_k| per output (measured: at most 0.41 of it,
-   BimanualDmp/nominal arm1.omegadot[3], 3.1e-17 against 7.7e-17; BimanualDmp/goal_override 2.3e-17, 1.9e-4
-   of it; 0 on the other cases, PdBaseline/gain_change and SymmetricProMp/seeded_sample with δ > 0 too).
-   Cases with a varying step size (CartesianDmp/speed_reversal, BimanualDmp/reversal today) are skipped:
+   7 ms, 0 at 1 ms), and the bound there is δ·max_k|y_k| per output. Measured: the largest differences
+   3.1e-17 (BimanualDmp/nominal arm1.omegadot[3], bound 5.9e-14) and 2.3e-17 (BimanualDmp/goal_override
+   arm2.omegadot[3], bound 7.3e-13); the largest ratio to the bound 0.41, on nominal's arm1.omegadot[2], a
+   column of round-off size (max |y| 1.8e-13): 4.6e-27 against 1.2e-26; 0 on every other case, also on
+   PdBaseline/gain_change and SymmetricProMp/seeded_sample where δ = 4.4e-14.
+   Cases with a varying step size (CartesianDmp/speed_reversal, BimanualDmp/reversal) are skipped:
    libcosim's fixed-step algorithm steps a slave with one step size (its decimation factor is fixed).
-2. Every FMU (cases or not: the 6-joint builds, JointQuintic and the MuJoCo plants have none today) run
+2. Every FMU, with regression cases or without (the 6-joint builds, MujocoPlantBimanual), run
    0.2 s at its DefaultExperiment stepSize with default parameters (JointQuintic: t_start = 0, its motion
    starts at 2 s by default) and constant inputs (their start values; the plants: 1 N·m on every joint
    and a 5 N downward push) in libcosim and in fmpy on libcosim's grid of doubles: outputs bit-identical

@@ -150,7 +150,8 @@ _pool: ProcessPoolExecutor | None = None
 
 def replay_isolated(fmu: Path, *args) -> tuple[np.ndarray, np.ndarray]:
     """`replay(fmu, *args)` in one long-lived child process (a forkserver's: no libcosim or FMU state
-    inherited). When libcosim ends that process the call raises and the next call starts a new one."""
+    inherited). When libcosim ends that process the call raises and the next call starts a new one.
+    multiprocessing's rule holds: the calling script is a file whose top level is `__main__`-guarded."""
     global _pool
     if _pool is None:
         _pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("forkserver"))
