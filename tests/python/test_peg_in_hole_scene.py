@@ -8,11 +8,16 @@ What is checked and why the bounds:
     read back by ft_wrenches as [F; tau + (c - p_flange) x F] to 1e-6 relative (measured ~1e-13), in a
     static hold (ctrl = qfrc_bias minus the applied wrench's joint torques, qacc = 0) and while the arm
     accelerates (ctrl = qfrc_bias only: the tool's inertial wrench must be compensated too);
+  * the free space is the 12-gon bore with its chamfer frustum: the peg placed parallel to the axis at
+    offsets in the bore, in the chamfer and above the mouth is at the analytic profile distance (measured
+    to 1.4e-9 m; bound 1e-8 m), where the geometry says it overlaps it penetrates that face by that depth
+    (50 um: measured 49.87-49.88, bound 1 um) with the force out of the face, and at the wall/chamfer
+    seam one geom per side is touched (no opposed contact normals that could pinch the peg);
   * kinematic insertion: arm 1 follows a straight coaxial joint path (stiff joint PD + qfrc_bias) while
     arm 2 holds; with misalignment > clearance the peg must hit the chamfer, slide in and reach the
     target depth. Bounds from the measured runs (MuJoCo 4.0.1, 1 ms): depth reached 39.87-40.00 mm
-    (bound: >= depth - 0.5 mm, < depth + bottom_gap), peak 10 ms-filtered lateral force 0.37 / 3.26 /
-    3.84 N at 0.5 / 1 / 3 mm misalignment (bound 10 N), raw peaks 4-16 N (the §E.5 flicker, reported),
+    (bound: >= depth - 0.5 mm, < depth + bottom_gap), peak 10 ms-filtered lateral force 0.40 / 3.26 /
+    3.92 N at 0.5 / 1 / 3 mm misalignment (bound 10 N), raw peaks 4-17 N (the §E.5 flicker, reported),
     penetration <= 60 um (bound 0.1 mm = 20 % of the clearance), no MuJoCo warning;
   * the chamfer is what lets the peg in: the same guarded move (stop when the filtered axial force
     exceeds 30 N, as a real insertion would) without the chamfer stops on the tube's end face.
@@ -68,7 +73,10 @@ def test_model_compiles_with_parts_and_sensors(scene, init):
     # Only part and fixture geoms collide; the arms' capsules stay visual.
     colliding = {m.geom(g).name for g in range(m.ngeom) if m.geom_contype[g] or m.geom_conaffinity[g]}
     assert all(n.startswith(("peg", "tube_", "fixture_")) for n in colliding) and "peg" in colliding
-    assert len([n for n in colliding if n.startswith("tube_")]) == 1 + 3 * scene.n_sides
+    # The bottom plate and one convex mesh per polygon side (wall, chamfer and end face in one body).
+    assert sorted(n for n in colliding if n.startswith("tube_")) == sorted(
+        ["tube_bottom"] + [f"tube_side{k}" for k in range(scene.n_sides)]
+    )
     np.testing.assert_allclose(m.body("arm1.peg").mass[0], scene.peg_mass)
     np.testing.assert_allclose(m.body("arm2.tube").mass[0], scene.tube_mass)
 
@@ -82,7 +90,7 @@ def test_bore_is_a_real_hole_with_the_stated_clearance(scene, init, rig):
     arm = rig.arms[0]
     (p1, R1), _ = ph.flange_targets(s0, STANDOFF)
     peg = m.geom("peg").id
-    walls = [g for g in range(m.ngeom) if m.geom(g).name.startswith("tube_wall")]
+    walls = [g for g in range(m.ngeom) if m.geom(g).name.startswith("tube_side")]
 
     def place(depth, lateral):
         res = ph.solve_ik(
@@ -97,6 +105,113 @@ def test_bore_is_a_real_hole_with_the_stated_clearance(scene, init, rig):
     assert gap == pytest.approx(s0.clearance, abs=1e-7)
     assert d.ncon == 0
     assert place(0.02, np.array([0, 0, 2 * s0.clearance])) < -0.5 * s0.clearance
+
+
+def _segment_distance(p, a, b) -> float:
+    ab, ap = b - a, p - a
+    return float(np.linalg.norm(ap - np.clip(ap @ ab / (ab @ ab), 0.0, 1.0) * ab))
+
+
+def _profile_gap(s: ph.Scene, rho: float, z_tip: float) -> float:
+    """Distance, in one side's (radial r, axial z) profile, between the quadrant r <= rho, z >= z_tip that a
+    peg parallel to the axis covers (rho = peg radius + its centre's offset along the side's normal) and
+    the side's material: the convex polygon bore face (R, bottom) -> (R, z_m - h), chamfer face -> (R +
+    chamfer, z_m), end face -> (R + wall, z_m), outer face -> (R + wall, bottom); 0 where they overlap.
+    Written from the Scene's numbers, not from the mesh. For a parallel cylinder the 3D distance to a
+    side is this when the nearest points lie inside the side's flat (small offsets): every profile
+    feature runs straight along the tangential direction."""
+    R, h, zm, zb = s.bore_radius, s.chamfer_depth, s.tube_length, s.bottom
+    poly = [np.array(v) for v in ((R, zb), (R, zm - h), (R + s.chamfer, zm), (R + s.wall, zm), (R + s.wall, zb))]
+    if rho >= R and z_tip <= zm - h + min(rho - R, s.chamfer) / math.tan(s.chamfer_angle):
+        return 0.0  # the polygon's top boundary over [R, rho] reaches above z_tip
+    corner = np.array([rho, z_tip])
+    to_edges = [_segment_distance(corner, poly[i], poly[(i + 1) % len(poly)]) for i in range(len(poly))]
+    to_vertices = [math.hypot(max(v[0] - rho, 0.0), max(z_tip - v[1], 0.0)) for v in poly]
+    return min(to_edges + to_vertices)
+
+
+def _polygon_gap(s: ph.Scene, c, depth: float) -> float:
+    """Distance of a parallel peg (tip centre c = (x, y) off the tube axis, `depth` past the mouth) to
+    the n sides (flat k's normal at 2 pi k / n from the tube frame's x axis)."""
+    n = s.n_sides
+    normals = [np.array([math.cos(2 * math.pi * k / n), math.sin(2 * math.pi * k / n)]) for k in range(n)]
+    return min(_profile_gap(s, s.peg_radius + np.asarray(c) @ e, s.tube_length - depth) for e in normals)
+
+
+def test_free_space_is_the_polygon_bore_with_its_chamfer_frustum(scene, init, rig):
+    """Arm 1 puts the peg, parallel to the tube axis, at offsets from the axis (towards flat 6, towards the
+    corner between flats 2 and 3) in the straight bore, in the chamfer and above the mouth: MuJoCo's
+    peg-to-tube distance is the analytic profile distance (_polygon_gap) where they are apart, and where
+    the geometry says they overlap the peg penetrates the face it should, by the depth it should, with
+    the contact force on the peg pointing out of that face. At the seam (peg pressed onto flat 6, its side
+    across the chamfer's lower edge) side 6 is touched by one geom only: its contacts cannot oppose each
+    other (a geom edge on the bore surface would give a second contact there whose normal can come out
+    on the wrong side and pinch the peg)."""
+    m, d = ph.load_model(scene, init.q1, init.q2)
+    arm = rig.arms[0]
+    (_, R1), _ = ph.flange_targets(scene, STANDOFF)
+    peg = m.geom("peg").id
+    tube = [g for g in range(m.ngeom) if m.geom(g).name.startswith("tube_")]
+    mouth = m.site("arm2.tube_mouth").id
+    Rm = d.site_xmat[mouth].reshape(3, 3)  # tube frame axes (z out of the mouth); arm 2 does not move
+    p_mouth = d.site_xpos[mouth].copy()
+    R, rp, a = scene.bore_radius, scene.peg_radius, scene.chamfer_angle
+    e6 = np.array([-1.0, 0.0])  # flat 6's normal (phi = pi)
+    corner23 = np.array([math.cos(5 * math.pi / 12), math.sin(5 * math.pi / 12)])
+
+    def place(c, depth):
+        tip = p_mouth + Rm @ [c[0], c[1], -depth]
+        res = ph.solve_ik(
+            m, arm, rig_mod.site_id(m, arm), tip - scene.peg_length * R1[:, 2], R1, init.q1, q_init=init.q1
+        )
+        assert res.pos_residual < 1e-9 and res.rot_residual < 1e-9
+        d.qpos[rig_mod.qpos_index(m, arm)] = res.q
+        mujoco.mj_forward(m, d)
+        assert ph.insertion_depth(m, d) == pytest.approx(depth, abs=1e-9)
+        return min(mujoco.mj_geomDistance(m, d, peg, g, 0.05, None) for g in tube)
+
+    def forces_on_peg():
+        out = []
+        for c in d.contact[: d.ncon]:
+            f = c.frame[:3] if c.geom2 == peg else -c.frame[:3]  # the normal points from geom1 to geom2
+            out.append((m.geom(c.geom1 if c.geom2 == peg else c.geom2).name, Rm.T @ f))
+        return out
+
+    # Apart: (offset, depth, what the nearest feature is). Measured |MuJoCo - analytic| <= 1.4e-9 m (GJK).
+    apart = [
+        (np.zeros(2), 0.020, "centred: the clearance"),
+        (0.3e-3 * e6, 0.020, "towards flat 6"),
+        (0.4e-3 * corner23, 0.020, "towards a corner: two flats at 0.4 cos(15 deg) mm"),
+        (1.0e-3 * e6, 0.0015, "tip in the chamfer, rim over the chamfer face"),
+        (2.0e-3 * e6, -0.001, "tip above the mouth, rim over the chamfer face"),
+        (4.0e-3 * e6, -0.001, "tip above the end face"),
+    ]
+    for c, depth, what in apart:
+        gap, expect = place(c, depth), _polygon_gap(scene, c, depth)
+        print(f"{what}: MuJoCo {gap * 1e6:.3f} um, analytic {expect * 1e6:.3f} um, diff {abs(gap - expect):.1e} m")
+        assert expect > 0 and d.ncon == 0
+        assert gap == pytest.approx(expect, abs=1e-8)
+
+    # Overlapping by 50 um on flat 6's bore face and on its chamfer face (the rim 50 um inside it); the
+    # neighbouring flats 5 and 7 stay clear (0.55 mm cos(30 deg) < clearance).
+    pen = 5e-5
+    for c, depth, normal in (
+        ((R - rp + pen) * e6, 0.020, np.array([*-e6, 0.0])),
+        ((R - rp + 0.0015 * math.tan(a) + pen / math.cos(a)) * e6, 0.0015, np.array([*-e6 * math.cos(a), math.sin(a)])),
+    ):
+        assert _polygon_gap(scene, c, depth) == 0.0
+        depth_mj = -place(c, depth)
+        forces = forces_on_peg()
+        print(f"overlap at depth {depth * 1e3:.1f} mm: penetration {depth_mj * 1e6:.2f} um, contacts {forces}")
+        assert depth_mj == pytest.approx(pen, abs=1e-6)  # measured 49.87-49.88 um (EPA tolerance)
+        assert forces and all(name == "tube_side6" and f @ normal > 0.999 for name, f in forces)
+
+    # The seam: 20 um into flat 6, the tip 10 mm past the mouth (the peg's side spans the chamfer's edge).
+    place((R - rp + 2e-5) * e6, 0.010)
+    forces = forces_on_peg()
+    print(f"at the seam: contacts {forces}")
+    assert {name for name, _ in forces} == {"tube_side6"}
+    assert all(f @ [*-e6, 0.0] > 0.999 for _, f in forces)
 
 
 def test_fixture_slot_seats_the_tube_with_its_clearance(scene, init, rig):

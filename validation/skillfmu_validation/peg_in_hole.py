@@ -9,11 +9,18 @@ masses in kg, angles in rad; world frame = the rig's common base (z up, x forwar
 Geometry (defaults of `Scene`, every number is a field there):
   * peg: solid cylinder, radius 15 mm, 100 mm long, fixed to arm 1's flange along the flange z axis
     (its base face on the flange, its flat tip 100 mm out). 0.3 kg.
-  * tube: 12 wall boxes around the bore (a regular 12-gon of inradius r_peg + clearance = 15.5 mm,
-    wall 6 mm), a 3 mm x 45 deg entry chamfer made of 12 inclined boxes, a bottom plate on the flange.
-    Coaxial with arm 2's flange z axis up to the lateral `misalignment` (along flange x rotated by
-    `misalignment_dir`). A 12-gon and not a circle: MuJoCo has no concave primitives; the radial
-    clearance is exact across the flats and 1/cos(15 deg) = 3.5 % larger towards the corners. 0.4 kg.
+  * tube: a bore that is a regular 12-gon of inradius r_peg + clearance = 15.5 mm, wall 6 mm, with a
+    3 mm x 45 deg entry chamfer, on a bottom plate on the flange. Coaxial with arm 2's flange z axis up
+    to the lateral `misalignment` (along flange x rotated by `misalignment_dir`). A 12-gon and not a
+    circle: MuJoCo collides convex shapes only; the radial clearance is exact across the flats and
+    1/cos(15 deg) = 3.5 % larger towards the corners. Each of the 12 sides is ONE convex mesh (bore
+    face, chamfer face, end face and outer face of that side; tube_side_vertices), cut by the planes
+    through the axis at +-15 deg from its flat's normal, so that neighbouring sides meet on those planes
+    and the free space is exactly the 12-gon with its chamfer frustum. One body per side because MuJoCo
+    computes one contact normal per geom pair: a geom whose edge lies on the bore surface (a chamfer
+    piece ending on the wall) gives a second contact at that edge whose normal can come out on the
+    wrong side, and the two opposed contacts pinch a peg sliding past. 0.4 kg (explicit inertial; the
+    meshes carry no mass).
   * fixture: a block fixed in the world with a U-slot along the assembly axis (open at the top and at
     both ends, 1 mm clearance per side around the tube's flats, 4 mm x 45 deg chamfers at the top
     edges), 60 mm below the insertion axis, under where the tube is when the peg is inserted with the
@@ -296,18 +303,32 @@ def _add_peg(body: ET.Element, s: Scene):
     ET.SubElement(body, "site", {"name": "arm1.peg_tip", "pos": _f([0, 0, L]), "size": "0.003"})
 
 
+TUBE_SIDE_MESH = "tube_side"
+
+
+def tube_side_vertices(s: Scene) -> np.ndarray:
+    """Vertices (side frame: x radial along the flat's normal, y tangential, z along the tube axis) of
+    one side of the tube: the profile (R, bottom) -> (R + wall, bottom) -> (R + wall, z_m) ->
+    (R + chamfer, z_m) -> (R, z_m - h) in the (x, z) plane, a convex polygon, swept over the wedge
+    |y| <= x tan(pi/n). Prism and wedge are convex, so is their intersection; its vertices are the
+    profile's at y = +-x tan(pi/n) (10, or 8 without a chamfer), and MuJoCo collides with their convex
+    hull, which is that body. The wedge planes go through the axis at +-pi/n: neighbouring sides meet
+    on them exactly, and the free space is the n-gon bore with its chamfer frustum."""
+    R, t, w, h, zm = s.bore_radius, s.wall, s.chamfer, s.chamfer_depth, s.tube_length
+    profile = [(R, s.bottom), (R + t, s.bottom), (R + t, zm)]
+    profile += [(R + w, zm), (R, zm - h)] if w > 0 else [(R, zm)]
+    half = math.tan(math.pi / s.n_sides)
+    return np.array([(r, sign * r * half, z) for r, z in profile for sign in (1.0, -1.0)])
+
+
 def _add_tube(body: ET.Element, s: Scene):
-    """Bore, chamfer and bottom plate per polygon side k (angle phi_k = 2 pi k / n of the flat's normal
-    from the tube frame's x axis), tube frame = flange frame shifted by the misalignment.
-      wall_k:   radial [R, R + wall], z [bottom, z_m - h]                   (R bore inradius, z_m mouth)
-      upper_k:  radial [R + chamfer, R + wall], z [z_m - h, z_m]            (h chamfer axial length)
-      cham_k:   inclined box whose inner face runs from (R, z_m - h) to (R + chamfer, z_m), thickness
-                (wall - chamfer)/cos(angle) so that it stays inside the wall's outline.
-    Each box is (R + wall) tan(pi/n) wide per side, wider than a polygon side: past the polygon's
-    corner a face lies behind its neighbour's plane, so the free space is exactly the n-gon (frustum)."""
-    n, R, t, w, a = s.n_sides, s.bore_radius, s.wall, s.chamfer, s.chamfer_angle
-    h, zm, o = s.chamfer_depth, s.tube_length, s.tube_offset
-    half_side = (R + t) * math.tan(math.pi / n)
+    """Bottom plate and one convex mesh geom `tube_side{k}` per polygon side k (the mesh TUBE_SIDE_MESH,
+    tube_side_vertices, turned by phi_k = 2 pi k / n about the tube axis: its bore face is the flat whose
+    normal is at phi_k from the tube frame's x axis), tube frame = flange frame shifted by the
+    misalignment. One convex body per side carries the bore face, the chamfer face and the end face, so
+    no geom has an edge on the bore surface inside the bore (such an edge gives a second contact whose
+    normal can come out on the wrong side; module docstring). Uses the mesh asset generate() adds."""
+    n, R, t, zm, o = s.n_sides, s.bore_radius, s.wall, s.tube_length, s.tube_offset
     ET.SubElement(
         body,
         "inertial",
@@ -317,44 +338,22 @@ def _add_tube(body: ET.Element, s: Scene):
             "diaginertia": _f(_cylinder_inertia(s.tube_mass, R, R + t, zm)),
         },
     )  # thick-walled tube approximation
-    # Bottom plate as a 12-gon prism would need n boxes; a cylinder inscribed in the outer polygon does
-    # (only the peg's flat tip can touch it, after over-inserting by bottom_gap).
+    # Bottom plate as a 12-gon prism would need n more meshes; a cylinder inscribed in the outer polygon
+    # does (only the peg's flat tip can touch it, after over-inserting by bottom_gap).
     _geom(body, "tube_bottom", "cylinder", [R + t, s.bottom / 2], o + [0, 0, s.bottom / 2])
-    straight = zm - h - s.bottom
     for k in range(n):
-        phi = 2 * math.pi * k / n
-        e = np.array([math.cos(phi), math.sin(phi), 0.0])
-        _geom(
+        ET.SubElement(
             body,
-            f"tube_wall{k}",
-            "box",
-            [t / 2, half_side, straight / 2],
-            o + (R + t / 2) * e + [0, 0, s.bottom + straight / 2],
-            _zrot_quat(phi),
+            "geom",
+            {
+                "name": f"tube_side{k}",
+                "type": "mesh",
+                "mesh": TUBE_SIDE_MESH,
+                "pos": _f(o),
+                "quat": _f(_zrot_quat(2 * math.pi * k / n)),
+                "class": "part",
+            },
         )
-        if w > 0:
-            _geom(
-                body,
-                f"tube_upper{k}",
-                "box",
-                [(t - w) / 2, half_side, h / 2],
-                o + (R + w + (t - w) / 2) * e + [0, 0, zm - h / 2],
-                _zrot_quat(phi),
-            )
-            tau = (t - w) / math.cos(a)
-            slant = w / math.sin(a)
-            tang = np.array([-math.sin(phi), math.cos(phi), 0.0])
-            up = math.sin(a) * e + math.cos(a) * np.array([0, 0, 1.0])  # along the face, to the mouth
-            out = math.cos(a) * e - math.sin(a) * np.array([0, 0, 1.0])  # into the material
-            face_mid = o + (R + w / 2) * e + [0, 0, zm - h / 2]
-            _geom(
-                body,
-                f"tube_chamfer{k}",
-                "box",
-                [half_side, slant / 2, tau / 2],
-                face_mid + tau / 2 * out,
-                geo.mat_to_quat(np.column_stack([tang, up, out])),
-            )
     ET.SubElement(body, "site", {"name": "arm2.tube_mouth", "pos": _f(o + [0, 0, zm]), "size": "0.003"})
 
 
@@ -387,7 +386,7 @@ def _add_fixture(world: ET.Element, s: Scene):
             [sign * (half_gap + side / 2), 0, z0 + (hd - ch) / 2],
             cls="fixture",
         )
-        # Upper wall part beside the chamfer plus the 45 deg chamfer box (same construction as the tube's):
+        # Upper wall part beside the chamfer plus the inclined 45 deg chamfer box:
         _geom(
             body,
             f"fixture_upper_{nm}",
@@ -435,6 +434,12 @@ def generate(scene: Scene, q1=None, q2=None) -> str:
     option = root.find("option")
     for flag in option.findall("flag"):
         option.remove(flag)  # the rig disables contact globally; the parts need it
+    # Several contact points per convex pair with flat faces (MuJoCo 4.0.1's default, stated so that the
+    # scene does not depend on it): a peg's flat end on the tube's end face or its side on a flat needs
+    # a line/area of support. Measured with one point per pair (multiccd disabled): the no-chamfer
+    # guarded move of tests/python/test_peg_in_hole_scene.py ends with the peg tip 3.45 mm past the
+    # mouth of the unchamfered bore, though its rim overlaps the end face by 0.5 mm (with: 0.005 mm).
+    ET.SubElement(option, "flag", {"multiccd": "enable"})
     default = root.find("default")
     ET.SubElement(default, "default", {"class": "part"}).append(
         ET.Element(
@@ -463,6 +468,11 @@ def generate(scene: Scene, q1=None, q2=None) -> str:
         )
     )
     world = root.find("worldbody")
+    asset = root.find("asset")
+    if asset is None:
+        asset = ET.Element("asset")
+        root.insert(list(root).index(world), asset)
+    ET.SubElement(asset, "mesh", {"name": TUBE_SIDE_MESH, "vertex": _f(tube_side_vertices(scene).ravel())})
     bodies = {b.get("name"): b for b in world.iter("body")}
     for prefix, name, add in (("arm1.", "peg", _add_peg), ("arm2.", "tube", _add_tube)):
         link7 = bodies[prefix + "link7"]
