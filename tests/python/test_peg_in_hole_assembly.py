@@ -15,16 +15,16 @@ Asserted, with the bounds and why:
     relative), MuJoCo reports no BADQACC and no other warning;
   * the encoded Σ, averaged over the insertion segment (peg in the straight bore during the refinement
     pass), is larger across the insertion axis (rel x, y) than along it (rel z) by SIGMA_ALONG_FACTOR_MIN = 30
-    (measured 90-100 at 0.5-3 mm with the 10 ms wrench filter; 2 with raw wrenches), and the adapted K along
-    the bore stays above K_ALONG_MIN = 600 N/m (mean in the insertion segment; measured 770-810);
+    (measured 92-105 at 0.5-3 mm with the 10 ms wrench filter; 2 with raw wrenches), and the adapted K along
+    the bore stays above K_ALONG_MIN = 600 N/m (mean in the insertion segment; measured 768-808);
   * with adaptation, the stiffness across the insertion axis reaches K_min = 100 N/m somewhere in the
     insertion segment and its mean there is below kappa;
   * the 10 ms-filtered steady lateral force (mean over the hold after the insertion, before the W_a switch)
-    with adaptation is below the fixed-stiffness one by at least FORCE_FACTOR_MIN = 5 (measured 9.98-10.0 =
-    kappa / K_min at 1-3 mm; margin 2x) for misalignments >= 1 mm;
+    with adaptation is below the fixed-stiffness one by at least FORCE_FACTOR_MIN = 5 (measured 9.95-10.02
+    = kappa / K_min at 1-3 mm; margin 2x) for misalignments >= 1 mm;
   * W_a switch (item 4c, fixed stiffness, 1 mm): the 10 ms-filtered max |qdd| in the window around the switch
-    with the ramp + re-anchoring (the default) is below REANCHOR_QDD_MAX = 10 rad/s2 (measured 1.3) and below
-    the step's (113) by REANCHOR_STEP_FACTOR = 20 (measured 89); the ramp alone stays below SWITCH_QDD_MAX =
+    with the ramp + re-anchoring (the default) is below REANCHOR_QDD_MAX = 10 rad/s2 (measured 1.45) and below
+    the step's (113) by REANCHOR_STEP_FACTOR = 20 (measured 78); the ramp alone stays below SWITCH_QDD_MAX =
     150 rad/s2 (measured 85) and below the step; raw |qdd| and jerk ordered the same way; re-anchoring removes
     the absolute error at the switch (< 1 um) and does not change the placement (seat error within 0.1 mm of
     the ramp's, peak filtered fixture force within 10 %);

@@ -42,14 +42,14 @@ OP_DEPTH_MARGIN = 0.002  # m past the chamfer before the probe starts
 MISALIGNMENTS_MM = (0.5, 1.0, 2.0, 3.0)
 COMPLETION = 0.95  # of the target depth
 FORCE_FACTOR_MIN = (
-    5.0  # asserted: adapted steady lateral force below fixed by this factor at >= 1 mm (measured 9.98-10.0
+    5.0  # asserted: adapted steady lateral force below fixed by this factor at >= 1 mm (measured 9.95-10.02
 )
-#                           = kappa / K_min, results.json; the peak, at the chamfer before the segment, drops 1.0-1.4x)
+#                           = kappa / K_min, results.json; the peak, at the chamfer before the segment, drops 1.0-1.7x)
 SWITCH_QDD_MAX = (
     150.0  # rad/s2, asserted bound on the 10 ms-filtered max |qdd| around the smooth W_a switch (measured 85; step 113)
 )
-REANCHOR_QDD_MAX = 10.0  # rad/s2, asserted bound with ramp + re-anchoring (measured 1.3 fixed / 1.3 adapted, 1 mm)
-REANCHOR_STEP_FACTOR = 20.0  # asserted: step's filtered max |qdd| / re-anchored one > this (measured 87-89)
+REANCHOR_QDD_MAX = 10.0  # rad/s2, asserted bound with ramp + re-anchoring (measured 1.45 fixed / 1.27 adapted, 1 mm)
+REANCHOR_STEP_FACTOR = 20.0  # asserted: step's filtered max |qdd| / re-anchored one > this (measured 78-89)
 PROFILE_BASIS = 30
 
 
@@ -523,20 +523,16 @@ FINDINGS = [
     "error, the W_a switch then pulls it back at up to 45 rad/s). A balanced push (+f on arm 1, -f on arm 2, "
     "line of action through the peg tip; Plan(operator='balanced')) keeps W_a = 0 but wedges the peg "
     "(lateral force 60-150 N filtered from a 10-20 N push, joint speeds up to 27 rad/s at 2 rev/s).",
-    "Sigma along the bore (item 4b): with the raw F/T wrenches fed to the FMU, Sigma along was 7000-9000 N/m in "
-    "the insertion segment (across ~15 000, ratio ~2) and K along dropped to ~K_min. Hypothesis tested: the "
-    "estimator's short window (alpha_s = 0.995, 0.2 s). Rejected: alpha_s 0.999 and 0.9995 leave Sigma along "
-    "unchanged (8250 / 8250 / 8250 N/m at 1 mm, 7310-7320 at 3 mm; sigma_study in results.json). What changes it "
-    "is the flicker of the raw friction contact forces: the same pass with both wrenches low-passed at 10 ms "
-    "before the FMU (refinement pass only) gives Sigma along 520-640 and across 56 000-59 000 N/m (ratio 88-102 at "
-    "every alpha_s and misalignment), so K along stays ~770-810 N/m (stiff along, compliant across, seed 004 "
-    "Fig. 7) while the steady lateral force reduction stays 10x. Refinement setting now: filter 10 ms, alpha_s "
-    "0.999. 0.999 rather than 0.995 because of the adapted run at 1 mm (t95 2.53 s vs 3.37 s); the slow runs in "
-    "the study (t95 3.4-4.3 s, some past the 3.7 s completion bound) are not K-along-limited: the peg stops at "
-    "~37.5 mm depth against a contact of the peg's side with the tube's wall/chamfer seam (tube_wall6 + "
-    "tube_chamfer6, ~1 N each, along force = K along x the tracking error, with K along 100 or 1000 alike) - a "
-    "sensitivity of the scene's contact geometry to small differences of the lateral path, reported, not fixed "
-    "here.",
+    "Sigma along the bore (item 4b): with the raw F/T wrenches fed to the FMU, Sigma along is 7600-7700 N/m in "
+    "the insertion segment (across ~15 000, ratio ~2) and K along drops to ~K_min (179-192 N/m). Hypothesis "
+    "tested: the estimator's short window (alpha_s = 0.995, 0.2 s). Rejected: alpha_s 0.999 and 0.9995 leave "
+    "Sigma along unchanged (7682 / 7685 / 7686 N/m at 1 mm, 7657-7669 at 3 mm; sigma_study in results.json). What "
+    "changes it is the flicker of the raw friction contact forces: the same pass with both wrenches low-passed at "
+    "10 ms before the FMU (refinement pass only) gives Sigma along 500-610 and across 56 500-58 600 N/m (ratio "
+    "93-113 at every alpha_s and misalignment), so K along stays ~760-810 N/m (stiff along, compliant across, "
+    "seed 004 Fig. 7) while the steady lateral force reduction stays 10x. Refinement setting: filter 10 ms, "
+    "alpha_s 0.999 (a 1 s window); with the filter, alpha_s 0.995 / 0.999 / 0.9995 give the same adapted "
+    "insertion (t95 2.516 s at 1 mm, 2.528 s at 3 mm), and every run of the study completes (t95 2.52-2.72 s).",
     "W_a switch (item 4c, 1 mm, adapted): a raised-cosine ramp over 0.2 s alone lowers the 10 ms-filtered max "
     "|qdd| only from 113 to 85 rad/s2 (max |qd| 1.95 -> 1.85 rad/s): J_e = [W_a J_a; J_r] and the absolute error "
     "is weighted by W_a too, so the absolute task's authority is scale-invariant in W_a once W_a^2 J_a H^-1 J_a^T "
@@ -706,8 +702,8 @@ REFINE_W_A = 1.0
 # Refinement-pass estimator settings [choice, from sigma_study; FINDINGS[3]]: the wrenches fed to the FMU are
 # low-passed at 10 ms (the report filter, §E.5 note; an F/T sensor's own filter) and alpha_s = 0.999 (a 1 s
 # window instead of the FMU default 0.995 = 0.2 s). The filter is what matters: with raw wrenches Σ along is
-# 7-9e3 N/m at every alpha_s tried (0.995-0.9995); filtered it is ~600. alpha_s 0.999 rather than 0.995 because
-# of the adapted insertion at 1 mm (t95 2.53 s vs 3.37 s: a snag at the tube's wall/chamfer seam).
+# ~7.7e3 N/m at every alpha_s tried (0.995-0.9995); filtered it is 500-610. With the filter, alpha_s 0.995 / 0.999 /
+# 0.9995 give the same adapted insertion (t95 2.516 s at 1 mm, 2.528 s at 3 mm) and Σ along within 10 %.
 REFINE_ALPHA_S = 0.999
 REFINE_WRENCH_TAU = 0.010  # s, low-pass of the wrenches fed to the FMU in the refinement pass (None: raw)
 SIGMA_STUDY_SETTINGS = (
@@ -718,8 +714,8 @@ SIGMA_STUDY_SETTINGS = (
     (0.999, 0.010),
     (0.9995, 0.010),
 )  # (alpha_s, wrench_tau); the first = the previous setting
-SIGMA_ALONG_FACTOR_MIN = 30.0  # asserted: Σ across > this x Σ along (measured 90-100 at 0.5-3 mm)
-K_ALONG_MIN = 600.0  # N/m, asserted: adapted K along the bore, mean in the insertion segment (770-810)
+SIGMA_ALONG_FACTOR_MIN = 30.0  # asserted: Σ across > this x Σ along (measured 92-105 at 0.5-3 mm)
+K_ALONG_MIN = 600.0  # N/m, asserted: adapted K along the bore, mean in the insertion segment (768-808)
 
 
 def in_bore(run: Run) -> bool:
