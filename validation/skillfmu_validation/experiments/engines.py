@@ -17,6 +17,9 @@ asserts for it, per engine:
     deflection push minus no-push yields by F/K within 10 % on the push axis in the plateau, the cross axes stay
     below 2 mm, it returns below 1 mm in the return window, e1 stays inside the funnel in both runs;
     tracking RMSE = |flange - DMP p| of the no-push run.
+  peg_in_hole (peg_in_hole_assembly; engines_peg.py): the adapted (Σ profile) and fixed-stiffness packages;
+    the insertion completes in both and the adapted steady lateral force is >= FORCE_FACTOR_MIN times lower,
+    beside the experiment's own Python master (its min-jerk plan, W_a = 1).
 A fixed-step engine delays every connection by one communication step (the controller's torque over
 [t_k, t_k+1] comes from the state at t_{k-1}): the cost of that delay is the fixed-step minus lock-step
 difference. "lockstep" vs "python" is the MujocoPlant FMU against the Python plant under the same master
