@@ -9,7 +9,8 @@
 //! allocates only in fmi2GetFMUstate; nothing of it runs in fmi2DoStep.
 
 use crate::instance::Instance;
-use crate::state::State;
+use crate::model_info::{Causality, VarType};
+use crate::state::{State, FMU_STATE};
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 use std::ffi::CString;
@@ -93,6 +94,13 @@ pub fn restore(inst: &mut Instance, data: &[u8]) -> Result<(), String> {
     values.boolean.copy_from_slice(&e.boolean);
     values.string = string;
     inst.model.restore_state(&values, &e.model, &inst.logger)?;
+    if state == State::Instantiated {
+        // An instantiated instance's model is fresh or reset (fmi2Reset), told at most the start time
+        // (fmi2SetupExperiment): the model part of a run (an edited state) must not survive, and for a
+        // saved state this is what the model already is.
+        inst.model.reset();
+        inst.model.start_time(e.start_time);
+    }
     inst.state = state;
     inst.time = e.time;
     inst.start_time = e.start_time;
@@ -136,12 +144,80 @@ fn decode_checked<'a>(inst: &Instance, data: &'a [u8]) -> Result<(Envelope<'a>, 
             return Err(format!("FMU state has {} {what} values, the model has {}", lengths[k], counts[k]));
         }
     }
+    reachable(&e, state)?;
+    in_range(inst, &e, state)?;
     let string = e
         .string
         .iter()
         .map(|s| CString::new(&s[..]).map_err(|_| "a String value in the FMU state contains NUL".to_string()))
         .collect::<Result<Vec<_>, _>>()?;
     Ok((e, state, string))
+}
+
+/// A checksum only shows that the bytes are those written; a state that was edited and re-summed must
+/// still be one an instance can be in when fmi2GetFMUstate is allowed (the engine's invariants: the
+/// clock of `instance.rs` — every update sets time and last_successful_time together, initialization
+/// starts at the start time, an instantiated instance has unevaluated outputs).
+fn reachable(e: &Envelope, state: State) -> Result<(), String> {
+    let refuse = |what: String| Err(format!("FMU state refused: {what} (no instance can have been saved so)"));
+    if !FMU_STATE.contains(state) {
+        return refuse(format!("instance state {} is not one fmi2GetFMUstate is allowed in", state.name()));
+    }
+    let times = [("time", e.time), ("startTime", e.start_time), ("lastSuccessfulTime", e.last_successful_time)];
+    if let Some((name, x)) = times.iter().chain(&e.stop_time.map(|x| ("stopTime", x))).find(|(_, x)| !x.is_finite()) {
+        return refuse(format!("{name} = {x} is not finite"));
+    }
+    if e.last_successful_time != e.time {
+        return refuse(format!("lastSuccessfulTime = {} differs from time = {}", e.last_successful_time, e.time));
+    }
+    let before_steps = matches!(state, State::Instantiated | State::InitializationMode);
+    if before_steps && e.time != e.start_time {
+        return refuse(format!(
+            "time = {} in state {} differs from startTime = {}",
+            e.time,
+            state.name(),
+            e.start_time
+        ));
+    }
+    if e.time < e.start_time {
+        return refuse(format!("time = {} is before startTime = {}", e.time, e.start_time));
+    }
+    if let Some(stop) = e.stop_time {
+        if stop < e.start_time {
+            return refuse(format!("stopTime = {stop} is before startTime = {}", e.start_time));
+        }
+    }
+    if state == State::Instantiated && !e.dirty {
+        return refuse("outputs marked evaluated in state Instantiated".to_string());
+    }
+    Ok(())
+}
+
+/// The values as fmi2SetReal/fmi2SetInteger would have stored them: inputs and parameters finite and
+/// within `min`/`max`; Real outputs finite (every step that ends otherwise is refused, so only the
+/// Error state can hold a non-finite output).
+fn in_range(inst: &Instance, e: &Envelope, state: State) -> Result<(), String> {
+    for var in inst.info.variables {
+        let x = match var.ty {
+            VarType::Real => e.real[var.slot],
+            VarType::Integer => e.integer[var.slot] as f64,
+            _ => continue,
+        };
+        let settable = matches!(var.causality, Causality::Input | Causality::Parameter);
+        let bad = if settable {
+            !(x.is_finite() && x >= var.min && x <= var.max)
+        } else {
+            var.causality == Causality::Output && !x.is_finite() && state != State::Error
+        };
+        if bad {
+            return Err(format!(
+                "FMU state refused: '{}' = {x:?} is not a value it can have (finite{}; the state was edited or is corrupt)",
+                var.name,
+                if settable { format!(", within [{}, {}]", var.min, var.max) } else { String::new() }
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// FNV-1a, 64 bit: detects corrupted or truncated serialized states.

@@ -41,13 +41,13 @@
   <DefaultExperiment startTime="0.0" stopTime="5.0" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="goal.abs.p[1]" valueReference="1" causality="input" variability="continuous" description="Goal absolute position x (docs/methods.md E.1); used when goal_override is true">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="goal.abs.p[2]" valueReference="2" causality="input" variability="continuous" description="Goal absolute position y (docs/methods.md E.1); used when goal_override is true">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="goal.abs.p[3]" valueReference="3" causality="input" variability="continuous" description="Goal absolute position z (docs/methods.md E.1); used when goal_override is true">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="goal.abs.quat[1]" valueReference="4" causality="input" variability="continuous" description="Goal absolute orientation quaternion w; used when goal_override is true">
       <Real unit="1" start="1.0"/>
@@ -62,13 +62,13 @@
       <Real unit="1" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="goal.rel.p[1]" valueReference="8" causality="input" variability="continuous" description="Goal relative position x (docs/methods.md E.1); used when goal_override is true">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="goal.rel.p[2]" valueReference="9" causality="input" variability="continuous" description="Goal relative position y (docs/methods.md E.1); used when goal_override is true">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="goal.rel.p[3]" valueReference="10" causality="input" variability="continuous" description="Goal relative position z (docs/methods.md E.1); used when goal_override is true">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="goal.rel.quat[1]" valueReference="11" causality="input" variability="continuous" description="Goal relative orientation quaternion w; used when goal_override is true">
       <Real unit="1" start="1.0"/>
@@ -316,8 +316,8 @@
     <ScalarVariable name="rel.omegadot[3]" valueReference="92" causality="output" variability="continuous" initial="calculated" description="relative coordinates angular acceleration (base frame) z (relative: in the absolute frame, docs/methods.md E.2)">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="phase" valueReference="93" causality="output" variability="continuous" initial="calculated" description="Forward canonical phase x (docs/methods.md A.1, D.1)">
-      <Real unit="1"/>
+    <ScalarVariable name="phase" valueReference="93" causality="output" variability="continuous" initial="calculated" description="Forward canonical phase x (docs/methods.md A.1, D.1) in [0, 1]: 1 at the start, decays towards 0; stays 1 while a reversed motion runs on past the start">
+      <Real min="0.0" max="1.0" unit="1"/>
     </ScalarVariable>
     <ScalarVariable name="done" valueReference="94" causality="output" variability="discrete" initial="calculated" description="true once the forward phase is below x(tau) and the motion has settled">
       <Boolean/>
@@ -325,10 +325,10 @@
     <ScalarVariable name="tau_scale" valueReference="95" causality="parameter" variability="tunable" initial="exact" description="Temporal scaling: tau = tau_scale times the demonstration's duration (docs/methods.md A.6)">
       <Real min="0.001" unit="1" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="model" valueReference="96" causality="parameter" variability="fixed" initial="exact" description="Learned bimanual skill model file; empty: resources/model.json of this FMU">
+    <ScalarVariable name="model" valueReference="96" causality="parameter" variability="fixed" initial="exact" description="Learned bimanual skill model file; empty: resources/model.json of this FMU; a regular file of at most 64 MiB">
       <String start=""/>
     </ScalarVariable>
-    <ScalarVariable name="dt_internal" valueReference="97" causality="parameter" variability="fixed" initial="exact" description="Internal integration step (RK4, docs/methods.md A.5)">
+    <ScalarVariable name="dt_internal" valueReference="97" causality="parameter" variability="fixed" initial="exact" description="Internal integration step (RK4, docs/methods.md A.5); communication steps are divided into steps of at most this length; one fmi2DoStep takes at most 100000 internal steps (h up to 100000 dt_internal, 100 s at 1 ms), a longer step is refused">
       <Real min="1e-06" unit="s" start="0.001"/>
     </ScalarVariable>
   </ModelVariables>

@@ -554,7 +554,7 @@
     <ScalarVariable name="rig" valueReference="169" causality="parameter" variability="fixed" initial="exact" description="The two-arm rig (nominal H_e, h_e, kinematics): the name of a rig description packed in resources/robots/ (rig_lwr2)">
       <String start="rig_lwr2"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma_profile" valueReference="170" causality="parameter" variability="fixed" initial="exact" description="Encoded stiffness profile Sigma(x) (JSON written by `skillfmu learn sigma-profile`, docs/methods.md E.4-E.5): a path, or a file name in resources/; empty = none (adapt_stiffness then keeps K = kappa and warns)">
+    <ScalarVariable name="sigma_profile" valueReference="170" causality="parameter" variability="fixed" initial="exact" description="Encoded stiffness profile Sigma(x) (JSON written by `skillfmu learn sigma-profile`, docs/methods.md E.4-E.5): a path, or a file name in resources/; empty = none (adapt_stiffness then keeps K = kappa and warns); a regular file of at most 64 MiB">
       <String start=""/>
     </ScalarVariable>
     <ScalarVariable name="arm1.payload_mass" valueReference="171" causality="parameter" variability="fixed" initial="exact" description="Mass of the tool / part held by arm1 beyond its F/T sensor, added to the nominal model's last link (its weight and inertia are then compensated; the sensor does not see them)">

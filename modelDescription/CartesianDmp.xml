@@ -43,13 +43,13 @@
   <DefaultExperiment startTime="0.0" stopTime="5.0" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="goal.p[1]" valueReference="1" causality="input" variability="continuous" description="Goal position x (base frame); used when goal_override is true">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="goal.p[2]" valueReference="2" causality="input" variability="continuous" description="Goal position y (base frame); used when goal_override is true">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="goal.p[3]" valueReference="3" causality="input" variability="continuous" description="Goal position z (base frame); used when goal_override is true">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="goal.quat[1]" valueReference="4" causality="input" variability="continuous" description="Goal orientation quaternion w; used when goal_override is true (normalised; q and -q are the same goal)">
       <Real unit="1" start="1.0"/>
@@ -85,13 +85,13 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="start.p[1]" valueReference="15" causality="input" variability="continuous" description="Start position x; used when start_override is true at the first step">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="start.p[2]" valueReference="16" causality="input" variability="continuous" description="Start position y; used when start_override is true at the first step">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="start.p[3]" valueReference="17" causality="input" variability="continuous" description="Start position z; used when start_override is true at the first step">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="start.quat[1]" valueReference="18" causality="input" variability="continuous" description="Start orientation quaternion w; used when start_override is true at the first step">
       <Real unit="1" start="1.0"/>
@@ -186,8 +186,8 @@
     <ScalarVariable name="K[6]" valueReference="48" causality="output" variability="continuous" initial="calculated" description="Diagonal Cartesian stiffness 6 (rotational), > 0">
       <Real unit="N.m/rad"/>
     </ScalarVariable>
-    <ScalarVariable name="phase" valueReference="49" causality="output" variability="continuous" initial="calculated" description="Canonical phase x (docs/methods.md §A.1), 1 at the start, decays towards 0">
-      <Real unit="1"/>
+    <ScalarVariable name="phase" valueReference="49" causality="output" variability="continuous" initial="calculated" description="Canonical phase x (docs/methods.md §A.1), 1 at the start, decays towards 0; stays 1 while a reversed motion runs on past the start">
+      <Real min="0.0" max="1.0" unit="1"/>
     </ScalarVariable>
     <ScalarVariable name="done" valueReference="50" causality="output" variability="discrete" initial="calculated" description="true once the phase is below the model's end threshold and the motion has settled">
       <Boolean/>
@@ -195,10 +195,10 @@
     <ScalarVariable name="tau_scale" valueReference="51" causality="parameter" variability="tunable" initial="exact" description="Temporal scaling: tau = tau_scale times the demonstration's duration (docs/methods.md §A.6)">
       <Real min="0.001" unit="1" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="model" valueReference="52" causality="parameter" variability="fixed" initial="exact" description="Learned skill model file; empty: resources/model.json of this FMU">
+    <ScalarVariable name="model" valueReference="52" causality="parameter" variability="fixed" initial="exact" description="Learned skill model file; empty: resources/model.json of this FMU; a regular file of at most 64 MiB">
       <String start=""/>
     </ScalarVariable>
-    <ScalarVariable name="dt_internal" valueReference="53" causality="parameter" variability="fixed" initial="exact" description="Internal integration step (RK4, docs/methods.md §A.5); communication steps are divided into steps of at most this length">
+    <ScalarVariable name="dt_internal" valueReference="53" causality="parameter" variability="fixed" initial="exact" description="Internal integration step (RK4, docs/methods.md §A.5); communication steps are divided into steps of at most this length; one fmi2DoStep takes at most 100000 internal steps (h up to 100000 dt_internal, 100 s at 1 ms), a longer step is refused">
       <Real min="1e-06" unit="s" start="0.001"/>
     </ScalarVariable>
   </ModelVariables>

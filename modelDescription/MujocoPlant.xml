@@ -51,12 +51,12 @@
         <Variable name="q0[4]" start="-1.9"/>
         <Variable name="q0[5]" start="-1.57"/>
         <Variable name="q0[6]" start="0.3"/>
-        <Variable name="scene" start="scene.xml" description="The MJCF scene, a path relative to resources/ (default scene.xml: the UR5e's from robots/ur5e.json, skillfmu robot mjcf); README 'MujocoPlant' lists the names a scene must have"/>
+        <Variable name="scene" start="scene.xml" description="The MJCF scene, a path relative to resources/ (default scene.xml: the UR5e's from robots/ur5e.json, skillfmu robot mjcf); README 'MujocoPlant' lists the names a scene must have (the scene file itself; MuJoCo reads its includes and meshes); a regular file of at most 64 MiB"/>
       </JointBuild>
     </Tool>
   </VendorAnnotations>
   <ModelVariables>
-    <ScalarVariable name="scene" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="The MJCF scene, a path relative to resources/ (default scene.xml: the WAM's from robots/wam.json, skillfmu robot mjcf); README 'MujocoPlant' lists the names a scene must have">
+    <ScalarVariable name="scene" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="The MJCF scene, a path relative to resources/ (default scene.xml: the WAM's from robots/wam.json, skillfmu robot mjcf); README 'MujocoPlant' lists the names a scene must have (the scene file itself; MuJoCo reads its includes and meshes); a regular file of at most 64 MiB">
       <String start="scene.xml"/>
     </ScalarVariable>
     <ScalarVariable name="timestep" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Physics time step of MuJoCo (overrides the scene's option timestep); every communication step must be a whole multiple of it and is taken in that many sub-steps (mj_step1 + mj_step2 = mj_step)">

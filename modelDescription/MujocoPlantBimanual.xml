@@ -43,7 +43,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="scene" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="The MJCF scene, a path relative to resources/ (default scene.xml: the two LWR-4 arms of robots/rig_lwr2.json, skillfmu robot mjcf --rig); README 'MujocoPlant' lists the names a scene must have">
+    <ScalarVariable name="scene" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="The MJCF scene, a path relative to resources/ (default scene.xml: the two LWR-4 arms of robots/rig_lwr2.json, skillfmu robot mjcf --rig); README 'MujocoPlant' lists the names a scene must have (the scene file itself; MuJoCo reads its includes and meshes); a regular file of at most 64 MiB">
       <String start="scene.xml"/>
     </ScalarVariable>
     <ScalarVariable name="timestep" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Physics time step of MuJoCo (overrides the scene's option timestep); every communication step must be a whole multiple of it and is taken in that many sub-steps (mj_step1 + mj_step2 = mj_step)">

@@ -64,25 +64,25 @@
   </VendorAnnotations>
   <ModelVariables>
     <ScalarVariable name="q[1]" valueReference="1" causality="input" variability="continuous" description="Measured joint 1 position">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="q[2]" valueReference="2" causality="input" variability="continuous" description="Measured joint 2 position">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="q[3]" valueReference="3" causality="input" variability="continuous" description="Measured joint 3 position">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="q[4]" valueReference="4" causality="input" variability="continuous" description="Measured joint 4 position">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="q[5]" valueReference="5" causality="input" variability="continuous" description="Measured joint 5 position">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="q[6]" valueReference="6" causality="input" variability="continuous" description="Measured joint 6 position">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="q[7]" valueReference="7" causality="input" variability="continuous" description="Measured joint 7 position">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="qd[1]" valueReference="8" causality="input" variability="continuous" description="Measured joint 1 velocity">
       <Real unit="rad/s" start="0.0"/>
@@ -106,25 +106,25 @@
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="q_ref[1]" valueReference="15" causality="input" variability="continuous" description="Reference joint 1 position">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="q_ref[2]" valueReference="16" causality="input" variability="continuous" description="Reference joint 2 position">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="q_ref[3]" valueReference="17" causality="input" variability="continuous" description="Reference joint 3 position">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="q_ref[4]" valueReference="18" causality="input" variability="continuous" description="Reference joint 4 position">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="q_ref[5]" valueReference="19" causality="input" variability="continuous" description="Reference joint 5 position">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="q_ref[6]" valueReference="20" causality="input" variability="continuous" description="Reference joint 6 position">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="q_ref[7]" valueReference="21" causality="input" variability="continuous" description="Reference joint 7 position">
-      <Real unit="rad" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="qd_ref[1]" valueReference="22" causality="input" variability="continuous" description="Reference joint 1 velocity">
       <Real unit="rad/s" start="0.0"/>

@@ -48,16 +48,16 @@
       <Real unit="1" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="surface.d" valueReference="4" causality="input" variability="continuous" description="Plane offset d of n^T x + d = 0 (docs/methods.md H.2); used when surface_override is true and surface_kind = 1">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="surface.c[1]" valueReference="5" causality="input" variability="continuous" description="Sphere centre x (surface_kind = 2); for the vertical cylinder (surface_kind = 3) c[1], c[2] are the axis and c[3] is unused (docs/methods.md H.2)">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="surface.c[2]" valueReference="6" causality="input" variability="continuous" description="Sphere centre y (surface_kind = 2); for the vertical cylinder (surface_kind = 3) c[1], c[2] are the axis and c[3] is unused (docs/methods.md H.2)">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="surface.c[3]" valueReference="7" causality="input" variability="continuous" description="Sphere centre z (surface_kind = 2); for the vertical cylinder (surface_kind = 3) c[1], c[2] are the axis and c[3] is unused (docs/methods.md H.2)">
-      <Real unit="m" start="0.0"/>
+      <Real min="-100.0" max="100.0" unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="surface.r" valueReference="8" causality="input" variability="continuous" description="Sphere / cylinder radius R &gt; 0 (docs/methods.md H.2); arm 1 must stay within radial distance (0, 2R) of the centre">
       <Real unit="m" start="1.0"/>
@@ -137,7 +137,7 @@
     <ScalarVariable name="duration" valueReference="33" causality="parameter" variability="tunable" initial="exact" description="Duration of the movement (time scaling, docs/methods.md H.1: s = t / duration); 0: the demonstrations' mean duration from the model file">
       <Real min="0.0" unit="s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="model" valueReference="34" causality="parameter" variability="fixed" initial="exact" description="Symmetric ProMP model file (skillfmu pack SymmetricProMp --model-out); empty: resources/model.json of this FMU">
+    <ScalarVariable name="model" valueReference="34" causality="parameter" variability="fixed" initial="exact" description="Symmetric ProMP model file (skillfmu pack SymmetricProMp --model-out); empty: resources/model.json of this FMU; a regular file of at most 64 MiB">
       <String start=""/>
     </ScalarVariable>
   </ModelVariables>

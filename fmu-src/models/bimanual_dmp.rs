@@ -159,7 +159,7 @@ impl Model for BimanualDmp {
         write(v, &STREAMS[2], &c.p_a, &c.q_a, &rates.abs, &accel.abs);
         write(v, &STREAMS[3], &c.p_r, &c.q_r, &rates.rel, &accel.rel);
         let phase = dmp.phase();
-        v.real[var::PHASE] = phase.forward_phase();
+        v.real[var::PHASE] = phase.bounded_phase();
         let speed = arms.iter().map(|a| a.velocity.linear.norm().max(a.velocity.angular.norm())).fold(0.0, f64::max);
         self.done = !phase.reversed() && (self.done || (phase.done() && speed < SETTLED));
         v.boolean[var::DONE] = self.done;
@@ -179,6 +179,8 @@ impl Model for BimanualDmp {
     }
 
     fn do_step(&mut self, v: &mut Values, _t: f64, h: f64, _: &Logger) -> Result<fmi2Status, String> {
+        // A step beyond the budget is refused before anything changes (it would run for seconds).
+        super::internal_steps(h, v.real[var::DT_INTERNAL], "dt_internal")?;
         self.apply_inputs(v)?;
         self.loaded()?.dmp.step(h, Speed::constant(v.real[var::NU]));
         Ok(fmi2OK)

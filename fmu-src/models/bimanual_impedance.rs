@@ -100,19 +100,7 @@ fn string(v: &Values, slot: usize, name: &str) -> Result<String, String> {
 fn load(resource_dir: &Path, v: &Values) -> Result<Loaded, String> {
     let name = string(v, var::RIG, "rig")?;
     let profile_name = string(v, var::SIGMA_PROFILE, "sigma_profile")?;
-    if name.is_empty() || name.contains(['/', '\\']) || name.starts_with('.') {
-        return Err(format!("rig = \"{name}\" refused: not a rig name (e.g. rig_lwr2)"));
-    }
-    let robots = resource_dir.join("robots");
-    let file = robots.join(format!("{name}.json"));
-    let text = std::fs::read_to_string(&file)
-        .map_err(|e| format!("rig = \"{name}\": cannot read {} ({e})", file.display()))?;
-    let read_arm = |arm: &str| {
-        let f = robots.join(format!("{arm}.json"));
-        std::fs::read_to_string(&f).map_err(|e| format!("cannot read {} ({e})", f.display()))
-    };
-    let mut rig =
-        Rig::from_json(&text, &file.display().to_string(), read_arm).map_err(|e| format!("rig = \"{name}\": {e}"))?;
+    let mut rig = super::robot_file::read_rig(&resource_dir.join("robots"), &name)?;
     // The tools held beyond the F/T sensors: merged into each arm's last link (robot/payload.rs).
     for (k, arm) in rig.arms.iter_mut().enumerate() {
         let p = payload(v, k);
@@ -123,8 +111,7 @@ fn load(resource_dir: &Path, v: &Values) -> Result<Loaded, String> {
     } else {
         let direct = PathBuf::from(&profile_name);
         let path = if direct.is_absolute() { direct } else { resource_dir.join(&profile_name) };
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| format!("sigma_profile = \"{profile_name}\": cannot read {} ({e})", path.display()))?;
+        let text = super::param_file::read("sigma_profile", &profile_name, &path)?;
         Some(
             StiffnessProfile::from_json(&text, &path.display().to_string())
                 .map_err(|e| format!("sigma_profile = \"{profile_name}\" refused: {e}"))?,

@@ -135,6 +135,8 @@ impl Model for CartesianDmp {
     }
 
     fn do_step(&mut self, v: &mut Values, _t: f64, h: f64, _: &Logger) -> Result<fmi2Status, String> {
+        // A step beyond the budget is refused before anything changes (it would run for seconds).
+        super::internal_steps(h, v.real[var::DT_INTERNAL], "dt_internal")?;
         self.apply_inputs(v)?;
         // ν is held over the communication step (zero-order hold, ν̇ = 0; docs/methods.md §D.1).
         self.skill()?.step(h, Speed::constant(v.real[var::NU]));

@@ -8,6 +8,7 @@ mod cartesian_dmp;
 mod joint_quintic;
 mod mujoco_plant;
 mod mujoco_scene;
+mod param_file;
 mod pd_baseline;
 mod resource_model;
 mod robot_file;
@@ -77,9 +78,10 @@ pub(crate) fn unit_quat(v: &Values, slots: &[usize; 4], name: &str) -> Result<co
     Ok(q.normalized())
 }
 
-/// Most fixed-period sub-steps one fmi2DoStep takes (a step of h = 1e5 s would otherwise run for
-/// minutes and cannot be cancelled): 100 000, about 0.5 s of the slowest model (AdmittanceFtc,
-/// MujocoPlant: 4-6 µs per period, benches/).
+/// Most internal steps one fmi2DoStep takes, for the fixed-period models (AdmittanceFtc, MujocoPlant:
+/// [`sub_steps`]) and the DMPs (RK4 steps of at most `dt_internal`: [`internal_steps`]). A step of
+/// h = 1e5 s would otherwise run for minutes and cannot be cancelled: 100 000 is about 0.5 s of the
+/// slowest model (AdmittanceFtc, MujocoPlant: 4-6 µs per period, benches/).
 pub(crate) const MAX_SUB_STEPS: usize = 100_000;
 
 /// The number of periods of `period` in a communication step `h`, if `h` is a whole multiple of it (to
@@ -93,9 +95,22 @@ pub(crate) fn sub_steps(h: f64, period: f64, what: &str) -> Result<usize, String
             h / period
         ));
     }
+    within_budget(h, n, period, what)
+}
+
+/// The number of internal steps of a model that cuts any communication step `h` into equal steps of at
+/// most `max_step` (the DMPs: ceil(h / dt_internal), no partial last step; a whole multiple is not
+/// cut once more by rounding, as in `SpeedScaledPhase::step`), refused beyond [`MAX_SUB_STEPS`] with a
+/// message naming `what` the step limit is.
+pub(crate) fn internal_steps(h: f64, max_step: f64, what: &str) -> Result<usize, String> {
+    within_budget(h, (h / max_step * (1.0 - 1e-12)).ceil().max(1.0), max_step, what)
+}
+
+fn within_budget(h: f64, n: f64, period: f64, what: &str) -> Result<usize, String> {
     if n > MAX_SUB_STEPS as f64 {
         return Err(format!(
-            "communicationStepSize = {h} s is {n} periods of {what} = {period} s; one step takes at most {MAX_SUB_STEPS} (split it)"
+            "communicationStepSize = {h} s is {n} internal steps of {what} = {period} s; one fmi2DoStep takes at most {MAX_SUB_STEPS} (split it into steps of at most {} s)",
+            MAX_SUB_STEPS as f64 * period
         ));
     }
     Ok(n as usize)

@@ -173,7 +173,10 @@ impl<const N: usize, const A: usize> Scene<N, A> {
         if s.is_empty() || Path::new(s).is_absolute() || s.split(['/', '\\']).any(|c| c == "..") {
             return Err(format!("scene = \"{s}\" refused: a path inside the FMU's resources/ (e.g. scene.xml)"));
         }
-        let mut model = Model::load(lib.clone(), &resource_dir.join(s)).map_err(|e| format!("scene = \"{s}\": {e}"))?;
+        let file = resource_dir.join(s);
+        // MuJoCo reads the scene (and its includes and meshes) itself: the scene file is checked here.
+        super::param_file::check("scene", s, &file)?;
+        let mut model = Model::load(lib.clone(), &file).map_err(|e| format!("scene = \"{s}\": {e}"))?;
         if model.nactuator() < N * A {
             return Err(format!(
                 "scene = \"{s}\" has {} actuators; this FMU drives {A} x {N} arm joints",

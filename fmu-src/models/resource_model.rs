@@ -30,10 +30,11 @@ impl<T> ResourceModel<T> {
         Ok(if name.is_empty() { self.default.clone() } else { PathBuf::from(name) })
     }
 
-    fn read(path: &Path, parse: impl FnOnce(&str, &Path) -> Result<T, String>) -> Result<T, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("model = \"{}\": cannot read it ({e})", path.display()))?;
-        parse(&text, path)
+    /// `model` = `value` names `path`: read through [`super::param_file`]; parse errors name the
+    /// parameter too.
+    fn read(value: &str, path: &Path, parse: impl FnOnce(&str, &Path) -> Result<T, String>) -> Result<T, String> {
+        let text = super::param_file::read("model", value, path)?;
+        parse(&text, path).map_err(|e| format!("model = \"{value}\" refused: {e}"))
     }
 
     /// Makes the model named by the parameter value `model` the kept one: unchanged if it came
@@ -54,7 +55,7 @@ impl<T> ResourceModel<T> {
         match &mut self.loaded {
             Some((kept, t)) if *kept == path => apply(t),
             slot => {
-                let mut t = Self::read(&path, parse)?;
+                let mut t = Self::read(&model.to_string_lossy(), &path, parse)?;
                 let r = apply(&mut t)?;
                 *slot = Some((path, t));
                 Ok(r)

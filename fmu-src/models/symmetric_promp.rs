@@ -50,7 +50,7 @@ type Saved = (f64, Vec<f64>, Cache);
 
 /// The symmetric ProMP of a model file (the resource loader's parse step).
 fn open(text: &str, path: &Path, log: &Logger) -> Result<SymmetricProMpFile, String> {
-    let file = SymmetricProMpFile::from_json(text, &format!("model = \"{}\"", path.display()))?;
+    let file = SymmetricProMpFile::from_json(text, &path.display().to_string())?;
     log!(
         log,
         Category::Events,

@@ -106,6 +106,12 @@ impl SpeedScaledPhase {
             self.canon.x()
         }
     }
+    /// The forward phase within its range [0, 1]: a reversed motion that went past the start (x_f > 1,
+    /// growing without bound while ν < 0, infinite once the reversed phase underflows) stays at 1.
+    /// What the speed profile is evaluated at and what "phase" outputs stream.
+    pub fn bounded_phase(&self) -> f64 {
+        self.forward_phase().min(1.0)
+    }
     /// Wall time since reset.
     pub fn t(&self) -> f64 {
         self.canon.t()
@@ -145,9 +151,10 @@ impl SpeedScaledPhase {
     }
 
     /// Total `(ν, ν̇)` at the current phase for the external factor `ext_nu`, `ext_nu_dot` (§D.1):
-    /// `ν = ν_ext ν(x_f)`, `ν̇ = ν̇_ext ν(x_f) + ν_ext ν'(x_f) ẋ_f`, `ẋ_f = −ν α_x x_f/τ`.
+    /// `ν = ν_ext ν(x_f)`, `ν̇ = ν̇_ext ν(x_f) + ν_ext ν'(x_f) ẋ_f`, `ẋ_f = −ν α_x x_f/τ`, x_f the
+    /// [bounded phase](Self::bounded_phase) (past the start the profile holds its value at x_f = 1).
     pub fn total_speed(&self, ext_nu: f64, ext_nu_dot: f64) -> (f64, f64) {
-        let xf = self.forward_phase();
+        let xf = self.bounded_phase();
         let (pv, dpv) = self.profile.eval(xf);
         let nu = ext_nu * pv;
         let xf_dot = -nu * self.canon.alpha_x * xf / self.canon.tau;

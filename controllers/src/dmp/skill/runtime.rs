@@ -140,10 +140,10 @@ impl Skill {
         self.phase.reversed()
     }
 
-    /// The forward phase x_f (`x_T / x_rev` while reversed; §D.1), at most 1 (a reversed motion
-    /// that went past the start keeps reporting 1).
+    /// The forward phase x_f (`x_T / x_rev` while reversed; §D.1) in its range
+    /// ([`SpeedScaledPhase::bounded_phase`]).
     pub fn phase(&self) -> f64 {
-        self.phase.forward_phase().min(1.0)
+        self.phase.bounded_phase()
     }
 
     /// Wall time since reset.
