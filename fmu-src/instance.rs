@@ -32,8 +32,9 @@ pub struct Instance {
     pub dirty: bool,
 }
 
+/// Only finite times can be the same: with an infinite one the relative tolerance is infinite too.
 fn same_time(a: f64, b: f64) -> bool {
-    (a - b).abs() <= TIME_TOLERANCE * a.abs().max(b.abs()).max(1.0)
+    a.is_finite() && b.is_finite() && (a - b).abs() <= TIME_TOLERANCE * a.abs().max(b.abs()).max(1.0)
 }
 
 impl Instance {
