@@ -76,6 +76,8 @@ pub enum Num {
     Max,
     /// start + x · (1 + |start|), x in [-1, 1].
     Near(f64),
+    /// Near, clamped to the variable's range.
+    NearIn(f64),
     /// min + u (max - min) for a bounded variable, u in [0, 1] (else Near).
     Within(f64),
     Raw(f64),
@@ -226,7 +228,7 @@ fn num(deep: bool) -> impl Strategy<Value = Num> {
         6 => Just(Num::Start),
         w_edge => Just(Num::Min),
         w_edge => Just(Num::Max),
-        8 => near.prop_map(Num::Near),
+        8 => near.prop_map(if deep { Num::NearIn } else { Num::Near }),
         3 * w_edge => (0.0..=1.0f64).prop_map(Num::Within),
         w_raw => special_f64().prop_map(Num::Raw),
     ]

@@ -14,8 +14,9 @@ use std::time::{Duration, Instant, SystemTime};
 
 /// The most calls of one case.
 const MAX_CALLS: usize = 48;
-/// A child that has not started a new case for this long hangs.
-const HANG: Duration = Duration::from_secs(120);
+/// A child that has not started a new case for this long hangs (the slowest case, debug build:
+/// well under a second).
+const HANG: Duration = Duration::from_secs(20);
 const CHILD: &str = "SKILLFMU_FUZZ_CHILD";
 
 fn env(name: &str) -> String {
@@ -150,12 +151,17 @@ pub fn wait(child: &mut Child, progress: Option<&Path>) -> End {
     }
 }
 
-/// Whether the replay of `c` crashes or hangs (a failed check does not count here).
-fn crashes(work: &Path, c: &Case) -> bool {
+/// How the replay of `c` in a child process ends.
+pub fn replay_in_child(work: &Path, c: &Case) -> End {
     let file = work.join("replay.case");
     std::fs::write(&file, postcard::to_allocvec(c).unwrap()).unwrap();
     let mut child = spawn("replay", work, "replay", &[("SKILLFMU_FUZZ_REPLAY", file.display().to_string())]);
-    match wait(&mut child, None) {
+    wait(&mut child, None)
+}
+
+/// Whether the replay of `c` crashes or hangs (a failed check does not count here).
+fn crashes(work: &Path, c: &Case) -> bool {
+    match replay_in_child(work, c) {
         End::Hang => true,
         End::Exit(s) => s.signal().is_some(),
     }
@@ -184,7 +190,7 @@ fn shrink_crash(work: &Path, mut c: Case) -> Case {
     }
 }
 
-fn describe(s: &End) -> String {
+pub fn describe(s: &End) -> String {
     match s {
         End::Hang => format!("hung (no new case for {HANG:?})"),
         End::Exit(s) => match s.signal() {

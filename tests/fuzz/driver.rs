@@ -66,6 +66,10 @@ pub struct Driver<'a> {
 
 type R = Result<(), String>;
 
+/// Models whose fmi2DoStep never returns for a huge step (found::a_huge_step_ends, open): such
+/// steps are left out of their cases until it is fixed.
+const HANGS_ON_HUGE_STEPS: [&str; 2] = ["CartesianDmp", "BimanualDmp"];
+
 fn status_ok(s: fmi2Status) -> bool {
     (fmi2OK..=fmi2Pending).contains(&s)
 }
@@ -202,6 +206,9 @@ impl<'a> Driver<'a> {
                     return None;
                 }
                 let p = self.freed[*k as usize % self.freed.len()];
+                if self.other_inst.as_ref().is_some_and(|o| o.0.c as usize == p) {
+                    return None; // now the other model's instance
+                }
                 // The allocator may hand a freed address to a new instance: then it is that one.
                 Some(live(p).map_or(To::Invalid(p as fmi2Component), To::Slot))
             }
@@ -308,12 +315,34 @@ impl<'a> Driver<'a> {
 
     pub fn run(&mut self, calls: &[Call]) -> R {
         for (i, c) in calls.iter().enumerate() {
+            if self.verbose {
+                eprintln!("{i}: {c:?}");
+            }
             self.one(c).map_err(|e| format!("call {i} ({c:?}): {e}"))?;
         }
         Ok(())
     }
 
     fn one(&mut self, call: &Call) -> R {
+        // The other model's instance first: the allocator may give it the address of an instance
+        // this case freed, which a Target::Freed must then not name.
+        let other = |r: &StateRef| matches!(r, StateRef::OtherModel);
+        if match call {
+            Call::GetFmuState(_, r)
+            | Call::SetFmuState(_, r)
+            | Call::FreeFmuState(_, r)
+            | Call::SerializedSize(_, r)
+            | Call::Serialize(_, r, _) => other(r),
+            Call::DeSerialize(_, b, r) => other(r) || matches!(b, Bytes::OtherModel),
+            _ => false,
+        } {
+            self.other_state()?;
+        }
+        if let Call::DoStep(_, _, Step::Raw(h), _) = call {
+            if *h > 1e3 && HANGS_ON_HUGE_STEPS.contains(&self.m.name) {
+                return Ok(()); // found::a_huge_step_ends (open)
+            }
+        }
         match call {
             Call::Instantiate(a) => self.instantiate(a),
             Call::FreeInstance(t) => {
@@ -407,7 +436,7 @@ impl<'a> Driver<'a> {
             Call::FreeFmuState(t, r) => self.free_fmu_state(t, r),
             Call::SerializedSize(t, r) => {
                 let Some(to) = self.to(t) else { return Ok(()) };
-                let Some((p, live)) = self.state_ptr(r) else { return Ok(()) };
+                let Some((p, live)) = self.state_ptr(r, false) else { return Ok(()) };
                 let mut size = 0usize;
                 // SAFETY: any FMU-state pointer (the FMU checks it); `size` is writable.
                 let s = unsafe { (self.api().fmi2SerializedFMUstateSize)(self.comp(&to), p, &mut size) };
@@ -586,6 +615,7 @@ impl<'a> Driver<'a> {
                 Num::Min => lo,
                 Num::Max => hi,
                 Num::Near(u) => near(*u),
+                Num::NearIn(u) => near(*u).clamp(lo, hi),
                 Num::Within(u) if (hi - lo).is_finite() => lo + u * (hi - lo),
                 Num::Within(u) => near(*u),
                 Num::Raw(y) => *y,
@@ -753,13 +783,15 @@ impl<'a> Driver<'a> {
 
     /// The FMU-state pointer `r` names, and the live snapshot it is (None: not a live one of this
     /// model). None overall: skip the call (nothing of that kind yet).
-    fn state_ptr(&mut self, r: &StateRef) -> Option<(fmi2FMUstate, Option<usize>)> {
+    /// `new_ok`: the call makes a new state from NULL (a Live with none yet is then NULL, else skipped).
+    fn state_ptr(&mut self, r: &StateRef, new_ok: bool) -> Option<(fmi2FMUstate, Option<usize>)> {
         let live = |d: &Self, p: usize| d.snaps.iter().position(|s| s.ptr == p);
         match r {
             StateRef::Live(k) if !self.snaps.is_empty() => {
                 let i = *k as usize % self.snaps.len();
                 Some((self.snaps[i].ptr as fmi2FMUstate, Some(i)))
             }
+            StateRef::Live(_) if !new_ok => None,
             StateRef::Live(_) | StateRef::Null => Some((null_mut(), None)),
             StateRef::Freed(_) if self.freed_snaps.is_empty() => None,
             StateRef::Freed(k) => {
@@ -799,7 +831,7 @@ impl<'a> Driver<'a> {
         let Some(to) = self.to(t) else { return Ok(()) };
         // Overwriting another model's state object is this library's choice, not the standard's.
         let r = if matches!(r, StateRef::OtherModel) { &StateRef::Foreign } else { r };
-        let Some((mut p, live)) = self.state_ptr(r) else { return Ok(()) };
+        let Some((mut p, live)) = self.state_ptr(r, true) else { return Ok(()) };
         let given = p;
         let valid = given.is_null() || live.is_some();
         // SAFETY: the FMU checks the pointer it is given before using it.
@@ -832,7 +864,7 @@ impl<'a> Driver<'a> {
 
     fn set_fmu_state(&mut self, t: &Target, r: &StateRef) -> R {
         let Some(to) = self.to(t) else { return Ok(()) };
-        let Some((p, live)) = self.state_ptr(r) else { return Ok(()) };
+        let Some((p, live)) = self.state_ptr(r, false) else { return Ok(()) };
         // SAFETY: the FMU checks the pointer before using it.
         let s = unsafe { (self.api().fmi2SetFMUstate)(self.comp(&to), p) };
         let restored = live.map(|i| self.snaps[i].k);
@@ -846,7 +878,7 @@ impl<'a> Driver<'a> {
     fn free_fmu_state(&mut self, t: &Target, r: &StateRef) -> R {
         let Some(to) = self.to(t) else { return Ok(()) };
         let r = if matches!(r, StateRef::OtherModel) { &StateRef::Foreign } else { r };
-        let Some((mut p, live)) = self.state_ptr(r) else { return Ok(()) };
+        let Some((mut p, live)) = self.state_ptr(r, false) else { return Ok(()) };
         let given = p;
         // SAFETY: the FMU checks the pointer before using it.
         let s = unsafe { (self.api().fmi2FreeFMUstate)(self.comp(&to), &mut p) };
@@ -867,7 +899,7 @@ impl<'a> Driver<'a> {
 
     fn serialize(&mut self, t: &Target, r: &StateRef, delta: i8) -> R {
         let Some(to) = self.to(t) else { return Ok(()) };
-        let Some((p, live)) = self.state_ptr(r) else { return Ok(()) };
+        let Some((p, live)) = self.state_ptr(r, false) else { return Ok(()) };
         let c = self.comp(&to);
         // The size an importer asks for first (only where the call is allowed and the state live).
         let mut size = 0usize;
@@ -927,7 +959,7 @@ impl<'a> Driver<'a> {
             Bytes::Empty => (Some(Vec::new()), None),
             Bytes::Null => (None, None),
         };
-        let Some((mut p, live)) = self.state_ptr(r) else { return Ok(()) };
+        let Some((mut p, live)) = self.state_ptr(r, true) else { return Ok(()) };
         let given = p;
         let (ptr, n) = match &data {
             Some(d) => (d.as_ptr(), d.len()),
