@@ -134,15 +134,16 @@ pub enum End {
     Hang,
 }
 
-/// Waits for `child`, killing it if `progress` (a file it rewrites per case) stops changing.
-pub fn wait(child: &mut Child, progress: Option<&Path>) -> End {
+/// Waits for `child`, killing it if `progress` (a file it rewrites per case; else its start) has
+/// not changed for `limit`.
+pub fn wait(child: &mut Child, progress: Option<&Path>, limit: Duration) -> End {
     let start = SystemTime::now();
     loop {
         if let Some(s) = child.try_wait().unwrap() {
             return End::Exit(s);
         }
         let last = progress.and_then(|p| std::fs::metadata(p).and_then(|m| m.modified()).ok()).unwrap_or(start);
-        if last.elapsed().unwrap_or_default() > HANG {
+        if last.elapsed().unwrap_or_default() > limit {
             child.kill().unwrap();
             child.wait().unwrap();
             return End::Hang;
@@ -156,7 +157,7 @@ pub fn replay_in_child(work: &Path, c: &Case) -> End {
     let file = work.join("replay.case");
     std::fs::write(&file, postcard::to_allocvec(c).unwrap()).unwrap();
     let mut child = spawn("replay", work, "replay", &[("SKILLFMU_FUZZ_REPLAY", file.display().to_string())]);
-    wait(&mut child, None)
+    wait(&mut child, None, HANG)
 }
 
 /// Whether the replay of `c` crashes or hangs (a failed check does not count here).
