@@ -111,7 +111,16 @@ pub(crate) unsafe fn call(
             return fmi2Error;
         }
         match f(inst) {
-            Ok(status) => status,
+            // A status the model returned (an output evaluation that failed) moves the state as a
+            // refusal does: fmi2Error leaves the instance in Error, fmi2Fatal in Fatal.
+            Ok(status) => {
+                if status == fmi2Fatal {
+                    inst.state = State::Fatal;
+                } else if status == fmi2Error {
+                    inst.state = State::Error;
+                }
+                status
+            }
             Err(message) => {
                 log!(inst.logger, Category::Error, "{function}: {message}");
                 if inst.state != State::Fatal {

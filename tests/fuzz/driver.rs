@@ -28,6 +28,8 @@ const FRESH: Known = Known { st: St::Instantiated, time: 0.0, stop: None, last_o
 struct Inst {
     c: fmi2Component,
     k: Known,
+    /// Instantiated with a resource folder that does not exist: what loads resources may fail.
+    degraded: bool,
     log: Arc<LogBuffer>,
     _callbacks: Box<fmi2CallbackFunctions>,
 }
@@ -62,6 +64,8 @@ pub struct Driver<'a> {
     pub stats: Stats,
     /// Print every call and its status (SKILLFMU_FUZZ_VERBOSE).
     verbose: bool,
+    /// Leave out the calls of the open failures (found.rs replays them with this false).
+    pub skip_open: bool,
 }
 
 type R = Result<(), String>;
@@ -128,7 +132,7 @@ fn instantiate_raw(m: &Model, a: &InstantiateArgs) -> Option<Inst> {
             a.logging_on as fmi2Boolean,
         )
     };
-    (!c.is_null()).then(|| Inst { c, k: FRESH, log, _callbacks: callbacks })
+    (!c.is_null()).then(|| Inst { c, k: FRESH, degraded: matches!(a.uri, Uri::Missing), log, _callbacks: callbacks })
 }
 
 /// A valid instantiation (slot 0 at the start of a case, the other model's instance).
@@ -177,6 +181,7 @@ impl<'a> Driver<'a> {
             foreign: Box::new([0x5a5a_5a5a_5a5a_5a5a; 64]),
             stats: Stats::default(),
             verbose: std::env::var_os("SKILLFMU_FUZZ_VERBOSE").is_some(),
+            skip_open: true,
         };
         d.slots[0] = Some(instantiate_raw(m, &valid_args(0)).ok_or("the valid fmi2Instantiate of slot 0 failed")?);
         let s0 = Target::Slot(0);
@@ -338,8 +343,14 @@ impl<'a> Driver<'a> {
         } {
             self.other_state()?;
         }
+        if let (true, Call::SetReal(t, pairs, _), "BimanualImpedance") = (self.skip_open, call, self.m.name) {
+            let st = self.to(t).and_then(|to| self.state_of(&to)).map(|k| k.st);
+            if pairs.iter().any(|(v, _)| self.m.var(VarType::Real, self.vr(VarType::Real, v, st)).is_some_and(|v| v.name == "lambda")) {
+                return Ok(()); // found::bimanual_impedance_restores_a_state_just_taken (open)
+            }
+        }
         if let Call::DoStep(_, _, Step::Raw(h), _) = call {
-            if *h > 1e3 && HANGS_ON_HUGE_STEPS.contains(&self.m.name) {
+            if self.skip_open && *h > 1e3 && HANGS_ON_HUGE_STEPS.contains(&self.m.name) {
                 return Ok(()); // found::a_huge_step_ends (open)
             }
         }
@@ -576,7 +587,14 @@ impl<'a> Driver<'a> {
             }
         };
         let legal = self.legal(&to, Func::GetValue);
-        let ok: &[fmi2Status] = if valid { &[fmi2OK, fmi2Warning] } else { &[fmi2Error] };
+        // In initialization and step mode a getter evaluates the outputs first (what was set since),
+        // which can fail: the README's "parameters are checked where they are used".
+        let evaluates = self.state_of(&to).is_some_and(|k| matches!(k.st, St::InitializationMode | St::StepComplete));
+        let ok: &[fmi2Status] = match (valid, evaluates) {
+            (true, false) => &[fmi2OK, fmi2Warning],
+            (true, true) => &[fmi2OK, fmi2Warning, fmi2Error],
+            (false, _) => &[fmi2Error],
+        };
         self.check(&to, Func::GetValue, what, s, ok, None)?;
         if legal && s <= fmi2Warning {
             if ty == VarType::Boolean && ints.iter().any(|&b| b != fmi2True && b != fmi2False) {
@@ -868,11 +886,17 @@ impl<'a> Driver<'a> {
         // SAFETY: the FMU checks the pointer before using it.
         let s = unsafe { (self.api().fmi2SetFMUstate)(self.comp(&to), p) };
         let restored = live.map(|i| self.snaps[i].k);
-        let ok = if live.is_some() { fmi2OK } else { fmi2Error };
+        let degraded = matches!(to, To::Slot(k) if self.slots[k].as_ref().unwrap().degraded);
+        // A restore loads what the state's parameters name (robots, skills) from the resources.
+        let ok: &[fmi2Status] = match (live, degraded) {
+            (Some(_), false) => &[fmi2OK],
+            (Some(_), true) => &[fmi2OK, fmi2Error],
+            (None, _) => &[fmi2Error],
+        };
         if self.legal(&to, Func::FmuState) && s == fmi2OK {
             self.stats.restores_ok += 1;
         }
-        self.check(&to, Func::FmuState, "fmi2SetFMUstate", s, &[ok], restored)
+        self.check(&to, Func::FmuState, "fmi2SetFMUstate", s, ok, restored)
     }
 
     fn free_fmu_state(&mut self, t: &Target, r: &StateRef) -> R {

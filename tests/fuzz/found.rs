@@ -9,7 +9,7 @@ fn replay(model: &str, start: u8, calls: Vec<Call>) {
     let models = load_all(unzipped());
     let m = MODELS.iter().position(|&n| n == model).unwrap();
     let c = Case { model: m, start, other: (m + 1) % MODELS.len(), calls };
-    if let Err(e) = run_case(&models, &c) {
+    if let Err(e) = run_case(&models, &c, false) {
         panic!("{e}");
     }
 }
@@ -35,10 +35,49 @@ fn a_huge_step_ends() {
     for (m, name) in MODELS.iter().enumerate() {
         let calls = vec![Call::DoStep(Target::Slot(0), Time::Current, Step::Raw(1e300), false)];
         let c = Case { model: m, start: 2, other: (m + 1) % MODELS.len(), calls };
-        match replay_in_child(work.path(), &c) {
+        match replay_in_child(work.path(), &c, true) {
             End::Exit(s) if s.success() => {}
             end => hung.push(format!("{name}: {}", describe(&end))),
         }
     }
     assert!(hung.is_empty(), "fmi2DoStep(0, 1e300) in step mode:\n{}", hung.join("\n"));
+}
+
+/// BimanualImpedance: fmi2SetReal accepts the tunable `lambda` = 0 (its modelDescription minimum),
+/// the steps run with it, but a state taken then cannot be restored: fmi2SetFMUstate refuses it
+/// ("lambda = 0 refused: must be > 0 (docs/methods.md §E.6)"). The set and the restore must agree
+/// (a minimum that excludes 0, or a restore that takes what a step takes). The fuzz cases leave
+/// `lambda` alone until then.
+#[test]
+#[ignore = "open: BimanualImpedance lambda = 0 accepted by fmi2SetReal, refused by fmi2SetFMUstate \
+            (fmu-src/models/bimanual_impedance.rs / modelDescription, owned by the models engineer)"]
+fn bimanual_impedance_restores_a_state_just_taken() {
+    replay(
+        "BimanualImpedance",
+        2,
+        vec![
+            Call::SetReal(Target::Slot(0), vec![(Vr::Settable(33293), Num::NearIn(-0.002195958877935538))], false),
+            Call::GetFmuState(Target::Slot(0), StateRef::Live(0)),
+            Call::SetFmuState(Target::Slot(0), StateRef::Live(0)),
+        ],
+    );
+}
+
+/// A getter whose output evaluation fails (here after `scene` was set to a file that is no scene,
+/// in initialization mode) returns fmi2Error: the instance must then be in the Error state, where
+/// fmi2SetReal is refused (it stayed in initialization mode: `call` moved to Error only on a
+/// refusal, not on an fmi2Error the model returned).
+#[test]
+fn a_getter_that_returns_error_leaves_the_instance_in_error() {
+    for model in ["MujocoPlant", "MujocoPlantBimanual"] {
+        replay(
+            model,
+            1,
+            vec![
+                Call::SetString(Target::Slot(0), vec![(Vr::Settable(0), Text::Known(8))], false),
+                Call::GetReal(Target::Slot(0), vec![], false),
+                Call::SetReal(Target::Slot(0), vec![(Vr::Settable(0), Num::Start)], false),
+            ],
+        );
+    }
 }
