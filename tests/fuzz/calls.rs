@@ -400,5 +400,10 @@ pub fn case(model: usize, n_models: usize, max_calls: usize) -> impl Strategy<Va
         (0..3u8, proptest::collection::vec(call(false), 1..max_calls)),
         (Just(2u8), proptest::collection::vec(call(true), 1..max_calls)),
     ];
-    (1..n_models, calls).prop_map(move |(d, (start, calls))| Case { model, start, other: (model + d) % n_models, calls })
+    (1..n_models, calls).prop_map(move |(d, (start, calls))| Case {
+        model,
+        start,
+        other: (model + d) % n_models,
+        calls,
+    })
 }

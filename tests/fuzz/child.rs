@@ -90,7 +90,11 @@ fn fuzz_child(models: &[Model]) {
 }
 
 pub fn show(c: &Case) -> String {
-    let start = ["fmi2Instantiate", "fmi2Instantiate, fmi2SetupExperiment(0), fmi2EnterInitializationMode", "fmi2Instantiate, fmi2SetupExperiment(0), fmi2EnterInitializationMode, fmi2ExitInitializationMode"];
+    let start = [
+        "fmi2Instantiate",
+        "fmi2Instantiate, fmi2SetupExperiment(0), fmi2EnterInitializationMode",
+        "fmi2Instantiate, fmi2SetupExperiment(0), fmi2EnterInitializationMode, fmi2ExitInitializationMode",
+    ];
     let mut s = format!(
         "  model {} (foreign states from {}), slot 0 after a valid {}:\n",
         MODELS[c.model],
@@ -209,8 +213,7 @@ pub fn describe(s: &End) -> String {
 }
 
 pub fn fuzz_all(total: u64) {
-    let seed = std::env::var("SKILLFMU_FUZZ_SEED")
-        .map_or(20261220, |v| v.parse().expect("SKILLFMU_FUZZ_SEED"));
+    let seed = std::env::var("SKILLFMU_FUZZ_SEED").map_or(20261220, |v| v.parse().expect("SKILLFMU_FUZZ_SEED"));
     let per_model = total.div_ceil(MODELS.len() as u64).max(1);
     let work = tempfile::TempDir::with_prefix("skillfmu-fuzz-work-").unwrap();
     let started = Instant::now();
@@ -262,7 +265,12 @@ pub fn fuzz_all(total: u64) {
             }
             End::Exit(s) if s.signal().is_none() && s.code() == Some(101) => {
                 // A failed check: the child printed the failure and proptest's minimal case.
-                let text: String = out.lines().chain(err.lines()).filter(|l| !l.starts_with("running ")).collect::<Vec<_>>().join("\n");
+                let text: String = out
+                    .lines()
+                    .chain(err.lines())
+                    .filter(|l| !l.starts_with("running "))
+                    .collect::<Vec<_>>()
+                    .join("\n");
                 failures.push(format!("{}: a check failed:\n{text}", MODELS[m]));
             }
             _ => {

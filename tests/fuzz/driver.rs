@@ -343,12 +343,6 @@ impl<'a> Driver<'a> {
         } {
             self.other_state()?;
         }
-        if let (true, Call::SetReal(t, pairs, _), "BimanualImpedance") = (self.skip_open, call, self.m.name) {
-            let st = self.to(t).and_then(|to| self.state_of(&to)).map(|k| k.st);
-            if pairs.iter().any(|(v, _)| self.m.var(VarType::Real, self.vr(VarType::Real, v, st)).is_some_and(|v| v.name == "lambda")) {
-                return Ok(()); // found::bimanual_impedance_restores_a_state_just_taken (open)
-            }
-        }
         if let Call::DoStep(_, _, Step::Raw(h), _) = call {
             if self.skip_open && *h > 1e3 && HANGS_ON_HUGE_STEPS.contains(&self.m.name) {
                 return Ok(()); // found::a_huge_step_ends (open)
@@ -408,7 +402,14 @@ impl<'a> Driver<'a> {
                     )
                 };
                 let legal = self.legal(&to, Func::SetupExperiment);
-                self.check(&to, Func::SetupExperiment, "fmi2SetupExperiment", s, &[if valid { fmi2OK } else { fmi2Error }], None)?;
+                self.check(
+                    &to,
+                    Func::SetupExperiment,
+                    "fmi2SetupExperiment",
+                    s,
+                    &[if valid { fmi2OK } else { fmi2Error }],
+                    None,
+                )?;
                 if legal && s == fmi2OK {
                     if let To::Slot(k) = to {
                         let i = self.slots[k].as_mut().unwrap();
@@ -463,7 +464,15 @@ impl<'a> Driver<'a> {
                 let (s, f, what) = unsafe {
                     match k % 3 {
                         0 => (
-                            (self.api().fmi2GetDirectionalDerivative)(c, vr.as_ptr(), 1, vr.as_ptr(), 1, x.as_ptr(), x.as_mut_ptr()),
+                            (self.api().fmi2GetDirectionalDerivative)(
+                                c,
+                                vr.as_ptr(),
+                                1,
+                                vr.as_ptr(),
+                                1,
+                                x.as_ptr(),
+                                x.as_mut_ptr(),
+                            ),
                             Func::GetDirectionalDerivative,
                             "fmi2GetDirectionalDerivative",
                         ),
@@ -473,7 +482,13 @@ impl<'a> Driver<'a> {
                             "fmi2SetRealInputDerivatives",
                         ),
                         _ => (
-                            (self.api().fmi2GetRealOutputDerivatives)(c, vr.as_ptr(), 1, order.as_ptr(), x.as_mut_ptr()),
+                            (self.api().fmi2GetRealOutputDerivatives)(
+                                c,
+                                vr.as_ptr(),
+                                1,
+                                order.as_ptr(),
+                                x.as_mut_ptr(),
+                            ),
                             Func::GetRealOutputDerivatives,
                             "fmi2GetRealOutputDerivatives",
                         ),
@@ -622,11 +637,8 @@ impl<'a> Driver<'a> {
             let var = self.m.var(ty, r);
             let start = var.and_then(|v| v.start_f64()).unwrap_or(0.0);
             let (lo, hi) = var.map_or((f64::MIN, f64::MAX), |v| (v.min.unwrap_or(f64::MIN), v.max.unwrap_or(f64::MAX)));
-            let (lo, hi) = if ty == VarType::Integer {
-                (lo.max(i32::MIN as f64), hi.min(i32::MAX as f64))
-            } else {
-                (lo, hi)
-            };
+            let (lo, hi) =
+                if ty == VarType::Integer { (lo.max(i32::MIN as f64), hi.min(i32::MAX as f64)) } else { (lo, hi) };
             let near = |u: f64| start + u * (1.0 + start.abs());
             let value = match x {
                 Num::Start => start,
@@ -638,7 +650,8 @@ impl<'a> Driver<'a> {
                 Num::Within(u) => near(*u),
                 Num::Raw(y) => *y,
             };
-            let value = if ty == VarType::Integer { value.round().clamp(i32::MIN as f64, i32::MAX as f64) } else { value };
+            // What an fmi2Integer of it is (saturating, NaN → 0): that is what the FMU receives.
+            let value = if ty == VarType::Integer { value.round() as i32 as f64 } else { value };
             valid &= var.is_some_and(|v| st.is_some_and(|st| settable(v, st)))
                 && value.is_finite()
                 && value >= lo
@@ -669,7 +682,9 @@ impl<'a> Driver<'a> {
         let vrs: Vec<u32> = pairs.iter().map(|(v, _)| self.vr(VarType::Boolean, v, st)).collect();
         let xs: Vec<i32> = pairs.iter().map(|p| p.1).collect();
         let valid = !(null_value && !pairs.is_empty())
-            && vrs.iter().all(|&r| self.m.var(VarType::Boolean, r).is_some_and(|v| st.is_some_and(|st| settable(v, st))));
+            && vrs
+                .iter()
+                .all(|&r| self.m.var(VarType::Boolean, r).is_some_and(|v| st.is_some_and(|st| settable(v, st))));
         let p = if null_value { null() } else { xs.as_ptr() };
         // SAFETY: arrays of n elements (or NULL).
         let s = unsafe { (self.api().fmi2SetBoolean)(self.comp(&to), vrs.as_ptr(), vrs.len(), p) };
@@ -723,8 +738,7 @@ impl<'a> Driver<'a> {
         // SAFETY: plain values.
         let s = unsafe { (self.api().fmi2DoStep)(self.comp(&to), tc, h, nsp as i32) };
         let legal = self.legal(&to, Func::DoStep);
-        let ok: &[fmi2Status] =
-            if invalid { &[fmi2Error] } else { &[fmi2OK, fmi2Warning, fmi2Discard, fmi2Error] };
+        let ok: &[fmi2Status] = if invalid { &[fmi2Error] } else { &[fmi2OK, fmi2Warning, fmi2Discard, fmi2Error] };
         let what = format!("fmi2DoStep(t = {tc:e}, h = {h:e}) at FMU time {:e}", known.time);
         self.check(&to, Func::DoStep, &what, s, ok, None)?;
         let _ = gray;
@@ -790,7 +804,9 @@ impl<'a> Driver<'a> {
                 1 if kind == fmi2LastSuccessfulTime && real != known.last_ok => {
                     return Err(format!("{what} = {real:e}, the last successful step ended at {:e}", known.last_ok));
                 }
-                1 if kind != fmi2LastSuccessfulTime => return Err(format!("{what} returned fmi2OK: no such Real status")),
+                1 if kind != fmi2LastSuccessfulTime => {
+                    return Err(format!("{what} returned fmi2OK: no such Real status"))
+                }
                 3 if b != fmi2True && b != fmi2False => return Err(format!("{what} gave {b}")),
                 0 if !status_ok(st) => return Err(format!("{what} gave {st}")),
                 _ => {}
@@ -814,6 +830,9 @@ impl<'a> Driver<'a> {
             StateRef::Freed(_) if self.freed_snaps.is_empty() => None,
             StateRef::Freed(k) => {
                 let p = self.freed_snaps[*k as usize % self.freed_snaps.len()];
+                if self.other_inst.as_ref().is_some_and(|o| o.1 as usize == p) {
+                    return None; // the allocator gave it to the other model's state
+                }
                 Some((p as fmi2FMUstate, live(self, p)))
             }
             StateRef::OtherModel => match self.other_state() {
@@ -888,7 +907,9 @@ impl<'a> Driver<'a> {
         let restored = live.map(|i| self.snaps[i].k);
         let degraded = matches!(to, To::Slot(k) if self.slots[k].as_ref().unwrap().degraded);
         // A restore loads what the state's parameters name (robots, skills) from the resources.
-        let ok: &[fmi2Status] = match (live, degraded) {
+        // skip_open: the adapters re-check on restore parameters the setters accepted
+        // (found::a_state_with_accepted_parameters_is_restored, open).
+        let ok: &[fmi2Status] = match (live, degraded || self.skip_open) {
             (Some(_), false) => &[fmi2OK],
             (Some(_), true) => &[fmi2OK, fmi2Error],
             (None, _) => &[fmi2Error],

@@ -104,9 +104,7 @@ pub fn settable(v: &Variable, st: super::standard::St) -> bool {
     match st {
         St::Instantiated => input || matches!(initial(v), Some(Initial::Exact | Initial::Approx)),
         St::InitializationMode => input || initial(v) == Some(Initial::Exact),
-        St::StepComplete => {
-            input || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
-        }
+        St::StepComplete => input || (v.causality == Causality::Parameter && v.variability == Variability::Tunable),
         _ => false,
     }
 }
@@ -145,11 +143,8 @@ pub fn load_all(into: &Path) -> Vec<Model> {
             for v in &md.variables {
                 by_type[type_index(v.ty)].push(v.clone());
             }
-            let real_outputs = by_type[0]
-                .iter()
-                .filter(|v| v.causality == Causality::Output)
-                .map(|v| v.value_reference)
-                .collect();
+            let real_outputs =
+                by_type[0].iter().filter(|v| v.causality == Causality::Output).map(|v| v.value_reference).collect();
             Model { name, md, root, lib, h, by_type, real_outputs }
         })
         .collect()

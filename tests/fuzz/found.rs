@@ -43,24 +43,38 @@ fn a_huge_step_ends() {
     assert!(hung.is_empty(), "fmi2DoStep(0, 1e300) in step mode:\n{}", hung.join("\n"));
 }
 
-/// BimanualImpedance: fmi2SetReal accepts the tunable `lambda` = 0 (its modelDescription minimum),
-/// the steps run with it, but a state taken then cannot be restored: fmi2SetFMUstate refuses it
-/// ("lambda = 0 refused: must be > 0 (docs/methods.md §E.6)"). The set and the restore must agree
-/// (a minimum that excludes 0, or a restore that takes what a step takes). The fuzz cases leave
-/// `lambda` alone until then.
+/// A state taken after a setter accepted a parameter value cannot be restored: the adapters check
+/// the restored parameters again in `restore_state` and refuse what the setter took (and a step
+/// ran with, for the tunables). Found: BimanualImpedance `lambda` = 0 and `kappa[1]` = 0 (their
+/// modelDescription minima; "must be > 0", "must exceed K_min[1]"), MujocoPlant `scene` = "" in
+/// initialization mode, PdBaseline6 `robot` = "wam" (7 joints) before initialization. A restore must
+/// take what the instance held (or the setters refuse it). The fuzz cases accept fmi2Error from
+/// such a restore until then (`skip_open`).
 #[test]
-#[ignore = "open: BimanualImpedance lambda = 0 accepted by fmi2SetReal, refused by fmi2SetFMUstate \
-            (fmu-src/models/bimanual_impedance.rs / modelDescription, owned by the models engineer)"]
-fn bimanual_impedance_restores_a_state_just_taken() {
-    replay(
-        "BimanualImpedance",
-        2,
+#[ignore = "open: restore_state re-checks parameters the setters accepted (fmu-src/models/{bimanual_impedance,\
+            mujoco_plant,pd_baseline}.rs, owned by the models engineer)"]
+fn a_state_with_accepted_parameters_is_restored() {
+    let get_set = || {
         vec![
-            Call::SetReal(Target::Slot(0), vec![(Vr::Settable(33293), Num::NearIn(-0.002195958877935538))], false),
             Call::GetFmuState(Target::Slot(0), StateRef::Live(0)),
             Call::SetFmuState(Target::Slot(0), StateRef::Live(0)),
-        ],
-    );
+        ]
+    };
+    let cases: [(&str, u8, Call); 4] = [
+        (
+            "BimanualImpedance",
+            2,
+            Call::SetReal(Target::Slot(0), vec![(Vr::Settable(33293), Num::NearIn(-0.002195958877935538))], false),
+        ),
+        ("BimanualImpedance", 2, Call::SetReal(Target::Slot(0), vec![(Vr::Settable(38836), Num::Min)], false)),
+        ("MujocoPlant", 1, Call::SetString(Target::Slot(0), vec![(Vr::Settable(0), Text::Known(0))], false)),
+        ("PdBaseline6", 0, Call::SetString(Target::Slot(0), vec![(Vr::Settable(0), Text::Known(26))], false)),
+    ];
+    for (model, start, set) in cases {
+        let mut calls = vec![set];
+        calls.extend(get_set());
+        replay(model, start, calls);
+    }
 }
 
 /// A getter whose output evaluation fails (here after `scene` was set to a file that is no scene,

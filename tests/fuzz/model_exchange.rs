@@ -4,18 +4,8 @@
 use importer::ffi::*;
 use std::ffi::c_void;
 
-pub const NAMES: [&str; 10] = [
-    "fmi2EnterEventMode",
-    "fmi2NewDiscreteStates",
-    "fmi2EnterContinuousTimeMode",
-    "fmi2CompletedIntegratorStep",
-    "fmi2SetTime",
-    "fmi2SetContinuousStates",
-    "fmi2GetDerivatives",
-    "fmi2GetEventIndicators",
-    "fmi2GetContinuousStates",
-    "fmi2GetNominalsOfContinuousStates",
-];
+/// In the order of the importer's list (the index [`call`] takes).
+pub use importer::ffi::MODEL_EXCHANGE_FUNCTIONS as NAMES;
 
 /// The rlib's export of that name (each assigned to the importer's transcription of its type).
 pub fn in_process(name: &str) -> *const c_void {

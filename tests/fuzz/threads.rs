@@ -53,12 +53,27 @@ fn eight_threads_compute_what_one_thread_computes() {
     let models = load_all(unzipped());
     for m in &models {
         let alone = run(m);
-        let together: Vec<Vec<u64>> =
-            std::thread::scope(|s| (0..THREADS).map(|_| s.spawn(|| run(m))).collect::<Vec<_>>().into_iter().map(|h| h.join().unwrap()).collect());
+        let together: Vec<Vec<u64>> = std::thread::scope(|s| {
+            (0..THREADS)
+                .map(|_| s.spawn(|| run(m)))
+                .collect::<Vec<_>>()
+                .into_iter()
+                .map(|h| h.join().unwrap())
+                .collect()
+        });
         for (k, t) in together.iter().enumerate() {
             let first = alone.iter().zip(t).position(|(a, b)| a != b);
-            assert!(first.is_none(), "{}: thread {k} differs from the single-thread run at value {}", m.name, first.unwrap());
+            assert!(
+                first.is_none(),
+                "{}: thread {k} differs from the single-thread run at value {}",
+                m.name,
+                first.unwrap()
+            );
         }
-        println!("{}: {THREADS} threads × {STEPS} steps × {} outputs bit-identical to one thread", m.name, m.real_outputs.len());
+        println!(
+            "{}: {THREADS} threads × {STEPS} steps × {} outputs bit-identical to one thread",
+            m.name,
+            m.real_outputs.len()
+        );
     }
 }
