@@ -132,7 +132,7 @@ fn instantiate_raw(m: &Model, a: &InstantiateArgs) -> Option<Inst> {
             a.logging_on as fmi2Boolean,
         )
     };
-    (!c.is_null()).then(|| Inst { c, k: FRESH, degraded: matches!(a.uri, Uri::Missing), log, _callbacks: callbacks })
+    (!c.is_null()).then_some(Inst { c, k: FRESH, degraded: matches!(a.uri, Uri::Missing), log, _callbacks: callbacks })
 }
 
 /// A valid instantiation (slot 0 at the start of a case, the other model's instance).
@@ -573,7 +573,7 @@ impl<'a> Driver<'a> {
     fn get(&mut self, t: &Target, ty: VarType, v: &[Vr], null_value: bool) -> R {
         let Some(to) = self.to(t) else { return Ok(()) };
         let vrs: Vec<u32> = v.iter().map(|v| self.vr(ty, v, None)).collect();
-        let valid = vrs.iter().all(|&r| self.m.var(ty, r).is_some()) && !(null_value && !vrs.is_empty());
+        let valid = (!null_value || vrs.is_empty()) && vrs.iter().all(|&r| self.m.var(ty, r).is_some());
         let c = self.comp(&to);
         let n = vrs.len();
         let api = self.api();
@@ -629,7 +629,7 @@ impl<'a> Driver<'a> {
     fn set_numbers(&mut self, t: &Target, ty: VarType, pairs: &[(Vr, Num)], null_value: bool) -> R {
         let Some(to) = self.to(t) else { return Ok(()) };
         let st = self.state_of(&to).map(|k| k.st);
-        let mut valid = !(null_value && !pairs.is_empty());
+        let mut valid = !null_value || pairs.is_empty();
         let mut vrs = Vec::new();
         let mut xs = Vec::new();
         for (v, x) in pairs {
@@ -681,7 +681,7 @@ impl<'a> Driver<'a> {
         let st = self.state_of(&to).map(|k| k.st);
         let vrs: Vec<u32> = pairs.iter().map(|(v, _)| self.vr(VarType::Boolean, v, st)).collect();
         let xs: Vec<i32> = pairs.iter().map(|p| p.1).collect();
-        let valid = !(null_value && !pairs.is_empty())
+        let valid = (!null_value || pairs.is_empty())
             && vrs
                 .iter()
                 .all(|&r| self.m.var(VarType::Boolean, r).is_some_and(|v| st.is_some_and(|st| settable(v, st))));
@@ -695,7 +695,7 @@ impl<'a> Driver<'a> {
     fn set_string(&mut self, t: &Target, pairs: &[(Vr, Text)], null_value: bool) -> R {
         let Some(to) = self.to(t) else { return Ok(()) };
         let st = self.state_of(&to).map(|k| k.st);
-        let mut valid = !(null_value && !pairs.is_empty());
+        let mut valid = !null_value || pairs.is_empty();
         let mut vrs = Vec::new();
         let mut strings: Vec<Option<CString>> = Vec::new();
         for (v, x) in pairs {
