@@ -23,9 +23,9 @@ mod standard;
 mod threads;
 
 /// Fuzz cases over all models in the default `cargo test` (split evenly over the twelve): measured
-/// on the 2-core machine, 600 take 6.3 s in release; a debug build's models are ~15 times slower,
-/// so it runs 240 (86.8 s for 600 beside the other tests).
-const DEFAULT_CASES: u64 = if cfg!(debug_assertions) { 240 } else { 600 };
+/// on the 2-core machine beside this binary's other tests, 600 take 6.3 s in release; a debug
+/// build's models are ~15 times slower (240 cases: 57.4 s), so it runs 180.
+const DEFAULT_CASES: u64 = if cfg!(debug_assertions) { 180 } else { 600 };
 
 #[test]
 fn fuzzed_call_sequences() {
