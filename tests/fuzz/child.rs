@@ -107,15 +107,15 @@ pub fn show(c: &Case) -> String {
     s
 }
 
-/// The unzipped FMUs, shared by every child (extracted once per test process).
+/// The unzipped FMUs, shared by every child: `target/fuzz-fmus/<Id>/`, extracted again when the
+/// packed FMU is newer (a directory of the target, so no run leaves a copy behind).
 pub fn unzipped() -> &'static Path {
-    static DIR: std::sync::OnceLock<tempfile::TempDir> = std::sync::OnceLock::new();
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
     DIR.get_or_init(|| {
-        let d = tempfile::TempDir::with_prefix("skillfmu-fuzz-").unwrap();
-        load_all(d.path());
+        let d = super::fmus::fmu_path("x").parent().unwrap().parent().unwrap().join("fuzz-fmus");
+        load_all(&d);
         d
     })
-    .path()
 }
 
 /// A child of this test binary in `mode`, its output in files of `work` named by `tag`.

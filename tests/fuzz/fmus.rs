@@ -115,7 +115,7 @@ fn in_process() -> Arc<Library> {
     Arc::new(Library { api: Arc::new(api) })
 }
 
-/// Unzips every FMU of target/fmu into `into` and describes it.
+/// Unzips every FMU of target/fmu into `into` (unless done since it was packed) and describes it.
 pub fn load_all(into: &Path) -> Vec<Model> {
     let packaged = std::env::var("SKILLFMU_FUZZ_LIBRARY").is_ok_and(|v| v == "packaged");
     let shared = (!packaged).then(in_process);
@@ -125,9 +125,19 @@ pub fn load_all(into: &Path) -> Vec<Model> {
             let fmu = fmu_path(name);
             assert!(fmu.is_file(), "{} missing: build the FMUs with `cargo xtask fmus`", fmu.display());
             let root = into.join(name);
-            if !root.join("modelDescription.xml").is_file() {
+            let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+            let md_file = root.join("modelDescription.xml");
+            if modified(&md_file) < modified(&fmu) {
+                let _ = std::fs::remove_dir_all(&root);
                 let file = std::fs::File::open(&fmu).unwrap();
                 zip::ZipArchive::new(file).unwrap().extract(&root).unwrap();
+                // The extracted files keep the archive's times: mark the extraction as new.
+                std::fs::File::options()
+                    .append(true)
+                    .open(&md_file)
+                    .unwrap()
+                    .set_modified(std::time::SystemTime::now())
+                    .unwrap();
             }
             let xml = std::fs::read_to_string(root.join("modelDescription.xml")).unwrap();
             let md = importer::parse_model_description(&xml, name).unwrap();
