@@ -16,11 +16,14 @@ pub struct DmpArgs {
     /// A demonstration CSV (repeat the flag for several; aligned by DTW to the medoid, §B.1)
     #[arg(long = "demo", value_name = "CSV", required = true)]
     pub demos: Vec<String>,
-    /// Basis functions per DMP dimension (LWR forcing)
+    /// Basis functions per DMP dimension (LWR and least-squares forcing)
     #[arg(long, default_value_t = 50.0, allow_hyphen_values = true)]
     pub basis: f64,
     #[arg(long, value_enum, default_value_t = Forcing::Lwr)]
     pub forcing: Forcing,
+    /// Relative ridge of the least-squares fit: λ = ridge · tr(ΦᵀΦ)/N (§A.4; values below 1e-12 act as 1e-12)
+    #[arg(long, default_value_t = DEFAULT_RIDGE, allow_hyphen_values = true)]
+    pub ridge: f64,
     #[arg(long, value_enum, default_value_t = ScalingArg::Amplitude)]
     pub scaling: ScalingArg,
     #[arg(long, value_enum, default_value_t = Orientation::Quaternion)]
@@ -45,9 +48,16 @@ pub struct DmpArgs {
     pub out: String,
 }
 
+/// `--ridge` default: the smallest regularisation of §A.4 (see docs/methods.md §A.4 for its measurement).
+pub const DEFAULT_RIDGE: f64 = 1e-12;
+
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum Forcing {
+    /// RBF weights by locally weighted regression (§A.4)
     Lwr,
+    /// RBF weights by one ridge least-squares fit of all weights (§A.4)
+    Ls,
+    /// Gaussian-process regression (§B)
     Gpr,
 }
 
@@ -107,8 +117,12 @@ pub fn run(a: &DmpArgs) -> Result<(), String> {
         return Err(format!("learn dmp: --basis {basis}: expected a whole number ≥ 2"));
     }
     let support = a.gpr_support;
+    if !(a.ridge >= 0.0 && a.ridge.is_finite()) {
+        return Err(format!("learn dmp: --ridge {}: expected a finite number ≥ 0", a.ridge));
+    }
     let forcing = match a.forcing {
         Forcing::Lwr => ForcingKind::Lwr { basis: basis as usize },
+        Forcing::Ls => ForcingKind::LeastSquares { basis: basis as usize, ridge: a.ridge },
         // Support points evenly in time rather than in phase: measured 5× more accurate at the
         // end of the motion, where the phase bins are coarse (docs/methods.md §B.4 says phase).
         Forcing::Gpr => ForcingKind::Gpr(GprOptions {
@@ -143,6 +157,9 @@ pub fn run(a: &DmpArgs) -> Result<(), String> {
         "learn dmp: fitting {} forcing terms",
         match &forcing {
             ForcingKind::Lwr { basis } => format!("LWR ({basis} basis functions)"),
+            ForcingKind::LeastSquares { basis, ridge } => {
+                format!("ridge least squares ({basis} basis functions, ridge {ridge:e})")
+            }
             ForcingKind::Gpr(o) => format!("GPR (marginal likelihood, ≤ {} support points)", o.max_support),
         }
     );

@@ -164,8 +164,8 @@ impl RbfForcing {
                 })
                 .collect(),
             RbfFit::LeastSquares { ridge } => {
-                if !(ridge >= 0.0) {
-                    return Err(invalid!("RBF least squares", "ridge = {ridge} must be ≥ 0"));
+                if !(ridge >= 0.0 && ridge.is_finite()) {
+                    return Err(invalid!("RBF least squares", "ridge = {ridge} must be finite and ≥ 0"));
                 }
                 let m = data.phase.len();
                 let mut a = DMatrix::zeros(m, n);

@@ -35,6 +35,9 @@ pub struct SkillDemo {
 pub enum ForcingKind {
     /// RBF weights by locally weighted regression (§A.4) with this many basis functions.
     Lwr { basis: usize },
+    /// RBF weights by ridge least squares on the normalised basis (§A.4), relative regularisation
+    /// `ridge` (λ = ridge · tr(ΦᵀΦ)/N).
+    LeastSquares { basis: usize, ridge: f64 },
     /// GPR (§B).
     Gpr(GprOptions),
 }
@@ -75,6 +78,11 @@ fn fit(data: &ForcingData, kind: &ForcingKind, alpha_x: f64) -> Result<ForcingMo
         ForcingKind::Lwr { basis } => {
             Ok(ForcingModel::Rbf(RbfForcing::fit(RbfBasis::new(*basis, alpha_x, 1.0)?, data, RbfFit::Lwr)?))
         }
+        ForcingKind::LeastSquares { basis, ridge } => Ok(ForcingModel::Rbf(RbfForcing::fit(
+            RbfBasis::new(*basis, alpha_x, 1.0)?,
+            data,
+            RbfFit::LeastSquares { ridge: *ridge },
+        )?)),
         ForcingKind::Gpr(opts) => Ok(ForcingModel::Gpr(GprForcing::fit(data, opts)?)),
     }
 }
