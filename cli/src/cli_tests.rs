@@ -453,3 +453,26 @@ fn robot_mjcf_lines() {
     let conflict = ["robot", "mjcf", "--robot", "wam", "--frictionloss", "1", "--description-dynamics", "--out", "s"];
     assert_eq!(error(&conflict), ErrorKind::ArgumentConflict);
 }
+
+#[test]
+fn learn_least_squares_and_its_ridge() {
+    let Command::Learn(Learn::Dmp(a)) =
+        parse(&["learn", "dmp", "--demo", "a.csv", "--forcing", "ls", "--ridge", "1e-6", "--out", "m.json"])
+    else {
+        panic!()
+    };
+    assert!(matches!(a.forcing, crate::learn::Forcing::Ls) && a.ridge == 1e-6);
+    let Command::Learn(Learn::Dmp(a)) = parse(&["learn", "dmp", "--demo", "a.csv", "--out", "m.json"]) else {
+        panic!()
+    };
+    assert_eq!(a.ridge, crate::learn::DEFAULT_RIDGE);
+    for bad in ["-1e-3", "inf", "NaN"] {
+        let Command::Learn(Learn::Dmp(a)) =
+            parse(&["learn", "dmp", "--demo", "missing.csv", "--forcing", "ls", "--ridge", bad, "--out", "m.json"])
+        else {
+            panic!()
+        };
+        let e = crate::learn::run(&a).unwrap_err();
+        assert!(e.contains("--ridge") && e.contains("finite number ≥ 0"), "{bad}: {e}");
+    }
+}

@@ -1,0 +1,97 @@
+"""Issue 15 item 8: DMP reproduction side by side with movement_primitives 0.9.1 (pinned in
+requirements.txt), in ONE run: the 30 LASA shapes (demo 0, 50 basis functions) and an analytic 2-D
+demo (30 basis functions); `--scaling none`, 1 ms integration in both (mp_side_by_side.py). ~20 s.
+
+Measured (RMS over t ≤ T; ratio = skillfmu / movement_primitives):
+- `--forcing ls` (ridge least squares of all weights, docs/methods.md §A.4, ridge 1e-12): median ratio
+  0.45 over the 30 shapes, max 1.064 (Snake: 8.30e-4 vs 7.80e-4 m); ≤ 1 on 25 of 30. The five above 1
+  (Snake 1.06, Spoon 1.04, Saeghe 1.03, JShape_2 1.02, Sharpc 1.02) are the shapes with sharp turns where
+  both errors are 0.13–0.9 mm, set by what 50 Gaussians can follow; there the two fits differ only in
+  the f_target's finite differences (movement_primitives: np.gradient twice, velocity and acceleration
+  set to 0 at the last sample) and in movement_primitives evaluating its forcing term one step ahead.
+- `--forcing lwr`: median ratio 5.5, max 18.1 (Leaf_2: 3.17e-4 vs 1.75e-5 m).
+- LS ≤ LWR on every shape.
+- Start-up step |ÿ_rollout(0) − ÿ_demo(0)|: median LS 0.0076 m/s², LWR 0.038 m/s²; the analytic demo
+  (at rest at t = 0) LS 0.055 m/s², LWR 1.23 m/s². LS's step is larger than LWR's on CShape, Line and
+  Zshape (0.39 vs 0.32, 0.24 vs 0.08, 0.17 vs 0.13 m/s²: demonstrations that do not start at rest, where
+  the least-squares residual at x = 1 is not pinned).
+- Analytic demo, 30 bases: LS 2.7e-6 m, LWR 6.6e-3 m, movement_primitives 4.3e-4 m.
+Bounds: median LS ratio ≤ 0.5 (0.45), every shape LS ratio ≤ 1.07 (1.064), median LWR ratio ≥ 4 (5.5: the gap
+the LS fit closes), LS ≤ LWR on every shape, LS start-up step median ≤ half of LWR's, analytic LS ≤ mp.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from skillfmu_validation import lasa
+from skillfmu_validation import mp_side_by_side as side
+
+LS_MEDIAN_RATIO = 0.5  # measured 0.45
+LS_MAX_RATIO = 1.07  # measured 1.064 (Snake)
+LWR_MEDIAN_RATIO = 4.0  # measured 5.5
+START_STEP_MEDIAN_FRACTION = 0.5  # measured 0.0076 / 0.038 = 0.20 (LS / LWR, LASA + analytic)
+START_STEP_ANALYTIC_MPS2 = 0.1  # measured 0.055 m/s² (LWR 1.23 m/s²)
+
+
+def analytic_demo() -> tuple[np.ndarray, np.ndarray]:
+    """2 s, 2001 samples, at rest at both ends: a minimum-jerk line with a sine across it [m]."""
+    t = np.linspace(0.0, 2.0, 2001)
+    s = t / t[-1]
+    mj = 10 * s**3 - 15 * s**4 + 6 * s**5
+    return t, np.column_stack([0.3 * mj, 0.1 * np.sin(3 * np.pi * mj)])
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory):
+    work = tmp_path_factory.mktemp("mp_side_by_side")
+    cases = {n: (lasa.demos(n)[0].t, lasa.demos(n)[0].p, 50) for n in lasa.NAMES}
+    cases["analytic"] = (*analytic_demo(), 30)
+    out = {}
+    for name, (t, y, basis) in cases.items():
+        out[name] = {
+            "ls": side.skillfmu(t, y, work, name, "ls", basis),
+            "lwr": side.skillfmu(t, y, work, name, "lwr", basis),
+            "mp": side.movement_primitives(t, y, basis),
+        }
+        r = out[name]
+        print(
+            f"{name:16s} mp {r['mp']['rms_m']:.2e}  ls {r['ls']['rms_m']:.2e} ({r['ls']['rms_m'] / r['mp']['rms_m']:.3f}×)"
+            f"  lwr {r['lwr']['rms_m']:.2e} ({r['lwr']['rms_m'] / r['mp']['rms_m']:.2f}×)  start step ls "
+            f"{r['ls']['start_acc_step']:.2e} lwr {r['lwr']['start_acc_step']:.2e} m/s²"
+        )
+    return out
+
+
+def ratios(results, fit):
+    return {n: r[fit]["rms_m"] / r["mp"]["rms_m"] for n, r in results.items() if n != "analytic"}
+
+
+def test_least_squares_matches_movement_primitives_on_lasa(results):
+    ls = ratios(results, "ls")
+    print(f"LS/mp: median {np.median(list(ls.values())):.3f}, max {max(ls.values()):.3f} ({max(ls, key=ls.get)})")
+    assert np.median(list(ls.values())) <= LS_MEDIAN_RATIO
+    worst = {n: v for n, v in ls.items() if v > LS_MAX_RATIO}
+    assert not worst, f"LS/mp above {LS_MAX_RATIO}: {worst}"
+
+
+def test_lwr_is_the_gap_and_least_squares_closes_it(results):
+    lwr = ratios(results, "lwr")
+    print(f"LWR/mp: median {np.median(list(lwr.values())):.2f}, max {max(lwr.values()):.2f} ({max(lwr, key=lwr.get)})")
+    assert np.median(list(lwr.values())) >= LWR_MEDIAN_RATIO
+    for name, r in results.items():
+        assert r["ls"]["rms_m"] <= r["lwr"]["rms_m"], name
+
+
+def test_start_up_step(results):
+    step = {f: np.array([r[f]["start_acc_step"] for r in results.values()]) for f in ("ls", "lwr")}
+    larger = [n for n, r in results.items() if r["ls"]["start_acc_step"] > r["lwr"]["start_acc_step"]]
+    print(f"start-up step median: ls {np.median(step['ls']):.2e}, lwr {np.median(step['lwr']):.2e} m/s²; ls larger on {larger}")
+    assert np.median(step["ls"]) <= START_STEP_MEDIAN_FRACTION * np.median(step["lwr"])
+    assert results["analytic"]["ls"]["start_acc_step"] <= START_STEP_ANALYTIC_MPS2
+
+
+def test_analytic_demo(results):
+    r = results["analytic"]
+    print(f"analytic (30 bases): ls {r['ls']['rms_m']:.2e}, lwr {r['lwr']['rms_m']:.2e}, mp {r['mp']['rms_m']:.2e} m")
+    assert r["ls"]["rms_m"] <= r["mp"]["rms_m"]
