@@ -86,7 +86,9 @@ def test_lwr_is_the_gap_and_least_squares_closes_it(results):
 def test_start_up_step(results):
     step = {f: np.array([r[f]["start_acc_step"] for r in results.values()]) for f in ("ls", "lwr")}
     larger = [n for n, r in results.items() if r["ls"]["start_acc_step"] > r["lwr"]["start_acc_step"]]
-    print(f"start-up step median: ls {np.median(step['ls']):.2e}, lwr {np.median(step['lwr']):.2e} m/s²; ls larger on {larger}")
+    print(
+        f"start-up step median: ls {np.median(step['ls']):.2e}, lwr {np.median(step['lwr']):.2e} m/s²; ls larger on {larger}"
+    )
     assert np.median(step["ls"]) <= START_STEP_MEDIAN_FRACTION * np.median(step["lwr"])
     assert results["analytic"]["ls"]["start_acc_step"] <= START_STEP_ANALYTIC_MPS2
 

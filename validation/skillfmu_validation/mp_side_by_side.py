@@ -26,7 +26,10 @@ def rms(a: np.ndarray, b: np.ndarray) -> float:
 def second_derivative_at_start(t: np.ndarray, y: np.ndarray) -> np.ndarray:
     """ÿ at t[0] as the learner computes it (controllers::math::second_derivative: three-point central
     formula at t[1], t[2], extrapolated linearly to t[0]); y is (n, d)."""
-    d = [2.0 * ((y[k + 1] - y[k]) / (t[k + 1] - t[k]) - (y[k] - y[k - 1]) / (t[k] - t[k - 1])) / (t[k + 1] - t[k - 1]) for k in (1, 2)]
+    d = [
+        2.0 * ((y[k + 1] - y[k]) / (t[k + 1] - t[k]) - (y[k] - y[k - 1]) / (t[k] - t[k - 1])) / (t[k + 1] - t[k - 1])
+        for k in (1, 2)
+    ]
     return d[0] + (t[0] - t[1]) / (t[2] - t[1]) * (d[1] - d[0])
 
 
