@@ -5,10 +5,14 @@ demo (30 basis functions); `--scaling none`, 1 ms integration in both (mp_side_b
 Measured (RMS over t ≤ T; ratio = skillfmu / movement_primitives):
 - `--forcing ls` (ridge least squares of all weights, docs/methods.md §A.4, ridge 1e-12): median ratio
   0.45 over the 30 shapes, max 1.064 (Snake: 8.30e-4 vs 7.80e-4 m); ≤ 1 on 25 of 30. The five above 1
-  (Snake 1.06, Spoon 1.04, Saeghe 1.03, JShape_2 1.02, Sharpc 1.02) are the shapes with sharp turns where
-  both errors are 0.13–0.9 mm, set by what 50 Gaussians can follow; there the two fits differ only in
-  the f_target's finite differences (movement_primitives: np.gradient twice, velocity and acceleration
-  set to 0 at the last sample) and in movement_primitives evaluating its forcing term one step ahead.
+  (Snake 1.06, Spoon 1.04, Saeghe 1.03, JShape_2 1.02, Sharpc 1.02) are among the 10 demonstrations that
+  do NOT start at rest (first-sample speed 7–66 % of the demo's largest: JShape_2 0.66, Zshape 0.41, CShape
+  0.38, Snake 0.37, Line 0.29, Saeghe 0.18, Spoon 0.11, LShape 0.09, Sharpc 0.07, WShape 0.06; ratios
+  0.94–1.06), while both DMPs start at rest: there both errors are 0.1–0.9 mm, peak at t ≈ 0.07–0.09 T
+  (Snake: LS/mp 1.06 over the first fifth of T, 0.52 over the last) and the two fits differ only in the
+  f_target's finite differences and in movement_primitives' RK4 evaluating its forcing term one step
+  ahead (its own weights in skillfmu's RK4: 1.018× its RMS on Snake, 1.031× on Saeghe). Every shape that
+  starts at rest (speed ≤ 4 %) has ratio ≤ 0.86.
 - `--forcing lwr`: median ratio 5.5, max 18.1 (Leaf_2: 3.17e-4 vs 1.75e-5 m).
 - LS ≤ LWR on every shape.
 - Start-up step |ÿ_rollout(0) − ÿ_demo(0)|: median LS 0.0076 m/s², LWR 0.038 m/s²; the analytic demo
