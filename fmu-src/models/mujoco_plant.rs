@@ -197,15 +197,29 @@ fn library_path(resource_dir: &Path) -> Result<PathBuf, String> {
         .ok_or_else(|| format!("no MuJoCo library (libmujoco.so*) in {}: the FMU is incomplete", dir.display()))
 }
 
+/// The MuJoCo library at `path`, opened once per process and kept open: every dlopen/dlclose of
+/// libmujoco leaks ~2.4 kB (tests/fuzz memory::mujoco_library_reloads_in_bounded_memory), so an importer
+/// instantiating and freeing plants in a loop would grow without bound. Instantiation only (never in
+/// fmi2DoStep), so the lock is no real-time concern.
+fn library(path: &std::path::Path) -> Result<Arc<MuJoCo>, String> {
+    static OPEN: std::sync::Mutex<Vec<(std::path::PathBuf, Arc<MuJoCo>)>> = std::sync::Mutex::new(Vec::new());
+    let mut open = OPEN.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    if let Some((_, lib)) = open.iter().find(|(p, _)| p == path) {
+        return Ok(lib.clone());
+    }
+    let lib = Arc::new(MuJoCo::open(path).map_err(|e| e.to_string())?);
+    open.push((path.to_path_buf(), lib.clone()));
+    Ok(lib)
+}
+
 fn new<const N: usize, const A: usize>(
     var: &'static Slots<N, A>,
     inst: &Instantiation,
 ) -> Result<Box<dyn Model>, String> {
-    let path = library_path(&inst.resource_dir)?;
-    let lib = MuJoCo::open(&path).map_err(|e| e.to_string())?;
+    let lib = library(&library_path(&inst.resource_dir)?)?;
     Ok(Box::new(MujocoPlant {
         var,
-        lib: Arc::new(lib),
+        lib,
         resource_dir: inst.resource_dir.clone(),
         scene: None,
         filtered: [LowPass::new(0.0, 1.0); A],

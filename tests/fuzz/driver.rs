@@ -70,10 +70,6 @@ pub struct Driver<'a> {
 
 type R = Result<(), String>;
 
-/// Models whose fmi2DoStep never returns for a huge step (found::a_huge_step_ends, open): such
-/// steps are left out of their cases until it is fixed.
-const HANGS_ON_HUGE_STEPS: [&str; 2] = ["CartesianDmp", "BimanualDmp"];
-
 fn status_ok(s: fmi2Status) -> bool {
     (fmi2OK..=fmi2Pending).contains(&s)
 }
@@ -342,11 +338,6 @@ impl<'a> Driver<'a> {
             _ => false,
         } {
             self.other_state()?;
-        }
-        if let Call::DoStep(_, _, Step::Raw(h), _) = call {
-            if self.skip_open && *h > 1e3 && HANGS_ON_HUGE_STEPS.contains(&self.m.name) {
-                return Ok(()); // found::a_huge_step_ends (open)
-            }
         }
         match call {
             Call::Instantiate(a) => self.instantiate(a),

@@ -22,13 +22,11 @@ fn do_step_at_an_infinite_communication_point_is_refused() {
     }
 }
 
-/// fmi2DoStep(t, h = 1e300) must end (refused, or computed): the DMP adapters integrate h in
-/// internal steps of at most their `dt_internal` without a bound on their number
-/// (controllers/src/dmp/canonical.rs, speed_scaled.rs: `(dt / max_step).ceil() as usize`), so the call
-/// never returns. MujocoPlant and AdmittanceFtc refuse such a step (models::sub_steps, MAX_SUB_STEPS).
+/// fmi2DoStep(t, h = 1e300) must end (refused, or computed). Found: the DMP adapters integrated h in
+/// internal steps of at most their `dt_internal` without a bound on their number, so the call never
+/// returned; they now refuse a step beyond the MAX_SUB_STEPS budget (models::internal_steps), as
+/// MujocoPlant and AdmittanceFtc do (models::sub_steps).
 #[test]
-#[ignore = "open: the DMP adapters hang on a huge step (fmu-src/models/{cartesian_dmp,bimanual_dmp}.rs \
-            and controllers/src/dmp; owned by the models engineer): bound the internal steps as models::sub_steps does"]
 fn a_huge_step_ends() {
     let work = tempfile::TempDir::with_prefix("skillfmu-found-").unwrap();
     let mut hung = Vec::new();

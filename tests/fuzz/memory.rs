@@ -126,13 +126,10 @@ fn instantiate_step_free_cycles_in_bounded_memory() {
     }
 }
 
-/// With no instance alive between cycles, each MujocoPlant cycle dlopens and dlcloses libmujoco:
-/// measured 11776 kB over 5000 cycles of MujocoPlant6 (2.4 kB per cycle) against 12 kB with one
-/// instance kept alive. The fix belongs where the library is opened (fmu-src/models/mujoco_plant.rs
-/// opens it per instance): keep one opened copy per path for the process.
+/// With no instance alive between cycles. Found: each MujocoPlant cycle dlopened and dlclosed
+/// libmujoco, 11776 kB over 5000 cycles of MujocoPlant6 (2.4 kB per cycle) against 12 kB with one
+/// instance kept alive; the plant now keeps one opened copy per library path for the process.
 #[test]
-#[ignore = "open: every libmujoco load/unload leaks 2.4 kB (fmu-src/models/mujoco_plant.rs, owned by the models \
-            engineer): keep the library open for the process"]
 fn mujoco_library_reloads_in_bounded_memory() {
     for (m, g) in measure(Some("MujocoPlant,MujocoPlant6,MujocoPlantBimanual"), false) {
         assert!(
