@@ -11,9 +11,7 @@ fn wam() -> Arm<7> {
     Arm::from_json(WAM, "robots/wam.json").unwrap()
 }
 
-/// A deterministic pseudo-random sequence in [−1, 1] (xorshift), so failures reproduce. Kept, not
-/// `numerics::Rng`: on SplitMix64's sequence (seed 23) the IK test below meets a pose (no. 410) where
-/// `WamIk` picks a branch 1.26 farther than the true one; that search gap is an open finding.
+/// A deterministic pseudo-random sequence in [−1, 1] (xorshift), so failures reproduce.
 struct Rng(u64);
 impl Rng {
     fn next(&mut self) -> f64 {
@@ -195,9 +193,90 @@ fn the_lwr4_description_loads_and_is_consistent() {
 mod ik {
     use super::*;
     use crate::robot::wam_ik::{IkError, WamIk, BRANCH_WEIGHTS};
+    use std::f64::consts::PI;
 
     fn weighted(a: &[f64; 7], b: &[f64; 7]) -> f64 {
         (0..7).map(|i| BRANCH_WEIGHTS[i] * (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
+    }
+
+    /// Poses per sweep: 10⁴ in release (the robot tests run there), fewer in a debug build.
+    const POSES: usize = if cfg!(debug_assertions) { 300 } else { 10_000 };
+
+    fn inverse(f: &Frame) -> Frame {
+        Frame { r: f.r.transpose(), p: -(f.r.transpose() * f.p) }
+    }
+
+    fn rx(t: f64) -> Matrix3<f64> {
+        let (s, c) = t.sin_cos();
+        Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+    }
+
+    /// Both ZYZ triples of `m` (regular case only: a sampled swivel never meets θ₂ = 0 exactly).
+    fn zyz_pair(m: &Matrix3<f64>) -> [[f64; 3]; 2] {
+        let sb = m[(0, 2)].hypot(m[(1, 2)]);
+        [
+            [m[(1, 2)].atan2(m[(0, 2)]), sb.atan2(m[(2, 2)]), m[(2, 1)].atan2(-m[(2, 0)])],
+            [(-m[(1, 2)]).atan2(-m[(0, 2)]), -sb.atan2(m[(2, 2)]), (-m[(2, 1)]).atan2(m[(2, 0)])],
+        ]
+    }
+
+    /// The brute-force reference: the swivel angle sampled at `n` points over a full turn, every
+    /// branch, each joint's in-limit representative; the lowest weighted squared distance to
+    /// `previous`. Independent of `WamIk`: the elbow and wrist geometry come from the arm's FK.
+    fn oracle(arm: &Arm<7>, target: &Frame, previous: &[f64; 7], n: usize) -> Option<(f64, [f64; 7])> {
+        let base_inv = inverse(&arm.base);
+        let t07 = base_inv.compose(target).compose(&inverse(&arm.tool));
+        let dh7 = arm.links[6].dh().unwrap();
+        let r07 = t07.r * rx(dh7.alpha).transpose();
+        let pw = t07.p - r07.column(2) * dh7.d;
+        let at_elbow = |q4: f64| {
+            let f = arm.frames(&[0.0, 0.0, 0.0, q4, 0.0, 0.0, 0.0]);
+            (base_inv.compose(f.frame(4)).r, base_inv.compose(f.frame(5)).p)
+        };
+        let d2 = |q4: f64| at_elbow(q4).1.norm_squared();
+        let (f0, fpi, fh) = (d2(0.0), d2(PI), d2(0.5 * PI));
+        let (k, a, b) = (0.5 * (f0 + fpi), 0.5 * (f0 - fpi), fh - 0.5 * (f0 + fpi));
+        let c = ((pw.norm_squared() - k) / a.hypot(b)).clamp(-1.0, 1.0);
+        let in_limits = |i: usize, x: f64| {
+            let (lo, hi) = (arm.links[i].lower, arm.links[i].upper);
+            (-2..=2).map(|k| x + 2.0 * PI * k as f64).find(|y| *y >= lo && *y <= hi)
+        };
+        let axis = nalgebra::Unit::new_normalize(pw);
+        let mut best: Option<(f64, [f64; 7])> = None;
+        for q4 in [b.atan2(a) + c.acos(), b.atan2(a) - c.acos()] {
+            let (e, v) = at_elbow(q4);
+            let rs0 = nalgebra::Rotation3::rotation_between(&v, &pw).unwrap();
+            for j in 0..n {
+                let phi = -PI + 2.0 * PI * j as f64 / n as f64;
+                let rs = (nalgebra::Rotation3::from_axis_angle(&axis, phi) * rs0).into_inner();
+                let m = (rs * e).transpose() * r07;
+                for s in zyz_pair(&rs) {
+                    'wrist: for w in zyz_pair(&m) {
+                        let raw = [s[0], s[1], s[2], q4, w[0], w[1], w[2]];
+                        let mut q = [0.0; 7];
+                        for i in 0..7 {
+                            let Some(x) = in_limits(i, raw[i]) else { continue 'wrist };
+                            q[i] = x;
+                        }
+                        let cost = weighted(&q, previous).powi(2);
+                        if best.is_none_or(|b| cost < b.0) {
+                            best = Some((cost, q));
+                        }
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    /// FK round trip, limits, and the cost against the oracle's; returns the excess cost over it.
+    fn check(arm: &Arm<7>, ik: &WamIk, q: &[f64; 7], target: &Frame, previous: &[f64; 7], n: usize) -> f64 {
+        assert!(ik.verify(q, target), "FK of the solution {q:?} misses the target");
+        for i in 0..7 {
+            assert!(q[i] >= arm.links[i].lower && q[i] <= arm.links[i].upper, "joint {i} outside its limits: {q:?}");
+        }
+        let (reference, _) = oracle(arm, target, previous, n).expect("the oracle finds an in-limit solution");
+        weighted(q, previous).powi(2) - reference
     }
 
     #[test]
@@ -205,28 +284,59 @@ mod ik {
         let arm = wam();
         let ik = WamIk::new(&arm).unwrap();
         let mut rng = Rng(23);
-        let mut worst = 0.0f64;
-        for n in 0..10_000 {
+        let (mut worst_true, mut worst_oracle, mut disagree, mut best_gain) = (0.0f64, 0.0f64, 0, 0.0f64);
+        for n in 0..POSES {
             let q_true = rng.joints(&arm);
             let target = arm.tool_pose(&q_true);
             // The previous configuration: near the true one, so the true one is a good branch.
             let noise = rng.vec(0.05);
             let previous = add(&q_true, &noise, 1.0);
             let q = ik.solve(&target, &previous).unwrap_or_else(|e| panic!("pose {n}: {e}"));
-            assert!(ik.verify(&q, &target), "pose {n}: FK of the solution misses the target");
-            for i in 0..7 {
-                assert!(
-                    q[i] >= arm.links[i].lower && q[i] <= arm.links[i].upper,
-                    "pose {n}: joint {i} outside its limits"
+            let excess = check(&arm, &ik, &q, &target, &previous, 2048);
+            if excess > 1e-9 {
+                disagree += 1;
+                eprintln!("pose {n}: cost {excess:e} above the sampled oracle's");
+            }
+            worst_oracle = worst_oracle.max(excess);
+            best_gain = best_gain.min(excess);
+            // The known solution q_true competes: the chosen one is at least as near.
+            let over_true = weighted(&q, &previous) - weighted(&q_true, &previous);
+            worst_true = worst_true.max(over_true);
+            assert!(over_true < 1e-9, "pose {n}: chose a branch {over_true} farther than the true one");
+        }
+        eprintln!(
+            "{POSES} poses: {disagree} above the oracle by > 1e-9 (worst {worst_oracle:e}); at most {:e} below it; \
+             worst excess over the true solution {worst_true:e}",
+            -best_gain
+        );
+        assert_eq!(disagree, 0, "worst excess over the oracle {worst_oracle:e}");
+    }
+
+    #[test]
+    fn far_previous_configurations_get_the_oracle_nearest_branch() {
+        // The previous configuration anywhere in the limits: the nearest solution is often on another
+        // branch or at a limit, the case the swivel intervals decide.
+        let arm = wam();
+        let ik = WamIk::new(&arm).unwrap();
+        let mut rng = Rng(37);
+        let (mut worst, mut disagree, mut solved) = (0.0f64, 0, 0);
+        for n in 0..POSES / 10 {
+            let target = arm.tool_pose(&rng.joints(&arm));
+            let previous = rng.joints(&arm);
+            let q = ik.solve(&target, &previous).unwrap_or_else(|e| panic!("pose {n}: {e}"));
+            let excess = check(&arm, &ik, &q, &target, &previous, 4096);
+            solved += 1;
+            worst = worst.max(excess);
+            if excess > 1e-9 {
+                disagree += 1;
+                eprintln!(
+                    "pose {n}: cost {excess:e} above the sampled oracle's: {q:?} vs {:?} from {previous:?}",
+                    oracle(&arm, &target, &previous, 4096).unwrap().1
                 );
             }
-            // The known solution q_true competes: the chosen one is at least as near (the search
-            // over q₃ is continuous; 1e-6 allows for its termination tolerance).
-            let excess = weighted(&q, &previous) - weighted(&q_true, &previous);
-            worst = worst.max(excess);
-            assert!(excess < 1e-6, "pose {n}: chose a branch {excess} farther than the true one");
         }
-        eprintln!("worst excess weighted distance over the true solution: {worst:e}");
+        eprintln!("{solved} far poses: {disagree} above the oracle by > 1e-9 (worst {worst:e})");
+        assert_eq!(disagree, 0, "worst excess over the oracle {worst:e}");
     }
 
     #[test]
@@ -238,6 +348,33 @@ mod ik {
             let q_true = rng.joints(&arm);
             let q = ik.solve(&arm.tool_pose(&q_true), &q_true).unwrap();
             assert!(weighted(&q, &q_true) < 1e-6, "{q:?} vs {q_true:?}");
+        }
+    }
+
+    #[test]
+    fn singular_shoulder_and_wrist_are_recovered_exactly() {
+        // q₂ = 0 (q₁ + q₃ determined), q₆ = 0 (q₅ + q₇ determined), both, and nearly singular.
+        let arm = wam();
+        let ik = WamIk::new(&arm).unwrap();
+        let base = [0.3, 0.7, -0.4, 1.2, 0.5, 0.6, -0.2];
+        // The recovery bound: 1e-6, except with both sin q₂ and sin q₆ at 1e-9, where one ulp of the
+        // swivel angle (4e-16 rad) moves q₁ and q₃ by ~4e-7 (measured 2.2e-6).
+        let cases = [(0.0, 0.6, 1e-6), (0.7, 0.0, 1e-6), (0.0, 0.0, 1e-6), (1e-7, 0.6, 1e-6), (0.7, -1e-8, 1e-6)];
+        for (q2, q6, bound) in cases.into_iter().chain([(1e-9, 1e-9, 1e-5)]) {
+            let mut q_true = base;
+            (q_true[1], q_true[5]) = (q2, q6);
+            let target = arm.tool_pose(&q_true);
+            let q = ik.solve(&target, &q_true).unwrap();
+            assert!(ik.verify(&q, &target), "q₂ = {q2}, q₆ = {q6}: FK misses");
+            assert!(weighted(&q, &q_true) < bound, "q₂ = {q2}, q₆ = {q6}: {q:?} vs {q_true:?}");
+            // From a nearby previous configuration: nearest as the oracle says.
+            let mut rng = Rng(41);
+            for _ in 0..20 {
+                let previous = add(&q_true, &rng.vec(0.05), 1.0);
+                let q = ik.solve(&target, &previous).unwrap();
+                let excess = check(&arm, &ik, &q, &target, &previous, 4096);
+                assert!(excess < 1e-9, "q₂ = {q2}, q₆ = {q6}: cost {excess:e} above the oracle's");
+            }
         }
     }
 

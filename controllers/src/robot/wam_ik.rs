@@ -6,21 +6,23 @@
 //! R₀₂ = Rz(q₁) Ry(q₂)), an elbow (joint 4) and a spherical wrist (joints 5–7 meet at the wrist
 //! centre: a₅ = a₆ = a₇ = d₆ = 0, α₅ = −π/2, α₆ = +π/2, so R₄₇ = Rz(q₅) Ry(q₆) Rz(q₇) Rx(α₇)).
 //!
-//! For a pose: the wrist centre is `P_w = o₇ − d₇ z₆`; its distance to the shoulder fixes q₄
-//! (`|P_w|² = K + A cos q₄ + B sin q₄`, two branches); the redundancy is the swivel angle φ of
-//! the arm about the shoulder–wrist axis ŵ: the shoulder rotation is `Rz(q₁) Ry(q₂) Rz(q₃) =
-//! Rot(ŵ, φ) R_S0` with any R_S0 carrying the wrist vector v(q₄) onto P_w, decomposed as ZYZ Euler
-//! angles (two branches); the wrist is another ZYZ decomposition (two branches). φ is swept over a
-//! full turn (plus densely around the previous configuration's swivel, where the basin of the
-//! nearest solution is narrow near singular shoulders and wrists), each branch's local minima are
-//! refined by golden-section search, limit boundaries by bisection; the solution returned is the one nearest the previous configuration under the seed's
-//! weights `W = diag(2.5, 2, 2, 1.5, 1, 1, 1)` among those inside the joint limits. Every returned
-//! solution is verified by forward kinematics.
+//! For a pose: the wrist centre `P_w = o₇ − d₇ z₆` fixes q₄ (two elbow branches); the redundancy
+//! is the swivel angle φ about the shoulder–wrist axis ŵ. The shoulder rotation `Rot(ŵ, φ) R_S0 =
+//! A_s sin φ + B_s cos φ + C_s` and the wrist rotation `R₄₇ Rx(α₇)ᵀ = A_w sin φ + B_w cos φ + C_w`
+//! are affine in (sin φ, cos φ), so every joint angle is a closed-form function of φ (tangent type
+//! for q₁, q₃, q₅, q₇, cosine type for q₂, q₆; Shimizu et al., IEEE T-RO 24(5), 2008). The swivel
+//! angles where a joint meets a limit, and where a joint angle is stationary, are roots of
+//! `x sin φ + y cos φ + z = 0`: they cut the circle into pieces on which every joint is monotone
+//! and the set of in-limit branches is constant. The weighted distance to the previous
+//! configuration (`W = diag(2.5, 2, 2, 1.5, 1, 1, 1)`) is minimised over the in-limit pieces: at
+//! their ends and, where its derivative changes sign inside, by a bracketed root of the derivative.
+//! Singular shoulders and wrists (q₂ or q₆ = 0) get the weighted split of the determined sum
+//! q₁ + q₃ (q₅ + q₇). Every returned solution is verified by forward kinematics. No allocation.
 
 use super::arm::{Arm, Dh, Frame};
 use super::error::RobotError;
 use nalgebra::{Matrix3, Vector3};
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// The seed's branch-selection weights (seed 000 §1.3, docs/methods.md §I.2).
 pub const BRANCH_WEIGHTS: [f64; 7] = [2.5, 2.0, 2.0, 1.5, 1.0, 1.0, 1.0];
@@ -50,17 +52,12 @@ pub struct WamIk {
     k: f64,
     a: f64,
     b: f64,
-    /// Coarse sweep of the redundancy parameter q₃.
-    sweep: usize,
+    /// Joint limits (lower, upper), each range narrower than a full turn.
+    limits: [(f64, f64); 7],
 }
 
 fn close(x: f64, y: f64) -> bool {
     (x - y).abs() < 1e-12
-}
-
-fn ry(t: f64) -> Matrix3<f64> {
-    let (s, c) = t.sin_cos();
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
 }
 
 fn rz(t: f64) -> Matrix3<f64> {
@@ -68,9 +65,18 @@ fn rz(t: f64) -> Matrix3<f64> {
     Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
+fn ry(t: f64) -> Matrix3<f64> {
+    let (s, c) = t.sin_cos();
+    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+
 fn rx(t: f64) -> Matrix3<f64> {
     let (s, c) = t.sin_cos();
     Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+}
+
+fn skew(w: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -w.z, w.y, w.z, 0.0, -w.x, -w.y, w.x, 0.0)
 }
 
 /// Rotation angle of `r` (robust near 0 and π).
@@ -79,6 +85,26 @@ fn rotation_angle(r: &Matrix3<f64>) -> f64 {
     let c = (r.trace() - 1.0) * 0.5;
     s.atan2(c)
 }
+
+/// Slack a joint may exceed its limit by at an interval end (a root of the limit equation is exact
+/// to rounding); the returned joint is clamped onto the limit.
+const LIMIT_SLACK: f64 = 1e-10;
+
+/// Below this sin q₂ (sin q₆) the shoulder (wrist) is treated as singular: only q₁ ± q₃ (q₅ ± q₇)
+/// is determined (docs/methods.md §I.2, step 6).
+const SINGULAR: f64 = 1e-11;
+
+/// Extra cuts of the circle (besides limits and stationary points), so that no piece is longer
+/// than a quarter turn.
+const EXTRA_CUTS: usize = 8;
+
+/// Most cuts per elbow branch: limits (4 tangent joints × 2 branches × 2 limits × 2 roots, 2
+/// cosine joints × 2 limits × 2 roots), the previous joint values (the same count, one "limit"
+/// each), stationary points (6 × 2), the previous swivel, the extra cuts and the ends of the circle.
+const MAX_CUTS: usize = 40 + 20 + 12 + 1 + EXTRA_CUTS + 2;
+
+/// Elbow (2) × shoulder (2) × wrist (2) solution branches; per elbow, 4.
+const BRANCHES: usize = 4;
 
 impl WamIk {
     pub fn new(arm: &Arm<7>) -> Result<Self, RobotError> {
@@ -99,13 +125,15 @@ impl WamIk {
             ),
             (close(l[4].alpha, -FRAC_PI_2) && close(l[5].alpha, FRAC_PI_2), "α₅ = −π/2, α₆ = π/2"),
             (l.iter().all(|x| close(x.theta_offset, 0.0)), "θ offsets 0"),
+            (arm.links.iter().all(|x| x.upper - x.lower < TAU), "every joint range narrower than a full turn"),
         ];
         for (ok, rule) in checks {
             if !ok {
                 return Err(RobotError::NotWam { robot: arm.name.clone(), rule });
             }
         }
-        let ik = WamIk { arm: arm.clone(), dh, k: 0.0, a: 0.0, b: 0.0, sweep: 96 };
+        let limits = std::array::from_fn(|i| (arm.links[i].lower, arm.links[i].upper));
+        let ik = WamIk { arm: arm.clone(), dh, k: 0.0, a: 0.0, b: 0.0, limits };
         let n2 = |q4: f64| ik.v(q4).norm_squared();
         let (f0, fpi, fhalf) = (n2(0.0), n2(PI), n2(FRAC_PI_2));
         Ok(WamIk { k: 0.5 * (f0 + fpi), a: 0.5 * (f0 - fpi), b: fhalf - 0.5 * (f0 + fpi), ..ik })
@@ -122,29 +150,13 @@ impl WamIk {
         &self.arm
     }
 
-    /// For one swivel angle φ: per branch (elbow × shoulder × wrist = 8), the in-limit joint
-    /// vector (over 2π shifts) nearest `previous` under the weights, with its cost, or `None`.
-    fn branches_for_swivel(
-        &self,
-        pose: &WristPose,
-        phi: f64,
-        previous: &[f64; 7],
-    ) -> [Option<(f64, [f64; 7])>; BRANCHES] {
-        let l = &self.dh;
-        let mut out = [None; BRANCHES];
-        for (e, &(q4, ref shoulder0)) in pose.elbows.iter().enumerate() {
-            // Rz(q₁) Ry(q₂) Rz(q₃) = Rot(ŵ, φ) R_S0: ZYZ Euler angles, two branches.
-            let rs = rotation_about(&pose.axis, phi) * shoulder0;
-            for (s, (q1, q2, q3)) in zyz(&rs, previous[0]).into_iter().enumerate() {
-                let r04 = rz(q1) * ry(q2) * rz(q3) * rx(l[2].alpha) * rz(q4) * rx(l[3].alpha);
-                // R₄₇ Rx(α₇)ᵀ = Rz(q₅) Ry(q₆) Rz(q₇): ZYZ again, two branches.
-                let m = r04.transpose() * pose.r07 * rx(l[6].alpha).transpose();
-                for (w, (q5, q6, q7)) in zyz(&m, previous[4]).into_iter().enumerate() {
-                    out[e * 4 + s * 2 + w] = nearest_within_limits(&self.arm, [q1, q2, q3, q4, q5, q6, q7], previous);
-                }
-            }
-        }
-        out
+    /// The in-limit representative of joint `i`'s angle `x` (modulo 2π), or `None` (docs/methods.md
+    /// §I.2, step 5): unique, as every range is narrower than a full turn.
+    fn in_limits(&self, i: usize, x: f64) -> Option<f64> {
+        let (lo, hi) = self.limits[i];
+        let t = x - lo + LIMIT_SLACK;
+        let t = t - TAU * (t / TAU).floor() - LIMIT_SLACK;
+        (t <= hi - lo + LIMIT_SLACK).then(|| (lo + t).clamp(lo, hi))
     }
 
     /// The solution nearest `previous` under [`BRANCH_WEIGHTS`], for the tool pose `target`
@@ -157,9 +169,8 @@ impl WamIk {
         let in_base = Frame { r: self.arm.base.r.transpose(), p: -(self.arm.base.r.transpose() * self.arm.base.p) }
             .compose(target)
             .compose(&Frame { r: self.arm.tool.r.transpose(), p: -(self.arm.tool.r.transpose() * self.arm.tool.p) });
-        let r07 = in_base.r;
-        let z6 = r07 * rx(self.dh[6].alpha).transpose() * Vector3::z();
-        let pw = in_base.p - z6 * self.dh[6].d;
+        let r07 = in_base.r * rx(self.dh[6].alpha).transpose();
+        let pw = in_base.p - r07.column(2) * self.dh[6].d;
         // |P_w|² = k + a cos q₄ + b sin q₄ = k + ρ cos(q₄ − elbow_phase).
         let rho = self.a.hypot(self.b);
         let elbow_phase = self.b.atan2(self.a);
@@ -174,78 +185,30 @@ impl WamIk {
         }
         let acos = c.clamp(-1.0, 1.0).acos();
         let axis = pw.normalize();
+        let mut best = Best::default();
+        // The elbow nearer the previous q₄ first: its solution bounds the other elbow's cost.
         let elbows = [elbow_phase + acos, elbow_phase - acos].map(|q4| {
-            // Any shoulder rotation that carries the wrist vector v(q₄) onto P_w; the swivel φ
-            // then spans all of them.
-            let v = self.v(q4);
-            (
-                q4,
-                nalgebra::Rotation3::rotation_between(&v, &pw)
-                    .map_or_else(|| half_turn_about_normal(&v), |r| r.into_inner()),
-            )
+            let q4 = self.in_limits(3, q4);
+            (q4.map_or(f64::INFINITY, |q| BRANCH_WEIGHTS[3] * (q - previous[3]).powi(2)), q4)
         });
-        let pose = WristPose { r07, axis, elbows };
-        // The swivel of the previous configuration (nearest rotation about ŵ to its shoulder).
-        let phi_prev = {
-            let rs_prev = rz(previous[0]) * ry(previous[1]) * rz(previous[2]);
-            let r = rs_prev * pose.elbows[0].1.transpose();
-            let s = Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]);
-            axis.dot(&s).atan2(r.trace() - axis.dot(&(r * axis)))
-        };
-        // Coarse sweep of the swivel over a full turn, plus a dense one around the previous
-        // configuration's swivel (near singular shoulders and wrists the basin of the nearest
-        // solution can be narrower than the coarse spacing) ...
-        let mut grid: Vec<f64> = (0..=self.sweep).map(|k| -PI + 2.0 * PI * k as f64 / self.sweep as f64).collect();
-        grid.extend((-LOCAL_SAMPLES..=LOCAL_SAMPLES).map(|k| phi_prev + LOCAL_STEP * k as f64));
-        grid.sort_by(f64::total_cmp);
-        grid.dedup();
-        let table: Vec<_> = grid.iter().map(|&x| self.branches_for_swivel(&pose, x, previous)).collect();
-        // ... then, per branch, a refinement of every local minimum of the sweep: each branch's cost
-        // is smooth in φ where it is inside the limits, so a minimum is either interior
-        // (golden-section search) or on a limit boundary (located by bisection first).
-        let mut finalists: Vec<(f64, [f64; 7])> = Vec::new();
-        for b in 0..BRANCHES {
-            let cost = |x: f64| self.branches_for_swivel(&pose, x, previous)[b].map_or(f64::INFINITY, |x| x.0);
-            let at = |k: usize| table[k][b].map_or(f64::INFINITY, |x| x.0);
-            for k in 0..grid.len() {
-                let (left, here) = (if k > 0 { at(k - 1) } else { f64::INFINITY }, at(k));
-                let right = if k + 1 < grid.len() { at(k + 1) } else { f64::INFINITY };
-                if !(here.is_finite() && here <= left && here <= right) {
-                    continue;
-                }
-                finalists.push(table[k][b].unwrap());
-                // The feasible bracket around grid[k]: up to the neighbours, or to the limit
-                // boundary between grid[k] and an infeasible neighbour.
-                let feasible_end = |outer: f64| {
-                    let (mut inside, mut outside) = (grid[k], outer);
-                    if cost(outer).is_finite() {
-                        return outer;
-                    }
-                    while (outside - inside).abs() > 1e-13 {
-                        let mid = 0.5 * (inside + outside);
-                        if cost(mid).is_finite() {
-                            inside = mid;
-                        } else {
-                            outside = mid;
-                        }
-                    }
-                    inside
-                };
-                let a0 = if k > 0 { feasible_end(grid[k - 1]) } else { grid[k] };
-                let b0 = if k + 1 < grid.len() { feasible_end(grid[k + 1]) } else { grid[k] };
-                let best = golden_section(a0, b0, &cost);
-                for x in [best, a0, b0] {
-                    if let Some(found) = self.branches_for_swivel(&pose, x, previous)[b] {
-                        finalists.push(found);
-                    }
-                }
+        let order = if elbows[1].0 < elbows[0].0 { [1, 0] } else { [0, 1] };
+        let mut swivels: [Option<Swivel>; 2] = [None, None];
+        for e in order {
+            let (cost4, Some(q4)) = elbows[e] else { continue };
+            if cost4 >= best.cost() {
+                continue;
             }
+            let swivel = Swivel::new(self, q4, &pw, &axis, &r07, previous);
+            swivel.search(self, e, previous, &mut best);
+            swivels[e] = Some(swivel);
         }
-        if finalists.is_empty() {
-            return Err(IkError::OutsideJointLimits);
-        }
-        finalists.sort_by(|x, y| x.0.total_cmp(&y.0));
-        finalists.into_iter().map(|(_, q)| q).find(|q| self.verify(q, target)).ok_or(IkError::OutsideJointLimits)
+        best.kept
+            .iter()
+            .flatten()
+            .filter_map(|(_, c)| swivels[c.elbow].as_ref()?.finish(self, c, previous))
+            .map(|(_, q)| q)
+            .find(|q| self.verify(q, target))
+            .ok_or(IkError::OutsideJointLimits)
     }
 
     /// Forward kinematics reproduces `target` to [`FK_TOLERANCE`].
@@ -255,82 +218,459 @@ impl WamIk {
     }
 }
 
-/// The wrist-centre data shared by every swivel angle of one target pose.
-struct WristPose {
-    r07: Matrix3<f64>,
-    /// Unit vector from the shoulder to the wrist centre (the swivel axis).
-    axis: Vector3<f64>,
-    /// Per elbow branch: q₄ and one shoulder rotation R_S0 with R_S0 v(q₄) = P_w.
-    elbows: [(f64, Matrix3<f64>); 2],
+/// `a sin φ + b cos φ + c` (docs/methods.md §I.2, eq. 3).
+#[derive(Clone, Copy, Debug, Default)]
+struct Trig {
+    a: f64,
+    b: f64,
+    c: f64,
 }
 
-/// `Rot(axis, angle)` (Rodrigues).
-fn rotation_about(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(*axis), angle).into_inner()
+impl Trig {
+    fn at(&self, s: f64, c: f64) -> (f64, f64) {
+        (self.a * s + self.b * c + self.c, self.a * c - self.b * s)
+    }
+
+    /// The roots of `a sin φ + b cos φ + c = 0` in [φ₀, φ₀ + 2π) (none for a constant).
+    fn roots(&self, phi0: f64) -> [Option<f64>; 2] {
+        let r = self.a.hypot(self.b);
+        if r < 1e-14 || self.c.abs() > r {
+            return [None; 2];
+        }
+        let (psi, d) = (self.a.atan2(self.b), (-self.c / r).acos());
+        [Some(wrap_from(psi + d, phi0)), Some(wrap_from(psi - d, phi0))]
+    }
+}
+
+/// `x` shifted by a multiple of 2π into [φ₀, φ₀ + 2π).
+fn wrap_from(x: f64, phi0: f64) -> f64 {
+    let t = x - phi0;
+    phi0 + t - TAU * (t / TAU).floor()
+}
+
+/// Matrix coefficients of `A sin φ + B cos φ + C`.
+struct TrigMatrix {
+    a: Matrix3<f64>,
+    b: Matrix3<f64>,
+    c: Matrix3<f64>,
+}
+
+impl TrigMatrix {
+    fn entry(&self, i: usize, j: usize) -> Trig {
+        Trig { a: self.a[(i, j)], b: self.b[(i, j)], c: self.c[(i, j)] }
+    }
+    fn at(&self, phi: f64) -> Matrix3<f64> {
+        let (s, c) = phi.sin_cos();
+        self.a * s + self.b * c + self.c
+    }
+}
+
+/// One ZYZ factor `Rz(θ₁) Ry(θ₂) Rz(θ₃)` of a matrix affine in (sin φ, cos φ): its entries
+/// (0,2), (1,2), (2,2), (2,0), (2,1) as functions of φ.
+struct Zyz {
+    e02: Trig,
+    e12: Trig,
+    e22: Trig,
+    e20: Trig,
+    e21: Trig,
+}
+
+impl Zyz {
+    fn of(m: &TrigMatrix) -> Self {
+        Zyz { e02: m.entry(0, 2), e12: m.entry(1, 2), e22: m.entry(2, 2), e20: m.entry(2, 0), e21: m.entry(2, 1) }
+    }
+
+    /// The first branch's angles and their derivatives in φ: θ₁ = atan2(m₁₂, m₀₂), θ₂ =
+    /// atan2(√(m₀₂² + m₁₂²), m₂₂), θ₃ = atan2(m₂₁, −m₂₀) (the second branch: θ₁ + π, −θ₂, θ₃ + π).
+    fn angles(&self, s: f64, c: f64) -> ([f64; 3], [f64; 3]) {
+        let ((n1, dn1), (d1, dd1)) = (self.e12.at(s, c), self.e02.at(s, c));
+        let ((n3, dn3), (d3, dd3)) = (self.e21.at(s, c), self.e20.at(s, c));
+        let (m22, dm22) = self.e22.at(s, c);
+        let r1 = n1 * n1 + d1 * d1;
+        let sb = r1.sqrt();
+        let r3 = n3 * n3 + d3 * d3;
+        (
+            [n1.atan2(d1), sb.atan2(m22), n3.atan2(-d3)],
+            [(dn1 * d1 - n1 * dd1) / r1, -dm22 / sb, (n3 * dd3 - dn3 * d3) / r3],
+        )
+    }
+
+    /// The derivative in φ of the first branch's angle `k` (see [`Zyz::angles`]).
+    fn slope(&self, k: usize, s: f64, c: f64) -> f64 {
+        let (n, d) = match k {
+            0 => (self.e12.at(s, c), self.e02.at(s, c)),
+            1 => {
+                let (m02, m12) = (self.e02.at(s, c).0, self.e12.at(s, c).0);
+                return -self.e22.at(s, c).1 / m02.hypot(m12);
+            }
+            _ => (self.e21.at(s, c), self.e20.at(s, c)),
+        };
+        let sign = if k == 0 { 1.0 } else { -1.0 };
+        sign * (n.1 * d.0 - n.0 * d.1) / (n.0 * n.0 + d.0 * d.0)
+    }
+
+    /// Stationary points of the three angles (eq. 5: for atan2(N, D) the numerator of the
+    /// derivative, N′D − ND′, is itself of the form x sin φ + y cos φ + z; for the cosine type,
+    /// m₂₂′ = 0).
+    fn stationary(&self, phi0: f64) -> [Option<f64>; 6] {
+        let tangent =
+            |n: &Trig, d: &Trig| Trig { a: n.c * d.b - n.b * d.c, b: n.a * d.c - n.c * d.a, c: n.a * d.b - n.b * d.a };
+        let [a, b] = tangent(&self.e12, &self.e02).roots(phi0);
+        let [c, d] = tangent(&self.e21, &self.e20).roots(phi0);
+        let e = &self.e22;
+        let (e, f) = if e.a.hypot(e.b) < 1e-14 {
+            (None, None)
+        } else {
+            let p = e.a.atan2(e.b);
+            (Some(wrap_from(p, phi0)), Some(wrap_from(p + PI, phi0)))
+        };
+        [a, b, c, d, e, f]
+    }
+
+    /// The swivel angles where the angle `k` (0, 1, 2) of branch `branch` (0, 1) reaches `limit`
+    /// (modulo 2π), each with the sign of the angle's derivative there (eq. 4).
+    fn limit_roots(&self, k: usize, branch: usize, limit: f64, phi0: f64) -> [Option<f64>; 2] {
+        if k == 1 {
+            // ±acos(m₂₂) = limit: m₂₂ = cos(limit), on the branch whose sign the limit has.
+            let l = wrap_from(limit, -PI);
+            if (branch == 0 && l < 0.0) || (branch == 1 && l > 0.0) {
+                return [None; 2];
+            }
+            return Trig { c: self.e22.c - l.cos(), ..self.e22 }.roots(phi0);
+        }
+        // atan2(N, D) ≡ L ⇔ N cos L − D sin L = 0 and N sin L + D cos L > 0 (second branch: L − π).
+        let (n, d) = if k == 0 { (self.e12, self.e02) } else { (self.e21, self.e20.scaled(-1.0)) };
+        let l = limit - PI * branch as f64;
+        let (sl, cl) = l.sin_cos();
+        let eq = Trig { a: n.a * cl - d.a * sl, b: n.b * cl - d.b * sl, c: n.c * cl - d.c * sl };
+        eq.roots(phi0).map(|r| {
+            r.filter(|&x| {
+                let (s, c) = x.sin_cos();
+                n.at(s, c).0 * sl + d.at(s, c).0 * cl > 0.0
+            })
+        })
+    }
+}
+
+impl Trig {
+    fn scaled(&self, k: f64) -> Trig {
+        Trig { a: k * self.a, b: k * self.b, c: k * self.c }
+    }
+}
+
+/// A cut of the swivel circle.
+#[derive(Clone, Copy, Debug, Default)]
+struct Cut {
+    phi: f64,
+    /// After this cut, joint `joint` of branch `branch` is inside (`Some(true)`) or outside
+    /// (`Some(false)`) its limits; `None` for a cut that only splits a piece.
+    event: Option<(u8, u8, bool)>,
+}
+
+/// The swivel family of one elbow branch (docs/methods.md §I.2, step 3).
+struct Swivel {
+    q4: f64,
+    shoulder: TrigMatrix,
+    wrist: TrigMatrix,
+    zs: Zyz,
+    zw: Zyz,
+    /// The previous configuration's swivel angle.
+    phi_prev: f64,
+}
+
+/// The in-limit value, cost and its derivative of one branch at one swivel angle.
+#[derive(Clone, Copy, Debug)]
+struct Point {
+    /// Bit i: joint i (of the six swivel-dependent joints, q₄ excluded) inside its limits.
+    inside: u8,
+    cost: f64,
+    slope: f64,
+}
+
+/// Bits of the six swivel-dependent joints.
+const ALL_INSIDE: u8 = 0b11_1111;
+/// Index among the six swivel-dependent joints → joint index.
+const JOINT: [usize; 6] = [0, 1, 2, 4, 5, 6];
+
+impl Swivel {
+    fn new(
+        ik: &WamIk,
+        q4: f64,
+        pw: &Vector3<f64>,
+        axis: &Vector3<f64>,
+        r07: &Matrix3<f64>,
+        previous: &[f64; 7],
+    ) -> Self {
+        let l = &ik.dh;
+        // Any shoulder rotation R_S0 that carries the wrist vector v(q₄) onto P_w; Rot(ŵ, φ) R_S0
+        // then spans all of them (eq. 2).
+        let v = ik.v(q4);
+        let rs0 = nalgebra::Rotation3::rotation_between(&v, pw)
+            .map_or_else(|| half_turn_about_normal(&v), |r| r.into_inner());
+        let w = skew(axis);
+        let shoulder = TrigMatrix { a: w * rs0, b: -(w * w) * rs0, c: axis * axis.transpose() * rs0 };
+        // R₄₇ Rx(α₇)ᵀ = Eᵀ R_sᵀ R₀₇ Rx(α₇)ᵀ with E = Rx(α₃) Rz(q₄) Rx(α₄).
+        let e = rx(l[2].alpha) * rz(q4) * rx(l[3].alpha);
+        let wrist = TrigMatrix {
+            a: e.transpose() * shoulder.a.transpose() * r07,
+            b: e.transpose() * shoulder.b.transpose() * r07,
+            c: e.transpose() * shoulder.c.transpose() * r07,
+        };
+        // The swivel of the previous configuration: the rotation about ŵ nearest R_s(prev) R_S0ᵀ.
+        let r = rz(previous[0]) * ry(previous[1]) * rz(previous[2]) * rs0.transpose();
+        let sk = Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]);
+        let phi_prev = axis.dot(&sk).atan2(r.trace() - axis.dot(&(r * axis)));
+        Swivel { q4, zs: Zyz::of(&shoulder), zw: Zyz::of(&wrist), shoulder, wrist, phi_prev }
+    }
+
+    /// The four branches (shoulder × wrist) at swivel `phi`.
+    fn points(&self, ik: &WamIk, phi: f64, previous: &[f64; 7]) -> [Point; BRANCHES] {
+        let (s, c) = phi.sin_cos();
+        let (sh, dsh) = self.zs.angles(s, c);
+        let (wr, dwr) = self.zw.angles(s, c);
+        std::array::from_fn(|b| {
+            let (fs, fw) = ((b >> 1) as f64, (b & 1) as f64);
+            let (ss, sw) = (1.0 - 2.0 * fs, 1.0 - 2.0 * fw);
+            let q = [sh[0] + PI * fs, ss * sh[1], sh[2] + PI * fs, wr[0] + PI * fw, sw * wr[1], wr[2] + PI * fw];
+            let dq = [dsh[0], ss * dsh[1], dsh[2], dwr[0], sw * dwr[1], dwr[2]];
+            let (mut inside, mut cost, mut slope) = (0u8, 0.0, 0.0);
+            for k in 0..6 {
+                let i = JOINT[k];
+                if let Some(x) = ik.in_limits(i, q[k]) {
+                    inside |= 1 << k;
+                    let e = x - previous[i];
+                    cost += BRANCH_WEIGHTS[i] * e * e;
+                    slope += 2.0 * BRANCH_WEIGHTS[i] * e * dq[k];
+                }
+            }
+            Point { inside, cost, slope }
+        })
+    }
+
+    /// Every cut of the circle [φ₀, φ₀ + 2π), sorted (docs/methods.md §I.2, step 5).
+    fn cuts<'a>(&self, ik: &WamIk, phi0: f64, previous: &[f64; 7], out: &'a mut [Cut; MAX_CUTS]) -> &'a [Cut] {
+        let mut n = 0;
+        let mut push = |phi: Option<f64>, event| {
+            if let Some(phi) = phi {
+                out[n] = Cut { phi, event };
+                n += 1;
+            }
+        };
+        push(Some(phi0), None);
+        for (z, joints) in [(&self.zs, [0usize, 1, 2]), (&self.zw, [4, 5, 6])] {
+            for x in z.stationary(phi0) {
+                push(x, None);
+            }
+            for (k, &i) in joints.iter().enumerate() {
+                let (lo, hi) = ik.limits[i];
+                let joint = if i < 3 { k } else { 3 + k } as u8;
+                for b in 0..2 {
+                    // Where the joint passes its previous value: around a nearly singular shoulder
+                    // or wrist two such cuts bracket the narrow minimum of the cost.
+                    for phi in z.limit_roots(k, b, previous[i], phi0) {
+                        push(phi, None);
+                    }
+                    for (limit, is_lower) in [(lo, true), (hi, false)] {
+                        for phi in z.limit_roots(k, b, limit, phi0).into_iter().flatten() {
+                            let (s, c) = phi.sin_cos();
+                            let slope = z.slope(k, s, c) * if k == 1 && b == 1 { -1.0 } else { 1.0 };
+                            if slope != 0.0 && slope.is_finite() {
+                                push(Some(phi), Some((b as u8, joint, (slope > 0.0) == is_lower)));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        push(Some(wrap_from(self.phi_prev, phi0)), None);
+        for j in 1..=EXTRA_CUTS {
+            push(Some(phi0 + TAU * j as f64 / (EXTRA_CUTS + 1) as f64), None);
+        }
+        push(Some(phi0 + TAU), None);
+        let cuts = &mut out[..n];
+        cuts.sort_unstable_by(|x, y| x.phi.total_cmp(&y.phi));
+        cuts
+    }
+
+    /// Minimises the weighted distance to `previous` over this elbow's in-limit swivel pieces.
+    fn search(&self, ik: &WamIk, elbow: usize, previous: &[f64; 7], best: &mut Best) {
+        let phi0 = wrap_from(self.phi_prev + PI, -PI);
+        let mut store = [Cut::default(); MAX_CUTS];
+        let cuts = self.cuts(ik, phi0, previous, &mut store);
+        // Which joints of which branch are inside, just after the current cut.
+        let start = self.points(ik, phi0, previous);
+        let mut inside: [u8; BRANCHES] = std::array::from_fn(|b| start[b].inside);
+        let mut left = start;
+        let q4_cost = BRANCH_WEIGHTS[3] * (self.q4 - previous[3]).powi(2);
+        for (k, cut) in cuts.iter().enumerate() {
+            let here = if k == 0 { start } else { self.points(ik, cut.phi, previous) };
+            for b in 0..BRANCHES {
+                let (p, l) = (&here[b], &left[b]);
+                if p.inside == ALL_INSIDE {
+                    best.offer(q4_cost + p.cost, Candidate { elbow, branch: b, phi: cut.phi, singular: false });
+                }
+                // The piece (previous cut, this cut) of branch b: inside, with a minimum inside it.
+                if k > 0 && inside[b] == ALL_INSIDE && l.slope < 0.0 && p.slope > 0.0 {
+                    let phi = self.bracketed_minimum(ik, b, cuts[k - 1].phi, cut.phi, l.slope, p.slope, previous);
+                    let at = self.points(ik, phi, previous)[b];
+                    if at.inside == ALL_INSIDE {
+                        best.offer(q4_cost + at.cost, Candidate { elbow, branch: b, phi, singular: false });
+                    }
+                }
+            }
+            if let Some((branch, joint, enters)) = cut.event {
+                for (b, set) in inside.iter_mut().enumerate() {
+                    // Shoulder joints follow the shoulder branch (b / 2), wrist joints the wrist one.
+                    let this = if joint < 3 { b >> 1 } else { b & 1 };
+                    if this as u8 == branch {
+                        if enters {
+                            *set |= 1 << joint;
+                        } else {
+                            *set &= !(1 << joint);
+                        }
+                    }
+                }
+            }
+            left = here;
+        }
+        // Singular shoulder or wrist: at a stationary point of m₂₂ where sin θ₂ vanishes.
+        for z in [&self.zs, &self.zw] {
+            for phi in z.stationary(phi0)[4..].iter().flatten() {
+                let (s, c) = phi.sin_cos();
+                let (m02, m12) = (z.e02.at(s, c).0, z.e12.at(s, c).0);
+                if m02.hypot(m12) < SINGULAR {
+                    for b in 0..BRANCHES {
+                        let candidate = Candidate { elbow, branch: b, phi: *phi, singular: true };
+                        if let Some((cost, _)) = self.finish(ik, &candidate, previous) {
+                            best.offer(cost, candidate);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The root of branch `b`'s cost slope in (x0, x1), where it goes from `s0 < 0` to `s1 > 0`
+    /// (Illinois regula falsi to 1e-13 rad).
+    #[allow(clippy::too_many_arguments)]
+    fn bracketed_minimum(
+        &self,
+        ik: &WamIk,
+        b: usize,
+        mut x0: f64,
+        mut x1: f64,
+        mut s0: f64,
+        mut s1: f64,
+        previous: &[f64; 7],
+    ) -> f64 {
+        let mut side = 0;
+        for _ in 0..60 {
+            if x1 - x0 < 1e-13 {
+                break;
+            }
+            let mut x = (x0 * s1 - x1 * s0) / (s1 - s0);
+            if !(x > x0 && x < x1) {
+                x = 0.5 * (x0 + x1);
+            }
+            let s = self.points(ik, x, previous)[b].slope;
+            if !s.is_finite() || s == 0.0 {
+                return x;
+            }
+            if s < 0.0 {
+                (x0, s0) = (x, s);
+                if side == -1 {
+                    s1 *= 0.5;
+                }
+                side = -1;
+            } else {
+                (x1, s1) = (x, s);
+                if side == 1 {
+                    s0 *= 0.5;
+                }
+                side = 1;
+            }
+        }
+        0.5 * (x0 + x1)
+    }
+
+    /// The joint vector of a candidate, from the rotations themselves (θ₃ and θ₇ from the 2 × 2
+    /// block of Rz(−θ₁) R, exact also near a singular shoulder or wrist), with its cost; `None`
+    /// outside the limits.
+    fn finish(&self, ik: &WamIk, cand: &Candidate, previous: &[f64; 7]) -> Option<(f64, [f64; 7])> {
+        let rs = self.shoulder.at(cand.phi);
+        let rw = self.wrist.at(cand.phi);
+        let (fs, fw) = ((cand.branch >> 1) as f64, (cand.branch & 1) as f64);
+        let [q1, q2, q3] =
+            zyz_of(&rs, fs, cand.singular, [previous[0], previous[2]], [BRANCH_WEIGHTS[0], BRANCH_WEIGHTS[2]]);
+        let [q5, q6, q7] =
+            zyz_of(&rw, fw, cand.singular, [previous[4], previous[6]], [BRANCH_WEIGHTS[4], BRANCH_WEIGHTS[6]]);
+        let raw = [q1, q2, q3, self.q4, q5, q6, q7];
+        let mut q = [0.0; 7];
+        let mut cost = 0.0;
+        for i in 0..7 {
+            q[i] = ik.in_limits(i, raw[i])?;
+            cost += BRANCH_WEIGHTS[i] * (q[i] - previous[i]).powi(2);
+        }
+        Some((cost, q))
+    }
 }
 
 /// A half turn about an axis normal to `v` (maps v to −v; used when v and P_w are antiparallel).
 fn half_turn_about_normal(v: &Vector3<f64>) -> Matrix3<f64> {
     let n = if v.x.abs() < 0.9 { v.cross(&Vector3::x()) } else { v.cross(&Vector3::y()) };
-    rotation_about(&n.normalize(), PI)
+    nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(n), PI).into_inner()
 }
 
-/// The two ZYZ Euler triples (a, b, c) with `Rz(a) Ry(b) Rz(c) = m` (b ≥ 0 first). At the
-/// singularity b ≈ 0 (or π) only a ± c is determined; `a` is then kept at `a_hint`.
-fn zyz(m: &Matrix3<f64>, a_hint: f64) -> [(f64, f64, f64); 2] {
+/// ZYZ angles of `m` on the branch `flip` (0: θ₂ ≥ 0, 1: θ₂ ≤ 0). When `singular` and θ₂ ≈ 0 or
+/// π, only θ₁ ± θ₃ is determined: it is split nearest `hint` under `weights`.
+fn zyz_of(m: &Matrix3<f64>, flip: f64, singular: bool, hint: [f64; 2], weights: [f64; 2]) -> [f64; 3] {
     let sb = m[(0, 2)].hypot(m[(1, 2)]);
-    if sb < 1e-10 {
-        // b = 0: Rz(a + c); b = π: Rz(a − c) Ry(π), whose first column is (−cos, −sin, 0)(a − c).
-        return if m[(2, 2)] > 0.0 {
-            [(a_hint, 0.0, m[(1, 0)].atan2(m[(0, 0)]) - a_hint); 2]
-        } else {
-            [(a_hint, PI, a_hint - (-m[(1, 0)]).atan2(-m[(0, 0)])); 2]
-        };
-    }
-    let first = (m[(1, 2)].atan2(m[(0, 2)]), sb.atan2(m[(2, 2)]), m[(2, 1)].atan2(-m[(2, 0)]));
-    let second = ((-m[(1, 2)]).atan2(-m[(0, 2)]), (-sb).atan2(m[(2, 2)]), (-m[(2, 1)]).atan2(m[(2, 0)]));
-    [first, second]
+    let sign = 1.0 - 2.0 * flip;
+    let t2 = sign * sb.atan2(m[(2, 2)]);
+    let t1 = if singular && sb < SINGULAR {
+        // θ₂ = 0: Rz(θ₁ + θ₃); θ₂ = π: Rz(θ₁ − θ₃) Ry(π) (its first column is −(cos, sin, 0)(θ₁ − θ₃)).
+        let (k, total) =
+            if m[(2, 2)] > 0.0 { (1.0, m[(1, 0)].atan2(m[(0, 0)])) } else { (-1.0, (-m[(1, 0)]).atan2(-m[(0, 0)])) };
+        let miss = wrap_from(total - hint[0] - k * hint[1], -PI);
+        hint[0] + miss * weights[1] / (weights[0] + weights[1])
+    } else {
+        m[(1, 2)].atan2(m[(0, 2)]) + PI * flip
+    };
+    // Row 1 of Rz(−θ₁) m is (sin θ₃, cos θ₃, 0) for any θ₂.
+    let (s1, c1) = t1.sin_cos();
+    let t3 = (c1 * m[(1, 0)] - s1 * m[(0, 0)]).atan2(c1 * m[(1, 1)] - s1 * m[(0, 1)]);
+    [t1, t2, t3]
 }
 
-/// Dense sweep around the previous swivel angle: ±LOCAL_SAMPLES·LOCAL_STEP rad.
-const LOCAL_SAMPLES: i32 = 100;
-const LOCAL_STEP: f64 = 0.002;
+/// A solution found by the search: elbow, branch (shoulder × 2 + wrist) and swivel angle.
+#[derive(Clone, Copy, Debug)]
+struct Candidate {
+    elbow: usize,
+    branch: usize,
+    phi: f64,
+    singular: bool,
+}
 
-/// Elbow (2) × shoulder (2) × wrist (2) solution branches.
-const BRANCHES: usize = 8;
+/// The few lowest-cost candidates, lowest first.
+#[derive(Default)]
+struct Best {
+    kept: [Option<(f64, Candidate)>; KEPT],
+}
 
-/// Minimises `f` on [a, b] by golden-section search (to 1e-12 in the argument).
-fn golden_section(mut a: f64, mut b: f64, f: &dyn Fn(f64) -> f64) -> f64 {
-    let g = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    while b - a > 1e-12 {
-        if f1 < f2 {
-            (b, x2, f2) = (x2, x1, f1);
-            x1 = b - g * (b - a);
-            f1 = f(x1);
-        } else {
-            (a, x1, f1) = (x1, x2, f2);
-            x2 = a + g * (b - a);
-            f2 = f(x2);
+/// Candidates kept in case the best fails the forward-kinematics check.
+const KEPT: usize = 3;
+
+impl Best {
+    fn cost(&self) -> f64 {
+        self.kept[0].map_or(f64::INFINITY, |x| x.0)
+    }
+
+    fn offer(&mut self, cost: f64, candidate: Candidate) {
+        let mut item = Some((cost, candidate));
+        for slot in &mut self.kept {
+            if slot.is_none_or(|x| item.is_some_and(|y| y.0 < x.0)) {
+                std::mem::swap(slot, &mut item);
+            }
         }
     }
-    0.5 * (a + b)
-}
-
-/// The representative of `q` (each angle shifted by multiples of 2π) inside every joint's limits
-/// that is nearest `previous` under [`BRANCH_WEIGHTS`], with its weighted squared distance.
-fn nearest_within_limits(arm: &Arm<7>, q: [f64; 7], previous: &[f64; 7]) -> Option<(f64, [f64; 7])> {
-    let mut out = [0.0; 7];
-    let mut cost = 0.0;
-    for i in 0..7 {
-        let (lo, hi) = (arm.links[i].lower, arm.links[i].upper);
-        let best = (-2..=2)
-            .map(|k| q[i] + 2.0 * PI * k as f64)
-            .filter(|x| *x >= lo && *x <= hi)
-            .min_by(|x, y| (x - previous[i]).abs().total_cmp(&(y - previous[i]).abs()))?;
-        out[i] = best;
-        cost += BRANCH_WEIGHTS[i] * (best - previous[i]).powi(2);
-    }
-    Some((cost, out))
 }
