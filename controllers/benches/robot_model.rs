@@ -37,6 +37,25 @@ fn bench(c: &mut Criterion) {
             c.bench_function("robot/wam/analytic_ik", |b| {
                 b.iter(|| ik.solve(black_box(&target), black_box(&previous)).unwrap())
             });
+            // 64 poses spread over the joint ranges (both elbows often in limits), each from a
+            // previous configuration 0.02 rad away: the time per iteration is 64 solves.
+            let poses: Vec<_> = (0..64)
+                .map(|k| {
+                    let q: [f64; 7] = std::array::from_fn(|i| {
+                        let l = &arm.links[i];
+                        let t = 0.5 + 0.45 * ((k * 7 + i) as f64 * 1.618).sin();
+                        l.lower + (l.upper - l.lower) * t
+                    });
+                    (arm.tool_pose(&q), q.map(|x| x + 0.02))
+                })
+                .collect();
+            c.bench_function("robot/wam/wam_ik_64_poses", |b| {
+                b.iter(|| {
+                    for (target, previous) in &poses {
+                        black_box(ik.solve(black_box(target), black_box(previous)).unwrap());
+                    }
+                })
+            });
         }
     }
 }

@@ -385,6 +385,12 @@ struct Point {
     inside: u8,
     cost: f64,
     slope: f64,
+    /// In-limit joint value minus its previous value (the six swivel-dependent joints).
+    error: [f64; 6],
+}
+
+impl Point {
+    const NONE: Point = Point { inside: 0, cost: 0.0, slope: 0.0, error: [0.0; 6] };
 }
 
 /// Bits of the six swivel-dependent joints.
@@ -433,17 +439,18 @@ impl Swivel {
             let (ss, sw) = (1.0 - 2.0 * fs, 1.0 - 2.0 * fw);
             let q = [sh[0] + PI * fs, ss * sh[1], sh[2] + PI * fs, wr[0] + PI * fw, sw * wr[1], wr[2] + PI * fw];
             let dq = [dsh[0], ss * dsh[1], dsh[2], dwr[0], sw * dwr[1], dwr[2]];
-            let (mut inside, mut cost, mut slope) = (0u8, 0.0, 0.0);
+            let (mut inside, mut cost, mut slope, mut error) = (0u8, 0.0, 0.0, [0.0; 6]);
             for k in 0..6 {
                 let i = JOINT[k];
                 if let Some(x) = ik.in_limits(i, q[k]) {
                     inside |= 1 << k;
                     let e = x - previous[i];
+                    error[k] = e;
                     cost += BRANCH_WEIGHTS[i] * e * e;
                     slope += 2.0 * BRANCH_WEIGHTS[i] * e * dq[k];
                 }
             }
-            Point { inside, cost, slope }
+            Point { inside, cost, slope, error }
         })
     }
 
@@ -497,25 +504,20 @@ impl Swivel {
         let phi0 = wrap_from(self.phi_prev + PI, -PI);
         let mut store = [Cut::default(); MAX_CUTS];
         let cuts = self.cuts(ik, phi0, previous, &mut store);
-        // Which joints of which branch are inside, just after the current cut.
+        // Which joints of which branch are inside, just after the current cut (piece_inside[k]: on
+        // the piece from cut k − 1 to cut k).
         let start = self.points(ik, phi0, previous);
         let mut inside: [u8; BRANCHES] = std::array::from_fn(|b| start[b].inside);
-        let mut left = start;
         let q4_cost = BRANCH_WEIGHTS[3] * (self.q4 - previous[3]).powi(2);
+        // First pass: every cut is a candidate where its branch is inside; the pieces' states kept.
+        let mut at = [[Point::NONE; BRANCHES]; MAX_CUTS];
+        let mut piece_inside = [[false; BRANCHES]; MAX_CUTS];
         for (k, cut) in cuts.iter().enumerate() {
-            let here = if k == 0 { start } else { self.points(ik, cut.phi, previous) };
+            at[k] = if k == 0 { start } else { self.points(ik, cut.phi, previous) };
             for b in 0..BRANCHES {
-                let (p, l) = (&here[b], &left[b]);
-                if p.inside == ALL_INSIDE {
-                    best.offer(q4_cost + p.cost, Candidate { elbow, branch: b, phi: cut.phi, singular: false });
-                }
-                // The piece (previous cut, this cut) of branch b: inside, with a minimum inside it.
-                if k > 0 && inside[b] == ALL_INSIDE && l.slope < 0.0 && p.slope > 0.0 {
-                    let phi = self.bracketed_minimum(ik, b, cuts[k - 1].phi, cut.phi, l.slope, p.slope, previous);
-                    let at = self.points(ik, phi, previous)[b];
-                    if at.inside == ALL_INSIDE {
-                        best.offer(q4_cost + at.cost, Candidate { elbow, branch: b, phi, singular: false });
-                    }
+                piece_inside[k][b] = inside[b] == ALL_INSIDE;
+                if at[k][b].inside == ALL_INSIDE {
+                    best.offer(q4_cost + at[k][b].cost, Candidate { elbow, branch: b, phi: cut.phi, singular: false });
                 }
             }
             if let Some((branch, joint, enters)) = cut.event {
@@ -531,7 +533,37 @@ impl Swivel {
                     }
                 }
             }
-            left = here;
+        }
+        // Second pass: the pieces (cut k − 1, cut k) inside the limits whose cost slope changes sign
+        // from − to +, unless their lower bound cannot beat the best so far. On a piece every joint
+        // is monotone and does not cross its previous value (both are cuts), so each term's least
+        // value is at an end (eq. 6).
+        for k in 1..cuts.len() {
+            for b in 0..BRANCHES {
+                let (l, p) = (&at[k - 1][b], &at[k][b]);
+                if !(piece_inside[k][b] && l.slope < 0.0 && p.slope > 0.0) {
+                    continue;
+                }
+                let bound = q4_cost
+                    + (0..6)
+                        .map(|j| {
+                            let (x, y) = (l.error[j], p.error[j]);
+                            if x * y <= 0.0 {
+                                0.0
+                            } else {
+                                BRANCH_WEIGHTS[JOINT[j]] * (x * x).min(y * y)
+                            }
+                        })
+                        .sum::<f64>();
+                if bound >= best.cost() {
+                    continue;
+                }
+                let phi = self.bracketed_minimum(ik, b, cuts[k - 1].phi, cuts[k].phi, l.slope, p.slope, previous);
+                let there = self.points(ik, phi, previous)[b];
+                if there.inside == ALL_INSIDE {
+                    best.offer(q4_cost + there.cost, Candidate { elbow, branch: b, phi, singular: false });
+                }
+            }
         }
         // Singular shoulder or wrist: at a stationary point of m₂₂ where sin θ₂ vanishes.
         for z in [&self.zs, &self.zw] {
