@@ -154,8 +154,19 @@ impl WamIk {
     /// §I.2, step 5): unique, as every range is narrower than a full turn.
     fn in_limits(&self, i: usize, x: f64) -> Option<f64> {
         let (lo, hi) = self.limits[i];
-        let t = x - lo + LIMIT_SLACK;
-        let t = t - TAU * (t / TAU).floor() - LIMIT_SLACK;
+        let mut t = x - lo + LIMIT_SLACK;
+        // Angles here are within a few turns of the range: shifting is cheaper than `floor` (a
+        // libm call without SSE4.1), which is kept for anything farther.
+        if t.abs() > 4.0 * TAU {
+            t -= TAU * (t / TAU).floor();
+        }
+        while t < 0.0 {
+            t += TAU;
+        }
+        while t >= TAU {
+            t -= TAU;
+        }
+        let t = t - LIMIT_SLACK;
         (t <= hi - lo + LIMIT_SLACK).then(|| (lo + t).clamp(lo, hi))
     }
 
@@ -218,7 +229,7 @@ impl WamIk {
     }
 }
 
-/// `a sin φ + b cos φ + c` (docs/methods.md §I.2, eq. 3).
+/// `a sin φ + b cos φ + c` (docs/methods.md §I.2, step 4).
 #[derive(Clone, Copy, Debug, Default)]
 struct Trig {
     a: f64,
@@ -233,12 +244,23 @@ impl Trig {
 
     /// The roots of `a sin φ + b cos φ + c = 0` in [φ₀, φ₀ + 2π) (none for a constant).
     fn roots(&self, phi0: f64) -> [Option<f64>; 2] {
+        self.roots_sin_cos(phi0).map(|r| r.map(|x| x.0))
+    }
+
+    /// [`Trig::roots`] with each root's sine and cosine: φ = ψ ± δ with (sin ψ, cos ψ) = (a, b)/r and
+    /// cos δ = −c/r, so no further trigonometric call is needed.
+    fn roots_sin_cos(&self, phi0: f64) -> [Option<(f64, f64, f64)>; 2] {
         let r = self.a.hypot(self.b);
         if r < 1e-14 || self.c.abs() > r {
             return [None; 2];
         }
-        let (psi, d) = (self.a.atan2(self.b), (-self.c / r).acos());
-        [Some(wrap_from(psi + d, phi0)), Some(wrap_from(psi - d, phi0))]
+        let (sp, cp, cd) = (self.a / r, self.b / r, -self.c / r);
+        let sd = (1.0 - cd * cd).max(0.0).sqrt();
+        let (psi, d) = (self.a.atan2(self.b), cd.acos());
+        [
+            Some((wrap_from(psi + d, phi0), sp * cd + cp * sd, cp * cd - sp * sd)),
+            Some((wrap_from(psi - d, phi0), sp * cd - cp * sd, cp * cd + sp * sd)),
+        ]
     }
 }
 
@@ -309,7 +331,7 @@ impl Zyz {
         sign * (n.1 * d.0 - n.0 * d.1) / (n.0 * n.0 + d.0 * d.0)
     }
 
-    /// Stationary points of the three angles (eq. 5: for atan2(N, D) the numerator of the
+    /// Stationary points of the three angles (docs/methods.md §I.2, step 5: for atan2(N, D) the numerator of the
     /// derivative, N′D − ND′, is itself of the form x sin φ + y cos φ + z; for the cosine type,
     /// m₂₂′ = 0).
     fn stationary(&self, phi0: f64) -> [Option<f64>; 6] {
@@ -328,27 +350,22 @@ impl Zyz {
     }
 
     /// The swivel angles where the angle `k` (0, 1, 2) of branch `branch` (0, 1) reaches `limit`
-    /// (modulo 2π), each with the sign of the angle's derivative there (eq. 4).
-    fn limit_roots(&self, k: usize, branch: usize, limit: f64, phi0: f64) -> [Option<f64>; 2] {
+    /// (modulo 2π), each with the sign of the angle's derivative there (docs/methods.md §I.2, step 5).
+    fn limit_roots(&self, k: usize, branch: usize, limit: f64, phi0: f64) -> [Option<(f64, f64, f64)>; 2] {
         if k == 1 {
             // ±acos(m₂₂) = limit: m₂₂ = cos(limit), on the branch whose sign the limit has.
             let l = wrap_from(limit, -PI);
             if (branch == 0 && l < 0.0) || (branch == 1 && l > 0.0) {
                 return [None; 2];
             }
-            return Trig { c: self.e22.c - l.cos(), ..self.e22 }.roots(phi0);
+            return Trig { c: self.e22.c - l.cos(), ..self.e22 }.roots_sin_cos(phi0);
         }
         // atan2(N, D) ≡ L ⇔ N cos L − D sin L = 0 and N sin L + D cos L > 0 (second branch: L − π).
         let (n, d) = if k == 0 { (self.e12, self.e02) } else { (self.e21, self.e20.scaled(-1.0)) };
         let l = limit - PI * branch as f64;
         let (sl, cl) = l.sin_cos();
         let eq = Trig { a: n.a * cl - d.a * sl, b: n.b * cl - d.b * sl, c: n.c * cl - d.c * sl };
-        eq.roots(phi0).map(|r| {
-            r.filter(|&x| {
-                let (s, c) = x.sin_cos();
-                n.at(s, c).0 * sl + d.at(s, c).0 * cl > 0.0
-            })
-        })
+        eq.roots_sin_cos(phi0).map(|r| r.filter(|&(_, s, c)| n.at(s, c).0 * sl + d.at(s, c).0 * cl > 0.0))
     }
 }
 
@@ -409,7 +426,7 @@ impl Swivel {
     ) -> Self {
         let l = &ik.dh;
         // Any shoulder rotation R_S0 that carries the wrist vector v(q₄) onto P_w; Rot(ŵ, φ) R_S0
-        // then spans all of them (eq. 2).
+        // then spans all of them (docs/methods.md §I.2, step 3).
         let v = ik.v(q4);
         let rs0 = nalgebra::Rotation3::rotation_between(&v, pw)
             .map_or_else(|| half_turn_about_normal(&v), |r| r.into_inner());
@@ -474,12 +491,11 @@ impl Swivel {
                 for b in 0..2 {
                     // Where the joint passes its previous value: around a nearly singular shoulder
                     // or wrist two such cuts bracket the narrow minimum of the cost.
-                    for phi in z.limit_roots(k, b, previous[i], phi0) {
-                        push(phi, None);
+                    for root in z.limit_roots(k, b, previous[i], phi0) {
+                        push(root.map(|x| x.0), None);
                     }
                     for (limit, is_lower) in [(lo, true), (hi, false)] {
-                        for phi in z.limit_roots(k, b, limit, phi0).into_iter().flatten() {
-                            let (s, c) = phi.sin_cos();
+                        for (phi, s, c) in z.limit_roots(k, b, limit, phi0).into_iter().flatten() {
                             let slope = z.slope(k, s, c) * if k == 1 && b == 1 { -1.0 } else { 1.0 };
                             if slope != 0.0 && slope.is_finite() {
                                 push(Some(phi), Some((b as u8, joint, (slope > 0.0) == is_lower)));
@@ -537,7 +553,7 @@ impl Swivel {
         // Second pass: the pieces (cut k − 1, cut k) inside the limits whose cost slope changes sign
         // from − to +, unless their lower bound cannot beat the best so far. On a piece every joint
         // is monotone and does not cross its previous value (both are cuts), so each term's least
-        // value is at an end (eq. 6).
+        // value is at an end (docs/methods.md §I.2, step 6).
         for k in 1..cuts.len() {
             for b in 0..BRANCHES {
                 let (l, p) = (&at[k - 1][b], &at[k][b]);
