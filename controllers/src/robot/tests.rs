@@ -279,37 +279,38 @@ mod ik {
         weighted(q, previous).powi(2) - reference
     }
 
-    #[test]
-    fn ten_thousand_random_reachable_poses_are_solved_exactly_and_nearest() {
+    /// Solves `poses` random reachable poses, each from `previous(rng, q_true)`; checks each against
+    /// the oracle and the known solution q_true (which competes: the chosen one is at least as near).
+    /// Returns (poses above the oracle by > 1e-9, the worst excess, the largest gain below it).
+    fn oracle_sweep(seed: u64, poses: usize, previous: impl Fn(&mut Rng, &[f64; 7]) -> [f64; 7]) -> (usize, f64, f64) {
         let arm = wam();
         let ik = WamIk::new(&arm).unwrap();
-        let mut rng = Rng(23);
-        let (mut worst_true, mut worst_oracle, mut disagree, mut best_gain) = (0.0f64, 0.0f64, 0, 0.0f64);
-        for n in 0..POSES {
+        let mut rng = Rng(seed);
+        let (mut worst, mut disagree, mut gain) = (0.0f64, 0, 0.0f64);
+        for n in 0..poses {
             let q_true = rng.joints(&arm);
             let target = arm.tool_pose(&q_true);
-            // The previous configuration: near the true one, so the true one is a good branch.
-            let noise = rng.vec(0.05);
-            let previous = add(&q_true, &noise, 1.0);
+            let previous = previous(&mut rng, &q_true);
             let q = ik.solve(&target, &previous).unwrap_or_else(|e| panic!("pose {n}: {e}"));
             let excess = check(&arm, &ik, &q, &target, &previous, 2048);
+            worst = worst.max(excess);
+            gain = gain.max(-excess);
             if excess > 1e-9 {
                 disagree += 1;
-                eprintln!("pose {n}: cost {excess:e} above the sampled oracle's");
+                eprintln!("pose {n}: cost {excess:e} above the sampled oracle's: {q:?} from {previous:?}");
             }
-            worst_oracle = worst_oracle.max(excess);
-            best_gain = best_gain.min(excess);
-            // The known solution q_true competes: the chosen one is at least as near.
             let over_true = weighted(&q, &previous) - weighted(&q_true, &previous);
-            worst_true = worst_true.max(over_true);
             assert!(over_true < 1e-9, "pose {n}: chose a branch {over_true} farther than the true one");
         }
-        eprintln!(
-            "{POSES} poses: {disagree} above the oracle by > 1e-9 (worst {worst_oracle:e}); at most {:e} below it; \
-             worst excess over the true solution {worst_true:e}",
-            -best_gain
-        );
-        assert_eq!(disagree, 0, "worst excess over the oracle {worst_oracle:e}");
+        eprintln!("{poses} poses: {disagree} above the oracle by > 1e-9 (worst {worst:e}), at most {gain:e} below it");
+        (disagree, worst, gain)
+    }
+
+    #[test]
+    fn ten_thousand_random_reachable_poses_are_solved_exactly_and_nearest() {
+        // The previous configuration near the true one (the loop's case): 0.05 rad per joint.
+        let (disagree, worst, _) = oracle_sweep(23, POSES, |rng, q| add(q, &rng.vec(0.05), 1.0));
+        assert_eq!(disagree, 0, "worst excess over the oracle {worst:e}");
     }
 
     #[test]
@@ -317,25 +318,7 @@ mod ik {
         // The previous configuration anywhere in the limits: the nearest solution is often on another
         // branch or at a limit, the case the swivel intervals decide.
         let arm = wam();
-        let ik = WamIk::new(&arm).unwrap();
-        let mut rng = Rng(37);
-        let (mut worst, mut disagree, mut solved) = (0.0f64, 0, 0);
-        for n in 0..POSES / 10 {
-            let target = arm.tool_pose(&rng.joints(&arm));
-            let previous = rng.joints(&arm);
-            let q = ik.solve(&target, &previous).unwrap_or_else(|e| panic!("pose {n}: {e}"));
-            let excess = check(&arm, &ik, &q, &target, &previous, 4096);
-            solved += 1;
-            worst = worst.max(excess);
-            if excess > 1e-9 {
-                disagree += 1;
-                eprintln!(
-                    "pose {n}: cost {excess:e} above the sampled oracle's: {q:?} vs {:?} from {previous:?}",
-                    oracle(&arm, &target, &previous, 4096).unwrap().1
-                );
-            }
-        }
-        eprintln!("{solved} far poses: {disagree} above the oracle by > 1e-9 (worst {worst:e})");
+        let (disagree, worst, _) = oracle_sweep(37, POSES / 2, |rng, _| rng.joints(&arm));
         assert_eq!(disagree, 0, "worst excess over the oracle {worst:e}");
     }
 

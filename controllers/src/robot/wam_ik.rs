@@ -94,14 +94,23 @@ const LIMIT_SLACK: f64 = 1e-10;
 /// is determined (docs/methods.md §I.2, step 6).
 const SINGULAR: f64 = 1e-11;
 
-/// Extra cuts of the circle (besides limits and stationary points), so that no piece is longer
-/// than a quarter turn.
-const EXTRA_CUTS: usize = 8;
-
 /// Most cuts per elbow branch: limits (4 tangent joints × 2 branches × 2 limits × 2 roots, 2
 /// cosine joints × 2 limits × 2 roots), the previous joint values (the same count, one "limit"
-/// each), stationary points (6 × 2), the previous swivel, the extra cuts and the ends of the circle.
-const MAX_CUTS: usize = 40 + 20 + 12 + 1 + EXTRA_CUTS + 2;
+/// each), stationary points (6 × 2), the cuts around nearly singular shoulders and wrists (2 × 2 ×
+/// 2 × NEAR_SINGULAR_CUTS.len()), the previous swivel and the ends of the circle.
+const MAX_CUTS: usize = 40 + 20 + 12 + 8 * NEAR_SINGULAR_CUTS.len() + 1 + 2;
+
+/// Near a stationary point φ* of m₂₂ with a small sin θ₂ (below NEAR_SINGULAR), θ₁ and θ₃ swing by
+/// ~π within |φ − φ*| ≲ w = sin θ₂(φ*) / √r (r = √(a² + b²) of m₂₂: 1 − m₂₂ ≈ 1 − m₂₂(φ*) + r(φ − φ*)²/2),
+/// and the cost can hold a narrow minimum there between two extrema: cuts at φ* ± k w
+/// (docs/methods.md §I.2, step 5).
+const NEAR_SINGULAR_CUTS: [f64; 5] = [0.25, 0.5, 1.0, 2.0, 4.0];
+const NEAR_SINGULAR: f64 = 0.2;
+
+/// Pieces longer than this [rad] are halved before their minimum is sought (docs/methods.md §I.2, step 6).
+const MAX_PIECE: f64 = 0.25;
+/// Room for the halved pieces of one piece (depth-first: ~log₂(2π / MAX_PIECE) + 1 deep).
+const HALVINGS: usize = 16;
 
 /// Elbow (2) × shoulder (2) × wrist (2) solution branches; per elbow, 4.
 const BRANCHES: usize = 4;
@@ -446,28 +455,39 @@ impl Swivel {
         Swivel { q4, zs: Zyz::of(&shoulder), zw: Zyz::of(&wrist), shoulder, wrist, phi_prev }
     }
 
-    /// The four branches (shoulder × wrist) at swivel `phi`.
+    /// The four branches (shoulder × wrist) at swivel `phi`: the shoulder's and the wrist's two
+    /// branches each once, combined.
     fn points(&self, ik: &WamIk, phi: f64, previous: &[f64; 7]) -> [Point; BRANCHES] {
         let (s, c) = phi.sin_cos();
-        let (sh, dsh) = self.zs.angles(s, c);
-        let (wr, dwr) = self.zw.angles(s, c);
-        std::array::from_fn(|b| {
-            let (fs, fw) = ((b >> 1) as f64, (b & 1) as f64);
-            let (ss, sw) = (1.0 - 2.0 * fs, 1.0 - 2.0 * fw);
-            let q = [sh[0] + PI * fs, ss * sh[1], sh[2] + PI * fs, wr[0] + PI * fw, sw * wr[1], wr[2] + PI * fw];
-            let dq = [dsh[0], ss * dsh[1], dsh[2], dwr[0], sw * dwr[1], dwr[2]];
-            let (mut inside, mut cost, mut slope, mut error) = (0u8, 0.0, 0.0, [0.0; 6]);
-            for k in 0..6 {
-                let i = JOINT[k];
-                if let Some(x) = ik.in_limits(i, q[k]) {
-                    inside |= 1 << k;
-                    let e = x - previous[i];
-                    error[k] = e;
-                    cost += BRANCH_WEIGHTS[i] * e * e;
-                    slope += 2.0 * BRANCH_WEIGHTS[i] * e * dq[k];
+        let half = |z: &Zyz, joints: [usize; 3]| {
+            let (t, dt) = z.angles(s, c);
+            [0.0, 1.0].map(|flip| {
+                let sign = 1.0 - 2.0 * flip;
+                let q = [t[0] + PI * flip, sign * t[1], t[2] + PI * flip];
+                let dq = [dt[0], sign * dt[1], dt[2]];
+                let mut p = Point::NONE;
+                for k in 0..3 {
+                    let i = joints[k];
+                    if let Some(x) = ik.in_limits(i, q[k]) {
+                        let e = x - previous[i];
+                        p.inside |= 1 << k;
+                        p.error[k] = e;
+                        p.cost += BRANCH_WEIGHTS[i] * e * e;
+                        p.slope += 2.0 * BRANCH_WEIGHTS[i] * e * dq[k];
+                    }
                 }
+                p
+            })
+        };
+        let (sh, wr) = (half(&self.zs, [0, 1, 2]), half(&self.zw, [4, 5, 6]));
+        std::array::from_fn(|b| {
+            let (p, w) = (&sh[b >> 1], &wr[b & 1]);
+            Point {
+                inside: p.inside | (w.inside << 3),
+                cost: p.cost + w.cost,
+                slope: p.slope + w.slope,
+                error: [p.error[0], p.error[1], p.error[2], w.error[0], w.error[1], w.error[2]],
             }
-            Point { inside, cost, slope, error }
         })
     }
 
@@ -482,8 +502,20 @@ impl Swivel {
         };
         push(Some(phi0), None);
         for (z, joints) in [(&self.zs, [0usize, 1, 2]), (&self.zw, [4, 5, 6])] {
-            for x in z.stationary(phi0) {
+            let stationary = z.stationary(phi0);
+            for x in stationary {
                 push(x, None);
+            }
+            for phi in stationary[4..].iter().flatten() {
+                let (s, c) = phi.sin_cos();
+                let sb = z.e02.at(s, c).0.hypot(z.e12.at(s, c).0);
+                if sb < NEAR_SINGULAR {
+                    let w = sb / z.e22.a.hypot(z.e22.b).sqrt();
+                    for k in NEAR_SINGULAR_CUTS {
+                        push(Some(wrap_from(phi + k * w, phi0)), None);
+                        push(Some(wrap_from(phi - k * w, phi0)), None);
+                    }
+                }
             }
             for (k, &i) in joints.iter().enumerate() {
                 let (lo, hi) = ik.limits[i];
@@ -506,9 +538,6 @@ impl Swivel {
             }
         }
         push(Some(wrap_from(self.phi_prev, phi0)), None);
-        for j in 1..=EXTRA_CUTS {
-            push(Some(phi0 + TAU * j as f64 / (EXTRA_CUTS + 1) as f64), None);
-        }
         push(Some(phi0 + TAU), None);
         let cuts = &mut out[..n];
         cuts.sort_unstable_by(|x, y| x.phi.total_cmp(&y.phi));
@@ -550,34 +579,54 @@ impl Swivel {
                 }
             }
         }
-        // Second pass: the pieces (cut k − 1, cut k) inside the limits whose cost slope changes sign
-        // from − to +, unless their lower bound cannot beat the best so far. On a piece every joint
-        // is monotone and does not cross its previous value (both are cuts), so each term's least
-        // value is at an end (docs/methods.md §I.2, step 6).
+        // Second pass, per piece (cut k − 1, cut k) inside the limits, unless its lower bound cannot
+        // beat the best so far: on a piece every joint is monotone and does not cross its previous
+        // value (both are cuts), so each term's least value is at an end (docs/methods.md §I.2,
+        // step 6). A piece longer than MAX_PIECE is halved (it may hold several extrema); a shorter one
+        // whose cost slope goes from − to + holds a minimum (a bracketed root of the slope).
+        let bound = |l: &Point, p: &Point| {
+            q4_cost
+                + (0..6)
+                    .map(|j| {
+                        let (x, y) = (l.error[j], p.error[j]);
+                        if x * y <= 0.0 {
+                            0.0
+                        } else {
+                            BRANCH_WEIGHTS[JOINT[j]] * (x * x).min(y * y)
+                        }
+                    })
+                    .sum::<f64>()
+        };
+        let mut stack = [(0.0, Point::NONE, 0.0, Point::NONE); HALVINGS];
         for k in 1..cuts.len() {
             for b in 0..BRANCHES {
-                let (l, p) = (&at[k - 1][b], &at[k][b]);
-                if !(piece_inside[k][b] && l.slope < 0.0 && p.slope > 0.0) {
+                if !piece_inside[k][b] {
                     continue;
                 }
-                let bound = q4_cost
-                    + (0..6)
-                        .map(|j| {
-                            let (x, y) = (l.error[j], p.error[j]);
-                            if x * y <= 0.0 {
-                                0.0
-                            } else {
-                                BRANCH_WEIGHTS[JOINT[j]] * (x * x).min(y * y)
-                            }
-                        })
-                        .sum::<f64>();
-                if bound >= best.cost() {
-                    continue;
-                }
-                let phi = self.bracketed_minimum(ik, b, cuts[k - 1].phi, cuts[k].phi, l.slope, p.slope, previous);
-                let there = self.points(ik, phi, previous)[b];
-                if there.inside == ALL_INSIDE {
-                    best.offer(q4_cost + there.cost, Candidate { elbow, branch: b, phi, singular: false });
+                stack[0] = (cuts[k - 1].phi, at[k - 1][b], cuts[k].phi, at[k][b]);
+                let mut n = 1;
+                while n > 0 {
+                    n -= 1;
+                    let (x0, l, x1, p) = stack[n];
+                    if bound(&l, &p) >= best.cost() {
+                        continue;
+                    }
+                    if x1 - x0 > MAX_PIECE && n + 2 <= HALVINGS {
+                        let xm = 0.5 * (x0 + x1);
+                        let m = self.points(ik, xm, previous)[b];
+                        if m.inside == ALL_INSIDE {
+                            best.offer(q4_cost + m.cost, Candidate { elbow, branch: b, phi: xm, singular: false });
+                        }
+                        stack[n] = (x0, l, xm, m);
+                        stack[n + 1] = (xm, m, x1, p);
+                        n += 2;
+                    } else if l.slope < 0.0 && p.slope > 0.0 {
+                        let phi = self.bracketed_minimum(ik, b, x0, x1, l.slope, p.slope, previous);
+                        let there = self.points(ik, phi, previous)[b];
+                        if there.inside == ALL_INSIDE {
+                            best.offer(q4_cost + there.cost, Candidate { elbow, branch: b, phi, singular: false });
+                        }
+                    }
                 }
             }
         }
