@@ -108,7 +108,7 @@ const NEAR_SINGULAR_CUTS: [f64; 5] = [0.25, 0.5, 1.0, 2.0, 4.0];
 const NEAR_SINGULAR: f64 = 0.2;
 
 /// Pieces longer than this [rad] are halved before their minimum is sought (docs/methods.md §I.2, step 6).
-const MAX_PIECE: f64 = 0.25;
+const MAX_PIECE: f64 = 0.5;
 /// Room for the halved pieces of one piece (depth-first: ~log₂(2π / MAX_PIECE) + 1 deep).
 const HALVINGS: usize = 16;
 
