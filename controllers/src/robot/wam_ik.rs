@@ -13,9 +13,11 @@
 //! for q₁, q₃, q₅, q₇, cosine type for q₂, q₆; Shimizu et al., IEEE T-RO 24(5), 2008). The swivel
 //! angles where a joint meets a limit, and where a joint angle is stationary, are roots of
 //! `x sin φ + y cos φ + z = 0`: they cut the circle into pieces on which every joint is monotone
-//! and the set of in-limit branches is constant. The weighted distance to the previous
-//! configuration (`W = diag(2.5, 2, 2, 1.5, 1, 1, 1)`) is minimised over the in-limit pieces: at
-//! their ends and, where its derivative changes sign inside, by a bracketed root of the derivative.
+//! and the set of in-limit branches is constant (so are the swivel angles where a joint passes its
+//! previous value, and cuts spaced by the swing width around nearly singular shoulders and wrists).
+//! The weighted distance to the previous configuration (`W = diag(2.5, 2, 2, 1.5, 1, 1, 1)`) is
+//! minimised over the in-limit pieces: at their ends and, where its derivative changes sign inside,
+//! by a bracketed root of the derivative; a lower bound per piece skips those that cannot win.
 //! Singular shoulders and wrists (q₂ or q₆ = 0) get the weighted split of the determined sum
 //! q₁ + q₃ (q₅ + q₇). Every returned solution is verified by forward kinematics. No allocation.
 
