@@ -191,3 +191,74 @@ def test_admittance_closed_loop_case_replays_the_closed_loop():
     n = len(exp["time"])
     worst = max(float(np.abs(tr.values[r][:n] - exp[r.split(".", 1)[1]]).max()) for r in rec)
     assert worst == 0.0  # measured 0.0: deterministic, the same inputs bit for bit
+
+
+def _promp_model() -> dict:
+    with zipfile.ZipFile(paths.REPO / "target" / "fmu" / "SymmetricProMp.fmu") as z:
+        import json
+
+        return json.loads(z.read("resources/model.json"))
+
+
+def _basis(s: float, m: int, h: float):
+    """§H.1's normalised Gaussians b_i = g_i / Σ g_j (centres i/(M-1), width h) and their s-derivatives."""
+    c = np.arange(m) / (m - 1)
+    g = np.exp(-((s - c) ** 2) / (2 * h * h))
+    gd, gdd = -(s - c) / h**2 * g, ((s - c) ** 2 / h**4 - 1 / h**2) * g
+    G, Gd, Gdd = g.sum(), gd.sum(), gdd.sum()
+    b = g / G
+    bd = (gd - b * Gd) / G
+    return b, bd, (gdd - 2 * bd * Gd - b * Gdd) / G
+
+
+def _plane(n, d, p, v, a):
+    """§H.2 plane: x_s = (I - 2nn^T) x - 2nd, n and d normalised together."""
+    k = np.linalg.norm(n)
+    n, d = np.asarray(n) / k, d / k
+    return p - 2 * (n @ p + d) * n, v - 2 * (n @ v) * n, a - 2 * (n @ a) * n
+
+
+def _radial(centre, R, p, v, a, axes):
+    """§H.2 sphere (axes = 1, 1, 1) or vertical cylinder (1, 1, 0): x_s = C + (2R - r) u = C + f(r)(x - C),
+    f = 2R/r - 1, differentiated twice in time (r over the masked axes)."""
+    x, xd, xdd = (p - centre) * axes, v * axes, a * axes
+    r = np.linalg.norm(x)
+    rd = x @ xd / r
+    rdd = (xd @ xd + x @ xdd - rd**2) / r
+    f, fd, fdd = 2 * R / r - 1, -2 * R * rd / r**2, -2 * R * (rdd * r - 2 * rd**2) / r**3
+    keep = axes == 0
+    return (
+        np.where(keep, p, centre * axes + f * x),
+        np.where(keep, v, f * xd + fd * x),
+        np.where(keep, a, f * xdd + 2 * fd * xd + fdd * x),
+    )
+
+
+@pytest.mark.parametrize("case", ["mean", "surface_override"])
+def test_symmetric_promp_expectations_are_the_mirrored_promp_mean(case):
+    """SymmetricProMp/mean and /surface_override: arm 1 = the ProMP mean p = Φ(s)ᵀμ, ṗ = Φ'ᵀμ/T, p̈ = Φ''ᵀμ/T²
+    (§H.1, s = t/T held at 1, rates 0 there), arm 2 = its mirror through the model's plane or the case's
+    override surface (§H.2: plane, sphere, vertical cylinder; velocity and acceleration by the chain
+    rule), recomputed in numpy from the FMU's model file."""
+    model = _promp_model()
+    m, h = model["promp"]["basis"]["n_basis"], model["promp"]["basis"]["width"]
+    mu, T = np.array(model["promp"]["mean"]).reshape(3, m), model["duration"]
+    d = REGRESSION / "SymmetricProMp" / case
+    inp, exp = table(d / "inputs.csv"), table(d / "expected.csv")
+    rows = []
+    for k, t in enumerate(exp["time"]):
+        b, bd, bdd = _basis(min(t / T, 1.0), m, h)
+        held = t / T >= 1.0
+        p, v, a = mu @ b, (0.0 if held else 1.0) * mu @ bd / T, (0.0 if held else 1.0) * mu @ bdd / T**2
+        kind = int(inp["surface_kind"][k]) if "surface_kind" in inp and inp["surface_override"][k] else 0
+        if kind == 0:
+            mirrored = _plane(model["surface"]["Plane"]["n"], model["surface"]["Plane"]["d"], p, v, a)
+        elif kind == 1:
+            mirrored = _plane(stack(inp, "surface.n", 3)[k], inp["surface.d"][k], p, v, a)
+        else:
+            axes = np.array([1.0, 1.0, 1.0 if kind == 2 else 0.0])
+            mirrored = _radial(stack(inp, "surface.c", 3)[k], inp["surface.r"][k], p, v, a, axes)
+        rows.append(np.concatenate([p, v, a, *mirrored]))
+    got = np.hstack([stack(exp, f"arm{i}.{q}", 3) for i in (1, 2) for q in ("p", "v", "a")])
+    # measured 3.3e-16 m, 6.9e-16 m/s, 2.9e-15 m/s2 (surface_override's cylinder rows; mean 2.1e-15 m/s2)
+    assert np.abs(got - np.array(rows)).max() <= 1e-12
