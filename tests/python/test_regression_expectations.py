@@ -262,3 +262,42 @@ def test_symmetric_promp_expectations_are_the_mirrored_promp_mean(case):
     got = np.hstack([stack(exp, f"arm{i}.{q}", 3) for i in (1, 2) for q in ("p", "v", "a")])
     # measured 3.3e-16 m, 6.9e-16 m/s, 2.9e-15 m/s2 (surface_override's cylinder rows; mean 2.1e-15 m/s2)
     assert np.abs(got - np.array(rows)).max() <= 1e-12
+
+
+ROLLOUT_COLUMNS = {  # rollout CSV column -> the FMU output it samples (CartesianDmp; BimanualDmp prefixes both)
+    "x": "p[1]", "y": "p[2]", "z": "p[3]", "vx": "v[1]", "vy": "v[2]", "vz": "v[3]",
+    "ax": "a[1]", "ay": "a[2]", "az": "a[3]", "qw": "quat[1]", "qx": "quat[2]", "qy": "quat[3]", "qz": "quat[4]",
+    "wx": "omega[1]", "wy": "omega[2]", "wz": "omega[3]", "dwx": "omegadot[1]", "dwy": "omegadot[2]", "dwz": "omegadot[3]",
+}  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "model,h,prefixes", [("CartesianDmp", 0.005, [""]), ("BimanualDmp", 0.007, ["arm1.", "arm2.", "abs.", "rel."])]
+)
+def test_dmp_nominal_expectations_are_the_librarys_rollout(model, h, prefixes, tmp_path):
+    """CartesianDmp/nominal and BimanualDmp/nominal (default inputs, ν = 1): the expected outputs are the
+    skill library's own rollout of the FMU's model file (`skillfmu rollout --dt h`, controllers::dmp without
+    the FMU: its sub-stepping, variables and state), sampled at the same times."""
+    import subprocess
+
+    from skillfmu_validation import rust_model
+
+    with zipfile.ZipFile(paths.REPO / "target" / "fmu" / f"{model}.fmu") as z:
+        (tmp_path / "model.json").write_bytes(z.read("resources/model.json"))
+    exp = table(REGRESSION / model / "nominal" / "expected.csv")
+    out = tmp_path / "rollout.csv"
+    cmd = [str(rust_model.cli_path()), "rollout", "--model", str(tmp_path / "model.json"), "--dt", str(h)]
+    subprocess.run(
+        cmd + ["--duration", str(float(exp["time"][-1]) + h), "--out", str(out)], check=True, capture_output=True
+    )
+    roll = table(out)
+    at = {round(float(t), 9): k for k, t in enumerate(roll["t"])}
+    rows = [at[round(float(t), 9)] for t in exp["time"]]
+    worst = 0.0
+    for pre in prefixes:
+        for col, name in ROLLOUT_COLUMNS.items():
+            worst = max(worst, float(np.abs(roll[pre + col][rows] - exp[pre + name]).max()))
+    assert np.abs(roll["phase"][rows] - exp["phase"]).max() <= 1e-12
+    # measured 1.5e-13 (CartesianDmp) and 3.6e-13 (BimanualDmp) over every pose, rate and acceleration
+    # output (positions 7.8e-16 m): the same library, the FMU adds only its plumbing
+    assert worst <= 1e-9, worst
