@@ -203,17 +203,13 @@ fn in_range(inst: &Instance, e: &Envelope, state: State) -> Result<(), String> {
             VarType::Integer => e.integer[var.slot] as f64,
             _ => continue,
         };
-        let settable = matches!(var.causality, Causality::Input | Causality::Parameter);
-        let bad = if settable {
-            !(x.is_finite() && x >= var.min && x <= var.max)
-        } else {
-            var.causality == Causality::Output && !x.is_finite() && state != State::Error
-        };
-        if bad {
+        if matches!(var.causality, Causality::Input | Causality::Parameter) {
+            Instance::check_range(var, x)
+                .map_err(|e| format!("FMU state refused (the state was edited or is corrupt): {e}"))?;
+        } else if var.causality == Causality::Output && !x.is_finite() && state != State::Error {
             return Err(format!(
-                "FMU state refused: '{}' = {x:?} is not a value it can have (finite{}; the state was edited or is corrupt)",
-                var.name,
-                if settable { format!(", within [{}, {}]", var.min, var.max) } else { String::new() }
+                "FMU state refused: output '{}' = {x:?} is not finite (the state was edited or is corrupt)",
+                var.name
             ));
         }
     }

@@ -101,16 +101,18 @@ impl Instance {
         }
     }
 
-    fn check_range(var: &VarInfo, x: f64) -> Result<(), String> {
+    /// What fmi2SetReal/fmi2SetInteger accept: finite and within the variable's `min`/`max`
+    /// (also the rule for values restored from an FMU state, fmu_state.rs).
+    pub(crate) fn check_range(var: &VarInfo, x: f64) -> Result<(), String> {
         if !x.is_finite() {
             return Err(format!(
-                "'{}' = {x} refused: the value must be finite; the variable keeps its last valid value",
+                "'{}' = {x:?} refused: the value must be finite; the variable keeps its last valid value",
                 var.name
             ));
         }
         if x < var.min || x > var.max {
             return Err(format!(
-                "'{}' = {x} refused: outside its range [{}, {}]; the variable keeps its last valid value",
+                "'{}' = {x:?} refused: outside its range [{}, {}]; the variable keeps its last valid value",
                 var.name, var.min, var.max
             ));
         }

@@ -414,7 +414,7 @@ fn refused_by_range(id: &str, name: &str, x: f64, range: &str) {
     let fmu = load(id);
     let inst = started(&fmu, "extreme");
     let s = inst.set_real(&[fmu.md.vr(name).unwrap()], &[x]);
-    let rec = assert_refused(s, &inst, &format!("{id}: {name} = {x}"), &[&format!("'{name}' = {x}"), range]);
+    let rec = assert_refused(s, &inst, &format!("{id}: {name} = {x}"), &[&format!("'{name}' = {x:?}"), range]);
     eprintln!("{id}: {}", rec.message);
 }
 

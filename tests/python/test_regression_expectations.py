@@ -10,13 +10,16 @@ Row k of expected.csv holds the outputs at t_k + h_k (tests/regression/README.md
 from __future__ import annotations
 
 import csv
+import json
 import math
+import subprocess
 import zipfile
 from pathlib import Path
 
 import mujoco
 import numpy as np
 import pytest
+from fmpy import read_model_description
 from skillfmu_validation import geometry as geo
 from skillfmu_validation import paths
 
@@ -71,7 +74,13 @@ def test_joint_quintic_expectations_are_the_quintic(case):
 
 
 N = 7
-Q0_DEFAULT = [0.2, 0.6, -0.1, 1.6, -0.3, 0.6, 0.2]  # modelDescription/MujocoPlant.xml's q0 start values
+
+
+def q0_default() -> list[float]:
+    """The q0 start values of the packaged MujocoPlant (modelDescription/MujocoPlant.xml)."""
+    md = read_model_description(str(paths.REPO / "target" / "fmu" / "MujocoPlant.fmu"))
+    start = {v.name: float(v.start) for v in md.modelVariables if v.name.startswith("q0[")}
+    return [start[f"q0[{i}]"] for i in range(1, N + 1)]
 
 
 def raised_cosine(t: float, t0: float, duration: float, ramp: float) -> float:
@@ -101,7 +110,7 @@ def mujoco_plant(case: Path) -> dict[str, np.ndarray]:
         m.body_inertia[pay] = vec(p, "payload.inertia", 3, [0, 0, 0])
     d = mujoco.MjData(m)
     mujoco.mj_setConst(m, d)
-    d.qpos[:N] = vec(p, "q0", N, Q0_DEFAULT)
+    d.qpos[:N] = vec(p, "q0", N, q0_default())
     mujoco.mj_forward(m, d)
     tool, flange, ft = m.body("tool").id, m.site("flange").id, m.site("ft").id
     sched = [p.get(f"push_schedule.{k}", 0.0) for k in ("t0", "duration", "ramp")]
@@ -195,8 +204,6 @@ def test_admittance_closed_loop_case_replays_the_closed_loop():
 
 def _promp_model() -> dict:
     with zipfile.ZipFile(paths.REPO / "target" / "fmu" / "SymmetricProMp.fmu") as z:
-        import json
-
         return json.loads(z.read("resources/model.json"))
 
 
@@ -278,8 +285,6 @@ def test_dmp_nominal_expectations_are_the_librarys_rollout(model, h, prefixes, t
     """CartesianDmp/nominal and BimanualDmp/nominal (default inputs, ν = 1): the expected outputs are the
     skill library's own rollout of the FMU's model file (`skillfmu rollout --dt h`, controllers::dmp without
     the FMU: its sub-stepping, variables and state), sampled at the same times."""
-    import subprocess
-
     from skillfmu_validation import rust_model
 
     with zipfile.ZipFile(paths.REPO / "target" / "fmu" / f"{model}.fmu") as z:

@@ -8,6 +8,7 @@ Usage and recording: tests/regression/README.md.
 from __future__ import annotations
 
 import sys
+import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
@@ -17,19 +18,24 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[3]
-Q0 = np.array([0.2, 0.6, -0.1, 1.6, -0.3, 0.6, 0.2])  # MujocoPlant.xml's q0 start values
 N = 7
 
 
 def gravity_torques(payload_mass: float = 0.0) -> np.ndarray:
     with zipfile.ZipFile(REPO / "target" / "fmu" / "MujocoPlant.fmu") as z:
         m = mujoco.MjModel.from_xml_string(z.read("resources/scene.xml").decode())
+        md = ET.fromstring(z.read("modelDescription.xml"))
+    start = {
+        v.get("name"): float(v.find("Real").get("start"))
+        for v in md.iter("ScalarVariable")
+        if v.get("name", "").startswith("q0[")
+    }
     if payload_mass:
         m.body_mass[m.body("payload").id] = payload_mass
         d = mujoco.MjData(m)
         mujoco.mj_setConst(m, d)
     d = mujoco.MjData(m)
-    d.qpos[:N] = Q0
+    d.qpos[:N] = [start[f"q0[{i}]"] for i in range(1, N + 1)]  # the FMU's q0 start values
     mujoco.mj_forward(m, d)
     return d.qfrc_bias[:N].copy()
 
