@@ -11,13 +11,15 @@
 use crate::instance::Instance;
 use crate::model_info::{Causality, VarType};
 use crate::state::{State, FMU_STATE};
+use crate::values::Values;
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 use std::ffi::CString;
 
 const MAGIC: &[u8; 8] = b"SKFMUST\0";
-/// 1: hand-laid binary with per-adapter formats (JSON in some); 2: postcard throughout.
-const VERSION: u32 = 2;
+/// 1: hand-laid binary with per-adapter formats (JSON in some); 2: postcard throughout; 3: with the
+/// values the model last took in (`Instance::applied`).
+const VERSION: u32 = 3;
 
 /// What an `fmi2FMUstate` points to.
 pub struct Snapshot {
@@ -50,18 +52,50 @@ struct Envelope<'a> {
     stop_time: Option<f64>,
     last_successful_time: f64,
     dirty: bool,
+    values: Vals<'a>,
+    model: Cow<'a, [u8]>,
+    /// What the model's part was built from; `values` may hold settings it has not taken in yet.
+    applied: Vals<'a>,
+}
+
+/// One set of variable values.
+#[derive(Serialize, Deserialize)]
+struct Vals<'a> {
     real: Cow<'a, [f64]>,
     integer: Cow<'a, [i32]>,
     boolean: Cow<'a, [bool]>,
     string: Vec<Cow<'a, [u8]>>,
-    model: Cow<'a, [u8]>,
+}
+
+impl<'a> Vals<'a> {
+    fn of(v: &'a Values) -> Self {
+        Vals {
+            real: Cow::Borrowed(&v.real),
+            integer: Cow::Borrowed(&v.integer),
+            boolean: Cow::Borrowed(&v.boolean),
+            string: v.string.iter().map(|s| Cow::Borrowed(s.as_bytes())).collect(),
+        }
+    }
+
+    /// As instance values of the shape of `like`, strings checked for NUL.
+    fn to_values(&self, like: &Values) -> Result<Values, String> {
+        let mut out = like.clone();
+        out.real.copy_from_slice(&self.real);
+        out.integer.copy_from_slice(&self.integer);
+        out.boolean.copy_from_slice(&self.boolean);
+        out.string = self
+            .string
+            .iter()
+            .map(|s| CString::new(&s[..]).map_err(|_| "a String value in the FMU state contains NUL".to_string()))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(out)
+    }
 }
 
 /// Writes the instance's complete state into `out` (cleared first; its capacity is reused).
 pub fn save(inst: &Instance, out: &mut Vec<u8>) {
     let mut model = Vec::new();
     inst.model.save_state(&mut model);
-    let v = &inst.values;
     let envelope = Envelope {
         guid: Cow::Borrowed(inst.info.guid),
         state: inst.state as u32,
@@ -70,11 +104,9 @@ pub fn save(inst: &Instance, out: &mut Vec<u8>) {
         stop_time: inst.stop_time,
         last_successful_time: inst.last_successful_time,
         dirty: inst.dirty,
-        real: Cow::Borrowed(&v.real),
-        integer: Cow::Borrowed(&v.integer),
-        boolean: Cow::Borrowed(&v.boolean),
-        string: v.string.iter().map(|s| Cow::Borrowed(s.as_bytes())).collect(),
+        values: Vals::of(&inst.values),
         model: Cow::Borrowed(&model),
+        applied: Vals::of(&inst.applied),
     };
     out.clear();
     out.extend_from_slice(MAGIC);
@@ -85,15 +117,14 @@ pub fn save(inst: &Instance, out: &mut Vec<u8>) {
 }
 
 /// Checks `data` fully against this instance's model and, only if all of it is valid, applies it.
+/// The model rebuilds from the values it had taken in, not from settings still pending then: those
+/// are checked when the saved instance would have checked them (its next initialization call or
+/// step), so a state is restorable whenever it could be taken.
 pub fn restore(inst: &mut Instance, data: &[u8]) -> Result<(), String> {
-    let (e, state, string) = decode_checked(inst, data)?;
-    // The adapter rebuilds what the restored values name on a copy of them, so a failure changes nothing.
-    let mut values = inst.values.clone();
-    values.real.copy_from_slice(&e.real);
-    values.integer.copy_from_slice(&e.integer);
-    values.boolean.copy_from_slice(&e.boolean);
-    values.string = string;
-    inst.model.restore_state(&values, &e.model, &inst.logger)?;
+    let (e, state, values, applied) = decode_checked(inst, data)?;
+    // The adapter rebuilds what the applied values name before anything is replaced, so a failure
+    // changes nothing.
+    inst.model.restore_state(&applied, &e.model, &inst.logger)?;
     if state == State::Instantiated {
         // An instantiated instance's model is fresh or reset (fmi2Reset), told at most the start time
         // (fmi2SetupExperiment): the model part of a run (an edited state) must not survive, and for a
@@ -108,6 +139,7 @@ pub fn restore(inst: &mut Instance, data: &[u8]) -> Result<(), String> {
     inst.last_successful_time = e.last_successful_time;
     inst.dirty = e.dirty;
     inst.values = values;
+    inst.applied = applied;
     Ok(())
 }
 
@@ -116,7 +148,7 @@ pub fn validate(inst: &Instance, data: &[u8]) -> Result<(), String> {
     decode_checked(inst, data).map(|_| ())
 }
 
-fn decode_checked<'a>(inst: &Instance, data: &'a [u8]) -> Result<(Envelope<'a>, State, Vec<CString>), String> {
+fn decode_checked<'a>(inst: &Instance, data: &'a [u8]) -> Result<(Envelope<'a>, State, Values, Values), String> {
     if data.len() < MAGIC.len() + 4 + 8 || &data[..MAGIC.len()] != MAGIC {
         return Err("not a skillfmu FMU state (bad magic)".into());
     }
@@ -137,21 +169,26 @@ fn decode_checked<'a>(inst: &Instance, data: &'a [u8]) -> Result<(Envelope<'a>, 
         ));
     }
     let state = State::from_u32(e.state).ok_or_else(|| format!("invalid instance state {} in FMU state", e.state))?;
+    reachable(&e, state)?;
+    let checked = |vals: &Vals, which: &str| {
+        counts_match(inst, vals, which)?;
+        in_range(inst, vals, state, which)?;
+        vals.to_values(&inst.values)
+    };
+    let values = checked(&e.values, "")?;
+    let applied = checked(&e.applied, " (as last applied)")?;
+    Ok((e, state, values, applied))
+}
+
+fn counts_match(inst: &Instance, vals: &Vals, which: &str) -> Result<(), String> {
     let counts = inst.info.counts;
-    let lengths = [e.real.len(), e.integer.len(), e.boolean.len(), e.string.len()];
+    let lengths = [vals.real.len(), vals.integer.len(), vals.boolean.len(), vals.string.len()];
     for (k, what) in ["Real", "Integer", "Boolean", "String"].iter().enumerate() {
         if lengths[k] != counts[k] {
-            return Err(format!("FMU state has {} {what} values, the model has {}", lengths[k], counts[k]));
+            return Err(format!("FMU state has {} {what} values{which}, the model has {}", lengths[k], counts[k]));
         }
     }
-    reachable(&e, state)?;
-    in_range(inst, &e, state)?;
-    let string = e
-        .string
-        .iter()
-        .map(|s| CString::new(&s[..]).map_err(|_| "a String value in the FMU state contains NUL".to_string()))
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok((e, state, string))
+    Ok(())
 }
 
 /// A checksum only shows that the bytes are those written; a state that was edited and re-summed must
@@ -196,19 +233,19 @@ fn reachable(e: &Envelope, state: State) -> Result<(), String> {
 /// The values as fmi2SetReal/fmi2SetInteger would have stored them: inputs and parameters finite and
 /// within `min`/`max`; Real outputs finite (every step that ends otherwise is refused, so only the
 /// Error state can hold a non-finite output).
-fn in_range(inst: &Instance, e: &Envelope, state: State) -> Result<(), String> {
+fn in_range(inst: &Instance, vals: &Vals, state: State, which: &str) -> Result<(), String> {
     for var in inst.info.variables {
         let x = match var.ty {
-            VarType::Real => e.real[var.slot],
-            VarType::Integer => e.integer[var.slot] as f64,
+            VarType::Real => vals.real[var.slot],
+            VarType::Integer => vals.integer[var.slot] as f64,
             _ => continue,
         };
         if matches!(var.causality, Causality::Input | Causality::Parameter) {
             Instance::check_range(var, x)
-                .map_err(|e| format!("FMU state refused (the state was edited or is corrupt): {e}"))?;
+                .map_err(|e| format!("FMU state refused (the state was edited or is corrupt){which}: {e}"))?;
         } else if var.causality == Causality::Output && !x.is_finite() && state != State::Error {
             return Err(format!(
-                "FMU state refused: output '{}' = {x:?} is not finite (the state was edited or is corrupt)",
+                "FMU state refused: output '{}'{which} = {x:?} is not finite (the state was edited or is corrupt)",
                 var.name
             ));
         }

@@ -23,6 +23,11 @@ pub struct Instance {
     /// What fmi2Reset restores: the modelDescription's start values, with the FMU's overrides
     /// (`start_values.rs`).
     pub start: Values,
+    /// The values the model last took in (fmi2EnterInitializationMode, fmi2ExitInitializationMode,
+    /// the last successful fmi2DoStep): what its internal state was built from. `values` may differ
+    /// by settings not applied yet (a parameter the model will check at the next of those calls), so
+    /// an FMU state carries both and the model restores from these (fmu_state.rs).
+    pub applied: Values,
     pub model: Box<dyn Model>,
     pub time: f64,
     pub start_time: f64,
@@ -50,6 +55,7 @@ impl Instance {
             info,
             logger,
             values: start.clone(),
+            applied: start.clone(),
             start,
             model,
             time: 0.0,
@@ -207,8 +213,17 @@ impl Instance {
         Ok(fmi2OK)
     }
 
+    pub fn enter_initialization(&mut self) -> CallResult {
+        self.model.enter_initialization(&mut self.values, &self.logger)?;
+        self.applied.clone_from(&self.values);
+        self.state = State::InitializationMode;
+        self.dirty = true;
+        Ok(fmi2OK)
+    }
+
     pub fn exit_initialization(&mut self) -> CallResult {
         self.model.initialize(&mut self.values, &self.logger)?;
+        self.applied.clone_from(&self.values);
         self.state = State::StepComplete;
         self.dirty = true;
         Ok(self.refresh_outputs())
@@ -240,6 +255,11 @@ impl Instance {
         self.dirty |= self.model.outputs_depend_on_state();
         status = worst(status, self.refresh_outputs());
         self.check_outputs_finite(t + h)?;
+        // Strings are fixed parameters (no String input or tunable exists, a build-time rule of
+        // model-description), so the numbers are all a step can have taken in: copied, not allocated.
+        self.applied.real.copy_from_slice(&self.values.real);
+        self.applied.integer.copy_from_slice(&self.values.integer);
+        self.applied.boolean.copy_from_slice(&self.values.boolean);
         Ok(status)
     }
 
@@ -264,6 +284,7 @@ impl Instance {
     /// fmi2Reset: back to *instantiated* with every variable at its start value.
     pub fn reset(&mut self) {
         self.values.clone_from(&self.start);
+        self.applied.clone_from(&self.start);
         self.model.reset();
         self.state = State::Instantiated;
         self.time = 0.0;

@@ -282,9 +282,10 @@ fn robot_and_rig_parameters_take_only_names_of_their_own_kind() {
 
 /// The serialized form (fmu-src/fmu_state.rs): magic, version, the postcard envelope, FNV-1a 64. The
 /// envelope's fields in order (postcard encodes a struct as the tuple of its fields): guid, instance
-/// state, time, start time, stop time, last successful time, dirty, Reals, Integers, Booleans,
-/// Strings, the model's part.
-type Envelope = (String, u32, f64, f64, Option<f64>, f64, bool, Vec<f64>, Vec<i32>, Vec<bool>, Vec<Vec<u8>>, Vec<u8>);
+/// state, time, start time, stop time, last successful time, dirty, the values (Reals, Integers,
+/// Booleans, Strings), the model's part, the values the model last took in.
+type Vals = (Vec<f64>, Vec<i32>, Vec<bool>, Vec<Vec<u8>>);
+type Envelope = (String, u32, f64, f64, Option<f64>, f64, bool, Vals, Vec<u8>, Vals);
 
 fn fnv1a(data: &[u8]) -> u64 {
     data.iter().fold(0xcbf29ce484222325, |h, &b| (h ^ b as u64).wrapping_mul(0x100000001b3))
@@ -395,11 +396,13 @@ fn a_forged_state_with_values_fmi2_set_real_refuses_is_refused() {
         let mut reals = fmu.md.variables.iter().filter(|v| v.ty == VarType::Real);
         reals.position(|v| v.name == name).unwrap()
     };
-    refused_state(&fmu, &forged(&inst, |e| e.7.iter_mut().for_each(|x| *x = f64::NAN)), &["= NaN", "finite"]);
+    refused_state(&fmu, &forged(&inst, |e| e.7 .0.iter_mut().for_each(|x| *x = f64::NAN)), &["= NaN", "finite"]);
     let (q1, kp1, tau1) = (slot("q[1]"), slot("kp[1]"), slot("tau[1]"));
-    refused_state(&fmu, &forged(&inst, |e| e.7[q1] = 1e308), &["'q[1]' = 1e308", "[-100, 100]"]);
-    refused_state(&fmu, &forged(&inst, |e| e.7[kp1] = -1.0), &["'kp[1]' = -1", "[0, "]);
-    refused_state(&fmu, &forged(&inst, |e| e.7[tau1] = f64::INFINITY), &["'tau[1]' = inf"]);
+    refused_state(&fmu, &forged(&inst, |e| e.7 .0[q1] = 1e308), &["'q[1]' = 1e308", "[-100, 100]"]);
+    refused_state(&fmu, &forged(&inst, |e| e.7 .0[kp1] = -1.0), &["'kp[1]' = -1", "[0, "]);
+    refused_state(&fmu, &forged(&inst, |e| e.7 .0[tau1] = f64::INFINITY), &["'tau[1]' = inf"]);
+    // The values the model rebuilds from are checked alike.
+    refused_state(&fmu, &forged(&inst, |e| e.9 .0[kp1] = f64::NAN), &["as last applied", "'kp[1]' = NaN"]);
     // The unedited state is accepted, so the refusals are the edits'.
     let good = forged(&inst, |_| {});
     let other = fmu.instantiate("good").unwrap();

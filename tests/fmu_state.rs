@@ -271,6 +271,67 @@ fn skill_fmus_restore_into_an_instance_that_was_only_instantiated() {
     }
 }
 
+/// Where the model checks a setting: at the next step (a tunable), at initialization (a fixed
+/// parameter).
+#[derive(Clone, Copy)]
+enum Due {
+    Step,
+    Initialize,
+    ExitInitialization,
+}
+
+/// A setting the model checks only later is part of the state: the state restores, into the same
+/// instance and into a fresh one, and the setting is refused where the saved instance refuses it (the
+/// model restores from the values it had taken in; fmu-src/fmu_state.rs). Found by the fuzzer
+/// (tests/fuzz/found.rs, a_state_with_accepted_parameters_is_restored).
+#[test]
+fn a_pending_setting_is_restored_and_refused_where_it_was_due() {
+    let h = 1e-3; // the DefaultExperiment stepSize of these three FMUs
+    let cases: [(&str, &str, Option<f64>, Due, &[&str]); 3] = [
+        ("BimanualImpedance", "lambda", Some(0.0), Due::Step, &["lambda = 0 refused", "must be > 0"]),
+        ("PdBaseline6", "robot", None, Due::Initialize, &["robot", "wam"]),
+        ("MujocoPlant", "scene", None, Due::ExitInitialization, &["scene"]),
+    ];
+    for (id, name, real, due, needles) in cases {
+        let fmu = load(id);
+        let vr = fmu.md.variable(name).unwrap().value_reference;
+        let a = instantiate(&fmu, "saved");
+        match due {
+            Due::Step => assert_ok(a.initialize(0.0, None), &a, "initialize"),
+            Due::Initialize => {}
+            Due::ExitInitialization => {
+                assert_ok(a.setup_experiment(None, 0.0, None), &a, "setup");
+                assert_ok(a.enter_initialization_mode(), &a, "enter initialization");
+            }
+        }
+        let set = match real {
+            Some(x) => a.set_real(&[vr], &[x]),
+            None => a.set_string(&[vr], &[if id == "PdBaseline6" { "wam" } else { "" }]),
+        };
+        assert_ok(set, &a, &format!("{id}: set {name} (accepted: the model checks it later)"));
+        let mut st: fmi2FMUstate = null_mut();
+        assert_ok(a.get_fmu_state(&mut st), &a, "get");
+        let bytes = a.serialize(st).unwrap();
+        assert_ok(a.set_fmu_state(st), &a, &format!("{id}: restore a state with {name} pending"));
+        let b = fmu.instantiate("fresh").unwrap_or_else(|e| panic!("{e}"));
+        let mut sb: fmi2FMUstate = null_mut();
+        assert_ok(b.deserialize_fmu_state(&bytes, &mut sb), &b, &format!("{id}: deserialize"));
+        assert_ok(b.set_fmu_state(sb), &b, &format!("{id}: restore into a fresh instance"));
+        for (inst, s) in [(&a, &mut st), (&b, &mut sb)] {
+            let status = match due {
+                Due::Step => inst.do_step(0.0, h),
+                Due::Initialize => inst.initialize(0.0, None),
+                Due::ExitInitialization => inst.exit_initialization_mode(),
+            };
+            let rec = assert_refused(status, inst, &format!("{id}: the call {name} is due at"), needles);
+            eprintln!("{id} ({}): {}", inst.name(), rec.message);
+            assert_ok(inst.free_fmu_state(s), inst, "free");
+        }
+        a.free();
+        b.free();
+    }
+}
+
 #[test]
 fn a_freed_fmu_state_is_refused() {
     let fmu = pd();

@@ -218,9 +218,7 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
     // SAFETY: see fmi2SetDebugLogging.
     unsafe {
         call(c, "fmi2EnterInitializationMode", state::ENTER_INITIALIZATION_MODE, |inst| {
-            inst.model.enter_initialization(&mut inst.values, &inst.logger)?;
-            inst.state = State::InitializationMode;
-            inst.dirty = true;
+            inst.enter_initialization()?;
             log!(inst.logger, Category::Events, "fmi2EnterInitializationMode: t = {}", inst.time);
             Ok(fmi2OK)
         })

@@ -59,8 +59,11 @@ pub trait Model: Send {
     /// fmi2GetFMUstate: appends the internal state (everything not in `Values`) to `out`, with
     /// [`crate::fmu_state::encode`] (the one encoding of every adapter).
     fn save_state(&self, out: &mut Vec<u8>);
-    /// fmi2SetFMUstate: `values` are the restored values and `data` what `save_state` wrote, in this
-    /// instance or another one of the same model. The instance may have been only instantiated:
+    /// fmi2SetFMUstate: `values` are the restored values as the model last took them in (at
+    /// fmi2EnterInitializationMode, fmi2ExitInitializationMode or the last successful step: what its
+    /// state was built from; a setting made after that is checked by the next of those calls) and
+    /// `data` what `save_state` wrote, in this instance or another one of the same model. The
+    /// instance may have been only instantiated:
     /// load or rebuild what the values name (resource files, a nominal model) before applying the
     /// state. Refuses malformed data without changing anything.
     fn restore_state(&mut self, values: &Values, data: &[u8], log: &Logger) -> Result<(), String>;

@@ -170,6 +170,12 @@ pub fn check(md: &ModelDescription) -> Vec<String> {
             legal,
             format!("causality={:?} with variability={:?} is not allowed (FMI 2.0 §2.2.7)", v.causality, v.variability),
         );
+        rule(
+            v.ty != VarType::String || (v.causality != Causality::Input && v.variability != Variability::Tunable),
+            "a String can be neither an input nor tunable (this runtime takes strings in only at initialization, \
+             fmu-src/instance.rs)"
+                .into(),
+        );
         if v.variability == Variability::Continuous || v.causality == Causality::Independent {
             rule(v.ty == VarType::Real, "only Real variables can be continuous or independent".into());
         }

@@ -55,6 +55,15 @@ fn illegal_causality_variability() {
 }
 
 #[test]
+fn a_tunable_string() {
+    let p = mutated(
+        r#"name="robot" valueReference="64" causality="parameter" variability="fixed""#,
+        r#"name="robot" valueReference="64" causality="parameter" variability="tunable""#,
+    );
+    assert_reports(&p, &["'robot'", "a String can be neither an input nor tunable"]);
+}
+
+#[test]
 fn illegal_initial() {
     let p = mutated(
         r#"name="kp[2]" valueReference="44" causality="parameter" variability="tunable" initial="exact""#,

@@ -23,11 +23,9 @@ fn env(name: &str) -> String {
     std::env::var(name).unwrap_or_else(|_| panic!("{name} not set"))
 }
 
-/// Runs one case; Err names the first failed check. `skip_open`: leave out the calls of the open
-/// failures (found.rs).
-pub fn run_case(models: &[Model], c: &Case, skip_open: bool) -> Result<Stats, String> {
+/// Runs one case; Err names the first failed check.
+pub fn run_case(models: &[Model], c: &Case) -> Result<Stats, String> {
     let mut d = Driver::new(&models[c.model], &models[c.other], c.start)?;
-    d.skip_open = skip_open;
     let r = d.run(&c.calls);
     let stats = d.stats;
     r.map(|()| stats)
@@ -42,8 +40,7 @@ pub fn child_main() {
         "replay" => {
             let bytes = std::fs::read(env("SKILLFMU_FUZZ_REPLAY")).unwrap();
             let c: Case = postcard::from_bytes(&bytes).unwrap();
-            let skip_open = std::env::var_os("SKILLFMU_FUZZ_RUN_OPEN").is_none();
-            if let Err(e) = run_case(&models, &c, skip_open) {
+            if let Err(e) = run_case(&models, &c) {
                 panic!("FAILED: {e}");
             }
         }
@@ -66,7 +63,7 @@ fn fuzz_child(models: &[Model]) {
     let result = runner.run(&case(model, MODELS.len(), MAX_CALLS), |c| {
         // Written before the case runs: what the parent replays if this process dies.
         std::fs::write(&current, postcard::to_allocvec(&c).unwrap()).unwrap();
-        let s = run_case(models, &c, true).map_err(TestCaseError::fail)?;
+        let s = run_case(models, &c).map_err(TestCaseError::fail)?;
         let mut t = total.get();
         t.calls += s.calls;
         t.steps_ok += s.steps_ok;
@@ -159,21 +156,18 @@ pub fn wait(child: &mut Child, progress: Option<&Path>, limit: Duration) -> End 
     }
 }
 
-/// How the replay of `c` in a child process ends (`run_open`: with the calls of the open failures).
-pub fn replay_in_child(work: &Path, c: &Case, run_open: bool) -> End {
+/// How the replay of `c` in a child process ends.
+pub fn replay_in_child(work: &Path, c: &Case) -> End {
     let file = work.join("replay.case");
     std::fs::write(&file, postcard::to_allocvec(c).unwrap()).unwrap();
-    let mut envs = vec![("SKILLFMU_FUZZ_REPLAY", file.display().to_string())];
-    if run_open {
-        envs.push(("SKILLFMU_FUZZ_RUN_OPEN", "1".into()));
-    }
+    let envs = [("SKILLFMU_FUZZ_REPLAY", file.display().to_string())];
     let mut child = spawn("replay", work, "replay", &envs);
     wait(&mut child, None, HANG)
 }
 
 /// Whether the replay of `c` crashes or hangs (a failed check does not count here).
 fn crashes(work: &Path, c: &Case) -> bool {
-    match replay_in_child(work, c, false) {
+    match replay_in_child(work, c) {
         End::Hang => true,
         End::Exit(s) => s.signal().is_some(),
     }

@@ -64,8 +64,6 @@ pub struct Driver<'a> {
     pub stats: Stats,
     /// Print every call and its status (SKILLFMU_FUZZ_VERBOSE).
     verbose: bool,
-    /// Leave out the calls of the open failures (found.rs replays them with this false).
-    pub skip_open: bool,
 }
 
 type R = Result<(), String>;
@@ -177,7 +175,6 @@ impl<'a> Driver<'a> {
             foreign: Box::new([0x5a5a_5a5a_5a5a_5a5a; 64]),
             stats: Stats::default(),
             verbose: std::env::var_os("SKILLFMU_FUZZ_VERBOSE").is_some(),
-            skip_open: true,
         };
         d.slots[0] = Some(instantiate_raw(m, &valid_args(0)).ok_or("the valid fmi2Instantiate of slot 0 failed")?);
         let s0 = Target::Slot(0);
@@ -898,9 +895,7 @@ impl<'a> Driver<'a> {
         let restored = live.map(|i| self.snaps[i].k);
         let degraded = matches!(to, To::Slot(k) if self.slots[k].as_ref().unwrap().degraded);
         // A restore loads what the state's parameters name (robots, skills) from the resources.
-        // skip_open: the adapters re-check on restore parameters the setters accepted
-        // (found::a_state_with_accepted_parameters_is_restored, open).
-        let ok: &[fmi2Status] = match (live, degraded || self.skip_open) {
+        let ok: &[fmi2Status] = match (live, degraded) {
             (Some(_), false) => &[fmi2OK],
             (Some(_), true) => &[fmi2OK, fmi2Error],
             (None, _) => &[fmi2Error],

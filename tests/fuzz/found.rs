@@ -9,7 +9,7 @@ fn replay(model: &str, start: u8, calls: Vec<Call>) {
     let models = load_all(unzipped());
     let m = MODELS.iter().position(|&n| n == model).unwrap();
     let c = Case { model: m, start, other: (m + 1) % MODELS.len(), calls };
-    if let Err(e) = run_case(&models, &c, false) {
+    if let Err(e) = run_case(&models, &c) {
         panic!("{e}");
     }
 }
@@ -33,7 +33,7 @@ fn a_huge_step_ends() {
     for (m, name) in MODELS.iter().enumerate() {
         let calls = vec![Call::DoStep(Target::Slot(0), Time::Current, Step::Raw(1e300), false)];
         let c = Case { model: m, start: 2, other: (m + 1) % MODELS.len(), calls };
-        match replay_in_child(work.path(), &c, true) {
+        match replay_in_child(work.path(), &c) {
             End::Exit(s) if s.success() => {}
             end => hung.push(format!("{name}: {}", describe(&end))),
         }
@@ -41,16 +41,15 @@ fn a_huge_step_ends() {
     assert!(hung.is_empty(), "fmi2DoStep(0, 1e300) in step mode:\n{}", hung.join("\n"));
 }
 
-/// A state taken after a setter accepted a parameter value cannot be restored: the adapters check
-/// the restored parameters again in `restore_state` and refuse what the setter took (and a step
-/// ran with, for the tunables). Found: BimanualImpedance `lambda` = 0 and `kappa[1]` = 0 (their
-/// modelDescription minima; "must be > 0", "must exceed K_min[1]"), MujocoPlant `scene` = "" in
-/// initialization mode, PdBaseline6 `robot` = "wam" (7 joints) before initialization. A restore must
-/// take what the instance held (or the setters refuse it). The fuzz cases accept fmi2Error from
-/// such a restore until then (`skip_open`).
+/// A state taken after a setter accepted a parameter value the model had not checked yet could not
+/// be restored: the adapters rebuilt from the state's values and refused what the model would check
+/// only at the next initialization call or step. Found: BimanualImpedance `lambda` = 0 and
+/// `kappa[1]` = 0 in step mode (their modelDescription minima; "must be > 0", "must exceed
+/// K_min[1]"), MujocoPlant `scene` = "" in initialization mode, PdBaseline6 `robot` = "wam" (7
+/// joints) before initialization. A state now carries the values the model last took in, and the
+/// model restores from those (fmu-src/fmu_state.rs); the pending setting is checked where the saved
+/// instance would have checked it (found::a_restored_pending_setting_is_checked_where_it_was_due).
 #[test]
-#[ignore = "open: restore_state re-checks parameters the setters accepted (fmu-src/models/{bimanual_impedance,\
-            mujoco_plant,pd_baseline}.rs, owned by the models engineer)"]
 fn a_state_with_accepted_parameters_is_restored() {
     let get_set = || {
         vec![
