@@ -1,0 +1,95 @@
+"""Helpers of the test_regression_expectations*.py files: a golden-trace case's tables (tests/regression/README.md)
+and the value every input or parameter had at each row (the row's inputs.csv column, else parameters.csv,
+else the start value in the packaged FMU's modelDescription), so that a recomputation follows the case's own
+files and stays valid after a re-record."""
+
+from __future__ import annotations
+
+import csv
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+from fmpy import read_model_description
+from skillfmu_validation import paths
+from test_regression import read_table
+
+REGRESSION = paths.REPO / "tests" / "regression"
+
+
+def table(path: Path) -> dict[str, np.ndarray]:
+    head, body = read_table(path)
+    return {h: body[:, i] for i, h in enumerate(head)}
+
+
+def parameters(case: Path) -> dict[str, float | str]:
+    p = case / "parameters.csv"
+    if not p.is_file():
+        return {}
+    with open(p, newline="") as f:
+        rows = [r for r in csv.reader(f) if r and not r[0].startswith("#")][1:]
+    out: dict[str, float | str] = {}
+    for k, v in rows:
+        try:
+            out[k.strip()] = float(v)
+        except ValueError:
+            out[k.strip()] = v.strip()
+    return out
+
+
+def vec(d: dict, name: str, n: int, default=None) -> np.ndarray:
+    return np.array([d.get(f"{name}[{i}]", None if default is None else default[i - 1]) for i in range(1, n + 1)])
+
+
+def stack(d: dict, name: str, n: int) -> np.ndarray:
+    return np.stack([d[f"{name}[{i}]"] for i in range(1, n + 1)], axis=1)
+
+
+def start_values(model: str) -> dict[str, str]:
+    """The start attribute of every variable of target/fmu/<model>.fmu (text: Strings stay text)."""
+    md = read_model_description(str(paths.fmu_file(model)))
+    return {v.name: v.start for v in md.modelVariables if v.start is not None}
+
+
+class Case:
+    """tests/regression/<model>/<name>: inputs (`inp`), expected outputs (`exp`), parameters (`par`)."""
+
+    def __init__(self, model: str, name: str):
+        self.dir = REGRESSION / model / name
+        self.model = model
+        self.inp, self.exp, self.par = (
+            table(self.dir / "inputs.csv"),
+            table(self.dir / "expected.csv"),
+            parameters(self.dir),
+        )
+        self.n = len(self.inp["time"])
+
+    @cached_property
+    def start(self) -> dict[str, str]:
+        return start_values(self.model)
+
+    def value(self, name: str) -> float | str:
+        """A parameter that is not an inputs.csv column (parameters.csv, else its start value)."""
+        v = self.par.get(name, self.start[name])
+        try:
+            return float(v)
+        except ValueError:
+            return v
+
+    def col(self, name: str) -> np.ndarray:
+        """The value of an input or tunable parameter at every row."""
+        return self.inp[name] if name in self.inp else np.full(self.n, float(self.value(name)))
+
+    def cols(self, name: str, m: int) -> np.ndarray:
+        return np.stack([self.col(f"{name}[{i}]") for i in range(1, m + 1)], axis=1)
+
+    def steps(self) -> np.ndarray:
+        """h_k = t_{k+1} - t_k, the last row repeating the previous h (tests/regression/README.md)."""
+        t = self.inp["time"]
+        return np.diff(np.append(t, 2 * t[-1] - t[-2]))
+
+
+def episodes(flags: np.ndarray) -> int:
+    """Rising edges of boolean columns (rows × channels), a flag already set at row 0 counting as one."""
+    f = np.asarray(flags, bool)
+    return int(f[:1].sum() + (f[1:] & ~f[:-1]).sum())

@@ -1,0 +1,111 @@
+"""AdmittanceFtc/circle_push, /gain_change, /funnel_saturation: the parts of the expected outputs that are
+recomputable independently of the FMU, from the case's inputs and parameters (defaults: the modelDescription's
+start values; torque limits: robots/wam.json), in numpy:
+- p_cmd, v_cmd, quat_cmd, omega_cmd: the wrench filter (docs/methods.md §F, two first-order stages started at
+  the first sample) and the §F.1 admittance (exact exponential step per axis, B = max(ζ√K, B_min), the
+  orientation step with its coupling term);
+- e1 = q − q_cmd and q_cmd_{k+1} = q_cmd_k + Δt qd_cmd_k, q_cmd_0 = q_0 (§F.2, §F.4);
+- qdd_cmd: the §F.2 filtered backward difference of the output qd_cmd;
+- rho: the §F.4 funnel b_i(e1) k_a(t), analytic in t = kΔt;
+- s = c e1 + qd − α with the §F.5 virtual control α from the outputs qd_cmd, e1, rho (barrier term at the
+  clamped error of §F.4);
+- tau = clamp(tau_unsaturated, ±tau_max) and saturated[i] = |tau_unsaturated| > tau_max (§F.10), their
+  episode count; funnel_near / funnel_violated against (1 − ε)ρ ≤ |e1| < ρ and |e1| ≥ ρ, their episode count.
+Not checked: qd_cmd (the §F.2 box-constrained IK QP), tau_unsaturated (M_0, C_0, G_0, J_0 and the §F.8 RBF
+network) and W_norm (the network's weights)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from regression_expectations import Case, episodes, stack
+from skillfmu_validation import geometry as geo
+from skillfmu_validation import paths
+
+DT = 0.001  # the case's dt (parameters.csv of every AdmittanceFtc case: the FMU's only step)
+B_MIN = np.array([1.0] * 3 + [0.1] * 3)  # §F.1: 1 N s/m, 0.1 N m s/rad
+
+
+def admittance(c: Case) -> dict[str, np.ndarray]:
+    """§F filter + §F.1 admittance over the case's rows; row k holds the command after step k."""
+    F = np.hstack([stack(c.inp, "f_ext", 3), stack(c.inp, "m_ext", 3)])
+    K_ref, zeta, tau_w = c.cols("K_ref", 6), c.col("zeta"), c.col("wrench_filter_tau")
+    p_ref, v_ref, quat_ref = stack(c.inp, "p_ref", 3), stack(c.inp, "v_ref", 3), stack(c.inp, "quat_ref", 4)
+    omega_ref = stack(c.inp, "omega_ref", 3)
+    y1, y2 = F[0].copy(), F[0].copy()
+    delta, q_e = np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0])
+    out = {k: [] for k in ("p_cmd", "v_cmd", "quat_cmd", "omega_cmd")}
+    for k in range(c.n):
+        a = 1.0 - np.exp(-DT / tau_w[k]) if tau_w[k] > 0 else 1.0
+        y1 = y1 + a * (F[k] - y1)
+        y2 = y2 + a * (y1 - y2)
+        K = K_ref[k]
+        B = np.maximum(zeta[k] * np.sqrt(K), B_MIN)
+        lam = K / B
+        decay = np.exp(-lam * DT)
+        drift = np.where(K > 0, (1 - decay) / np.where(K > 0, lam, 1.0), DT)  # δ + FΔt/B at K = 0
+        r = 2 * geo.quat_log(q_e)
+        stepped = np.concatenate([delta, r]) * decay + y2 / B * drift  # per axis: position, then r = 2 log q_e
+        delta = stepped[:3]
+        w_e = (stepped[3:] - r) / DT + (omega_ref[k] - geo.quat_to_mat(q_e) @ omega_ref[k])
+        q_e = geo.quat_mul(geo.quat_exp(0.5 * w_e * DT), q_e)
+        q_e /= np.linalg.norm(q_e)
+        out["p_cmd"].append(p_ref[k] + delta)
+        out["v_cmd"].append(v_ref[k] + (y2[:3] - K[:3] * delta) / B[:3])
+        out["quat_cmd"].append(geo.quat_mul(q_e, quat_ref[k]))
+        out["omega_cmd"].append(omega_ref[k] + (y2[3:] - K[3:] * 2 * geo.quat_log(q_e)) / B[3:])
+    return {k: np.array(v) for k, v in out.items()}
+
+
+def torque_limits(c: Case) -> np.ndarray:
+    """tau_max, 0 meaning the description's continuous limit (robots/<robot>.json `torque_limit`)."""
+    doc = json.loads(paths.robot_file(str(c.value("robot"))).read_text())
+    return np.where(c.cols("tau_max", 7) > 0, c.cols("tau_max", 7), [j["torque_limit"] for j in doc["joints"]])
+
+
+@pytest.mark.parametrize("name", ["circle_push", "gain_change", "funnel_saturation"])
+def test_admittance_expectations_are_the_admittance_funnel_and_clamp(name):
+    c = Case("AdmittanceFtc", name)
+    exp, ref = c.exp, admittance(c)
+    errors = {k: float(np.abs(stack(exp, k, v.shape[1]) - v).max()) for k, v in ref.items()}
+    q, qd = stack(c.inp, "q", 7), stack(c.inp, "qd", 7)
+    q_cmd, qd_cmd, e1, rho = (stack(exp, k, 7) for k in ("q_cmd", "qd_cmd", "e1", "rho"))
+    errors["e1"] = float(np.abs(e1 - (q - q_cmd)).max())
+    errors["q_cmd"] = float(max(np.abs(q_cmd[0] - q[0]).max(), np.abs(q_cmd[1:] - q_cmd[:-1] - DT * qd_cmd[:-1]).max()))
+    a = np.exp(-DT / c.col("qdd_filter_tau"))[:, None]
+    qdd = np.zeros_like(qd_cmd)
+    for k in range(1, c.n):
+        qdd[k] = a[k] * qdd[k - 1] + (1 - a[k]) * (qd_cmd[k] - qd_cmd[k - 1]) / DT
+    errors["qdd_cmd"] = float(np.abs(stack(exp, "qdd_cmd", 7) - qdd).max())
+    t = np.arange(c.n) * DT  # the funnel starts at the first step
+    k0, k_inf, rate = c.col("k0"), c.col("k_inf"), c.col("a")
+    k_a, k_a_dot = (k0 - k_inf) * np.exp(-rate * t) + k_inf, -rate * (k0 - k_inf) * np.exp(-rate * t)
+    want_rho = np.where(e1 >= 0, 1 / c.cols("mu1", 7), 1 / c.cols("mu2", 7)) * k_a[:, None]
+    errors["rho"] = float(np.abs(rho - want_rho).max())
+    gamma, eps = c.col("gamma")[:, None], c.col("barrier_eps")[:, None]
+    e_c = np.sign(e1) * np.minimum(np.abs(e1), (1 - eps) * rho)
+    k_v1 = np.sign(e_c) * np.abs(e_c) ** (2 * gamma - 1) / (rho**2 - e_c**2) ** (gamma - 1)
+    alpha = qd_cmd - c.cols("k1", 7) * e1 - c.cols("h1", 7) * k_v1 + (k_a_dot / k_a)[:, None] * e1
+    errors["s"] = float(np.abs(stack(exp, "s", 7) - (c.col("c")[:, None] * e1 + qd - alpha)).max())
+    print(name, {k: f"{v:.2g}" for k, v in errors.items()})
+    # measured (worst of the three cases): p_cmd 1.1e-16 m, v_cmd 1.3e-15 m/s, quat_cmd 3.3e-16,
+    # omega_cmd 2.3e-16 rad/s; e1, q_cmd 1.1e-16 rad; qdd_cmd 0.0; rho 8.3e-17 rad; s 1.8e-15 rad/s
+    # (|s| up to 9.6): the same closed forms, another evaluation order
+    bounds = {"p_cmd": 1e-13, "v_cmd": 1e-12, "quat_cmd": 1e-13, "omega_cmd": 1e-12, "e1": 1e-14, "q_cmd": 1e-14}
+    bounds |= {"qdd_cmd": 1e-10, "rho": 1e-14, "s": 1e-11}
+    assert all(errors[k] <= b for k, b in bounds.items()), errors
+
+    tau_max, tau_u, tau = torque_limits(c), stack(exp, "tau_unsaturated", 7), stack(exp, "tau", 7)
+    saturated = np.abs(tau_u) > tau_max
+    assert np.array_equal(tau, np.clip(tau_u, -tau_max, tau_max))  # measured: bit-identical
+    assert np.array_equal(stack(exp, "saturated", 7) == 1, saturated)
+    assert exp["saturation_episodes"][-1] == episodes(saturated)
+    near = (np.abs(e1) >= (1 - eps) * rho) & (np.abs(e1) < rho)
+    violated = np.abs(e1) >= rho
+    assert np.array_equal(stack(exp, "funnel_near", 7) == 1, near)
+    assert np.array_equal(stack(exp, "funnel_violated", 7) == 1, violated)
+    assert exp["funnel_violations"][-1] == episodes(violated)
+    if name == "funnel_saturation":  # what the case is for (tests/regression/README.md)
+        assert episodes(violated) == 2 and near.any() and episodes(saturated) == 9
