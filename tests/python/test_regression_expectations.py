@@ -9,7 +9,6 @@ Row k of expected.csv holds the outputs at t_k + h_k (tests/regression/README.md
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 import subprocess
@@ -20,34 +19,9 @@ import mujoco
 import numpy as np
 import pytest
 from fmpy import read_model_description
+from regression_expectations import REGRESSION, parameters, stack, table, vec
 from skillfmu_validation import geometry as geo
 from skillfmu_validation import paths
-
-REGRESSION = paths.REPO / "tests" / "regression"
-
-
-def table(path: Path) -> dict[str, np.ndarray]:
-    with open(path, newline="") as f:
-        rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
-    head, body = [h.strip() for h in rows[0]], np.array([[float(x) for x in r] for r in rows[1:]])
-    return {h: body[:, i] for i, h in enumerate(head)}
-
-
-def parameters(case: Path) -> dict[str, float]:
-    p = case / "parameters.csv"
-    if not p.is_file():
-        return {}
-    with open(p, newline="") as f:
-        rows = [r for r in csv.reader(f) if r and not r[0].startswith("#")][1:]
-    return {k.strip(): float(v) for k, v in rows}
-
-
-def vec(d: dict, name: str, n: int, default=None) -> np.ndarray:
-    return np.array([d.get(f"{name}[{i}]", None if default is None else default[i - 1]) for i in range(1, n + 1)])
-
-
-def stack(d: dict, name: str, n: int) -> np.ndarray:
-    return np.stack([d[f"{name}[{i}]"] for i in range(1, n + 1)], axis=1)
 
 
 def quintic(qs, qg, t0, T, t):
@@ -269,6 +243,46 @@ def test_symmetric_promp_expectations_are_the_mirrored_promp_mean(case):
     got = np.hstack([stack(exp, f"arm{i}.{q}", 3) for i in (1, 2) for q in ("p", "v", "a")])
     # measured 3.3e-16 m, 6.9e-16 m/s, 2.9e-15 m/s2 (surface_override's cylinder rows; mean 2.1e-15 m/s2)
     assert np.abs(got - np.array(rows)).max() <= 1e-12
+
+
+def test_symmetric_promp_seeded_sample_is_one_weight_vector_of_the_promp():
+    """SymmetricProMp/seeded_sample (`sample`, `seed` in parameters.csv; `duration` an inputs column). The draw
+    itself (SplitMix64 + Box–Muller, w = μ + UΛ^½z, §H.1) is not reproducible here: U of the model's covariance
+    has a many-fold eigenvalue (δ on the null space: K demonstrations span K − 1 of the 45 directions; 38-fold for
+    the shipped model's 8), whose eigenvectors any two eigensolvers choose differently. Checked instead, in
+    numpy from the FMU's model file: the phase (s advancing by h/T per step with the row's T, held at 1); arm 1 = Φ(s)ᵀw for ONE w (fitted to the
+    positions by least squares) with ṗ = Φ'ᵀw/T, p̈ = Φ''ᵀw/T² of that w at the row's T (the speed change at
+    1 s); arm 2 = its §H.2 mirror through the model's plane; and w a plausible draw of N(μ, Σ): its
+    whitened squared distance within the 99.8 % interval of χ²(45)."""
+    from scipy import stats
+
+    model = _promp_model()
+    m, h = model["promp"]["basis"]["n_basis"], model["promp"]["basis"]["width"]
+    d = REGRESSION / "SymmetricProMp" / "seeded_sample"
+    inp, exp = table(d / "inputs.csv"), table(d / "expected.csv")
+    t, T = inp["time"], inp["duration"]
+    s = np.minimum(np.cumsum(np.diff(np.append(t, 2 * t[-1] - t[-2])) / T), 1.0)
+    assert np.abs(exp["phase"] - s).max() <= 1e-15  # measured 0.0
+    basis = np.array([_basis(x, m, h) for x in s])  # rows × (b, b', b'') × M
+    p = stack(exp, "arm1.p", 3)
+    w = np.linalg.lstsq(basis[:, 0], p, rcond=None)[0]  # M × 3 (condition number 1.0e2)
+    moving = (s < 1.0)[:, None]
+    v, a = moving * basis[:, 1] @ w / T[:, None], moving * basis[:, 2] @ w / T[:, None] ** 2
+    # measured 2.6e-15 m, 1.1e-14 m/s, 1.1e-13 m/s2 (|a| up to 0.4): the least-squares w carries the
+    # positions' round-off into the derivatives
+    assert np.abs(basis[:, 0] @ w - p).max() <= 1e-13
+    assert np.abs(v - stack(exp, "arm1.v", 3)).max() <= 1e-12
+    assert np.abs(a - stack(exp, "arm1.a", 3)).max() <= 1e-11
+    plane = model["surface"]["Plane"]
+    mirrored = [np.concatenate(_plane(plane["n"], plane["d"], *x)) for x in zip(p, v, a)]
+    got = np.hstack([stack(exp, f"arm2.{q}", 3) for q in ("p", "v", "a")])
+    assert np.abs(got - np.array(mirrored)).max() <= 1e-12  # measured 1.7e-16
+    mu, cov = np.array(model["promp"]["mean"]), np.array(model["promp"]["cov"])
+    lam, U = np.linalg.eigh(cov)
+    z = U.T @ (w.T.reshape(-1) - mu) / np.sqrt(lam)
+    lo, hi = stats.chi2.ppf([0.001, 0.999], len(mu))
+    assert lo < z @ z < hi, z @ z  # measured 39.3 (interval 21.3–80.1); the mean itself would give 0
+    assert np.abs(w.T.reshape(-1) - mu).max() > 1e-3  # a sample, not the mean: measured 32 mm
 
 
 ROLLOUT_COLUMNS = {  # rollout CSV column -> the FMU output it samples (CartesianDmp; BimanualDmp prefixes both)
