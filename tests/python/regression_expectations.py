@@ -69,8 +69,10 @@ class Case:
         return start_values(self.model)
 
     def value(self, name: str) -> float | str:
-        """A parameter that is not an inputs.csv column (parameters.csv, else its start value)."""
+        """A parameter that is not an inputs.csv column (parameters.csv, else its start value; Booleans 0/1)."""
         v = self.par.get(name, self.start[name])
+        if v in ("true", "false"):
+            return float(v == "true")
         try:
             return float(v)
         except ValueError:
@@ -93,3 +95,21 @@ def episodes(flags: np.ndarray) -> int:
     """Rising edges of boolean columns (rows × channels), a flag already set at row 0 counting as one."""
     f = np.asarray(flags, bool)
     return int(f[:1].sum() + (f[1:] & ~f[:-1]).sum())
+
+
+def dexp_inv(phi: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """docs/methods.md Conventions: φ̇ = dexp⁻¹_φ(ω) on SO(3), Taylor series below θ = 1e-4."""
+    th = np.linalg.norm(phi)
+    k = 1.0 / 12 + th * th / 720 if th < 1e-4 else (1 - (th / 2) / np.tan(th / 2)) / th**2
+    return w - 0.5 * np.cross(phi, w) + k * np.cross(phi, np.cross(phi, w))
+
+
+def quarter_tangent(phi: np.ndarray, phi_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """§E.2: u = tan(θ/4) n̂ = g(θ) φ and u̇ = g φ̇ + (g'(θ)/θ)(φ·φ̇) φ, g(θ) = tan(θ/4)/θ (series below 1e-3 rad),
+    for the base-frame relative rotation φ = θ n̂ = 2 log(q₂ q̄₁)."""
+    th = np.linalg.norm(phi)
+    if th > 1e-3:
+        g, g_d = np.tan(th / 4) / th, ((th / 4) / np.cos(th / 4) ** 2 - np.tan(th / 4)) / th**3
+    else:
+        g, g_d = 0.25 + th * th / 192, 1.0 / 96
+    return g * phi, g * phi_dot + g_d * (phi @ phi_dot) * phi

@@ -142,23 +142,6 @@ def test_mujoco_plant_expectations_are_mujocos(case):
     assert max(errors.values()) <= 1e-12, errors
 
 
-def test_bimanual_impedance_sigma_profile_case_is_the_adaptation_law():
-    """BimanualImpedance/sigma_profile_adapt: K(x) = clip(kappa - Σ(x), K_min, kappa) (docs/methods.md §E.5) with
-    Σ(x) the profile's normalised RBFs recomputed in numpy (peg_in_hole_assembly's profile_eval) at the phase
-    input of each row; kappa (1000 N/m, 300 N m/rad) and K_min (100, 30) are the FMU's defaults."""
-    from skillfmu_validation.experiments.peg_in_hole_assembly.scene import profile_eval
-
-    d = REGRESSION / "BimanualImpedance" / "sigma_profile_adapt"
-    inp, exp = table(d / "inputs.csv"), table(d / "expected.csv")
-    sigma = profile_eval(d / "sigma_profile.json", inp["phase"])
-    kappa = np.array([1000.0] * 3 + [300.0] * 3)
-    k_min = np.array([100.0] * 3 + [30.0] * 3)
-    want = np.hstack([np.clip(kappa - sigma[:, :6], k_min, kappa), np.clip(kappa - sigma[:, 6:], k_min, kappa)])
-    got = np.hstack([stack(exp, "abs.K", 6), stack(exp, "rel.K", 6)])
-    assert np.abs(got - want).max() <= 1e-9  # measured 4.5e-13 N/m
-    assert got[:, 6].min() < 200.0 and got[:, 6].max() == 1000.0  # the run enters and leaves the band
-
-
 def test_admittance_closed_loop_case_replays_the_closed_loop():
     """AdmittanceFtc/circle_closed_loop: its inputs are what the lock-step master over circle_nominal.ssp fed
     the controller; the closed loop's own torques and errors (the FMU in the loop, the MuJoCo plant FMU

@@ -1,22 +1,25 @@
-"""BimanualImpedance/hold_push_estimate and /tracking_wa_switch: the expected outputs recomputable independently
-of the FMU, from the case's inputs (defaults: the modelDescription's start values), with MuJoCo's forward
+"""BimanualImpedance/hold_push_estimate, /tracking_wa_switch and /sigma_profile_adapt: the expected outputs
+recomputed independently of the FMU, from the case's inputs (defaults: the modelDescription's start values), with MuJoCo's forward
 kinematics of the rig (the `rig` parameter's scene, skillfmu_validation.rig) and numpy:
 - abs.e, rel.e: the §E.6 task errors of the §E.1 absolute/relative coordinates of the two tool poses (arm 2's
   orientation times `tool_offset`) against the references;
 - abs.Sigma, rel.Sigma: the §E.4 estimator (contact events with hysteresis on ‖F_a‖, ‖F_r‖; latched pose
   and wrench; discounted sums; the regularised 2×2 normal equations; Σ ≥ 0; held while
   `estimate_stiffness` is off), fed with the §E.3 wrenches of the measured tool wrenches;
-- abs.K, rel.K = κ (`adapt_stiffness` without a `sigma_profile`: §E.5 keeps K = κ, κ tunable);
-- arm*.tau within the rig's torque limits (robots/<arm>.json) and saturation_episodes = the episodes of
-  |tau| at its limit.
-Not checked: the torques inside the limits (the §E.6 law: H, h, Jacobians and their rates of the rig)."""
+- abs.K, rel.K: §E.5, K(x) = clip(κ − Σ(x), K_min, κ) with Σ(x) the case's `sigma_profile` (normalised RBFs
+  recomputed in numpy, peg_in_hole_assembly's profile_eval) at the row's phase input while `adapt_stiffness`
+  is on, else κ (also without a profile: hold_push_estimate);
+- arm*.tau: the §E.6 law with those e and K, MuJoCo's H, h (qfrc_bias), tool Jacobians and J̇q̇ (mj_jacDot)
+  of the rig, the §E.2 task Jacobians and bias accelerations, the §E.3 wrenches, clamped to the arms'
+  torque limits (robots/<arm>.json); saturation_episodes = the episodes of |tau| at its limit.
+Every output is checked."""
 
 from __future__ import annotations
 
 import mujoco
 import numpy as np
 import pytest
-from regression_expectations import Case, episodes, stack
+from regression_expectations import Case, dexp_inv, episodes, quarter_tangent, stack
 from skillfmu_validation import geometry as geo
 from skillfmu_validation import rig as rig_mod
 
@@ -33,6 +36,7 @@ class RigPoses:
         self.d = mujoco.MjData(self.m)
         self.qpos = [rig_mod.qpos_index(self.m, a) for a in self.rig.arms]
         self.site = [rig_mod.site_id(self.m, a) for a in self.rig.arms]
+        self.dof = [rig_mod.dof_index(self.m, a) for a in self.rig.arms]
         self.offset = np.array([c.value(f"tool_offset[{i}]") for i in range(1, 5)])
 
     def __call__(self, q1, q2):
@@ -41,6 +45,26 @@ class RigPoses:
         p1, p2 = (self.d.site_xpos[s].copy() for s in self.site)
         R1, R2 = (self.d.site_xmat[s].reshape(3, 3) for s in self.site)
         return p1, geo.mat_to_quat(R1), p2, geo.quat_mul(geo.mat_to_quat(R2), self.offset)
+
+    def dynamics(self, q: np.ndarray, qd: np.ndarray):
+        """At the rig's 14 joints: H, h (MuJoCo's qfrc_bias: Coriolis, centrifugal, gravity), and per arm the
+        tool Jacobian rows (J_p, J_ω) and the bias accelerations (J̇_p q̇, J̇_ω q̇) (mj_jacDot)."""
+        m, d, idx = self.m, self.d, np.concatenate(self.dof)
+        for i in range(2):
+            d.qpos[self.qpos[i]], d.qvel[self.dof[i]] = q[7 * i : 7 * i + 7], qd[7 * i : 7 * i + 7]
+        mujoco.mj_forward(m, d)
+        M = np.zeros((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, M)
+        jac, bias = [], []
+        for i, s in enumerate(self.site):
+            rows = [np.zeros((3, m.nv)) for _ in range(4)]
+            mujoco.mj_jacSite(m, d, rows[0], rows[1], s)
+            mujoco.mj_jacDot(m, d, rows[2], rows[3], d.site_xpos[s].reshape(3, 1), int(m.site_bodyid[s]))
+            jac.append((rows[0][:, self.dof[i]], rows[1][:, self.dof[i]]))
+            bias.append(
+                (rows[2][:, self.dof[i]] @ qd[7 * i : 7 * i + 7], rows[3][:, self.dof[i]] @ qd[7 * i : 7 * i + 7])
+            )
+        return M[np.ix_(idx, idx)], d.qfrc_bias[idx].copy(), jac, bias
 
 
 def abs_rel(p1, q1, p2, q2):
@@ -119,10 +143,88 @@ def recompute(c: Case) -> dict[str, np.ndarray]:
             sigma[k, 6:] = est[1].update(F_r, (p_r, q_r, Rh_T), alpha[k], contact[k], release[k])
         else:  # the estimate is held
             sigma[k] = sigma[k - 1] if k else 0.0
-    return {"e": np.array(errors), "Sigma": sigma}
+    return {"e": np.array(errors), "Sigma": sigma, "poses": poses}
 
 
-@pytest.mark.parametrize("name", ["hold_push_estimate", "tracking_wa_switch"])
+def skew(v: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def task_jacobians(p1, q1, p2, q2, q_a, jac, bias, qd):
+    """§E.2: J_a, J_r (6 × 14) and the bias accelerations J̇_a θ̇, J̇_r θ̇ (the acceleration map with the arm
+    accelerations J̇_i q̇_i)."""
+    (J1p, J1w), (J2p, J2w) = jac
+    (a1, wd1), (a2, wd2) = bias
+    Ra, d = geo.quat_to_mat(q_a), p2 - p1
+    phi = geo.rotvec_between(q2, q1)
+    w1, w2 = J1w @ qd[:7], J2w @ qd[7:]
+    u, u_d = quarter_tangent(phi, dexp_inv(phi, w2 - geo.quat_to_mat(geo.quat_mul(q2, geo.quat_conj(q1))) @ w1))
+    A1, A2 = 0.5 * (np.eye(3) + skew(u)), 0.5 * (np.eye(3) - skew(u))
+    J_a = np.block([[0.5 * J1p, 0.5 * J2p], [A1 @ J1w, A2 @ J2w]])
+    J_r = np.block([[Ra.T @ (-J1p + skew(d) @ A1 @ J1w), Ra.T @ (J2p + skew(d) @ A2 @ J2w)], [-Ra.T @ J1w, Ra.T @ J2w]])
+    dw, dwd, w_a = w2 - w1, wd2 - wd1, (J_a @ qd)[3:]
+    d_d = J2p @ qd[7:] - J1p @ qd[:7]
+    wd_a = 0.5 * (wd1 + wd2) - 0.5 * (np.cross(u_d, dw) + np.cross(u, dwd))
+    pdd_r = Ra.T @ (a2 - a1 - np.cross(wd_a, d) - 2 * np.cross(w_a, d_d) + np.cross(w_a, np.cross(w_a, d)))
+    return J_a, J_r, np.concatenate([0.5 * (a1 + a2), wd_a, pdd_r, Ra.T @ (dwd - np.cross(w_a, dw))])
+
+
+def impedance_torques(c: Case, poses: RigPoses, e: np.ndarray, K: np.ndarray) -> np.ndarray:
+    """§E.6 law before the clamp, with the recomputed task errors e and stiffness K (12 axes per row)."""
+    q = np.hstack([stack(c.inp, "arm1.q", 7), stack(c.inp, "arm2.q", 7)])
+    qd = np.hstack([stack(c.inp, "arm1.qd", 7), stack(c.inp, "arm2.qd", 7)])
+    W1 = np.hstack([stack(c.inp, "arm1.f_ext", 3), stack(c.inp, "arm1.m_ext", 3)])
+    W2 = np.hstack([stack(c.inp, "arm2.f_ext", 3), stack(c.inp, "arm2.m_ext", 3)])
+
+    def task(names):
+        return np.hstack([c.cols(f"{s}.{n}", 3) for s in ("abs", "rel") for n in names])
+
+    v_n, a_n, F_d = task(("v_ref", "omega_ref")), task(("a_ref", "omegadot_ref")), task(("f_ref", "m_ref"))
+    m1, m2 = c.col("mass[1]")[:, None], c.col("mass[2]")[:, None]
+    mass = np.hstack([np.repeat(m1, 3, 1), np.repeat(m2, 3, 1)] * 2)
+    joints = [j for arm in poses.rig.arms for j in arm.robot.joints]
+    lo, hi = np.array([j.lower for j in joints]), np.array([j.upper for j in joints])
+    W_a = c.cols("W_a", 6)
+    out = []
+    for k in range(c.n):
+        H, h, jac, bias = poses.dynamics(q[k], qd[k])
+        p1, q1, p2, q2 = poses(q[k, :7], q[k, 7:])
+        _, q_a, *_ = abs_rel(p1, q1, p2, q2)
+        J_a, J_r, Jd_qd = task_jacobians(p1, q1, p2, q2, q_a, jac, bias, qd[k])
+        F_a, F_r = task_wrenches(p1, q1, p2, q2, q_a, W1[k], W2[k])
+        D = 2 * c.col("xi")[k] * np.sqrt(K[k] * mass[k])
+        e_dot = v_n[k] - np.concatenate([J_a @ qd[k], J_r @ qd[k]])
+        v_star = (
+            a_n[k]
+            + (D * e_dot + K[k] * e[k]) / mass[k]
+            + c.col("K_f")[k] / mass[k] * (np.concatenate([F_a, F_r]) - F_d[k])
+        )
+        J_e = np.vstack([W_a[k][:, None] * J_a, J_r])
+        A = J_e @ np.linalg.solve(H, J_e.T) + c.col("lambda")[k] * np.eye(12)
+        theta0 = -c.col("k_jl")[k] * (q[k] - 0.5 * (lo + hi)) / (0.5 * (hi - lo)) ** 2  # −k₀∇c
+        u_n = c.col("K_n")[k] * (theta0 - qd[k])
+        W = np.concatenate([W_a[k], np.ones(6)])
+        rho = J_e.T @ np.linalg.solve(A, W * (v_star - Jd_qd) - J_e @ u_n) + H @ u_n + h
+        (J1p, J1w), (J2p, J2w) = jac
+        wrench = [J1p.T @ W1[k, :3] + J1w.T @ W1[k, 3:], J2p.T @ W2[k, :3] + J2w.T @ W2[k, 3:]]
+        out.append(rho - np.concatenate(wrench))
+    return np.array(out)
+
+
+def stiffness(c: Case) -> np.ndarray:
+    """§E.5 per row, 12 axes."""
+    from skillfmu_validation.experiments.peg_in_hole_assembly.scene import profile_eval
+
+    kappa, k_min = (np.repeat(c.cols(n, 2), 3, axis=1) for n in ("kappa", "K_min"))
+    kappa, k_min = np.hstack([kappa, kappa]), np.hstack([k_min, k_min])
+    profile = str(c.value("sigma_profile"))
+    if not profile:
+        return kappa
+    sigma = profile_eval(c.dir / profile, c.col("phase"))
+    return np.where(c.col("adapt_stiffness")[:, None] == 1, np.clip(kappa - sigma, k_min, kappa), kappa)
+
+
+@pytest.mark.parametrize("name", ["hold_push_estimate", "tracking_wa_switch", "sigma_profile_adapt"])
 def test_bimanual_impedance_expectations_are_the_task_errors_and_the_estimator(name):
     c = Case("BimanualImpedance", name)
     exp, ref = c.exp, recompute(c)
@@ -135,12 +237,21 @@ def test_bimanual_impedance_expectations_are_the_task_errors_and_the_estimator(n
     # measured 1.8e-11 (tracking_wa_switch; hold_push_estimate 6.7e-12), relative to max(|Σ|, 1 N/m): the 2x2
     # solve on discounted sums of ~200 samples amplifies the kinematics' round-off
     assert err_sigma.max() <= 1e-9
-    assert got["Sigma"].max() > 1000.0  # the squeeze is estimated (max 4.4 kN/m, tracking_wa_switch 12 kN/m)
-    kappa = np.repeat(np.stack([c.col("kappa[1]"), c.col("kappa[2]")], axis=1), 3, axis=1)
-    assert np.array_equal(got["K"], np.hstack([kappa, kappa]))  # measured: bit-identical
+    if name == "sigma_profile_adapt":  # estimate_stiffness off: Σ stays 0; K enters and leaves the band
+        assert not got["Sigma"].any() and got["K"][:, 6].min() < 200.0 and got["K"][:, 6].max() == 1000.0
+    else:
+        assert got["Sigma"].max() > 1000.0  # the squeeze is estimated (max 4.4 kN/m, tracking_wa_switch 12 kN/m)
+    K = stiffness(c)
+    assert np.abs(got["K"] - K).max() <= 1e-9  # measured 4.5e-13 N/m (sigma_profile_adapt), else bit-identical
 
-    rig = rig_mod.load(str(c.value("rig")))
-    limit = np.array([j.torque_limit for arm in rig.arms for j in arm.robot.joints])
+    joints = [j for arm in ref["poses"].rig.arms for j in arm.robot.joints]
+    limit = np.array([j.torque_limit for j in joints])
     tau = np.hstack([stack(exp, "arm1.tau", 7), stack(exp, "arm2.tau", 7)])
-    assert (np.abs(tau) <= limit).all()
+    want = np.clip(impedance_torques(c, ref["poses"], ref["e"], K), -limit, limit)
+    err_tau = np.abs(tau - want).max()
+    print(name, f"tau {err_tau:.2g} N m (|tau| up to {np.abs(tau).max():.3g})")
+    # measured 8.4e-12 N m (hold_push_estimate; tracking_wa_switch 4.0e-12, |tau| up to 176; sigma_profile_adapt
+    # 5.1e-12): MuJoCo's H, h,
+    # Jacobians and mj_jacDot against the library's RNEA model of one description, through two solves
+    assert err_tau <= 1e-9
     assert exp["saturation_episodes"][-1] == episodes(np.abs(tau) == limit)

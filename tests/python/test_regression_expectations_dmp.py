@@ -25,16 +25,9 @@ import zipfile
 
 import numpy as np
 import pytest
-from regression_expectations import Case, stack
+from regression_expectations import Case, dexp_inv, quarter_tangent, stack
 from skillfmu_validation import geometry as geo
 from skillfmu_validation import paths
-
-
-def dexp_inv(phi: np.ndarray, w: np.ndarray) -> np.ndarray:
-    """Conventions: φ̇ = dexp⁻¹_φ(ω), Taylor series below θ = 1e-4."""
-    th = np.linalg.norm(phi)
-    k = 1.0 / 12 + th * th / 720 if th < 1e-4 else (1 - (th / 2) / math.tan(th / 2)) / th**2
-    return w - 0.5 * np.cross(phi, w) + k * np.cross(phi, np.cross(phi, w))
 
 
 class Forcing:
@@ -235,20 +228,14 @@ def arms_and_relative_rates(pa, va, aa, qa, wa, wda, pr, vr, ar, qr, wqr, wdqr, 
     q1 = geo.quat_mul(qa, geo.quat_conj(geo.quat_exp(0.5 * half_angle_log(qr))))
     q2 = geo.quat_mul(q1, qr)
     R1 = geo.quat_to_mat(q1)
-    d, dw, dwd = Ra @ pr, R1 @ wqr, None
+    d, dw = Ra @ pr, R1 @ wqr
     phi = R1 @ (2 * half_angle_log(qr))  # θn̂ = 2 log(q₂ q̄₁), base frame
-    th = np.linalg.norm(phi)
-    if th > 1e-3:  # g(θ) = tan(θ/4)/θ and g'(θ)/θ, series below 1e-3 rad (§E.2)
-        g, g_d = math.tan(th / 4) / th, ((th / 4) / math.cos(th / 4) ** 2 - math.tan(th / 4)) / th**3
-    else:
-        g, g_d = 0.25 + th * th / 192, 1.0 / 96
-    u = g * phi
+    u, _ = quarter_tangent(phi, np.zeros(3))
     w_mean = wa + 0.5 * np.cross(u, dw)
     w1, w2 = w_mean - 0.5 * dw, w_mean + 0.5 * dw
     dd = Ra @ vr + np.cross(wa, d)
     dwd = R1 @ wdqr + np.cross(w1, dw)
-    phi_d = dexp_inv(phi, w2 - geo.quat_to_mat(geo.quat_mul(q2, geo.quat_conj(q1))) @ w1)
-    u_d = g * phi_d + g_d * (phi @ phi_d) * phi
+    _, u_d = quarter_tangent(phi, dexp_inv(phi, w2 - geo.quat_to_mat(geo.quat_mul(q2, geo.quat_conj(q1))) @ w1))
     wd_mean = wda + 0.5 * (np.cross(u_d, dw) + np.cross(u, dwd))
     ddd = Ra @ ar + np.cross(wda, d) + 2 * np.cross(wa, dd) - np.cross(wa, np.cross(wa, d))
     Rh = R1.T @ Ra
