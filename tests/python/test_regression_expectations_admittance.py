@@ -5,24 +5,29 @@ start values; torque limits: robots/wam.json), in numpy:
   the first sample) and the §F.1 admittance (exact exponential step per axis, B = max(ζ√K, B_min), the
   orientation step with its coupling term);
 - e1 = q − q_cmd and q_cmd_{k+1} = q_cmd_k + Δt qd_cmd_k, q_cmd_0 = q_0 (§F.2, §F.4);
+- qd_cmd: the §F.2 task rows, J(q_cmd) qd_cmd = [v_cmd; ω_cmd] + K_c e with e the CLIK error of the command
+  pose against MuJoCo's flange pose at q_cmd (the scene of the `robot` description; no joint bound is
+  active in these cases, so only the posture term and the ε regulariser stand between the two);
 - qdd_cmd: the §F.2 filtered backward difference of the output qd_cmd;
 - rho: the §F.4 funnel b_i(e1) k_a(t), analytic in t = kΔt;
 - s = c e1 + qd − α with the §F.5 virtual control α from the outputs qd_cmd, e1, rho (barrier term at the
   clamped error of §F.4);
 - tau = clamp(tau_unsaturated, ±tau_max) and saturated[i] = |tau_unsaturated| > tau_max (§F.10), their
   episode count; funnel_near / funnel_violated against (1 − ε)ρ ≤ |e1| < ρ and |e1| ≥ ρ, their episode count.
-Not checked: qd_cmd (the §F.2 box-constrained IK QP), tau_unsaturated (M_0, C_0, G_0, J_0 and the §F.8 RBF
+Not checked: qd_cmd's null-space part (the §F.2 QP's posture term), tau_unsaturated (M_0, C_0, G_0, J_0 and the §F.8 RBF
 network) and W_norm (the network's weights)."""
 
 from __future__ import annotations
 
 import json
 
+import mujoco
 import numpy as np
 import pytest
 from regression_expectations import Case, episodes, stack
 from skillfmu_validation import geometry as geo
-from skillfmu_validation import paths
+from skillfmu_validation import mjcf, paths
+from skillfmu_validation import robot as robot_mod
 
 DT = 0.001  # the case's dt (parameters.csv of every AdmittanceFtc case: the FMU's only step)
 B_MIN = np.array([1.0] * 3 + [0.1] * 3)  # §F.1: 1 N s/m, 0.1 N m s/rad
@@ -59,6 +64,27 @@ def admittance(c: Case) -> dict[str, np.ndarray]:
     return {k: np.array(v) for k, v in out.items()}
 
 
+def task_residual(c: Case) -> float:
+    """max |J(q_cmd) qd_cmd − ([v_cmd; ω_cmd] + K_c e)| over the rows (§F.2), MuJoCo's flange Jacobian."""
+    m = mujoco.MjModel.from_xml_string(mjcf.generate(robot_mod.load(paths.robot_file(str(c.value("robot"))))))
+    d, site = mujoco.MjData(m), m.site("flange").id
+    q_cmd, qd_cmd = stack(c.exp, "q_cmd", 7), stack(c.exp, "qd_cmd", 7)
+    p_cmd, quat_cmd = stack(c.exp, "p_cmd", 3), stack(c.exp, "quat_cmd", 4)
+    twist = np.hstack([stack(c.exp, "v_cmd", 3), stack(c.exp, "omega_cmd", 3)])
+    gain = np.repeat(c.cols("clik_gain", 2), 3, axis=1)
+    worst = 0.0
+    for k in range(c.n):
+        d.qpos[:7] = q_cmd[k]
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        jp, jr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+        mujoco.mj_jacSite(m, d, jp, jr, site)
+        R = d.site_xmat[site].reshape(3, 3)
+        e = np.concatenate([p_cmd[k] - d.site_xpos[site], geo.rotvec_between(quat_cmd[k], geo.mat_to_quat(R))])
+        worst = max(worst, float(np.abs(np.vstack([jp, jr])[:, :7] @ qd_cmd[k] - twist[k] - gain[k] * e).max()))
+    return worst
+
+
 def torque_limits(c: Case) -> np.ndarray:
     """tau_max, 0 meaning the description's continuous limit (robots/<robot>.json `torque_limit`)."""
     doc = json.loads(paths.robot_file(str(c.value("robot"))).read_text())
@@ -73,6 +99,7 @@ def test_admittance_expectations_are_the_admittance_funnel_and_clamp(name):
     q, qd = stack(c.inp, "q", 7), stack(c.inp, "qd", 7)
     q_cmd, qd_cmd, e1, rho = (stack(exp, k, 7) for k in ("q_cmd", "qd_cmd", "e1", "rho"))
     errors["e1"] = float(np.abs(e1 - (q - q_cmd)).max())
+    errors["qd_cmd"] = task_residual(c)
     errors["q_cmd"] = float(max(np.abs(q_cmd[0] - q[0]).max(), np.abs(q_cmd[1:] - q_cmd[:-1] - DT * qd_cmd[:-1]).max()))
     a = np.exp(-DT / c.col("qdd_filter_tau"))[:, None]
     qdd = np.zeros_like(qd_cmd)
@@ -92,9 +119,10 @@ def test_admittance_expectations_are_the_admittance_funnel_and_clamp(name):
     print(name, {k: f"{v:.2g}" for k, v in errors.items()})
     # measured (worst of the three cases): p_cmd 1.1e-16 m, v_cmd 1.3e-15 m/s, quat_cmd 3.3e-16,
     # omega_cmd 2.3e-16 rad/s; e1, q_cmd 1.1e-16 rad; qdd_cmd 0.0; rho 8.3e-17 rad; s 1.8e-15 rad/s
-    # (|s| up to 9.6): the same closed forms, another evaluation order
+    # (|s| up to 9.6): the same closed forms, another evaluation order; qd_cmd's task rows 7.8e-9 (m/s, rad/s;
+    # circle_push, |v_cmd| up to 0.23 m/s): the posture term and ε‖q̇‖² of the QP
     bounds = {"p_cmd": 1e-13, "v_cmd": 1e-12, "quat_cmd": 1e-13, "omega_cmd": 1e-12, "e1": 1e-14, "q_cmd": 1e-14}
-    bounds |= {"qdd_cmd": 1e-10, "rho": 1e-14, "s": 1e-11}
+    bounds |= {"qdd_cmd": 1e-10, "rho": 1e-14, "s": 1e-11, "qd_cmd": 1e-7}
     assert all(errors[k] <= b for k, b in bounds.items()), errors
 
     tau_max, tau_u, tau = torque_limits(c), stack(exp, "tau_unsaturated", 7), stack(exp, "tau", 7)

@@ -251,7 +251,7 @@ def test_bimanual_impedance_expectations_are_the_task_errors_and_the_estimator(n
     err_tau = np.abs(tau - want).max()
     print(name, f"tau {err_tau:.2g} N m (|tau| up to {np.abs(tau).max():.3g})")
     # measured 8.4e-12 N m (hold_push_estimate; tracking_wa_switch 4.0e-12, |tau| up to 176; sigma_profile_adapt
-    # 5.1e-12): MuJoCo's H, h,
-    # Jacobians and mj_jacDot against the library's RNEA model of one description, through two solves
+    # 5.1e-12): MuJoCo's H, h, Jacobians and mj_jacDot against the library's RNEA model of one description,
+    # through two solves
     assert err_tau <= 1e-9
     assert exp["saturation_episodes"][-1] == episodes(np.abs(tau) == limit)
