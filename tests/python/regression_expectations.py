@@ -6,6 +6,7 @@ files and stays valid after a re-record."""
 from __future__ import annotations
 
 import csv
+import math
 from functools import cached_property
 from pathlib import Path
 
@@ -101,7 +102,7 @@ def dexp_inv(phi: np.ndarray, w: np.ndarray) -> np.ndarray:
     """docs/methods.md Conventions: φ̇ = dexp⁻¹_φ(ω) on SO(3), Taylor series below θ = 1e-4."""
     th = np.linalg.norm(phi)
     k = 1.0 / 12 + th * th / 720 if th < 1e-4 else (1 - (th / 2) / np.tan(th / 2)) / th**2
-    return w - 0.5 * np.cross(phi, w) + k * np.cross(phi, np.cross(phi, w))
+    return w - 0.5 * cross(phi, w) + k * cross(phi, cross(phi, w))
 
 
 def quarter_tangent(phi: np.ndarray, phi_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -113,3 +114,43 @@ def quarter_tangent(phi: np.ndarray, phi_dot: np.ndarray) -> tuple[np.ndarray, n
     else:
         g, g_d = 0.25 + th * th / 192, 1.0 / 96
     return g * phi, g * phi_dot + g_d * (phi @ phi_dot) * phi
+
+
+# The quaternion algebra of docs/methods.md Conventions on single (w, x, y, z) arrays, written out: the step
+# loops of the DMP reference call it ~10⁵ times, where scipy's Rotation (skillfmu_validation.geometry) and
+# np.cross cost 10–30 µs per call.
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product a ⊗ b."""
+    w1, x1, y1, z1 = a
+    w2, x2, y2, z2 = b
+    return np.array(
+        [
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ]
+    )
+
+
+def qconj(q: np.ndarray) -> np.ndarray:
+    return np.array([q[0], -q[1], -q[2], -q[3]])
+
+
+def qexp(r: np.ndarray) -> np.ndarray:
+    """exp r = (cos‖r‖, sin‖r‖ r/‖r‖), the series of sin‖r‖/‖r‖ below ‖r‖ = 1e-4."""
+    n = math.sqrt(r @ r)
+    s = 1.0 - n * n / 6 if n < 1e-4 else math.sin(n) / n
+    return np.array([math.cos(n), s * r[0], s * r[1], s * r[2]])
+
+
+def rotvec_between(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """2 log(a ⊗ b̄) with the shortest-rotation flip: the base-frame rotation vector taking b to a."""
+    q = qmul(a, qconj(b))
+    q = q if q[0] >= 0 else -q
+    n = math.sqrt(q[1:] @ q[1:])
+    return np.zeros(3) if n == 0 else 2 * math.atan2(n, q[0]) * q[1:] / n

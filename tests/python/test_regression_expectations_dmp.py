@@ -25,7 +25,7 @@ import zipfile
 
 import numpy as np
 import pytest
-from regression_expectations import Case, dexp_inv, quarter_tangent, stack
+from regression_expectations import Case, dexp_inv, qexp, qmul, quarter_tangent, rotvec_between, stack
 from skillfmu_validation import geometry as geo
 from skillfmu_validation import paths
 
@@ -84,17 +84,17 @@ class Quaternion(Linear):
         self.y, self.z = self.y0.copy(), np.zeros(3)
 
     def rhs(self, q, eta, fx):
-        return self.az * (self.bz * geo.rotvec_between(self.g, q) - eta) + fx
+        return self.az * (self.bz * rotvec_between(self.g, q) - eta) + fx
 
     def step(self, h, tau, nu, fx):
         ks, qn, eta = [], self.y, self.z
         for i, c in ((0, 0.0), (1, 0.5), (1, 0.5), (2, 1.0)):
             phi, e = (np.zeros(3), eta) if not ks else (c * h * ks[-1][0], eta + c * h * ks[-1][1])
-            q = geo.quat_mul(geo.quat_exp(0.5 * phi), qn)
+            q = qmul(qexp(0.5 * phi), qn)
             ks.append((dexp_inv(phi, nu * e / tau), nu * self.rhs(q, e, fx[i]) / tau))
         phi = h / 6 * (ks[0][0] + 2 * ks[1][0] + 2 * ks[2][0] + ks[3][0])
         self.z = eta + h / 6 * (ks[0][1] + 2 * ks[1][1] + 2 * ks[2][1] + ks[3][1])
-        q = geo.quat_mul(geo.quat_exp(0.5 * phi), qn)
+        q = qmul(qexp(0.5 * phi), qn)
         self.y = q / np.linalg.norm(q)
 
 
@@ -257,9 +257,8 @@ def arms_and_relative_rates(pa, va, aa, qa, wa, wda, pr, vr, ar, qr, wqr, wdqr, 
     }
 
 
-# measured worst over the cases (m, m/s, m/s², rad/s, rad/s², N/m): the same formulas, another evaluation
-# order and RK4 stage arithmetic, growing with the run's length (CartesianDmp K: its e^y amplifies y's
-# round-off by K − K_min ≈ 400)
+# per output kind (m, –, m/s, m/s², rad/s, rad/s², N/m), about 100x the worst measured value (at each test): the
+# same formulas in another evaluation order; CartesianDmp K's e^y multiplies y's round-off by K − K_min ≈ 400
 BOUNDS = {"p": 1e-13, "quat": 1e-13, "v": 1e-13, "a": 1e-12, "omega": 1e-12, "omegadot": 1e-11, "K": 1e-10}
 
 
@@ -279,9 +278,9 @@ def test_cartesian_dmp_expectations_are_the_numpy_dmp(name):
     ref = cartesian(c)
     errors = worst(c.exp, ref, ["p", "v", "a", "quat", "omega", "omegadot", "K"])
     print(name, {k: f"{v:.2g}" for k, v in errors.items()})
-    # measured: overrides p 2.8e-17, v 1.1e-16, a 5.3e-15, quat 5.1e-15, omega 2.9e-14, omegadot 8.4e-14,
-    # K 1.1e-13; speed_reversal p 5.6e-17, v 2.8e-16, a 9.1e-15, quat 6.7e-16, omega 3.6e-15,
-    # omegadot 8.2e-14, K 5.7e-14
+    # measured: overrides p 2.8e-17, v 1.1e-16, a 5.3e-15, quat 6.7e-16, omega 3.3e-15, omegadot 3.6e-14,
+    # K 1.1e-13; speed_reversal p 5.6e-17, v 2.8e-16, a 9.1e-15, quat 2.2e-16, omega 1.1e-15,
+    # omegadot 5.5e-14, K 5.7e-14
     assert all(errors[k] <= BOUNDS[k] for k in errors), errors
     assert np.array_equal(c.exp["phase"], ref["phase"][:, 0])  # measured 0.0: the same exponentials
     assert np.array_equal(c.exp["done"] == 1, ref["done"][:, 0])
@@ -294,8 +293,8 @@ def test_bimanual_dmp_expectations_are_the_numpy_dmp(name):
     names = [f"{s}.{k}" for s in ("abs", "rel", "arm1", "arm2") for k in ("p", "v", "a", "quat", "omega", "omegadot")]
     errors = worst(c.exp, ref, names)
     print(name, {k: f"{v:.2g}" for k, v in errors.items()})
-    # measured: goal_override p 3.3e-16, v 8.2e-16, a 4.7e-15, quat 4.2e-15, omega 2.1e-14, omegadot 5.0e-14;
-    # reversal p 1.1e-16, v 1.1e-16, a 5.7e-15, quat 2.2e-16, omega 5.6e-16, omegadot 2.1e-14
+    # measured: goal_override p 2.2e-16, v 2.9e-16, a 4.4e-15, quat 5.6e-16, omega 1.3e-15, omegadot 1.5e-14;
+    # reversal p 1.1e-16, v 8.3e-17, a 5.7e-15, quat 2.2e-16, omega 2.2e-16, omegadot 1.4e-14
     assert all(errors[k] <= BOUNDS[k] for k in errors), errors
     assert np.array_equal(c.exp["phase"], ref["phase"][:, 0])  # measured 0.0
     speed = np.max([np.linalg.norm(ref[k], axis=1) for k in ("abs.v", "abs.omega", "rel.v", "rel.omega")], axis=0)
