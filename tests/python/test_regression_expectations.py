@@ -5,6 +5,9 @@ names its case and its reference; the replay itself is test_regression.py and te
   parameters applied as README "MujocoPlant" states them (timestep, mass_scale on the arm's link bodies,
   the payload body, the push on body `tool` plus the raised-cosine schedule of §I.7 evaluated at each
   physics sub-step's start, the first-order F/T filter of §I.7 sampled at the physics step).
+- SymmetricProMp, CartesianDmp/nominal, BimanualDmp/nominal, AdmittanceFtc/circle_closed_loop: see each test.
+The other cases: test_regression_expectations_admittance.py, _bimanual_impedance.py, _dmp.py (helpers shared
+through regression_expectations.py).
 Row k of expected.csv holds the outputs at t_k + h_k (tests/regression/README.md)."""
 
 from __future__ import annotations
@@ -18,8 +21,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
-from fmpy import read_model_description
-from regression_expectations import REGRESSION, parameters, stack, table, vec
+from regression_expectations import REGRESSION, parameters, stack, start_values, table, vec
 from skillfmu_validation import geometry as geo
 from skillfmu_validation import paths
 
@@ -52,9 +54,8 @@ N = 7
 
 def q0_default() -> list[float]:
     """The q0 start values of the packaged MujocoPlant (modelDescription/MujocoPlant.xml)."""
-    md = read_model_description(str(paths.REPO / "target" / "fmu" / "MujocoPlant.fmu"))
-    start = {v.name: float(v.start) for v in md.modelVariables if v.name.startswith("q0[")}
-    return [start[f"q0[{i}]"] for i in range(1, N + 1)]
+    start = start_values("MujocoPlant")
+    return [float(start[f"q0[{i}]"]) for i in range(1, N + 1)]
 
 
 def raised_cosine(t: float, t0: float, duration: float, ramp: float) -> float:

@@ -257,7 +257,7 @@ def arms_and_relative_rates(pa, va, aa, qa, wa, wda, pr, vr, ar, qr, wqr, wdqr, 
     }
 
 
-# per output kind (m, –, m/s, m/s², rad/s, rad/s², N/m), about 100x the worst measured value (at each test): the
+# per output kind (m, –, m/s, m/s², rad/s, rad/s², N/m), 100–1000x the worst measured value (at each test): the
 # same formulas in another evaluation order; CartesianDmp K's e^y multiplies y's round-off by K − K_min ≈ 400
 BOUNDS = {"p": 1e-13, "quat": 1e-13, "v": 1e-13, "a": 1e-12, "omega": 1e-12, "omegadot": 1e-11, "K": 1e-10}
 
