@@ -6,6 +6,7 @@
 
 pub mod admittance;
 pub mod bimanual_impedance;
+pub mod distance_mesh;
 pub mod dmp;
 pub mod math;
 pub mod numerics;
