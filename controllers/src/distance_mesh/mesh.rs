@@ -81,7 +81,8 @@ impl Default for HandPoints {
 const SAME_POINT: f64 = 1e-9;
 
 /// The robot points of a rig (§J.1), arm 1 first: base, the distinct frame origins o₁..o_{N−1},
-/// flange, TCP, finger. Distinctness is tested at the zero posture and 8 random in-limit postures.
+/// flange, TCP, finger. An origin is kept if it moves and differs from every kept point at the zero
+/// posture or one of 8 random in-limit postures.
 pub fn robot_points(rig: &Rig, hand: HandPoints) -> Vec<Point> {
     let mut out = Vec::new();
     for (k, arm) in rig.arms.iter().enumerate() {
@@ -107,10 +108,12 @@ pub fn robot_points(rig: &Rig, hand: HandPoints) -> Vec<Point> {
             attach: Attach::Robot { arm: k, link: 0, offset: [0.0; 3], role: Role::Base },
         });
         for link in 1..7 {
+            // An origin on the first axis never moves (LWR-4 o₁): the base stands for it.
+            let moves = samples.iter().any(|f| (f.frame(link).p - samples[0].frame(link).p).norm() > SAME_POINT);
             let distinct = kept.iter().all(|&o| {
                 samples.iter().any(|f| (f.frame(link).p - f.frame(o).p).norm() > SAME_POINT)
             });
-            if distinct {
+            if moves && distinct {
                 kept.push(link);
                 out.push(Point {
                     name: format!("{prefix}o{link}"),
