@@ -36,6 +36,8 @@ pub enum MeshError {
     EdgePoint { edge: usize, point: usize, points: usize },
     #[error("distance mesh: input {name}[{index}] = {value} is not finite")]
     Input { name: &'static str, index: usize, value: f64 },
+    #[error("distance mesh: synthetic demonstration: {what}")]
+    Synthetic { what: String },
     #[error("distance mesh: {found} object poses given, the model has {expected} objects")]
     InputObjects { found: usize, expected: usize },
 }

@@ -15,6 +15,7 @@
 //! * [`reduce`]: §J.5 edge reductions (largest weights; spring energy).
 //! * [`model`]: the learned mesh as a JSON file; [`learn`]: demos → model.
 //! * [`controller`]: the allocation-free per-step path.
+//! * [`synthetic`]: two-WAM lift-and-place demonstrations from task-space paths (tests, bench, validation).
 
 pub mod clearance;
 pub mod controller;
@@ -26,6 +27,7 @@ pub mod learn;
 pub mod mesh;
 pub mod model;
 pub mod reduce;
+pub mod synthetic;
 pub mod weights;
 
 pub use controller::{DistanceMesh, StepInput, StepOutput};
