@@ -8,7 +8,7 @@
 
 use super::clearance::{candidates, Clearance};
 use super::error::MeshError;
-use super::gmr::regress;
+use super::gmr::{regress_compiled, Compiled};
 use super::ik::{IkResult, IkSettings, PrioritisedIk, Row, Secondary};
 use super::mesh::{Mesh, Row14};
 use super::model::{MeshModel, ReductionDefault};
@@ -81,8 +81,10 @@ pub struct DistanceMesh {
     rig: Rig,
     settings: Settings,
     mesh: Mesh,
-    /// Model index of mesh edge e.
+    /// Model index of mesh edge e, and its compiled GMR states (`states[offsets[e]..offsets[e + 1]]`).
     edge_model: Vec<usize>,
+    states: Vec<Compiled>,
+    offsets: Vec<usize>,
     ik: PrioritisedIk,
     clear: Vec<Clearance>,
     sec: Secondary,
@@ -126,6 +128,12 @@ impl DistanceMesh {
         let mesh = Mesh::new(model.points.clone(), edges, offset)?;
         let m = edge_model.len();
         let cap = inequality_capacity(&mesh);
+        let mut states = Vec::new();
+        let mut offsets = vec![0];
+        for &e in &edge_model {
+            states.extend(model.edges[e].states.iter().map(Compiled::from));
+            offsets.push(states.len());
+        }
         let limits = |f: fn(&crate::robot::Link) -> f64| -> [f64; 14] {
             std::array::from_fn(|i| f(&rig.arms[i / 7].links[i % 7]))
         };
@@ -140,6 +148,8 @@ impl DistanceMesh {
             settings,
             mesh,
             edge_model,
+            states,
+            offsets,
             target: None,
             d_hat: vec![0.0; m],
             d_hat_rate: vec![0.0; m],
@@ -217,8 +227,13 @@ impl DistanceMesh {
         let (floor, d0, w_max) = (self.model.sigma_floor, self.model.d0, self.model.weight_scale);
         self.sec = Secondary::zeros();
         let mut cost = 0.0;
-        for (e, &me) in self.edge_model.iter().enumerate() {
-            let r = regress(&self.model.edges[me].states, phase);
+        for e in 0..self.edge_model.len() {
+            // Both ends static: no joint motion changes the edge (§J.1 [choice]).
+            if !self.mesh.edge_moving[e] {
+                self.weight[e] = 0.0;
+                continue;
+            }
+            let r = regress_compiled(&self.states[self.offsets[e]..self.offsets[e + 1]], phase);
             let rate = if done { 0.0 } else { r.rate / duration };
             let jd = &self.mesh.jd[e];
             let mut w = inverse_variance(r.var, floor) / w_max;
@@ -228,17 +243,26 @@ impl DistanceMesh {
             self.d_hat[e] = r.mean;
             self.d_hat_rate[e] = rate;
             self.weight[e] = w;
-            if !self.mesh.edge_moving[e] {
-                continue;
-            }
             let d = self.mesh.d[e];
             cost += w * relative_deviation(d, r.mean, d0).powi(2);
             let s2 = w / scale(r.mean, d0).powi(2);
             let target = rate - s.k_cf * (d - r.mean);
-            self.sec.g.ger(s2, jd, jd, 1.0);
+            // Rows of edges that touch one arm only are zero in the other arm's 7 columns.
+            match self.mesh.edge_arms[e] {
+                1 => {
+                    let a = jd.fixed_rows::<7>(0);
+                    self.sec.g.fixed_view_mut::<7, 7>(0, 0).syger(s2, &a, &a, 1.0);
+                }
+                2 => {
+                    let b = jd.fixed_rows::<7>(7);
+                    self.sec.g.fixed_view_mut::<7, 7>(7, 7).syger(s2, &b, &b, 1.0);
+                }
+                _ => self.sec.g.syger(s2, jd, jd, 1.0),
+            }
             self.sec.h += jd * (s2 * target);
             self.sec.rr += s2 * target * target;
         }
+        self.sec.g.fill_upper_triangle_with_lower_triangle();
         let result = self.primary_and_solve(u);
         Ok(StepOutput {
             qd: result.qd.into(),

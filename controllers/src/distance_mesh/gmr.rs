@@ -6,7 +6,8 @@
 //! d̂(t) = Σ_s h_s m_s,     σ̂²(t) = Σ_s h_s (v_s + m_s²) − d̂²      (law of total variance, §J.2 [choice])
 //! ḋ̂(t) = Σ_s (ḣ_s m_s + h_s Σ_dt,s/Σ_t,s),  ḣ_s = h_s (ℓ_s − Σ_r h_r ℓ_r),  ℓ_s = −(t − μ_t,s)/Σ_t,s
 //! ```
-//! Two passes over the states (the largest log-weight first, for a stable normalisation); no allocation.
+//! The largest log-weight is found first (stable normalisation); states below 1e-16 of it are
+//! skipped. No allocation.
 
 use super::gmm::State;
 
@@ -18,29 +19,76 @@ pub struct Regression {
     pub var: f64,
 }
 
-fn log_marginal(s: &State, t: f64) -> f64 {
-    let x = t - s.mu_t;
-    s.weight.ln() - 0.5 * (std::f64::consts::TAU * s.s_tt).ln() - 0.5 * x * x / s.s_tt
+/// A state in the form the regression evaluates: `log π − ½ log(2πΣ_t)`, `1/Σ_t`, the slope
+/// `Σ_dt/Σ_t` and `v = Σ_d − Σ_dt²/Σ_t` precomputed, so a step costs one `exp` per state.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Compiled {
+    pub log_norm: f64,
+    pub mu_t: f64,
+    pub inv_tt: f64,
+    pub mu_d: f64,
+    pub slope: f64,
+    pub v: f64,
+}
+
+impl From<&State> for Compiled {
+    fn from(s: &State) -> Self {
+        let slope = s.s_td / s.s_tt;
+        Compiled {
+            log_norm: s.weight.ln() - 0.5 * (std::f64::consts::TAU * s.s_tt).ln(),
+            mu_t: s.mu_t,
+            inv_tt: 1.0 / s.s_tt,
+            mu_d: s.mu_d,
+            slope,
+            v: s.s_dd - s.s_td * slope,
+        }
+    }
 }
 
 /// GMR of one element's states at phase `t` (§J.2).
+/// (Learning-time form: compiles the states on the way; the controller keeps them compiled.)
 pub fn regress(states: &[State], t: f64) -> Regression {
-    let top = states.iter().map(|s| log_marginal(s, t)).fold(f64::NEG_INFINITY, f64::max);
-    let (mut z, mut hm, mut hvm, mut hl, mut hlm, mut hslope) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-    for s in states {
-        let h = (log_marginal(s, t) - top).exp();
-        let slope = s.s_td / s.s_tt;
-        let m = s.mu_d + slope * (t - s.mu_t);
-        let v = s.s_dd - s.s_td * slope;
-        let l = -(t - s.mu_t) / s.s_tt;
-        z += h;
-        hm += h * m;
-        hvm += h * (v + m * m);
-        hl += h * l;
-        hlm += h * l * m;
-        hslope += h * slope;
+    let mut buf = [Compiled::default(); 64];
+    if states.len() <= buf.len() {
+        for (b, s) in buf.iter_mut().zip(states) {
+            *b = s.into();
+        }
+        regress_compiled(&buf[..states.len()], t)
+    } else {
+        regress_compiled(&states.iter().map(Compiled::from).collect::<Vec<_>>(), t)
     }
-    let (hm, hvm, hl, hlm, hslope) = (hm / z, hvm / z, hl / z, hlm / z, hslope / z);
+}
+
+/// States whose log-weight is this far below the largest contribute below 1e-16 of it: skipped.
+const NEGLIGIBLE: f64 = -36.8;
+
+/// GMR over compiled states: the largest log-weight first (a pass without `exp`), then the sums,
+/// skipping the negligible states.
+pub fn regress_compiled(states: &[Compiled], t: f64) -> Regression {
+    let log_weight = |s: &Compiled| {
+        let x = t - s.mu_t;
+        s.log_norm - 0.5 * x * x * s.inv_tt
+    };
+    let top = states.iter().map(log_weight).fold(f64::NEG_INFINITY, f64::max);
+    let mut acc = [0.0f64; 6]; // Σh, Σh m, Σh (v + m²), Σh ℓ, Σh ℓ m, Σh slope
+    for s in states {
+        let lm = log_weight(s) - top;
+        if lm < NEGLIGIBLE {
+            continue;
+        }
+        let h = lm.exp();
+        let x = t - s.mu_t;
+        let m = s.mu_d + s.slope * x;
+        let l = -x * s.inv_tt;
+        acc[0] += h;
+        acc[1] += h * m;
+        acc[2] += h * (s.v + m * m);
+        acc[3] += h * l;
+        acc[4] += h * l * m;
+        acc[5] += h * s.slope;
+    }
+    let z = acc[0];
+    let (hm, hvm, hl, hlm, hslope) = (acc[1] / z, acc[2] / z, acc[3] / z, acc[4] / z, acc[5] / z);
     // Σ ḣ_s m_s = Σ h ℓ m − (Σ h ℓ)(Σ h m).
     Regression { mean: hm, rate: hlm - hl * hm + hslope, var: (hvm - hm * hm).max(0.0) }
 }

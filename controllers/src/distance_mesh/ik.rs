@@ -5,14 +5,14 @@
 //! ```
 //! Level 1 holds the equalities (grasp closure) and, by an active set, the inequalities `row·θ̇ ≥ rhs`
 //! (joint-limit and clearance velocity dampers) that the current solution violates; the solve is
-//! repeated with them as equalities. J₁⁺ is exact (eigen-decomposition of J₁ᵀJ₁, rank cut-off
-//! `rank_tol · max(λ_max, 1)`), so `J₁θ̇ = ṙ₁` holds whatever the secondary does. The secondary is the
+//! repeated with them as equalities. J₁⁺ is exact (Gram–Schmidt on the rows, [`PrioritisedIk`]'s
+//! `level1`), so `J₁θ̇ = ṙ₁` holds whatever the secondary does. The secondary is the
 //! weighted-residual (Gauss–Newton) task, given by its normal equations `G = J₂ᵀJ₂`, `h = J₂ᵀṙ₂`:
 //! `(J₂N₁)^#_λ (ṙ₂ − J₂θ̇₁) = (N₁GN₁ + λ²I)⁻¹ N₁(h − Gθ̇₁)`, a 14×14 solve whatever the number of
 //! edges. Everything is fixed-size or preallocated: [`PrioritisedIk::solve`] does not allocate.
 
 use super::mesh::Row14;
-use nalgebra::{SMatrix, SymmetricEigen};
+use nalgebra::SMatrix;
 
 pub type Mat14 = SMatrix<f64, 14, 14>;
 
@@ -45,7 +45,8 @@ impl Secondary {
 pub struct IkSettings {
     /// Damping of the secondary only (§J.4: λ = 0.01).
     pub lambda: f64,
-    /// Relative eigenvalue cut-off of J₁ᵀJ₁ for the exact pseudo-inverse.
+    /// A primary row whose component outside the span of the rows before it is below this fraction
+    /// of its norm is dependent (skipped).
     pub rank_tol: f64,
     /// Active-set rounds (each adds every violated inequality).
     pub max_rounds: usize,
@@ -53,7 +54,7 @@ pub struct IkSettings {
 
 impl Default for IkSettings {
     fn default() -> Self {
-        Self { lambda: 0.01, rank_tol: 1e-12, max_rounds: 6 }
+        Self { lambda: 0.01, rank_tol: 1e-6, max_rounds: 6 }
     }
 }
 
@@ -107,15 +108,48 @@ impl PrioritisedIk {
         }
     }
 
-    fn level1(&self) -> (Mat14, Row14) {
-        let mut m = Mat14::zeros();
-        let mut b = Row14::zeros();
-        let rows = self.equalities.iter().chain(self.inequalities.iter().zip(&self.active).filter(|(_, &a)| a).map(|(r, _)| r));
+    /// Level 1 by Gram–Schmidt on its rows (twice, for orthogonality to rounding): an orthonormal
+    /// basis `Q` of the rows' span gives `N₁ = I − QQᵀ` and the minimum-norm `θ̇₁ = Q y` with
+    /// `row_k·θ̇₁ = rhs_k` for every kept row. A row within `rank_tol` (relative) of the span of the
+    /// rows before it is dependent and skipped; equalities come first, so they win over inequalities.
+    fn level1(&self) -> (Row14, Mat14) {
+        let mut q = [Row14::zeros(); 14];
+        let mut y = [0.0f64; 14];
+        let mut count = 0;
+        let rows = self
+            .equalities
+            .iter()
+            .chain(self.inequalities.iter().zip(&self.active).filter(|(_, &a)| a).map(|(r, _)| r));
         for r in rows {
-            m.ger(1.0, &r.row, &r.row, 1.0);
-            b += r.row * r.rhs;
+            if count == 14 {
+                break;
+            }
+            let mut v = r.row;
+            let mut c = [0.0f64; 14];
+            for _ in 0..2 {
+                for k in 0..count {
+                    let ck = q[k].dot(&v);
+                    c[k] += ck;
+                    v -= q[k] * ck;
+                }
+            }
+            let norm = v.norm();
+            if !(norm > self.settings.rank_tol * r.row.norm()) {
+                continue;
+            }
+            // row = Σ_k c_k q_k + norm q_new, so row·θ̇₁ = Σ_k c_k y_k + norm y_new.
+            let known: f64 = (0..count).map(|k| c[k] * y[k]).sum();
+            q[count] = v / norm;
+            y[count] = (r.rhs - known) / norm;
+            count += 1;
         }
-        (m, b)
+        let mut qd1 = Row14::zeros();
+        let mut n1 = Mat14::identity();
+        for k in 0..count {
+            qd1 += q[k] * y[k];
+            n1.ger(-1.0, &q[k], &q[k], 1.0);
+        }
+        (qd1, n1)
     }
 
     /// One solve of the hierarchy (module docs).
@@ -127,19 +161,7 @@ impl PrioritisedIk {
         let mut rounds = 0;
         for round in 1..=self.settings.max_rounds.max(1) {
             rounds = round;
-            let (m, b) = self.level1();
-            let eig = SymmetricEigen::new(m);
-            let top = eig.eigenvalues.iter().fold(1.0f64, |a, &v| a.max(v));
-            let mut qd1 = Row14::zeros();
-            let mut n1 = Mat14::identity();
-            for k in 0..14 {
-                let lk = eig.eigenvalues[k];
-                if lk > self.settings.rank_tol * top {
-                    let v = eig.eigenvectors.column(k);
-                    qd1 += v * (v.dot(&b) / lk);
-                    n1.ger(-1.0, &v, &v, 1.0);
-                }
-            }
+            let (qd1, n1) = self.level1();
             let a = n1 * sec.g * n1 + Mat14::identity() * lambda2;
             let rhs = n1 * (sec.h - sec.g * qd1);
             let qd2 = match a.cholesky() {

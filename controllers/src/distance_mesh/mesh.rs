@@ -167,6 +167,10 @@ pub struct Mesh {
     pub a: Vec<Vector3<f64>>,
     pub jd: Vec<Row14>,
     pub edge_moving: Vec<bool>,
+    /// Per edge, which arms' columns of J_d can be non-zero (bit 0: arm 1, bit 1: arm 2).
+    pub edge_arms: Vec<u8>,
+    /// Per point, the same for its Jacobian.
+    arms: Vec<u8>,
     /// Frames and tool Jacobians of both arms, the §E.1/§E.2 pair geometry and `[J_a; J_r]`.
     pub frames: [Option<Frames<7>>; 2],
     pub tool_jacobians: [Mat6x7; 2],
@@ -220,6 +224,8 @@ impl Mesh {
             a: vec![Vector3::zeros(); m],
             jd: vec![Row14::zeros(); m],
             edge_moving: vec![false; m],
+            edge_arms: vec![0; m],
+            arms: vec![0; n],
             frames: [None, None],
             tool_jacobians: [Mat6x7::zeros(); 2],
             pair: None,
@@ -281,28 +287,29 @@ impl Mesh {
         self.pair = Some(g);
         let (ja_p, ja_w) = (self.abs_rel.fixed_view::<3, 14>(0, 0), self.abs_rel.fixed_view::<3, 14>(3, 0));
         for i in 0..self.points.len() {
-            let (p, jp, moving) = match &self.points[i].attach {
+            let (p, jp, arms) = match &self.points[i].attach {
                 Attach::Robot { arm, link, offset, .. } => {
                     let f = self.frames[*arm].as_ref().unwrap_or_else(|| unreachable!("set above"));
                     let p = f.frame(*link).apply(&Vector3::from(*offset));
                     let j = rig.arms[*arm].jacobian_of_point(f, *link, &p);
                     let mut jp = Mat3x14::zeros();
                     jp.fixed_view_mut::<3, 7>(0, 7 * arm).copy_from(&j.fixed_view::<3, 7>(0, 0));
-                    (p, jp, *link > 0)
+                    (p, jp, if *link > 0 { 1u8 << arm } else { 0 })
                 }
                 Attach::Object { object, local } => match self.held[i] {
                     Some(r) => {
                         let rr = g.r_a * r;
                         let jp = ja_p - rr.cross_matrix() * ja_w;
-                        (g.coords.p_a + rr, jp, true)
+                        (g.coords.p_a + rr, jp, 3)
                     }
-                    None => (objects[*object].apply(&Vector3::from(*local)), Mat3x14::zeros(), false),
+                    None => (objects[*object].apply(&Vector3::from(*local)), Mat3x14::zeros(), 0),
                 },
-                Attach::Environment { p } => (Vector3::from(*p), Mat3x14::zeros(), false),
+                Attach::Environment { p } => (Vector3::from(*p), Mat3x14::zeros(), 0),
             };
             self.p[i] = p;
             self.jp[i] = jp;
-            self.moving[i] = moving;
+            self.moving[i] = arms != 0;
+            self.arms[i] = arms;
         }
         for (e, &[i, j]) in self.edges.iter().enumerate() {
             let v = self.p[j] - self.p[i];
@@ -312,6 +319,7 @@ impl Mesh {
             self.d[e] = d;
             self.a[e] = a;
             self.edge_moving[e] = self.moving[i] || self.moving[j];
+            self.edge_arms[e] = self.arms[i] | self.arms[j];
             self.jd[e] = if self.edge_moving[e] { ((self.jp[j] - self.jp[i]).transpose() * a).into() } else { Row14::zeros() };
         }
     }
