@@ -12,7 +12,7 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Learn a model from demonstrations (DMP, bimanual DMP, Σ profile, ProMP, symmetry surface).
+    /// Learn a model from demonstrations (DMP, bimanual DMP, Σ profile, ProMP, symmetry surface, distance mesh).
     #[command(subcommand)]
     Learn(Learn),
     Rollout(crate::rollout::RolloutArgs),
@@ -36,6 +36,7 @@ pub enum Learn {
     SigmaProfile(crate::learn_profile::ProfileArgs),
     Promp(crate::learn_promp::PrompArgs),
     Symmetry(crate::learn_symmetry::SymmetryArgs),
+    Mesh(crate::learn_mesh::MeshArgs),
 }
 
 #[derive(Debug, Subcommand)]
@@ -53,6 +54,7 @@ impl Command {
             Command::Learn(Learn::SigmaProfile(a)) => crate::learn_profile::run(a),
             Command::Learn(Learn::Promp(a)) => crate::learn_promp::run(a),
             Command::Learn(Learn::Symmetry(a)) => crate::learn_symmetry::run(a),
+            Command::Learn(Learn::Mesh(a)) => crate::learn_mesh::run(a),
             Command::Rollout(a) => crate::rollout::run(a),
             Command::Pack(a) => crate::pack::run(a),
             Command::Robot(Robot::Eval(a)) => crate::robot_eval::run(a),

@@ -5,6 +5,8 @@
 //! - `skillfmu rollout --model model.json --out rollout.csv`: reproduce / generalise it.
 //! - `skillfmu learn promp --demo A.csv …` / `skillfmu learn symmetry --arm1 … --arm2 …`: one
 //!   arm's ProMP and the symmetry surface of two arms (docs/methods.md §H.1, §H.4).
+//! - `skillfmu learn mesh --rig rig.json --demo D1.csv --demo D2.csv --objects objects.json --out
+//!   mesh.json`: a two-arm motion as a distance mesh learned by GMR (docs/methods.md §J).
 //! - `skillfmu pack CartesianDmp --model model.json --out my.fmu`: ship it as an FMU
 //!   (`pack SymmetricProMp --promp … --surface …` for the symmetric bimanual skill).
 //! - `skillfmu robot eval --robot robots/wam.json < states.json > values.json`
@@ -22,6 +24,7 @@ mod cli;
 mod demo;
 mod learn;
 mod learn_bimanual;
+mod learn_mesh;
 mod learn_profile;
 mod learn_promp;
 mod learn_symmetry;

@@ -137,8 +137,9 @@ pub fn learn(
     if !(o.d0 > 0.0 && o.d0.is_finite()) {
         return Err(MeshError::Param { name: "d0", value: o.d0, rule: "> 0" });
     }
-    if o.grid < o.gmm.states.max(2) {
-        return Err(MeshError::Param { name: "grid", value: o.grid as f64, rule: "≥ the number of states" });
+    // A grid with fewer samples than states leaves the GMM degenerate: `gmm::fit` says so, per edge.
+    if o.grid < 2 {
+        return Err(MeshError::Param { name: "grid", value: o.grid as f64, rule: "≥ 2" });
     }
     // 1. Alignment on joints and object poses (§B.1).
     let series: Vec<Demo> = demos
