@@ -140,16 +140,16 @@ fn parse_demo(path: &str, rig: &Rig, objects: &ObjectsFile) -> Result<LearnDemo,
         let mut row = Vec::with_capacity(want.len());
         for (k, &c) in index.iter().enumerate() {
             let f = fields[c].trim();
-            let x: f64 = f
-                .parse()
-                .map_err(|_| format!("{path}:{line}:{}: column '{}': expected a number, found '{f}'", c + 1, want[k]))?;
+            let x: f64 = f.parse().map_err(|_| {
+                format!("{path}:{line}:{}: column '{}': expected a number, found '{f}'", c + 1, want[k])
+            })?;
             if !x.is_finite() {
                 return Err(format!("{path}:{line}:{}: column '{}': {x} is not finite", c + 1, want[k]));
             }
             row.push(x);
         }
         if let Some(&last) = demo.t.last() {
-            if !(row[0] > last) {
+            if row[0] <= last {
                 return Err(format!("{path}:{line}: time must increase strictly ({} after {last})", row[0]));
             }
         }
@@ -215,8 +215,8 @@ pub fn run(a: &MeshArgs) -> Result<(), String> {
         rig.name,
         objects.objects.len()
     );
-    let (model, report) =
-        learn(&rig, &rig.name, &objects, &demos, &o, vec![crate::cli::provenance()]).map_err(|e| name_demo(e, &a.demos))?;
+    let (model, report) = learn(&rig, &rig.name, &objects, &demos, &o, vec![crate::cli::provenance()])
+        .map_err(|e| name_demo(e, &a.demos))?;
     eprintln!(
         "learn mesh: {} points, {} edges ({} constant-length edges excluded, §J.1), medoid {}; {} EM fit(s) not monotone, at most {} iterations",
         report.points,

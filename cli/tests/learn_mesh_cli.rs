@@ -73,7 +73,8 @@ fn learns_a_model_file_with_its_reduction() {
     let demos = write_demos(dir.path(), 2, 40, |h| h);
     let out = dir.path().join("mesh.json");
     let (o, out_s) = (objects.to_str().unwrap(), out.to_str().unwrap());
-    let (ok, text) = run(&args(&demos, o, out_s, &["--states", "4", "--grid", "30", "--edges", "0.2", "--reduce", "spring"]));
+    let (ok, text) =
+        run(&args(&demos, o, out_s, &["--states", "4", "--grid", "30", "--edges", "0.2", "--reduce", "spring"]));
     assert!(ok, "{text}");
     let model = MeshModel::from_json(&std::fs::read_to_string(&out).unwrap(), "mesh.json").unwrap();
     assert_eq!((model.rig.as_str(), model.states, model.points.len()), ("rig_wam2", 4, 26));
@@ -120,7 +121,11 @@ fn refusals_name_the_file_and_the_element() {
     check(&short, &["--states", "6", "--grid", "30"], &["demo0.csv", "has 5 samples; at least 6"]);
     // A degenerate GMM: more states than the grid has distinct times.
     let fine = write_demos(&sub("gmm"), 2, 40, |h| h);
-    check(&fine, &["--states", "35", "--grid", "30"], &["GMM with 35 states on 30 distinct times is degenerate", "edge 0"]);
+    check(
+        &fine,
+        &["--states", "35", "--grid", "30"],
+        &["GMM with 35 states on 30 distinct times is degenerate", "edge 0"],
+    );
     // A ragged row.
     let ragged = fine[0].replace("demo0", "ragged");
     let text = std::fs::read_to_string(&fine[0]).unwrap();

@@ -4,9 +4,9 @@
 //! and on 20 % of the edges (§J.5).
 
 use controllers::distance_mesh::controller::Settings;
+use controllers::distance_mesh::model::ReductionDefault;
 use controllers::distance_mesh::synthetic::{box_and_table, lift_demos};
 use controllers::distance_mesh::{learn, DistanceMesh, LearnOptions, Reduction, StepInput};
-use controllers::distance_mesh::model::ReductionDefault;
 use controllers::robot::Rig;
 
 #[global_allocator]

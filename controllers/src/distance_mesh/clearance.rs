@@ -61,7 +61,7 @@ pub fn candidates(mesh: &Mesh, active_within: f64, out: &mut Vec<Clearance>) {
             let n = diff / distance;
             let ja = mesh.jp[i0] * (1.0 - u) + mesh.jp[i1] * u;
             let jb = mesh.jp[j0] * (1.0 - v) + mesh.jp[j1] * v;
-            out.push(Clearance { distance, row: ((jb - ja).transpose() * n).into() });
+            out.push(Clearance { distance, row: (jb - ja).transpose() * n });
         }
     }
 }

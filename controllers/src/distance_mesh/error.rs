@@ -20,7 +20,9 @@ pub enum MeshError {
     GmmTooManyStates { edge: usize, points: String, states: usize, distinct: usize },
     #[error("distance mesh: edge {edge} ({points}): GMM state {state} collapsed (responsibility mass {mass:e} of {samples} samples)")]
     GmmCollapsed { edge: usize, points: String, state: usize, mass: f64, samples: usize },
-    #[error("distance mesh: edge {edge} ({points}): the GMM log-likelihood is not finite after {iterations} EM iterations")]
+    #[error(
+        "distance mesh: edge {edge} ({points}): the GMM log-likelihood is not finite after {iterations} EM iterations"
+    )]
     GmmNotFinite { edge: usize, points: String, iterations: usize },
     #[error("distance mesh: every edge has a constant length over all demonstrations: nothing to imitate")]
     NoEdges,

@@ -177,9 +177,8 @@ pub fn learn(
     for (k, y) in al.y.iter().enumerate() {
         for j in 0..l {
             let q: [f64; 14] = std::array::from_fn(|i| y[i][j]);
-            let frames: Vec<Frame> = (0..n_obj)
-                .map(|b| pose_from(&(0..7).map(|i| y[14 + 7 * b + i][j]).collect::<Vec<_>>()))
-                .collect();
+            let frames: Vec<Frame> =
+                (0..n_obj).map(|b| pose_from(&(0..7).map(|i| y[14 + 7 * b + i][j]).collect::<Vec<_>>())).collect();
             mesh.positions(rig, &q, &frames, &mut pos[k][j]);
             for (b, f) in frames.iter().enumerate() {
                 obj_pos[k][j][b] = f.p;
@@ -212,7 +211,8 @@ pub fn learn(
     let (mut non_monotone, mut max_iterations) = (0, 0);
     let mut raw = Vec::with_capacity(kept_pairs.len());
     for (ei, e) in kept_pairs.iter().enumerate() {
-        let d_all: Vec<f64> = (0..p_count).flat_map(|k| (0..l).map(move |j| (k, j))).map(|(k, j)| dist(e, k, j)).collect();
+        let d_all: Vec<f64> =
+            (0..p_count).flat_map(|k| (0..l).map(move |j| (k, j))).map(|(k, j)| dist(e, k, j)).collect();
         let name = format!("{}–{}", points[e[0]].name, points[e[1]].name);
         let (states, rep) = gmm::fit(&t_all, &d_all, &o.gmm, Element { edge: ei, points: &name })?;
         non_monotone += usize::from(!rep.monotone);
@@ -282,7 +282,8 @@ pub fn learn(
                 .collect()
         })
         .collect();
-    let counted: Vec<bool> = points.iter().map(|p| matches!(p.attach, Attach::Robot { link, .. } if link > 0)).collect();
+    let counted: Vec<bool> =
+        points.iter().map(|p| matches!(p.attach, Attach::Robot { link, .. } if link > 0)).collect();
     let spring_removal = spring_removal_order(&Springs {
         edges: &kept_pairs,
         stiffness: &stiffness,
@@ -290,14 +291,8 @@ pub fn learn(
         counted: &counted,
         protected: &protected,
     });
-    let report = LearnReport {
-        medoid: al.medoid,
-        points: n,
-        edges: edges.len(),
-        constant_edges,
-        non_monotone,
-        max_iterations,
-    };
+    let report =
+        LearnReport { medoid: al.medoid, points: n, edges: edges.len(), constant_edges, non_monotone, max_iterations };
     let model = MeshModel {
         format: FORMAT.into(),
         rig: rig_name.into(),

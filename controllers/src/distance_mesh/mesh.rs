@@ -110,9 +110,8 @@ pub fn robot_points(rig: &Rig, hand: HandPoints) -> Vec<Point> {
         for link in 1..7 {
             // An origin on the first axis never moves (LWR-4 o₁): the base stands for it.
             let moves = samples.iter().any(|f| (f.frame(link).p - samples[0].frame(link).p).norm() > SAME_POINT);
-            let distinct = kept.iter().all(|&o| {
-                samples.iter().any(|f| (f.frame(link).p - f.frame(o).p).norm() > SAME_POINT)
-            });
+            let distinct =
+                kept.iter().all(|&o| samples.iter().any(|f| (f.frame(link).p - f.frame(o).p).norm() > SAME_POINT));
             if moves && distinct {
                 kept.push(link);
                 out.push(Point {
@@ -128,7 +127,10 @@ pub fn robot_points(rig: &Rig, hand: HandPoints) -> Vec<Point> {
             ("tcp", at(0.0, hand.tcp), Role::Tcp),
             ("finger", at(hand.finger, hand.tcp), Role::Finger),
         ] {
-            out.push(Point { name: format!("{prefix}{name}"), attach: Attach::Robot { arm: k, link: 7, offset, role } });
+            out.push(Point {
+                name: format!("{prefix}{name}"),
+                attach: Attach::Robot { arm: k, link: 7, offset, role },
+            });
         }
     }
     out
@@ -320,14 +322,13 @@ impl Mesh {
             self.a[e] = a;
             self.edge_moving[e] = self.moving[i] || self.moving[j];
             self.edge_arms[e] = self.arms[i] | self.arms[j];
-            self.jd[e] = if self.edge_moving[e] { ((self.jp[j] - self.jp[i]).transpose() * a).into() } else { Row14::zeros() };
+            self.jd[e] = if self.edge_moving[e] { (self.jp[j] - self.jp[i]).transpose() * a } else { Row14::zeros() };
         }
     }
 
     /// Positions of the points only (learning), into `out` (one per point).
     pub fn positions(&self, rig: &Rig, q: &[f64; 14], objects: &[Frame], out: &mut [Vector3<f64>]) {
-        let f: [Frames<7>; 2] =
-            std::array::from_fn(|k| rig.arms[k].frames(&std::array::from_fn(|i| q[7 * k + i])));
+        let f: [Frames<7>; 2] = std::array::from_fn(|k| rig.arms[k].frames(&std::array::from_fn(|i| q[7 * k + i])));
         for (p, o) in self.points.iter().zip(out.iter_mut()) {
             *o = match &p.attach {
                 Attach::Robot { arm, link, offset, .. } => f[*arm].frame(*link).apply(&Vector3::from(*offset)),

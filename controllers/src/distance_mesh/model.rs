@@ -189,20 +189,30 @@ impl MeshModel {
                     && st.s_tt > 0.0
                     && det > 0.0;
                 if !ok {
-                    return Err(file(format!("edge {e} state {s}: {st:?} is not a valid Gaussian (π > 0, Σ positive definite)")));
+                    return Err(file(format!(
+                        "edge {e} state {s}: {st:?} is not a valid Gaussian (π > 0, Σ positive definite)"
+                    )));
                 }
             }
         }
         for p in &self.points {
             if let Attach::Object { object, .. } = p.attach {
                 if object >= self.objects.len() {
-                    return Err(file(format!("point '{}' is on object {object}; the model has {} objects", p.name, self.objects.len())));
+                    return Err(file(format!(
+                        "point '{}' is on object {object}; the model has {} objects",
+                        p.name,
+                        self.objects.len()
+                    )));
                 }
             }
         }
         if let Some(g) = &self.grasp {
-            if g.object >= self.objects.len() || !(0.0..=1.0).contains(&g.start) || !(g.start <= g.end && g.end <= 1.0) {
-                return Err(file(format!("grasp {g:?}: needs an object index < {} and 0 ≤ start ≤ end ≤ 1", self.objects.len())));
+            if g.object >= self.objects.len() || !(0.0..=1.0).contains(&g.start) || !(g.start <= g.end && g.end <= 1.0)
+            {
+                return Err(file(format!(
+                    "grasp {g:?}: needs an object index < {} and 0 ≤ start ≤ end ≤ 1",
+                    self.objects.len()
+                )));
             }
         }
         for (name, order) in [("weight_removal", &self.weight_removal), ("spring_removal", &self.spring_removal)] {

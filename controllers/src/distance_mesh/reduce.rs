@@ -89,7 +89,7 @@ pub fn spring_removal_order(s: &Springs) -> Vec<usize> {
                     }
                 }
             }
-            if best.map_or(true, |(_, b)| increase < b) {
+            if best.is_none_or(|(_, b)| increase < b) {
                 best = Some((j, increase));
             }
         }

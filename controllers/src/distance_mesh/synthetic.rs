@@ -16,8 +16,7 @@ use nalgebra::Vector3;
 
 /// A 0.3 × 0.2 × 0.2 m box (8 corners) and a table top (4 corners at z = 0), §J.1's object points.
 pub fn box_and_table() -> ObjectsFile {
-    let corners =
-        (0..8).map(|i| [0.15 * sign(i, 0), 0.1 * sign(i, 1), 0.1 * sign(i, 2)]).collect::<Vec<_>>();
+    let corners = (0..8).map(|i| [0.15 * sign(i, 0), 0.1 * sign(i, 1), 0.1 * sign(i, 2)]).collect::<Vec<_>>();
     let text = format!(
         r#"{{"schema": "skillfmu-mesh-objects/1",
             "objects": [{{"name": "box", "points": {corners:?}}}],
@@ -77,9 +76,8 @@ fn hand_offsets(k: &DemoShape, s: f64) -> [Vector3<f64>; 2] {
 /// .1, then rests where it was released.
 pub fn lift_demos(rig: &Rig, count: usize, samples: usize, seed: u64) -> Result<Vec<LearnDemo>, MeshError> {
     let mut rng = Rng::new(seed);
-    let ik = |a: usize| {
-        WamIk::new(&rig.arms[a]).map_err(|e| MeshError::Synthetic { what: format!("arm {}: {e}", a + 1) })
-    };
+    let ik =
+        |a: usize| WamIk::new(&rig.arms[a]).map_err(|e| MeshError::Synthetic { what: format!("arm {}: {e}", a + 1) });
     let iks = [ik(0)?, ik(1)?];
     let start = rig.tool_poses(&Q_START);
     let mut v = |scale: f64| Vector3::new(rng.symmetric(), rng.symmetric(), rng.symmetric()) * scale;
@@ -133,4 +131,3 @@ pub fn lift_demos(rig: &Rig, count: usize, samples: usize, seed: u64) -> Result<
         })
         .collect()
 }
-

@@ -47,7 +47,10 @@ fn gmr_recovers_a_known_mean_and_variance() {
     let (t, d) = signal(line, sigma, 30, 50, 11);
     let (states, rep) = fit(&t, &d, &opts, el()).unwrap();
     let (mean, lo, hi) = errors(&states, line, sigma);
-    eprintln!("line: |d̂ − f| ≤ {mean:.3} σ, σ̂/σ in [{lo:.3}, {hi:.3}], {} EM iterations, monotone {}", rep.iterations, rep.monotone);
+    eprintln!(
+        "line: |d̂ − f| ≤ {mean:.3} σ, σ̂/σ in [{lo:.3}, {hi:.3}], {} EM iterations, monotone {}",
+        rep.iterations, rep.monotone
+    );
     // Measured 0.11 σ and [0.93, 1.05] (1500 samples; the standard error of a local mean is ≈ 0.06 σ).
     assert!(mean < 0.25 && lo > 0.85 && hi < 1.15, "{mean} {lo} {hi}");
     assert!(rep.monotone);

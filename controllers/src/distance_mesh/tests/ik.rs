@@ -44,7 +44,8 @@ fn primary_is_exact_and_secondary_matches_the_damped_pseudo_inverse() {
         let qd1 = &p1 * &b1;
         let n1 = DMatrix::identity(14, 14) - &p1 * &a1;
         let a = &j2 * &n1;
-        let damped = a.transpose() * (&a * a.transpose() + DMatrix::identity(m, m) * lambda * lambda).try_inverse().unwrap();
+        let damped =
+            a.transpose() * (&a * a.transpose() + DMatrix::identity(m, m) * lambda * lambda).try_inverse().unwrap();
         let reference = &qd1 + damped * (&r2 - &j2 * &qd1);
         versus = versus.max((0..14).map(|i| (reference[i] - out.qd[i]).abs()).fold(0.0, f64::max));
     }
@@ -95,7 +96,14 @@ fn run(mut settings: Settings, perturb: f64, limit: Option<(usize, f64)>) -> Run
     let mut obj: Frame = box_start;
     let dt = 5e-3;
     let steps = (model.duration / dt).ceil() as usize;
-    let mut r = Run { cost: Vec::new(), primary: 0.0, closure: 0.0, above_limit: f64::INFINITY, active_steps: 0, peak_speed: 0.0 };
+    let mut r = Run {
+        cost: Vec::new(),
+        primary: 0.0,
+        closure: 0.0,
+        above_limit: f64::INFINITY,
+        active_steps: 0,
+        peak_speed: 0.0,
+    };
     let mut grasp_rel: Option<Frame> = None;
     for k in 0..steps {
         let out = c.step(&StepInput { t: k as f64 * dt, q: &q, objects: &[obj] }).unwrap();

@@ -64,14 +64,20 @@ fn the_controller_refuses_another_rig_and_a_corrupted_model() {
     bad.edges[3].states[0].s_tt = -1.0;
     let e = MeshModel::from_json(&bad.to_json(), "bad.json").unwrap_err();
     assert!(e.to_string().contains("bad.json") && e.to_string().contains("edge 3 state 0"), "{e}");
-    let reduced = Settings { reduction: Some(ReductionDefault { criterion: Reduction::Spring, fraction: 0.2 }), ..Settings::default() };
+    let reduced = Settings {
+        reduction: Some(ReductionDefault { criterion: Reduction::Spring, fraction: 0.2 }),
+        ..Settings::default()
+    };
     let c = DistanceMesh::new(model.clone(), wam_rig(), "rig_wam2", reduced).unwrap();
     assert_eq!(c.edges(), (0.2 * model.edges.len() as f64).round() as usize);
     let e = DistanceMesh::new(
         model.clone(),
         wam_rig(),
         "rig_wam2",
-        Settings { reduction: Some(ReductionDefault { criterion: Reduction::Weight, fraction: 0.0 }), ..Settings::default() },
+        Settings {
+            reduction: Some(ReductionDefault { criterion: Reduction::Weight, fraction: 0.0 }),
+            ..Settings::default()
+        },
     )
     .unwrap_err();
     assert!(matches!(e, MeshError::Param { name: "edge fraction", .. }), "{e}");

@@ -35,7 +35,13 @@ fn weight_rule_keeps_the_heaviest_and_the_protected() {
 #[test]
 fn spring_rule_keeps_the_edges_that_span_the_displacements() {
     let (edges, stiffness, direction, counted, protected) = case();
-    let order = spring_removal_order(&Springs { edges: &edges, stiffness: &stiffness, direction: &direction, counted: &counted, protected: &protected });
+    let order = spring_removal_order(&Springs {
+        edges: &edges,
+        stiffness: &stiffness,
+        direction: &direction,
+        counted: &counted,
+        protected: &protected,
+    });
     // Removing one x edge leaves x constrained by the other, so c_r rises least: the softer x (edge 0)
     // goes first; removing y or z would leave the point free along that axis (det → ε).
     assert_eq!(order[0], 0);
