@@ -14,7 +14,7 @@ static GLOBAL: alloc_counter::Counting = alloc_counter::Counting;
 use alloc_counter::count as count_allocs;
 
 #[test]
-fn a_whole_reproduction_does_not_allocate() {
+fn distance_mesh_reproduction_does_not_allocate() {
     let robot = |name: &str| match name {
         "wam" => Ok(include_str!("../../robots/wam.json").to_string()),
         _ => Err(format!("no robot {name}")),

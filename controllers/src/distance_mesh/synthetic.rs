@@ -83,8 +83,14 @@ pub fn lift_demos(rig: &Rig, count: usize, samples: usize, seed: u64) -> Result<
     let mut v = |scale: f64| Vector3::new(rng.symmetric(), rng.symmetric(), rng.symmetric()) * scale;
     (0..count)
         .map(|_| {
+            // Where the box is differs by up to ±6 cm between demonstrations (both hands go there), each
+            // hand's grasp by ±1 cm: the hand–box distances vary less than the hand–table ones.
+            let place = v(0.06);
             let shape = DemoShape {
-                approach: [Vector3::new(0.05, -0.08, -0.05) + v(0.02), Vector3::new(0.05, 0.08, -0.05) + v(0.02)],
+                approach: [
+                    Vector3::new(0.05, -0.08, -0.05) + place + v(0.01),
+                    Vector3::new(0.05, 0.08, -0.05) + place + v(0.01),
+                ],
                 lift: Vector3::new(0.0, 0.1, 0.15) + v(0.03),
                 duration: 2.0 + 0.2 * v(1.0).x,
             };

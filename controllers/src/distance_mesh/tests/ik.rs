@@ -142,8 +142,9 @@ fn closed_loop_holds_the_primary_and_reduces_the_mesh_cost() {
         "closed loop: c_cf {early:.3e} at t = 0 → {later:.3e} at t = 0.2 s (mean {mean:.3e}); primary residual {:.1e}; closure drift {:.2e} m; peak |θ̇| {:.2} rad/s",
         r.primary, r.closure, r.peak_speed
     );
-    // Measured: 7.8e-2 → 9.0e-3, mean 6.1e-3; residual 2.3e-15; drift 2.9e-5 m; peak 1.03 rad/s.
-    assert!(later < 0.2 * early && mean < 0.02, "{early} → {later}, mean {mean}");
+    // Measured: 3.5e-2 → 8.2e-3, mean 4.6e-3 (the demonstration's own c_cf under the learned mean);
+    // residual 7.4e-16; drift 3.9e-5 m; peak 0.91 rad/s.
+    assert!(later < 0.3 * early && mean < 0.02, "{early} → {later}, mean {mean}");
     assert!(r.primary < 1e-9, "{}", r.primary);
     assert!(r.closure < 1e-3, "{}", r.closure);
 }
@@ -166,4 +167,46 @@ fn a_joint_limit_inside_the_motion_is_respected() {
     assert!(limited.above_limit > -1e-9, "{}", limited.above_limit);
     assert!(limited.active_steps > 0);
     assert!(limited.primary < 1e-9);
+}
+
+/// Distance between the hands' absolute frame and the box at the learned grasp phase, reproducing
+/// with demonstration 0's box shifted by `shift` [m] (static until then): the mesh controller started
+/// at that demonstration's first sample, and the replay of its joints.
+fn grasp_error(shift: [f64; 3]) -> (f64, f64) {
+    let (model, _) = learned();
+    let rig = wam_rig();
+    let demos = super::demos(&rig, 4, 60, 7);
+    let demo = &demos[0];
+    let mut obj = demo.objects[0][0];
+    obj.p += nalgebra::Vector3::from(shift);
+    let mut c = DistanceMesh::new(model.clone(), rig.clone(), "rig_wam2", Settings::default()).unwrap();
+    let g = model.grasp.unwrap();
+    let dt = 5e-3;
+    let mut q = demo.q[0];
+    let mut t = 0.0;
+    while t / model.duration < g.start - 1e-9 {
+        let out = c.step(&StepInput { t, q: &q, objects: &[obj] }).unwrap();
+        for i in 0..14 {
+            q[i] += dt * out.qd[i];
+        }
+        t += dt;
+    }
+    let mesh = (absolute_frame(&rig, &q).p - obj.p).norm();
+    // Joint replay: the demonstration's joints at the same phase (its own time axis).
+    let k = ((g.start * (demo.t.len() - 1) as f64).round() as usize).min(demo.t.len() - 1);
+    let replay = (absolute_frame(&rig, &demo.q[k]).p - obj.p).norm();
+    (mesh, replay)
+}
+
+#[test]
+fn a_moved_box_is_reached_where_joint_replay_misses_it() {
+    let (m0, r0) = grasp_error([0.0; 3]);
+    let (m1, r1) = grasp_error([0.05, 0.0, 0.0]);
+    let (m2, r2) = grasp_error([0.0, 0.0, 0.05]);
+    eprintln!(
+        "grasp-point error, mesh / joint replay: box as demonstrated {:.1} / {:.1} mm; moved 5 cm in x {:.1} / {:.1} mm; 5 cm up {:.1} / {:.1} mm",
+        m0 * 1e3, r0 * 1e3, m1 * 1e3, r1 * 1e3, m2 * 1e3, r2 * 1e3
+    );
+    // Measured: 8.7 / 4.4 mm (the replay is of this very demonstration), 9.0 / 50.3 mm, 15.2 / 46.0 mm.
+    assert!(m0 < 0.02 && m1 < 0.5 * r1 && m2 < 0.5 * r2, "mesh {m0} {m1} {m2}, replay {r1} {r2}");
 }

@@ -21,7 +21,7 @@ fn learning_finds_the_edges_the_grasp_and_the_protected_edges() {
     // Box corner–corner (28), table–table (6), base–table (8), base–base (1) are constant at least.
     assert!(report.constant_edges >= 43, "{}", report.constant_edges);
     let g = model.grasp.expect("the box moves in the demonstrations");
-    // Detected where the box has moved 1 mm: measured 0.41 / 0.69 against the demonstrations' 0.35 /
+    // Detected where the box has moved 1 mm: measured 0.40 / 0.69 against the demonstrations' 0.35 /
     // 0.75 (the quintic lift needs ≈ 8 % of the hold to reach 1 mm; the grid is 1/39).
     assert!(g.start > GRASP.0 && g.start < GRASP.0 + 0.08 && g.end < GRASP.1 && g.end > GRASP.1 - 0.08, "{g:?}");
     // Hand (3 per arm) × box corner (8) edges are protected.
