@@ -1,5 +1,5 @@
 //! §J.1: the mesh's points on both rigs, and J_d against central differences, with the box static
-//! and held (attached to the §E.1 absolute frame).
+//! and held (attached to the §E.1 absolute frame); §J.3's gradient (eq. 8) against its cost (eq. 6).
 
 use super::super::mesh::{robot_points, Attach, HandPoints, Mesh, Role};
 use super::{absolute_frame, box_and_table, lwr_rig, wam_rig, OFFSET, Q_START};
@@ -63,7 +63,7 @@ fn mesh_jacobian_matches_central_differences_static_and_held() {
         held = held.max(fd_error(&rig, &mut mesh, &q, &[grasp]));
     }
     eprintln!("J_d vs central differences (h = 1e-6), 325 edges: static box {free:.2e}, held box {held:.2e}");
-    // Measured 1.2e-9 / 1.4e-9 (central-difference truncation and rounding at h = 1e-6).
+    // Measured 2.8e-10 / 3.6e-10 (central-difference truncation and rounding at h = 1e-6).
     assert!(free < 1e-8 && held < 1e-8, "static {free:e}, held {held:e}");
 }
 
@@ -90,4 +90,42 @@ fn static_points_have_zero_rows_and_the_held_box_moves_with_the_hands() {
     let moved = before.iter().zip(&mesh.p).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
     // Measured 1.1e-16 (rounding of R_aᵀ then R_a).
     assert!(moved < 1e-12, "{moved:e}");
+}
+
+#[test]
+fn cost_gradient_eq_8_matches_central_differences_of_eq_6() {
+    use super::super::weights::{cost, cost_gradient, D0};
+    let rig = wam_rig();
+    let mut points = robot_points(&rig, HandPoints::default());
+    points.extend(box_and_table().points());
+    let n = points.len();
+    let mut mesh = Mesh::new(points, Mesh::all_pairs(n), OFFSET).unwrap();
+    let objects = [absolute_frame(&rig, &Q_START)];
+    let mut rng = Rng::new(9);
+    // Targets d̂ 0–3 cm off the lengths at Q_START (some below D₀), weights in (0, 1].
+    mesh.eval(&rig, &Q_START, &objects);
+    let d_hat: Vec<f64> = mesh.d.iter().map(|d| (d + 0.03 * rng.symmetric()).max(0.01)).collect();
+    let w: Vec<f64> = mesh.d.iter().map(|_| rng.uniform()).collect();
+    let q: [f64; 14] = std::array::from_fn(|i| Q_START[i] + 0.1 * rng.symmetric());
+    let c_at = |mesh: &mut Mesh, q: &[f64; 14]| {
+        mesh.eval(&rig, q, &objects);
+        cost(mesh.d.iter().zip(&d_hat).zip(&w).map(|((&d, &dh), &w)| (w, d, dh)), D0)
+    };
+    mesh.eval(&rig, &q, &objects);
+    let g = cost_gradient(
+        mesh.d.iter().zip(&d_hat).zip(&w).zip(&mesh.jd).map(|(((&d, &dh), &w), row)| (w, d, dh, row)),
+        D0,
+    );
+    let h = 1e-6;
+    let mut worst = 0.0f64;
+    for i in 0..14 {
+        let (mut qp, mut qm) = (q, q);
+        qp[i] += h;
+        qm[i] -= h;
+        let fd = (c_at(&mut mesh, &qp) - c_at(&mut mesh, &qm)) / (2.0 * h);
+        worst = worst.max((g[i] - fd).abs() / (1.0 + fd.abs()));
+    }
+    eprintln!("J_cf (eq. 8) vs central differences of c_cf (eq. 6): {worst:.2e} (relative)");
+    // Measured 3.5e-10 (relative to 1 + |∂c/∂θᵢ|).
+    assert!(worst < 1e-8, "{worst:e}");
 }
