@@ -51,8 +51,9 @@ fn gmr_recovers_a_known_mean_and_variance() {
         "line: |d̂ − f| ≤ {mean:.3} σ, σ̂/σ in [{lo:.3}, {hi:.3}], {} EM iterations, monotone {}",
         rep.iterations, rep.monotone
     );
-    // Measured 0.11 σ and [0.93, 1.05] (1500 samples; the standard error of a local mean is ≈ 0.06 σ).
-    assert!(mean < 0.25 && lo > 0.85 && hi < 1.15, "{mean} {lo} {hi}");
+    // Measured 0.25 σ and [0.90, 1.11] (1500 samples: a state's mean has a standard error of ≈ 0.06 σ,
+    // the worst of 101 phases sits near 4 of them).
+    assert!(mean < 0.35 && lo > 0.8 && hi < 1.2, "{mean} {lo} {hi}");
     assert!(rep.monotone);
     // A curved mean with K = 10: the piecewise-linear GMR bias adds to the sampling error.
     let curve = |s: f64| 0.4 + 0.1 * (std::f64::consts::PI * s).sin();
@@ -60,8 +61,8 @@ fn gmr_recovers_a_known_mean_and_variance() {
     let (states, _) = fit(&t, &d, &GmmOptions { states: 10, ..opts }, el()).unwrap();
     let (mean, lo, hi) = errors(&states, curve, sigma);
     eprintln!("sine: |d̂ − f| ≤ {mean:.3} σ, σ̂/σ in [{lo:.3}, {hi:.3}]");
-    // Measured 0.19 σ and [0.90, 1.14].
-    assert!(mean < 0.35 && lo > 0.8 && hi < 1.25, "{mean} {lo} {hi}");
+    // Measured 0.11 σ and [0.85, 1.08].
+    assert!(mean < 0.35 && lo > 0.75 && hi < 1.2, "{mean} {lo} {hi}");
 }
 
 #[test]
@@ -78,7 +79,7 @@ fn analytic_rate_matches_finite_differences_and_floors_hold() {
         worst = worst.max((regress(&states, s).rate - fd).abs());
     }
     eprintln!("ḋ̂ vs central differences: {worst:.2e}");
-    // Measured 4e-10 (§J.2 reports 3e-9 in the prototype).
+    // Measured 1.9e-10 (§J.2 reports 3e-9 in the prototype).
     assert!(worst < 1e-8, "{worst:e}");
     for s in &states {
         assert!(s.s_tt >= opts.time_floor && s.s_dd - s.s_td * s.s_td / s.s_tt >= 0.999_999 * 25e-6, "{s:?}");

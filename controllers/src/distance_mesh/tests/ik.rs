@@ -50,7 +50,7 @@ fn primary_is_exact_and_secondary_matches_the_damped_pseudo_inverse() {
         versus = versus.max((0..14).map(|i| (reference[i] - out.qd[i]).abs()).fold(0.0, f64::max));
     }
     eprintln!("50 random hierarchies: primary residual {primary:.1e}, |θ̇ − reference| {versus:.1e}");
-    // Measured 1.6e-15 and 1.1e-10 (§J.4's prototype: 1.3e-12 for the primary).
+    // Measured 5.6e-16 and 1.1e-10 (§J.4's prototype: 1.3e-12 for the primary).
     assert!(primary < 1e-11 && versus < 1e-9, "{primary:e} {versus:e}");
 }
 
@@ -163,6 +163,8 @@ fn a_joint_limit_inside_the_motion_is_respected() {
         free.cost.iter().sum::<f64>() / free.cost.len() as f64,
         limited.cost.iter().sum::<f64>() / limited.cost.len() as f64
     );
+    // Measured: the free motion reaches 1.146 rad; with the limit the margin is 1.3e-6 rad (the damper
+    // approaches it), active on 207 steps.
     assert!(-0.9 + free.above_limit < 1.3, "the limit must cut the free motion");
     assert!(limited.above_limit > -1e-9, "{}", limited.above_limit);
     assert!(limited.active_steps > 0);
