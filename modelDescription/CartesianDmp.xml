@@ -3,7 +3,7 @@
   fmiVersion="2.0"
   modelName="CartesianDmp"
   guid="{3b1c7e52-9a4d-4f0e-8c21-5d6e7f809a12}"
-  description="Cartesian dynamic movement primitive: position, orientation and stiffness driven by one canonical system, learned from demonstrations (docs/methods.md A-D, G)"
+  description="Cartesian dynamic movement primitive: position, orientation and stiffness driven by one canonical system, learned from demonstrations (docs/methods.md A-D, G). A skill without a stiffness part streams K = the goal.K inputs, by default 500 N/m and 50 N.m/rad (AdmittanceFtc's K_ref defaults), not a limp 1"
   author="skillfmu"
   version="0.1.0"
   generationTool="skillfmu"
@@ -63,23 +63,23 @@
     <ScalarVariable name="goal.quat[4]" valueReference="7" causality="input" variability="continuous" description="Goal orientation quaternion z; used when goal_override is true (normalised; q and -q are the same goal)">
       <Real unit="1" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="goal.K[1]" valueReference="8" causality="input" variability="continuous" description="Goal stiffness 1; used when goal_override is true">
-      <Real min="0.0" unit="N/m" start="1.0"/>
+    <ScalarVariable name="goal.K[1]" valueReference="8" causality="input" variability="continuous" description="Goal stiffness 1; used when goal_override is true; streamed as K[1] when the skill has no stiffness part (default 500 N/m, AdmittanceFtc's K_ref[1] default)">
+      <Real min="0.0" unit="N/m" start="500.0"/>
     </ScalarVariable>
-    <ScalarVariable name="goal.K[2]" valueReference="9" causality="input" variability="continuous" description="Goal stiffness 2; used when goal_override is true">
-      <Real min="0.0" unit="N/m" start="1.0"/>
+    <ScalarVariable name="goal.K[2]" valueReference="9" causality="input" variability="continuous" description="Goal stiffness 2; used when goal_override is true; streamed as K[2] when the skill has no stiffness part (default 500 N/m, AdmittanceFtc's K_ref[2] default)">
+      <Real min="0.0" unit="N/m" start="500.0"/>
     </ScalarVariable>
-    <ScalarVariable name="goal.K[3]" valueReference="10" causality="input" variability="continuous" description="Goal stiffness 3; used when goal_override is true">
-      <Real min="0.0" unit="N/m" start="1.0"/>
+    <ScalarVariable name="goal.K[3]" valueReference="10" causality="input" variability="continuous" description="Goal stiffness 3; used when goal_override is true; streamed as K[3] when the skill has no stiffness part (default 500 N/m, AdmittanceFtc's K_ref[3] default)">
+      <Real min="0.0" unit="N/m" start="500.0"/>
     </ScalarVariable>
-    <ScalarVariable name="goal.K[4]" valueReference="11" causality="input" variability="continuous" description="Goal stiffness 4; used when goal_override is true">
-      <Real min="0.0" unit="N.m/rad" start="1.0"/>
+    <ScalarVariable name="goal.K[4]" valueReference="11" causality="input" variability="continuous" description="Goal stiffness 4; used when goal_override is true; streamed as K[4] when the skill has no stiffness part (default 50 N.m/rad, AdmittanceFtc's K_ref[4] default)">
+      <Real min="0.0" unit="N.m/rad" start="50.0"/>
     </ScalarVariable>
-    <ScalarVariable name="goal.K[5]" valueReference="12" causality="input" variability="continuous" description="Goal stiffness 5; used when goal_override is true">
-      <Real min="0.0" unit="N.m/rad" start="1.0"/>
+    <ScalarVariable name="goal.K[5]" valueReference="12" causality="input" variability="continuous" description="Goal stiffness 5; used when goal_override is true; streamed as K[5] when the skill has no stiffness part (default 50 N.m/rad, AdmittanceFtc's K_ref[5] default)">
+      <Real min="0.0" unit="N.m/rad" start="50.0"/>
     </ScalarVariable>
-    <ScalarVariable name="goal.K[6]" valueReference="13" causality="input" variability="continuous" description="Goal stiffness 6; used when goal_override is true">
-      <Real min="0.0" unit="N.m/rad" start="1.0"/>
+    <ScalarVariable name="goal.K[6]" valueReference="13" causality="input" variability="continuous" description="Goal stiffness 6; used when goal_override is true; streamed as K[6] when the skill has no stiffness part (default 50 N.m/rad, AdmittanceFtc's K_ref[6] default)">
+      <Real min="0.0" unit="N.m/rad" start="50.0"/>
     </ScalarVariable>
     <ScalarVariable name="goal_override" valueReference="14" causality="input" variability="discrete" description="true: the goal inputs replace the demonstrated goal (docs/methods.md §A.6)">
       <Boolean start="false"/>

@@ -466,6 +466,16 @@ fn learn_least_squares_and_its_ridge() {
         panic!()
     };
     assert_eq!(a.ridge, crate::learn::DEFAULT_RIDGE);
+    // The default fit is the rollout least squares (docs/methods.md §A.4); LWR stays selectable.
+    assert!(
+        matches!(a.forcing, crate::learn::Forcing::Rollout) && matches!(a.scaling, crate::learn::ScalingArg::Amplitude)
+    );
+    let Command::Learn(Learn::Dmp(a)) =
+        parse(&["learn", "dmp", "--demo", "a.csv", "--forcing", "lwr", "--out", "m.json"])
+    else {
+        panic!()
+    };
+    assert!(matches!(a.forcing, crate::learn::Forcing::Lwr));
     for bad in ["-1e-3", "inf", "NaN"] {
         let Command::Learn(Learn::Dmp(a)) =
             parse(&["learn", "dmp", "--demo", "missing.csv", "--forcing", "ls", "--ridge", bad, "--out", "m.json"])

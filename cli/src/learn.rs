@@ -10,18 +10,18 @@ use controllers::dmp::skill::{learn, ForcingKind, LearnOptions, OrientationKind,
 use controllers::math::quaternion::Quat;
 
 /// Learn a skill from demonstration CSVs (t, x,y,z, qw,qx,qy,qz, k_* or emg1..emgD, or j1..jn): a DMP with
-/// LWR or GPR forcing, quaternion or Riemannian orientation, stiffness from k_* or sEMG columns.
+/// rollout least-squares (default), least-squares, LWR or GPR forcing, quaternion or Riemannian orientation, stiffness from k_* or sEMG columns.
 #[derive(Args, Debug)]
 pub struct DmpArgs {
     /// A demonstration CSV (repeat the flag for several; aligned by DTW to the medoid, §B.1)
     #[arg(long = "demo", value_name = "CSV", required = true)]
     pub demos: Vec<String>,
-    /// Basis functions per DMP dimension (LWR and least-squares forcing)
+    /// Basis functions per DMP dimension (rollout, least-squares and LWR forcing)
     #[arg(long, default_value_t = 50.0, allow_hyphen_values = true)]
     pub basis: f64,
-    #[arg(long, value_enum, default_value_t = Forcing::Lwr)]
+    #[arg(long, value_enum, default_value_t = Forcing::Rollout)]
     pub forcing: Forcing,
-    /// Relative ridge of the least-squares fit: λ = ridge · tr(ΦᵀΦ)/N (§A.4; values below 1e-12 act as 1e-12)
+    /// Relative ridge of the least-squares fits (rollout, ls): λ = ridge · tr(AᵀA)/N (§A.4; values below 1e-12 act as 1e-12)
     #[arg(long, default_value_t = DEFAULT_RIDGE, allow_hyphen_values = true)]
     pub ridge: f64,
     #[arg(long, value_enum, default_value_t = ScalingArg::Amplitude)]
@@ -49,10 +49,12 @@ pub struct DmpArgs {
 }
 
 /// `--ridge` default: the smallest regularisation of §A.4 (see docs/methods.md §A.4 for its measurement).
-pub const DEFAULT_RIDGE: f64 = 1e-12;
+pub const DEFAULT_RIDGE: f64 = controllers::dmp::skill::learn::DEFAULT_RIDGE;
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum Forcing {
+    /// RBF weights whose rollout from rest is closest to the demonstration, the start pinned (§A.4; the default)
+    Rollout,
     /// RBF weights by locally weighted regression (§A.4)
     Lwr,
     /// RBF weights by one ridge least-squares fit of all weights (§A.4)
@@ -123,6 +125,7 @@ pub fn run(a: &DmpArgs) -> Result<(), String> {
     let forcing = match a.forcing {
         Forcing::Lwr => ForcingKind::Lwr { basis: basis as usize },
         Forcing::Ls => ForcingKind::LeastSquares { basis: basis as usize, ridge: a.ridge },
+        Forcing::Rollout => ForcingKind::Rollout { basis: basis as usize, ridge: a.ridge },
         // Support points evenly in time rather than in phase: measured 5× more accurate at the
         // end of the motion, where the phase bins are coarse (docs/methods.md §B.4 says phase).
         Forcing::Gpr => ForcingKind::Gpr(GprOptions {
@@ -159,6 +162,9 @@ pub fn run(a: &DmpArgs) -> Result<(), String> {
             ForcingKind::Lwr { basis } => format!("LWR ({basis} basis functions)"),
             ForcingKind::LeastSquares { basis, ridge } => {
                 format!("ridge least squares ({basis} basis functions, ridge {ridge:e})")
+            }
+            ForcingKind::Rollout { basis, ridge } => {
+                format!("rollout least squares ({basis} basis functions, ridge {ridge:e}, start pinned)")
             }
             ForcingKind::Gpr(o) => format!("GPR (marginal likelihood, ≤ {} support points)", o.max_support),
         }

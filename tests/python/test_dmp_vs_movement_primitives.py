@@ -31,6 +31,9 @@ import pytest
 from skillfmu_validation import lasa
 from skillfmu_validation import mp_side_by_side as side
 
+ROLLOUT_MEDIAN_RATIO = 0.25  # measured MEDIAN_PLACEHOLDER
+ROLLOUT_MAX_RATIO = 0.5  # measured MAX_PLACEHOLDER
+ROLLOUT_START_STEP_MPS2 = 1e-9  # measured STEP_PLACEHOLDER (the value at x = 1 is fitted exactly)
 LS_MEDIAN_RATIO = 0.5  # measured 0.45
 LS_MAX_RATIO = 1.07  # measured 1.064 (Snake)
 LWR_MEDIAN_RATIO = 4.0  # measured 5.5
@@ -54,13 +57,15 @@ def results(tmp_path_factory):
     out = {}
     for name, (t, y, basis) in cases.items():
         out[name] = {
+            "rollout": side.skillfmu(t, y, work, name, "rollout", basis),
             "ls": side.skillfmu(t, y, work, name, "ls", basis),
             "lwr": side.skillfmu(t, y, work, name, "lwr", basis),
             "mp": side.movement_primitives(t, y, basis),
         }
         r = out[name]
         print(
-            f"{name:16s} mp {r['mp']['rms_m']:.2e}  ls {r['ls']['rms_m']:.2e} ({r['ls']['rms_m'] / r['mp']['rms_m']:.3f}×)"
+            f"{name:16s} mp {r['mp']['rms_m']:.2e}  rollout {r['rollout']['rms_m']:.2e} "
+            f"({r['rollout']['rms_m'] / r['mp']['rms_m']:.3f}×, step {r['rollout']['start_acc_step']:.1e})  ls {r['ls']['rms_m']:.2e} ({r['ls']['rms_m'] / r['mp']['rms_m']:.3f}×)"
             f"  lwr {r['lwr']['rms_m']:.2e} ({r['lwr']['rms_m'] / r['mp']['rms_m']:.2f}×)  start step ls "
             f"{r['ls']['start_acc_step']:.2e} lwr {r['lwr']['start_acc_step']:.2e} m/s²"
         )
@@ -69,6 +74,18 @@ def results(tmp_path_factory):
 
 def ratios(results, fit):
     return {n: r[fit]["rms_m"] / r["mp"]["rms_m"] for n, r in results.items() if n != "analytic"}
+
+
+def test_the_default_rollout_fit_beats_movement_primitives_on_every_shape(results):
+    ro = ratios(results, "rollout")
+    print(f"rollout/mp: median {np.median(list(ro.values())):.3f}, max {max(ro.values()):.3f} ({max(ro, key=ro.get)})")
+    assert np.median(list(ro.values())) <= ROLLOUT_MEDIAN_RATIO
+    worst = {n: v for n, v in ro.items() if v > ROLLOUT_MAX_RATIO}
+    assert not worst, f"rollout/mp above {ROLLOUT_MAX_RATIO}: {worst}"
+    for name, r in results.items():
+        assert r["rollout"]["rms_m"] <= r["ls"]["rms_m"], name
+        assert r["rollout"]["start_acc_step"] <= ROLLOUT_START_STEP_MPS2, (name, r["rollout"]["start_acc_step"])
+    assert results["analytic"]["rollout"]["rms_m"] <= results["analytic"]["mp"]["rms_m"]
 
 
 def test_least_squares_matches_movement_primitives_on_lasa(results):

@@ -75,6 +75,18 @@ def test_gpr_converges_to_goal_after_tau(results, name):
     assert r["final_error_m"] <= exp.CONVERGED_M
 
 
+@pytest.mark.parametrize("name", SUBSET)
+def test_default_amplitude_scaling_learns_every_shape_with_the_same_numbers(results, tmp_path, name):
+    """Issue 15 item 7: `--scaling amplitude` (the CLI default) used to refuse shapes with a coordinate
+    that starts near its goal (Angle, CShape, …); it now uses s = 1 in such a dimension (docs/methods.md
+    §A.2) and s = g − y₀ elsewhere, which the linear fit undoes exactly: measured |Δ RMS| / RMS ≤ 4e-16
+    (machine rounding; the 3 τ and end-point errors likewise)."""
+    a, n = lasa.lwr_single(name, tmp_path, scaling="amplitude"), results[name]["lwr"]
+    rel = {k: abs(a[k] - n[k]) / max(n[k], 1e-12) for k in ("rms_m", "endpoint_error_m", "final_error_m")}
+    print(f"{name}: amplitude vs none, relative differences {rel}")
+    assert all(v <= 1e-9 for v in rel.values()), rel
+
+
 def test_bound_fails_with_too_few_basis_functions(tmp_path):
     r = lasa.lwr_single("Angle", tmp_path, basis=5)
     print(f"Angle, 5 basis functions: rms {r['rms_m'] * 1e3:.3f} mm = {r['rms_over_extent'] * 100:.1f} % of extent")

@@ -16,7 +16,9 @@ Two models per shape (issue 4 item 4):
 
 **Scaling `none`** for every shape: the LASA shapes end at the origin and many start with one
 coordinate near 0 (e.g. Angle: y₀ = −3 mm of a 41 mm span), where amplitude scaling `g − y₀` is
-singular and the CLI refuses it (docs/methods.md §A.2) — one setting for all shapes keeps them comparable.
+singular; the CLI's default `amplitude` uses s = 1 in such a dimension (docs/methods.md §A.2), and gives
+the same reproduction (`lwr_single(..., scaling="amplitude")`, compared in test_lasa.py and the
+experiment) — one setting for all shapes keeps them comparable.
 
 After the demonstration's end (t > τ) the phase is 0.01 and decays further: the forcing term fades
 gradually, so the DMP can run past the goal before the critically damped spring brings it back.
@@ -95,15 +97,16 @@ def approach_direction(d: Demo) -> np.ndarray:
     return v / n if n > 0 else np.zeros(2)
 
 
-def lwr_single(name: str, work: Path, demo: int = 0, basis: int = 50) -> dict:
+def lwr_single(name: str, work: Path, demo: int = 0, basis: int = 50, scaling: str = "none") -> dict:
     """LWR on one demonstration; RMS against it at its own times t ∈ [0, T]."""
     ds = demos(name)
     d = ds[demo]
     work.mkdir(parents=True, exist_ok=True)
     csv = write_demo(d, work / f"{name}_demo{demo}.csv")
-    model = skills.learn([csv], work / f"{name}_lwr.json", forcing="lwr", basis=basis, scaling="none")
+    stem = f"{name}_lwr" if scaling == "none" else f"{name}_lwr_{scaling}"
+    model = skills.learn([csv], work / f"{stem}.json", forcing="lwr", basis=basis, scaling=scaling)
     tau = model["params"]["tau"]
-    r = skills.rollout(work / f"{name}_lwr.json", work / f"{name}_lwr_rollout.csv", dt=DT, duration=SETTLE * tau)
+    r = skills.rollout(work / f"{stem}.json", work / f"{stem}_rollout.csv", dt=DT, duration=SETTLE * tau)
     p = _positions(r)
     rep = skills.interp_rows(d.t, r["t"], p)
     err = np.linalg.norm(rep - d.p, axis=1)

@@ -99,6 +99,48 @@ pub enum RbfFit {
     /// Least squares on the normalised basis, `min ‖Φw − f‖² + λ‖w‖²` with
     /// λ = `ridge` · trace(ΦᵀΦ)/N (Cholesky; a tiny ridge keeps empty basis functions at 0).
     LeastSquares { ridge: f64 },
+    /// [`RbfFit::LeastSquares`] with the value at x = 1 fitted exactly, `f(1) = f_target(1)` (the
+    /// mean target of the samples at phase 1): a demonstration that starts at rest is reproduced
+    /// without a start-up acceleration step (docs/methods.md §A.4).
+    PinnedLeastSquares { ridge: f64 },
+}
+
+/// The ridge solution `w = (AᵀA + λI)⁻¹ b` for every right-hand side `rhs[d]`, λ = max(ridge, 1e-12) ·
+/// tr(AᵀA)/N, and with `pin = Some((c, v))` the one subject to `cᵀw = v[d]` (Lagrange multiplier:
+/// `w = w_u + M⁻¹c (v − cᵀw_u)/(cᵀM⁻¹c)`, M = AᵀA + λI; docs/methods.md §A.4).
+pub(crate) fn ridge_solve(
+    ata: &DMatrix<f64>,
+    rhs: &[DVector<f64>],
+    ridge: f64,
+    pin: Option<(&[f64], &[f64])>,
+) -> Result<Vec<Vec<f64>>, DmpError> {
+    if !(ridge >= 0.0 && ridge.is_finite()) {
+        return Err(invalid!("RBF least squares", "ridge = {ridge} must be finite and ≥ 0"));
+    }
+    let n = ata.nrows();
+    let mut m = ata.clone();
+    let lambda = ridge.max(1e-12) * ata.trace() / n as f64;
+    for i in 0..n {
+        m[(i, i)] += lambda;
+    }
+    let chol = m.cholesky().ok_or(invalid!("RBF least squares", "the normal equations are not positive definite"))?;
+    let pinned = pin.map(|(c, v)| {
+        let c = DVector::from_column_slice(c);
+        let mc = chol.solve(&c);
+        let cmc = c.dot(&mc);
+        (c, mc, cmc, v)
+    });
+    Ok(rhs
+        .iter()
+        .enumerate()
+        .map(|(d, b)| {
+            let mut w = chol.solve(b);
+            if let Some((c, mc, cmc, v)) = &pinned {
+                w += mc * ((v[d] - c.dot(&w)) / cmc);
+            }
+            w.iter().copied().collect()
+        })
+        .collect())
 }
 
 /// The RBF forcing term `f_d(x) = x Σψᵢ w_{d,i} / Σψᵢ` of every dimension d (docs/methods.md §A.3).
@@ -163,10 +205,7 @@ impl RbfForcing {
                         .collect()
                 })
                 .collect(),
-            RbfFit::LeastSquares { ridge } => {
-                if !(ridge >= 0.0 && ridge.is_finite()) {
-                    return Err(invalid!("RBF least squares", "ridge = {ridge} must be finite and ≥ 0"));
-                }
+            RbfFit::LeastSquares { ridge } | RbfFit::PinnedLeastSquares { ridge } => {
                 let m = data.phase.len();
                 let mut a = DMatrix::zeros(m, n);
                 let mut row = vec![0.0; n];
@@ -176,27 +215,31 @@ impl RbfForcing {
                         a[(k, i)] = x * row[i];
                     }
                 }
-                let mut ata = a.transpose() * &a;
-                let lambda = ridge.max(1e-12) * ata.trace() / n as f64;
-                for i in 0..n {
-                    ata[(i, i)] += lambda;
-                }
-                let chol = ata
-                    .cholesky()
-                    .ok_or(invalid!("RBF least squares", "the normal equations are not positive definite"))?;
-                data.target
-                    .iter()
-                    .map(|f| {
-                        let rhs = a.transpose() * DVector::from_column_slice(f);
-                        chol.solve(&rhs).iter().copied().collect()
-                    })
-                    .collect()
+                let rhs: Vec<DVector<f64>> =
+                    data.target.iter().map(|f| a.transpose() * DVector::from_column_slice(f)).collect();
+                let pin = match method {
+                    RbfFit::PinnedLeastSquares { .. } => Some(pin_at_one(&basis, data)?),
+                    _ => None,
+                };
+                ridge_solve(&(a.transpose() * &a), &rhs, ridge, pin.as_ref().map(|(c, v)| (&c[..], &v[..])))?
             }
         };
         let out = Self { basis, weights };
         out.check()?;
         Ok(out)
     }
+}
+
+/// The basis row at x = 1 (`x ψᵢ/Σψ`) and, per dimension, the mean target of the samples at phase 1.
+fn pin_at_one(basis: &RbfBasis, data: &ForcingData) -> Result<(Vec<f64>, Vec<f64>), DmpError> {
+    let at_one: Vec<usize> = (0..data.phase.len()).filter(|&k| data.phase[k] == 1.0).collect();
+    if at_one.is_empty() {
+        return Err(invalid!("RBF least squares", "no sample at phase 1 to pin the forcing term's start to"));
+    }
+    let mut c = vec![0.0; basis.len()];
+    basis.normalized(1.0, &mut c);
+    let v = data.target.iter().map(|f| at_one.iter().map(|&k| f[k]).sum::<f64>() / at_one.len() as f64).collect();
+    Ok((c, v))
 }
 
 impl Forcing for RbfForcing {

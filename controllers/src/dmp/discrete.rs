@@ -10,15 +10,17 @@ use crate::dmp::error::DmpError;
 use crate::dmp::error::{invalid, state_mismatch};
 use serde::{Deserialize, Serialize};
 
-/// Amplitude scaling is refused when `|g − y₀|` is below this fraction of the demonstration's range
-/// in that dimension (or below 1e-12): the learned shape would be amplified by more than 1/ratio
-/// under goal changes (docs/methods.md §A.2).
+/// With [`Scaling::Amplitude`] a dimension whose `|g − y₀|` is below this fraction of the
+/// demonstration's range in that dimension (or below 1e-12) uses `s = 1` instead: `s = g − y₀` would
+/// amplify the learned shape by more than 1/ratio under goal changes (docs/methods.md §A.2).
 pub const AMPLITUDE_MIN_RATIO: f64 = 0.01;
 
 /// Amplitude scaling `s` of the forcing term (docs/methods.md §A.2 **[choice: a model option]**).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Scaling {
-    /// `s = g − y₀` (seed 002, the default): the shape scales with the start–goal distance.
+    /// `s = g − y₀` (seed 002, the default): the shape scales with the start–goal distance; per
+    /// dimension, `s = 1` where the demonstration's `|g − y₀|` is tiny ([`AMPLITUDE_MIN_RATIO`];
+    /// loops, arcs), recorded in [`DiscreteSpec::unit_scaling`].
     Amplitude,
     /// `s = 1` (seed 004 eq. 6).
     None,
@@ -74,11 +76,22 @@ pub struct DiscreteSpec {
     /// y₀ and g of the demonstration (run-time defaults).
     pub start: Vec<f64>,
     pub goal: Vec<f64>,
+    /// The dimensions (ascending) that use `s = 1` under [`Scaling::Amplitude`] (docs/methods.md
+    /// §A.2); empty (and absent from the file) when every dimension scales.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub unit_scaling: Vec<usize>,
 }
 
 impl DiscreteSpec {
     pub fn dims(&self) -> usize {
         self.start.len()
+    }
+    /// The amplitude factor s of dimension `d` for the given start and goal (docs/methods.md §A.2).
+    pub fn scale(&self, d: usize, start: f64, goal: f64) -> f64 {
+        match self.scaling {
+            Scaling::Amplitude if !self.unit_scaling.contains(&d) => goal - start,
+            _ => 1.0,
+        }
     }
     pub fn check(&self) -> Result<(), DmpError> {
         self.params.check()?;
@@ -93,18 +106,55 @@ impl DiscreteSpec {
         if self.start.iter().chain(&self.goal).any(|v| !v.is_finite()) {
             return Err(invalid!("discrete DMP", "start and goal must be finite"));
         }
+        if self.unit_scaling.windows(2).any(|w| w[0] >= w[1]) || self.unit_scaling.iter().any(|&d| d >= self.dims()) {
+            return Err(invalid!(
+                "discrete DMP",
+                "unit_scaling {:?} must list distinct dimensions below {} in ascending order",
+                self.unit_scaling,
+                self.dims()
+            ));
+        }
         Ok(())
     }
+}
+
+/// The dimensions of `demo` in which amplitude scaling would be singular (docs/methods.md §A.2):
+/// `|g − y₀| < AMPLITUDE_MIN_RATIO` × the dimension's span, or `|g − y₀| ≤ 1e-12`.
+pub fn singular_amplitude_dims(demo: &Demonstration) -> Vec<usize> {
+    let n = demo.t.len();
+    demo.y
+        .iter()
+        .enumerate()
+        .filter(|(_, y)| {
+            let (lo, hi) = y.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+            let amp = (y[n - 1] - y[0]).abs();
+            !(amp >= AMPLITUDE_MIN_RATIO * (hi - lo)) || !(amp > 1e-12)
+        })
+        .map(|(d, _)| d)
+        .collect()
 }
 
 /// The forcing-term targets of one demonstration (docs/methods.md §A.4), t measured from `t[0]`,
 /// τ = T = duration, g = last sample, y₀ = first sample, phase `x = exp(−α_x t/τ)`:
 /// `f_target = (τ² ÿ − α_z(β_z(g − y) − τ ẏ)) / s`. `params.tau` is replaced by T.
-/// With [`Scaling::Amplitude`] a dimension whose `|g − y₀|` is tiny is refused (message names it).
+/// With [`Scaling::Amplitude`] the dimensions of [`singular_amplitude_dims`] use s = 1.
 pub fn forcing_targets(
     demo: &Demonstration,
     params: DmpParams,
     scaling: Scaling,
+) -> Result<(DiscreteSpec, ForcingData), DmpError> {
+    demo.check()?;
+    let unit = if scaling == Scaling::Amplitude { singular_amplitude_dims(demo) } else { Vec::new() };
+    forcing_targets_with(demo, params, scaling, unit)
+}
+
+/// [`forcing_targets`] with the unit-scaled dimensions given (several demonstrations of one skill
+/// must agree on them; ignored unless `scaling` is [`Scaling::Amplitude`]).
+pub fn forcing_targets_with(
+    demo: &Demonstration,
+    params: DmpParams,
+    scaling: Scaling,
+    mut unit_scaling: Vec<usize>,
 ) -> Result<(DiscreteSpec, ForcingData), DmpError> {
     demo.check()?;
     let t = demo.t;
@@ -114,19 +164,20 @@ pub fn forcing_targets(
     params.check()?;
     let start: Vec<f64> = demo.y.iter().map(|y| y[0]).collect();
     let goal: Vec<f64> = demo.y.iter().map(|y| y[n - 1]).collect();
-    let mut s = vec![1.0; demo.y.len()];
-    if scaling == Scaling::Amplitude {
-        for (d, y) in demo.y.iter().enumerate() {
-            let (lo, hi) = y.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
-            let amp = goal[d] - start[d];
-            if !(amp.abs() >= AMPLITUDE_MIN_RATIO * (hi - lo)) || !(amp.abs() > 1e-12) {
-                return Err(DmpError::SingularAmplitude { dim: d, amplitude: amp, span: hi - lo });
-            }
-            s[d] = amp;
-        }
+    if scaling != Scaling::Amplitude {
+        unit_scaling.clear();
+    }
+    unit_scaling.sort_unstable();
+    unit_scaling.dedup();
+    let spec = DiscreteSpec { params, scaling, start, goal, unit_scaling };
+    spec.check()?;
+    let s: Vec<f64> = (0..spec.dims()).map(|d| spec.scale(d, spec.start[d], spec.goal[d])).collect();
+    if let Some(d) = (0..spec.dims()).find(|&d| !(s[d].abs() > 1e-12)) {
+        return Err(DmpError::SingularAmplitude { dim: d, amplitude: s[d] });
     }
     let phase: Vec<f64> = t.iter().map(|tk| (-params.alpha_x * (tk - t[0]) / tau).exp()).collect();
     let (az, bz) = (params.alpha_z, params.beta_z);
+    let goal = &spec.goal;
     let target = demo
         .y
         .iter()
@@ -139,7 +190,7 @@ pub fn forcing_targets(
         .collect();
     let data = ForcingData { phase, target };
     data.check()?;
-    Ok((DiscreteSpec { params, scaling, start, goal }, data))
+    Ok((spec, data))
 }
 
 /// The run-time state of a discrete DMP (FMU-state round trips: [`DiscreteDmp::state`] /
@@ -358,10 +409,7 @@ impl<F: ?Sized + Forcing> DiscreteDmp<F> {
 
     fn update_scaling(&mut self) {
         for d in 0..self.s.len() {
-            self.s[d] = match self.spec.scaling {
-                Scaling::Amplitude => self.state.goal[d] - self.state.start[d],
-                Scaling::None => 1.0,
-            };
+            self.s[d] = self.spec.scale(d, self.state.start[d], self.state.goal[d]);
         }
     }
 

@@ -14,13 +14,13 @@ pub enum DmpError {
     /// A number outside its allowed range.
     #[error("{name} = {value} must be {allowed}")]
     OutOfRange { name: &'static str, value: f64, allowed: &'static str },
-    /// Amplitude scaling s = g − y₀ (docs/methods.md §A.2) would amplify the shape by more than 1/ratio.
+    /// Amplitude scaling s = g − y₀ (docs/methods.md §A.2) in a dimension the caller did not list as
+    /// unit-scaled although its |g − y₀| is ≤ 1e-12.
     #[error(
-        "amplitude scaling is singular in dimension {dim}: goal − start = {amplitude:e} while the demonstration spans {span:e} \
-         (needs |g − y₀| ≥ {ratio} × span); learn this model with scaling \"none\"",
-        ratio = crate::dmp::discrete::AMPLITUDE_MIN_RATIO
+        "amplitude scaling is singular in dimension {dim}: goal − start = {amplitude:e}; list it as unit-scaled \
+         (discrete::singular_amplitude_dims) or learn with scaling \"none\""
     )]
-    SingularAmplitude { dim: usize, amplitude: f64, span: f64 },
+    SingularAmplitude { dim: usize, amplitude: f64 },
     /// A start override after the motion started.
     #[error("{what}: the start can only be overridden before the motion starts (reset first)")]
     AlreadyStarted { what: &'static str },

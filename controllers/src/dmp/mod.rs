@@ -18,6 +18,7 @@ pub mod quaternion_dmp;
 pub mod refinement;
 pub mod reversible;
 pub mod rm_dmp;
+pub mod rollout_fit;
 pub mod semg;
 pub mod skill;
 pub mod speed_profile;

@@ -9,7 +9,8 @@ use super::model::{
 use crate::dmp::align::{align_to_medoid, AlignOptions, Demo};
 use crate::dmp::basis::{RbfBasis, RbfFit, RbfForcing};
 use crate::dmp::canonical::DmpParams;
-use crate::dmp::discrete::{forcing_targets, Demonstration, Scaling};
+use crate::dmp::canonical::DEFAULT_MAX_STEP;
+use crate::dmp::discrete::{forcing_targets_with, singular_amplitude_dims, Demonstration, Scaling};
 use crate::dmp::error::invalid;
 use crate::dmp::error::DmpError;
 use crate::dmp::forcing::ForcingData;
@@ -17,6 +18,7 @@ use crate::dmp::gpr::{GprForcing, GprOptions};
 use crate::dmp::orientation::OrientationDemonstration;
 use crate::dmp::quaternion_dmp as qd;
 use crate::dmp::rm_dmp::{self as rm, RmScaling};
+use crate::dmp::rollout_fit::{self, RolloutDemo};
 use crate::dmp::stiffness::StiffnessEncoding;
 use crate::math::quaternion::Quat;
 
@@ -38,6 +40,11 @@ pub enum ForcingKind {
     /// RBF weights by ridge least squares on the normalised basis (§A.4), relative regularisation
     /// `ridge` (λ = ridge · tr(ΦᵀΦ)/N).
     LeastSquares { basis: usize, ridge: f64 },
+    /// RBF weights by rollout least squares (§A.4; the default): for position, joints and
+    /// stiffness (linear transformation systems) the weights whose rollout from rest is closest to
+    /// the demonstrations ([`rollout_fit`]), for the orientation (nonlinear) [`RbfFit::PinnedLeastSquares`];
+    /// both fit the value at x = 1 exactly. Relative regularisation `ridge` as above.
+    Rollout { basis: usize, ridge: f64 },
     /// GPR (§B).
     Gpr(GprOptions),
 }
@@ -47,6 +54,9 @@ pub enum OrientationKind {
     Quaternion,
     Riemannian,
 }
+
+/// The relative ridge of the least-squares fits by default (§A.4): the smallest regularisation.
+pub const DEFAULT_RIDGE: f64 = 1e-12;
 
 #[derive(Clone, Debug)]
 pub struct LearnOptions {
@@ -64,7 +74,7 @@ impl Default for LearnOptions {
     fn default() -> Self {
         LearnOptions {
             params: DmpParams::default(),
-            forcing: ForcingKind::Lwr { basis: 50 },
+            forcing: ForcingKind::Rollout { basis: 50, ridge: DEFAULT_RIDGE },
             scaling: Scaling::Amplitude,
             orientation: OrientationKind::Quaternion,
             stiffness_floor: 0.5,
@@ -82,6 +92,12 @@ fn fit(data: &ForcingData, kind: &ForcingKind, alpha_x: f64) -> Result<ForcingMo
             RbfBasis::new(*basis, alpha_x, 1.0)?,
             data,
             RbfFit::LeastSquares { ridge: *ridge },
+        )?)),
+        // Reached for the orientation only: the linear parts are fitted by `rollout_fit`.
+        ForcingKind::Rollout { basis, ridge } => Ok(ForcingModel::Rbf(RbfForcing::fit(
+            RbfBasis::new(*basis, alpha_x, 1.0)?,
+            data,
+            RbfFit::PinnedLeastSquares { ridge: *ridge },
         )?)),
         ForcingKind::Gpr(opts) => Ok(ForcingModel::Gpr(GprForcing::fit(data, opts)?)),
     }
@@ -212,17 +228,46 @@ fn learn_parts(
         joints: None,
         notes: Vec::new(),
     };
-    // Each part: per-demonstration targets (own start and goal), stacked; the medoid's spec.
-    let discrete = |ys: Vec<Vec<Vec<f64>>>, scaling: Scaling, what: &str| -> Result<DiscreteModel, DmpError> {
+    // Each part: per-demonstration targets (own start and goal), stacked; the medoid's spec. With
+    // amplitude scaling a dimension uses s = 1 when any demonstration's g − y₀ is tiny (§A.2).
+    let mut notes = Vec::new();
+    let mut discrete = |ys: Vec<Vec<Vec<f64>>>, scaling: Scaling, what: &str| -> Result<DiscreteModel, DmpError> {
+        let mut unit = Vec::new();
+        if scaling == Scaling::Amplitude {
+            for (k, y) in ys.iter().enumerate() {
+                unit.extend(singular_amplitude_dims(&Demonstration::new(&demos[k].t, y)));
+            }
+            unit.sort_unstable();
+            unit.dedup();
+            if !unit.is_empty() {
+                notes.push(format!(
+                    "{what}: dimension(s) {unit:?} return near their start (|g − y₀| < {} × span): s = 1 there",
+                    crate::dmp::discrete::AMPLITUDE_MIN_RATIO
+                ));
+            }
+        }
         let mut specs = Vec::new();
         let mut data = Vec::new();
         for (k, y) in ys.iter().enumerate() {
-            let (spec, d) = forcing_targets(&Demonstration::new(&demos[k].t, y), opts.params, scaling)
-                .map_err(|e| e.context(format!("{what}, demonstration {}", k + 1)))?;
+            let (spec, d) =
+                forcing_targets_with(&Demonstration::new(&demos[k].t, y), opts.params, scaling, unit.clone())
+                    .map_err(|e| e.context(format!("{what}, demonstration {}", k + 1)))?;
             specs.push(spec);
             data.push(d);
         }
-        Ok(DiscreteModel { spec: specs.swap_remove(medoid), forcing: fit(&stack(data), &opts.forcing, ax)? })
+        let forcing = match &opts.forcing {
+            ForcingKind::Rollout { basis, ridge } => {
+                let rd: Vec<RolloutDemo> = specs
+                    .iter()
+                    .zip(&ys)
+                    .enumerate()
+                    .map(|(k, (spec, y))| RolloutDemo { t: &demos[k].t, y, spec })
+                    .collect();
+                ForcingModel::Rbf(rollout_fit::fit(RbfBasis::new(*basis, ax, 1.0)?, &rd, *ridge, DEFAULT_MAX_STEP)?)
+            }
+            kind => fit(&stack(data), kind, ax)?,
+        };
+        Ok(DiscreteModel { spec: specs.swap_remove(medoid), forcing })
     };
     if demos[0].position.is_some() {
         let ys = demos.iter().map(|d| columns(d.position.as_ref().unwrap())).collect();
@@ -260,6 +305,7 @@ fn learn_parts(
         out.params = m.spec.params;
         out.stiffness = Some((encoding, m));
     }
+    out.notes.append(&mut notes);
     if demos[0].orientation.is_some() {
         let mut data = Vec::new();
         match opts.orientation {

@@ -102,14 +102,24 @@ fn corrupt_or_foreign_model_files_are_refused() {
 }
 
 #[test]
-fn amplitude_scaling_is_refused_for_a_closed_curve() {
+fn a_closed_curve_is_learned_with_unit_scaling_and_the_reversed_part_agrees() {
+    // Start == goal in every position dimension (a loop): the default amplitude scaling uses s = 1
+    // there (docs/methods.md §A.2) and says so, in the forward and the time-reversed part.
     let mut d = demo(0.0, 1.0);
     let p = d.position.as_mut().unwrap();
-    let first = p[0];
-    let n = p.len();
-    p[n - 1] = first; // start == goal
-    let e = learn(&[d], &LearnOptions::default(), vec![]).unwrap_err().to_string();
-    assert!(e.contains("position") && e.contains("amplitude scaling"), "{e}");
+    let (first, n) = (p[0], p.len());
+    p[n - 1] = first;
+    let model = learn(&[d], &LearnOptions::default(), vec![]).unwrap();
+    assert_eq!(model.position.as_ref().unwrap().spec.unit_scaling, vec![0, 1, 2]);
+    let rev = model.reverse.as_ref().unwrap().position.as_ref().unwrap();
+    assert_eq!(rev.spec.unit_scaling, vec![0, 1, 2]);
+    let notes: Vec<&String> = model.provenance.iter().filter(|n| n.contains("s = 1 there")).collect();
+    assert_eq!(notes.len(), 2, "{:?}", model.provenance);
+    // Files without the field (every dimension scaled) load as before.
+    let text = model.to_json();
+    assert!(text.contains("unit_scaling"));
+    let model = learn(&[demo(0.0, 1.0)], &LearnOptions::default(), vec![]).unwrap();
+    assert!(!model.to_json().contains("unit_scaling"));
 }
 
 #[test]

@@ -26,7 +26,7 @@ fn demo() -> (Vec<f64>, Vec<Vec<f64>>) {
 fn zero_dmp(start: Vec<f64>, goal: Vec<f64>, scaling: Scaling, tau: f64) -> DiscreteDmp<RbfForcing> {
     let params = DmpParams { tau, ..DmpParams::default() };
     let f = RbfForcing::zeros(RbfBasis::new(10, params.alpha_x, 1.0).unwrap(), start.len());
-    DiscreteDmp::new(DiscreteSpec { params, scaling, start, goal }, Box::new(f)).unwrap()
+    DiscreteDmp::new(DiscreteSpec { params, scaling, start, goal, unit_scaling: Vec::new() }, Box::new(f)).unwrap()
 }
 
 fn rms(a: &[f64], b: &[f64]) -> f64 {
@@ -196,16 +196,47 @@ fn run_time_goal_change_is_continuous_and_converges() {
 }
 
 #[test]
-fn amplitude_scaling_is_refused_when_start_equals_goal() {
+fn amplitude_scaling_uses_unit_scale_where_start_equals_goal() {
+    // Dimension 1 returns to its start (an arc): s = 1 there, s = g − y₀ in dimension 0 (§A.2).
     let t: Vec<f64> = (0..=1000).map(|k| k as f64 * 1e-3).collect();
     let y = vec![
-        t.iter().map(|t| t * t).collect::<Vec<_>>(),
-        t.iter().map(|t| (std::f64::consts::PI * t).sin().powi(2)).collect(),
+        t.iter().map(|t| 0.3 * min_jerk(*t)).collect::<Vec<_>>(),
+        t.iter().map(|t| 0.1 * (std::f64::consts::PI * min_jerk(*t)).sin()).collect(),
     ];
-    let err = forcing_targets(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::Amplitude).unwrap_err();
+    let d = Demonstration::new(&t, &y);
+    assert_eq!(crate::dmp::discrete::singular_amplitude_dims(&d), vec![1]);
+    let (spec, data) = forcing_targets(&d, DmpParams::default(), Scaling::Amplitude).unwrap();
+    assert_eq!(spec.unit_scaling, vec![1]);
+    let (none, raw) = forcing_targets(&d, DmpParams::default(), Scaling::None).unwrap();
+    assert!(none.unit_scaling.is_empty());
+    for k in 0..t.len() {
+        assert!((data.target[0][k] * 0.3 - raw.target[0][k]).abs() <= 1e-12 * raw.target[0][k].abs().max(1.0));
+        assert_eq!(data.target[1][k], raw.target[1][k]);
+    }
+    // The reproduction is that of s = 1 (LWR is linear in the targets), and a goal change translates
+    // the unit-scaled dimension instead of blowing it up by 1/(g − y₀).
+    let mut a = learn_rbf(&d, DmpParams::default(), Scaling::Amplitude, 30, 1.0, RbfFit::Lwr).unwrap();
+    let mut b = learn_rbf(&d, DmpParams::default(), Scaling::None, 30, 1.0, RbfFit::Lwr).unwrap();
+    let (ra, rb) = (a.rollout(1e-3, 1.0), b.rollout(1e-3, 1.0));
+    for i in 0..2 {
+        let e = ra.y[i].iter().zip(&rb.y[i]).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
+        eprintln!("dimension {i}: amplitude vs none max |Δy| {e:.1e}");
+        assert!(e < 1e-12, "dimension {i}: {e}"); // measured 1.9e-16 m, 0
+    }
+    a.set_goal(&[0.3, 0.05]).unwrap();
+    let r = a.rollout(1e-3, 1.0);
+    let peak = r.y[1].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    eprintln!("goal moved 5 cm in the arc's dimension: peak {peak:.3} m");
+    assert!(peak < 0.2, "peak {peak}"); // the arc's 0.1 m plus the 5 cm shift: measured 0.146 m
+                                        // A dimension wrongly left out of the unit-scaled list is named.
+    let err = crate::dmp::discrete::forcing_targets_with(
+        &Demonstration::new(&t, &[y[0].clone(), vec![0.5; t.len()]]),
+        DmpParams::default(),
+        Scaling::Amplitude,
+        Vec::new(),
+    )
+    .unwrap_err();
     assert!(matches!(err, crate::dmp::error::DmpError::SingularAmplitude { dim: 1, .. }), "{err}");
-    assert!(err.to_string().contains("scaling \"none\""), "{err}");
-    assert!(forcing_targets(&Demonstration::new(&t, &y), DmpParams::default(), Scaling::None).is_ok());
 }
 
 #[test]
