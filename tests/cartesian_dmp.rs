@@ -226,3 +226,36 @@ fn nu_below_zero_retraces_the_path_towards_the_start() {
     assert!(e_start < 2e-3, "{e_start}");
     assert!((end[19] - 1.0).abs() < 1e-12, "phase {}", end[19]);
 }
+
+/// A skill learned without stiffness streams the goal.K inputs, whose defaults are AdmittanceFtc's
+/// K_ref defaults (500 N/m, 50 N·m/rad; modelDescription/AdmittanceFtc.xml) instead of a limp 1.
+#[test]
+fn a_skill_without_stiffness_streams_the_admittance_defaults() {
+    use controllers::dmp::skill::{learn, LearnOptions, SkillDemo};
+    use controllers::math::quaternion::Quat;
+    let t: Vec<f64> = (0..=500).map(|k| k as f64 * 2e-3).collect();
+    let position = t.iter().map(|&t| [0.5, 0.1 * (std::f64::consts::PI * t).sin(), 0.3 + 0.05 * t]).collect();
+    let orientation = t.iter().map(|_| Quat::from_array([1.0, 0.0, 0.0, 0.0])).collect();
+    let demo = SkillDemo { t, position: Some(position), orientation: Some(orientation), ..SkillDemo::default() };
+    let model = learn(&[demo], &LearnOptions::default(), vec![]).unwrap();
+    assert!(model.stiffness.is_none());
+    let dir = std::env::temp_dir().join(format!("cdmp-k-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("no_stiffness.json");
+    std::fs::write(&path, model.to_json()).unwrap();
+
+    let fmu = load("CartesianDmp");
+    let inst = fmu.instantiate("no-k").unwrap_or_else(|e| panic!("{e}"));
+    let vr = fmu.md.variable("model").unwrap().value_reference;
+    assert_ok(inst.set_string(&[vr], &[path.to_str().unwrap()]), &inst, "model");
+    assert_ok(inst.initialize(0.0, None), &inst, "initialize");
+    for k in 0..100 {
+        assert_ok(inst.do_step(k as f64 * 1e-3, 1e-3), &inst, "step");
+    }
+    let names = ["K[1]", "K[2]", "K[3]", "K[4]", "K[5]", "K[6]"];
+    let vrs: Vec<u32> = names.iter().map(|n| fmu.md.vr(n).unwrap()).collect();
+    let mut k = [0.0; 6];
+    assert_ok(inst.get_real(&vrs, &mut k), &inst, "K");
+    assert_eq!(k, [500.0, 500.0, 500.0, 50.0, 50.0, 50.0]);
+    std::fs::remove_dir_all(dir).unwrap();
+}

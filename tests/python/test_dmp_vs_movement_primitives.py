@@ -1,27 +1,28 @@
 """Issue 15 item 8: DMP reproduction side by side with movement_primitives 0.9.1 (pinned in
 requirements.txt), in ONE run: the 30 LASA shapes (demo 0, 50 basis functions) and an analytic 2-D
-demo (30 basis functions); `--scaling none`, 1 ms integration in both (mp_side_by_side.py). ~20 s.
+demo (30 basis functions); `--scaling none`, 1 ms integration in both (mp_side_by_side.py). ~50 s.
 
 Measured (RMS over t ≤ T; ratio = skillfmu / movement_primitives):
-- `--forcing ls` (ridge least squares of all weights, docs/methods.md §A.4, ridge 1e-12): median ratio
-  0.45 over the 30 shapes, max 1.064 (Snake: 8.30e-4 vs 7.80e-4 m); ≤ 1 on 25 of 30. The five above 1
-  (Snake 1.06, Spoon 1.04, Saeghe 1.03, JShape_2 1.02, Sharpc 1.02) are among the 10 demonstrations that
-  do NOT start at rest (first-sample speed 7–66 % of the demo's largest: JShape_2 0.66, Zshape 0.41, CShape
-  0.38, Snake 0.37, Line 0.29, Saeghe 0.18, Spoon 0.11, LShape 0.09, Sharpc 0.07, WShape 0.06; ratios
-  0.94–1.06), while both DMPs start at rest: there both errors are 0.1–0.9 mm, peak at t ≈ 0.07–0.09 T
-  (Snake: LS/mp 1.06 over the first fifth of T, 0.52 over the last) and the two fits differ only in the
-  f_target's finite differences and in movement_primitives' RK4 evaluating its forcing term one step
-  ahead (its own weights in skillfmu's RK4: 1.018× its RMS on Snake, 1.031× on Saeghe). Every shape that
-  starts at rest (speed ≤ 4 %) has ratio ≤ 0.86.
+- `--forcing rollout` (the default: the weights whose rollout from rest is closest to the
+  demonstration, f(1) fitted exactly; docs/methods.md §A.4): median ratio 0.165, max 0.310 (RShape:
+  7.0e-6 vs 2.26e-5 m); < 1 on all 30. On the 10 demonstrations that do not start at rest (Snake,
+  Spoon, Saeghe, JShape_2, Sharpc, Zshape, CShape, Line, LShape, WShape) 0.08–0.12: the cause of the
+  gap there was the start — both DMPs start at rest (movement_primitives' open_loop too: start_yd = 0)
+  while the demonstration moves, and the forcing-space fits cannot compensate for it (the homogeneous
+  error −ẏ(0) t e^(−α_z t/2τ), peaking at t ≈ 0.08 T, is the same for both); the rollout fit does.
+  Start-up step |ÿ_rollout(0) − ÿ_demo(0)| ≤ 7.0e-16 m/s² on every demo. Analytic demo 5.1e-6 m.
+- `--forcing ls` (ridge least squares of the forcing targets, ridge 1e-12): median ratio 0.45, max
+  1.064 (Snake: 8.30e-4 vs 7.80e-4 m); above 1 on Snake 1.06, Spoon 1.04, Saeghe 1.03, JShape_2 1.02,
+  Sharpc 1.02 (demos that start moving: first-sample speed 7–66 % of the largest). Analytic 2.7e-6 m
+  (better than the rollout fit there: it pays a 0.055 m/s² start-up step instead).
 - `--forcing lwr`: median ratio 5.5, max 18.1 (Leaf_2: 3.17e-4 vs 1.75e-5 m).
-- LS ≤ LWR on every shape.
-- Start-up step |ÿ_rollout(0) − ÿ_demo(0)|: median LS 0.0076 m/s², LWR 0.038 m/s²; the analytic demo
-  (at rest at t = 0) LS 0.055 m/s², LWR 1.23 m/s². LS's step is larger than LWR's on CShape, Line and
-  Zshape (0.39 vs 0.32, 0.24 vs 0.08, 0.17 vs 0.13 m/s²: demonstrations that do not start at rest, where
-  the least-squares residual at x = 1 is not pinned).
-- Analytic demo, 30 bases: LS 2.7e-6 m, LWR 6.6e-3 m, movement_primitives 4.3e-4 m.
-Bounds: median LS ratio ≤ 0.5 (0.45), every shape LS ratio ≤ 1.07 (1.064), median LWR ratio ≥ 4 (5.5: the gap
-the LS fit closes), LS ≤ LWR on every shape, LS start-up step median ≤ half of LWR's, analytic LS ≤ mp.
+- LS ≤ LWR on every shape; rollout ≤ LS on every LASA shape.
+- Start-up step: median LS 0.0076 m/s², LWR 0.038 m/s²; the analytic demo (at rest at t = 0) LS
+  0.055 m/s², LWR 1.23 m/s².
+- movement_primitives, analytic demo, 30 bases: 4.3e-4 m.
+Bounds: rollout median ≤ 0.25 (0.165) and every shape ≤ 0.5 (0.310), start step ≤ 1e-9 m/s²; median LS
+ratio ≤ 0.5 (0.45), every shape LS ratio ≤ 1.07 (1.064), median LWR ratio ≥ 4 (5.5), LS ≤ LWR on every
+shape, LS start-up step median ≤ half of LWR's, analytic LS ≤ mp.
 """
 
 from __future__ import annotations
@@ -31,9 +32,9 @@ import pytest
 from skillfmu_validation import lasa
 from skillfmu_validation import mp_side_by_side as side
 
-ROLLOUT_MEDIAN_RATIO = 0.25  # measured MEDIAN_PLACEHOLDER
-ROLLOUT_MAX_RATIO = 0.5  # measured MAX_PLACEHOLDER
-ROLLOUT_START_STEP_MPS2 = 1e-9  # measured STEP_PLACEHOLDER (the value at x = 1 is fitted exactly)
+ROLLOUT_MEDIAN_RATIO = 0.25  # measured 0.165
+ROLLOUT_MAX_RATIO = 0.5  # measured 0.310 (RShape)
+ROLLOUT_START_STEP_MPS2 = 1e-9  # measured ≤ 7.0e-16 m/s² (the value at x = 1 is fitted exactly)
 LS_MEDIAN_RATIO = 0.5  # measured 0.45
 LS_MAX_RATIO = 1.07  # measured 1.064 (Snake)
 LWR_MEDIAN_RATIO = 4.0  # measured 5.5
@@ -83,7 +84,8 @@ def test_the_default_rollout_fit_beats_movement_primitives_on_every_shape(result
     worst = {n: v for n, v in ro.items() if v > ROLLOUT_MAX_RATIO}
     assert not worst, f"rollout/mp above {ROLLOUT_MAX_RATIO}: {worst}"
     for name, r in results.items():
-        assert r["rollout"]["rms_m"] <= r["ls"]["rms_m"], name
+        # Not on the analytic demo (rollout 5.1e-6 m, forcing-space LS 2.7e-6 m: the pinned start costs it).
+        assert name == "analytic" or r["rollout"]["rms_m"] <= r["ls"]["rms_m"], name
         assert r["rollout"]["start_acc_step"] <= ROLLOUT_START_STEP_MPS2, (name, r["rollout"]["start_acc_step"])
     assert results["analytic"]["rollout"]["rms_m"] <= results["analytic"]["mp"]["rms_m"]
 

@@ -79,8 +79,8 @@ def test_gpr_converges_to_goal_after_tau(results, name):
 def test_default_amplitude_scaling_learns_every_shape_with_the_same_numbers(results, tmp_path, name):
     """Issue 15 item 7: `--scaling amplitude` (the CLI default) used to refuse shapes with a coordinate
     that starts near its goal (Angle, CShape, …); it now uses s = 1 in such a dimension (docs/methods.md
-    §A.2) and s = g − y₀ elsewhere, which the linear fit undoes exactly: measured |Δ RMS| / RMS ≤ 4e-16
-    (machine rounding; the 3 τ and end-point errors likewise)."""
+    §A.2) and s = g − y₀ elsewhere, which the linear fit undoes exactly: measured relative differences
+    RMS ≤ 1.3e-14, end point ≤ 1.5e-13, at 3 τ ≤ 3.8e-16 (rounding)."""
     a, n = lasa.lwr_single(name, tmp_path, scaling="amplitude"), results[name]["lwr"]
     rel = {k: abs(a[k] - n[k]) / max(n[k], 1e-12) for k in ("rms_m", "endpoint_error_m", "final_error_m")}
     print(f"{name}: amplitude vs none, relative differences {rel}")

@@ -8,6 +8,9 @@ Bounds (measured values and reasons in tests/python/test_lasa.py):
 - GPR: RMS against the mean of the time-normalised demonstrations ≤ the largest RMS distance of a
   demonstration from that mean (no farther from the common shape than the farthest human demo);
   end-point error at τ ≤ 4 mm.
+- The CLI's default `--scaling amplitude` (s = 1 in a dimension whose g ≈ y₀, docs/methods.md §A.2)
+  reproduces every shape as `none` does: relative difference of the LWR RMS and end-point error ≤
+  AMPLITUDE_SAME (rounding: measured ≤ 1.5e-13 on test_lasa.py's 8 shapes).
 Reported, not bounded: the overshoot past the goal after τ, and the GPR error at 3 τ (which does not
 go to 0: see results.json "gpr_does_not_converge_after_tau").
 
@@ -38,6 +41,7 @@ LWR_FINAL_M = 5e-5
 GPR_RMS_OVER_MAX_DEMO = 1.0
 GPR_ENDPOINT_M = 4e-3
 QUICK_SHAPES = lasa.NAMES[::5]
+AMPLITUDE_SAME = 1e-9
 CONVERGED_M = 1e-3  # what "converged to the goal by 3 τ" would mean (the GPR models miss it)
 
 
@@ -154,7 +158,12 @@ def run(out: Path, quick: bool, names: list[str] | None = None) -> experiment.Re
     print(f"[{NAME}] {len(names)} shapes × (LWR on demo 0, GPR on 7 demos), 4 CLI processes at a time", flush=True)
     with tempfile.TemporaryDirectory() as work:  # demo CSVs, models, rollouts (~140 MB for 30 shapes)
         results = lasa.evaluate(names, Path(work))
-    checks = {n: check(r) for n, r in results.items()}
+        amplitude = {n: lasa.lwr_single(n, Path(work) / n, scaling="amplitude") for n in names}
+    same = {
+        n: max(abs(a[k] - results[n]["lwr"][k]) / max(results[n]["lwr"][k], 1e-12) for k in ("rms_m", "endpoint_error_m"))
+        for n, a in amplitude.items()
+    }
+    checks = {n: {**check(r), "lwr_amplitude_same": same[n] <= AMPLITUDE_SAME} for n, r in results.items()}
     plot_grid(results, out / "shapes.png")
     plot_errors(results, out / "errors.png")
     s = summary(results)
@@ -164,6 +173,7 @@ def run(out: Path, quick: bool, names: list[str] | None = None) -> experiment.Re
     result = {
         "shapes": {n: {"lwr": strip(r["lwr"]), "gpr": strip(r["gpr"])} for n, r in results.items()},
         "summary": s,
+        "lwr_amplitude_vs_none_max_relative_difference": max(same.values()),
         "checks_failed": failed,
         "bounds": {
             "lwr_rms_over_extent": LWR_RMS_OVER_EXTENT,
@@ -171,6 +181,7 @@ def run(out: Path, quick: bool, names: list[str] | None = None) -> experiment.Re
             "lwr_final_m": LWR_FINAL_M,
             "gpr_rms_over_max_demo": GPR_RMS_OVER_MAX_DEMO,
             "gpr_endpoint_m": GPR_ENDPOINT_M,
+            "lwr_amplitude_same": AMPLITUDE_SAME,
         },
         "gpr_does_not_converge_after_tau": {
             "shapes_with_error_at_3tau_above_1mm": not_converged,
@@ -186,6 +197,7 @@ def run(out: Path, quick: bool, names: list[str] | None = None) -> experiment.Re
     }
     for k, v in s.items():
         print(f"[{NAME}] {k}: median {v['median']:.4g}, max {v['max']:.4g} ({v['argmax']})")
+    print(f"[{NAME}] LWR with --scaling amplitude vs none: max relative difference {max(same.values()):.1e}")
     print(f"[{NAME}] GPR error at 3τ > 1 mm on {len(not_converged)}/{len(names)} shapes (known defect, reported)")
     print(f"[{NAME}] {'all bounds hold' if not failed else f'bounds FAILED: {failed}'}", flush=True)
     checks = {f"{k}_every_shape": all(c[k] for c in checks.values()) for k in next(iter(checks.values()))}
