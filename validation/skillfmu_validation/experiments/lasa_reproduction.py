@@ -160,7 +160,9 @@ def run(out: Path, quick: bool, names: list[str] | None = None) -> experiment.Re
         results = lasa.evaluate(names, Path(work))
         amplitude = {n: lasa.lwr_single(n, Path(work) / n, scaling="amplitude") for n in names}
     same = {
-        n: max(abs(a[k] - results[n]["lwr"][k]) / max(results[n]["lwr"][k], 1e-12) for k in ("rms_m", "endpoint_error_m"))
+        n: max(
+            abs(a[k] - results[n]["lwr"][k]) / max(results[n]["lwr"][k], 1e-12) for k in ("rms_m", "endpoint_error_m")
+        )
         for n, a in amplitude.items()
     }
     checks = {n: {**check(r), "lwr_amplitude_same": same[n] <= AMPLITUDE_SAME} for n, r in results.items()}
