@@ -77,12 +77,17 @@ def ratios(results, fit):
     return {n: r[fit]["rms_m"] / r["mp"]["rms_m"] for n, r in results.items() if n != "analytic"}
 
 
+def check_ratios(results, fit, median_bound, max_bound):
+    """The fit's RMS / movement_primitives' over the LASA shapes: median and every shape bounded."""
+    r = ratios(results, fit)
+    print(f"{fit}/mp: median {np.median(list(r.values())):.3f}, max {max(r.values()):.3f} ({max(r, key=r.get)})")
+    assert np.median(list(r.values())) <= median_bound
+    worst = {n: v for n, v in r.items() if v > max_bound}
+    assert not worst, f"{fit}/mp above {max_bound}: {worst}"
+
+
 def test_the_default_rollout_fit_beats_movement_primitives_on_every_shape(results):
-    ro = ratios(results, "rollout")
-    print(f"rollout/mp: median {np.median(list(ro.values())):.3f}, max {max(ro.values()):.3f} ({max(ro, key=ro.get)})")
-    assert np.median(list(ro.values())) <= ROLLOUT_MEDIAN_RATIO
-    worst = {n: v for n, v in ro.items() if v > ROLLOUT_MAX_RATIO}
-    assert not worst, f"rollout/mp above {ROLLOUT_MAX_RATIO}: {worst}"
+    check_ratios(results, "rollout", ROLLOUT_MEDIAN_RATIO, ROLLOUT_MAX_RATIO)
     for name, r in results.items():
         # Not on the analytic demo (rollout 5.1e-6 m, forcing-space LS 2.7e-6 m: the pinned start costs it).
         assert name == "analytic" or r["rollout"]["rms_m"] <= r["ls"]["rms_m"], name
@@ -91,11 +96,7 @@ def test_the_default_rollout_fit_beats_movement_primitives_on_every_shape(result
 
 
 def test_least_squares_matches_movement_primitives_on_lasa(results):
-    ls = ratios(results, "ls")
-    print(f"LS/mp: median {np.median(list(ls.values())):.3f}, max {max(ls.values()):.3f} ({max(ls, key=ls.get)})")
-    assert np.median(list(ls.values())) <= LS_MEDIAN_RATIO
-    worst = {n: v for n, v in ls.items() if v > LS_MAX_RATIO}
-    assert not worst, f"LS/mp above {LS_MAX_RATIO}: {worst}"
+    check_ratios(results, "ls", LS_MEDIAN_RATIO, LS_MAX_RATIO)
 
 
 def test_lwr_is_the_gap_and_least_squares_closes_it(results):
