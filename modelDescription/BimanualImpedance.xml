@@ -527,7 +527,7 @@
     <ScalarVariable name="K_f" valueReference="160" causality="parameter" variability="tunable" initial="exact" description="Force feedback gain g_f (dimensionless; the term is g_f M_d^-1 (F_e - F_e,d) with both wrenches applied to the robot, i.e. the seed's K_f (F_e,d - F_e) in its force-by-the-robot sign, docs/methods.md E.6); 1 gives the static stiffness K, 0 = no force term">
       <Real unit="1" min="0.0" max="1000.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="k_jl" valueReference="161" causality="parameter" variability="tunable" initial="exact" description="Gain k0 of the joint-limit velocity theta_dot_0 = -k0 grad c(q), c = 1/2 sum((q_i - mid_i)/half_range_i)^2 (docs/methods.md E.6)">
+    <ScalarVariable name="k_jl" valueReference="161" causality="parameter" variability="tunable" initial="exact" description="Gain k0 [kg.m2/s] of the joint-limit velocity theta_dot_0 = -k0 N H^-1 grad c(q), c = 1/2 sum((q_i - mid_i)/half_range_i)^2, N the self-motion projector of the unweighted abs/rel task (docs/methods.md E.6)">
       <Real unit="1" min="0.0" max="1000.0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="alpha_s" valueReference="162" causality="parameter" variability="tunable" initial="exact" description="Forgetting factor alpha_s of the stiffness estimator, in (0, 1] (docs/methods.md E.4; 0.995 = 0.2 s window at 1 kHz)">

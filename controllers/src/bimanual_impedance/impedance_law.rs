@@ -20,11 +20,19 @@
 //! * **W_a.** The whole absolute row of `v̇* − J̇θ̇` is weighted, matching the weighted rows of J_e
 //!   (`W_a v̇_a = W_a J_a θ̈ + W_a J̇_a θ̇`); this contains seed 004's weighting of e_e and keeps
 //!   w_a → 0 well posed (the absolute rows then ask for nothing).
-//! * **θ̇₀** = −k₀ ∇c(q), `c = ½ Σᵢ ((qᵢ − mᵢ)/hᵢ)²` (mᵢ mid-range, hᵢ half-range): pulls the
-//!   self-motion towards mid-range, k₀ [rad²/s]; a continuous joint (hᵢ = ∞) has no term.
+//! * **θ̇₀** = −k₀ N H⁻¹ ∇c(q), `c = ½ Σᵢ ((qᵢ − mᵢ)/hᵢ)²` (mᵢ mid-range, hᵢ half-range; a continuous
+//!   joint, hᵢ = ∞, has no term), N = I − H⁻¹Jᵀ(J H⁻¹ Jᵀ + λ_N I)⁻¹J the dynamically consistent projector
+//!   onto the self-motion of the **unweighted** task J = [J_a; J_r]. Why each factor: H⁻¹ is §E.6's
+//!   **[correction]** (with the oblique N_e the plain −k₀∇c raised c from 1.320 to 1.463 in 10 s of a
+//!   held task; `N_e H⁻¹` is symmetric PSD, so −k₀ H⁻¹∇c descends); N **[choice]** keeps the posture
+//!   term out of the task coordinates that W_a releases: with W_a = 0 the absolute coordinates are in
+//!   N_e's range and −k₀ H⁻¹∇c alone carried a free pair 51 mm in 2 s (tests/null_space.rs), with N
+//!   0.3 mm. `N H⁻¹` is symmetric PSD too, so `dc/dt = ∇cᵀθ̇₀ ≤ 0` still holds, and for W_a = I
+//!   (N_e = N up to λ) the torque equals §E.6's. Units of k₀: kg·m²/s (H⁻¹∇c is in 1/(kg·m²)).
 //! * **Computation.** `H J_e⁺ = J_eᵀA⁻¹` and `H N_e ξ = Hξ − J_eᵀA⁻¹J_eξ`, so
 //!   `ρ = J_eᵀ A⁻¹ (W(v̇* − J̇θ̇) − J_e ξ) + H ξ + h − [J₁ᵀw₁; J₂ᵀw₂]`, ξ = K_n(θ̇₀ − θ̇): one
-//!   Cholesky of H (for `H⁻¹J_eᵀ`), one of A (SPD for λ > 0, also at singular J), no inverse formed.
+//!   Cholesky of H (for `H⁻¹J_eᵀ`), one of A (SPD for λ > 0, also at singular J), one of
+//!   `J H⁻¹ Jᵀ + λ_N I` for θ̇₀ (when k₀ > 0), no inverse formed.
 
 use super::adaptation::AxisPair;
 use super::error::BimanualError;
@@ -34,7 +42,7 @@ use super::wrenches::abs_rel_wrench;
 use crate::dmp::bimanual::{AbsRel, AbsRelRates, Twist};
 use crate::math::quaternion::Quat;
 use crate::robot::Rig;
-use nalgebra::{Cholesky, SMatrix, SVector};
+use nalgebra::{Cholesky, Const, SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 /// The nominal absolute/relative motion (§E.1–§E.2 conventions: ω_r = R_aᵀ(ω₂ − ω₁), as streamed by
@@ -61,7 +69,7 @@ pub struct LawParams {
     pub k_n: f64,
     /// Force-feedback gain g_f (K_f = g_f M_d⁻¹).
     pub force_gain: f64,
-    /// k₀ of θ̇₀ = −k₀ ∇c(q) [rad²/s].
+    /// k₀ of θ̇₀ = −k₀ N H⁻¹ ∇c(q) [kg·m²/s] (module doc).
     pub joint_limit_gain: f64,
     /// Apparent mass M_d [kg, kg·m²] (shared with §E.5's damping).
     pub mass: AxisPair,
@@ -69,7 +77,7 @@ pub struct LawParams {
 
 impl Default for LawParams {
     /// λ = 1e-3 (≪ the smallest non-singular eigenvalue of J H⁻¹ Jᵀ of rig_lwr2 in its workspace, so
-    /// the task is met to < 1 % there), K_n = 5/s, g_f = 1, k₀ = 0.5 rad²/s, masses of §E.5's default.
+    /// the task is met to < 1 % there), K_n = 5/s, g_f = 1, k₀ = 0.5 kg·m²/s, masses of §E.5's default.
     fn default() -> Self {
         Self {
             lambda: 1e-3,
@@ -182,6 +190,11 @@ fn rates(r: &AbsRelRates) -> Vec12 {
     })
 }
 
+/// Regularisation of the self-motion projector of θ̇₀, relative to the mean eigenvalue of J H⁻¹ Jᵀ: small
+/// enough that θ̇₀ moves the task coordinates by ≤ ~1e-9 of its size in well-conditioned poses (with the
+/// law's λ = 1e-3 instead, a free pair drifted 2.8 mm in 10 s); N H⁻¹ ≼ H⁻¹ keeps θ̇₀ bounded at any λ_N.
+pub const NULL_SPACE_RIDGE: f64 = 1e-9;
+
 /// §E.6 law on a rig (owned; fixed-size buffers only, allocation-free evaluation).
 #[derive(Clone, Debug)]
 pub struct ImpedanceLaw {
@@ -225,9 +238,27 @@ impl ImpedanceLaw {
         self.offset
     }
 
-    /// θ̇₀ = −k₀ ∇c(q) (module doc).
-    pub fn joint_limit_velocity(&self, q: &[f64; 14]) -> Vec14 {
-        Vec14::from_fn(|i, _| -self.params.joint_limit_gain * (q[i] - self.mid[i]) / (self.half[i] * self.half[i]))
+    /// ∇c(q) of the joint-limit cost (module doc).
+    pub fn joint_limit_gradient(&self, q: &[f64; 14]) -> Vec14 {
+        Vec14::from_fn(|i, _| (q[i] - self.mid[i]) / (self.half[i] * self.half[i]))
+    }
+
+    /// θ̇₀ = −k₀ N H⁻¹ ∇c (module doc), N = I − H⁻¹Jᵀ(J H⁻¹ Jᵀ + λ_N I)⁻¹J of the unweighted task
+    /// J = [J_a; J_r], λ_N = [`NULL_SPACE_RIDGE`] × the mean eigenvalue of J H⁻¹ Jᵀ.
+    fn joint_limit_velocity(&self, q: &[f64; 14], kin: &PairKinematics, chol_h: &Cholesky<f64, Const<14>>) -> Vec14 {
+        let k0 = self.params.joint_limit_gain;
+        if k0 == 0.0 {
+            return Vec14::zeros();
+        }
+        let g = chol_h.solve(&self.joint_limit_gradient(q)); // H⁻¹∇c
+        let xj: SMatrix<f64, 14, 12> = chol_h.solve(&kin.jacobian.transpose()); // H⁻¹Jᵀ
+        let mut aj = kin.jacobian * xj;
+        let ridge = NULL_SPACE_RIDGE * aj.trace() / 12.0;
+        aj += SMatrix::<f64, 12, 12>::identity() * ridge.max(f64::MIN_POSITIVE);
+        match Cholesky::new(aj) {
+            Some(c) => (g - xj * c.solve(&(kin.jacobian * g))) * -k0,
+            None => Vec14::zeros(), // J H⁻¹ Jᵀ + λ_N I is SPD for λ_N > 0; kept only against NaN inputs
+        }
     }
 
     /// ρ and the task quantities (allocation-free; `Err` for non-finite or invalid inputs, or a
@@ -260,7 +291,8 @@ impl ImpedanceLaw {
         let a = j_e * x + SMatrix::<f64, 12, 12>::identity() * p.lambda; // §E.6 (seed eq. 32)
         let chol_a = Cholesky::new(a).ok_or(BimanualError::TaskInertia { lambda: p.lambda })?;
         let qd = Vec14::from(u.qd);
-        let xi = (self.joint_limit_velocity(&u.q) - qd) * p.k_n; // seed eq. 30
+        let theta0 = self.joint_limit_velocity(&u.q, &kin, &chol_h);
+        let xi = (theta0 - qd) * p.k_n; // seed eq. 30
         let tau_task = j_e.transpose() * chol_a.solve(&(b - j_e * xi));
         let mut tau_f = Vec14::zeros(); // −[J₁ᵀw₁; J₂ᵀw₂] (sign and weighting: module doc)
         tau_f.fixed_rows_mut::<7>(0).copy_from(&-(kin.arm_jacobians[0].transpose() * w1));

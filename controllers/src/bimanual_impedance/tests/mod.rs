@@ -4,6 +4,7 @@ mod adaptation;
 mod estimation;
 mod kinematics;
 mod law;
+mod null_space;
 mod profile;
 mod simulation;
 
