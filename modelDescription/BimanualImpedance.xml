@@ -23,6 +23,7 @@
     providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1"/>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
     <Unit name="m"><BaseUnit m="1"/></Unit>
     <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
@@ -598,6 +599,12 @@
     </ScalarVariable>
     <ScalarVariable name="arm2.payload_inertia[3]" valueReference="184" causality="parameter" variability="fixed" initial="exact" description="Principal moment of inertia of arm2's payload about its centre of mass, flange-frame axis z (0 = point mass)">
       <Real unit="kg.m2" min="0.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="estimator_filter" valueReference="185" causality="parameter" variability="tunable" initial="exact" description="Time constant of the first-order low-pass of the abs/rel wrench fed to the stiffness estimator (the law uses the raw wrench); 0 = raw. Default 10 ms: with raw MuJoCo contact forces Sigma along the bore was ~7.7e3 instead of ~600 N/m (docs/methods.md E.4)">
+      <Real unit="s" min="0.0" max="10.0" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="wa_blend_time" valueReference="186" causality="parameter" variability="tunable" initial="exact" description="At a step whose W_a differs from the previous step's, the absolute reference is re-anchored to the actual absolute pose and blended back to abs.*_ref by minimum jerk over this time; 0 = no re-anchoring (docs/methods.md E.6)">
+      <Real unit="s" min="0.0" max="100.0" start="0.5"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

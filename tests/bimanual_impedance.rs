@@ -127,6 +127,7 @@ fn inputs(fmu: &Fmu, k: usize) -> (Vec<f64>, StepInput) {
         phase: (-t).exp().max(1e-3),
         adapt: false,
         estimate: true,
+        dt: 1e-3,
     };
     let mut flat: Vec<f64> = Vec::new();
     flat.extend(&q[..7]);
@@ -199,6 +200,7 @@ fn defaults_are_the_library_defaults_and_the_default_pose_is_held_with_gravity()
         [s("alpha_s"), s("contact_threshold"), s("release_threshold")],
         [p.estimator.forgetting, p.estimator.contact_force, p.estimator.release_force]
     );
+    assert_eq!([s("estimator_filter"), s("wa_blend_time")], [p.estimator_filter, p.wa_blend_time]);
     // With the joint-limit velocity switched off (k_jl = 0) the null-space term vanishes at rest and
     // the law reduces to h_e = gravity; with it on, the difference is the §E.6 null-space torque.
     let inst = fmu.instantiate("hold").unwrap();
@@ -321,6 +323,10 @@ fn bad_parameters_and_inputs_are_refused_with_reasons() {
     assert_eq!(before, after);
 
     // Out of min/max: refused by fmi2SetReal naming the variable.
+    for (name, bad) in [("estimator_filter", -0.01), ("wa_blend_time", -1.0)] {
+        let inst = started(&fmu, name);
+        assert_refused(inst.set_real(&[fmu.md.vr(name).unwrap()], &[bad]), &inst, name, &[name]);
+    }
     let inst = started(&fmu, "wa");
     assert_refused(inst.set_real(&[fmu.md.vr("W_a[3]").unwrap()], &[2.0]), &inst, "W_a > 1", &["W_a[3]", "2"]);
     let inst = started(&fmu, "nan"); // (an fmi2Error puts an instance in the Error state)

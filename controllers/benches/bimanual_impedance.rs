@@ -34,6 +34,7 @@ fn bench(c: &mut Criterion) {
         phase: 0.5,
         adapt: true,
         estimate: true,
+        dt: 1e-3,
     };
     c.bench_function("bimanual_impedance/rig_lwr2/step", |b| {
         b.iter(|| ctl.step(black_box(&u)).map(|o| o.law.tau[0]).unwrap())

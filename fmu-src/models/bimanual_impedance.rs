@@ -8,14 +8,17 @@
 //! are held until the next step (ModelStructure `dependencies=""`): the torques read after
 //! `fmi2DoStep(t, h)` are the ones to apply over [t, t + h]. The law itself is static; the only
 //! dynamic state is the §E.4 estimator (one update per step — its forgetting factor is per sample, so
-//! step with a constant h) and the saturation episode flags. Before the first step the outputs show the
+//! step with a constant h), its wrench pre-filter (`estimator_filter`, run every step), the W_a switch
+//! (`wa_blend_time`: at a step whose W_a differs from the previous step's the absolute reference is
+//! re-anchored to the actual absolute pose and blended back to `abs.*_ref` by minimum jerk; `abs.e`
+//! is the error to that blended reference) and the saturation episode flags. Before the first step the outputs show the
 //! hold torque h_e(q) (gravity of the nominal rig, clamped), K = κ, Σ = 0 and the task error at the
 //! inputs.
 //!
 //! # Parameters
-//! Tunable parameters (κ, K_min, M_d, ξ, λ, K_n, K_f, k_jl, α_s, thresholds) may change between steps:
-//! the next step rebuilds the controller (allocates once, logged under logEvents) and carries the
-//! estimator over. `rig`, `sigma_profile` and `tool_offset` are fixed; the profile is loaded at
+//! Tunable parameters (κ, K_min, M_d, ξ, λ, K_n, K_f, k_jl, α_s, thresholds, estimator_filter,
+//! wa_blend_time) may change between steps: the next step rebuilds the controller (allocates once, logged
+//! under logEvents) and carries the estimator, the pre-filter and the W_a switch over. `rig`, `sigma_profile` and `tool_offset` are fixed; the profile is loaded at
 //! `fmi2EnterInitializationMode` from a path, or from a file name in `resources/`.
 //!
 //! # Frames and signs
@@ -45,6 +48,8 @@ use controllers::bimanual_impedance::jacobians::PairKinematics;
 use controllers::bimanual_impedance::orientation_error::task_error;
 use controllers::bimanual_impedance::profile::StiffnessProfile;
 use controllers::bimanual_impedance::stiffness_estimation::StiffnessEstimator;
+use controllers::bimanual_impedance::task_switch::TaskSwitch;
+use controllers::bimanual_impedance::wrench_filter::WrenchFilter;
 use controllers::dmp::bimanual::{AbsRel, AbsRelRates, Twist};
 use controllers::math::quaternion::Quat;
 use controllers::robot::{Payload, Rig};
@@ -54,8 +59,8 @@ use std::path::{Path, PathBuf};
 const N: usize = 14;
 
 /// What the FMU state holds besides the values: saturation episodes, saturation flags,
-/// `warned_no_profile`, the §E.4 estimator.
-type Saved = (i32, [bool; N], bool, StiffnessEstimator);
+/// `warned_no_profile`, the §E.4 estimator, its wrench pre-filter and the W_a switch.
+type Saved = (i32, [bool; N], bool, StiffnessEstimator, WrenchFilter, TaskSwitch);
 
 /// The fixed parameters a loaded rig depends on: `rig`, `sigma_profile` and both payloads (bits).
 type LoadKey = (String, String, [u64; 14]);
@@ -171,6 +176,8 @@ fn params_from(v: &Values) -> Result<BimanualImpedanceParams, String> {
     p.estimator.forgetting = r(var::ALPHA_S);
     p.estimator.contact_force = r(var::CONTACT_THRESHOLD);
     p.estimator.release_force = r(var::RELEASE_THRESHOLD);
+    p.estimator_filter = r(var::ESTIMATOR_FILTER);
+    p.wa_blend_time = r(var::WA_BLEND_TIME);
     let o = v.reals(&var::TOOL_OFFSET);
     let n = o.iter().map(|c| c * c).sum::<f64>().sqrt();
     check((n - 1.0).abs() < 1e-6, "tool_offset norm", n, "tool_offset[1..4] must be a unit quaternion (w, x, y, z)")?;
@@ -193,6 +200,8 @@ fn params_from(v: &Values) -> Result<BimanualImpedanceParams, String> {
     check(p.adaptation.xi > 0.0, "xi", p.adaptation.xi, "must be > 0")?;
     check(p.lambda > 0.0, "lambda", p.lambda, "must be > 0 (docs/methods.md §E.6)")?;
     check(p.estimator.forgetting > 0.0, "alpha_s", p.estimator.forgetting, "must be in (0, 1] (docs/methods.md §E.4)")?;
+    check(p.estimator_filter >= 0.0, "estimator_filter", p.estimator_filter, "must be >= 0 s (0 = raw wrench)")?;
+    check(p.wa_blend_time >= 0.0, "wa_blend_time", p.wa_blend_time, "must be >= 0 s (0 = no re-anchoring)")?;
     check(p.estimator.contact_force > 0.0, "contact_threshold", p.estimator.contact_force, "must be > 0")?;
     check(
         p.estimator.release_force < p.estimator.contact_force,
@@ -246,7 +255,7 @@ fn six(f: [f64; 3], m: [f64; 3]) -> [f64; 6] {
     [f[0], f[1], f[2], m[0], m[1], m[2]]
 }
 
-fn input(v: &Values) -> StepInput {
+fn input(v: &Values, h: f64) -> StepInput {
     let wrench = [
         six(v.reals(&var::ARM1_F_EXT), v.reals(&var::ARM1_M_EXT)),
         six(v.reals(&var::ARM2_F_EXT), v.reals(&var::ARM2_M_EXT)),
@@ -263,6 +272,7 @@ fn input(v: &Values) -> StepInput {
         phase: v.real[var::PHASE],
         adapt: v.boolean[var::ADAPT_STIFFNESS],
         estimate: v.boolean[var::ESTIMATE_STIFFNESS],
+        dt: h,
     }
 }
 
@@ -363,13 +373,15 @@ impl BimanualImpedanceModel {
             return Ok(());
         }
         let carried = ctl.estimator().with_params(want.estimator)?;
+        let (filter, switch) = ctl.filters();
         let mut next = self.build(want)?;
         next.set_estimator(carried)?;
+        next.set_filters(filter, switch)?;
         self.ctl = Some(next);
         log!(
             log,
             Category::Events,
-            "tunable parameters changed: controller rebuilt, the stiffness estimator carried over"
+            "tunable parameters changed: controller rebuilt, the stiffness estimator, its wrench filter and the W_a switch carried over"
         );
         Ok(())
     }
@@ -399,9 +411,9 @@ impl Model for BimanualImpedanceModel {
         fmi2OK
     }
 
-    fn do_step(&mut self, v: &mut Values, t: f64, _h: f64, log: &Logger) -> Result<fmi2Status, String> {
+    fn do_step(&mut self, v: &mut Values, t: f64, h: f64, log: &Logger) -> Result<fmi2Status, String> {
         self.sync_parameters(v, log)?;
-        let mut u = input(v);
+        let mut u = input(v, h);
         let mut warned = false;
         let ctl = self.ctl.as_mut().unwrap();
         if u.adapt && ctl.profile().is_none() {
@@ -430,8 +442,10 @@ impl Model for BimanualImpedanceModel {
 
     /// `None` before initialization.
     fn save_state(&self, out: &mut Vec<u8>) {
-        let saved: Option<Saved> =
-            self.ctl.as_ref().map(|c| (self.episodes, self.saturated, self.warned_no_profile, *c.estimator()));
+        let saved: Option<Saved> = self.ctl.as_ref().map(|c| {
+            let (filter, switch) = c.filters();
+            (self.episodes, self.saturated, self.warned_no_profile, *c.estimator(), filter, switch)
+        });
         encode(&saved, out);
     }
 
@@ -443,7 +457,7 @@ impl Model for BimanualImpedanceModel {
             Some(l) if l.key == key_of(v) => None,
             _ => Some(load(&self.resource_dir, v)),
         };
-        let Some((episodes, saturated, warned_no_profile, estimator)) = saved else {
+        let Some((episodes, saturated, warned_no_profile, estimator, filter, switch)) = saved else {
             if let Some(Ok(l)) = fresh {
                 self.limits = torque_limits(&l.rig);
                 self.loaded = Some(l);
@@ -461,6 +475,7 @@ impl Model for BimanualImpedanceModel {
         let ctl = build(l, params)
             .and_then(|mut c| {
                 c.set_estimator(estimator)?;
+                c.set_filters(filter, switch)?;
                 Ok(c)
             })
             .map_err(|e| bad(&e))?;

@@ -11,6 +11,8 @@
 //! * [`stiffness_estimation`]: §E.4 per-axis Σ by exponentially weighted least squares with latching.
 //! * [`profile`]: §E.4 phase-dependent RBF encoding of Σ(x) (and wrenches), serde with validation.
 //! * [`adaptation`]: §E.5 K = clip(κ − Σ, K_min, κ), D = 2ξ√(Km).
+//! * [`wrench_filter`]: the §E.4 estimator's wrench pre-filter; [`task_switch`]: re-anchoring at a W_a
+//!   change (§E.6).
 //! * [`impedance_law`]: the §E.6 law; [`controller`]: all of it in one allocation-free step.
 //!
 //! Sign convention everywhere: wrenches are those the environment applies **to** the robot's tools.
@@ -23,6 +25,8 @@ pub mod jacobians;
 pub mod orientation_error;
 pub mod profile;
 pub mod stiffness_estimation;
+pub mod task_switch;
+pub mod wrench_filter;
 pub mod wrenches;
 
 pub use adaptation::{AdaptationParams, AxisPair};

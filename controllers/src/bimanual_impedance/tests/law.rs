@@ -184,6 +184,7 @@ fn the_controller_step_adapts_and_does_not_allocate() {
         phase: 0.5,
         adapt: true,
         estimate: true,
+        dt: 1e-3,
     };
     s.wrench[0][0] = 20.0; // in contact (‖F_a‖ > 5 N)
                            // The crate's test binary installs the counting allocator (robot/diff_ik/tests.rs): it counts.

@@ -7,6 +7,7 @@ mod law;
 mod null_space;
 mod profile;
 mod simulation;
+mod switching;
 
 use crate::robot::Rig;
 

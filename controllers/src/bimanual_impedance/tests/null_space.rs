@@ -63,6 +63,7 @@ fn hold(secs: f64, w_a: f64, k_jl: f64) -> Trace {
             phase: 1.0,
             adapt: false,
             estimate: false,
+            dt: 1e-3,
         };
         let out = c.step(&u).unwrap();
         tr.cost.push(joint_limit_cost(&rig, &q));

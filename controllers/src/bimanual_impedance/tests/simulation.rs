@@ -46,6 +46,7 @@ fn run(
             phase: 1.0,
             adapt: false,
             estimate: true,
+            dt,
         };
         let out = c.step(&u).unwrap();
         errors.push(out.law.error);
