@@ -23,11 +23,11 @@ Asserted, with the bounds and why:
     with adaptation is below the fixed-stiffness one by at least FORCE_FACTOR_MIN = 5 (measured 9.95-10.02
     = kappa / K_min at 1-3 mm; margin 2x) for misalignments >= 1 mm;
   * W_a switch (item 4c, fixed stiffness, 1 mm): the 10 ms-filtered max |qdd| in the window around the switch
-    with the ramp + re-anchoring (the default) is below REANCHOR_QDD_MAX = 10 rad/s2 (measured 1.45) and below
-    the step's (113) by REANCHOR_STEP_FACTOR = 20 (measured 78); the ramp alone stays below SWITCH_QDD_MAX =
-    150 rad/s2 (measured 85) and below the step; raw |qdd| and jerk ordered the same way; re-anchoring removes
-    the absolute error at the switch (< 1 um) and does not change the placement (seat error within 0.1 mm of
-    the ramp's, peak filtered fixture force within 10 %);
+    with the FMU's re-anchoring (wa_blend_time = 0.5 s, the default), after a step and after the ramp, is below
+    BLEND_QDD_MAX = 10 rad/s2 and below the raw step's by BLEND_STEP_FACTOR = 20 (measured values in
+    scene.py); the ramp alone stays below SWITCH_QDD_MAX = 150 rad/s2 and below the step; raw |qdd| and jerk
+    ordered the same way; re-anchoring removes the absolute error at the switch (< 1 um) and does not change
+    the placement (seat error within 0.1 mm of the ramp's, peak filtered fixture force within 10 %);
   * the payload parameters come from the MuJoCo inertials with principal axes = flange axes;
   * holding still with payloads and the default apparent masses drifts < 0.1 mm (measured 6.5 um).
   * the fixed-stiffness runs also complete (no jam is claimed: the chamfer guides the peg in).
@@ -146,28 +146,31 @@ def test_hold_drift_vanishes_with_payloads():
 def test_w_a_switch_is_smooth():
     scene = ph.Scene(misalignment=0.001)
     init = ph.initial_configuration(scene, pia.STANDOFF)
-    assert pia.Plan().reanchors  # the experiment's default
+    assert pia.Plan().reanchors  # the experiment's default: the FMU re-anchors (wa_blend_time)
     cmp = studies.switch_comparison(scene, init, None, adapt=False)
-    st, rp, ra = (cmp[k]["metrics"] for k in ("step", "ramp", "ramp_reanchor"))
-    for k in ("step", "ramp", "ramp_reanchor"):
-        m = cmp[k]["metrics"]
+    st, rp, sb, rb = (cmp[k]["metrics"] for k in ("step", "ramp", "step_blend", "ramp_blend"))
+    for k, c in cmp.items():
+        m = c["metrics"]
         print(
             f"W_a switch {k}: max |qd| {m['max_abs_qd']:.3f} rad/s, max |qdd| filtered {m['max_abs_qdd_filtered']:.2f} "
             f"(raw {m['max_abs_qdd_raw']:.1f}) rad/s2, jerk {m['max_abs_jerk_filtered']:.0f} rad/s3, abs error at "
             f"switch {m['abs_pos_error_at_switch_mm']:.3g} mm; placement {m['placement']}"
         )
-    # re-anchoring (default)
-    assert ra["max_abs_qdd_filtered"] < pia.REANCHOR_QDD_MAX
-    assert ra["max_abs_qdd_filtered"] * pia.REANCHOR_STEP_FACTOR < st["max_abs_qdd_filtered"]
-    assert ra["max_abs_qdd_raw"] < rp["max_abs_qdd_raw"] and ra["max_abs_jerk_filtered"] < rp["max_abs_jerk_filtered"]
-    assert ra["max_abs_qd"] < 0.5 * rp["max_abs_qd"]
-    assert ra["abs_pos_error_at_switch_mm"] < 1e-3 and rp["abs_pos_error_at_switch_mm"] > 1.0
+    # the FMU's re-anchoring, for a step and for the ramp
+    for b, raw in ((sb, st), (rb, rp)):
+        assert b["max_abs_qdd_filtered"] < pia.BLEND_QDD_MAX
+        assert b["max_abs_qdd_filtered"] * pia.BLEND_STEP_FACTOR < st["max_abs_qdd_filtered"]
+        assert (
+            b["max_abs_qdd_raw"] < raw["max_abs_qdd_raw"] and b["max_abs_jerk_filtered"] < raw["max_abs_jerk_filtered"]
+        )
+        assert b["max_abs_qd"] < 0.5 * raw["max_abs_qd"]
+        assert b["abs_pos_error_at_switch_mm"] < 1e-3 and raw["abs_pos_error_at_switch_mm"] > 1.0
     # the ramp alone (kept from before)
     assert rp["max_abs_qdd_filtered"] < pia.SWITCH_QDD_MAX
     assert rp["max_abs_qdd_filtered"] < st["max_abs_qdd_filtered"]
     assert rp["max_abs_qdd_raw"] < st["max_abs_qdd_raw"] and rp["max_abs_jerk_filtered"] < st["max_abs_jerk_filtered"]
     # placement unchanged by re-anchoring
-    pa, pr = ra["placement"], rp["placement"]
+    pa, pr = rb["placement"], rp["placement"]
     assert abs(pa["seat_error_norm_mm"] - pr["seat_error_norm_mm"]) < 0.1 and pa["seat_error_norm_mm"] < 1.0
     assert pa["fixture_force_peak_filtered_N"] == pytest.approx(pr["fixture_force_peak_filtered_N"], rel=0.1)
     for c in cmp.values():

@@ -117,6 +117,10 @@ COMPARED = (
     "lateral_force_steady_N",
     "axial_force_peak_N",
     "K_across_hold_mean",
+    "lateral_force_mean_later_N",
+    "lateral_force_max_later_N",
+    "lateral_force_final_N",
+    "K_across_later_mean",
     "lateral_offset_max_inside_mm",
     "max_tau_over_limit",
 )

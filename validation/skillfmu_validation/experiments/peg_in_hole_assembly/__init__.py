@@ -11,11 +11,11 @@ cosim.run_arms: mj_step1 -> set inputs -> fmi2DoStep(t, h) -> get torques -> ctr
      `fixture_seat` (PRESS = 2 mm below the seat: the tube's flat then presses on the slot floor with
      ~ K_a PRESS), then a hold. W_a is 0 during phase 1 (seed 004 §V: "only the relative part of the
      task") and is switched to 1 before the lowering starts, i.e. before any absolute contact (issue 6
-     item 4c); the switch is a raised-cosine ramp of T_SWITCH = 0.2 s (or, for comparison, a step), and at its
-     start the master re-anchors the absolute reference to the actual absolute pose (MuJoCo tool poses
-     through the §E.1 map with HOLE_OFFSET) and blends it back to the planned path by minimum jerk over
-     T_REANCHOR = 0.5 s (Reanchor; FINDINGS[4]: without it the ramp removes the absolute drift of the
-     W_a = 0 phase almost as abruptly as a step).
+     item 4c); the switch is a raised-cosine ramp of T_SWITCH = 0.2 s (or, for comparison, a step), and the
+     FMU re-anchors the absolute reference to the actual absolute pose at each step W_a changes and blends
+     it back to the planned path by minimum jerk over wa_blend_time = T_BLEND = 0.5 s (its default;
+     FINDINGS[4]: without it the ramp removes the absolute drift of the W_a = 0 phase almost as abruptly
+     as a step).
      The peg and tube are given to the FMU as payloads (payload_params, from the MuJoCo inertials), so
      their weights are compensated and the free absolute pose does not sink (FINDINGS).
 
@@ -25,8 +25,8 @@ exp(-4 i/(N-1))), T_TASK = the whole task duration, so x runs from 1 to e^-4 = 0
 
 Refinement pass (simplified, stated): the same nominal motion with fixed stiffness kappa and
 `estimate_stiffness = true` (the FMU's online §E.4 estimator, alpha_s = REFINE_ALPHA_S = 0.999, and the
-wrenches fed to it low-passed at REFINE_WRENCH_TAU = 10 ms in this pass only: FINDINGS[3]; the raw wrenches'
-friction flicker made Σ along the bore high), W_a = 1 throughout (FINDINGS[2]: the
+FMU's estimator pre-filter estimator_filter = REFINE_WRENCH_TAU = 10 ms, its default: FINDINGS[3]; the raw
+wrenches' friction flicker made Σ along the bore high), W_a = 1 throughout (FINDINGS[2]: the
 one-sided probe would carry a free pair away). Seed 004 has a
 person push the robot along the nominal path during refinement; here the nominal motion drives the
 insertion and an OPERATOR model probes the constraint: once the peg is inside the straight bore (depth
@@ -34,7 +34,10 @@ insertion and an OPERATOR model probes the constraint: once the peg is inside th
 lateral push of constant magnitude OP_FORCE whose direction rotates in the plane across the insertion
 axis (OP_FREQ revolutions per second) is applied with xfrc_applied to arm 1's link 7 (the body above
 the F/T sensor, so the sensor measures the walls' reaction, not the push; an operator pushing on the
-arm). It ramps in/out over 0.1 s and stops 0.15 s before the absolute phase. Without the probe, an estimate from
+arm). It ramps in/out over 0.1 s and lasts to the end of the run [choice, issue 15 item 3d]: the peg stays in
+the bore through the W_a switch, the lowering and the final hold, so the contact that makes Σ across high
+persists, and the profile must say so (when the probe stopped 0.15 s before the absolute phase, Σ(x) fell to 0
+there and K across returned to kappa with the peg still in the hole). Without the probe, an estimate from
 the insertion alone is dominated by the chamfer (Σ negative laterally, large axially; docs/methods.md
 §E.4 note), so the probe is part of the method here, not decoration. The recorded Σ(x) (FMU outputs
 abs.Sigma, rel.Sigma; rows where an engaged coordinate set is not contact-latched are left out as missing,
@@ -70,6 +73,8 @@ from ... import peg_in_hole as ph
 from .plots import fig_depth, fig_k, fig_lateral, fig_qd, fig_sigma, fig_switch
 from .scene import (
     ALPHA_X,
+    BLEND_QDD_MAX,
+    BLEND_STEP_FACTOR,
     FINDINGS,
     FORCE_FACTOR_MIN,
     K_ALONG_MIN,
@@ -81,18 +86,16 @@ from .scene import (
     PARAMS_INSERTION,
     PRESS,
     PROFILE_BASIS,
-    REANCHOR_QDD_MAX,
-    REANCHOR_STEP_FACTOR,
     REFINE_ALPHA_S,
     REFINE_W_A,
     REFINE_WRENCH_TAU,
     SIGMA_ALONG_FACTOR_MIN,
     STANDOFF,
+    T_BLEND,
     T_HOLD1,
     T_HOLD2,
     T_INS,
     T_LOW,
-    T_REANCHOR,
     T_SWITCH,
     T_TASK,
     TAU_F,
@@ -126,7 +129,7 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
             fig_depth(cases, out_dir / "insertion_depth.png").name,
         ]
         print(
-            f"[{NAME}] W_a switch: step, raised cosine over {T_SWITCH:g} s, + re-anchoring over {T_REANCHOR:g} s "
+            f"[{NAME}] W_a switch: step, raised cosine over {T_SWITCH:g} s, each with the FMU's {T_BLEND:g} s re-anchoring "
             "(adapted, 1 mm)",
             flush=True,
         )
@@ -134,7 +137,7 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
         cmp = switch_comparison(c1["scene"], ph.initial_configuration(c1["scene"], STANDOFF), c1["profile"])
         res["w_a_switch"] = {k: v["metrics"] for k, v in cmp.items()}
         res["w_a_switch"]["misalignment_mm"] = 1e3 * c1["scene"].misalignment
-        res["w_a_switch"]["default"] = "ramp_reanchor" if Plan().reanchors else "ramp"
+        res["w_a_switch"]["default"] = "ramp_blend" if Plan().reanchors else "ramp"
         figs.append(fig_switch(cmp, out_dir / "w_a_switch.png").name)
         if not quick:
             print(
@@ -185,15 +188,15 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
             "T_switch_s": T_SWITCH,
             "t_switch0_s": Plan().t_switch0,
             "lowering_starts_s": Plan().t_low0,
-            "reanchor_s": Plan().reanchor_s,
-            "reanchor": "absolute reference set to the actual absolute pose at t_switch0, "
-            "offset decays by minimum jerk over reanchor_s (Reanchor)",
+            "wa_blend_time_s": Plan().blend_s,
+            "reanchor": "inside the FMU: at each step W_a changes the absolute reference is set to the actual "
+            "absolute pose, the offset decays by minimum jerk over wa_blend_time",
         },
         "refinement_estimator": {
             "alpha_s": REFINE_ALPHA_S,
-            "wrench_filter_s": REFINE_WRENCH_TAU,
-            "wrench_filter": "first-order low-pass (ph.lowpass recursion) of "
-            "both wrenches fed to the FMU, refinement pass only",
+            "estimator_filter_s": REFINE_WRENCH_TAU,
+            "estimator_filter": "the FMU's first-order low-pass of the abs/rel wrench fed to its estimator "
+            "(the law gets the raw wrenches)",
         },
         "sigma_samples": "rows where an engaged coordinate set's estimator contact is not latched are "
         "missing (sample_mask)",
@@ -216,7 +219,7 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
     sw = res.get("w_a_switch")
     res["switch_smoother"] = bool(
         sw
-        and sw["ramp_reanchor"]["max_abs_qdd_filtered"]
+        and sw["ramp_blend"]["max_abs_qdd_filtered"]
         < sw["ramp"]["max_abs_qdd_filtered"]
         < sw["step"]["max_abs_qdd_filtered"]
     )
@@ -228,8 +231,9 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
     k_along_ok = all(v["adapted"]["K_along_inside_mean"] > K_ALONG_MIN for v in res["cases"].values())
     force_ok = big == [] or res["lateral_steady_reduction_factor_min_ge_1mm"] > FORCE_FACTOR_MIN
     reanchor_ok = bool(sw) and (
-        sw["ramp_reanchor"]["max_abs_qdd_filtered"] < REANCHOR_QDD_MAX
-        and sw["step"]["max_abs_qdd_filtered"] > REANCHOR_STEP_FACTOR * sw["ramp_reanchor"]["max_abs_qdd_filtered"]
+        sw["ramp_blend"]["max_abs_qdd_filtered"] < BLEND_QDD_MAX
+        and sw["step_blend"]["max_abs_qdd_filtered"] < BLEND_QDD_MAX
+        and sw["step"]["max_abs_qdd_filtered"] > BLEND_STEP_FACTOR * sw["step_blend"]["max_abs_qdd_filtered"]
     )
     checks = {
         "all_completed": res["all_completed"],

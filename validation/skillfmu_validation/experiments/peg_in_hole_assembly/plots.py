@@ -8,7 +8,7 @@ import numpy as np
 
 from ... import figures
 from ... import peg_in_hole as ph
-from .scene import COMPLETION, T_HOLD1, T_INS, T_REANCHOR, T_SWITCH, T_TASK, TAU_F, Run, phase, profile_eval
+from .scene import COMPLETION, T_BLEND, T_HOLD1, T_INS, T_SWITCH, T_TASK, TAU_F, Run, phase, profile_eval
 
 
 def fig_lateral(cases: dict, path: Path) -> Path:
@@ -121,7 +121,8 @@ def fig_depth(cases: dict, path: Path) -> Path:
 SWITCH_STYLE = {
     "step": ("--", "step"),
     "ramp": (":", f"raised cosine {T_SWITCH:g} s"),
-    "ramp_reanchor": ("-", f"raised cosine + re-anchoring ({T_REANCHOR:g} s blend)"),
+    "step_blend": ("-.", f"step, FMU re-anchoring ({T_BLEND:g} s blend)"),
+    "ramp_blend": ("-", f"raised cosine, FMU re-anchoring ({T_BLEND:g} s blend)"),
 }
 
 
@@ -136,9 +137,7 @@ def fig_switch(cmp: dict, path: Path) -> Path:
         w = (r.t >= plan.t_switch0 - 0.3) & (r.t < plan.t_low0 + 0.6)
         ax[0].plot(r.t[w], r.w_a[w], "k", ls=ls, lw=1, label=f"W_a, {lab}")
         for j in range(7):
-            ax[1].plot(
-                r.t[w], r.qd[w, j], f"C{j}", ls=ls, lw=0.9, label=f"j{j + 1}" if name == "ramp_reanchor" else None
-            )
+            ax[1].plot(r.t[w], r.qd[w, j], f"C{j}", ls=ls, lw=0.9, label=f"j{j + 1}" if name == "ramp_blend" else None)
             ax[2].plot(r.t[w], r.qd[w, 7 + j], f"C{j}", ls=ls, lw=0.9)
         qdd_f = ph.lowpass(np.vstack([np.zeros((1, 14)), np.diff(r.qd, axis=0) / r.h]), TAU_F, r.h)
         m = c["metrics"]
@@ -153,8 +152,8 @@ def fig_switch(cmp: dict, path: Path) -> Path:
     ax[0].set_ylabel("W_a")
     ax[0].legend(fontsize=7)
     ax[0].set_title(
-        "W_a 0 -> 1 before the absolute phase (adapted, 1 mm): step (dashed), raised cosine (dotted),\n"
-        "raised cosine + absolute reference re-anchored to the actual pose (solid)",
+        "W_a 0 -> 1 before the absolute phase (adapted, 1 mm): step (dashed), raised cosine (dotted), and both\n"
+        "with the FMU re-anchoring the absolute reference to the actual pose (wa_blend_time; dash-dot, solid)",
         fontsize=8,
     )
     ax[1].set_ylabel("arm 1 qd [rad/s]")

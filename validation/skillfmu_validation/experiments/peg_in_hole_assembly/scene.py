@@ -15,7 +15,6 @@ import numpy as np
 from fmpy.fmi2 import fmi2True
 
 from ... import cosim, paths, skills
-from ... import geometry as geo
 from ... import peg_in_hole as ph
 from ... import rig as rig_mod
 from ...fmu_io import OpenFmu, indexed
@@ -29,7 +28,7 @@ T_HOLD1 = 0.7  # s, hold after the insertion
 T_SWITCH = 0.2  # s, W_a 0 -> 1 ramp, inside the hold, ends before the lowering
 T_LOW = 2.0  # s, absolute lowering (minimum jerk)
 T_HOLD2 = 0.8  # s
-T_REANCHOR = 0.5  # s, minimum-jerk blend of the re-anchored absolute reference back to the plan
+T_BLEND = 0.5  # s, the FMU's wa_blend_time: re-anchored absolute reference blended back to the plan
 T_TASK = T_INS + T_HOLD1 + T_LOW + T_HOLD2
 ALPHA_X = 4.0  # phase x = exp(-ALPHA_X t / T_TASK)
 PRESS = 0.002  # m, nominal p_a goes this far below the fixture seat
@@ -48,8 +47,10 @@ FORCE_FACTOR_MIN = (
 SWITCH_QDD_MAX = (
     150.0  # rad/s2, asserted bound on the 10 ms-filtered max |qdd| around the smooth W_a switch (measured 85; step 113)
 )
-REANCHOR_QDD_MAX = 10.0  # rad/s2, asserted bound with ramp + re-anchoring (measured 1.45 fixed / 1.27 adapted, 1 mm)
-REANCHOR_STEP_FACTOR = 20.0  # asserted: step's filtered max |qdd| / re-anchored one > this (measured 78-89)
+BLEND_QDD_MAX = (
+    10.0  # rad/s2, asserted bound with the FMU's re-anchoring (the master-side recipe: 1.45 fixed / 1.27 adapted)
+)
+BLEND_STEP_FACTOR = 20.0  # asserted: raw step's filtered max |qdd| / re-anchored one > this (master-side recipe: 78-89)
 PROFILE_BASIS = 30
 
 
@@ -66,8 +67,9 @@ class Plan:
     t_switch0: float = T_INS + T_HOLD1 - T_SWITCH - 0.1
     absolute_phase: bool = True  # lower onto the fixture after the insertion
     operator: bool | str = False  # refinement probe (module docstring): True = one-sided, "balanced"
+    probe_to_end: bool = True  # the probe lasts to t_end (the contact lasts); False: it stops at the W_a switch
     t_end: float = T_TASK
-    reanchor_s: float = T_REANCHOR  # > 0: re-anchor the absolute reference at the switch, blend over this (s)
+    blend_s: float = T_BLEND  # the FMU's wa_blend_time (0: no re-anchoring at the W_a switch)
 
     @property
     def t_anchor(self) -> float:
@@ -76,7 +78,7 @@ class Plan:
 
     @property
     def reanchors(self) -> bool:
-        return self.reanchor_s > 0 and self.w_a_insertion < 1.0
+        return self.blend_s > 0 and self.w_a_insertion < 1.0
 
     @property
     def t_low0(self) -> float:
@@ -89,41 +91,6 @@ class Plan:
             u = min(max((t - self.t_switch0) / T_SWITCH, 0.0), 1.0)
             s = 0.5 * (1 - math.cos(math.pi * u))
         return self.w_a_insertion + (1.0 - self.w_a_insertion) * s
-
-
-class Reanchor:
-    """Master-side re-anchoring of the absolute reference at the W_a switch (item 4c). At t0 (W_a starts
-    to rise) the absolute reference jumps to the ACTUAL absolute pose (MuJoCo tool poses through the §E.1
-    map with HOLE_OFFSET, ph.scene_absolute_relative) with zero velocity and acceleration of the offset,
-    and the offset to the plan then decays with a minimum-jerk profile over T:
-        p_ref = p_n + (1 - s) dp,  v_ref = v_n - (s'/T) dp,  a_ref = a_n - (s''/T^2) dp,
-        q_ref = exp((1 - s) phi / 2) q_n,  omega_ref = omega_n - (s'/T) phi,  omegadot_ref = ... - (s''/T^2) phi
-    with dp = p_act - p_n(t0), phi = 2 log(q_act q_n(t0)^*) (world axes, the FMU's omega convention; q_n is
-    constant here, so the rotation axis of the offset is fixed and these derivatives are exact).
-    s(0) = s'(0) = s''(0) = 0: at t0 the absolute error is zero and the reference velocity is the plan's."""
-
-    def __init__(self, t0: float, T: float, p_act, q_act, p_n, q_n):
-        self.t0, self.T = t0, T
-        self.dp = np.asarray(p_act, float) - np.asarray(p_n, float)
-        q_act = np.asarray(q_act, float)
-        if np.dot(q_act, q_n) < 0:
-            q_act = -q_act
-        self.phi = 2.0 * geo.quat_log(geo.quat_mul(q_act, geo.quat_conj(q_n)))
-
-    def apply(self, t, p, v, a, q, w, al):
-        u = (t - self.t0) / self.T
-        if u >= 1.0:
-            return p, v, a, q, w, al
-        s, sd, sdd = min_jerk(u)
-        c, cd, cdd = 1.0 - s, -sd / self.T, -sdd / self.T**2
-        return (
-            p + c * self.dp,
-            v + cd * self.dp,
-            a + cdd * self.dp,
-            geo.quat_mul(geo.quat_exp(0.5 * c * self.phi), q),
-            w + cd * self.phi,
-            al + cdd * self.phi,
-        )
 
 
 class Nominal:
@@ -304,13 +271,11 @@ def simulate(
     params_phase2: dict | None = None,
     hold: bool = False,
     payload: bool = True,
-    wrench_tau: float | None = None,
 ) -> Run:
     """One co-simulation. hold=True: the nominal stays at the start pose (no motion). payload=False: the
-    tools are not given to the FMU (its nominal model lacks them; reproduction of the old drift).
-    wrench_tau: the wrenches fed to the FMU are first-order low-passed with this time constant (ph.lowpass's
-    recursion, run online; the logged w1/w2 stay raw, the fed ones are in extra['w1_fed'], ['w2_fed']).
-    plan.reanchors: the absolute reference is re-anchored at plan.t_anchor (Reanchor)."""
+    tools are not given to the FMU (its nominal model lacks them; reproduction of the old drift). The
+    FMU's wa_blend_time is plan.blend_s (it re-anchors the absolute reference at the W_a switch); the
+    raw F/T wrenches are fed to it (its estimator low-passes them, estimator_filter in params)."""
     init = init or ph.initial_configuration(scene, STANDOFF)
     m, d = ph.load_model(scene, init.q1, init.q2)
     r = rig_mod.load(ph.RIG)
@@ -325,9 +290,12 @@ def simulate(
     h = m.opt.timestep
     steps = int(round(plan.t_end / h))
     with OpenFmu(paths.fmu_file("BimanualImpedance"), instance_name=label or "bimanual") as fmu:
-        fmu.initialize(
-            0.0, None, fmu_params(profile if adapt else None, payload_params(m) if payload else None, **(params or {}))
+        fmu_p = fmu_params(
+            profile if adapt else None,
+            payload_params(m) if payload else None,
+            **{"wa_blend_time": plan.blend_s, **(params or {})},
         )
+        fmu.initialize(0.0, None, fmu_p)
         f = fmu.fmu
         by_name = {v.name: v for v in fmu.md.modelVariables}
         f.setBoolean(
@@ -355,21 +323,17 @@ def simulate(
                 ("op", 3),
                 ("w2", 6),
                 ("mouth", 3),
-                ("w1_fed", 6),
-                ("w2_fed", 6),
             )
         }
         t_log = np.arange(steps) * h
         w_a_log, depth, lat = np.zeros(steps), np.zeros(steps), np.zeros(steps)
         w1 = w2 = np.zeros(6)
-        w1_in = w2_in = None
-        anchor = None
         p2_port = fmu.port(list(params_phase2)) if params_phase2 else None
         op_on = None
         dostep_warn = 0
 
         def control(k: int) -> None:
-            nonlocal op_on, anchor, w1_in, w2_in, dostep_warn
+            nonlocal op_on, dostep_warn
             t = t_log[k]
             if p2_port is not None and abs(t - plan.t_low0) < 0.5 * h:
                 p2_port.values[:] = list(params_phase2.values())
@@ -380,7 +344,7 @@ def simulate(
                 dep = ph.insertion_depth(m, d)
                 if op_on is None and dep > scene.chamfer_depth + OP_DEPTH_MARGIN:
                     op_on = t
-                t_off = plan.t_switch0  # probe (ramped out) until the W_a switch starts
+                t_off = plan.t_end if plan.probe_to_end else plan.t_switch0  # probe until then, ramped out
                 if op_on is not None and t < t_off:
                     ramp = min(1.0, (t - op_on) / OP_RAMP, max(0.0, (t_off - t) / OP_RAMP))
                     ax = -d.site_xmat[mouth].reshape(3, 3)[:, 2]
@@ -401,23 +365,10 @@ def simulate(
                     d.xfrc_applied[body, 3:] = np.cross(pt - d.xipos[body], sign * fop)
             p_a, v_a, a_a, p_r, v_r, a_r = nom.at(0.0 if hold else t)
             q_a_ref, w_a_ref, al_a_ref = nom.q_a, np.zeros(3), np.zeros(3)
-            if plan.reanchors and anchor is None and t >= plan.t_anchor - 0.5 * h:
-                act_c = ph.scene_absolute_relative(ph.tool_poses(m, d))  # after mj_step1: current poses
-                anchor = Reanchor(t, plan.reanchor_s, act_c["p_a"], act_c["q_a"], p_a, nom.q_a)
-            if anchor is not None:
-                p_a, v_a, a_a, q_a_ref, w_a_ref, al_a_ref = anchor.apply(t, p_a, v_a, a_a, q_a_ref, w_a_ref, al_a_ref)
             u[SL["q_a"]], u[SL["w_a"]], u[SL["al_a"]] = q_a_ref, w_a_ref, al_a_ref
-            if wrench_tau:
-                kf = h / (wrench_tau + h)
-                w1_in = w1.copy() if w1_in is None else w1_in + kf * (w1 - w1_in)
-                w2_in = w2.copy() if w2_in is None else w2_in + kf * (w2 - w2_in)
-                fed1, fed2 = w1_in, w2_in
-            else:
-                fed1, fed2 = w1, w2
             u[SL["q1"]], u[SL["qd1"]] = d.qpos[dof[:7]], d.qvel[dof[:7]]
             u[SL["q2"]], u[SL["qd2"]] = d.qpos[dof[7:]], d.qvel[dof[7:]]
-            u[SL["w1"]], u[SL["w2"]] = fed1, fed2
-            logs["w1_fed"][k], logs["w2_fed"][k] = fed1, fed2
+            u[SL["w1"]], u[SL["w2"]] = w1, w2
             u[SL["p_a"]], u[SL["v_a"]], u[SL["a_a"]] = p_a, v_a, a_a
             u[SL["p_r"]], u[SL["v_r"]], u[SL["a_r"]] = p_r, v_r, a_r
             wa = plan.w_a(t)
@@ -485,17 +436,7 @@ def simulate(
         w2=logs["w2"],
         extra={
             "mouth": logs["mouth"],
-            "w1_fed": logs["w1_fed"],
-            "w2_fed": logs["w2_fed"],
-            "wrench_tau": wrench_tau,
-            "reanchor": None
-            if anchor is None
-            else {
-                "t0_s": anchor.t0,
-                "T_s": anchor.T,
-                "dp_mm": (1e3 * anchor.dp).tolist(),
-                "phi_rad": anchor.phi.tolist(),
-            },
+            "estimator_filter": float(fmu_p.get("estimator_filter", ESTIMATOR_FILTER_DEFAULT)),
         },
     )
 
@@ -593,17 +534,23 @@ def reproduce_hold_drift(
 
 def contact_latched(run: Run, on: float | None = None, off: float | None = None) -> np.ndarray:
     """(N, 2) [absolute, relative] contact flags of the FMU's §E.4 estimator, reconstructed from the wrenches
-    the FMU was given (one-sample delay: row k used the wrenches logged at k-1) with its hysteresis
-    (contact when ‖F‖ > on, release when ‖F‖ < off). ‖F_a‖ = ‖f1 + f2‖, ‖F_r‖ = ½‖f2 − f1‖ (§E.3: the
-    rotation R_aᵀ does not change the norm). The FMU does not output its flags."""
+    the FMU was given (one-sample delay: row k used the wrenches logged at k-1), low-passed like its
+    estimator_filter (the recursion of wrench_filter.rs, started at the first sample), with its hysteresis
+    (contact when ‖F‖ > on, release when ‖F‖ < off). F_a = f1 + f2, F_r = ½ R_aᵀ(f2 − f1) (§E.3; the FMU
+    filters F_r after the rotation, here the rotation is left out: R_a barely turns over the 10 ms filter).
+    The FMU does not output its flags."""
     on = PARAMS_INSERTION["contact_threshold"] if on is None else on
     off = PARAMS_INSERTION["release_threshold"] if off is None else off
-    if run.extra.get("w1_fed") is not None:  # what the FMU was given at row k (filtered if wrench_tau)
-        f1, f2 = run.extra["w1_fed"][:, :3], run.extra["w2_fed"][:, :3]
-    else:
-        f1 = np.vstack([np.zeros(3), run.w1[:-1, :3]])
-        f2 = np.vstack([np.zeros(3), run.w2[:-1, :3]])
-    norms = np.column_stack([np.linalg.norm(f1 + f2, axis=1), 0.5 * np.linalg.norm(f2 - f1, axis=1)])
+    f1 = np.vstack([np.zeros(3), run.w1[:-1, :3]])
+    f2 = np.vstack([np.zeros(3), run.w2[:-1, :3]])
+    fa, fr = f1 + f2, 0.5 * (f2 - f1)
+    tau = run.extra.get("estimator_filter", ESTIMATOR_FILTER_DEFAULT)
+    if tau > 0:
+        kf = run.h / (tau + run.h)
+        for k in range(1, len(fa)):
+            fa[k] = fa[k - 1] + kf * (fa[k] - fa[k - 1])
+            fr[k] = fr[k - 1] + kf * (fr[k] - fr[k - 1])
+    norms = np.column_stack([np.linalg.norm(fa, axis=1), np.linalg.norm(fr, axis=1)])
     out = np.zeros(norms.shape, bool)
     state = [False, False]
     for k, nk in enumerate(norms):
@@ -661,6 +608,7 @@ def metrics(run: Run) -> dict:
     hold = (t >= T_INS + 0.2) & (t < Plan().t_switch0 - SWITCH_WINDOW[0])  # steady window: after the
     #                                                 insertion motion, before the W_a switch
     inside = ins & (run.depth > s.chamfer_depth)  # peg in the straight bore
+    later = t >= Plan().t_switch0  # from the W_a switch to the end (W_a switch, lowering, final hold)
     target = s.insertion_depth
     reached = np.where(run.depth >= COMPLETION * target)[0]
     tau_ratio = np.abs(run.tau) / run.tau_limit
@@ -678,6 +626,11 @@ def metrics(run: Run) -> dict:
         "lateral_force_steady_N": float(lat[hold].mean()),
         "axial_force_peak_N": float(along[ins].max()),
         "lateral_force_peak_placement_N": float(lat[~ins].max()) if (~ins).any() else None,
+        "lateral_force_mean_later_N": float(lat[later].mean()) if later.any() else None,
+        "lateral_force_max_later_N": float(lat[later].max()) if later.any() else None,
+        "lateral_force_final_N": float(lat[-300:].mean()),
+        "lateral_force_mean_whole_run_N": float(lat.mean()),
+        "K_across_later_mean": float(k_rel[later][:, :2].mean()) if later.any() else None,
         "K_across_inside_mean": float(k_rel[inside][:, :2].mean()) if inside.any() else None,
         "K_across_inside_min": float(k_rel[inside][:, :2].min()) if inside.any() else None,
         "K_along_inside_mean": float(k_rel[inside][:, 2].mean()) if inside.any() else None,
@@ -699,21 +652,21 @@ def metrics(run: Run) -> dict:
 
 
 REFINE_W_A = 1.0
-# Refinement-pass estimator settings [choice, from sigma_study; FINDINGS[3]]: the wrenches fed to the FMU are
-# low-passed at 10 ms (the report filter, §E.5 note; an F/T sensor's own filter) and alpha_s = 0.999 (a 1 s
-# window instead of the FMU default 0.995 = 0.2 s). The filter is what matters: with raw wrenches Σ along is
-# ~7.7e3 N/m at every alpha_s tried (0.995-0.9995); filtered it is 500-610. With the filter, alpha_s 0.995 / 0.999 /
-# 0.9995 give the same adapted insertion (t95 2.516 s at 1 mm, 2.528 s at 3 mm) and Σ along within 10 %.
+# Refinement-pass estimator settings [choice, from sigma_study; FINDINGS[3]]: the FMU's estimator pre-filter
+# (estimator_filter) at its default 10 ms (the report filter, §E.5 note; an F/T sensor's own filter) and
+# alpha_s = 0.999 (a 1 s window instead of the FMU default 0.995 = 0.2 s). The filter is what matters: with raw
+# wrenches Σ along is ~7.7e3 N/m at every alpha_s tried (0.995-0.9995); filtered it is 500-610.
 REFINE_ALPHA_S = 0.999
-REFINE_WRENCH_TAU = 0.010  # s, low-pass of the wrenches fed to the FMU in the refinement pass (None: raw)
+REFINE_WRENCH_TAU = 0.010  # s, the FMU's estimator_filter in the refinement pass (0: raw)
+ESTIMATOR_FILTER_DEFAULT = 0.010  # s, the FMU's start value of estimator_filter
 SIGMA_STUDY_SETTINGS = (
-    (0.995, None),
-    (0.999, None),
-    (0.9995, None),
+    (0.995, 0.0),
+    (0.999, 0.0),
+    (0.9995, 0.0),
     (0.995, 0.010),
     (0.999, 0.010),
     (0.9995, 0.010),
-)  # (alpha_s, wrench_tau); the first = the previous setting
+)  # (alpha_s, estimator_filter)
 SIGMA_ALONG_FACTOR_MIN = 30.0  # asserted: Σ across > this x Σ along (measured 92-105 at 0.5-3 mm)
 K_ALONG_MIN = 600.0  # N/m, asserted: adapted K along the bore, mean in the insertion segment (768-808)
 
@@ -734,23 +687,23 @@ def refinement(
     work: Path,
     operator: bool | str = True,
     alpha_s: float | None = None,
-    wrench_tau: float | None | str = "default",
+    wrench_tau: float | None = None,
+    probe_to_end: bool = True,
 ) -> tuple[Run, Path]:
     """The refinement pass (module docstring) with the estimator's forgetting factor alpha_s (default
-    REFINE_ALPHA_S) and the wrenches fed to the FMU low-passed with wrench_tau (default REFINE_WRENCH_TAU;
-    None = raw); then the profile encoding."""
+    REFINE_ALPHA_S) and its pre-filter estimator_filter = wrench_tau (default REFINE_WRENCH_TAU; 0 = raw);
+    probe_to_end=False stops the operator probe at the W_a switch (the earlier profile); then the encoding."""
     alpha_s = REFINE_ALPHA_S if alpha_s is None else alpha_s
-    wrench_tau = REFINE_WRENCH_TAU if wrench_tau == "default" else wrench_tau
+    wrench_tau = REFINE_WRENCH_TAU if wrench_tau is None else wrench_tau
     run = simulate(
         scene,
-        Plan(operator=operator, w_a_insertion=REFINE_W_A),
+        Plan(operator=operator, w_a_insertion=REFINE_W_A, probe_to_end=probe_to_end),
         adapt=False,
         estimate=True,
         init=init,
         label=f"refine_{1e3 * scene.misalignment:g}mm",
-        params={**PARAMS_INSERTION, "alpha_s": alpha_s},
+        params={**PARAMS_INSERTION, "alpha_s": alpha_s, "estimator_filter": wrench_tau},
         params_phase2=PARAMS_ABSOLUTE,
-        wrench_tau=wrench_tau,
     )
     run.extra["alpha_s"] = alpha_s
     return run, encode_profile(run, work)

@@ -9,8 +9,8 @@ experiment's scene, plan and refinement pass in the forms the standard FMUs take
                   over the phase of the plan skill DIR/plan_skill.json (learned between the two steps)
 
 The plan is the experiment's nominal (scene.Nominal) with W_a = 1 throughout, as in the refinement pass:
-a standard engine has no signal source for the seed's W_a 0 -> 1 switch, nor the master-side re-anchoring
-that makes it smooth (scene.Reanchor), so the scenario executes with the absolute task controlled.
+a standard engine has no signal source for the seed's W_a 0 -> 1 switch (the FMU's re-anchoring, wa_blend_time,
+would make it smooth), so the scenario executes with the absolute task controlled.
 
     .venv/bin/python -m skillfmu_validation.experiments.peg_in_hole_assembly.ssp_assets assets DIR
 """
@@ -31,7 +31,7 @@ from ... import skills
 from . import scene as S
 
 SCENE = ph.Scene()  # 1 mm misalignment, the experiment's first case
-PLAN = S.Plan(w_a_insertion=1.0, reanchor_s=0.0)
+PLAN = S.Plan(w_a_insertion=1.0, blend_s=0.0)
 DT = 0.001  # s, demonstration sampling = the scenario's step
 TOOLS = (("arm1.", "peg"), ("arm2.", "tube"))
 

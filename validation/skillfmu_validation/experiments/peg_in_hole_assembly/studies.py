@@ -15,7 +15,7 @@ from .scene import (
     SIGMA_STUDY_SETTINGS,
     STANDOFF,
     SWITCH_WINDOW,
-    T_REANCHOR,
+    T_BLEND,
     T_SWITCH,
     TAU_F,
     Plan,
@@ -29,7 +29,7 @@ from .scene import (
 
 
 def sigma_study(case: dict, work: Path, settings=SIGMA_STUDY_SETTINGS) -> list[dict]:
-    """Item 4b: the refinement pass and the adapted run per estimator setting (alpha_s, wrench_tau) at one
+    """Item 4b: the refinement pass and the adapted run per estimator setting (alpha_s, estimator_filter) at one
     misalignment; the experiment's own setting is taken from the case (not rerun). Σ across / along (encoded,
     insertion segment), t95, steady and peak lateral force, K across / along in the insertion segment."""
     scene = case["scene"]
@@ -49,7 +49,7 @@ def sigma_study(case: dict, work: Path, settings=SIGMA_STUDY_SETTINGS) -> list[d
             {
                 "misalignment_mm": 1e3 * scene.misalignment,
                 "alpha_s": alpha_s,
-                "wrench_tau_s": tau,
+                "estimator_filter_s": tau,
                 "default": (alpha_s, tau) == (REFINE_ALPHA_S, REFINE_WRENCH_TAU),
                 "sigma_across_mean": sg["sigma_across_mean"],
                 "sigma_along_mean": sg["sigma_along_mean"],
@@ -112,19 +112,21 @@ def switch_metrics(run: Run, plan: Plan) -> dict:
     """Item 4c: joint motion in the window around the W_a switch (before the lowering starts): max |qd|,
     max |qdd| (finite differences of MuJoCo's qvel: raw, and after the 10 ms low-pass), max |jerk|
     (difference of the filtered qdd), and the absolute-pose error the switch has to remove (FMU output
-    abs.e at the switch's start; ~0 with re-anchoring). 'blend_window': the same over the switch window
-    extended to 0.1 s past the end of the latest re-anchoring blend (the step's: t_switch0 + T_SWITCH/2 +
-    T_REANCHOR), the same window for every variant (the blend reaches into the lowering); plus the fixture placement outcome (placement_metrics)."""
+    abs.e at the switch's start, to the FMU's re-anchored reference: ~0 with re-anchoring). 'blend_window':
+    the same over the switch window extended to 0.1 s past the end of the latest blend (the step's:
+    t_switch0 + T_SWITCH/2 + T_BLEND; a ramp re-anchors at each of its steps and blends after it ends, to
+    t_switch0 + T_SWITCH + T_BLEND), the same window for every variant; plus the fixture placement outcome
+    (placement_metrics)."""
     w = switch_window(plan, run.t)
-    k0 = int(np.argmax(run.t >= plan.t_anchor - 0.5 * run.h))
+    # the first row with W_a > 0 (a ramp is 0 at its start): the FMU re-anchors there
+    k0 = int(np.argmax(run.t >= plan.t_anchor - 0.5 * run.h)) + (0 if plan.switch == "step" else 1)
     wb = (run.t >= plan.t_switch0 - SWITCH_WINDOW[0]) & (
-        run.t < plan.t_switch0 + 0.5 * T_SWITCH + T_REANCHOR + SWITCH_WINDOW[1]
+        run.t < plan.t_switch0 + T_SWITCH + T_BLEND + SWITCH_WINDOW[1]
     )  # same for every variant
     return {
         "switch": plan.switch,
         "T_switch_s": T_SWITCH if plan.switch == "smooth" else 0.0,
-        "reanchor_s": plan.reanchor_s if plan.reanchors else 0.0,
-        "reanchor": run.extra.get("reanchor"),
+        "wa_blend_time_s": plan.blend_s,
         **_joint_motion(run, w),
         "abs_pos_error_at_switch_mm": 1e3 * float(np.linalg.norm(run.e[k0, 0:3])),
         "abs_rot_error_at_switch_rad": float(np.linalg.norm(run.e[k0, 3:6])),
@@ -136,18 +138,19 @@ def switch_metrics(run: Run, plan: Plan) -> dict:
 
 
 SWITCH_VARIANTS = {
-    "step": Plan(switch="step", reanchor_s=0.0),
-    "ramp": Plan(switch="smooth", reanchor_s=0.0),
-    "ramp_reanchor": Plan(switch="smooth", reanchor_s=T_REANCHOR),
+    "step": Plan(switch="step", blend_s=0.0),
+    "ramp": Plan(switch="smooth", blend_s=0.0),
+    "step_blend": Plan(switch="step", blend_s=T_BLEND),
+    "ramp_blend": Plan(switch="smooth", blend_s=T_BLEND),
 }
 
 
 def switch_comparison(
     scene: ph.Scene, init, profile: Path | None, adapt: bool = True, variants=tuple(SWITCH_VARIANTS)
 ) -> dict:
-    """The same execution with an abrupt 0 -> 1 W_a step (at the ramp's midpoint), the raised-cosine ramp
-    (T_SWITCH), and the ramp with the absolute reference re-anchored at its start and blended back over
-    T_REANCHOR (Reanchor); returns the runs and their switch_metrics."""
+    """The same execution with an abrupt 0 -> 1 W_a step (at the ramp's midpoint) and the raised-cosine ramp
+    (T_SWITCH), each without (wa_blend_time = 0) and with the FMU's re-anchoring (wa_blend_time = T_BLEND);
+    returns the runs and their switch_metrics."""
     out = {}
     for name in variants:
         plan = SWITCH_VARIANTS[name]
