@@ -126,6 +126,40 @@ def test_adapted_stiffness_reaches_k_min_in_the_hold(case):
     assert m["K_across_hold_mean"] == pytest.approx(100.0, rel=0.05), m["K_across_hold_mean"]
 
 
+def test_adapted_stiffness_lasts_while_the_peg_is_in_the_bore(case):
+    """Issue 15 item 3d: after the probe stops (before the W_a switch) the peg stays in the bore; the profile keeps
+    the relative Σ there (scene.extend_after_probe), so K across stays at K_min through the switch, the lowering
+    and the final hold, and the lateral force with it. Measured (adapted, rows from the W_a switch to the end):
+    K across mean 100.0 N/m at 2 and 3 mm (before the extension 473 at 2 mm, 102 at 3 mm; the earlier
+    master-filtered refinement 222 / 360); lateral force mean 0.28 / 0.29 N vs 1.62 / 2.54 N fixed (before: 1.35
+    N at 2 mm), final 0.3 s 0.52 / 0.37 N vs 1.87 / 2.62 N fixed (before: 1.86 N at 2 mm)."""
+    mf, ma = case["metrics"]["fixed"], case["metrics"]["adapted"]
+    print(
+        f"later phases: K across {ma['K_across_later_mean']:.1f} N/m; lateral mean {ma['lateral_force_mean_later_N']:.3f}"
+        f" N (fixed {mf['lateral_force_mean_later_N']:.3f}), final {ma['lateral_force_final_N']:.3f} N (fixed "
+        f"{mf['lateral_force_final_N']:.3f}), max {ma['lateral_force_max_later_N']:.3f} N (fixed "
+        f"{mf['lateral_force_max_later_N']:.3f})"
+    )
+    assert ma["K_across_later_mean"] < 120.0
+    if case["scene"].misalignment >= 2e-3:  # a lateral force worth reducing (fixed >= 1.6 N)
+        assert 3.0 * ma["lateral_force_mean_later_N"] < mf["lateral_force_mean_later_N"]
+        assert 3.0 * ma["lateral_force_final_N"] < mf["lateral_force_final_N"]
+
+
+def test_a_free_pair_holds_with_the_default_joint_limit_gain():
+    """Issue 15 item 3c on the MuJoCo plant: W_a = 0, the nominal held at the start pose, no contact, 2 s. With
+    theta_dot_0 = -k_jl N H^-1 grad c (docs/methods.md E.6) the default k_jl = 0.5 moves the absolute position by
+    0.066 mm at most (measured; 116 mm with theta_dot_0 = -k_jl grad c); k_jl = 0 does not move it at all."""
+    rows = studies.w_a_zero_diagnostic(ph.Scene(misalignment=0.001))
+    for r in rows:
+        print(
+            f"W_a = 0, k_jl = {r['k_jl']}: max |p_a drift| {max(r['max_abs_position_drift_mm']):.3g} mm, max |qd| {r['max_abs_qd']:.3g}"
+        )
+    default = next(r for r in rows if r["k_jl"] == 0.5)
+    assert max(default["max_abs_position_drift_mm"]) < 0.5
+    assert default["saturation_episodes"] == 0 and default["badqacc"] == 0
+
+
 def test_payload_params_from_the_model():
     s = ph.Scene(misalignment=0.002)
     m, _ = ph.load_model(s)

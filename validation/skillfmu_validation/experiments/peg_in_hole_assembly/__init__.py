@@ -34,10 +34,10 @@ insertion and an OPERATOR model probes the constraint: once the peg is inside th
 lateral push of constant magnitude OP_FORCE whose direction rotates in the plane across the insertion
 axis (OP_FREQ revolutions per second) is applied with xfrc_applied to arm 1's link 7 (the body above
 the F/T sensor, so the sensor measures the walls' reaction, not the push; an operator pushing on the
-arm). It ramps in/out over 0.1 s and lasts to the end of the run [choice, issue 15 item 3d]: the peg stays in
-the bore through the W_a switch, the lowering and the final hold, so the contact that makes Σ across high
-persists, and the profile must say so (when the probe stopped 0.15 s before the absolute phase, Σ(x) fell to 0
-there and K across returned to kappa with the peg still in the hole). Without the probe, an estimate from
+arm). It ramps in/out over 0.1 s and stops 0.15 s before the absolute phase; the peg stays in the bore to the
+end, so the relative Σ of the later rows (peg past the chamfer) is the mean of the last 0.5 s of full-force
+probing (scene.extend_after_probe, issue 15 item 3d: without it K across returned towards kappa after the
+switch with the peg still in the hole). Without the probe, an estimate from
 the insertion alone is dominated by the chamfer (Σ negative laterally, large axially; docs/methods.md
 §E.4 note), so the probe is part of the method here, not decoration. The recorded Σ(x) (FMU outputs
 abs.Sigma, rel.Sigma; rows where an engaged coordinate set is not contact-latched are left out as missing,

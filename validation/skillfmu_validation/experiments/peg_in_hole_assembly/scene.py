@@ -4,6 +4,7 @@ refinement pass, the autonomous runs and their metrics (the experiment's docstri
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
 import time
@@ -67,7 +68,6 @@ class Plan:
     t_switch0: float = T_INS + T_HOLD1 - T_SWITCH - 0.1
     absolute_phase: bool = True  # lower onto the fixture after the insertion
     operator: bool | str = False  # refinement probe (module docstring): True = one-sided, "balanced"
-    probe_to_end: bool = True  # the probe lasts to t_end (the contact lasts); False: it stops at the W_a switch
     t_end: float = T_TASK
     blend_s: float = T_BLEND  # the FMU's wa_blend_time (0: no re-anchoring at the W_a switch)
 
@@ -344,7 +344,7 @@ def simulate(
                 dep = ph.insertion_depth(m, d)
                 if op_on is None and dep > scene.chamfer_depth + OP_DEPTH_MARGIN:
                     op_on = t
-                t_off = plan.t_end if plan.probe_to_end else plan.t_switch0  # probe until then, ramped out
+                t_off = plan.t_switch0  # probe (ramped out) until the W_a switch starts
                 if op_on is not None and t < t_off:
                     ramp = min(1.0, (t - op_on) / OP_RAMP, max(0.0, (t_off - t) / OP_RAMP))
                     ax = -d.site_xmat[mouth].reshape(3, 3)[:, 2]
@@ -445,9 +445,8 @@ def simulate(
 # The FMU's defaults (kappa 1000 / 300, K_min 100 / 30, apparent masses 2 kg / 0.05 kg m2, K_n 5, ...) and the
 # tools given to it as payloads (payload_params: peg and tube inertials read from the MuJoCo model), except:
 #   contact_threshold / release_threshold 2 / 1 N (the estimator latches the light wall contacts);
-#   k_jl = 0 [choice, forced by a finding: FINDINGS[1]]: with W_a = 0 the joint-limit velocity
-#   theta_dot_0 = -k_jl grad c is the only thing that moves the free absolute coordinates (116 mm in 2 s
-#   measured at the default 0.5); the task is short and starts mid-range (IK limit margin in results.json).
+#   k_jl = 0 [choice]: the task is short and starts mid-range (IK limit margin in results.json), so no
+#   joint-limit motion is needed; FINDINGS[1] for what the default 0.5 does to the free pair.
 PARAMS_INSERTION = {"contact_threshold": 2.0, "release_threshold": 1.0, "k_jl": 0.0}
 PARAMS_ABSOLUTE: dict = {}
 FINDINGS = [
@@ -456,9 +455,9 @@ FINDINGS = [
     "microns (hold_drift in results.json; without the payloads: 21 mm relative, and 101 mm with the old 10 kg / "
     "1 kg m2 defaults). The colleague's workaround (0.2 kg / 0.004 kg m2 during the insertion) is dropped.",
     "W_a = 0 with payloads compensated: the absolute pose stays put when nothing drives the null space "
-    "(k_jl = 0: zero drift to 1e-10 m), but the FMU's joint-limit velocity theta_dot_0 (k_jl = 0.5 default) "
-    "acts on the free absolute coordinates and carries the pair ~116 mm in 2 s (w_a_zero in results.json). "
-    "Hence k_jl = 0 in this task.",
+    "(k_jl = 0: zero drift to 1e-10 m). With the earlier joint-limit velocity theta_dot_0 = -k_jl grad c "
+    "(k_jl = 0.5 default) the pair moved ~116 mm in 2 s; with docs/methods.md E.6's theta_dot_0 = -k_jl N H^-1 "
+    "grad c (N: the self-motion of the whole abs/rel task) it moves 0.07 mm (w_a_zero in results.json).",
     "The refinement pass runs with W_a = 1 (execution: W_a = 0 during the insertion, the seed's scheme). The "
     "operator probe pushes arm 1 only; with W_a = 0 that push carries the free pair away (56 mm of absolute "
     "error, the W_a switch then pulls it back at up to 45 rad/s). A balanced push (+f on arm 1, -f on arm 2, "
@@ -473,17 +472,20 @@ FINDINGS = [
     "93-113 at every alpha_s and misalignment), so K along stays ~760-810 N/m (stiff along, compliant across, "
     "seed 004 Fig. 7) while the steady lateral force reduction stays 10x. Refinement setting: filter 10 ms, "
     "alpha_s 0.999 (a 1 s window); with the filter, alpha_s 0.995 / 0.999 / 0.9995 give the same adapted "
-    "insertion (t95 2.516 s at 1 mm, 2.528 s at 3 mm), and every run of the study completes (t95 2.52-2.72 s).",
+    "insertion (t95 2.516 s at 1 mm, 2.528 s at 3 mm), and every run of the study completes (t95 2.52-2.72 s). "
+    "The filter is now the FMU's own (estimator_filter, default 10 ms; the law keeps the raw wrench): at 3 mm, "
+    "alpha_s 0.999, Sigma along 852 / across 53 800 N/m with it, 7659 / 15 578 N/m with estimator_filter = 0.",
     "W_a switch (item 4c, 1 mm, adapted): a raised-cosine ramp over 0.2 s alone lowers the 10 ms-filtered max "
     "|qdd| only from 113 to 85 rad/s2 (max |qd| 1.95 -> 1.85 rad/s): J_e = [W_a J_a; J_r] and the absolute error "
     "is weighted by W_a too, so the absolute task's authority is scale-invariant in W_a once W_a^2 J_a H^-1 J_a^T "
     "exceeds lambda = 1e-3, and the ramp acts like a step at W_a of a few percent, removing at once the 7.3 mm / "
-    "0.012 rad the free absolute pose drifted during the W_a = 0 insertion. Re-anchoring on the master side "
-    "(Reanchor: at the ramp's start the absolute reference is set to the actual absolute pose, the offset then "
-    "decays to the plan by minimum jerk over 0.5 s with consistent v/omega/a references) removes the error step "
-    "(abs error at the switch 1e-13 m): filtered max |qdd| 1.3 rad/s2 (88x below the step, 66x below the ramp), "
-    "max |qd| 0.20 rad/s, jerk 66 vs 3.8e4 / 8.1e3 rad/s3; the placement is unchanged (seat error 0.07 mm, "
-    "filtered peak fixture force 2.1 N in all three). Default now: ramp + re-anchoring.",
+    "0.012 rad the free absolute pose drifted during the W_a = 0 insertion. Re-anchoring (first a master-side "
+    "recipe, 1.3 rad/s2; now inside the FMU, wa_blend_time = 0.5 s: at each step W_a changes the absolute "
+    "reference is set to the actual absolute pose, the offset then decays to the plan by minimum jerk with "
+    "consistent v/omega/a references) removes the error step: fixed stiffness, 1 mm, filtered max |qdd| 1.48 "
+    "rad/s2 after a step of W_a and 1.47 after the ramp (113 and 85 without), max |qd| 0.19 / 0.09 rad/s, jerk "
+    "408 / 398 vs 3.8e4 / 8.2e3 rad/s3; the placement is unchanged (seat error 0.15-0.17 mm, filtered peak "
+    "fixture force 2.26-2.27 N in all four). Default: ramp + the FMU's re-anchoring.",
     "The previous 0.5 mm adapted result (20x the lateral force, 340 saturation episodes) was a peg knocked out of "
     "the bore: with unmodelled tool weights, 0.2 kg / 0.004 kg m2 apparent masses (force-feedback gain "
     "1/M_d) and that profile's K dropping to ~150-400 N/m already in the chamfer, a jolt at t = 1.6 s saturated "
@@ -582,8 +584,36 @@ def write_samples(run: Run, path: Path, mask: np.ndarray | None = None) -> Path:
     return path
 
 
-def encode_profile(run: Run, work: Path) -> Path:
-    samples = write_samples(run, work / "sigma_samples.csv", sample_mask(run))
+EXTEND_WINDOW = 0.5  # s, the last full-force probing whose mean relative Σ the later phases keep
+
+
+def extend_after_probe(run: Run, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The relative Σ of the later phases [choice, issue 15 item 3d: the adapted stiffness must last as long
+    as the contact that caused it]: the probe stops before the W_a switch (pushing on through the switch and
+    the lowering saturated the refinement's torques, 3-5 episodes, and pulled the peg 1.7 mm out), while the
+    peg stays in the bore to the end. Rows after the full-force probing with the peg tip past the chamfer
+    get the mean relative Σ of the last EXTEND_WINDOW of full-force probing (the bore's lateral constraint
+    does not change while the peg is in it) and enter the fit; without this the later rows were Σ = 0 or
+    missing, and at 2 mm K across rose back to ~kappa (mean 473 N/m after the switch, lateral force
+    1.86 N at the end vs 1.87 fixed). The absolute Σ is left as recorded. Returns (Σ, mask)."""
+    full = np.linalg.norm(run.op_force, axis=1) >= OP_FORCE * (1 - 1e-9)
+    if not full.any():
+        return run.sigma, mask
+    k_end = int(np.where(full)[0][-1])
+    window = full & (run.t > run.t[k_end] - EXTEND_WINDOW) & mask
+    later = (np.arange(len(run.t)) > k_end) & (run.depth > run.scene.chamfer_depth)
+    sigma, mask = run.sigma.copy(), mask.copy()
+    sigma[later, 6:12] = run.sigma[window, 6:12].mean(axis=0)
+    mask[later] = True
+    return sigma, mask
+
+
+def encode_profile(run: Run, work: Path, extend: bool = True) -> Path:
+    mask = sample_mask(run)
+    if extend:
+        sigma, mask = extend_after_probe(run, mask)
+        run = dataclasses.replace(run, sigma=sigma)
+    samples = write_samples(run, work / "sigma_samples.csv", mask)
     out = work / "sigma_profile.json"
     skills.run(["learn", "sigma-profile", "--samples", samples, "--basis", str(PROFILE_BASIS), "--out", out])
     return out
@@ -688,16 +718,16 @@ def refinement(
     operator: bool | str = True,
     alpha_s: float | None = None,
     wrench_tau: float | None = None,
-    probe_to_end: bool = True,
+    extend: bool = True,
 ) -> tuple[Run, Path]:
     """The refinement pass (module docstring) with the estimator's forgetting factor alpha_s (default
     REFINE_ALPHA_S) and its pre-filter estimator_filter = wrench_tau (default REFINE_WRENCH_TAU; 0 = raw);
-    probe_to_end=False stops the operator probe at the W_a switch (the earlier profile); then the encoding."""
+    then the encoding (extend: extend_after_probe, False = the earlier profile)."""
     alpha_s = REFINE_ALPHA_S if alpha_s is None else alpha_s
     wrench_tau = REFINE_WRENCH_TAU if wrench_tau is None else wrench_tau
     run = simulate(
         scene,
-        Plan(operator=operator, w_a_insertion=REFINE_W_A, probe_to_end=probe_to_end),
+        Plan(operator=operator, w_a_insertion=REFINE_W_A),
         adapt=False,
         estimate=True,
         init=init,
@@ -706,7 +736,7 @@ def refinement(
         params_phase2=PARAMS_ABSOLUTE,
     )
     run.extra["alpha_s"] = alpha_s
-    return run, encode_profile(run, work)
+    return run, encode_profile(run, work, extend)
 
 
 def execute(scene: ph.Scene, init, adapt: bool, profile: Path | None, plan: Plan | None = None) -> Run:
