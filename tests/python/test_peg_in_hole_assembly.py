@@ -2,11 +2,11 @@
 
 Subset of the experiment's sweep (misalignment 1 and 3 mm; the full 0.5-3 mm sweep and the estimator
 study run in the experiment's main): per misalignment one refinement pass (kappa fixed, estimator on with
-alpha_s = 0.999 and the wrenches low-passed at 10 ms, operator probe, W_a = 1), the Σ(x) profile encoded
+alpha_s = 0.999 and the FMU's 10 ms estimator pre-filter, operator probe, W_a = 1), the Σ(x) profile encoded
 with `skillfmu learn sigma-profile` from the contact-latched samples, then the autonomous run (W_a = 0 during
-the insertion, raised-cosine switch to 1 before the absolute phase with the absolute reference re-anchored
-at its start; tools given to the FMU as payloads) with fixed stiffness and with adaptation; plus, at 1 mm
-with fixed stiffness, the W_a step, ramp and ramp + re-anchoring variants. ~35-45 s.
+the insertion, raised-cosine switch to 1 before the absolute phase, the FMU re-anchoring the absolute
+reference; tools given to the FMU as payloads) with fixed stiffness and with adaptation; plus, at 1 mm
+with fixed stiffness, the W_a step and ramp, each with and without the FMU's re-anchoring. ~35-45 s.
 
 Asserted, with the bounds and why:
   * completion: depth at the end of the relative phase >= 95 % of the 40 mm target and the peg tip inside
@@ -15,8 +15,8 @@ Asserted, with the bounds and why:
     relative), MuJoCo reports no BADQACC and no other warning;
   * the encoded Σ, averaged over the insertion segment (peg in the straight bore during the refinement
     pass), is larger across the insertion axis (rel x, y) than along it (rel z) by SIGMA_ALONG_FACTOR_MIN = 30
-    (measured 92-105 at 0.5-3 mm with the 10 ms wrench filter; 2 with raw wrenches), and the adapted K along
-    the bore stays above K_ALONG_MIN = 600 N/m (mean in the insertion segment; measured 768-808);
+    (measured 55 / 63 at 1 / 3 mm with the FMU's 10 ms estimator pre-filter; 2 with raw wrenches), and the
+    adapted K along the bore stays above K_ALONG_MIN = 600 N/m (mean in the insertion segment; measured 733 / 797);
   * with adaptation, the stiffness across the insertion axis reaches K_min = 100 N/m somewhere in the
     insertion segment and its mean there is below kappa;
   * the 10 ms-filtered steady lateral force (mean over the hold after the insertion, before the W_a switch)

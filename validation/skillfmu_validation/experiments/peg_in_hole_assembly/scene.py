@@ -697,8 +697,8 @@ SIGMA_STUDY_SETTINGS = (
     (0.999, 0.010),
     (0.9995, 0.010),
 )  # (alpha_s, estimator_filter)
-SIGMA_ALONG_FACTOR_MIN = 30.0  # asserted: Σ across > this x Σ along (measured 92-105 at 0.5-3 mm)
-K_ALONG_MIN = 600.0  # N/m, asserted: adapted K along the bore, mean in the insertion segment (768-808)
+SIGMA_ALONG_FACTOR_MIN = 30.0  # asserted: Σ across > this x Σ along (measured 55 / 63 at 1 / 3 mm)
+K_ALONG_MIN = 600.0  # N/m, asserted: adapted K along the bore, mean in the insertion segment (733 / 797 at 1 / 3 mm)
 
 
 def in_bore(run: Run) -> bool:
