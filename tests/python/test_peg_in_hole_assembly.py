@@ -2,11 +2,11 @@
 
 Subset of the experiment's sweep (misalignment 1 and 3 mm; the full 0.5-3 mm sweep and the estimator
 study run in the experiment's main): per misalignment one refinement pass (kappa fixed, estimator on with
-alpha_s = 0.999 and the wrenches low-passed at 10 ms, operator probe, W_a = 1), the Σ(x) profile encoded
+alpha_s = 0.999 and the FMU's 10 ms estimator pre-filter, operator probe, W_a = 1), the Σ(x) profile encoded
 with `skillfmu learn sigma-profile` from the contact-latched samples, then the autonomous run (W_a = 0 during
-the insertion, raised-cosine switch to 1 before the absolute phase with the absolute reference re-anchored
-at its start; tools given to the FMU as payloads) with fixed stiffness and with adaptation; plus, at 1 mm
-with fixed stiffness, the W_a step, ramp and ramp + re-anchoring variants. ~35-45 s.
+the insertion, raised-cosine switch to 1 before the absolute phase, the FMU re-anchoring the absolute
+reference; tools given to the FMU as payloads) with fixed stiffness and with adaptation; plus, at 1 mm
+with fixed stiffness, the W_a step and ramp, each with and without the FMU's re-anchoring. ~35-45 s.
 
 Asserted, with the bounds and why:
   * completion: depth at the end of the relative phase >= 95 % of the 40 mm target and the peg tip inside
@@ -15,19 +15,19 @@ Asserted, with the bounds and why:
     relative), MuJoCo reports no BADQACC and no other warning;
   * the encoded Σ, averaged over the insertion segment (peg in the straight bore during the refinement
     pass), is larger across the insertion axis (rel x, y) than along it (rel z) by SIGMA_ALONG_FACTOR_MIN = 30
-    (measured 92-105 at 0.5-3 mm with the 10 ms wrench filter; 2 with raw wrenches), and the adapted K along
-    the bore stays above K_ALONG_MIN = 600 N/m (mean in the insertion segment; measured 768-808);
+    (measured 55 / 63 at 1 / 3 mm with the FMU's 10 ms estimator pre-filter; 2 with raw wrenches), and the
+    adapted K along the bore stays above K_ALONG_MIN = 600 N/m (mean in the insertion segment; measured 733 / 797);
   * with adaptation, the stiffness across the insertion axis reaches K_min = 100 N/m somewhere in the
     insertion segment and its mean there is below kappa;
   * the 10 ms-filtered steady lateral force (mean over the hold after the insertion, before the W_a switch)
     with adaptation is below the fixed-stiffness one by at least FORCE_FACTOR_MIN = 5 (measured 9.95-10.02
     = kappa / K_min at 1-3 mm; margin 2x) for misalignments >= 1 mm;
   * W_a switch (item 4c, fixed stiffness, 1 mm): the 10 ms-filtered max |qdd| in the window around the switch
-    with the ramp + re-anchoring (the default) is below REANCHOR_QDD_MAX = 10 rad/s2 (measured 1.45) and below
-    the step's (113) by REANCHOR_STEP_FACTOR = 20 (measured 78); the ramp alone stays below SWITCH_QDD_MAX =
-    150 rad/s2 (measured 85) and below the step; raw |qdd| and jerk ordered the same way; re-anchoring removes
-    the absolute error at the switch (< 1 um) and does not change the placement (seat error within 0.1 mm of
-    the ramp's, peak filtered fixture force within 10 %);
+    with the FMU's re-anchoring (wa_blend_time = 0.5 s, the default), after a step and after the ramp, is below
+    BLEND_QDD_MAX = 10 rad/s2 and below the raw step's by BLEND_STEP_FACTOR = 20 (measured values in
+    scene.py); the ramp alone stays below SWITCH_QDD_MAX = 150 rad/s2 and below the step; raw |qdd| and jerk
+    ordered the same way; re-anchoring removes the absolute error at the switch (< 1 um) and does not change
+    the placement (seat error within 0.1 mm of the ramp's, peak filtered fixture force within 10 %);
   * the payload parameters come from the MuJoCo inertials with principal axes = flange axes;
   * holding still with payloads and the default apparent masses drifts < 0.1 mm (measured 6.5 um).
   * the fixed-stiffness runs also complete (no jam is claimed: the chamfer guides the peg in).
@@ -126,6 +126,40 @@ def test_adapted_stiffness_reaches_k_min_in_the_hold(case):
     assert m["K_across_hold_mean"] == pytest.approx(100.0, rel=0.05), m["K_across_hold_mean"]
 
 
+def test_adapted_stiffness_lasts_while_the_peg_is_in_the_bore(case):
+    """Issue 15 item 3d: after the probe stops (before the W_a switch) the peg stays in the bore; the profile keeps
+    the relative Σ there (scene.extend_after_probe), so K across stays at K_min through the switch, the lowering
+    and the final hold, and the lateral force with it. Measured (adapted, rows from the W_a switch to the end):
+    K across mean 100.0 N/m at 2 and 3 mm (before the extension 473 at 2 mm, 102 at 3 mm; the earlier
+    master-filtered refinement 222 / 360); lateral force mean 0.28 / 0.29 N vs 1.62 / 2.54 N fixed (before: 1.35
+    N at 2 mm), final 0.3 s 0.52 / 0.37 N vs 1.87 / 2.62 N fixed (before: 1.86 N at 2 mm)."""
+    mf, ma = case["metrics"]["fixed"], case["metrics"]["adapted"]
+    print(
+        f"later phases: K across {ma['K_across_later_mean']:.1f} N/m; lateral mean {ma['lateral_force_mean_later_N']:.3f}"
+        f" N (fixed {mf['lateral_force_mean_later_N']:.3f}), final {ma['lateral_force_final_N']:.3f} N (fixed "
+        f"{mf['lateral_force_final_N']:.3f}), max {ma['lateral_force_max_later_N']:.3f} N (fixed "
+        f"{mf['lateral_force_max_later_N']:.3f})"
+    )
+    assert ma["K_across_later_mean"] < 120.0
+    if case["scene"].misalignment >= 2e-3:  # a lateral force worth reducing (fixed >= 1.6 N)
+        assert 3.0 * ma["lateral_force_mean_later_N"] < mf["lateral_force_mean_later_N"]
+        assert 3.0 * ma["lateral_force_final_N"] < mf["lateral_force_final_N"]
+
+
+def test_a_free_pair_holds_with_the_default_joint_limit_gain():
+    """Issue 15 item 3c on the MuJoCo plant: W_a = 0, the nominal held at the start pose, no contact, 2 s. With
+    theta_dot_0 = -k_jl N H^-1 grad c (docs/methods.md E.6) the default k_jl = 0.5 moves the absolute position by
+    0.066 mm at most (measured; 116 mm with theta_dot_0 = -k_jl grad c); k_jl = 0 does not move it at all."""
+    rows = studies.w_a_zero_diagnostic(ph.Scene(misalignment=0.001))
+    for r in rows:
+        print(
+            f"W_a = 0, k_jl = {r['k_jl']}: max |p_a drift| {max(r['max_abs_position_drift_mm']):.3g} mm, max |qd| {r['max_abs_qd']:.3g}"
+        )
+    default = next(r for r in rows if r["k_jl"] == 0.5)
+    assert max(default["max_abs_position_drift_mm"]) < 0.5
+    assert default["saturation_episodes"] == 0 and default["badqacc"] == 0
+
+
 def test_payload_params_from_the_model():
     s = ph.Scene(misalignment=0.002)
     m, _ = ph.load_model(s)
@@ -146,28 +180,31 @@ def test_hold_drift_vanishes_with_payloads():
 def test_w_a_switch_is_smooth():
     scene = ph.Scene(misalignment=0.001)
     init = ph.initial_configuration(scene, pia.STANDOFF)
-    assert pia.Plan().reanchors  # the experiment's default
+    assert pia.Plan().reanchors  # the experiment's default: the FMU re-anchors (wa_blend_time)
     cmp = studies.switch_comparison(scene, init, None, adapt=False)
-    st, rp, ra = (cmp[k]["metrics"] for k in ("step", "ramp", "ramp_reanchor"))
-    for k in ("step", "ramp", "ramp_reanchor"):
-        m = cmp[k]["metrics"]
+    st, rp, sb, rb = (cmp[k]["metrics"] for k in ("step", "ramp", "step_blend", "ramp_blend"))
+    for k, c in cmp.items():
+        m = c["metrics"]
         print(
             f"W_a switch {k}: max |qd| {m['max_abs_qd']:.3f} rad/s, max |qdd| filtered {m['max_abs_qdd_filtered']:.2f} "
             f"(raw {m['max_abs_qdd_raw']:.1f}) rad/s2, jerk {m['max_abs_jerk_filtered']:.0f} rad/s3, abs error at "
             f"switch {m['abs_pos_error_at_switch_mm']:.3g} mm; placement {m['placement']}"
         )
-    # re-anchoring (default)
-    assert ra["max_abs_qdd_filtered"] < pia.REANCHOR_QDD_MAX
-    assert ra["max_abs_qdd_filtered"] * pia.REANCHOR_STEP_FACTOR < st["max_abs_qdd_filtered"]
-    assert ra["max_abs_qdd_raw"] < rp["max_abs_qdd_raw"] and ra["max_abs_jerk_filtered"] < rp["max_abs_jerk_filtered"]
-    assert ra["max_abs_qd"] < 0.5 * rp["max_abs_qd"]
-    assert ra["abs_pos_error_at_switch_mm"] < 1e-3 and rp["abs_pos_error_at_switch_mm"] > 1.0
+    # the FMU's re-anchoring, for a step and for the ramp
+    for b, raw in ((sb, st), (rb, rp)):
+        assert b["max_abs_qdd_filtered"] < pia.BLEND_QDD_MAX
+        assert b["max_abs_qdd_filtered"] * pia.BLEND_STEP_FACTOR < st["max_abs_qdd_filtered"]
+        assert (
+            b["max_abs_qdd_raw"] < raw["max_abs_qdd_raw"] and b["max_abs_jerk_filtered"] < raw["max_abs_jerk_filtered"]
+        )
+        assert b["max_abs_qd"] < 0.5 * raw["max_abs_qd"]
+        assert b["abs_pos_error_at_switch_mm"] < 1e-3 and raw["abs_pos_error_at_switch_mm"] > 1.0
     # the ramp alone (kept from before)
     assert rp["max_abs_qdd_filtered"] < pia.SWITCH_QDD_MAX
     assert rp["max_abs_qdd_filtered"] < st["max_abs_qdd_filtered"]
     assert rp["max_abs_qdd_raw"] < st["max_abs_qdd_raw"] and rp["max_abs_jerk_filtered"] < st["max_abs_jerk_filtered"]
     # placement unchanged by re-anchoring
-    pa, pr = ra["placement"], rp["placement"]
+    pa, pr = rb["placement"], rp["placement"]
     assert abs(pa["seat_error_norm_mm"] - pr["seat_error_norm_mm"]) < 0.1 and pa["seat_error_norm_mm"] < 1.0
     assert pa["fixture_force_peak_filtered_N"] == pytest.approx(pr["fixture_force_peak_filtered_N"], rel=0.1)
     for c in cmp.values():

@@ -4,8 +4,10 @@ mod adaptation;
 mod estimation;
 mod kinematics;
 mod law;
+mod null_space;
 mod profile;
 mod simulation;
+mod switching;
 
 use crate::robot::Rig;
 

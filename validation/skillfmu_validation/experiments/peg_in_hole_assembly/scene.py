@@ -4,6 +4,7 @@ refinement pass, the autonomous runs and their metrics (the experiment's docstri
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
 import time
@@ -15,7 +16,6 @@ import numpy as np
 from fmpy.fmi2 import fmi2True
 
 from ... import cosim, paths, skills
-from ... import geometry as geo
 from ... import peg_in_hole as ph
 from ... import rig as rig_mod
 from ...fmu_io import OpenFmu, indexed
@@ -29,7 +29,7 @@ T_HOLD1 = 0.7  # s, hold after the insertion
 T_SWITCH = 0.2  # s, W_a 0 -> 1 ramp, inside the hold, ends before the lowering
 T_LOW = 2.0  # s, absolute lowering (minimum jerk)
 T_HOLD2 = 0.8  # s
-T_REANCHOR = 0.5  # s, minimum-jerk blend of the re-anchored absolute reference back to the plan
+T_BLEND = 0.5  # s, the FMU's wa_blend_time: re-anchored absolute reference blended back to the plan
 T_TASK = T_INS + T_HOLD1 + T_LOW + T_HOLD2
 ALPHA_X = 4.0  # phase x = exp(-ALPHA_X t / T_TASK)
 PRESS = 0.002  # m, nominal p_a goes this far below the fixture seat
@@ -48,8 +48,10 @@ FORCE_FACTOR_MIN = (
 SWITCH_QDD_MAX = (
     150.0  # rad/s2, asserted bound on the 10 ms-filtered max |qdd| around the smooth W_a switch (measured 85; step 113)
 )
-REANCHOR_QDD_MAX = 10.0  # rad/s2, asserted bound with ramp + re-anchoring (measured 1.45 fixed / 1.27 adapted, 1 mm)
-REANCHOR_STEP_FACTOR = 20.0  # asserted: step's filtered max |qdd| / re-anchored one > this (measured 78-89)
+BLEND_QDD_MAX = (
+    10.0  # rad/s2, asserted bound with the FMU's re-anchoring (the master-side recipe: 1.45 fixed / 1.27 adapted)
+)
+BLEND_STEP_FACTOR = 20.0  # asserted: raw step's filtered max |qdd| / re-anchored one > this (master-side recipe: 78-89)
 PROFILE_BASIS = 30
 
 
@@ -67,7 +69,7 @@ class Plan:
     absolute_phase: bool = True  # lower onto the fixture after the insertion
     operator: bool | str = False  # refinement probe (module docstring): True = one-sided, "balanced"
     t_end: float = T_TASK
-    reanchor_s: float = T_REANCHOR  # > 0: re-anchor the absolute reference at the switch, blend over this (s)
+    blend_s: float = T_BLEND  # the FMU's wa_blend_time (0: no re-anchoring at the W_a switch)
 
     @property
     def t_anchor(self) -> float:
@@ -76,7 +78,7 @@ class Plan:
 
     @property
     def reanchors(self) -> bool:
-        return self.reanchor_s > 0 and self.w_a_insertion < 1.0
+        return self.blend_s > 0 and self.w_a_insertion < 1.0
 
     @property
     def t_low0(self) -> float:
@@ -89,41 +91,6 @@ class Plan:
             u = min(max((t - self.t_switch0) / T_SWITCH, 0.0), 1.0)
             s = 0.5 * (1 - math.cos(math.pi * u))
         return self.w_a_insertion + (1.0 - self.w_a_insertion) * s
-
-
-class Reanchor:
-    """Master-side re-anchoring of the absolute reference at the W_a switch (item 4c). At t0 (W_a starts
-    to rise) the absolute reference jumps to the ACTUAL absolute pose (MuJoCo tool poses through the §E.1
-    map with HOLE_OFFSET, ph.scene_absolute_relative) with zero velocity and acceleration of the offset,
-    and the offset to the plan then decays with a minimum-jerk profile over T:
-        p_ref = p_n + (1 - s) dp,  v_ref = v_n - (s'/T) dp,  a_ref = a_n - (s''/T^2) dp,
-        q_ref = exp((1 - s) phi / 2) q_n,  omega_ref = omega_n - (s'/T) phi,  omegadot_ref = ... - (s''/T^2) phi
-    with dp = p_act - p_n(t0), phi = 2 log(q_act q_n(t0)^*) (world axes, the FMU's omega convention; q_n is
-    constant here, so the rotation axis of the offset is fixed and these derivatives are exact).
-    s(0) = s'(0) = s''(0) = 0: at t0 the absolute error is zero and the reference velocity is the plan's."""
-
-    def __init__(self, t0: float, T: float, p_act, q_act, p_n, q_n):
-        self.t0, self.T = t0, T
-        self.dp = np.asarray(p_act, float) - np.asarray(p_n, float)
-        q_act = np.asarray(q_act, float)
-        if np.dot(q_act, q_n) < 0:
-            q_act = -q_act
-        self.phi = 2.0 * geo.quat_log(geo.quat_mul(q_act, geo.quat_conj(q_n)))
-
-    def apply(self, t, p, v, a, q, w, al):
-        u = (t - self.t0) / self.T
-        if u >= 1.0:
-            return p, v, a, q, w, al
-        s, sd, sdd = min_jerk(u)
-        c, cd, cdd = 1.0 - s, -sd / self.T, -sdd / self.T**2
-        return (
-            p + c * self.dp,
-            v + cd * self.dp,
-            a + cdd * self.dp,
-            geo.quat_mul(geo.quat_exp(0.5 * c * self.phi), q),
-            w + cd * self.phi,
-            al + cdd * self.phi,
-        )
 
 
 class Nominal:
@@ -304,13 +271,11 @@ def simulate(
     params_phase2: dict | None = None,
     hold: bool = False,
     payload: bool = True,
-    wrench_tau: float | None = None,
 ) -> Run:
     """One co-simulation. hold=True: the nominal stays at the start pose (no motion). payload=False: the
-    tools are not given to the FMU (its nominal model lacks them; reproduction of the old drift).
-    wrench_tau: the wrenches fed to the FMU are first-order low-passed with this time constant (ph.lowpass's
-    recursion, run online; the logged w1/w2 stay raw, the fed ones are in extra['w1_fed'], ['w2_fed']).
-    plan.reanchors: the absolute reference is re-anchored at plan.t_anchor (Reanchor)."""
+    tools are not given to the FMU (its nominal model lacks them; reproduction of the old drift). The
+    FMU's wa_blend_time is plan.blend_s (it re-anchors the absolute reference at the W_a switch); the
+    raw F/T wrenches are fed to it (its estimator low-passes them, estimator_filter in params)."""
     init = init or ph.initial_configuration(scene, STANDOFF)
     m, d = ph.load_model(scene, init.q1, init.q2)
     r = rig_mod.load(ph.RIG)
@@ -325,9 +290,12 @@ def simulate(
     h = m.opt.timestep
     steps = int(round(plan.t_end / h))
     with OpenFmu(paths.fmu_file("BimanualImpedance"), instance_name=label or "bimanual") as fmu:
-        fmu.initialize(
-            0.0, None, fmu_params(profile if adapt else None, payload_params(m) if payload else None, **(params or {}))
+        fmu_p = fmu_params(
+            profile if adapt else None,
+            payload_params(m) if payload else None,
+            **{"wa_blend_time": plan.blend_s, **(params or {})},
         )
+        fmu.initialize(0.0, None, fmu_p)
         f = fmu.fmu
         by_name = {v.name: v for v in fmu.md.modelVariables}
         f.setBoolean(
@@ -355,21 +323,17 @@ def simulate(
                 ("op", 3),
                 ("w2", 6),
                 ("mouth", 3),
-                ("w1_fed", 6),
-                ("w2_fed", 6),
             )
         }
         t_log = np.arange(steps) * h
         w_a_log, depth, lat = np.zeros(steps), np.zeros(steps), np.zeros(steps)
         w1 = w2 = np.zeros(6)
-        w1_in = w2_in = None
-        anchor = None
         p2_port = fmu.port(list(params_phase2)) if params_phase2 else None
         op_on = None
         dostep_warn = 0
 
         def control(k: int) -> None:
-            nonlocal op_on, anchor, w1_in, w2_in, dostep_warn
+            nonlocal op_on, dostep_warn
             t = t_log[k]
             if p2_port is not None and abs(t - plan.t_low0) < 0.5 * h:
                 p2_port.values[:] = list(params_phase2.values())
@@ -401,23 +365,10 @@ def simulate(
                     d.xfrc_applied[body, 3:] = np.cross(pt - d.xipos[body], sign * fop)
             p_a, v_a, a_a, p_r, v_r, a_r = nom.at(0.0 if hold else t)
             q_a_ref, w_a_ref, al_a_ref = nom.q_a, np.zeros(3), np.zeros(3)
-            if plan.reanchors and anchor is None and t >= plan.t_anchor - 0.5 * h:
-                act_c = ph.scene_absolute_relative(ph.tool_poses(m, d))  # after mj_step1: current poses
-                anchor = Reanchor(t, plan.reanchor_s, act_c["p_a"], act_c["q_a"], p_a, nom.q_a)
-            if anchor is not None:
-                p_a, v_a, a_a, q_a_ref, w_a_ref, al_a_ref = anchor.apply(t, p_a, v_a, a_a, q_a_ref, w_a_ref, al_a_ref)
             u[SL["q_a"]], u[SL["w_a"]], u[SL["al_a"]] = q_a_ref, w_a_ref, al_a_ref
-            if wrench_tau:
-                kf = h / (wrench_tau + h)
-                w1_in = w1.copy() if w1_in is None else w1_in + kf * (w1 - w1_in)
-                w2_in = w2.copy() if w2_in is None else w2_in + kf * (w2 - w2_in)
-                fed1, fed2 = w1_in, w2_in
-            else:
-                fed1, fed2 = w1, w2
             u[SL["q1"]], u[SL["qd1"]] = d.qpos[dof[:7]], d.qvel[dof[:7]]
             u[SL["q2"]], u[SL["qd2"]] = d.qpos[dof[7:]], d.qvel[dof[7:]]
-            u[SL["w1"]], u[SL["w2"]] = fed1, fed2
-            logs["w1_fed"][k], logs["w2_fed"][k] = fed1, fed2
+            u[SL["w1"]], u[SL["w2"]] = w1, w2
             u[SL["p_a"]], u[SL["v_a"]], u[SL["a_a"]] = p_a, v_a, a_a
             u[SL["p_r"]], u[SL["v_r"]], u[SL["a_r"]] = p_r, v_r, a_r
             wa = plan.w_a(t)
@@ -485,17 +436,7 @@ def simulate(
         w2=logs["w2"],
         extra={
             "mouth": logs["mouth"],
-            "w1_fed": logs["w1_fed"],
-            "w2_fed": logs["w2_fed"],
-            "wrench_tau": wrench_tau,
-            "reanchor": None
-            if anchor is None
-            else {
-                "t0_s": anchor.t0,
-                "T_s": anchor.T,
-                "dp_mm": (1e3 * anchor.dp).tolist(),
-                "phi_rad": anchor.phi.tolist(),
-            },
+            "estimator_filter": float(fmu_p.get("estimator_filter", ESTIMATOR_FILTER_DEFAULT)),
         },
     )
 
@@ -504,9 +445,8 @@ def simulate(
 # The FMU's defaults (kappa 1000 / 300, K_min 100 / 30, apparent masses 2 kg / 0.05 kg m2, K_n 5, ...) and the
 # tools given to it as payloads (payload_params: peg and tube inertials read from the MuJoCo model), except:
 #   contact_threshold / release_threshold 2 / 1 N (the estimator latches the light wall contacts);
-#   k_jl = 0 [choice, forced by a finding: FINDINGS[1]]: with W_a = 0 the joint-limit velocity
-#   theta_dot_0 = -k_jl grad c is the only thing that moves the free absolute coordinates (116 mm in 2 s
-#   measured at the default 0.5); the task is short and starts mid-range (IK limit margin in results.json).
+#   k_jl = 0 [choice]: the task is short and starts mid-range (IK limit margin in results.json), so no
+#   joint-limit motion is needed; FINDINGS[1] for what the default 0.5 does to the free pair.
 PARAMS_INSERTION = {"contact_threshold": 2.0, "release_threshold": 1.0, "k_jl": 0.0}
 PARAMS_ABSOLUTE: dict = {}
 FINDINGS = [
@@ -515,9 +455,9 @@ FINDINGS = [
     "microns (hold_drift in results.json; without the payloads: 21 mm relative, and 101 mm with the old 10 kg / "
     "1 kg m2 defaults). The colleague's workaround (0.2 kg / 0.004 kg m2 during the insertion) is dropped.",
     "W_a = 0 with payloads compensated: the absolute pose stays put when nothing drives the null space "
-    "(k_jl = 0: zero drift to 1e-10 m), but the FMU's joint-limit velocity theta_dot_0 (k_jl = 0.5 default) "
-    "acts on the free absolute coordinates and carries the pair ~116 mm in 2 s (w_a_zero in results.json). "
-    "Hence k_jl = 0 in this task.",
+    "(k_jl = 0: zero drift to 1e-10 m). With the earlier joint-limit velocity theta_dot_0 = -k_jl grad c "
+    "(k_jl = 0.5 default) the pair moved ~116 mm in 2 s; with docs/methods.md E.6's theta_dot_0 = -k_jl N H^-1 "
+    "grad c (N: the self-motion of the whole abs/rel task) it moves 0.07 mm (w_a_zero in results.json).",
     "The refinement pass runs with W_a = 1 (execution: W_a = 0 during the insertion, the seed's scheme). The "
     "operator probe pushes arm 1 only; with W_a = 0 that push carries the free pair away (56 mm of absolute "
     "error, the W_a switch then pulls it back at up to 45 rad/s). A balanced push (+f on arm 1, -f on arm 2, "
@@ -532,17 +472,20 @@ FINDINGS = [
     "93-113 at every alpha_s and misalignment), so K along stays ~760-810 N/m (stiff along, compliant across, "
     "seed 004 Fig. 7) while the steady lateral force reduction stays 10x. Refinement setting: filter 10 ms, "
     "alpha_s 0.999 (a 1 s window); with the filter, alpha_s 0.995 / 0.999 / 0.9995 give the same adapted "
-    "insertion (t95 2.516 s at 1 mm, 2.528 s at 3 mm), and every run of the study completes (t95 2.52-2.72 s).",
+    "insertion (t95 2.516 s at 1 mm, 2.528 s at 3 mm), and every run of the study completes (t95 2.52-2.72 s). "
+    "The filter is now the FMU's own (estimator_filter, default 10 ms; the law keeps the raw wrench): at 3 mm, "
+    "alpha_s 0.999, Sigma along 852 / across 53 800 N/m with it, 7659 / 15 578 N/m with estimator_filter = 0.",
     "W_a switch (item 4c, 1 mm, adapted): a raised-cosine ramp over 0.2 s alone lowers the 10 ms-filtered max "
     "|qdd| only from 113 to 85 rad/s2 (max |qd| 1.95 -> 1.85 rad/s): J_e = [W_a J_a; J_r] and the absolute error "
     "is weighted by W_a too, so the absolute task's authority is scale-invariant in W_a once W_a^2 J_a H^-1 J_a^T "
     "exceeds lambda = 1e-3, and the ramp acts like a step at W_a of a few percent, removing at once the 7.3 mm / "
-    "0.012 rad the free absolute pose drifted during the W_a = 0 insertion. Re-anchoring on the master side "
-    "(Reanchor: at the ramp's start the absolute reference is set to the actual absolute pose, the offset then "
-    "decays to the plan by minimum jerk over 0.5 s with consistent v/omega/a references) removes the error step "
-    "(abs error at the switch 1e-13 m): filtered max |qdd| 1.3 rad/s2 (88x below the step, 66x below the ramp), "
-    "max |qd| 0.20 rad/s, jerk 66 vs 3.8e4 / 8.1e3 rad/s3; the placement is unchanged (seat error 0.07 mm, "
-    "filtered peak fixture force 2.1 N in all three). Default now: ramp + re-anchoring.",
+    "0.012 rad the free absolute pose drifted during the W_a = 0 insertion. Re-anchoring (first a master-side "
+    "recipe, 1.3 rad/s2; now inside the FMU, wa_blend_time = 0.5 s: at each step W_a changes the absolute "
+    "reference is set to the actual absolute pose, the offset then decays to the plan by minimum jerk with "
+    "consistent v/omega/a references) removes the error step: fixed stiffness, 1 mm, filtered max |qdd| 1.48 "
+    "rad/s2 after a step of W_a and 1.47 after the ramp (113 and 85 without), max |qd| 0.19 / 0.09 rad/s, jerk "
+    "408 / 398 vs 3.8e4 / 8.2e3 rad/s3; the placement is unchanged (seat error 0.15-0.17 mm, filtered peak "
+    "fixture force 2.26-2.27 N in all four). Default: ramp + the FMU's re-anchoring.",
     "The previous 0.5 mm adapted result (20x the lateral force, 340 saturation episodes) was a peg knocked out of "
     "the bore: with unmodelled tool weights, 0.2 kg / 0.004 kg m2 apparent masses (force-feedback gain "
     "1/M_d) and that profile's K dropping to ~150-400 N/m already in the chamfer, a jolt at t = 1.6 s saturated "
@@ -593,17 +536,23 @@ def reproduce_hold_drift(
 
 def contact_latched(run: Run, on: float | None = None, off: float | None = None) -> np.ndarray:
     """(N, 2) [absolute, relative] contact flags of the FMU's §E.4 estimator, reconstructed from the wrenches
-    the FMU was given (one-sample delay: row k used the wrenches logged at k-1) with its hysteresis
-    (contact when ‖F‖ > on, release when ‖F‖ < off). ‖F_a‖ = ‖f1 + f2‖, ‖F_r‖ = ½‖f2 − f1‖ (§E.3: the
-    rotation R_aᵀ does not change the norm). The FMU does not output its flags."""
+    the FMU was given (one-sample delay: row k used the wrenches logged at k-1), low-passed like its
+    estimator_filter (the recursion of wrench_filter.rs, started at the first sample), with its hysteresis
+    (contact when ‖F‖ > on, release when ‖F‖ < off). F_a = f1 + f2, F_r = ½ R_aᵀ(f2 − f1) (§E.3; the FMU
+    filters F_r after the rotation, here the rotation is left out: R_a barely turns over the 10 ms filter).
+    The FMU does not output its flags."""
     on = PARAMS_INSERTION["contact_threshold"] if on is None else on
     off = PARAMS_INSERTION["release_threshold"] if off is None else off
-    if run.extra.get("w1_fed") is not None:  # what the FMU was given at row k (filtered if wrench_tau)
-        f1, f2 = run.extra["w1_fed"][:, :3], run.extra["w2_fed"][:, :3]
-    else:
-        f1 = np.vstack([np.zeros(3), run.w1[:-1, :3]])
-        f2 = np.vstack([np.zeros(3), run.w2[:-1, :3]])
-    norms = np.column_stack([np.linalg.norm(f1 + f2, axis=1), 0.5 * np.linalg.norm(f2 - f1, axis=1)])
+    f1 = np.vstack([np.zeros(3), run.w1[:-1, :3]])
+    f2 = np.vstack([np.zeros(3), run.w2[:-1, :3]])
+    fa, fr = f1 + f2, 0.5 * (f2 - f1)
+    tau = run.extra.get("estimator_filter", ESTIMATOR_FILTER_DEFAULT)
+    if tau > 0:
+        kf = run.h / (tau + run.h)
+        for k in range(1, len(fa)):
+            fa[k] = fa[k - 1] + kf * (fa[k] - fa[k - 1])
+            fr[k] = fr[k - 1] + kf * (fr[k] - fr[k - 1])
+    norms = np.column_stack([np.linalg.norm(fa, axis=1), np.linalg.norm(fr, axis=1)])
     out = np.zeros(norms.shape, bool)
     state = [False, False]
     for k, nk in enumerate(norms):
@@ -635,8 +584,36 @@ def write_samples(run: Run, path: Path, mask: np.ndarray | None = None) -> Path:
     return path
 
 
-def encode_profile(run: Run, work: Path) -> Path:
-    samples = write_samples(run, work / "sigma_samples.csv", sample_mask(run))
+EXTEND_WINDOW = 0.5  # s, the last full-force probing whose mean relative Σ the later phases keep
+
+
+def extend_after_probe(run: Run, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The relative Σ of the later phases [choice, issue 15 item 3d: the adapted stiffness must last as long
+    as the contact that caused it]: the probe stops before the W_a switch (pushing on through the switch and
+    the lowering saturated the refinement's torques, 3-5 episodes, and pulled the peg 1.7 mm out), while the
+    peg stays in the bore to the end. Rows after the full-force probing with the peg tip past the chamfer
+    get the mean relative Σ of the last EXTEND_WINDOW of full-force probing (the bore's lateral constraint
+    does not change while the peg is in it) and enter the fit; without this the later rows were Σ = 0 or
+    missing, and at 2 mm K across rose back to ~kappa (mean 473 N/m after the switch, lateral force
+    1.86 N at the end vs 1.87 fixed). The absolute Σ is left as recorded. Returns (Σ, mask)."""
+    full = np.linalg.norm(run.op_force, axis=1) >= OP_FORCE * (1 - 1e-9)
+    if not full.any():
+        return run.sigma, mask
+    k_end = int(np.where(full)[0][-1])
+    window = full & (run.t > run.t[k_end] - EXTEND_WINDOW) & mask
+    later = (np.arange(len(run.t)) > k_end) & (run.depth > run.scene.chamfer_depth)
+    sigma, mask = run.sigma.copy(), mask.copy()
+    sigma[later, 6:12] = run.sigma[window, 6:12].mean(axis=0)
+    mask[later] = True
+    return sigma, mask
+
+
+def encode_profile(run: Run, work: Path, extend: bool = True) -> Path:
+    mask = sample_mask(run)
+    if extend:
+        sigma, mask = extend_after_probe(run, mask)
+        run = dataclasses.replace(run, sigma=sigma)
+    samples = write_samples(run, work / "sigma_samples.csv", mask)
     out = work / "sigma_profile.json"
     skills.run(["learn", "sigma-profile", "--samples", samples, "--basis", str(PROFILE_BASIS), "--out", out])
     return out
@@ -661,6 +638,7 @@ def metrics(run: Run) -> dict:
     hold = (t >= T_INS + 0.2) & (t < Plan().t_switch0 - SWITCH_WINDOW[0])  # steady window: after the
     #                                                 insertion motion, before the W_a switch
     inside = ins & (run.depth > s.chamfer_depth)  # peg in the straight bore
+    later = t >= Plan().t_switch0  # from the W_a switch to the end (W_a switch, lowering, final hold)
     target = s.insertion_depth
     reached = np.where(run.depth >= COMPLETION * target)[0]
     tau_ratio = np.abs(run.tau) / run.tau_limit
@@ -678,6 +656,11 @@ def metrics(run: Run) -> dict:
         "lateral_force_steady_N": float(lat[hold].mean()),
         "axial_force_peak_N": float(along[ins].max()),
         "lateral_force_peak_placement_N": float(lat[~ins].max()) if (~ins).any() else None,
+        "lateral_force_mean_later_N": float(lat[later].mean()) if later.any() else None,
+        "lateral_force_max_later_N": float(lat[later].max()) if later.any() else None,
+        "lateral_force_final_N": float(lat[-300:].mean()),
+        "lateral_force_mean_whole_run_N": float(lat.mean()),
+        "K_across_later_mean": float(k_rel[later][:, :2].mean()) if later.any() else None,
         "K_across_inside_mean": float(k_rel[inside][:, :2].mean()) if inside.any() else None,
         "K_across_inside_min": float(k_rel[inside][:, :2].min()) if inside.any() else None,
         "K_along_inside_mean": float(k_rel[inside][:, 2].mean()) if inside.any() else None,
@@ -699,23 +682,23 @@ def metrics(run: Run) -> dict:
 
 
 REFINE_W_A = 1.0
-# Refinement-pass estimator settings [choice, from sigma_study; FINDINGS[3]]: the wrenches fed to the FMU are
-# low-passed at 10 ms (the report filter, §E.5 note; an F/T sensor's own filter) and alpha_s = 0.999 (a 1 s
-# window instead of the FMU default 0.995 = 0.2 s). The filter is what matters: with raw wrenches Σ along is
-# ~7.7e3 N/m at every alpha_s tried (0.995-0.9995); filtered it is 500-610. With the filter, alpha_s 0.995 / 0.999 /
-# 0.9995 give the same adapted insertion (t95 2.516 s at 1 mm, 2.528 s at 3 mm) and Σ along within 10 %.
+# Refinement-pass estimator settings [choice, from sigma_study; FINDINGS[3]]: the FMU's estimator pre-filter
+# (estimator_filter) at its default 10 ms (the report filter, §E.5 note; an F/T sensor's own filter) and
+# alpha_s = 0.999 (a 1 s window instead of the FMU default 0.995 = 0.2 s). The filter is what matters: with raw
+# wrenches Σ along is ~7.7e3 N/m at every alpha_s tried (0.995-0.9995); filtered it is 500-610.
 REFINE_ALPHA_S = 0.999
-REFINE_WRENCH_TAU = 0.010  # s, low-pass of the wrenches fed to the FMU in the refinement pass (None: raw)
+REFINE_WRENCH_TAU = 0.010  # s, the FMU's estimator_filter in the refinement pass (0: raw)
+ESTIMATOR_FILTER_DEFAULT = 0.010  # s, the FMU's start value of estimator_filter
 SIGMA_STUDY_SETTINGS = (
-    (0.995, None),
-    (0.999, None),
-    (0.9995, None),
+    (0.995, 0.0),
+    (0.999, 0.0),
+    (0.9995, 0.0),
     (0.995, 0.010),
     (0.999, 0.010),
     (0.9995, 0.010),
-)  # (alpha_s, wrench_tau); the first = the previous setting
-SIGMA_ALONG_FACTOR_MIN = 30.0  # asserted: Σ across > this x Σ along (measured 92-105 at 0.5-3 mm)
-K_ALONG_MIN = 600.0  # N/m, asserted: adapted K along the bore, mean in the insertion segment (768-808)
+)  # (alpha_s, estimator_filter)
+SIGMA_ALONG_FACTOR_MIN = 30.0  # asserted: Σ across > this x Σ along (measured 55 / 63 at 1 / 3 mm)
+K_ALONG_MIN = 600.0  # N/m, asserted: adapted K along the bore, mean in the insertion segment (733 / 797 at 1 / 3 mm)
 
 
 def in_bore(run: Run) -> bool:
@@ -734,13 +717,14 @@ def refinement(
     work: Path,
     operator: bool | str = True,
     alpha_s: float | None = None,
-    wrench_tau: float | None | str = "default",
+    wrench_tau: float | None = None,
+    extend: bool = True,
 ) -> tuple[Run, Path]:
     """The refinement pass (module docstring) with the estimator's forgetting factor alpha_s (default
-    REFINE_ALPHA_S) and the wrenches fed to the FMU low-passed with wrench_tau (default REFINE_WRENCH_TAU;
-    None = raw); then the profile encoding."""
+    REFINE_ALPHA_S) and its pre-filter estimator_filter = wrench_tau (default REFINE_WRENCH_TAU; 0 = raw);
+    then the encoding (extend: extend_after_probe, False = the earlier profile)."""
     alpha_s = REFINE_ALPHA_S if alpha_s is None else alpha_s
-    wrench_tau = REFINE_WRENCH_TAU if wrench_tau == "default" else wrench_tau
+    wrench_tau = REFINE_WRENCH_TAU if wrench_tau is None else wrench_tau
     run = simulate(
         scene,
         Plan(operator=operator, w_a_insertion=REFINE_W_A),
@@ -748,12 +732,11 @@ def refinement(
         estimate=True,
         init=init,
         label=f"refine_{1e3 * scene.misalignment:g}mm",
-        params={**PARAMS_INSERTION, "alpha_s": alpha_s},
+        params={**PARAMS_INSERTION, "alpha_s": alpha_s, "estimator_filter": wrench_tau},
         params_phase2=PARAMS_ABSOLUTE,
-        wrench_tau=wrench_tau,
     )
     run.extra["alpha_s"] = alpha_s
-    return run, encode_profile(run, work)
+    return run, encode_profile(run, work, extend)
 
 
 def execute(scene: ph.Scene, init, adapt: bool, profile: Path | None, plan: Plan | None = None) -> Run:
