@@ -780,6 +780,36 @@
     <ScalarVariable name="wrench_filter_tau" valueReference="238" causality="parameter" variability="tunable" initial="exact" description="Time constant of the first-order low-pass applied to the measured wrench f_ext, m_ext before the admittance (docs/methods.md §F.1) and the wrench compensation (§F.7), like an F/T sensor's filter (§E.5 note); 0 = unfiltered. Without it, sensor noise passes straight into the commanded velocity">
       <Real unit="s" min="0.0" max="1.0" start="0.01"/>
     </ScalarVariable>
+    <ScalarVariable name="rbf_at_reference" valueReference="239" causality="parameter" variability="tunable" initial="exact" description="true: the RBF network is evaluated at the reference Z_r = [q_r; qd_r]; false: at the measured Z = [q; qd], which made a held pose a ~2 Hz limit cycle (docs/methods.md §F.8, network input)">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="aw_gain" valueReference="240" causality="parameter" variability="tunable" initial="exact" description="Gain kappa of the anti-windup funnel widening driven by the saturation excess M0^-1 (tau_unsaturated - tau); 0 = no widening (docs/methods.md §F.11)">
+      <Real unit="1" min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="aw_tau" valueReference="241" causality="parameter" variability="tunable" initial="exact" description="Decay time T_aw of the anti-windup funnel widening back to the nominal funnel once the torque is inside its limits, &gt; 0 (docs/methods.md §F.11)">
+      <Real unit="s" min="0.0" max="10.0" start="0.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho_widened[1]" valueReference="242" causality="output" variability="continuous" initial="calculated" description="Funnel half-width in force for joint 1: rho plus the anti-windup widening (docs/methods.md §F.11); equals rho while the torque never saturated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho_widened[2]" valueReference="243" causality="output" variability="continuous" initial="calculated" description="Funnel half-width in force for joint 2: rho plus the anti-windup widening (docs/methods.md §F.11); equals rho while the torque never saturated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho_widened[3]" valueReference="244" causality="output" variability="continuous" initial="calculated" description="Funnel half-width in force for joint 3: rho plus the anti-windup widening (docs/methods.md §F.11); equals rho while the torque never saturated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho_widened[4]" valueReference="245" causality="output" variability="continuous" initial="calculated" description="Funnel half-width in force for joint 4: rho plus the anti-windup widening (docs/methods.md §F.11); equals rho while the torque never saturated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho_widened[5]" valueReference="246" causality="output" variability="continuous" initial="calculated" description="Funnel half-width in force for joint 5: rho plus the anti-windup widening (docs/methods.md §F.11); equals rho while the torque never saturated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho_widened[6]" valueReference="247" causality="output" variability="continuous" initial="calculated" description="Funnel half-width in force for joint 6: rho plus the anti-windup widening (docs/methods.md §F.11); equals rho while the torque never saturated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho_widened[7]" valueReference="248" causality="output" variability="continuous" initial="calculated" description="Funnel half-width in force for joint 7: rho plus the anti-windup widening (docs/methods.md §F.11); equals rho while the torque never saturated">
+      <Real unit="rad"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -882,6 +912,13 @@
       <Unknown index="142" dependencies=""/>
       <Unknown index="143" dependencies=""/>
       <Unknown index="144" dependencies=""/>
+      <Unknown index="242" dependencies=""/>
+      <Unknown index="243" dependencies=""/>
+      <Unknown index="244" dependencies=""/>
+      <Unknown index="245" dependencies=""/>
+      <Unknown index="246" dependencies=""/>
+      <Unknown index="247" dependencies=""/>
+      <Unknown index="248" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="46"/>
@@ -983,6 +1020,13 @@
       <Unknown index="142"/>
       <Unknown index="143"/>
       <Unknown index="144"/>
+      <Unknown index="242"/>
+      <Unknown index="243"/>
+      <Unknown index="244"/>
+      <Unknown index="245"/>
+      <Unknown index="246"/>
+      <Unknown index="247"/>
+      <Unknown index="248"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

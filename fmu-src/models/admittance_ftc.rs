@@ -72,6 +72,8 @@ slot_table! { $
     a: usize = A,
     alpha_dot_tau: usize = ALPHA_DOT_TAU,
     a_ref: [usize; 3] = A_REF,
+    aw_gain: usize = AW_GAIN,
+    aw_tau: usize = AW_TAU,
     barrier_eps: usize = BARRIER_EPS,
     base_rpy: [usize; 3] = BASE_RPY,
     beta: [usize; N] = BETA,
@@ -111,9 +113,11 @@ slot_table! { $
     quat_ref: [usize; 4] = QUAT_REF,
     q_cmd: [usize; N] = Q_CMD,
     q_rest: [usize; N] = Q_REST,
+    rbf_at_reference: usize = RBF_AT_REFERENCE,
     rbf_spacing: usize = RBF_SPACING,
     rest_from_q0: usize = REST_FROM_Q0,
     rho: [usize; N] = RHO,
+    rho_widened: [usize; N] = RHO_WIDENED,
     robot: usize = ROBOT,
     s: [usize; N] = S,
     saturated: [usize; N] = SATURATED,
@@ -231,6 +235,9 @@ fn params_from<const N: usize>(
     f.rbf.spacing = r(var.rbf_spacing);
     f.rbf.gain = v.reals(&var.gamma_adapt);
     f.rbf.sigma = r(var.sigma);
+    f.rbf.at_reference = v.boolean[var.rbf_at_reference];
+    f.anti_windup.gain = r(var.aw_gain);
+    f.anti_windup.tau = r(var.aw_tau);
     let tau_max = v.reals(&var.tau_max);
     if tau_max.iter().any(|&x| x != 0.0) {
         f.torque_limit =
@@ -260,6 +267,7 @@ fn params_from<const N: usize>(
     check(f.rbf.width_q > 0.0, "width_q", f.rbf.width_q, pos)?;
     check(f.rbf.width_qd > 0.0, "width_qd", f.rbf.width_qd, pos)?;
     check(f.rbf.spacing > 0.0, "rbf_spacing", f.rbf.spacing, pos)?;
+    check(f.anti_windup.tau > 0.0, "aw_tau", f.anti_windup.tau, "must be > 0 (docs/methods.md §F.11)")?;
     Ok(p)
 }
 
@@ -334,6 +342,7 @@ fn write_outputs<const N: usize>(var: &Slots<N>, v: &mut Values, o: &AdmittanceF
     v.set_reals(&var.qd_cmd, &o.joint.qd);
     v.set_reals(&var.qdd_cmd, &o.joint.qdd);
     v.set_reals(&var.rho, &f.rho);
+    v.set_reals(&var.rho_widened, &f.rho_widened);
     v.set_reals(&var.e1, &f.e1);
     v.set_reals(&var.s, &f.s);
     v.set_reals(&var.w_norm, &f.weight_norm);
@@ -383,6 +392,7 @@ fn write_pre_step_outputs<const N: usize>(
     let k0 = v.real[var.k0];
     let mu1 = v.reals(&var.mu1);
     v.set_reals(&var.rho, &std::array::from_fn(|i| k0 / mu1[i]));
+    v.set_reals(&var.rho_widened, &std::array::from_fn(|i| k0 / mu1[i]));
     for slots in [&var.qd_cmd, &var.qdd_cmd, &var.e1, &var.s, &var.w_norm] {
         v.set_reals(slots, &[0.0; N]);
     }
@@ -451,13 +461,13 @@ impl<const N: usize> AdmittanceFtcModel<N> {
                 log!(
                     log,
                     Category::Warning,
-                    "t = {t}: joint {} approaches its funnel boundary: |e1[{}]| = {} rad >= (1 - barrier_eps) rho = {} rad (rho[{}] = {} rad); barrier terms evaluated at the clamp (logged once per episode)",
+                    "t = {t}: joint {} approaches its funnel boundary: |e1[{}]| = {} rad >= (1 - barrier_eps) rho_widened = {} rad (rho_widened[{}] = {} rad); barrier terms evaluated at the clamp (logged once per episode)",
                     i + 1,
                     i + 1,
                     f.e1[i].abs(),
-                    (1.0 - eps) * f.rho[i],
+                    (1.0 - eps) * f.rho_widened[i],
                     i + 1,
-                    f.rho[i]
+                    f.rho_widened[i]
                 );
             }
             self.approach[i] = approach;
@@ -466,12 +476,12 @@ impl<const N: usize> AdmittanceFtcModel<N> {
                 log!(
                     log,
                     Category::Warning,
-                    "t = {t}: joint {} left its funnel: |e1[{}]| = {} rad >= rho[{}] = {} rad; fallback law active (barrier terms at the clamp, torque finite and within limits) (logged once per episode)",
+                    "t = {t}: joint {} left its funnel: |e1[{}]| = {} rad >= rho_widened[{}] = {} rad; fallback law active (barrier terms at the clamp, torque finite and within limits) (logged once per episode)",
                     i + 1,
                     i + 1,
                     f.e1[i].abs(),
                     i + 1,
-                    f.rho[i]
+                    f.rho_widened[i]
                 );
             }
         }

@@ -8,9 +8,13 @@ Tolerances:
   the rest is the change of the joint-tracking error that the push causes (measured <= 1.4 mm, i.e.
   7 %), so 10 % (2 mm) is that error plus margin;
 - cross-axis (y, z) deflection in the plateau < 2 mm: the same tracking-error allowance;
-- return: |deflection| < 1 mm from 0.5 s (11 admittance time constants) after the push ends to 3.8 s;
-  after that both runs share a ~5 mm limit cycle of the default adaptive controller with the bottle
-  (reported in results.json, not asserted; see RETURN_END_S in the experiment).
+- return: |deflection| < 1 mm from 0.5 s (11 admittance time constants) after the push ends to the end
+  (8 s; measured 0.80 mm);
+- hold (issue 15 item 1): flange peak-to-peak per axis <= 0.5 mm for t >= 5 s in both runs (measured
+  0.13 mm without, 0.24 mm with the push). The ablation must show the cause: with the RBF network
+  evaluated at the measured state the hold is a limit cycle of 6.5 mm (measured; asserted > 10x the
+  bound), and none of the other suspects (adaptation frozen in the hold, node placement frozen, boundary
+  layer 10x wider or off, alpha-dot filter off or 4x slower) brings it under the bound (measured >= 2.6 mm).
 """
 
 from __future__ import annotations
@@ -51,3 +55,20 @@ def test_no_funnel_violation_no_divergence(contact):
         assert r["badqacc_warnings"] == 0
         assert r["max_tau_over_limit"] <= 1.0 + 1e-12
     assert contact["passed"]
+
+
+def test_holds_the_bottle_without_a_limit_cycle(contact):
+    for run, ptp in contact["hold_peak_to_peak_mm"].items():
+        assert max(ptp) <= 1e3 * exp.HOLD_PTP_TOL_M, (run, ptp)
+
+
+def test_the_ablation_finds_the_network_input(contact):
+    rows = {r["case"]: r for r in contact["hold_ablation"]}
+    labels = [label for label, _, _ in exp.ABLATION]
+    default, measured, suspects = rows[labels[0]], rows[labels[1]], [rows[x] for x in labels[2:-1]]
+    bound = 1e3 * exp.HOLD_PTP_TOL_M
+    assert max(default["peak_to_peak_mm"]) <= bound
+    assert max(measured["peak_to_peak_mm"]) > 10 * bound
+    for r in suspects:
+        assert max(r["peak_to_peak_mm"]) > bound, r["case"]
+    assert all(r["funnel_violations_fmu"] == 0 for r in rows.values())

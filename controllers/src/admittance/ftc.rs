@@ -44,8 +44,9 @@
 // Index loops over the joints keep the per-joint formulas readable next to docs/methods.md.
 #![allow(clippy::needless_range_loop)]
 
+use super::anti_windup::{AntiWindupParams, Widening};
 use super::error::ConfigError;
-use super::funnel::{barrier, spow, FunnelParams};
+use super::funnel::{barrier_widened, spow, FunnelParams};
 use super::joint_command::JointRef;
 use super::rbf::{RbfNet, RbfParams};
 use super::state::{Reader, StateError, Writer};
@@ -83,6 +84,8 @@ pub struct FtcParams<const N: usize = 7> {
     /// τ_α [s]. Default 0.005.
     pub alpha_dot_tau: f64,
     pub rbf: RbfParams<N>,
+    /// Funnel widening under torque saturation (§F.11, anti_windup.rs).
+    pub anti_windup: AntiWindupParams,
     /// Torque limits [N m]; `None` (default) takes the arm's `torque_limit`s.
     pub torque_limit: Option<[f64; N]>,
     /// Input plausibility bounds (module notes). Defaults 4π rad, 50 rad/s, 1e4 N / N m.
@@ -106,6 +109,7 @@ impl<const N: usize> Default for FtcParams<N> {
             alpha_dot: AlphaDot::Filtered,
             alpha_dot_tau: 0.005,
             rbf: RbfParams::default(),
+            anti_windup: AntiWindupParams::default(),
             torque_limit: None,
             max_abs_q: 4.0 * std::f64::consts::PI,
             max_abs_qd: 50.0,
@@ -118,6 +122,7 @@ impl<const N: usize> FtcParams<N> {
     pub fn check(&self) -> Result<(), ConfigError> {
         self.funnel.check()?;
         self.rbf.check()?;
+        self.anti_windup.check()?;
         let nonneg = |x: &f64| x.is_finite() && *x >= 0.0;
         if ![&self.k1, &self.k2, &self.h1, &self.h2, &self.beta].iter().all(|a| a.iter().all(nonneg)) {
             return Err(ConfigError::rule("ftc", "k1, k2, h1, h2, beta must be >= 0 and finite"));
@@ -153,7 +158,11 @@ pub struct FtcOutput<const N: usize = 7> {
     pub e1: [f64; N],
     pub e1_dot: [f64; N],
     pub s: [f64; N],
+    /// Nominal funnel half-width b k_a (§F.4).
     pub rho: [f64; N],
+    /// Funnel half-width in force: ρ + χ₁ of the anti-windup widening (§F.11); = `rho` while the
+    /// torque never saturated.
+    pub rho_widened: [f64; N],
     pub alpha: [f64; N],
     pub alpha_dot: [f64; N],
     /// Ŵᵢᵀθ(Z).
@@ -196,6 +205,7 @@ struct Dyn<const N: usize> {
     alpha_dot: [f64; N],
     saturation: Saturation<N>,
     violation_active: [bool; N],
+    widening: Widening<N>,
     counters: FtcCounters,
 }
 
@@ -219,6 +229,7 @@ impl<const N: usize> Default for FtcOutput<N> {
             e1_dot: z,
             s: z,
             rho: z,
+            rho_widened: z,
             alpha: z,
             alpha_dot: z,
             network: z,
@@ -243,6 +254,7 @@ impl<const N: usize> Default for Dyn<N> {
             alpha_dot: [0.0; N],
             saturation: Saturation::default(),
             violation_active: [false; N],
+            widening: Widening::default(),
             counters: FtcCounters::default(),
         }
     }
@@ -389,15 +401,19 @@ impl<const N: usize> Ftc<N> {
         for i in 0..N {
             let e = q[i] - r.q[i];
             let ed = qd[i] - r.qd[i];
-            let b = barrier(&p.funnel, i, e, ka, ka_dot, g);
+            // The funnel in force: widened by the anti-windup state (§F.11; exactly ρ while it is 0).
+            let (w, w_dot) = st.widening.of(i, &p.anti_windup);
+            let b = barrier_widened(&p.funnel, i, e, ka, ka_dot, g, (w, w_dot));
             o.e1[i] = e;
             o.e1_dot[i] = ed;
-            o.rho[i] = b.rho;
+            o.rho[i] = p.funnel.b(i, e) * ka;
+            o.rho_widened[i] = b.rho;
             o.barrier[i] = b.v1;
             o.near_barrier[i] = b.near;
             o.violation[i] = b.violation;
             kv2[i] = b.k_v2;
-            let kr = ka_dot / ka; // = ρ̇/ρ (b is constant per sign)
+            // ρ̇/ρ (b is constant per sign); the nominal expression while the widening is 0.
+            let kr = if w == 0.0 && w_dot == 0.0 { ka_dot / ka } else { b.rho_dot / b.rho };
             o.alpha[i] = r.qd[i] - p.k1[i] * e - p.h1[i] * b.k_v1 + kr * e;
             if p.alpha_dot == AlphaDot::Analytic {
                 // d/dt of eq. 35 with e_c's derivative (ė inside the clamp, (1−ε)ρ̇ on it).
@@ -421,8 +437,8 @@ impl<const N: usize> Ftc<N> {
                 AlphaDot::Filtered => 0.0,
             };
         }
-        // Network at Z = [q; q̇] (rbf.rs).
-        o.network = self.net.eval(q, qd);
+        // Network at Z_r = [q_r; q̇_r] (default) or Z = [q; q̇] (§F.8 "Network input", rbf.rs).
+        o.network = if p.rbf.at_reference { self.net.eval(&r.q, &r.qd) } else { self.net.eval(q, qd) };
         let mut v = SVector::<f64, N>::zeros();
         for i in 0..N {
             let e2 = qd[i] - o.alpha[i];
@@ -447,6 +463,15 @@ impl<const N: usize> Ftc<N> {
         o.tau = o.tau_unsaturated;
         o.saturation_started = st.saturation.apply(&mut o.tau, &self.tau_max);
         o.saturated = st.saturation.active;
+        // Anti-windup (§F.11): the acceleration shortfall M₀⁻¹(u − τ), only when something saturated.
+        let mut shortfall = [0.0; N];
+        if p.anti_windup.gain > 0.0 && o.saturated.iter().any(|&x| x) {
+            let excess = SVector::<f64, N>::from_fn(|i, _| o.tau_unsaturated[i] - o.tau[i]);
+            if let Some(ch) = m0.cholesky() {
+                let a = ch.solve(&excess);
+                shortfall = std::array::from_fn(|i| a[i]);
+            }
+        }
         // Commit: filters, events, counters, then the network (adaptation + node placement).
         let c = &mut st.counters;
         c.steps += 1;
@@ -462,6 +487,7 @@ impl<const N: usize> Ftc<N> {
         st.alpha_prev = o.alpha;
         st.alpha_dot = o.alpha_dot;
         st.have_prev = true;
+        st.widening.step(&p.anti_windup, &shortfall, dt);
         self.net.adapt(&o.s, dt);
         self.net.place(&r.q, &r.qd);
         o.weight_norm = self.net.weight_norms();
@@ -471,8 +497,8 @@ impl<const N: usize> Ftc<N> {
     }
 
     pub fn state_len(&self) -> usize {
-        // started, t0, have_prev, α_prev, α̇, saturation, violation, 7 counters, output, network
-        3 + 4 * N + 7 + 16 * N + self.net.state_len()
+        // started, t0, have_prev, α_prev, α̇, saturation, violation, 7 counters, widening, output, network
+        3 + 4 * N + 7 + Widening::<N>::STATE_LEN + 17 * N + self.net.state_len()
     }
 
     pub fn save(&self, w: &mut Writer) -> Result<(), StateError> {
@@ -496,6 +522,7 @@ impl<const N: usize> Ftc<N> {
         ] {
             w.put1(n as f64)?;
         }
+        s.widening.save(w)?;
         save_output(&self.out, w)?;
         self.net.save(w)
     }
@@ -526,6 +553,7 @@ impl<const N: usize> Ftc<N> {
         ] {
             *n = r.get_count()?;
         }
+        s.widening = Widening::load(r)?;
         let out = load_output(r)?;
         let mut net = self.net.clone();
         net.load(r)?;
@@ -544,6 +572,7 @@ fn save_output<const N: usize>(o: &FtcOutput<N>, w: &mut Writer) -> Result<(), S
         &o.e1_dot,
         &o.s,
         &o.rho,
+        &o.rho_widened,
         &o.alpha,
         &o.alpha_dot,
         &o.network,
@@ -567,6 +596,7 @@ fn load_output<const N: usize>(r: &mut Reader) -> Result<FtcOutput<N>, StateErro
         &mut o.e1_dot,
         &mut o.s,
         &mut o.rho,
+        &mut o.rho_widened,
         &mut o.alpha,
         &mut o.alpha_dot,
         &mut o.network,

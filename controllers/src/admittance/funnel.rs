@@ -105,14 +105,28 @@ pub struct Barrier {
 
 /// Barrier terms of joint i for error e with (k_a, k̇_a), γ of §F.5.
 pub fn barrier<const N: usize>(p: &FunnelParams<N>, i: usize, e: f64, k_a: f64, k_a_dot: f64, gamma: f64) -> Barrier {
+    barrier_widened(p, i, e, k_a, k_a_dot, gamma, (0.0, 0.0))
+}
+
+/// The same in the funnel widened by (χ₁, χ̇₁) of the anti-windup system (§F.11):
+/// ρ = b k_a + χ₁, ρ̇ = b k̇_a + χ̇₁ (adding the widening 0 leaves ρ and ρ̇ bit-identical).
+pub fn barrier_widened<const N: usize>(
+    p: &FunnelParams<N>,
+    i: usize,
+    e: f64,
+    k_a: f64,
+    k_a_dot: f64,
+    gamma: f64,
+    (w, w_dot): (f64, f64),
+) -> Barrier {
     let b = p.b(i, e);
-    let rho = b * k_a;
+    let rho = b * k_a + w;
     let lim = (1.0 - p.barrier_eps) * rho;
     let e_c = e.clamp(-lim, lim);
     let gap = rho * rho - e_c * e_c;
     Barrier {
         rho,
-        rho_dot: b * k_a_dot,
+        rho_dot: b * k_a_dot + w_dot,
         e_c,
         gap,
         // pow(e, 2γ−1)/(ρ²−e²)^(γ−1) = pow(e, 2γ−1)·(ρ²−e²)^(1−γ)

@@ -9,6 +9,7 @@
 //! * [`funnel`]: prescribed-performance funnel and log-barrier terms, with the clamp at (1 − ε)ρ.
 //! * [`rbf`]: RBF network, online node placement along the reference, eq. 47 adaptation.
 //! * [`ftc`]: the finite-time control law with torque saturation and typed input errors.
+//! * [`anti_windup`]: the funnel widening driven by the saturation excess (§F.11).
 //! * [`wrench_filter`]: critically damped second-order low-pass of the measured wrench (sensor noise would otherwise
 //!   pass straight into the admittance's velocity command).
 //! * [`AdmittanceFtc`] (this file): the three stages in one allocation-free `step`, and the flat
@@ -20,6 +21,7 @@
 // admittance::admittance: the model file is named after the model, as the module is.
 #[allow(clippy::module_inception)]
 pub mod admittance;
+pub mod anti_windup;
 pub mod error;
 pub mod ftc;
 pub mod funnel;
@@ -29,6 +31,7 @@ pub mod state;
 pub mod wrench_filter;
 
 pub use admittance::{Admittance, AdmittanceParams, CartesianTarget, CommandPose};
+pub use anti_windup::AntiWindupParams;
 pub use error::ConfigError;
 pub use ftc::{AlphaDot, Ftc, FtcCounters, FtcOutput, FtcParams};
 pub use funnel::FunnelParams;
@@ -379,3 +382,5 @@ impl<const N: usize> AdmittanceFtc<N> {
 mod closed_loop;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_anti_windup;

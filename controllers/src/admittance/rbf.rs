@@ -39,11 +39,22 @@ pub struct RbfParams<const N: usize = 7> {
     pub gain: [f64; N],
     /// σ of the σ-modification. Default 1e-4 (§F.8: keep the leakage Γσ small).
     pub sigma: f64,
+    /// Where θ(Z) is evaluated: true (default) at the reference Z_r = [q_r; q̇_r], false at the
+    /// measured Z = [q; q̇] (docs/methods.md §F.8, "Network input").
+    pub at_reference: bool,
 }
 
 impl<const N: usize> Default for RbfParams<N> {
     fn default() -> Self {
-        RbfParams { capacity: 64, width_q: 0.05, width_qd: 0.25, spacing: 1.0, gain: [100.0; N], sigma: 1e-4 }
+        RbfParams {
+            capacity: 64,
+            width_q: 0.05,
+            width_qd: 0.25,
+            spacing: 1.0,
+            gain: [100.0; N],
+            sigma: 1e-4,
+            at_reference: true,
+        }
     }
 }
 

@@ -27,8 +27,14 @@ Measured: deflection d(t) = flange(push run) - flange(no-push run) (MuJoCo site 
 DMP reference in both) against F(t)/K(t) with K(t) the DMP's streamed stiffness output, per axis;
 in the plateau (F constant, from 0.15 s > 3 admittance time constants 1/sqrt(K) after the ramp) the mean
 deflection along x must be within DEFLECTION_REL_TOL of F/K and the y, z components below
-CROSS_TOL_M; after the push (PUSH_T0 + 1 s + RETURN_WAIT_S <= t <= RETURN_END_S) |d| < RETURN_TOL_M
-(see RETURN_END_S for why the window ends there).
+CROSS_TOL_M; after the push (t >= PUSH_T0 + 1 s + RETURN_WAIT_S, to the end) |d| < RETURN_TOL_M.
+
+Hold (issue 15 item 1): after the motion the arm holds the bottle still; the flange's peak-to-peak
+motion per axis for t >= HOLD_T0 must stay below HOLD_PTP_TOL_M in both runs. With the RBF network
+evaluated at the measured state (the law before, parameter rbf_at_reference = false) the WAM entered a
+~2.7 Hz limit cycle of 6 mm there; the ablation (hold_ablation in results.json) switches off or changes
+each suspect -- adaptation in the hold, node placement, the boundary layer, the alpha-dot filter, the
+network input -- and shows which one removes it (docs/methods.md §F.8, network input).
 
 Quick and full form are the same (two 5 s runs).
 
@@ -63,20 +69,34 @@ DEMO_T = 4.0
 TILT_DEG = 30.0
 LIFT_M = 0.03
 K_TRANS, K_ROT = 500.0, 20.0
-T_END = 5.0
+T_END = 8.0
+# The hold: from 1 s after the demonstration's end to T_END. Why 1 s: after the push the flange
+# settles monotonically (no oscillation) onto the held pose with a ~0.7 s time constant, 0.4 mm below
+# it at 4.5 s; the window measures the hold, not that approach.
+HOLD_T0 = DEMO_T + 1.0
 F_PUSH = np.array([10.0, 0.0, 0.0])
 PUSH_T0, PUSH_LEN, RAMP_S = 1.5, 1.0, 0.2
 RETURN_WAIT_S = 0.5
-# End of the asserted return window: from t ~ 3.9 s (the DMP has nearly stopped) the WAM with the
-# bottle and AdmittanceFtc's default adaptation enters a ~2 Hz limit cycle of ~5 mm at the flange in
-# BOTH runs (also without any push; with Gamma_adapt = 0 there is none, but a 6 mm static sag). The
-# push shifts its phase, so the push-minus-no-push difference after 3.9 s measures that limit cycle,
-# not the return; it is reported (return_error_max_mm_after_full, free_run_limit_cycle_mm), not asserted.
-RETURN_END_S = 3.8
 # Tolerances: justification in the module docstring of tests/python/test_admittance_contact.py.
 DEFLECTION_REL_TOL = 0.10
 CROSS_TOL_M = 2e-3
 RETURN_TOL_M = 1e-3
+# The issue's bound on the hold's peak-to-peak motion.
+HOLD_PTP_TOL_M = 0.5e-3
+# The ablation of the hold's limit cycle: (label, parameters from t = 0, events (t, parameters)).
+_MEASURED = {"rbf_at_reference": False}
+_GAMMA0 = {f"Gamma_adapt[{i}]": 0.0 for i in range(1, 8)}
+ABLATION = (
+    ("default: network at the reference Z_r = [q_r; qd_r]", {}, ()),
+    ("network at the measured Z = [q; qd] (the law before)", _MEASURED, ()),
+    ("measured Z, adaptation frozen in the hold (Gamma = 0 from 3.9 s)", _MEASURED, ((3.9, _GAMMA0),)),
+    ("measured Z, node placement frozen (rbf_spacing = 1e6 from 3.0 s)", _MEASURED, ((3.0, {"rbf_spacing": 1e6}),)),
+    ("measured Z, boundary layer 10x wider (phi = 0.5)", {**_MEASURED, "phi": 0.5}, ()),
+    ("measured Z, no boundary-layer term (beta = 0)", {**_MEASURED, **{f"beta[{i}]": 0.0 for i in range(1, 8)}}, ()),
+    ("measured Z, alpha-dot unfiltered (alpha_dot_tau = 0)", {**_MEASURED, "alpha_dot_tau": 0.0}, ()),
+    ("measured Z, alpha-dot filter 4x slower (alpha_dot_tau = 0.02)", {**_MEASURED, "alpha_dot_tau": 0.02}, ()),
+    ("no adaptation at all (Gamma = 0)", _GAMMA0, ()),
+)
 
 
 def push_profile(t: np.ndarray) -> np.ndarray:
@@ -136,7 +156,28 @@ def connections(src_md, dst_md) -> list[tuple[str, str]]:
     return pairs
 
 
-def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | None = None) -> dict:
+def set_parameters(fmu: OpenFmu, params: dict) -> None:
+    """Real and Boolean parameters by name."""
+    by_name = {v.name: v for v in fmu.md.modelVariables}
+    flags = {k: v for k, v in params.items() if by_name[k].type == "Boolean"}
+    reals = {k: v for k, v in params.items() if k not in flags}
+    if reals:
+        port = fmu.port(list(reals))
+        port.values[:] = list(reals.values())
+        port.set(fmu.fmu)
+    if flags:
+        fmu.fmu.setBoolean([by_name[k].valueReference for k in flags], [bool(v) for v in flags.values()])
+
+
+def simulate(
+    m: mujoco.MjModel,
+    dmp_fmu: Path,
+    push: bool,
+    ftc_params: dict | None = None,
+    events: tuple[tuple[float, dict], ...] = (),
+) -> dict:
+    """One run; `events` = ((t, {parameter: value}), ...) changes tunable parameters from time t on
+    (the ablation of the hold's limit cycle)."""
     n, h = m.nu, m.opt.timestep
     steps = int(round(T_END / h))
     t = np.arange(steps + 1) * h
@@ -151,10 +192,7 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
         k_out = dmp.port(indexed("K", 6))
         dmp.initialize(0.0, None, {"dt_internal": h})
         f = ftc.fmu
-        params = {"dt": h, **(ftc_params or {})}
-        pp = ftc.port(list(params))
-        pp.values[:] = list(params.values())
-        pp.set(f)
+        set_parameters(ftc, {"dt": h, **(ftc_params or {})})
         by_name = {v.name: v for v in ftc.md.modelVariables}
         f.setString([by_name["robot"].valueReference], ["wam"])
         meas = ftc.port(indexed("q", n) + indexed("qd", n) + indexed("f_ext", 3) + indexed("m_ext", 3))
@@ -183,9 +221,14 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
         e1_rho = np.empty((steps + 1, n))
         i_p = [a for a, _ in pairs].index("p[1]")
         warnings = 0
+        pending = sorted(events, key=lambda ev: ev[0])
+        e1 = np.empty((steps + 1, n))
 
         def control(k: int) -> None:
-            nonlocal warnings
+            nonlocal warnings, pending
+            while pending and k * h >= pending[0][0] - 0.5 * h:
+                set_parameters(ftc, pending[0][1])
+                pending = pending[1:]
             flange[k] = d.site_xpos[sid]
             # external push at the flange origin: force F, moment (p_flange - p_com) x F about the COM
             d.xfrc_applied[bid, :3] = force[k]
@@ -210,7 +253,8 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
             y = outs.get(f)
             d.ctrl[:] = y[:n]
             tau[k], p_cmd[k] = y[:n], y[n : n + 3]
-            e1_rho[k] = np.abs(y[n + 3 : 2 * n + 3]) / y[2 * n + 3 : 3 * n + 3]
+            e1[k] = y[n + 3 : 2 * n + 3]
+            e1_rho[k] = np.abs(e1[k]) / y[2 * n + 3 : 3 * n + 3]
             dmp.fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
 
         wall0 = time.perf_counter()
@@ -220,6 +264,7 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
         flange[steps] = d.site_xpos[sid]
         p_ref[steps], K[steps] = src.get(dmp.fmu)[i_p : i_p + 3], k_out.get(dmp.fmu)
         p_cmd[steps], tau[steps], e1_rho[steps] = p_cmd[steps - 1], tau[steps - 1], e1_rho[steps - 1]
+        e1[steps] = e1[steps - 1]
         f_meas[steps] = force[steps]
         viol, sat = f.getInteger(
             [by_name["funnel_violations"].valueReference, by_name["saturation_episodes"].valueReference]
@@ -232,6 +277,7 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
         "p_cmd": p_cmd,
         "f": f_meas,
         "tau": tau,
+        "e1": e1,
         "max_e1_over_rho": float(e1_rho.max()),
         "funnel_violations": int(viol),
         "saturation_episodes": int(sat),
@@ -239,6 +285,23 @@ def simulate(m: mujoco.MjModel, dmp_fmu: Path, push: bool, ftc_params: dict | No
         "warnings": warnings,
         "wall_s": wall,
         "connections": pairs,
+    }
+
+
+def hold_metrics(r: dict) -> dict:
+    """The hold (t >= HOLD_T0) of one run: flange peak-to-peak per axis, its dominant frequency, the
+    static offset from the command and the largest joint-error peak-to-peak."""
+    w = r["t"] >= HOLD_T0
+    x = r["flange"][w]
+    axis = int(np.argmax(np.ptp(x, axis=0)))
+    spec = np.abs(np.fft.rfft(x[:, axis] - x[:, axis].mean()))
+    freq = np.fft.rfftfreq(len(x), r["t"][1] - r["t"][0])
+    return {
+        "peak_to_peak_mm": (1e3 * np.ptp(x, axis=0)).tolist(),
+        "dominant_frequency_hz": float(freq[1 + np.argmax(spec[1:])]),
+        "mean_abs_flange_minus_p_cmd_mm": 1e3 * float(np.linalg.norm(x - r["p_cmd"][w], axis=1).mean()),
+        "max_joint_e1_peak_to_peak_mrad": 1e3 * float(np.ptp(r["e1"][w], axis=0).max()),
+        "funnel_violations_fmu": r["funnel_violations"],
     }
 
 
@@ -252,6 +315,10 @@ def evaluate(work: Path | None = None) -> tuple[dict, dict]:
         dmp_fmu = build_dmp_fmu(work, p0, quat0)
         free = simulate(m, dmp_fmu, push=False)
         pushed = simulate(m, dmp_fmu, push=True)
+        ablation = [
+            {"case": label, **hold_metrics(simulate(m, dmp_fmu, push=False, ftc_params=p, events=ev))}
+            for label, p, ev in ABLATION
+        ]
     finally:
         if own:
             shutil.rmtree(work, ignore_errors=True)
@@ -260,8 +327,7 @@ def evaluate(work: Path | None = None) -> tuple[dict, dict]:
     defl_cmd = pushed["p_cmd"] - free["p_cmd"]
     f_over_k = pushed["f"] / pushed["K"][:, :3]
     plateau = (t >= PUSH_T0 + RAMP_S + 0.15) & (t <= PUSH_T0 + PUSH_LEN - RAMP_S)
-    after = (t >= PUSH_T0 + PUSH_LEN + RETURN_WAIT_S) & (t <= RETURN_END_S)
-    after_full = t >= PUSH_T0 + PUSH_LEN + RETURN_WAIT_S
+    after = t >= PUSH_T0 + PUSH_LEN + RETURN_WAIT_S
     free_err = np.linalg.norm(free["flange"] - free["p_cmd"], axis=1)
     mean_d, mean_fk = defl[plateau].mean(axis=0), f_over_k[plateau].mean(axis=0)
     ax = int(np.argmax(np.abs(F_PUSH)))
@@ -298,9 +364,11 @@ def evaluate(work: Path | None = None) -> tuple[dict, dict]:
         "max_deflection_mm": (1e3 * np.abs(defl).max(axis=0)).tolist(),
         "return_error_max_mm_after": 1e3 * float(np.linalg.norm(defl[after], axis=1).max()),
         "return_error_final_mm": 1e3 * float(np.linalg.norm(defl[-1])),
-        "return_window_s": [PUSH_T0 + PUSH_LEN + RETURN_WAIT_S, RETURN_END_S],
-        "return_error_max_mm_after_full": 1e3 * float(np.linalg.norm(defl[after_full], axis=1).max()),
+        "return_window_s": [PUSH_T0 + PUSH_LEN + RETURN_WAIT_S, T_END],
         "free_run_limit_cycle_mm": 1e3 * float(free_err[t >= 4.0].max()),
+        "hold_window_s": [HOLD_T0, T_END],
+        "hold_peak_to_peak_mm": {key: hold_metrics(r)["peak_to_peak_mm"] for key, r in (("no_push", free), ("push", pushed))},
+        "hold_ablation": ablation,
         "free_run_flange_minus_p_cmd_mm_at_3_5s": 1e3 * float(free_err[np.argmin(np.abs(t - 3.5))]),
         "free_run_tracking_max_mm": 1e3 * float(np.linalg.norm(free["flange"] - free["p_ref"], axis=1).max()),
         "tolerances": {"deflection_rel": DEFLECTION_REL_TOL, "cross_axis_m": CROSS_TOL_M, "return_m": RETURN_TOL_M},
@@ -322,6 +390,7 @@ def evaluate(work: Path | None = None) -> tuple[dict, dict]:
         "yields_by_F_over_K": abs(mean_d[ax] / mean_fk[ax] - 1.0) <= DEFLECTION_REL_TOL,
         "cross_axis_small": np.abs(defl[plateau][:, cross]).max() <= CROSS_TOL_M,
         "returns": res["return_error_max_mm_after"] <= 1e3 * RETURN_TOL_M,
+        "holds_still": max(max(v) for v in res["hold_peak_to_peak_mm"].values()) <= 1e3 * HOLD_PTP_TOL_M,
         "no_funnel_violation": free["funnel_violations"] == 0 and pushed["funnel_violations"] == 0,
         "no_badqacc": res["badqacc_warnings"] == 0,
     }
@@ -365,6 +434,7 @@ def run(out_dir: Path, quick: bool) -> experiment.Result:
                     "plateau_mean_F_over_K_mm",
                     "plateau_deflection_over_F_over_K_push_axis",
                     "return_error_max_mm_after",
+                    "hold_peak_to_peak_mm",
                     "badqacc_warnings",
                     "passed",
                     "wall_total_s",
