@@ -52,7 +52,7 @@ const INPUTS: [(&str, usize); 11] = [
 ];
 
 /// Real outputs (name, size) in a fixed order.
-const REAL_OUTPUTS: [(&str, usize); 13] = [
+const REAL_OUTPUTS: [(&str, usize); 14] = [
     ("tau", 7),
     ("tau_unsaturated", 7),
     ("p_cmd", 3),
@@ -63,6 +63,7 @@ const REAL_OUTPUTS: [(&str, usize); 13] = [
     ("qd_cmd", 7),
     ("qdd_cmd", 7),
     ("rho", 7),
+    ("rho_widened", 7),
     ("e1", 7),
     ("s", 7),
     ("W_norm", 7),
@@ -136,6 +137,7 @@ fn library_outputs(ctl: &AdmittanceFtc, o: &AdmittanceFtcOutput) -> Vec<f64> {
         &o.joint.qd,
         &o.joint.qdd,
         &f.rho,
+        &f.rho_widened,
         &f.e1,
         &f.s,
         &f.weight_norm,
@@ -241,6 +243,8 @@ fn the_defaults_are_the_seed_and_library_defaults_and_a_consistent_pose() {
         ("barrier_eps", f.funnel.barrier_eps),
         ("zeta", lib.admittance.zeta),
         ("qdd_filter_tau", lib.joint_command.accel_filter_tau),
+        ("aw_gain", f.anti_windup.gain),
+        ("aw_tau", f.anti_windup.tau),
         ("dt", 1e-3),
     ] {
         assert_eq!(start(n), want, "{n}");
@@ -270,6 +274,7 @@ fn the_defaults_are_the_seed_and_library_defaults_and_a_consistent_pose() {
         (0.2, 0.05, 1.0, [1.0; N], [1.0; N])
     );
     assert_eq!(fmu.md.variable("L").unwrap().start.as_deref(), Some(f.rbf.capacity.to_string().as_str()));
+    assert_eq!(fmu.md.variable("rbf_at_reference").unwrap().start.as_deref(), Some(f.rbf.at_reference.to_string().as_str()));
     // The default reference is the WAM's tool pose at the default q: the standalone run is a hold.
     let sc = Scenario::new("wam", Q0);
     for i in 0..3 {
@@ -520,6 +525,10 @@ fn bad_parameters_step_sizes_and_inputs_are_refused_with_reasons() {
     let inst = configure(&fmu, "gamma", "wam", &Q0);
     assert_ok(inst.set_real(&[fmu.md.vr("gamma").unwrap()], &[0.5]), &inst, "gamma");
     assert_refused(inst.initialize(0.0, None), &inst, "gamma = 0.5", &["gamma", "0.5", "(0.5, 1)"]);
+    // aw_tau = 0 is within [min, max] but the decay time of §F.11 must be > 0.
+    let inst = configure(&fmu, "aw_tau", "wam", &Q0);
+    assert_ok(inst.set_real(&[fmu.md.vr("aw_tau").unwrap()], &[0.0]), &inst, "aw_tau");
+    assert_refused(inst.initialize(0.0, None), &inst, "aw_tau = 0", &["aw_tau", "0", "> 0"]);
 
     // A step size that is not a whole multiple of dt, and one beyond the sub-step budget.
     let inst = started(&fmu, "h", "wam", &Q0);
@@ -545,6 +554,7 @@ fn bad_parameters_step_sizes_and_inputs_are_refused_with_reasons() {
     // Out-of-range stiffness is refused by fmi2SetReal, naming the variable.
     let inst = started(&fmu, "k", "wam", &Q0);
     assert_refused(inst.set_real(&[fmu.md.vr("K_ref[2]").unwrap()], &[-1.0]), &inst, "K_ref < 0", &["K_ref[2]", "-1"]);
+    assert_refused(inst.set_real(&[fmu.md.vr("aw_gain").unwrap()], &[-1.0]), &inst, "aw_gain < 0", &["aw_gain", "-1"]);
 }
 
 #[test]

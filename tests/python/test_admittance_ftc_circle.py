@@ -53,3 +53,13 @@ def test_pd_baseline_runs_on_the_same_reference(wam_circle):
     # Measured (WAM, perturbed plant): max 11.38 mm, second-half RMSE 6.56 mm; bounds 10 % above.
     assert a["cartesian_max_mm"] < 12.5
     assert a["cartesian_rmse_mm_second_half"] < 7.2
+
+
+@pytest.mark.parametrize("run", ["b_kinf0.05", "c_kinf0.05", "b_kinf0.01", "c_kinf0.01"])
+def test_without_saturation_the_funnel_in_force_is_the_nominal_one(wam_circle, run):
+    """docs/methods.md §F.11: the anti-windup widening acts only while a torque saturates (none does on
+    this circle), so rho_widened equals rho exactly."""
+    r = wam_circle["runs"][run]
+    assert r["saturation_episodes_fmu"] == 0
+    assert r["max_widening_rad"] == 0.0
+    assert r["steps_outside_widened_funnel"] == 0

@@ -145,6 +145,8 @@ pub struct Metrics {
     pub max_weight_first_half: f64,
     pub joint_ratio: [f64; 7],
     pub joint_rms2: [f64; 7],
+    /// Time of the step the controller refused (the plant ran away), if any.
+    pub refused_at: Option<f64>,
 }
 
 /// The circle through the whole stack on the perturbed arm, `secs` seconds; `prepare` adjusts the
@@ -169,7 +171,11 @@ pub fn run_circle_with(
     for k in 0..n {
         let t = k as f64 * DT;
         let (p, v) = circle(&pc, t);
-        let o = *ctl.step(t, &input(p, v, quat, plant.q, plant.qd, [0.0; 3])).unwrap();
+        let Ok(o) = ctl.step(t, &input(p, v, quat, plant.q, plant.qd, [0.0; 3])).copied() else {
+            // The plant ran away (an input out of its plausible range): the run ends here.
+            m.refused_at = Some(t);
+            break;
+        };
         let half = (2 * k) / n;
         let f = &o.ftc;
         for i in 0..7 {

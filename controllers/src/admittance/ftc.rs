@@ -8,7 +8,9 @@
 //! u  = M₀ [α̇ − K_v2 − c ė₁ − H₂ K_s − K₂ s − β sat(s/φ) + Ŵᵀθ(Z)] + C₀ q̇ + G₀ − J₀ᵀ[F_e; τ_e]   (§F.7)
 //! dŴᵢ/dt = −Γᵢ (θ(Z) sᵢ + σ Ŵᵢ)                                                   (§F.8, eq. 47; rbf.rs)
 //! τ  = clamp(u, ±τ_max)                                                           (torque limits, §F.10)
+//! ρ → ρ_w = ρ + χ₁, χ driven by |M₀⁻¹(u − τ)|ᵢ                                    (anti-windup, §F.11)
 //! ```
+//! θ is evaluated at the reference Z_r = [q_r; q̇_r] by default (§F.8 "network input", rbf.rs).
 //! `Ŵᵀθ` is inside `M₀[…]` and the wrench term is `−J₀ᵀ[F_e; τ_e]` (both §F.7 [choice]); with the
 //! plant `M q̈ + C q̇ + G = u + Jᵀ[F_e; τ_e]` (§F.3) the closed loop is `ṡ = −K_v2 − H₂K_s − K₂s
 //! − β sat(s/φ) + W̃ᵀθ − ε`, and eq. 47 cancels `W̃ᵀθ sᵢ` in V̇ (the sign of §F.8's [correction]).

@@ -3,7 +3,9 @@
 //!
 //! # Input and nodes [choice]
 //! * Z = [q; q̇] (§F.8 allows it; α and α̇ add nothing the controller does not already see in q̇
-//!   and would inject the α̇ filter's noise into θ). Components are scaled by the node widths:
+//!   and would inject the α̇ filter's noise into θ), evaluated by default at the reference
+//!   Z_r = [q_r; q̇_r] (`at_reference`; at the measured state the learned network is a static
+//!   feedback that made a held pose a limit cycle, §F.8). Components are scaled by the node widths:
 //!   `Z_n = [q / w_q; q̇ / w_v]`, `θ_j = exp(−½ ‖Z_n − c_j‖²)` (unnormalised Gaussians).
 //!   Defaults w_q = 0.05 rad, w_v = 0.25 rad/s: on the §F.10 circle (joint excursions ≈ 0.1 rad,
 //!   speeds ≈ 0.06 rad/s) the nodes then resolve the path in q, and the velocity dimension only

@@ -138,6 +138,7 @@ fn circle_on_perturbed_wam_holds_funnel_and_adaptation_helps() {
     report("wam (c) Γ=100, k∞=0.05", &c);
     let w = run_circle("wam", params("wam", 100.0, 0.05), 20.0, true);
     report("wam wrong-sign Γ=100, k∞=0.05", &w);
+    eprintln!("wrong sign: refused at {:?}", w.refused_at);
     for (l, m) in [("b", &b), ("c", &c)] {
         assert!(m.max_ratio < 1.0 && m.counters.violation_steps == 0, "({l}) left the funnel: {}", m.max_ratio);
     }
@@ -156,8 +157,12 @@ fn circle_on_perturbed_wam_holds_funnel_and_adaptation_helps() {
         c.max_weight,
         c.max_weight_first_half
     );
+    assert!(b.refused_at.is_none() && c.refused_at.is_none());
+    // With the network at the reference the wrong sign is positive feedback through the weights
+    // alone: the plant runs away (measured: refused at t = 11.4 s); a slower failure would
+    // have to show as a larger error.
     assert!(
-        w.rmse_joint[1] > 1.5 * c.rmse_joint[1] && w.rmse_joint[1] > b.rmse_joint[1],
+        w.refused_at.is_some() || (w.rmse_joint[1] > 1.5 * c.rmse_joint[1] && w.rmse_joint[1] > b.rmse_joint[1]),
         "wrong sign must be worse: {} vs {} / {}",
         w.rmse_joint[1],
         c.rmse_joint[1],

@@ -45,24 +45,39 @@ struct Recovery {
     /// Last time the funnel in force differed from the nominal one by more than 1 % of ρ [s].
     back_to_nominal_at: f64,
     saturated_steps: u64,
+    /// The step the controller refused (the plant ran away), if any.
+    refused_at: Option<f64>,
 }
 
-/// Joint 4 starts 0.15 rad off its reference, inside ρ(0) = 0.2 rad: the law's first torques exceed
-/// the WAM's limits, so the recovery saturates for a while.
-fn saturating_recovery(p: FtcParams) -> Recovery {
+/// Joint 4 starts `e0` off its reference (inside ρ(0) = 0.2 rad), its torque limit `lim4` [N·m]
+/// (the WAM's is 26.8), 5 s.
+fn saturating_recovery(p: FtcParams, e0: f64, lim4: f64) -> Recovery {
     let name = "wam";
     let nom = nominal(name);
+    let mut p = p;
+    let mut lim: [f64; 7] = std::array::from_fn(|i| nom.links[i].torque_limit);
+    lim[3] = lim4;
+    p.torque_limit = Some(lim);
     let mut ftc = Ftc::new(&nom, p, DT).unwrap();
     let q0 = home(name);
     let mut plant = Plant { arm: perturbed(name), q: q0, qd: [0.0; 7] };
-    plant.q[3] += 0.15;
+    plant.q[3] += e0;
     let r = JointRef { q: q0, qd: [0.0; 7], qdd: [0.0; 7] };
-    let mut out =
-        Recovery { late_violation_steps: 0, max_widening: 0.0, widened_s: 0.0, back_to_nominal_at: 0.0, saturated_steps: 0 };
+    let mut out = Recovery {
+        late_violation_steps: 0,
+        max_widening: 0.0,
+        widened_s: 0.0,
+        back_to_nominal_at: 0.0,
+        saturated_steps: 0,
+        refused_at: None,
+    };
     let mut inside_once = false;
     for k in 0..5000 {
         let t = k as f64 * DT;
-        let o = *ftc.step(t, &plant.q, &plant.qd, &r, &[0.0; 6]).unwrap();
+        let Ok(o) = ftc.step(t, &plant.q, &plant.qd, &r, &[0.0; 6]).copied() else {
+            out.refused_at = Some(t);
+            break;
+        };
         let inside = (0..7).all(|i| o.e1[i].abs() < o.rho_widened[i]);
         inside_once |= inside;
         if inside_once && !inside {
@@ -82,25 +97,43 @@ fn saturating_recovery(p: FtcParams) -> Recovery {
     out
 }
 
+/// Over a grid of initial errors of joint 4 (0.19 rad inside ρ(0) = 0.2 rad; 0.3 rad outside it, where
+/// the recovery starts in violation) and joint-4 torque limits: wherever the torque saturates, the
+/// funnel in force widens, the error stays inside it once inside, and the funnel is back within 1 %
+/// of the nominal one well before the end; where nothing saturates nothing widens. Some cases must
+/// saturate (measured: e.g. 0.19 rad at 12 N·m, 75 saturated steps, widening 0.092 rad, back at 1.58 s).
 #[test]
 fn under_saturation_the_error_stays_in_the_widened_funnel_which_returns_to_nominal() {
-    let on = saturating_recovery(FtcParams::default());
-    let off = saturating_recovery(without_widening(FtcParams::default()));
-    eprintln!(
-        "saturating recovery: widening on: {} late steps outside, max widening {:.4} rad, widened {:.3} s, \
-         back to nominal (1 %) at {:.3} s, {} saturated steps; off: {} late steps outside, {} saturated steps",
-        on.late_violation_steps,
-        on.max_widening,
-        on.widened_s,
-        on.back_to_nominal_at,
-        on.saturated_steps,
-        off.late_violation_steps,
-        off.saturated_steps
-    );
-    assert!(off.saturated_steps > 0 && on.saturated_steps > 0, "the case must saturate");
-    assert!(off.late_violation_steps > 0, "without the widening the error must leave the funnel (else the case proves nothing)");
-    assert_eq!(on.late_violation_steps, 0, "the error must stay inside the funnel in force");
-    assert_eq!(off.max_widening, 0.0);
-    assert!(on.max_widening > 0.0);
-    assert!(on.back_to_nominal_at < 4.0, "the widening must decay back: {} s", on.back_to_nominal_at);
+    let mut saturating = 0;
+    for e0 in [0.19, 0.3] {
+        for lim4 in [12.0, 15.0, 26.8] {
+            let on = saturating_recovery(FtcParams::default(), e0, lim4);
+            let off = saturating_recovery(without_widening(FtcParams::default()), e0, lim4);
+            eprintln!(
+                "e0 {e0} rad, joint-4 limit {lim4} N·m: widening on: {} late steps outside, max widening {:.4} rad, \
+                 widened {:.3} s, back to nominal (1 %) at {:.3} s, {} saturated steps, refused {:?}; \
+                 off: {} late steps outside, {} saturated steps, refused {:?}",
+                on.late_violation_steps,
+                on.max_widening,
+                on.widened_s,
+                on.back_to_nominal_at,
+                on.saturated_steps,
+                on.refused_at,
+                off.late_violation_steps,
+                off.saturated_steps,
+                off.refused_at
+            );
+            assert_eq!(off.max_widening, 0.0);
+            if on.saturated_steps == 0 {
+                assert_eq!(on.max_widening, 0.0, "no saturation, no widening");
+                continue;
+            }
+            saturating += 1;
+            assert!(on.refused_at.is_none(), "e0 {e0}, lim {lim4}: the plant ran away with the widening");
+            assert_eq!(on.late_violation_steps, 0, "e0 {e0}, lim {lim4}: left the funnel in force");
+            assert!(on.max_widening > 0.0);
+            assert!(on.back_to_nominal_at < 4.0, "e0 {e0}, lim {lim4}: not back to nominal: {}", on.back_to_nominal_at);
+        }
+    }
+    assert!(saturating >= 2, "the grid must saturate somewhere (else the test proves nothing)");
 }

@@ -104,6 +104,16 @@ def funnel_saturation():
     wrench(t, c, 0.05, 0.12, [5.0, 0.0, 0.0], [0.0, 0.2, 0.0])
     params = {f"tau_max[{j + 1}]": x for j, x in enumerate([15.0, 15.0, 8.0, 8.0, 1.5, 1.5, 0.6])}
     params.update({"mu1[2]": 0.8, "mu2[2]": 1.25, "mu1[4]": 1.25, "mu2[4]": 0.8})
+    # Without the anti-windup widening (docs/methods.md §F.11): this case pins the violation fallback.
+    params["aw_gain"] = 0.0
+    return t, c, params
+
+
+def funnel_widening():
+    """funnel_saturation's inputs at the default aw_gain: the funnel in force widens under the saturation
+    (docs/methods.md §F.11) and the pushes stay inside it."""
+    t, c, params = funnel_saturation()
+    del params["aw_gain"]
     return t, c, params
 
 
@@ -136,6 +146,7 @@ if __name__ == "__main__":
             "circle_push": circle_push,
             "gain_change": gain_change,
             "funnel_saturation": funnel_saturation,
+            "funnel_widening": funnel_widening,
             "circle_closed_loop": circle_closed_loop,
         }
     )

@@ -367,7 +367,9 @@ def evaluate(work: Path | None = None) -> tuple[dict, dict]:
         "return_window_s": [PUSH_T0 + PUSH_LEN + RETURN_WAIT_S, T_END],
         "free_run_limit_cycle_mm": 1e3 * float(free_err[t >= 4.0].max()),
         "hold_window_s": [HOLD_T0, T_END],
-        "hold_peak_to_peak_mm": {key: hold_metrics(r)["peak_to_peak_mm"] for key, r in (("no_push", free), ("push", pushed))},
+        "hold_peak_to_peak_mm": {
+            key: hold_metrics(r)["peak_to_peak_mm"] for key, r in (("no_push", free), ("push", pushed))
+        },
         "hold_ablation": ablation,
         "free_run_flange_minus_p_cmd_mm_at_3_5s": 1e3 * float(free_err[np.argmin(np.abs(t - 3.5))]),
         "free_run_tracking_max_mm": 1e3 * float(np.linalg.norm(free["flange"] - free["p_ref"], axis=1).max()),

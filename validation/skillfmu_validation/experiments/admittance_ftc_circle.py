@@ -97,6 +97,7 @@ class FtcResult:
     wall_s: float
     dostep_warnings: int  # fmi2Warning returns (the FMU logs saturation / funnel events as warnings)
     saturated: np.ndarray | None = None  # per step saturated[i] outputs (only with run_ftc(log_warnings=True))
+    rho_widened: np.ndarray | None = None  # the funnel in force (docs/methods.md §F.11)
 
 
 def run_ftc(
@@ -165,6 +166,7 @@ def run_ftc(
             + indexed("rho", n)
             + indexed("W_norm", n)
             + indexed("p_cmd", 3)
+            + indexed("rho_widened", n)
         )
         logs = np.empty((steps + 1, outputs.n))
         d = mujoco.MjData(m)
@@ -223,6 +225,7 @@ def run_ftc(
         wall,
         warnings,
         sat_log if log_warnings else None,
+        logs[:, 6 * n + 3 : 7 * n + 3],
     )
 
 
@@ -250,6 +253,19 @@ def _errors(t, q, q_ref, cart, p_ref) -> dict:
         "joint_rmse_norm_rad_full": _rmse(e, t >= 0.0),
         "cartesian_rmse_mm_full": 1e3 * _rmse(ec, t >= 0.0),
         "cartesian_max_mm": 1e3 * float(np.linalg.norm(ec, axis=1).max()),
+    }
+
+
+def widening_metrics(t: np.ndarray, r: FtcResult) -> dict:
+    """The anti-windup funnel widening (docs/methods.md §F.11): how wide, how long, when back."""
+    wid = (r.rho_widened - r.rho).max(axis=1)
+    rel = wid / r.rho.min(axis=1)
+    back = np.flatnonzero(rel > 1e-2)
+    return {
+        "max_widening_rad": float(wid.max()),
+        "widened_s": float((rel > 1e-3).sum() * (t[1] - t[0])),
+        "back_to_nominal_funnel_s": float(t[back[-1]] + (t[1] - t[0])) if len(back) else 0.0,
+        "steps_outside_widened_funnel": int((np.abs(r.e1) >= r.rho_widened).any(axis=1).sum()),
     }
 
 
@@ -311,6 +327,7 @@ def simulate(m, rob, robot: str, q0, plant: dict, k_infs, runs, ftc_path, pd_pat
                     "max_abs_e1_over_rho": float(ratio.max()),
                     "max_abs_e1_over_rho_per_joint": ratio.max(axis=0).tolist(),
                     "steps_outside_funnel": int((ratio >= 1.0).sum()),
+                    **widening_metrics(t, r),
                     "funnel_violations_fmu": r.funnel_violations,
                     "saturation_episodes_fmu": r.saturation_episodes,
                     "dostep_warning_returns": r.dostep_warnings,
