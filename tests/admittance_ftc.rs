@@ -274,7 +274,10 @@ fn the_defaults_are_the_seed_and_library_defaults_and_a_consistent_pose() {
         (0.2, 0.05, 1.0, [1.0; N], [1.0; N])
     );
     assert_eq!(fmu.md.variable("L").unwrap().start.as_deref(), Some(f.rbf.capacity.to_string().as_str()));
-    assert_eq!(fmu.md.variable("rbf_at_reference").unwrap().start.as_deref(), Some(f.rbf.at_reference.to_string().as_str()));
+    assert_eq!(
+        fmu.md.variable("rbf_at_reference").unwrap().start.as_deref(),
+        Some(f.rbf.at_reference.to_string().as_str())
+    );
     // The default reference is the WAM's tool pose at the default q: the standalone run is a hold.
     let sc = Scenario::new("wam", Q0);
     for i in 0..3 {

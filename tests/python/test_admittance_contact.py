@@ -5,16 +5,16 @@ a 10 N push along x for 1 s (0.2 s raised-cosine ramps) applied in MuJoCo and fe
 Tolerances:
 - plateau deflection along x within 10 % of F/K = 20 mm: the admittance command itself reaches F/K to
   < 0.1 % (first order, time constant 1/sqrt(K) = 45 ms, plateau window starts 0.15 s after the ramp);
-  the rest is the change of the joint-tracking error that the push causes (measured <= 1.4 mm, i.e.
+  the rest is the change of the joint-tracking error that the push causes (measured <= 1.5 mm, i.e.
   7 %), so 10 % (2 mm) is that error plus margin;
 - cross-axis (y, z) deflection in the plateau < 2 mm: the same tracking-error allowance;
 - return: |deflection| < 1 mm from 0.5 s (11 admittance time constants) after the push ends to the end
   (8 s; measured 0.80 mm);
 - hold (issue 15 item 1): flange peak-to-peak per axis <= 0.5 mm for t >= 5 s in both runs (measured
-  0.13 mm without, 0.24 mm with the push). The ablation must show the cause: with the RBF network
+  0.062 mm without, 0.28 mm with the push). The ablation must show the cause: with the RBF network
   evaluated at the measured state the hold is a limit cycle of 6.5 mm (measured; asserted > 10x the
   bound), and none of the other suspects (adaptation frozen in the hold, node placement frozen, boundary
-  layer 10x wider or off, alpha-dot filter off or 4x slower) brings it under the bound (measured >= 2.6 mm).
+  layer 10x wider or off, alpha-dot filter off or 4x slower) brings it under the bound (measured >= 2.5 mm).
 """
 
 from __future__ import annotations

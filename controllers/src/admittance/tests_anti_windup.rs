@@ -101,7 +101,10 @@ fn saturating_recovery(p: FtcParams, e0: f64, lim4: f64) -> Recovery {
 /// the recovery starts in violation) and joint-4 torque limits: wherever the torque saturates, the
 /// funnel in force widens, the error stays inside it once inside, and the funnel is back within 1 %
 /// of the nominal one well before the end; where nothing saturates nothing widens. Some cases must
-/// saturate (measured: e.g. 0.19 rad at 12 N·m, 75 saturated steps, widening 0.092 rad, back at 1.58 s).
+/// saturate (measured: e.g. 0.19 rad at 12 N·m, 75 saturated steps, widening 0.092 rad, back at 1.58 s),
+/// and from 0.3 rad the law without the widening must re-cross the shrinking funnel during the
+/// saturated recovery (measured: 76, 146 steps outside at 26.8, 15 N·m; at 12 N·m the plant runs away)
+/// while the law with it stays inside (widening 0.30, 0.60, 0.91 rad, back at 1.86, 2.04, 2.16 s).
 #[test]
 fn under_saturation_the_error_stays_in_the_widened_funnel_which_returns_to_nominal() {
     let mut saturating = 0;
@@ -129,6 +132,12 @@ fn under_saturation_the_error_stays_in_the_widened_funnel_which_returns_to_nomin
                 continue;
             }
             saturating += 1;
+            if e0 > 0.2 {
+                assert!(
+                    off.late_violation_steps > 0 || off.refused_at.is_some(),
+                    "e0 {e0}, lim {lim4}: without the widening the recovery should leave the funnel"
+                );
+            }
             assert!(on.refused_at.is_none(), "e0 {e0}, lim {lim4}: the plant ran away with the widening");
             assert_eq!(on.late_violation_steps, 0, "e0 {e0}, lim {lim4}: left the funnel in force");
             assert!(on.max_widening > 0.0);
