@@ -557,6 +557,7 @@ fn bad_parameters_step_sizes_and_inputs_are_refused_with_reasons() {
     // Out-of-range stiffness is refused by fmi2SetReal, naming the variable.
     let inst = started(&fmu, "k", "wam", &Q0);
     assert_refused(inst.set_real(&[fmu.md.vr("K_ref[2]").unwrap()], &[-1.0]), &inst, "K_ref < 0", &["K_ref[2]", "-1"]);
+    let inst = started(&fmu, "aw_gain", "wam", &Q0);
     assert_refused(inst.set_real(&[fmu.md.vr("aw_gain").unwrap()], &[-1.0]), &inst, "aw_gain < 0", &["aw_gain", "-1"]);
 }
 
@@ -564,7 +565,11 @@ fn bad_parameters_step_sizes_and_inputs_are_refused_with_reasons() {
 fn saturation_and_funnel_episodes_are_logged_once_per_episode() {
     let fmu = fmu();
     let sc = Scenario::new("wam", Q0);
-    let inst = started(&fmu, "events", "wam", &Q0);
+    // Without the anti-windup widening (aw_gain = 0; with it the funnel in force widens after the first
+    // jump's saturation and the second jump stays inside it, docs/methods.md §F.11).
+    let inst = configure(&fmu, "events", "wam", &Q0);
+    assert_ok(inst.set_real(&[fmu.md.vr("aw_gain").unwrap()], &[0.0]), &inst, "aw_gain");
+    assert_ok(inst.initialize(0.0, None), &inst, "initialize");
     let ins = input_vrs(&fmu);
     // Hold the reference, then jump the measured q of joint 4 by 0.3 rad (beyond ρ ≈ 0.2) for 50
     // ms, twice: two violation episodes on joint 4, saturation, all logged once per episode.
@@ -598,7 +603,7 @@ fn saturation_and_funnel_episodes_are_logged_once_per_episode() {
     let saturations = log.find(Some(fmi2Warning), &["saturated"]).len();
     assert!(saturations >= 1, "a 0.3 rad jump saturates the wrist/elbow: {}", log.dump());
     assert_eq!(o[o.len() - 1], saturations as f64, "saturation_episodes = logged saturation warnings");
-    assert!(left[0].message.contains("rho[4]"), "{}", left[0].message);
+    assert!(left[0].message.contains("rho_widened[4]"), "{}", left[0].message);
     eprintln!("max |tau| {max_tau:?}");
 }
 
