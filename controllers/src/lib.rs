@@ -13,3 +13,4 @@ pub mod pd;
 pub mod promp;
 pub mod quintic;
 pub mod robot;
+pub mod symmetry;
