@@ -2,7 +2,7 @@
 
 use super::files::{self, Detail, Returns, Samples, Trajectories, RETURNS_SCHEMA, SAMPLES_SCHEMA};
 use super::reward;
-use super::rollout::{Executor, Variant};
+use super::rollout::{Executor, Soft, Variant};
 use super::task::TaskKind;
 use clap::{ArgAction, Args};
 use controllers::promp::Basis;
@@ -59,9 +59,13 @@ pub fn evaluate(task: TaskKind, samples: &Samples, range: [usize; 2], trajectori
         details: Vec::new(),
         elapsed_s: 0.0,
     };
+    let soft = match (&samples.soft_group, samples.mu) {
+        (Some(group), Some(mu)) => Some(Soft { group, mu }),
+        _ => None,
+    };
     for k in range[0]..range[1] {
         let aw = exec
-            .arm_weights(variant, &samples.rollouts[k], Some(&samples.surface))
+            .arm_weights(variant, &samples.rollouts[k], Some(&samples.surface), soft.as_ref())
             .map_err(|e| format!("rollout {k}: {e}"))?;
         let commanded = [exec.trajectory(&aw.w[0]), exec.trajectory(&aw.w[1])];
         let ex = exec.execute(&commanded);

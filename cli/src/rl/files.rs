@@ -2,6 +2,7 @@
 //! state (the REPS search distribution, §H.5–H.6), samples (one iteration's K rollouts plus the
 //! search mean), returns (one per rollout of a range).
 
+use super::soft::SoftState;
 use controllers::promp::Surface;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -65,6 +66,9 @@ pub struct State {
     /// Its error against the true mid-plane y = 0: [angle between normals (°), distance from the
     /// workspace centre to the plane (m)].
     pub surface_error: [f64; 2],
+    /// SSL: the subgroup and μ (fixed or the SARD search, §K.7).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub soft: Option<SoftState>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -81,6 +85,11 @@ pub struct Samples {
     /// (the current policy, evaluated for the learning curve).
     pub k: usize,
     pub rollouts: Vec<Vec<f64>>,
+    /// SSL: the subgroup of Dih₂ and the μ every rollout executes F_μ θ with (§K.7).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub soft_group: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mu: Option<f64>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]

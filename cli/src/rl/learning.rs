@@ -3,6 +3,7 @@
 
 use super::files::{InitInfo, Samples, State, UpdateInfo, SAMPLES_SCHEMA, STATE_SCHEMA};
 use super::rollout::Variant;
+use super::soft::SoftState;
 use super::task::{self, TaskKind};
 use controllers::numerics::Rng;
 use controllers::promp::{
@@ -12,7 +13,7 @@ use controllers::promp::{
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 /// Options of `rl init`.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct InitOptions {
     pub task: TaskKind,
     pub variant: Variant,
@@ -25,6 +26,8 @@ pub struct InitOptions {
     pub epsilon: f64,
     pub lambda: f64,
     pub lambda_rho: f64,
+    /// SSL: the subgroup and the fixed μ or the SARD search (§K.7).
+    pub soft: Option<SoftState>,
 }
 
 /// Defaults. M = 8 (24 weights per arm: enough for the 15-step motion with two via-points, small
@@ -96,7 +99,7 @@ pub fn init(o: &InitOptions) -> Result<State, String> {
     let stats = surface_statistics(SurfaceKind::Plane, &d1, &d2)?;
     let surface = if o.wrong_surface { task::wrong_plane() } else { estimated };
     let reps = match o.variant {
-        Variant::Dl => Reps::double_learning(&p1, &p2, o.lambda)?,
+        Variant::Dl | Variant::Ssl => Reps::double_learning(&p1, &p2, o.lambda)?,
         Variant::Sl => Reps::symmetric_learning(&p1, o.lambda)?,
         Variant::Rsl => Reps::robust_symmetric(&p1, &surface.params(), &stats.cov, o.lambda, o.lambda_rho)?,
     };
@@ -134,9 +137,20 @@ pub fn init(o: &InitOptions) -> Result<State, String> {
         last_update: None,
         policy_surface: surface,
         surface_error: [0.0, 0.0],
+        soft: match (o.variant, &o.soft) {
+            (Variant::Ssl, Some(s)) => Some(s.clone()),
+            (Variant::Ssl, None) => return Err("rl init: --variant ssl needs a group and mu".into()),
+            (_, Some(_)) => {
+                return Err(format!("rl init: --mu and --group are for --variant ssl, not {}", o.variant.name()))
+            }
+            (_, None) => None,
+        },
     })
     .and_then(with_policy_surface)
 }
+
+/// Salt of the SARD move's random stream.
+const SOFT_STREAM: u64 = 0x50F7_5A4D;
 
 /// The seed of iteration i's sampler: SplitMix64 of (seed, i), so iterations and seeds draw
 /// unrelated streams (consecutive raw seeds would give shifted copies of one SplitMix stream).
@@ -162,6 +176,8 @@ pub fn sample(state: &State) -> Result<Samples, String> {
         surface: state.surface,
         k: state.k,
         rollouts,
+        soft_group: state.soft.as_ref().map(|s| s.group.clone()),
+        mu: state.soft.as_ref().map(|s| s.mu),
     })
 }
 
@@ -199,6 +215,14 @@ pub fn update(state: &State, samples: &Samples, returns: &[f64]) -> Result<State
     let (mean, cov) = weighted_update(s, &weights.weights, &reg)?;
     let mut next =
         State { mean, cov: row_major(reg.len(), |i, j| cov[(i, j)]), iteration: state.iteration + 1, ..state.clone() };
+    if let Some(soft) = &state.soft {
+        if samples.mu != Some(soft.mu) {
+            return Err(format!("rl update: samples executed mu = {:?}, the state's mu is {}", samples.mu, soft.mu));
+        }
+        // A stream unrelated to the sampler's (§K.5: the ε-greedy move).
+        let mut rng = Rng::new(iteration_seed(state.seed ^ SOFT_STREAM, state.iteration));
+        next.soft = Some(soft.step(r.iter().sum::<f64>() / r.len() as f64, &mut rng));
+    }
     next.last_update =
         Some(UpdateInfo { eta: weights.eta, sample_kl: weights.sample_kl, solved: weights.solved, reg_factor: factor });
     with_policy_surface(next)

@@ -3,7 +3,8 @@
 //! distributes the rollouts of one iteration (issue 7 items 5–6):
 //!
 //! ```text
-//! skillfmu rl init --task test1|test2 --variant dl|sl|rsl --seed S [--surface estimated|wrong] [--k 25] --out state.json
+//! skillfmu rl init --task test1|test2|test1asym --variant dl|sl|rsl|ssl --seed S [--surface estimated|wrong]
+//!                  [--k 25] [--mu sard|0..1] [--group K1] --out state.json
 //! skillfmu rl sample --state state.json --out samples.json          (K samples + the search mean)
 //! skillfmu rl evaluate --task test1 --samples samples.json [--range a:b] [--trajectories true] --out returns.json
 //! skillfmu rl update --state state.json --samples samples.json --returns returns.json --out state.json
@@ -16,6 +17,7 @@ mod files;
 mod learning;
 mod reward;
 mod rollout;
+mod soft;
 mod task;
 #[cfg(test)]
 mod tests;
@@ -34,12 +36,18 @@ pub enum Rl {
 /// The initial REPS search distribution, from the task's synthetic demonstrations.
 #[derive(Args, Debug)]
 pub struct InitArgs {
-    /// test1 (via-points) or test2 (mid-point path)
+    /// test1 (via-points), test2 (mid-point path) or test1asym (via-points whose optimum is not symmetric)
     #[arg(long)]
     pub task: String,
-    /// dl (double), sl (symmetric) or rsl (robust symmetric learning)
+    /// dl (double), sl (symmetric), rsl (robust symmetric) or ssl (soft-symmetric learning)
     #[arg(long)]
     pub variant: String,
+    /// SSL: sard (search μ ∈ {1, 2/3, 1/3, 0}) or a fixed μ in [0, 1] [default: sard]
+    #[arg(long)]
+    pub mu: Option<String>,
+    /// SSL: the subgroup of Dih₂ (H1, K0, K1, H1,0) [default: K1, the bilateral mirror]
+    #[arg(long)]
+    pub group: Option<String>,
     /// The run's seed
     #[arg(long)]
     pub seed: u64,
@@ -132,6 +140,14 @@ fn init(a: &InitArgs) -> Result<(), String> {
         epsilon: positive(a.epsilon, "epsilon", controllers::promp::learning::DEFAULT_EPSILON)?,
         lambda: positive(a.lambda, "lambda", learning::DEFAULT_LAMBDA)?,
         lambda_rho: positive(a.lambda_rho, "lambda-rho", learning::DEFAULT_LAMBDA_RHO)?,
+        soft: match (a.variant.as_str(), &a.mu, &a.group) {
+            ("ssl", mu, group) => Some(soft::SoftState::new(
+                group.as_deref().unwrap_or(soft::DEFAULT_GROUP),
+                mu.as_deref().unwrap_or("sard"),
+            )?),
+            (_, None, None) => None,
+            (v, _, _) => return Err(format!("rl init: --mu and --group are for --variant ssl, not {v}")),
+        },
     };
     files::write(&a.out, &learning::init(&opts)?)
 }

@@ -4,7 +4,7 @@
 //!
 //! `R = −E − α S − P F` with
 //! - E, the task error [m²]: Test 1 `Σ_arm Σ_v ‖p_arm(s_v) − v_arm,v‖²` over the via-points;
-//!   Test 2 `Σ_t ‖(p₁,t + p₂,t)/2 − c(s_t)‖²` over the time grid;
+//!   (Test1Asym: arm 2's via-points moved up 4 cm, task.rs); Test 2 `Σ_t ‖(p₁,t + p₂,t)/2 − c(s_t)‖²` over the time grid;
 //! - S, the smoothness/effort term [rad²]: `Σ_arm Σ_t ‖q_{t+1} − 2q_t + q_{t−1}‖²` (joint second
 //!   differences: large for jerky motions and IK branch jumps), weight α = 1e-3 m²/rad² (≈ 3e-5 for
 //!   the demonstrated motion, small next to the initial E ≈ 1e-2 but it rules out wild joint motion
@@ -12,7 +12,7 @@
 //! - F, the number of time steps at which the IK failed (unreachable or only outside the joint
 //!   limits, §I.2), penalty P = 0.1 m² each (more than the initial task error of a whole rollout).
 
-use super::task::{mid_path, via_points, TaskKind, N_STEPS, VIA_STEPS};
+use super::task::{mid_path, via_points_of, TaskKind, N_STEPS, VIA_STEPS};
 use nalgebra::Vector3;
 
 pub const SMOOTHNESS_WEIGHT: f64 = 1e-3;
@@ -48,8 +48,8 @@ pub fn task_error(task: TaskKind, reached: &[Vec<Vector3<f64>>; 2]) -> Result<f6
         ));
     }
     Ok(match task {
-        TaskKind::Test1 => {
-            let via = via_points();
+        TaskKind::Test1 | TaskKind::Test1Asym => {
+            let via = via_points_of(task);
             (0..2)
                 .map(|a| VIA_STEPS.iter().zip(&via[a]).map(|(&t, v)| (reached[a][t] - v).norm_squared()).sum::<f64>())
                 .sum()

@@ -2,6 +2,7 @@
 //! step → forward kinematics → return (seed 000 §5.2–5.3, docs/methods.md §H.1, §H.6, §I.2).
 
 use super::reward::Executed;
+use super::soft::SoftPrior;
 use super::task::{self, N_STEPS};
 use controllers::promp::{
     split_robust_sample, Basis, Surface, SurfaceKind, SymmetrisationMethod, SymmetriseOptions, Symmetriser,
@@ -19,6 +20,8 @@ pub enum Variant {
     Sl,
     /// Robust Symmetric Learning: REPS over [w₁; ρ], arm 2 executes w₁ reflected about the sampled ρ.
     Rsl,
+    /// Soft-Symmetric Learning (§K.7): REPS over [w₁; w₂], each rollout executes F_μ [w₁; w₂].
+    Ssl,
 }
 
 impl Variant {
@@ -27,7 +30,8 @@ impl Variant {
             "dl" => Ok(Self::Dl),
             "sl" => Ok(Self::Sl),
             "rsl" => Ok(Self::Rsl),
-            _ => Err(format!("--variant {s}: expected dl, sl or rsl")),
+            "ssl" => Ok(Self::Ssl),
+            _ => Err(format!("--variant {s}: expected dl, sl, rsl or ssl")),
         }
     }
     pub fn name(self) -> &'static str {
@@ -35,6 +39,7 @@ impl Variant {
             Self::Dl => "dl",
             Self::Sl => "sl",
             Self::Rsl => "rsl",
+            Self::Ssl => "ssl",
         }
     }
 }
@@ -59,7 +64,14 @@ pub struct Executor {
     basis_rows: Vec<Vec<f64>>,
 }
 
-/// Arm 1 and arm 2 weights of one rollout, and the surface used (SL, RSL).
+/// The middle point of an SSL rollout: the subgroup of Dih₂ and μ (§K.7).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Soft<'a> {
+    pub group: &'a str,
+    pub mu: f64,
+}
+
+/// Arm 1 and arm 2 weights of one rollout, and the surface used (SL, RSL, SSL).
 pub struct ArmWeights {
     pub w: [Vec<f64>; 2],
     pub surface: Option<Surface>,
@@ -75,16 +87,18 @@ impl Executor {
     }
 
     /// §H.6: DL splits [w₁; w₂]; SL reflects w₁ about the fixed surface; RSL reflects w₁ about the
-    /// sampled ρ ([`split_robust_sample`], the plane's (n, d) normalised by ‖n‖).
+    /// sampled ρ ([`split_robust_sample`], the plane's (n, d) normalised by ‖n‖); SSL executes
+    /// F_μ [w₁; w₂] about the fixed surface (§K.7).
     pub fn arm_weights(
         &self,
         variant: Variant,
         sample: &[f64],
         surface: Option<&Surface>,
+        soft: Option<&Soft>,
     ) -> Result<ArmWeights, String> {
         let n = self.basis.dim();
         let want = match variant {
-            Variant::Dl => 2 * n,
+            Variant::Dl | Variant::Ssl => 2 * n,
             Variant::Sl => n,
             Variant::Rsl => n + SurfaceKind::Plane.n_params(),
         };
@@ -100,6 +114,14 @@ impl Executor {
             Variant::Rsl => {
                 let (w1, s, w2) = split_robust_sample(sample, SurfaceKind::Plane, &self.sym)?;
                 ArmWeights { w: [w1, w2], surface: Some(s) }
+            }
+            Variant::Ssl => {
+                let s = surface.ok_or("rollout (ssl): the samples file has no surface")?;
+                let soft = soft.ok_or("rollout (ssl): the samples file has no group and mu")?;
+                let centre = 0.5 * (self.rig.arms[0].base.p + self.rig.arms[1].base.p);
+                let prior = SoftPrior::new(soft.group, s, centre, self.basis.n_basis)?;
+                let theta = prior.executed(sample, soft.mu)?;
+                ArmWeights { w: [theta[..n].to_vec(), theta[n..].to_vec()], surface: Some(*s) }
             }
         })
     }

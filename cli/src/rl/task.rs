@@ -51,6 +51,13 @@ const VIA_OFFSETS: [[f64; 3]; 2] = [[0.04, -0.05, 0.06], [-0.03, 0.04, 0.05]];
 /// mirrored about y = 0 always does, so Symmetric Learning can solve it exactly.
 const PATH_BUMP: [f64; 3] = [0.06, 0.0, 0.08];
 
+/// Test 1 with an optimum that is deliberately not symmetric (§K.7 campaign): arm 2's via-points are
+/// the mirrors of arm 1's moved up by 6 cm. A mirror-symmetric rollout can only split that
+/// difference (each arm 3 cm off in z at each via-point: E ≥ 4 × (0.03 m)² = 3.6e-3 m², against
+/// E = 5.3e-2 m² of the initial policy, cli/src/rl/tests.rs), so Symmetric Learning stalls above it
+/// and the soft prior must not.
+pub const ASYM_SHIFT: [f64; 3] = [0.0, 0.0, 0.06];
+
 /// Which task a run learns.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TaskKind {
@@ -58,6 +65,8 @@ pub enum TaskKind {
     Test1,
     /// The mid-point of the two end effectors follows a path.
     Test2,
+    /// Test 1 with arm 2's via-points moved by [`ASYM_SHIFT`]: the optimum is not symmetric.
+    Test1Asym,
 }
 
 impl TaskKind {
@@ -65,13 +74,15 @@ impl TaskKind {
         match s {
             "test1" => Ok(Self::Test1),
             "test2" => Ok(Self::Test2),
-            _ => Err(format!("--task {s}: expected test1 or test2")),
+            "test1asym" => Ok(Self::Test1Asym),
+            _ => Err(format!("--task {s}: expected test1, test2 or test1asym")),
         }
     }
     pub fn name(self) -> &'static str {
         match self {
             Self::Test1 => "test1",
             Self::Test2 => "test2",
+            Self::Test1Asym => "test1asym",
         }
     }
 }
@@ -155,6 +166,15 @@ pub fn via_points() -> [[Vector3<f64>; 2]; 2] {
     let arm1: [Vector3<f64>; 2] =
         std::array::from_fn(|k| nominal(VIA_STEPS[k] as f64 / (N_STEPS - 1) as f64) + Vector3::from(VIA_OFFSETS[k]));
     [arm1, arm1.map(|p| mirror(&p))]
+}
+
+/// The via-points of a via-point task ([`via_points`], arm 2's moved by [`ASYM_SHIFT`] for Test1Asym).
+pub fn via_points_of(task: TaskKind) -> [[Vector3<f64>; 2]; 2] {
+    let [a1, a2] = via_points();
+    match task {
+        TaskKind::Test1Asym => [a1, a2.map(|p| p + Vector3::from(ASYM_SHIFT))],
+        _ => [a1, a2],
+    }
 }
 
 /// Test 2's mid-point path at normalised time s.

@@ -2,9 +2,11 @@
 //! determinism of sample/evaluate, symmetric rollouts, and the REPS update.
 
 use super::evaluate::{evaluate, parse_range};
+use super::files;
 use super::learning::{self, InitOptions};
 use super::reward::{self, Executed, FAILURE_PENALTY, SMOOTHNESS_WEIGHT};
 use super::rollout::{Executor, Variant};
+use super::soft::{self, SoftState};
 use super::task::{self, TaskKind, N_STEPS, VIA_STEPS};
 use controllers::promp::Basis;
 use nalgebra::Vector3;
@@ -20,6 +22,7 @@ fn opts(task: TaskKind, variant: Variant, k: usize) -> InitOptions {
         epsilon: 0.5,
         lambda: learning::DEFAULT_LAMBDA,
         lambda_rho: learning::DEFAULT_LAMBDA_RHO,
+        soft: None,
     }
 }
 
@@ -194,4 +197,115 @@ fn ranges_are_checked() {
     for bad in ["3:3", "0:32", "a:2", "5"] {
         assert!(parse_range(bad, 31).unwrap_err().contains(bad));
     }
+}
+
+fn ssl_opts(task: TaskKind, mu: &str, k: usize) -> InitOptions {
+    InitOptions { soft: Some(SoftState::new("K1", mu).unwrap()), ..opts(task, Variant::Ssl, k) }
+}
+
+#[test]
+fn soft_symmetric_learning_at_mu_one_is_double_learning_bit_for_bit() {
+    let dl = learning::init(&opts(TaskKind::Test1, Variant::Dl, 4)).unwrap();
+    let ssl = learning::init(&ssl_opts(TaskKind::Test1, "1", 4)).unwrap();
+    assert_eq!((&dl.mean, &dl.cov), (&ssl.mean, &ssl.cov));
+    let (sd, ss) = (learning::sample(&dl).unwrap(), learning::sample(&ssl).unwrap());
+    assert_eq!(sd.rollouts, ss.rollouts);
+    let (rd, rs) = (
+        evaluate(TaskKind::Test1, &sd, [0, 5], false).unwrap(),
+        evaluate(TaskKind::Test1, &ss, [0, 5], false).unwrap(),
+    );
+    assert_eq!(rd.returns, rs.returns);
+}
+
+#[test]
+fn soft_symmetric_rollouts_at_mu_zero_are_mirror_images_and_in_between_the_asymmetry_shrinks_by_mu() {
+    let state = learning::init(&ssl_opts(TaskKind::Test2, "0", 3)).unwrap();
+    let s = learning::sample(&state).unwrap();
+    assert_eq!((s.soft_group.as_deref(), s.mu), (Some("K1"), Some(0.0)));
+    let asymmetry = |s: &files::Samples| -> Vec<f64> {
+        let r = evaluate(TaskKind::Test2, s, [0, 4], true).unwrap();
+        r.details
+            .iter()
+            .map(|d| {
+                let t = d.trajectories.as_ref().unwrap();
+                t.commanded[0]
+                    .iter()
+                    .zip(&t.commanded[1])
+                    .map(|(p1, p2)| (s.surface.reflect_point(&Vector3::from(*p1)).unwrap() - Vector3::from(*p2)).norm())
+                    .fold(0.0, f64::max)
+            })
+            .collect()
+    };
+    // Measured 1.7e-16 m (the affine action is exact on the normalised basis, §H.1).
+    assert!(asymmetry(&s).iter().all(|&e| e < 1e-12), "{:?}", asymmetry(&s));
+    // The anti-symmetric part of F_μ θ is μ times that of θ: arm 2's distance from arm 1's mirror too.
+    let full = files::Samples { mu: Some(1.0), ..s.clone() };
+    let third = files::Samples { mu: Some(1.0 / 3.0), ..s.clone() };
+    for (a, b) in asymmetry(&full).iter().zip(asymmetry(&third)) {
+        assert!((b - a / 3.0).abs() < 1e-12 && *a > 1e-3, "{a} {b}");
+    }
+}
+
+#[test]
+fn the_sard_schedule_moves_between_neighbouring_levels_and_tries_unvisited_ones_first() {
+    let s = SoftState::new("K1", "sard").unwrap();
+    assert_eq!((s.mu, s.level), (1.0, 0));
+    let mut rng = controllers::numerics::Rng::new(1);
+    // V(1) < 0 = V(unvisited ⅔): the greedy move goes to ⅔ (unless the ε-draw picks another neighbour).
+    let mut greedy = 0;
+    for seed in 0..200 {
+        let mut rng = controllers::numerics::Rng::new(seed);
+        let n = s.step(-0.01, &mut rng);
+        assert!(n.level <= 1 && n.history == [1.0] && n.values[0] == Some(-0.01));
+        greedy += usize::from(n.level == 1);
+    }
+    // ε = 0.1 over 2 neighbours: P(level 1) = 0.9 + 0.05; measured 191/200.
+    assert!((180..=200).contains(&greedy), "{greedy}");
+    let mut st = s.clone();
+    for _ in 0..50 {
+        let n = st.step(-0.01 * (1.0 + st.mu), &mut rng);
+        assert!(n.level.abs_diff(st.level) <= 1, "{} -> {}", st.level, n.level);
+        assert_eq!(n.mu, soft::LEVELS[n.level]);
+        st = n;
+    }
+    // Returns that improve as μ falls settle the search at μ = 0.
+    assert_eq!(st.mu, 0.0, "{:?}", st.history);
+    let fixed = SoftState::new("K1", "0.25").unwrap().step(-1.0, &mut rng);
+    assert_eq!((fixed.mu, fixed.schedule.as_str(), fixed.history.as_slice()), (0.25, "fixed", &[0.25][..]));
+    for bad in ["1.5", "x", "-0.1"] {
+        assert!(SoftState::new("K1", bad).unwrap_err().contains(bad));
+    }
+    assert!(SoftState::new("K7", "sard").unwrap_err().contains("'K7' is not a subgroup"));
+}
+
+#[test]
+fn the_asymmetric_task_moves_arm_twos_via_points_and_its_symmetric_optimum_is_bounded_away_from_zero() {
+    let [a1, a2] = task::via_points_of(TaskKind::Test1Asym);
+    let [s1, s2] = task::via_points();
+    assert_eq!(a1, s1);
+    for (p, q) in a2.iter().zip(&s2) {
+        assert!((p - q - Vector3::from(task::ASYM_SHIFT)).norm() < 1e-15);
+    }
+    // Best mirror-symmetric via-points: each arm halfway, E = 2 × 2 × (3 cm)² = 3.6e-3 m².
+    let reached: [Vec<Vector3<f64>>; 2] = std::array::from_fn(|a| {
+        (0..N_STEPS)
+            .map(|t| match VIA_STEPS.iter().position(|&v| v == t) {
+                Some(k) => {
+                    let mid = 0.5 * (a1[k] + task::mirror(&a2[k]));
+                    if a == 0 {
+                        mid
+                    } else {
+                        task::mirror(&mid)
+                    }
+                }
+                None => Vector3::zeros(),
+            })
+            .collect()
+    });
+    let e = reward::task_error(TaskKind::Test1Asym, &reached).unwrap();
+    assert!((e - 3.6e-3).abs() < 1e-14, "{e}");
+    let state = learning::init(&opts(TaskKind::Test1Asym, Variant::Dl, 2)).unwrap();
+    let r = evaluate(TaskKind::Test1Asym, &learning::sample(&state).unwrap(), [2, 3], false).unwrap();
+    println!("test1asym initial policy: E = {:.4e} m²", r.details[0].task_error);
+    assert!(r.details[0].task_error > 10.0 * 3.6e-3, "{}", r.details[0].task_error);
 }
