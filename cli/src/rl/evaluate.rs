@@ -65,7 +65,7 @@ pub fn evaluate(task: TaskKind, samples: &Samples, range: [usize; 2], trajectori
     };
     for k in range[0]..range[1] {
         let aw = exec
-            .arm_weights(variant, &samples.rollouts[k], Some(&samples.surface), soft.as_ref())
+            .arm_weights(variant, &samples.rollouts[k], Some(&samples.surface), soft.as_ref(), samples.rho_anchored)
             .map_err(|e| format!("rollout {k}: {e}"))?;
         let commanded = [exec.trajectory(&aw.w[0]), exec.trajectory(&aw.w[1])];
         let ex = exec.execute(&commanded);

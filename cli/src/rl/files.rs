@@ -49,6 +49,12 @@ pub struct State {
     pub decay: f64,
     pub lambda: f64,
     pub lambda_rho: f64,
+    /// Decay of λ_ρ (λ_ρ·decay_ρⁱ); files without it used `decay` for every block.
+    #[serde(default = "default_decay")]
+    pub decay_rho: f64,
+    /// RSL: ρ = (a, b, o) anchored at the workspace (plane.rs) instead of (n, d).
+    #[serde(default)]
+    pub rho_anchored: bool,
     /// Number of updates done so far (i of λ·0.99ⁱ).
     pub iteration: usize,
     pub mean: Vec<f64>,
@@ -85,6 +91,9 @@ pub struct Samples {
     /// (the current policy, evaluated for the learning curve).
     pub k: usize,
     pub rollouts: Vec<Vec<f64>>,
+    /// RSL: ρ in the anchored form (plane.rs), about `surface`.
+    #[serde(default)]
+    pub rho_anchored: bool,
     /// SSL: the subgroup of Dih₂ and the μ every rollout executes F_μ θ with (§K.7).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub soft_group: Option<String>,
@@ -123,6 +132,10 @@ pub struct Returns {
     pub returns: Vec<f64>,
     pub details: Vec<Detail>,
     pub elapsed_s: f64,
+}
+
+fn default_decay() -> f64 {
+    controllers::promp::learning::DEFAULT_DECAY
 }
 
 pub fn read<T: DeserializeOwned>(path: &str, schema_of: impl Fn(&T) -> &str, schema: &str) -> Result<T, String> {

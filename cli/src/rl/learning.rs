@@ -2,6 +2,7 @@
 //! (docs/methods.md §H.1, §H.4–H.6).
 
 use super::files::{InitInfo, Samples, State, UpdateInfo, SAMPLES_SCHEMA, STATE_SCHEMA};
+use super::plane::{self, Anchored};
 use super::rollout::Variant;
 use super::soft::SoftState;
 use super::task::{self, TaskKind};
@@ -26,18 +27,29 @@ pub struct InitOptions {
     pub epsilon: f64,
     pub lambda: f64,
     pub lambda_rho: f64,
+    /// Decay of λ_ρ per iteration (λ_ρ·decay_ρⁱ; the weights keep §H.5's 0.99).
+    pub lambda_rho_decay: f64,
+    /// RSL: ρ in the anchored form of plane.rs instead of (n, d).
+    pub rho_anchored: bool,
     /// SSL: the subgroup and the fixed μ or the SARD search (§K.7).
     pub soft: Option<SoftState>,
 }
 
 /// Defaults. M = 8 (24 weights per arm: enough for the 15-step motion with two via-points, small
 /// enough for K = 25). ε = 0.5 (§H.5). λ = 1e-4 m² (1 cm exploration per weight, half the
-/// demonstrations' spread). λ_ρ = 1e-3 (≈ 1.8° on the normal and 3 cm on the offset: the H.6
-/// regulariser without which RSL stalls).
+/// demonstrations' spread). RSL (issue 17 item 4, measured on Test 1 with 6 seeds × 30 iterations,
+/// docs/methods.md §H.6): ρ anchored at the workspace in metres (plane.rs), λ_ρ = 2e-4 m² (1.4 cm
+/// on tilt and offset at the start) decaying by 0.85 per iteration (0.8 mm after 30). The former
+/// (n, d) form with a constant λ_ρ = 1e-3 let the plane follow arm 1's early errors and random-walk
+/// under the regulariser: 2.5° / 7.8 mm off on a correct plane (4 seeds); from the wrong plane it
+/// ended 2.0° / 7.9 mm off. Now 0.85° / 1.4 mm and 0.61° / 1.0 mm (means). A slower decay (0.9)
+/// keeps the correct plane better (0.42°) but recovers a wrong one only to 1.3° / 3.5 mm.
 pub const DEFAULT_K: usize = 25;
 pub const DEFAULT_N_BASIS: usize = 8;
 pub const DEFAULT_LAMBDA: f64 = 1e-4;
-pub const DEFAULT_LAMBDA_RHO: f64 = 1e-3;
+pub const DEFAULT_LAMBDA_RHO: f64 = 2e-4;
+pub const DEFAULT_LAMBDA_RHO_DECAY: f64 = 0.85;
+pub const DEFAULT_RHO_ANCHORED: bool = true;
 
 /// Row-major copy of a square matrix given by its size and an entry function (the faer matrices of
 /// the library are read through indexing; this crate does not depend on faer itself).
@@ -101,6 +113,14 @@ pub fn init(o: &InitOptions) -> Result<State, String> {
     let reps = match o.variant {
         Variant::Dl | Variant::Ssl => Reps::double_learning(&p1, &p2, o.lambda)?,
         Variant::Sl => Reps::symmetric_learning(&p1, o.lambda)?,
+        Variant::Rsl if o.rho_anchored => {
+            let a = Anchored::new(&surface)?;
+            let j = a.jacobian();
+            let c4 = nalgebra::Matrix4::from_fn(|i, k| stats.cov[i][k]);
+            let c3 = j * c4 * j.transpose();
+            let cov: Vec<Vec<f64>> = (0..3).map(|i| (0..3).map(|k| c3[(i, k)]).collect()).collect();
+            Reps::robust_symmetric(&p1, &a.rho_of(&surface)?, &cov, o.lambda, o.lambda_rho)?
+        }
         Variant::Rsl => Reps::robust_symmetric(&p1, &surface.params(), &stats.cov, o.lambda, o.lambda_rho)?,
     };
     let n = basis.dim();
@@ -121,6 +141,8 @@ pub fn init(o: &InitOptions) -> Result<State, String> {
         decay: controllers::promp::learning::DEFAULT_DECAY,
         lambda: o.lambda,
         lambda_rho: o.lambda_rho,
+        decay_rho: o.lambda_rho_decay,
+        rho_anchored: o.rho_anchored,
         iteration: 0,
         mean: reps.mean().to_vec(),
         cov,
@@ -176,6 +198,7 @@ pub fn sample(state: &State) -> Result<Samples, String> {
         surface: state.surface,
         k: state.k,
         rollouts,
+        rho_anchored: state.rho_anchored,
         soft_group: state.soft.as_ref().map(|s| s.group.clone()),
         mu: state.soft.as_ref().map(|s| s.mu),
     })
@@ -210,11 +233,19 @@ pub fn update(state: &State, samples: &Samples, returns: &[f64]) -> Result<State
     }
     let (s, r) = (&samples.rollouts[..samples.k], &returns[..samples.k]);
     let weights = reps_weights(r, state.epsilon)?;
-    let factor = state.decay.powi(state.iteration as i32);
-    let reg: Vec<f64> = state.reg.iter().map(|l| l * factor).collect();
+    let i = state.iteration as i32;
+    let (factor, factor_rho) = (state.decay.powi(i), state.decay_rho.powi(i));
+    let n_rho = match (state.variant.as_str(), state.rho_anchored) {
+        ("rsl", true) => plane::N_PARAMS,
+        ("rsl", false) => SurfaceKind::Plane.n_params(),
+        _ => 0,
+    };
+    let n_w = state.reg.len() - n_rho;
+    let reg: Vec<f64> =
+        state.reg.iter().enumerate().map(|(j, l)| l * if j < n_w { factor } else { factor_rho }).collect();
     let (mean, cov) = weighted_update(s, &weights.weights, &reg)?;
-    let mut next =
-        State { mean, cov: row_major(reg.len(), |i, j| cov[(i, j)]), iteration: state.iteration + 1, ..state.clone() };
+    let cov = row_major(reg.len(), |i, j| cov[(i, j)]);
+    let mut next = State { mean, cov, iteration: state.iteration + 1, ..state.clone() };
     if let Some(soft) = &state.soft {
         if samples.mu != Some(soft.mu) {
             return Err(format!("rl update: samples executed mu = {:?}, the state's mu is {}", samples.mu, soft.mu));
@@ -232,6 +263,9 @@ pub fn update(state: &State, samples: &Samples, returns: &[f64]) -> Result<State
 fn with_policy_surface(mut state: State) -> Result<State, String> {
     let nr = SurfaceKind::Plane.n_params();
     state.policy_surface = match state.variant.as_str() {
+        "rsl" if state.rho_anchored => {
+            Anchored::new(&state.surface)?.plane(&state.mean[state.mean.len() - plane::N_PARAMS..])?
+        }
         "rsl" => Surface::from_params(SurfaceKind::Plane, &state.mean[state.mean.len() - nr..])?,
         _ => state.surface,
     };

@@ -15,6 +15,7 @@
 mod evaluate;
 mod files;
 mod learning;
+mod plane;
 mod reward;
 mod rollout;
 mod soft;
@@ -69,6 +70,12 @@ pub struct InitArgs {
     /// Regulariser of the surface parameters ρ [default: 1e-3]
     #[arg(long, allow_hyphen_values = true)]
     pub lambda_rho: Option<f64>,
+    /// Decay of λ_ρ per iteration [default: see learning.rs]
+    #[arg(long, allow_hyphen_values = true)]
+    pub lambda_rho_decay: Option<f64>,
+    /// RSL: the plane parameters anchored at the workspace, ρ = (a, b, o) in metres
+    #[arg(long, value_name = "true|false", action = clap::ArgAction::Set)]
+    pub rho_anchored: Option<bool>,
     /// The state file to write
     #[arg(long, value_name = "JSON")]
     pub out: String,
@@ -140,6 +147,12 @@ fn init(a: &InitArgs) -> Result<(), String> {
         epsilon: positive(a.epsilon, "epsilon", controllers::promp::learning::DEFAULT_EPSILON)?,
         lambda: positive(a.lambda, "lambda", learning::DEFAULT_LAMBDA)?,
         lambda_rho: positive(a.lambda_rho, "lambda-rho", learning::DEFAULT_LAMBDA_RHO)?,
+        lambda_rho_decay: match a.lambda_rho_decay {
+            None => learning::DEFAULT_LAMBDA_RHO_DECAY,
+            Some(v) if v > 0.0 && v <= 1.0 => v,
+            Some(v) => return Err(format!("rl init: --lambda-rho-decay {v}: must be in (0, 1]")),
+        },
+        rho_anchored: a.rho_anchored.unwrap_or(learning::DEFAULT_RHO_ANCHORED),
         soft: match (a.variant.as_str(), &a.mu, &a.group) {
             ("ssl", mu, group) => Some(soft::SoftState::new(
                 group.as_deref().unwrap_or(soft::DEFAULT_GROUP),

@@ -1,6 +1,7 @@
 //! One rollout: a sampled parameter vector → both arms' end-effector trajectories → WAM IK per time
 //! step → forward kinematics → return (seed 000 §5.2–5.3, docs/methods.md §H.1, §H.6, §I.2).
 
+use super::plane::{self, Anchored};
 use super::reward::Executed;
 use super::soft::SoftPrior;
 use super::task::{self, N_STEPS};
@@ -95,11 +96,13 @@ impl Executor {
         sample: &[f64],
         surface: Option<&Surface>,
         soft: Option<&Soft>,
+        rho_anchored: bool,
     ) -> Result<ArmWeights, String> {
         let n = self.basis.dim();
         let want = match variant {
             Variant::Dl | Variant::Ssl => 2 * n,
             Variant::Sl => n,
+            Variant::Rsl if rho_anchored => n + plane::N_PARAMS,
             Variant::Rsl => n + SurfaceKind::Plane.n_params(),
         };
         if sample.len() != want {
@@ -110,6 +113,11 @@ impl Executor {
             Variant::Sl => {
                 let s = surface.ok_or("rollout (sl): the samples file has no surface")?;
                 ArmWeights { w: [sample.to_vec(), self.sym.weights(sample, s)?], surface: Some(*s) }
+            }
+            Variant::Rsl if rho_anchored => {
+                let reference = surface.ok_or("rollout (rsl): the samples file has no reference surface")?;
+                let s = Anchored::new(reference)?.plane(&sample[n..])?;
+                ArmWeights { w: [sample[..n].to_vec(), self.sym.weights(&sample[..n], &s)?], surface: Some(s) }
             }
             Variant::Rsl => {
                 let (w1, s, w2) = split_robust_sample(sample, SurfaceKind::Plane, &self.sym)?;

@@ -4,11 +4,12 @@
 use super::evaluate::{evaluate, parse_range};
 use super::files;
 use super::learning::{self, InitOptions};
+use super::plane::{self, Anchored};
 use super::reward::{self, Executed, FAILURE_PENALTY, SMOOTHNESS_WEIGHT};
 use super::rollout::{Executor, Variant};
 use super::soft::{self, SoftState};
 use super::task::{self, TaskKind, N_STEPS, VIA_STEPS};
-use controllers::promp::Basis;
+use controllers::promp::{Basis, Surface};
 use nalgebra::Vector3;
 
 fn opts(task: TaskKind, variant: Variant, k: usize) -> InitOptions {
@@ -22,6 +23,8 @@ fn opts(task: TaskKind, variant: Variant, k: usize) -> InitOptions {
         epsilon: 0.5,
         lambda: learning::DEFAULT_LAMBDA,
         lambda_rho: learning::DEFAULT_LAMBDA_RHO,
+        lambda_rho_decay: learning::DEFAULT_LAMBDA_RHO_DECAY,
+        rho_anchored: learning::DEFAULT_RHO_ANCHORED,
         soft: None,
     }
 }
@@ -308,4 +311,56 @@ fn the_asymmetric_task_moves_arm_twos_via_points_and_its_symmetric_optimum_is_bo
     let r = evaluate(TaskKind::Test1Asym, &learning::sample(&state).unwrap(), [2, 3], false).unwrap();
     println!("test1asym initial policy: E = {:.4e} m²", r.details[0].task_error);
     assert!(r.details[0].task_error > 10.0 * 3.6e-3, "{}", r.details[0].task_error);
+}
+
+#[test]
+fn the_anchored_plane_parameters_round_trip_and_their_jacobian_matches_finite_differences() {
+    let reference = task::wrong_plane();
+    let a = Anchored::new(&reference).unwrap();
+    let rho = a.rho_of(&reference).unwrap();
+    let back = a.plane(&rho).unwrap();
+    let (Surface::Plane { n: n0, d: d0 }, Surface::Plane { n: n1, d: d1 }) = (reference, back) else { unreachable!() };
+    assert!((Vector3::from(n0) - Vector3::from(n1)).norm() < 1e-15 && (d0 - d1).abs() < 1e-15, "{back:?}");
+    // o is the signed distance of the workspace centre: 5 cm − 0.1 m · sin 10° for the wrong plane.
+    let (_, offset) = task::plane_error(&reference).unwrap();
+    assert!((rho[2].abs() - offset).abs() < 1e-15 && rho[0] == 0.0 && rho[1] == 0.0, "{rho:?}");
+    // ∂ρ/∂(n, d) against central differences of rho_of on planes (n + h e_k, d) (not normalised).
+    let j = a.jacobian();
+    let h = 1e-6;
+    for k in 0..4 {
+        let bump = |s: f64| {
+            let mut p = [n0[0], n0[1], n0[2], d0];
+            p[k] += s * h;
+            a.rho_of(&Surface::Plane { n: [p[0], p[1], p[2]], d: p[3] }).unwrap()
+        };
+        let (up, down) = (bump(1.0), bump(-1.0));
+        for i in 0..3 {
+            let fd = (up[i] - down[i]) / (2.0 * h);
+            assert!((fd - j[(i, k)]).abs() < 1e-9, "d rho{i}/d p{k}: {fd} vs {}", j[(i, k)]);
+        }
+    }
+    // A tilt a = L·sin δ turns the normal by δ about t₁ (measured to round-off).
+    let tilted = a.plane(&[plane::LEVER_M * 0.1, 0.0, rho[2]]).unwrap();
+    let Surface::Plane { n: nt, .. } = tilted else { unreachable!() };
+    let angle = Vector3::from(nt).dot(&Vector3::from(n0)).acos();
+    assert!((angle - 0.1f64.atan()).abs() < 1e-12, "{angle}");
+    assert!(a.plane(&[0.0, f64::NAN, 0.0]).unwrap_err().contains("3 finite values"));
+}
+
+#[test]
+fn rsl_samples_carry_the_anchored_form_and_the_initial_policy_plane_is_the_estimate() {
+    let state = learning::init(&opts(TaskKind::Test1, Variant::Rsl, 3)).unwrap();
+    assert!(state.rho_anchored && state.mean.len() == 24 + plane::N_PARAMS);
+    let diff: f64 = state
+        .policy_surface
+        .params()
+        .iter()
+        .zip(state.surface.params())
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(diff < 1e-15, "policy plane {:?} vs the estimate {:?}", state.policy_surface, state.surface);
+    let s = learning::sample(&state).unwrap();
+    assert!(s.rho_anchored);
+    let r = evaluate(TaskKind::Test1, &s, [0, 4], false).unwrap();
+    assert!(r.details.iter().all(|d| d.surface.is_some()));
 }

@@ -64,13 +64,31 @@ CHUNK = 7  # rollouts per Dask task: 4 tasks per iteration of K + 1 = 26
 QUICK = {"seeds": 3, "iterations": 6, "k": 15, "chunk": 4}
 COST_RATIO = 0.8
 WRONG_ANGLE_AFTER_DEG = 8.5
+RSL_DRIFT_DEG = 1.0  # issue 17 item 4: the targets, not measured margins
+RSL_OFFSET_MM = 2.0
 CONCURRENT_RUNS = 4  # seed loops in flight, so the workers never wait for a sample/update step
-VARIANTS = ("dl", "sl", "rsl")
-# (task, variant, surface case); the wrong-surface case matters only where arm 2 is a reflection.
-CONFIGS = [(t, v, "estimated") for t in ("test1", "test2") for v in VARIANTS] + [
-    ("test1", "sl", "wrong"),
-    ("test1", "rsl", "wrong"),
-]
+VARIANTS = ("dl", "sl", "rsl", "ssl")  # the CLI's --variant values
+# Campaign labels → (--variant, further init options). SSL: the SARD search over μ ∈ {1, 2/3, 1/3, 0}
+# and one fixed middle point μ = 1/3 (§K.7).
+LABELS = {
+    "dl": ("dl", []),
+    "sl": ("sl", []),
+    "rsl": ("rsl", []),
+    # RSL as it was before issue 17 item 4: ρ = (n, d), constant λ_ρ = 1e-3 (cli/src/rl/learning.rs).
+    "rsl-before": ("rsl", ["--rho-anchored", "false", "--lambda-rho", "1e-3", "--lambda-rho-decay", "0.99"]),
+    "ssl": ("ssl", ["--mu", "sard"]),
+    "ssl-mu0.33": ("ssl", ["--mu", repr(1 / 3)]),
+}
+TASKS = ("test1", "test2", "test1asym")
+# (task, label, surface case); the wrong-surface case matters only where arm 2 is a reflection.
+# test1asym: arm 2's via-points 6 cm above the mirrors of arm 1's (cli/src/rl/task.rs), so the optimum
+# is not symmetric; RSL is left out there (its arm 2 is a reflection too, like SL's).
+CONFIGS = (
+    [(t, v, "estimated") for t in ("test1", "test2") for v in ("dl", "sl", "rsl", "ssl")]
+    + [("test1", "ssl-mu0.33", "estimated"), ("test1", "rsl-before", "estimated")]
+    + [("test1asym", v, "estimated") for v in ("dl", "sl", "ssl", "ssl-mu0.33")]
+    + [("test1", "sl", "wrong"), ("test1", "rsl", "wrong"), ("test1", "rsl-before", "wrong")]
+)
 TIMING_REPEATS = 3
 
 # Workers receive evaluate_chunk by value: they need neither this package nor the repository.
@@ -147,15 +165,17 @@ def run_loop(
     work: Path,
 ) -> dict:
     """One REPS run (seed 000 Algorithm 4): init, then per iteration sample → evaluate (Dask) → update.
-    Iteration `iterations` evaluates only the final policy."""
+    Iteration `iterations` evaluates only the final policy. `variant` is a key of LABELS."""
     work.mkdir(parents=True, exist_ok=True)
     state, samples, returns = work / "state.json", work / "samples.json", work / "returns.json"
+    cli_variant, extra = LABELS[variant]
     cli(
         "init",
         "--task",
         task,
         "--variant",
-        variant,
+        cli_variant,
+        *extra,
         "--seed",
         str(seed),
         "--surface",
@@ -174,6 +194,8 @@ def run_loop(
         "surface_error_deg": [],
         "surface_error_m": [],
         "sample_kl": [],
+        "mu": [],
+        "initial_state_surface": json.loads(state.read_text())["policy_surface"],
     }
     for it in range(iterations + 1):
         cli("sample", "--state", str(state), "--out", str(samples))
@@ -186,6 +208,7 @@ def run_loop(
         hist["policy_ik_failures"].append(res["details"][-1]["ik_failures"])
         hist["surface_error_deg"].append(st["surface_error"][0])
         hist["surface_error_m"].append(st["surface_error"][1])
+        hist["mu"].append(st["soft"]["mu"] if st.get("soft") else None)
         if it == iterations:
             break
         hist["sample_mean_return"].append(float(np.mean(res["returns"][:k])))
@@ -194,7 +217,14 @@ def run_loop(
         cli("update", "--state", str(state), "--samples", str(samples), "--returns", str(returns), "--out", str(state))
         hist["sample_kl"].append(json.loads(state.read_text())["last_update"]["sample_kl"])
     hist["final_state_surface"] = json.loads(state.read_text())["policy_surface"]
+    hist["surface_drift_deg"] = plane_angle_deg(hist["initial_state_surface"], hist["final_state_surface"])
     return hist
+
+
+def plane_angle_deg(a: dict, b: dict) -> float:
+    """Angle between the normals of two planes (the orientation sign does not matter)."""
+    na, nb = np.array(a["Plane"]["n"]), np.array(b["Plane"]["n"])
+    return float(np.degrees(np.arccos(min(1.0, abs(float(na @ nb))))))
 
 
 def run_campaign(
@@ -256,7 +286,7 @@ def rollouts_to_95(results: dict, task: str, k: int) -> dict:
     dl_mean, _ = curves(dl, "policy_return")
     threshold = dl_mean[0] + 0.95 * (dl_mean[-1] - dl_mean[0])
     out = {"threshold": float(threshold)}
-    for v in VARIANTS:
+    for v in [c.split("/")[1] for c in results if c.startswith(f"{task}/") and c.endswith("/estimated")]:
         runs = results[f"{task}/{v}/estimated"]
         m, _ = curves(runs, "policy_return")
         it = first_reaching(m, threshold)
@@ -273,8 +303,25 @@ def rollouts_to_95(results: dict, task: str, k: int) -> dict:
             "seeds_reaching": len(reached),
             "final_return_mean": float(m[-1]),
             "final_return_std": float(curves(runs, "policy_return")[1][-1]),
+            "mu_settled": mu_settled(runs),
         }
     return out
+
+
+MU_TAIL = 10  # the μ the SARD search settles on: mean over the last MU_TAIL iterations of a run
+
+
+def mu_settled(runs: list[dict]) -> dict | None:
+    """Per seed the mean μ of the last MU_TAIL iterations; their median and range (SSL runs only)."""
+    if runs[0]["mu"][0] is None:
+        return None
+    per_seed = [float(np.mean(r["mu"][-MU_TAIL:])) for r in runs]
+    return {
+        "per_seed": per_seed,
+        "median": statistics.median(per_seed),
+        "min": min(per_seed),
+        "max": max(per_seed),
+    }
 
 
 def measure_iteration_wall_time(worker_cli: str, k: int, chunk: int, work: Path, scheduler: str | None) -> dict:
@@ -321,7 +368,9 @@ def measure_iteration_wall_time(worker_cli: str, k: int, chunk: int, work: Path,
 
 def plot_curves(results: dict, task: str, path: Path, k: int) -> None:
     fig, ax = plt.subplots(figsize=(7, 4.2))
-    for v, c in zip(VARIANTS, ("C0", "C1", "C2")):
+    labels = [c.split("/")[1] for c in results if c.startswith(f"{task}/") and c.endswith("/estimated")]
+    for v in labels:
+        c = f"C{list(LABELS).index(v)}"
         m, s = curves(results[f"{task}/{v}/estimated"], "policy_return")
         x = np.arange(len(m)) * k
         ax.plot(x, -m, color=c, label=f"{v.upper()} (mean of {len(results[f'{task}/{v}/estimated'])} seeds)")
@@ -332,6 +381,27 @@ def plot_curves(results: dict, task: str, path: Path, k: int) -> None:
     ax.set_title(f"{task}: REPS learning curves (mean ± std over seeds)")
     ax.legend()
     ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_mu(results: dict, path: Path, k: int) -> None:
+    """The μ of the SARD search per iteration (mean and every seed) on each task."""
+    cfgs = [c for c in results if c.split("/")[1] == "ssl"]
+    fig, axes = plt.subplots(1, len(cfgs), figsize=(4.2 * len(cfgs), 3.6), squeeze=False)
+    for ax, cfg in zip(axes[0], cfgs):
+        mus = np.array([r["mu"][:-1] for r in results[cfg]], dtype=float)
+        x = np.arange(mus.shape[1]) * k
+        for row in mus:
+            ax.plot(x, row, color="0.7", lw=0.7)
+        ax.plot(x, mus.mean(axis=0), color="C3", lw=2, label=f"mean of {len(mus)} seeds")
+        ax.set_title(cfg.split("/")[0])
+        ax.set_xlabel("rollouts")
+        ax.set_ylim(-0.05, 1.05)
+        ax.grid(True, alpha=0.3)
+    axes[0][0].set_ylabel("μ of the SARD search (1 = DL, 0 = symmetric)")
+    axes[0][0].legend()
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -371,7 +441,8 @@ def plot_wrong_surface(results: dict, path: Path, k: int) -> None:
 
 
 def summarise(results: dict, k: int, iterations: int, seeds: int) -> dict:
-    summary = {"rollouts_to_95": {t: rollouts_to_95(results, t, k) for t in ("test1", "test2")}, "final": {}}
+    tasks = [t for t in TASKS if f"{t}/dl/estimated" in results]
+    summary = {"rollouts_to_95": {t: rollouts_to_95(results, t, k) for t in tasks}, "final": {}}
     for cfg, runs in results.items():
         m, s = curves(runs, "policy_return")
         e, es = curves(runs, "surface_error_deg")
@@ -389,6 +460,9 @@ def summarise(results: dict, k: int, iterations: int, seeds: int) -> dict:
             "surface_error_mm_initial": float(1e3 * o[0]),
             "surface_error_mm_final_mean": float(1e3 * o[-1]),
             "surface_error_mm_final_std": float(1e3 * os_[-1]),
+            "surface_drift_deg_mean": float(np.mean([r["surface_drift_deg"] for r in runs])),
+            "surface_drift_deg_max": float(max(r["surface_drift_deg"] for r in runs)),
+            "mu_settled": mu_settled(runs),
         }
     return summary
 
@@ -402,11 +476,14 @@ def table(summary: dict, timing: dict | None) -> list:
             "rollouts to 95 % of DL (mean curve)",
             "per-seed median [seeds reaching]",
             "final surface error °/mm",
+            "plane drift from start ° (mean / max)",
+            "μ settled (median [min–max])",
         ]
     ]
     for cfg, f in summary["final"].items():
         task, v, surf = cfg.split("/")
-        r95 = summary["rollouts_to_95"][task].get(v) if surf == "estimated" else None
+        r95 = summary["rollouts_to_95"].get(task, {}).get(v) if surf == "estimated" else None
+        mu = f["mu_settled"]
         rows.append(
             [
                 cfg,
@@ -415,19 +492,21 @@ def table(summary: dict, timing: dict | None) -> list:
                 "-" if r95 is None else str(r95["rollouts_mean_curve"]),
                 "-" if r95 is None else f"{r95['rollouts_per_seed_median']} [{r95['seeds_reaching']}]",
                 f"{f['surface_error_deg_final_mean']:.2f} / {f['surface_error_mm_final_mean']:.1f}"
-                if v != "dl"
+                if v in ("sl", "rsl", "rsl-before")
                 else "-",
+                f"{f['surface_drift_deg_mean']:.2f} / {f['surface_drift_deg_max']:.2f}" if v.startswith("rsl") else "-",
+                "-" if mu is None else f"{mu['median']:.2f} [{mu['min']:.2f}–{mu['max']:.2f}]",
             ]
         )
     if timing:
         for n, w in timing["workers"].items():
             rows.append(
-                [f"Dask wall time, one iteration, {n} worker(s)", "", f"{w['median_s']:.2f} s (median)", "", "", ""]
+                [f"Dask wall time, one iteration, {n} worker(s)", "", f"{w['median_s']:.2f} s (median)", "", "", "", "", ""]
             )
     return rows
 
 
-def checks(results: dict) -> dict[str, bool]:
+def checks(results: dict, quick: bool) -> dict[str, bool]:
     out = {}
     for cfg, runs in ((c, r) for c, r in results.items() if c.endswith("/estimated")):
         first, last = curves(runs, "policy_return")[0][[0, -1]]
@@ -436,6 +515,27 @@ def checks(results: dict) -> dict[str, bool]:
         out[f"{cfg}_plane_error_below_{WRONG_ANGLE_AFTER_DEG:g}deg"] = bool(
             curves(results[cfg], "surface_error_deg")[0][-1] < WRONG_ANGLE_AFTER_DEG
         )
+    if quick:
+        return out
+    # Issue 17 item 4 (full form): RSL keeps a correct plane (within RSL_DRIFT_DEG of its start, and a
+    # return no worse than SL's within two standard errors) and recovers the wrong one.
+    final = {c: np.array([r["policy_return"][-1] for r in runs]) for c, runs in results.items()}
+    rsl, sl = final["test1/rsl/estimated"], final["test1/sl/estimated"]
+    se = float(np.sqrt(rsl.var(ddof=1) / len(rsl) + sl.var(ddof=1) / len(sl)))
+    out["test1/rsl/estimated_return_not_below_sl"] = bool(rsl.mean() >= sl.mean() - 2.0 * se)
+    drift = float(np.mean([r["surface_drift_deg"] for r in results["test1/rsl/estimated"]]))
+    out[f"test1/rsl/estimated_plane_within_{RSL_DRIFT_DEG:g}deg_of_start"] = drift <= RSL_DRIFT_DEG
+    wrong = results["test1/rsl/wrong"]
+    out[f"test1/rsl/wrong_recovered_to_{RSL_DRIFT_DEG:g}deg"] = bool(
+        curves(wrong, "surface_error_deg")[0][-1] <= RSL_DRIFT_DEG
+    )
+    out[f"test1/rsl/wrong_recovered_to_{RSL_OFFSET_MM:g}mm"] = bool(
+        1e3 * curves(wrong, "surface_error_m")[0][-1] <= RSL_OFFSET_MM
+    )
+    # The soft prior does not stall where the optimum is not symmetric (SL does, by construction).
+    out["test1asym/ssl_final_return_above_sl"] = bool(
+        final["test1asym/ssl/estimated"].mean() > final["test1asym/sl/estimated"].mean()
+    )
     return out
 
 
@@ -514,15 +614,17 @@ def campaign(args, quick: bool) -> experiment.Result:
             cluster.close()
     wall = time.perf_counter() - t0
     summary = summarise(results, args.k, args.iterations, args.seeds)
-    figures = ["learning_curves_test1.png", "learning_curves_test2.png", "wrong_surface.png"]
-    plot_curves(results, "test1", out / figures[0], args.k)
-    plot_curves(results, "test2", out / figures[1], args.k)
-    plot_wrong_surface(results, out / figures[2], args.k)
+    figures = [f"learning_curves_{t}.png" for t in TASKS] + ["wrong_surface.png", "sard_mu.png"]
+    for t, f in zip(TASKS, figures):
+        plot_curves(results, t, out / f, args.k)
+    plot_wrong_surface(results, out / figures[3], args.k)
+    plot_mu(results, out / figures[4], args.k)
     curves_out = {
         cfg: {
             f: {"mean": curves(runs, f)[0].tolist(), "std": curves(runs, f)[1].tolist()}
             for f in ("policy_return", "sample_mean_return", "surface_error_deg", "surface_error_m")
         }
+        | ({"mu": {"per_seed": [r["mu"] for r in runs]}} if runs[0]["mu"][0] is not None else {})
         for cfg, runs in results.items()
     }
     res = {
@@ -533,8 +635,15 @@ def campaign(args, quick: bool) -> experiment.Result:
             "seeds": args.seeds,
             "epsilon": 0.5,
             "lambda": 1e-4,
-            "lambda_rho": 1e-3,
+            "lambda_rho": 2e-4,
             "decay": 0.99,
+            "decay_rho": 0.85,
+            "rho": "RSL plane parameters (a, b, o) [m] anchored at the workspace centre (cli/src/rl/plane.rs);"
+            " rsl-before: (n, d), lambda_rho 1e-3, decay 0.99",
+            "ssl": "REPS on [w1; w2], each rollout executes F_mu theta, G = K1 (mirror about the plane, arms"
+            " swapped); ssl = the SARD search over mu in {1, 2/3, 1/3, 0} (eps-greedy 0.1), ssl-mu0.33 fixed",
+            "test1asym": "Test 1 with arm 2's via-points 6 cm above the mirrors of arm 1's (best symmetric"
+            " E = 3.6e-3 m^2)",
             "n_basis": 8,
             "time_steps": 15,
             "chunk": args.chunk,
@@ -556,7 +665,7 @@ def campaign(args, quick: bool) -> experiment.Result:
     for row in res["table"]:
         print(" | ".join(str(c) for c in row))
     print(f"campaign wall time {wall:.0f} s; wrote {out}")
-    return experiment.finish(NAME, out, res, checks(results), quick)
+    return experiment.finish(NAME, out, res, checks(results, quick), quick)
 
 
 if __name__ == "__main__":
