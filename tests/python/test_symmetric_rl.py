@@ -39,7 +39,7 @@ def campaign(client, tmp_path_factory):
 
 
 def test_every_variant_improves_and_no_return_is_nan(campaign):
-    for cfg in ("test1/dl/estimated", "test1/sl/estimated", "test1/rsl/estimated"):
+    for cfg in ("test1/dl/estimated", "test1/sl/estimated", "test1/rsl/estimated", "test1/ssl/estimated"):
         runs = campaign[cfg]
         for r in runs:
             assert all(math.isfinite(x) for x in r["policy_return"] + r["sample_mean_return"]), cfg
@@ -121,3 +121,29 @@ def test_dask_returns_equal_a_serial_evaluation_exactly(client, tmp_path):
         dask = rl.evaluate_distributed(client, str(rl.CLI), "test1", text, 0, n, CHUNK)
         assert dask["returns"] == serial["returns"], variant
         assert [d["task_error"] for d in dask["details"]] == [d["task_error"] for d in serial["details"]]
+
+
+def test_the_sard_search_moves_mu_between_neighbouring_levels(campaign):
+    levels = [1.0, 2.0 / 3.0, 1.0 / 3.0, 0.0]
+    for r in campaign["test1/ssl/estimated"]:
+        idx = [min(range(4), key=lambda i: abs(levels[i] - m)) for m in r["mu"]]
+        assert all(abs(levels[i] - m) < 1e-15 for i, m in zip(idx, r["mu"])), r["mu"]
+        assert r["mu"][0] == 1.0
+        assert all(abs(a - b) <= 1 for a, b in zip(idx, idx[1:])), r["mu"]
+
+
+def test_ssl_at_mu_zero_executes_mirror_images(tmp_path):
+    state, samples, out = tmp_path / "s.json", tmp_path / "a.json", tmp_path / "t.json"
+    rl.cli(
+        "init", "--task", "test1asym", "--variant", "ssl", "--mu", "0", "--seed", "2", "--k", "3", "--out", str(state)
+    )
+    rl.cli("sample", "--state", str(state), "--out", str(samples))
+    rl.cli("evaluate", "--task", "test1asym", "--samples", str(samples), "--trajectories", "true", "--out", str(out))
+    plane = json.loads(samples.read_text())["surface"]["Plane"]
+    n, d = plane["n"], plane["d"]
+    worst = 0.0
+    for det in json.loads(out.read_text())["details"]:
+        for p1, p2 in zip(*det["trajectories"]["commanded"]):
+            dist = sum(a * b for a, b in zip(n, p1)) + d
+            worst = max(worst, max(abs(p - 2.0 * dist * c - q) for p, c, q in zip(p1, n, p2)))
+    assert worst < SYMMETRY_TOL_M, f"arm 2 differs from the mirror of arm 1 by {worst:.2e} m"

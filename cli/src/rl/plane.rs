@@ -33,7 +33,7 @@ impl Anchored {
         };
         let n0 = Vector3::from(n);
         let t1 = Vector3::z().cross(&n0);
-        if !(t1.norm() > 1e-6) {
+        if t1.norm() <= 1e-6 {
             return Err(format!("RSL: reference plane normal {n:?} is vertical"));
         }
         let t1 = t1.normalize();

@@ -62,7 +62,7 @@ fn generated(group: &Dihedral, d: usize, reflection: Option<usize>) -> Vec<Eleme
 /// reflections, then dihedral.
 pub fn subgroups(group: &Dihedral) -> Vec<Subgroup> {
     let n = group.n();
-    let divisors: Vec<usize> = (1..=n).filter(|d| n % d == 0).collect();
+    let divisors: Vec<usize> = (1..=n).filter(|&d| n.is_multiple_of(d)).collect();
     let mut out: Vec<Subgroup> = divisors
         .iter()
         .rev()

@@ -46,7 +46,7 @@ fn fixed_point_projector(mats: &[DMatrix<f64>]) -> DMatrix<f64> {
     for (i, &v) in svd.eigenvalues.iter().enumerate() {
         if v.abs() < 1e-9 {
             let u = svd.eigenvectors.column(i);
-            p += &u * u.transpose();
+            p += u * u.transpose();
         }
     }
     p

@@ -501,7 +501,16 @@ def table(summary: dict, timing: dict | None) -> list:
     if timing:
         for n, w in timing["workers"].items():
             rows.append(
-                [f"Dask wall time, one iteration, {n} worker(s)", "", f"{w['median_s']:.2f} s (median)", "", "", "", "", ""]
+                [
+                    f"Dask wall time, one iteration, {n} worker(s)",
+                    "",
+                    f"{w['median_s']:.2f} s (median)",
+                    "",
+                    "",
+                    "",
+                    "",
+                    "",
+                ]
             )
     return rows
 
