@@ -1,9 +1,10 @@
-"""Reduced symmetric-RL campaign (issue 7 items 5-6; docs/methods.md §H.5-H.6): 3 seeds x 6 iterations of
-Test 1, K = 15, on a LocalCluster with 2 Dask workers (32 s measured; 86 s while the full campaign ran).
+"""Reduced symmetric-RL campaign (issue 7 items 5-6, issue 17; docs/methods.md §H.5-H.6, §K.5): 3 seeds x 6
+iterations of Test 1, K = 15, on a LocalCluster with 2 Dask workers (43 s measured while the full campaign ran).
 
-Margins (measured in this reduced run: after 6 iterations the seed-mean policy cost is 0.52 (DL),
-0.32 (SL), 0.48 (RSL) of its initial value, and RSL has turned the 10° wrong plane to 5.0°): every
-variant's cost must fall below 0.8 of its initial value, and the wrong plane's angle error below 8.5°. Needs the CLI (target/release/skillfmu or SKILLFMU_CLI).
+Margins (measured in this reduced run: after 6 iterations the seed-mean policy cost is 0.53 (DL),
+0.36 (SL), 0.45 (RSL), 0.42 (SSL, SARD search) of its initial value, and RSL has turned the 10° wrong plane
+to 4.7°): every variant's cost must fall below 0.8 of its initial value, and the wrong plane's angle error
+below 8.5°. Needs the CLI (target/release/skillfmu or SKILLFMU_CLI).
 """
 
 from __future__ import annotations
