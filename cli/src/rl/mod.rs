@@ -4,7 +4,8 @@
 //!
 //! ```text
 //! skillfmu rl init --task test1|test2|test1asym --variant dl|sl|rsl|ssl --seed S [--surface estimated|wrong]
-//!                  [--k 25] [--mu sard|0..1] [--group K1] --out state.json
+//!                  [--k 25] [--mu sard|0..1] [--group K1] [--lambda-rho 2e-4] [--lambda-rho-decay 0.85]
+//!                  [--rho-anchored true|false] --out state.json
 //! skillfmu rl sample --state state.json --out samples.json          (K samples + the search mean)
 //! skillfmu rl evaluate --task test1 --samples samples.json [--range a:b] [--trajectories true] --out returns.json
 //! skillfmu rl update --state state.json --samples samples.json --returns returns.json --out state.json
