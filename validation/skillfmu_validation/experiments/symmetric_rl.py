@@ -17,7 +17,8 @@ Choices (all stated in results.json too):
   ε = 0.5, λ = 1e-4 and λ_ρ = 1e-3 (cli/src/rl/learning.rs); with 2 × 15 IK solves per rollout
   (≈ 20 ms) the campaign is ≈ 1300 CPU-s of rollouts, ≈ 11 min on 2 free cores (K = 30 with 21 time
   steps measured 0.9 s per iteration on the shared machine: 36 min for the campaign). With SSL, test1asym and
-  the RSL before/after cases (17 cases) the full campaign measured 1157 s on the shared machine.
+  the RSL before/after cases (17 cases) the full campaign measured 552 s and 1157 s on the shared machine
+  (two runs, identical results).
 - The learning curve is the return of the search mean (the current policy), evaluated every iteration
   as an extra rollout (not used by the update); the mean return of the K samples is kept as well.
 - "Rollouts to reach 95 % of DL's final return" (§H.6 measures it as 95 % of DL's improvement, which is
