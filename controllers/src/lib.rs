@@ -14,3 +14,4 @@ pub mod pd;
 pub mod promp;
 pub mod quintic;
 pub mod robot;
+pub mod symmetry;
