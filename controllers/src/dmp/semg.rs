@@ -17,8 +17,16 @@
 //!    as written, an axis with selection 0 gets K = 0 — a caller who wants a constant stiffness on an
 //!    unmodulated axis sets k_min = k_max there and selection 1.
 //!
+//! 6. **[choice]** The profile a skill learns (`prefilter`, default on): c_κ smoothed by a zero-phase
+//!    Gaussian of σ = √(ln 2) W / (2π · 0.443) ≈ 0.30 W samples (12 at W = 40), whose −3 dB frequency is
+//!    the boxcar's; edges replicated. Why: the boxcar's side lobes (−13 dB) pass the rectified noise
+//!    above its bandwidth, the forcing target τ²ÿ amplifies it by (2πf)², and the GPR's maximum
+//!    likelihood (§B.3) then calls the forcing term noise (σ_n/σ_f = 8.2) and shrinks the stiffness
+//!    plateau to its zero prior (docs/methods.md §G). The Gaussian has no side lobes and leaves the
+//!    band below the envelope's bandwidth as it is. `c` stays the eq. 20 value; `k` uses the smoothed one.
+//!
 //! Defaults: the seed 002 §5.2 values (k ∈ [200, 500] N/m, [10, 20] N·m/rad, η = 15), all axes
-//! selected, W = 40 samples **[choice: the seed does not give W]**.
+//! selected, W = 40 samples **[choice: the seed does not give W]**, the pre-filter on.
 use crate::dmp::error::invalid;
 use crate::dmp::error::DmpError;
 
@@ -36,6 +44,8 @@ pub struct SemgParams {
     pub k_max: [f64; 6],
     /// The diagonal of S_k (finite, ≥ 0; usually 0 or 1).
     pub selection: [f64; 6],
+    /// Smooth c_κ for learning (step 6 of the module docs; default true).
+    pub prefilter: bool,
 }
 
 impl Default for SemgParams {
@@ -47,6 +57,7 @@ impl Default for SemgParams {
             k_min: [200.0, 200.0, 200.0, 10.0, 10.0, 10.0],
             k_max: [500.0, 500.0, 500.0, 20.0, 20.0, 20.0],
             selection: [1.0; 6],
+            prefilter: true,
         }
     }
 }
@@ -139,6 +150,36 @@ pub fn envelope(raw: &[f64], window: usize) -> Result<Vec<f64>, DmpError> {
     Ok(out)
 }
 
+/// −3 dB frequency of the W-sample boxcar in units of f_s/W (§G step 1).
+pub const BOXCAR_CUTOFF: f64 = 0.443;
+
+/// σ (samples) of the step-6 Gaussian whose −3 dB frequency (`√(ln 2)/(2πσ)` · f_s) is the W-sample
+/// boxcar's (`BOXCAR_CUTOFF` · f_s/W).
+pub fn prefilter_sigma(window: usize) -> f64 {
+    std::f64::consts::LN_2.sqrt() * window as f64 / (2.0 * std::f64::consts::PI * BOXCAR_CUTOFF)
+}
+
+/// Zero-phase Gaussian smoothing of `x` with standard deviation `sigma` samples (kernel cut at ±4σ,
+/// weights normalised, edges replicated): §G step 6. `sigma` < 0.5 returns `x` unchanged.
+pub fn gaussian_smooth(x: &[f64], sigma: f64) -> Vec<f64> {
+    if !(sigma >= 0.5) || x.is_empty() {
+        return x.to_vec();
+    }
+    let half = (4.0 * sigma).ceil() as usize;
+    let w: Vec<f64> = (0..=half).map(|i| (-0.5 * (i as f64 / sigma).powi(2)).exp()).collect();
+    let norm = w[0] + 2.0 * w[1..].iter().sum::<f64>();
+    let last = x.len() - 1;
+    (0..x.len())
+        .map(|t| {
+            let mut acc = w[0] * x[t];
+            for (i, wi) in w.iter().enumerate().skip(1) {
+                acc += wi * (x[t.saturating_sub(i)] + x[(t + i).min(last)]);
+            }
+            acc / norm
+        })
+        .collect()
+}
+
 /// The stiffness index of eq. 20: `c = (1 − e^(−ηκ̄)) / (1 + e^(−ηκ̄))`.
 pub fn stiffness_index(kappa_bar: f64, eta: f64) -> f64 {
     let e = (-eta * kappa_bar).exp();
@@ -168,7 +209,8 @@ pub fn stiffness<C: AsRef<[f64]>>(channels: &[C], p: &SemgParams) -> Result<Semg
     };
     let kappa_bar: Vec<f64> = kappa.iter().map(|k| (k / kappa_max).clamp(0.0, 1.0)).collect();
     let c: Vec<f64> = kappa_bar.iter().map(|&kb| stiffness_index(kb, p.eta)).collect();
-    let k = c
+    let learned = if p.prefilter { gaussian_smooth(&c, prefilter_sigma(p.window)) } else { c.clone() };
+    let k = learned
         .iter()
         .map(|&ci| std::array::from_fn(|i| p.selection[i] * (ci * (p.k_max[i] - p.k_min[i]) + p.k_min[i])))
         .collect();
@@ -210,6 +252,7 @@ mod tests {
             k_min: [100.0; 6],
             k_max: [300.0; 6],
             selection: [1.0, 0.0, 1.0, 1.0, 1.0, 0.5],
+            prefilter: false,
         };
         let s = stiffness(&ch, &p).unwrap();
         // l(ch0) = [2, 2, 1], l(ch1) = [0, 1, 3] → κ = [1, 1.5, 2] → κ̄ = [0.5, 0.75, 1].
@@ -231,7 +274,7 @@ mod tests {
     /// κ̄ = 1 and k within 1e-6 of k_max at η = 15; κ above a given κ_max saturates; k is monotone in κ.
     #[test]
     fn limiting_cases() {
-        let p = SemgParams::default();
+        let p = SemgParams { prefilter: false, ..SemgParams::default() };
         let mut ch = vec![vec![0.0; 200]; 8];
         for c in ch.iter_mut() {
             for (t, v) in c.iter_mut().enumerate().skip(100) {
@@ -251,6 +294,42 @@ mod tests {
         assert!(sat.kappa[199] > 10.0);
         assert!((stiffness_index(1.0, 15.0) - (7.5f64).tanh()).abs() < 1e-15);
         assert_eq!(stiffness_index(0.0, 15.0), 0.0);
+    }
+
+    /// Step 6: σ = 11.96 samples at W = 40 (−3 dB at the boxcar's 2.2 Hz at 200 Hz); the smoother keeps
+    /// constants and a linear ramp away from the edges and attenuates a sine at the boxcar's first
+    /// side lobe (1.43 f_s/W = 7.15 Hz, which the boxcar passes at −13 dB) to 2.7 %, while a 0.5 Hz
+    /// sine keeps 98.3 % of its amplitude; with the pre-filter the stiffness of a rest-then-activation recording
+    /// is still k_min at rest and monotone, and the plateau keeps its level.
+    #[test]
+    fn prefilter_keeps_the_band_and_removes_the_side_lobes() {
+        let sigma = prefilter_sigma(40);
+        assert!((sigma - 11.964).abs() < 1e-3, "{sigma}");
+        let f_3db = std::f64::consts::LN_2.sqrt() / (2.0 * std::f64::consts::PI * sigma) * 200.0;
+        assert!((f_3db - 0.443 * 200.0 / 40.0).abs() < 1e-12);
+        let c = gaussian_smooth(&[0.7; 100], sigma);
+        assert!(c.iter().all(|v| (v - 0.7).abs() < 1e-15), "{c:?}");
+        let ramp: Vec<f64> = (0..200).map(|t| t as f64).collect();
+        let s = gaussian_smooth(&ramp, sigma);
+        assert!((60..140).all(|t| (s[t] - ramp[t]).abs() < 1e-10));
+        let sine = |f: f64| (0..2000).map(|t| (2.0 * std::f64::consts::PI * f * t as f64 / 200.0).sin()).collect::<Vec<_>>();
+        let amp = |x: &[f64]| x[500..1500].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let (lobe, band) = (amp(&gaussian_smooth(&sine(7.15), sigma)), amp(&gaussian_smooth(&sine(0.5), sigma)));
+        assert!(lobe < 0.03, "{lobe}"); // measured 0.0270 (Gaussian: exp(−(2π · 7.15/200 · σ)²/2) = 0.0265)
+        assert!(band > 0.98, "{band}"); // measured 0.9825
+        assert_eq!(gaussian_smooth(&[1.0, 2.0], 0.1), vec![1.0, 2.0]);
+
+        let p = SemgParams::default();
+        let mut ch = vec![vec![0.0; 400]; 8];
+        for c in ch.iter_mut() {
+            for (t, v) in c.iter_mut().enumerate().skip(100) {
+                *v = if t % 2 == 0 { 1.0 } else { -1.0 };
+            }
+        }
+        let s = stiffness(&ch, &p).unwrap();
+        assert_eq!(s.k[0], p.k_min);
+        assert!(s.k.windows(2).all(|w| w[1][0] >= w[0][0]));
+        assert!(p.k_max[0] - s.k[399][0] < 1e-6 * (p.k_max[0] - p.k_min[0]));
     }
 
     #[test]
