@@ -85,7 +85,7 @@
     <ScalarVariable name="goal_override" valueReference="15" causality="input" variability="discrete" description="true: the goal inputs replace the demonstrated absolute and relative goals (docs/methods.md A.6)">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="nu" valueReference="16" causality="input" variability="continuous" description="Speed factor of both arms (docs/methods.md D.1): 1 nominal, 0 stands still, negative retraces the path backwards">
+    <ScalarVariable name="nu" valueReference="16" causality="input" variability="continuous" description="Speed factor of both arms (docs/methods.md D.1): 1 nominal, 0 stands still, negative retraces the path backwards; held over each step and passed through the first-order filter nu_filter, whose derivative the streamed accelerations contain">
       <Real unit="1" start="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="arm1.p[1]" valueReference="17" causality="output" variability="continuous" initial="calculated" description="arm 1 position x">
@@ -330,6 +330,9 @@
     </ScalarVariable>
     <ScalarVariable name="dt_internal" valueReference="97" causality="parameter" variability="fixed" initial="exact" description="Internal integration step (RK4, docs/methods.md A.5); communication steps are divided into steps of at most this length; one fmi2DoStep takes at most 100000 internal steps (h up to 100000 dt_internal, 100 s at 1 ms), a longer step is refused">
       <Real min="1e-06" unit="s" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu_filter" valueReference="98" causality="parameter" variability="tunable" initial="exact" description="Time constant T of the speed input's filter (docs/methods.md D.1): T d(nu_ext)/dt = nu - nu_ext, solved exactly over each step; the streamed a and omegadot contain d(nu_ext)/dt (a jump of nu by dnu gives |d(nu_ext)/dt| at most |dnu|/T, no spike); nu_ext starts at nu at initialization; 0: nu held without filter and without its derivative">
+      <Real min="0" max="100" unit="s" start="0.01"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,6 +1,8 @@
 //! `BimanualDmp`: absolute and relative speed-scaled DMPs on one phase and one ν
 //! (controllers::dmp::bimanual, docs/methods.md §D.1, §E.1–E.2), streaming both arms and the abs/rel
-//! coordinates; ν < 0 retraces the path with the reversed DMPs (§D.1).
+//! coordinates; ν < 0 retraces the path with the reversed DMPs (§D.1). The input `nu` reaches the DMP
+//! through the first-order filter of time constant `nu_filter` (§D.1, `SpeedInput`), so a change of
+//! `nu` between steps appears as ν̇ in the streamed accelerations, bounded at a jump.
 
 use super::resource_model::ResourceModel;
 use super::{Instantiation, Model};
@@ -12,7 +14,7 @@ use crate::types::*;
 use crate::values::Values;
 use controllers::dmp::bimanual::{ArmReference, BimanualDmp as Dmp, BimanualState, Twist};
 use controllers::dmp::bimanual_file::BimanualFile;
-use controllers::dmp::canonical::Speed;
+use controllers::dmp::speed_scaled::SpeedInput;
 use controllers::math::quaternion::Quat;
 use nalgebra::Vector3;
 use std::path::Path;
@@ -31,10 +33,17 @@ pub struct BimanualDmp {
     /// `done` latches once reached (the least-squares forcing term drifts by ~0.5 mm after τ,
     /// which would otherwise make it flicker); running backwards clears it.
     done: bool,
+    /// The filtered speed input ν_ext (§D.1); starts at the input `nu` at initialization.
+    input: SpeedInput,
 }
 
 pub fn create(inst: &Instantiation) -> Result<Box<dyn Model>, String> {
-    Ok(Box::new(BimanualDmp { model: ResourceModel::new(inst), near_pi: false, done: false }))
+    Ok(Box::new(BimanualDmp {
+        model: ResourceModel::new(inst),
+        near_pi: false,
+        done: false,
+        input: SpeedInput::new(1.0),
+    }))
 }
 
 const SETTLED: f64 = 1e-3;
@@ -109,8 +118,8 @@ fn open(text: &str, path: &Path, log: &Logger) -> Result<Loaded, String> {
     Ok(Loaded { initial: dmp.state(), learned_tau, dmp })
 }
 
-/// What the FMU state holds besides the values: the DMPs' state, `near_pi`, `done`.
-type Saved = (BimanualState, bool, bool);
+/// What the FMU state holds besides the values: the DMPs' state, `near_pi`, `done`, the speed filter.
+type Saved = (BimanualState, bool, bool, SpeedInput);
 
 impl BimanualDmp {
     fn load(&mut self, v: &Values, log: &Logger) -> Result<(), String> {
@@ -146,6 +155,7 @@ impl Model for BimanualDmp {
 
     fn initialize(&mut self, v: &mut Values, log: &Logger) -> Result<(), String> {
         self.load(v, log)?;
+        self.input = SpeedInput::new(v.real[var::NU]);
         self.apply_inputs(v)
     }
 
@@ -182,7 +192,10 @@ impl Model for BimanualDmp {
         // A step beyond the budget is refused before anything changes (it would run for seconds).
         super::internal_steps(h, v.real[var::DT_INTERNAL], "dt_internal")?;
         self.apply_inputs(v)?;
-        self.loaded()?.dmp.step(h, Speed::constant(v.real[var::NU]));
+        let (u, t_c) = (v.real[var::NU], v.real[var::NU_FILTER]);
+        let mut input = self.input;
+        self.loaded()?.dmp.step_input(h, u, t_c, &mut input);
+        self.input = input;
         Ok(fmi2OK)
     }
 
@@ -193,22 +206,27 @@ impl Model for BimanualDmp {
         }
         self.near_pi = false;
         self.done = false;
+        self.input = SpeedInput::new(1.0);
     }
 
     /// `None` before a skill was loaded.
     fn save_state(&self, out: &mut Vec<u8>) {
-        let saved: Option<Saved> = self.model.get().map(|l| (l.dmp.state(), self.near_pi, self.done));
+        let saved: Option<Saved> = self.model.get().map(|l| (l.dmp.state(), self.near_pi, self.done, self.input));
         encode(&saved, out);
     }
 
     fn restore_state(&mut self, v: &Values, data: &[u8], log: &Logger) -> Result<(), String> {
         match decode::<Option<Saved>>(data, "BimanualDmp state")? {
             None => self.reset(),
-            Some((s, near, done)) => {
+            Some((s, near, done, input)) => {
+                if !input.nu.is_finite() {
+                    return Err(format!("BimanualDmp state: the filtered speed input {:?} is not finite", input.nu));
+                }
                 let restore = |l: &mut Loaded| l.dmp.set_state(&s).map_err(|e| e.to_string());
                 self.model.load_and(&v.string[var::MODEL], |t, p| open(t, p, log), restore)?;
                 self.near_pi = near;
                 self.done = done;
+                self.input = input;
             }
         }
         Ok(())

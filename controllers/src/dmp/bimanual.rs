@@ -26,7 +26,7 @@ use super::canonical::Speed;
 use super::forcing::Forcing;
 use super::pose_pair::{PosePair, PosePairModel, PosePairState, SsConfig};
 use super::speed_profile::SpeedProfile;
-use super::speed_scaled::{PhaseState, SpeedScaledPhase};
+use super::speed_scaled::{PhaseState, SpeedInput, SpeedScaledPhase};
 use crate::dmp::error::DmpError;
 use crate::dmp::error::{invalid, state_mismatch};
 use crate::math::quaternion::{dexp_inv, make_sign_continuous, Quat};
@@ -437,6 +437,13 @@ impl<F: ?Sized + Forcing> BimanualDmp<F> {
     pub fn step(&mut self, dt: f64, ext: Speed) {
         let Self { phase, abs, rel, .. } = self;
         phase.step(dt, ext, &mut [abs, rel]);
+        self.update_arms();
+    }
+    /// One communication step with the sampled speed input `u` through the filter `input` of time
+    /// constant `t_c` (docs/methods.md §D.1; allocation-free).
+    pub fn step_input(&mut self, dt: f64, u: f64, t_c: f64, input: &mut SpeedInput) {
+        let Self { phase, abs, rel, .. } = self;
+        phase.step_input(dt, u, t_c, input, &mut [abs, rel]);
         self.update_arms();
     }
     pub fn state(&self) -> BimanualState {

@@ -17,6 +17,11 @@
 //! order over the step (the canonical module's [`PhaseStep`] contract: exact phase for that hold,
 //! RK4 / RKMK4 in the transformation systems). At the end of the communication step the outputs are
 //! refreshed with the exact ν, ν̇ at the final phase. Nothing in the step allocates.
+//!
+//! A sampled speed input (the FMU input `nu`, held over each communication step) reaches the phase
+//! through a [`SpeedInput`]: the first-order filter `T ν̇_ext = u − ν_ext` (§D.1), solved exactly over
+//! the held input, so ν_ext is continuous, ν̇_ext is defined and bounded by |Δu|/T at a jump of the
+//! input, and the streamed accelerations contain it ([`SpeedScaledPhase::step_input`]).
 
 use super::canonical::{CanonicalSystem, DmpParams, PhaseStep, Speed, TransformationSystem, DEFAULT_MAX_STEP};
 use super::speed_profile::SpeedProfile;
@@ -39,6 +44,30 @@ pub struct PhaseState {
     pub reversed: bool,
     pub nu: f64,
     pub nu_dot: f64,
+}
+
+/// The external speed factor ν_ext of a sampled input u (docs/methods.md §D.1): the first-order
+/// filter `T ν̇_ext = u − ν_ext`, u held over each communication step, integrated exactly:
+/// `ν_ext(s) = u + (ν₀ − u) e^(−s/T)`, `ν̇_ext(s) = (u − ν_ext(s))/T`. T = 0: no filter, ν_ext = u held
+/// (ν̇_ext = 0). The state is ν_ext; a constant input that equals it gives exactly `Speed::constant(u)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SpeedInput {
+    pub nu: f64,
+}
+
+impl SpeedInput {
+    /// Starts at the input (no transient for a constant input).
+    pub fn new(nu: f64) -> Self {
+        Self { nu }
+    }
+    /// ν_ext and ν̇_ext `s` seconds into a step with the held input `u` and time constant `t_c` [s].
+    pub fn at(&self, u: f64, t_c: f64, s: f64) -> Speed {
+        if !(t_c > 0.0) {
+            return Speed::constant(u);
+        }
+        let nu = u + (self.nu - u) * (-s / t_c).exp();
+        Speed { nu, nu_dot: (u - nu) / t_c }
+    }
 }
 
 /// One canonical system (§A.1) with the speed profile ν(x) (§D.1) and the direction logic of the
@@ -175,6 +204,27 @@ impl SpeedScaledPhase {
     /// ext.nu + ext.nu_dot s over the step), switching direction where the total ν changes sign.
     /// Allocation-free.
     pub fn step(&mut self, dt: f64, ext: Speed, systems: &mut [&mut dyn ReversibleSystem]) {
+        self.step_with(dt, |s| Speed { nu: ext.nu + ext.nu_dot * s, nu_dot: ext.nu_dot }, systems);
+    }
+
+    /// [`Self::step`] with the external speed of the sampled input `u` through the filter `input`
+    /// of time constant `t_c` (advanced to the end of the step). Allocation-free.
+    pub fn step_input(
+        &mut self,
+        dt: f64,
+        u: f64,
+        t_c: f64,
+        input: &mut SpeedInput,
+        systems: &mut [&mut dyn ReversibleSystem],
+    ) {
+        let start = *input;
+        self.step_with(dt, |s| start.at(u, t_c, s), systems);
+        input.nu = start.at(u, t_c, dt.max(0.0)).nu;
+    }
+
+    /// The step of [`Self::step`] for any external speed `ext(s)`, s ∈ [0, dt] into the step (each
+    /// internal step holds it to first order from its start, §D.1).
+    fn step_with(&mut self, dt: f64, ext: impl Fn(f64) -> Speed, systems: &mut [&mut dyn ReversibleSystem]) {
         // The running (ν, ν̇) the systems' outputs were last computed with, at the current phase.
         let mut last = None;
         if dt > 0.0 {
@@ -183,7 +233,8 @@ impl SpeedScaledPhase {
             let h = dt / n as f64;
             let (ax, tau) = (self.canon.alpha_x, self.canon.tau);
             for i in 0..n {
-                let (nu, nu_dot) = self.total_speed(ext.nu + ext.nu_dot * (i as f64 * h), ext.nu_dot);
+                let e = ext(i as f64 * h);
+                let (nu, nu_dot) = self.total_speed(e.nu, e.nu_dot);
                 let want = if nu < 0.0 {
                     true
                 } else if nu > 0.0 {
@@ -213,7 +264,7 @@ impl SpeedScaledPhase {
                 last = Some((step.nu[2], nd));
             }
         }
-        let end = Speed { nu: ext.nu + ext.nu_dot * dt.max(0.0), nu_dot: ext.nu_dot };
+        let end = ext(dt.max(0.0));
         // The outputs of the last internal step already hold when the exact ν, ν̇ at the end equal
         // the held ones (e.g. constant ν with a flat profile): skip re-evaluating every forcing term.
         let (nu, nu_dot) = self.total_speed(end.nu, end.nu_dot);

@@ -369,3 +369,87 @@ fn a_demonstration_through_180_degrees_is_refused_and_an_offset_fixes_it() {
     eprintln!("through-180° demonstration with a tool offset: arm-2 orientation error {worst:.1e} rad");
     assert!(worst < 1e-4);
 }
+
+/// The arms after every step of `n` steps of `h` with the sampled speed input `u(t)` (held over each
+/// step) through the §D.1 filter of time constant `t_c`; index 0 is the start.
+fn run_sampled(dmp: &mut BimanualDmp, n: usize, h: f64, t_c: f64, u: impl Fn(f64) -> f64) -> Vec<[ArmReference; 2]> {
+    dmp.reset();
+    let mut input = SpeedInput::new(u(0.0));
+    let mut rec = vec![*dmp.arms()];
+    for k in 0..n {
+        dmp.step_input(h, u(k as f64 * h), t_c, &mut input);
+        rec.push(*dmp.arms());
+    }
+    rec
+}
+
+/// Largest |streamed acceleration − central difference of the streamed velocity| over steps `range`
+/// (both arms, linear [m/s²] and angular [rad/s²], the larger), and the largest |acceleration|.
+fn fd_mismatch(rec: &[[ArmReference; 2]], h: f64, range: std::ops::Range<usize>) -> (f64, f64) {
+    let (mut worst, mut peak) = (0.0f64, 0.0f64);
+    for k in range {
+        for arm in 0..2 {
+            let (p, c, n) = (&rec[k - 1][arm], &rec[k][arm], &rec[k + 1][arm]);
+            let fd_l = (n.velocity.linear - p.velocity.linear) / (2.0 * h);
+            let fd_a = (n.velocity.angular - p.velocity.angular) / (2.0 * h);
+            worst = worst.max((c.acceleration.linear - fd_l).norm()).max((c.acceleration.angular - fd_a).norm());
+            peak = peak.max(c.acceleration.linear.norm()).max(c.acceleration.angular.norm());
+        }
+    }
+    (worst, peak)
+}
+
+/// §D.1: a ramp of the sampled input ν (1 → −0.5 over 0.5 s, through the reversal) appears as ν̇ in the
+/// streamed accelerations: they are the time derivative of the streamed velocities (up to the kink of
+/// ν̇_ext, |Δu|/T = 3 h/T per step, at each step boundary: O(h)); without the filter (t_c = 0, ν held,
+/// no ν̇) they are not. A jump of ν (1 → −1) gives an acceleration bounded by |Δν|/T times the largest
+/// nominal speed, and a continuous velocity.
+#[test]
+fn the_sampled_speed_input_is_in_the_streamed_acceleration() {
+    let (t, a1, a2) = bimanual_demo();
+    let (mut dmp, _) = BimanualDmp::learn(&t, &a1, &a2, SsConfig::default(), Quat::IDENTITY).unwrap();
+    let ramp = |s: f64| {
+        if s < 0.8 {
+            1.0
+        } else if s < 1.3 {
+            1.0 - 3.0 * (s - 0.8)
+        } else {
+            -0.5
+        }
+    };
+    let ramp_mismatch = |dmp: &mut BimanualDmp, h: f64, t_c: f64| {
+        let rec = run_sampled(dmp, (1.6 / h).round() as usize, h, t_c, ramp);
+        let (worst, peak) = fd_mismatch(&rec, h, (0.7 / h) as usize..(1.5 / h) as usize);
+        eprintln!("ramp, h = {h:e} s, T = {t_c} s: |a − d/dt v| ≤ {worst:.3e} (peak |a| {peak:.3e})");
+        worst
+    };
+    // Measured 0.137 at 1 ms, 0.0141 at 0.1 ms (O(h)); held ν without ν̇: 2.84.
+    assert!(ramp_mismatch(&mut dmp, 1e-3, 0.01) < 0.2);
+    assert!(ramp_mismatch(&mut dmp, 1e-4, 0.01) < 0.02);
+    assert!(ramp_mismatch(&mut dmp, 1e-3, 0.0) > 2.0);
+
+    let nominal = run_sampled(&mut dmp, 2000, 1e-3, 0.01, |_| 1.0);
+    let (_, nominal_peak) = fd_mismatch(&nominal, 1e-3, 1..2000);
+    let speed = |a: &ArmReference| a.velocity.linear.norm().max(a.velocity.angular.norm());
+    let v_max = nominal.iter().flatten().map(speed).fold(0.0, f64::max);
+    let mut jump = |t_c: f64| {
+        let rec = run_sampled(&mut dmp, 1500, 1e-3, t_c, |s| if s < 1.0 { 1.0 } else { -1.0 });
+        let (_, peak) = fd_mismatch(&rec, 1e-3, 990..1100);
+        let mut dv = 0.0f64;
+        for w in rec.windows(2) {
+            for a in 0..2 {
+                dv = dv.max((w[1][a].velocity.linear - w[0][a].velocity.linear).norm());
+            }
+        }
+        eprintln!(
+            "jump, T = {t_c} s: peak |a| {peak:.3e} (nominal {nominal_peak:.3e}), largest velocity step {dv:.3e}"
+        );
+        (peak, dv)
+    };
+    // Measured: peak 146 (bound 2/T · v_max + nominal peak = 197 + 3.4), velocity step 0.051 m/s per
+    // 1 ms; held ν: a velocity step of 0.536 m/s (and no acceleration at all).
+    let (peak, dv) = jump(0.01);
+    assert!(peak <= 2.0 / 0.01 * v_max + nominal_peak, "{peak} vs {v_max}");
+    assert!(dv < 0.06, "{dv}");
+    assert!(jump(0.0).1 > 0.5);
+}
