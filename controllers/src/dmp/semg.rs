@@ -312,7 +312,8 @@ mod tests {
         let ramp: Vec<f64> = (0..200).map(|t| t as f64).collect();
         let s = gaussian_smooth(&ramp, sigma);
         assert!((60..140).all(|t| (s[t] - ramp[t]).abs() < 1e-10));
-        let sine = |f: f64| (0..2000).map(|t| (2.0 * std::f64::consts::PI * f * t as f64 / 200.0).sin()).collect::<Vec<_>>();
+        let sine =
+            |f: f64| (0..2000).map(|t| (2.0 * std::f64::consts::PI * f * t as f64 / 200.0).sin()).collect::<Vec<_>>();
         let amp = |x: &[f64]| x[500..1500].iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let (lobe, band) = (amp(&gaussian_smooth(&sine(7.15), sigma)), amp(&gaussian_smooth(&sine(0.5), sigma)));
         assert!(lobe < 0.03, "{lobe}"); // measured 0.0270 (Gaussian: exp(−(2π · 7.15/200 · σ)²/2) = 0.0265)
