@@ -1,6 +1,7 @@
 //! BimanualDmp through the packaged FMU: outputs equal the library (controllers::dmp::bimanual) on
 //! the packed model, the trajectory does not depend on the communication step, ν < 0 retraces the
-//! path continuously, the goal override is reached, FMU-state round trips continue bit-identically.
+//! path continuously, the goal override is reached, FMU-state round trips continue bit-identically,
+//! a change of the input `nu` is in the streamed accelerations (docs/methods.md §D.1, `nu_filter`).
 
 mod common;
 
@@ -157,5 +158,94 @@ fn the_goal_override_is_reached_and_state_round_trips_continue_bit_identically()
     }
     assert_ok(inst.set_fmu_state(s), &inst, "set state");
     assert_eq!(run(&inst), first, "continuation after fmi2SetFMUstate");
+    assert_ok(inst.free_fmu_state(&mut s), &inst, "free");
+}
+
+/// The velocity and acceleration outputs of all four streams ([v, ω] and [a, ω̇] triples).
+fn rates(fmu: &Fmu, inst: &Instance) -> (Vec<f64>, Vec<f64>) {
+    let n = names();
+    let out = outputs(fmu, inst);
+    let pick = |keys: [&str; 2]| {
+        n.iter()
+            .zip(&out)
+            .filter(|(name, _)| keys.iter().any(|k| name.contains(&format!(".{k}["))))
+            .map(|(_, v)| *v)
+            .collect::<Vec<_>>()
+    };
+    (pick(["v", "omega"]), pick(["a", "omegadot"]))
+}
+
+/// Runs `n` steps of 1 ms from step `k0` with `nu(t)` set before each step; the rates before every
+/// step and after the last.
+fn sampled(fmu: &Fmu, inst: &Instance, k0: usize, n: usize, nu: impl Fn(f64) -> f64) -> Vec<(Vec<f64>, Vec<f64>)> {
+    let vr = [fmu.md.vr("nu").unwrap()];
+    let mut rec = vec![rates(fmu, inst)];
+    for k in k0..k0 + n {
+        let t = k as f64 * 1e-3;
+        assert_ok(inst.set_real(&vr, &[nu(t)]), inst, "nu");
+        assert_ok_or_warning(inst.do_step(t, 1e-3), inst, "step");
+        rec.push(rates(fmu, inst));
+    }
+    rec
+}
+
+/// Largest |streamed acceleration − central difference of the streamed velocity| (per component) over
+/// the records `range`, and the largest |acceleration| component.
+fn fd_mismatch(rec: &[(Vec<f64>, Vec<f64>)], range: std::ops::Range<usize>) -> (f64, f64) {
+    let (mut worst, mut peak) = (0.0f64, 0.0f64);
+    for k in range {
+        for i in 0..rec[k].1.len() {
+            let fd = (rec[k + 1].0[i] - rec[k - 1].0[i]) / 2e-3;
+            worst = worst.max((rec[k].1[i] - fd).abs());
+            peak = peak.max(rec[k].1[i].abs());
+        }
+    }
+    (worst, peak)
+}
+
+/// §D.1 through the FMU: over a ramp of `nu` (1 → −0.5 in 0.5 s from 1 s: through the reversal) the
+/// streamed a / omegadot are the time derivative of the streamed v / omega; with `nu_filter` = 0 (the
+/// input held, no ν̇) they are not. A jump 1 → −1 gives accelerations bounded by |Δν|/T times the
+/// largest nominal speed and continuous velocities. An FMU state taken mid-ramp continues bit-identically
+/// (the filter's state is part of it).
+#[test]
+fn a_change_of_nu_is_in_the_streamed_acceleration_and_a_jump_is_bounded() {
+    let fmu = load("BimanualDmp");
+    let filter = fmu.md.vr("nu_filter").unwrap();
+    let ramp = |t: f64| if t < 1.0 { 1.0 } else if t < 1.5 { 1.0 - 3.0 * (t - 1.0) } else { -0.5 };
+    let with = |t_c: f64, name: &str| {
+        let inst = fmu.instantiate(name).unwrap_or_else(|e| panic!("{e}"));
+        assert_ok(inst.set_real(&[filter], &[t_c]), &inst, "nu_filter");
+        assert_ok(inst.initialize(0.0, None), &inst, "initialize");
+        inst
+    };
+    let mut mismatch = [0.0; 2];
+    for (j, t_c) in [0.01, 0.0].into_iter().enumerate() {
+        let rec = sampled(&fmu, &with(t_c, "ramp"), 0, 1700, ramp);
+        let (worst, peak) = fd_mismatch(&rec, 900..1600);
+        eprintln!("ramp, nu_filter = {t_c} s: |a − d/dt v| ≤ {worst:.3e} (peak |a| {peak:.3e})");
+        mismatch[j] = worst;
+    }
+    // Measured 0.0876 with the filter (the ν̇ kink of 3 h/T per step, O(h)), 2.13 with the input held.
+    assert!(mismatch[0] < 0.12 && mismatch[1] > 1.5, "{mismatch:?}");
+
+    let nominal = sampled(&fmu, &with(0.01, "nominal"), 0, 2000, |_| 1.0);
+    let (_, nominal_peak) = fd_mismatch(&nominal, 1..2000);
+    let v_max = nominal.iter().flat_map(|r| r.0.iter()).fold(0.0f64, |m, v| m.max(v.abs()));
+    let rec = sampled(&fmu, &with(0.01, "jump"), 0, 1500, |t| if t < 1.2 { 1.0 } else { -1.0 });
+    let (_, peak) = fd_mismatch(&rec, 1100..1400);
+    let dv = rec.windows(2).flat_map(|w| w[0].0.iter().zip(&w[1].0).map(|(a, b)| (b - a).abs())).fold(0.0, f64::max);
+    eprintln!("jump 1 → −1: peak |a| {peak:.3e} (nominal {nominal_peak:.3e}, v_max {v_max:.3e}), largest velocity step {dv:.3e}");
+    // Bound |Δν|/T · v_max + the nominal peak (a = ν²(…) + ν̇ v/ν, |ν| ≤ 1); measured PEAK_JUMP.
+    assert!(peak <= 2.0 / 0.01 * v_max + nominal_peak, "{peak}");
+    assert!(dv <= peak * 1e-3 * 1.05, "velocity step {dv} vs peak acceleration {peak} × 1 ms");
+
+    let inst = with(0.01, "state");
+    sampled(&fmu, &inst, 0, 1200, ramp);
+    let mut s: fmi2FMUstate = std::ptr::null_mut();
+    assert_ok(inst.get_fmu_state(&mut s), &inst, "get state");
+    let first = sampled(&fmu, &inst, 1200, 200, ramp);
+    assert_ok(inst.set_fmu_state(s), &inst, "set state");
+    assert_eq!(sampled(&fmu, &inst, 1200, 200, ramp), first, "continuation after fmi2SetFMUstate mid-ramp");
     assert_ok(inst.free_fmu_state(&mut s), &inst, "free");
 }

@@ -28,7 +28,6 @@ K1 = 4.0  # 1/N, §D.2: nu = 1 at 0.25 N along the path
 NU_MAX = 1.5
 NU_UPDATE_MIN = 0.2  # §D.3 uses only samples where |nu| is at least this
 DEBUG = False
-NUDOT_FEEDFORWARD = True  # master-side workaround, see simulate()
 T_SWAP_SETTLE = 0.3  # s after a model swap not used by §D.3 (the robot settles onto the new nominal)
 NU_SWITCH = 0.02  # |nu| beyond which a sign change counts as a direction change
 NU_FWD, NU_BWD = 1.0, -0.8

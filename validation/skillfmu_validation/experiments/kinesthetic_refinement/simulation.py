@@ -32,7 +32,6 @@ from .nominal import (
     NU_MAX,
     NU_PROBE,
     NU_SWITCH,
-    NUDOT_FEEDFORWARD,
     PROBE_F,
     PROBE_FREQ,
     PROBE_RAMP,
@@ -103,15 +102,19 @@ def snapshot_fmus(dest: Path, names=("BimanualDmp", "BimanualImpedance"), tries:
 class Dmp:
     """One BimanualDmp instance with its own FMU time (so that a fresh instance can be fast-forwarded)."""
 
-    def __init__(self, model: Path, src: list[str], label: str, fmu_dir: Path):
+    def __init__(self, model: Path, src: list[str], label: str, fmu_dir: Path, nu0: float = 1.0):
         self.fmu = OpenFmu(fmu_dir / "BimanualDmp.fmu", instance_name=label)
-        self.fmu.initialize(0.0, None, {"model": str(Path(model).resolve())})  # frees it on failure
+        # nu0: the speed input at initialization, where the FMU's speed filter starts (§D.1)
+        self.fmu.initialize(0.0, None, {"model": str(Path(model).resolve()), "nu": nu0})  # frees it on failure
         by = {v.name: v for v in self.fmu.md.modelVariables}
         self.nu = self.fmu.port(["nu"])
         self.out = self.fmu.port(src)
         self.pose = self.fmu.port(DMP_POSE)
         self.t = 0.0
         self._vr_nu = by["nu"].valueReference
+        self._vr_filter = by["nu_filter"].valueReference
+        self._nu_filter = float(by["nu_filter"].start)
+        self._filter_off = False
 
     def step(self, nu: float, h: float):
         self.nu.values[0] = nu
@@ -120,12 +123,19 @@ class Dmp:
         if status not in (0, 1):
             raise RuntimeError(f"BimanualDmp fmi2DoStep({self.t}, {h}) returned {status} (nu = {nu})")
         self.t += h
+        if self._filter_off:
+            self.fmu.fmu.setReal([self._vr_filter], [self._nu_filter])
+            self._filter_off = False
 
     def fast_forward(self, t_demo: float, h: float):
-        """Run with nu = 1 to demo time t_demo (whole internal steps of h)."""
+        """Run with nu = 1 to demo time t_demo (whole internal steps of h). The speed input's filter
+        (nu_filter, docs/methods.md §D.1) is off for this and the next step, so that the new instance
+        continues at the operator's current nu instead of filtering from 1 towards it."""
         n = int(round(t_demo / h))
         if n > 0:
+            self.fmu.fmu.setReal([self._vr_filter], [0.0])
             self.step(1.0, n * h)
+            self._filter_off = True
 
     def close(self):
         self.fmu.close()
@@ -237,24 +247,9 @@ def simulate(
         model = encode(table, work, f"{label}_p0")
         alpha_x = json.loads(model.read_text())["model"]["config"]["params"]["alpha_x"]
         src, dst = _connections(read_model_description(str(fmu_dir / "BimanualDmp.fmu")), imp.md)
-        dmp = Dmp(model, src, f"{label}_dmp0", fmu_dir)
+        dmp = Dmp(model, src, f"{label}_dmp0", fmu_dir, nu0=0.0)  # the operator has not pushed yet
         fmus.enter_context(dmp.fmu)
         ref, meas, outs = imp.port(dst), imp.port(IMP_MEAS), imp.port(IMP_OUT)
-        # nu-dot feed-forward (problem found: BimanualDmp's a / omegadot outputs omit the (nu-dot / nu) v
-        # term of docs/methods.md §D.1 when the INPUT nu changes; measured 8 vs 255 mm/s^2 during a
-        # 0.3 s reversal ramp): the master adds nu-dot * (v / nu) to each streamed acceleration
-        pairs = []
-        for vel, acc in (
-            ("abs.v", "abs.a"),
-            ("abs.omega", "abs.omegadot"),
-            ("rel.v", "rel.a"),
-            ("rel.omega", "rel.omegadot"),
-        ):
-            for i in range(1, 4):
-                pairs.append((src.index(f"{vel}[{i}]"), src.index(f"{acc}[{i}]")))
-        iv, ia = np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs])
-        v_per_nu = np.zeros(len(iv))
-        nu_prev = 0.0
         u = meas.values
         u[28 + 12 : 28 + 18] = 1.0  # W_a
         steps = int(round(t_max / h))
@@ -413,11 +408,6 @@ def simulate(
             nu = nu_new
             # ---- impedance
             ref.values[:] = dmp.out.get(dmp.fmu.fmu)
-            if NUDOT_FEEDFORWARD:
-                if abs(nu) > 0.05:
-                    v_per_nu = ref.values[iv] / nu
-                ref.values[ia] += (nu - nu_prev) / h * v_per_nu
-            nu_prev = nu
             ref.set(f)
             u[0:7], u[7:14] = d.qpos[dof[:7]], d.qvel[dof[:7]]
             u[14:21], u[21:28] = d.qpos[dof[7:]], d.qvel[dof[7:]]
