@@ -204,11 +204,14 @@ impl SpeedScaledPhase {
     /// ext.nu + ext.nu_dot s over the step), switching direction where the total ν changes sign.
     /// Allocation-free.
     pub fn step(&mut self, dt: f64, ext: Speed, systems: &mut [&mut dyn ReversibleSystem]) {
-        self.step_with(dt, |s| Speed { nu: ext.nu + ext.nu_dot * s, nu_dot: ext.nu_dot }, systems);
+        let end = Speed { nu: ext.nu + ext.nu_dot * dt.max(0.0), nu_dot: ext.nu_dot };
+        self.step_with(dt, |s, _| Speed { nu: ext.nu + ext.nu_dot * s, nu_dot: ext.nu_dot }, end, systems);
     }
 
     /// [`Self::step`] with the external speed of the sampled input `u` through the filter `input`
-    /// of time constant `t_c` (advanced to the end of the step). Allocation-free.
+    /// of time constant `t_c` (advanced to the end of the step). Each internal step holds the
+    /// filter's secant, exact ν_ext at both of its ends (the tangent would overshoot u when the
+    /// internal step is longer than t_c); the outputs at the end get the exact ν̇_ext. Allocation-free.
     pub fn step_input(
         &mut self,
         dt: f64,
@@ -218,13 +221,25 @@ impl SpeedScaledPhase {
         systems: &mut [&mut dyn ReversibleSystem],
     ) {
         let start = *input;
-        self.step_with(dt, |s| start.at(u, t_c, s), systems);
-        input.nu = start.at(u, t_c, dt.max(0.0)).nu;
+        let end = start.at(u, t_c, dt.max(0.0));
+        let secant = |s: f64, h: f64| {
+            let nu = start.at(u, t_c, s).nu;
+            Speed { nu, nu_dot: (start.at(u, t_c, s + h).nu - nu) / h }
+        };
+        self.step_with(dt, secant, end, systems);
+        input.nu = end.nu;
     }
 
-    /// The step of [`Self::step`] for any external speed `ext(s)`, s ∈ [0, dt] into the step (each
-    /// internal step holds it to first order from its start, §D.1).
-    fn step_with(&mut self, dt: f64, ext: impl Fn(f64) -> Speed, systems: &mut [&mut dyn ReversibleSystem]) {
+    /// The step of [`Self::step`] for any external speed: `hold(s, h)` is the (ν_ext, ν̇_ext) held to
+    /// first order over the internal step [s, s + h] of the communication step (§D.1), `end` the
+    /// exact one at its end.
+    fn step_with(
+        &mut self,
+        dt: f64,
+        hold: impl Fn(f64, f64) -> Speed,
+        end: Speed,
+        systems: &mut [&mut dyn ReversibleSystem],
+    ) {
         // The running (ν, ν̇) the systems' outputs were last computed with, at the current phase.
         let mut last = None;
         if dt > 0.0 {
@@ -233,7 +248,7 @@ impl SpeedScaledPhase {
             let h = dt / n as f64;
             let (ax, tau) = (self.canon.alpha_x, self.canon.tau);
             for i in 0..n {
-                let e = ext(i as f64 * h);
+                let e = hold(i as f64 * h, h);
                 let (nu, nu_dot) = self.total_speed(e.nu, e.nu_dot);
                 let want = if nu < 0.0 {
                     true
@@ -264,7 +279,6 @@ impl SpeedScaledPhase {
                 last = Some((step.nu[2], nd));
             }
         }
-        let end = ext(dt.max(0.0));
         // The outputs of the last internal step already hold when the exact ν, ν̇ at the end equal
         // the held ones (e.g. constant ν with a flat profile): skip re-evaluating every forcing term.
         let (nu, nu_dot) = self.total_speed(end.nu, end.nu_dot);
