@@ -83,7 +83,11 @@ fn the_trajectory_does_not_depend_on_the_communication_step() {
 #[test]
 fn negative_speed_retraces_the_path_continuously() {
     let fmu = load("BimanualDmp");
-    let inst = started(&fmu, "back");
+    let inst = fmu.instantiate("back").unwrap_or_else(|e| panic!("{e}"));
+    // The input held (no filter): the step-indexed comparison below assumes the reversal at the step
+    // itself; the 10 ms filter shifts the retraced path by 2 T (tested in the ν-change test below).
+    assert_ok(inst.set_real(&[fmu.md.vr("nu_filter").unwrap()], &[0.0]), &inst, "nu_filter");
+    assert_ok(inst.initialize(0.0, None), &inst, "initialize");
     let nu = [fmu.md.vr("nu").unwrap()];
     let (p1, p2) = (fmu.md.vr("arm1.p[1]").unwrap(), fmu.md.vr("arm1.p[2]").unwrap());
     let pos = |i: &Instance| {
@@ -212,7 +216,15 @@ fn fd_mismatch(rec: &[(Vec<f64>, Vec<f64>)], range: std::ops::Range<usize>) -> (
 fn a_change_of_nu_is_in_the_streamed_acceleration_and_a_jump_is_bounded() {
     let fmu = load("BimanualDmp");
     let filter = fmu.md.vr("nu_filter").unwrap();
-    let ramp = |t: f64| if t < 1.0 { 1.0 } else if t < 1.5 { 1.0 - 3.0 * (t - 1.0) } else { -0.5 };
+    let ramp = |t: f64| {
+        if t < 1.0 {
+            1.0
+        } else if t < 1.5 {
+            1.0 - 3.0 * (t - 1.0)
+        } else {
+            -0.5
+        }
+    };
     let with = |t_c: f64, name: &str| {
         let inst = fmu.instantiate(name).unwrap_or_else(|e| panic!("{e}"));
         assert_ok(inst.set_real(&[filter], &[t_c]), &inst, "nu_filter");
@@ -226,19 +238,29 @@ fn a_change_of_nu_is_in_the_streamed_acceleration_and_a_jump_is_bounded() {
         eprintln!("ramp, nu_filter = {t_c} s: |a − d/dt v| ≤ {worst:.3e} (peak |a| {peak:.3e})");
         mismatch[j] = worst;
     }
-    // Measured 0.0876 with the filter (the ν̇ kink of 3 h/T per step, O(h)), 2.13 with the input held.
-    assert!(mismatch[0] < 0.12 && mismatch[1] > 1.5, "{mismatch:?}");
+    // Measured 6.74e-3 with the filter (the ν̇ kink of 3 h/T per step, O(h)), 0.142 with the input held.
+    assert!(mismatch[0] < 0.01 && mismatch[1] > 0.1, "{mismatch:?}");
 
     let nominal = sampled(&fmu, &with(0.01, "nominal"), 0, 2000, |_| 1.0);
     let (_, nominal_peak) = fd_mismatch(&nominal, 1..2000);
     let v_max = nominal.iter().flat_map(|r| r.0.iter()).fold(0.0f64, |m, v| m.max(v.abs()));
-    let rec = sampled(&fmu, &with(0.01, "jump"), 0, 1500, |t| if t < 1.2 { 1.0 } else { -1.0 });
-    let (_, peak) = fd_mismatch(&rec, 1100..1400);
-    let dv = rec.windows(2).flat_map(|w| w[0].0.iter().zip(&w[1].0).map(|(a, b)| (b - a).abs())).fold(0.0, f64::max);
-    eprintln!("jump 1 → −1: peak |a| {peak:.3e} (nominal {nominal_peak:.3e}, v_max {v_max:.3e}), largest velocity step {dv:.3e}");
-    // Bound |Δν|/T · v_max + the nominal peak (a = ν²(…) + ν̇ v/ν, |ν| ≤ 1); measured PEAK_JUMP.
+    let jump = |t_c: f64| {
+        let rec = sampled(&fmu, &with(t_c, "jump"), 0, 1800, |t| if t < 1.5 { 1.0 } else { -1.0 });
+        let (_, peak) = fd_mismatch(&rec, 1400..1700);
+        let dv = rec[1400..1700]
+            .windows(2)
+            .flat_map(|w| w[0].0.iter().zip(&w[1].0).map(|(a, b)| (b - a).abs()))
+            .fold(0.0, f64::max);
+        eprintln!("jump 1 → −1 at 1.5 s, nu_filter = {t_c}: peak |a| {peak:.3e} (nominal {nominal_peak:.3e}, v_max {v_max:.3e}), largest velocity step {dv:.3e}");
+        (peak, dv)
+    };
+    let ((peak, dv), (_, dv_held)) = (jump(0.01), jump(0.0));
+    // Bound |Δν|/T · v_max + the nominal peak (a = ν²(…) + ν̇ v/ν, |ν| ≤ 1) = 107; measured 30.0. The
+    // velocity changes by at most the acceleration × 1 ms per step (continuous): measured 0.0314, held
+    // 0.336 (2 |v|, against 2 |v| (1 − e^(−h/T)) = 0.095 × that with the filter: ratio 10.5).
     assert!(peak <= 2.0 / 0.01 * v_max + nominal_peak, "{peak}");
     assert!(dv <= peak * 1e-3 * 1.05, "velocity step {dv} vs peak acceleration {peak} × 1 ms");
+    assert!(dv_held > 8.0 * dv, "{dv_held} vs {dv}");
 
     let inst = with(0.01, "state");
     sampled(&fmu, &inst, 0, 1200, ramp);
