@@ -28,6 +28,7 @@ from .nominal import (
     K_H,
     NU_BWD,
     NU_END,
+    NU_FILTER,
     NU_FWD,
     NU_MAX,
     NU_PROBE,
@@ -105,7 +106,8 @@ class Dmp:
     def __init__(self, model: Path, src: list[str], label: str, fmu_dir: Path, nu0: float = 1.0):
         self.fmu = OpenFmu(fmu_dir / "BimanualDmp.fmu", instance_name=label)
         # nu0: the speed input at initialization, where the FMU's speed filter starts (§D.1)
-        self.fmu.initialize(0.0, None, {"model": str(Path(model).resolve()), "nu": nu0})  # frees it on failure
+        params = {"model": str(Path(model).resolve()), "nu": nu0, "nu_filter": NU_FILTER}
+        self.fmu.initialize(0.0, None, params)  # frees it on failure
         by = {v.name: v for v in self.fmu.md.modelVariables}
         self.nu = self.fmu.port(["nu"])
         self.out = self.fmu.port(src)
@@ -113,7 +115,7 @@ class Dmp:
         self.t = 0.0
         self._vr_nu = by["nu"].valueReference
         self._vr_filter = by["nu_filter"].valueReference
-        self._nu_filter = float(by["nu_filter"].start)
+        self._nu_filter = NU_FILTER
         self._filter_off = False
 
     def step(self, nu: float, h: float):
