@@ -127,15 +127,18 @@ fn a_huge_step_of_the_closed_form_models_returns_at_once() {
 /// ν < 0 from the first step: the reversed DMPs run on past the start, where the forward phase
 /// x_T / x_rev grows without bound (BimanualDmp streamed 4.6 at 1 s, 100 at 3 s; at ν = -100 it became
 /// infinite and the speed profile NaN at 2.3 s). Both DMP FMUs hold `phase` at 1 there
-/// (SpeedScaledPhase::bounded_phase) and every output stays finite.
+/// (SpeedScaledPhase::bounded_phase) and every output stays finite. `nu` is set before initialization,
+/// where BimanualDmp's `nu_filter` starts from it (set after, the filtered ν would first run forward
+/// from the start value 1 for a few ms).
 #[test]
 fn the_phase_stays_within_0_and_1_when_nu_starts_below_zero() {
     for id in ["CartesianDmp", "BimanualDmp"] {
         for nu in [-1.0, -100.0] {
             let fmu = load(id);
-            let inst = started(&fmu, "reverse");
+            let inst = fmu.instantiate("reverse").unwrap_or_else(|e| panic!("{e}"));
             let (nu_vr, phase) = (fmu.md.vr("nu").unwrap(), fmu.md.vr("phase").unwrap());
             assert_ok(inst.set_real(&[nu_vr], &[nu]), &inst, "nu");
+            assert_ok(inst.initialize(0.0, None), &inst, "initialize");
             let range = std::cell::Cell::new((1.0f64, 1.0f64));
             let each = |_: usize| {
                 let mut x = [0.0];

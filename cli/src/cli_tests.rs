@@ -132,7 +132,7 @@ fn python_skills_module() {
         panic!()
     };
     assert!(
-        matches!(a.forcing, crate::learn::Forcing::Lwr)
+        matches!(a.forcing, crate::learn::Forcing::Rollout)
             && matches!(a.orientation, crate::learn::Orientation::Quaternion)
     );
 

@@ -92,7 +92,11 @@ pub fn child(models: &[Model]) {
 fn measure(models: Option<&str>, pin: bool) -> Vec<(String, i64)> {
     let work = tempfile::TempDir::with_prefix("skillfmu-memory-").unwrap();
     let _ = unzipped();
-    let mut envs = Vec::new();
+    // A fixed mmap threshold: glibc otherwise raises it to the size of each large block freed (MuJoCo's
+    // mjData, megabytes), after which those blocks come from the heap and its top is kept, and the
+    // resident set grows by the allocator's policy, not by a leak (measured: MujocoPlant +16 136 kB
+    // over 5000 cycles with the dynamic threshold, within the bound with 128 kB fixed).
+    let mut envs = vec![("MALLOC_MMAP_THRESHOLD_", "131072".to_string())];
     if let Some(m) = models {
         envs.push(("SKILLFMU_MEMORY_MODELS", m.to_string()));
     }

@@ -153,7 +153,7 @@ def test_admittance_closed_loop_case_replays_the_closed_loop():
     if not ssp.is_file():
         pytest.fail(f"{ssp} is not built; run `cargo xtask ssp`")
     exp = table(REGRESSION / "AdmittanceFtc" / "circle_closed_loop" / "expected.csv")
-    rec = [f"ftc.{b}[{i}]" for b in ("tau", "e1", "q_cmd") for i in range(1, N + 1)]
+    rec = [f"ftc.{b}[{i}]" for b in ("tau", "e1", "q_cmd", "rho_widened") for i in range(1, N + 1)]
     tr = lockstep.run(ssp, rec, stop_time=1.0)
     n = len(exp["time"])
     worst = max(float(np.abs(tr.values[r][:n] - exp[r.split(".", 1)[1]]).max()) for r in rec)

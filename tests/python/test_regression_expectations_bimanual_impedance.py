@@ -2,16 +2,20 @@
 recomputed independently of the FMU, from the case's inputs (defaults: the modelDescription's start values), with MuJoCo's forward
 kinematics of the rig (the `rig` parameter's scene, skillfmu_validation.rig) and numpy:
 - abs.e, rel.e: the §E.6 task errors of the §E.1 absolute/relative coordinates of the two tool poses (arm 2's
-  orientation times `tool_offset`) against the references;
-- abs.Sigma, rel.Sigma: the §E.4 estimator (contact events with hysteresis on ‖F_a‖, ‖F_r‖; latched pose
+  orientation times `tool_offset`) against the references, the absolute one re-anchored at each step whose
+  W_a differs from the previous row's and blended back by minimum jerk over `wa_blend_time` (§E.6 W_a switch);
+- abs.Sigma, rel.Sigma: the §E.4 estimator (contact events with hysteresis on ‖F̃_a‖, ‖F̃_r‖; latched pose
   and wrench; discounted sums; the regularised 2×2 normal equations; Σ ≥ 0; held while
-  `estimate_stiffness` is off), fed with the §E.3 wrenches of the measured tool wrenches;
+  `estimate_stiffness` is off), fed with the §E.3 wrenches of the measured tool wrenches through the §E.4
+  first-order pre-filter F̃ ← F̃ + h/(τ + h)(F − F̃) (τ = `estimator_filter`, run every row);
 - abs.K, rel.K: §E.5, K(x) = clip(κ − Σ(x), K_min, κ) with Σ(x) the case's `sigma_profile` (normalised RBFs
   recomputed in numpy, peg_in_hole_assembly's profile_eval) at the row's phase input while `adapt_stiffness`
   is on, else κ (also without a profile: hold_push_estimate);
-- arm*.tau: the §E.6 law with those e and K, MuJoCo's H, h (qfrc_bias), tool Jacobians and J̇q̇ (mj_jacDot)
-  of the rig, the §E.2 task Jacobians and bias accelerations, the §E.3 wrenches, clamped to the arms'
-  torque limits (robots/<arm>.json); saturation_episodes = the episodes of |tau| at its limit.
+- arm*.tau: the §E.6 law with those e, the blended absolute reference rates, K, MuJoCo's H, h (qfrc_bias),
+  tool Jacobians and J̇q̇ (mj_jacDot) of the rig, the §E.2 task Jacobians and bias accelerations, the raw §E.3
+  wrenches, θ̇₀ = −k_jl N H⁻¹∇c (N the self-motion projector of the unweighted [J_a; J_r], ridge 1e-9 × the
+  mean eigenvalue of J H⁻¹ Jᵀ), clamped to the arms' torque limits (robots/<arm>.json);
+  saturation_episodes = the episodes of |tau| at its limit.
 Every output is checked."""
 
 from __future__ import annotations
@@ -19,12 +23,13 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
-from regression_expectations import Case, dexp_inv, episodes, quarter_tangent, stack
+from regression_expectations import Case, dexp_inv, episodes, qexp, qmul, quarter_tangent, rotvec_between, stack
 from skillfmu_validation import geometry as geo
 from skillfmu_validation import rig as rig_mod
 
 EPS_SIGMA = np.array([1e-8] * 3 + [1e-6] * 3)  # §E.4 ridge ε_Σ, m² and rad²
 EPS_C = 1.0  # §E.4 ε_c, samples
+NULL_SPACE_RIDGE = 1e-9  # §E.6 λ_N relative to the mean eigenvalue of J H⁻¹ Jᵀ (impedance_law.rs)
 
 
 class RigPoses:
@@ -113,37 +118,94 @@ class AxisEstimator:
         return self.sigma
 
 
+def min_jerk(u: float) -> tuple[float, float, float]:
+    """s(u) = 10u³ − 15u⁴ + 6u⁵ and its u-derivatives, u clipped to [0, 1]."""
+    u = min(max(u, 0.0), 1.0)
+    return 10 * u**3 - 15 * u**4 + 6 * u**5, 30 * u**2 - 60 * u**3 + 30 * u**4, 60 * u - 180 * u**2 + 120 * u**3
+
+
+class TaskSwitch:
+    """§E.6 W_a switch: at a row whose W_a differs from the previous row's the absolute reference is re-anchored
+    to the actual pose (δp = p_a − p_n, φ = 2 log(q_a q̄_n)); the offset decays by minimum jerk over T."""
+
+    def __init__(self):
+        self.previous, self.anchor = None, None
+
+    def __call__(self, w_a, nominal, actual, T, h):
+        """nominal: p, q, v, ω, a, ω̇ of the absolute reference; actual: (p_a, q_a); returns the blended."""
+        switched = self.previous is not None and not np.array_equal(self.previous, w_a)
+        self.previous = w_a.copy()
+        if not T > 0:
+            self.anchor = None
+            return nominal
+        if switched:
+            p_a, q_a = actual
+            self.anchor = [p_a - nominal[0], rotvec_between(q_a, nominal[1]), 0.0]
+        elif self.anchor is not None:
+            self.anchor[2] += h
+        if self.anchor is None:
+            return nominal
+        dp, phi, tau = self.anchor
+        if tau >= T:
+            self.anchor = None
+            return nominal
+        s, sd, sdd = min_jerk(tau / T)
+        c, cd, cdd = 1 - s, -sd / T, -sdd / (T * T)
+        p_n, q_n, v_n, w_n, a_n, wd_n = nominal
+        delta = qexp(0.5 * c * phi)
+        R = geo.quat_to_mat(delta)
+        q = qmul(delta, q_n)
+        w, wd = R @ w_n, R @ wd_n
+        return (
+            p_n + c * dp,
+            q / np.linalg.norm(q),
+            v_n + cd * dp,
+            cd * phi + w,
+            a_n + cdd * dp,
+            cdd * phi + np.cross(cd * phi, w) + wd,
+        )
+
+
 def recompute(c: Case) -> dict[str, np.ndarray]:
     poses = RigPoses(c)
     Q1, Q2 = stack(c.inp, "arm1.q", 7), stack(c.inp, "arm2.q", 7)
     W1 = np.hstack([stack(c.inp, "arm1.f_ext", 3), stack(c.inp, "arm1.m_ext", 3)])
     W2 = np.hstack([stack(c.inp, "arm2.f_ext", 3), stack(c.inp, "arm2.m_ext", 3)])
-    refs = [c.cols(f"{s}.{k}", m) for s in ("abs", "rel") for k, m in (("p_ref", 3), ("quat_ref", 4))]
+    names = (("p_ref", 3), ("quat_ref", 4), ("v_ref", 3), ("omega_ref", 3), ("a_ref", 3), ("omegadot_ref", 3))
+    abs_n = [c.cols(f"abs.{k}", m) for k, m in names]
+    rel_p, rel_q = c.cols("rel.p_ref", 3), c.cols("rel.quat_ref", 4)
     estimate, alpha = c.col("estimate_stiffness"), c.col("alpha_s")
     contact, release = c.col("contact_threshold"), c.col("release_threshold")
-    est = [AxisEstimator(), AxisEstimator()]
-    errors, sigma = [], np.zeros((c.n, 12))
+    tau_f, blend, W_a, h = c.col("estimator_filter"), c.col("wa_blend_time"), c.cols("W_a", 6), c.steps()
+    est, switch, filtered = [AxisEstimator(), AxisEstimator()], TaskSwitch(), None
+    errors, sigma, abs_ref = [], np.zeros((c.n, 12)), []
     for k in range(c.n):
         p1, q1, p2, q2 = poses(Q1[k], Q2[k])
         p_a, q_a, p_r, q_r, q_h = abs_rel(p1, q1, p2, q2)
+        ref = switch(W_a[k], [x[k] for x in abs_n], (p_a, q_a), blend[k], h[k])
+        abs_ref.append(ref)
         Rh_T = geo.quat_to_mat(q_h).T
         errors.append(
             np.concatenate(
                 [
-                    refs[0][k] - p_a,
-                    geo.rotvec_between(refs[1][k], q_a),
-                    refs[2][k] - p_r,
-                    Rh_T @ geo.rotvec_between(refs[3][k], q_r),  # §E.6: e_r,o in the frame of ω_r
+                    ref[0] - p_a,
+                    geo.rotvec_between(ref[1], q_a),
+                    rel_p[k] - p_r,
+                    Rh_T @ geo.rotvec_between(rel_q[k], q_r),  # §E.6: e_r,o in the frame of ω_r
                 ]
             )
         )
+        F = np.concatenate(task_wrenches(p1, q1, p2, q2, q_a, W1[k], W2[k]))
+        if filtered is None or not tau_f[k] > 0:  # §E.4 pre-filter: started at the first sample, τ = 0 raw
+            filtered = F
+        else:
+            filtered = filtered + h[k] / (tau_f[k] + h[k]) * (F - filtered)
         if estimate[k]:
-            F_a, F_r = task_wrenches(p1, q1, p2, q2, q_a, W1[k], W2[k])
-            sigma[k, :6] = est[0].update(F_a, (p_a, q_a, np.eye(3)), alpha[k], contact[k], release[k])
-            sigma[k, 6:] = est[1].update(F_r, (p_r, q_r, Rh_T), alpha[k], contact[k], release[k])
+            sigma[k, :6] = est[0].update(filtered[:6], (p_a, q_a, np.eye(3)), alpha[k], contact[k], release[k])
+            sigma[k, 6:] = est[1].update(filtered[6:], (p_r, q_r, Rh_T), alpha[k], contact[k], release[k])
         else:  # the estimate is held
             sigma[k] = sigma[k - 1] if k else 0.0
-    return {"e": np.array(errors), "Sigma": sigma, "poses": poses}
+    return {"e": np.array(errors), "Sigma": sigma, "poses": poses, "abs_ref": abs_ref}
 
 
 def skew(v: np.ndarray) -> np.ndarray:
@@ -169,8 +231,9 @@ def task_jacobians(p1, q1, p2, q2, q_a, jac, bias, qd):
     return J_a, J_r, np.concatenate([0.5 * (a1 + a2), wd_a, pdd_r, Ra.T @ (dwd - np.cross(w_a, dw))])
 
 
-def impedance_torques(c: Case, poses: RigPoses, e: np.ndarray, K: np.ndarray) -> np.ndarray:
-    """§E.6 law before the clamp, with the recomputed task errors e and stiffness K (12 axes per row)."""
+def impedance_torques(c: Case, poses: RigPoses, e: np.ndarray, K: np.ndarray, abs_ref: list) -> np.ndarray:
+    """§E.6 law before the clamp, with the recomputed task errors e, the blended absolute reference rates and
+    stiffness K (12 axes per row)."""
     q = np.hstack([stack(c.inp, "arm1.q", 7), stack(c.inp, "arm2.q", 7)])
     qd = np.hstack([stack(c.inp, "arm1.qd", 7), stack(c.inp, "arm2.qd", 7)])
     W1 = np.hstack([stack(c.inp, "arm1.f_ext", 3), stack(c.inp, "arm1.m_ext", 3)])
@@ -180,10 +243,13 @@ def impedance_torques(c: Case, poses: RigPoses, e: np.ndarray, K: np.ndarray) ->
         return np.hstack([c.cols(f"{s}.{n}", 3) for s in ("abs", "rel") for n in names])
 
     v_n, a_n, F_d = task(("v_ref", "omega_ref")), task(("a_ref", "omegadot_ref")), task(("f_ref", "m_ref"))
+    v_n[:, :6] = [np.concatenate(r[2:4]) for r in abs_ref]  # the W_a switch's blended absolute rates
+    a_n[:, :6] = [np.concatenate(r[4:6]) for r in abs_ref]
     m1, m2 = c.col("mass[1]")[:, None], c.col("mass[2]")[:, None]
     mass = np.hstack([np.repeat(m1, 3, 1), np.repeat(m2, 3, 1)] * 2)
     joints = [j for arm in poses.rig.arms for j in arm.robot.joints]
     lo, hi = np.array([j.lower for j in joints]), np.array([j.upper for j in joints])
+    assert np.isfinite(lo).all() and np.isfinite(hi).all()  # no continuous joint (it would have no ∇c term)
     W_a = c.cols("W_a", 6)
     out = []
     for k in range(c.n):
@@ -201,7 +267,13 @@ def impedance_torques(c: Case, poses: RigPoses, e: np.ndarray, K: np.ndarray) ->
         )
         J_e = np.vstack([W_a[k][:, None] * J_a, J_r])
         A = J_e @ np.linalg.solve(H, J_e.T) + c.col("lambda")[k] * np.eye(12)
-        theta0 = -c.col("k_jl")[k] * (q[k] - 0.5 * (lo + hi)) / (0.5 * (hi - lo)) ** 2  # −k₀∇c
+        # θ̇₀ = −k₀ N H⁻¹∇c, N = I − H⁻¹Jᵀ(J H⁻¹ Jᵀ + λ_N I)⁻¹J of the unweighted J = [J_a; J_r]
+        J = np.vstack([J_a, J_r])
+        g = np.linalg.solve(H, (q[k] - 0.5 * (lo + hi)) / (0.5 * (hi - lo)) ** 2)
+        XJ = np.linalg.solve(H, J.T)
+        AJ = J @ XJ
+        AJ += np.eye(12) * max(NULL_SPACE_RIDGE * np.trace(AJ) / 12, np.finfo(float).tiny)
+        theta0 = -c.col("k_jl")[k] * (g - XJ @ np.linalg.solve(AJ, J @ g))
         u_n = c.col("K_n")[k] * (theta0 - qd[k])
         W = np.concatenate([W_a[k], np.ones(6)])
         rho = J_e.T @ np.linalg.solve(A, W * (v_star - Jd_qd) - J_e @ u_n) + H @ u_n + h
@@ -232,26 +304,28 @@ def test_bimanual_impedance_expectations_are_the_task_errors_and_the_estimator(n
     err_e = np.abs(got["e"] - ref["e"]).max()
     err_sigma = np.abs(got["Sigma"] - ref["Sigma"]) / np.maximum(np.abs(ref["Sigma"]), 1.0)
     print(name, f"e {err_e:.2g}, Sigma (relative) {err_sigma.max():.2g}, max Sigma {got['Sigma'].max():.4g}")
-    # measured 1.8e-15 (m, rad; |e| up to 0.41 rad): MuJoCo's and the library's kinematics of one description
+    # measured 1.8e-15 (tracking_wa_switch, with the W_a re-anchoring at rows 200 and 350; hold_push_estimate
+    # 1.4e-15, sigma_profile_adapt 1.6e-15; m, rad; |e| up to 0.41 rad): MuJoCo's and the library's kinematics
+    # of one description
     assert err_e <= 1e-12
-    # measured 1.8e-11 (tracking_wa_switch; hold_push_estimate 6.7e-12), relative to max(|Σ|, 1 N/m): the 2x2
-    # solve on discounted sums of ~200 samples amplifies the kinematics' round-off
+    # measured 1.2e-11 (tracking_wa_switch; hold_push_estimate 3.6e-12), relative to max(|Σ|, 1 N/m), with the
+    # 10 ms pre-filter: the 2x2 solve on discounted sums of ~200 samples amplifies the kinematics' round-off
     assert err_sigma.max() <= 1e-9
     if name == "sigma_profile_adapt":  # estimate_stiffness off: Σ stays 0; K enters and leaves the band
         assert not got["Sigma"].any() and got["K"][:, 6].min() < 200.0 and got["K"][:, 6].max() == 1000.0
     else:
-        assert got["Sigma"].max() > 1000.0  # the squeeze is estimated (max 4.4 kN/m, tracking_wa_switch 12 kN/m)
+        assert got["Sigma"].max() > 1000.0  # the squeeze is estimated (max 5.0 kN/m, tracking_wa_switch 15.5 kN/m)
     K = stiffness(c)
     assert np.abs(got["K"] - K).max() <= 1e-9  # measured 4.5e-13 N/m (sigma_profile_adapt), else bit-identical
 
     joints = [j for arm in ref["poses"].rig.arms for j in arm.robot.joints]
     limit = np.array([j.torque_limit for j in joints])
     tau = np.hstack([stack(exp, "arm1.tau", 7), stack(exp, "arm2.tau", 7)])
-    want = np.clip(impedance_torques(c, ref["poses"], ref["e"], K), -limit, limit)
+    want = np.clip(impedance_torques(c, ref["poses"], ref["e"], K, ref["abs_ref"]), -limit, limit)
     err_tau = np.abs(tau - want).max()
     print(name, f"tau {err_tau:.2g} N m (|tau| up to {np.abs(tau).max():.3g})")
-    # measured 8.4e-12 N m (hold_push_estimate; tracking_wa_switch 4.0e-12, |tau| up to 176; sigma_profile_adapt
-    # 5.1e-12): MuJoCo's H, h, Jacobians and mj_jacDot against the library's RNEA model of one description,
-    # through two solves
+    # measured 6.9e-12 N m (hold_push_estimate; tracking_wa_switch 4.9e-12, |tau| up to 176; sigma_profile_adapt
+    # 4.7e-12), with θ̇₀ = −k_jl N H⁻¹∇c and the blended absolute rates: MuJoCo's H, h, Jacobians and mj_jacDot
+    # against the library's RNEA model of one description, through three solves
     assert err_tau <= 1e-9
     assert exp["saturation_episodes"][-1] == episodes(np.abs(tau) == limit)

@@ -2,9 +2,12 @@
 recomputed by a numpy DMP written from docs/methods.md alone, run on the FMU's model file with the case's
 inputs and parameters (defaults: the modelDescription's start values). `skillfmu rollout` cannot be the
 reference here: it has no start override, no goal or τ change during a run and no ν profile.
-The reference: §A.1 phase, exact for ν held over each internal step; §A.2 transformation systems and the §C.1
-quaternion DMP, one RK4 (RKMK4 for the orientation, local coordinates with the dexp⁻¹ of the Conventions)
-step per internal step of a communication step cut into ⌈Δt/dt_internal⌉ equal parts (§A.5), forcing at the
+The reference: §A.1 phase, exact for ν held to first order over each internal step; §D.1 speed input:
+CartesianDmp holds `nu` over a communication step (ν̇ = 0), BimanualDmp passes it through the filter
+T ν̇_ext = u − ν_ext (T = `nu_filter`, solved exactly, ν_ext starting at the first row's nu, each internal step
+holding the secant of ν_ext, the outputs at the end the exact ν_ext and ν̇_ext; the accelerations contain
+ν̇ z/τ); §A.2 transformation systems and the §C.1 quaternion DMP, one RK4 (RKMK4 for the orientation, local
+coordinates with the dexp⁻¹ of the Conventions) step per internal step of a communication step cut into ⌈Δt/dt_internal⌉ equal parts (§A.5), forcing at the
 exact phases; §A.3 forcing; amplitude scaling s = g − y₀ where the model names it; §A.6 start override at
 the first step, goal override at any step (the reversed DMPs' starts kept mirrored), τ = tau_scale·T with
 the state carried over; §G stiffness K = K_min + e^y, goal.K encoded as y = ln(K − K_min); §D.1 reversal:
@@ -57,17 +60,17 @@ class Linear:
         return self.az * (self.bz * (self.g - y) - z) + (self.g - self.y0 if self.amplitude else 1.0) * fx
 
     def step(self, h, tau, nu, fx):
-        """One RK4 step; fx: the forcing at the step's start, midpoint and end."""
+        """One RK4 step; nu, fx: ν and the forcing at the step's start, midpoint and end."""
         ks, y, z = [], self.y, self.z
         for i, c in ((0, 0.0), (1, 0.5), (1, 0.5), (2, 1.0)):
             yi, zi = (y, z) if not ks else (y + c * h * ks[-1][0], z + c * h * ks[-1][1])
-            ks.append((nu * zi / tau, nu * self.rhs(yi, zi, fx[i]) / tau))
+            ks.append((nu[i] * zi / tau, nu[i] * self.rhs(yi, zi, fx[i]) / tau))
         self.y = y + h / 6 * (ks[0][0] + 2 * ks[1][0] + 2 * ks[2][0] + ks[3][0])
         self.z = z + h / 6 * (ks[0][1] + 2 * ks[1][1] + 2 * ks[2][1] + ks[3][1])
 
-    def out(self, tau, nu, fx):
-        """(y, ẏ, ÿ) with ν held (ν̇ = 0: the FMUs hold the input nu over a step, §D.1)."""
-        return self.y, nu * self.z / tau, nu**2 / tau**2 * self.rhs(self.y, self.z, fx)
+    def out(self, tau, nu, nu_dot, fx):
+        """(y, ẏ, ÿ) with the running ν, ν̇ (§A.2: ÿ = ν²/τ² [...] + ν̇ z/τ; §C.1 the same for ω, ω̇)."""
+        return self.y, nu * self.z / tau, nu**2 / tau**2 * self.rhs(self.y, self.z, fx) + nu_dot * self.z / tau
 
 
 def quat(d: dict) -> np.ndarray:
@@ -91,7 +94,7 @@ class Quaternion(Linear):
         for i, c in ((0, 0.0), (1, 0.5), (1, 0.5), (2, 1.0)):
             phi, e = (np.zeros(3), eta) if not ks else (c * h * ks[-1][0], eta + c * h * ks[-1][1])
             q = qmul(qexp(0.5 * phi), qn)
-            ks.append((dexp_inv(phi, nu * e / tau), nu * self.rhs(q, e, fx[i]) / tau))
+            ks.append((dexp_inv(phi, nu[i] * e / tau), nu[i] * self.rhs(q, e, fx[i]) / tau))
         phi = h / 6 * (ks[0][0] + 2 * ks[1][0] + 2 * ks[2][0] + ks[3][0])
         self.z = eta + h / 6 * (ks[0][1] + 2 * ks[1][1] + 2 * ks[2][1] + ks[3][1])
         q = qmul(qexp(0.5 * phi), qn)
@@ -101,9 +104,10 @@ class Quaternion(Linear):
 class Reversible:
     """A set of DMPs on one phase, forward and reversed (§D.1), stepped as §A.5."""
 
-    def __init__(self, fwd: list, rev: list, alpha_x: float, T: float, h_max: float):
+    def __init__(self, fwd: list, rev: list, alpha_x: float, T: float, h_max: float, nu0: float = 1.0):
         self.fwd, self.rev, self.ax, self.T, self.h_max = fwd, rev, alpha_x, T, h_max
         self.tau, self.x, self.reversed = T, 1.0, False
+        self.nu_ext = nu0  # §D.1: the filter starts at the input at initialization
 
     def running(self) -> list:
         return self.rev if self.reversed else self.fwd
@@ -112,22 +116,37 @@ class Reversible:
         """§A.6 goal of part i; the reversed DMP's start follows (§D.1)."""
         self.fwd[i].g, self.rev[i].y0 = g.copy(), g.copy()
 
-    def step(self, dt: float, nu: float) -> list:
+    def step(self, dt: float, u: float, t_c: float = 0.0) -> list:
+        """One communication step with the held input u through §D.1's filter T ν̇_ext = u − ν_ext (T = t_c;
+        0: ν = u held, ν̇ = 0), ν_ext(s) = u + (ν_ext(0) − u) e^(−s/T) exact; each internal step [s, s + h]
+        holds the secant ν(s) + ν̇ s' with ν̇ = (ν_ext(s + h) − ν_ext(s))/h, the phase exact for that hold,
+        x(s') = x exp(−α_x(ν s' + ½ν̇ s'²)/τ); the outputs at the end get the exact ν_ext and
+        ν̇_ext = (u − ν_ext)/T (as speed_scaled.rs SpeedInput / step_input)."""
+
+        def ext(s: float) -> float:
+            return u if not t_c > 0 else u + (self.nu_ext - u) * math.exp(-s / t_c)
+
         n = max(1, math.ceil(dt / self.h_max - 1e-9))
         h = dt / n
-        for _ in range(n):
+        for i in range(n):
+            nu = ext(i * h)
+            nu_dot = (ext(i * h + h) - nu) / h
             if nu != 0 and (nu < 0) != self.reversed:
                 self.x = min(math.exp(-self.ax) / self.x, 1.0)
                 old, self.reversed = self.running(), not self.reversed
                 for a, b in zip(old, self.running()):
                     b.y, b.z = a.y.copy(), -a.z
-            nu_run = -nu if self.reversed else nu
-            xs = [self.x * math.exp(-self.ax * nu_run * s / self.tau) for s in (0.0, h / 2, h)]
+            sg = -1.0 if self.reversed else 1.0
+            n0, nd = sg * nu, sg * nu_dot
+            xs = [self.x * math.exp(-self.ax * (n0 * s + 0.5 * nd * s * s) / self.tau) for s in (0.0, h / 2, h)]
+            nus = [n0, n0 + 0.5 * nd * h, n0 + nd * h]
             for d in self.running():
-                d.step(h, self.tau, nu_run, [d.f(x) for x in xs])
+                d.step(h, self.tau, nus, [d.f(x) for x in xs])
             self.x = xs[2]
-        nu_run = -nu if self.reversed else nu
-        return [d.out(self.tau, nu_run, d.f(self.x)) for d in self.running()]
+        self.nu_ext = ext(dt)
+        nu_dot = (u - self.nu_ext) / t_c if t_c > 0 else 0.0
+        sg = -1.0 if self.reversed else 1.0
+        return [d.out(self.tau, sg * self.nu_ext, sg * nu_dot, d.f(self.x)) for d in self.running()]
 
     def phase(self) -> float:
         return min(math.exp(-self.ax) / self.x if self.reversed else self.x, 1.0)
@@ -171,7 +190,7 @@ def cartesian(c: Case) -> dict[str, np.ndarray]:
             dmp.set_goal(1, unit(c.cols("goal.quat", 4)[k]))
             dmp.set_goal(2, np.log(c.cols("goal.K", 6)[k] - k_min))
         dmp.tau = c.col("tau_scale")[k] * dmp.T
-        (p, v, a), (q, w, wd), (y, _, _) = dmp.step(dt, nu)
+        (p, v, a), (q, w, wd), (y, _, _) = dmp.step(dt, nu)  # CartesianDmp holds its input (§D.1)
         done = not dmp.reversed and dmp.phase() <= 0.01 and max(np.linalg.norm(v), np.linalg.norm(w)) < 1e-3
         rows.append([p, v, a, q, w, wd, k_min + np.exp(np.minimum(y, 700.0)), [dmp.phase()], [done]])
     names = ["p", "v", "a", "quat", "omega", "omegadot", "K", "phase", "done"]
@@ -192,8 +211,10 @@ def bimanual(c: Case) -> dict[str, np.ndarray]:
         params["alpha_x"],
         params["tau"],
         float(c.value("dt_internal")),
+        float(c.col("nu")[0]),
     )
     offset = quat(m["offset"])
+    nu_filter = c.col("nu_filter")  # §D.1's T (parameters.csv, else the modelDescription's start value)
     out: dict[str, list] = {}
     for k, (dt, nu) in enumerate(zip(c.steps(), c.col("nu"))):
         if "goal_override" in c.inp and c.inp["goal_override"][k]:
@@ -206,7 +227,7 @@ def bimanual(c: Case) -> dict[str, np.ndarray]:
             for i, g in enumerate(goals):
                 dmp.set_goal(i, unit(g[k]) if i % 2 else g[k])
         dmp.tau = c.col("tau_scale")[k] * dmp.T
-        (pa, va, aa), (qa, wa, wda), (pr, vr, ar), (qr, wqr, wdqr) = dmp.step(dt, nu)
+        (pa, va, aa), (qa, wa, wda), (pr, vr, ar), (qr, wqr, wdqr) = dmp.step(dt, nu, float(nu_filter[k]))
         row = {"phase": [dmp.phase()], "abs.p": pa, "abs.v": va, "abs.a": aa, "abs.quat": qa, "abs.omega": wa}
         row |= {"abs.omegadot": wda, "rel.p": pr, "rel.v": vr, "rel.a": ar, "rel.quat": qr}
         row |= arms_and_relative_rates(pa, va, aa, qa, wa, wda, pr, vr, ar, qr, wqr, wdqr, offset)
@@ -278,8 +299,8 @@ def test_cartesian_dmp_expectations_are_the_numpy_dmp(name):
     ref = cartesian(c)
     errors = worst(c.exp, ref, ["p", "v", "a", "quat", "omega", "omegadot", "K"])
     print(name, {k: f"{v:.2g}" for k, v in errors.items()})
-    # measured: overrides p 2.8e-17, v 1.1e-16, a 5.3e-15, quat 6.7e-16, omega 3.3e-15, omegadot 3.6e-14,
-    # K 1.1e-13; speed_reversal p 5.6e-17, v 2.8e-16, a 9.1e-15, quat 2.2e-16, omega 1.1e-15,
+    # measured: overrides p 2.8e-17, v 8.3e-17, a 3.6e-15, quat 5.6e-16, omega 1.6e-15, omegadot 3.9e-14,
+    # K 1.1e-13; speed_reversal p 6.9e-18, v 1.1e-16, a 6.9e-15, quat 2.2e-16, omega 6.7e-16,
     # omegadot 5.5e-14, K 5.7e-14
     assert all(errors[k] <= BOUNDS[k] for k in errors), errors
     assert np.array_equal(c.exp["phase"], ref["phase"][:, 0])  # measured 0.0: the same exponentials
@@ -294,7 +315,8 @@ def test_bimanual_dmp_expectations_are_the_numpy_dmp(name):
     errors = worst(c.exp, ref, names)
     print(name, {k: f"{v:.2g}" for k, v in errors.items()})
     # measured: goal_override p 2.2e-16, v 2.9e-16, a 4.4e-15, quat 5.6e-16, omega 1.3e-15, omegadot 1.5e-14;
-    # reversal p 1.1e-16, v 8.3e-17, a 5.7e-15, quat 2.2e-16, omega 2.2e-16, omegadot 1.4e-14
+    # reversal (nu_filter 0.01 s, the default) p 1.1e-16, v 1.1e-16, a 7.3e-15, quat 2.2e-16, omega 2.2e-16,
+    # omegadot 1.1e-14 (the same reference without the filter: p 3.1e-3, a 12)
     assert all(errors[k] <= BOUNDS[k] for k in errors), errors
     assert np.array_equal(c.exp["phase"], ref["phase"][:, 0])  # measured 0.0
     speed = np.max([np.linalg.norm(ref[k], axis=1) for k in ("abs.v", "abs.omega", "rel.v", "rel.omega")], axis=0)

@@ -30,7 +30,8 @@ NU_UPDATE_MIN = 0.2  # §D.3 uses only samples where |nu| is at least this
 DEBUG = False
 # BimanualDmp's speed-input filter (docs/methods.md §D.1): nu is already low-passed here (TAU_F), so the FMU's
 # filter only makes the held input continuous with its derivative; 2 ms. Measured: the FMU default 10 ms
-# delays the direction changes so that the nominal jumps by 0.24 mm at the last swap (2 ms: 0.18, held: 0.17).
+# delays the direction changes so that the nominal jumps by 0.32 mm at the last swap (2 ms: 0.245, held: 0.216;
+# with the corrected §E.6 posture term; before it 0.24 / 0.18 / 0.17).
 NU_FILTER = 0.002  # s
 T_SWAP_SETTLE = 0.3  # s after a model swap not used by §D.3 (the robot settles onto the new nominal)
 NU_SWITCH = 0.02  # |nu| beyond which a sign change counts as a direction change
