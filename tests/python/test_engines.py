@@ -96,5 +96,11 @@ def test_lockstep_over_the_pouring_package_is_admittance_contacts_own_loop(tmp_p
         names("plant", "p", 3) + names("ftc", "tau", N),
         python_plant=("plant", lambda unit: PythonPlant(unit, "wam")),
     )
-    assert np.abs(tr.array("plant", "p", 3) - ex["flange"]).max() <= 1e-12  # measured 1.9e-14 m
-    assert np.abs(tr.array("ftc", "tau", N) - ex["tau"]).max() <= 1e-8  # measured 1.7e-10 N m
+    # The package stops at its 5 s; the experiment runs on to its hold's end (T_END = 8 s): the first 5 s.
+    # The master's last row is read after the last step, without a further exchange of inputs (the
+    # experiment's row at 5 s has them: 5.7e-6 N m apart there), so the torques are compared before it.
+    p, tau = tr.array("plant", "p", 3), tr.array("ftc", "tau", N)
+    n = len(p)
+    assert n == 5001 and len(ex["flange"]) > n
+    assert np.abs(p - ex["flange"][:n]).max() <= 1e-12  # measured 8.3e-16 m
+    assert np.abs(tau[:-1] - ex["tau"][: n - 1]).max() <= 1e-8  # measured 7.3e-12 N m
