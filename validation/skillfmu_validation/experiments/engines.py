@@ -166,7 +166,7 @@ def contact_metrics(free, pushed) -> dict:
     f_over_k = f / pushed.array("dmp", "K", 3)
     t0, length, ramp = contact_exp.PUSH_T0, contact_exp.PUSH_LEN, contact_exp.RAMP_S
     plateau = (t >= t0 + ramp + 0.15) & (t <= t0 + length - ramp)
-    after = (t >= t0 + length + contact_exp.RETURN_WAIT_S) & (t <= contact_exp.RETURN_END_S)
+    after = t >= t0 + length + contact_exp.RETURN_WAIT_S  # to the end, as admittance_contact checks it
     ax = int(np.argmax(np.abs(contact_exp.F_PUSH)))
     cross = [i for i in range(3) if i != ax]
     ratio_free = float((np.abs(free.array("ftc", "e1", N)) / free.array("ftc", "rho", N)).max())
@@ -276,13 +276,18 @@ def existing_contact_run(traces: dict) -> dict:
     p0, quat0 = contact_exp.flange_pose(m, contact_exp.Q0)
     with tempfile.TemporaryDirectory(prefix="engines_contact_") as work:
         ex = contact_exp.simulate(m, contact_exp.build_dmp_fmu(Path(work), p0, quat0), push=True)
-    return {
-        e: {
-            "max_abs_flange_m": float(np.abs(tr.array("plant", "p", 3) - ex["flange"]).max()),
-            "max_abs_tau_Nm": float(np.abs(tr.array("ftc", "tau", N) - ex["tau"]).max()),
+
+    # The package stops at its 5 s, the experiment runs on to 8 s: its first rows. An engine's last row
+    # is read after the last step without a further exchange of inputs, so the torques stop before it.
+    def diff(tr) -> dict:
+        p, tau = tr.array("plant", "p", 3), tr.array("ftc", "tau", N)
+        n = len(p)
+        return {
+            "max_abs_flange_m": float(np.abs(p - ex["flange"][:n]).max()),
+            "max_abs_tau_Nm": float(np.abs(tau[:-1] - ex["tau"][: n - 1]).max()),
         }
-        for e, tr in traces.items()
-    }
+
+    return {e: diff(tr) for e, tr in traces.items()}
 
 
 TABLE_HEADER = (
