@@ -17,7 +17,7 @@
 use super::error::ConfigError;
 use super::state::{Reader, StateError, Writer};
 
-/// κ [1] and T [s] of §F.11.
+/// κ (1) and T (s) of §F.11.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AntiWindupParams {
     /// κ: 0 disables the widening. Default 1 (the shortfall's own double integral).

@@ -65,3 +65,26 @@ pub(super) fn nominal_of(rig: &Rig, offset: &Quat, q: &[f64; 14], qd: &[f64; 14]
     let acc = k.jacobian * nalgebra::SVector::<f64, 14>::from(*qdd) + k.bias;
     Nominal { pose: k.geometry.coords, velocity: rates(&k.velocity), acceleration: rates(&acc) }
 }
+
+/// A step with no contact wrench, no desired wrench, estimation and adaptation off, W_a = `w_a` on all
+/// six absolute rows (the free-pair and switching tests).
+pub(super) fn free_input(
+    q: [f64; 14],
+    qd: [f64; 14],
+    nominal: Nominal,
+    w_a: f64,
+    dt: f64,
+) -> crate::bimanual_impedance::StepInput {
+    crate::bimanual_impedance::StepInput {
+        q,
+        qd,
+        wrench: [[0.0; 6]; 2],
+        nominal,
+        desired_wrench: [0.0; 12],
+        w_a: [w_a; 6],
+        phase: 1.0,
+        adapt: false,
+        estimate: false,
+        dt,
+    }
+}

@@ -3,9 +3,9 @@
 //! here from q alone (the joint ranges of robots/lwr4.json and the rig's forward kinematics), not from the
 //! controller's internals.
 
-use super::rig;
+use super::{free_input, rig};
 use crate::bimanual_impedance::jacobians::PairKinematics;
-use crate::bimanual_impedance::{BimanualImpedance, BimanualImpedanceParams, Nominal, StepInput};
+use crate::bimanual_impedance::{BimanualImpedance, BimanualImpedanceParams, Nominal};
 use crate::math::quaternion::Quat;
 use crate::robot::Rig;
 use nalgebra::{SVector, Vector3};
@@ -53,18 +53,7 @@ fn hold(secs: f64, w_a: f64, k_jl: f64) -> Trace {
     let dt = 1e-3;
     let mut tr = Trace { cost: vec![], midpoint: vec![], rel_error: vec![], q: vec![] };
     for _ in 0..(secs / dt).round() as usize {
-        let u = StepInput {
-            q,
-            qd,
-            wrench: [[0.0; 6]; 2],
-            nominal,
-            desired_wrench: [0.0; 12],
-            w_a: [w_a; 6],
-            phase: 1.0,
-            adapt: false,
-            estimate: false,
-            dt: 1e-3,
-        };
+        let u = free_input(q, qd, nominal, w_a, dt);
         let out = c.step(&u).unwrap();
         tr.cost.push(joint_limit_cost(&rig, &q));
         tr.midpoint.push(tool_midpoint(&rig, &q));

@@ -1,10 +1,10 @@
 //! The estimator's wrench pre-filter and the W_a switch (re-anchoring, minimum-jerk blend back).
 
-use super::{rig, work_offset, Q_WORK};
+use super::{free_input, rig, work_offset, Q_WORK};
 use crate::bimanual_impedance::jacobians::{PairKinematics, Vec12};
 use crate::bimanual_impedance::task_switch::TaskSwitch;
 use crate::bimanual_impedance::wrench_filter::WrenchFilter;
-use crate::bimanual_impedance::{BimanualImpedance, BimanualImpedanceParams, Nominal, StepInput};
+use crate::bimanual_impedance::{BimanualImpedance, BimanualImpedanceParams, Nominal};
 use crate::dmp::bimanual::{AbsRel, AbsRelRates, Twist};
 use crate::math::quaternion::Quat;
 use nalgebra::{SVector, Vector3};
@@ -116,18 +116,7 @@ fn step_of_w_a(blend: f64) -> (f64, f64) {
         let f = if (0.1..0.7).contains(&t) { 4.0 } else { 0.0 };
         let w = [[0.0, f, 0.0, 0.0, 0.0, 0.0]; 2];
         let w_a = if t < 0.8 { 0.0 } else { 1.0 };
-        let u = StepInput {
-            q,
-            qd,
-            wrench: [[0.0; 6]; 2],
-            nominal,
-            desired_wrench: [0.0; 12],
-            w_a: [w_a; 6],
-            phase: 1.0,
-            adapt: false,
-            estimate: false,
-            dt,
-        };
+        let u = free_input(q, qd, nominal, w_a, dt);
         let out = c.step(&u).unwrap();
         if k == 799 {
             e_at = out.law.error[..3].iter().map(|e| e * e).sum::<f64>().sqrt();
